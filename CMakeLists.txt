@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.22)
+project(rig VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(RIG_WERROR "Treat compiler warnings as errors" OFF)
+option(RIG_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RIG_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(cmake/RigDependencies.cmake)
+include(cmake/RigWarnings.cmake)
+include(GoogleTest)
+include(cmake/RigTesting.cmake)
+
+add_subdirectory(solver)
+add_subdirectory(db)
+add_subdirectory(rig)
+
+if(RIG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RIG_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

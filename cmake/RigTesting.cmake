@@ -1,0 +1,12 @@
+# rig_test(name SOURCES a.cpp ... LIBS rig::x ...): one GoogleTest executable, registered with
+# CTest test by test. Test data is found through RIG_TEST_DATA_DIR; tests never touch ../shared.
+function(rig_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RIG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    RIG_BINARY="$<TARGET_FILE:rig>")
+  rig_target_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+endfunction()

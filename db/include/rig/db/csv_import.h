@@ -1,0 +1,57 @@
+// `rig import`: the CSV format of DESIGN.md (header names in any order, nT and degrees):
+//   label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z
+// or with ref_total in place of ref_x,ref_y,ref_z for scalar-only references.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rig/db/store.h"
+#include "rig/solver/reading.h"
+
+namespace rig::db {
+
+// A problem in an input file, reported as "file:line:column: what is wrong" (1-based; column
+// counts fields, 0 when the whole line is at fault).
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, int line, int column, const std::string& what);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+};
+
+struct ParsedCsv {
+  std::vector<solver::ReadingPair> pairs;
+  std::string sha256;  // hex, of the file's bytes
+};
+
+// Parses and checks the whole file; throws InputError on the first problem.
+ParsedCsv parse_reading_csv(const std::filesystem::path& file);
+
+struct ImportOptions {
+  std::optional<std::string> sensor;
+  std::optional<std::string> notes;
+  std::string tool_version;
+};
+
+struct ImportResult {
+  int64_t session_id = 0;
+  int readings = 0;
+};
+
+// Parses the file first (nothing is written on a bad file), then stores one session with a
+// reference and a carrier step per row in a single transaction.
+ImportResult import_csv(Store& store, const std::filesystem::path& file,
+                        const ImportOptions& options);
+
+}  // namespace rig::db

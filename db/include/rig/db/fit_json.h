@@ -1,0 +1,16 @@
+// The stored form of a fit (and of `rig report --format json`): FitOptions and FitResult to and
+// from JSON. Lossless for every field, so that a stored fit prints exactly as when it was made.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "rig/solver/fit.h"
+
+namespace rig::db {
+
+nlohmann::json to_json(const solver::FitOptions& options);
+nlohmann::json to_json(const solver::FitResult& result);
+solver::FitOptions fit_options_from_json(const nlohmann::json& json);
+solver::FitResult fit_result_from_json(const nlohmann::json& json);
+
+}  // namespace rig::db

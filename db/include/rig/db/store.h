@@ -1,0 +1,151 @@
+// The calibration store: sessions, steps, samples, fits, events (DESIGN.md, "Store").
+// A session is the unit of work, imported (`rig import`) or run on the rig (`rig run`); its
+// readings are steps of named phases (`reference` without the carrier, `carrier` with it),
+// paired by label, so that one fit path serves both.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rig/db/database.h"
+#include "rig/solver/fit.h"
+#include "rig/solver/reading.h"
+
+namespace rig::db {
+
+// Phase names the paired method uses.
+inline constexpr std::string_view kReferencePhase = "reference";
+inline constexpr std::string_view kCarrierPhase = "carrier";
+
+enum class SessionStatus { kCreated, kRunning, kCompleted, kInterrupted, kFailed };
+std::string_view to_string(SessionStatus status);
+SessionStatus session_status_from_string(std::string_view text);  // throws Error if unknown
+
+enum class StepStatus { kPending, kCompleted, kFailed };
+std::string_view to_string(StepStatus status);
+
+// Raised for a session or fit id that does not exist: the user's mistake (exit 2).
+class NotFound : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct NewSession {
+  std::string source;  // "import" or "run"
+  std::optional<std::string> sensor;
+  std::optional<std::string> operator_name;
+  std::optional<std::string> notes;
+  std::optional<std::string> source_file;    // import: the file name as given
+  std::optional<std::string> source_sha256;  // import: of the file's bytes
+  std::optional<std::string> rig_profile;    // run: the profile text as run
+  std::optional<std::string> procedure;      // run: the procedure text as run
+  std::optional<std::string> host;
+  std::string tool_version;
+};
+
+struct SessionRecord {
+  int64_t id = 0;
+  std::string created;  // UTC ISO-8601
+  std::string source;
+  std::optional<std::string> sensor;
+  std::optional<std::string> operator_name;
+  std::optional<std::string> notes;
+  std::optional<std::string> source_file;
+  std::optional<std::string> source_sha256;
+  std::optional<std::string> rig_profile;
+  std::optional<std::string> procedure;
+  std::optional<std::string> host;
+  std::string tool_version;
+  SessionStatus status = SessionStatus::kCreated;
+  std::optional<std::string> status_reason;
+  int readings = 0;  // reading pairs (carrier steps with a matching reference)
+  std::optional<int64_t> latest_fit;
+  std::optional<double> latest_fit_after_rms_nT;  // over the fit set
+};
+
+// One attitude of one phase: commanded and measured angles, the averaged field and its spread.
+struct Step {
+  std::string phase;
+  int index = 0;  // order within the session's plan
+  std::string label;
+  solver::ReadingSet set = solver::ReadingSet::kFit;
+  solver::Attitude commanded;
+  std::optional<solver::Attitude> measured;
+  std::optional<solver::Vec3> mean_nT;    // average of the samples (or the imported vector)
+  std::optional<solver::Vec3> stddev_nT;  // per axis, of the samples
+  std::optional<double> total_nT;         // scalar-only reference total
+  std::optional<std::string> started;     // UTC ISO-8601
+  std::optional<std::string> finished;
+  StepStatus status = StepStatus::kPending;
+};
+
+struct StepRecord : Step {
+  int64_t id = 0;
+  int64_t session_id = 0;
+  int sample_count = 0;
+};
+
+struct Sample {
+  double t_s = 0;  // seconds since the step started (steady clock)
+  solver::Vec3 field_nT = solver::Vec3::Zero();
+  std::optional<double> temperature_C;
+};
+
+struct FitRecord {
+  int64_t id = 0;
+  int64_t session_id = 0;
+  std::string created;
+  solver::FitOptions options;
+  solver::FitResult result;
+};
+
+struct EventRecord {
+  int64_t id = 0;
+  std::string time;
+  std::string kind;
+  std::string message;
+};
+
+class Store {
+ public:
+  explicit Store(const std::filesystem::path& path,
+                 Database::Mode mode = Database::Mode::kReadWrite);
+  Database& database() { return db_; }
+
+  int64_t create_session(const NewSession& session);
+  std::vector<SessionRecord> sessions() const;
+  SessionRecord session(int64_t id) const;  // throws NotFound
+  void set_session_status(int64_t id, SessionStatus status,
+                          std::optional<std::string> reason = std::nullopt);
+
+  // Stores a step with its samples; one transaction unless the caller holds one.
+  int64_t add_step(int64_t session_id, const Step& step, std::span<const Sample> samples = {});
+  std::vector<StepRecord> steps(int64_t session_id) const;
+  std::vector<Sample> samples(int64_t step_id) const;
+
+  // The session's completed carrier steps paired with its reference steps by label.
+  // Throws DataError-free: a carrier step without a reference is skipped with no pair.
+  std::vector<solver::ReadingPair> reading_pairs(int64_t session_id) const;
+
+  int64_t add_fit(int64_t session_id, const solver::FitOptions& options,
+                  const solver::FitResult& result);
+  // The given fit of the session, or its latest when fit_id is empty. Throws NotFound.
+  FitRecord fit(int64_t session_id, std::optional<int64_t> fit_id = std::nullopt) const;
+  std::vector<FitRecord> fits(int64_t session_id) const;
+
+  void add_event(int64_t session_id, std::string_view kind, std::string_view message);
+  std::vector<EventRecord> events(int64_t session_id) const;
+
+ private:
+  Database db_;
+};
+
+// UTC now as ISO-8601 with milliseconds, e.g. 2026-12-14T08:05:48.123Z.
+std::string utc_now_iso8601();
+
+}  // namespace rig::db

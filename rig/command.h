@@ -1,0 +1,33 @@
+// How the `rig` command is put together: main() owns the CLI11 app and the global options;
+// every command lives in its own file and registers itself with register_<name>(). A command's
+// callback stores what to run in `Commands::selected`, so that main() runs it after parsing,
+// inside the one place that turns exceptions into exit codes (exit_codes.h).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace rig::cli {
+
+struct GlobalOptions {
+  std::string db_path;      // --db, else $RIG_DB, else ./rig.db
+  bool json = false;        // --json: one JSON object on stdout
+  std::string rig_profile;  // --rig PROFILE (commands that talk to a rig)
+  std::string endpoint;     // --endpoint HOST:PORT
+};
+
+struct Commands {
+  CLI::App& app;
+  GlobalOptions& global;
+  std::function<int()> selected;
+};
+
+void register_import(Commands& commands);
+void register_sessions(Commands& commands);
+void register_show(Commands& commands);
+void register_fit(Commands& commands);
+void register_report(Commands& commands);
+void register_export(Commands& commands);
+
+}  // namespace rig::cli

@@ -1,0 +1,11 @@
+# rig::solver: models, fitting and evaluation statistics. Pure maths: no I/O.
+add_library(rig_solver
+  src/reading.cpp
+  src/statistics.cpp
+  src/fit.cpp
+)
+add_library(rig::solver ALIAS rig_solver)
+target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(rig_solver PUBLIC Eigen3::Eigen PRIVATE NLopt::nlopt_cxx)
+rig_target_warnings(rig_solver)

@@ -1,0 +1,4 @@
+# One folder of tests per library; each adds its executables with rig_test().
+add_subdirectory(solver)
+add_subdirectory(db)
+add_subdirectory(cli)

@@ -1,0 +1,1 @@
+# tests for db: added with rig_test()
