@@ -3,13 +3,17 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/version.h @ONLY)
 add_executable(rig
   main.cpp
   exit_codes.cpp
+  output.cpp
+  table.cpp
   cmd_import.cpp
   cmd_sessions.cpp
   cmd_fit.cpp
+  orthogonality_file.cpp
   cmd_export.cpp
   report_text.cpp
   export_formats.cpp
 )
 target_include_directories(rig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(rig PRIVATE rig::db rig::solver CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(rig PRIVATE rig::db rig::solver CLI11::CLI11 nlohmann_json::nlohmann_json
+                          tomlplusplus::tomlplusplus)
 rig_target_warnings(rig)

@@ -1,1 +1,54 @@
-// being written
+// rig import FILE.csv [--sensor SERIAL] [--notes TEXT]
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "output.h"
+#include "rig/db/csv_import.h"
+#include "version.h"
+
+namespace rig::cli {
+
+namespace {
+
+struct ImportArgs {
+  std::string file;
+  std::string sensor;
+  std::string notes;
+};
+
+int run_import(const GlobalOptions& global, const ImportArgs& args) {
+  // Parse before the database is even opened, so that a bad file leaves no trace at all.
+  const db::ParsedCsv parsed = db::parse_reading_csv(args.file);
+  (void)parsed;
+  db::Store store = open_store(global, /*write=*/true);
+  db::ImportOptions options;
+  if (!args.sensor.empty()) options.sensor = args.sensor;
+  if (!args.notes.empty()) options.notes = args.notes;
+  options.tool_version = kVersion;
+  const db::ImportResult result = db::import_csv(store, args.file, options);
+  if (global.json) {
+    print_json({{"session", result.session_id}, {"readings", result.readings}});
+  } else {
+    std::cerr << "imported " << result.readings << " readings from " << args.file
+              << " as session " << result.session_id << '\n';
+    std::cout << result.session_id << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_import(Commands& commands) {
+  auto args = std::make_shared<ImportArgs>();
+  CLI::App* cmd = commands.app.add_subcommand("import", "Import a CSV of paired readings as a session");
+  cmd->add_option("file", args->file, "CSV: label,set,phi_deg,gamma_deg,theta_deg,ref_x|ref_total,...")
+      ->required();
+  cmd->add_option("--sensor", args->sensor, "Serial number of the sensor");
+  cmd->add_option("--notes", args->notes, "Free text stored with the session");
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_import(commands.global, *args); };
+  });
+}
+
+}  // namespace rig::cli

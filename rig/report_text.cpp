@@ -1,1 +1,144 @@
-// being written
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "output.h"
+#include "report.h"
+#include "rig/db/fit_json.h"
+#include "table.h"
+
+namespace rig::cli {
+
+namespace {
+
+using solver::FitResult;
+using solver::Mat3;
+using solver::Vec3;
+
+void print_matrix(std::ostream& out, const std::string& name, const Mat3& m, int decimals) {
+  for (int r = 0; r < 3; ++r) {
+    out << (r == 1 ? "  " + name + " = " : std::string(name.size() + 5, ' ')) << "[";
+    for (int c = 0; c < 3; ++c) out << (c ? "  " : "") << fixed(m(r, c), decimals);
+    out << "]\n";
+  }
+}
+
+void print_vector(std::ostream& out, const std::string& name, const Vec3& v, int decimals) {
+  out << "  " << name << " = [" << fixed(v.x(), decimals) << "  " << fixed(v.y(), decimals)
+      << "  " << fixed(v.z(), decimals) << "] nT\n";
+}
+
+void print_parameters(std::ostream& out, const FitResult& r) {
+  out << "Parameters (standard errors from the Jacobian at the solution)\n";
+  Table table({"name", "value", "std error"});
+  for (const auto& p : r.parameters) {
+    const bool field = !p.name.empty() && p.name[0] == 'b';
+    table.add({p.name, fixed(p.value, field ? 2 : 6), fixed(p.std_error, field ? 2 : 6)});
+  }
+  table.print(out);
+  out << '\n';
+}
+
+void print_model(std::ostream& out, const FitResult& r) {
+  if (r.model == solver::Model::kAffine) {
+    out << "Model Fm = A F + b (paper eq. 15)\n";
+    print_matrix(out, "A", r.A, 5);
+    print_vector(out, "b", r.b, 2);
+    out << "Correction F^ = M (Fm - b), M = A^-1\n";
+  } else {
+    out << "Model |M (Fm - b)| = |F|, M upper triangular (attitude-independent)\n";
+  }
+  print_matrix(out, "M", r.M, 6);
+  print_vector(out, "b", r.b, 2);
+  if (r.decomposition) {
+    const auto& d = *r.decomposition;
+    out << "Decomposition A = K C, b = (K + I) Fc"
+        << (d.orthogonality_given ? " (C given)" : " (C = I: sensor axes taken as orthogonal)")
+        << '\n';
+    if (d.orthogonality_given) print_matrix(out, "C", d.C, 6);
+    print_matrix(out, "K", d.K, 5);
+    print_vector(out, "Fc", d.Fc, 2);
+  }
+  out << "Condition number " << fixed(r.condition_number, 1);
+  if (r.sphere_coverage) out << ", sphere coverage " << fixed(100 * *r.sphere_coverage, 0) << "%";
+  out << "\n\n";
+}
+
+void print_readings(std::ostream& out, const FitResult& r) {
+  out << "Total-field error per reading, nT (before |Fm|-|F|, after |F^|-|F|)\n";
+  const bool any_vector = std::any_of(r.readings.begin(), r.readings.end(),
+                                      [](const auto& x) { return x.vector_residual_nT; });
+  std::vector<std::string> header{"label", "set", "before", "after", "cv after"};
+  if (any_vector) header.push_back("|F^-F|");
+  header.push_back("outlier");
+  Table table(header);
+  for (const auto& x : r.readings) {
+    std::vector<std::string> row{x.label, std::string(solver::to_string(x.set)),
+                                 fixed(x.before_nT, 1), fixed(x.after_nT, 1),
+                                 x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-"};
+    if (any_vector) row.push_back(x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-");
+    row.push_back(x.outlier ? "yes" : "");
+    table.add(row);
+  }
+  table.print(out);
+  out << '\n';
+}
+
+void add_summary_rows(Table& table, const std::string& name, const solver::SetSummary& s) {
+  auto row = [&](const std::string& when, const solver::ErrorStats& e) {
+    table.add({name, when, std::to_string(e.n), fixed(e.min, 1), fixed(e.max, 1), fixed(e.mean, 1),
+               fixed(e.rms, 1), fixed(e.max_abs, 1)});
+  };
+  row("before", s.before);
+  row("after", s.after);
+}
+
+void print_summaries(std::ostream& out, const FitResult& r) {
+  out << "Summary, nT\n";
+  Table table({"set", "", "n", "min", "max", "mean", "rms", "max |e|"});
+  add_summary_rows(table, "fit", r.fit_set);
+  if (r.test_set) add_summary_rows(table, "test", *r.test_set);
+  if (r.cross_validation) add_summary_rows(table, r.cross_validation_method, *r.cross_validation);
+  table.print(out);
+  out << '\n';
+}
+
+void print_diagnostics(std::ostream& out, const FitResult& r) {
+  out << "Outliers: ";
+  if (r.outliers.empty()) out << "none";
+  for (size_t i = 0; i < r.outliers.size(); ++i) out << (i ? ", " : "") << r.outliers[i];
+  out << '\n';
+  for (const auto& w : r.warnings) out << "Warning: " << w << '\n';
+  const auto& s = r.summary;
+  out << "Solver: " << s.algorithm << ", " << s.termination << ", " << s.iterations
+      << " evaluations, cost " << s.initial_cost << " -> " << s.final_cost << ", "
+      << fixed(1e3 * s.seconds, 1) << " ms\n";
+}
+
+}  // namespace
+
+void print_report_text(std::ostream& out, const db::SessionRecord& session,
+                       const db::FitRecord& fit) {
+  const FitResult& r = fit.result;
+  out << "Session " << session.id << " (" << session.source;
+  if (session.sensor) out << ", sensor " << *session.sensor;
+  out << "), fit " << fit.id << ", " << fit.created << "\n";
+  out << "Model " << solver::to_string(r.model) << ", loss " << solver::to_string(r.loss);
+  if (r.loss != solver::Loss::kL2) out << " (scale " << fixed(r.loss_scale_nT, 1) << " nT)";
+  out << "\n\n";
+  print_model(out, r);
+  print_parameters(out, r);
+  print_readings(out, r);
+  print_summaries(out, r);
+  print_diagnostics(out, r);
+}
+
+nlohmann::json report_json(const db::SessionRecord& session, const db::FitRecord& fit) {
+  return {{"session", session.id},
+          {"fit", fit.id},
+          {"created", fit.created},
+          {"options", db::to_json(fit.options)},
+          {"result", db::to_json(fit.result)}};
+}
+
+}  // namespace rig::cli

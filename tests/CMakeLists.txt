@@ -1,4 +1,6 @@
 # One folder of tests per library; each adds its executables with rig_test().
+add_subdirectory(support)
 add_subdirectory(solver)
+add_subdirectory(drivers)
 add_subdirectory(db)
 add_subdirectory(cli)

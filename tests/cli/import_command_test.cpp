@@ -1,0 +1,130 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_test_util.h"
+
+namespace rig::testing {
+namespace {
+
+using nlohmann::json;
+
+TEST_F(RigCommand, ImportPrintsTheNewSessionId) {
+  const ProcessResult r = rig({"import", kData + "/paper-table1.csv"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "1\n");
+  const json again = rig_json({"import", kData + "/paper-table1.csv", "--sensor", "S-2"});
+  EXPECT_EQ(again, json({{"session", 2}, {"readings", 8}}));
+}
+
+TEST_F(RigCommand, SessionsListsImportsWithTheirLatestFit) {
+  import_paper();
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  const json sessions = rig_json({"sessions"});
+  ASSERT_EQ(sessions["sessions"].size(), 1u);
+  const json& s = sessions["sessions"][0];
+  EXPECT_EQ(s["source"], "import");
+  EXPECT_EQ(s["sensor"], "FVM-400");
+  EXPECT_EQ(s["readings"], 8);
+  EXPECT_EQ(s["latest_fit"], 1);
+  EXPECT_LT(s["latest_fit_after_rms_nT"].get<double>(), 200.0);
+  const ProcessResult text = rig({"sessions"});
+  EXPECT_NE(text.out.find("FVM-400"), std::string::npos);
+}
+
+TEST_F(RigCommand, ShowListsBothPhasesOfEveryReading) {
+  import_paper();
+  const json shown = rig_json({"show", "1"});
+  ASSERT_EQ(shown["steps"].size(), 16u);
+  int reference = 0;
+  for (const auto& step : shown["steps"]) reference += step["phase"] == "reference";
+  EXPECT_EQ(reference, 8);
+  EXPECT_EQ(shown["source_sha256"].get<std::string>().size(), 64u);
+}
+
+struct BadFile {
+  const char* name;
+  const char* text;
+  const char* where;  // ":line:column:" expected in the message
+  const char* what;   // a word the message must contain
+};
+
+class BadImport : public RigCommand, public ::testing::WithParamInterface<BadFile> {};
+
+constexpr const char* kHeader =
+    "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
+
+TEST_P(BadImport, ExitsTwoWithLineAndColumnAndWritesNothing) {
+  import_paper();  // the database has one good session already
+  const BadFile& bad = GetParam();
+  const auto file = dir_ / (std::string(bad.name) + ".csv");
+  write_text(file, bad.text);
+  const auto before = rig_json({"sessions"});
+
+  const ProcessResult r = rig({"import", file.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(file.string() + bad.where), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(bad.what), std::string::npos) << r.err;
+  EXPECT_EQ(rig_json({"sessions"}), before);
+}
+
+const std::string kGoodRow = "t1,fit,0,0,0,-17811,24485,35504,-16214,25628,36443\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryCase, BadImport,
+    ::testing::Values(
+        BadFile{"missing_column", "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y\n"
+                                  "t1,fit,0,0,0,1,2,3,4,5\n", ":1:", "meas_z"},
+        BadFile{"non_numeric", "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
+                               "t1,fit,0,0,0,-17811,24485,35504,-16214,2x5628,36443\n", ":2:10:", "number"},
+        BadFile{"non_finite", "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
+                              "t1,fit,0,0,0,-17811,24485,35504,-16214,25628,36443\n"
+                              "t2,fit,45,12,16,nan,22012,40520,-5469,23690,42141\n", ":3:6:", "finite"},
+        BadFile{"duplicate_label", "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
+                                   "t1,fit,0,0,0,-17811,24485,35504,-16214,25628,36443\n"
+                                   "t1,fit,45,12,16,-7045,22012,40520,-5469,23690,42141\n", ":3:1:", "t1"},
+        BadFile{"unknown_set", "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
+                               "t1,train,0,0,0,-17811,24485,35504,-16214,25628,36443\n", ":2:2:", "train"},
+        BadFile{"empty_file", "", ":1:", "empty"},
+        BadFile{"header_only", "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n",
+                ":", "no readings"}),
+    [](const ::testing::TestParamInfo<BadFile>& info) { return std::string(info.param.name); });
+
+TEST_F(RigCommand, ImportOfAMissingFileExitsTwo) {
+  const ProcessResult r = rig({"import", (dir_ / "nope.csv").string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(db_path()));
+}
+
+TEST_F(RigCommand, UsageErrorsExitTwoAndVersionExitsZero) {
+  EXPECT_EQ(rig({"frobnicate"}).status, 2);
+  EXPECT_EQ(rig({"fit"}).status, 2);
+  EXPECT_EQ(rig({"fit", "1", "--loss", "l3"}).status, 2);
+  const ProcessResult version = run_process({kRig, "--version"});
+  EXPECT_EQ(version.status, 0);
+  EXPECT_NE(version.out.find("rig "), std::string::npos);
+}
+
+TEST_F(RigCommand, UnknownSessionExitsTwoWithAMessage) {
+  import_paper();
+  const ProcessResult r = rig({"fit", "42"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("42"), std::string::npos) << r.err;
+  EXPECT_EQ(rig({"report", "1"}).status, 2);  // session exists, has no fit yet
+}
+
+TEST_F(RigCommand, ReadingCommandsOnAMissingDatabaseExitTwoAndCreateNothing) {
+  EXPECT_EQ(rig({"sessions"}).status, 2);
+  EXPECT_FALSE(std::filesystem::exists(db_path()));
+}
+
+TEST_F(RigCommand, DatabaseComesFromTheEnvironmentWhenNotGiven) {
+  const std::string env_db = (dir_ / "from-env.db").string();
+  const ProcessResult r =
+      run_process({kRig, "import", kData + "/paper-table1.csv"}, {"RIG_DB=" + env_db});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(env_db));
+}
+
+}  // namespace
+}  // namespace rig::testing
