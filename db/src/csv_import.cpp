@@ -1,1 +1,341 @@
-// placeholder: being written
+// `rig import`: the reading CSV of DESIGN.md, checked whole before anything is written.
+//
+// Practicalities accepted: a UTF-8 byte-order mark, CRLF line endings, whitespace around
+// fields, blank lines, '#' comment lines, header names in any order and any case, a leading
+// '+' on numbers. Refused: unknown columns (a typo would otherwise drop data silently),
+// quoted fields (no label needs them; a half-supported CSV dialect is worse than none).
+//
+// Positions in InputError: lines are the file's physical lines (1-based, comments and blank
+// lines counted); columns are 1-based field indices. A missing header column is reported on
+// the header line with column 0 (the header as a whole is at fault). A row with too few or too
+// many fields names the first missing or the first extra field. "No readings" is a problem of
+// the whole file: line 0, and what() is then "file: what".
+#include "rig/db/csv_import.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <system_error>
+
+#include "sha256.h"
+
+namespace rig::db {
+namespace {
+
+enum Column {
+  kLabel,
+  kSet,
+  kPhi,
+  kGamma,
+  kTheta,
+  kRefX,
+  kRefY,
+  kRefZ,
+  kRefTotal,
+  kMeasX,
+  kMeasY,
+  kMeasZ,
+  kColumnCount
+};
+
+constexpr std::array<std::string_view, kColumnCount> kColumnNames = {
+    "label", "set",   "phi_deg",   "gamma_deg", "theta_deg", "ref_x",
+    "ref_y", "ref_z", "ref_total", "meas_x",    "meas_y",    "meas_z"};
+
+struct Line {
+  int number = 0;  // 1-based physical line
+  std::string_view text;
+};
+
+// Field index (0-based) of each column in the file, -1 when absent.
+struct Header {
+  std::array<int, kColumnCount> field{};
+  std::vector<Column> column_at;  // inverse of `field`
+  size_t count = 0;               // fields per row
+  bool scalar = false;            // ref_total instead of ref_x, ref_y, ref_z
+};
+
+std::string_view trim(std::string_view s) {
+  const auto space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+  };
+  while (!s.empty() && space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+std::string read_bytes(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    throw InputError(file.string(), 0, 0, "is a directory, not a CSV file");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), 0, 0, "cannot open file");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw InputError(file.string(), 0, 0, "cannot read file");
+  return std::move(bytes).str();
+}
+
+// The lines that carry data: without the BOM, line endings, blank lines and comments.
+std::vector<Line> content_lines(std::string_view bytes) {
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  if (bytes.substr(0, kBom.size()) == kBom) bytes.remove_prefix(kBom.size());
+  std::vector<Line> lines;
+  int number = 0;
+  while (!bytes.empty()) {
+    const size_t end = bytes.find('\n');
+    const std::string_view text = bytes.substr(0, end);
+    bytes.remove_prefix(end == std::string_view::npos ? bytes.size() : end + 1);
+    ++number;
+    const std::string_view content = trim(text);  // also drops the '\r' of CRLF
+    if (content.empty() || content.front() == '#') continue;
+    lines.push_back({number, content});
+  }
+  return lines;
+}
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  while (true) {
+    const size_t comma = line.find(',');
+    fields.push_back(trim(line.substr(0, comma)));
+    if (comma == std::string_view::npos) return fields;
+    line.remove_prefix(comma + 1);
+  }
+}
+
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(int line, int column, const std::string& what) const {
+    throw InputError(file_, line, column, what);
+  }
+
+  std::vector<std::string_view> fields(const Line& line) const {
+    auto fields = split_fields(line.text);
+    for (size_t i = 0; i < fields.size(); ++i) {
+      if (fields[i].find('"') != std::string_view::npos) {
+        fail(line.number, static_cast<int>(i) + 1, "quoted fields are not supported");
+      }
+    }
+    return fields;
+  }
+
+  Header header(const Line& line) const {
+    Header h;
+    h.field.fill(-1);
+    const auto names = fields(line);
+    h.count = names.size();
+    h.column_at.resize(h.count);
+    for (size_t i = 0; i < names.size(); ++i) {
+      const int column = static_cast<int>(i) + 1;
+      const std::string name = lower(names[i]);
+      if (name.empty()) fail(line.number, column, "empty column name");
+      const auto known = std::find(kColumnNames.begin(), kColumnNames.end(), name);
+      if (known == kColumnNames.end()) {
+        fail(line.number, column, "unknown column '" + std::string(names[i]) + "'");
+      }
+      int& slot = h.field[static_cast<size_t>(known - kColumnNames.begin())];
+      if (slot >= 0) {
+        fail(line.number, column,
+             "duplicate column '" + name + "' (first at column " + std::to_string(slot + 1) + ")");
+      }
+      slot = static_cast<int>(i);
+    }
+    check_columns(line, h);
+    h.scalar = h.field[kRefTotal] >= 0;
+    for (size_t c = 0; c < kColumnCount; ++c) {
+      if (h.field[c] >= 0) h.column_at[static_cast<size_t>(h.field[c])] = static_cast<Column>(c);
+    }
+    return h;
+  }
+
+  // One reading; `first_line` remembers where each label was first seen. Fields are checked
+  // left to right, so that the first problem reported is the leftmost one.
+  solver::ReadingPair row(const Line& line, const Header& h,
+                          std::map<std::string, int, std::less<>>& first_line) const {
+    const auto values = fields(line);
+    if (values.size() != h.count) {
+      const int column = static_cast<int>(std::min(values.size(), h.count)) + 1;
+      fail(line.number, column,
+           "expected " + std::to_string(h.count) + " fields as in the header, found " +
+               std::to_string(values.size()));
+    }
+    std::string label;
+    solver::ReadingSet set = solver::ReadingSet::kFit;
+    std::array<double, kColumnCount> number{};
+    for (size_t i = 0; i < values.size(); ++i) {
+      const int column = static_cast<int>(i) + 1;
+      const Column c = h.column_at[i];
+      if (c == kLabel) {
+        label = check_label(line, column, values[i], first_line);
+      } else if (c == kSet) {
+        set = check_set(line, column, values[i]);
+      } else {
+        number[c] = parse_number(line, column, c, values[i]);
+      }
+    }
+    const solver::Attitude attitude{number[kPhi], number[kGamma], number[kTheta]};
+    const solver::Vec3 measured(number[kMeasX], number[kMeasY], number[kMeasZ]);
+    if (h.scalar) {
+      if (number[kRefTotal] <= 0) {
+        fail(line.number, h.field[kRefTotal] + 1, "ref_total must be positive");
+      }
+      return solver::make_scalar_pair(label, set, attitude, number[kRefTotal], measured);
+    }
+    const solver::Vec3 reference(number[kRefX], number[kRefY], number[kRefZ]);
+    return solver::make_vector_pair(label, set, attitude, reference, measured);
+  }
+
+ private:
+  void check_columns(const Line& line, const Header& h) const {
+    const bool any_vector = h.field[kRefX] >= 0 || h.field[kRefY] >= 0 || h.field[kRefZ] >= 0;
+    if (any_vector && h.field[kRefTotal] >= 0) {
+      fail(line.number, h.field[kRefTotal] + 1,
+           "both ref_total and ref_x/ref_y/ref_z given; use one reference form");
+    }
+    for (int c = 0; c < kColumnCount; ++c) {
+      if (h.field[static_cast<size_t>(c)] >= 0 || c == kRefTotal) continue;
+      if (!any_vector && h.field[kRefTotal] >= 0 && (c == kRefX || c == kRefY || c == kRefZ)) {
+        continue;
+      }
+      std::string what = "missing column " + std::string(kColumnNames[static_cast<size_t>(c)]);
+      if (c == kRefX && !any_vector) what += " (or ref_total)";
+      fail(line.number, 0, what);
+    }
+  }
+
+  std::string check_label(const Line& line, int column, std::string_view text,
+                          std::map<std::string, int, std::less<>>& first_line) const {
+    if (text.empty()) fail(line.number, column, "empty label");
+    const auto [first, inserted] = first_line.try_emplace(std::string(text), line.number);
+    if (!inserted) {
+      fail(line.number, column,
+           "duplicate label '" + std::string(text) + "' (first on line " +
+               std::to_string(first->second) + ")");
+    }
+    return std::string(text);
+  }
+
+  solver::ReadingSet check_set(const Line& line, int column, std::string_view text) const {
+    const auto set = solver::reading_set_from_string(lower(text));
+    if (!set) {
+      fail(line.number, column, "unknown set '" + std::string(text) + "' (expected fit or test)");
+    }
+    return *set;
+  }
+
+  // The whole field must be a finite number.
+  double parse_number(const Line& line, int column, Column c, std::string_view text) const {
+    const std::string name(kColumnNames[static_cast<size_t>(c)]);
+    if (text.empty()) fail(line.number, column, name + ": empty value");
+    std::string_view digits = text;
+    if (digits.front() == '+') digits.remove_prefix(1);  // from_chars refuses a leading '+'
+    double value = 0;
+    const char* end = digits.data() + digits.size();
+    const auto [ptr, ec] = std::from_chars(digits.data(), end, value);
+    const bool sign_twice = digits.size() < text.size() && !digits.empty() &&
+                            (digits.front() == '-' || digits.front() == '+');
+    if (ec == std::errc::result_out_of_range) {
+      fail(line.number, column, name + ": '" + std::string(text) + "' is out of range");
+    }
+    if (ec != std::errc() || ptr != end || sign_twice) {
+      fail(line.number, column, name + ": '" + std::string(text) + "' is not a number");
+    }
+    if (!std::isfinite(value)) {
+      fail(line.number, column, name + ": '" + std::string(text) + "' is not finite");
+    }
+    return value;
+  }
+
+  std::string file_;
+};
+
+}  // namespace
+
+InputError::InputError(std::string file, int line, int column, const std::string& what)
+    : std::runtime_error(line > 0 ? file + ":" + std::to_string(line) + ":" +
+                                        std::to_string(column) + ": " + what
+                                  : file + ": " + what),
+      file_(std::move(file)),
+      line_(line),
+      column_(column) {}
+
+ParsedCsv parse_reading_csv(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  const std::string bytes = read_bytes(file);
+  const std::vector<Line> lines = content_lines(bytes);
+  if (lines.empty()) throw InputError(name, 0, 0, "no readings (the file is empty)");
+  const Parser parser(name);
+  const Header header = parser.header(lines.front());
+  if (lines.size() == 1) throw InputError(name, 0, 0, "no readings (only a header)");
+  ParsedCsv parsed;
+  std::map<std::string, int, std::less<>> first_line;
+  for (size_t i = 1; i < lines.size(); ++i) {
+    parsed.pairs.push_back(parser.row(lines[i], header, first_line));
+  }
+  parsed.sha256 = sha256_hex(bytes);
+  return parsed;
+}
+
+ImportResult import_csv(Store& store, const std::filesystem::path& file,
+                        const ImportOptions& options) {
+  const ParsedCsv parsed = parse_reading_csv(file);  // throws before anything is written
+  return import_readings(store, file, parsed, options);
+}
+
+ImportResult import_readings(Store& store, const std::filesystem::path& file,
+                             const ParsedCsv& parsed, const ImportOptions& options) {
+  Transaction transaction(store.database());
+  NewSession session;
+  session.source = "import";
+  session.sensor = options.sensor;
+  session.notes = options.notes;
+  session.source_file = file.string();
+  session.source_sha256 = parsed.sha256;
+  session.tool_version = options.tool_version;
+  const int64_t id = store.create_session(session);
+
+  // Per row a reference and a carrier step, as a run of the paper's procedure stores them.
+  int index = 0;
+  for (const auto& pair : parsed.pairs) {
+    Step step;
+    step.index = index++;
+    step.label = pair.label;
+    step.set = pair.set;
+    step.commanded = pair.attitude;
+    step.status = StepStatus::kCompleted;
+
+    step.phase = kReferencePhase;
+    if (pair.has_reference_vector()) {
+      step.mean_nT = *pair.reference_nT;
+    } else {
+      step.total_nT = pair.reference_total_nT;
+    }
+    store.add_step(id, step);
+
+    step.phase = kCarrierPhase;
+    step.mean_nT = pair.measured_nT;
+    step.total_nT.reset();
+    store.add_step(id, step);
+  }
+  store.set_session_status(id, SessionStatus::kCompleted);
+  transaction.commit();
+  return {id, static_cast<int>(parsed.pairs.size())};
+}
+
+}  // namespace rig::db

@@ -1,1 +1,219 @@
-// placeholder: being written
+// RAII over the SQLite C API: Database, Statement, Transaction (and the private WriteScope).
+#include "rig/db/database.h"
+
+#include <sqlite3.h>
+
+#include <utility>
+
+#include "migrations.h"
+#include "write_scope.h"
+
+namespace rig::db {
+namespace {
+
+// The connection's message for the last failure, plus the failing SQL or operation.
+[[noreturn]] void throw_error(sqlite3* db, int code, std::string_view context) {
+  std::string message = db ? sqlite3_errmsg(db) : sqlite3_errstr(code);
+  message += " (SQLite code " + std::to_string(code) + ")";
+  if (!context.empty()) message += " in: " + std::string(context);
+  throw Error(message, code);
+}
+
+// For pragmas and transaction control, where no parameters are bound.
+void exec(sqlite3* db, std::string_view sql) {
+  const std::string text(sql);
+  const int rc = sqlite3_exec(db, text.c_str(), nullptr, nullptr, nullptr);
+  if (rc != SQLITE_OK) throw_error(db, rc, sql);
+}
+
+// Destructors roll back with this: errors are ignored (the connection rolls back anyway when
+// it closes, and a destructor must not throw).
+void exec_noexcept(sqlite3* db, const char* sql) noexcept {
+  sqlite3_exec(db, sql, nullptr, nullptr, nullptr);
+}
+
+}  // namespace
+
+// ---- Database ----
+
+void Database::Closer::operator()(sqlite3* db) const noexcept {
+  // close_v2 never fails on unfinalized statements: it defers the close until they are gone.
+  sqlite3_close_v2(db);
+}
+
+Database::Database(const std::filesystem::path& path, Mode mode) : path_(path) {
+  const int flags =
+      mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &raw, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+  db_.reset(raw);  // owned even when the open failed: sqlite3 may allocate the handle anyway
+  if (rc != SQLITE_OK) throw_error(db_.get(), rc, "opening database " + path.string());
+  sqlite3_extended_result_codes(db_.get(), 1);
+  // A run writes while `rig sessions` reads: wait for the other side's lock rather than fail.
+  sqlite3_busy_timeout(db_.get(), 5000);
+  try {
+    exec(db_.get(), "PRAGMA foreign_keys = ON");
+    // WAL lets readers proceed while a writer holds its transaction open. Read-only
+    // connections cannot change the journal mode; they use whatever the writer set.
+    if (mode == Mode::kReadWrite) exec(db_.get(), "PRAGMA journal_mode = WAL");
+    // The first read of the file: where a file that is no database shows.
+    (void)schema_version();
+  } catch (const Error& e) {
+    throw Error("database " + path.string() + ": " + e.what(), e.code());
+  }
+  migrate(*this, mode);
+}
+
+Database::~Database() = default;
+Database::Database(Database&&) noexcept = default;
+Database& Database::operator=(Database&&) noexcept = default;
+
+void Database::execute(std::string_view sql) { exec(db_.get(), sql); }
+
+int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_.get()); }
+
+int Database::schema_version() const {
+  Statement query(*this, "PRAGMA user_version");
+  query.step();
+  return static_cast<int>(query.get_int(0));
+}
+
+// ---- Statement ----
+
+void Statement::Finalizer::operator()(sqlite3_stmt* stmt) const noexcept { sqlite3_finalize(stmt); }
+
+Statement::Statement(const Database& db, std::string_view sql) : db_(&db), sql_(sql) {
+  sqlite3_stmt* raw = nullptr;
+  const char* tail = nullptr;
+  const int rc =
+      sqlite3_prepare_v2(db.handle(), sql_.data(), static_cast<int>(sql_.size()), &raw, &tail);
+  stmt_.reset(raw);
+  if (rc != SQLITE_OK) throw_error(db.handle(), rc, sql_);
+  if (!raw) throw Error("empty SQL statement: '" + sql_ + "'", SQLITE_MISUSE);
+  // One statement per Statement: a second one after ';' would silently never run.
+  for (const char* p = tail; p && p < sql_.data() + sql_.size(); ++p) {
+    if (*p != ' ' && *p != '\n' && *p != '\t' && *p != '\r' && *p != ';') {
+      throw Error("more than one SQL statement in: " + sql_, SQLITE_MISUSE);
+    }
+  }
+}
+
+Statement::~Statement() = default;
+Statement::Statement(Statement&&) noexcept = default;
+Statement& Statement::operator=(Statement&&) noexcept = default;
+
+Statement& Statement::bind(int index, int64_t value) {
+  const int rc = sqlite3_bind_int64(stmt_.get(), index, value);
+  if (rc != SQLITE_OK) throw_error(db_->handle(), rc, sql_);
+  return *this;
+}
+
+Statement& Statement::bind(int index, double value) {
+  const int rc = sqlite3_bind_double(stmt_.get(), index, value);
+  if (rc != SQLITE_OK) throw_error(db_->handle(), rc, sql_);
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::string_view value) {
+  // TRANSIENT: SQLite copies the text, the view need not outlive the binding.
+  const int rc = sqlite3_bind_text64(stmt_.get(), index, value.data(), value.size(),
+                                     SQLITE_TRANSIENT, SQLITE_UTF8);
+  if (rc != SQLITE_OK) throw_error(db_->handle(), rc, sql_);
+  return *this;
+}
+
+Statement& Statement::bind_null(int index) {
+  const int rc = sqlite3_bind_null(stmt_.get(), index);
+  if (rc != SQLITE_OK) throw_error(db_->handle(), rc, sql_);
+  return *this;
+}
+
+bool Statement::step() {
+  const int rc = sqlite3_step(stmt_.get());
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  // Reset so that the statement can be reused after a failure (e.g. a constraint).
+  sqlite3_reset(stmt_.get());
+  throw_error(db_->handle(), rc, sql_);
+}
+
+void Statement::run() {
+  if (step()) {
+    sqlite3_reset(stmt_.get());
+    throw Error("statement returned a row where none was expected: " + sql_, SQLITE_MISUSE);
+  }
+  // Ready for the next set of bindings (bindings are kept).
+  sqlite3_reset(stmt_.get());
+}
+
+void Statement::reset() { sqlite3_reset(stmt_.get()); }
+
+bool Statement::is_null(int column) const {
+  return sqlite3_column_type(stmt_.get(), column) == SQLITE_NULL;
+}
+
+int64_t Statement::get_int(int column) const { return sqlite3_column_int64(stmt_.get(), column); }
+
+double Statement::get_double(int column) const {
+  return sqlite3_column_double(stmt_.get(), column);
+}
+
+std::string Statement::get_text(int column) const {
+  const unsigned char* text = sqlite3_column_text(stmt_.get(), column);
+  const int bytes = sqlite3_column_bytes(stmt_.get(), column);  // after _text, as documented
+  if (!text) return {};
+  return std::string(reinterpret_cast<const char*>(text), static_cast<size_t>(bytes));
+}
+
+std::optional<int64_t> Statement::get_optional_int(int column) const {
+  if (is_null(column)) return std::nullopt;
+  return get_int(column);
+}
+
+std::optional<double> Statement::get_optional_double(int column) const {
+  if (is_null(column)) return std::nullopt;
+  return get_double(column);
+}
+
+std::optional<std::string> Statement::get_optional_text(int column) const {
+  if (is_null(column)) return std::nullopt;
+  return get_text(column);
+}
+
+// ---- Transaction ----
+
+Transaction::Transaction(Database& db) : db_(db) { db_.execute("BEGIN IMMEDIATE"); }
+
+Transaction::~Transaction() {
+  if (!done_) exec_noexcept(db_.handle(), "ROLLBACK");
+}
+
+void Transaction::commit() {
+  db_.execute("COMMIT");  // on failure the transaction stays open and the destructor rolls back
+  done_ = true;
+}
+
+// ---- WriteScope ----
+
+WriteScope::WriteScope(Database& db) : db_(db) {
+  savepoint_ = sqlite3_get_autocommit(db.handle()) == 0;
+  db_.execute(savepoint_ ? "SAVEPOINT rig_write" : "BEGIN IMMEDIATE");
+}
+
+WriteScope::~WriteScope() {
+  if (done_) return;
+  // ROLLBACK TO undoes the savepoint's work but keeps it on the stack; RELEASE pops it.
+  if (savepoint_) {
+    exec_noexcept(db_.handle(), "ROLLBACK TO rig_write");
+    exec_noexcept(db_.handle(), "RELEASE rig_write");
+  } else {
+    exec_noexcept(db_.handle(), "ROLLBACK");
+  }
+}
+
+void WriteScope::commit() {
+  db_.execute(savepoint_ ? "RELEASE rig_write" : "COMMIT");
+  done_ = true;
+}
+
+}  // namespace rig::db

@@ -1,1 +1,286 @@
-// placeholder: being written
+// FitOptions and FitResult as JSON, lossless: every field is written; doubles go through
+// nlohmann's shortest round-trip form, and non-finite ones (which JSON cannot hold and
+// nlohmann would turn into null) as the strings "NaN", "Infinity", "-Infinity".
+#include "rig/db/fit_json.h"
+
+#include <sqlite3.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "rig/db/database.h"
+
+namespace rig::db {
+namespace {
+
+using nlohmann::json;
+using solver::Mat3;
+using solver::Vec3;
+
+// ---- writing ----
+
+json number(double value) {
+  if (std::isnan(value)) return "NaN";
+  if (std::isinf(value)) return value > 0 ? "Infinity" : "-Infinity";
+  return value;
+}
+
+template <typename T, typename F>
+json optional(const std::optional<T>& value, F&& convert) {
+  return value ? convert(*value) : json(nullptr);
+}
+
+json vec_json(const Vec3& v) { return json::array({number(v(0)), number(v(1)), number(v(2))}); }
+
+// Row-major: [[a11, a12, a13], [a21, ...], ...].
+json mat_json(const Mat3& m) {
+  json rows = json::array();
+  for (int r = 0; r < 3; ++r) {
+    rows.push_back(json::array({number(m(r, 0)), number(m(r, 1)), number(m(r, 2))}));
+  }
+  return rows;
+}
+
+json stats_json(const solver::ErrorStats& s) {
+  return {{"n", s.n},
+          {"min", number(s.min)},
+          {"max", number(s.max)},
+          {"mean", number(s.mean)},
+          {"rms", number(s.rms)},
+          {"max_abs", number(s.max_abs)}};
+}
+
+json set_json(const solver::SetSummary& s) {
+  return {{"before", stats_json(s.before)}, {"after", stats_json(s.after)}};
+}
+
+json decomposition_json(const solver::Decomposition& d) {
+  return {{"C", mat_json(d.C)},
+          {"K", mat_json(d.K)},
+          {"Fc", vec_json(d.Fc)},
+          {"orthogonality_given", d.orthogonality_given}};
+}
+
+json reading_json(const solver::ReadingResult& r) {
+  return {{"label", r.label},
+          {"set", std::string(to_string(r.set))},
+          {"before_nT", number(r.before_nT)},
+          {"after_nT", number(r.after_nT)},
+          {"cv_after_nT", optional(r.cv_after_nT, number)},
+          {"vector_residual_nT", optional(r.vector_residual_nT, vec_json)},
+          {"outlier", r.outlier}};
+}
+
+json summary_json(const solver::SolverSummary& s) {
+  return {{"algorithm", s.algorithm},           {"termination", s.termination},
+          {"iterations", s.iterations},         {"initial_cost", number(s.initial_cost)},
+          {"final_cost", number(s.final_cost)}, {"seconds", number(s.seconds)}};
+}
+
+// ---- reading ----
+// nlohmann's exceptions (missing key, wrong type) are turned into db::Error by the public
+// functions below; these helpers add the checks nlohmann cannot know about.
+
+[[noreturn]] void fail(const std::string& what) {
+  throw Error("invalid stored fit JSON: " + what, SQLITE_MISMATCH);
+}
+
+double get_number(const json& j) {
+  if (j.is_string()) {
+    const auto& text = j.get_ref<const std::string&>();
+    if (text == "NaN") return std::numeric_limits<double>::quiet_NaN();
+    if (text == "Infinity") return std::numeric_limits<double>::infinity();
+    if (text == "-Infinity") return -std::numeric_limits<double>::infinity();
+    fail("'" + text + "' is not a number");
+  }
+  if (!j.is_number()) fail("expected a number, found " + j.dump());
+  return j.get<double>();
+}
+
+double number_at(const json& j, const char* key) { return get_number(j.at(key)); }
+
+// An optional is null or absent when empty.
+bool present(const json& j, const char* key) { return j.contains(key) && !j.at(key).is_null(); }
+
+Vec3 get_vec(const json& j) {
+  if (!j.is_array() || j.size() != 3) fail("expected a 3-vector, found " + j.dump());
+  return Vec3(get_number(j[0]), get_number(j[1]), get_number(j[2]));
+}
+
+Mat3 get_mat(const json& j) {
+  if (!j.is_array() || j.size() != 3) fail("expected a 3x3 matrix, found " + j.dump());
+  Mat3 m;
+  for (int r = 0; r < 3; ++r) m.row(r) = get_vec(j[static_cast<size_t>(r)]).transpose();
+  return m;
+}
+
+solver::Model get_model(const json& j) {
+  const auto model = solver::model_from_string(j.get<std::string>());
+  if (!model) fail("unknown model " + j.dump());
+  return *model;
+}
+
+solver::Loss get_loss(const json& j) {
+  const auto loss = solver::loss_from_string(j.get<std::string>());
+  if (!loss) fail("unknown loss " + j.dump());
+  return *loss;
+}
+
+solver::ReadingSet get_set(const json& j) {
+  const auto set = solver::reading_set_from_string(j.get<std::string>());
+  if (!set) fail("unknown reading set " + j.dump());
+  return *set;
+}
+
+solver::ErrorStats get_stats(const json& j) {
+  solver::ErrorStats s;
+  s.n = j.at("n").get<int>();
+  s.min = number_at(j, "min");
+  s.max = number_at(j, "max");
+  s.mean = number_at(j, "mean");
+  s.rms = number_at(j, "rms");
+  s.max_abs = number_at(j, "max_abs");
+  return s;
+}
+
+solver::SetSummary get_set_summary(const json& j) {
+  return {get_stats(j.at("before")), get_stats(j.at("after"))};
+}
+
+solver::Decomposition get_decomposition(const json& j) {
+  solver::Decomposition d;
+  d.C = get_mat(j.at("C"));
+  d.K = get_mat(j.at("K"));
+  d.Fc = get_vec(j.at("Fc"));
+  d.orthogonality_given = j.at("orthogonality_given").get<bool>();
+  return d;
+}
+
+solver::ReadingResult get_reading(const json& j) {
+  solver::ReadingResult r;
+  r.label = j.at("label").get<std::string>();
+  r.set = get_set(j.at("set"));
+  r.before_nT = number_at(j, "before_nT");
+  r.after_nT = number_at(j, "after_nT");
+  if (present(j, "cv_after_nT")) r.cv_after_nT = number_at(j, "cv_after_nT");
+  if (present(j, "vector_residual_nT")) r.vector_residual_nT = get_vec(j.at("vector_residual_nT"));
+  r.outlier = j.at("outlier").get<bool>();
+  return r;
+}
+
+solver::SolverSummary get_summary(const json& j) {
+  solver::SolverSummary s;
+  s.algorithm = j.at("algorithm").get<std::string>();
+  s.termination = j.at("termination").get<std::string>();
+  s.iterations = j.at("iterations").get<int>();
+  s.initial_cost = number_at(j, "initial_cost");
+  s.final_cost = number_at(j, "final_cost");
+  s.seconds = number_at(j, "seconds");
+  return s;
+}
+
+solver::FitResult get_result(const json& j) {
+  if (!j.is_object()) fail("a fit result must be an object, found " + j.dump());
+  solver::FitResult r;
+  r.model = get_model(j.at("model"));
+  r.loss = get_loss(j.at("loss"));
+  r.loss_scale_nT = number_at(j, "loss_scale_nT");
+  r.A = get_mat(j.at("A"));
+  r.M = get_mat(j.at("M"));
+  r.b = get_vec(j.at("b"));
+  if (present(j, "decomposition")) r.decomposition = get_decomposition(j.at("decomposition"));
+  for (const auto& p : j.at("parameters")) {
+    r.parameters.push_back(
+        {p.at("name").get<std::string>(), number_at(p, "value"), number_at(p, "std_error")});
+  }
+  r.condition_number = number_at(j, "condition_number");
+  if (present(j, "sphere_coverage")) r.sphere_coverage = number_at(j, "sphere_coverage");
+  for (const auto& reading : j.at("readings")) r.readings.push_back(get_reading(reading));
+  r.fit_set = get_set_summary(j.at("fit_set"));
+  if (present(j, "test_set")) r.test_set = get_set_summary(j.at("test_set"));
+  if (present(j, "cross_validation"))
+    r.cross_validation = get_set_summary(j.at("cross_validation"));
+  r.cross_validation_method = j.at("cross_validation_method").get<std::string>();
+  r.outliers = j.at("outliers").get<std::vector<std::string>>();
+  r.warnings = j.at("warnings").get<std::vector<std::string>>();
+  r.summary = get_summary(j.at("summary"));
+  return r;
+}
+
+solver::FitOptions get_options(const json& j) {
+  if (!j.is_object()) fail("fit options must be an object, found " + j.dump());
+  solver::FitOptions o;
+  o.model = get_model(j.at("model"));
+  o.loss = get_loss(j.at("loss"));
+  o.loss_scale_nT = number_at(j, "loss_scale_nT");
+  o.outlier_threshold = number_at(j, "outlier_threshold");
+  if (present(j, "orthogonality")) o.orthogonality = get_mat(j.at("orthogonality"));
+  o.cross_validate = j.at("cross_validate").get<bool>();
+  o.leave_one_out_max = j.at("leave_one_out_max").get<int>();
+  o.k_folds = j.at("k_folds").get<int>();
+  o.condition_warning = number_at(j, "condition_warning");
+  o.max_iterations = j.at("max_iterations").get<int>();
+  return o;
+}
+
+}  // namespace
+
+json to_json(const solver::FitOptions& options) {
+  return {{"model", std::string(to_string(options.model))},
+          {"loss", std::string(to_string(options.loss))},
+          {"loss_scale_nT", number(options.loss_scale_nT)},
+          {"outlier_threshold", number(options.outlier_threshold)},
+          {"orthogonality", optional(options.orthogonality, mat_json)},
+          {"cross_validate", options.cross_validate},
+          {"leave_one_out_max", options.leave_one_out_max},
+          {"k_folds", options.k_folds},
+          {"condition_warning", number(options.condition_warning)},
+          {"max_iterations", options.max_iterations}};
+}
+
+json to_json(const solver::FitResult& result) {
+  json parameters = json::array();
+  for (const auto& p : result.parameters) {
+    parameters.push_back(
+        {{"name", p.name}, {"value", number(p.value)}, {"std_error", number(p.std_error)}});
+  }
+  json readings = json::array();
+  for (const auto& r : result.readings) readings.push_back(reading_json(r));
+  return {{"model", std::string(to_string(result.model))},
+          {"loss", std::string(to_string(result.loss))},
+          {"loss_scale_nT", number(result.loss_scale_nT)},
+          {"A", mat_json(result.A)},
+          {"M", mat_json(result.M)},
+          {"b", vec_json(result.b)},
+          {"decomposition", optional(result.decomposition, decomposition_json)},
+          {"parameters", parameters},
+          {"condition_number", number(result.condition_number)},
+          {"sphere_coverage", optional(result.sphere_coverage, number)},
+          {"readings", readings},
+          {"fit_set", set_json(result.fit_set)},
+          {"test_set", optional(result.test_set, set_json)},
+          {"cross_validation", optional(result.cross_validation, set_json)},
+          {"cross_validation_method", result.cross_validation_method},
+          {"outliers", result.outliers},
+          {"warnings", result.warnings},
+          {"summary", summary_json(result.summary)}};
+}
+
+solver::FitOptions fit_options_from_json(const json& json_value) {
+  try {
+    return get_options(json_value);
+  } catch (const json::exception& e) {
+    fail(std::string("fit options: ") + e.what());
+  }
+}
+
+solver::FitResult fit_result_from_json(const json& json_value) {
+  try {
+    return get_result(json_value);
+  } catch (const json::exception& e) {
+    fail(std::string("fit result: ") + e.what());
+  }
+}
+
+}  // namespace rig::db

@@ -1,1 +1,162 @@
-// placeholder: being written
+// The schema and its history. Migrations are append-only: a released one is never edited,
+// a change is a new entry. Each runs in its own transaction together with the bump of
+// PRAGMA user_version, so a failure leaves the database at the previous version.
+#include "migrations.h"
+
+#include <sqlite3.h>
+
+#include <array>
+#include <string>
+
+namespace rig::db {
+namespace {
+
+// Version 1: sessions, steps, samples, fits, events (DESIGN.md, "Store").
+// STRICT tables (SQLite >= 3.37) refuse a value of the wrong type instead of storing it.
+// Fields in nT and angles in degrees; times are UTC ISO-8601 text.
+constexpr const char* kSchema1 = R"sql(
+CREATE TABLE sessions (
+  id            INTEGER PRIMARY KEY,
+  created       TEXT NOT NULL,
+  updated       TEXT NOT NULL,
+  source        TEXT NOT NULL CHECK (source IN ('import', 'run')),
+  sensor        TEXT,
+  operator      TEXT,
+  notes         TEXT,
+  source_file   TEXT,
+  source_sha256 TEXT CHECK (source_sha256 IS NULL OR length(source_sha256) = 64),
+  rig_profile   TEXT,
+  procedure     TEXT,
+  host          TEXT,
+  tool_version  TEXT NOT NULL,
+  status        TEXT NOT NULL DEFAULT 'created'
+                CHECK (status IN ('created', 'running', 'completed', 'interrupted', 'failed')),
+  status_reason TEXT
+) STRICT;
+
+-- One attitude of one phase. The three components of a vector are all set or all NULL.
+CREATE TABLE steps (
+  id             INTEGER PRIMARY KEY,
+  session_id     INTEGER NOT NULL REFERENCES sessions(id),
+  phase          TEXT NOT NULL CHECK (phase <> ''),
+  idx            INTEGER NOT NULL CHECK (idx >= 0),
+  label          TEXT NOT NULL CHECK (label <> ''),
+  reading_set    TEXT NOT NULL CHECK (reading_set IN ('fit', 'test')),
+  cmd_phi_deg    REAL NOT NULL,
+  cmd_gamma_deg  REAL NOT NULL,
+  cmd_theta_deg  REAL NOT NULL,
+  meas_phi_deg   REAL,
+  meas_gamma_deg REAL,
+  meas_theta_deg REAL,
+  mean_x_nt      REAL,
+  mean_y_nt      REAL,
+  mean_z_nt      REAL,
+  std_x_nt       REAL CHECK (std_x_nt >= 0),
+  std_y_nt       REAL CHECK (std_y_nt >= 0),
+  std_z_nt       REAL CHECK (std_z_nt >= 0),
+  total_nt       REAL CHECK (total_nt > 0),
+  started        TEXT,
+  finished       TEXT,
+  status         TEXT NOT NULL DEFAULT 'pending'
+                 CHECK (status IN ('pending', 'completed', 'failed')),
+  UNIQUE (session_id, phase, label),
+  CHECK ((meas_phi_deg IS NULL) = (meas_gamma_deg IS NULL)
+         AND (meas_phi_deg IS NULL) = (meas_theta_deg IS NULL)),
+  CHECK ((mean_x_nt IS NULL) = (mean_y_nt IS NULL) AND (mean_x_nt IS NULL) = (mean_z_nt IS NULL)),
+  CHECK ((std_x_nt IS NULL) = (std_y_nt IS NULL) AND (std_x_nt IS NULL) = (std_z_nt IS NULL))
+) STRICT;
+-- UNIQUE (session_id, ...) above already indexes steps by session; this one serves plan order.
+CREATE INDEX steps_session_idx ON steps(session_id, idx);
+
+-- Raw magnetometer samples of a step; t_s in seconds since the step started.
+CREATE TABLE samples (
+  id            INTEGER PRIMARY KEY,
+  step_id       INTEGER NOT NULL REFERENCES steps(id) ON DELETE CASCADE,
+  t_s           REAL NOT NULL,
+  x_nt          REAL NOT NULL,
+  y_nt          REAL NOT NULL,
+  z_nt          REAL NOT NULL,
+  temperature_c REAL
+) STRICT;
+CREATE INDEX samples_step ON samples(step_id);
+
+-- A fit: `result` is the whole FitResult (fit_json.h, lossless); parameters, statistics and
+-- summary are copies of parts of it for SQL queries; after_rms_nt (fit set) for `rig sessions`.
+CREATE TABLE fits (
+  id           INTEGER PRIMARY KEY,
+  session_id   INTEGER NOT NULL REFERENCES sessions(id),
+  created      TEXT NOT NULL,
+  model        TEXT NOT NULL CHECK (model <> ''),
+  loss         TEXT NOT NULL CHECK (loss <> ''),
+  options      TEXT NOT NULL CHECK (json_valid(options)),
+  parameters   TEXT NOT NULL CHECK (json_valid(parameters)),
+  statistics   TEXT NOT NULL CHECK (json_valid(statistics)),
+  summary      TEXT NOT NULL CHECK (json_valid(summary)),
+  result       TEXT NOT NULL CHECK (json_valid(result)),
+  after_rms_nt REAL
+) STRICT;
+CREATE INDEX fits_session ON fits(session_id);
+
+CREATE TABLE events (
+  id         INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id),
+  time       TEXT NOT NULL,
+  kind       TEXT NOT NULL CHECK (kind <> ''),
+  message    TEXT NOT NULL
+) STRICT;
+CREATE INDEX events_session ON events(session_id);
+
+-- The paired method in one place (Store::reading_pairs and the reading count of
+-- Store::sessions): each completed carrier step with a measured mean, joined with the
+-- completed reference step of the same label that has a vector or a total.
+CREATE VIEW reading_pairs AS
+SELECT c.session_id, c.idx, c.label, c.reading_set,
+       c.cmd_phi_deg, c.cmd_gamma_deg, c.cmd_theta_deg,
+       r.mean_x_nt AS ref_x_nt, r.mean_y_nt AS ref_y_nt, r.mean_z_nt AS ref_z_nt,
+       r.total_nt AS ref_total_nt,
+       c.mean_x_nt AS meas_x_nt, c.mean_y_nt AS meas_y_nt, c.mean_z_nt AS meas_z_nt,
+       c.id AS carrier_step_id
+FROM steps AS c
+JOIN steps AS r ON r.session_id = c.session_id AND r.phase = 'reference' AND r.label = c.label
+WHERE c.phase = 'carrier' AND c.status = 'completed' AND c.mean_x_nt IS NOT NULL
+  AND r.status = 'completed' AND (r.mean_x_nt IS NOT NULL OR r.total_nt IS NOT NULL);
+)sql";
+
+// Index i holds the migration from version i to i + 1.
+constexpr std::array kMigrations = {kSchema1};
+
+int read_version(const Database& db) { return db.schema_version(); }
+
+}  // namespace
+
+int current_schema_version() { return static_cast<int>(kMigrations.size()); }
+
+void migrate(Database& db, Database::Mode mode) {
+  const int current = current_schema_version();
+  const std::string where = db.path().string();
+  const int version = read_version(db);
+  if (version > current) {
+    throw Error("database " + where + " has schema version " + std::to_string(version) +
+                    ", newer than this rig understands (" + std::to_string(current) +
+                    "); use a newer rig",
+                SQLITE_ERROR);
+  }
+  if (version == current) return;
+  if (mode == Database::Mode::kReadOnly) {
+    throw Error("database " + where + " has schema version " + std::to_string(version) +
+                    " and needs migrating to " + std::to_string(current) +
+                    ", which a read-only open cannot do; open it read-write once",
+                SQLITE_READONLY);
+  }
+  while (true) {
+    Transaction transaction(db);
+    // Re-read under the write lock: another process may have migrated meanwhile.
+    const int at = read_version(db);
+    if (at >= current) return;
+    db.execute(kMigrations[static_cast<size_t>(at)]);
+    db.execute("PRAGMA user_version = " + std::to_string(at + 1));
+    transaction.commit();
+  }
+}
+
+}  // namespace rig::db

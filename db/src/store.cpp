@@ -1,1 +1,406 @@
-// placeholder: being written
+// The calibration store over the schema of migrations.cpp.
+#include "rig/db/store.h"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include "rig/db/fit_json.h"
+#include "write_scope.h"
+
+namespace rig::db {
+namespace {
+
+using solver::Vec3;
+
+Statement& bind_vec(Statement& s, int first, const std::optional<Vec3>& v) {
+  for (int i = 0; i < 3; ++i) {
+    if (v) {
+      s.bind(first + i, (*v)(i));
+    } else {
+      s.bind_null(first + i);
+    }
+  }
+  return s;
+}
+
+std::optional<Vec3> get_vec(const Statement& s, int first) {
+  if (s.is_null(first)) return std::nullopt;
+  return Vec3(s.get_double(first), s.get_double(first + 1), s.get_double(first + 2));
+}
+
+solver::ReadingSet set_from_column(const Statement& s, int column) {
+  const std::string text = s.get_text(column);
+  const auto set = solver::reading_set_from_string(text);
+  // The schema's CHECK admits only fit and test; anything else is a corrupt file.
+  if (!set) throw Error("unknown reading set '" + text + "' in the database", SQLITE_CORRUPT);
+  return *set;
+}
+
+StepStatus step_status_from_string(std::string_view text) {
+  if (text == "pending") return StepStatus::kPending;
+  if (text == "completed") return StepStatus::kCompleted;
+  if (text == "failed") return StepStatus::kFailed;
+  throw Error("unknown step status '" + std::string(text) + "'", SQLITE_CORRUPT);
+}
+
+// Column lists shared by the SELECT and the function that reads its rows.
+constexpr const char* kSessionColumns =
+    "s.id, s.created, s.source, s.sensor, s.operator, s.notes, s.source_file, "
+    "s.source_sha256, s.rig_profile, s.procedure, s.host, s.tool_version, s.status, "
+    "s.status_reason, s.updated, "
+    "(SELECT count(*) FROM reading_pairs AS p WHERE p.session_id = s.id), "
+    "f.id, f.after_rms_nt "
+    "FROM sessions AS s "
+    "LEFT JOIN fits AS f ON f.id = (SELECT max(id) FROM fits WHERE session_id = s.id) ";
+
+SessionRecord read_session(const Statement& s) {
+  SessionRecord r;
+  r.id = s.get_int(0);
+  r.created = s.get_text(1);
+  r.source = s.get_text(2);
+  r.sensor = s.get_optional_text(3);
+  r.operator_name = s.get_optional_text(4);
+  r.notes = s.get_optional_text(5);
+  r.source_file = s.get_optional_text(6);
+  r.source_sha256 = s.get_optional_text(7);
+  r.rig_profile = s.get_optional_text(8);
+  r.procedure = s.get_optional_text(9);
+  r.host = s.get_optional_text(10);
+  r.tool_version = s.get_text(11);
+  r.status = session_status_from_string(s.get_text(12));
+  r.status_reason = s.get_optional_text(13);
+  r.updated = s.get_text(14);
+  r.readings = static_cast<int>(s.get_int(15));
+  r.latest_fit = s.get_optional_int(16);
+  r.latest_fit_after_rms_nT = s.get_optional_double(17);
+  return r;
+}
+
+constexpr const char* kStepColumns =
+    "id, session_id, phase, idx, label, reading_set, cmd_phi_deg, cmd_gamma_deg, "
+    "cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, mean_x_nt, mean_y_nt, "
+    "mean_z_nt, std_x_nt, std_y_nt, std_z_nt, total_nt, started, finished, status, "
+    "(SELECT count(*) FROM samples WHERE step_id = steps.id) ";
+
+StepRecord read_step(const Statement& s) {
+  StepRecord r;
+  r.id = s.get_int(0);
+  r.session_id = s.get_int(1);
+  r.phase = s.get_text(2);
+  r.index = static_cast<int>(s.get_int(3));
+  r.label = s.get_text(4);
+  r.set = set_from_column(s, 5);
+  r.commanded = {s.get_double(6), s.get_double(7), s.get_double(8)};
+  if (!s.is_null(9))
+    r.measured = solver::Attitude{s.get_double(9), s.get_double(10), s.get_double(11)};
+  r.mean_nT = get_vec(s, 12);
+  r.stddev_nT = get_vec(s, 15);
+  r.total_nT = s.get_optional_double(18);
+  r.started = s.get_optional_text(19);
+  r.finished = s.get_optional_text(20);
+  r.status = step_status_from_string(s.get_text(21));
+  r.sample_count = static_cast<int>(s.get_int(22));
+  return r;
+}
+
+FitRecord read_fit(const Statement& s) {
+  FitRecord r;
+  r.id = s.get_int(0);
+  r.session_id = s.get_int(1);
+  r.created = s.get_text(2);
+  try {
+    r.options = fit_options_from_json(nlohmann::json::parse(s.get_text(3)));
+    r.result = fit_result_from_json(nlohmann::json::parse(s.get_text(4)));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("fit " + std::to_string(r.id) + ": stored JSON does not parse: " + e.what(),
+                SQLITE_MISMATCH);
+  } catch (const Error& e) {
+    throw Error("fit " + std::to_string(r.id) + ": " + e.what(), e.code());
+  }
+  return r;
+}
+
+constexpr const char* kFitColumns = "id, session_id, created, options, result FROM fits ";
+
+}  // namespace
+
+std::string_view to_string(SessionStatus status) {
+  switch (status) {
+    case SessionStatus::kCreated:
+      return "created";
+    case SessionStatus::kRunning:
+      return "running";
+    case SessionStatus::kCompleted:
+      return "completed";
+    case SessionStatus::kInterrupted:
+      return "interrupted";
+    case SessionStatus::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+SessionStatus session_status_from_string(std::string_view text) {
+  for (auto status : {SessionStatus::kCreated, SessionStatus::kRunning, SessionStatus::kCompleted,
+                      SessionStatus::kInterrupted, SessionStatus::kFailed}) {
+    if (to_string(status) == text) return status;
+  }
+  throw Error("unknown session status '" + std::string(text) + "'", SQLITE_CORRUPT);
+}
+
+std::string_view to_string(StepStatus status) {
+  switch (status) {
+    case StepStatus::kPending:
+      return "pending";
+    case StepStatus::kCompleted:
+      return "completed";
+    case StepStatus::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+std::string utc_now_iso8601() {
+  using std::chrono::system_clock;
+  const auto now = std::chrono::floor<std::chrono::milliseconds>(system_clock::now());
+  const auto whole = std::chrono::floor<std::chrono::seconds>(now);
+  const std::time_t time = system_clock::to_time_t(whole);
+  const auto millis = static_cast<int>((now - whole).count());
+  std::tm utc{};
+  gmtime_r(&time, &utc);
+  char text[64];  // room for any int fields, which -Wformat-truncation checks
+  std::snprintf(text, sizeof text, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", utc.tm_year + 1900,
+                utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec, millis);
+  return text;
+}
+
+Store::Store(const std::filesystem::path& path, Database::Mode mode) : db_(path, mode) {}
+
+void Store::require_session(int64_t id) const {
+  Statement query(db_, "SELECT 1 FROM sessions WHERE id = ?");
+  query.bind(1, id);
+  if (!query.step()) {
+    throw NotFound("no session " + std::to_string(id) + " in " + db_.path().string());
+  }
+}
+
+int64_t Store::create_session(const NewSession& session) {
+  Statement insert(db_,
+                   "INSERT INTO sessions (created, updated, source, sensor, operator, notes, "
+                   "source_file, source_sha256, rig_profile, procedure, host, tool_version) "
+                   "VALUES (?1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+  insert.bind(1, utc_now_iso8601())
+      .bind(2, session.source)
+      .bind(3, session.sensor)
+      .bind(4, session.operator_name)
+      .bind(5, session.notes)
+      .bind(6, session.source_file)
+      .bind(7, session.source_sha256)
+      .bind(8, session.rig_profile)
+      .bind(9, session.procedure)
+      .bind(10, session.host)
+      .bind(11, session.tool_version);
+  insert.run();
+  return db_.last_insert_rowid();
+}
+
+std::vector<SessionRecord> Store::sessions() const {
+  Statement query(db_, std::string("SELECT ") + kSessionColumns + "ORDER BY s.id");
+  std::vector<SessionRecord> records;
+  while (query.step()) records.push_back(read_session(query));
+  return records;
+}
+
+SessionRecord Store::session(int64_t id) const {
+  Statement query(db_, std::string("SELECT ") + kSessionColumns + "WHERE s.id = ?");
+  query.bind(1, id);
+  if (!query.step()) {
+    throw NotFound("no session " + std::to_string(id) + " in " + db_.path().string());
+  }
+  return read_session(query);
+}
+
+void Store::set_session_status(int64_t id, SessionStatus status,
+                               std::optional<std::string> reason) {
+  Statement update(db_,
+                   "UPDATE sessions SET status = ?, status_reason = ?, updated = ? "
+                   "WHERE id = ? RETURNING id");
+  update.bind(1, to_string(status)).bind(2, reason).bind(3, utc_now_iso8601()).bind(4, id);
+  const bool found = update.step();
+  update.reset();
+  if (!found) throw NotFound("no session " + std::to_string(id) + " in " + db_.path().string());
+}
+
+int64_t Store::add_step(int64_t session_id, const Step& step, std::span<const Sample> samples) {
+  WriteScope scope(db_);
+  require_session(session_id);
+  Statement insert(db_,
+                   "INSERT INTO steps (session_id, phase, idx, label, reading_set, cmd_phi_deg, "
+                   "cmd_gamma_deg, cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, "
+                   "mean_x_nt, mean_y_nt, mean_z_nt, std_x_nt, std_y_nt, std_z_nt, total_nt, "
+                   "started, finished, status) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  insert.bind(1, session_id)
+      .bind(2, step.phase)
+      .bind(3, step.index)
+      .bind(4, step.label)
+      .bind(5, to_string(step.set))
+      .bind(6, step.commanded.phi_deg)
+      .bind(7, step.commanded.gamma_deg)
+      .bind(8, step.commanded.theta_deg);
+  if (step.measured) {
+    insert.bind(9, step.measured->phi_deg)
+        .bind(10, step.measured->gamma_deg)
+        .bind(11, step.measured->theta_deg);
+  } else {
+    insert.bind_null(9).bind_null(10).bind_null(11);
+  }
+  bind_vec(insert, 12, step.mean_nT);
+  bind_vec(insert, 15, step.stddev_nT);
+  insert.bind(18, step.total_nT)
+      .bind(19, step.started)
+      .bind(20, step.finished)
+      .bind(21, to_string(step.status));
+  insert.run();
+  const int64_t step_id = db_.last_insert_rowid();
+
+  Statement sample(db_,
+                   "INSERT INTO samples (step_id, t_s, x_nt, y_nt, z_nt, temperature_c) "
+                   "VALUES (?, ?, ?, ?, ?, ?)");
+  for (const auto& s : samples) {
+    sample.bind(1, step_id).bind(2, s.t_s);
+    bind_vec(sample, 3, s.field_nT);
+    sample.bind(6, s.temperature_C);
+    sample.run();
+  }
+  scope.commit();
+  return step_id;
+}
+
+std::vector<StepRecord> Store::steps(int64_t session_id) const {
+  require_session(session_id);
+  Statement query(db_, std::string("SELECT ") + kStepColumns +
+                           "FROM steps WHERE session_id = ? ORDER BY idx, id");
+  query.bind(1, session_id);
+  std::vector<StepRecord> records;
+  while (query.step()) records.push_back(read_step(query));
+  return records;
+}
+
+std::vector<Sample> Store::samples(int64_t step_id) const {
+  Statement query(db_,
+                  "SELECT t_s, x_nt, y_nt, z_nt, temperature_c FROM samples "
+                  "WHERE step_id = ? ORDER BY id");
+  query.bind(1, step_id);
+  std::vector<Sample> records;
+  while (query.step()) {
+    records.push_back({query.get_double(0), *get_vec(query, 1), query.get_optional_double(4)});
+  }
+  return records;
+}
+
+std::vector<solver::ReadingPair> Store::reading_pairs(int64_t session_id) const {
+  require_session(session_id);
+  // The pairing rule is the reading_pairs view of the schema (migrations.cpp).
+  Statement query(db_,
+                  "SELECT label, reading_set, cmd_phi_deg, cmd_gamma_deg, cmd_theta_deg, "
+                  "ref_x_nt, ref_y_nt, ref_z_nt, ref_total_nt, meas_x_nt, meas_y_nt, meas_z_nt "
+                  "FROM reading_pairs WHERE session_id = ? ORDER BY idx, carrier_step_id");
+  query.bind(1, session_id);
+  std::vector<solver::ReadingPair> pairs;
+  while (query.step()) {
+    const solver::Attitude attitude{query.get_double(2), query.get_double(3), query.get_double(4)};
+    const Vec3 measured = *get_vec(query, 9);
+    // A reference vector wins over a stored total: the total is derived from it.
+    if (const auto reference = get_vec(query, 5)) {
+      pairs.push_back(solver::make_vector_pair(query.get_text(0), set_from_column(query, 1),
+                                               attitude, *reference, measured));
+    } else {
+      pairs.push_back(solver::make_scalar_pair(query.get_text(0), set_from_column(query, 1),
+                                               attitude, query.get_double(8), measured));
+    }
+  }
+  return pairs;
+}
+
+int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
+                       const solver::FitResult& result) {
+  WriteScope scope(db_);
+  require_session(session_id);
+  const nlohmann::json whole = to_json(result);
+  const nlohmann::json statistics = {
+      {"fit_set", whole.at("fit_set")},
+      {"test_set", whole.at("test_set")},
+      {"cross_validation", whole.at("cross_validation")},
+      {"cross_validation_method", whole.at("cross_validation_method")}};
+  Statement insert(db_,
+                   "INSERT INTO fits (session_id, created, model, loss, options, parameters, "
+                   "statistics, summary, result, after_rms_nt) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  insert.bind(1, session_id)
+      .bind(2, utc_now_iso8601())
+      .bind(3, to_string(result.model))
+      .bind(4, to_string(result.loss))
+      .bind(5, to_json(options).dump())
+      .bind(6, whole.at("parameters").dump())
+      .bind(7, statistics.dump())
+      .bind(8, whole.at("summary").dump())
+      .bind(9, whole.dump())
+      .bind(10, result.fit_set.after.rms);
+  insert.run();
+  const int64_t id = db_.last_insert_rowid();
+  scope.commit();
+  return id;
+}
+
+FitRecord Store::fit(int64_t session_id, std::optional<int64_t> fit_id) const {
+  require_session(session_id);
+  Statement query(db_,
+                  fit_id ? std::string("SELECT ") + kFitColumns + "WHERE session_id = ? AND id = ?"
+                         : std::string("SELECT ") + kFitColumns +
+                               "WHERE session_id = ? ORDER BY id DESC LIMIT 1");
+  query.bind(1, session_id);
+  if (fit_id) query.bind(2, *fit_id);
+  if (!query.step()) {
+    const std::string where = " in " + db_.path().string();
+    throw NotFound(fit_id ? "no fit " + std::to_string(*fit_id) + " of session " +
+                                std::to_string(session_id) + where
+                          : "session " + std::to_string(session_id) + " has no fits" + where);
+  }
+  return read_fit(query);
+}
+
+std::vector<FitRecord> Store::fits(int64_t session_id) const {
+  require_session(session_id);
+  Statement query(db_, std::string("SELECT ") + kFitColumns + "WHERE session_id = ? ORDER BY id");
+  query.bind(1, session_id);
+  std::vector<FitRecord> records;
+  while (query.step()) records.push_back(read_fit(query));
+  return records;
+}
+
+void Store::add_event(int64_t session_id, std::string_view kind, std::string_view message) {
+  WriteScope scope(db_);
+  require_session(session_id);
+  Statement insert(db_, "INSERT INTO events (session_id, time, kind, message) VALUES (?, ?, ?, ?)");
+  insert.bind(1, session_id).bind(2, utc_now_iso8601()).bind(3, kind).bind(4, message);
+  insert.run();
+  scope.commit();
+}
+
+std::vector<EventRecord> Store::events(int64_t session_id) const {
+  require_session(session_id);
+  Statement query(db_,
+                  "SELECT id, time, kind, message FROM events WHERE session_id = ? ORDER BY id");
+  query.bind(1, session_id);
+  std::vector<EventRecord> records;
+  while (query.step()) {
+    records.push_back({query.get_int(0), query.get_text(1), query.get_text(2), query.get_text(3)});
+  }
+  return records;
+}
+
+}  // namespace rig::db

@@ -31,17 +31,17 @@ class InputError : public std::runtime_error {
 };
 
 struct ParsedCsv {
-  std::vector<solver::ReadingPair> pairs;
-  std::string sha256;  // hex, of the file's bytes
+  std::vector<solver::ReadingPair> pairs{};
+  std::string sha256{};  // hex, of the file's bytes
 };
 
 // Parses and checks the whole file; throws InputError on the first problem.
 ParsedCsv parse_reading_csv(const std::filesystem::path& file);
 
 struct ImportOptions {
-  std::optional<std::string> sensor;
-  std::optional<std::string> notes;
-  std::string tool_version;
+  std::optional<std::string> sensor{};
+  std::optional<std::string> notes{};
+  std::string tool_version{};
 };
 
 struct ImportResult {
@@ -53,5 +53,10 @@ struct ImportResult {
 // reference and a carrier step per row in a single transaction.
 ImportResult import_csv(Store& store, const std::filesystem::path& file,
                         const ImportOptions& options);
+
+// The writing half of import_csv, for a caller that parses first: e.g. `rig import` can refuse
+// a bad file before it opens (and so creates) the database. `file` is recorded as given.
+ImportResult import_readings(Store& store, const std::filesystem::path& file,
+                             const ParsedCsv& parsed, const ImportOptions& options);
 
 }  // namespace rig::db

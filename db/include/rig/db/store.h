@@ -36,51 +36,52 @@ class NotFound : public std::runtime_error {
 };
 
 struct NewSession {
-  std::string source;  // "import" or "run"
-  std::optional<std::string> sensor;
-  std::optional<std::string> operator_name;
-  std::optional<std::string> notes;
-  std::optional<std::string> source_file;    // import: the file name as given
-  std::optional<std::string> source_sha256;  // import: of the file's bytes
-  std::optional<std::string> rig_profile;    // run: the profile text as run
-  std::optional<std::string> procedure;      // run: the procedure text as run
-  std::optional<std::string> host;
-  std::string tool_version;
+  std::string source{};  // "import" or "run"
+  std::optional<std::string> sensor{};
+  std::optional<std::string> operator_name{};
+  std::optional<std::string> notes{};
+  std::optional<std::string> source_file{};    // import: the file name as given
+  std::optional<std::string> source_sha256{};  // import: of the file's bytes
+  std::optional<std::string> rig_profile{};    // run: the profile text as run
+  std::optional<std::string> procedure{};      // run: the procedure text as run
+  std::optional<std::string> host{};
+  std::string tool_version{};
 };
 
 struct SessionRecord {
   int64_t id = 0;
-  std::string created;  // UTC ISO-8601
-  std::string source;
-  std::optional<std::string> sensor;
-  std::optional<std::string> operator_name;
-  std::optional<std::string> notes;
-  std::optional<std::string> source_file;
-  std::optional<std::string> source_sha256;
-  std::optional<std::string> rig_profile;
-  std::optional<std::string> procedure;
-  std::optional<std::string> host;
-  std::string tool_version;
+  std::string created{};  // UTC ISO-8601
+  std::string source{};
+  std::optional<std::string> sensor{};
+  std::optional<std::string> operator_name{};
+  std::optional<std::string> notes{};
+  std::optional<std::string> source_file{};
+  std::optional<std::string> source_sha256{};
+  std::optional<std::string> rig_profile{};
+  std::optional<std::string> procedure{};
+  std::optional<std::string> host{};
+  std::string tool_version{};
   SessionStatus status = SessionStatus::kCreated;
-  std::optional<std::string> status_reason;
-  int readings = 0;  // reading pairs (carrier steps with a matching reference)
-  std::optional<int64_t> latest_fit;
-  std::optional<double> latest_fit_after_rms_nT;  // over the fit set
+  std::optional<std::string> status_reason{};
+  std::string updated{};  // UTC ISO-8601 of the last status change
+  int readings = 0;       // reading pairs (carrier steps with a matching reference)
+  std::optional<int64_t> latest_fit{};
+  std::optional<double> latest_fit_after_rms_nT{};  // over the fit set
 };
 
 // One attitude of one phase: commanded and measured angles, the averaged field and its spread.
 struct Step {
-  std::string phase;
+  std::string phase{};
   int index = 0;  // order within the session's plan
-  std::string label;
+  std::string label{};
   solver::ReadingSet set = solver::ReadingSet::kFit;
-  solver::Attitude commanded;
-  std::optional<solver::Attitude> measured;
-  std::optional<solver::Vec3> mean_nT;    // average of the samples (or the imported vector)
-  std::optional<solver::Vec3> stddev_nT;  // per axis, of the samples
-  std::optional<double> total_nT;         // scalar-only reference total
-  std::optional<std::string> started;     // UTC ISO-8601
-  std::optional<std::string> finished;
+  solver::Attitude commanded{};
+  std::optional<solver::Attitude> measured{};
+  std::optional<solver::Vec3> mean_nT{};    // average of the samples (or the imported vector)
+  std::optional<solver::Vec3> stddev_nT{};  // per axis, of the samples
+  std::optional<double> total_nT{};         // scalar-only reference total
+  std::optional<std::string> started{};     // UTC ISO-8601
+  std::optional<std::string> finished{};
   StepStatus status = StepStatus::kPending;
 };
 
@@ -93,22 +94,22 @@ struct StepRecord : Step {
 struct Sample {
   double t_s = 0;  // seconds since the step started (steady clock)
   solver::Vec3 field_nT = solver::Vec3::Zero();
-  std::optional<double> temperature_C;
+  std::optional<double> temperature_C{};
 };
 
 struct FitRecord {
   int64_t id = 0;
   int64_t session_id = 0;
-  std::string created;
-  solver::FitOptions options;
-  solver::FitResult result;
+  std::string created{};
+  solver::FitOptions options{};
+  solver::FitResult result{};
 };
 
 struct EventRecord {
   int64_t id = 0;
-  std::string time;
-  std::string kind;
-  std::string message;
+  std::string time{};
+  std::string kind{};
+  std::string message{};
 };
 
 class Store {
@@ -129,7 +130,9 @@ class Store {
   std::vector<Sample> samples(int64_t step_id) const;
 
   // The session's completed carrier steps paired with its reference steps by label.
-  // Throws DataError-free: a carrier step without a reference is skipped with no pair.
+  // A carrier step without a completed reference is skipped (no pair, no error). Ordered by
+  // the carrier steps' plan index. Like steps(), fits() and events(): NotFound for an unknown
+  // session.
   std::vector<solver::ReadingPair> reading_pairs(int64_t session_id) const;
 
   int64_t add_fit(int64_t session_id, const solver::FitOptions& options,
@@ -142,6 +145,8 @@ class Store {
   std::vector<EventRecord> events(int64_t session_id) const;
 
  private:
+  void require_session(int64_t id) const;  // throws NotFound
+
   Database db_;
 };
 

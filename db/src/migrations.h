@@ -1,0 +1,16 @@
+// Schema migrations (private to db/): PRAGMA user_version is the number of migrations applied.
+#pragma once
+
+#include "rig/db/database.h"
+
+namespace rig::db {
+
+// The schema version this build writes and reads.
+int current_schema_version();
+
+// Brings the database forward to current_schema_version(), one transaction per migration.
+// Throws Error for a database newer than this build, and for a read-only open of an older one
+// (which cannot be migrated; the message says to open it read-write once).
+void migrate(Database& db, Database::Mode mode);
+
+}  // namespace rig::db
