@@ -2,7 +2,17 @@
 add_library(rig_solver
   src/reading.cpp
   src/statistics.cpp
+  src/options.cpp
   src/fit.cpp
+  src/fit_data.cpp
+  src/evaluate.cpp
+  src/cross_validation.cpp
+  src/lbfgs.cpp
+  src/affine_linear.cpp
+  src/affine.cpp
+  src/scalar_start.cpp
+  src/scalar.cpp
+  src/coverage.cpp
 )
 add_library(rig::solver ALIAS rig_solver)
 target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

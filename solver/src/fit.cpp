@@ -1,1 +1,146 @@
-// placeholder: being written
+// fit(): validates, gathers the fit set, fits the model, evaluates, flags outliers and
+// cross-validates. The models themselves are in affine*.cpp and scalar*.cpp.
+#include "rig/solver/fit.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "evaluate.h"
+#include "fit_data.h"
+#include "scalar.h"
+
+namespace rig::solver {
+namespace {
+
+using internal::Estimate;
+using internal::FitData;
+
+// Median of the chi-square distribution with 3 degrees of freedom: for Gaussian residuals of
+// per-axis sigma, median(|r|) = sigma sqrt(2.366) for a 3-vector residual r.
+constexpr double kChi3Median = 2.365974;
+// sigma = 1.4826 MAD for a Gaussian scalar residual.
+constexpr double kMadToSigma = 1.4826;
+// scalar: warn below this sphere coverage (half of the 20 icosahedron cells).
+constexpr double kCoverageWarning = 0.5;
+
+std::string format_g(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return text;
+}
+
+double median(Eigen::VectorXd values) {
+  const auto n = static_cast<std::size_t>(values.size());
+  auto* middle = values.data() + n / 2;
+  std::nth_element(values.data(), middle, values.data() + n);
+  return *middle;
+}
+
+// The robust per-axis scale of the fit residuals: affine, median |r| / sqrt(chi2_3 median)
+// (r the 3-vector A F + b - Fm); scalar, 1.4826 median |e| (e = |F^| - |F|, centred by the
+// fit). A fit reading is an outlier when |r| (or |e|) exceeds outlier_threshold scales.
+void flag_outliers(const FitData& data, const Estimate& estimate, Model model, double threshold,
+                   FitResult* result) {
+  const Eigen::VectorXd magnitude = estimate.residual_nT.cwiseAbs();
+  if (magnitude.size() == 0) return;
+  const double sigma = model == Model::kAffine ? median(magnitude) / std::sqrt(kChi3Median)
+                                               : kMadToSigma * median(magnitude);
+  if (!(sigma > 0)) return;
+  for (Eigen::Index i = 0; i < magnitude.size(); ++i) {
+    if (magnitude(i) <= threshold * sigma) continue;
+    ReadingResult& out = result->readings[data.index[static_cast<std::size_t>(i)]];
+    out.outlier = true;
+    result->outliers.push_back(out.label);
+  }
+}
+
+// Paper eq. 15: A = K C and b = (K + I) Fc, so K = A C^-1 and Fc = (K + I)^-1 b.
+Decomposition decompose(const Mat3& A, const Vec3& b, const std::optional<Mat3>& C,
+                        std::vector<std::string>* warnings) {
+  Decomposition d;
+  d.orthogonality_given = C.has_value();
+  d.C = C.value_or(Mat3::Identity());
+  d.K = A * d.C.inverse();
+  const Eigen::FullPivLU<Mat3> lu(d.K + Mat3::Identity());
+  if (lu.isInvertible()) {
+    d.Fc = lu.solve(b);
+  } else {
+    warnings->push_back("decomposition: K + I is singular; Fc is not determined");
+  }
+  return d;
+}
+
+void add_model_warnings(const FitOptions& options, const FitData& data, FitResult* result) {
+  if (result->condition_number > options.condition_warning) {
+    result->warnings.push_back(
+        "poorly conditioned: the condition number of the normalised design is " +
+        format_g(result->condition_number) + " (above " + format_g(options.condition_warning) +
+        "); spread the attitudes more widely");
+  }
+  const Eigen::Index unknowns = options.model == Model::kAffine ? 12 : 9;
+  const Eigen::Index equations = options.model == Model::kAffine ? 3 * data.size() : data.size();
+  if (equations <= unknowns) {
+    result->warnings.push_back("no residual degrees of freedom (" + std::to_string(equations) +
+                               " equations, " + std::to_string(unknowns) +
+                               " unknowns): standard errors are reported as 0");
+  }
+  if (result->sphere_coverage && *result->sphere_coverage < kCoverageWarning) {
+    result->warnings.push_back(
+        "the measured directions fall in only " +
+        std::to_string(static_cast<int>(std::lround(*result->sphere_coverage * 20))) +
+        " of 20 equal-area cells of the sphere: M and b may be poorly determined; spread the "
+        "attitudes more widely");
+  }
+  if (options.model == Model::kScalar && options.orthogonality) {
+    result->warnings.push_back("the orthogonality matrix C is used by the affine model only");
+  }
+}
+
+}  // namespace
+
+Vec3 correct(const Mat3& M, const Vec3& b, const Vec3& measured_nT) {
+  return M * (measured_nT - b);
+}
+
+FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  std::string error;
+  if (!options.is_valid(&error)) throw std::invalid_argument("invalid fit options: " + error);
+
+  const FitData data = internal::gather_fit_data(readings, options.model);
+  internal::EstimateRequest request;
+  request.loss = internal::LossFunction(options.loss, options.loss_scale_nT);
+  request.max_evaluations = options.max_iterations;
+  const Estimate estimate = internal::estimate_model(options.model, data, request);
+
+  FitResult result;
+  result.model = options.model;
+  result.loss = options.loss;
+  result.loss_scale_nT = options.loss_scale_nT;
+  result.M = estimate.M;
+  result.b = estimate.b;
+  result.parameters = estimate.parameters;
+  result.condition_number = estimate.condition_number;
+  result.summary = estimate.summary;
+  if (options.model == Model::kAffine) {
+    result.A = estimate.A;
+    result.decomposition =
+        decompose(estimate.A, estimate.b, options.orthogonality, &result.warnings);
+  } else {
+    result.sphere_coverage = internal::sphere_coverage(data.measured, estimate.b);
+  }
+  add_model_warnings(options, data, &result);
+
+  internal::evaluate_readings(readings, estimate.M, estimate.b, &result);
+  flag_outliers(data, estimate, options.model, options.outlier_threshold, &result);
+  if (options.cross_validate) internal::cross_validate(readings, data, estimate, options, &result);
+  result.summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace rig::solver

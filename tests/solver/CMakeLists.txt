@@ -1,1 +1,10 @@
-# tests for solver: added with rig_test()
+# Unit tests of rig::solver: deterministic (fixed seeds), each well under a second.
+rig_test(solver_tests SOURCES
+  paper_table1_test.cpp
+  affine_simulated_test.cpp
+  robust_test.cpp
+  scalar_test.cpp
+  refusal_test.cpp
+  decomposition_test.cpp
+  statistics_test.cpp
+  LIBS rig::solver)

@@ -42,6 +42,10 @@ struct FitOptions {
   // Scale of the robust loss in nT: residuals below it count quadratically. Unused for l2.
   double loss_scale_nT = 100.0;
   // A reading is an outlier when its residual exceeds this many robust scales (1.4826 MAD).
+  // Exactly: affine, |A F + b - Fm| > threshold * sigma with the per-axis sigma
+  // = median_i |A F_i + b - Fm_i| / sqrt(2.366) (2.366 the median of chi-square with 3 degrees
+  // of freedom; for Gaussian residuals this is the sigma 1.4826 MAD estimates on one axis);
+  // scalar, |e| > threshold * 1.4826 median_i |e_i|, e = |F^| - |F|. Fit readings only.
   double outlier_threshold = 4.0;
   // Non-orthogonality matrix C of the sensor (paper eq. 4); identity when unknown.
   std::optional<Mat3> orthogonality;
@@ -58,16 +62,18 @@ struct FitOptions {
 };
 
 struct SolverSummary {
-  std::string algorithm;         // e.g. "QR + NLopt LD_LBFGS"
-  std::string termination;       // NLopt result, e.g. "FTOL_REACHED"
-  int iterations = 0;            // objective evaluations of the refinement
-  double initial_cost = 0;       // at the closed-form start
+  std::string algorithm;    // e.g. "QR + NLopt LD_LBFGS"
+  std::string termination;  // NLopt result, e.g. "FTOL_REACHED"
+  int iterations = 0;       // objective evaluations of the refinement
+  // sum_i rho(s_i), nT^2: at the closed-form (affine) or algebraic (scalar) start, before any
+  // IRLS steps; and at the solution.
+  double initial_cost = 0;
   double final_cost = 0;
-  double seconds = 0;
+  double seconds = 0;  // steady-clock time of the whole fit(), cross-validation included
 };
 
 struct Parameter {
-  std::string name;   // "A11".."A33", "b1".."b3" (affine); "M11".., "b1".. (scalar)
+  std::string name;  // "A11".."A33", "b1".."b3" (affine); "M11".., "b1".. (scalar)
   double value = 0;
   double std_error = 0;  // from the Jacobian at the solution, scaled by the residual variance
 };
@@ -95,14 +101,17 @@ struct FitResult {
   Loss loss = Loss::kL2;
   double loss_scale_nT = 0;
 
-  Mat3 A = Mat3::Identity();  // affine only: Fm = A F + b
+  Mat3 A = Mat3::Identity();  // affine only (identity for scalar): Fm = A F + b
   Mat3 M = Mat3::Identity();  // correction: F^ = M (Fm - b)
   Vec3 b = Vec3::Zero();
   std::optional<Decomposition> decomposition;  // affine only
 
   std::vector<Parameter> parameters;
+  // affine: of the design [F 1] (n x 4) with every column scaled to unit norm; scalar: of the
+  // Jacobian at the solution (n x 9) with unit-norm columns. sigma_max / sigma_min.
   double condition_number = 0;
-  // scalar only: fraction of the sphere the measured directions cover, 0..1.
+  // scalar only: fraction of the sphere the measured directions cover, 0..1: the share of the
+  // 20 (equal-area) faces of an icosahedron that the directions of Fm - b fall into.
   std::optional<double> sphere_coverage;
 
   std::vector<ReadingResult> readings;
@@ -111,8 +120,8 @@ struct FitResult {
   std::optional<SetSummary> cross_validation;
   std::string cross_validation_method;  // "leave-one-out" or "10-fold"
 
-  std::vector<std::string> outliers;   // labels
-  std::vector<std::string> warnings;   // human-readable
+  std::vector<std::string> outliers;  // labels
+  std::vector<std::string> warnings;  // human-readable
   SolverSummary summary;
 };
 

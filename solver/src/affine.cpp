@@ -1,0 +1,142 @@
+// Fitting the affine model: closed-form QR start, IRLS for robust losses, NLopt refinement.
+#include "affine.h"
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "lbfgs.h"
+
+namespace rig::solver::internal {
+namespace {
+
+// IRLS steps after the closed form for robust losses: they move the start into the basin the
+// robust loss prefers (most of the way for Huber), so LBFGS only polishes.
+constexpr int kIrlsSteps = 5;
+// |det A| below this (A ~ I for a working sensor) means A cannot be inverted for correction.
+constexpr double kMinDeterminant = 1e-6;
+
+// Theta = start + sqrt(n) T^-1 U, objective = cost / n: with sqrt(W)[f 1] = Q T, the
+// Gauss-Newton Hessian in U is then 2 I and U is in nT of RMS residual change per reading.
+struct Preconditioner {
+  Theta start;
+  Eigen::Matrix4d T_inverse;
+  double root_n;
+
+  Theta theta(const double* u) const {
+    const Eigen::Map<const Theta> U(u);
+    return start + root_n * T_inverse * U;
+  }
+};
+
+void add_statistics(const AffineFrame& frame, const Eigen::Matrix3Xd& reference,
+                    const Eigen::Matrix3Xd& measured, const LossFunction& loss, const Theta& theta,
+                    const Eigen::Matrix4d& T_unweighted, Estimate* estimate) {
+  const Eigen::Index n = reference.cols();
+  Eigen::VectorXd weights(n);
+  Eigen::VectorXd norms(n);
+  affine_cost(frame, theta, reference, measured, loss, nullptr, &weights, &norms);
+  estimate->residual_nT = norms;
+
+  // cov = s^2 (J^T W J)^-1 with s^2 = sum w |r|^2 / (m - p), m = 3n, p = 12; W = rho'(s) at the
+  // solution (1 for l2), i.e. the covariance of the equivalent weighted least squares.
+  Eigen::Matrix4d T = T_unweighted;
+  if (loss.kind() != Loss::kL2) solve_affine_linear(frame, reference, measured, &weights, &T);
+  const double dof = 3.0 * static_cast<double>(n) - 12.0;
+  const double s2 = dof > 0 ? weights.dot(norms.cwiseProduct(norms)) / dof : 0.0;
+  const Eigen::Matrix4d T_inverse = T.inverse();
+  const Eigen::Matrix4d L = frame.to_affine_jacobian();
+  const Eigen::Matrix4d cov = s2 * L * T_inverse * T_inverse.transpose() * L.transpose();
+
+  estimate->parameters.clear();
+  for (int j = 0; j < 3; ++j) {
+    for (int k = 0; k < 3; ++k) {
+      estimate->parameters.push_back({"A" + std::to_string(j + 1) + std::to_string(k + 1),
+                                      estimate->A(j, k), std::sqrt(cov(k, k))});
+    }
+  }
+  for (int j = 0; j < 3; ++j) {
+    estimate->parameters.push_back(
+        {"b" + std::to_string(j + 1), estimate->b(j), std::sqrt(cov(3, 3))});
+  }
+
+  // Condition number of the design [F 1] with each column scaled to unit norm (so that units
+  // and the field's magnitude do not count): its singular values are those of T G D.
+  Eigen::Matrix4d design_R = T_unweighted * frame.uncentring();
+  for (int k = 0; k < 4; ++k) design_R.col(k).normalize();
+  const Eigen::JacobiSVD<Eigen::Matrix4d> svd(design_R);
+  const Eigen::Vector4d sigma = svd.singularValues();
+  estimate->condition_number = sigma(0) / sigma(3);
+}
+
+}  // namespace
+
+Estimate fit_affine(const Eigen::Matrix3Xd& reference, const Eigen::Matrix3Xd& measured,
+                    const EstimateRequest& request) {
+  const auto started = std::chrono::steady_clock::now();
+  const AffineFrame frame(reference);
+  const LossFunction& loss = request.loss;
+  const Eigen::Index n = reference.cols();
+
+  Eigen::Matrix4d T_unweighted;
+  Theta start = solve_affine_linear(frame, reference, measured, nullptr, &T_unweighted);
+  Estimate estimate;
+  estimate.summary.initial_cost =
+      affine_cost(frame, start, reference, measured, loss, nullptr, nullptr, nullptr);
+  estimate.summary.algorithm = "QR + NLopt LD_LBFGS";
+
+  Eigen::Matrix4d T = T_unweighted;
+  if (loss.kind() != Loss::kL2) {
+    Eigen::VectorXd weights(n);
+    for (int step = 0; step < kIrlsSteps; ++step) {
+      affine_cost(frame, start, reference, measured, loss, nullptr, &weights, nullptr);
+      start = solve_affine_linear(frame, reference, measured, &weights, &T);
+    }
+    estimate.summary.algorithm =
+        "QR + " + std::to_string(kIrlsSteps) + " IRLS steps + NLopt LD_LBFGS";
+  }
+
+  const double root_n = std::sqrt(static_cast<double>(n));
+  const Preconditioner pre{start, T.inverse(), root_n};
+  const double inverse_n = 1.0 / static_cast<double>(n);
+  const Objective objective = [&](const double* u, double* gradient) {
+    Theta grad;
+    const double cost = affine_cost(frame, pre.theta(u), reference, measured, loss,
+                                    gradient ? &grad : nullptr, nullptr, nullptr);
+    if (gradient) {
+      Eigen::Map<Theta> out(gradient);
+      out = (root_n * inverse_n) * pre.T_inverse.transpose() * grad;
+    }
+    return cost * inverse_n;
+  };
+  LbfgsResult refined;
+  if (request.refine) {
+    refined = minimise_lbfgs(12, objective, request.max_evaluations);
+  } else {
+    refined.u.assign(12, 0.0);
+    refined.value = objective(refined.u.data(), nullptr);
+    refined.termination = "NOT_REFINED";
+  }
+  const Theta theta = pre.theta(refined.u.data());
+
+  frame.to_affine(theta, &estimate.A, &estimate.b);
+  // A near singular: the measured field hardly follows the reference (a dead axis, say).
+  if (!(std::abs(estimate.A.determinant()) > kMinDeterminant)) {
+    throw DataError("affine: the fitted A is singular (det " +
+                    std::to_string(estimate.A.determinant()) +
+                    "): the measured field does not follow the reference on every axis");
+  }
+  estimate.M = estimate.A.inverse();
+  estimate.summary.termination = refined.termination;
+  estimate.summary.iterations = refined.evaluations;
+  estimate.summary.final_cost = refined.value * static_cast<double>(n);
+  if (request.with_statistics) {
+    add_statistics(frame, reference, measured, loss, theta, T_unweighted, &estimate);
+  }
+  estimate.summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return estimate;
+}
+
+}  // namespace rig::solver::internal

@@ -1,0 +1,34 @@
+// What a model fit returns inside the solver, before fit() turns it into a FitResult.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "loss.h"
+#include "rig/solver/fit.h"
+
+namespace rig::solver::internal {
+
+struct Estimate {
+  Mat3 A = Mat3::Identity();  // affine only: Fm = A F + b
+  Mat3 M = Mat3::Identity();  // F^ = M (Fm - b)
+  Vec3 b = Vec3::Zero();
+  std::vector<Parameter> parameters;  // filled when asked for
+  double condition_number = 0;
+  // Per fit reading, the residual the loss sees: |A F + b - Fm| (affine) or
+  // |M (Fm - b)| - |F| (scalar), nT.
+  Eigen::VectorXd residual_nT;
+  SolverSummary summary;
+};
+
+// What the caller wants beyond A, M and b: cross-validation refits skip the extras.
+struct EstimateRequest {
+  LossFunction loss{Loss::kL2, 1.0};
+  int max_evaluations = 500;
+  bool with_statistics = true;  // standard errors, condition number, residuals
+  // false: affine stops at the closed form (the l2 optimum already; used by cross-validation).
+  bool refine = true;
+  const Estimate* warm_start = nullptr;  // start NLopt here instead of the closed form
+};
+
+}  // namespace rig::solver::internal

@@ -1,0 +1,40 @@
+// Before/after errors per reading and per set (the paper's Table 2 figures of merit).
+#include "evaluate.h"
+
+#include <algorithm>
+
+namespace rig::solver::internal {
+
+void evaluate_readings(const std::vector<ReadingPair>& readings, const Mat3& M, const Vec3& b,
+                       FitResult* result) {
+  std::size_t n_fit = 0;
+  for (const ReadingPair& reading : readings) n_fit += reading.set == ReadingSet::kFit ? 1 : 0;
+  std::vector<double> fit_before, fit_after, test_before, test_after;
+  fit_before.reserve(n_fit);
+  fit_after.reserve(n_fit);
+  test_before.reserve(readings.size() - n_fit);
+  test_after.reserve(readings.size() - n_fit);
+  result->readings.clear();
+  result->readings.reserve(readings.size());
+  for (const ReadingPair& reading : readings) {
+    ReadingResult out;
+    out.label = reading.label;
+    out.set = reading.set;
+    const Vec3 corrected = correct(M, b, reading.measured_nT);
+    out.before_nT = reading.measured_nT.norm() - reading.reference_total_nT;
+    out.after_nT = corrected.norm() - reading.reference_total_nT;
+    if (reading.reference_nT) out.vector_residual_nT = corrected - *reading.reference_nT;
+    const bool fit_set = reading.set == ReadingSet::kFit;
+    (fit_set ? fit_before : test_before).push_back(out.before_nT);
+    (fit_set ? fit_after : test_after).push_back(out.after_nT);
+    result->readings.push_back(std::move(out));
+  }
+  result->fit_set = {summarize(fit_before), summarize(fit_after)};
+  if (!test_before.empty()) {
+    result->test_set = SetSummary{summarize(test_before), summarize(test_after)};
+  } else {
+    result->test_set.reset();
+  }
+}
+
+}  // namespace rig::solver::internal

@@ -1,0 +1,73 @@
+// FitOptions validation and the names of models and losses used at every interface.
+#include <Eigen/LU>
+#include <cmath>
+#include <string>
+
+#include "rig/solver/fit.h"
+
+namespace rig::solver {
+namespace {
+
+bool fail(std::string* error, const std::string& reason) {
+  if (error) *error = reason;
+  return false;
+}
+
+}  // namespace
+
+std::string_view to_string(Model model) {
+  switch (model) {
+    case Model::kAffine:
+      return "affine";
+    case Model::kScalar:
+      return "scalar";
+  }
+  return "affine";
+}
+
+std::string_view to_string(Loss loss) {
+  switch (loss) {
+    case Loss::kL2:
+      return "l2";
+    case Loss::kHuber:
+      return "huber";
+    case Loss::kCauchy:
+      return "cauchy";
+  }
+  return "l2";
+}
+
+std::optional<Model> model_from_string(std::string_view text) {
+  if (text == "affine") return Model::kAffine;
+  if (text == "scalar") return Model::kScalar;
+  return std::nullopt;
+}
+
+std::optional<Loss> loss_from_string(std::string_view text) {
+  if (text == "l2") return Loss::kL2;
+  if (text == "huber") return Loss::kHuber;
+  if (text == "cauchy") return Loss::kCauchy;
+  return std::nullopt;
+}
+
+bool FitOptions::is_valid(std::string* error) const {
+  if (!(std::isfinite(loss_scale_nT) && loss_scale_nT > 0)) {
+    return fail(error, "loss_scale_nT must be a positive number of nT");
+  }
+  if (!(std::isfinite(outlier_threshold) && outlier_threshold > 0)) {
+    return fail(error, "outlier_threshold must be positive");
+  }
+  if (k_folds < 2) return fail(error, "k_folds must be at least 2");
+  if (leave_one_out_max < 0) return fail(error, "leave_one_out_max must not be negative");
+  if (!(condition_warning >= 1)) return fail(error, "condition_warning must be at least 1");
+  if (max_iterations < 1) return fail(error, "max_iterations must be at least 1");
+  if (orthogonality) {
+    if (!orthogonality->allFinite()) return fail(error, "orthogonality matrix C is not finite");
+    if (!(std::abs(orthogonality->determinant()) > 1e-9)) {
+      return fail(error, "orthogonality matrix C is singular");
+    }
+  }
+  return true;
+}
+
+}  // namespace rig::solver
