@@ -20,13 +20,12 @@ struct ImportArgs {
 int run_import(const GlobalOptions& global, const ImportArgs& args) {
   // Parse before the database is even opened, so that a bad file leaves no trace at all.
   const db::ParsedCsv parsed = db::parse_reading_csv(args.file);
-  (void)parsed;
   db::Store store = open_store(global, /*write=*/true);
   db::ImportOptions options;
   if (!args.sensor.empty()) options.sensor = args.sensor;
   if (!args.notes.empty()) options.notes = args.notes;
   options.tool_version = kVersion;
-  const db::ImportResult result = db::import_csv(store, args.file, options);
+  const db::ImportResult result = db::import_readings(store, args.file, parsed, options);
   if (global.json) {
     print_json({{"session", result.session_id}, {"readings", result.readings}});
   } else {

@@ -96,8 +96,12 @@ std::string export_c_header(const db::SessionRecord& session, const db::FitRecor
       << fit.id << " (" << solver::to_string(r.model) << ", " << solver::to_string(r.loss)
       << "), " << fit.created << ".\n"
       << " * Sensor: " << session.sensor.value_or("unspecified") << ".\n"
-      << " * Apply to a raw reading Fm in nT: F^ = M (Fm - b). Valid C89 and C++. */\n"
+      << " * Apply to a raw reading Fm in nT: F^ = M (Fm - b). Valid C89, C99 and C++. */\n"
       << "#ifndef RIG_CALIBRATION_H\n#define RIG_CALIBRATION_H\n\n"
+      << "/* C89 has no inline; C99 and C++ do. */\n"
+      << "#if defined(__cplusplus) || (defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L)\n"
+      << "#define RIG_CALIBRATION_INLINE static inline\n#else\n"
+      << "#define RIG_CALIBRATION_INLINE static\n#endif\n\n"
       << "static const double rig_calibration_M[3][3] = {\n";
   for (int i = 0; i < 3; ++i) {
     out << "    {" << exact(r.M(i, 0)) << ", " << exact(r.M(i, 1)) << ", " << exact(r.M(i, 2))
@@ -105,8 +109,8 @@ std::string export_c_header(const db::SessionRecord& session, const db::FitRecor
   }
   out << "};\n\n/* nT */\nstatic const double rig_calibration_b[3] = {" << exact(r.b(0)) << ", "
       << exact(r.b(1)) << ", " << exact(r.b(2)) << "};\n\n"
-      << "static inline void rig_calibration_apply(const double measured_nT[3],\n"
-      << "                                         double corrected_nT[3]) {\n"
+      << "RIG_CALIBRATION_INLINE void rig_calibration_apply(const double measured_nT[3],\n"
+      << "                                                  double corrected_nT[3]) {\n"
       << "  int i;\n"
       << "  double d[3];\n"
       << "  for (i = 0; i < 3; ++i) d[i] = measured_nT[i] - rig_calibration_b[i];\n"

@@ -18,7 +18,8 @@ using solver::Vec3;
 void print_matrix(std::ostream& out, const std::string& name, const Mat3& m, int decimals) {
   for (int r = 0; r < 3; ++r) {
     out << (r == 1 ? "  " + name + " = " : std::string(name.size() + 5, ' ')) << "[";
-    for (int c = 0; c < 3; ++c) out << (c ? "  " : "") << fixed(m(r, c), decimals);
+    for (int c = 0; c < 3; ++c)
+      out << (c ? "  " : "") << (m(r, c) < 0 ? "" : " ") << fixed(m(r, c), decimals);
     out << "]\n";
   }
 }

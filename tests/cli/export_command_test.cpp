@@ -84,8 +84,12 @@ TEST_F(RigCommand, CHeaderCompilesAndAppliesTheSameCorrection) {
              "                       sqrt(f[0]*f[0]+f[1]*f[1]+f[2]*f[2]));\n"
              "  }\n  return 0;\n}\n");
   const auto exe = dir_ / "apply";
-  const ProcessResult cc = run_process({"/usr/bin/cc", "-std=c89", "-pedantic", "-Wall", "-Werror",
-                                        "-o", exe.string(), program.string(), "-lm"});
+  // Firmware toolchains vary: the header must be clean C89 and C99 (and C++, which rig is).
+  const ProcessResult c89 = run_process({"/usr/bin/cc", "-std=c89", "-pedantic", "-Wall", "-Wextra",
+                                         "-Werror", "-o", exe.string(), program.string(), "-lm"});
+  ASSERT_EQ(c89.status, 0) << c89.err;
+  const ProcessResult cc = run_process({"/usr/bin/cc", "-std=c99", "-pedantic", "-Wall", "-Wextra",
+                                        "-Werror", "-o", exe.string(), program.string(), "-lm"});
   ASSERT_EQ(cc.status, 0) << cc.err;
 
   // Table 1 rows: reference then carrier reading.

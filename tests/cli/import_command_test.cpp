@@ -85,10 +85,10 @@ INSTANTIATE_TEST_SUITE_P(
                                    "t1,fit,45,12,16,-7045,22012,40520,-5469,23690,42141\n", ":3:1:", "t1"},
         BadFile{"unknown_set", "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
                                "t1,train,0,0,0,-17811,24485,35504,-16214,25628,36443\n", ":2:2:", "train"},
-        BadFile{"empty_file", "", ":1:", "empty"},
+        BadFile{"empty_file", "", ": ", "empty"},
         BadFile{"header_only", "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n",
-                ":", "no readings"}),
-    [](const ::testing::TestParamInfo<BadFile>& info) { return std::string(info.param.name); });
+                ": ", "no readings"}),
+    [](const ::testing::TestParamInfo<BadFile>& param_info) { return std::string(param_info.param.name); });
 
 TEST_F(RigCommand, ImportOfAMissingFileExitsTwo) {
   const ProcessResult r = rig({"import", (dir_ / "nope.csv").string()});
