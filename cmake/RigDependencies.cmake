@@ -13,3 +13,6 @@ endif()
 if(RIG_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+# libmodbus ships only a pkg-config file (drivers/ creates the imported target).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET GLOBAL libmodbus)

@@ -1,0 +1,104 @@
+// One interface per device kind (STYLE.md rule 2). The run engine takes a Turntable& and a
+// Magnetometer&, never a concrete driver; the Modbus drivers, the serial-line magnetometer and
+// any test double implement these.
+//
+// None of these objects is thread-safe: each owns its own connection (one libmodbus context
+// per thread), so use one per thread.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/drivers/kinematics.h"
+#include "rig/drivers/profile.h"
+
+namespace rig::drivers {
+
+using Clock = std::chrono::steady_clock;
+
+struct AxisStatus {
+  double position_deg = 0.0;  // measured angle
+  bool moving = false;
+  bool in_position = false;
+  bool homed = false;
+  bool limit = false;  // a limit switch is active
+};
+
+struct TurntableStatus {
+  std::array<AxisStatus, 3> axes;  // outer (phi), middle (gamma), inner (theta)
+  bool enabled = false;
+  bool fault = false;
+  bool estop = false;
+  std::uint16_t fault_code = 0;
+
+  Attitude measured() const noexcept {
+    return {axes[0].position_deg, axes[1].position_deg, axes[2].position_deg};
+  }
+  bool all_in_position() const noexcept;
+  bool all_homed() const noexcept;
+  bool any_moving() const noexcept;
+};
+
+// Per-axis commanded rates in deg/s; nullopt means the axis' profile maximum.
+using Rates = std::array<std::optional<double>, 3>;
+
+class Turntable {
+ public:
+  virtual ~Turntable() = default;
+  virtual void connect() = 0;
+  virtual void enable() = 0;
+  virtual void disable() = 0;
+  virtual void home() = 0;  // starts homing; wait_homed() waits for it
+  // Starts a move. Refused with LimitError, before anything is written, when a target is
+  // outside the axis' limits or a rate above its maximum; DeviceFault on fault or e-stop.
+  virtual void move_to(const Attitude& target, const Rates& rates = {}) = 0;
+  // Commands every axis to stop. Best effort, never throws: safe on every exit path.
+  virtual void stop() noexcept = 0;
+  virtual void reset_fault() = 0;
+  virtual TurntableStatus status() = 0;
+  virtual const std::array<AxisLimits, 3>& limits() const noexcept = 0;
+};
+
+struct MagnetometerReading {
+  Clock::time_point time;               // when the reading arrived (steady clock)
+  std::array<double, 3> field_nt{};     // sensor x, y, z
+  std::optional<double> temperature_c;  // when the instrument reports one
+  std::optional<std::uint64_t> sample;  // the instrument's sample counter, when it has one
+};
+
+class Magnetometer {
+ public:
+  virtual ~Magnetometer() = default;
+  virtual void connect() = 0;
+  // One new reading. An instrument with a sample counter is never read twice for the same
+  // sample: this waits for the counter to change.
+  virtual MagnetometerReading read() = 0;
+};
+
+class Fixture {
+ public:
+  virtual ~Fixture() = default;
+  virtual void connect() = 0;
+  virtual std::vector<std::string> outputs() const = 0;
+  // Unknown names throw LimitError before anything is written.
+  virtual void set(const std::string& output, bool on) = 0;
+  virtual bool get(const std::string& output) = 0;
+};
+
+// Polls until every axis is in position and none moves. Throws DeviceFault on fault or e-stop
+// and DeviceError on timeout; the turntable is commanded to stop before either is thrown.
+TurntableStatus wait_in_position(Turntable& turntable, Clock::duration timeout,
+                                 Clock::duration poll = std::chrono::milliseconds(5));
+// Same for homing: every axis homed and none moving.
+TurntableStatus wait_homed(Turntable& turntable, Clock::duration timeout,
+                           Clock::duration poll = std::chrono::milliseconds(5));
+
+// Throws LimitError when an attitude or rates break the profile limits (what move_to checks).
+void check_move(const std::array<AxisLimits, 3>& limits, const Attitude& target,
+                const Rates& rates);
+
+}  // namespace rig::drivers

@@ -1,0 +1,70 @@
+// Errors by kind (STYLE.md rule 5, after libfranka's exception.h): one root, subclasses that
+// carry what a person needs to act. The CLI maps them to exit statuses in one place:
+//   ProfileError, LimitError -> 2 (bad input), DeviceFault -> 3, other DeviceError -> 1.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace rig::drivers {
+
+// Root of every exception thrown by rig::drivers.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A rig profile or simulator truth file is wrong. what() is "file:line: what is wrong".
+class ProfileError : public Error {
+ public:
+  ProfileError(std::string file, int line, const std::string& message);
+  const std::string& file() const noexcept { return file_; }
+  int line() const noexcept { return line_; }  // 0 when the problem has no single line
+  const std::string& message() const noexcept { return message_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string message_;
+};
+
+// The caller asked for something the profile forbids (target outside the limits, rate above
+// the maximum, an unknown fixture output). Thrown before anything is written to the device.
+class LimitError : public Error {
+ public:
+  using Error::Error;
+};
+
+// A device did not do what was asked: I/O failure after the bounded retries, a Modbus
+// exception response, a timeout waiting for a state. Names the device, the function and,
+// where there is one, the register address.
+class DeviceError : public Error {
+ public:
+  DeviceError(std::string device, std::string function, std::optional<int> register_address,
+              const std::string& message);
+  const std::string& device() const noexcept { return device_; }
+  const std::string& function() const noexcept { return function_; }
+  std::optional<int> register_address() const noexcept { return register_; }
+
+ private:
+  std::string device_;
+  std::string function_;
+  std::optional<int> register_;
+};
+
+// The turntable reports a fault or its emergency stop: the run must stop (exit status 3).
+class DeviceFault : public DeviceError {
+ public:
+  enum class Kind { kFault, kEmergencyStop };
+  DeviceFault(std::string device, std::string function, Kind kind, std::uint16_t fault_code);
+  Kind kind() const noexcept { return kind_; }
+  std::uint16_t fault_code() const noexcept { return fault_code_; }
+
+ private:
+  Kind kind_;
+  std::uint16_t fault_code_;
+};
+
+}  // namespace rig::drivers

@@ -1,0 +1,71 @@
+// What the simulated magnetometer sees: the lab field, the sensor's own errors and the
+// carrier's hard and soft iron (Xu et al. 2012, seeds/). All fields in nT.
+//
+// The model, exactly (R = attitude_rotation(profile kinematics, true attitude), sensor frame
+// <- table frame is R^T):
+//   F  = R^T B                                 ideal sensor-frame field, B in the table frame
+//   carrier absent:   Fm = S C F + o + n
+//   carrier present:  Fm = S (K (C F + Fc) + Fc) + o + n
+// C: non-orthogonality, rows = direction cosines of the sensor's x, y, z axes (eq. 4);
+// K: soft iron, identity when there is none (eq. 14; K already holds the "+1" diagonal);
+// Fc: hard iron (eq. 14-15, which read Fm - Fc = K (C F + Fc)); S = diag(scale factors);
+// o: offsets; n: white Gaussian noise, noise_nt per axis.
+// With S = I and o = 0 this is the paper's eq. 15, i.e. Fm = A (C F) + b, A = K, b = (K + I) Fc
+// in terms of the carrier-free reading. With S and o the carrier-free reading F0 = S C F + o
+// still maps affinely: Fm = S K S^-1 (F0 - o) + S (K + I) Fc + o.
+//
+// Soft iron from an induced dipole (eqs. 5-10): a block of volume V at position p (metres,
+// sensor frame, from the sensor to the block) with effective susceptibilities lambda (eqs.
+// 8-10: M = lambda V (F + Fc) / mu0) produces at the sensor the dipole field of eqs. 5-7,
+//   B_d = V / (4 pi |p|^3) (3 u u^T - I) diag(lambda) (F + Fc),  u = p / |p|
+// so K = I + V / (4 pi |p|^3) (3 u u^T - I) diag(lambda).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <filesystem>
+#include <string>
+
+namespace rig::drivers {
+
+struct MagneticTruth {
+  Eigen::Vector3d lab_field_nt{-17811.0, 24485.0, 35504.0};  // paper, Table 1 at (0,0,0)
+  Eigen::Vector3d offset_nt{35.0, -20.0, 15.0};
+  Eigen::Vector3d scale{1.002, 0.998, 1.001};
+  Eigen::Matrix3d non_orthogonality = Eigen::Matrix3d::Identity();  // C
+  Eigen::Vector3d hard_iron_nt{700.0, 500.0, 400.0};                // Fc
+  Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();          // K
+  std::string carrier_output = "carrier";  // fixture output that brings the carrier in
+  double noise_nt = 1.5;                   // standard deviation per axis
+  double sample_rate_hz = 20.0;
+  double temperature_c = 23.0;
+  double temperature_noise_c = 0.02;
+  double angle_noise_deg = 0.0005;  // measured-angle noise of the turntable encoders
+  std::array<double, 3> start_attitude_deg{10.0, 2.0, -3.0};  // where the table is at power-on
+
+  // Noise-free Fm for a sensor rotation R (sensor -> table), with or without the carrier.
+  Eigen::Vector3d expected_field(const Eigen::Matrix3d& rotation, bool carrier) const;
+};
+
+// The defaults above, with C from small non-orthogonality angles and a mild soft iron.
+MagneticTruth default_truth();
+
+// C from three small angles in degrees: the y axis leans by a toward x in the xy plane; the z
+// axis leans by b toward x and by c toward y. Rows are unit vectors (eq. 4).
+Eigen::Matrix3d non_orthogonality_from_angles(double a_deg, double b_deg, double c_deg);
+
+// K from an induced dipole, as documented above.
+Eigen::Matrix3d soft_iron_from_dipole(const Eigen::Vector3d& position_m, double volume_m3,
+                                      const Eigen::Vector3d& susceptibility);
+
+// Truth file (TOML; every key optional, unknown keys refused with file:line):
+//   [field]    lab = [x, y, z]
+//   [sensor]   offset = [..], scale = [..], non_orthogonality_deg = [a, b, c] or
+//              c = [[..],[..],[..]], noise = nT, sample_rate = Hz, temperature = degC
+//   [carrier]  output = "carrier", hard_iron = [..], soft_iron = [[..],[..],[..]] or
+//              [carrier.dipole] position = [m, m, m], volume = m3, susceptibility = [..]
+//   [turntable] angle_noise = deg, start = [phi, gamma, theta]
+MagneticTruth parse_truth(const std::string& text, const std::string& source_name);
+MagneticTruth load_truth(const std::filesystem::path& path);
+
+}  // namespace rig::drivers

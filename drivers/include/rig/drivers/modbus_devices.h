@@ -1,0 +1,78 @@
+// The Modbus drivers: a turntable, a magnetometer and a fixture described by a RigProfile,
+// over Modbus TCP or RTU. Each owns its own connection (one libmodbus context each).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+
+#include "rig/drivers/devices.h"
+#include "rig/drivers/profile.h"
+
+namespace rig::drivers {
+
+namespace detail {
+class ModbusConnection;
+}
+
+class ModbusTurntable final : public Turntable {
+ public:
+  explicit ModbusTurntable(const RigProfile& profile);
+  // Stops the turntable when a move or homing was commanded and not stopped since.
+  ~ModbusTurntable() override;
+
+  void connect() override;
+  void enable() override;
+  void disable() override;
+  void home() override;
+  void move_to(const Attitude& target, const Rates& rates = {}) override;
+  void stop() noexcept override;
+  void reset_fault() override;
+  TurntableStatus status() override;
+  const std::array<AxisLimits, 3>& limits() const noexcept override { return profile_.limits; }
+
+ private:
+  void command(int code, const char* function);
+  // DeviceFault when the status shows a fault or e-stop.
+  void throw_if_faulted(const TurntableStatus& s, const char* function) const;
+
+  TurntableProfile profile_;
+  std::unique_ptr<detail::ModbusConnection> link_;
+  bool motion_commanded_ = false;
+};
+
+class ModbusMagnetometer final : public Magnetometer {
+ public:
+  explicit ModbusMagnetometer(const RigProfile& profile);
+  ~ModbusMagnetometer() override;
+  void connect() override;
+  MagnetometerReading read() override;
+
+ private:
+  ModbusMagnetometerProfile profile_;
+  std::unique_ptr<detail::ModbusConnection> link_;
+  std::optional<std::uint64_t> last_sample_;
+};
+
+class ModbusFixture final : public Fixture {
+ public:
+  explicit ModbusFixture(const RigProfile& profile);
+  ~ModbusFixture() override;
+  void connect() override;
+  std::vector<std::string> outputs() const override;
+  void set(const std::string& output, bool on) override;
+  bool get(const std::string& output) override;
+
+ private:
+  int coil(const std::string& output) const;
+
+  FixtureProfile profile_;
+  std::unique_ptr<detail::ModbusConnection> link_;
+};
+
+// The driver the profile asks for (Modbus or serial-line magnetometer).
+std::unique_ptr<Turntable> make_turntable(const RigProfile& profile);
+std::unique_ptr<Magnetometer> make_magnetometer(const RigProfile& profile);
+std::unique_ptr<Fixture> make_fixture(const RigProfile& profile);
+
+}  // namespace rig::drivers

@@ -1,0 +1,161 @@
+// The rig profile: one physical rig described as data (DESIGN.md, "Rig profile"), so that a
+// real vendor's register map is written as a TOML file, not as code. drivers/profiles/
+// default.toml documents every key; it is the profile `rig sim` serves.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "rig/drivers/kinematics.h"
+#include "rig/drivers/register_codec.h"
+
+namespace rig::drivers {
+
+struct TcpEndpoint {
+  std::string host = "127.0.0.1";
+  int port = 1502;
+};
+
+struct RtuLine {
+  std::string device;
+  int baud = 19200;
+  char parity = 'N';  // 'N', 'E' or 'O'
+  int data_bits = 8;
+  int stop_bits = 1;
+};
+
+struct Connection {
+  std::variant<TcpEndpoint, RtuLine> transport;
+  int unit_id = 1;
+  std::chrono::milliseconds response_timeout{500};
+  int retries = 3;                              // attempts after the first one
+  std::chrono::milliseconds retry_backoff{20};  // doubled after each failed attempt
+};
+
+enum class Table { kHolding, kInput, kCoil, kDiscrete };
+std::string_view to_string(Table table) noexcept;
+
+struct Register {
+  std::string name;  // "turntable.registers.status": the key path, for messages
+  Table table = Table::kHolding;
+  int address = 0;
+  RegisterFormat format;  // ignored for coils and discrete inputs
+  int line = 0;           // line in the profile, for messages
+
+  // Registers (or bits) occupied.
+  int count() const noexcept;
+};
+
+// Commanded values written to the turntable's command register.
+struct CommandCodes {
+  int enable = 1;
+  int disable = 2;
+  int home = 3;
+  int move = 4;
+  int stop = 5;
+  int reset = 6;
+};
+
+// Bit numbers (0 = least significant) in the turntable's status word and per-axis words.
+struct StatusBits {
+  int enabled = 0;
+  int fault = 1;
+  int estop = 2;
+};
+struct AxisStatusBits {
+  int moving = 0;
+  int in_position = 1;
+  int homed = 2;
+  int limit = 3;
+};
+
+struct AxisLimits {
+  bool continuous = false;  // no angle limits (the outer heading axis, usually)
+  double min_deg = -180.0;
+  double max_deg = 180.0;
+  double max_rate_deg_s = 10.0;
+  double max_acceleration_deg_s2 = 20.0;
+  double in_position_deg = 0.01;  // in-position window, +- around the target
+
+  bool allows(double angle_deg) const noexcept {
+    return continuous || (angle_deg >= min_deg && angle_deg <= max_deg);
+  }
+};
+
+// Per axis: outer (phi), middle (gamma), inner (theta).
+struct AxisRegisters {
+  Register target;    // holding: commanded angle, degrees
+  Register rate;      // holding: commanded rate, deg/s
+  Register position;  // input: measured angle, degrees
+  Register status;    // input: per-axis status word (AxisStatusBits)
+};
+
+struct TurntableProfile {
+  Register command;                    // holding: CommandCodes written here
+  Register status;                     // input: StatusBits
+  std::optional<Register> fault_code;  // input: vendor fault code, 0 = none
+  std::array<AxisRegisters, 3> axes;   // outer, middle, inner
+  std::array<AxisLimits, 3> limits;
+  CommandCodes commands;
+  StatusBits status_bits;
+  AxisStatusBits axis_status_bits;
+};
+
+struct ModbusMagnetometerProfile {
+  std::optional<int> unit_id;                      // default: the connection's
+  std::array<Register, 3> field;                   // x, y, z in nT after scale and offset
+  std::optional<Register> temperature;             // degrees Celsius
+  std::optional<Register> sample_counter;          // increments once per new sample
+  std::chrono::milliseconds sample_timeout{2000};  // wait at most this for a new sample
+};
+
+struct SerialLineMagnetometerProfile {
+  RtuLine line;         // device and framing (the Modbus fields are reused)
+  std::string pattern;  // ECMAScript regex with named groups (?<x>) (?<y>) (?<z>), optional t
+  double scale = 1.0;   // nT per unit of the instrument's numbers
+  std::chrono::milliseconds read_timeout{2000};
+};
+
+struct MagnetometerProfile {
+  std::variant<ModbusMagnetometerProfile, SerialLineMagnetometerProfile> kind;
+};
+
+struct FixtureProfile {
+  std::map<std::string, int> outputs;  // name -> coil address
+};
+
+struct RigProfile {
+  std::string name;
+  std::filesystem::path source;  // the file it was read from
+  std::string text;              // the file's text, as read (stored with sessions)
+  Connection connection;
+  TurntableProfile turntable;
+  KinematicChain kinematics;
+  MagnetometerProfile magnetometer;
+  FixtureProfile fixture;
+
+  // Every register of the profile, for the simulator and the overlap check.
+  std::vector<const Register*> all_registers() const;
+};
+
+// Parses a profile; throws ProfileError "file:line: what is wrong". `source_name` is what
+// messages call the file.
+RigProfile parse_profile(const std::string& text, const std::string& source_name);
+RigProfile load_profile(const std::filesystem::path& path);
+
+// The shipped default profile: share/rig/default.toml next to the executable's bin/, else the
+// source tree's drivers/profiles/default.toml.
+std::filesystem::path default_profile_path();
+RigProfile load_default_profile();
+
+// --endpoint HOST:PORT: replaces the connection's transport by Modbus TCP to that endpoint.
+// Throws ProfileError (file "--endpoint") when malformed.
+void apply_endpoint(RigProfile& profile, const std::string& host_port);
+
+}  // namespace rig::drivers

@@ -1,0 +1,93 @@
+// The simulated rig behind a real Modbus TCP server (libmodbus) on 127.0.0.1: what `rig sim`
+// runs, and what tests start in-process. It serves exactly the registers of a RigProfile:
+// turntable command/targets/rates (holding), status/positions/magnetometer (input), fixture
+// outputs (coils), encoded with the profile's types, orders, scales and offsets.
+//
+// Usage: Simulator sim(options);   // binds and listens: port() is known, clients may connect
+//        sim.start();              // serves on its own thread (or run() on this one)
+//        ... sim.stop();           // or the destructor; request_stop() from a signal handler
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rig/drivers/kinematics.h"
+#include "rig/drivers/magnetic_truth.h"
+#include "rig/drivers/profile.h"
+
+namespace rig::drivers {
+
+// A fault to inject, armed relative to when it is added: it hits the requests numbered
+// after_requests + 1 .. after_requests + count counted from then (or, for kFault and kEstop,
+// fires once after after_requests requests or after_seconds of simulated time, whichever comes
+// first). Requests are counted over every client.
+struct FaultSpec {
+  enum class Kind {
+    kDelay,      // reply `delay` late
+    kDrop,       // swallow the request: no reply, not executed
+    kException,  // reply with exception 04 (server device failure), not executed
+    kClose,      // close the client's connection instead of replying
+    kFault,      // raise the turntable's fault bit (fault code 9)
+    kEstop,      // raise the emergency stop
+  };
+  Kind kind = Kind::kDrop;
+  std::uint64_t after_requests = 0;
+  std::optional<double> after_seconds;
+  std::chrono::milliseconds delay{0};
+  std::uint64_t count = 1;
+};
+
+// "KIND[=DELAY][@N|@SECONDSs][xCOUNT]", KIND one of delay, drop, exception, close, fault, estop.
+// Examples: "delay=300ms@5x2", "drop@10", "close@20", "fault@2.5s", "estop@40".
+// Throws ProfileError (file "--fault") when malformed.
+FaultSpec parse_fault(std::string_view spec);
+
+struct SimOptions {
+  RigProfile profile;
+  MagneticTruth truth = default_truth();
+  std::string host = "127.0.0.1";
+  int port = 1502;     // 0: a free port
+  double speed = 1.0;  // simulated seconds per real second
+  std::uint64_t seed = 1;
+  std::vector<FaultSpec> faults;
+  int max_clients = 16;
+};
+
+class Simulator {
+ public:
+  // Binds and listens; throws DeviceError when the port cannot be bound, ProfileError when the
+  // profile has no Modbus magnetometer and the truth names an unknown carrier output.
+  explicit Simulator(SimOptions options);
+  ~Simulator();  // stop()
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  int port() const noexcept;
+  const std::string& host() const noexcept;
+  const RigProfile& profile() const noexcept;
+
+  void start();                  // serve on a thread owned by the simulator
+  void run();                    // serve on this thread until request_stop()
+  void stop() noexcept;          // request_stop() and join the thread
+  void request_stop() noexcept;  // async-signal-safe: writes one byte to a pipe
+
+  void inject(const FaultSpec& fault);  // thread-safe; armed from the current request count
+
+  // Truth for tests (thread-safe).
+  Attitude true_attitude() const;
+  bool carrier_present() const;
+  Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
+  std::uint64_t requests_served() const;
+  double sim_time() const;  // simulated seconds since construction
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rig::drivers

@@ -1,0 +1,45 @@
+#include "rig/drivers/errors.h"
+
+#include <utility>
+
+namespace rig::drivers {
+
+namespace {
+
+std::string located(const std::string& file, int line, const std::string& message) {
+  if (line > 0) return file + ":" + std::to_string(line) + ": " + message;
+  return file + ": " + message;
+}
+
+std::string device_message(const std::string& device, const std::string& function,
+                           std::optional<int> reg, const std::string& message) {
+  std::string text = device + ": " + function;
+  if (reg) text += " register " + std::to_string(*reg);
+  return text + ": " + message;
+}
+
+std::string fault_message(DeviceFault::Kind kind, std::uint16_t code) {
+  if (kind == DeviceFault::Kind::kEmergencyStop) return "emergency stop is active";
+  return "turntable fault (code " + std::to_string(code) + ")";
+}
+
+}  // namespace
+
+ProfileError::ProfileError(std::string file, int line, const std::string& message)
+    : Error(located(file, line, message)), file_(std::move(file)), line_(line), message_(message) {}
+
+DeviceError::DeviceError(std::string device, std::string function,
+                         std::optional<int> register_address, const std::string& message)
+    : Error(device_message(device, function, register_address, message)),
+      device_(std::move(device)),
+      function_(std::move(function)),
+      register_(register_address) {}
+
+DeviceFault::DeviceFault(std::string device, std::string function, Kind kind,
+                         std::uint16_t fault_code)
+    : DeviceError(std::move(device), std::move(function), std::nullopt,
+                  fault_message(kind, fault_code)),
+      kind_(kind),
+      fault_code_(fault_code) {}
+
+}  // namespace rig::drivers

@@ -1,0 +1,413 @@
+#include "rig/drivers/profile.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "rig/drivers/serial_line_magnetometer.h"
+#include "toml_reader.h"
+
+namespace rig::drivers {
+
+using detail::TomlSection;
+
+std::string_view to_string(Table table) noexcept {
+  switch (table) {
+    case Table::kHolding:
+      return "holding";
+    case Table::kInput:
+      return "input";
+    case Table::kCoil:
+      return "coil";
+    case Table::kDiscrete:
+      return "discrete";
+  }
+  return "?";
+}
+
+int Register::count() const noexcept {
+  if (table == Table::kCoil || table == Table::kDiscrete) return 1;
+  return static_cast<int>(register_count(format.type));
+}
+
+std::vector<const Register*> RigProfile::all_registers() const {
+  std::vector<const Register*> out{&turntable.command, &turntable.status};
+  if (turntable.fault_code) out.push_back(&*turntable.fault_code);
+  for (const auto& axis : turntable.axes) {
+    out.insert(out.end(), {&axis.target, &axis.rate, &axis.position, &axis.status});
+  }
+  if (const auto* m = std::get_if<ModbusMagnetometerProfile>(&magnetometer.kind)) {
+    for (const auto& r : m->field) out.push_back(&r);
+    if (m->temperature) out.push_back(&*m->temperature);
+    if (m->sample_counter) out.push_back(&*m->sample_counter);
+  }
+  return out;
+}
+
+namespace {
+
+int int_in(const TomlSection& s, std::string_view key, long long lo, long long hi, bool required,
+           int fallback) {
+  const auto v = s.integer(key, required);
+  if (!v) return fallback;
+  if (*v < lo || *v > hi) {
+    s.fail_key(key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+  }
+  return static_cast<int>(*v);
+}
+
+Register parse_register(const TomlSection& parent, std::string_view key) {
+  const auto s = parent.section(key, true);
+  s->allow_only({"table", "address", "type", "order", "scale", "offset"});
+  Register r;
+  r.name = s->path();
+  r.line = s->line();
+  const std::string table = *s->string("table", true);
+  if (table == "holding")
+    r.table = Table::kHolding;
+  else if (table == "input")
+    r.table = Table::kInput;
+  else if (table == "coil")
+    r.table = Table::kCoil;
+  else if (table == "discrete")
+    r.table = Table::kDiscrete;
+  else
+    s->fail_key("table", "must be holding, input, coil or discrete, not '" + table + "'");
+  r.address = int_in(*s, "address", 0, 65535, true, 0);
+  if (const auto type = s->string("type")) {
+    const auto parsed = parse_value_type(*type);
+    if (!parsed) {
+      s->fail_key("type",
+                  "must be int16, uint16, int32, uint32, float32 or float64, not '" + *type + "'");
+    }
+    r.format.type = *parsed;
+  } else if (r.table == Table::kHolding || r.table == Table::kInput) {
+    s->fail(s->line(), "missing required key '" + s->path() + ".type'");
+  }
+  if (const auto order = s->string("order")) {
+    const auto parsed = parse_word_order(*order);
+    if (!parsed) s->fail_key("order", "must be abcd, badc, cdab or dcba, not '" + *order + "'");
+    r.format.order = *parsed;
+  }
+  r.format.scale = s->number("scale").value_or(1.0);
+  if (r.format.scale == 0.0) s->fail_key("scale", "must not be zero");
+  r.format.offset = s->number("offset").value_or(0.0);
+  if (r.address + r.count() > 65536) s->fail(s->line(), s->path() + ": runs past address 65535");
+  return r;
+}
+
+void require_table(const TomlSection& s, const Register& r, std::initializer_list<Table> tables) {
+  for (Table t : tables) {
+    if (r.table == t) return;
+  }
+  std::string names;
+  for (Table t : tables) names += (names.empty() ? "" : " or ") + std::string(to_string(t));
+  s.fail(r.line, r.name + ": must be in the " + names + " table");
+}
+
+RtuLine parse_line(const TomlSection& s, const char* default_device) {
+  RtuLine line;
+  line.device = s.string("device").value_or(default_device);
+  if (line.device.empty()) s.fail(s.line(), "missing required key '" + s.path() + ".device'");
+  line.baud = int_in(s, "baud", 50, 4'000'000, false, line.baud);
+  if (const auto parity = s.string("parity")) {
+    if (*parity != "N" && *parity != "E" && *parity != "O") {
+      s.fail_key("parity", "must be \"N\", \"E\" or \"O\"");
+    }
+    line.parity = (*parity)[0];
+  }
+  line.data_bits = int_in(s, "data_bits", 5, 8, false, line.data_bits);
+  line.stop_bits = int_in(s, "stop_bits", 1, 2, false, line.stop_bits);
+  return line;
+}
+
+Connection parse_connection(const TomlSection& s) {
+  s.allow_only({"transport", "host", "port", "device", "baud", "parity", "data_bits", "stop_bits",
+                "unit_id", "response_timeout_ms", "retries", "retry_backoff_ms"});
+  Connection c;
+  const std::string transport = *s.string("transport", true);
+  if (transport == "tcp") {
+    for (auto key : {"device", "baud", "parity", "data_bits", "stop_bits"}) {
+      if (s.has(key)) s.fail_key(key, "is for transport = \"rtu\", not \"tcp\"");
+    }
+    TcpEndpoint tcp;
+    tcp.host = s.string("host").value_or(tcp.host);
+    tcp.port = int_in(s, "port", 0, 65535, false, tcp.port);
+    c.transport = tcp;
+  } else if (transport == "rtu") {
+    for (auto key : {"host", "port"}) {
+      if (s.has(key)) s.fail_key(key, "is for transport = \"tcp\", not \"rtu\"");
+    }
+    c.transport = parse_line(s, "");
+  } else {
+    s.fail_key("transport", "must be \"tcp\" or \"rtu\", not '" + transport + "'");
+  }
+  c.unit_id = int_in(s, "unit_id", 0, 247, false, c.unit_id);
+  c.response_timeout = std::chrono::milliseconds(int_in(
+      s, "response_timeout_ms", 1, 600'000, false, static_cast<int>(c.response_timeout.count())));
+  c.retries = int_in(s, "retries", 0, 100, false, c.retries);
+  c.retry_backoff = std::chrono::milliseconds(
+      int_in(s, "retry_backoff_ms", 0, 60'000, false, static_cast<int>(c.retry_backoff.count())));
+  return c;
+}
+
+template <typename Bits>
+void parse_bits(const TomlSection& s, std::initializer_list<std::pair<const char*, int Bits::*>> f,
+                Bits& bits) {
+  std::vector<std::string_view> names;
+  for (const auto& [name, member] : f) names.push_back(name);
+  for (const auto& key : s.keys()) {
+    if (std::find(names.begin(), names.end(), key) == names.end()) {
+      s.fail(s.key_line(key), "unknown key '" + s.path() + "." + key + "'");
+    }
+  }
+  std::vector<int> seen;
+  for (const auto& [name, member] : f) {
+    bits.*member = int_in(s, name, 0, 15, false, bits.*member);
+    if (std::find(seen.begin(), seen.end(), bits.*member) != seen.end()) {
+      s.fail_key(name, "bit " + std::to_string(bits.*member) + " is used twice");
+    }
+    seen.push_back(bits.*member);
+  }
+}
+
+void parse_axis(const TomlSection& s, AxisRegisters& regs, AxisLimits& limits) {
+  s.allow_only({"continuous", "min", "max", "max_rate", "max_acceleration", "in_position", "target",
+                "rate", "position", "status"});
+  limits.continuous = s.boolean("continuous").value_or(false);
+  if (limits.continuous) {
+    for (auto key : {"min", "max"}) {
+      if (s.has(key)) s.fail_key(key, "a continuous axis has no angle limits");
+    }
+  } else {
+    limits.min_deg = *s.number("min", true);
+    limits.max_deg = *s.number("max", true);
+    if (limits.min_deg >= limits.max_deg) {
+      s.fail_key("max", "must be greater than min (" + std::to_string(limits.min_deg) + ")");
+    }
+  }
+  limits.max_rate_deg_s = *s.number("max_rate", true);
+  if (limits.max_rate_deg_s <= 0) s.fail_key("max_rate", "must be positive");
+  limits.max_acceleration_deg_s2 = *s.number("max_acceleration", true);
+  if (limits.max_acceleration_deg_s2 <= 0) s.fail_key("max_acceleration", "must be positive");
+  limits.in_position_deg = *s.number("in_position", true);
+  if (limits.in_position_deg <= 0) s.fail_key("in_position", "must be positive");
+  regs.target = parse_register(s, "target");
+  require_table(s, regs.target, {Table::kHolding});
+  regs.rate = parse_register(s, "rate");
+  require_table(s, regs.rate, {Table::kHolding});
+  regs.position = parse_register(s, "position");
+  require_table(s, regs.position, {Table::kInput, Table::kHolding});
+  regs.status = parse_register(s, "status");
+  require_table(s, regs.status, {Table::kInput, Table::kHolding});
+}
+
+TurntableProfile parse_turntable(const TomlSection& s) {
+  s.allow_only({"registers", "commands", "status_bits", "axis_status_bits", "axes"});
+  TurntableProfile t;
+  const auto regs = s.section("registers", true);
+  regs->allow_only({"command", "status", "fault_code"});
+  t.command = parse_register(*regs, "command");
+  require_table(*regs, t.command, {Table::kHolding});
+  t.status = parse_register(*regs, "status");
+  require_table(*regs, t.status, {Table::kInput, Table::kHolding});
+  if (regs->has("fault_code")) {
+    t.fault_code = parse_register(*regs, "fault_code");
+    require_table(*regs, *t.fault_code, {Table::kInput, Table::kHolding});
+  }
+  if (const auto c = s.section("commands")) {
+    c->allow_only({"enable", "disable", "home", "move", "stop", "reset"});
+    auto& k = t.commands;
+    std::vector<int> seen;
+    for (auto [name, member] : {std::pair{"enable", &k.enable},
+                                {"disable", &k.disable},
+                                {"home", &k.home},
+                                {"move", &k.move},
+                                {"stop", &k.stop},
+                                {"reset", &k.reset}}) {
+      *member = int_in(*c, name, 0, 65535, false, *member);
+      if (std::find(seen.begin(), seen.end(), *member) != seen.end()) {
+        c->fail_key(name, "command value " + std::to_string(*member) + " is used twice");
+      }
+      seen.push_back(*member);
+    }
+  }
+  if (const auto b = s.section("status_bits")) {
+    parse_bits<StatusBits>(*b,
+                           {{"enabled", &StatusBits::enabled},
+                            {"fault", &StatusBits::fault},
+                            {"estop", &StatusBits::estop}},
+                           t.status_bits);
+  }
+  if (const auto b = s.section("axis_status_bits")) {
+    parse_bits<AxisStatusBits>(*b,
+                               {{"moving", &AxisStatusBits::moving},
+                                {"in_position", &AxisStatusBits::in_position},
+                                {"homed", &AxisStatusBits::homed},
+                                {"limit", &AxisStatusBits::limit}},
+                               t.axis_status_bits);
+  }
+  const auto axes = s.section("axes", true);
+  axes->allow_only({"phi", "gamma", "theta"});
+  for (std::size_t i = 0; i < 3; ++i) {
+    parse_axis(*axes->section(kAxisNames[i], true), t.axes[i], t.limits[i]);
+  }
+  return t;
+}
+
+KinematicChain parse_kinematics(const TomlSection& s) {
+  s.allow_only({"outer", "middle", "inner"});
+  KinematicChain chain;
+  const std::array<const char*, 3> keys{"outer", "middle", "inner"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (const auto text = s.string(keys[i])) {
+      const auto link = parse_chain_link(*text);
+      if (!link) s.fail_key(keys[i], "must be a sensor axis with a sign: +x, -x, +y, -y, +z, -z");
+      chain.links[i] = *link;
+    }
+  }
+  return chain;
+}
+
+MagnetometerProfile parse_magnetometer(const TomlSection& s) {
+  MagnetometerProfile m;
+  const std::string kind = *s.string("kind", true);
+  if (kind == "modbus") {
+    s.allow_only({"kind", "unit_id", "sample_timeout_ms", "registers"});
+    ModbusMagnetometerProfile p;
+    if (s.has("unit_id")) p.unit_id = int_in(s, "unit_id", 0, 247, true, 1);
+    p.sample_timeout =
+        std::chrono::milliseconds(int_in(s, "sample_timeout_ms", 1, 600'000, false, 2000));
+    const auto regs = s.section("registers", true);
+    regs->allow_only({"x", "y", "z", "temperature", "sample_counter"});
+    const std::array<const char*, 3> axes{"x", "y", "z"};
+    for (std::size_t i = 0; i < 3; ++i) {
+      p.field[i] = parse_register(*regs, axes[i]);
+      require_table(*regs, p.field[i], {Table::kInput, Table::kHolding});
+    }
+    if (regs->has("temperature")) {
+      p.temperature = parse_register(*regs, "temperature");
+      require_table(*regs, *p.temperature, {Table::kInput, Table::kHolding});
+    }
+    if (regs->has("sample_counter")) {
+      p.sample_counter = parse_register(*regs, "sample_counter");
+      require_table(*regs, *p.sample_counter, {Table::kInput, Table::kHolding});
+      const ValueType t = p.sample_counter->format.type;
+      if (t != ValueType::kUInt16 && t != ValueType::kUInt32) {
+        regs->fail(p.sample_counter->line, p.sample_counter->name + ": must be uint16 or uint32");
+      }
+    }
+    m.kind = std::move(p);
+  } else if (kind == "serial") {
+    s.allow_only({"kind", "device", "baud", "parity", "data_bits", "stop_bits", "pattern", "scale",
+                  "read_timeout_ms"});
+    SerialLineMagnetometerProfile p;
+    p.line = parse_line(s, "");
+    p.pattern = *s.string("pattern", true);
+    try {
+      LinePattern check(p.pattern);
+    } catch (const std::invalid_argument& e) {
+      s.fail_key("pattern", e.what());
+    }
+    p.scale = s.number("scale").value_or(1.0);
+    if (p.scale == 0.0) s.fail_key("scale", "must not be zero");
+    p.read_timeout =
+        std::chrono::milliseconds(int_in(s, "read_timeout_ms", 1, 600'000, false, 2000));
+    m.kind = std::move(p);
+  } else {
+    s.fail_key("kind", "must be \"modbus\" or \"serial\", not '" + kind + "'");
+  }
+  return m;
+}
+
+FixtureProfile parse_fixture(const TomlSection& s) {
+  s.allow_only({"outputs"});
+  FixtureProfile f;
+  if (const auto outputs = s.section("outputs")) {
+    for (const auto& name : outputs->keys()) {
+      const int coil = int_in(*outputs, name, 0, 65535, true, 0);
+      for (const auto& [other, address] : f.outputs) {
+        if (address == coil) {
+          outputs->fail_key(name, "coil " + std::to_string(coil) + " is already '" + other + "'");
+        }
+      }
+      f.outputs[name] = coil;
+    }
+  }
+  return f;
+}
+
+// Two entries of one table sharing an address would make the map ambiguous.
+void check_overlaps(const RigProfile& p, const std::string& file) {
+  auto regs = p.all_registers();
+  std::sort(regs.begin(), regs.end(), [](const Register* a, const Register* b) {
+    return std::pair(a->table, a->address) < std::pair(b->table, b->address);
+  });
+  for (std::size_t i = 1; i < regs.size(); ++i) {
+    const Register& a = *regs[i - 1];
+    const Register& b = *regs[i];
+    if (a.table == b.table && a.address + a.count() > b.address) {
+      const Register& later = a.line > b.line ? a : b;
+      const Register& earlier = a.line > b.line ? b : a;
+      throw ProfileError(file, later.line,
+                         later.name + " overlaps " + earlier.name + " (" +
+                             std::string(to_string(b.table)) + " register " +
+                             std::to_string(b.address) + ")");
+    }
+  }
+}
+
+}  // namespace
+
+RigProfile parse_profile(const std::string& text, const std::string& source_name) {
+  const toml::table root = detail::parse_toml(text, source_name);
+  const TomlSection s(root, "", source_name);
+  s.allow_only({"name", "connection", "turntable", "kinematics", "magnetometer", "fixture"});
+  RigProfile p;
+  p.source = source_name;
+  p.text = text;
+  p.name = s.string("name").value_or("rig");
+  p.connection = parse_connection(*s.section("connection", true));
+  p.turntable = parse_turntable(*s.section("turntable", true));
+  if (const auto k = s.section("kinematics")) p.kinematics = parse_kinematics(*k);
+  p.magnetometer = parse_magnetometer(*s.section("magnetometer", true));
+  if (const auto f = s.section("fixture")) p.fixture = parse_fixture(*f);
+  check_overlaps(p, source_name);
+  return p;
+}
+
+RigProfile load_profile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ProfileError(path.string(), 0, "cannot open the rig profile");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_profile(text.str(), path.string());
+}
+
+std::filesystem::path default_profile_path() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "rig" / "default.toml";
+    if (std::filesystem::exists(installed, ec)) return installed;
+  }
+  return RIG_SOURCE_DEFAULT_PROFILE;
+}
+
+RigProfile load_default_profile() { return load_profile(default_profile_path()); }
+
+void apply_endpoint(RigProfile& profile, const std::string& host_port) {
+  const auto colon = host_port.rfind(':');
+  auto bad = [&] { throw ProfileError("--endpoint", 0, "'" + host_port + "' is not HOST:PORT"); };
+  if (colon == std::string::npos || colon == 0 || colon + 1 == host_port.size()) bad();
+  const std::string port_text = host_port.substr(colon + 1);
+  if (port_text.find_first_not_of("0123456789") != std::string::npos || port_text.size() > 5) bad();
+  const int port = std::stoi(port_text);
+  if (port < 1 || port > 65535) bad();
+  profile.connection.transport = TcpEndpoint{host_port.substr(0, colon), port};
+}
+
+}  // namespace rig::drivers

@@ -1,0 +1,131 @@
+#include "fault_plan.h"
+
+#include <charconv>
+#include <string>
+
+#include "rig/drivers/errors.h"
+
+namespace rig::drivers {
+
+namespace {
+
+[[noreturn]] void bad(std::string_view spec, const std::string& why) {
+  throw ProfileError("--fault", 0,
+                     "'" + std::string(spec) + "': " + why +
+                         " (expected KIND[=DELAYms][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
+                         "exception, close, fault or estop)");
+}
+
+template <typename T>
+T number(std::string_view spec, std::string_view text, const char* what) {
+  T value{};
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) {
+    bad(spec, std::string("bad ") + what + " '" + std::string(text) + "'");
+  }
+  return value;
+}
+
+}  // namespace
+
+FaultSpec parse_fault(std::string_view spec) {
+  FaultSpec f;
+  std::string_view rest = spec;
+  std::string_view count_text, at_text, value_text;
+  if (const auto x = rest.rfind('x'); x != std::string_view::npos && x > rest.find('@') &&
+                                      rest.find('@') != std::string_view::npos) {
+    count_text = rest.substr(x + 1);
+    rest = rest.substr(0, x);
+  }
+  if (const auto at = rest.find('@'); at != std::string_view::npos) {
+    at_text = rest.substr(at + 1);
+    rest = rest.substr(0, at);
+  }
+  if (const auto eq = rest.find('='); eq != std::string_view::npos) {
+    value_text = rest.substr(eq + 1);
+    rest = rest.substr(0, eq);
+  }
+  using Kind = FaultSpec::Kind;
+  if (rest == "delay")
+    f.kind = Kind::kDelay;
+  else if (rest == "drop")
+    f.kind = Kind::kDrop;
+  else if (rest == "exception")
+    f.kind = Kind::kException;
+  else if (rest == "close")
+    f.kind = Kind::kClose;
+  else if (rest == "fault")
+    f.kind = Kind::kFault;
+  else if (rest == "estop")
+    f.kind = Kind::kEstop;
+  else
+    bad(spec, "unknown kind '" + std::string(rest) + "'");
+  if (f.kind == Kind::kDelay) {
+    if (value_text.size() > 2 && value_text.substr(value_text.size() - 2) == "ms") {
+      value_text.remove_suffix(2);
+    }
+    f.delay = std::chrono::milliseconds(number<long>(spec, value_text, "delay"));
+  } else if (!value_text.empty()) {
+    bad(spec, "only delay takes a value");
+  }
+  if (!at_text.empty()) {
+    if (at_text.back() == 's') {
+      if (f.kind != Kind::kFault && f.kind != Kind::kEstop) {
+        bad(spec, "only fault and estop can trigger after seconds");
+      }
+      at_text.remove_suffix(1);
+      f.after_seconds = number<double>(spec, at_text, "seconds");
+      f.after_requests = UINT64_MAX;
+    } else {
+      f.after_requests = number<std::uint64_t>(spec, at_text, "request count");
+    }
+  }
+  if (!count_text.empty()) f.count = number<std::uint64_t>(spec, count_text, "count");
+  return f;
+}
+
+namespace sim {
+
+void FaultPlan::add(const FaultSpec& fault, std::uint64_t requests_so_far, double now_s) {
+  Armed a{fault, 0, std::nullopt, false};
+  a.first =
+      fault.after_requests == UINT64_MAX ? UINT64_MAX : requests_so_far + fault.after_requests + 1;
+  if (fault.after_seconds) a.at_s = now_s + *fault.after_seconds;
+  armed_.push_back(a);
+}
+
+FaultPlan::Action FaultPlan::on_request(std::uint64_t request, double now_s) {
+  Action act;
+  for (Armed& a : armed_) {
+    using Kind = FaultSpec::Kind;
+    const Kind kind = a.spec.kind;
+    if (kind == Kind::kFault || kind == Kind::kEstop) {
+      if (!a.fired && (request >= a.first || (a.at_s && now_s >= *a.at_s))) {
+        a.fired = true;
+        (kind == Kind::kFault ? act.raise_fault : act.raise_estop) = true;
+      }
+      continue;
+    }
+    if (request < a.first || request - a.first >= a.spec.count) continue;
+    switch (kind) {
+      case Kind::kDelay:
+        act.delay += a.spec.delay;
+        break;
+      case Kind::kDrop:
+        act.drop = true;
+        break;
+      case Kind::kException:
+        act.exception = true;
+        break;
+      case Kind::kClose:
+        act.close = true;
+        break;
+      default:
+        break;
+    }
+  }
+  return act;
+}
+
+}  // namespace sim
+}  // namespace rig::drivers

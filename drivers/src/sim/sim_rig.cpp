@@ -1,0 +1,132 @@
+#include "sim_rig.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "rig/drivers/kinematics.h"
+
+namespace rig::drivers::sim {
+
+SimRig::SimRig(const RigProfile& profile, const MagneticTruth& truth, std::uint64_t seed)
+    : table_(profile.turntable), chain_(profile.kinematics), truth_(truth), rng_(seed) {
+  for (std::size_t i = 0; i < 3; ++i) axes_[i] = AxisMotion(truth.start_attitude_deg[i]);
+}
+
+void SimRig::halt_all(double now) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    axes_[i].halt(now);
+    homing_[i] = false;
+  }
+}
+
+void SimRig::raise_fault(std::uint16_t code, double now) {
+  if (mode_ == Mode::kEstopped) return;
+  halt_all(now);
+  fault_code_ = code;
+  set_mode(Mode::kFaulted);
+}
+
+void SimRig::raise_estop(double now) {
+  halt_all(now);
+  set_mode(Mode::kEstopped);
+}
+
+void SimRig::command(int code, const Attitude& target, const std::array<double, 3>& rates,
+                     double now) {
+  update(now);
+  const CommandCodes& c = table_.commands;
+  if (code == c.stop) {
+    halt_all(now);
+  } else if (code == c.reset) {
+    if (mode_ == Mode::kFaulted) set_mode(Mode::kEnabled);
+    if (mode_ == Mode::kEstopped) set_mode(Mode::kDisabled);
+    fault_code_ = kFaultNone;
+    limit_ = {};
+  } else if (code == c.enable) {
+    if (mode_ == Mode::kDisabled) set_mode(Mode::kEnabled);
+  } else if (code == c.disable) {
+    halt_all(now);
+    if (mode_ == Mode::kEnabled) set_mode(Mode::kDisabled);
+  } else if (code == c.home || code == c.move) {
+    if (mode_ != Mode::kEnabled) {
+      if (mode_ == Mode::kDisabled) raise_fault(kFaultNotEnabled, now);
+      return;  // faulted or e-stopped: motion is ignored until reset
+    }
+    const bool homing = code == c.home;
+    if (!homing && !(homed_[0] && homed_[1] && homed_[2])) {
+      raise_fault(kFaultNotHomed, now);
+      return;
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!homing && !table_.limits[i].allows(target[i])) {
+        limit_[i] = true;
+        raise_fault(kFaultLimit, now);
+        return;
+      }
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      const AxisLimits& l = table_.limits[i];
+      // A real controller clamps the rate; so does the simulator.
+      const double rate =
+          homing ? 0.5 * l.max_rate_deg_s
+                 : (rates[i] > 0.0 ? std::min(rates[i], l.max_rate_deg_s) : l.max_rate_deg_s);
+      axes_[i].start(homing ? 0.0 : target[i], rate, l.max_acceleration_deg_s2, now);
+      homing_[i] = homing;
+      if (homing) homed_[i] = false;
+      has_target_[i] = true;
+    }
+  } else {
+    raise_fault(kFaultBadCommand, now);
+  }
+}
+
+void SimRig::update(double now) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (homing_[i] && !axes_[i].moving(now)) {
+      homing_[i] = false;
+      homed_[i] = true;
+    }
+  }
+}
+
+SimRig::State SimRig::state(double now) {
+  update(now);
+  State s;
+  s.mode = mode_;
+  s.fault_code = fault_code_;
+  for (std::size_t i = 0; i < 3; ++i) {
+    AxisState& a = s.axes[i];
+    const double position = axes_[i].position(now);
+    a.measured_deg = position + truth_.angle_noise_deg * unit_noise_(rng_);
+    a.moving = axes_[i].moving(now);
+    a.in_position = has_target_[i] && !a.moving &&
+                    std::abs(position - axes_[i].target()) <= table_.limits[i].in_position_deg;
+    a.homed = homed_[i];
+    a.limit = limit_[i];
+  }
+  return s;
+}
+
+Attitude SimRig::true_attitude(double now) const {
+  return {axes_[0].position(now), axes_[1].position(now), axes_[2].position(now)};
+}
+
+Eigen::Vector3d SimRig::expected_field(const Attitude& attitude, bool carrier) const {
+  return truth_.expected_field(attitude_rotation(chain_, attitude), carrier);
+}
+
+const SimRig::Sample& SimRig::sample(double now) {
+  const auto counter = static_cast<std::uint64_t>(std::floor(now * truth_.sample_rate_hz));
+  if (!sampled_ || counter != sample_.counter) {
+    // The sensor sees the attitude the table is physically at, through the profile's chain.
+    Eigen::Vector3d field = expected_field(true_attitude(now), carrier_);
+    for (Eigen::Index k = 0; k < 3; ++k) field(k) += truth_.noise_nt * unit_noise_(rng_);
+    sample_.counter = counter;
+    sample_.field_nt = field;
+    sample_.temperature_c = truth_.temperature_c + truth_.temperature_noise_c * unit_noise_(rng_);
+    sampled_ = true;
+  }
+  return sample_;
+}
+
+}  // namespace rig::drivers::sim

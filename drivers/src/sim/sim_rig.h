@@ -1,0 +1,87 @@
+// The simulated rig's physics and state, without any I/O: the turntable (three AxisMotion,
+// enable, homing, limits, fault and e-stop), the magnetometer (MagneticTruth sampled at its
+// rate, seeded noise) and the carrier fixture. Times are simulated seconds.
+//
+// Turntable lifecycle (one state, changed only in set_mode()):
+//   kDisabled --enable--> kEnabled --fault--> kFaulted --reset--> kEnabled
+//   any --estop--> kEstopped --reset--> kDisabled;  kEnabled --disable--> kDisabled
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <random>
+
+#include "axis_motion.h"
+#include "rig/drivers/magnetic_truth.h"
+#include "rig/drivers/profile.h"
+
+namespace rig::drivers::sim {
+
+// Values of the fault_code register.
+inline constexpr std::uint16_t kFaultNone = 0;
+inline constexpr std::uint16_t kFaultLimit = 1;       // target outside the axis limits
+inline constexpr std::uint16_t kFaultNotEnabled = 2;  // motion commanded while disabled
+inline constexpr std::uint16_t kFaultNotHomed = 3;    // move before homing
+inline constexpr std::uint16_t kFaultBadCommand = 4;  // unknown command value
+inline constexpr std::uint16_t kFaultInjected = 9;    // fault injection
+
+class SimRig {
+ public:
+  enum class Mode { kDisabled, kEnabled, kFaulted, kEstopped };
+
+  struct AxisState {
+    double measured_deg = 0.0;
+    bool moving = false;
+    bool in_position = false;
+    bool homed = false;
+    bool limit = false;
+  };
+  struct State {
+    Mode mode = Mode::kDisabled;
+    std::uint16_t fault_code = kFaultNone;
+    std::array<AxisState, 3> axes;
+  };
+  struct Sample {
+    std::uint64_t counter = 0;
+    Eigen::Vector3d field_nt = Eigen::Vector3d::Zero();
+    double temperature_c = 0.0;
+  };
+
+  SimRig(const RigProfile& profile, const MagneticTruth& truth, std::uint64_t seed);
+
+  void command(int code, const Attitude& target, const std::array<double, 3>& rates, double now);
+  void set_carrier(bool present) { carrier_ = present; }
+  bool carrier() const { return carrier_; }
+  void raise_fault(std::uint16_t code, double now);
+  void raise_estop(double now);
+
+  State state(double now);           // measured angles carry encoder noise
+  const Sample& sample(double now);  // a new sample each 1/rate seconds
+  Attitude true_attitude(double now) const;
+  Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
+  Mode mode() const { return mode_; }
+
+ private:
+  void set_mode(Mode next) { mode_ = next; }
+  void halt_all(double now);
+  void update(double now);  // homing completes when its motion ends
+
+  TurntableProfile table_;
+  KinematicChain chain_;
+  MagneticTruth truth_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_noise_{0.0, 1.0};
+  std::array<AxisMotion, 3> axes_;
+  std::array<bool, 3> homed_{};
+  std::array<bool, 3> homing_{};
+  std::array<bool, 3> has_target_{};
+  std::array<bool, 3> limit_{};
+  Mode mode_ = Mode::kDisabled;
+  std::uint16_t fault_code_ = kFaultNone;
+  bool carrier_ = false;
+  Sample sample_;
+  bool sampled_ = false;
+};
+
+}  // namespace rig::drivers::sim

@@ -1,0 +1,326 @@
+#include "rig/drivers/simulator.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <modbus/modbus.h>
+#include <netinet/in.h>
+#include <sys/select.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <mutex>
+#include <thread>
+
+#include "fault_plan.h"
+#include "rig/drivers/errors.h"
+#include "sim_rig.h"
+#include "unique_fd.h"
+
+namespace rig::drivers {
+
+namespace {
+
+using detail::UniqueFd;
+using SteadyClock = std::chrono::steady_clock;
+
+// The server context never owns a client socket (we close those ourselves), so the deleter
+// only frees it; modbus_close would close whichever socket was set last.
+struct ServerContextDeleter {
+  void operator()(modbus_t* ctx) const noexcept {
+    modbus_set_socket(ctx, -1);
+    modbus_free(ctx);
+  }
+};
+struct MappingDeleter {
+  void operator()(modbus_mapping_t* m) const noexcept { modbus_mapping_free(m); }
+};
+
+int table_size(const RigProfile& p, Table table) {
+  int size = 0;
+  for (const Register* r : p.all_registers()) {
+    if (r->table == table) size = std::max(size, r->address + r->count());
+  }
+  if (table == Table::kCoil) {
+    for (const auto& [name, coil] : p.fixture.outputs) size = std::max(size, coil + 1);
+  }
+  return size;
+}
+
+std::uint16_t get_u16(const std::uint8_t* p) {
+  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
+}
+
+}  // namespace
+
+class Simulator::Impl {
+ public:
+  explicit Impl(SimOptions options)
+      : options_(std::move(options)),
+        rig_(options_.profile, options_.truth, options_.seed),
+        start_(SteadyClock::now()) {
+    const auto& outputs = options_.profile.fixture.outputs;
+    if (!outputs.empty()) {
+      const auto it = outputs.find(options_.truth.carrier_output);
+      if (it == outputs.end()) {
+        throw ProfileError("truth", 0,
+                           "carrier output '" + options_.truth.carrier_output +
+                               "' is not a fixture output of the rig profile");
+      }
+      carrier_coil_ = it->second;
+    }
+    ctx_.reset(modbus_new_tcp(options_.host.c_str(), options_.port));
+    if (!ctx_) throw DeviceError("sim", "listen", std::nullopt, modbus_strerror(errno));
+    const int listen_fd = modbus_tcp_listen(ctx_.get(), options_.max_clients);
+    if (listen_fd < 0) {
+      throw DeviceError(
+          "sim", "listen", std::nullopt,
+          options_.host + ":" + std::to_string(options_.port) + ": " + modbus_strerror(errno));
+    }
+    listen_.reset(listen_fd);
+    fcntl(listen_fd, F_SETFD, FD_CLOEXEC);
+    sockaddr_in addr{};
+    socklen_t len = sizeof addr;
+    getsockname(listen_fd, reinterpret_cast<sockaddr*>(&addr), &len);
+    port_ = ntohs(addr.sin_port);
+    int pipe_fds[2];
+    if (pipe2(pipe_fds, O_CLOEXEC | O_NONBLOCK) != 0) {
+      throw DeviceError("sim", "listen", std::nullopt, std::strerror(errno));
+    }
+    wake_read_.reset(pipe_fds[0]);
+    wake_write_.reset(pipe_fds[1]);
+    const RigProfile& p = options_.profile;
+    mapping_.reset(modbus_mapping_new(table_size(p, Table::kCoil), table_size(p, Table::kDiscrete),
+                                      table_size(p, Table::kHolding),
+                                      table_size(p, Table::kInput)));
+    if (!mapping_) throw DeviceError("sim", "listen", std::nullopt, "out of memory");
+    for (const auto& fault : options_.faults) faults_.add(fault, 0, 0.0);
+  }
+
+  ~Impl() { stop(); }
+
+  void start() {
+    if (!thread_.joinable()) thread_ = std::thread([this] { run(); });
+  }
+
+  void stop() noexcept {
+    request_stop();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  void request_stop() noexcept {
+    const char byte = 1;
+    [[maybe_unused]] const auto n = ::write(wake_write_.get(), &byte, 1);
+  }
+
+  void run() {
+    std::vector<UniqueFd> clients;
+    std::uint8_t query[MODBUS_TCP_MAX_ADU_LENGTH];
+    for (;;) {
+      fd_set set;
+      FD_ZERO(&set);
+      FD_SET(listen_.get(), &set);
+      FD_SET(wake_read_.get(), &set);
+      int max_fd = std::max(listen_.get(), wake_read_.get());
+      for (const auto& c : clients) {
+        FD_SET(c.get(), &set);
+        max_fd = std::max(max_fd, c.get());
+      }
+      if (select(max_fd + 1, &set, nullptr, nullptr, nullptr) < 0) {
+        if (errno == EINTR) continue;
+        return;
+      }
+      if (FD_ISSET(wake_read_.get(), &set)) return;
+      if (FD_ISSET(listen_.get(), &set)) {
+        UniqueFd client(::accept4(listen_.get(), nullptr, nullptr, SOCK_CLOEXEC));
+        if (client && static_cast<int>(clients.size()) < options_.max_clients) {
+          clients.push_back(std::move(client));
+        }
+      }
+      for (auto it = clients.begin(); it != clients.end();) {
+        if (FD_ISSET(it->get(), &set) && !serve(it->get(), query)) {
+          it = clients.erase(it);
+        } else {
+          ++it;
+        }
+      }
+    }
+  }
+
+  void inject(const FaultSpec& fault) {
+    std::lock_guard lock(mutex_);
+    faults_.add(fault, requests_, sim_time());
+  }
+
+  double sim_time() const {
+    return options_.speed * std::chrono::duration<double>(SteadyClock::now() - start_).count();
+  }
+
+  mutable std::mutex mutex_;  // guards rig_, faults_, requests_ (tests read them)
+  SimOptions options_;
+  sim::SimRig rig_;
+  sim::FaultPlan faults_;
+  std::uint64_t requests_ = 0;
+  int port_ = 0;
+
+ private:
+  // One request from one client; false when that client's connection is finished.
+  bool serve(int fd, std::uint8_t* query) {
+    modbus_set_socket(ctx_.get(), fd);
+    const int length = modbus_receive(ctx_.get(), query);
+    if (length < 0) return false;
+    if (length == 0) return true;
+    sim::FaultPlan::Action act;
+    {
+      std::lock_guard lock(mutex_);
+      const double now = sim_time();
+      act = faults_.on_request(++requests_, now);
+      if (act.raise_fault) rig_.raise_fault(sim::kFaultInjected, now);
+      if (act.raise_estop) rig_.raise_estop(now);
+      refresh(now);
+    }
+    if (act.delay.count() > 0) std::this_thread::sleep_for(act.delay);
+    if (act.close) return false;
+    if (act.drop) return true;
+    if (act.exception) {
+      modbus_reply_exception(ctx_.get(), query, MODBUS_EXCEPTION_SLAVE_OR_SERVER_FAILURE);
+      return true;
+    }
+    // The lock spans the reply and its effect, so that whoever saw the reply (a test asking
+    // for the truth) also sees the effect.
+    std::lock_guard lock(mutex_);
+    if (modbus_reply(ctx_.get(), query, length, mapping_.get()) < 0) return false;
+    apply_writes(query);
+    return true;
+  }
+
+  std::uint16_t* words_of(Table table) {
+    return table == Table::kInput ? mapping_->tab_input_registers : mapping_->tab_registers;
+  }
+
+  void put(const Register& reg, double value) {
+    try {
+      const auto words = encode(value, reg.format);
+      std::copy(words.begin(), words.end(), words_of(reg.table) + reg.address);
+    } catch (const std::out_of_range&) {
+      // A value the register cannot hold: leave the previous one, as a saturating device would.
+    }
+  }
+
+  double get(const Register& reg) {
+    const std::uint16_t* w = words_of(reg.table) + reg.address;
+    return decode(std::span(w, static_cast<std::size_t>(reg.count())), reg.format);
+  }
+
+  // Writes the current state into the input registers before each reply.
+  void refresh(double now) {
+    const TurntableProfile& t = options_.profile.turntable;
+    const sim::SimRig::State s = rig_.state(now);
+    using Mode = sim::SimRig::Mode;
+    unsigned word = 0;
+    if (s.mode == Mode::kEnabled || s.mode == Mode::kFaulted) word |= 1u << t.status_bits.enabled;
+    if (s.mode == Mode::kFaulted) word |= 1u << t.status_bits.fault;
+    if (s.mode == Mode::kEstopped) word |= 1u << t.status_bits.estop;
+    put(t.status, word);
+    if (t.fault_code) put(*t.fault_code, s.fault_code);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto& a = s.axes[i];
+      const AxisStatusBits& b = t.axis_status_bits;
+      const unsigned axis_word = (a.moving ? 1u << b.moving : 0u) |
+                                 (a.in_position ? 1u << b.in_position : 0u) |
+                                 (a.homed ? 1u << b.homed : 0u) | (a.limit ? 1u << b.limit : 0u);
+      put(t.axes[i].status, axis_word);
+      put(t.axes[i].position, a.measured_deg);
+    }
+    if (const auto* m =
+            std::get_if<ModbusMagnetometerProfile>(&options_.profile.magnetometer.kind)) {
+      const auto& sample = rig_.sample(now);
+      for (std::size_t k = 0; k < 3; ++k) {
+        put(m->field[k], sample.field_nt(static_cast<Eigen::Index>(k)));
+      }
+      if (m->temperature) put(*m->temperature, sample.temperature_c);
+      if (m->sample_counter) {
+        const double modulus =
+            m->sample_counter->format.type == ValueType::kUInt16 ? 65536.0 : 4294967296.0;
+        put(*m->sample_counter,
+            static_cast<double>(sample.counter % static_cast<std::uint64_t>(modulus)));
+      }
+    }
+  }
+
+  // Acts on what a client wrote: a command, or a fixture output.
+  void apply_writes(const std::uint8_t* query) {
+    const int h = modbus_get_header_length(ctx_.get());
+    const int function = query[h];
+    const int address = get_u16(query + h + 1);
+    int count = 1;
+    if (function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS ||
+        function == MODBUS_FC_WRITE_MULTIPLE_COILS) {
+      count = get_u16(query + h + 3);
+    }
+    const auto covers = [&](int a) { return a >= address && a < address + count; };
+    const TurntableProfile& t = options_.profile.turntable;
+    if ((function == MODBUS_FC_WRITE_SINGLE_REGISTER ||
+         function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) &&
+        t.command.table == Table::kHolding && covers(t.command.address)) {
+      Attitude target;
+      std::array<double, 3> rates{};
+      for (std::size_t i = 0; i < 3; ++i) {
+        target[i] = get(t.axes[i].target);
+        rates[i] = get(t.axes[i].rate);
+      }
+      rig_.command(static_cast<int>(std::lround(get(t.command))), target, rates, sim_time());
+    }
+    if ((function == MODBUS_FC_WRITE_SINGLE_COIL || function == MODBUS_FC_WRITE_MULTIPLE_COILS) &&
+        carrier_coil_ && covers(*carrier_coil_)) {
+      rig_.set_carrier(mapping_->tab_bits[*carrier_coil_] != 0);
+    }
+  }
+
+  SteadyClock::time_point start_;
+  std::optional<int> carrier_coil_;
+  std::unique_ptr<modbus_t, ServerContextDeleter> ctx_;
+  std::unique_ptr<modbus_mapping_t, MappingDeleter> mapping_;
+  UniqueFd listen_;
+  UniqueFd wake_read_;
+  UniqueFd wake_write_;
+  std::thread thread_;
+};
+
+Simulator::Simulator(SimOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+Simulator::~Simulator() = default;
+
+int Simulator::port() const noexcept { return impl_->port_; }
+const std::string& Simulator::host() const noexcept { return impl_->options_.host; }
+const RigProfile& Simulator::profile() const noexcept { return impl_->options_.profile; }
+void Simulator::start() { impl_->start(); }
+void Simulator::run() { impl_->run(); }
+void Simulator::stop() noexcept { impl_->stop(); }
+void Simulator::request_stop() noexcept { impl_->request_stop(); }
+void Simulator::inject(const FaultSpec& fault) { impl_->inject(fault); }
+
+Attitude Simulator::true_attitude() const {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->rig_.true_attitude(impl_->sim_time());
+}
+
+bool Simulator::carrier_present() const {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->rig_.carrier();
+}
+
+Eigen::Vector3d Simulator::expected_field(const Attitude& attitude, bool carrier) const {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->rig_.expected_field(attitude, carrier);
+}
+
+std::uint64_t Simulator::requests_served() const {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->requests_;
+}
+
+double Simulator::sim_time() const { return impl_->sim_time(); }
+
+}  // namespace rig::drivers

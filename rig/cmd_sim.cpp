@@ -1,0 +1,91 @@
+// rig sim: the simulated rig behind a Modbus TCP server on 127.0.0.1.
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "rig/drivers/simulator.h"
+#include "rig_options.h"
+
+namespace rig::cli {
+
+namespace {
+
+struct SimArgs {
+  std::string truth;
+  int port = 1502;
+  double speed = 1.0;
+  std::uint64_t seed = 1;
+  std::vector<std::string> faults;
+};
+
+drivers::Simulator* g_running = nullptr;  // for the signal handler only
+
+void on_stop_signal(int) {
+  if (g_running) g_running->request_stop();  // async-signal-safe: one write() to a pipe
+}
+
+void print_served(const drivers::RigProfile& profile, std::ostream& out) {
+  out << "serving rig profile '" << profile.name << "' (" << profile.source.string() << ")\n";
+  for (const drivers::Register* r : profile.all_registers()) {
+    out << "  " << drivers::to_string(r->table) << ' ' << r->address << ' '
+        << drivers::to_string(r->format.type) << ' ' << drivers::to_string(r->format.order) << "  "
+        << r->name << '\n';
+  }
+  for (const auto& [name, coil] : profile.fixture.outputs) {
+    out << "  coil " << coil << "  fixture.outputs." << name << '\n';
+  }
+}
+
+int run_sim(const GlobalOptions& global, const SimArgs& args) {
+  drivers::SimOptions options;
+  options.profile = load_rig_profile(global);
+  if (!args.truth.empty()) options.truth = drivers::load_truth(args.truth);
+  if (!(args.speed > 0.0)) throw std::invalid_argument("--speed must be positive");
+  options.port = args.port;
+  options.speed = args.speed;
+  options.seed = args.seed;
+  for (const auto& f : args.faults) options.faults.push_back(drivers::parse_fault(f));
+
+  drivers::Simulator sim(std::move(options));
+  g_running = &sim;
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  // The ready line tests wait for: one line, flushed before anything else.
+  std::cout << "listening " << sim.host() << ':' << sim.port() << std::endl;
+  print_served(sim.profile(), std::cout);
+  std::cout.flush();
+  sim.run();
+  g_running = nullptr;
+  std::cerr << "rig sim: stopped after " << sim.requests_served() << " requests\n";
+  return 0;
+}
+
+}  // namespace
+
+void register_sim(Commands& commands) {
+  auto args = std::make_shared<SimArgs>();
+  CLI::App* cmd = commands.app.add_subcommand(
+      "sim", "Simulated turntable and magnetometer behind a Modbus TCP server on 127.0.0.1");
+  cmd->add_option("--truth", args->truth,
+                  "Magnetic truth (TOML): lab field, sensor errors, carrier");
+  cmd->add_option("--port", args->port, "TCP port; 0 picks a free one")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--speed", args->speed, "Simulated seconds per real second")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the noise")->capture_default_str();
+  cmd->add_option("--fault", args->faults,
+                  "Inject a fault: KIND[=DELAYms][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
+                  "exception, close, fault, estop (repeatable)");
+  cmd->fallthrough();  // --rig, --endpoint, --json also after the command name
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_sim(commands.global, *args); };
+  });
+}
+
+}  // namespace rig::cli

@@ -1,0 +1,13 @@
+# tests for drivers: codec, profiles, drivers against the in-process simulator, `rig sim`.
+rig_test(drivers_tests
+  SOURCES
+    register_codec_test.cpp
+    profile_test.cpp
+    kinematics_test.cpp
+    sim_model_test.cpp
+    sim_drivers_test.cpp
+    serial_line_test.cpp
+    mbpoll_test.cpp
+    rig_sim_process_test.cpp
+    modbus_rtu_test.cpp
+  LIBS rig::drivers PkgConfig::MODBUS)

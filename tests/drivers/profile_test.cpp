@@ -1,0 +1,168 @@
+#include "rig/drivers/profile.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "rig/drivers/errors.h"
+
+namespace rig::drivers {
+namespace {
+
+std::string default_text() { return load_default_profile().text; }
+
+int line_of(const std::string& text, const std::string& needle) {
+  const auto pos = text.find(needle);
+  EXPECT_NE(pos, std::string::npos) << needle;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+}
+
+// Replaces the unique `from` by `to` and returns the edited profile text.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = default_text();
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, pos + 1), std::string::npos) << "not unique: " << from;
+  text.replace(pos, from.size(), to);
+  return text;
+}
+
+// Parses and returns the error; fails the test when parsing succeeds.
+ProfileError error_of(const std::string& text) {
+  try {
+    parse_profile(text, "lab.toml");
+  } catch (const ProfileError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "parsed without error";
+  return ProfileError("", 0, "");
+}
+
+TEST(Profile, DefaultProfileParses) {
+  const RigProfile p = load_default_profile();
+  EXPECT_EQ(p.name, "rig-sim");
+  const auto& tcp = std::get<TcpEndpoint>(p.connection.transport);
+  EXPECT_EQ(tcp.host, "127.0.0.1");
+  EXPECT_EQ(tcp.port, 1502);
+  EXPECT_TRUE(p.turntable.limits[0].continuous);
+  EXPECT_DOUBLE_EQ(p.turntable.limits[1].max_deg, 90.0);
+  EXPECT_EQ(p.turntable.axes[2].target.address, 14);
+  EXPECT_EQ(p.turntable.axes[2].target.format.order, WordOrder::kCdab);
+  const auto& m = std::get<ModbusMagnetometerProfile>(p.magnetometer.kind);
+  ASSERT_TRUE(m.sample_counter);
+  EXPECT_DOUBLE_EQ(m.field[0].format.scale, 0.01);
+  EXPECT_EQ(p.fixture.outputs.at("carrier"), 0);
+  EXPECT_EQ(p.kinematics.links[0].axis, SensorAxis::kZ);
+  EXPECT_EQ(p.kinematics.links[1].axis, SensorAxis::kX);
+}
+
+TEST(Profile, ShippedFileIsInstalledNextToTheBinaries) {
+  EXPECT_TRUE(std::filesystem::exists(default_profile_path()));
+}
+
+TEST(Profile, UnknownKeyNamesFileAndLine) {
+  const std::string text = edited("max_rate = 30.0", "max_rate = 30.0\nmax_speed = 3");
+  const ProfileError e = error_of(text);
+  EXPECT_EQ(e.file(), "lab.toml");
+  EXPECT_EQ(e.line(), line_of(text, "max_speed"));
+  EXPECT_NE(std::string(e.what()).find("unknown key 'turntable.axes.phi.max_speed'"),
+            std::string::npos)
+      << e.what();
+  EXPECT_EQ(std::string(e.what()).rfind("lab.toml:" + std::to_string(e.line()) + ": ", 0), 0u);
+}
+
+TEST(Profile, WrongTypeNamesFileAndLine) {
+  const std::string text = edited("unit_id = 1", "unit_id = \"one\"");
+  const ProfileError e = error_of(text);
+  EXPECT_EQ(e.line(), line_of(text, "unit_id = \"one\""));
+  EXPECT_NE(e.message().find("connection.unit_id' must be an integer"), std::string::npos)
+      << e.what();
+}
+
+TEST(Profile, OverlappingRegistersAreRefused) {
+  // theta's position (float32 at input 14..15) moved onto gamma's (12..13): overlaps at 13.
+  const std::string text = edited("position = { table = \"input\", address = 14,",
+                                  "position = { table = \"input\", address = 13,");
+  const ProfileError e = error_of(text);
+  EXPECT_EQ(e.line(), line_of(text, "address = 13,"));
+  EXPECT_NE(e.message().find("overlaps turntable.axes.gamma.position"), std::string::npos)
+      << e.what();
+}
+
+TEST(Profile, MissingRequiredRegisterIsRefused) {
+  const std::string text = edited(
+      "rate     = { table = \"holding\", address = 22, type = \"float32\", order = \"cdab\" }\n",
+      "");
+  const ProfileError e = error_of(text);
+  EXPECT_EQ(e.line(), line_of(text, "[turntable.axes.gamma]"));
+  EXPECT_NE(e.message().find("missing required table 'turntable.axes.gamma.rate'"),
+            std::string::npos)
+      << e.what();
+}
+
+TEST(Profile, ImpossibleLimitIsRefused) {
+  std::string text = edited(
+      "min = -90.0\nmax = 90.0\nmax_rate = 20.0\nmax_acceleration = 40.0\n"
+      "in_position = 0.01\ntarget   = { table = \"holding\", address = 14",
+      "min = 10.0\nmax = 10.0\nmax_rate = 20.0\nmax_acceleration = 40.0\n"
+      "in_position = 0.01\ntarget   = { table = \"holding\", address = 14");
+  const ProfileError e = error_of(text);
+  EXPECT_EQ(e.line(), line_of(text, "max = 10.0"));
+  EXPECT_NE(e.message().find("turntable.axes.theta.max: must be greater than min"),
+            std::string::npos)
+      << e.what();
+  const ProfileError rate = error_of(edited("max_rate = 30.0", "max_rate = -1"));
+  EXPECT_NE(rate.message().find("max_rate: must be positive"), std::string::npos) << rate.what();
+}
+
+TEST(Profile, BadEnumerationsAreRefused) {
+  EXPECT_NE(error_of(edited("type = \"uint16\" }\nstatus", "type = \"word\" }\nstatus"))
+                .message()
+                .find("must be int16, uint16"),
+            std::string::npos);
+  EXPECT_NE(error_of(edited("outer = \"+z\"", "outer = \"+w\"")).message().find("outer"),
+            std::string::npos);
+  EXPECT_NE(error_of(edited("transport = \"tcp\"", "transport = \"udp\"")).message().find("tcp"),
+            std::string::npos);
+}
+
+TEST(Profile, SyntaxErrorHasALine) {
+  const std::string text = edited("retries = 3", "retries = = 3");
+  const ProfileError e = error_of(text);
+  EXPECT_EQ(e.line(), line_of(text, "retries = = 3"));
+}
+
+TEST(Profile, ReadsAnRtuConnectionAndASerialMagnetometer) {
+  std::string text = edited(
+      "transport = \"tcp\"          # \"tcp\" (host, port) or \"rtu\" "
+      "(device, baud, parity, data_bits, stop_bits)\nhost = \"127.0.0.1\"\n"
+      "port = 1502\n",
+      "transport = \"rtu\"\ndevice = \"/dev/ttyUSB0\"\nbaud = 115200\n"
+      "parity = \"E\"\nstop_bits = 2\n");
+  const auto start = text.find("[magnetometer]");
+  const auto end = text.find("[fixture.outputs]");
+  text.replace(start, end - start,
+               "[magnetometer]\nkind = \"serial\"\ndevice = \"/dev/ttyS1\"\nbaud = 9600\n"
+               "pattern = '^(?<x>-?[0-9.]+),(?<y>-?[0-9.]+),(?<z>-?[0-9.]+)$'\nscale = 0.1\n\n");
+  const RigProfile p = parse_profile(text, "rtu.toml");
+  const auto& line = std::get<RtuLine>(p.connection.transport);
+  EXPECT_EQ(line.device, "/dev/ttyUSB0");
+  EXPECT_EQ(line.baud, 115200);
+  EXPECT_EQ(line.parity, 'E');
+  EXPECT_EQ(line.stop_bits, 2);
+  const auto& serial = std::get<SerialLineMagnetometerProfile>(p.magnetometer.kind);
+  EXPECT_EQ(serial.line.device, "/dev/ttyS1");
+  EXPECT_DOUBLE_EQ(serial.scale, 0.1);
+}
+
+TEST(Profile, EndpointOverridesTheTransport) {
+  RigProfile p = load_default_profile();
+  apply_endpoint(p, "localhost:15020");
+  EXPECT_EQ(std::get<TcpEndpoint>(p.connection.transport).port, 15020);
+  EXPECT_THROW(apply_endpoint(p, "localhost"), ProfileError);
+  EXPECT_THROW(apply_endpoint(p, "host:99999"), ProfileError);
+}
+
+}  // namespace
+}  // namespace rig::drivers

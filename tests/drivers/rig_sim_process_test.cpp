@@ -1,0 +1,198 @@
+// `rig sim` as a process, as a lab would run it: started on a free port, ready when it prints
+// its line, driven through the drivers and the `rig probe` / `rig move` commands, stopped with
+// SIGTERM by pid (never by name).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "rig/drivers/errors.h"
+#include "rig/drivers/modbus_devices.h"
+
+extern char** environ;
+
+namespace rig::drivers {
+namespace {
+
+using std::chrono::seconds;
+
+// A child process with its stdout on a pipe; killed and reaped if still running at the end.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args, bool merge_stderr = false) {
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) return;
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+    if (merge_stderr) posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+    close(fds[1]);
+    out_ = fds[0];
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (out_ >= 0) close(out_);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  // One line of stdout, or "" after the timeout.
+  std::string line(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      if (const auto nl = buffer_.find('\n'); nl != std::string::npos) {
+        std::string l = buffer_.substr(0, nl);
+        buffer_.erase(0, nl + 1);
+        return l;
+      }
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return "";
+      pollfd p{out_, POLLIN, 0};
+      if (poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
+      char chunk[512];
+      const ssize_t n = read(out_, chunk, sizeof chunk);
+      if (n <= 0) return "";
+      buffer_.append(chunk, static_cast<std::size_t>(n));
+    }
+  }
+  std::string rest() {
+    std::string all = buffer_;
+    char chunk[512];
+    ssize_t n;
+    while ((n = read(out_, chunk, sizeof chunk)) > 0)
+      all.append(chunk, static_cast<std::size_t>(n));
+    return all;
+  }
+  // Exit status (128 + signal when killed).
+  int wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  void terminate() const { kill(pid_, SIGTERM); }
+  bool started() const { return pid_ > 0; }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1;
+  std::string buffer_;
+};
+
+struct CommandResult {
+  int status;
+  std::string out;
+};
+
+CommandResult rig(std::vector<std::string> args) {
+  args.insert(args.begin(), RIG_BINARY);
+  Child child(std::move(args), /*merge_stderr=*/true);
+  std::string out = child.rest();
+  return {child.wait(), out};
+}
+
+class RigSimProcess : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(RIG_BINARY)) GTEST_SKIP() << RIG_BINARY << " is not built";
+  }
+  // Starts `rig sim` with extra arguments; returns the port from its ready line.
+  int start(std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{RIG_BINARY, "sim", "--port", "0", "--speed", "25", "--seed", "3"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    sim_ = std::make_unique<Child>(args);
+    EXPECT_TRUE(sim_->started());
+    const std::string ready = sim_->line(std::chrono::seconds(20));
+    std::smatch m;
+    const std::regex pattern(R"(listening 127\.0\.0\.1:(\d+))");
+    if (!std::regex_match(ready, m, pattern)) {
+      ADD_FAILURE() << "no ready line, got '" << ready << "'";
+      return 0;
+    }
+    return std::stoi(m[1]);
+  }
+  std::string endpoint(int port) const { return "127.0.0.1:" + std::to_string(port); }
+
+  std::unique_ptr<Child> sim_;
+};
+
+TEST_F(RigSimProcess, ServesTheDefaultProfileAndStopsOnSigterm) {
+  const int port = start();
+  ASSERT_GT(port, 0);
+  EXPECT_NE(sim_->line(seconds(5)).find("serving rig profile 'rig-sim'"), std::string::npos);
+
+  RigProfile profile = load_default_profile();
+  apply_endpoint(profile, endpoint(port));
+  ModbusTurntable turntable(profile);
+  turntable.enable();
+  turntable.home();
+  wait_homed(turntable, seconds(10));
+  turntable.move_to({90.0, 4.0, -8.0});
+  const TurntableStatus s = wait_in_position(turntable, seconds(10));
+  EXPECT_NEAR(s.axes[0].position_deg, 90.0, 0.01);
+  ModbusMagnetometer magnetometer(profile);
+  const MagnetometerReading r = magnetometer.read();
+  EXPECT_NEAR(std::hypot(r.field_nt[0], r.field_nt[1], r.field_nt[2]), 46700.0, 600.0);
+  turntable.stop();
+
+  sim_->terminate();
+  EXPECT_EQ(sim_->wait(), 0);
+}
+
+TEST_F(RigSimProcess, ProbeAndMoveCommandsTalkToIt) {
+  const int port = start();
+  ASSERT_GT(port, 0);
+  const CommandResult move = rig({"--endpoint", endpoint(port), "move", "45", "12", "16"});
+  EXPECT_EQ(move.status, 0) << move.out;
+  EXPECT_NE(move.out.find("in position: phi "), std::string::npos) << move.out;
+  const CommandResult probe =
+      rig({"--json", "--endpoint", endpoint(port), "probe", "--samples", "5"});
+  EXPECT_EQ(probe.status, 0) << probe.out;
+  EXPECT_TRUE(std::regex_search(probe.out, std::regex(R"("homed":\s*true)"))) << probe.out;
+  EXPECT_NE(probe.out.find("\"stddev_nT\""), std::string::npos) << probe.out;
+  const CommandResult outside = rig({"move", "0", "95", "0", "--endpoint", endpoint(port)});
+  EXPECT_EQ(outside.status, 2);
+}
+
+TEST_F(RigSimProcess, EmergencyStopExitsThree) {
+  const int port = start({"--fault", "estop@30"});
+  ASSERT_GT(port, 0);
+  const CommandResult move = rig({"--endpoint", endpoint(port), "move", "300", "0", "0"});
+  EXPECT_EQ(move.status, 3) << move.out;
+}
+
+TEST_F(RigSimProcess, BadProfileExitsTwoWithFileAndLine) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("rig-bad-profile-" + std::to_string(getpid()) + ".toml");
+  {
+    std::ofstream f(path);
+    f << "name = \"x\"\n[connection]\ntransport = \"tcp\"\nspeed = 3\n";
+  }
+  const CommandResult run = rig({"--rig", path.string(), "probe"});
+  std::filesystem::remove(path);
+  EXPECT_EQ(run.status, 2);
+  EXPECT_NE(run.out.find(path.string() + ":4: unknown key 'connection.speed'"), std::string::npos)
+      << run.out;
+}
+
+}  // namespace
+}  // namespace rig::drivers

@@ -1,0 +1,38 @@
+// A simulator on a free loopback port, started in-process, and a client profile pointing at it.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "rig/drivers/profile.h"
+#include "rig/drivers/simulator.h"
+
+namespace rig::drivers::testing {
+
+inline constexpr double kSpeed = 25.0;  // simulated seconds per real second
+
+class SimTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SimOptions options;
+    options.profile = load_default_profile();
+    options.port = 0;
+    options.speed = kSpeed;
+    options.seed = 42;
+    sim_ = std::make_unique<Simulator>(options);
+    sim_->start();
+    client_ = load_default_profile();
+    apply_endpoint(client_, "127.0.0.1:" + std::to_string(sim_->port()));
+    client_.connection.response_timeout = std::chrono::milliseconds(150);
+    client_.connection.retries = 2;
+    client_.connection.retry_backoff = std::chrono::milliseconds(2);
+  }
+  void TearDown() override { sim_.reset(); }
+
+  std::unique_ptr<Simulator> sim_;
+  RigProfile client_;
+};
+
+}  // namespace rig::drivers::testing
