@@ -20,6 +20,8 @@ include(GoogleTest)
 include(cmake/RigTesting.cmake)
 
 add_subdirectory(solver)
+add_subdirectory(drivers)
+add_subdirectory(procedures)
 add_subdirectory(db)
 add_subdirectory(rig)
 

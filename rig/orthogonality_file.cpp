@@ -1,5 +1,6 @@
 #include "orthogonality_file.h"
 
+#include <Eigen/LU>  // determinant(): Core alone declares it without a definition
 #include <cmath>
 #include <stdexcept>
 #include <toml++/toml.h>

@@ -1,0 +1,93 @@
+// Planning a procedure for one rig: resolve the generators that need the rig, check every
+// attitude against the rig's limits and the model's needs, order each phase and estimate how
+// long everything takes. `rig validate` prints a Plan; the run engine walks one.
+//
+// Time model per step (motion.h): move (slowest axis' trapezoid), then settle (the sampling
+// rule's dwell, counted in full), then sampling (samples / rate). Phase 1 starts at the home
+// attitude (0, 0, 0); every later phase starts where the one before ended (no homing between
+// phases). Retries of unstable samples are not counted.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rig/drivers/profile.h"
+#include "rig/procedures/motion.h"
+#include "rig/procedures/procedure.h"
+
+namespace rig::procedures {
+
+struct TimeEstimate {
+  double move_s = 0.0;
+  double settle_s = 0.0;
+  double sample_s = 0.0;
+
+  double total_s() const noexcept { return move_s + settle_s + sample_s; }
+  TimeEstimate& operator+=(const TimeEstimate& other) noexcept;
+};
+
+struct PlanStep {
+  PlannedAttitude target;       // label, set, attitude as written or generated, line
+  drivers::Attitude commanded;  // what to command: target.attitude, continuous axes unwrapped
+                                // so that the table goes the way the estimate assumed
+  TimeEstimate estimate;
+};
+
+struct PhasePlan {
+  Phase phase;
+  drivers::Attitude start;      // where the table is when the phase begins (commanded angles)
+  std::vector<PlanStep> steps;  // run order
+  TimeEstimate total;
+  double as_written_move_s = 0.0;  // the same phase's moves in written order, for comparison
+};
+
+// The attitudes' fitness for the model, computed from nominal field directions
+// (R^T lab_field) through the rig's kinematic chain.
+struct DesignCheck {
+  int fit_attitudes = 0;  // fit-set attitudes (after the holdout)
+  int test_attitudes = 0;
+  int distinct_fit = 0;         // fit attitudes with distinct rotations
+  int required_fit = 0;         // the model's minimum: affine 4, scalar 9
+  double condition_number = 0;  // of the model's design with unit-norm columns (as the solver)
+};
+
+struct Plan {
+  std::string procedure_name;
+  std::string procedure_file;
+  std::string profile_name;
+  Ordering ordering = Ordering::kAsWritten;
+  std::vector<PlannedAttitude> attitudes;  // resolved, holdout applied, written order
+  std::vector<PhasePlan> phases;
+  TimeEstimate total;
+  DesignCheck design;
+  std::vector<Diagnostic> warnings;
+};
+
+// Everything plan() finds: the plan when there is no error, and every error and warning.
+struct PlanOutcome {
+  std::optional<Plan> plan;
+  std::vector<Diagnostic> errors;
+  std::vector<Diagnostic> warnings;
+};
+
+// Never throws for a problem of the procedure: it is an error in the outcome.
+PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& profile);
+
+// The run engine's entry point: the plan, or ProcedureError listing every error.
+Plan plan(const Procedure& procedure, const drivers::RigProfile& profile);
+
+// Resolves generators and the holdout: the full attitude list in written order. Throws
+// ProcedureError.
+std::vector<PlannedAttitude> resolve_attitudes(const Procedure& procedure,
+                                               const drivers::RigProfile& profile);
+
+// Steps (with estimates and commanded angles) for visiting `order` of `attitudes` from
+// `start` under `procedure.sampling`.
+std::vector<PlanStep> estimate_steps(const std::vector<PlannedAttitude>& attitudes,
+                                     const drivers::Attitude& start, const SamplingRule& sampling,
+                                     const AxisLimitsSet& limits);
+
+// "1 h 02 min 05 s", "3 min 20 s", "12.5 s".
+std::string format_duration(double seconds);
+
+}  // namespace rig::procedures

@@ -1,0 +1,137 @@
+// A procedure file (TOML, DESIGN.md "Procedure file"): the phases, the sampling rule, the
+// attitudes and the model to fit at the end. Parsed once, validated at the boundary, then
+// handed to the planner and the run engine as plain data.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "rig/drivers/kinematics.h"
+#include "rig/solver/fit.h"
+#include "rig/solver/reading.h"
+
+namespace rig::procedures {
+
+// One problem found in a procedure (an error or a warning), where it was written.
+struct Diagnostic {
+  std::string file;
+  int line = 0;  // 0 when the problem has no single line
+  std::string message;
+
+  std::string to_string() const;  // "file:line: message"
+};
+
+// A problem in a procedure file: what() is "file:line: what is wrong" (exit 2). When several
+// problems were found at once, what() holds one such line per problem and problems() has them
+// all; file() and line() are the first one's.
+class ProcedureError : public std::runtime_error {
+ public:
+  ProcedureError(std::string file, int line, const std::string& message);
+  explicit ProcedureError(std::vector<Diagnostic> problems);  // problems must not be empty
+  const std::string& file() const noexcept { return file_; }
+  int line() const noexcept { return line_; }
+  const std::vector<Diagnostic>& problems() const noexcept { return problems_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::vector<Diagnostic> problems_;
+};
+
+// One phase of the run, e.g. `reference` (no carrier) then `carrier` (carrier in place).
+struct Phase {
+  std::string name;
+  std::map<std::string, bool> fixture_outputs;  // set before the phase's first move
+  std::optional<std::string> prompt;            // the operator confirms this before the phase
+  int line = 0;                                 // its [[phase]] header, for messages
+};
+
+struct SamplingRule {
+  int samples_per_attitude = 10;
+  double rate_hz = 10.0;                          // sampling rate the engine paces reads at
+  std::chrono::milliseconds settle_time{500};     // in-position held this long before sampling
+  std::chrono::milliseconds settle_timeout{60000};// in-position (and settle) within this
+  std::optional<double> max_stddev_nT;            // per axis; unstable samples are retaken
+  int retries = 2;                                // extra sampling attempts when unstable
+};
+
+enum class Ordering { kAsWritten, kShortestTime };
+
+// One attitude to visit, in the plan's order; every phase visits the same attitudes.
+struct PlannedAttitude {
+  std::string label;
+  solver::ReadingSet set = solver::ReadingSet::kFit;
+  drivers::Attitude attitude;
+  int line = 0;  // where it was written or generated, for messages
+};
+
+// `[[generate]] kind = "sphere"`: a near-uniform cover of `count` sensor directions. Which
+// attitudes reach them depends on the rig's limits and kinematic chain, so plan() resolves it
+// (generators.h, sphere_cover()).
+struct SphereGenerator {
+  int count = 0;
+  std::string prefix = "s";  // labels s01, s02, ...
+  solver::ReadingSet set = solver::ReadingSet::kFit;
+  int line = 0;
+  std::size_t position = 0;  // its attitudes go before Procedure::attitudes[position]
+};
+
+// `[holdout] random = N, seed = S`: N fit attitudes, chosen by a seeded shuffle that gives the
+// same choice on every platform, become test attitudes. Without it the sets are as written.
+struct RandomHoldout {
+  int count = 0;
+  std::uint64_t seed = 0;
+  int line = 0;
+};
+
+// Nominal direction of the lab's field, in the table frame (x: heading zero, horizontal;
+// z: down, along the outer axis at the zero attitude). Only the direction matters: it is
+// what the sphere cover and the conditioning check rotate into the sensor frame. The default
+// inclination of 60 degrees is a generic mid-latitude field (the paper's lab, Shijiazhuang at
+// ~38 N, sees one in the mid-50s); any value well away from 0 and 90 behaves alike.
+struct LabField {
+  double inclination_deg = 60.0;
+  double declination_deg = 0.0;
+
+  Eigen::Vector3d direction() const;  // unit vector, table frame
+};
+
+struct Procedure {
+  std::string name;
+  std::filesystem::path source;
+  std::string text;  // as read: stored with the session
+  std::vector<Phase> phases;
+  SamplingRule sampling;
+  std::vector<PlannedAttitude> attitudes;  // explicit + generated, holdout applied, unordered
+  Ordering ordering = Ordering::kAsWritten;
+  solver::FitOptions fit;                  // the model to fit at the end and its options
+
+  // Added by the planner's side (see plan.h): the engine should take its attitudes from
+  // plan(), which resolves these and orders each phase.
+  //
+  // `attitudes` above is complete (generated and holdout applied) only when
+  // `sphere_generators` is empty; otherwise the random holdout is also applied by plan().
+  std::vector<SphereGenerator> sphere_generators;
+  std::optional<RandomHoldout> holdout;
+  LabField lab_field;
+  // Line of some keys, for messages: "name", "fit", "fit.model", "holdout", "sampling", ...
+  std::map<std::string, int> lines;
+
+  bool needs_profile() const noexcept { return !sphere_generators.empty(); }
+  int line_of(const std::string& key) const;  // 0 when not written
+};
+
+// Parses and checks a procedure on its own (limits, fixture outputs and the model's needs are
+// checked against a profile by plan(), plan.h). Throws ProcedureError listing every problem.
+Procedure parse_procedure(const std::string& text, const std::string& source_name);
+Procedure load_procedure(const std::filesystem::path& path);
+
+}  // namespace rig::procedures

@@ -1,0 +1,121 @@
+#include "design_check.h"
+
+#include <Eigen/SVD>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace rig::procedures::internal {
+
+namespace {
+
+// Above this the design is numerically singular: no fit can separate the parameters.
+constexpr double kDegenerateCondition = 1e8;
+
+// Condition number of `design` with each column scaled to unit norm, as the solver reports it
+// (solver/src/affine.cpp, scalar.cpp): units and the field's magnitude do not count.
+double normalised_condition(Eigen::MatrixXd design) {
+  for (Eigen::Index k = 0; k < design.cols(); ++k) {
+    const double norm = design.col(k).norm();
+    if (norm == 0) return std::numeric_limits<double>::infinity();
+    design.col(k) /= norm;
+  }
+  if (design.rows() < design.cols()) return std::numeric_limits<double>::infinity();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(design);
+  const auto& sigma = svd.singularValues();
+  const double smallest = sigma(sigma.size() - 1);
+  return smallest > 0 ? sigma(0) / smallest : std::numeric_limits<double>::infinity();
+}
+
+// Affine (paper eq. 15, Fm = A F + b): per output axis a linear model in [F 1], so the design
+// is the n x 4 matrix of rows [F^T 1].
+Eigen::MatrixXd affine_design(const std::vector<Eigen::Vector3d>& field) {
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(field.size()), 4);
+  for (std::size_t i = 0; i < field.size(); ++i) {
+    design.row(static_cast<Eigen::Index>(i)) << field[i].transpose(), 1.0;
+  }
+  return design;
+}
+
+// Scalar (|M (Fm - b)| = |F|): the Jacobian of |M y| with respect to the 6 entries of the upper
+// triangular M and to b, at M = I, b = 0 and unit y = u: rows [u_j u_k (j <= k), -u^T].
+Eigen::MatrixXd scalar_design(const std::vector<Eigen::Vector3d>& field) {
+  Eigen::MatrixXd design(static_cast<Eigen::Index>(field.size()), 9);
+  for (std::size_t i = 0; i < field.size(); ++i) {
+    const Eigen::Vector3d& u = field[i];
+    design.row(static_cast<Eigen::Index>(i)) << u(0) * u(0), u(0) * u(1), u(0) * u(2), u(1) * u(1),
+        u(1) * u(2), u(2) * u(2), -u(0), -u(1), -u(2);
+  }
+  return design;
+}
+
+std::string format_g(double value) {
+  std::ostringstream out;
+  out.precision(3);
+  out << value;
+  return out.str();
+}
+
+int count_distinct(const std::vector<Eigen::Matrix3d>& rotations) {
+  std::set<std::array<long long, 9>> seen;
+  for (const Eigen::Matrix3d& r : rotations) {
+    std::array<long long, 9> key{};
+    for (int k = 0; k < 9; ++k)
+      key[static_cast<std::size_t>(k)] = std::llround(r(k / 3, k % 3) * 1e6);
+    seen.insert(key);
+  }
+  return static_cast<int>(seen.size());
+}
+
+}  // namespace
+
+DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
+                         const drivers::RigProfile& profile, Problems& errors, Problems& warnings) {
+  const bool affine = procedure.fit.model == solver::Model::kAffine;
+  const std::string model(solver::to_string(procedure.fit.model));
+  const Eigen::Vector3d lab = procedure.lab_field.direction();
+  std::vector<Eigen::Matrix3d> rotations;
+  std::vector<Eigen::Vector3d> field;
+  DesignCheck check;
+  for (const PlannedAttitude& a : attitudes) {
+    if (a.set == solver::ReadingSet::kTest) {
+      ++check.test_attitudes;
+      continue;
+    }
+    ++check.fit_attitudes;
+    rotations.push_back(drivers::attitude_rotation(profile.kinematics, a.attitude));
+    field.push_back(rotations.back().transpose() * lab);  // what the sensor sees (kinematics.h)
+  }
+  check.distinct_fit = count_distinct(rotations);
+  // 12 unknowns, 3 equations per attitude (paper eq. 15); the scalar model has 9 unknowns and
+  // one equation per attitude.
+  check.required_fit = affine ? 4 : 9;
+  int line = procedure.line_of("fit.model");
+  if (line == 0) line = procedure.line_of("fit");
+  if (check.distinct_fit < check.required_fit) {
+    errors.add(line, "the " + model + " model needs at least " +
+                         std::to_string(check.required_fit) +
+                         " distinct fit attitudes, the procedure has " +
+                         std::to_string(check.distinct_fit) + " (" +
+                         std::to_string(check.fit_attitudes) + " in the fit set)");
+    return check;
+  }
+  check.condition_number =
+      normalised_condition(affine ? affine_design(field) : scalar_design(field));
+  const std::string which = "the fit attitudes' design for the " + model +
+                            " model (nominal field directions through the rig's kinematic chain)";
+  if (!(check.condition_number <= kDegenerateCondition)) {
+    errors.add(line,
+               which + " is degenerate (condition number " + format_g(check.condition_number) +
+                   "): the attitudes cannot determine the model; spread them in more directions");
+  } else if (check.condition_number > procedure.fit.condition_warning) {
+    warnings.add(line, which + " is poorly conditioned: condition number " +
+                           format_g(check.condition_number) + " (above " +
+                           format_g(procedure.fit.condition_warning) + ")");
+  }
+  return check;
+}
+
+}  // namespace rig::procedures::internal

@@ -1,0 +1,209 @@
+// parse_procedure(): [[attitude]], [[generate]] and [holdout].
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+#include "parse_parts.h"
+#include "rig/procedures/generators.h"
+
+namespace rig::procedures::internal {
+
+namespace {
+
+constexpr std::int64_t kMaxSphereCount = 1000;
+constexpr std::size_t kMaxAttitudes = 10000;
+
+std::optional<solver::ReadingSet> read_set(Fields& fields) {
+  const auto text = fields.string("set");
+  if (!text) return solver::ReadingSet::kFit;
+  if (auto set = solver::reading_set_from_string(*text)) return set;
+  fields.error("set", "must be \"fit\" or \"test\", not \"" + *text + "\"");
+  return std::nullopt;
+}
+
+std::string read_prefix(Fields& fields, const char* fallback) {
+  const auto prefix = fields.string("prefix");
+  if (!prefix) return fallback;
+  if (prefix->empty()) fields.error("prefix", "must not be empty");
+  return *prefix;
+}
+
+void read_explicit(Fields& fields, Procedure& procedure) {
+  PlannedAttitude attitude;
+  attitude.line = fields.line();
+  if (auto label = fields.string("label", true)) {
+    if (label->empty()) fields.error("label", "must not be empty");
+    attitude.label = *label;
+  }
+  bool ok = !attitude.label.empty();
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const auto value = fields.number(drivers::kAxisNames[axis], true);
+    ok = ok && value.has_value();
+    if (value) attitude.attitude[axis] = *value;
+  }
+  const auto set = read_set(fields);
+  fields.finish();
+  if (ok && set) {
+    attitude.set = *set;
+    procedure.attitudes.push_back(std::move(attitude));
+  }
+}
+
+// A grid axis: a fixed number, or { from, to, step }.
+std::optional<AxisRange> read_axis_range(Fields& fields, const char* axis) {
+  const toml::node* node = fields.node(axis);
+  if (!node) return AxisRange{0.0, 0.0, 1.0};  // an axis not given stays at 0
+  if (node->is_integer() || node->is_floating_point()) {
+    const double value = *fields.number(axis);
+    return AxisRange{value, value, 1.0};
+  }
+  const toml::table* table = node->as_table();
+  if (!table) {
+    fields.error(axis, "must be a number or { from = .., to = .., step = .. }");
+    return std::nullopt;
+  }
+  Fields range(*table, fields.full(axis), fields.problems());
+  const auto from = range.number("from", true);
+  const auto to = range.number("to", true);
+  const auto step = range.number("step", true);
+  range.finish();
+  if (!from || !to || !step) return std::nullopt;
+  if (*step <= 0) {
+    range.error("step", "must be above 0");
+    return std::nullopt;
+  }
+  if (*to < *from) {
+    range.error("to", "must be at least 'from'");
+    return std::nullopt;
+  }
+  return AxisRange{*from, *to, *step};
+}
+
+void read_grid(Fields& fields, Procedure& procedure) {
+  std::array<AxisRange, 3> ranges;
+  bool ok = true;
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    const auto range = read_axis_range(fields, drivers::kAxisNames[axis]);
+    ok = ok && range.has_value();
+    if (range) ranges[axis] = *range;
+  }
+  const std::string prefix = read_prefix(fields, "g");
+  const auto set = read_set(fields);
+  if (!ok || !set) return;
+  double count = 1;
+  for (const AxisRange& r : ranges)
+    count *= std::floor((r.to_deg - r.from_deg) / r.step_deg + 1e-9) + 1;
+  if (count > static_cast<double>(kMaxAttitudes)) {
+    fields.problems().add(fields.line(),
+                          "grid of " + std::to_string(static_cast<long long>(count)) +
+                              " attitudes: at most " + std::to_string(kMaxAttitudes));
+    return;
+  }
+  for (auto& a : grid_attitudes(ranges, prefix, *set, fields.line()))
+    procedure.attitudes.push_back(std::move(a));
+}
+
+void read_sphere(Fields& fields, Procedure& procedure) {
+  SphereGenerator generator;
+  generator.line = fields.line();
+  generator.position = procedure.attitudes.size();
+  const auto count = fields.integer("count", true);
+  generator.prefix = read_prefix(fields, "s");
+  const auto set = read_set(fields);
+  if (!count || !set) return;
+  if (*count < 1 || *count > kMaxSphereCount) {
+    fields.error("count", "must be 1 .. " + std::to_string(kMaxSphereCount));
+    return;
+  }
+  generator.count = static_cast<int>(*count);
+  generator.set = *set;
+  procedure.sphere_generators.push_back(std::move(generator));
+}
+
+void read_generator(Fields& fields, Procedure& procedure) {
+  const auto kind = fields.string("kind", true);
+  if (!kind) {
+    fields.finish();
+    return;
+  }
+  if (*kind == "paper") {
+    for (auto& a : paper_attitudes(fields.line())) procedure.attitudes.push_back(std::move(a));
+  } else if (*kind == "sphere") {
+    read_sphere(fields, procedure);
+  } else if (*kind == "grid") {
+    read_grid(fields, procedure);
+  } else {
+    fields.error("kind", "must be \"paper\", \"sphere\" or \"grid\", not \"" + *kind + "\"");
+    return;  // its other keys mean nothing without a kind
+  }
+  fields.finish();
+}
+
+void read_holdout(Fields& top, Procedure& procedure) {
+  const toml::table* table = top.table("holdout");
+  if (!table) return;
+  Fields fields(*table, "holdout", top.problems());
+  procedure.lines["holdout"] = fields.line();
+  const auto count = fields.integer("random", true);
+  const auto seed = fields.integer("seed");
+  fields.finish();
+  if (!count) return;
+  if (*count < 0) {
+    fields.error("random", "must be at least 0");
+    return;
+  }
+  procedure.holdout = RandomHoldout{static_cast<int>(std::min<std::int64_t>(*count, 1 << 20)),
+                                    static_cast<std::uint64_t>(seed.value_or(0)), fields.line()};
+}
+
+}  // namespace
+
+void read_attitudes(Fields& top, Procedure& procedure) {
+  // Two arrays of tables, interleaved in the file: visit them by line so that "as written"
+  // means the order on the page.
+  std::vector<std::pair<int, std::pair<const toml::table*, bool>>> items;
+  for (const toml::table* t : top.tables("attitude")) items.push_back({line_of(*t), {t, false}});
+  for (const toml::table* t : top.tables("generate")) items.push_back({line_of(*t), {t, true}});
+  std::stable_sort(items.begin(), items.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::size_t index[2] = {0, 0};
+  for (const auto& [line, item] : items) {
+    const auto [table, generator] = item;
+    const std::string path =
+        (generator ? "generate[" : "attitude[") + std::to_string(++index[generator ? 1 : 0]) + "]";
+    Fields fields(*table, path, top.problems());
+    if (generator)
+      read_generator(fields, procedure);
+    else
+      read_explicit(fields, procedure);
+  }
+  if (procedure.attitudes.empty() && procedure.sphere_generators.empty() &&
+      top.problems().empty()) {
+    top.problems().add(top.line(), "no attitudes: add [[attitude]] entries or a [[generate]]");
+  }
+  if (procedure.attitudes.size() > kMaxAttitudes) {
+    top.problems().add(top.line(), "more than " + std::to_string(kMaxAttitudes) + " attitudes");
+  }
+  check_duplicate_labels(procedure.attitudes, top.problems());
+  read_holdout(top, procedure);
+  if (procedure.holdout && !procedure.needs_profile() && top.problems().empty()) {
+    try {
+      apply_random_holdout(procedure.attitudes, procedure.holdout->count, procedure.holdout->seed);
+    } catch (const std::invalid_argument& e) {
+      top.problems().add(procedure.holdout->line, std::string("[holdout]: ") + e.what());
+    }
+  }
+}
+
+void check_duplicate_labels(const std::vector<PlannedAttitude>& attitudes, Problems& problems) {
+  std::map<std::string, int> first_line;
+  for (const PlannedAttitude& a : attitudes) {
+    const auto [it, inserted] = first_line.emplace(a.label, a.line);
+    if (!inserted) {
+      problems.add(a.line, "duplicate label '" + a.label + "' (first at line " +
+                               std::to_string(it->second) + ")");
+    }
+  }
+}
+
+}  // namespace rig::procedures::internal

@@ -1,0 +1,224 @@
+#include "rig/procedures/plan.h"
+
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "design_check.h"
+#include "parse_parts.h"
+#include "rig/procedures/generators.h"
+#include "rig/procedures/ordering.h"
+
+namespace rig::procedures {
+
+namespace {
+
+// A sphere direction further than this from its target is reported (the limits forbid it).
+constexpr double kSphereWarning_deg = 1.0;
+// Below this share of reachable directions the cover is worth a warning.
+constexpr double kSphereSmallShare = 0.5;
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
+std::vector<PlannedAttitude> resolve(const Procedure& procedure, const drivers::RigProfile& profile,
+                                     internal::Problems& errors, internal::Problems& warnings) {
+  if (!procedure.needs_profile()) return procedure.attitudes;
+  std::vector<PlannedAttitude> out;
+  std::size_t next = 0;
+  for (const SphereGenerator& generator : procedure.sphere_generators) {
+    for (; next < generator.position && next < procedure.attitudes.size(); ++next)
+      out.push_back(procedure.attitudes[next]);
+    const SphereCover cover = sphere_cover(generator, procedure.lab_field.direction(), profile);
+    if (cover.worst_error_deg > kSphereWarning_deg) {
+      warnings.add(generator.line, "sphere cover: rig '" + profile.name + "' cannot reach " +
+                                       std::to_string(generator.count) +
+                                       " distinct directions within "
+                                       "its limits; the worst is " +
+                                       number(std::round(cover.worst_error_deg * 10) / 10) +
+                                       " degrees off");
+    } else if (cover.reachable_fraction < kSphereSmallShare) {
+      warnings.add(generator.line, "sphere cover: rig '" + profile.name +
+                                       "' can show the field "
+                                       "from only about " +
+                                       number(std::round(cover.reachable_fraction * 100)) +
+                                       "% of the sphere's directions within its limits");
+    }
+    out.insert(out.end(), cover.attitudes.begin(), cover.attitudes.end());
+  }
+  for (; next < procedure.attitudes.size(); ++next) out.push_back(procedure.attitudes[next]);
+  internal::check_duplicate_labels(out, errors);
+  if (procedure.holdout) {
+    try {
+      apply_random_holdout(out, procedure.holdout->count, procedure.holdout->seed);
+    } catch (const std::invalid_argument& e) {
+      errors.add(procedure.holdout->line, std::string("[holdout]: ") + e.what());
+    }
+  }
+  return out;
+}
+
+void check_limits(const std::vector<PlannedAttitude>& attitudes, const drivers::RigProfile& profile,
+                  internal::Problems& errors) {
+  for (const PlannedAttitude& a : attitudes) {
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      const drivers::AxisLimits& limits = profile.turntable.limits[axis];
+      if (limits.allows(a.attitude[axis])) continue;
+      errors.add(a.line, "attitude '" + a.label + "': " + drivers::kAxisNames[axis] + " = " +
+                             number(a.attitude[axis]) + " is outside the limits of rig '" +
+                             profile.name + "' (" + number(limits.min_deg) + " .. " +
+                             number(limits.max_deg) + ")");
+    }
+  }
+}
+
+void check_fixtures(const std::vector<Phase>& phases, const drivers::RigProfile& profile,
+                    internal::Problems& errors) {
+  for (const Phase& phase : phases) {
+    for (const auto& [output, on] : phase.fixture_outputs) {
+      if (profile.fixture.outputs.contains(output)) continue;
+      std::string known;
+      for (const auto& [name, coil] : profile.fixture.outputs)
+        known += (known.empty() ? "" : ", ") + name;
+      errors.add(phase.line, "phase '" + phase.name + "': fixture output '" + output +
+                                 "' is not in rig '" + profile.name +
+                                 "' (it has: " + (known.empty() ? "none" : known) + ")");
+    }
+  }
+}
+
+// The phase's steps in run order from `start`, with its totals.
+PhasePlan plan_phase(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
+                     const Phase& phase, const drivers::Attitude& start,
+                     const AxisLimitsSet& limits) {
+  PhasePlan out{phase, start, {}, {}, 0.0};
+  std::vector<drivers::Attitude> angles;
+  for (const PlannedAttitude& a : attitudes) angles.push_back(a.attitude);
+  std::vector<std::size_t> order(attitudes.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  out.as_written_move_s = path_move_time_s(angles, order, start, limits);
+  if (procedure.ordering == Ordering::kShortestTime) {
+    auto shortest = shortest_time_order(angles, start, limits);
+    // The promise: never slower than as written by the same model.
+    if (path_move_time_s(angles, shortest, start, limits) <= out.as_written_move_s)
+      order = shortest;
+  }
+  std::vector<PlannedAttitude> ordered;
+  for (std::size_t k : order) ordered.push_back(attitudes[k]);
+  out.steps = estimate_steps(ordered, start, procedure.sampling, limits);
+  for (const PlanStep& step : out.steps) out.total += step.estimate;
+  return out;
+}
+
+void check_timeouts(const Plan& plan, const Procedure& procedure, internal::Problems& warnings) {
+  const double timeout_s = static_cast<double>(procedure.sampling.settle_timeout.count()) / 1000.0;
+  for (const PhasePlan& phase : plan.phases) {
+    const PlanStep* worst = nullptr;
+    for (const PlanStep& step : phase.steps) {
+      if (!worst || step.estimate.move_s > worst->estimate.move_s) worst = &step;
+    }
+    if (worst && worst->estimate.move_s + worst->estimate.settle_s > timeout_s) {
+      int line = procedure.line_of("sampling.settle_timeout_s");
+      warnings.add(
+          line ? line : worst->target.line,
+          "phase '" + phase.phase.name + "': the move to '" + worst->target.label +
+              "' and its settling take about " +
+              number(std::round((worst->estimate.move_s + worst->estimate.settle_s) * 10) / 10) +
+              " s, more than settle_timeout_s = " + number(timeout_s));
+    }
+  }
+}
+
+}  // namespace
+
+TimeEstimate& TimeEstimate::operator+=(const TimeEstimate& other) noexcept {
+  move_s += other.move_s;
+  settle_s += other.settle_s;
+  sample_s += other.sample_s;
+  return *this;
+}
+
+std::vector<PlanStep> estimate_steps(const std::vector<PlannedAttitude>& attitudes,
+                                     const drivers::Attitude& start, const SamplingRule& sampling,
+                                     const AxisLimitsSet& limits) {
+  const double settle_s = static_cast<double>(sampling.settle_time.count()) / 1000.0;
+  const double sample_s = sampling.samples_per_attitude / sampling.rate_hz;
+  std::vector<PlanStep> steps;
+  drivers::Attitude at = start;
+  for (const PlannedAttitude& a : attitudes) {
+    const drivers::Attitude commanded = commanded_target(at, a.attitude, limits);
+    steps.push_back({a, commanded, {move_time_s(at, a.attitude, limits), settle_s, sample_s}});
+    at = commanded;
+  }
+  return steps;
+}
+
+std::vector<PlannedAttitude> resolve_attitudes(const Procedure& procedure,
+                                               const drivers::RigProfile& profile) {
+  internal::Problems errors(procedure.source.string());
+  internal::Problems warnings(procedure.source.string());
+  auto out = resolve(procedure, profile, errors, warnings);
+  errors.throw_if_any();
+  return out;
+}
+
+PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& profile) {
+  const std::string file = procedure.source.string();
+  internal::Problems errors(file);
+  internal::Problems warnings(file);
+  Plan plan;
+  plan.procedure_name = procedure.name;
+  plan.procedure_file = file;
+  plan.profile_name = profile.name;
+  plan.ordering = procedure.ordering;
+  plan.attitudes = resolve(procedure, profile, errors, warnings);
+  check_limits(plan.attitudes, profile, errors);
+  check_fixtures(procedure.phases, profile, errors);
+  plan.design = internal::check_design(procedure, plan.attitudes, profile, errors, warnings);
+  if (errors.empty()) {
+    const AxisLimitsSet& limits = profile.turntable.limits;
+    drivers::Attitude at{};  // home
+    for (const Phase& phase : procedure.phases) {
+      plan.phases.push_back(plan_phase(procedure, plan.attitudes, phase, at, limits));
+      if (!plan.phases.back().steps.empty()) at = plan.phases.back().steps.back().commanded;
+      plan.total += plan.phases.back().total;
+    }
+    check_timeouts(plan, procedure, warnings);
+  }
+  PlanOutcome outcome;
+  outcome.errors = errors.list();
+  outcome.warnings = warnings.list();
+  if (errors.empty()) {
+    plan.warnings = outcome.warnings;
+    outcome.plan = std::move(plan);
+  }
+  return outcome;
+}
+
+Plan plan(const Procedure& procedure, const drivers::RigProfile& profile) {
+  PlanOutcome outcome = check_plan(procedure, profile);
+  if (!outcome.errors.empty()) throw ProcedureError(outcome.errors);
+  return std::move(*outcome.plan);
+}
+
+std::string format_duration(double seconds) {
+  char buffer[64];
+  if (seconds < 60) {
+    std::snprintf(buffer, sizeof buffer, "%.1f s", seconds);
+  } else {
+    const long long total = std::llround(seconds);
+    const long long h = total / 3600, m = total / 60 % 60, s = total % 60;
+    if (h > 0)
+      std::snprintf(buffer, sizeof buffer, "%lld h %02lld min %02lld s", h, m, s);
+    else
+      std::snprintf(buffer, sizeof buffer, "%lld min %02lld s", m, s);
+  }
+  return buffer;
+}
+
+}  // namespace rig::procedures

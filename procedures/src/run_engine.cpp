@@ -1,0 +1,275 @@
+#include "rig/procedures/run_engine.h"
+
+#include <algorithm>
+#include <numeric>
+#include <optional>
+#include <set>
+#include <thread>
+#include <utility>
+
+#include "rig/drivers/errors.h"
+#include "sampling.h"
+
+namespace rig::procedures {
+
+namespace {
+
+using drivers::Clock;
+
+// The second Ctrl-C: leave the current step unfinished and stop now.
+struct Abandoned {};
+
+solver::Attitude to_solver(const drivers::Attitude& a) {
+  return {a.phi_deg, a.gamma_deg, a.theta_deg};
+}
+
+std::set<std::pair<std::string, std::string>> completed_steps(const db::Store& store,
+                                                              int64_t session_id) {
+  std::set<std::pair<std::string, std::string>> done;
+  for (const auto& step : store.steps(session_id)) {
+    if (step.status == db::StepStatus::kCompleted) done.emplace(step.phase, step.label);
+  }
+  return done;
+}
+
+}  // namespace
+
+std::string_view to_string(RunState state) {
+  switch (state) {
+    case RunState::kIdle: return "idle";
+    case RunState::kPreparing: return "preparing";
+    case RunState::kMoving: return "moving";
+    case RunState::kSettling: return "settling";
+    case RunState::kSampling: return "sampling";
+    case RunState::kStoring: return "storing";
+    case RunState::kCompleted: return "completed";
+    case RunState::kInterrupted: return "interrupted";
+    case RunState::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+RunEngine::RunEngine(RunDevices devices, db::Store& store, RunOptions options, Operator& op,
+                     const StopRequest& stop)
+    : devices_(devices), store_(store), options_(std::move(options)), operator_(op), stop_(stop) {
+  if (!(options_.time_scale > 0)) throw std::invalid_argument("run: time scale must be positive");
+}
+
+void RunEngine::enter(RunState state, const std::string& message) {
+  state_ = state;
+  progress_.state = state;
+  progress_.message = message;
+  if (options_.on_progress) options_.on_progress(progress_);
+}
+
+void RunEngine::check_abandon() const {
+  if (stop_.abandon_requested()) throw Abandoned{};
+}
+
+RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phases) {
+  RunOutcome outcome;
+  const auto done = completed_steps(store_, session_id);
+  int index = 0;
+  for (const auto& phase : phases) outcome.steps_total += static_cast<int>(phase.attitudes.size());
+  progress_.steps = outcome.steps_total;
+  for (const auto& phase : phases) {
+    for (const auto& a : phase.attitudes) {
+      if (done.count({phase.phase.name, a.label})) ++outcome.steps_already_done;
+      else remaining_estimate_ += phase.estimated_step_seconds;
+    }
+  }
+
+  auto finish = [&](db::SessionStatus status, const std::string& reason, RunState state) {
+    devices_.turntable.stop();
+    outcome.status = status;
+    outcome.reason = reason;
+    store_.set_session_status(session_id, status, reason.empty() ? std::nullopt
+                                                                 : std::optional(reason));
+    store_.add_event(session_id, to_string(state), reason.empty() ? "run ended" : reason);
+    enter(state, reason);
+  };
+
+  try {
+    store_.set_session_status(session_id, db::SessionStatus::kRunning);
+    prepare(session_id);
+    for (const auto& phase : phases) {
+      const bool pending = std::any_of(phase.attitudes.begin(), phase.attitudes.end(),
+                                       [&](const auto& a) { return !done.count({phase.phase.name, a.label}); });
+      if (!pending) {
+        index += static_cast<int>(phase.attitudes.size());
+        continue;
+      }
+      if (!start_phase(session_id, phase)) {
+        finish(db::SessionStatus::kInterrupted, "operator declined phase " + phase.phase.name,
+               RunState::kInterrupted);
+        return outcome;
+      }
+      for (const auto& attitude : phase.attitudes) {
+        const int step_index = index++;
+        if (done.count({phase.phase.name, attitude.label})) continue;
+        if (stop_.stop_requested()) {
+          finish(db::SessionStatus::kInterrupted, "stopped by the operator (Ctrl-C)",
+                 RunState::kInterrupted);
+          return outcome;
+        }
+        progress_.step = outcome.steps_already_done + outcome.steps_completed + 1;
+        run_step(session_id, phase, attitude, step_index);
+        ++outcome.steps_completed;
+      }
+    }
+    finish(db::SessionStatus::kCompleted, "", RunState::kCompleted);
+    return outcome;
+  } catch (const Abandoned&) {
+    finish(db::SessionStatus::kInterrupted, "abandoned by the operator (second Ctrl-C)",
+           RunState::kInterrupted);
+    return outcome;
+  } catch (const drivers::DeviceError& e) {
+    finish(db::SessionStatus::kInterrupted, e.what(), RunState::kInterrupted);
+    throw DeviceStop(e.what());
+  } catch (const std::exception& e) {
+    // Stop first: the database may be what failed, and the turntable matters more.
+    devices_.turntable.stop();
+    try {
+      store_.set_session_status(session_id, db::SessionStatus::kFailed, std::string(e.what()));
+    } catch (const std::exception&) {
+      // The original error is the one to report; the status could not be stored with it.
+    }
+    enter(RunState::kFailed, e.what());
+    throw;
+  }
+}
+
+void RunEngine::prepare(int64_t session_id) {
+  enter(RunState::kPreparing, "connecting");
+  devices_.turntable.connect();
+  devices_.magnetometer.connect();
+  if (devices_.fixture) devices_.fixture->connect();
+  devices_.turntable.enable();
+  if (options_.home_first) {
+    enter(RunState::kPreparing, "homing");
+    devices_.turntable.home();
+    drivers::wait_homed(devices_.turntable, std::chrono::duration_cast<Clock::duration>(
+                                                options_.home_timeout / options_.time_scale));
+  }
+  store_.add_event(session_id, "prepared", "turntable enabled and homed");
+}
+
+bool RunEngine::start_phase(int64_t session_id, const RunPhase& run_phase) {
+  const Phase& phase = run_phase.phase;
+  progress_.phase = phase.name;
+  for (const auto& [output, on] : phase.fixture_outputs) {
+    if (!devices_.fixture)
+      throw std::invalid_argument("phase " + phase.name + " sets fixture output " + output +
+                                  " but the rig profile has no fixture");
+    devices_.fixture->set(output, on);
+    store_.add_event(session_id, "fixture", output + (on ? " on" : " off"));
+  }
+  if (phase.prompt) {
+    devices_.turntable.stop();  // nothing moves while a person may be at the table
+    if (!operator_.confirm(phase)) return false;
+    store_.add_event(session_id, "confirmed", phase.name + ": " + *phase.prompt);
+  }
+  store_.add_event(session_id, "phase", "phase " + phase.name + " started");
+  return true;
+}
+
+void RunEngine::settle() {
+  const auto& rule = options_.sampling;
+  const auto scaled = [&](auto d) {
+    return std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(d) / options_.time_scale);
+  };
+  const auto deadline = Clock::now() + scaled(rule.settle_timeout);
+  const auto dwell = scaled(rule.settle_time);
+  // Settled means inside the in-position window for the whole dwell (DESIGN.md promise).
+  // The wait is ours, not drivers::wait_in_position, so that a second Ctrl-C cuts it short.
+  bool holding = false;
+  Clock::time_point held_since{};
+  for (;;) {
+    check_abandon();
+    const drivers::TurntableStatus status = devices_.turntable.status();
+    if (status.fault || status.estop) {
+      throw drivers::DeviceFault("turntable", "settle",
+                                 status.estop ? drivers::DeviceFault::Kind::kEmergencyStop
+                                              : drivers::DeviceFault::Kind::kFault,
+                                 status.fault_code);
+    }
+    const auto now = Clock::now();
+    if (status.all_in_position() && !status.any_moving()) {
+      if (!holding) {
+        holding = true;
+        held_since = now;
+        enter(RunState::kSettling);
+      }
+      if (now - held_since >= dwell) return;
+    } else {
+      holding = false;
+    }
+    if (now > deadline) {
+      throw drivers::DeviceError("turntable", "settle", std::nullopt,
+                                 "not held in position for the settle time within " +
+                                     std::to_string(rule.settle_timeout.count()) + " ms");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
+                         const PlannedAttitude& attitude, int index) {
+  const auto step_start = Clock::now();
+  progress_.attitude = &attitude;
+  progress_.eta_seconds = eta_seconds();
+  db::Step step;
+  step.phase = phase.phase.name;
+  step.index = index;
+  step.label = attitude.label;
+  step.set = attitude.set;
+  step.commanded = to_solver(attitude.attitude);
+  step.started = db::utc_now_iso8601();
+
+  enter(RunState::kMoving);
+  devices_.turntable.move_to(attitude.attitude);
+  settle();
+  step.measured = to_solver(devices_.turntable.status().measured());
+
+  const auto& rule = options_.sampling;
+  std::vector<std::string> notes;
+  SampleBlock block;
+  for (int attempt = 0;; ++attempt) {
+    enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
+    block = take_samples(devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
+                         options_.time_scale, [this] { check_abandon(); });
+    const auto problem = instability(block, rule.max_stddev_nT);
+    if (!problem) break;
+    notes.push_back(attitude.label + " attempt " + std::to_string(attempt + 1) + ": " + *problem);
+    if (attempt >= rule.retries) {
+      // Keep the reading (never lose what was taken) and say so; the fit can flag it.
+      notes.back() += " (kept after " + std::to_string(rule.retries) + " retries)";
+      break;
+    }
+  }
+  step.mean_nT = block.mean_nT;
+  step.stddev_nT = block.stddev_nT;
+  step.finished = db::utc_now_iso8601();
+  step.status = db::StepStatus::kCompleted;
+
+  enter(RunState::kStoring);
+  db::Transaction transaction(store_.database());
+  store_.add_step(session_id, step, block.samples);
+  for (const auto& note : notes) store_.add_event(session_id, "unstable", note);
+  store_.add_event(session_id, "step", phase.phase.name + " " + attitude.label + " stored");
+  transaction.commit();
+
+  step_seconds_.push_back(std::chrono::duration<double>(Clock::now() - step_start).count());
+  remaining_estimate_ = std::max(0.0, remaining_estimate_ - phase.estimated_step_seconds);
+}
+
+double RunEngine::eta_seconds() const {
+  if (step_seconds_.empty()) return remaining_estimate_;
+  const double mean = std::accumulate(step_seconds_.begin(), step_seconds_.end(), 0.0) /
+                      static_cast<double>(step_seconds_.size());
+  const int remaining = progress_.steps - progress_.step + 1;
+  return mean * remaining;
+}
+
+}  // namespace rig::procedures

@@ -1,0 +1,69 @@
+#include "sampling.h"
+
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+namespace rig::procedures {
+
+namespace {
+
+void summarize(SampleBlock& block) {
+  const auto n = static_cast<double>(block.samples.size());
+  solver::Vec3 sum = solver::Vec3::Zero();
+  double temperature_sum = 0;
+  int temperatures = 0;
+  for (const auto& s : block.samples) {
+    sum += s.field_nT;
+    if (s.temperature_C) {
+      temperature_sum += *s.temperature_C;
+      ++temperatures;
+    }
+  }
+  block.mean_nT = sum / n;
+  solver::Vec3 squares = solver::Vec3::Zero();
+  for (const auto& s : block.samples) squares += (s.field_nT - block.mean_nT).cwiseAbs2();
+  block.stddev_nT = n > 1 ? solver::Vec3((squares / (n - 1)).cwiseSqrt()) : solver::Vec3::Zero();
+  if (temperatures) block.mean_temperature_C = temperature_sum / temperatures;
+}
+
+}  // namespace
+
+SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
+                         double time_scale, const std::function<void()>& check_abandon) {
+  using Clock = drivers::Clock;
+  SampleBlock block;
+  block.samples.reserve(static_cast<size_t>(count));
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / (rate_hz * time_scale)));
+  const auto start = Clock::now();
+  for (int i = 0; i < count; ++i) {
+    check_abandon();
+    std::this_thread::sleep_until(start + i * period);
+    const drivers::MagnetometerReading reading = magnetometer.read();
+    db::Sample sample;
+    sample.t_s = std::chrono::duration<double>(reading.time - start).count();
+    sample.field_nT = solver::Vec3(reading.field_nt[0], reading.field_nt[1], reading.field_nt[2]);
+    sample.temperature_C = reading.temperature_c;
+    block.samples.push_back(sample);
+  }
+  summarize(block);
+  return block;
+}
+
+std::optional<std::string> instability(const SampleBlock& block,
+                                       std::optional<double> max_stddev_nT) {
+  if (!max_stddev_nT) return std::nullopt;
+  static constexpr const char* kAxes = "xyz";
+  for (int axis = 0; axis < 3; ++axis) {
+    if (block.stddev_nT(axis) > *max_stddev_nT) {
+      char text[96];
+      std::snprintf(text, sizeof text, "std %c %.2f nT > %.2f nT", kAxes[axis],
+                    block.stddev_nT(axis), *max_stddev_nT);
+      return std::string(text);
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace rig::procedures

@@ -1,0 +1,29 @@
+// Taking the samples of one attitude and judging whether they are stable.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/db/store.h"
+#include "rig/drivers/devices.h"
+
+namespace rig::procedures {
+
+struct SampleBlock {
+  std::vector<db::Sample> samples;
+  solver::Vec3 mean_nT = solver::Vec3::Zero();
+  solver::Vec3 stddev_nT = solver::Vec3::Zero();  // per axis, sample standard deviation
+  std::optional<double> mean_temperature_C;
+};
+
+// Reads `count` samples, paced at `rate_hz` (scaled by `time_scale`). `interrupted` is polled
+// between samples; when it returns true the block is abandoned (throws Abandoned).
+SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
+                         double time_scale, const std::function<void()>& check_abandon);
+
+// Empty when every axis is within the limit; else what is wrong, e.g. "std z 3.2 nT > 2.0 nT".
+std::optional<std::string> instability(const SampleBlock& block, std::optional<double> max_stddev_nT);
+
+}  // namespace rig::procedures

@@ -1,0 +1,95 @@
+// `rig validate` run as a user runs it: the real executable, its output and exit status.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "procedure_test_util.h"
+#include "process.h"
+
+namespace rig::procedures {
+namespace {
+
+using rig::testing::ProcessResult;
+using rig::testing::run_process;
+
+ProcessResult rig(std::vector<std::string> args) {
+  args.insert(args.begin(), RIG_BINARY);
+  return run_process(args);
+}
+
+TEST(ValidateCommand, PrintsThePaperPlanAndExitsZero) {
+  const ProcessResult r = rig({"validate", testing::kExamples + "/paper.toml"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("procedure paper"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("phase reference"), std::string::npos);
+  EXPECT_NE(r.out.find("phase carrier  carrier=on"), std::string::npos);
+  EXPECT_NE(r.out.find("v5"), std::string::npos);
+  EXPECT_NE(r.out.find("total: moves"), std::string::npos);
+}
+
+TEST(ValidateCommand, JsonHasPhasesStepsAndEstimates) {
+  const ProcessResult r = rig(
+      {"--json", "validate", testing::kExamples + "/sphere24.toml", "--rig", RIG_DEFAULT_PROFILE});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(json["ok"].get<bool>());
+  EXPECT_EQ(json["rig"], "rig-sim");
+  EXPECT_EQ(json["ordering"], "shortest-time");
+  ASSERT_EQ(json["phases"].size(), 2u);
+  EXPECT_EQ(json["phases"][0]["steps"].size(), 24u);
+  EXPECT_LT(json["phases"][0]["estimate"]["move_s"].get<double>(),
+            json["phases"][0]["as_written_move_s"].get<double>());
+  EXPECT_GT(json["estimate"]["total_s"].get<double>(), 0);
+}
+
+TEST(ValidateCommand, EveryExampleValidatesAgainstTheDefaultProfile) {
+  for (const char* name : {"paper.toml", "sphere24.toml", "quick6.toml"}) {
+    const ProcessResult r =
+        rig({"validate", testing::kExamples + "/" + name, "--rig", RIG_DEFAULT_PROFILE});
+    EXPECT_EQ(r.status, 0) << name << ": " << r.err;
+    EXPECT_EQ(r.err, "") << name;
+  }
+}
+
+TEST(ValidateCommand, ParseErrorsExitTwoWithFileAndLine) {
+  rig::testing::TempDir dir;
+  const auto file = dir / "bad.toml";
+  rig::testing::write_text(
+      file, "name = \"bad\"\nordering = \"random\"\n[[phase]]\nname = \"r\"\nfixtures = {}\n");
+  const ProcessResult r = rig({"validate", file.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(file.string() + ":2: 'ordering' must be"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file.string() + ":5: unknown key 'phase[1].fixtures'"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(ValidateCommand, LimitErrorsExitTwoAndListEveryProblem) {
+  rig::testing::TempDir dir;
+  const auto file = dir / "limits.toml";
+  rig::testing::write_text(file,
+                           "name = \"l\"\n[[phase]]\nname = \"r\"\nfixture = { coil = true }\n"
+                           "[[attitude]]\nlabel = \"up\"\nphi = 0\ngamma = 120\ntheta = 0\n"
+                           "[[generate]]\nkind = \"paper\"\n");
+  const ProcessResult r = rig({"--json", "validate", file.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(file.string() + ":5: attitude 'up': gamma = 120 is outside the limits"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(file.string() + ":2: phase 'r': fixture output 'coil'"), std::string::npos)
+      << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(json["ok"].get<bool>());
+  EXPECT_EQ(json["errors"].size(), 2u);
+  EXPECT_EQ(json["errors"][0]["line"], 5);
+}
+
+TEST(ValidateCommand, MissingFilesExitTwo) {
+  EXPECT_EQ(rig({"validate", "/nonexistent/p.toml"}).status, 2);
+  const ProcessResult r =
+      rig({"validate", testing::kExamples + "/paper.toml", "--rig", "/nonexistent/rig.toml"});
+  EXPECT_EQ(r.status, 2) << r.err;
+}
+
+}  // namespace
+}  // namespace rig::procedures
