@@ -15,6 +15,7 @@ struct GlobalOptions {
   bool json = false;        // --json: one JSON object on stdout
   std::string rig_profile;  // --rig PROFILE (commands that talk to a rig)
   std::string endpoint;     // --endpoint HOST:PORT
+  bool db_explicit = false; // --db or $RIG_DB was given (rig demo keeps its session then)
 };
 
 struct Commands {
@@ -29,5 +30,12 @@ void register_show(Commands& commands);
 void register_fit(Commands& commands);
 void register_report(Commands& commands);
 void register_export(Commands& commands);
+void register_validate(Commands& commands);
+void register_sim(Commands& commands);
+void register_probe(Commands& commands);
+void register_move(Commands& commands);
+void register_run(Commands& commands);
+void register_resume(Commands& commands);
+void register_demo(Commands& commands);
 
 }  // namespace rig::cli

@@ -7,6 +7,9 @@
 #include "rig/db/csv_import.h"
 #include "rig/db/database.h"
 #include "rig/db/store.h"
+#include "rig/drivers/errors.h"
+#include "rig/procedures/procedure.h"
+#include "rig/procedures/run_engine.h"
 #include "rig/solver/fit.h"
 
 namespace rig::cli {
@@ -31,6 +34,18 @@ int report_current_exception() noexcept {
     return fail(kExitBadInput, e.what());
   } catch (const db::Error& e) {
     return fail(kExitFailure, e.what());
+  } catch (const procedures::DeviceStop& e) {  // a device stopped a run
+    return fail(kExitDeviceFault, e.what());
+  } catch (const drivers::ProfileError& e) {  // "file:line: what"
+    return fail(kExitBadInput, e.what());
+  } catch (const drivers::LimitError& e) {
+    return fail(kExitBadInput, e.what());
+  } catch (const drivers::DeviceFault& e) {
+    return fail(kExitDeviceFault, e.what());
+  } catch (const drivers::DeviceError& e) {
+    return fail(kExitFailure, e.what());
+  } catch (const procedures::ProcedureError& e) {  // "file:line: what", one line each
+    return fail(kExitBadInput, e.what());
   } catch (const std::exception& e) {
     return fail(kExitFailure, e.what());
   } catch (...) {

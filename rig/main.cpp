@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   global.db_path = default_db_path();
   app.add_option("--db", global.db_path, "SQLite database (default ./rig.db or $RIG_DB)");
   app.add_flag("--json", global.json, "Print one JSON object on stdout");
+  app.add_option("--rig", global.rig_profile, "Rig profile (TOML; default: the shipped profile)");
+  app.add_option("--endpoint", global.endpoint, "Modbus TCP HOST:PORT, overriding the profile's");
 
   Commands commands{app, global, {}};
   register_import(commands);
@@ -34,6 +36,13 @@ int main(int argc, char** argv) {
   register_fit(commands);
   register_report(commands);
   register_export(commands);
+  register_validate(commands);
+  register_sim(commands);
+  register_probe(commands);
+  register_move(commands);
+  register_run(commands);
+  register_resume(commands);
+  register_demo(commands);
 
   try {
     app.parse(argc, argv);
@@ -42,6 +51,8 @@ int main(int argc, char** argv) {
     return status == 0 ? kExitOk : kExitBadInput;
   }
   try {
+    const char* env_db = std::getenv("RIG_DB");
+    global.db_explicit = app.count("--db") > 0 || (env_db && *env_db);
     return commands.selected ? commands.selected() : kExitOk;
   } catch (...) {
     return report_current_exception();

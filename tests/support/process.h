@@ -17,6 +17,24 @@ struct ProcessResult {
 ProcessResult run_process(const std::vector<std::string>& argv,
                           const std::vector<std::string>& extra_env = {});
 
+// A program running beside the test (stdout and stderr to files in `dir`); killed with
+// SIGKILL and reaped if still running when the object goes away.
+class ChildProcess {
+ public:
+  ChildProcess(const std::vector<std::string>& argv, const std::filesystem::path& dir);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  void kill(int signal);
+  int wait();  // exit status, or 128 + signal
+  bool running();
+
+ private:
+  int pid_ = -1;
+  bool reaped_ = false;
+  int status_ = -1;
+};
+
 // A fresh directory under the system temp dir, removed when the object goes away.
 class TempDir {
  public:

@@ -1,0 +1,147 @@
+// The run engine (DESIGN.md, "Run engine"): for each phase, for each attitude, move, wait for
+// in-position, settle, sample (retrying when unstable), then store the step, its samples and
+// its events in one transaction before the next move.
+//
+// Lifecycle, after ros2_control's: one enum class state, changed only by RunEngine::enter().
+//
+//   kIdle -> kPreparing -> (kMoving -> kSettling -> kSampling -> kStoring)* -> kCompleted
+//                   any state -> kInterrupted (Ctrl-C, operator declined, device failure)
+//                   any state -> kFailed      (anything else: database, programming error)
+//
+// On every path out of run() the turntable is commanded to stop.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rig/db/store.h"
+#include "rig/drivers/devices.h"
+#include "rig/procedures/plan.h"
+#include "rig/procedures/procedure.h"
+
+namespace rig::procedures {
+
+// Asked before each phase that has a prompt.
+class Operator {
+ public:
+  virtual ~Operator() = default;
+  // False when the operator declines: the run stops, interrupted, and can be resumed.
+  virtual bool confirm(const Phase& phase) = 0;
+};
+
+// Unattended runs (--yes, or phases whose fixture does the work).
+class UnattendedOperator final : public Operator {
+ public:
+  bool confirm(const Phase&) override { return true; }
+};
+
+// Set from a signal handler (atomics only, so async-signal-safe). The first request stops
+// the run once the current step is stored; the second abandons the current step at once.
+class StopRequest {
+ public:
+  void request() noexcept { count_.fetch_add(1, std::memory_order_relaxed); }
+  bool stop_requested() const noexcept { return count_.load(std::memory_order_relaxed) > 0; }
+  bool abandon_requested() const noexcept { return count_.load(std::memory_order_relaxed) > 1; }
+
+ private:
+  std::atomic<int> count_{0};
+};
+
+// A device stopped the run (fault, e-stop, link lost after its retries, in-position timeout).
+// The session is marked interrupted with this message; the command exits 3.
+class DeviceStop : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// One phase with its attitudes in run order.
+struct RunPhase {
+  Phase phase;
+  std::vector<PlannedAttitude> attitudes;
+  double estimated_step_seconds = 0;  // for the ETA until real steps have been timed
+};
+
+// The engine's phases for a plan: each step's commanded angles (continuous axes unwrapped the
+// way the estimate assumed) and the plan's mean step time for the first ETA.
+std::vector<RunPhase> run_phases(const Plan& plan);
+
+enum class RunState {
+  kIdle, kPreparing, kMoving, kSettling, kSampling, kStoring, kCompleted, kInterrupted, kFailed
+};
+std::string_view to_string(RunState state);
+
+struct Progress {
+  RunState state = RunState::kIdle;
+  std::string phase;
+  int step = 0;   // 1-based over the whole run
+  int steps = 0;  // in the whole run
+  const PlannedAttitude* attitude = nullptr;
+  double eta_seconds = 0;  // until the run completes
+  std::string message;     // e.g. "retry 1: std z 3.2 nT > 2.0 nT"
+};
+
+struct RunDevices {
+  drivers::Turntable& turntable;
+  drivers::Magnetometer& magnetometer;
+  drivers::Fixture* fixture = nullptr;  // none: phases may not set outputs
+};
+
+struct RunOptions {
+  SamplingRule sampling;
+  // Divides every wait of the engine (settle dwell, sample pacing). 1 on a real rig; the
+  // simulator's --speed when the engine drives `rig sim`, so that its time scaling holds.
+  double time_scale = 1.0;
+  std::chrono::milliseconds home_timeout{120000};
+  bool home_first = true;
+  std::function<void(const Progress&)> on_progress;  // called on the engine's thread
+};
+
+struct RunOutcome {
+  db::SessionStatus status = db::SessionStatus::kCompleted;  // completed or interrupted
+  std::string reason;
+  int steps_total = 0;
+  int steps_already_done = 0;  // found in the database (resume)
+  int steps_completed = 0;     // by this run
+};
+
+class RunEngine {
+ public:
+  RunEngine(RunDevices devices, db::Store& store, RunOptions options, Operator& op,
+            const StopRequest& stop);
+
+  // Runs every step of `phases` not yet stored as completed in `session_id`.
+  // Returns completed or interrupted (Ctrl-C, operator declined). Throws DeviceStop after a
+  // device failure, rethrows anything else; the session's status and reason are stored, and
+  // the turntable commanded to stop, before run() returns or throws.
+  RunOutcome run(int64_t session_id, const std::vector<RunPhase>& phases);
+
+  RunState state() const { return state_; }
+
+ private:
+  void enter(RunState state, const std::string& message = {});
+  void prepare(int64_t session_id);
+  bool start_phase(int64_t session_id, const RunPhase& phase);
+  void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
+                int index);
+  void settle();
+  double eta_seconds() const;
+  void check_abandon() const;
+
+  RunDevices devices_;
+  db::Store& store_;
+  RunOptions options_;
+  Operator& operator_;
+  const StopRequest& stop_;
+  RunState state_ = RunState::kIdle;
+  Progress progress_;
+  // For the ETA: measured seconds per step so far, else the plan's estimate.
+  std::vector<double> step_seconds_;
+  double remaining_estimate_ = 0;
+};
+
+}  // namespace rig::procedures

@@ -1,0 +1,113 @@
+#include "run_support.h"
+
+#include <unistd.h>
+
+#include <iostream>
+#include <stdexcept>
+
+#include "exit_codes.h"
+#include "output.h"
+#include "progress.h"
+#include "report.h"
+#include "rig/drivers/modbus_devices.h"
+#include "rig/solver/fit.h"
+
+namespace rig::cli {
+
+namespace {
+
+procedures::StopRequest* g_stop = nullptr;  // for the signal handler only
+
+void on_stop_signal(int) {
+  if (g_stop) g_stop->request();  // atomics only: async-signal-safe
+}
+
+}  // namespace
+
+bool TerminalOperator::confirm(const procedures::Phase& phase) {
+  std::cerr << "\n[" << phase.name << "] " << *phase.prompt << "\nType yes to continue: "
+            << std::flush;
+  std::string answer;
+  if (!std::getline(std::cin, answer)) return false;
+  return answer == "yes" || answer == "y" || answer == "YES";
+}
+
+StopOnSignals::StopOnSignals(procedures::StopRequest& stop) {
+  g_stop = &stop;
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &old_int_);
+  sigaction(SIGTERM, &action, &old_term_);
+}
+
+StopOnSignals::~StopOnSignals() {
+  sigaction(SIGINT, &old_int_, nullptr);
+  sigaction(SIGTERM, &old_term_, nullptr);
+  g_stop = nullptr;
+}
+
+void require_operator(const procedures::Plan& plan, bool unattended) {
+  if (unattended || isatty(STDIN_FILENO)) return;
+  for (const auto& phase : plan.phases) {
+    if (phase.phase.prompt)
+      throw std::invalid_argument("phase " + phase.phase.name +
+                                  " asks the operator to confirm, and stdin is not a terminal: "
+                                  "run it on a terminal or pass --yes");
+  }
+}
+
+int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_id,
+                const procedures::Procedure& procedure, const procedures::Plan& plan,
+                const drivers::RigProfile& profile, const RunSettings& settings) {
+  require_operator(plan, settings.unattended);
+  auto turntable = drivers::make_turntable(profile);
+  auto magnetometer = drivers::make_magnetometer(profile);
+  auto fixture = profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(profile);
+
+  procedures::UnattendedOperator unattended;
+  TerminalOperator terminal;
+  procedures::Operator& op =
+      settings.unattended ? static_cast<procedures::Operator&>(unattended) : terminal;
+  procedures::StopRequest stop;
+  StopOnSignals signals(stop);
+
+  procedures::RunOptions options;
+  options.sampling = procedure.sampling;
+  options.time_scale = settings.time_scale;
+  options.on_progress = ProgressPrinter(stderr);
+  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store, options, op,
+                               stop);
+  const procedures::RunOutcome outcome = engine.run(session_id, procedures::run_phases(plan));
+  if (outcome.status != db::SessionStatus::kCompleted) {
+    std::cerr << "rig: session " << session_id << " interrupted after " << outcome.steps_completed
+              << " new steps (" << outcome.reason << "); continue with: rig resume " << session_id
+              << '\n';
+    return kExitInterrupted;
+  }
+  std::cerr << "session " << session_id << " completed: " << outcome.steps_total << " steps ("
+            << outcome.steps_already_done << " from before)\n";
+
+  const auto pairs = store.reading_pairs(session_id);
+  if (pairs.empty()) {
+    // A single-phase procedure has no reference/carrier pairs; its steps are stored for a
+    // model that fits against the lab field (not built yet).
+    std::cerr << "session " << session_id << " has no reference/carrier pairs: nothing to fit\n";
+    return kExitOk;
+  }
+  const solver::FitResult result = solver::fit(pairs, procedure.fit);
+  const int64_t fit_id = store.add_fit(session_id, procedure.fit, result);
+  const db::FitRecord record = store.fit(session_id, fit_id);
+  const db::SessionRecord session = store.session(session_id);
+  if (global.json) print_json(report_json(session, record));
+  else print_report_text(std::cout, session, record);
+  return kExitOk;
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+
+}  // namespace rig::cli

@@ -1,0 +1,52 @@
+// What `rig run`, `rig resume` and `rig demo` share: the operator at the terminal, Ctrl-C,
+// turning a plan into the engine's phases, and the fit and report at the end.
+#pragma once
+
+#include <csignal>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "rig/db/store.h"
+#include "rig/drivers/profile.h"
+#include "rig/procedures/plan.h"
+#include "rig/procedures/run_engine.h"
+
+namespace rig::cli {
+
+// Asks on stderr and reads the answer from stdin.
+class TerminalOperator final : public procedures::Operator {
+ public:
+  bool confirm(const procedures::Phase& phase) override;
+};
+
+// Routes SIGINT and SIGTERM to a StopRequest while alive; restores the old handlers after.
+class StopOnSignals {
+ public:
+  explicit StopOnSignals(procedures::StopRequest& stop);
+  ~StopOnSignals();
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// Refuses (exit 2) a run whose phases ask the operator when nobody can answer.
+void require_operator(const procedures::Plan& plan, bool unattended);
+
+struct RunSettings {
+  bool unattended = false;
+  double time_scale = 1.0;
+};
+
+// Drives the devices of `profile` through the session's remaining steps, then, when the run
+// completed, fits the procedure's model and prints the report. Returns the exit status.
+int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_id,
+                const procedures::Procedure& procedure, const procedures::Plan& plan,
+                const drivers::RigProfile& profile, const RunSettings& settings);
+
+std::string host_name();
+
+}  // namespace rig::cli
