@@ -7,3 +7,10 @@ rig_target_warnings(bench_fit)
 add_executable(bench_modbus bench_modbus.cpp)
 target_link_libraries(bench_modbus PRIVATE rig::drivers PkgConfig::MODBUS benchmark::benchmark)
 rig_target_warnings(bench_modbus)
+# The run engine: its own time per step against instant test doubles, and estimated against
+# simulated run duration on the in-process simulator (never run in CI).
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE rig::procedures rig::db rig::drivers benchmark::benchmark)
+target_compile_definitions(bench_engine PRIVATE
+  RIG_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples")
+rig_target_warnings(bench_engine)

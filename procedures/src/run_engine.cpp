@@ -238,7 +238,7 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
   for (int attempt = 0;; ++attempt) {
     enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
     block = take_samples(devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
-                         options_.time_scale, [this] { check_abandon(); });
+                         options_.time_scale, step_start, [this] { check_abandon(); });
     const auto problem = instability(block, rule.max_stddev_nT);
     if (!problem) break;
     notes.push_back(attitude.label + " attempt " + std::to_string(attempt + 1) + ": " + *problem);

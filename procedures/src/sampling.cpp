@@ -30,7 +30,8 @@ void summarize(SampleBlock& block) {
 }  // namespace
 
 SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
-                         double time_scale, const std::function<void()>& check_abandon) {
+                         double time_scale, drivers::Clock::time_point step_start,
+                         const std::function<void()>& check_abandon) {
   using Clock = drivers::Clock;
   SampleBlock block;
   block.samples.reserve(static_cast<size_t>(count));
@@ -42,7 +43,7 @@ SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double 
     std::this_thread::sleep_until(start + i * period);
     const drivers::MagnetometerReading reading = magnetometer.read();
     db::Sample sample;
-    sample.t_s = std::chrono::duration<double>(reading.time - start).count();
+    sample.t_s = std::chrono::duration<double>(reading.time - step_start).count();
     sample.field_nT = solver::Vec3(reading.field_nt[0], reading.field_nt[1], reading.field_nt[2]);
     sample.temperature_C = reading.temperature_c;
     block.samples.push_back(sample);

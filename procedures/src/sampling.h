@@ -18,10 +18,12 @@ struct SampleBlock {
   std::optional<double> mean_temperature_C;
 };
 
-// Reads `count` samples, paced at `rate_hz` (scaled by `time_scale`). `interrupted` is polled
-// between samples; when it returns true the block is abandoned (throws Abandoned).
+// Reads `count` samples, paced at `rate_hz` (scaled by `time_scale`); each sample's t_s counts
+// from `step_start` (db::Sample). `check_abandon` runs before every read and may throw to
+// abandon the block.
 SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
-                         double time_scale, const std::function<void()>& check_abandon);
+                         double time_scale, drivers::Clock::time_point step_start,
+                         const std::function<void()>& check_abandon);
 
 // Empty when every axis is within the limit; else what is wrong, e.g. "std z 3.2 nT > 2.0 nT".
 std::optional<std::string> instability(const SampleBlock& block, std::optional<double> max_stddev_nT);

@@ -41,6 +41,20 @@ class EngineOnSimulator : public ::testing::Test {
     return procedures::load_procedure(std::string(RIG_PROCEDURES_DIR) + "/" + name);
   }
 
+  // A procedure planned against the simulator's profile, with a new session to run it in.
+  struct Prepared {
+    procedures::Procedure procedure;
+    procedures::Plan plan;
+    int64_t session = 0;
+  };
+  Prepared prepare(const std::string& name) {
+    Prepared p{procedure(name), {}, 0};
+    plan_sampling_ = p.procedure.sampling;
+    p.plan = procedures::plan(p.procedure, profile_);
+    p.session = new_session(p.procedure);
+    return p;
+  }
+
   int64_t new_session(const procedures::Procedure& proc) {
     db::NewSession s;
     s.source = "run";

@@ -9,10 +9,7 @@ namespace rig::testing {
 namespace {
 
 TEST_F(EngineOnSimulator, PairedRunStoresEveryStepAndFitsToTheNoise) {
-  const auto proc = procedure("paper.toml");
-  plan_sampling_ = proc.sampling;
-  const auto plan = procedures::plan(proc, profile_);
-  const int64_t session = new_session(proc);
+  const auto [proc, plan, session] = prepare("paper.toml");
   procedures::StopRequest stop;
 
   const auto outcome = run(session, plan, stop);
@@ -26,6 +23,12 @@ TEST_F(EngineOnSimulator, PairedRunStoresEveryStepAndFitsToTheNoise) {
     ASSERT_TRUE(step.measured) << step.label;
     EXPECT_NEAR(step.measured->phi_deg, step.commanded.phi_deg, 0.05) << step.label;
   }
+  // Sample times count from the step's start, so they include the move and the settling.
+  const auto samples = store_.samples(steps.front().id);
+  ASSERT_FALSE(samples.empty());
+  EXPECT_GT(samples.front().t_s, proc.sampling.settle_time.count() / 1000.0 / kSpeed);
+  for (size_t i = 1; i < samples.size(); ++i) EXPECT_GT(samples[i].t_s, samples[i - 1].t_s);
+
   const auto pairs = store_.reading_pairs(session);
   ASSERT_EQ(pairs.size(), 13u);
 
@@ -40,10 +43,7 @@ TEST_F(EngineOnSimulator, PairedRunStoresEveryStepAndFitsToTheNoise) {
 }
 
 TEST_F(EngineOnSimulator, StopRequestEndsTheRunAfterTheStepAndResumeFinishesIt) {
-  const auto proc = procedure("quick6.toml");
-  plan_sampling_ = proc.sampling;
-  const auto plan = procedures::plan(proc, profile_);
-  const int64_t session = new_session(proc);
+  const auto [proc, plan, session] = prepare("quick6.toml");
 
   procedures::StopRequest stop;
   int stored = 0;
@@ -67,10 +67,7 @@ TEST_F(EngineOnSimulator, StopRequestEndsTheRunAfterTheStepAndResumeFinishesIt) 
 }
 
 TEST_F(EngineOnSimulator, EmergencyStopMidRunInterruptsWithTheReasonAndStopsTheTable) {
-  const auto proc = procedure("quick6.toml");
-  plan_sampling_ = proc.sampling;
-  const auto plan = procedures::plan(proc, profile_);
-  const int64_t session = new_session(proc);
+  const auto [proc, plan, session] = prepare("quick6.toml");
   procedures::StopRequest stop;
   int stored = 0;
   EXPECT_THROW(run(session, plan, stop,
@@ -93,10 +90,7 @@ TEST_F(EngineOnSimulator, EmergencyStopMidRunInterruptsWithTheReasonAndStopsTheT
 }
 
 TEST_F(EngineOnSimulator, LinkLostAfterRetriesStopsTheRunAsADeviceFailure) {
-  const auto proc = procedure("quick6.toml");
-  plan_sampling_ = proc.sampling;
-  const auto plan = procedures::plan(proc, profile_);
-  const int64_t session = new_session(proc);
+  const auto [proc, plan, session] = prepare("quick6.toml");
   procedures::StopRequest stop;
   int stored = 0;
   EXPECT_THROW(run(session, plan, stop,
