@@ -125,21 +125,14 @@ std::optional<LinePattern::Fields> LinePattern::match(std::string_view line) con
 SerialLineMagnetometer::SerialLineMagnetometer(SerialLineMagnetometerProfile profile)
     : profile_(std::move(profile)), pattern_(profile_.pattern) {}
 
-SerialLineMagnetometer::~SerialLineMagnetometer() {
-  if (fd_ >= 0) ::close(fd_);
-}
+SerialLineMagnetometer::~SerialLineMagnetometer() = default;
 
 void SerialLineMagnetometer::connect() {
-  if (fd_ >= 0) {
-    ::close(fd_);
-    fd_ = -1;
-  }
-  const int fd = ::open(profile_.line.device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0)
-    throw DeviceError(kDevice, "connect", std::nullopt, system_error(profile_.line.device));
-  fd_ = fd;
+  fd_.reset();
+  detail::UniqueFd fd(::open(profile_.line.device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
+  if (!fd) throw DeviceError(kDevice, "connect", std::nullopt, system_error(profile_.line.device));
   termios tio{};
-  if (tcgetattr(fd_, &tio) != 0) {
+  if (tcgetattr(fd.get(), &tio) != 0) {
     throw DeviceError(kDevice, "connect", std::nullopt, system_error("tcgetattr"));
   }
   cfmakeraw(&tio);
@@ -156,14 +149,15 @@ void SerialLineMagnetometer::connect() {
   if (profile_.line.parity != 'N') tio.c_cflag |= PARENB;
   if (profile_.line.parity == 'O') tio.c_cflag |= PARODD;
   if (profile_.line.stop_bits == 2) tio.c_cflag |= CSTOPB;
-  if (tcsetattr(fd_, TCSANOW, &tio) != 0) {
+  if (tcsetattr(fd.get(), TCSANOW, &tio) != 0) {
     throw DeviceError(kDevice, "connect", std::nullopt, system_error("tcsetattr"));
   }
+  fd_ = std::move(fd);  // only a fully configured line is kept
   buffer_.clear();
 }
 
 MagnetometerReading SerialLineMagnetometer::read() {
-  if (fd_ < 0) connect();
+  if (!fd_) connect();
   const auto deadline = Clock::now() + profile_.read_timeout;
   std::string last_line;
   for (;;) {
@@ -189,14 +183,14 @@ MagnetometerReading SerialLineMagnetometer::read() {
                             std::to_string(profile_.read_timeout.count()) + " ms" +
                             (last_line.empty() ? "" : "; last line: '" + last_line + "'"));
     }
-    pollfd p{fd_, POLLIN, 0};
+    pollfd p{fd_.get(), POLLIN, 0};
     const int ready = ::poll(&p, 1, static_cast<int>(left.count()));
     if (ready < 0 && errno != EINTR) {
       throw DeviceError(kDevice, "read", std::nullopt, system_error("poll"));
     }
     if (ready <= 0) continue;
     char chunk[256];
-    const ssize_t n = ::read(fd_, chunk, sizeof chunk);
+    const ssize_t n = ::read(fd_.get(), chunk, sizeof chunk);
     if (n > 0) {
       buffer_.append(chunk, static_cast<std::size_t>(n));
     } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {

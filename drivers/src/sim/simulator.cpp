@@ -17,7 +17,7 @@
 #include "fault_plan.h"
 #include "rig/drivers/errors.h"
 #include "sim_rig.h"
-#include "unique_fd.h"
+#include "rig/drivers/unique_fd.h"
 
 namespace rig::drivers {
 

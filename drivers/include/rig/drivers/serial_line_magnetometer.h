@@ -9,6 +9,7 @@
 
 #include "rig/drivers/devices.h"
 #include "rig/drivers/profile.h"
+#include "rig/drivers/unique_fd.h"
 
 namespace rig::drivers {
 
@@ -49,7 +50,7 @@ class SerialLineMagnetometer final : public Magnetometer {
  private:
   SerialLineMagnetometerProfile profile_;
   LinePattern pattern_;
-  int fd_ = -1;         // owned; closed in the destructor
+  detail::UniqueFd fd_;  // the serial device, closed with the object
   std::string buffer_;  // bytes received after the last complete line
 };
 

@@ -1,4 +1,5 @@
-// A file descriptor owned by one object: closed in the destructor, never twice.
+// A file descriptor owned by one object: closed in the destructor, never twice. Public only
+// because SerialLineMagnetometer holds one by value; not part of the drivers API.
 #pragma once
 
 #include <unistd.h>
