@@ -76,9 +76,14 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
                                 " was not run on a rig: nothing to resume");
   if (session.status == db::SessionStatus::kCompleted)
     throw std::invalid_argument("session " + std::to_string(session.id) + " is already completed");
-  if (session.status == db::SessionStatus::kRunning)
+  if (session.status == db::SessionStatus::kRunning) {
+    if (driven_by_live_process(store, session.id) && !args.force)
+      throw std::invalid_argument("session " + std::to_string(session.id) +
+                                  " is being run by a live process on this host; stop it first "
+                                  "(or pass --force)");
     std::cerr << "rig: session " << session.id
               << " was left running (the process died?): resuming it\n";
+  }
 
   const drivers::RigProfile profile = load_rig_profile(global);
   if (profile.text != *session.rig_profile && !args.force)
@@ -119,7 +124,8 @@ void register_resume(Commands& commands) {
   auto args = std::make_shared<ResumeArgs>();
   CLI::App* cmd = commands.app.add_subcommand("resume", "Continue an interrupted run");
   cmd->add_option("id", args->session, "Session id")->required();
-  cmd->add_flag("--force", args->force, "Resume even though the rig profile changed");
+  cmd->add_flag("--force", args->force,
+                "Resume even though the rig profile changed or another process seems to run it");
   cmd->add_flag("--yes", args->yes, "Unattended: confirm every operator prompt");
   add_time_scale(cmd, args->time_scale);
   cmd->callback([&commands, args] {

@@ -1,6 +1,10 @@
 #include "run_support.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <optional>
 
 #include <iostream>
 #include <stdexcept>
@@ -78,6 +82,8 @@ int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_i
   options.on_progress = ProgressPrinter(stderr);
   procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store, options, op,
                                stop);
+  // Who is driving the session, so that `rig resume` can tell a dead run from a live one.
+  store.add_event(session_id, kProcessEvent, process_identity());
   const procedures::RunOutcome outcome = engine.run(session_id, procedures::run_phases(plan));
   if (outcome.status != db::SessionStatus::kCompleted) {
     std::cerr << "rig: session " << session_id << " interrupted after " << outcome.steps_completed
@@ -102,6 +108,23 @@ int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_i
   if (global.json) print_json(report_json(session, record));
   else print_report_text(std::cout, session, record);
   return kExitOk;
+}
+
+std::string process_identity() {
+  return "pid " + std::to_string(getpid()) + " on " + host_name();
+}
+
+bool driven_by_live_process(const db::Store& store, int64_t session_id) {
+  std::optional<std::string> last;
+  for (const auto& event : store.events(session_id))
+    if (event.kind == kProcessEvent) last = event.message;
+  if (!last) return false;
+  const std::string suffix = " on " + host_name();
+  if (last->rfind("pid ", 0) != 0 || last->size() <= suffix.size() ||
+      last->compare(last->size() - suffix.size(), suffix.size(), suffix) != 0)
+    return false;  // another host: we cannot tell, and the operator decides
+  const pid_t pid = static_cast<pid_t>(std::stol(last->substr(4)));
+  return pid != getpid() && (::kill(pid, 0) == 0 || errno == EPERM);
 }
 
 std::string host_name() {

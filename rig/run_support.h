@@ -49,4 +49,10 @@ int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_i
 
 std::string host_name();
 
+// The event naming the process that drives a session ("pid N on HOST").
+inline constexpr const char* kProcessEvent = "process";
+std::string process_identity();
+// True when the session's last driving process runs on this host and is still alive.
+bool driven_by_live_process(const db::Store& store, int64_t session_id);
+
 }  // namespace rig::cli

@@ -71,6 +71,10 @@ TEST_F(RunCommand, KilledMidPhaseThenResumedLosesAndDuplicatesNothing) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     ASSERT_TRUE(run.running()) << read_text(run_dir_ / "child.stderr");
+    // While the run is alive, nobody else may take the session over.
+    const ProcessResult stolen = run_process(rig({"resume", "1", "--yes"}));
+    EXPECT_EQ(stolen.status, 2);
+    EXPECT_NE(stolen.err.find("live process"), std::string::npos) << stolen.err;
     run.kill(SIGKILL);
     EXPECT_EQ(run.wait(), 128 + SIGKILL);
   }
