@@ -104,7 +104,8 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
                RunState::kInterrupted);
         return outcome;
       }
-      for (const auto& attitude : phase.attitudes) {
+      for (size_t i = 0; i < phase.attitudes.size(); ++i) {
+        const PlannedAttitude& attitude = phase.attitudes[i];
         const int step_index = index++;
         if (done.count({phase.phase.name, attitude.label})) continue;
         if (stop_.stop_requested()) {
@@ -113,7 +114,8 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
           return outcome;
         }
         progress_.step = outcome.steps_already_done + outcome.steps_completed + 1;
-        run_step(session_id, phase, attitude, step_index);
+        run_step(session_id, phase, attitude,
+                 phase.commands.empty() ? attitude.attitude : phase.commands.at(i), step_index);
         ++outcome.steps_completed;
       }
     }
@@ -215,7 +217,8 @@ void RunEngine::settle() {
 }
 
 void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
-                         const PlannedAttitude& attitude, int index) {
+                         const PlannedAttitude& attitude, const drivers::Attitude& command,
+                         int index) {
   const auto step_start = Clock::now();
   progress_.attitude = &attitude;
   progress_.eta_seconds = eta_seconds();
@@ -228,9 +231,14 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
   step.started = db::utc_now_iso8601();
 
   enter(RunState::kMoving);
-  devices_.turntable.move_to(attitude.attitude);
+  devices_.turntable.move_to(command);
   settle();
-  step.measured = to_solver(devices_.turntable.status().measured());
+  // Recorded in the procedure's terms: a continuous axis sent round to 765 deg for a written
+  // 45 deg is stored as 45 deg plus whatever the table missed it by.
+  const drivers::Attitude measured = devices_.turntable.status().measured();
+  step.measured = solver::Attitude{measured.phi_deg - (command.phi_deg - attitude.attitude.phi_deg),
+                                   measured.gamma_deg - (command.gamma_deg - attitude.attitude.gamma_deg),
+                                   measured.theta_deg - (command.theta_deg - attitude.attitude.theta_deg)};
 
   const auto& rule = options_.sampling;
   std::vector<std::string> notes;

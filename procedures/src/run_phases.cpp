@@ -8,9 +8,8 @@ std::vector<RunPhase> run_phases(const Plan& plan) {
     RunPhase run;
     run.phase = p.phase;
     for (const auto& step : p.steps) {
-      PlannedAttitude target = step.target;
-      target.attitude = step.commanded;
-      run.attitudes.push_back(target);
+      run.attitudes.push_back(step.target);
+      run.commands.push_back(step.commanded);
     }
     if (!p.steps.empty())
       run.estimated_step_seconds = p.total.total_s() / static_cast<double>(p.steps.size());

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -104,12 +105,18 @@ TEST_F(RunCommand, KilledMidPhaseThenResumedLosesAndDuplicatesNothing) {
   }());
   ASSERT_EQ(whole.status, 0) << whole.err;
   const json reference = json::parse(whole.out);
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      EXPECT_NEAR(report["result"]["A"][i][j].get<double>(),
-                  reference["result"]["A"][i][j].get<double>(), 2e-4);
-    }
-    EXPECT_NEAR(report["result"]["b"][i].get<double>(), reference["result"]["b"][i].get<double>(), 5.0);
+  // Two independent noisy calibrations of the same sensor: each parameter agrees within
+  // 5 standard errors of the difference (the errors rest on only 12 degrees of freedom, so
+  // their ratio is Student-t with heavy tails: 5 keeps a false alarm below 0.5 % a run).
+  const json& resumed_parameters = report["result"]["parameters"];
+  const json& whole_parameters = reference["result"]["parameters"];
+  ASSERT_EQ(resumed_parameters.size(), 12u);
+  for (size_t k = 0; k < resumed_parameters.size(); ++k) {
+    const double se = std::hypot(resumed_parameters[k]["std_error"].get<double>(),
+                                 whole_parameters[k]["std_error"].get<double>());
+    EXPECT_NEAR(resumed_parameters[k]["value"].get<double>(),
+                whole_parameters[k]["value"].get<double>(), 5 * se)
+        << resumed_parameters[k]["name"];
   }
 }
 

@@ -22,6 +22,8 @@ TEST_F(EngineOnSimulator, PairedRunStoresEveryStepAndFitsToTheNoise) {
     EXPECT_EQ(step.sample_count, proc.sampling.samples_per_attitude) << step.label;
     ASSERT_TRUE(step.measured) << step.label;
     EXPECT_NEAR(step.measured->phi_deg, step.commanded.phi_deg, 0.05) << step.label;
+    // Stored as written, although the table was sent the long way round (up to 1152 deg).
+    EXPECT_LT(step.commanded.phi_deg, 360.0) << step.label;
   }
   // Sample times count from the step's start, so they include the move and the settling.
   const auto samples = store_.samples(steps.front().id);

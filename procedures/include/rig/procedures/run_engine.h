@@ -62,7 +62,10 @@ class DeviceStop : public std::runtime_error {
 // One phase with its attitudes in run order.
 struct RunPhase {
   Phase phase;
-  std::vector<PlannedAttitude> attitudes;
+  std::vector<PlannedAttitude> attitudes;  // as written: what the steps record
+  // Per attitude, the angles to send: continuous axes unwrapped the way the plan's motion
+  // estimate assumed (they can pass 360). Empty: send the attitudes as written.
+  std::vector<drivers::Attitude> commands;
   double estimated_step_seconds = 0;  // for the ETA until real steps have been timed
 };
 
@@ -127,7 +130,7 @@ class RunEngine {
   void prepare(int64_t session_id);
   bool start_phase(int64_t session_id, const RunPhase& phase);
   void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
-                int index);
+                const drivers::Attitude& command, int index);
   void settle();
   double eta_seconds() const;
   void check_abandon() const;
