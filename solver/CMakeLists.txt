@@ -13,6 +13,7 @@ add_library(rig_solver
   src/scalar_start.cpp
   src/scalar.cpp
   src/coverage.cpp
+  src/orthogonality.cpp
 )
 add_library(rig::solver ALIAS rig_solver)
 target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -7,4 +7,5 @@ rig_test(solver_tests SOURCES
   refusal_test.cpp
   decomposition_test.cpp
   statistics_test.cpp
+  orthogonality_test.cpp
   LIBS rig::solver)
