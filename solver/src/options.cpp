@@ -21,6 +21,10 @@ std::string_view to_string(Model model) {
       return "affine";
     case Model::kScalar:
       return "scalar";
+    case Model::kAttitude:
+      return "attitude";
+    case Model::kOrthogonality:
+      return "orthogonality";
   }
   return "affine";
 }
@@ -40,6 +44,8 @@ std::string_view to_string(Loss loss) {
 std::optional<Model> model_from_string(std::string_view text) {
   if (text == "affine") return Model::kAffine;
   if (text == "scalar") return Model::kScalar;
+  if (text == "attitude") return Model::kAttitude;
+  if (text == "orthogonality") return Model::kOrthogonality;
   return std::nullopt;
 }
 

@@ -5,6 +5,12 @@
 //           robust losses share the one path.
 //   scalar: attitude-independent: M upper triangular and b with |M (Fm - b)| = |F|, from an
 //           algebraic ellipsoid least-squares start refined with NLopt.
+//   attitude: the affine model against the lab field: the reference at each attitude is
+//           R^T B_lab (attitude.h, fit_attitude()); same path as affine, plus the lab field and
+//           the angle between the sensor's and the table's frames.
+//   orthogonality: the sensor's non-orthogonality C from plane scans (orthogonality.h); not a
+//           correction, but stored and reported as a fit of its session
+//           (orthogonality_fit_result()).
 //
 // Either way the correction applied to a later reading is F^ = M (Fm - b) (M = A^-1 for affine).
 #pragma once
@@ -16,12 +22,14 @@
 #include <string_view>
 #include <vector>
 
+#include "rig/solver/data_error.h"
+#include "rig/solver/orthogonality.h"
 #include "rig/solver/reading.h"
 #include "rig/solver/statistics.h"
 
 namespace rig::solver {
 
-enum class Model { kAffine, kScalar };
+enum class Model { kAffine, kScalar, kAttitude, kOrthogonality };
 enum class Loss { kL2, kHuber, kCauchy };
 
 std::string_view to_string(Model model);
@@ -29,11 +37,11 @@ std::string_view to_string(Loss loss);
 std::optional<Model> model_from_string(std::string_view text);
 std::optional<Loss> loss_from_string(std::string_view text);
 
-// Raised when the data cannot determine the model (too few attitudes, coplanar references,
-// single-plane rotations, ...). The message says which and why; the user can fix it.
-class DataError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
+// The lab's field in the table frame (kinematics.h: R^T B is what an ideal sensor sees), nT.
+struct LabField {
+  Vec3 field_nT = Vec3::Zero();
+  Vec3 std_error_nT = Vec3::Zero();  // 1 sigma per table axis; 0 when stated exactly
+  std::string source;                // e.g. "profile rig-sim [site]", "session 4 reference"
 };
 
 struct FitOptions {
@@ -49,6 +57,9 @@ struct FitOptions {
   double outlier_threshold = 4.0;
   // Non-orthogonality matrix C of the sensor (paper eq. 4); identity when unknown.
   std::optional<Mat3> orthogonality;
+  std::string orthogonality_source;  // where C came from: "session 3 fit 7", a file name
+  // Model attitude: the lab field the references are made from (required for it).
+  std::optional<LabField> lab_field;
   // Cross-validation: leave-one-out up to this many fit readings, k-fold above.
   bool cross_validate = true;
   int leave_one_out_max = 2000;
@@ -84,6 +95,40 @@ struct Decomposition {
   Mat3 K = Mat3::Identity();
   Vec3 Fc = Vec3::Zero();
   bool orthogonality_given = false;
+};
+
+// Model attitude: what the lab field and the fitted A say about the installation.
+struct FrameAlignment {
+  Mat3 rotation = Mat3::Identity();  // Q, the rotation closest to A (polar factor, det +1)
+  double angle_deg = 0;              // rotation angle of Q: between sensor and table frames
+  Vec3 axis = Vec3::UnitZ();         // unit rotation axis of Q (sensor frame)
+};
+struct AttitudeModel {
+  LabField lab_field;
+  FrameAlignment frame;
+  std::string chain;  // the kinematic chain the rotations were made with, e.g. "+z,+x,+y"
+};
+
+// One correction for the deployed sensor (fit.h compose_corrections()): the sensor's own
+// calibration (M_s, b_s, from the reference phase) after the carrier compensation (M_c, b_c):
+//   F^ = M_s (M_c (Fm - b_c) - b_s) = M (Fm - b),  M = M_s M_c,  b = b_c + M_c^-1 b_s.
+// Stage errors are total-field errors against the true field |F| = |B_lab|, per set.
+struct CompositionStage {
+  std::string name;  // "raw", "sensor", "carrier", "composed"
+  ErrorStats fit;
+  ErrorStats test;
+};
+struct Composition {
+  Model sensor_model = Model::kAttitude;  // attitude or scalar
+  std::string sensor_source;              // e.g. "session 3 reference phase"
+  Mat3 sensor_M = Mat3::Identity();
+  Vec3 sensor_b = Vec3::Zero();
+  Mat3 M = Mat3::Identity();
+  Vec3 b = Vec3::Zero();
+  // raw: |Fm| - |F|; sensor: |M_s (Fr - b_s)| - |F| on the reference readings Fr; carrier:
+  // |M_c (Fm - b_c)| - |F| (the carrier removed, the sensor's errors kept); composed:
+  // |M (Fm - b)| - |F|.
+  std::vector<CompositionStage> stages;
 };
 
 struct ReadingResult {
@@ -123,12 +168,65 @@ struct FitResult {
   std::vector<std::string> outliers;  // labels
   std::vector<std::string> warnings;  // human-readable
   SolverSummary summary;
+
+  std::optional<AttitudeModel> attitude;             // model attitude
+  std::optional<OrthogonalityResult> orthogonality;  // model orthogonality
+  std::optional<Composition> composition;            // when a sensor calibration was composed
 };
 
-// Fits `options.model` to the readings of set `fit`; evaluates every reading.
-// Throws DataError when the data cannot determine the model, std::invalid_argument on
-// invalid options.
+// Fits `options.model` (affine or scalar) to the readings of set `fit`; evaluates every
+// reading. Throws DataError when the data cannot determine the model, std::invalid_argument on
+// invalid options or on the models that have their own entry point (attitude: fit_attitude();
+// orthogonality: fit_orthogonality()).
 FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& options);
+
+// A reading with the rotation of its attitude (sensor -> table, drivers::attitude_rotation()):
+// what the attitude model and the lab-field estimate need.
+struct OrientedReading {
+  std::string label;
+  ReadingSet set = ReadingSet::kFit;
+  Attitude attitude;
+  Mat3 rotation = Mat3::Identity();
+  Vec3 measured_nT = Vec3::Zero();
+};
+
+// Model attitude: the affine fit of Fm = A F + b with F = R^T B_lab (options.lab_field, which
+// is required), so that the rotation between sensor and table is part of A. Same statistics as
+// the affine fit, plus result.attitude. Throws DataError when the attitudes do not determine the
+// model (fewer than 4, or all sensor-frame fields R^T B in one plane), with a message that says
+// so in terms of attitudes.
+FitResult fit_attitude(const std::vector<OrientedReading>& readings, const FitOptions& options,
+                       const std::string& chain);
+
+// The rotation closest to A and its angle.
+FrameAlignment frame_alignment(const Mat3& A);
+
+// The lab field from readings of a sensor taken as ideal: B = mean_i R_i Fr_i, with the standard
+// error of the mean per axis, and how well the attitudes explain the readings: the residuals
+// |R_i Fr_i - B|. Throws DataError with fewer than 2 readings.
+struct LabFieldEstimate {
+  LabField lab_field;
+  int n = 0;
+  std::vector<double> residual_nT;  // |R_i Fr_i - B|, in the readings' order
+  double rms_residual_nT = 0;
+  double max_residual_nT = 0;
+  double rms_angle_deg = 0;  // rms angle between R_i Fr_i and B
+};
+LabFieldEstimate estimate_lab_field(const std::vector<OrientedReading>& readings,
+                                    const std::string& source);
+
+// The sensor's own calibration `sensor` (attitude or scalar, M_s and b_s) composed after the
+// carrier compensation `carrier` (affine: M_c, b_c), as documented at Composition, and the stage
+// errors on the session's readings: for each pair, Fr = pair.reference_nT (the raw reference
+// reading, required) and Fm = pair.measured_nT, against true_total_nT. Throws
+// std::invalid_argument when a pair has no reference vector.
+Composition compose_corrections(const FitResult& sensor, const FitResult& carrier,
+                                const std::vector<ReadingPair>& pairs, double true_total_nT,
+                                const std::string& sensor_source);
+
+// A stored form of a plane-scan fit: model orthogonality, parameters "a", "b", "c" (degrees,
+// with their standard errors) and C11..C33, the orthogonality result, no readings.
+FitResult orthogonality_fit_result(const OrthogonalityResult& result, double seconds);
 
 // F^ = M (Fm - b).
 Vec3 correct(const Mat3& M, const Vec3& b, const Vec3& measured_nT);

@@ -52,7 +52,7 @@
 #include <string>
 #include <vector>
 
-#include "rig/solver/fit.h"  // DataError
+#include "rig/solver/data_error.h"
 #include "rig/solver/reading.h"
 
 namespace rig::solver {
