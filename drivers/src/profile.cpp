@@ -340,6 +340,30 @@ FixtureProfile parse_fixture(const TomlSection& s) {
   return f;
 }
 
+// lab_field = [x, y, z]; lab_field_uncertainty = N (every axis) or [ux, uy, uz], nT, 1 sigma.
+SiteField parse_site(const TomlSection& s) {
+  s.allow_only({"lab_field", "lab_field_uncertainty"});
+  SiteField site;
+  site.line = s.key_line("lab_field");
+  const auto field = s.numbers<3>("lab_field");
+  if (!field) s.fail(s.line(), "site: missing required key 'site.lab_field' ([x, y, z] in nT)");
+  site.lab_field_nT = {(*field)[0], (*field)[1], (*field)[2]};
+  if (!site.lab_field_nT.allFinite() || site.lab_field_nT.norm() < 1000.0) {
+    s.fail_key("lab_field", "must be the lab's field in nT (|B| of at least 1000 nT)");
+  }
+  const toml::node* u = s.table().get("lab_field_uncertainty");
+  if (u && u->is_array()) {
+    const auto each = *s.numbers<3>("lab_field_uncertainty");
+    site.uncertainty_nT = {each[0], each[1], each[2]};
+  } else if (u) {
+    site.uncertainty_nT.setConstant(*s.number("lab_field_uncertainty"));
+  }
+  if (!(site.uncertainty_nT.array() >= 0).all() || !site.uncertainty_nT.allFinite()) {
+    s.fail_key("lab_field_uncertainty", "must be zero or positive (nT, 1 sigma)");
+  }
+  return site;
+}
+
 // Two entries of one table sharing an address would make the map ambiguous.
 void check_overlaps(const RigProfile& p, const std::string& file) {
   auto regs = p.all_registers();
@@ -365,7 +389,8 @@ void check_overlaps(const RigProfile& p, const std::string& file) {
 RigProfile parse_profile(const std::string& text, const std::string& source_name) {
   const toml::table root = detail::parse_toml(text, source_name);
   const TomlSection s(root, "", source_name);
-  s.allow_only({"name", "connection", "turntable", "kinematics", "magnetometer", "fixture"});
+  s.allow_only(
+      {"name", "connection", "turntable", "kinematics", "magnetometer", "fixture", "site"});
   RigProfile p;
   p.source = source_name;
   p.text = text;
@@ -375,6 +400,7 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
   if (const auto k = s.section("kinematics")) p.kinematics = parse_kinematics(*k);
   p.magnetometer = parse_magnetometer(*s.section("magnetometer", true));
   if (const auto f = s.section("fixture")) p.fixture = parse_fixture(*f);
+  if (const auto site = s.section("site")) p.site = parse_site(*site);
   check_overlaps(p, source_name);
   return p;
 }

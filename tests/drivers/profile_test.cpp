@@ -156,6 +156,43 @@ TEST(Profile, ReadsAnRtuConnectionAndASerialMagnetometer) {
   EXPECT_DOUBLE_EQ(serial.scale, 0.1);
 }
 
+TEST(Profile, SiteFieldIsTheSimulatorsField) {
+  const RigProfile p = load_default_profile();
+  ASSERT_TRUE(p.site);
+  EXPECT_EQ(p.site->lab_field_nT, Eigen::Vector3d(-17811.0, 24485.0, 35504.0));
+  EXPECT_EQ(p.site->uncertainty_nT, Eigen::Vector3d::Zero());
+  EXPECT_EQ(p.site->line, line_of(default_text(), "lab_field = ["));
+}
+
+TEST(Profile, SiteUncertaintyIsOneNumberOrOnePerAxis) {
+  const std::string base = "lab_field_uncertainty = 0.0";
+  const auto one = parse_profile(edited(base, "lab_field_uncertainty = 3"), "lab.toml");
+  EXPECT_EQ(one.site->uncertainty_nT, Eigen::Vector3d(3, 3, 3));
+  const auto each =
+      parse_profile(edited(base, "lab_field_uncertainty = [1.0, 2.0, 4.5]"), "lab.toml");
+  EXPECT_EQ(each.site->uncertainty_nT, Eigen::Vector3d(1, 2, 4.5));
+}
+
+TEST(Profile, SiteErrorsNameTheLine) {
+  const std::string negative = edited("lab_field_uncertainty = 0.0", "lab_field_uncertainty = -1");
+  ProfileError e = error_of(negative);
+  EXPECT_EQ(e.line(), line_of(negative, "lab_field_uncertainty = -1"));
+  EXPECT_NE(std::string(e.what()).find("zero or positive"), std::string::npos) << e.what();
+
+  const std::string microtesla = edited("lab_field = [-17811.0, 24485.0, 35504.0]",
+                                        "lab_field = [-17.8, 24.5, 35.5]");
+  e = error_of(microtesla);
+  EXPECT_EQ(e.line(), line_of(microtesla, "lab_field = [-17.8"));
+  EXPECT_NE(std::string(e.what()).find("nT"), std::string::npos) << e.what();
+
+  const std::string two = edited("lab_field = [-17811.0, 24485.0, 35504.0]",
+                                 "lab_field = [1.0, 2.0]");
+  EXPECT_EQ(error_of(two).line(), line_of(two, "lab_field = [1.0"));
+
+  const std::string missing = edited("lab_field = [-17811.0, 24485.0, 35504.0]", "");
+  EXPECT_NE(std::string(error_of(missing).what()).find("site.lab_field"), std::string::npos);
+}
+
 TEST(Profile, EndpointOverridesTheTransport) {
   RigProfile p = load_default_profile();
   apply_endpoint(p, "localhost:15020");

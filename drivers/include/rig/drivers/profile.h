@@ -130,6 +130,15 @@ struct FixtureProfile {
   std::map<std::string, int> outputs;  // name -> coil address
 };
 
+// The lab's magnetic field where the rig stands, in the table frame (kinematics.h: at the zero
+// attitude an ideal sensor reads it as is). What the single-phase `attitude` model fits
+// against; a site survey, or a value estimated by `rig fit --lab-field-from SESSION`.
+struct SiteField {
+  Eigen::Vector3d lab_field_nT = Eigen::Vector3d::Zero();
+  Eigen::Vector3d uncertainty_nT = Eigen::Vector3d::Zero();  // 1 sigma per axis
+  int line = 0;
+};
+
 struct RigProfile {
   std::string name;
   std::filesystem::path source;  // the file it was read from
@@ -139,6 +148,7 @@ struct RigProfile {
   KinematicChain kinematics;
   MagnetometerProfile magnetometer;
   FixtureProfile fixture;
+  std::optional<SiteField> site;
 
   // Every register of the profile, for the simulator and the overlap check.
   std::vector<const Register*> all_registers() const;
