@@ -14,6 +14,11 @@ add_library(rig_solver
   src/scalar.cpp
   src/coverage.cpp
   src/orthogonality.cpp
+  src/orthogonality_fit.cpp
+  src/attitude.cpp
+  src/frame_alignment.cpp
+  src/lab_field.cpp
+  src/composition.cpp
 )
 add_library(rig::solver ALIAS rig_solver)
 target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,6 +1,8 @@
 // FitOptions and FitResult as JSON, lossless: every field is written; doubles go through
 // nlohmann's shortest round-trip form, and non-finite ones (which JSON cannot hold and
-// nlohmann would turn into null) as the strings "NaN", "Infinity", "-Infinity".
+// nlohmann would turn into null) as the strings "NaN", "Infinity", "-Infinity". Empty
+// optionals are written as null; on reading, a null or absent key is an empty optional, so
+// that fits stored before a field existed still read.
 #include "rig/db/fit_json.h"
 
 #include <sqlite3.h>
@@ -8,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "rig/db/database.h"
 
@@ -70,6 +73,89 @@ json reading_json(const solver::ReadingResult& r) {
           {"cv_after_nT", optional(r.cv_after_nT, number)},
           {"vector_residual_nT", optional(r.vector_residual_nT, vec_json)},
           {"outlier", r.outlier}};
+}
+
+json numbers_json(const std::vector<double>& values) {
+  json out = json::array();
+  for (const double v : values) out.push_back(number(v));
+  return out;
+}
+
+json lab_field_json(const solver::LabField& f) {
+  return {{"field_nT", vec_json(f.field_nT)},
+          {"std_error_nT", vec_json(f.std_error_nT)},
+          {"source", f.source}};
+}
+
+json lab_field_estimate_json(const solver::LabFieldEstimate& e) {
+  return {{"lab_field", lab_field_json(e.lab_field)},
+          {"n", e.n},
+          {"residual_nT", numbers_json(e.residual_nT)},
+          {"rms_residual_nT", number(e.rms_residual_nT)},
+          {"max_residual_nT", number(e.max_residual_nT)},
+          {"rms_angle_deg", number(e.rms_angle_deg)}};
+}
+
+json attitude_json(const solver::AttitudeModel& a) {
+  return {{"lab_field", lab_field_json(a.lab_field)},
+          {"frame",
+           {{"rotation", mat_json(a.frame.rotation)},
+            {"angle_deg", number(a.frame.angle_deg)},
+            {"axis", vec_json(a.frame.axis)}}},
+          {"chain", a.chain}};
+}
+
+json sinusoid_json(const solver::SinusoidFit& f) {
+  return {{"offset_nT", number(f.offset_nT)},
+          {"amplitude_nT", number(f.amplitude_nT)},
+          {"phase_deg", number(f.phase_deg)},
+          {"amplitude_std_error_nT", number(f.amplitude_std_error_nT)},
+          {"phase_std_error_deg", number(f.phase_std_error_deg)},
+          {"rms_residual_nT", number(f.rms_residual_nT)},
+          {"n", f.n}};
+}
+
+json hysteresis_json(const solver::Hysteresis& h) {
+  return {{"pairs", h.pairs},
+          {"max_abs_nT", vec_json(h.max_abs_nT)},
+          {"rms_nT", vec_json(h.rms_nT)},
+          {"max_abs_all_nT", number(h.max_abs_all_nT)},
+          {"rms_all_nT", number(h.rms_all_nT)}};
+}
+
+json scan_json(const solver::ScanFit& s) {
+  json channels = json::array();
+  for (const auto& c : s.channels) channels.push_back(sinusoid_json(c));
+  return {{"rotation_axis", std::string(1, s.rotation_axis)},
+          {"channels", channels},
+          {"distinct_angles", s.distinct_angles},
+          {"largest_gap_deg", number(s.largest_gap_deg)},
+          {"hysteresis", hysteresis_json(s.hysteresis)}};
+}
+
+json orthogonality_json(const solver::OrthogonalityResult& o) {
+  json scans = json::array();
+  for (const auto& s : o.scans) scans.push_back(scan_json(s));
+  return {{"C", mat_json(o.C)},
+          {"angles_deg", vec_json(o.angles_deg)},
+          {"angle_std_error_deg", vec_json(o.angle_std_error_deg)},
+          {"axis_angles_deg", vec_json(o.axis_angles_deg)},
+          {"scans", scans},
+          {"warnings", o.warnings}};
+}
+
+json composition_json(const solver::Composition& c) {
+  json stages = json::array();
+  for (const auto& s : c.stages) {
+    stages.push_back({{"name", s.name}, {"fit", stats_json(s.fit)}, {"test", stats_json(s.test)}});
+  }
+  return {{"sensor_model", std::string(to_string(c.sensor_model))},
+          {"sensor_source", c.sensor_source},
+          {"sensor_M", mat_json(c.sensor_M)},
+          {"sensor_b", vec_json(c.sensor_b)},
+          {"M", mat_json(c.M)},
+          {"b", vec_json(c.b)},
+          {"stages", stages}};
 }
 
 json summary_json(const solver::SolverSummary& s) {
@@ -169,6 +255,110 @@ solver::ReadingResult get_reading(const json& j) {
   return r;
 }
 
+// Keys added after fits were first stored (attitude model, plane scans, composition): absent
+// in older stored fits, where they read as their defaults.
+std::string string_or_empty(const json& j, const char* key) {
+  return present(j, key) ? j.at(key).get<std::string>() : std::string();
+}
+
+std::vector<double> get_numbers(const json& j) {
+  if (!j.is_array()) fail("expected an array of numbers, found " + j.dump());
+  std::vector<double> out;
+  for (const auto& v : j) out.push_back(get_number(v));
+  return out;
+}
+
+solver::LabField get_lab_field(const json& j) {
+  return {get_vec(j.at("field_nT")), get_vec(j.at("std_error_nT")),
+          j.at("source").get<std::string>()};
+}
+
+solver::LabFieldEstimate get_lab_field_estimate(const json& j) {
+  solver::LabFieldEstimate e;
+  e.lab_field = get_lab_field(j.at("lab_field"));
+  e.n = j.at("n").get<int>();
+  e.residual_nT = get_numbers(j.at("residual_nT"));
+  e.rms_residual_nT = number_at(j, "rms_residual_nT");
+  e.max_residual_nT = number_at(j, "max_residual_nT");
+  e.rms_angle_deg = number_at(j, "rms_angle_deg");
+  return e;
+}
+
+solver::AttitudeModel get_attitude(const json& j) {
+  solver::AttitudeModel a;
+  a.lab_field = get_lab_field(j.at("lab_field"));
+  const json& frame = j.at("frame");
+  a.frame.rotation = get_mat(frame.at("rotation"));
+  a.frame.angle_deg = number_at(frame, "angle_deg");
+  a.frame.axis = get_vec(frame.at("axis"));
+  a.chain = j.at("chain").get<std::string>();
+  return a;
+}
+
+solver::SinusoidFit get_sinusoid(const json& j) {
+  solver::SinusoidFit f;
+  f.offset_nT = number_at(j, "offset_nT");
+  f.amplitude_nT = number_at(j, "amplitude_nT");
+  f.phase_deg = number_at(j, "phase_deg");
+  f.amplitude_std_error_nT = number_at(j, "amplitude_std_error_nT");
+  f.phase_std_error_deg = number_at(j, "phase_std_error_deg");
+  f.rms_residual_nT = number_at(j, "rms_residual_nT");
+  f.n = j.at("n").get<int>();
+  return f;
+}
+
+solver::Hysteresis get_hysteresis(const json& j) {
+  solver::Hysteresis h;
+  h.pairs = j.at("pairs").get<int>();
+  h.max_abs_nT = get_vec(j.at("max_abs_nT"));
+  h.rms_nT = get_vec(j.at("rms_nT"));
+  h.max_abs_all_nT = number_at(j, "max_abs_all_nT");
+  h.rms_all_nT = number_at(j, "rms_all_nT");
+  return h;
+}
+
+solver::ScanFit get_scan(const json& j) {
+  solver::ScanFit s;
+  const auto axis = j.at("rotation_axis").get<std::string>();
+  if (axis.size() != 1) fail("a scan's rotation_axis must be one character, found " + axis);
+  s.rotation_axis = axis[0];
+  const json& channels = j.at("channels");
+  if (!channels.is_array() || channels.size() != 3) {
+    fail("a scan must have 3 channels, found " + channels.dump());
+  }
+  for (std::size_t k = 0; k < 3; ++k) s.channels[k] = get_sinusoid(channels[k]);
+  s.distinct_angles = j.at("distinct_angles").get<int>();
+  s.largest_gap_deg = number_at(j, "largest_gap_deg");
+  s.hysteresis = get_hysteresis(j.at("hysteresis"));
+  return s;
+}
+
+solver::OrthogonalityResult get_orthogonality(const json& j) {
+  solver::OrthogonalityResult o;
+  o.C = get_mat(j.at("C"));
+  o.angles_deg = get_vec(j.at("angles_deg"));
+  o.angle_std_error_deg = get_vec(j.at("angle_std_error_deg"));
+  o.axis_angles_deg = get_vec(j.at("axis_angles_deg"));
+  for (const auto& scan : j.at("scans")) o.scans.push_back(get_scan(scan));
+  o.warnings = j.at("warnings").get<std::vector<std::string>>();
+  return o;
+}
+
+solver::Composition get_composition(const json& j) {
+  solver::Composition c;
+  c.sensor_model = get_model(j.at("sensor_model"));
+  c.sensor_source = j.at("sensor_source").get<std::string>();
+  c.sensor_M = get_mat(j.at("sensor_M"));
+  c.sensor_b = get_vec(j.at("sensor_b"));
+  c.M = get_mat(j.at("M"));
+  c.b = get_vec(j.at("b"));
+  for (const auto& s : j.at("stages")) {
+    c.stages.push_back(
+        {s.at("name").get<std::string>(), get_stats(s.at("fit")), get_stats(s.at("test"))});
+  }
+  return c;
+}
+
 solver::SolverSummary get_summary(const json& j) {
   solver::SolverSummary s;
   s.algorithm = j.at("algorithm").get<std::string>();
@@ -205,6 +395,12 @@ solver::FitResult get_result(const json& j) {
   r.outliers = j.at("outliers").get<std::vector<std::string>>();
   r.warnings = j.at("warnings").get<std::vector<std::string>>();
   r.summary = get_summary(j.at("summary"));
+  if (present(j, "attitude")) r.attitude = get_attitude(j.at("attitude"));
+  if (present(j, "orthogonality")) r.orthogonality = get_orthogonality(j.at("orthogonality"));
+  if (present(j, "composition")) r.composition = get_composition(j.at("composition"));
+  if (present(j, "lab_field_estimate")) {
+    r.lab_field_estimate = get_lab_field_estimate(j.at("lab_field_estimate"));
+  }
   return r;
 }
 
@@ -216,6 +412,8 @@ solver::FitOptions get_options(const json& j) {
   o.loss_scale_nT = number_at(j, "loss_scale_nT");
   o.outlier_threshold = number_at(j, "outlier_threshold");
   if (present(j, "orthogonality")) o.orthogonality = get_mat(j.at("orthogonality"));
+  o.orthogonality_source = string_or_empty(j, "orthogonality_source");
+  if (present(j, "lab_field")) o.lab_field = get_lab_field(j.at("lab_field"));
   o.cross_validate = j.at("cross_validate").get<bool>();
   o.leave_one_out_max = j.at("leave_one_out_max").get<int>();
   o.k_folds = j.at("k_folds").get<int>();
@@ -232,6 +430,8 @@ json to_json(const solver::FitOptions& options) {
           {"loss_scale_nT", number(options.loss_scale_nT)},
           {"outlier_threshold", number(options.outlier_threshold)},
           {"orthogonality", optional(options.orthogonality, mat_json)},
+          {"orthogonality_source", options.orthogonality_source},
+          {"lab_field", optional(options.lab_field, lab_field_json)},
           {"cross_validate", options.cross_validate},
           {"leave_one_out_max", options.leave_one_out_max},
           {"k_folds", options.k_folds},
@@ -264,7 +464,11 @@ json to_json(const solver::FitResult& result) {
           {"cross_validation_method", result.cross_validation_method},
           {"outliers", result.outliers},
           {"warnings", result.warnings},
-          {"summary", summary_json(result.summary)}};
+          {"summary", summary_json(result.summary)},
+          {"attitude", optional(result.attitude, attitude_json)},
+          {"orthogonality", optional(result.orthogonality, orthogonality_json)},
+          {"composition", optional(result.composition, composition_json)},
+          {"lab_field_estimate", optional(result.lab_field_estimate, lab_field_estimate_json)}};
 }
 
 solver::FitOptions fit_options_from_json(const json& json_value) {

@@ -14,10 +14,35 @@ namespace rig::solver::internal {
 
 using Theta = Eigen::Matrix<double, 4, 3>;
 
+// Below this ratio of the smallest to the largest singular value of the centred references,
+// the references are treated as coplanar. A single-axis rotation (a circle of directions) with
+// 10 nT noise on a 50 000 nT field gives ~2e-4; a usable cover gives > 0.05. Shared by the
+// affine fit and the attitude model's refusal (attitude.cpp), so that both refuse alike.
+inline constexpr double kCoplanarRatio = 1e-3;
+// References whose RMS distance from their mean is below this fraction of the mean's length
+// are all one vector: the difference is roundoff (a rotation about the field computed in
+// double precision leaves ~1e-16 relative), not a direction the data measured.
+inline constexpr double kSameReferenceRelative = 1e-9;
+
+// How the centred references F_i - F0 spread: their RMS length and the ratio of the smallest
+// to the largest singular value, with the unit normal of their best-fit plane (the singular
+// vector of the smallest).
+struct ReferenceSpread {
+  Vec3 centre = Vec3::Zero();
+  double rms_nT = 0;
+  double ratio = 0;
+  Vec3 normal = Vec3::UnitZ();
+
+  bool all_equal() const { return !(rms_nT > kSameReferenceRelative * centre.norm()); }
+  bool coplanar() const { return ratio < kCoplanarRatio; }
+};
+ReferenceSpread reference_spread(const Eigen::Matrix3Xd& reference);
+
 class AffineFrame {
  public:
-  // Throws DataError when the references are nearly coplanar (the design [F 1] is then
-  // rank-deficient: every fit of A and b along the plane's normal is as good as any other).
+  // Throws DataError when the references are all equal or nearly coplanar (the design [F 1]
+  // is then rank-deficient: every fit of A and b along the plane's normal is as good as any
+  // other).
   explicit AffineFrame(const Eigen::Matrix3Xd& reference);
 
   Vec3 normalised(const Eigen::Ref<const Vec3>& reference) const {

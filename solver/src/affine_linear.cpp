@@ -8,36 +8,38 @@
 #include "streaming_qr.h"
 
 namespace rig::solver::internal {
-namespace {
 
-// Below this ratio of the smallest to the largest singular value of the centred, scaled
-// references, the references are treated as coplanar. A single-axis rotation (a circle of
-// directions) with 10 nT noise on a 50 000 nT field gives ~2e-4; a usable cover gives > 0.05.
-constexpr double kCoplanarRatio = 1e-3;
-
-}  // namespace
-
-AffineFrame::AffineFrame(const Eigen::Matrix3Xd& reference) {
+ReferenceSpread reference_spread(const Eigen::Matrix3Xd& reference) {
+  ReferenceSpread spread;
   const double n = static_cast<double>(reference.cols());
-  centre_ = reference.rowwise().mean();
+  if (reference.cols() == 0) return spread;
+  spread.centre = reference.rowwise().mean();
   Mat3 scatter = Mat3::Zero();
   for (Eigen::Index i = 0; i < reference.cols(); ++i) {
-    const Vec3 d = reference.col(i) - centre_;
+    const Vec3 d = reference.col(i) - spread.centre;
     scatter.noalias() += d * d.transpose();
   }
-  scale_ = std::sqrt(scatter.trace() / n);
-  if (!(scale_ > 0)) {
-    throw DataError("affine: all reference vectors are equal; the model needs distinct attitudes");
-  }
-  inverse_scale_ = 1.0 / scale_;
+  spread.rms_nT = std::sqrt(scatter.trace() / n);
   // Singular values of the centred references are the square roots of the scatter's
   // eigenvalues; at the 1e-3 threshold the squaring costs nothing in double precision.
-  const Eigen::SelfAdjointEigenSolver<Mat3> eigen(scatter, Eigen::EigenvaluesOnly);
+  const Eigen::SelfAdjointEigenSolver<Mat3> eigen(scatter);
   const Vec3 lambda = eigen.eigenvalues().cwiseMax(0.0);
-  const double ratio = std::sqrt(lambda(0) / lambda(2));
-  if (ratio < kCoplanarRatio) {
+  spread.ratio = lambda(2) > 0 ? std::sqrt(lambda(0) / lambda(2)) : 0.0;
+  spread.normal = eigen.eigenvectors().col(0);
+  return spread;
+}
+
+AffineFrame::AffineFrame(const Eigen::Matrix3Xd& reference) {
+  const ReferenceSpread spread = reference_spread(reference);
+  if (spread.all_equal()) {
+    throw DataError("affine: all reference vectors are equal; the model needs distinct attitudes");
+  }
+  centre_ = spread.centre;
+  scale_ = spread.rms_nT;
+  inverse_scale_ = 1.0 / scale_;
+  if (spread.coplanar()) {
     char text[64];
-    std::snprintf(text, sizeof text, "%.3g", ratio);
+    std::snprintf(text, sizeof text, "%.3g", spread.ratio);
     throw DataError(
         std::string("affine: the reference directions are nearly coplanar (smallest/largest "
                     "singular value of the centred references = ") +

@@ -16,7 +16,7 @@ EstimateRequest refit_request(const Estimate& full, const FitOptions& options) {
   request.loss = LossFunction(options.loss, options.loss_scale_nT);
   request.max_evaluations = options.max_iterations;
   request.with_statistics = false;
-  request.refine = !(options.model == Model::kAffine && options.loss == Loss::kL2);
+  request.refine = !(on_affine_path(options.model) && options.loss == Loss::kL2);
   request.warm_start = options.model == Model::kScalar ? &full : nullptr;
   return request;
 }

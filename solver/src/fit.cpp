@@ -47,8 +47,8 @@ void flag_outliers(const FitData& data, const Estimate& estimate, Model model, d
                    FitResult* result) {
   const Eigen::VectorXd magnitude = estimate.residual_nT.cwiseAbs();
   if (magnitude.size() == 0) return;
-  const double sigma = model == Model::kAffine ? median(magnitude) / std::sqrt(kChi3Median)
-                                               : kMadToSigma * median(magnitude);
+  const double sigma = internal::on_affine_path(model) ? median(magnitude) / std::sqrt(kChi3Median)
+                                                       : kMadToSigma * median(magnitude);
   if (!(sigma > 0)) return;
   for (Eigen::Index i = 0; i < magnitude.size(); ++i) {
     if (magnitude(i) <= threshold * sigma) continue;
@@ -81,8 +81,9 @@ void add_model_warnings(const FitOptions& options, const FitData& data, FitResul
         format_g(result->condition_number) + " (above " + format_g(options.condition_warning) +
         "); spread the attitudes more widely");
   }
-  const Eigen::Index unknowns = options.model == Model::kAffine ? 12 : 9;
-  const Eigen::Index equations = options.model == Model::kAffine ? 3 * data.size() : data.size();
+  const bool affine = internal::on_affine_path(options.model);
+  const Eigen::Index unknowns = affine ? 12 : 9;
+  const Eigen::Index equations = affine ? 3 * data.size() : data.size();
   if (equations <= unknowns) {
     result->warnings.push_back("no residual degrees of freedom (" + std::to_string(equations) +
                                " equations, " + std::to_string(unknowns) +
@@ -100,18 +101,27 @@ void add_model_warnings(const FitOptions& options, const FitData& data, FitResul
   }
 }
 
+// Attitude and orthogonality need what a ReadingPair cannot carry (the rotations, the scans).
+void refuse_own_entry_point(Model model) {
+  if (model == Model::kAttitude) {
+    throw std::invalid_argument(
+        "fit(): model attitude needs the attitudes' rotations and the lab field: use "
+        "fit_attitude()");
+  }
+  if (model == Model::kOrthogonality) {
+    throw std::invalid_argument(
+        "fit(): model orthogonality is fitted from plane scans: use fit_orthogonality()");
+  }
+}
+
 }  // namespace
 
 Vec3 correct(const Mat3& M, const Vec3& b, const Vec3& measured_nT) {
   return M * (measured_nT - b);
 }
 
-FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
-  std::string error;
-  if (!options.is_valid(&error)) throw std::invalid_argument("invalid fit options: " + error);
-
-  const FitData data = internal::gather_fit_data(readings, options.model);
+FitResult internal::fit_gathered(const std::vector<ReadingPair>& readings, const FitData& data,
+                                 const FitOptions& options) {
   internal::EstimateRequest request;
   request.loss = internal::LossFunction(options.loss, options.loss_scale_nT);
   request.max_evaluations = options.max_iterations;
@@ -126,7 +136,7 @@ FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& option
   result.parameters = estimate.parameters;
   result.condition_number = estimate.condition_number;
   result.summary = estimate.summary;
-  if (options.model == Model::kAffine) {
+  if (internal::on_affine_path(options.model)) {
     result.A = estimate.A;
     result.decomposition =
         decompose(estimate.A, estimate.b, options.orthogonality, &result.warnings);
@@ -138,6 +148,17 @@ FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& option
   internal::evaluate_readings(readings, estimate.M, estimate.b, &result);
   flag_outliers(data, estimate, options.model, options.outlier_threshold, &result);
   if (options.cross_validate) internal::cross_validate(readings, data, estimate, options, &result);
+  return result;
+}
+
+FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  refuse_own_entry_point(options.model);
+  std::string error;
+  if (!options.is_valid(&error)) throw std::invalid_argument("invalid fit options: " + error);
+
+  FitResult result =
+      internal::fit_gathered(readings, internal::gather_fit_data(readings, options.model), options);
   result.summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;

@@ -31,7 +31,7 @@ FitData gather_fit_data(const std::vector<ReadingPair>& readings, Model model) {
   for (std::size_t i = 0; i < readings.size(); ++i) {
     check_finite(readings[i]);
     if (readings[i].set != ReadingSet::kFit) continue;
-    if (model == Model::kAffine && !readings[i].has_reference_vector()) {
+    if (on_affine_path(model) && !readings[i].has_reference_vector()) {
       throw DataError("reading '" + readings[i].label +
                       "' has only a reference total, no reference vector: the affine model "
                       "needs vectors; use --model scalar for total-field references");
@@ -42,12 +42,12 @@ FitData gather_fit_data(const std::vector<ReadingPair>& readings, Model model) {
   const auto n = static_cast<Eigen::Index>(data.index.size());
   data.measured.resize(3, n);
   data.total.resize(n);
-  if (model == Model::kAffine) data.reference.resize(3, n);
+  if (on_affine_path(model)) data.reference.resize(3, n);
   for (Eigen::Index k = 0; k < n; ++k) {
     const ReadingPair& reading = readings[data.index[static_cast<std::size_t>(k)]];
     data.measured.col(k) = reading.measured_nT;
     data.total(k) = reading.reference_total_nT;
-    if (model == Model::kAffine) data.reference.col(k) = *reading.reference_nT;
+    if (on_affine_path(model)) data.reference.col(k) = *reading.reference_nT;
   }
   return data;
 }

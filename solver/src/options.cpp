@@ -13,6 +13,16 @@ bool fail(std::string* error, const std::string& reason) {
   return false;
 }
 
+bool lab_field_is_valid(const LabField& lab, std::string* error) {
+  if (!lab.field_nT.allFinite()) return fail(error, "the lab field is not finite");
+  // A zero field gives one reference, R^T 0, at every attitude: nothing to fit.
+  if (!(lab.field_nT.norm() > 0)) return fail(error, "the lab field is zero");
+  if (!lab.std_error_nT.allFinite() || (lab.std_error_nT.array() < 0).any()) {
+    return fail(error, "the lab field's standard errors must be finite and not negative");
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string_view to_string(Model model) {
@@ -72,6 +82,12 @@ bool FitOptions::is_valid(std::string* error) const {
     if (!(std::abs(orthogonality->determinant()) > 1e-9)) {
       return fail(error, "orthogonality matrix C is singular");
     }
+  }
+  if (lab_field && !lab_field_is_valid(*lab_field, error)) return false;
+  if (model == Model::kAttitude && !lab_field) {
+    return fail(error,
+                "model attitude needs the lab field (FitOptions::lab_field): its references "
+                "are R^T B_lab");
   }
   return true;
 }

@@ -8,4 +8,9 @@ rig_test(solver_tests SOURCES
   decomposition_test.cpp
   statistics_test.cpp
   orthogonality_test.cpp
+  orthogonality_fit_test.cpp
+  attitude_test.cpp
+  frame_alignment_test.cpp
+  lab_field_test.cpp
+  composition_test.cpp
   LIBS rig::solver)

@@ -6,8 +6,9 @@
 //   scalar: attitude-independent: M upper triangular and b with |M (Fm - b)| = |F|, from an
 //           algebraic ellipsoid least-squares start refined with NLopt.
 //   attitude: the affine model against the lab field: the reference at each attitude is
-//           R^T B_lab (attitude.h, fit_attitude()); same path as affine, plus the lab field and
-//           the angle between the sensor's and the table's frames.
+//           R^T B_lab (fit_attitude(); R from the kinematic chain, drivers' kinematics.h); same
+//           path as affine, plus the lab field and the angle between the sensor's and the
+//           table's frames.
 //   orthogonality: the sensor's non-orthogonality C from plane scans (orthogonality.h); not a
 //           correction, but stored and reported as a fit of its session
 //           (orthogonality_fit_result()).
@@ -97,7 +98,20 @@ struct Decomposition {
   bool orthogonality_given = false;
 };
 
+// A lab field estimated from a session's readings (estimate_lab_field()), and how well the
+// stated attitudes explain them.
+struct LabFieldEstimate {
+  LabField lab_field;
+  int n = 0;
+  std::vector<double> residual_nT;  // |R_i Fr_i - B|, in the readings' order
+  double rms_residual_nT = 0;
+  double max_residual_nT = 0;
+  double rms_angle_deg = 0;  // rms angle between R_i Fr_i and B
+};
+
 // Model attitude: what the lab field and the fitted A say about the installation.
+// For A = S C Q0 (scale factors S, non-orthogonality C, mounting rotation Q0), Q = Q0 when C = I;
+// a non-orthogonal C adds its antisymmetric part, about half of its angles.
 struct FrameAlignment {
   Mat3 rotation = Mat3::Identity();  // Q, the rotation closest to A (polar factor, det +1)
   double angle_deg = 0;              // rotation angle of Q: between sensor and table frames
@@ -172,6 +186,8 @@ struct FitResult {
   std::optional<AttitudeModel> attitude;             // model attitude
   std::optional<OrthogonalityResult> orthogonality;  // model orthogonality
   std::optional<Composition> composition;            // when a sensor calibration was composed
+  // When the lab field (attitude, composition) was estimated from a session: that estimate.
+  std::optional<LabFieldEstimate> lab_field_estimate;
 };
 
 // Fits `options.model` (affine or scalar) to the readings of set `fit`; evaluates every
@@ -194,24 +210,20 @@ struct OrientedReading {
 // is required), so that the rotation between sensor and table is part of A. Same statistics as
 // the affine fit, plus result.attitude. Throws DataError when the attitudes do not determine the
 // model (fewer than 4, or all sensor-frame fields R^T B in one plane), with a message that says
-// so in terms of attitudes.
+// so in terms of attitudes; the thresholds are the affine path's, so that it refuses exactly what
+// fit() would. Attitudes count as distinct by their (phi, gamma, theta), as in fit(). Throws
+// std::invalid_argument unless options.model is attitude and the options are valid. Warns when
+// the lab field's stated |std_error| exceeds the fit's RMS total-field error (an error of |B|
+// scales A without leaving a residual).
 FitResult fit_attitude(const std::vector<OrientedReading>& readings, const FitOptions& options,
                        const std::string& chain);
 
-// The rotation closest to A and its angle.
+// The rotation closest to A and its angle. Throws std::invalid_argument when A is not finite.
 FrameAlignment frame_alignment(const Mat3& A);
 
-// The lab field from readings of a sensor taken as ideal: B = mean_i R_i Fr_i, with the standard
-// error of the mean per axis, and how well the attitudes explain the readings: the residuals
-// |R_i Fr_i - B|. Throws DataError with fewer than 2 readings.
-struct LabFieldEstimate {
-  LabField lab_field;
-  int n = 0;
-  std::vector<double> residual_nT;  // |R_i Fr_i - B|, in the readings' order
-  double rms_residual_nT = 0;
-  double max_residual_nT = 0;
-  double rms_angle_deg = 0;  // rms angle between R_i Fr_i and B
-};
+// The lab field from readings of a sensor taken as ideal (LabFieldEstimate above): B = mean_i
+// R_i Fr_i, with the standard error of the mean per axis, and how well the attitudes explain the
+// readings: the residuals |R_i Fr_i - B|. Throws DataError with fewer than 2 readings.
 LabFieldEstimate estimate_lab_field(const std::vector<OrientedReading>& readings,
                                     const std::string& source);
 
@@ -219,13 +231,15 @@ LabFieldEstimate estimate_lab_field(const std::vector<OrientedReading>& readings
 // carrier compensation `carrier` (affine: M_c, b_c), as documented at Composition, and the stage
 // errors on the session's readings: for each pair, Fr = pair.reference_nT (the raw reference
 // reading, required) and Fm = pair.measured_nT, against true_total_nT. Throws
-// std::invalid_argument when a pair has no reference vector.
+// std::invalid_argument when a pair has no reference vector, when sensor is not attitude or
+// scalar, carrier not affine, or true_total_nT not positive.
 Composition compose_corrections(const FitResult& sensor, const FitResult& carrier,
                                 const std::vector<ReadingPair>& pairs, double true_total_nT,
                                 const std::string& sensor_source);
 
 // A stored form of a plane-scan fit: model orthogonality, parameters "a", "b", "c" (degrees,
-// with their standard errors) and C11..C33, the orthogonality result, no readings.
+// with their standard errors) and C11..C33 (standard errors propagated from the angles' to first
+// order), the orthogonality result, no readings.
 FitResult orthogonality_fit_result(const OrthogonalityResult& result, double seconds);
 
 // F^ = M (Fm - b).
