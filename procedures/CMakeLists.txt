@@ -8,9 +8,11 @@ add_library(rig_procedures
   src/parse_attitudes.cpp
   src/generators.cpp
   src/direction_solver.cpp
+  src/plane_scan.cpp
   src/motion.cpp
   src/ordering.cpp
   src/design_check.cpp
+  src/scan_design_check.cpp
   src/plan.cpp
   src/sampling.cpp
   src/run_engine.cpp

@@ -14,21 +14,6 @@ namespace {
 // Above this the design is numerically singular: no fit can separate the parameters.
 constexpr double kDegenerateCondition = 1e8;
 
-// Condition number of `design` with each column scaled to unit norm, as the solver reports it
-// (solver/src/affine.cpp, scalar.cpp): units and the field's magnitude do not count.
-double normalised_condition(Eigen::MatrixXd design) {
-  for (Eigen::Index k = 0; k < design.cols(); ++k) {
-    const double norm = design.col(k).norm();
-    if (norm == 0) return std::numeric_limits<double>::infinity();
-    design.col(k) /= norm;
-  }
-  if (design.rows() < design.cols()) return std::numeric_limits<double>::infinity();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(design);
-  const auto& sigma = svd.singularValues();
-  const double smallest = sigma(sigma.size() - 1);
-  return smallest > 0 ? sigma(0) / smallest : std::numeric_limits<double>::infinity();
-}
-
 // Affine (paper eq. 15, Fm = A F + b): per output axis a linear model in [F 1], so the design
 // is the n x 4 matrix of rows [F^T 1].
 Eigen::MatrixXd affine_design(const std::vector<Eigen::Vector3d>& field) {
@@ -58,6 +43,23 @@ std::string format_g(double value) {
   return out.str();
 }
 
+}  // namespace
+
+// Condition number of `design` with each column scaled to unit norm, as the solver reports it
+// (solver/src/affine.cpp, scalar.cpp): units and the field's magnitude do not count.
+double normalised_condition(Eigen::MatrixXd design) {
+  for (Eigen::Index k = 0; k < design.cols(); ++k) {
+    const double norm = design.col(k).norm();
+    if (norm == 0) return std::numeric_limits<double>::infinity();
+    design.col(k) /= norm;
+  }
+  if (design.rows() < design.cols()) return std::numeric_limits<double>::infinity();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(design);
+  const auto& sigma = svd.singularValues();
+  const double smallest = sigma(sigma.size() - 1);
+  return smallest > 0 ? sigma(0) / smallest : std::numeric_limits<double>::infinity();
+}
+
 int count_distinct(const std::vector<Eigen::Matrix3d>& rotations) {
   std::set<std::array<long long, 9>> seen;
   for (const Eigen::Matrix3d& r : rotations) {
@@ -69,11 +71,30 @@ int count_distinct(const std::vector<Eigen::Matrix3d>& rotations) {
   return static_cast<int>(seen.size());
 }
 
+namespace {
+
+// The affine model is fitted on a design of paper eq. 15; a plane scan measures the sensor's
+// own axes and is not such a design, so it is worth a word.
+void warn_plane_scan_model(const Procedure& procedure, Problems& warnings) {
+  if (procedure.plane_scan_generators.empty() || procedure.fit.model != solver::Model::kAffine)
+    return;
+  warnings.add(procedure.plane_scan_generators.front().line,
+               "a plane scan is for [fit] model = \"orthogonality\" (the sensor's own axes); the "
+               "affine model takes its points as ordinary attitudes, most of them repeated (0 and "
+               "360, the return pass), which is not a calibration design");
+}
+
 }  // namespace
 
 DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
                          const drivers::RigProfile& profile, Problems& errors, Problems& warnings) {
-  const bool affine = procedure.fit.model == solver::Model::kAffine;
+  warn_plane_scan_model(procedure, warnings);
+  if (procedure.fit.model == solver::Model::kOrthogonality)
+    return check_scan_design(procedure, attitudes, profile, errors, warnings);
+  // The attitude model is the affine one with R^T B_lab as the reference (solver fit.h): the
+  // same unknowns and the same design.
+  const bool affine = procedure.fit.model == solver::Model::kAffine ||
+                      procedure.fit.model == solver::Model::kAttitude;
   const std::string model(solver::to_string(procedure.fit.model));
   const Eigen::Vector3d lab = procedure.lab_field.direction();
   std::vector<Eigen::Matrix3d> rotations;
@@ -89,8 +110,8 @@ DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAt
     field.push_back(rotations.back().transpose() * lab);  // what the sensor sees (kinematics.h)
   }
   check.distinct_fit = count_distinct(rotations);
-  // 12 unknowns, 3 equations per attitude (paper eq. 15); the scalar model has 9 unknowns and
-  // one equation per attitude.
+  // 12 unknowns, 3 equations per attitude (paper eq. 15; also the attitude model); the scalar
+  // model has 9 unknowns and one equation per attitude.
   check.required_fit = affine ? 4 : 9;
   int line = procedure.line_of("fit.model");
   if (line == 0) line = procedure.line_of("fit");

@@ -1,6 +1,7 @@
 // How well a set of attitudes determines the model (plan.h, DesignCheck).
 #pragma once
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "rig/drivers/profile.h"
@@ -13,5 +14,19 @@ namespace rig::procedures::internal {
 // condition number above the procedure's fit.condition_warning.
 DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
                          const drivers::RigProfile& profile, Problems& errors, Problems& warnings);
+
+// Model orthogonality (scan_design_check.cpp): a plane scan about each of x, y and z in the fit
+// set, each with at least solver::kMinDistinctAngles distinct angles and no gap over
+// solver::kMaxAngleGapDeg; the condition number is the worst scan's sinusoid design
+// [1 cos sin] (solver fit_sinusoid()). Warns when the lab field lies near a scan axis.
+DesignCheck check_scan_design(const Procedure& procedure,
+                              const std::vector<PlannedAttitude>& attitudes,
+                              const drivers::RigProfile& profile, Problems& errors,
+                              Problems& warnings);
+
+// Condition number of `design` with each column scaled to unit norm, as the solver reports it.
+double normalised_condition(Eigen::MatrixXd design);
+// Attitudes with distinct rotations (to 1e-6 per entry).
+int count_distinct(const std::vector<Eigen::Matrix3d>& rotations);
 
 }  // namespace rig::procedures::internal

@@ -1,5 +1,7 @@
 // parse_procedure(): [[attitude]], [[generate]] and [holdout].
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -12,6 +14,11 @@ namespace {
 
 constexpr std::int64_t kMaxSphereCount = 1000;
 constexpr std::size_t kMaxAttitudes = 10000;
+// Plane-scan steps: a finer one than this is beyond any table's repeatability; a half turn or
+// more per step is not a scan (and the table takes a continuous axis the shorter way round, so
+// a step of 180 might not even turn it the written way).
+constexpr double kMinScanStep_deg = 0.1;
+constexpr double kMaxScanStep_deg = 180.0;
 
 std::optional<solver::ReadingSet> read_set(Fields& fields) {
   const auto text = fields.string("set");
@@ -120,6 +127,79 @@ void read_sphere(Fields& fields, Procedure& procedure) {
   procedure.sphere_generators.push_back(std::move(generator));
 }
 
+// `axes = ["x", "y", "z"]`: sensor axes, each once; absent: all three in that order.
+std::optional<std::string> read_scan_axes(Fields& fields) {
+  const toml::node* node = fields.node("axes");
+  if (!node) return std::string("xyz");
+  const toml::array* array = node->as_array();
+  if (!array || array->empty()) {
+    fields.error("axes", "must be a non-empty array of \"x\", \"y\" and \"z\"");
+    return std::nullopt;
+  }
+  std::string axes;
+  for (const toml::node& item : *array) {
+    const toml::value<std::string>* text = item.as_string();
+    if (!text || text->get().size() != 1 ||
+        std::string_view("xyz").find(text->get()[0]) == std::string_view::npos) {
+      fields.error("axes", "entries must be \"x\", \"y\" or \"z\" (sensor axes)");
+      return std::nullopt;
+    }
+    const char axis = text->get()[0];
+    if (axes.find(axis) != std::string::npos) {
+      fields.error("axes", std::string("repeats \"") + axis + "\": each axis is scanned once");
+      return std::nullopt;
+    }
+    axes += axis;
+  }
+  return axes;
+}
+
+// `step`: kMinScanStep_deg .. below kMaxScanStep_deg, and a whole number of steps per turn.
+std::optional<double> read_scan_step(Fields& fields) {
+  const auto step = fields.number("step");
+  if (!step)
+    return fields.has("step") ? std::nullopt : std::optional(PlaneScanGenerator{}.step_deg);
+  if (*step < kMinScanStep_deg || *step >= kMaxScanStep_deg) {
+    fields.error("step", "must be at least 0.1 and below 180 degrees");
+    return std::nullopt;
+  }
+  const double steps = 360.0 / *step;
+  if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
+    char count[32];
+    std::snprintf(count, sizeof count, "%.4g", steps);
+    fields.error("step", std::string("must divide 360 degrees into a whole number of steps "
+                                     "(e.g. 30, 15, 7.5): 360 / step = ") +
+                             count);
+    return std::nullopt;
+  }
+  return *step;
+}
+
+void read_plane_scan(Fields& fields, Procedure& procedure) {
+  PlaneScanGenerator generator;
+  generator.line = fields.line();
+  generator.position = procedure.attitudes.size();
+  const auto step = read_scan_step(fields);
+  const auto axes = read_scan_axes(fields);
+  if (auto backward = fields.boolean("backward")) generator.backward = *backward;
+  const auto set = read_set(fields);
+  if (!step || !axes || !set) return;
+  generator.step_deg = *step;
+  generator.axes = *axes;
+  generator.set = *set;
+  procedure.plane_scan_generators.push_back(std::move(generator));
+}
+
+// Attitudes the parser knows of, generated ones that plan() resolves included.
+std::size_t attitude_count(const Procedure& procedure) {
+  std::size_t count = procedure.attitudes.size();
+  for (const SphereGenerator& g : procedure.sphere_generators)
+    count += static_cast<std::size_t>(g.count);
+  for (const PlaneScanGenerator& g : procedure.plane_scan_generators)
+    count += static_cast<std::size_t>(g.points_per_axis()) * g.axes.size();
+  return count;
+}
+
 void read_generator(Fields& fields, Procedure& procedure) {
   const auto kind = fields.string("kind", true);
   if (!kind) {
@@ -132,8 +212,11 @@ void read_generator(Fields& fields, Procedure& procedure) {
     read_sphere(fields, procedure);
   } else if (*kind == "grid") {
     read_grid(fields, procedure);
+  } else if (*kind == "plane-scan") {
+    read_plane_scan(fields, procedure);
   } else {
-    fields.error("kind", "must be \"paper\", \"sphere\" or \"grid\", not \"" + *kind + "\"");
+    fields.error(
+        "kind", "must be \"paper\", \"sphere\", \"grid\" or \"plane-scan\", not \"" + *kind + "\"");
     return;  // its other keys mean nothing without a kind
   }
   fields.finish();
@@ -177,11 +260,10 @@ void read_attitudes(Fields& top, Procedure& procedure) {
     else
       read_explicit(fields, procedure);
   }
-  if (procedure.attitudes.empty() && procedure.sphere_generators.empty() &&
-      top.problems().empty()) {
+  if (procedure.attitudes.empty() && !procedure.needs_profile() && top.problems().empty()) {
     top.problems().add(top.line(), "no attitudes: add [[attitude]] entries or a [[generate]]");
   }
-  if (procedure.attitudes.size() > kMaxAttitudes) {
+  if (attitude_count(procedure) > kMaxAttitudes) {
     top.problems().add(top.line(), "more than " + std::to_string(kMaxAttitudes) + " attitudes");
   }
   check_duplicate_labels(procedure.attitudes, top.problems());

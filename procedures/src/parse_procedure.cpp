@@ -15,6 +15,15 @@ std::chrono::milliseconds to_ms(double seconds) {
   return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(seconds * 1000.0)));
 }
 
+// The attitude model's lab field in nT is not the procedure's to give: the fit takes it from
+// the rig's [site], `rig fit --lab-field` or a session's estimate. So the procedure's options are
+// checked as if it were there (a placeholder, never used).
+solver::FitOptions with_placeholder_lab_field(solver::FitOptions fit) {
+  if (fit.model == solver::Model::kAttitude && !fit.lab_field)
+    fit.lab_field = solver::LabField{solver::Vec3::UnitZ(), solver::Vec3::Zero(), "placeholder"};
+  return fit;
+}
+
 void read_phase(const toml::table& table, std::size_t index, Procedure& procedure,
                 Problems& problems) {
   Fields fields(table, "phase[" + std::to_string(index) + "]", problems);
@@ -113,7 +122,9 @@ void read_fit(Fields& top, Procedure& procedure) {
     if (auto parsed = solver::model_from_string(*model))
       fit.model = *parsed;
     else
-      fields.error("model", "must be \"affine\" or \"scalar\", not \"" + *model + "\"");
+      fields.error("model",
+                   "must be \"affine\", \"scalar\", \"attitude\" or \"orthogonality\", not \"" +
+                       *model + "\"");
   }
   if (auto loss = fields.string("loss")) {
     if (auto parsed = solver::loss_from_string(*loss))
@@ -141,7 +152,8 @@ void read_fit(Fields& top, Procedure& procedure) {
       fit.condition_warning = *warning;
   }
   fields.finish();
-  if (std::string error; fields.problems().empty() && !fit.is_valid(&error)) {
+  if (std::string error;
+      fields.problems().empty() && !with_placeholder_lab_field(fit).is_valid(&error)) {
     fields.problems().add(fields.line(), "[fit]: " + error);
   }
 }

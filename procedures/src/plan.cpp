@@ -1,5 +1,6 @@
 #include "rig/procedures/plan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -10,6 +11,7 @@
 #include "parse_parts.h"
 #include "rig/procedures/generators.h"
 #include "rig/procedures/ordering.h"
+#include "rig/procedures/plane_scan.h"
 
 namespace rig::procedures {
 
@@ -26,30 +28,64 @@ std::string number(double value) {
   return buffer;
 }
 
+std::vector<PlannedAttitude> resolve_sphere(const SphereGenerator& generator,
+                                            const Procedure& procedure,
+                                            const drivers::RigProfile& profile,
+                                            internal::Problems& warnings) {
+  const SphereCover cover = sphere_cover(generator, procedure.lab_field.direction(), profile);
+  if (cover.worst_error_deg > kSphereWarning_deg) {
+    warnings.add(generator.line, "sphere cover: rig '" + profile.name + "' cannot reach " +
+                                     std::to_string(generator.count) +
+                                     " distinct directions within "
+                                     "its limits; the worst is " +
+                                     number(std::round(cover.worst_error_deg * 10) / 10) +
+                                     " degrees off");
+  } else if (cover.reachable_fraction < kSphereSmallShare) {
+    warnings.add(generator.line, "sphere cover: rig '" + profile.name +
+                                     "' can show the field "
+                                     "from only about " +
+                                     number(std::round(cover.reachable_fraction * 100)) +
+                                     "% of the sphere's directions within its limits");
+  }
+  return cover.attitudes;
+}
+
+std::vector<PlannedAttitude> resolve_plane_scan(const PlaneScanGenerator& generator,
+                                                const drivers::RigProfile& profile,
+                                                internal::Problems& errors) {
+  try {
+    return plane_scan_attitudes(generator, profile, errors.file());
+  } catch (const ProcedureError& e) {
+    for (const Diagnostic& d : e.problems()) errors.add(d.line, d.message);
+    return {};
+  }
+}
+
+// A generator's attitudes and where they go: before Procedure::attitudes[position], in the
+// order written (by line) among generators at the same position.
+struct Generated {
+  std::size_t position;
+  int line;
+  std::vector<PlannedAttitude> attitudes;
+};
+
 std::vector<PlannedAttitude> resolve(const Procedure& procedure, const drivers::RigProfile& profile,
                                      internal::Problems& errors, internal::Problems& warnings) {
   if (!procedure.needs_profile()) return procedure.attitudes;
+  std::vector<Generated> generated;
+  for (const SphereGenerator& g : procedure.sphere_generators)
+    generated.push_back({g.position, g.line, resolve_sphere(g, procedure, profile, warnings)});
+  for (const PlaneScanGenerator& g : procedure.plane_scan_generators)
+    generated.push_back({g.position, g.line, resolve_plane_scan(g, profile, errors)});
+  std::stable_sort(generated.begin(), generated.end(), [](const Generated& a, const Generated& b) {
+    return a.position != b.position ? a.position < b.position : a.line < b.line;
+  });
   std::vector<PlannedAttitude> out;
   std::size_t next = 0;
-  for (const SphereGenerator& generator : procedure.sphere_generators) {
-    for (; next < generator.position && next < procedure.attitudes.size(); ++next)
+  for (const Generated& g : generated) {
+    for (; next < g.position && next < procedure.attitudes.size(); ++next)
       out.push_back(procedure.attitudes[next]);
-    const SphereCover cover = sphere_cover(generator, procedure.lab_field.direction(), profile);
-    if (cover.worst_error_deg > kSphereWarning_deg) {
-      warnings.add(generator.line, "sphere cover: rig '" + profile.name + "' cannot reach " +
-                                       std::to_string(generator.count) +
-                                       " distinct directions within "
-                                       "its limits; the worst is " +
-                                       number(std::round(cover.worst_error_deg * 10) / 10) +
-                                       " degrees off");
-    } else if (cover.reachable_fraction < kSphereSmallShare) {
-      warnings.add(generator.line, "sphere cover: rig '" + profile.name +
-                                       "' can show the field "
-                                       "from only about " +
-                                       number(std::round(cover.reachable_fraction * 100)) +
-                                       "% of the sphere's directions within its limits");
-    }
-    out.insert(out.end(), cover.attitudes.begin(), cover.attitudes.end());
+    out.insert(out.end(), g.attitudes.begin(), g.attitudes.end());
   }
   for (; next < procedure.attitudes.size(); ++next) out.push_back(procedure.attitudes[next]);
   internal::check_duplicate_labels(out, errors);
@@ -61,6 +97,18 @@ std::vector<PlannedAttitude> resolve(const Procedure& procedure, const drivers::
     }
   }
   return out;
+}
+
+// A plane scan is run as written: forward, then the return pass, which is what shows the
+// hysteresis. Reordering it for move time would destroy that, so the two do not mix.
+void check_ordering(const Procedure& procedure, internal::Problems& errors) {
+  if (procedure.ordering != Ordering::kShortestTime || procedure.plane_scan_generators.empty())
+    return;
+  errors.add(procedure.line_of("ordering"),
+             "ordering = \"shortest-time\" would reorder the plane scan of line " +
+                 std::to_string(procedure.plane_scan_generators.front().line) +
+                 ", which must run as written (forward, then the return pass); use "
+                 "ordering = \"as-written\"");
 }
 
 void check_limits(const std::vector<PlannedAttitude>& attitudes, const drivers::RigProfile& profile,
@@ -167,6 +215,28 @@ std::vector<PlannedAttitude> resolve_attitudes(const Procedure& procedure,
   return out;
 }
 
+// The paired models fit the session's reading_pairs (db/): carrier steps matched by label with
+// reference steps. Without both phases such a run ends with nothing to fit; a warning, not an
+// error, because collecting the steps to fit later (rig fit --model attitude) is legitimate.
+void check_phases_for_model(const Procedure& procedure, internal::Problems& warnings) {
+  const solver::Model model = procedure.fit.model;
+  if (model != solver::Model::kAffine && model != solver::Model::kScalar) return;
+  bool reference = false, carrier = false;
+  std::string names;
+  for (const Phase& phase : procedure.phases) {
+    reference = reference || phase.name == "reference";
+    carrier = carrier || phase.name == "carrier";
+    names += (names.empty() ? "'" : ", '") + phase.name + "'";
+  }
+  if (reference && carrier) return;
+  const int line = procedure.line_of("fit.model") ? procedure.line_of("fit.model")
+                                                  : procedure.line_of("fit");
+  warnings.add(line, "model " + std::string(solver::to_string(model)) +
+                         " pairs a 'reference' phase with a 'carrier' phase, and this procedure "
+                         "has " + names + ": the run will have nothing to fit; name the phases "
+                         "so, or fit one phase against the lab field with model = \"attitude\"");
+}
+
 PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& profile) {
   const std::string file = procedure.source.string();
   internal::Problems errors(file);
@@ -176,9 +246,11 @@ PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& pr
   plan.procedure_file = file;
   plan.profile_name = profile.name;
   plan.ordering = procedure.ordering;
+  check_ordering(procedure, errors);
   plan.attitudes = resolve(procedure, profile, errors, warnings);
   check_limits(plan.attitudes, profile, errors);
   check_fixtures(procedure.phases, profile, errors);
+  check_phases_for_model(procedure, warnings);
   plan.design = internal::check_design(procedure, plan.attitudes, profile, errors, warnings);
   if (errors.empty()) {
     const AxisLimitsSet& limits = profile.turntable.limits;

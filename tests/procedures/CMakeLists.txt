@@ -11,6 +11,7 @@ rig_test(procedures_tests
     ordering_test.cpp
     generators_test.cpp
     plan_test.cpp
+    plane_scan_test.cpp
   LIBS rig::procedures)
 target_compile_definitions(procedures_tests PRIVATE ${RIG_PROCEDURE_TEST_DEFINITIONS})
 

@@ -166,9 +166,12 @@ TEST(ParseProcedure, BadValueRangesAreErrors) {
   EXPECT_TRUE(has_problem(problems, 22, "'generate[2].phi.step' must be above 0"));
   EXPECT_TRUE(has_problem(problems, 23, "'generate[2].theta.to' must be at least 'from'"));
   EXPECT_TRUE(
-      has_problem(problems, 25, "'generate[3].kind' must be \"paper\", \"sphere\" or \"grid\""));
+      has_problem(problems, 25,
+                  "'generate[3].kind' must be \"paper\", \"sphere\", \"grid\" or \"plane-scan\""));
   EXPECT_TRUE(has_problem(problems, 27, "'holdout.random' must be at least 0"));
-  EXPECT_TRUE(has_problem(problems, 29, "'fit.model' must be \"affine\" or \"scalar\""));
+  EXPECT_TRUE(
+      has_problem(problems, 29,
+                  "'fit.model' must be \"affine\", \"scalar\", \"attitude\" or \"orthogonality\""));
   EXPECT_TRUE(has_problem(problems, 30, "'fit.loss' must be"));
   EXPECT_TRUE(has_problem(problems, 31, "'fit.loss_scale_nT' must be above 0"));
   EXPECT_TRUE(has_problem(problems, 33, "'lab_field.inclination_deg' must be -90 .. 90"));

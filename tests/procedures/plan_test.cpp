@@ -27,7 +27,8 @@ const std::string kTwoPhases =
     "fixture = { carrier = true }\n";  // 6 lines
 
 TEST(Plan, ExamplesValidateAgainstTheDefaultProfile) {
-  for (const char* name : {"paper.toml", "sphere24.toml", "quick6.toml"}) {
+  for (const char* name :
+       {"paper.toml", "sphere24.toml", "quick6.toml", "plane-scan.toml", "attitude24.toml"}) {
     const PlanOutcome outcome = check_plan(testing::example(name), default_profile());
     EXPECT_TRUE(outcome.errors.empty()) << name << ": " << outcome.errors.front().to_string();
     EXPECT_TRUE(outcome.warnings.empty()) << name << ": " << outcome.warnings.front().to_string();

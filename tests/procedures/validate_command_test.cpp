@@ -43,12 +43,45 @@ TEST(ValidateCommand, JsonHasPhasesStepsAndEstimates) {
 }
 
 TEST(ValidateCommand, EveryExampleValidatesAgainstTheDefaultProfile) {
-  for (const char* name : {"paper.toml", "sphere24.toml", "quick6.toml"}) {
+  for (const char* name :
+       {"paper.toml", "sphere24.toml", "quick6.toml", "plane-scan.toml", "attitude24.toml"}) {
     const ProcessResult r =
         rig({"validate", testing::kExamples + "/" + name, "--rig", RIG_DEFAULT_PROFILE});
     EXPECT_EQ(r.status, 0) << name << ": " << r.err;
     EXPECT_EQ(r.err, "") << name;
   }
+}
+
+TEST(ValidateCommand, PrintsThePlaneScanPlanInTheOrderWritten) {
+  const ProcessResult r = rig({"validate", testing::kExamples + "/plane-scan.toml"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("procedure plane-scan"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ordering as-written; model orthogonality: 75 fit attitudes"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("phase scan  carrier=off"), std::string::npos) << r.out;
+  const auto first = r.out.find("scan-x-f000"), turn = r.out.find("scan-x-f360"),
+             back = r.out.find("scan-x-b330"), last = r.out.find("scan-z-b000");
+  ASSERT_NE(last, std::string::npos) << r.out;
+  EXPECT_LT(first, turn);
+  EXPECT_LT(turn, back);
+  EXPECT_LT(back, last);
+  EXPECT_NE(r.out.find("total: moves"), std::string::npos);
+}
+
+TEST(ValidateCommand, PlaneScanJsonHasTheStepsAndTheirEstimates) {
+  const ProcessResult r = rig({"--json", "validate", testing::kExamples + "/plane-scan.toml"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["model"], "orthogonality");
+  ASSERT_EQ(json["phases"].size(), 1u);
+  const auto& steps = json["phases"][0]["steps"];
+  ASSERT_EQ(steps.size(), 75u);
+  EXPECT_EQ(steps[12]["label"], "scan-x-f360");
+  EXPECT_EQ(steps[12]["commanded"]["phi_deg"], 360.0);
+  EXPECT_EQ(steps[12]["theta_deg"], 90.0);
+  EXPECT_GT(json["estimate"]["move_s"].get<double>(), 0);
 }
 
 TEST(ValidateCommand, ParseErrorsExitTwoWithFileAndLine) {

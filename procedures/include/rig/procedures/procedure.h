@@ -84,6 +84,20 @@ struct SphereGenerator {
   std::size_t position = 0;  // its attitudes go before Procedure::attitudes[position]
 };
 
+// `[[generate]] kind = "plane-scan"`: the sensor turned about each of `axes` through 360
+// degrees in steps of `step_deg` (and back), for the orthogonality model. How the rig turns
+// each axis depends on its chain and limits, so plan() resolves it (plane_scan.h).
+struct PlaneScanGenerator {
+  double step_deg = 30.0;    // 360 / step_deg is a whole number
+  std::string axes = "xyz";  // sensor axes, scanned in this order, no repeats
+  bool backward = true;      // the return pass 360 - step .. 0, for hysteresis
+  solver::ReadingSet set = solver::ReadingSet::kFit;
+  int line = 0;
+  std::size_t position = 0;  // its attitudes go before Procedure::attitudes[position]
+
+  int points_per_axis() const noexcept;  // forward 0..360 inclusive, plus the return pass
+};
+
 // `[holdout] random = N, seed = S`: N fit attitudes, chosen by a seeded shuffle that gives the
 // same choice on every platform, become test attitudes. Without it the sets are as written.
 struct RandomHoldout {
@@ -118,14 +132,17 @@ struct Procedure {
   // plan(), which resolves these and orders each phase.
   //
   // `attitudes` above is complete (generated and holdout applied) only when
-  // `sphere_generators` is empty; otherwise the random holdout is also applied by plan().
+  // needs_profile() is false; otherwise the random holdout is also applied by plan().
   std::vector<SphereGenerator> sphere_generators;
+  std::vector<PlaneScanGenerator> plane_scan_generators;
   std::optional<RandomHoldout> holdout;
   LabField lab_field;
   // Line of some keys, for messages: "name", "fit", "fit.model", "holdout", "sampling", ...
   std::map<std::string, int> lines;
 
-  bool needs_profile() const noexcept { return !sphere_generators.empty(); }
+  bool needs_profile() const noexcept {
+    return !sphere_generators.empty() || !plane_scan_generators.empty();
+  }
   int line_of(const std::string& key) const;  // 0 when not written
 };
 
