@@ -8,9 +8,11 @@ add_executable(rig
   cmd_import.cpp
   cmd_sessions.cpp
   cmd_fit.cpp
+  session_fit.cpp
   orthogonality_file.cpp
   cmd_export.cpp
   report_text.cpp
+  report_sections.cpp
   export_formats.cpp
   cmd_validate.cpp
   rig_options.cpp

@@ -1,47 +1,91 @@
-// rig fit ID [--model] [--loss] [--loss-scale NT] [--orthogonality FILE]; rig report ID
+// rig fit ID [--model] [--loss] [--loss-scale NT] [--orthogonality FILE | --orthogonality-from S]
+//            [--lab-field X,Y,Z | --lab-field-from S] [--phase P] [--chain L,L,L] [--compose M]
+// rig report ID [--fit N]
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "command.h"
 #include "orthogonality_file.h"
 #include "output.h"
 #include "report.h"
+#include "rig/procedures/procedure.h"
 #include "rig/solver/fit.h"
+#include "rig_options.h"
+#include "session_fit.h"
 
 namespace rig::cli {
 
 namespace {
 
+// Unset options fall back to the procedure the session ran (its [fit]), then to the defaults.
 struct FitArgs {
   int64_t session = 0;
-  std::string model = "affine";
-  std::string loss = "l2";
-  double loss_scale_nT = 100.0;
-  double outlier_threshold = 4.0;
+  std::optional<std::string> model;
+  std::optional<std::string> loss;
+  std::optional<double> loss_scale_nT;
+  std::optional<double> outlier_threshold;
   std::string orthogonality_file;
+  std::optional<int64_t> orthogonality_from;
+  std::string lab_field;
+  std::optional<int64_t> lab_field_from;
+  std::optional<std::string> phase;
+  std::string chain;
+  std::optional<std::string> compose;
   bool no_cross_validation = false;
 };
 
-int run_fit(const GlobalOptions& global, const FitArgs& args) {
-  solver::FitOptions options;
-  // CLI11 has already checked the names against the same lists.
-  options.model = *solver::model_from_string(args.model);
-  options.loss = *solver::loss_from_string(args.loss);
-  options.loss_scale_nT = args.loss_scale_nT;
-  options.outlier_threshold = args.outlier_threshold;
-  options.cross_validate = !args.no_cross_validation;
-  if (!args.orthogonality_file.empty())
-    options.orthogonality = read_orthogonality_file(args.orthogonality_file);
-  if (std::string error; !options.is_valid(&error)) throw std::invalid_argument(error);
+solver::FitOptions base_options(const db::SessionRecord& session) {
+  if (!session.procedure) return {};
+  const std::string source = "session " + std::to_string(session.id) + " procedure";
+  return procedures::parse_procedure(*session.procedure, source).fit;
+}
 
+solver::Vec3 parse_lab_field(const std::string& text) {
+  solver::Vec3 v;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !in.eof() ||
+      !v.allFinite())
+    throw std::invalid_argument("--lab-field: expected X,Y,Z in nT (table frame), not '" + text +
+                                "'");
+  return v;
+}
+
+FitRequest request_from(const FitArgs& args, const db::SessionRecord& session) {
+  FitRequest request;
+  solver::FitOptions& options = request.options;
+  options = base_options(session);
+  // CLI11 has already checked the names against the same lists.
+  if (args.model) options.model = *solver::model_from_string(*args.model);
+  if (args.loss) options.loss = *solver::loss_from_string(*args.loss);
+  if (args.loss_scale_nT) options.loss_scale_nT = *args.loss_scale_nT;
+  if (args.outlier_threshold) options.outlier_threshold = *args.outlier_threshold;
+  if (args.no_cross_validation) options.cross_validate = false;
+  if (!args.orthogonality_file.empty()) {
+    options.orthogonality = read_orthogonality_file(args.orthogonality_file);
+    options.orthogonality_source = args.orthogonality_file;
+  }
+  request.orthogonality_from = args.orthogonality_from;
+  if (!args.lab_field.empty()) request.lab_field.given_nT = parse_lab_field(args.lab_field);
+  request.lab_field.from_session = args.lab_field_from;
+  request.phase = args.phase;
+  if (!args.chain.empty()) {
+    request.chain = parse_chain(args.chain);
+    if (!request.chain)
+      throw std::invalid_argument("--chain: expected three links outer,middle,inner such as "
+                                  "+z,+x,+y, not '" + args.chain + "'");
+  }
+  if (args.compose) request.compose = solver::model_from_string(*args.compose);
+  return request;
+}
+
+int run_fit(const GlobalOptions& global, const FitArgs& args) {
   db::Store store = open_store(global, /*write=*/true);
   const db::SessionRecord session = store.session(args.session);
-  const auto pairs = store.reading_pairs(args.session);
-  if (pairs.empty())
-    throw std::invalid_argument("session " + std::to_string(args.session) +
-                                " has no paired readings to fit");
-  const solver::FitResult result = solver::fit(pairs, options);
-  const int64_t fit_id = store.add_fit(args.session, options, result);
+  const FitRequest request = request_from(args, session);
+  const SessionFit made = fit_session(store, args.session, request, load_rig_profile(global));
+  const int64_t fit_id = store.add_fit(args.session, made.options, made.result);
   const db::FitRecord record = store.fit(args.session, fit_id);
   const db::SessionRecord updated = store.session(args.session);
   if (global.json) print_json(report_json(updated, record));
@@ -70,22 +114,38 @@ void register_fit(Commands& commands) {
   auto args = std::make_shared<FitArgs>();
   CLI::App* cmd = commands.app.add_subcommand("fit", "Fit a compensation model to a session");
   cmd->add_option("id", args->session, "Session id")->required();
-  cmd->add_option("--model", args->model, "affine (paper eq. 15) or scalar (total field only)")
-      ->check(CLI::IsMember({"affine", "scalar"}))
-      ->capture_default_str();
-  cmd->add_option("--loss", args->loss, "l2, huber or cauchy")
-      ->check(CLI::IsMember({"l2", "huber", "cauchy"}))
-      ->capture_default_str();
-  cmd->add_option("--loss-scale", args->loss_scale_nT, "Scale of the robust loss, nT")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  cmd->add_option("--model", args->model,
+                  "affine (paper eq. 15), scalar (total field only), attitude (one phase against "
+                  "the lab field) or orthogonality (plane scans, eqs. 1-4); default: the "
+                  "procedure's, else affine")
+      ->check(CLI::IsMember({"affine", "scalar", "attitude", "orthogonality"}));
+  cmd->add_option("--loss", args->loss, "l2, huber or cauchy (default l2)")
+      ->check(CLI::IsMember({"l2", "huber", "cauchy"}));
+  cmd->add_option("--loss-scale", args->loss_scale_nT, "Scale of the robust loss, nT (default 100)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--outlier-threshold", args->outlier_threshold,
-                  "Flag readings beyond this many robust scales")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--orthogonality", args->orthogonality_file,
-                  "TOML file with the sensor's non-orthogonality matrix C (paper eq. 4)")
-      ->check(CLI::ExistingFile);
+                  "Flag readings beyond this many robust scales (default 4)")
+      ->check(CLI::PositiveNumber);
+  auto* c_file = cmd->add_option("--orthogonality", args->orthogonality_file,
+                                 "TOML file with the sensor's non-orthogonality matrix C (eq. 4)")
+                     ->check(CLI::ExistingFile);
+  cmd->add_option("--orthogonality-from", args->orthogonality_from,
+                  "Use C from this session's latest orthogonality fit")
+      ->excludes(c_file);
+  auto* field = cmd->add_option("--lab-field", args->lab_field,
+                                "Lab field X,Y,Z in nT, table frame (attitude model; default: "
+                                "the rig profile's [site])");
+  cmd->add_option("--lab-field-from", args->lab_field_from,
+                  "Estimate the lab field from this session's reference (or only) phase")
+      ->excludes(field);
+  cmd->add_option("--phase", args->phase,
+                  "Phase to fit with the attitude model (default: carrier, else the only one)");
+  cmd->add_option("--chain", args->chain,
+                  "Kinematic chain outer,middle,inner, e.g. +z,+x,+y (default: the profile's)");
+  cmd->add_option("--compose", args->compose,
+                  "Also calibrate the sensor itself on the reference phase (attitude or scalar) "
+                  "and compose it with the carrier compensation")
+      ->check(CLI::IsMember({"attitude", "scalar"}));
   cmd->add_flag("--no-cross-validation", args->no_cross_validation,
                 "Skip leave-one-out / k-fold cross-validation");
   cmd->callback([&commands, args] {

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 namespace rig::cli {
 
@@ -38,6 +39,84 @@ json optional_text(const std::optional<std::string>& value) {
   return value ? json(*value) : json(nullptr);
 }
 
+// The correction a deployed sensor applies: the composed one when the fit has it.
+struct Correction {
+  const Mat3& M;
+  const Vec3& b;
+};
+Correction deployed_correction(const solver::FitResult& r) {
+  if (r.composition) return {r.composition->M, r.composition->b};
+  return {r.M, r.b};
+}
+
+bool has_model_matrix(const solver::FitResult& r) {
+  return r.model == solver::Model::kAffine || r.model == solver::Model::kAttitude;
+}
+
+void require_correction(const db::FitRecord& fit, const char* format) {
+  if (fit.result.model == solver::Model::kOrthogonality)
+    throw std::invalid_argument("fit " + std::to_string(fit.id) +
+                                " is an orthogonality fit: it has C but no correction to export as " +
+                                format + "; use --format json");
+}
+
+json model_json(const solver::FitResult& r, const solver::FitOptions& options) {
+  json model = {{"A", matrix_json(r.A)}, {"b", vector_json(r.b)}};
+  if (r.decomposition && r.decomposition->orthogonality_given) {
+    model["C"] = matrix_json(r.decomposition->C);
+    model["K"] = matrix_json(r.decomposition->K);
+    model["Fc"] = vector_json(r.decomposition->Fc);
+    model["C_source"] = options.orthogonality_source;
+  }
+  return model;
+}
+
+json composition_json(const solver::FitResult& r) {
+  const auto& c = *r.composition;
+  json stages = json::array();
+  for (const auto& s : c.stages) {
+    stages.push_back({{"name", s.name},
+                      {"fit", {{"n", s.fit.n}, {"error", stats_json(s.fit)}}},
+                      {"test", {{"n", s.test.n}, {"error", stats_json(s.test)}}}});
+  }
+  return {{"sensor_model", solver::to_string(c.sensor_model)},
+          {"sensor_source", c.sensor_source},
+          {"sensor_correction", {{"M", matrix_json(c.sensor_M)}, {"b", vector_json(c.sensor_b)}}},
+          {"carrier_correction", {{"M", matrix_json(r.M)}, {"b", vector_json(r.b)}}},
+          {"stages", stages}};
+}
+
+json lab_field_json(const solver::LabField& f) {
+  return {{"field", vector_json(f.field_nT)},
+          {"std_error", vector_json(f.std_error_nT)},
+          {"source", f.source}};
+}
+
+json orthogonality_json(const solver::OrthogonalityResult& o) {
+  return {{"C", matrix_json(o.C)},
+          {"angles_deg", vector_json(o.angles_deg)},
+          {"angle_std_error_deg", vector_json(o.angle_std_error_deg)},
+          {"axis_angles_deg", vector_json(o.axis_angles_deg)}};
+}
+
+void add_model_parts(const db::FitRecord& fit, json& out) {
+  const solver::FitResult& r = fit.result;
+  if (r.model == solver::Model::kOrthogonality) {
+    if (r.orthogonality) out["orthogonality"] = orthogonality_json(*r.orthogonality);
+    return;
+  }
+  const Correction deployed = deployed_correction(r);
+  out["correction"] = {{"M", matrix_json(deployed.M)}, {"b", vector_json(deployed.b)}};
+  if (has_model_matrix(r)) out["model"] = model_json(r, fit.options);
+  if (r.composition) out["composition"] = composition_json(r);
+  if (r.attitude) {
+    out["attitude"] = {{"lab_field", lab_field_json(r.attitude->lab_field)},
+                       {"chain", r.attitude->chain},
+                       {"frame_angle_deg", r.attitude->frame.angle_deg},
+                       {"frame_axis", vector_json(r.attitude->frame.axis)}};
+  }
+}
+
 }  // namespace
 
 json export_json(const db::SessionRecord& session, const db::FitRecord& fit) {
@@ -55,10 +134,7 @@ json export_json(const db::SessionRecord& session, const db::FitRecord& fit) {
                 {"model", solver::to_string(r.model)},
                 {"loss", solver::to_string(r.loss)},
                 {"created", fit.created}};
-  out["correction"] = {{"M", matrix_json(r.M)}, {"b", vector_json(r.b)}};
-  if (r.model == solver::Model::kAffine) {
-    out["model"] = {{"A", matrix_json(r.A)}, {"b", vector_json(r.b)}};
-  }
+  add_model_parts(fit, out);
   json stats = {{"fit", set_json(r.fit_set)}};
   if (r.test_set) stats["test"] = set_json(*r.test_set);
   if (r.cross_validation) stats["cv"] = set_json(*r.cross_validation);
@@ -75,26 +151,47 @@ json export_json(const db::SessionRecord& session, const db::FitRecord& fit) {
   return out;
 }
 
+namespace {
+
+void csv_matrix(std::ostream& out, const char* name, const Mat3& m) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out << name << i + 1 << j + 1 << ',' << exact(m(i, j)) << '\n';
+}
+
+void csv_vector(std::ostream& out, const char* name, const Vec3& v) {
+  for (int i = 0; i < 3; ++i) out << name << i + 1 << ',' << exact(v(i)) << '\n';
+}
+
+}  // namespace
+
 std::string export_csv(const db::SessionRecord&, const db::FitRecord& fit) {
+  require_correction(fit, "csv");
   const solver::FitResult& r = fit.result;
+  const Correction deployed = deployed_correction(r);
   std::ostringstream out;
   out << "name,value\n";
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) out << 'M' << i + 1 << j + 1 << ',' << exact(r.M(i, j)) << '\n';
-  for (int i = 0; i < 3; ++i) out << 'b' << i + 1 << ',' << exact(r.b(i)) << '\n';
-  if (r.model == solver::Model::kAffine) {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) out << 'A' << i + 1 << j + 1 << ',' << exact(r.A(i, j)) << '\n';
+  csv_matrix(out, "M", deployed.M);
+  csv_vector(out, "b", deployed.b);
+  if (has_model_matrix(r)) csv_matrix(out, "A", r.A);
+  if (r.decomposition && r.decomposition->orthogonality_given) {
+    csv_matrix(out, "C", r.decomposition->C);
+    csv_matrix(out, "K", r.decomposition->K);
+    csv_vector(out, "Fc", r.decomposition->Fc);
   }
   return out.str();
 }
 
 std::string export_c_header(const db::SessionRecord& session, const db::FitRecord& fit) {
+  require_correction(fit, "c-header");
   const solver::FitResult& r = fit.result;
+  const Correction deployed = deployed_correction(r);
+  const Mat3& M = deployed.M;
+  const Vec3& b = deployed.b;
   std::ostringstream out;
   out << "/* Magnetometer correction exported by rig: session " << session.id << ", fit "
       << fit.id << " (" << solver::to_string(r.model) << ", " << solver::to_string(r.loss)
-      << "), " << fit.created << ".\n"
+      << (r.composition ? ", composed with the sensor's own calibration" : "") << "), "
+      << fit.created << ".\n"
       << " * Sensor: " << session.sensor.value_or("unspecified") << ".\n"
       << " * Apply to a raw reading Fm in nT: F^ = M (Fm - b). Valid C89, C99 and C++. */\n"
       << "#ifndef RIG_CALIBRATION_H\n#define RIG_CALIBRATION_H\n\n"
@@ -104,11 +201,11 @@ std::string export_c_header(const db::SessionRecord& session, const db::FitRecor
       << "#define RIG_CALIBRATION_INLINE static\n#endif\n\n"
       << "static const double rig_calibration_M[3][3] = {\n";
   for (int i = 0; i < 3; ++i) {
-    out << "    {" << exact(r.M(i, 0)) << ", " << exact(r.M(i, 1)) << ", " << exact(r.M(i, 2))
+    out << "    {" << exact(M(i, 0)) << ", " << exact(M(i, 1)) << ", " << exact(M(i, 2))
         << "}" << (i < 2 ? "," : "") << "\n";
   }
-  out << "};\n\n/* nT */\nstatic const double rig_calibration_b[3] = {" << exact(r.b(0)) << ", "
-      << exact(r.b(1)) << ", " << exact(r.b(2)) << "};\n\n"
+  out << "};\n\n/* nT */\nstatic const double rig_calibration_b[3] = {" << exact(b(0)) << ", "
+      << exact(b(1)) << ", " << exact(b(2)) << "};\n\n"
       << "RIG_CALIBRATION_INLINE void rig_calibration_apply(const double measured_nT[3],\n"
       << "                                                  double corrected_nT[3]) {\n"
       << "  int i;\n"

@@ -4,6 +4,7 @@
 
 #include "output.h"
 #include "report.h"
+#include "report_sections.h"
 #include "rig/db/fit_json.h"
 #include "table.h"
 
@@ -40,8 +41,13 @@ void print_parameters(std::ostream& out, const FitResult& r) {
   out << '\n';
 }
 
-void print_model(std::ostream& out, const FitResult& r) {
-  if (r.model == solver::Model::kAffine) {
+void print_model(std::ostream& out, const FitResult& r, const std::string& c_source) {
+  if (r.model == solver::Model::kAttitude) {
+    out << "Model Fm = A F + b with F = R^T B_lab: the lab field seen through the attitude\n";
+    print_matrix(out, "A", r.A, 5);
+    print_vector(out, "b", r.b, 2);
+    out << "Correction F^ = M (Fm - b), M = A^-1\n";
+  } else if (r.model == solver::Model::kAffine) {
     out << "Model Fm = A F + b (paper eq. 15)\n";
     print_matrix(out, "A", r.A, 5);
     print_vector(out, "b", r.b, 2);
@@ -54,7 +60,9 @@ void print_model(std::ostream& out, const FitResult& r) {
   if (r.decomposition) {
     const auto& d = *r.decomposition;
     out << "Decomposition A = K C, b = (K + I) Fc"
-        << (d.orthogonality_given ? " (C given)" : " (C = I: sensor axes taken as orthogonal)")
+        << (d.orthogonality_given
+                ? " (C from " + (c_source.empty() ? std::string("the options") : c_source) + ")"
+                : std::string(" (C = I: sensor axes taken as orthogonal)"))
         << '\n';
     if (d.orthogonality_given) print_matrix(out, "C", d.C, 6);
     print_matrix(out, "K", d.K, 5);
@@ -127,10 +135,18 @@ void print_report_text(std::ostream& out, const db::SessionRecord& session,
   out << "Model " << solver::to_string(r.model) << ", loss " << solver::to_string(r.loss);
   if (r.loss != solver::Loss::kL2) out << " (scale " << fixed(r.loss_scale_nT, 1) << " nT)";
   out << "\n\n";
-  print_model(out, r);
+  if (r.model == solver::Model::kOrthogonality) {
+    print_orthogonality(out, r);
+    print_parameters(out, r);
+    print_diagnostics(out, r);
+    return;
+  }
+  print_lab_field(out, r);
+  print_model(out, r, fit.options.orthogonality_source);
   print_parameters(out, r);
   print_readings(out, r);
   print_summaries(out, r);
+  print_composition(out, r);
   print_diagnostics(out, r);
 }
 

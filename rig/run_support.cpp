@@ -15,6 +15,7 @@
 #include "report.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/solver/fit.h"
+#include "session_fit.h"
 
 namespace rig::cli {
 
@@ -94,15 +95,19 @@ int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_i
   std::cerr << "session " << session_id << " completed: " << outcome.steps_total << " steps ("
             << outcome.steps_already_done << " from before)\n";
 
-  const auto pairs = store.reading_pairs(session_id);
-  if (pairs.empty()) {
-    // A single-phase procedure has no reference/carrier pairs; its steps are stored for a
-    // model that fits against the lab field (not built yet).
-    std::cerr << "session " << session_id << " has no reference/carrier pairs: nothing to fit\n";
+  const bool paired = procedure.fit.model == solver::Model::kAffine ||
+                      procedure.fit.model == solver::Model::kScalar;
+  if (paired && store.reading_pairs(session_id).empty()) {
+    // validate warned: the steps are stored, to fit later (rig fit ID --model attitude).
+    std::cerr << "session " << session_id << " has no reference/carrier pairs for model "
+              << solver::to_string(procedure.fit.model) << ": nothing to fit now; try rig fit "
+              << session_id << " --model attitude\n";
     return kExitOk;
   }
-  const solver::FitResult result = solver::fit(pairs, procedure.fit);
-  const int64_t fit_id = store.add_fit(session_id, procedure.fit, result);
+  FitRequest request;
+  request.options = procedure.fit;
+  const SessionFit made = fit_session(store, session_id, request, profile);
+  const int64_t fit_id = store.add_fit(session_id, made.options, made.result);
   const db::FitRecord record = store.fit(session_id, fit_id);
   const db::SessionRecord session = store.session(session_id);
   if (global.json) print_json(report_json(session, record));

@@ -23,9 +23,11 @@ class EngineOnSimulator : public ::testing::Test {
  protected:
   void SetUp() override { start_simulator({}); }
 
-  void start_simulator(std::vector<drivers::FaultSpec> faults) {
+  void start_simulator(std::vector<drivers::FaultSpec> faults,
+                       drivers::MagneticTruth truth = drivers::default_truth()) {
     sim_.reset();
     drivers::SimOptions options;
+    options.truth = std::move(truth);
     options.profile = drivers::load_default_profile();
     options.port = 0;
     options.speed = kSpeed;

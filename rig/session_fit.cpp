@@ -1,0 +1,248 @@
+#include "session_fit.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "rig/drivers/kinematics.h"
+#include "rig/procedures/plane_scan.h"
+#include "rig/solver/orthogonality.h"
+
+namespace rig::cli {
+namespace {
+
+using solver::Model;
+
+// The paper's eq. 15 takes F as the true field. A paired fit's F is this sensor's own reading
+// without the carrier, which already contains C: its A is the carrier's K alone, and A C^-1
+// removes C once too often. Said in the report rather than silently changing the paper's
+// decomposition, because an imported reference may come from an independent instrument.
+constexpr const char* kPairedDecompositionNote =
+    "K = A C^-1 follows eq. 15, which takes the reference F as the true field. If the reference "
+    "readings are this sensor's own (a paired run), they contain C already and the carrier's K "
+    "is A itself; fit the carrier phase with --model attitude to separate C, K and Fc exactly";
+
+std::string name_of(int64_t session_id) { return "session " + std::to_string(session_id); }
+
+bool usable(const db::StepRecord& step) {
+  return step.status == db::StepStatus::kCompleted && step.mean_nT.has_value();
+}
+
+// The phases with usable readings, in plan order.
+std::vector<std::string> phases_of(const std::vector<db::StepRecord>& steps) {
+  std::vector<std::string> names;
+  for (const auto& step : steps)
+    if (usable(step) && std::find(names.begin(), names.end(), step.phase) == names.end())
+      names.push_back(step.phase);
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "none" : out;
+}
+
+// The requested phase, else `preferred` when the session has it, else its only phase.
+std::string choose_phase(const std::vector<db::StepRecord>& steps, int64_t session_id,
+                         const std::optional<std::string>& requested, std::string_view preferred) {
+  const auto names = phases_of(steps);
+  const auto has = [&](std::string_view n) {
+    return std::find(names.begin(), names.end(), n) != names.end();
+  };
+  if (requested) {
+    if (!has(*requested))
+      throw std::invalid_argument(name_of(session_id) + " has no readings in phase '" +
+                                  *requested + "' (its phases: " + joined(names) + ")");
+    return *requested;
+  }
+  if (has(preferred)) return std::string(preferred);
+  if (names.size() == 1) return names.front();
+  throw std::invalid_argument(name_of(session_id) + " has phases " + joined(names) +
+                              ": choose one with --phase");
+}
+
+// The encoders' angles when the rig reported them: they are where the sensor really was.
+solver::Mat3 rotation_of(const db::StepRecord& step, const drivers::KinematicChain& chain) {
+  const solver::Attitude a = step.measured.value_or(step.commanded);
+  return drivers::attitude_rotation(chain, {a.phi_deg, a.gamma_deg, a.theta_deg});
+}
+
+std::vector<solver::OrientedReading> oriented_readings(const std::vector<db::StepRecord>& steps,
+                                                       const std::string& phase,
+                                                       const drivers::KinematicChain& chain) {
+  std::vector<solver::OrientedReading> out;
+  for (const auto& step : steps) {
+    if (step.phase != phase || !usable(step)) continue;
+    out.push_back({step.label, step.set, step.commanded, rotation_of(step, chain), *step.mean_nT});
+  }
+  return out;
+}
+
+drivers::KinematicChain chain_for(const FitRequest& request, const drivers::RigProfile& profile) {
+  return request.chain.value_or(profile.kinematics);
+}
+
+solver::LabField estimated_lab_field(const db::Store& store, const FitRequest& request,
+                                     const drivers::RigProfile& fallback,
+                                     std::optional<solver::LabFieldEstimate>* estimate) {
+  const int64_t id = *request.lab_field.from_session;
+  const db::SessionRecord session = store.session(id);
+  const auto steps = store.steps(id);
+  const std::string phase = choose_phase(steps, id, std::nullopt, db::kReferencePhase);
+  const auto chain = chain_for(request, session_profile(session, fallback));
+  const auto readings = oriented_readings(steps, phase, chain);
+  *estimate = solver::estimate_lab_field(
+      readings, name_of(id) + " " + phase + " phase (" + std::to_string(readings.size()) +
+                    " readings, chain " + chain_text(chain) + ")");
+  return (*estimate)->lab_field;
+}
+
+solver::LabField lab_field_for(const db::Store& store, const FitRequest& request,
+                               const drivers::RigProfile& profile,
+                               const drivers::RigProfile& fallback,
+                               std::optional<solver::LabFieldEstimate>* estimate) {
+  if (request.lab_field.given_nT) return {*request.lab_field.given_nT, {0, 0, 0}, "--lab-field"};
+  if (request.lab_field.from_session) return estimated_lab_field(store, request, fallback, estimate);
+  if (!profile.site)
+    throw std::invalid_argument("rig profile '" + profile.name +
+                                "' states no [site] lab_field: give --lab-field X,Y,Z (nT, table "
+                                "frame) or --lab-field-from SESSION");
+  return {profile.site->lab_field_nT, profile.site->uncertainty_nT,
+          "profile '" + profile.name + "' [site]"};
+}
+
+void use_orthogonality_from(const db::Store& store, int64_t session_id,
+                            solver::FitOptions* options) {
+  const auto fits = store.fits(session_id);
+  for (auto it = fits.rbegin(); it != fits.rend(); ++it) {
+    if (it->result.model != Model::kOrthogonality || !it->result.orthogonality) continue;
+    options->orthogonality = it->result.orthogonality->C;
+    options->orthogonality_source = name_of(session_id) + " fit " + std::to_string(it->id);
+    return;
+  }
+  throw std::invalid_argument(name_of(session_id) + " has no orthogonality fit: make one with `rig fit " +
+                              std::to_string(session_id) + " --model orthogonality`");
+}
+
+solver::FitResult fit_plane_scans(const std::vector<db::StepRecord>& steps, int64_t session_id) {
+  const auto started = std::chrono::steady_clock::now();
+  std::map<char, solver::PlaneScan> by_axis;
+  for (const auto& step : steps) {
+    if (!usable(step)) continue;
+    const auto point = procedures::parse_scan_label(step.label);
+    if (!point) continue;
+    solver::PlaneScan& scan = by_axis[point->axis];
+    scan.rotation_axis = point->axis;
+    scan.samples.push_back({point->angle_deg, *step.mean_nT, point->backward});
+  }
+  if (by_axis.empty())
+    throw std::invalid_argument(name_of(session_id) +
+                                " has no plane-scan readings (labels scan-x-f000, ...): run a "
+                                "procedure with [[generate]] kind = \"plane-scan\"");
+  std::vector<solver::PlaneScan> scans;
+  for (auto& [axis, scan] : by_axis) scans.push_back(std::move(scan));
+  const solver::OrthogonalityResult result = solver::fit_orthogonality(scans);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return solver::orthogonality_fit_result(result, seconds);
+}
+
+std::vector<solver::ReadingPair> pairs_of(const db::Store& store, int64_t session_id) {
+  auto pairs = store.reading_pairs(session_id);
+  if (pairs.empty())
+    throw std::invalid_argument(name_of(session_id) +
+                                " has no reference/carrier pairs to fit: a single-phase session "
+                                "fits with --model attitude");
+  return pairs;
+}
+
+// The sensor's own calibration on the reference phase, composed after the carrier fit.
+void compose_sensor(const std::vector<db::StepRecord>& steps, int64_t session_id,
+                    const std::vector<solver::ReadingPair>& pairs, Model sensor_model,
+                    const drivers::KinematicChain& chain, const solver::FitOptions& options,
+                    solver::FitResult* carrier) {
+  solver::FitOptions sensor_options = options;
+  sensor_options.model = sensor_model;
+  sensor_options.orthogonality.reset();
+  const auto readings =
+      oriented_readings(steps, std::string(db::kReferencePhase), chain);
+  const double total_nT = options.lab_field->field_nT.norm();
+  solver::FitResult sensor;
+  if (sensor_model == Model::kAttitude) {
+    sensor = solver::fit_attitude(readings, sensor_options, chain_text(chain));
+  } else {
+    std::vector<solver::ReadingPair> totals;
+    for (const auto& r : readings)
+      totals.push_back(solver::make_scalar_pair(r.label, r.set, r.attitude, total_nT, r.measured_nT));
+    sensor = solver::fit(totals, sensor_options);
+  }
+  carrier->composition = solver::compose_corrections(
+      sensor, *carrier, pairs, total_nT,
+      name_of(session_id) + " reference phase, model " + std::string(solver::to_string(sensor_model)));
+}
+
+}  // namespace
+
+drivers::RigProfile session_profile(const db::SessionRecord& session,
+                                    const drivers::RigProfile& fallback) {
+  if (!session.rig_profile) return fallback;
+  return drivers::parse_profile(*session.rig_profile, name_of(session.id) + " rig profile");
+}
+
+std::optional<drivers::KinematicChain> parse_chain(const std::string& text) {
+  drivers::KinematicChain chain;
+  std::stringstream in(text);
+  std::string part;
+  std::size_t i = 0;
+  while (std::getline(in, part, ',')) {
+    const auto link = drivers::parse_chain_link(part);
+    if (!link || i >= 3) return std::nullopt;
+    chain.links[i++] = *link;
+  }
+  if (i != 3) return std::nullopt;
+  return chain;
+}
+
+std::string chain_text(const drivers::KinematicChain& chain) {
+  return drivers::to_string(chain.links[0]) + "," + drivers::to_string(chain.links[1]) + "," +
+         drivers::to_string(chain.links[2]);
+}
+
+SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request,
+                       const drivers::RigProfile& fallback_profile) {
+  const db::SessionRecord session = store.session(session_id);
+  const auto steps = store.steps(session_id);
+  SessionFit out{request.options, {}};
+  solver::FitOptions& options = out.options;
+  if (options.model == Model::kOrthogonality) {
+    out.result = fit_plane_scans(steps, session_id);
+    return out;
+  }
+  if (request.orthogonality_from) use_orthogonality_from(store, *request.orthogonality_from, &options);
+  const drivers::RigProfile profile = session_profile(session, fallback_profile);
+  const drivers::KinematicChain chain = chain_for(request, profile);
+  std::optional<solver::LabFieldEstimate> estimate;
+  const bool needs_field = options.model == Model::kAttitude || request.compose;
+  if (needs_field) options.lab_field = lab_field_for(store, request, profile, fallback_profile, &estimate);
+
+  if (options.model == Model::kAttitude) {
+    const std::string phase = choose_phase(steps, session_id, request.phase, db::kCarrierPhase);
+    out.result = solver::fit_attitude(oriented_readings(steps, phase, chain), options, chain_text(chain));
+  } else {
+    const auto pairs = pairs_of(store, session_id);
+    out.result = solver::fit(pairs, options);
+    if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);
+    if (request.compose) {
+      if (options.model != Model::kAffine)
+        throw std::invalid_argument("--compose applies to the paired affine fit (--model affine)");
+      compose_sensor(steps, session_id, pairs, *request.compose, chain, options, &out.result);
+    }
+  }
+  out.result.lab_field_estimate = estimate;
+  return out;
+}
+
+}  // namespace rig::cli

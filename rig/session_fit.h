@@ -1,0 +1,60 @@
+// What `rig fit`, `rig run` and `rig demo` share: turning a stored session into the inputs of
+// one of the solver's models, fitting it, and nothing else (no printing, no storing).
+//
+//   affine, scalar  the session's reference/carrier pairs (Store::reading_pairs)
+//   attitude        one phase's readings against the lab field rotated into the sensor frame
+//                   through the kinematic chain: F = R^T B_lab
+//   orthogonality   the plane-scan steps (labels scan-<axis>-f|b<angle>, procedures/plane_scan.h)
+//
+// The rig profile behind a session is the one stored with it (a run), else the one given with
+// --rig or the shipped default (an import): it gives the kinematic chain and the site's field.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/db/store.h"
+#include "rig/drivers/profile.h"
+#include "rig/solver/fit.h"
+
+namespace rig::cli {
+
+// Where the attitude model's lab field comes from.
+struct LabFieldChoice {
+  std::optional<solver::Vec3> given_nT;   // --lab-field X,Y,Z
+  std::optional<int64_t> from_session;    // --lab-field-from SESSION: estimated from its readings
+};
+
+struct FitRequest {
+  solver::FitOptions options;               // model, loss, ...; C when given as a file
+  std::optional<int64_t> orthogonality_from;  // C from that session's latest orthogonality fit
+  LabFieldChoice lab_field;
+  std::optional<std::string> phase;           // attitude: which phase (default: carrier, else the only)
+  std::optional<drivers::KinematicChain> chain;  // default: the session's profile's
+  // Also fit the sensor's own calibration (attitude or scalar) on the reference phase and
+  // compose it with the carrier compensation (affine fits only).
+  std::optional<solver::Model> compose;
+};
+
+struct SessionFit {
+  solver::FitOptions options;  // as used: with C and the lab field filled in
+  solver::FitResult result;
+};
+
+// Throws std::invalid_argument (exit 2) for a request the session cannot serve (no pairs, no
+// such phase, no lab field, no orthogonality fit in the named session), solver::DataError when
+// the data cannot determine the model, db::NotFound for unknown sessions.
+SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request,
+                       const drivers::RigProfile& fallback_profile);
+
+// The profile a session ran with, or `fallback` when it has none stored (imports).
+drivers::RigProfile session_profile(const db::SessionRecord& session,
+                                    const drivers::RigProfile& fallback);
+
+// "+z,+x,+y" <-> chain; nullopt when malformed.
+std::optional<drivers::KinematicChain> parse_chain(const std::string& text);
+std::string chain_text(const drivers::KinematicChain& chain);
+
+}  // namespace rig::cli
