@@ -35,10 +35,10 @@ struct FitArgs {
   bool no_cross_validation = false;
 };
 
-solver::FitOptions base_options(const db::SessionRecord& session) {
+FitRequest procedure_defaults(const db::SessionRecord& session) {
   if (!session.procedure) return {};
   const std::string source = "session " + std::to_string(session.id) + " procedure";
-  return procedures::parse_procedure(*session.procedure, source).fit;
+  return procedure_request(procedures::parse_procedure(*session.procedure, source));
 }
 
 solver::Vec3 parse_lab_field(const std::string& text) {
@@ -53,9 +53,8 @@ solver::Vec3 parse_lab_field(const std::string& text) {
 }
 
 FitRequest request_from(const FitArgs& args, const db::SessionRecord& session) {
-  FitRequest request;
+  FitRequest request = procedure_defaults(session);
   solver::FitOptions& options = request.options;
-  options = base_options(session);
   // CLI11 has already checked the names against the same lists.
   if (args.model) options.model = *solver::model_from_string(*args.model);
   if (args.loss) options.loss = *solver::loss_from_string(*args.loss);
@@ -66,9 +65,16 @@ FitRequest request_from(const FitArgs& args, const db::SessionRecord& session) {
     options.orthogonality = read_orthogonality_file(args.orthogonality_file);
     options.orthogonality_source = args.orthogonality_file;
   }
-  request.orthogonality_from = args.orthogonality_from;
-  if (!args.lab_field.empty()) request.lab_field.given_nT = parse_lab_field(args.lab_field);
-  request.lab_field.from_session = args.lab_field_from;
+  if (args.orthogonality_from) {
+    request.orthogonality_from = args.orthogonality_from;
+    options.orthogonality.reset();
+  }
+  if (!args.orthogonality_file.empty()) request.orthogonality_from.reset();
+  if (!args.lab_field.empty()) {
+    request.lab_field = {parse_lab_field(args.lab_field), std::nullopt};
+  } else if (args.lab_field_from) {
+    request.lab_field = {std::nullopt, args.lab_field_from};
+  }
   request.phase = args.phase;
   if (!args.chain.empty()) {
     request.chain = parse_chain(args.chain);
@@ -139,7 +145,8 @@ void register_fit(Commands& commands) {
                   "Estimate the lab field from this session's reference (or only) phase")
       ->excludes(field);
   cmd->add_option("--phase", args->phase,
-                  "Phase to fit with the attitude model (default: carrier, else the only one)");
+                  "Phase to fit: attitude model (default: carrier, else the only one), "
+                  "orthogonality (default: the only phase with scans, else reference)");
   cmd->add_option("--chain", args->chain,
                   "Kinematic chain outer,middle,inner, e.g. +z,+x,+y (default: the profile's)");
   cmd->add_option("--compose", args->compose,

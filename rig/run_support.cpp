@@ -104,9 +104,7 @@ int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_i
               << session_id << " --model attitude\n";
     return kExitOk;
   }
-  FitRequest request;
-  request.options = procedure.fit;
-  const SessionFit made = fit_session(store, session_id, request, profile);
+  const SessionFit made = fit_session(store, session_id, procedure_request(procedure), profile);
   const int64_t fit_id = store.add_fit(session_id, made.options, made.result);
   const db::FitRecord record = store.fit(session_id, fit_id);
   const db::SessionRecord session = store.session(session_id);

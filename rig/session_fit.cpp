@@ -127,21 +127,33 @@ void use_orthogonality_from(const db::Store& store, int64_t session_id,
                               std::to_string(session_id) + " --model orthogonality`");
 }
 
-solver::FitResult fit_plane_scans(const std::vector<db::StepRecord>& steps, int64_t session_id) {
+// The phase holding the plane scans: the requested one, else the only phase with scan labels,
+// else the reference phase (the sensor without the carrier) when several have them.
+std::string scan_phase(const std::vector<db::StepRecord>& steps, int64_t session_id,
+                       const std::optional<std::string>& requested) {
+  std::vector<db::StepRecord> scans;
+  for (const auto& step : steps)
+    if (usable(step) && procedures::parse_scan_label(step.label)) scans.push_back(step);
+  if (scans.empty())
+    throw std::invalid_argument(name_of(session_id) +
+                                " has no plane-scan readings (labels scan-x-f000, ...): run a "
+                                "procedure with [[generate]] kind = \"plane-scan\"");
+  return choose_phase(scans, session_id, requested, db::kReferencePhase);
+}
+
+solver::FitResult fit_plane_scans(const std::vector<db::StepRecord>& steps, int64_t session_id,
+                                  const std::optional<std::string>& requested_phase) {
   const auto started = std::chrono::steady_clock::now();
+  const std::string phase = scan_phase(steps, session_id, requested_phase);
   std::map<char, solver::PlaneScan> by_axis;
   for (const auto& step : steps) {
-    if (!usable(step)) continue;
+    if (step.phase != phase || !usable(step)) continue;
     const auto point = procedures::parse_scan_label(step.label);
     if (!point) continue;
     solver::PlaneScan& scan = by_axis[point->axis];
     scan.rotation_axis = point->axis;
     scan.samples.push_back({point->angle_deg, *step.mean_nT, point->backward});
   }
-  if (by_axis.empty())
-    throw std::invalid_argument(name_of(session_id) +
-                                " has no plane-scan readings (labels scan-x-f000, ...): run a "
-                                "procedure with [[generate]] kind = \"plane-scan\"");
   std::vector<solver::PlaneScan> scans;
   for (auto& [axis, scan] : by_axis) scans.push_back(std::move(scan));
   const solver::OrthogonalityResult result = solver::fit_orthogonality(scans);
@@ -211,6 +223,15 @@ std::string chain_text(const drivers::KinematicChain& chain) {
          drivers::to_string(chain.links[2]);
 }
 
+FitRequest procedure_request(const procedures::Procedure& procedure) {
+  FitRequest request;
+  request.options = procedure.fit;
+  request.orthogonality_from = procedure.fit_sources.orthogonality_from;
+  request.lab_field.from_session = procedure.fit_sources.lab_field_from;
+  request.compose = procedure.fit_sources.compose;
+  return request;
+}
+
 SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request,
                        const drivers::RigProfile& fallback_profile) {
   const db::SessionRecord session = store.session(session_id);
@@ -218,7 +239,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   SessionFit out{request.options, {}};
   solver::FitOptions& options = out.options;
   if (options.model == Model::kOrthogonality) {
-    out.result = fit_plane_scans(steps, session_id);
+    out.result = fit_plane_scans(steps, session_id, request.phase);
     return out;
   }
   if (request.orthogonality_from) use_orthogonality_from(store, *request.orthogonality_from, &options);

@@ -17,6 +17,7 @@
 
 #include "rig/db/store.h"
 #include "rig/drivers/profile.h"
+#include "rig/procedures/procedure.h"
 #include "rig/solver/fit.h"
 
 namespace rig::cli {
@@ -42,6 +43,9 @@ struct SessionFit {
   solver::FitOptions options;  // as used: with C and the lab field filled in
   solver::FitResult result;
 };
+
+// What the procedure's [fit] asks for (its options and FitSources).
+FitRequest procedure_request(const procedures::Procedure& procedure);
 
 // Throws std::invalid_argument (exit 2) for a request the session cannot serve (no pairs, no
 // such phase, no lab field, no orthogonality fit in the named session), solver::DataError when

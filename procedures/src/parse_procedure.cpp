@@ -111,6 +111,27 @@ void read_sampling(Fields& top, Procedure& procedure) {
   fields.finish();
 }
 
+// Session ids are checked against the store by `rig`, when the fit is made.
+void read_fit_sources(Fields& fields, FitSources& sources) {
+  for (const auto& [key, target] : {std::pair{"orthogonality_from", &sources.orthogonality_from},
+                                    std::pair{"lab_field_from", &sources.lab_field_from}}) {
+    if (auto id = fields.integer(key)) {
+      if (*id < 1)
+        fields.error(key, "must be a session id (1 or more)");
+      else
+        *target = *id;
+    }
+  }
+  if (auto compose = fields.string("compose")) {
+    if (*compose == "attitude")
+      sources.compose = solver::Model::kAttitude;
+    else if (*compose == "scalar")
+      sources.compose = solver::Model::kScalar;
+    else
+      fields.error("compose", "must be \"attitude\" or \"scalar\", not \"" + *compose + "\"");
+  }
+}
+
 void read_fit(Fields& top, Procedure& procedure) {
   const toml::table* table = top.table("fit");
   if (!table) return;
@@ -151,6 +172,7 @@ void read_fit(Fields& top, Procedure& procedure) {
     else
       fit.condition_warning = *warning;
   }
+  read_fit_sources(fields, procedure.fit_sources);
   fields.finish();
   if (std::string error;
       fields.problems().empty() && !with_placeholder_lab_field(fit).is_valid(&error)) {

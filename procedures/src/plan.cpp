@@ -237,6 +237,22 @@ void check_phases_for_model(const Procedure& procedure, internal::Problems& warn
                          "so, or fit one phase against the lab field with model = \"attitude\"");
 }
 
+// The attitude model and a composed correction fit against the lab field in nT, which the
+// procedure cannot give: without the profile's [site] or a session to estimate it from, the run
+// would end with nothing to fit against.
+void check_lab_field_source(const Procedure& procedure, const drivers::RigProfile& profile,
+                            internal::Problems& errors) {
+  const bool attitude = procedure.fit.model == solver::Model::kAttitude;
+  const bool compose = procedure.fit_sources.compose.has_value();
+  if ((!attitude && !compose) || profile.site || procedure.fit_sources.lab_field_from) return;
+  const int line = procedure.line_of("fit.model") ? procedure.line_of("fit.model")
+                                                  : procedure.line_of("fit");
+  errors.add(line, std::string(attitude ? "model attitude" : "compose") +
+                       " fits against the lab field, and rig '" + profile.name +
+                       "' states none: add [site] lab_field to the profile, or lab_field_from = "
+                       "SESSION to [fit]");
+}
+
 PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& profile) {
   const std::string file = procedure.source.string();
   internal::Problems errors(file);
@@ -251,6 +267,7 @@ PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& pr
   check_limits(plan.attitudes, profile, errors);
   check_fixtures(procedure.phases, profile, errors);
   check_phases_for_model(procedure, warnings);
+  check_lab_field_source(procedure, profile, errors);
   plan.design = internal::check_design(procedure, plan.attitudes, profile, errors, warnings);
   if (errors.empty()) {
     const AxisLimitsSet& limits = profile.turntable.limits;

@@ -1,6 +1,8 @@
 // Parsing procedure files: the shipped examples, and every error with its file and line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "procedure_test_util.h"
 #include "rig/procedures/procedure.h"
 
@@ -175,6 +177,23 @@ TEST(ParseProcedure, BadValueRangesAreErrors) {
   EXPECT_TRUE(has_problem(problems, 30, "'fit.loss' must be"));
   EXPECT_TRUE(has_problem(problems, 31, "'fit.loss_scale_nT' must be above 0"));
   EXPECT_TRUE(has_problem(problems, 33, "'lab_field.inclination_deg' must be -90 .. 90"));
+}
+
+TEST(ParseProcedure, FitSourcesNameSessionsAndTheSensorsModel) {
+  const Procedure p = parse_procedure(kHeader + kAttitude +
+                                          "[fit]\nmodel = \"attitude\"\northogonality_from = 3\n"
+                                          "lab_field_from = 4\ncompose = \"scalar\"\n",
+                                      "p.toml");
+  EXPECT_EQ(p.fit_sources.orthogonality_from, 3);
+  EXPECT_EQ(p.fit_sources.lab_field_from, 4);
+  EXPECT_EQ(p.fit_sources.compose, solver::Model::kScalar);
+  EXPECT_FALSE(parse_procedure(kHeader + kAttitude, "p.toml").fit_sources.compose);
+
+  const auto problems = parse_problems(kHeader + kAttitude +
+                                       "[fit]\northogonality_from = 0\ncompose = \"affine\"\n");
+  const int fit_line = 4 + static_cast<int>(std::count(kAttitude.begin(), kAttitude.end(), '\n'));
+  EXPECT_TRUE(has_problem(problems, fit_line + 1, "must be a session id"));
+  EXPECT_TRUE(has_problem(problems, fit_line + 2, "must be \"attitude\" or \"scalar\""));
 }
 
 TEST(ParseProcedure, ErrorMessageListsEveryProblemWithFileAndLine) {

@@ -423,3 +423,29 @@ TEST(PlanAttitudeModel, HeadingOnlyAttitudesAreDegenerate) {
 
 }  // namespace
 }  // namespace rig::procedures
+
+namespace rig::procedures {
+namespace {
+
+// The attitude model and compose fit against the lab field in nT: a rig that states none
+// is refused before anything moves, unless a session is named to estimate it from.
+TEST(PlanAttitudeModel, NeedsALabFieldFromTheProfileOrASession) {
+  drivers::RigProfile no_site = default_profile();
+  no_site.site.reset();
+  const PlanOutcome refused = check_plan(testing::example("attitude24.toml"), no_site);
+  ASSERT_EQ(refused.errors.size(), 1u);
+  EXPECT_NE(refused.errors[0].message.find("states none"), std::string::npos)
+      << refused.errors[0].message;
+  EXPECT_GT(refused.errors[0].line, 0);
+  const PlanOutcome paper = check_plan(testing::example("paper.toml"), no_site);
+  ASSERT_EQ(paper.errors.size(), 1u);
+  EXPECT_EQ(paper.errors[0].message.rfind("compose fits against the lab field", 0), 0u);
+
+  Procedure estimated = testing::example("attitude24.toml");
+  estimated.fit_sources.lab_field_from = 1;
+  EXPECT_TRUE(check_plan(estimated, no_site).errors.empty());
+  EXPECT_TRUE(check_plan(testing::example("attitude24.toml"), default_profile()).errors.empty());
+}
+
+}  // namespace
+}  // namespace rig::procedures

@@ -118,6 +118,14 @@ struct LabField {
   Eigen::Vector3d direction() const;  // unit vector, table frame
 };
 
+// [fit] keys naming where the fit's other inputs come from; `rig` resolves the sessions
+// against the store when it fits (rig fit's --orthogonality-from, --lab-field-from, --compose).
+struct FitSources {
+  std::optional<std::int64_t> orthogonality_from;  // session whose orthogonality fit gives C
+  std::optional<std::int64_t> lab_field_from;      // session to estimate the lab field from
+  std::optional<solver::Model> compose;            // the sensor's own model: attitude or scalar
+};
+
 struct Procedure {
   std::string name;
   std::filesystem::path source;
@@ -127,6 +135,7 @@ struct Procedure {
   std::vector<PlannedAttitude> attitudes;  // explicit + generated, holdout applied, unordered
   Ordering ordering = Ordering::kAsWritten;
   solver::FitOptions fit;                  // the model to fit at the end and its options
+  FitSources fit_sources;
 
   // Added by the planner's side (see plan.h): the engine should take its attitudes from
   // plan(), which resolves these and orders each phase.
