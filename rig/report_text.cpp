@@ -31,10 +31,14 @@ void print_vector(std::ostream& out, const std::string& name, const Vec3& v, int
 }
 
 void print_parameters(std::ostream& out, const FitResult& r) {
-  out << "Parameters (standard errors from the Jacobian at the solution)\n";
+  out << (r.model == solver::Model::kOrthogonality
+              ? "Parameters (degrees; standard errors from the sinusoids' residuals)\n"
+              : "Parameters (standard errors from the Jacobian at the solution)\n");
   Table table({"name", "value", "std error"});
   for (const auto& p : r.parameters) {
-    const bool field = !p.name.empty() && p.name[0] == 'b';
+    // b1..b3 (and Fc) are fields in nT; the orthogonality fit's "b" is an angle.
+    const bool field =
+        r.model != solver::Model::kOrthogonality && !p.name.empty() && p.name[0] == 'b';
     table.add({p.name, fixed(p.value, field ? 2 : 6), fixed(p.std_error, field ? 2 : 6)});
   }
   table.print(out);
@@ -119,9 +123,11 @@ void print_diagnostics(std::ostream& out, const FitResult& r) {
   out << '\n';
   for (const auto& w : r.warnings) out << "Warning: " << w << '\n';
   const auto& s = r.summary;
-  out << "Solver: " << s.algorithm << ", " << s.termination << ", " << s.iterations
-      << " evaluations, cost " << s.initial_cost << " -> " << s.final_cost << ", "
-      << fixed(1e3 * s.seconds, 1) << " ms\n";
+  out << "Solver: " << s.algorithm << ", ";
+  if (r.model != solver::Model::kOrthogonality)  // closed form: no iterations, no cost
+    out << s.termination << ", " << s.iterations << " evaluations, cost " << s.initial_cost
+        << " -> " << s.final_cost << ", ";
+  out << fixed(1e3 * s.seconds, 1) << " ms\n";
 }
 
 }  // namespace
