@@ -86,10 +86,31 @@ FitRequest request_from(const FitArgs& args, const db::SessionRecord& session) {
   return request;
 }
 
+// An option the chosen model would ignore is a mistake worth saying, not a silent no-op.
+void refuse_unused_options(const FitArgs& args, const FitRequest& request) {
+  const solver::Model model = request.options.model;
+  const bool attitude = model == solver::Model::kAttitude;
+  const bool uses_field = attitude || request.compose;
+  auto refuse = [](const std::string& option, const std::string& when) {
+    throw std::invalid_argument(option + " is used only " + when);
+  };
+  if ((!args.lab_field.empty() || args.lab_field_from) && !uses_field)
+    refuse(args.lab_field.empty() ? "--lab-field-from" : "--lab-field",
+           "by --model attitude and --compose");
+  if (!args.chain.empty() && !uses_field) refuse("--chain", "by --model attitude and --compose");
+  if (args.phase && !attitude && model != solver::Model::kOrthogonality)
+    refuse("--phase", "by --model attitude and --model orthogonality");
+  if ((args.orthogonality_from || !args.orthogonality_file.empty()) &&
+      model != solver::Model::kAffine && !attitude)
+    refuse(args.orthogonality_from ? "--orthogonality-from" : "--orthogonality",
+           "by --model affine and --model attitude (the decomposition K = A C^-1)");
+}
+
 int run_fit(const GlobalOptions& global, const FitArgs& args) {
   db::Store store = open_store(global, /*write=*/true);
   const db::SessionRecord session = store.session(args.session);
   const FitRequest request = request_from(args, session);
+  refuse_unused_options(args, request);
   const SessionFit made = fit_session(store, args.session, request, load_rig_profile(global));
   const int64_t fit_id = store.add_fit(args.session, made.options, made.result);
   const db::FitRecord record = store.fit(args.session, fit_id);

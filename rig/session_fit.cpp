@@ -204,7 +204,9 @@ drivers::RigProfile session_profile(const db::SessionRecord& session,
   return drivers::parse_profile(*session.rig_profile, name_of(session.id) + " rig profile");
 }
 
+// Two neighbouring links about the same axis would make a two-axis table: not a chain.
 std::optional<drivers::KinematicChain> parse_chain(const std::string& text) {
+  if (text.empty() || text.back() == ',') return std::nullopt;  // getline drops a last ""
   drivers::KinematicChain chain;
   std::stringstream in(text);
   std::string part;
@@ -212,6 +214,7 @@ std::optional<drivers::KinematicChain> parse_chain(const std::string& text) {
   while (std::getline(in, part, ',')) {
     const auto link = drivers::parse_chain_link(part);
     if (!link || i >= 3) return std::nullopt;
+    if (i > 0 && chain.links[i - 1].axis == link->axis) return std::nullopt;
     chain.links[i++] = *link;
   }
   if (i != 3) return std::nullopt;
@@ -238,6 +241,9 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   const auto steps = store.steps(session_id);
   SessionFit out{request.options, {}};
   solver::FitOptions& options = out.options;
+  if (request.compose && options.model != Model::kAffine)
+    throw std::invalid_argument("--compose applies to the paired affine fit (--model affine), not "
+                                "to model " + std::string(solver::to_string(options.model)));
   if (options.model == Model::kOrthogonality) {
     out.result = fit_plane_scans(steps, session_id, request.phase);
     return out;
@@ -257,8 +263,6 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     out.result = solver::fit(pairs, options);
     if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);
     if (request.compose) {
-      if (options.model != Model::kAffine)
-        throw std::invalid_argument("--compose applies to the paired affine fit (--model affine)");
       compose_sensor(steps, session_id, pairs, *request.compose, chain, options, &out.result);
     }
   }
