@@ -83,6 +83,8 @@ FitRequest request_from(const FitArgs& args, const db::SessionRecord& session) {
                                   "+z,+x,+y, not '" + args.chain + "'");
   }
   if (args.compose) request.compose = solver::model_from_string(*args.compose);
+  // The procedure's compose belongs to its paired fit; another model asked for here drops it.
+  else if (args.model && options.model != solver::Model::kAffine) request.compose.reset();
   return request;
 }
 

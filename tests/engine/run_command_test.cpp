@@ -61,6 +61,17 @@ TEST_F(RunCommand, RunFitsAtTheEndAndPrintsTheReport) {
   ASSERT_TRUE(session.rig_profile);
   EXPECT_EQ(session.latest_fit, report["fit"].get<int64_t>());
   EXPECT_LT(report["result"]["fit_set"]["after"]["rms"].get<double>(), 10.0);
+  // paper.toml composes the sensor's own calibration, from the profile's [site] field.
+  ASSERT_TRUE(report["result"]["composition"].is_object()) << report.dump(2);
+  EXPECT_LT(report["result"]["composition"]["stages"][3]["fit"]["rms"].get<double>(), 3.0);
+
+  // A re-fit with another model leaves the procedure's compose behind instead of refusing.
+  const ProcessResult refit = run_process({kRig, "--db", db_file_.string(), "--json", "fit", "1",
+                                           "--model", "attitude"});
+  ASSERT_EQ(refit.status, 0) << refit.err;
+  const json attitude = json::parse(refit.out);
+  EXPECT_EQ(attitude["result"]["model"], "attitude");
+  EXPECT_TRUE(attitude["result"]["composition"].is_null());
 }
 
 TEST_F(RunCommand, KilledMidPhaseThenResumedLosesAndDuplicatesNothing) {
