@@ -65,15 +65,27 @@ void print_scans(std::ostream& out, const solver::OrthogonalityResult& o) {
 
 }  // namespace
 
+void print_matrix(std::ostream& out, const std::string& name, const solver::Mat3& m,
+                  int decimals) {
+  for (int r = 0; r < 3; ++r) {
+    out << (r == 1 ? "  " + name + " = " : std::string(name.size() + 5, ' ')) << "[";
+    for (int c = 0; c < 3; ++c)
+      out << (c ? "  " : "") << (m(r, c) < 0 ? "" : " ") << fixed(m(r, c), decimals);
+    out << "]\n";
+  }
+}
+
+void print_vector(std::ostream& out, const std::string& name, const solver::Vec3& v,
+                  int decimals) {
+  out << "  " << name << " = [" << fixed(v.x(), decimals) << "  " << fixed(v.y(), decimals)
+      << "  " << fixed(v.z(), decimals) << "] nT\n";
+}
+
 void print_orthogonality(std::ostream& out, const solver::FitResult& r) {
   if (!r.orthogonality) return;
   const auto& o = *r.orthogonality;
   out << "Sensor non-orthogonality from plane scans (paper eqs. 1-4)\n";
-  for (int row = 0; row < 3; ++row) {
-    out << (row == 1 ? "  C = [" : "      [");
-    for (int c = 0; c < 3; ++c) out << (c ? "  " : "") << fixed(o.C(row, c), 8);
-    out << "]\n";
-  }
+  print_matrix(out, "C", o.C, 8);
   out << '\n';
   print_angles(out, o);
   print_scans(out, o);
@@ -107,12 +119,8 @@ void print_composition(std::ostream& out, const solver::FitResult& r) {
   out << "One correction for the deployed sensor: the sensor's own calibration (" << c.sensor_source
       << ") after the carrier compensation\n"
       << "  F^ = M (Fm - b), M = M_s M_c, b = b_c + M_c^-1 b_s\n";
-  for (int row = 0; row < 3; ++row) {
-    out << (row == 1 ? "  M = [" : "      [");
-    for (int col = 0; col < 3; ++col) out << (col ? "  " : "") << fixed(c.M(row, col), 6);
-    out << "]\n";
-  }
-  out << "  b = " << vec_text(c.b, 2) << " nT\n";
+  print_matrix(out, "M", c.M, 6);
+  print_vector(out, "b", c.b, 2);
   out << "Total-field error of each stage against |B|, nT\n";
   Table table({"stage", "set", "n", "min", "max", "mean", "rms", "max |e|"});
   for (const auto& stage : c.stages) {

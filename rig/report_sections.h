@@ -1,11 +1,19 @@
-// Report sections that only some fits have (report_sections.cpp).
+// Report sections that only some fits have, and the matrix and vector printing every section
+// shares (report_sections.cpp).
 #pragma once
 
 #include <ostream>
+#include <string>
 
 #include "rig/solver/fit.h"
 
 namespace rig::cli {
+
+// "  M = [ 1.000  -0.002 ...]" over three rows, signs aligned; "  b = [..] nT".
+void print_matrix(std::ostream& out, const std::string& name, const solver::Mat3& m,
+                  int decimals);
+void print_vector(std::ostream& out, const std::string& name, const solver::Vec3& v,
+                  int decimals);
 
 void print_orthogonality(std::ostream& out, const solver::FitResult& r);
 void print_lab_field(std::ostream& out, const solver::FitResult& r);

@@ -16,20 +16,6 @@ using solver::FitResult;
 using solver::Mat3;
 using solver::Vec3;
 
-void print_matrix(std::ostream& out, const std::string& name, const Mat3& m, int decimals) {
-  for (int r = 0; r < 3; ++r) {
-    out << (r == 1 ? "  " + name + " = " : std::string(name.size() + 5, ' ')) << "[";
-    for (int c = 0; c < 3; ++c)
-      out << (c ? "  " : "") << (m(r, c) < 0 ? "" : " ") << fixed(m(r, c), decimals);
-    out << "]\n";
-  }
-}
-
-void print_vector(std::ostream& out, const std::string& name, const Vec3& v, int decimals) {
-  out << "  " << name << " = [" << fixed(v.x(), decimals) << "  " << fixed(v.y(), decimals)
-      << "  " << fixed(v.z(), decimals) << "] nT\n";
-}
-
 void print_parameters(std::ostream& out, const FitResult& r) {
   out << (r.model == solver::Model::kOrthogonality
               ? "Parameters (degrees; standard errors from the sinusoids' residuals)\n"

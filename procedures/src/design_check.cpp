@@ -60,6 +60,20 @@ double normalised_condition(Eigen::MatrixXd design) {
   return smallest > 0 ? sigma(0) / smallest : std::numeric_limits<double>::infinity();
 }
 
+std::vector<Eigen::Matrix3d> fit_rotations(const std::vector<PlannedAttitude>& attitudes,
+                                           const drivers::RigProfile& profile, DesignCheck& check) {
+  std::vector<Eigen::Matrix3d> rotations;
+  for (const PlannedAttitude& a : attitudes) {
+    if (a.set == solver::ReadingSet::kTest) {
+      ++check.test_attitudes;
+      continue;
+    }
+    ++check.fit_attitudes;
+    rotations.push_back(drivers::attitude_rotation(profile.kinematics, a.attitude));
+  }
+  return rotations;
+}
+
 int count_distinct(const std::vector<Eigen::Matrix3d>& rotations) {
   std::set<std::array<long long, 9>> seen;
   for (const Eigen::Matrix3d& r : rotations) {
@@ -97,24 +111,16 @@ DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAt
                       procedure.fit.model == solver::Model::kAttitude;
   const std::string model(solver::to_string(procedure.fit.model));
   const Eigen::Vector3d lab = procedure.lab_field.direction();
-  std::vector<Eigen::Matrix3d> rotations;
-  std::vector<Eigen::Vector3d> field;
   DesignCheck check;
-  for (const PlannedAttitude& a : attitudes) {
-    if (a.set == solver::ReadingSet::kTest) {
-      ++check.test_attitudes;
-      continue;
-    }
-    ++check.fit_attitudes;
-    rotations.push_back(drivers::attitude_rotation(profile.kinematics, a.attitude));
-    field.push_back(rotations.back().transpose() * lab);  // what the sensor sees (kinematics.h)
-  }
+  const std::vector<Eigen::Matrix3d> rotations = fit_rotations(attitudes, profile, check);
+  std::vector<Eigen::Vector3d> field;
+  for (const Eigen::Matrix3d& r : rotations)
+    field.push_back(r.transpose() * lab);  // what the sensor sees (kinematics.h)
   check.distinct_fit = count_distinct(rotations);
   // 12 unknowns, 3 equations per attitude (paper eq. 15; also the attitude model); the scalar
   // model has 9 unknowns and one equation per attitude.
   check.required_fit = affine ? 4 : 9;
-  int line = procedure.line_of("fit.model");
-  if (line == 0) line = procedure.line_of("fit");
+  const int line = procedure.fit_model_line();
   if (check.distinct_fit < check.required_fit) {
     errors.add(line, "the " + model + " model needs at least " +
                          std::to_string(check.required_fit) +

@@ -24,6 +24,11 @@ DesignCheck check_scan_design(const Procedure& procedure,
                               const drivers::RigProfile& profile, Problems& errors,
                               Problems& warnings);
 
+// The rotations (attitude_rotation(), profile's chain) of the fit attitudes, in order; counts
+// the fit and test attitudes into `check`.
+std::vector<Eigen::Matrix3d> fit_rotations(const std::vector<PlannedAttitude>& attitudes,
+                                           const drivers::RigProfile& profile, DesignCheck& check);
+
 // Condition number of `design` with each column scaled to unit norm, as the solver reports it.
 double normalised_condition(Eigen::MatrixXd design);
 // Attitudes with distinct rotations (to 1e-6 per entry).

@@ -229,8 +229,7 @@ void check_phases_for_model(const Procedure& procedure, internal::Problems& warn
     names += (names.empty() ? "'" : ", '") + phase.name + "'";
   }
   if (reference && carrier) return;
-  const int line = procedure.line_of("fit.model") ? procedure.line_of("fit.model")
-                                                  : procedure.line_of("fit");
+  const int line = procedure.fit_model_line();
   warnings.add(line, "model " + std::string(solver::to_string(model)) +
                          " pairs a 'reference' phase with a 'carrier' phase, and this procedure "
                          "has " + names + ": the run will have nothing to fit; name the phases "
@@ -245,8 +244,7 @@ void check_lab_field_source(const Procedure& procedure, const drivers::RigProfil
   const bool attitude = procedure.fit.model == solver::Model::kAttitude;
   const bool compose = procedure.fit_sources.compose.has_value();
   if ((!attitude && !compose) || profile.site || procedure.fit_sources.lab_field_from) return;
-  const int line = procedure.line_of("fit.model") ? procedure.line_of("fit.model")
-                                                  : procedure.line_of("fit");
+  const int line = procedure.fit_model_line();
   errors.add(line, std::string(attitude ? "model attitude" : "compose") +
                        " fits against the lab field, and rig '" + profile.name +
                        "' states none: add [site] lab_field to the profile, or lab_field_from = "

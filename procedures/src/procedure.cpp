@@ -49,4 +49,9 @@ int Procedure::line_of(const std::string& key) const {
   return it == lines.end() ? 0 : it->second;
 }
 
+int Procedure::fit_model_line() const {
+  const int model = line_of("fit.model");
+  return model ? model : line_of("fit");
+}
+
 }  // namespace rig::procedures

@@ -76,15 +76,10 @@ DesignCheck check_scan_design(const Procedure& procedure,
                               const drivers::RigProfile& profile, Problems& errors,
                               Problems& warnings) {
   DesignCheck check;
+  const std::vector<Eigen::Matrix3d> rotations = fit_rotations(attitudes, profile, check);
   std::map<char, ScanAngles> scans;
-  std::vector<Eigen::Matrix3d> rotations;
   for (const PlannedAttitude& a : attitudes) {
-    if (a.set == solver::ReadingSet::kTest) {
-      ++check.test_attitudes;
-      continue;
-    }
-    ++check.fit_attitudes;
-    rotations.push_back(drivers::attitude_rotation(profile.kinematics, a.attitude));
+    if (a.set == solver::ReadingSet::kTest) continue;
     const auto point = parse_scan_label(a.label);
     if (!point) continue;
     ScanAngles& scan = scans[point->axis];
@@ -93,8 +88,7 @@ DesignCheck check_scan_design(const Procedure& procedure,
   }
   check.distinct_fit = count_distinct(rotations);
   check.required_fit = 3 * solver::kMinDistinctAngles;  // per scan, for x, y and z
-  int line = procedure.line_of("fit.model");
-  if (line == 0) line = procedure.line_of("fit");
+  const int line = procedure.fit_model_line();
 
   std::string missing;
   for (char axis : std::string("xyz")) {

@@ -153,6 +153,8 @@ struct Procedure {
     return !sphere_generators.empty() || !plane_scan_generators.empty();
   }
   int line_of(const std::string& key) const;  // 0 when not written
+  // Where a problem with the fit's model is reported: `fit.model`, else `[fit]`, else 0.
+  int fit_model_line() const;
 };
 
 // Parses and checks a procedure on its own (limits, fixture outputs and the model's needs are
