@@ -1,4 +1,4 @@
-#include "run_support.h"
+#include "rig/app/run_support.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -15,7 +15,7 @@
 #include "report.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/solver/fit.h"
-#include "session_fit.h"
+#include "rig/app/session_fit.h"
 
 namespace rig::cli {
 

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "command.h"
-#include "export_formats.h"
+#include "rig/app/export_formats.h"
 #include "output.h"
 
 namespace rig::cli {

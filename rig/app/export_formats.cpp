@@ -1,4 +1,4 @@
-#include "export_formats.h"
+#include "rig/app/export_formats.h"
 
 #include <cstdio>
 #include <sstream>

@@ -5,7 +5,7 @@
 
 #include "command.h"
 #include "rig/drivers/simulator.h"
-#include "rig_options.h"
+#include "rig/app/rig_options.h"
 
 namespace rig::cli {
 

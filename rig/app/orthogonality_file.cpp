@@ -1,4 +1,4 @@
-#include "orthogonality_file.h"
+#include "rig/app/orthogonality_file.h"
 
 #include <Eigen/LU>  // determinant(): Core alone declares it without a definition
 #include <cmath>

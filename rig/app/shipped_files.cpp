@@ -1,4 +1,4 @@
-#include "shipped_files.h"
+#include "rig/app/shipped_files.h"
 
 #include <stdexcept>
 

@@ -6,8 +6,8 @@
 #include "command.h"
 #include "rig/procedures/plan.h"
 #include "rig/procedures/procedure.h"
-#include "rig_options.h"
-#include "run_support.h"
+#include "rig/app/rig_options.h"
+#include "rig/app/run_support.h"
 #include "version.h"
 
 namespace rig::cli {

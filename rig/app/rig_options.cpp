@@ -1,4 +1,4 @@
-#include "rig_options.h"
+#include "rig/app/rig_options.h"
 
 namespace rig::cli {
 

@@ -7,9 +7,9 @@
 #include "rig/drivers/simulator.h"
 #include "rig/procedures/plan.h"
 #include "rig/procedures/procedure.h"
-#include "rig_options.h"
-#include "run_support.h"
-#include "shipped_files.h"
+#include "rig/app/rig_options.h"
+#include "rig/app/run_support.h"
+#include "rig/app/shipped_files.h"
 #include "version.h"
 
 namespace rig::cli {

@@ -11,7 +11,7 @@
 #include "output.h"
 #include "rig/drivers/errors.h"
 #include "rig/drivers/modbus_devices.h"
-#include "rig_options.h"
+#include "rig/app/rig_options.h"
 
 namespace rig::cli {
 

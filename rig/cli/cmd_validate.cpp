@@ -8,7 +8,7 @@
 #include "exit_codes.h"
 #include "output.h"
 #include "rig/procedures/plan.h"
-#include "rig_options.h"
+#include "rig/app/rig_options.h"
 #include "table.h"
 
 namespace rig::cli {

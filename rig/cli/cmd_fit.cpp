@@ -6,13 +6,13 @@
 #include <sstream>
 
 #include "command.h"
-#include "orthogonality_file.h"
+#include "rig/app/orthogonality_file.h"
 #include "output.h"
 #include "report.h"
 #include "rig/procedures/procedure.h"
 #include "rig/solver/fit.h"
-#include "rig_options.h"
-#include "session_fit.h"
+#include "rig/app/rig_options.h"
+#include "rig/app/session_fit.h"
 
 namespace rig::cli {
 

@@ -8,7 +8,7 @@
 #include "command.h"
 #include "output.h"
 #include "rig/drivers/modbus_devices.h"
-#include "rig_options.h"
+#include "rig/app/rig_options.h"
 
 namespace rig::cli {
 
