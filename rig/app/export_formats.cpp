@@ -1,10 +1,11 @@
 #include "rig/app/export_formats.h"
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
-namespace rig::cli {
+namespace rig::app {
 
 namespace {
 
@@ -119,7 +120,9 @@ void add_model_parts(const db::FitRecord& fit, json& out) {
 
 }  // namespace
 
-json export_json(const db::SessionRecord& session, const db::FitRecord& fit) {
+json export_json(const Report& report) {
+  const db::SessionRecord& session = report.session;
+  const db::FitRecord& fit = report.fit;
   const solver::FitResult& r = fit.result;
   json out;
   out["format"] = "rig-calibration";
@@ -164,7 +167,8 @@ void csv_vector(std::ostream& out, const char* name, const Vec3& v) {
 
 }  // namespace
 
-std::string export_csv(const db::SessionRecord&, const db::FitRecord& fit) {
+std::string export_csv(const Report& report) {
+  const db::FitRecord& fit = report.fit;
   require_correction(fit, "csv");
   const solver::FitResult& r = fit.result;
   const Correction deployed = deployed_correction(r);
@@ -181,7 +185,9 @@ std::string export_csv(const db::SessionRecord&, const db::FitRecord& fit) {
   return out.str();
 }
 
-std::string export_c_header(const db::SessionRecord& session, const db::FitRecord& fit) {
+std::string export_c_header(const Report& report) {
+  const db::SessionRecord& session = report.session;
+  const db::FitRecord& fit = report.fit;
   require_correction(fit, "c-header");
   const solver::FitResult& r = fit.result;
   const Correction deployed = deployed_correction(r);
@@ -218,4 +224,29 @@ std::string export_c_header(const db::SessionRecord& session, const db::FitRecor
   return out.str();
 }
 
-}  // namespace rig::cli
+std::optional<ExportFormat> export_format_from_string(std::string_view name) {
+  if (name == "json") return ExportFormat::kJson;
+  if (name == "csv") return ExportFormat::kCsv;
+  if (name == "c-header") return ExportFormat::kCHeader;
+  return std::nullopt;
+}
+
+std::string_view to_string(ExportFormat format) {
+  switch (format) {
+    case ExportFormat::kJson: return "json";
+    case ExportFormat::kCsv: return "csv";
+    case ExportFormat::kCHeader: return "c-header";
+  }
+  return "?";
+}
+
+std::string render_export(const Report& report, ExportFormat format) {
+  switch (format) {
+    case ExportFormat::kJson: return export_json(report).dump(2) + "\n";
+    case ExportFormat::kCsv: return export_csv(report);
+    case ExportFormat::kCHeader: return export_c_header(report);
+  }
+  throw std::logic_error("unknown export format");
+}
+
+}  // namespace rig::app

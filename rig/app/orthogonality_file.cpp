@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
-namespace rig::cli {
+namespace rig::app {
 
 namespace {
 
@@ -44,4 +44,4 @@ solver::Mat3 read_orthogonality_file(const std::string& path) {
   return c;
 }
 
-}  // namespace rig::cli
+}  // namespace rig::app

@@ -10,7 +10,7 @@
 #include "rig/procedures/plane_scan.h"
 #include "rig/solver/orthogonality.h"
 
-namespace rig::cli {
+namespace rig::app {
 namespace {
 
 using solver::Model;
@@ -270,4 +270,4 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   return out;
 }
 
-}  // namespace rig::cli
+}  // namespace rig::app

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-namespace rig::cli {
+namespace rig::app {
 
 std::filesystem::path shipped_procedure(const std::string& name) {
   std::error_code ec;
@@ -17,4 +17,4 @@ std::filesystem::path shipped_procedure(const std::string& name) {
                            RIG_SOURCE_PROCEDURES_DIR);
 }
 
-}  // namespace rig::cli
+}  // namespace rig::app

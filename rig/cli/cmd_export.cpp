@@ -1,11 +1,11 @@
 // rig export ID [--fit N] --format json|csv|c-header [-o FILE]
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "command.h"
-#include "rig/app/export_formats.h"
 #include "output.h"
+#include "rig/app/export_formats.h"
+#include "rig/app/files.h"
 
 namespace rig::cli {
 
@@ -18,40 +18,30 @@ struct ExportArgs {
   std::string output;
 };
 
-std::string render(const ExportArgs& args, const db::SessionRecord& session,
-                   const db::FitRecord& fit) {
-  if (args.format == "json") return export_json(session, fit).dump(2) + "\n";
-  if (args.format == "csv") return export_csv(session, fit);
-  return export_c_header(session, fit);
-}
-
-// Writes beside the target and renames, so a reader never sees half a coefficient file.
-void write_file(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + partial);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("failed writing " + partial);
-  }
-  std::error_code error;
-  std::filesystem::rename(partial, path, error);
-  if (error) throw std::runtime_error("cannot rename " + partial + " to " + path + ": " + error.message());
-}
-
 int run_export(const GlobalOptions& global, const ExportArgs& args) {
-  const db::Store store = open_store(global, /*write=*/false);
-  const db::SessionRecord session = store.session(args.session);
-  const db::FitRecord fit = store.fit(args.session, args.fit);
-  const std::string text = render(args, session, fit);
-  if (args.output.empty() || args.output == "-") {
+  const std::optional<app::ExportFormat> format = app::export_format_from_string(args.format);
+  if (!format) throw std::invalid_argument("--format: expected json, csv or c-header");
+  const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const app::Report report = app::load_report(store, args.session, args.fit);
+  const std::string text = app::render_export(report, *format);
+  const bool to_stdout = args.output.empty() || args.output == "-";
+  if (!to_stdout) app::write_file_atomically(args.output, text);
+  if (global.json && to_stdout && *format == app::ExportFormat::kJson) {
+    std::cout << text;  // the contract is already one JSON object
+  } else if (global.json) {
+    // One JSON object on stdout: where the file went, or its text.
+    nlohmann::json out = {{"session", report.session.id},
+                          {"fit", report.fit.id},
+                          {"format", args.format}};
+    if (!to_stdout) out["output"] = args.output;
+    else out["text"] = text;
+    print_json(out);
+  } else if (to_stdout) {
     std::cout << text;
-  } else {
-    write_file(args.output, text);
-    std::cerr << "wrote " << args.format << " of session " << session.id << " fit " << fit.id
-              << " to " << args.output << '\n';
   }
+  if (!to_stdout)
+    std::cerr << "wrote " << args.format << " of session " << report.session.id << " fit "
+              << report.fit.id << " to " << args.output << '\n';
   return 0;
 }
 
@@ -59,7 +49,7 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
 
 void register_export(Commands& commands) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* cmd = commands.app.add_subcommand("export", "Export a fit's correction for a deployed sensor");
+  CLI::App* cmd = add_command(commands, "export", "Export a fit's correction for a deployed sensor");
   cmd->add_option("id", args->session, "Session id")->required();
   cmd->add_option("--fit", args->fit, "Fit id (default: the session's latest)");
   cmd->add_option("--format", args->format, "json, csv or c-header")

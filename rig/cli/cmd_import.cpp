@@ -20,7 +20,7 @@ struct ImportArgs {
 int run_import(const GlobalOptions& global, const ImportArgs& args) {
   // Parse before the database is even opened, so that a bad file leaves no trace at all.
   const db::ParsedCsv parsed = db::parse_reading_csv(args.file);
-  db::Store store = open_store(global, /*write=*/true);
+  db::Store store = open_store(global, app::StoreAccess::kCreate);
   db::ImportOptions options;
   if (!args.sensor.empty()) options.sensor = args.sensor;
   if (!args.notes.empty()) options.notes = args.notes;
@@ -40,7 +40,7 @@ int run_import(const GlobalOptions& global, const ImportArgs& args) {
 
 void register_import(Commands& commands) {
   auto args = std::make_shared<ImportArgs>();
-  CLI::App* cmd = commands.app.add_subcommand("import", "Import a CSV of paired readings as a session");
+  CLI::App* cmd = add_command(commands, "import", "Import a CSV of paired readings as a session");
   cmd->add_option("file", args->file, "CSV: label,set,phi_deg,gamma_deg,theta_deg,ref_x|ref_total,...")
       ->required();
   cmd->add_option("--sensor", args->sensor, "Serial number of the sensor");

@@ -11,7 +11,7 @@
 #include "output.h"
 #include "rig/drivers/errors.h"
 #include "rig/drivers/modbus_devices.h"
-#include "rig/app/rig_options.h"
+#include "rig/app/profiles.h"
 
 namespace rig::cli {
 
@@ -56,7 +56,7 @@ std::optional<drivers::TurntableStatus> wait(drivers::Turntable& t, double timeo
 }
 
 int run_move(const GlobalOptions& global, const MoveArgs& args) {
-  const drivers::RigProfile profile = load_rig_profile(global);
+  const drivers::RigProfile profile = app::load_rig_profile(global.rig());
   const drivers::Attitude target{args.angles[0], args.angles[1], args.angles[2]};
   drivers::Rates rates;
   if (args.rate) rates = {args.rate, args.rate, args.rate};
@@ -103,13 +103,12 @@ int run_move(const GlobalOptions& global, const MoveArgs& args) {
 
 void register_move(Commands& commands) {
   auto args = std::make_shared<MoveArgs>();
-  CLI::App* cmd = commands.app.add_subcommand(
+  CLI::App* cmd = add_command(commands,
       "move", "Move the turntable to PHI GAMMA THETA (degrees) and wait for in-position");
   cmd->add_option("angles", args->angles, "PHI GAMMA THETA in degrees")->required()->expected(3);
   cmd->add_option("--rate", args->rate, "Rate for every axis, deg/s (default: each axis' maximum)");
   cmd->add_option("--timeout", args->timeout_s, "Seconds to wait for in-position")
       ->capture_default_str();
-  cmd->fallthrough();  // --rig, --endpoint, --json also after the command name
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_move(commands.global, *args); };
   });

@@ -1,13 +1,12 @@
 // rig run PROC [--sensor SERIAL] [--operator NAME] [--yes]; rig resume ID [--force]
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "command.h"
-#include "rig/procedures/plan.h"
-#include "rig/procedures/procedure.h"
-#include "rig/app/rig_options.h"
-#include "rig/app/run_support.h"
+#include "output.h"
+#include "rig/app/run.h"
+#include "rig/app/profiles.h"
+#include "run_output.h"
 #include "version.h"
 
 namespace rig::cli {
@@ -24,25 +23,26 @@ struct RunArgs {
 
 int run_run(const GlobalOptions& global, const RunArgs& args) {
   // Everything is checked before the database or the rig is touched.
-  const drivers::RigProfile profile = load_rig_profile(global);
-  const procedures::Procedure procedure = procedures::load_procedure(args.procedure);
-  const procedures::Plan plan = procedures::plan(procedure, profile);
-  require_operator(plan, args.yes);
+  const app::RunPlan run = app::plan_run(args.procedure, app::load_rig_profile(global.rig()));
+  app::require_operator(run.plan, args.yes || operator_present());
 
-  db::Store store(global.db_path);
-  db::NewSession session;
-  session.source = "run";
-  if (!args.sensor.empty()) session.sensor = args.sensor;
-  if (!args.operator_name.empty()) session.operator_name = args.operator_name;
-  session.rig_profile = profile.text;
-  session.procedure = procedure.text;
-  session.source_file = args.procedure;
-  session.host = host_name();
-  session.tool_version = kVersion;
-  const int64_t id = store.create_session(session);
-  std::cerr << "session " << id << ": " << plan.procedure_name << " on " << profile.name << ", "
-            << procedures::format_duration(plan.total.total_s()) << " estimated\n";
-  return execute_run(global, store, id, procedure, plan, profile, {args.yes, args.time_scale});
+  db::Store store = open_store(global, app::StoreAccess::kCreate);
+  app::SessionInfo info;
+  info.sensor = args.sensor;
+  info.operator_name = args.operator_name;
+  info.source_file = args.procedure;
+  info.tool_version = kVersion;
+  const int64_t id = app::create_run_session(store, run, info);
+  std::cerr << "session " << id << ": " << run.plan.procedure_name << " on " << run.profile.name
+            << ", " << procedures::format_duration(run.plan.total.total_s()) << " estimated\n";
+
+  ProgressPrinter printer(stderr);
+  TerminalOperator terminal;
+  StopOnSignals signals;
+  const app::RunResult result = app::execute_run(
+      store, id, run, {args.yes, args.time_scale}, terminal, signals.request(), printer);
+  return finish_run(global, id, result, signals,
+                    resume_command(global, id, args.time_scale, args.yes));
 }
 
 struct ResumeArgs {
@@ -52,50 +52,18 @@ struct ResumeArgs {
   double time_scale = 1.0;
 };
 
-// The lines of `now` that differ from `then`, for the refusal message.
-std::string difference(const std::string& then, const std::string& now) {
-  std::istringstream a(then), b(now);
-  std::string line_a, line_b, out;
-  for (int line = 1; a.good() || b.good(); ++line) {
-    const bool more_a = static_cast<bool>(std::getline(a, line_a));
-    const bool more_b = static_cast<bool>(std::getline(b, line_b));
-    if (!more_a && !more_b) break;
-    if (!more_a) line_a.clear();
-    if (!more_b) line_b.clear();
-    if (line_a != line_b)
-      out += "\n  line " + std::to_string(line) + ": was '" + line_a + "', now '" + line_b + "'";
-  }
-  return out;
-}
-
 int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
-  db::Store store(global.db_path);
-  const db::SessionRecord session = store.session(args.session);
-  if (session.source != "run" || !session.procedure || !session.rig_profile)
-    throw std::invalid_argument("session " + std::to_string(session.id) +
-                                " was not run on a rig: nothing to resume");
-  if (session.status == db::SessionStatus::kCompleted)
-    throw std::invalid_argument("session " + std::to_string(session.id) + " is already completed");
-  if (session.status == db::SessionStatus::kRunning) {
-    if (driven_by_live_process(store, session.id) && !args.force)
-      throw std::invalid_argument("session " + std::to_string(session.id) +
-                                  " is being run by a live process on this host; stop it first "
-                                  "(or pass --force)");
-    std::cerr << "rig: session " << session.id
-              << " was left running (the process died?): resuming it\n";
-  }
-
-  const drivers::RigProfile profile = load_rig_profile(global);
-  if (profile.text != *session.rig_profile && !args.force)
-    throw std::invalid_argument("the rig profile differs from the one session " +
-                                std::to_string(session.id) + " ran with (pass --force to resume anyway):" +
-                                difference(*session.rig_profile, profile.text));
-  const std::string source = "session " + std::to_string(session.id) + " procedure";
-  const procedures::Procedure procedure = procedures::parse_procedure(*session.procedure, source);
-  const procedures::Plan plan = procedures::plan(procedure, profile);
-  store.add_event(session.id, "resumed", "resumed on " + host_name());
-  return execute_run(global, store, session.id, procedure, plan, profile,
-                     {args.yes, args.time_scale});
+  db::Store store = open_store(global, app::StoreAccess::kWrite);
+  ProgressPrinter printer(stderr);
+  const app::RunPlan run =
+      app::plan_resume(store, args.session, app::load_rig_profile(global.rig()), args.force, printer);
+  app::require_operator(run.plan, args.yes || operator_present());
+  TerminalOperator terminal;
+  StopOnSignals signals;
+  const app::RunResult result = app::execute_run(
+      store, args.session, run, {args.yes, args.time_scale}, terminal, signals.request(), printer);
+  return finish_run(global, args.session, result, signals,
+                    resume_command(global, args.session, args.time_scale, args.yes));
 }
 
 void add_time_scale(CLI::App* cmd, double& time_scale) {
@@ -109,7 +77,7 @@ void add_time_scale(CLI::App* cmd, double& time_scale) {
 
 void register_run(Commands& commands) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* cmd = commands.app.add_subcommand("run", "Run a calibration procedure on the rig");
+  CLI::App* cmd = add_command(commands, "run", "Run a calibration procedure on the rig");
   cmd->add_option("procedure", args->procedure, "Procedure file (TOML)")->required();
   cmd->add_option("--sensor", args->sensor, "Serial number of the sensor");
   cmd->add_option("--operator", args->operator_name, "Who runs it");
@@ -122,7 +90,7 @@ void register_run(Commands& commands) {
 
 void register_resume(Commands& commands) {
   auto args = std::make_shared<ResumeArgs>();
-  CLI::App* cmd = commands.app.add_subcommand("resume", "Continue an interrupted run");
+  CLI::App* cmd = add_command(commands, "resume", "Continue an interrupted run");
   cmd->add_option("id", args->session, "Session id")->required();
   cmd->add_flag("--force", args->force,
                 "Resume even though the rig profile changed or another process seems to run it");

@@ -5,6 +5,7 @@
 
 #include "command.h"
 #include "output.h"
+#include "rig/app/sessions.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -13,64 +14,37 @@ namespace {
 
 using nlohmann::json;
 
-json optional_json(const std::optional<std::string>& value) {
-  return value ? json(*value) : json(nullptr);
+// "26" when every step is done, else "12/26".
+std::string steps_text(const app::SessionSummary& s) {
+  if (s.steps_completed == s.steps) return std::to_string(s.steps);
+  return std::to_string(s.steps_completed) + "/" + std::to_string(s.steps);
 }
 
-json session_json(const db::SessionRecord& s) {
-  return {{"id", s.id},
-          {"created", s.created},
-          {"source", s.source},
-          {"sensor", optional_json(s.sensor)},
-          {"operator", optional_json(s.operator_name)},
-          {"notes", optional_json(s.notes)},
-          {"source_file", optional_json(s.source_file)},
-          {"source_sha256", optional_json(s.source_sha256)},
-          {"status", db::to_string(s.status)},
-          {"status_reason", optional_json(s.status_reason)},
-          {"tool_version", s.tool_version},
-          {"readings", s.readings},
-          {"latest_fit", s.latest_fit ? json(*s.latest_fit) : json(nullptr)},
-          {"latest_fit_after_rms_nT",
-           s.latest_fit_after_rms_nT ? json(*s.latest_fit_after_rms_nT) : json(nullptr)}};
+std::string fit_text(const app::SessionSummary& s) {
+  if (!s.latest_fit) return "-";
+  return std::to_string(*s.latest_fit) + " " + s.latest_fit_model.value_or("");
 }
 
 int run_sessions(const GlobalOptions& global) {
-  const db::Store store = open_store(global, /*write=*/false);
-  const auto sessions = store.sessions();
+  const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const auto sessions = app::list_sessions(store);
   if (global.json) {
     json list = json::array();
-    for (const auto& s : sessions) list.push_back(session_json(s));
+    for (const auto& s : sessions) list.push_back(app::session_json(s));
     print_json({{"sessions", list}});
     return 0;
   }
-  Table table({"id", "created", "source", "sensor", "status", "readings", "fit", "after RMS nT"});
-  for (const auto& s : sessions) {
+  Table table({"id", "created", "source", "sensor", "status", "steps", "readings", "fit",
+               "after RMS nT"});
+  for (const auto& summary : sessions) {
+    const db::SessionRecord& s = summary.record;
     table.add({std::to_string(s.id), s.created, s.source, s.sensor.value_or("-"),
-               std::string(db::to_string(s.status)), std::to_string(s.readings),
-               s.latest_fit ? std::to_string(*s.latest_fit) : "-",
-               s.latest_fit_after_rms_nT ? fixed(*s.latest_fit_after_rms_nT, 1) : "-"});
+               std::string(db::to_string(s.status)), steps_text(summary),
+               std::to_string(summary.readings), fit_text(summary),
+               summary.latest_fit_after_rms_nT ? fixed(*summary.latest_fit_after_rms_nT, 1) : "-"});
   }
   table.print(std::cout);
   return 0;
-}
-
-json step_json(const db::StepRecord& step) {
-  auto vec = [](const std::optional<solver::Vec3>& v) {
-    return v ? json::array({v->x(), v->y(), v->z()}) : json(nullptr);
-  };
-  return {{"id", step.id},
-          {"phase", step.phase},
-          {"index", step.index},
-          {"label", step.label},
-          {"set", solver::to_string(step.set)},
-          {"commanded_deg",
-           {step.commanded.phi_deg, step.commanded.gamma_deg, step.commanded.theta_deg}},
-          {"mean_nT", vec(step.mean_nT)},
-          {"stddev_nT", vec(step.stddev_nT)},
-          {"total_nT", step.total_nT ? json(*step.total_nT) : json(nullptr)},
-          {"samples", step.sample_count},
-          {"status", db::to_string(step.status)}};
 }
 
 std::string vector_text(const std::optional<solver::Vec3>& v, const std::optional<double>& total) {
@@ -79,7 +53,8 @@ std::string vector_text(const std::optional<solver::Vec3>& v, const std::optiona
   return "-";
 }
 
-void print_session_header(const db::SessionRecord& s) {
+void print_session_header(const app::SessionSummary& summary) {
+  const db::SessionRecord& s = summary.record;
   std::cout << "session " << s.id << "  " << s.created << "  " << s.source << "  "
             << db::to_string(s.status) << (s.status_reason ? " (" + *s.status_reason + ")" : "")
             << '\n';
@@ -88,27 +63,26 @@ void print_session_header(const db::SessionRecord& s) {
   if (s.source_file) std::cout << "file      " << *s.source_file << '\n';
   if (s.source_sha256) std::cout << "sha256    " << *s.source_sha256 << '\n';
   if (s.notes) std::cout << "notes     " << *s.notes << '\n';
-  std::cout << "readings  " << s.readings << '\n';
-  if (s.latest_fit) {
-    std::cout << "latest fit " << *s.latest_fit << ", after RMS "
-              << (s.latest_fit_after_rms_nT ? fixed(*s.latest_fit_after_rms_nT, 1) : "-")
-              << " nT\n";
+  std::cout << "steps     " << steps_text(summary) << '\n';
+  std::cout << "readings  " << summary.readings << " (" << summary.pairs
+            << " reference/carrier pairs)\n";
+  if (summary.latest_fit) {
+    std::cout << "latest fit " << fit_text(summary);
+    if (summary.latest_fit_after_rms_nT)
+      std::cout << ", after RMS " << fixed(*summary.latest_fit_after_rms_nT, 1) << " nT";
+    std::cout << '\n';
   }
 }
 
 int run_show(const GlobalOptions& global, int64_t id) {
-  const db::Store store = open_store(global, /*write=*/false);
-  const db::SessionRecord session = store.session(id);
-  const auto steps = store.steps(id);
+  const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const app::SessionDetail detail = app::show_session(store, id);
+  const auto& steps = detail.steps;
   if (global.json) {
-    json list = json::array();
-    for (const auto& step : steps) list.push_back(step_json(step));
-    json out = session_json(session);
-    out["steps"] = list;
-    print_json(out);
+    print_json(app::session_detail_json(detail));
     return 0;
   }
-  print_session_header(session);
+  print_session_header(detail.summary);
   std::cout << '\n';
   Table table({"phase", "label", "set", "phi", "gamma", "theta", "field nT (x y z)", "samples",
                "status"});
@@ -125,7 +99,7 @@ int run_show(const GlobalOptions& global, int64_t id) {
 }  // namespace
 
 void register_sessions(Commands& commands) {
-  CLI::App* cmd = commands.app.add_subcommand("sessions", "List the sessions in the database");
+  CLI::App* cmd = add_command(commands, "sessions", "List the sessions in the database");
   cmd->callback([&commands] {
     commands.selected = [&commands] { return run_sessions(commands.global); };
   });
@@ -133,7 +107,7 @@ void register_sessions(Commands& commands) {
 
 void register_show(Commands& commands) {
   auto id = std::make_shared<int64_t>(0);
-  CLI::App* cmd = commands.app.add_subcommand("show", "Show a session and its readings");
+  CLI::App* cmd = add_command(commands, "show", "Show a session and its readings");
   cmd->add_option("id", *id, "Session id")->required();
   cmd->callback([&commands, id] {
     commands.selected = [&commands, id] { return run_show(commands.global, *id); };

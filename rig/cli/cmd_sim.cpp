@@ -5,7 +5,7 @@
 
 #include "command.h"
 #include "rig/drivers/simulator.h"
-#include "rig/app/rig_options.h"
+#include "rig/app/profiles.h"
 
 namespace rig::cli {
 
@@ -39,7 +39,7 @@ void print_served(const drivers::RigProfile& profile, std::ostream& out) {
 
 int run_sim(const GlobalOptions& global, const SimArgs& args) {
   drivers::SimOptions options;
-  options.profile = load_rig_profile(global);
+  options.profile = app::load_rig_profile(global.rig());
   if (!args.truth.empty()) options.truth = drivers::load_truth(args.truth);
   if (!(args.speed > 0.0)) throw std::invalid_argument("--speed must be positive");
   options.port = args.port;
@@ -69,7 +69,7 @@ int run_sim(const GlobalOptions& global, const SimArgs& args) {
 
 void register_sim(Commands& commands) {
   auto args = std::make_shared<SimArgs>();
-  CLI::App* cmd = commands.app.add_subcommand(
+  CLI::App* cmd = add_command(commands,
       "sim", "Simulated turntable and magnetometer behind a Modbus TCP server on 127.0.0.1");
   cmd->add_option("--truth", args->truth,
                   "Magnetic truth (TOML): lab field, sensor errors, carrier");
@@ -82,7 +82,6 @@ void register_sim(Commands& commands) {
   cmd->add_option("--fault", args->faults,
                   "Inject a fault: KIND[=DELAYms][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
                   "exception, close, fault, estop (repeatable)");
-  cmd->fallthrough();  // --rig, --endpoint, --json also after the command name
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_sim(commands.global, *args); };
   });

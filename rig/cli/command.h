@@ -1,12 +1,15 @@
 // How the `rig` command is put together: main() owns the CLI11 app and the global options;
 // every command lives in its own file and registers itself with register_<name>(). A command's
 // callback stores what to run in `Commands::selected`, so that main() runs it after parsing,
-// inside the one place that turns exceptions into exit codes (exit_codes.h).
+// inside the one place that turns exceptions into exit codes (exit_codes.h). A command parses,
+// calls rig::app and prints; nothing else.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+
+#include "rig/app/profiles.h"
 
 namespace rig::cli {
 
@@ -16,6 +19,8 @@ struct GlobalOptions {
   std::string rig_profile;  // --rig PROFILE (commands that talk to a rig)
   std::string endpoint;     // --endpoint HOST:PORT
   bool db_explicit = false; // --db or $RIG_DB was given (rig demo keeps its session then)
+
+  app::RigChoice rig() const { return {rig_profile, endpoint}; }
 };
 
 struct Commands {
@@ -23,6 +28,13 @@ struct Commands {
   GlobalOptions& global;
   std::function<int()> selected;
 };
+
+// The global options on `app` (the top level, or a subcommand: then they are accepted after its
+// name and listed in its --help, as git and cargo do).
+void add_global_options(CLI::App& app, GlobalOptions& global);
+
+// A subcommand with the global options.
+CLI::App* add_command(Commands& commands, const std::string& name, const std::string& about);
 
 void register_import(Commands& commands);
 void register_sessions(Commands& commands);
@@ -34,8 +46,10 @@ void register_validate(Commands& commands);
 void register_sim(Commands& commands);
 void register_probe(Commands& commands);
 void register_move(Commands& commands);
+void register_table(Commands& commands);  // stop, home, reset
 void register_run(Commands& commands);
 void register_resume(Commands& commands);
 void register_demo(Commands& commands);
+void register_help(Commands& commands);
 
 }  // namespace rig::cli

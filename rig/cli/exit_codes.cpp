@@ -1,7 +1,7 @@
 #include "exit_codes.h"
 
-#include <CLI/CLI.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "rig/db/csv_import.h"
@@ -15,11 +15,23 @@
 namespace rig::cli {
 
 namespace {
-int fail(int code, const char* what) {
-  std::cerr << "rig: " << what << '\n';
-  return code;
-}
+bool g_json_errors = false;
 }  // namespace
+
+void set_json_errors(bool json) noexcept { g_json_errors = json; }
+
+int fail(int status, const std::string& message) noexcept {
+  try {
+    if (g_json_errors) {
+      std::cout << nlohmann::json{{"error", message}, {"exit", status}}.dump(2) << std::endl;
+    } else {
+      std::cerr << "rig: " << message << std::endl;
+    }
+  } catch (const std::exception&) {
+    // Nothing left to tell the user with; the status still says it failed.
+  }
+  return status;
+}
 
 int report_current_exception() noexcept {
   try {

@@ -5,6 +5,7 @@
 
 #include "command.h"
 #include "exit_codes.h"
+#include "suggest.h"
 #include "version.h"
 
 namespace {
@@ -14,6 +15,27 @@ std::string default_db_path() {
   return env && *env ? env : "rig.db";
 }
 
+// What the arguments ask before CLI11 sees them: --json (so that even a usage error is JSON)
+// and the first word that is not an option, the subcommand.
+struct FirstLook {
+  bool json = false;
+  std::string command;
+};
+
+FirstLook first_look(int argc, char** argv) {
+  FirstLook look;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--json") look.json = true;
+    if (arg == "--db" || arg == "--rig" || arg == "--endpoint") {
+      ++i;  // its value
+    } else if (look.command.empty() && !arg.empty() && arg[0] != '-') {
+      look.command = arg;
+    }
+  }
+  return look;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -21,13 +43,11 @@ int main(int argc, char** argv) {
   CLI::App app{"rig: calibrate three-axis magnetometers on a three-axis turntable", "rig"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("rig ") + kVersion);
+  app.footer("Run `rig help COMMAND` or `rig COMMAND --help` for a command's options.");
 
   GlobalOptions global;
   global.db_path = default_db_path();
-  app.add_option("--db", global.db_path, "SQLite database (default ./rig.db or $RIG_DB)");
-  app.add_flag("--json", global.json, "Print one JSON object on stdout");
-  app.add_option("--rig", global.rig_profile, "Rig profile (TOML; default: the shipped profile)");
-  app.add_option("--endpoint", global.endpoint, "Modbus TCP HOST:PORT, overriding the profile's");
+  add_global_options(app, global);
 
   Commands commands{app, global, {}};
   register_import(commands);
@@ -40,19 +60,34 @@ int main(int argc, char** argv) {
   register_sim(commands);
   register_probe(commands);
   register_move(commands);
+  register_table(commands);
   register_run(commands);
   register_resume(commands);
   register_demo(commands);
+  register_help(commands);
 
+  const FirstLook look = first_look(argc, argv);
+  set_json_errors(look.json);
+  if (!look.command.empty() && !find_subcommand(app, look.command))
+    return fail(kExitBadInput, unknown_subcommand_message(app, look.command));
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int status = app.exit(e);  // prints help, version, or the usage error
-    return status == 0 ? kExitOk : kExitBadInput;
+    if (!look.json) {
+      app.exit(e);  // the usage error, with a pointer to --help
+      return kExitBadInput;
+    }
+    return fail(kExitBadInput, e.what());
   }
   try {
     const char* env_db = std::getenv("RIG_DB");
-    global.db_explicit = app.count("--db") > 0 || (env_db && *env_db);
+    if (env_db && *env_db) global.db_explicit = true;
     return commands.selected ? commands.selected() : kExitOk;
   } catch (...) {
     return report_current_exception();

@@ -5,17 +5,20 @@
 #include <string>
 
 #include "command.h"
-#include "rig/db/store.h"
+#include "rig/app/store_access.h"
 
 namespace rig::cli {
 
-// Opens the store named by --db (creating it for commands that write).
-db::Store open_store(const GlobalOptions& global, bool write);
+// The store named by --db, opened as the command needs it.
+db::Store open_store(const GlobalOptions& global, app::StoreAccess access);
 
 // Prints one JSON object on stdout, newline-terminated.
 void print_json(const nlohmann::json& json);
 
 // Fixed-point with the given decimals; "-" for an absent value.
 std::string fixed(double value, int decimals);
+
+// The shortest decimal text that reads back as `value` (e.g. "25", "0.5").
+std::string fixed_trimmed(double value);
 
 }  // namespace rig::cli

@@ -1,15 +1,12 @@
-// The fit report: text for people, JSON for programs (`rig fit`, `rig report`).
+// The text renderer of the report model (rig/app/report.h): `rig fit`, `rig report`, `rig run`.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <ostream>
 
-#include "rig/db/store.h"
+#include "rig/app/report.h"
 
 namespace rig::cli {
 
-void print_report_text(std::ostream& out, const db::SessionRecord& session,
-                       const db::FitRecord& fit);
-nlohmann::json report_json(const db::SessionRecord& session, const db::FitRecord& fit);
+void print_report_text(std::ostream& out, const app::Report& report);
 
 }  // namespace rig::cli

@@ -5,7 +5,6 @@
 #include "output.h"
 #include "report.h"
 #include "report_sections.h"
-#include "rig/db/fit_json.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -118,8 +117,9 @@ void print_diagnostics(std::ostream& out, const FitResult& r) {
 
 }  // namespace
 
-void print_report_text(std::ostream& out, const db::SessionRecord& session,
-                       const db::FitRecord& fit) {
+void print_report_text(std::ostream& out, const app::Report& report) {
+  const db::SessionRecord& session = report.session;
+  const db::FitRecord& fit = report.fit;
   const FitResult& r = fit.result;
   out << "Session " << session.id << " (" << session.source;
   if (session.sensor) out << ", sensor " << *session.sensor;
@@ -140,14 +140,6 @@ void print_report_text(std::ostream& out, const db::SessionRecord& session,
   print_summaries(out, r);
   print_composition(out, r);
   print_diagnostics(out, r);
-}
-
-nlohmann::json report_json(const db::SessionRecord& session, const db::FitRecord& fit) {
-  return {{"session", session.id},
-          {"fit", fit.id},
-          {"created", fit.created},
-          {"options", db::to_json(fit.options)},
-          {"result", db::to_json(fit.result)}};
 }
 
 }  // namespace rig::cli

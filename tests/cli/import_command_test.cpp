@@ -25,7 +25,9 @@ TEST_F(RigCommand, SessionsListsImportsWithTheirLatestFit) {
   const json& s = sessions["sessions"][0];
   EXPECT_EQ(s["source"], "import");
   EXPECT_EQ(s["sensor"], "FVM-400");
-  EXPECT_EQ(s["readings"], 8);
+  EXPECT_EQ(s["steps"], 16);     // 8 attitudes, each without and with the carrier
+  EXPECT_EQ(s["readings"], 16);
+  EXPECT_EQ(s["pairs"], 8);
   EXPECT_EQ(s["latest_fit"], 1);
   EXPECT_LT(s["latest_fit_after_rms_nT"].get<double>(), 200.0);
   const ProcessResult text = rig({"sessions"});

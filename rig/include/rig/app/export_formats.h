@@ -1,20 +1,30 @@
-// `rig export`: coefficients for deployed sensors.
+// Coefficients for deployed sensors (`rig export`, and the web front end's downloads).
 //   json      the versioned contract "rig-calibration" format_version 1 (docs/export-format.md)
 //   csv       name,value rows of M, b (and A for affine)
 //   c-header  M and b as constants with an inline function that applies F^ = M (Fm - b)
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
+#include <string_view>
 
-#include "rig/db/store.h"
+#include "rig/app/report.h"
 
-namespace rig::cli {
+namespace rig::app {
 
 inline constexpr int kExportFormatVersion = 1;
 
-nlohmann::json export_json(const db::SessionRecord& session, const db::FitRecord& fit);
-std::string export_csv(const db::SessionRecord& session, const db::FitRecord& fit);
-std::string export_c_header(const db::SessionRecord& session, const db::FitRecord& fit);
+enum class ExportFormat { kJson, kCsv, kCHeader };
+std::optional<ExportFormat> export_format_from_string(std::string_view name);
+std::string_view to_string(ExportFormat format);
 
-}  // namespace rig::cli
+// The file's text. An orthogonality fit has no correction: csv and c-header throw
+// std::invalid_argument saying so.
+std::string render_export(const Report& report, ExportFormat format);
+
+nlohmann::json export_json(const Report& report);
+std::string export_csv(const Report& report);
+std::string export_c_header(const Report& report);
+
+}  // namespace rig::app

@@ -6,9 +6,9 @@
 
 #include "rig/solver/reading.h"
 
-namespace rig::cli {
+namespace rig::app {
 
 // Throws std::invalid_argument "file:line: what is wrong" (exit 2).
 solver::Mat3 read_orthogonality_file(const std::string& path);
 
-}  // namespace rig::cli
+}  // namespace rig::app

@@ -20,7 +20,7 @@
 #include "rig/procedures/procedure.h"
 #include "rig/solver/fit.h"
 
-namespace rig::cli {
+namespace rig::app {
 
 // Where the attitude model's lab field comes from.
 struct LabFieldChoice {
@@ -61,4 +61,4 @@ drivers::RigProfile session_profile(const db::SessionRecord& session,
 std::optional<drivers::KinematicChain> parse_chain(const std::string& text);
 std::string chain_text(const drivers::KinematicChain& chain);
 
-}  // namespace rig::cli
+}  // namespace rig::app

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <string>
 
-namespace rig::cli {
+namespace rig::app {
 
 std::filesystem::path shipped_procedure(const std::string& name);  // e.g. "paper.toml"
 
-}  // namespace rig::cli
+}  // namespace rig::app

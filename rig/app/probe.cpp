@@ -1,0 +1,64 @@
+#include "rig/app/probe.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "rig/app/turntable_actions.h"
+#include "rig/drivers/modbus_devices.h"
+
+namespace rig::app {
+
+namespace {
+
+void add_statistics(ProbeResult& p) {
+  const auto& readings = p.readings;
+  const double n = static_cast<double>(readings.size());
+  for (const auto& r : readings) {
+    for (std::size_t k = 0; k < 3; ++k) p.mean_nT[k] += r.field_nt[k] / n;
+    p.total_mean_nT += std::hypot(r.field_nt[0], r.field_nt[1], r.field_nt[2]) / n;
+  }
+  for (const auto& r : readings)
+    for (std::size_t k = 0; k < 3; ++k)
+      p.stddev_nT[k] += (r.field_nt[k] - p.mean_nT[k]) * (r.field_nt[k] - p.mean_nT[k]);
+  for (auto& v : p.stddev_nT) v = readings.size() > 1 ? std::sqrt(v / (n - 1.0)) : 0.0;
+}
+
+}  // namespace
+
+ProbeResult probe_rig(const drivers::RigProfile& profile, int samples) {
+  ProbeResult p;
+  p.rig = profile.name;
+  auto turntable = drivers::make_turntable(profile);
+  turntable->connect();
+  p.turntable = turntable->status();
+
+  auto magnetometer = drivers::make_magnetometer(profile);
+  magnetometer->connect();
+  for (int i = 0; i < samples; ++i) p.readings.push_back(magnetometer->read());
+  add_statistics(p);
+
+  auto fixture = drivers::make_fixture(profile);
+  for (const auto& name : fixture->outputs()) p.fixture.emplace_back(name, fixture->get(name));
+  return p;
+}
+
+nlohmann::json probe_json(const ProbeResult& p) {
+  nlohmann::json samples = nlohmann::json::array();
+  for (const auto& r : p.readings) {
+    samples.push_back({{"field_nT", r.field_nt},
+                       {"temperature_C", r.temperature_c ? nlohmann::json(*r.temperature_c)
+                                                         : nlohmann::json(nullptr)}});
+  }
+  nlohmann::json fixture = nlohmann::json::object();
+  for (const auto& [name, on] : p.fixture) fixture[name] = on;
+  return {{"rig", p.rig},
+          {"turntable", turntable_status_json(p.turntable)},
+          {"magnetometer",
+           {{"samples", samples},
+            {"mean_nT", p.mean_nT},
+            {"stddev_nT", p.stddev_nT},
+            {"total_mean_nT", p.total_mean_nT}}},
+          {"fixture", fixture}};
+}
+
+}  // namespace rig::app

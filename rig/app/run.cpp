@@ -1,0 +1,134 @@
+#include "rig/app/run.h"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "process.h"
+#include "rig/app/fit_request.h"
+#include "rig/drivers/modbus_devices.h"
+#include "rig/solver/fit.h"
+
+namespace rig::app {
+
+namespace {
+
+std::string session_name(int64_t id) { return "session " + std::to_string(id); }
+
+// The lines of `now` that differ from `then`, for the refusal message.
+std::string difference(const std::string& then, const std::string& now) {
+  std::istringstream a(then), b(now);
+  std::string line_a, line_b, out;
+  for (int line = 1; a.good() || b.good(); ++line) {
+    const bool more_a = static_cast<bool>(std::getline(a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(b, line_b));
+    if (!more_a && !more_b) break;
+    if (!more_a) line_a.clear();
+    if (!more_b) line_b.clear();
+    if (line_a != line_b)
+      out += "\n  line " + std::to_string(line) + ": was '" + line_a + "', now '" + line_b + "'";
+  }
+  return out;
+}
+
+// Forwards the engine's progress to the observer.
+procedures::RunOptions run_options(const RunPlan& run, const RunSettings& settings,
+                                   RunObserver& observer) {
+  procedures::RunOptions options;
+  options.sampling = run.procedure.sampling;
+  options.time_scale = settings.time_scale;
+  options.on_progress = [&observer](const procedures::Progress& p) { observer.progress(p); };
+  return options;
+}
+
+bool paired(solver::Model model) {
+  return model == solver::Model::kAffine || model == solver::Model::kScalar;
+}
+
+}  // namespace
+
+void require_operator(const procedures::Plan& plan, bool someone_can_answer) {
+  if (someone_can_answer) return;
+  for (const auto& phase : plan.phases) {
+    if (phase.phase.prompt)
+      throw std::invalid_argument("phase " + phase.phase.name +
+                                  " asks the operator to confirm, and stdin is not a terminal: "
+                                  "run it on a terminal or pass --yes");
+  }
+}
+
+RunPlan plan_run(const std::filesystem::path& procedure_file, const drivers::RigProfile& profile) {
+  RunPlan run{procedures::load_procedure(procedure_file), {}, profile};
+  run.plan = procedures::plan(run.procedure, run.profile);
+  return run;
+}
+
+int64_t create_run_session(db::Store& store, const RunPlan& run, const SessionInfo& info) {
+  db::NewSession session;
+  session.source = "run";
+  if (!info.sensor.empty()) session.sensor = info.sensor;
+  if (!info.operator_name.empty()) session.operator_name = info.operator_name;
+  if (!info.notes.empty()) session.notes = info.notes;
+  session.rig_profile = run.profile.text;
+  session.procedure = run.procedure.text;
+  session.source_file = info.source_file;
+  session.host = host_name();
+  session.tool_version = info.tool_version;
+  return store.create_session(session);
+}
+
+RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProfile& profile,
+                    bool force, RunObserver& observer) {
+  const db::SessionRecord session = store.session(session_id);
+  const std::string name = session_name(session.id);
+  if (session.source != "run" || !session.procedure || !session.rig_profile)
+    throw std::invalid_argument(name + " was not run on a rig: nothing to resume");
+  if (session.status == db::SessionStatus::kCompleted)
+    throw std::invalid_argument(name + " is already completed");
+  if (session.status == db::SessionStatus::kRunning) {
+    if (driven_by_live_process(store, session.id) && !force)
+      throw std::invalid_argument(name +
+                                  " is being run by a live process on this host; stop it first "
+                                  "(or pass --force)");
+    observer.note(name + " was left running (the process died?): resuming it");
+  }
+  if (profile.text != *session.rig_profile && !force)
+    throw std::invalid_argument("the rig profile differs from the one " + name +
+                                " ran with (pass --force to resume anyway):" +
+                                difference(*session.rig_profile, profile.text));
+  RunPlan run{procedures::parse_procedure(*session.procedure, name + " procedure"), {}, profile};
+  run.plan = procedures::plan(run.procedure, run.profile);
+  store.add_event(session.id, "resumed", "resumed on " + host_name());
+  return run;
+}
+
+RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
+                      const RunSettings& settings, procedures::Operator& op,
+                      const procedures::StopRequest& stop, RunObserver& observer) {
+  auto turntable = drivers::make_turntable(run.profile);
+  auto magnetometer = drivers::make_magnetometer(run.profile);
+  auto fixture =
+      run.profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(run.profile);
+  procedures::UnattendedOperator unattended;
+  procedures::Operator& answering =
+      settings.unattended ? static_cast<procedures::Operator&>(unattended) : op;
+
+  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store,
+                               run_options(run, settings, observer), answering, stop);
+  // Who is driving the session, so that `rig resume` can tell a dead run from a live one.
+  store.add_event(session_id, kProcessEvent, process_identity());
+  RunResult result{engine.run(session_id, procedures::run_phases(run.plan)), std::nullopt};
+  if (result.outcome.status != db::SessionStatus::kCompleted) return result;
+
+  const solver::Model model = run.procedure.fit.model;
+  if (paired(model) && store.reading_pairs(session_id).empty()) {
+    // validate warned: the steps are stored, to fit later.
+    observer.note(session_name(session_id) + " has no reference/carrier pairs for model " +
+                  std::string(solver::to_string(model)) + ": nothing to fit now; try rig fit " +
+                  std::to_string(session_id) + " --model attitude");
+    return result;
+  }
+  result.report = fit_and_store(store, session_id, procedure_request(run.procedure), run.profile);
+  return result;
+}
+
+}  // namespace rig::app

@@ -1,0 +1,87 @@
+#include "rig/app/validate.h"
+
+#include <nlohmann/json.hpp>
+
+namespace rig::app {
+
+nlohmann::json diagnostics_json(const std::vector<procedures::Diagnostic>& list) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& d : list)
+    out.push_back({{"file", d.file}, {"line", d.line}, {"message", d.message}});
+  return out;
+}
+
+namespace {
+
+nlohmann::json to_json(const drivers::Attitude& a) {
+  return {{"phi_deg", a.phi_deg}, {"gamma_deg", a.gamma_deg}, {"theta_deg", a.theta_deg}};
+}
+
+nlohmann::json to_json(const procedures::TimeEstimate& t) {
+  return {{"move_s", t.move_s},
+          {"settle_s", t.settle_s},
+          {"sample_s", t.sample_s},
+          {"total_s", t.total_s()}};
+}
+
+nlohmann::json phase_json(const procedures::PhasePlan& p) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (std::size_t k = 0; k < p.steps.size(); ++k) {
+    const procedures::PlanStep& s = p.steps[k];
+    nlohmann::json step = to_json(s.target.attitude);
+    step["index"] = k + 1;
+    step["label"] = s.target.label;
+    step["set"] = std::string(solver::to_string(s.target.set));
+    step["line"] = s.target.line;
+    step["commanded"] = to_json(s.commanded);
+    step["estimate"] = to_json(s.estimate);
+    steps.push_back(std::move(step));
+  }
+  nlohmann::json fixture = nlohmann::json::object();
+  for (const auto& [name, on] : p.phase.fixture_outputs) fixture[name] = on;
+  return {{"name", p.phase.name},
+          {"fixture", fixture},
+          {"prompt", p.phase.prompt ? nlohmann::json(*p.phase.prompt) : nlohmann::json()},
+          {"start", to_json(p.start)},
+          {"steps", steps},
+          {"estimate", to_json(p.total)},
+          {"as_written_move_s", p.as_written_move_s}};
+}
+
+nlohmann::json plan_json(const procedures::Procedure& procedure, const procedures::PlanOutcome& o,
+                         const std::string& profile_name) {
+  nlohmann::json out{{"ok", o.errors.empty()},
+                     {"procedure", {{"name", procedure.name}, {"file", procedure.source.string()}}},
+                     {"rig", profile_name},
+                     {"errors", diagnostics_json(o.errors)},
+                     {"warnings", diagnostics_json(o.warnings)}};
+  if (!o.plan) return out;
+  const procedures::Plan& plan = *o.plan;
+  out["ordering"] =
+      plan.ordering == procedures::Ordering::kShortestTime ? "shortest-time" : "as-written";
+  out["model"] = std::string(solver::to_string(procedure.fit.model));
+  out["design"] = {{"fit_attitudes", plan.design.fit_attitudes},
+                   {"test_attitudes", plan.design.test_attitudes},
+                   {"distinct_fit_attitudes", plan.design.distinct_fit},
+                   {"required_fit_attitudes", plan.design.required_fit},
+                   {"condition_number", plan.design.condition_number}};
+  out["phases"] = nlohmann::json::array();
+  for (const auto& phase : plan.phases) out["phases"].push_back(phase_json(phase));
+  out["estimate"] = to_json(plan.total);
+  return out;
+}
+
+}  // namespace
+
+Validation validate_procedure(const std::filesystem::path& file,
+                              const drivers::RigProfile& profile) {
+  Validation v{procedures::load_procedure(file), {}, profile.name};
+  v.outcome = procedures::check_plan(v.procedure, profile);
+  return v;
+}
+
+nlohmann::json validation_json(const Validation& v) {
+  return plan_json(v.procedure, v.outcome, v.profile_name);
+}
+
+}  // namespace rig::app

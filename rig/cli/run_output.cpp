@@ -1,0 +1,156 @@
+#include "run_output.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <iostream>
+
+#include "exit_codes.h"
+#include "output.h"
+#include "report.h"
+
+namespace rig::cli {
+
+namespace {
+
+std::string duration_text(double seconds) {
+  const int s = static_cast<int>(seconds + 0.5);
+  char text[32];
+  if (s >= 3600) std::snprintf(text, sizeof text, "%dh%02dm", s / 3600, (s / 60) % 60);
+  else std::snprintf(text, sizeof text, "%dm%02ds", s / 60, s % 60);
+  return text;
+}
+
+procedures::StopRequest* g_stop = nullptr;  // for the signal handler only
+volatile std::sig_atomic_t g_last_signal = 0;
+
+void on_stop_signal(int signal) {
+  g_last_signal = signal;
+  if (g_stop) g_stop->request();  // atomics only: async-signal-safe
+}
+
+// Quoted for a POSIX shell when it needs to be.
+std::string shell_word(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789-_./:=+,@%") == std::string::npos)
+    return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+ProgressPrinter::ProgressPrinter(std::FILE* stream)
+    : stream_(stream), terminal_(isatty(fileno(stream)) != 0) {}
+
+void ProgressPrinter::close_line() {
+  if (line_open_) std::fputc('\n', stream_);
+  line_open_ = false;
+}
+
+void ProgressPrinter::note(const std::string& message) {
+  close_line();
+  std::fprintf(stream_, "%s\n", message.c_str());
+  std::fflush(stream_);
+}
+
+void ProgressPrinter::progress(const procedures::Progress& p) {
+  using procedures::RunState;
+  const bool step_state = p.attitude && (p.state == RunState::kMoving ||
+                                         p.state == RunState::kSettling ||
+                                         p.state == RunState::kSampling ||
+                                         p.state == RunState::kStoring);
+  std::string line;
+  if (step_state) {
+    const auto& a = p.attitude->attitude;
+    char text[200];
+    std::snprintf(text, sizeof text, "%s %d/%d %s (%.1f, %.1f, %.1f) %s%s%s, ETA %s",
+                  p.phase.c_str(), p.step, p.steps, p.attitude->label.c_str(), a.phi_deg,
+                  a.gamma_deg, a.theta_deg, std::string(procedures::to_string(p.state)).c_str(),
+                  p.message.empty() ? "" : ": ", p.message.c_str(),
+                  duration_text(p.eta_seconds).c_str());
+    line = text;
+  } else {
+    line = std::string(procedures::to_string(p.state)) + (p.message.empty() ? "" : ": " + p.message);
+  }
+  if (terminal_) {
+    std::fprintf(stream_, "\r\033[K%s", line.c_str());
+    line_open_ = true;
+    if (!step_state) close_line();
+  } else if (!step_state || p.state == RunState::kStoring || !p.message.empty()) {
+    std::fprintf(stream_, "%s\n", line.c_str());
+  }
+  std::fflush(stream_);
+}
+
+bool TerminalOperator::confirm(const procedures::Phase& phase) {
+  std::cerr << "\n[" << phase.name << "] " << *phase.prompt << "\nType yes to continue: "
+            << std::flush;
+  std::string answer;
+  if (!std::getline(std::cin, answer)) return false;
+  return answer == "yes" || answer == "y" || answer == "YES";
+}
+
+StopOnSignals::StopOnSignals() {
+  g_stop = &stop_;
+  g_last_signal = 0;
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &old_int_);
+  sigaction(SIGTERM, &action, &old_term_);
+}
+
+StopOnSignals::~StopOnSignals() {
+  sigaction(SIGINT, &old_int_, nullptr);
+  sigaction(SIGTERM, &old_term_, nullptr);
+  g_stop = nullptr;
+}
+
+int StopOnSignals::last_signal() const { return g_last_signal; }
+
+bool operator_present() { return isatty(STDIN_FILENO) != 0; }
+
+std::string resume_command(const GlobalOptions& global, int64_t session_id, double time_scale,
+                           bool yes) {
+  std::string out = "rig resume " + std::to_string(session_id);
+  if (global.db_explicit) out += " --db " + shell_word(global.db_path);
+  if (!global.rig_profile.empty()) out += " --rig " + shell_word(global.rig_profile);
+  if (!global.endpoint.empty()) out += " --endpoint " + shell_word(global.endpoint);
+  if (time_scale != 1.0) out += " --time-scale " + shell_word(fixed_trimmed(time_scale));
+  if (yes) out += " --yes";
+  return out;
+}
+
+int finish_run(const GlobalOptions& global, int64_t session_id, const app::RunResult& result,
+               const StopOnSignals& signals, const std::string& hint) {
+  const procedures::RunOutcome& outcome = result.outcome;
+  if (outcome.status != db::SessionStatus::kCompleted) {
+    const bool terminated = signals.last_signal() == SIGTERM;
+    const int status = terminated ? kExitTerminated : kExitInterrupted;
+    const std::string why = terminated ? "terminated" : outcome.reason;
+    std::cerr << "rig: session " << session_id << " interrupted after " << outcome.steps_completed
+              << " new steps (" << why << ")" << (hint.empty() ? "" : "; continue with: " + hint)
+              << '\n';
+    if (global.json)
+      print_json({{"session", session_id},
+                  {"status", db::to_string(outcome.status)},
+                  {"reason", why},
+                  {"steps_completed", outcome.steps_completed},
+                  {"resume", hint.empty() ? nlohmann::json(nullptr) : nlohmann::json(hint)},
+                  {"exit", status}});
+    return status;
+  }
+  std::cerr << "session " << session_id << " completed: " << outcome.steps_total << " steps ("
+            << outcome.steps_already_done << " from before)\n";
+  if (!result.report) {
+    if (global.json) print_json({{"session", session_id}, {"status", "completed"}, {"fit", nullptr}});
+    return kExitOk;
+  }
+  if (global.json) print_json(app::report_json(*result.report));
+  else print_report_text(std::cout, *result.report);
+  return kExitOk;
+}
+
+}  // namespace rig::cli

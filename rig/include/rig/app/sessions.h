@@ -1,0 +1,40 @@
+// What is stored (`rig sessions`, `rig show`): every kind of session counted the same way,
+// from its steps, whether imported, run, interrupted, single-phase or a plane scan.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/db/store.h"
+
+namespace rig::app {
+
+struct SessionSummary {
+  db::SessionRecord record;
+  int steps = 0;            // planned or imported, any status
+  int steps_completed = 0;
+  int readings = 0;         // completed steps with a field (vector or total)
+  int pairs = 0;            // reference/carrier pairs, what the paired models fit
+  std::optional<int64_t> latest_fit;
+  std::optional<std::string> latest_fit_model;
+  // The latest fit's after-compensation RMS of its fit set; none for a fit that has no
+  // correction to judge (an orthogonality fit gives C, not corrected readings).
+  std::optional<double> latest_fit_after_rms_nT;
+};
+
+struct SessionDetail {
+  SessionSummary summary;
+  std::vector<db::StepRecord> steps;
+};
+
+std::vector<SessionSummary> list_sessions(const db::Store& store);
+SessionDetail show_session(const db::Store& store, int64_t session_id);  // throws db::NotFound
+
+// The JSON renderers; the text ones are the command line's.
+nlohmann::json session_json(const SessionSummary& summary);
+nlohmann::json session_detail_json(const SessionDetail& detail);
+
+}  // namespace rig::app
