@@ -19,6 +19,13 @@ bool is_exception_response(int error) { return error >= EMBXILFUN && error <= EM
 
 std::string describe(int error) { return modbus_strerror(error); }
 
+// Where the link goes, for connection errors: "127.0.0.1:1502" or "/dev/ttyUSB0".
+std::string peer(const Connection& config) {
+  if (const auto* tcp = std::get_if<TcpEndpoint>(&config.transport))
+    return tcp->host + ":" + std::to_string(tcp->port);
+  return std::get<RtuLine>(config.transport).device;
+}
+
 }  // namespace
 
 void ModbusConnection::ContextDeleter::operator()(_modbus* ctx) const noexcept {
@@ -55,7 +62,7 @@ void ModbusConnection::open() {
   }
   if (modbus_connect(raw) != 0) {
     const int error = errno;
-    throw DeviceError(device_, "connect", std::nullopt, describe(error));
+    throw DeviceError(device_, "connect", std::nullopt, peer(config_) + ": " + describe(error));
   }
   ctx_ = std::move(ctx);
   set_state(State::kConnected);
