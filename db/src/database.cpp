@@ -13,10 +13,10 @@ namespace {
 
 // The connection's message for the last failure, plus the failing SQL or operation.
 [[noreturn]] void throw_error(sqlite3* db, int code, std::string_view context) {
-  std::string message = db ? sqlite3_errmsg(db) : sqlite3_errstr(code);
-  message += " (SQLite code " + std::to_string(code) + ")";
+  const std::string reason = db ? sqlite3_errmsg(db) : sqlite3_errstr(code);
+  std::string message = reason + " (SQLite code " + std::to_string(code) + ")";
   if (!context.empty()) message += " in: " + std::string(context);
-  throw Error(message, code);
+  throw Error(message, code, reason);
 }
 
 // For pragmas and transaction control, where no parameters are bound.
@@ -32,6 +32,22 @@ void exec_noexcept(sqlite3* db, const char* sql) noexcept {
   sqlite3_exec(db, sql, nullptr, nullptr, nullptr);
 }
 
+// file:PATH?immutable=1, with the characters a URI gives meaning to escaped.
+std::string immutable_uri(const std::filesystem::path& path) {
+  std::string uri = "file:";
+  for (const char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#') {
+      static const char* kHex = "0123456789ABCDEF";
+      uri += '%';
+      uri += kHex[(static_cast<unsigned char>(c) >> 4) & 0xF];
+      uri += kHex[static_cast<unsigned char>(c) & 0xF];
+    } else {
+      uri += c;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
 }  // namespace
 
 // ---- Database ----
@@ -42,10 +58,12 @@ void Database::Closer::operator()(sqlite3* db) const noexcept {
 }
 
 Database::Database(const std::filesystem::path& path, Mode mode) : path_(path) {
-  const int flags =
-      mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const int flags = mode == Mode::kReadWrite ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
+                    : mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
+                                              : SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+  const std::string name = mode == Mode::kArchive ? immutable_uri(path) : path.string();
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+  const int rc = sqlite3_open_v2(name.c_str(), &raw, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   db_.reset(raw);  // owned even when the open failed: sqlite3 may allocate the handle anyway
   if (rc != SQLITE_OK) throw_error(db_.get(), rc, "opening database " + path.string());
   sqlite3_extended_result_codes(db_.get(), 1);
@@ -59,7 +77,7 @@ Database::Database(const std::filesystem::path& path, Mode mode) : path_(path) {
     // The first read of the file: where a file that is no database shows.
     (void)schema_version();
   } catch (const Error& e) {
-    throw Error("database " + path.string() + ": " + e.what(), e.code());
+    throw Error("database " + path.string() + ": " + e.what(), e.code(), e.reason());
   }
   migrate(*this, mode);
 }

@@ -142,7 +142,7 @@ void migrate(Database& db, Database::Mode mode) {
                 SQLITE_ERROR);
   }
   if (version == current) return;
-  if (mode == Database::Mode::kReadOnly) {
+  if (mode != Database::Mode::kReadWrite) {
     throw Error("database " + where + " has schema version " + std::to_string(version) +
                     " and needs migrating to " + std::to_string(current) +
                     ", which a read-only open cannot do; open it read-write once",

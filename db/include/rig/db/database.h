@@ -19,16 +19,22 @@ namespace rig::db {
 // A SQLite failure: carries the result code and the statement or operation that failed.
 class Error : public std::runtime_error {
  public:
-  Error(const std::string& what, int code) : std::runtime_error(what), code_(code) {}
+  Error(const std::string& what, int code, std::string reason = {})
+      : std::runtime_error(what), code_(code), reason_(reason.empty() ? what : std::move(reason)) {}
   int code() const { return code_; }
+  // What went wrong, for the user: SQLite's message without the statement that failed.
+  const std::string& reason() const { return reason_; }
 
  private:
   int code_;
+  std::string reason_;
 };
 
 class Database {
  public:
-  enum class Mode { kReadWrite, kReadOnly };
+  // kArchive: read-only, and the file taken as immutable (no locks, no -wal or -shm files), for
+  // an archive in a folder nobody may write, where a WAL reader could not create its -shm.
+  enum class Mode { kReadWrite, kReadOnly, kArchive };
   // Opens (creating in kReadWrite) the file, turns on WAL and foreign keys, sets a busy
   // timeout so that a reader and a writing run can share the file, and migrates the schema
   // forward to the current version (PRAGMA user_version).
