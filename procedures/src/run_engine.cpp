@@ -59,6 +59,7 @@ void RunEngine::enter(RunState state, const std::string& message) {
   state_ = state;
   progress_.state = state;
   progress_.message = message;
+  progress_.eta_seconds = eta_seconds();
   if (options_.on_progress) options_.on_progress(progress_);
 }
 
@@ -75,7 +76,7 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
   for (const auto& phase : phases) {
     for (const auto& a : phase.attitudes) {
       if (done.count({phase.phase.name, a.label})) ++outcome.steps_already_done;
-      else remaining_estimate_ += phase.estimated_step_seconds;
+      else remaining_estimate_ += phase.estimated_step_seconds / options_.time_scale;
     }
   }
 
@@ -92,6 +93,7 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
   try {
     store_.set_session_status(session_id, db::SessionStatus::kRunning);
     prepare(session_id);
+    bool homed = !options_.home_first;
     for (const auto& phase : phases) {
       const bool pending = std::any_of(phase.attitudes.begin(), phase.attitudes.end(),
                                        [&](const auto& a) { return !done.count({phase.phase.name, a.label}); });
@@ -104,6 +106,9 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
                RunState::kInterrupted);
         return outcome;
       }
+      // Homing moves the table: only after the first phase's prompt has been answered.
+      if (!homed) home(session_id);
+      homed = true;
       for (size_t i = 0; i < phase.attitudes.size(); ++i) {
         const PlannedAttitude& attitude = phase.attitudes[i];
         const int step_index = index++;
@@ -147,13 +152,15 @@ void RunEngine::prepare(int64_t session_id) {
   devices_.magnetometer.connect();
   if (devices_.fixture) devices_.fixture->connect();
   devices_.turntable.enable();
-  if (options_.home_first) {
-    enter(RunState::kPreparing, "homing");
-    devices_.turntable.home();
-    drivers::wait_homed(devices_.turntable, std::chrono::duration_cast<Clock::duration>(
-                                                options_.home_timeout / options_.time_scale));
-  }
-  store_.add_event(session_id, "prepared", "turntable enabled and homed");
+  store_.add_event(session_id, "prepared", "devices connected, turntable enabled");
+}
+
+void RunEngine::home(int64_t session_id) {
+  enter(RunState::kPreparing, "homing");
+  devices_.turntable.home();
+  drivers::wait_homed(devices_.turntable, std::chrono::duration_cast<Clock::duration>(
+                                              options_.home_timeout / options_.time_scale));
+  store_.add_event(session_id, "homed", "turntable homed");
 }
 
 bool RunEngine::start_phase(int64_t session_id, const RunPhase& run_phase) {
@@ -221,7 +228,11 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
                          int index) {
   const auto step_start = Clock::now();
   progress_.attitude = &attitude;
-  progress_.eta_seconds = eta_seconds();
+  progress_.measured.reset();
+  progress_.field_nT.reset();
+  current_estimate_ = phase.estimated_step_seconds / options_.time_scale;
+  remaining_estimate_ = std::max(0.0, remaining_estimate_ - current_estimate_);
+  current_start_ = step_start;
   db::Step step;
   step.phase = phase.phase.name;
   step.index = index;
@@ -236,6 +247,7 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
   // Recorded in the procedure's terms: a continuous axis sent round to 765 deg for a written
   // 45 deg is stored as 45 deg plus whatever the table missed it by.
   const drivers::Attitude measured = devices_.turntable.status().measured();
+  progress_.measured = measured;
   step.measured = solver::Attitude{measured.phi_deg - (command.phi_deg - attitude.attitude.phi_deg),
                                    measured.gamma_deg - (command.gamma_deg - attitude.attitude.gamma_deg),
                                    measured.theta_deg - (command.theta_deg - attitude.attitude.theta_deg)};
@@ -258,6 +270,7 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
   }
   step.mean_nT = block.mean_nT;
   step.stddev_nT = block.stddev_nT;
+  progress_.field_nT = block.mean_nT;
   step.finished = db::utc_now_iso8601();
   step.status = db::StepStatus::kCompleted;
 
@@ -268,16 +281,21 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
   store_.add_event(session_id, "step", phase.phase.name + " " + attitude.label + " stored");
   transaction.commit();
 
-  step_seconds_.push_back(std::chrono::duration<double>(Clock::now() - step_start).count());
-  remaining_estimate_ = std::max(0.0, remaining_estimate_ - phase.estimated_step_seconds);
+  done_measured_ += std::chrono::duration<double>(Clock::now() - step_start).count();
+  done_estimate_ += current_estimate_;
+  current_estimate_ = 0;
 }
 
 double RunEngine::eta_seconds() const {
-  if (step_seconds_.empty()) return remaining_estimate_;
-  const double mean = std::accumulate(step_seconds_.begin(), step_seconds_.end(), 0.0) /
-                      static_cast<double>(step_seconds_.size());
-  const int remaining = progress_.steps - progress_.step + 1;
-  return mean * remaining;
+  // How the rig keeps to the plan so far; bounded so that one odd step cannot swing it wildly.
+  const double pace =
+      done_estimate_ > 0 ? std::clamp(done_measured_ / done_estimate_, 0.25, 4.0) : 1.0;
+  double current = 0;
+  if (current_estimate_ > 0) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - current_start_).count();
+    current = std::max(0.0, current_estimate_ * pace - elapsed);
+  }
+  return remaining_estimate_ * pace + current;
 }
 
 }  // namespace rig::procedures

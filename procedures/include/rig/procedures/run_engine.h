@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -84,8 +85,13 @@ struct Progress {
   int step = 0;   // 1-based over the whole run
   int steps = 0;  // in the whole run
   const PlannedAttitude* attitude = nullptr;
-  double eta_seconds = 0;  // until the run completes
+  // Until the run completes, in real seconds: the plan's per-step estimates (divided by the
+  // time scale) for the steps to come, corrected by how the steps so far compared with theirs,
+  // minus the time spent in the current step. Refreshed at every state change.
+  double eta_seconds = 0;
   std::string message;     // e.g. "retry 1: std z 3.2 nT > 2.0 nT"
+  std::optional<drivers::Attitude> measured;  // the encoders once the step settled
+  std::optional<solver::Vec3> field_nT;       // the step's mean field once sampled
 };
 
 struct RunDevices {
@@ -128,6 +134,7 @@ class RunEngine {
  private:
   void enter(RunState state, const std::string& message = {});
   void prepare(int64_t session_id);
+  void home(int64_t session_id);
   bool start_phase(int64_t session_id, const RunPhase& phase);
   void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                 const drivers::Attitude& command, int index);
@@ -142,9 +149,13 @@ class RunEngine {
   const StopRequest& stop_;
   RunState state_ = RunState::kIdle;
   Progress progress_;
-  // For the ETA: measured seconds per step so far, else the plan's estimate.
-  std::vector<double> step_seconds_;
+  // For the ETA (real seconds): the plan's estimate of the steps not yet run, and of the
+  // steps run so far against what they took.
   double remaining_estimate_ = 0;
+  double done_estimate_ = 0;
+  double done_measured_ = 0;
+  double current_estimate_ = 0;
+  drivers::Clock::time_point current_start_{};
 };
 
 }  // namespace rig::procedures
