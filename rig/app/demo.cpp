@@ -78,7 +78,7 @@ DemoResult run_demo(const DemoRequest& request, const procedures::StopRequest& s
   DemoResult result;
   result.session_id = create_run_session(store, run, info);
   observer.note("rig demo: simulator on " + endpoint + " at " + format_speed(request.speed) +
-                "x, procedure " + procedure_file.string() + ", " +
+                "x serving profile " + sim_options.profile.source.string() + ", procedure " + procedure_file.string() + ", " +
                 procedures::format_duration(run.plan.total.total_s()) +
                 " of rig time estimated");
 

@@ -19,6 +19,7 @@ int run_demo(const GlobalOptions& global, const app::DemoRequest& args) {
   ProgressPrinter printer(stderr);
   StopOnSignals signals;
   const app::DemoResult result = app::run_demo(request, signals.request(), printer);
+  printer.finish();
   // The simulator is gone with the demo: an interrupted demo is not resumed, it is run again.
   const int status = finish_run(global, result.session_id, result.run, signals, "");
   if (result.kept) std::cerr << "session " << result.session_id << " kept in " << *result.kept << '\n';
@@ -32,7 +33,7 @@ void register_demo(Commands& commands) {
   CLI::App* cmd =
       add_command(commands, "demo", "A whole paired calibration against the simulator, start to report");
   cmd->add_option("--speed", args->speed, "Simulated seconds per real second")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the simulator's noise")->capture_default_str();
   cmd->add_option("--procedure", args->procedure, "Procedure (default: the paper's 8 + 5)")

@@ -55,10 +55,10 @@ void register_fit(Commands& commands) {
   cmd->add_option("--loss", args->loss, "l2, huber or cauchy (default l2)")
       ->check(CLI::IsMember({"l2", "huber", "cauchy"}));
   cmd->add_option("--loss-scale", args->loss_scale_nT, "Scale of the robust loss, nT (default 100)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--outlier-threshold", args->outlier_threshold,
                   "Flag readings beyond this many robust scales (default 4)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   auto* c_file = cmd->add_option("--orthogonality", args->orthogonality_file,
                                  "TOML file with the sensor's non-orthogonality matrix C (eq. 4)")
                      ->check(CLI::ExistingFile);

@@ -37,10 +37,11 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
             << ", " << procedures::format_duration(run.plan.total.total_s()) << " estimated\n";
 
   ProgressPrinter printer(stderr);
-  TerminalOperator terminal;
+  TerminalOperator terminal(printer);
   StopOnSignals signals;
   const app::RunResult result = app::execute_run(
       store, id, run, {args.yes, args.time_scale}, terminal, signals.request(), printer);
+  printer.finish();
   return finish_run(global, id, result, signals,
                     resume_command(global, id, args.time_scale, args.yes));
 }
@@ -58,10 +59,11 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
   const app::RunPlan run =
       app::plan_resume(store, args.session, app::load_rig_profile(global.rig()), args.force, printer);
   app::require_operator(run.plan, args.yes || operator_present());
-  TerminalOperator terminal;
+  TerminalOperator terminal(printer);
   StopOnSignals signals;
   const app::RunResult result = app::execute_run(
       store, args.session, run, {args.yes, args.time_scale}, terminal, signals.request(), printer);
+  printer.finish();
   return finish_run(global, args.session, result, signals,
                     resume_command(global, args.session, args.time_scale, args.yes));
 }
@@ -69,7 +71,7 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
 void add_time_scale(CLI::App* cmd, double& time_scale) {
   cmd->add_option("--time-scale", time_scale,
                   "Divide the engine's waits by this (the simulator's --speed)")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
 }
 

@@ -36,7 +36,7 @@ void register_table(Commands& commands) {
   auto timeout_s = std::make_shared<double>(120.0);
   CLI::App* home = add_command(commands, "home", "Enable the turntable and home every axis");
   home->add_option("--timeout", *timeout_s, "Seconds to wait for the axes to home")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   home->callback([&commands, timeout_s] {
     commands.selected = [&commands, timeout_s] {

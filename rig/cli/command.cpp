@@ -1,5 +1,7 @@
 #include "command.h"
 
+#include <cmath>
+
 namespace rig::cli {
 
 void add_global_options(CLI::App& app, GlobalOptions& global) {
@@ -12,6 +14,23 @@ void add_global_options(CLI::App& app, GlobalOptions& global) {
       ->group(kGroup);
   app.add_option("--endpoint", global.endpoint, "Modbus TCP HOST:PORT, overriding the profile's")
       ->group(kGroup);
+}
+
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double value = 0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "expected a number, not '" + text + "'";
+        }
+        if (used != text.size() || !std::isfinite(value)) return "expected a number, not '" + text + "'";
+        if (!(value > 0)) return "must be > 0, not " + text;
+        return {};
+      },
+      "> 0");
 }
 
 CLI::App* add_command(Commands& commands, const std::string& name, const std::string& about) {

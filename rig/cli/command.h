@@ -33,6 +33,9 @@ struct Commands {
 // name and listed in its --help, as git and cargo do).
 void add_global_options(CLI::App& app, GlobalOptions& global);
 
+// Accepts a finite number > 0; says so ("must be > 0") instead of CLI11's range to DBL_MAX.
+CLI::Validator positive_number();
+
 // A subcommand with the global options.
 CLI::App* add_command(Commands& commands, const std::string& name, const std::string& about);
 

@@ -44,8 +44,8 @@ int report_current_exception() noexcept {
     return fail(kExitBadInput, e.what());
   } catch (const std::invalid_argument& e) {
     return fail(kExitBadInput, e.what());
-  } catch (const db::Error& e) {
-    return fail(kExitFailure, e.what());
+  } catch (const db::Error& e) {  // SQLite's reason; the statement is for a debugger, not here
+    return fail(kExitFailure, "database error: " + e.reason());
   } catch (const procedures::DeviceStop& e) {  // a device stopped a run
     return fail(kExitDeviceFault, e.what());
   } catch (const drivers::ProfileError& e) {  // "file:line: what"

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "exit_codes.h"
@@ -42,14 +43,47 @@ std::string shell_word(const std::string& word) {
 }  // namespace
 
 ProgressPrinter::ProgressPrinter(std::FILE* stream)
-    : stream_(stream), terminal_(isatty(fileno(stream)) != 0) {}
+    : stream_(stream), terminal_(isatty(fileno(stream)) != 0) {
+  if (terminal_) ticker_ = std::jthread([this](std::stop_token stop) { tick(stop); });
+}
+
+ProgressPrinter::~ProgressPrinter() { finish(); }
+
+void ProgressPrinter::finish() {
+  if (ticker_.joinable()) {
+    ticker_.request_stop();
+    wake_.notify_all();
+    ticker_.join();
+  }
+  std::lock_guard lock(mutex_);
+  close_line();
+}
 
 void ProgressPrinter::close_line() {
   if (line_open_) std::fputc('\n', stream_);
   line_open_ = false;
+  step_line_.clear();
+}
+
+void ProgressPrinter::redraw() {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - eta_at_).count();
+  std::fprintf(stream_, "\r\033[K%s, ETA %s", step_line_.c_str(),
+               duration_text(std::max(0.0, eta_seconds_ - elapsed)).c_str());
+  std::fflush(stream_);
+  line_open_ = true;
+}
+
+void ProgressPrinter::tick(std::stop_token stop) {
+  std::unique_lock lock(mutex_);
+  while (!stop.stop_requested()) {
+    wake_.wait_for(lock, stop, std::chrono::seconds(1), [] { return false; });
+    if (!stop.stop_requested() && !step_line_.empty()) redraw();
+  }
 }
 
 void ProgressPrinter::note(const std::string& message) {
+  std::lock_guard lock(mutex_);
   close_line();
   std::fprintf(stream_, "%s\n", message.c_str());
   std::fflush(stream_);
@@ -61,32 +95,46 @@ void ProgressPrinter::progress(const procedures::Progress& p) {
                                          p.state == RunState::kSettling ||
                                          p.state == RunState::kSampling ||
                                          p.state == RunState::kStoring);
-  std::string line;
-  if (step_state) {
-    const auto& a = p.attitude->attitude;
-    char text[200];
-    std::snprintf(text, sizeof text, "%s %d/%d %s (%.1f, %.1f, %.1f) %s%s%s, ETA %s",
-                  p.phase.c_str(), p.step, p.steps, p.attitude->label.c_str(), a.phi_deg,
-                  a.gamma_deg, a.theta_deg, std::string(procedures::to_string(p.state)).c_str(),
-                  p.message.empty() ? "" : ": ", p.message.c_str(),
-                  duration_text(p.eta_seconds).c_str());
-    line = text;
-  } else {
-    line = std::string(procedures::to_string(p.state)) + (p.message.empty() ? "" : ": " + p.message);
+  std::lock_guard lock(mutex_);
+  if (!step_state) {
+    close_line();
+    std::fprintf(stream_, "%s%s\n", std::string(procedures::to_string(p.state)).c_str(),
+                 p.message.empty() ? "" : (": " + p.message).c_str());
+    std::fflush(stream_);
+    return;
+  }
+  const auto& a = p.attitude->attitude;
+  char text[320];
+  std::snprintf(text, sizeof text, "%s %d/%d %s (%.1f, %.1f, %.1f) %s%s%s", p.phase.c_str(),
+                p.step, p.steps, p.attitude->label.c_str(), a.phi_deg, a.gamma_deg, a.theta_deg,
+                std::string(procedures::to_string(p.state)).c_str(), p.message.empty() ? "" : ": ",
+                p.message.c_str());
+  std::string line = text;
+  if (p.measured) {
+    std::snprintf(text, sizeof text, ", at (%.2f, %.2f, %.2f)", p.measured->phi_deg,
+                  p.measured->gamma_deg, p.measured->theta_deg);
+    line += text;
+  }
+  if (p.field_nT) {
+    std::snprintf(text, sizeof text, ", field (%.0f, %.0f, %.0f) nT", p.field_nT->x(),
+                  p.field_nT->y(), p.field_nT->z());
+    line += text;
   }
   if (terminal_) {
-    std::fprintf(stream_, "\r\033[K%s", line.c_str());
-    line_open_ = true;
-    if (!step_state) close_line();
-  } else if (!step_state || p.state == RunState::kStoring || !p.message.empty()) {
-    std::fprintf(stream_, "%s\n", line.c_str());
+    step_line_ = line;
+    eta_seconds_ = p.eta_seconds;
+    eta_at_ = std::chrono::steady_clock::now();
+    redraw();
+  } else if (p.state == RunState::kStoring || !p.message.empty()) {
+    // One line a step (and one per retry) for logs, CI and pipes.
+    std::fprintf(stream_, "%s, ETA %s\n", line.c_str(), duration_text(p.eta_seconds).c_str());
+    std::fflush(stream_);
   }
-  std::fflush(stream_);
 }
 
 bool TerminalOperator::confirm(const procedures::Phase& phase) {
-  std::cerr << "\n[" << phase.name << "] " << *phase.prompt << "\nType yes to continue: "
-            << std::flush;
+  printer_.note("[" + phase.name + "] " + *phase.prompt);
+  std::cerr << "Type yes to continue: " << std::flush;
   std::string answer;
   if (!std::getline(std::cin, answer)) return false;
   return answer == "yes" || answer == "y" || answer == "YES";

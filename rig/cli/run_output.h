@@ -3,7 +3,11 @@
 // prompts, SIGINT/SIGTERM, and how the run's end is printed.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
 #include <csignal>
+#include <mutex>
+#include <thread>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -13,24 +17,44 @@
 
 namespace rig::cli {
 
+// On a terminal a ticker thread redraws the step's line every second, so that the ETA counts
+// down during moves and settling too, between the engine's events.
 class ProgressPrinter final : public app::RunObserver {
  public:
   explicit ProgressPrinter(std::FILE* stream);
+  ~ProgressPrinter() override;
+  ProgressPrinter(const ProgressPrinter&) = delete;
+  ProgressPrinter& operator=(const ProgressPrinter&) = delete;
   void progress(const procedures::Progress& progress) override;
   void note(const std::string& message) override;
+  // Stops the ticker and ends the open line: the run is over, what follows is its result.
+  void finish();
 
  private:
   void close_line();
+  void redraw();  // with the mutex held
+  void tick(std::stop_token stop);
 
   std::FILE* stream_;
   bool terminal_;
   bool line_open_ = false;
+  std::mutex mutex_;
+  std::condition_variable_any wake_;
+  std::string step_line_;  // the open line without its ETA
+  double eta_seconds_ = 0;
+  std::chrono::steady_clock::time_point eta_at_{};
+  std::jthread ticker_;  // last: stopped and joined first
 };
 
-// Asks on stderr and reads the answer from stdin.
+// Asks on stderr and reads the answer from stdin. The question goes through the printer, so
+// that its progress line is closed and no redraw overwrites the prompt.
 class TerminalOperator final : public procedures::Operator {
  public:
+  explicit TerminalOperator(ProgressPrinter& printer) : printer_(printer) {}
   bool confirm(const procedures::Phase& phase) override;
+
+ private:
+  ProgressPrinter& printer_;
 };
 
 // Routes SIGINT and SIGTERM to a StopRequest while alive; restores the old handlers after.

@@ -1,0 +1,75 @@
+// `rig run` stopped by SIGTERM: exit 143, "terminated", and a resume command that works pasted.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <sstream>
+#include <thread>
+
+#include "engine_fixture.h"
+
+namespace rig::testing {
+namespace {
+
+const std::string kRig = RIG_BINARY;
+
+size_t completed_steps(const std::filesystem::path& db, int64_t session) {
+  try {
+    const db::Store reader(db, db::Database::Mode::kReadOnly);
+    size_t n = 0;
+    for (const auto& step : reader.steps(session)) n += step.status == db::StepStatus::kCompleted;
+    return n;
+  } catch (const std::exception&) {
+    return 0;  // not created yet
+  }
+}
+
+std::vector<std::string> words(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+class RunSignals : public EngineOnSimulator {
+ protected:
+  TempDir dir_;
+  std::filesystem::path db_ = dir_ / "run.db";
+};
+
+TEST_F(RunSignals, SigtermExits143AndThePrintedResumeCommandFinishesTheRun) {
+  const std::string endpoint_ = "127.0.0.1:" + std::to_string(sim_->port());
+  const std::string scale = "40";
+  const std::string procedure = std::string(RIG_PROCEDURES_DIR) + "/paper.toml";
+  std::string err;
+  {
+    ChildProcess run({kRig, "run", procedure, "--db", db_.string(), "--endpoint", endpoint_,
+                      "--yes", "--time-scale", scale},
+                     dir_.path());
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (completed_steps(db_, 1) < 3 && run.running() &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(run.running()) << read_text(dir_ / "child.stderr");
+    run.kill(SIGTERM);
+    EXPECT_EQ(run.wait(), 143);
+    err = read_text(dir_ / "child.stderr");
+  }
+  EXPECT_NE(err.find("(terminated)"), std::string::npos) << err;
+  const std::string marker = "continue with: ";
+  const auto at = err.find(marker);
+  ASSERT_NE(at, std::string::npos) << err;
+  const std::string hint = err.substr(at + marker.size(), err.find('\n', at) - at - marker.size());
+  EXPECT_EQ(hint, "rig resume 1 --db " + db_.string() + " --endpoint " + endpoint_ +
+                      " --time-scale " + scale + " --yes");
+
+  // Pasted as printed, from another folder: it finds the same database and finishes.
+  std::vector<std::string> argv = words(hint);
+  argv[0] = kRig;
+  const ProcessResult resumed = run_process(argv);
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(completed_steps(db_, 1), 26u);
+}
+
+}  // namespace
+}  // namespace rig::testing
