@@ -18,12 +18,23 @@ include(cmake/RigDependencies.cmake)
 include(cmake/RigWarnings.cmake)
 include(GoogleTest)
 include(cmake/RigTesting.cmake)
+include(cmake/RigPrecompiled.cmake)
 
 add_subdirectory(solver)
 add_subdirectory(drivers)
 add_subdirectory(procedures)
 add_subdirectory(db)
 add_subdirectory(rig)
+
+# The libraries' precompiled headers, set here so that each folder's CMakeLists stays about
+# its own sources (cmake/RigPrecompiled.cmake).
+rig_precompile(rig_solver <Eigen/Dense>)
+rig_precompile(rig_db <nlohmann/json.hpp>)
+rig_precompile(rig_drivers)
+rig_precompile(rig_procedures)
+rig_precompile(rig_app <nlohmann/json.hpp>)
+rig_precompile(rig <nlohmann/json.hpp> <CLI/CLI.hpp>)
+include(cmake/RigInstall.cmake)
 
 if(RIG_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,23 @@
+# `cmake --install` and CPack: the command, what it finds relative to itself
+# (<prefix>/share/rig: the default profile and the example procedures; see
+# drivers/src/profile.cpp and rig/app/shipped_files.cpp), the man page and bash completion.
+include(GNUInstallDirs)
+
+install(TARGETS rig RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/drivers/profiles/default.toml DESTINATION share/rig)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/procedures/examples/ DESTINATION share/rig/procedures
+        FILES_MATCHING PATTERN "*.toml")
+configure_file(${PROJECT_SOURCE_DIR}/rig/share/rig.1 ${CMAKE_BINARY_DIR}/share/man/rig.1 @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/share/man/rig.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${PROJECT_SOURCE_DIR}/rig/share/rig.bash-completion
+        DESTINATION share/bash-completion/completions RENAME rig)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME rig)
+set(CPACK_PACKAGE_CONTACT "rig maintainers <rig@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Calibrates three-axis magnetometers on a Modbus three-axis turntable")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)
