@@ -1,5 +1,6 @@
 // rig: magnetometer calibration on a three-axis turntable. Wires the commands and prints.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 
@@ -40,6 +41,9 @@ FirstLook first_look(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace rig::cli;
+  // A reader that goes away (`rig demo | head`) makes writes fail instead of killing rig, so
+  // that it still stops the turntable, and the demo removes its temporary folder.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"rig: calibrate three-axis magnetometers on a three-axis turntable", "rig"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("rig ") + kVersion);

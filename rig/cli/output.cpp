@@ -1,5 +1,6 @@
 #include "output.h"
 
+#include <charconv>
 #include <cstdio>
 #include <iostream>
 
@@ -19,12 +20,8 @@ std::string fixed(double value, int decimals) {
 
 std::string fixed_trimmed(double value) {
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-    if (std::stod(buffer) == value) break;
-  }
-  return buffer;
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;  // shortest exact
+  return std::string(buffer, end);
 }
 
 }  // namespace rig::cli

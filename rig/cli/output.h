@@ -18,7 +18,7 @@ void print_json(const nlohmann::json& json);
 // Fixed-point with the given decimals; "-" for an absent value.
 std::string fixed(double value, int decimals);
 
-// The shortest decimal text that reads back as `value` (e.g. "25", "0.5").
+// The shortest text that reads back as `value` (e.g. "25", "0.5").
 std::string fixed_trimmed(double value);
 
 }  // namespace rig::cli

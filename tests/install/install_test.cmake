@@ -24,8 +24,11 @@ if(NOT status EQUAL 0)
 endif()
 string(FIND "${err}" "procedure ${prefix}/share/rig/procedures/paper.toml" procedure_at)
 string(FIND "${err}" "profile ${prefix}/share/rig/default.toml" profile_at)
-string(FIND "${out}${err}" "${SOURCE_DIR}/" source_at)
-if(procedure_at EQUAL -1 OR profile_at EQUAL -1 OR NOT source_at EQUAL -1)
+# The binary's compiled-in fallbacks are the source tree's files: none may show.
+string(FIND "${out}${err}" "${SOURCE_DIR}/procedures/" source_procedure_at)
+string(FIND "${out}${err}" "${SOURCE_DIR}/drivers/" source_profile_at)
+if(procedure_at EQUAL -1 OR profile_at EQUAL -1 OR NOT source_procedure_at EQUAL -1 OR
+   NOT source_profile_at EQUAL -1)
   message(FATAL_ERROR "the installed rig did not use its own files:\n${err}")
 endif()
 string(FIND "${out}" "Model affine" report_at)
