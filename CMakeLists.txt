@@ -18,7 +18,7 @@ include(cmake/RigDependencies.cmake)
 include(cmake/RigWarnings.cmake)
 include(GoogleTest)
 include(cmake/RigTesting.cmake)
-include(cmake/RigPrecompiled.cmake)
+include(cmake/RigCompileTime.cmake)
 
 add_subdirectory(solver)
 add_subdirectory(drivers)
@@ -27,7 +27,7 @@ add_subdirectory(db)
 add_subdirectory(rig)
 
 # The libraries' precompiled headers, set here so that each folder's CMakeLists stays about
-# its own sources (cmake/RigPrecompiled.cmake).
+# its own sources (cmake/RigCompileTime.cmake).
 rig_precompile(rig_solver <Eigen/Dense>)
 rig_precompile(rig_db <nlohmann/json.hpp>)
 rig_precompile(rig_drivers)
