@@ -1,4 +1,5 @@
 #include "rig/drivers/profile.h"
+#include "rig/drivers/spelling.h"
 
 #include <unistd.h>
 
@@ -161,7 +162,9 @@ void parse_bits(const TomlSection& s, std::initializer_list<std::pair<const char
   for (const auto& [name, member] : f) names.push_back(name);
   for (const auto& key : s.keys()) {
     if (std::find(names.begin(), names.end(), key) == names.end()) {
-      s.fail(s.key_line(key), "unknown key '" + s.path() + "." + key + "'");
+      const auto meant = closest_spelling(key, names);
+      s.fail(s.key_line(key), "unknown key '" + s.path() + "." + key + "'" +
+                                  (meant ? "; did you mean '" + s.path() + "." + *meant + "'?" : ""));
     }
   }
   std::vector<int> seen;

@@ -3,6 +3,8 @@
 // the simulator's truth file.
 #pragma once
 
+#include "rig/drivers/spelling.h"
+
 #include <toml++/toml.h>
 
 #include <array>
@@ -39,7 +41,10 @@ class TomlSection {
     for (auto&& [key, node] : *table_) {
       bool known = false;
       for (auto k : keys) known = known || k == key.str();
-      if (!known) fail(line_of(node), "unknown key '" + full(key.str()) + "'");
+      if (known) continue;
+      const auto meant = closest_spelling(key.str(), keys);
+      fail(line_of(node), "unknown key '" + full(key.str()) + "'" +
+                              (meant ? "; did you mean '" + full(*meant) + "'?" : ""));
     }
   }
 

@@ -1,5 +1,7 @@
 #include "toml_fields.h"
 
+#include "rig/drivers/spelling.h"
+
 #include <cmath>
 
 namespace rig::procedures::internal {
@@ -107,8 +109,10 @@ const toml::node* Fields::node(std::string_view key) { return lookup(key, false)
 
 void Fields::finish() const {
   for (auto&& [key, node] : *table_) {
-    if (!known_.contains(key.str()))
-      problems_->add(line_of(node), "unknown key '" + full(key.str()) + "'");
+    if (known_.contains(key.str())) continue;
+    const auto meant = drivers::closest_spelling(key.str(), known_);
+    problems_->add(line_of(node), "unknown key '" + full(key.str()) + "'" +
+                                      (meant ? "; did you mean '" + full(*meant) + "'?" : ""));
   }
 }
 

@@ -85,7 +85,7 @@ TEST(MagneticTruth, ParsesAFileAndRefusesUnknownKeys) {
     parse_truth("[sensor]\nnoise = 1\nnoize = 2\n", "truth.toml");
     FAIL();
   } catch (const ProfileError& e) {
-    EXPECT_EQ(std::string(e.what()), "truth.toml:3: unknown key 'sensor.noize'");
+    EXPECT_EQ(std::string(e.what()), "truth.toml:3: unknown key 'sensor.noize'; did you mean 'sensor.noise'?");
   }
 }
 
