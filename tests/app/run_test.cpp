@@ -1,12 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "app_test_util.h"
 #include "rig/app/demo.h"
 #include "rig/app/profiles.h"
 #include "rig/app/run.h"
+#include "rig/app/turntable_actions.h"
 #include "rig/drivers/simulator.h"
 
 namespace rig::app::testing {
@@ -91,6 +94,18 @@ TEST_F(AppRun, ResumingWithAnotherProfileIsRefusedUnlessForced) {
   Recorder recorder(nullptr, 0);
   EXPECT_THROW(plan_resume(store, id, other, false, recorder), std::invalid_argument);
   EXPECT_NO_THROW(plan_resume(store, id, other, true, recorder));
+}
+
+TEST_F(AppRun, TheTurntableActionsHomeStopAndResetTheTable) {
+  const drivers::TurntableStatus homed = home_turntable(profile_, std::chrono::seconds(60));
+  EXPECT_TRUE(homed.all_homed());
+  EXPECT_TRUE(homed.enabled);
+  const drivers::TurntableStatus stopped = stop_turntable(profile_);
+  EXPECT_FALSE(stopped.any_moving());
+  const drivers::TurntableStatus reset = reset_turntable(profile_);
+  EXPECT_TRUE(reset.enabled);
+  EXPECT_FALSE(reset.fault);
+  EXPECT_EQ(turntable_status_json(reset)["axes"].size(), 3u);
 }
 
 TEST(AppDemo, RunsToTheReportAndLeavesNothingInTheTemporaryFolder) {
