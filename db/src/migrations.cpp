@@ -122,8 +122,27 @@ WHERE c.phase = 'carrier' AND c.status = 'completed' AND c.mean_x_nt IS NOT NULL
   AND r.status = 'completed' AND (r.mean_x_nt IS NOT NULL OR r.total_nt IS NOT NULL);
 )sql";
 
+// Version 2: a step still unstable after its sampling retries is stored marked `unstable`
+// and the pairing view says so, so that fits leave it out unless asked (issue 9).
+constexpr const char* kSchema2 = R"sql(
+ALTER TABLE steps ADD COLUMN unstable INTEGER NOT NULL DEFAULT 0 CHECK (unstable IN (0, 1));
+DROP VIEW reading_pairs;
+CREATE VIEW reading_pairs AS
+SELECT c.session_id, c.idx, c.label, c.reading_set,
+       c.cmd_phi_deg, c.cmd_gamma_deg, c.cmd_theta_deg,
+       r.mean_x_nt AS ref_x_nt, r.mean_y_nt AS ref_y_nt, r.mean_z_nt AS ref_z_nt,
+       r.total_nt AS ref_total_nt,
+       c.mean_x_nt AS meas_x_nt, c.mean_y_nt AS meas_y_nt, c.mean_z_nt AS meas_z_nt,
+       c.id AS carrier_step_id,
+       (c.unstable OR r.unstable) AS unstable
+FROM steps AS c
+JOIN steps AS r ON r.session_id = c.session_id AND r.phase = 'reference' AND r.label = c.label
+WHERE c.phase = 'carrier' AND c.status = 'completed' AND c.mean_x_nt IS NOT NULL
+  AND r.status = 'completed' AND (r.mean_x_nt IS NOT NULL OR r.total_nt IS NOT NULL);
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1};
+constexpr std::array kMigrations = {kSchema1, kSchema2};
 
 int read_version(const Database& db) { return db.schema_version(); }
 

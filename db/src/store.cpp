@@ -83,7 +83,7 @@ constexpr const char* kStepColumns =
     "id, session_id, phase, idx, label, reading_set, cmd_phi_deg, cmd_gamma_deg, "
     "cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, mean_x_nt, mean_y_nt, "
     "mean_z_nt, std_x_nt, std_y_nt, std_z_nt, total_nt, started, finished, status, "
-    "(SELECT count(*) FROM samples WHERE step_id = steps.id) ";
+    "(SELECT count(*) FROM samples WHERE step_id = steps.id), unstable ";
 
 StepRecord read_step(const Statement& s) {
   StepRecord r;
@@ -103,6 +103,7 @@ StepRecord read_step(const Statement& s) {
   r.finished = s.get_optional_text(20);
   r.status = step_status_from_string(s.get_text(21));
   r.sample_count = static_cast<int>(s.get_int(22));
+  r.unstable = s.get_int(23) != 0;
   return r;
 }
 
@@ -241,8 +242,8 @@ int64_t Store::add_step(int64_t session_id, const Step& step, std::span<const Sa
                    "INSERT INTO steps (session_id, phase, idx, label, reading_set, cmd_phi_deg, "
                    "cmd_gamma_deg, cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, "
                    "mean_x_nt, mean_y_nt, mean_z_nt, std_x_nt, std_y_nt, std_z_nt, total_nt, "
-                   "started, finished, status) "
-                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                   "started, finished, status, unstable) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   insert.bind(1, session_id)
       .bind(2, step.phase)
       .bind(3, step.index)
@@ -263,7 +264,8 @@ int64_t Store::add_step(int64_t session_id, const Step& step, std::span<const Sa
   insert.bind(18, step.total_nT)
       .bind(19, step.started)
       .bind(20, step.finished)
-      .bind(21, to_string(step.status));
+      .bind(21, to_string(step.status))
+      .bind(22, static_cast<int64_t>(step.unstable ? 1 : 0));
   insert.run();
   const int64_t step_id = db_.last_insert_rowid();
 
@@ -302,14 +304,16 @@ std::vector<Sample> Store::samples(int64_t step_id) const {
   return records;
 }
 
-std::vector<solver::ReadingPair> Store::reading_pairs(int64_t session_id) const {
+std::vector<solver::ReadingPair> Store::reading_pairs(int64_t session_id,
+                                                     bool include_unstable) const {
   require_session(session_id);
   // The pairing rule is the reading_pairs view of the schema (migrations.cpp).
   Statement query(db_,
                   "SELECT label, reading_set, cmd_phi_deg, cmd_gamma_deg, cmd_theta_deg, "
                   "ref_x_nt, ref_y_nt, ref_z_nt, ref_total_nt, meas_x_nt, meas_y_nt, meas_z_nt "
-                  "FROM reading_pairs WHERE session_id = ? ORDER BY idx, carrier_step_id");
-  query.bind(1, session_id);
+                  "FROM reading_pairs WHERE session_id = ? AND (? OR unstable = 0) "
+                  "ORDER BY idx, carrier_step_id");
+  query.bind(1, session_id).bind(2, static_cast<int64_t>(include_unstable ? 1 : 0));
   std::vector<solver::ReadingPair> pairs;
   while (query.step()) {
     const solver::Attitude attitude{query.get_double(2), query.get_double(3), query.get_double(4)};

@@ -83,6 +83,9 @@ struct Step {
   std::optional<std::string> started{};     // UTC ISO-8601
   std::optional<std::string> finished{};
   StepStatus status = StepStatus::kPending;
+  // Still unstable (or not at rest) after the sampling retries: stored with its figures, and
+  // left out of reading_pairs() (so of every fit) unless asked for.
+  bool unstable = false;
 };
 
 struct StepRecord : Step {
@@ -130,10 +133,11 @@ class Store {
   std::vector<Sample> samples(int64_t step_id) const;
 
   // The session's completed carrier steps paired with its reference steps by label.
-  // A carrier step without a completed reference is skipped (no pair, no error). Ordered by
-  // the carrier steps' plan index. Like steps(), fits() and events(): NotFound for an unknown
-  // session.
-  std::vector<solver::ReadingPair> reading_pairs(int64_t session_id) const;
+  // A carrier step without a completed reference is skipped (no pair, no error), and so is a
+  // pair with an unstable step unless `include_unstable`. Ordered by the carrier steps' plan
+  // index. Like steps(), fits() and events(): NotFound for an unknown session.
+  std::vector<solver::ReadingPair> reading_pairs(int64_t session_id,
+                                                 bool include_unstable = false) const;
 
   int64_t add_fit(int64_t session_id, const solver::FitOptions& options,
                   const solver::FitResult& result);
