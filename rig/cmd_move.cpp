@@ -46,10 +46,18 @@ std::optional<drivers::TurntableStatus> wait(drivers::Turntable& t, double timeo
           s.estop ? drivers::DeviceFault::Kind::kEmergencyStop : drivers::DeviceFault::Kind::kFault,
           s.fault_code);
     }
-    if (done(s)) return s;
+    try {
+      if (done(s)) return s;
+    } catch (const drivers::DeviceError&) {  // a move stopped off target
+      t.stop();
+      throw;
+    }
     if (drivers::Clock::now() > deadline) {
       t.stop();
-      throw drivers::DeviceError("turntable", what, std::nullopt, "timed out");
+      throw drivers::DeviceError("turntable", what, std::nullopt,
+                                 "timed out; measured phi " + fixed(s.axes[0].position_deg, 3) +
+                                     "  gamma " + fixed(s.axes[1].position_deg, 3) + "  theta " +
+                                     fixed(s.axes[2].position_deg, 3) + " deg");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -84,8 +92,11 @@ int run_move(const GlobalOptions& global, const MoveArgs& args) {
   std::cerr << "rig move: moving to " << target.phi_deg << ", " << target.gamma_deg << ", "
             << target.theta_deg << " deg\n";
   turntable.move_to(target, rates);
-  const auto done = wait(turntable, args.timeout_s, "move_to",
-                         [](const drivers::TurntableStatus& st) { return st.all_in_position(); });
+  // Done when the table says in position and its measured angles are on the target.
+  drivers::MoveCheck check(turntable.limits(), turntable.timing(), target);
+  const auto done = wait(turntable, args.timeout_s, "move_to", [&](const drivers::TurntableStatus& st) {
+    return check.done(st, drivers::Clock::now());
+  });
   if (!done) return kExitInterrupted;
   const drivers::Attitude m = done->measured();
   if (global.json) {

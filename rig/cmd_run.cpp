@@ -28,6 +28,7 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
   const procedures::Procedure procedure = procedures::load_procedure(args.procedure);
   const procedures::Plan plan = procedures::plan(procedure, profile);
   require_operator(plan, args.yes);
+  check_rig_reachable(profile);  // an unreachable rig leaves no session behind
 
   db::Store store(global.db_path);
   db::NewSession session;

@@ -17,6 +17,8 @@ struct SimArgs {
   double speed = 1.0;
   std::uint64_t seed = 1;
   std::vector<std::string> faults;
+  int status_refresh_ms = 0;
+  bool wrap_continuous = false;
 };
 
 drivers::Simulator* g_running = nullptr;  // for the signal handler only
@@ -46,6 +48,8 @@ int run_sim(const GlobalOptions& global, const SimArgs& args) {
   options.speed = args.speed;
   options.seed = args.seed;
   for (const auto& f : args.faults) options.faults.push_back(drivers::parse_fault(f));
+  options.status_refresh = std::chrono::milliseconds(args.status_refresh_ms);
+  options.wrap_continuous = args.wrap_continuous;
 
   drivers::Simulator sim(std::move(options));
   g_running = &sim;
@@ -80,8 +84,15 @@ void register_sim(Commands& commands) {
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the noise")->capture_default_str();
   cmd->add_option("--fault", args->faults,
-                  "Inject a fault: KIND[=DELAYms][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
-                  "exception, close, fault, estop (repeatable)");
+                  "Inject a fault: KIND[=VALUE][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
+                  "exception, close, fault, estop, stuck[=AXIS], short[=AXIS] (repeatable)");
+  cmd->add_option("--status-refresh-ms", args->status_refresh_ms,
+                  "Refresh the turntable's status registers only every N real ms, as a "
+                  "controller's cycle does (0: at every request)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10000));
+  cmd->add_flag("--wrap-continuous", args->wrap_continuous,
+                "Report continuous axes in [0, 360) instead of unwrapped");
   cmd->fallthrough();  // --rig, --endpoint, --json also after the command name
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_sim(commands.global, *args); };

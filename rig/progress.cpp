@@ -43,11 +43,11 @@ void ProgressPrinter::operator()(const procedures::Progress& p) {
   if (terminal_) {
     std::fprintf(stream_, "\r\033[K%s", line.c_str());
     line_open_ = true;
-    if (!step_state) {
+    if (!step_state || p.warning) {  // a warning stays on the screen
       std::fputc('\n', stream_);
       line_open_ = false;
     }
-  } else if (!step_state || p.state == RunState::kStoring || !p.message.empty()) {
+  } else if (!step_state || p.state == RunState::kStoring || !p.message.empty() || p.warning) {
     std::fprintf(stream_, "%s\n", line.c_str());
   }
   std::fflush(stream_);

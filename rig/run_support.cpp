@@ -62,6 +62,13 @@ void require_operator(const procedures::Plan& plan, bool unattended) {
   }
 }
 
+void check_rig_reachable(const drivers::RigProfile& profile) {
+  auto turntable = drivers::make_turntable(profile);
+  auto magnetometer = drivers::make_magnetometer(profile);
+  auto fixture = profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(profile);
+  procedures::check_rig({*turntable, *magnetometer, fixture.get()});
+}
+
 int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_id,
                 const procedures::Procedure& procedure, const procedures::Plan& plan,
                 const drivers::RigProfile& profile, const RunSettings& settings) {
@@ -78,7 +85,7 @@ int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_i
   StopOnSignals signals(stop);
 
   procedures::RunOptions options;
-  options.sampling = procedure.sampling;
+  options.sampling = procedures::sampling_rule(procedure, profile);
   options.time_scale = settings.time_scale;
   options.on_progress = ProgressPrinter(stderr);
   procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store, options, op,

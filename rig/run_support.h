@@ -41,6 +41,10 @@ struct RunSettings {
   double time_scale = 1.0;
 };
 
+// Connects to the rig of `profile` and reads it once (procedures::check_rig), so that a rig
+// that cannot be reached fails (exit 1, naming host:port) before a session is created.
+void check_rig_reachable(const drivers::RigProfile& profile);
+
 // Drives the devices of `profile` through the session's remaining steps, then, when the run
 // completed, fits the procedure's model and prints the report. Returns the exit status.
 int execute_run(const GlobalOptions& global, db::Store& store, int64_t session_id,
