@@ -23,10 +23,31 @@ std::string fault_message(DeviceFault::Kind kind, std::uint16_t code) {
   return "turntable fault (code " + std::to_string(code) + ")";
 }
 
+std::string joined(const std::vector<ProfileError>& problems) {
+  std::string text;
+  for (const auto& p : problems) text += (text.empty() ? "" : "\n") + std::string(p.what());
+  return text;
+}
+
 }  // namespace
 
 ProfileError::ProfileError(std::string file, int line, const std::string& message)
-    : Error(located(file, line, message)), file_(std::move(file)), line_(line), message_(message) {}
+    : Error(located(file, line, message)), file_(std::move(file)), line_(line), message_(message) {
+  problems_.push_back(*this);
+}
+
+ProfileError::ProfileError(std::vector<ProfileError> problems)
+    : Error(joined(problems)),
+      file_(problems.at(0).file()),
+      line_(problems.front().line()),
+      message_(problems.front().message()),
+      problems_(std::move(problems)) {}
+
+ConnectionError::ConnectionError(std::string device, std::string endpoint,
+                                 const std::string& cause)
+    : DeviceError(std::move(device), "connect", std::nullopt,
+                  "cannot connect to " + endpoint + ": " + cause),
+      endpoint_(std::move(endpoint)) {}
 
 DeviceError::DeviceError(std::string device, std::string function,
                          std::optional<int> register_address, const std::string& message)

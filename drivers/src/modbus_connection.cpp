@@ -19,6 +19,13 @@ bool is_exception_response(int error) { return error >= EMBXILFUN && error <= EM
 
 std::string describe(int error) { return modbus_strerror(error); }
 
+std::string endpoint_of(const Connection& c) {
+  if (const auto* tcp = std::get_if<TcpEndpoint>(&c.transport)) {
+    return tcp->host + ":" + std::to_string(tcp->port);
+  }
+  return std::get<RtuLine>(c.transport).device;
+}
+
 }  // namespace
 
 void ModbusConnection::ContextDeleter::operator()(_modbus* ctx) const noexcept {
@@ -43,7 +50,7 @@ void ModbusConnection::open() {
     raw =
         modbus_new_rtu(line.device.c_str(), line.baud, line.parity, line.data_bits, line.stop_bits);
   }
-  if (!raw) throw DeviceError(device_, "connect", std::nullopt, describe(errno));
+  if (!raw) throw ConnectionError(device_, endpoint_of(config_), describe(errno));
   std::unique_ptr<_modbus, ContextDeleter> ctx(raw);
   const auto timeout = config_.response_timeout;
   modbus_set_response_timeout(raw, static_cast<std::uint32_t>(timeout.count() / 1000),
@@ -55,7 +62,7 @@ void ModbusConnection::open() {
   }
   if (modbus_connect(raw) != 0) {
     const int error = errno;
-    throw DeviceError(device_, "connect", std::nullopt, describe(error));
+    throw ConnectionError(device_, endpoint_of(config_), describe(error));
   }
   ctx_ = std::move(ctx);
   set_state(State::kConnected);

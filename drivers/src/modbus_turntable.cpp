@@ -1,4 +1,5 @@
 #include <cmath>
+#include <thread>
 
 #include "modbus_connection.h"
 #include "rig/drivers/errors.h"
@@ -9,11 +10,18 @@ namespace rig::drivers {
 namespace {
 
 constexpr const char* kDevice = "turntable";
+constexpr auto kConfirmPoll = std::chrono::milliseconds(2);
 
 bool bit(std::uint16_t word, int n) { return (word >> n) & 1u; }
 
 std::uint16_t as_word(const std::vector<std::uint16_t>& words, const Register& reg) {
   return static_cast<std::uint16_t>(std::lround(decode(words, reg.format)));
+}
+
+DeviceFault fault_of(const TurntableStatus& s, const char* function) {
+  return DeviceFault(kDevice, function,
+                     s.estop ? DeviceFault::Kind::kEmergencyStop : DeviceFault::Kind::kFault,
+                     s.fault_code);
 }
 
 }  // namespace
@@ -38,9 +46,45 @@ void ModbusTurntable::command(int code, const char* function) {
   }
 }
 
-void ModbusTurntable::enable() { command(profile_.commands.enable, "enable"); }
-void ModbusTurntable::disable() { command(profile_.commands.disable, "disable"); }
-void ModbusTurntable::reset_fault() { command(profile_.commands.reset, "reset_fault"); }
+// The device shows a command on its own status cycle: poll until `shown`, or, for a state that
+// looks the same before and after the command (`settled`), until it holds after the latency.
+TurntableStatus ModbusTurntable::confirm(const char* function, const Predicate& shown,
+                                         const Predicate& settled, bool fault_expected) {
+  const auto sent = Clock::now();
+  const auto believed = sent + profile_.timing.latency;
+  const auto deadline = sent + profile_.timing.confirm_timeout;
+  for (;;) {
+    const TurntableStatus s = status();
+    if (!fault_expected && (s.fault || s.estop)) throw fault_of(s, function);
+    const auto now = Clock::now();
+    if ((shown && shown(s)) || (now >= believed && settled(s))) return s;
+    if (now >= deadline) {
+      throw DeviceError(kDevice, function, std::nullopt,
+                        "not confirmed by the status within " +
+                            std::to_string(profile_.timing.confirm_timeout.count()) +
+                            " ms (the profile's turntable.confirm_timeout_ms)");
+    }
+    std::this_thread::sleep_for(kConfirmPoll);
+  }
+}
+
+void ModbusTurntable::enable() {
+  command(profile_.commands.enable, "enable");
+  const auto enabled = [](const TurntableStatus& s) { return s.enabled; };
+  confirm("enable", enabled, enabled, false);
+}
+
+void ModbusTurntable::disable() {
+  command(profile_.commands.disable, "disable");
+  const auto disabled = [](const TurntableStatus& s) { return !s.enabled; };
+  confirm("disable", disabled, disabled, true);
+}
+
+void ModbusTurntable::reset_fault() {
+  command(profile_.commands.reset, "reset_fault");
+  const auto cleared = [](const TurntableStatus& s) { return !s.fault && !s.estop; };
+  confirm("reset_fault", cleared, cleared, true);
+}
 
 void ModbusTurntable::home() {
   const TurntableStatus s = status();
@@ -48,26 +92,36 @@ void ModbusTurntable::home() {
   if (!s.enabled) throw DeviceError(kDevice, "home", std::nullopt, "not enabled");
   motion_commanded_ = true;
   command(profile_.commands.home, "home");
+  // Homing shows as motion or a cleared homed bit; a table already at home may finish before
+  // the next status refresh, which only the latency tells from "not started yet".
+  confirm(
+      "home", [](const TurntableStatus& st) { return st.any_moving() || !st.all_homed(); },
+      [](const TurntableStatus& st) { return st.all_homed(); }, false);
 }
 
 void ModbusTurntable::throw_if_faulted(const TurntableStatus& s, const char* function) const {
-  if (s.estop || s.fault) {
-    throw DeviceFault(kDevice, function,
-                      s.estop ? DeviceFault::Kind::kEmergencyStop : DeviceFault::Kind::kFault,
-                      s.fault_code);
-  }
+  if (s.estop || s.fault) throw fault_of(s, function);
 }
 
 void ModbusTurntable::move_to(const Attitude& target, const Rates& rates) {
   // Safety first, whatever the caller asks: nothing is written for a forbidden move.
   check_move(profile_.limits, target, rates);
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (rates[i] && !profile_.axes[i].rate) {
+      throw LimitError(std::string(kAxisNames[i]) +
+                       ": the profile has no rate register; this table moves at its own speed");
+    }
+  }
   const TurntableStatus s = status();
   throw_if_faulted(s, "move_to");
   if (!s.enabled) throw DeviceError(kDevice, "move_to", std::nullopt, "not enabled");
   if (!s.all_homed()) throw DeviceError(kDevice, "move_to", std::nullopt, "not homed");
   for (std::size_t i = 0; i < 3; ++i) {
     link_->write_value(profile_.axes[i].target, target[i]);
-    link_->write_value(profile_.axes[i].rate, rates[i].value_or(profile_.limits[i].max_rate_deg_s));
+    if (profile_.axes[i].rate) {
+      link_->write_value(*profile_.axes[i].rate,
+                         rates[i].value_or(profile_.limits[i].max_rate_deg_s));
+    }
   }
   motion_commanded_ = true;
   command(profile_.commands.move, "move_to");
@@ -76,34 +130,42 @@ void ModbusTurntable::move_to(const Attitude& target, const Rates& rates) {
 void ModbusTurntable::stop() noexcept {
   const auto code = static_cast<std::uint16_t>(profile_.commands.stop);
   // A second attempt on a fresh link when the first fails (a dropped or closed connection).
-  if (link_->try_write_register(profile_.command.address, code) ||
-      link_->try_write_register(profile_.command.address, code)) {
-    motion_commanded_ = false;
+  if (!link_->try_write_register(profile_.command.address, code) &&
+      !link_->try_write_register(profile_.command.address, code)) {
+    return;
+  }
+  motion_commanded_ = false;
+  // Best effort, as the rest of stop(): wait for the status to show every axis at rest.
+  try {
+    const auto at_rest = [](const TurntableStatus& s) { return !s.any_moving(); };
+    confirm("stop", nullptr, at_rest, true);
+  } catch (const DeviceError&) {
+    // Nothing more a stop can do; the caller's own error (if any) is the one to report.
   }
 }
 
 TurntableStatus ModbusTurntable::status() {
-  std::vector<const Register*> regs{&profile_.status};
+  const auto& words_of = profile_.status_words;
+  std::vector<const Register*> regs;
+  for (const auto& w : words_of) regs.push_back(&w);
   if (profile_.fault_code) regs.push_back(&*profile_.fault_code);
-  for (const auto& axis : profile_.axes) {
-    regs.push_back(&axis.status);
-    regs.push_back(&axis.position);
-  }
+  for (const auto& axis : profile_.axes) regs.push_back(&axis.position);
   const auto words = link_->read_many(regs);
-  TurntableStatus s;
+  std::vector<std::uint16_t> status_words;
   std::size_t k = 0;
-  const std::uint16_t word = as_word(words[k++], profile_.status);
-  s.enabled = bit(word, profile_.status_bits.enabled);
-  s.fault = bit(word, profile_.status_bits.fault);
-  s.estop = bit(word, profile_.status_bits.estop);
+  for (const auto& w : words_of) status_words.push_back(as_word(words[k++], w));
+  const auto flag = [&](const StatusBit& b) { return bit(status_words.at(b.word), b.bit); };
+  TurntableStatus s;
+  s.enabled = bit(status_words[0], profile_.status_bits.enabled);
+  s.fault = bit(status_words[0], profile_.status_bits.fault);
+  s.estop = bit(status_words[0], profile_.status_bits.estop);
   if (profile_.fault_code) s.fault_code = as_word(words[k++], *profile_.fault_code);
-  const AxisStatusBits& b = profile_.axis_status_bits;
   for (std::size_t i = 0; i < 3; ++i) {
-    const std::uint16_t axis_word = as_word(words[k++], profile_.axes[i].status);
-    s.axes[i].moving = bit(axis_word, b.moving);
-    s.axes[i].in_position = bit(axis_word, b.in_position);
-    s.axes[i].homed = bit(axis_word, b.homed);
-    s.axes[i].limit = bit(axis_word, b.limit);
+    const AxisStatusSource& src = profile_.axis_status[i];
+    s.axes[i].moving = flag(src.moving);
+    s.axes[i].in_position = flag(src.in_position);
+    s.axes[i].homed = flag(src.homed);
+    s.axes[i].limit = flag(src.limit);
     s.axes[i].position_deg = decode(words[k++], profile_.axes[i].position.format);
   }
   return s;

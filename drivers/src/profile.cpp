@@ -34,10 +34,14 @@ int Register::count() const noexcept {
 }
 
 std::vector<const Register*> RigProfile::all_registers() const {
-  std::vector<const Register*> out{&turntable.command, &turntable.status};
+  std::vector<const Register*> out{&turntable.command};
+  // Status words once each, however many axes share them.
+  for (const auto& word : turntable.status_words) out.push_back(&word);
+  if (turntable.status_words.empty()) out.push_back(&turntable.status);
   if (turntable.fault_code) out.push_back(&*turntable.fault_code);
   for (const auto& axis : turntable.axes) {
-    out.insert(out.end(), {&axis.target, &axis.rate, &axis.position, &axis.status});
+    out.insert(out.end(), {&axis.target, &axis.position});
+    if (axis.rate) out.push_back(&*axis.rate);
   }
   if (const auto* m = std::get_if<ModbusMagnetometerProfile>(&magnetometer.kind)) {
     for (const auto& r : m->field) out.push_back(&r);
@@ -48,6 +52,30 @@ std::vector<const Register*> RigProfile::all_registers() const {
 }
 
 namespace {
+
+// Every problem of a file at once: each part is parsed on its own, and a part that fails adds
+// its error here instead of ending the parse.
+class Problems {
+ public:
+  template <typename Part>
+  void check(Part&& part) {
+    try {
+      part();
+    } catch (const ProfileError& e) {
+      for (const auto& p : e.problems()) list_.push_back(p);
+    }
+  }
+  bool empty() const { return list_.empty(); }
+  void throw_if_any() {
+    if (list_.empty()) return;
+    std::stable_sort(list_.begin(), list_.end(),
+                     [](const ProfileError& a, const ProfileError& b) { return a.line() < b.line(); });
+    throw ProfileError(std::move(list_));
+  }
+
+ private:
+  std::vector<ProfileError> list_;
+};
 
 int int_in(const TomlSection& s, std::string_view key, long long lo, long long hi, bool required,
            int fallback) {
@@ -174,9 +202,16 @@ void parse_bits(const TomlSection& s, std::initializer_list<std::pair<const char
   }
 }
 
-void parse_axis(const TomlSection& s, AxisRegisters& regs, AxisLimits& limits) {
-  s.allow_only({"continuous", "min", "max", "max_rate", "max_acceleration", "in_position", "target",
-                "rate", "position", "status"});
+void parse_axis_bits(const TomlSection& s, AxisStatusBits& bits) {
+  parse_bits<AxisStatusBits>(s,
+                             {{"moving", &AxisStatusBits::moving},
+                              {"in_position", &AxisStatusBits::in_position},
+                              {"homed", &AxisStatusBits::homed},
+                              {"limit", &AxisStatusBits::limit}},
+                             bits);
+}
+
+void parse_axis_limits(const TomlSection& s, AxisLimits& limits) {
   limits.continuous = s.boolean("continuous").value_or(false);
   if (limits.continuous) {
     for (auto key : {"min", "max"}) {
@@ -195,29 +230,113 @@ void parse_axis(const TomlSection& s, AxisRegisters& regs, AxisLimits& limits) {
   if (limits.max_acceleration_deg_s2 <= 0) s.fail_key("max_acceleration", "must be positive");
   limits.in_position_deg = *s.number("in_position", true);
   if (limits.in_position_deg <= 0) s.fail_key("in_position", "must be positive");
-  regs.target = parse_register(s, "target");
-  require_table(s, regs.target, {Table::kHolding});
-  regs.rate = parse_register(s, "rate");
-  require_table(s, regs.rate, {Table::kHolding});
-  regs.position = parse_register(s, "position");
-  require_table(s, regs.position, {Table::kInput, Table::kHolding});
-  regs.status = parse_register(s, "status");
-  require_table(s, regs.status, {Table::kInput, Table::kHolding});
 }
 
-TurntableProfile parse_turntable(const TomlSection& s) {
-  s.allow_only({"registers", "commands", "status_bits", "axis_status_bits", "axes"});
-  TurntableProfile t;
-  const auto regs = s.section("registers", true);
-  regs->allow_only({"command", "status", "fault_code"});
-  t.command = parse_register(*regs, "command");
-  require_table(*regs, t.command, {Table::kHolding});
-  t.status = parse_register(*regs, "status");
-  require_table(*regs, t.status, {Table::kInput, Table::kHolding});
-  if (regs->has("fault_code")) {
-    t.fault_code = parse_register(*regs, "fault_code");
-    require_table(*regs, *t.fault_code, {Table::kInput, Table::kHolding});
+// `rate` and `status` are optional: without a rate register the device moves at its own speed;
+// without a status register the axis' bits are in the table's status word.
+void parse_axis(const TomlSection& s, AxisRegisters& regs, AxisLimits& limits,
+                const AxisStatusBits& table_bits, Problems& problems) {
+  problems.check([&] {
+    s.allow_only({"continuous", "min", "max", "max_rate", "max_acceleration", "in_position",
+                  "target", "rate", "position", "status", "status_bits"});
+  });
+  problems.check([&] { parse_axis_limits(s, limits); });
+  problems.check([&] {
+    regs.target = parse_register(s, "target");
+    require_table(s, regs.target, {Table::kHolding});
+  });
+  problems.check([&] {
+    if (!s.has("rate")) return;
+    regs.rate = parse_register(s, "rate");
+    require_table(s, *regs.rate, {Table::kHolding});
+  });
+  problems.check([&] {
+    regs.position = parse_register(s, "position");
+    require_table(s, regs.position, {Table::kInput, Table::kHolding});
+  });
+  problems.check([&] {
+    if (!s.has("status")) return;
+    regs.status = parse_register(s, "status");
+    require_table(s, *regs.status, {Table::kInput, Table::kHolding});
+  });
+  regs.status_bits = table_bits;
+  problems.check([&] {
+    if (const auto b = s.section("status_bits")) parse_axis_bits(*b, regs.status_bits);
+  });
+}
+
+// Index of `reg` among the distinct status words, adding it when new. Two axes naming the same
+// word must describe it the same way.
+std::size_t status_word(std::vector<Register>& words, const Register& reg, const std::string& file) {
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const Register& w = words[i];
+    if (w.table != reg.table || w.address != reg.address) continue;
+    if (w.format.type != reg.format.type || w.format.order != reg.format.order) {
+      throw ProfileError(file, reg.line, reg.name + ": the same word as " + w.name +
+                                             " must have the same type and order");
+    }
+    return i;
   }
+  words.push_back(reg);
+  return words.size() - 1;
+}
+
+// Derives the status words and each flag's bit, and refuses a bit of one word that would mean
+// two things (the same flag of several axes in one bit is "for every axis", and allowed).
+void derive_status(TurntableProfile& t, const std::string& file, Problems& problems) {
+  t.status_words = {t.status};
+  struct Use {
+    std::size_t word;
+    int bit;
+    std::string flag;
+    std::string owner;
+    int line;
+  };
+  std::vector<Use> uses{{0, t.status_bits.enabled, "enabled", "turntable.status_bits", 0},
+                        {0, t.status_bits.fault, "fault", "turntable.status_bits", 0},
+                        {0, t.status_bits.estop, "estop", "turntable.status_bits", 0}};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const AxisRegisters& axis = t.axes[i];
+    std::size_t word = 0;
+    problems.check([&] { word = axis.status ? status_word(t.status_words, *axis.status, file) : 0; });
+    const AxisStatusBits& b = axis.status_bits;
+    AxisStatusSource& src = t.axis_status[i];
+    src = {{word, b.moving}, {word, b.in_position}, {word, b.homed}, {word, b.limit}};
+    const std::string owner = "turntable.axes." + std::string(kAxisNames[i]);
+    const int line = axis.status ? axis.status->line : axis.target.line;
+    for (auto [flag, bit] : {std::pair{"moving", b.moving}, {"in_position", b.in_position},
+                             {"homed", b.homed}, {"limit", b.limit}}) {
+      uses.push_back({word, bit, flag, owner, line});
+    }
+  }
+  for (std::size_t a = 0; a < uses.size(); ++a) {
+    for (std::size_t b = 0; b < a; ++b) {
+      const Use& x = uses[a];
+      const Use& y = uses[b];
+      if (x.word != y.word || x.bit != y.bit || x.flag == y.flag) continue;
+      problems.check([&] {
+        throw ProfileError(file, x.line,
+                           x.owner + ": " + x.flag + " is bit " + std::to_string(x.bit) + " of " +
+                               t.status_words[x.word].name + ", which is already " + y.owner +
+                               " " + y.flag);
+      });
+      break;
+    }
+  }
+}
+
+void parse_timing(const TomlSection& s, StatusTiming& timing) {
+  timing.latency = std::chrono::milliseconds(
+      int_in(s, "status_latency_ms", 0, 60'000, false, static_cast<int>(timing.latency.count())));
+  timing.confirm_timeout = std::chrono::milliseconds(int_in(
+      s, "confirm_timeout_ms", 1, 600'000, false, static_cast<int>(timing.confirm_timeout.count())));
+  if (timing.confirm_timeout <= timing.latency) {
+    s.fail_key("confirm_timeout_ms", "must be longer than status_latency_ms (" +
+                                         std::to_string(timing.latency.count()) + " ms)");
+  }
+}
+
+void parse_commands(const TomlSection& s, TurntableProfile& t) {
   if (const auto c = s.section("commands")) {
     c->allow_only({"enable", "disable", "home", "move", "stop", "reset"});
     auto& k = t.commands;
@@ -235,26 +354,61 @@ TurntableProfile parse_turntable(const TomlSection& s) {
       seen.push_back(*member);
     }
   }
-  if (const auto b = s.section("status_bits")) {
-    parse_bits<StatusBits>(*b,
-                           {{"enabled", &StatusBits::enabled},
-                            {"fault", &StatusBits::fault},
-                            {"estop", &StatusBits::estop}},
-                           t.status_bits);
-  }
-  if (const auto b = s.section("axis_status_bits")) {
-    parse_bits<AxisStatusBits>(*b,
-                               {{"moving", &AxisStatusBits::moving},
-                                {"in_position", &AxisStatusBits::in_position},
-                                {"homed", &AxisStatusBits::homed},
-                                {"limit", &AxisStatusBits::limit}},
-                               t.axis_status_bits);
-  }
-  const auto axes = s.section("axes", true);
-  axes->allow_only({"phi", "gamma", "theta"});
-  for (std::size_t i = 0; i < 3; ++i) {
-    parse_axis(*axes->section(kAxisNames[i], true), t.axes[i], t.limits[i]);
-  }
+}
+
+void parse_turntable_registers(const TomlSection& s, TurntableProfile& t, Problems& problems) {
+  const auto regs = s.section("registers", true);
+  regs->allow_only({"command", "status", "fault_code"});
+  problems.check([&] {
+    t.command = parse_register(*regs, "command");
+    require_table(*regs, t.command, {Table::kHolding});
+  });
+  problems.check([&] {
+    t.status = parse_register(*regs, "status");
+    require_table(*regs, t.status, {Table::kInput, Table::kHolding});
+  });
+  problems.check([&] {
+    if (!regs->has("fault_code")) return;
+    t.fault_code = parse_register(*regs, "fault_code");
+    require_table(*regs, *t.fault_code, {Table::kInput, Table::kHolding});
+  });
+}
+
+TurntableProfile parse_turntable(const TomlSection& s, const std::string& file,
+                                 Problems& problems) {
+  TurntableProfile t;
+  problems.check([&] {
+    s.allow_only({"registers", "commands", "status_bits", "axis_status_bits", "axes",
+                  "status_latency_ms", "confirm_timeout_ms"});
+  });
+  problems.check([&] { parse_turntable_registers(s, t, problems); });
+  problems.check([&] { parse_timing(s, t.timing); });
+  problems.check([&] { parse_commands(s, t); });
+  problems.check([&] {
+    if (const auto b = s.section("status_bits")) {
+      parse_bits<StatusBits>(*b,
+                             {{"enabled", &StatusBits::enabled},
+                              {"fault", &StatusBits::fault},
+                              {"estop", &StatusBits::estop}},
+                             t.status_bits);
+    }
+  });
+  AxisStatusBits table_bits;
+  problems.check([&] {
+    if (const auto b = s.section("axis_status_bits")) parse_axis_bits(*b, table_bits);
+  });
+  problems.check([&] {
+    const auto axes = s.section("axes", true);
+    axes->allow_only({"phi", "gamma", "theta"});
+    for (std::size_t i = 0; i < 3; ++i) {
+      problems.check([&] {
+        parse_axis(*axes->section(kAxisNames[i], true), t.axes[i], t.limits[i], table_bits,
+                   problems);
+      });
+    }
+  });
+  // Only from axes that parsed: a failed one would hold default bits.
+  if (problems.empty()) derive_status(t, file, problems);
   return t;
 }
 
@@ -276,7 +430,7 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
   MagnetometerProfile m;
   const std::string kind = *s.string("kind", true);
   if (kind == "modbus") {
-    s.allow_only({"kind", "unit_id", "sample_timeout_ms", "registers"});
+    s.allow_only({"kind", "unit_id", "sample_timeout_ms", "registers", "max_sample_std_nT"});
     ModbusMagnetometerProfile p;
     if (s.has("unit_id")) p.unit_id = int_in(s, "unit_id", 0, 247, true, 1);
     p.sample_timeout =
@@ -303,7 +457,7 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
     m.kind = std::move(p);
   } else if (kind == "serial") {
     s.allow_only({"kind", "device", "baud", "parity", "data_bits", "stop_bits", "pattern", "scale",
-                  "read_timeout_ms"});
+                  "read_timeout_ms", "max_sample_std_nT"});
     SerialLineMagnetometerProfile p;
     p.line = parse_line(s, "");
     p.pattern = *s.string("pattern", true);
@@ -319,6 +473,10 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
     m.kind = std::move(p);
   } else {
     s.fail_key("kind", "must be \"modbus\" or \"serial\", not '" + kind + "'");
+  }
+  m.max_sample_std_nT = s.number("max_sample_std_nT");
+  if (m.max_sample_std_nT && !(*m.max_sample_std_nT > 0)) {
+    s.fail_key("max_sample_std_nT", "must be above 0 (nT)");
   }
   return m;
 }
@@ -389,19 +547,31 @@ void check_overlaps(const RigProfile& p, const std::string& file) {
 RigProfile parse_profile(const std::string& text, const std::string& source_name) {
   const toml::table root = detail::parse_toml(text, source_name);
   const TomlSection s(root, "", source_name);
-  s.allow_only(
-      {"name", "connection", "turntable", "kinematics", "magnetometer", "fixture", "site"});
   RigProfile p;
   p.source = source_name;
   p.text = text;
-  p.name = s.string("name").value_or("rig");
-  p.connection = parse_connection(*s.section("connection", true));
-  p.turntable = parse_turntable(*s.section("turntable", true));
-  if (const auto k = s.section("kinematics")) p.kinematics = parse_kinematics(*k);
-  p.magnetometer = parse_magnetometer(*s.section("magnetometer", true));
-  if (const auto f = s.section("fixture")) p.fixture = parse_fixture(*f);
-  if (const auto site = s.section("site")) p.site = parse_site(*site);
-  check_overlaps(p, source_name);
+  Problems problems;
+  problems.check([&] {
+    s.allow_only(
+        {"name", "connection", "turntable", "kinematics", "magnetometer", "fixture", "site"});
+  });
+  problems.check([&] { p.name = s.string("name").value_or("rig"); });
+  problems.check([&] { p.connection = parse_connection(*s.section("connection", true)); });
+  problems.check(
+      [&] { p.turntable = parse_turntable(*s.section("turntable", true), source_name, problems); });
+  problems.check([&] {
+    if (const auto k = s.section("kinematics")) p.kinematics = parse_kinematics(*k);
+  });
+  problems.check([&] { p.magnetometer = parse_magnetometer(*s.section("magnetometer", true)); });
+  problems.check([&] {
+    if (const auto f = s.section("fixture")) p.fixture = parse_fixture(*f);
+  });
+  problems.check([&] {
+    if (const auto site = s.section("site")) p.site = parse_site(*site);
+  });
+  // Overlaps only between registers that parsed: a failed one holds defaults.
+  if (problems.empty()) problems.check([&] { check_overlaps(p, source_name); });
+  problems.throw_if_any();
   return p;
 }
 

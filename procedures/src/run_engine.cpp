@@ -23,6 +23,26 @@ solver::Attitude to_solver(const drivers::Attitude& a) {
   return {a.phi_deg, a.gamma_deg, a.theta_deg};
 }
 
+// The measured attitude in the written turn: the attitude as written plus what the table
+// missed the command by (angle_error: a device may report a continuous axis in [0, 360) or
+// unwrapped, a command may pass 360). One convention for every device.
+solver::Attitude written_turn(const std::array<drivers::AxisLimits, 3>& limits,
+                              const drivers::Attitude& written, const drivers::Attitude& command,
+                              const drivers::Attitude& measured) {
+  std::array<double, 3> out{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    out[i] = written[i] + drivers::angle_error(limits[i], measured[i], command[i]);
+  }
+  return {out[0], out[1], out[2]};
+}
+
+drivers::DeviceFault fault_of(const drivers::TurntableStatus& s, const char* function) {
+  return drivers::DeviceFault("turntable", function,
+                              s.estop ? drivers::DeviceFault::Kind::kEmergencyStop
+                                      : drivers::DeviceFault::Kind::kFault,
+                              s.fault_code);
+}
+
 std::set<std::pair<std::string, std::string>> completed_steps(const db::Store& store,
                                                               int64_t session_id) {
   std::set<std::pair<std::string, std::string>> done;
@@ -125,9 +145,13 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     finish(db::SessionStatus::kInterrupted, "abandoned by the operator (second Ctrl-C)",
            RunState::kInterrupted);
     return outcome;
-  } catch (const drivers::DeviceError& e) {
+  } catch (const drivers::DeviceFault& e) {
     finish(db::SessionStatus::kInterrupted, e.what(), RunState::kInterrupted);
     throw DeviceStop(e.what());
+  } catch (const drivers::DeviceError& e) {
+    // Not a fault of the table (exit 1): the session is resumable all the same.
+    finish(db::SessionStatus::kInterrupted, e.what(), RunState::kInterrupted);
+    throw;
   } catch (const std::exception& e) {
     // Stop first: the database may be what failed, and the turntable matters more.
     devices_.turntable.stop();
@@ -175,7 +199,7 @@ bool RunEngine::start_phase(int64_t session_id, const RunPhase& run_phase) {
   return true;
 }
 
-void RunEngine::settle() {
+void RunEngine::settle(const drivers::Attitude& command) {
   const auto& rule = options_.sampling;
   const auto scaled = [&](auto d) {
     return std::chrono::duration_cast<Clock::duration>(
@@ -183,21 +207,19 @@ void RunEngine::settle() {
   };
   const auto deadline = Clock::now() + scaled(rule.settle_timeout);
   const auto dwell = scaled(rule.settle_time);
-  // Settled means inside the in-position window for the whole dwell (DESIGN.md promise).
-  // The wait is ours, not drivers::wait_in_position, so that a second Ctrl-C cuts it short.
+  drivers::Turntable& table = devices_.turntable;
+  // Settled means the move is done (in position, on target: MoveCheck) for the whole dwell
+  // (DESIGN.md promise). The wait is ours, not drivers::wait_in_position, so that a second
+  // Ctrl-C cuts it short.
+  drivers::MoveCheck move(table.limits(), table.timing(), command);
   bool holding = false;
   Clock::time_point held_since{};
   for (;;) {
     check_abandon();
-    const drivers::TurntableStatus status = devices_.turntable.status();
-    if (status.fault || status.estop) {
-      throw drivers::DeviceFault("turntable", "settle",
-                                 status.estop ? drivers::DeviceFault::Kind::kEmergencyStop
-                                              : drivers::DeviceFault::Kind::kFault,
-                                 status.fault_code);
-    }
+    const drivers::TurntableStatus status = table.status();
+    if (status.fault || status.estop) throw fault_of(status, "settle");
     const auto now = Clock::now();
-    if (status.all_in_position() && !status.any_moving()) {
+    if (move.done(status, now)) {
       if (!holding) {
         holding = true;
         held_since = now;
@@ -210,9 +232,51 @@ void RunEngine::settle() {
     if (now > deadline) {
       throw drivers::DeviceError("turntable", "settle", std::nullopt,
                                  "not held in position for the settle time within " +
-                                     std::to_string(rule.settle_timeout.count()) + " ms");
+                                     std::to_string(rule.settle_timeout.count()) +
+                                     " ms: " + move.pending(status));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+struct RunEngine::Sampled {
+  SampleBlock block;
+  std::vector<std::string> notes;
+  bool unstable = false;
+};
+
+RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
+                                             const drivers::Attitude& command,
+                                             Clock::time_point step_start) {
+  const auto& rule = options_.sampling;
+  drivers::Turntable& table = devices_.turntable;
+  // Before every sample: no axis moving, the attitude inside the window of the command.
+  const auto at_rest = [&]() -> std::optional<std::string> {
+    check_abandon();
+    const drivers::TurntableStatus status = table.status();
+    if (status.fault || status.estop) throw fault_of(status, "sample");
+    drivers::MoveCheck check(table.limits(), table.timing(), command);
+    if (status.any_moving()) return "not at rest: " + check.pending(status);
+    if (const std::string off = check.miss(status); !off.empty()) return "off attitude: " + off;
+    return std::nullopt;
+  };
+  Sampled out;
+  for (int attempt = 0;; ++attempt) {
+    if (attempt > 0) settle(command);  // a table that moved must come back and hold first
+    enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
+    out.block = take_samples(devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
+                             options_.time_scale, step_start, at_rest);
+    auto problem = out.block.not_at_rest;
+    if (!problem) problem = instability(out.block, rule.max_stddev_nT);
+    if (!problem) return out;
+    out.notes.push_back(attitude.label + " attempt " + std::to_string(attempt + 1) + ": " +
+                        *problem);
+    if (attempt >= rule.retries) {
+      // Keep the reading (never lose what was taken), marked so that no fit uses it.
+      out.notes.back() += " (stored unstable after " + std::to_string(rule.retries) + " retries)";
+      out.unstable = true;
+      return out;
+    }
   }
 }
 
@@ -232,41 +296,31 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
 
   enter(RunState::kMoving);
   devices_.turntable.move_to(command);
-  settle();
-  // Recorded in the procedure's terms: a continuous axis sent round to 765 deg for a written
-  // 45 deg is stored as 45 deg plus whatever the table missed it by.
+  settle(command);
   const drivers::Attitude measured = devices_.turntable.status().measured();
-  step.measured = solver::Attitude{measured.phi_deg - (command.phi_deg - attitude.attitude.phi_deg),
-                                   measured.gamma_deg - (command.gamma_deg - attitude.attitude.gamma_deg),
-                                   measured.theta_deg - (command.theta_deg - attitude.attitude.theta_deg)};
+  step.measured =
+      written_turn(devices_.turntable.limits(), attitude.attitude, command, measured);
 
-  const auto& rule = options_.sampling;
-  std::vector<std::string> notes;
-  SampleBlock block;
-  for (int attempt = 0;; ++attempt) {
-    enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
-    block = take_samples(devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
-                         options_.time_scale, step_start, [this] { check_abandon(); });
-    const auto problem = instability(block, rule.max_stddev_nT);
-    if (!problem) break;
-    notes.push_back(attitude.label + " attempt " + std::to_string(attempt + 1) + ": " + *problem);
-    if (attempt >= rule.retries) {
-      // Keep the reading (never lose what was taken) and say so; the fit can flag it.
-      notes.back() += " (kept after " + std::to_string(rule.retries) + " retries)";
-      break;
-    }
-  }
-  step.mean_nT = block.mean_nT;
-  step.stddev_nT = block.stddev_nT;
+  const Sampled sampled = sample_at_rest(attitude, command, step_start);
+  step.mean_nT = sampled.block.mean_nT;
+  step.stddev_nT = sampled.block.stddev_nT;
   step.finished = db::utc_now_iso8601();
   step.status = db::StepStatus::kCompleted;
+  step.unstable = sampled.unstable;
 
   enter(RunState::kStoring);
   db::Transaction transaction(store_.database());
-  store_.add_step(session_id, step, block.samples);
-  for (const auto& note : notes) store_.add_event(session_id, "unstable", note);
-  store_.add_event(session_id, "step", phase.phase.name + " " + attitude.label + " stored");
+  store_.add_step(session_id, step, sampled.block.samples);
+  for (const auto& note : sampled.notes) store_.add_event(session_id, "unstable", note);
+  store_.add_event(session_id, "step",
+                   phase.phase.name + " " + attitude.label +
+                       (sampled.unstable ? " stored unstable (left out of fits)" : " stored"));
   transaction.commit();
+  if (sampled.unstable) {
+    progress_.warning = true;
+    enter(RunState::kStoring, "stored UNSTABLE, left out of fits: " + sampled.notes.back());
+    progress_.warning = false;
+  }
 
   step_seconds_.push_back(std::chrono::duration<double>(Clock::now() - step_start).count());
   remaining_estimate_ = std::max(0.0, remaining_estimate_ - phase.estimated_step_seconds);

@@ -31,7 +31,7 @@ void summarize(SampleBlock& block) {
 
 SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
                          double time_scale, drivers::Clock::time_point step_start,
-                         const std::function<void()>& check_abandon) {
+                         const RestCheck& at_rest) {
   using Clock = drivers::Clock;
   SampleBlock block;
   block.samples.reserve(static_cast<size_t>(count));
@@ -39,8 +39,8 @@ SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double 
       std::chrono::duration<double>(1.0 / (rate_hz * time_scale)));
   const auto start = Clock::now();
   for (int i = 0; i < count; ++i) {
-    check_abandon();
     std::this_thread::sleep_until(start + i * period);
+    if (auto problem = at_rest(); problem && !block.not_at_rest) block.not_at_rest = problem;
     const drivers::MagnetometerReading reading = magnetometer.read();
     db::Sample sample;
     sample.t_s = std::chrono::duration<double>(reading.time - step_start).count();

@@ -16,14 +16,20 @@ struct SampleBlock {
   solver::Vec3 mean_nT = solver::Vec3::Zero();
   solver::Vec3 stddev_nT = solver::Vec3::Zero();  // per axis, sample standard deviation
   std::optional<double> mean_temperature_C;
+  // The first problem `at_rest` found while the block was taken (e.g. "not at rest: phi still
+  // moving"): such a block is not a reading at the commanded attitude.
+  std::optional<std::string> not_at_rest;
 };
 
+// Returns a problem when the rig is not at rest where commanded; may throw to abandon the block.
+using RestCheck = std::function<std::optional<std::string>()>;
+
 // Reads `count` samples, paced at `rate_hz` (scaled by `time_scale`); each sample's t_s counts
-// from `step_start` (db::Sample). `check_abandon` runs before every read and may throw to
-// abandon the block.
+// from `step_start` (db::Sample). `at_rest` runs before every read; the block is taken whole
+// either way, so that an unstable one is stored with its figures.
 SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
                          double time_scale, drivers::Clock::time_point step_start,
-                         const std::function<void()>& check_abandon);
+                         const RestCheck& at_rest);
 
 // Empty when every axis is within the limit; else what is wrong, e.g. "std z 3.2 nT > 2.0 nT".
 std::optional<std::string> instability(const SampleBlock& block, std::optional<double> max_stddev_nT);

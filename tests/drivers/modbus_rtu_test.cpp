@@ -79,7 +79,8 @@ TEST(ModbusRtu, TurntableStatusAndCommandOverASerialLine) {
   map->tab_input_registers[11] = 0x3F80;
   std::thread serve([&] {
     std::uint8_t query[MODBUS_RTU_MAX_ADU_LENGTH];
-    for (int served = 0; served < 2;) {
+    // status, the enable write, and the status read that confirms it
+    for (int served = 0; served < 3;) {
       const int n = modbus_receive(server, query);
       if (n < 0) break;  // indication timeout: the test is over
       if (n > 0) {

@@ -92,11 +92,11 @@ TEST(Profile, OverlappingRegistersAreRefused) {
 
 TEST(Profile, MissingRequiredRegisterIsRefused) {
   const std::string text = edited(
-      "rate     = { table = \"holding\", address = 22, type = \"float32\", order = \"cdab\" }\n",
+      "position = { table = \"input\", address = 12, type = \"float32\", order = \"cdab\" }\n",
       "");
   const ProfileError e = error_of(text);
   EXPECT_EQ(e.line(), line_of(text, "[turntable.axes.gamma]"));
-  EXPECT_NE(e.message().find("missing required table 'turntable.axes.gamma.rate'"),
+  EXPECT_NE(e.message().find("missing required table 'turntable.axes.gamma.position'"),
             std::string::npos)
       << e.what();
 }

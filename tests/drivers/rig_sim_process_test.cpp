@@ -147,7 +147,7 @@ TEST_F(RigSimProcess, ServesTheDefaultProfileAndStopsOnSigterm) {
   turntable.home();
   wait_homed(turntable, seconds(10));
   turntable.move_to({90.0, 4.0, -8.0});
-  const TurntableStatus s = wait_in_position(turntable, seconds(10));
+  const TurntableStatus s = wait_in_position(turntable, {90.0, 4.0, -8.0}, seconds(10));
   EXPECT_NEAR(s.axes[0].position_deg, 90.0, 0.01);
   ModbusMagnetometer magnetometer(profile);
   const MagnetometerReading r = magnetometer.read();

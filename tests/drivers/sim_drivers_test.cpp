@@ -48,7 +48,7 @@ TEST_F(Drivers, HomesMovesWaitsInPositionAndReadsTheTruth) {
   ready();
   const Attitude target{45.0, 12.0, 16.0};
   turntable_->move_to(target);
-  const TurntableStatus s = wait_in_position(*turntable_, seconds(5));
+  const TurntableStatus s = wait_in_position(*turntable_, target, seconds(5));
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_NEAR(s.axes[i].position_deg, target[i], turntable_->limits()[i].in_position_deg);
     EXPECT_TRUE(s.axes[i].homed);
@@ -171,7 +171,7 @@ TEST_F(Drivers, FaultDuringAMoveStopsTheTurntableAndReportsIt) {
   turntable_->move_to({180.0, 0.0, 0.0});
   sim_->inject(parse_fault("fault@2"));
   try {
-    wait_in_position(*turntable_, seconds(5));
+    wait_in_position(*turntable_, {180.0, 0.0, 0.0}, seconds(5));
     FAIL() << "no fault";
   } catch (const DeviceFault& e) {
     EXPECT_EQ(e.kind(), DeviceFault::Kind::kFault);
@@ -191,7 +191,7 @@ TEST_F(Drivers, EmergencyStopIsADeviceFault) {
   turntable_->move_to({90.0, 10.0, 0.0});
   sim_->inject(parse_fault("estop"));
   try {
-    wait_in_position(*turntable_, seconds(5));
+    wait_in_position(*turntable_, {90.0, 10.0, 0.0}, seconds(5));
     FAIL() << "no e-stop";
   } catch (const DeviceFault& e) {
     EXPECT_EQ(e.kind(), DeviceFault::Kind::kEmergencyStop);

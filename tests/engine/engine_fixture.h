@@ -9,6 +9,7 @@
 
 #include "process.h"
 #include "rig/db/store.h"
+#include "rig/drivers/errors.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/drivers/simulator.h"
 #include "rig/procedures/plan.h"

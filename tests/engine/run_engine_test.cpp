@@ -104,7 +104,7 @@ TEST_F(EngineOnSimulator, LinkLostAfterRetriesStopsTheRunAsADeviceFailure) {
                        sim_->inject(drop);
                      }
                    }),
-               procedures::DeviceStop);
+               drivers::DeviceError);  // not DeviceStop: a lost link is no fault (exit 1)
   EXPECT_EQ(store_.session(session).status, db::SessionStatus::kInterrupted);
   EXPECT_EQ(store_.steps(session).size(), 1u);
 }

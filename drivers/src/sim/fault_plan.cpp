@@ -12,8 +12,8 @@ namespace {
 [[noreturn]] void bad(std::string_view spec, const std::string& why) {
   throw ProfileError("--fault", 0,
                      "'" + std::string(spec) + "': " + why +
-                         " (expected KIND[=DELAYms][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
-                         "exception, close, fault or estop)");
+                         " (expected KIND[=VALUE][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
+                         "exception, close, fault, estop, stuck or short)");
 }
 
 template <typename T>
@@ -27,6 +27,12 @@ T number(std::string_view spec, std::string_view text, const char* what) {
 }
 
 }  // namespace
+
+bool fires_once(FaultSpec::Kind kind) {
+  using Kind = FaultSpec::Kind;
+  return kind == Kind::kFault || kind == Kind::kEstop || kind == Kind::kStuck ||
+         kind == Kind::kShort;
+}
 
 FaultSpec parse_fault(std::string_view spec) {
   FaultSpec f;
@@ -58,6 +64,10 @@ FaultSpec parse_fault(std::string_view spec) {
     f.kind = Kind::kFault;
   else if (rest == "estop")
     f.kind = Kind::kEstop;
+  else if (rest == "stuck")
+    f.kind = Kind::kStuck;
+  else if (rest == "short")
+    f.kind = Kind::kShort;
   else
     bad(spec, "unknown kind '" + std::string(rest) + "'");
   if (f.kind == Kind::kDelay) {
@@ -65,14 +75,19 @@ FaultSpec parse_fault(std::string_view spec) {
       value_text.remove_suffix(2);
     }
     f.delay = std::chrono::milliseconds(number<long>(spec, value_text, "delay"));
+  } else if (f.kind == Kind::kStuck || f.kind == Kind::kShort) {
+    if (value_text == "gamma")
+      f.axis = 1;
+    else if (value_text == "theta")
+      f.axis = 2;
+    else if (!value_text.empty() && value_text != "phi")
+      bad(spec, "the axis must be phi, gamma or theta, not '" + std::string(value_text) + "'");
   } else if (!value_text.empty()) {
-    bad(spec, "only delay takes a value");
+    bad(spec, "only delay, stuck and short take a value");
   }
   if (!at_text.empty()) {
     if (at_text.back() == 's') {
-      if (f.kind != Kind::kFault && f.kind != Kind::kEstop) {
-        bad(spec, "only fault and estop can trigger after seconds");
-      }
+      if (!fires_once(f.kind)) bad(spec, "only fault, estop, stuck and short trigger after seconds");
       at_text.remove_suffix(1);
       f.after_seconds = number<double>(spec, at_text, "seconds");
       f.after_requests = UINT64_MAX;
@@ -99,10 +114,13 @@ FaultPlan::Action FaultPlan::on_request(std::uint64_t request, double now_s) {
   for (Armed& a : armed_) {
     using Kind = FaultSpec::Kind;
     const Kind kind = a.spec.kind;
-    if (kind == Kind::kFault || kind == Kind::kEstop) {
+    if (fires_once(kind)) {
       if (!a.fired && (request >= a.first || (a.at_s && now_s >= *a.at_s))) {
         a.fired = true;
-        (kind == Kind::kFault ? act.raise_fault : act.raise_estop) = true;
+        if (kind == Kind::kFault) act.raise_fault = true;
+        if (kind == Kind::kEstop) act.raise_estop = true;
+        if (kind == Kind::kStuck) act.stuck_axis = a.spec.axis;
+        if (kind == Kind::kShort) act.short_axis = a.spec.axis;
       }
       continue;
     }

@@ -8,6 +8,11 @@
 
 #include "rig/drivers/simulator.h"
 
+namespace rig::drivers {
+// Kinds that fire once (at a request count or a simulated time) rather than hit requests.
+bool fires_once(FaultSpec::Kind kind);
+}  // namespace rig::drivers
+
 namespace rig::drivers::sim {
 
 class FaultPlan {
@@ -19,6 +24,8 @@ class FaultPlan {
     bool close = false;
     bool raise_fault = false;
     bool raise_estop = false;
+    std::optional<std::size_t> stuck_axis;
+    std::optional<std::size_t> short_axis;
   };
 
   // Arms `fault` relative to `requests_so_far` and the simulated time `now_s`.

@@ -42,6 +42,7 @@ void SimRig::command(int code, const Attitude& target, const std::array<double, 
     if (mode_ == Mode::kEstopped) set_mode(Mode::kDisabled);
     fault_code_ = kFaultNone;
     limit_ = {};
+    stuck_ = {};
   } else if (code == c.enable) {
     if (mode_ == Mode::kDisabled) set_mode(Mode::kEnabled);
   } else if (code == c.disable) {
@@ -70,7 +71,17 @@ void SimRig::command(int code, const Attitude& target, const std::array<double, 
       const double rate =
           homing ? 0.5 * l.max_rate_deg_s
                  : (rates[i] > 0.0 ? std::min(rates[i], l.max_rate_deg_s) : l.max_rate_deg_s);
-      axes_[i].start(homing ? 0.0 : target[i], rate, l.max_acceleration_deg_s2, now);
+      double goal = homing ? 0.0 : target[i];
+      if (homing) stuck_[i] = false;
+      if (!homing && short_armed_[i]) {
+        short_armed_[i] = false;
+        goal -= std::copysign(kShortByDeg, goal - axes_[i].position(now));
+      }
+      if (!homing && stuck_armed_[i]) {
+        stuck_armed_[i] = false;
+        stuck_[i] = true;
+      }
+      axes_[i].start(goal, rate, l.max_acceleration_deg_s2, now);
       homing_[i] = homing;
       if (homing) homed_[i] = false;
       has_target_[i] = true;
@@ -98,7 +109,7 @@ SimRig::State SimRig::state(double now) {
     AxisState& a = s.axes[i];
     const double position = axes_[i].position(now);
     a.measured_deg = position + truth_.angle_noise_deg * unit_noise_(rng_);
-    a.moving = axes_[i].moving(now);
+    a.moving = axes_[i].moving(now) || stuck_[i];
     a.in_position = has_target_[i] && !a.moving &&
                     std::abs(position - axes_[i].target()) <= table_.limits[i].in_position_deg;
     a.homed = homed_[i];

@@ -55,6 +55,12 @@ class SimRig {
   bool carrier() const { return carrier_; }
   void raise_fault(std::uint16_t code, double now);
   void raise_estop(double now);
+  // Device faults that do not raise the fault bit. Each hits the next move of `axis`:
+  // stuck: the axis reaches its target but keeps reporting "moving" until a reset or home;
+  // short: the axis stops kShortByDeg short of its target and reports "in position" there.
+  void arm_stuck(std::size_t axis) { stuck_armed_.at(axis) = true; }
+  void arm_short(std::size_t axis) { short_armed_.at(axis) = true; }
+  static constexpr double kShortByDeg = 2.0;
 
   State state(double now);           // measured angles carry encoder noise
   const Sample& sample(double now);  // a new sample each 1/rate seconds
@@ -77,6 +83,9 @@ class SimRig {
   std::array<bool, 3> homing_{};
   std::array<bool, 3> has_target_{};
   std::array<bool, 3> limit_{};
+  std::array<bool, 3> stuck_armed_{};
+  std::array<bool, 3> short_armed_{};
+  std::array<bool, 3> stuck_{};
   Mode mode_ = Mode::kDisabled;
   std::uint16_t fault_code_ = kFaultNone;
   bool carrier_ = false;

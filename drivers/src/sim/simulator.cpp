@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -179,6 +180,8 @@ class Simulator::Impl {
       act = faults_.on_request(++requests_, now);
       if (act.raise_fault) rig_.raise_fault(sim::kFaultInjected, now);
       if (act.raise_estop) rig_.raise_estop(now);
+      if (act.stuck_axis) rig_.arm_stuck(*act.stuck_axis);
+      if (act.short_axis) rig_.arm_short(*act.short_axis);
       refresh(now);
     }
     if (act.delay.count() > 0) std::this_thread::sleep_for(act.delay);
@@ -214,26 +217,62 @@ class Simulator::Impl {
     return decode(std::span(w, static_cast<std::size_t>(reg.count())), reg.format);
   }
 
-  // Writes the current state into the input registers before each reply.
+  // Writes the current state into the input registers before each reply: the magnetometer's
+  // always, the turntable's on its own cycle (SimOptions::status_refresh).
   void refresh(double now) {
+    const auto real_now = SteadyClock::now();
+    if (!refreshed_ || real_now - last_refresh_ >= options_.status_refresh) {
+      refresh_turntable(now);
+      refreshed_ = true;
+      // On a fixed cycle from the first refresh, as a controller's scan is.
+      last_refresh_ = options_.status_refresh.count() > 0
+                          ? last_refresh_ + options_.status_refresh *
+                                ((real_now - last_refresh_) / options_.status_refresh)
+                          : real_now;
+    }
+    refresh_magnetometer(now);
+  }
+
+  // Every status word of the profile, composed from the flags it holds (TurntableProfile::
+  // status_words, axis_status): the layout follows the profile.
+  void refresh_turntable(double now) {
     const TurntableProfile& t = options_.profile.turntable;
     const sim::SimRig::State s = rig_.state(now);
     using Mode = sim::SimRig::Mode;
-    unsigned word = 0;
-    if (s.mode == Mode::kEnabled || s.mode == Mode::kFaulted) word |= 1u << t.status_bits.enabled;
-    if (s.mode == Mode::kFaulted) word |= 1u << t.status_bits.fault;
-    if (s.mode == Mode::kEstopped) word |= 1u << t.status_bits.estop;
-    put(t.status, word);
+    std::vector<unsigned> words(t.status_words.size(), 0u);
+    const auto set = [&](const StatusBit& b, bool on) {
+      if (on) words.at(b.word) |= 1u << b.bit;
+    };
+    set({0, t.status_bits.enabled}, s.mode == Mode::kEnabled || s.mode == Mode::kFaulted);
+    set({0, t.status_bits.fault}, s.mode == Mode::kFaulted);
+    set({0, t.status_bits.estop}, s.mode == Mode::kEstopped);
     if (t.fault_code) put(*t.fault_code, s.fault_code);
+    // A flag in a word shared by every axis holds when it holds for every axis (in position,
+    // homed), or for any (moving, limit).
+    std::vector<unsigned> all_of(t.status_words.size(), ~0u);
     for (std::size_t i = 0; i < 3; ++i) {
       const auto& a = s.axes[i];
-      const AxisStatusBits& b = t.axis_status_bits;
-      const unsigned axis_word = (a.moving ? 1u << b.moving : 0u) |
-                                 (a.in_position ? 1u << b.in_position : 0u) |
-                                 (a.homed ? 1u << b.homed : 0u) | (a.limit ? 1u << b.limit : 0u);
-      put(t.axes[i].status, axis_word);
-      put(t.axes[i].position, a.measured_deg);
+      const AxisStatusSource& src = t.axis_status[i];
+      set(src.moving, a.moving);
+      set(src.limit, a.limit);
+      if (!a.in_position) all_of.at(src.in_position.word) &= ~(1u << src.in_position.bit);
+      if (!a.homed) all_of.at(src.homed.word) &= ~(1u << src.homed.bit);
+      double reported = a.measured_deg;
+      if (options_.wrap_continuous && t.limits[i].continuous) {
+        reported -= 360.0 * std::floor(reported / 360.0);
+      }
+      put(t.axes[i].position, reported);
     }
+    for (std::size_t i = 0; i < 3; ++i) {
+      const AxisStatusSource& src = t.axis_status[i];
+      for (const StatusBit& b : {src.in_position, src.homed}) {
+        set(b, (all_of.at(b.word) >> b.bit) & 1u);
+      }
+    }
+    for (std::size_t w = 0; w < words.size(); ++w) put(t.status_words[w], words[w]);
+  }
+
+  void refresh_magnetometer(double now) {
     if (const auto* m =
             std::get_if<ModbusMagnetometerProfile>(&options_.profile.magnetometer.kind)) {
       const auto& sample = rig_.sample(now);
@@ -269,7 +308,8 @@ class Simulator::Impl {
       std::array<double, 3> rates{};
       for (std::size_t i = 0; i < 3; ++i) {
         target[i] = get(t.axes[i].target);
-        rates[i] = get(t.axes[i].rate);
+        // No rate register: the table moves at its own (the profile's maximum) speed.
+        rates[i] = t.axes[i].rate ? get(*t.axes[i].rate) : 0.0;
       }
       rig_.command(static_cast<int>(std::lround(get(t.command))), target, rates, sim_time());
     }
@@ -280,6 +320,8 @@ class Simulator::Impl {
   }
 
   SteadyClock::time_point start_;
+  SteadyClock::time_point last_refresh_{};
+  bool refreshed_ = false;
   std::optional<int> carrier_coil_;
   std::unique_ptr<modbus_t, ServerContextDeleter> ctx_;
   std::unique_ptr<modbus_mapping_t, MappingDeleter> mapping_;

@@ -46,6 +46,9 @@ struct TurntableStatus {
 // Per-axis commanded rates in deg/s; nullopt means the axis' profile maximum.
 using Rates = std::array<std::optional<double>, 3>;
 
+// Commands that change the device's state (enable, disable, home, reset_fault, stop) return once
+// the status shows them, within the profile's confirm timeout; home() and move_to() return once
+// the motion is commanded, and wait_homed() / wait_in_position() wait for it to end.
 class Turntable {
  public:
   virtual ~Turntable() = default;
@@ -61,6 +64,8 @@ class Turntable {
   virtual void reset_fault() = 0;
   virtual TurntableStatus status() = 0;
   virtual const std::array<AxisLimits, 3>& limits() const noexcept = 0;
+  // How the device shows commands in its status (the profile's); immediate by default.
+  virtual StatusTiming timing() const noexcept { return {}; }
 };
 
 struct MagnetometerReading {
@@ -89,9 +94,35 @@ class Fixture {
   virtual bool get(const std::string& output) = 0;
 };
 
-// Polls until every axis is in position and none moves. Throws DeviceFault on fault or e-stop
-// and DeviceError on timeout; the turntable is commanded to stop before either is thrown.
-TurntableStatus wait_in_position(Turntable& turntable, Clock::duration timeout,
+// measured - target in degrees; on a continuous axis reduced to [-180, 180] (a device may report
+// the heading in [0, 360) or unwrapped).
+double angle_error(const AxisLimits& limits, double measured_deg, double target_deg) noexcept;
+
+// Judges a commanded move from successive statuses. Done when the device says every axis is in
+// position, none moves, and each measured angle is within its in-position window of the target
+// (angle_error). A device that holds still "in position" off the target for longer than its
+// confirm timeout will not get there: done() throws DeviceError naming the axis and the miss.
+class MoveCheck {
+ public:
+  MoveCheck(const std::array<AxisLimits, 3>& limits, StatusTiming timing, const Attitude& target);
+  bool done(const TurntableStatus& status, Clock::time_point now);
+  // "phi at 323.780 deg, -2.000 deg from 325.780 (window 0.010)"; empty when on target.
+  std::string miss(const TurntableStatus& status) const;
+  // Why the move is not done yet, for a timeout message: "phi still moving", or miss().
+  std::string pending(const TurntableStatus& status) const;
+
+ private:
+  std::array<AxisLimits, 3> limits_;
+  StatusTiming timing_;
+  Attitude target_;
+  std::optional<Clock::time_point> off_target_since_;
+};
+
+// Polls until the move to `target` is done (MoveCheck). Throws DeviceFault on fault or e-stop
+// and DeviceError on timeout or a stop off target; the turntable is commanded to stop before
+// either is thrown.
+TurntableStatus wait_in_position(Turntable& turntable, const Attitude& target,
+                                 Clock::duration timeout,
                                  Clock::duration poll = std::chrono::milliseconds(5));
 // Same for homing: every axis homed and none moving.
 TurntableStatus wait_homed(Turntable& turntable, Clock::duration timeout,

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rig::drivers {
 
@@ -16,18 +17,23 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A rig profile or simulator truth file is wrong. what() is "file:line: what is wrong".
+// A rig profile or simulator truth file is wrong. what() is "file:line: what is wrong"; when a
+// file has several problems, one such line for each (file(), line() and message() are the
+// first's, problems() has them all).
 class ProfileError : public Error {
  public:
   ProfileError(std::string file, int line, const std::string& message);
+  explicit ProfileError(std::vector<ProfileError> problems);  // at least one
   const std::string& file() const noexcept { return file_; }
   int line() const noexcept { return line_; }  // 0 when the problem has no single line
   const std::string& message() const noexcept { return message_; }
+  const std::vector<ProfileError>& problems() const noexcept { return problems_; }
 
  private:
   std::string file_;
   int line_;
   std::string message_;
+  std::vector<ProfileError> problems_;
 };
 
 // The caller asked for something the profile forbids (target outside the limits, rate above
@@ -52,6 +58,17 @@ class DeviceError : public Error {
   std::string device_;
   std::string function_;
   std::optional<int> register_;
+};
+
+// A connection to a device could not be made (after the bounded retries). what() names the
+// endpoint (host:port or the serial device) and the cause. Not a fault: exit status 1.
+class ConnectionError : public DeviceError {
+ public:
+  ConnectionError(std::string device, std::string endpoint, const std::string& cause);
+  const std::string& endpoint() const noexcept { return endpoint_; }
+
+ private:
+  std::string endpoint_;
 };
 
 // The turntable reports a fault or its emergency stop: the run must stop (exit status 3).

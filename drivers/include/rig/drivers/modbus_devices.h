@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -30,9 +31,14 @@ class ModbusTurntable final : public Turntable {
   void reset_fault() override;
   TurntableStatus status() override;
   const std::array<AxisLimits, 3>& limits() const noexcept override { return profile_.limits; }
+  StatusTiming timing() const noexcept override { return profile_.timing; }
 
  private:
+  using Predicate = std::function<bool(const TurntableStatus&)>;
   void command(int code, const char* function);
+  // Polls the status after a command until it shows it (turntable.confirm_timeout_ms).
+  TurntableStatus confirm(const char* function, const Predicate& shown, const Predicate& settled,
+                          bool fault_expected);
   // DeviceFault when the status shows a fault or e-stop.
   void throw_if_faulted(const TurntableStatus& s, const char* function) const;
 

@@ -90,10 +90,32 @@ struct AxisLimits {
 
 // Per axis: outer (phi), middle (gamma), inner (theta).
 struct AxisRegisters {
-  Register target;    // holding: commanded angle, degrees
-  Register rate;      // holding: commanded rate, deg/s
-  Register position;  // input: measured angle, degrees
-  Register status;    // input: per-axis status word (AxisStatusBits)
+  Register target;               // holding: commanded angle, degrees
+  std::optional<Register> rate;  // holding: commanded rate, deg/s; none: the device's own speed
+  Register position;             // input: measured angle, degrees
+  // The word holding this axis' status bits: its own register, a word shared with other axes,
+  // or (none) the table's status word, whose bits then hold for every axis.
+  std::optional<Register> status;
+  AxisStatusBits status_bits;  // where in that word
+};
+
+// One status flag as the driver reads it: bit `bit` of TurntableProfile::status_words[word].
+struct StatusBit {
+  std::size_t word = 0;
+  int bit = 0;
+};
+struct AxisStatusSource {
+  StatusBit moving, in_position, homed, limit;
+};
+
+// How the device answers a command in its status (a real table refreshes its status on its own
+// cycle, so the first read after a write may still show the state before it).
+struct StatusTiming {
+  // Reads sooner than this after a command may predate it; a confirmation that cannot be told
+  // apart from the earlier state (homing an already homed table) is believed only after it.
+  std::chrono::milliseconds latency{0};
+  // A command not shown in the status within this fails ("enable: not confirmed ...").
+  std::chrono::milliseconds confirm_timeout{2000};
 };
 
 struct TurntableProfile {
@@ -104,7 +126,11 @@ struct TurntableProfile {
   std::array<AxisLimits, 3> limits;
   CommandCodes commands;
   StatusBits status_bits;
-  AxisStatusBits axis_status_bits;
+  StatusTiming timing;
+  // Derived by the parser: the distinct status words (status_words[0] is `status`) and where
+  // each axis' flags are in them. The driver reads and the simulator writes exactly these.
+  std::vector<Register> status_words;
+  std::array<AxisStatusSource, 3> axis_status;
 };
 
 struct ModbusMagnetometerProfile {
@@ -124,6 +150,9 @@ struct SerialLineMagnetometerProfile {
 
 struct MagnetometerProfile {
   std::variant<ModbusMagnetometerProfile, SerialLineMagnetometerProfile> kind;
+  // Per axis, nT: a block of samples spread wider is unstable (retaken, at worst stored marked
+  // unstable). A procedure's own limit wins over this one.
+  std::optional<double> max_sample_std_nT;
 };
 
 struct FixtureProfile {
@@ -154,8 +183,8 @@ struct RigProfile {
   std::vector<const Register*> all_registers() const;
 };
 
-// Parses a profile; throws ProfileError "file:line: what is wrong". `source_name` is what
-// messages call the file.
+// Parses a profile; throws ProfileError "file:line: what is wrong", with every problem found
+// (one line each, ProfileError::problems()). `source_name` is what messages call the file.
 RigProfile parse_profile(const std::string& text, const std::string& source_name);
 RigProfile load_profile(const std::filesystem::path& path);
 

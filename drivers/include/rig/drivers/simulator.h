@@ -34,16 +34,22 @@ struct FaultSpec {
     kClose,      // close the client's connection instead of replying
     kFault,      // raise the turntable's fault bit (fault code 9)
     kEstop,      // raise the emergency stop
+    kStuck,      // the axis' next move ends but its "moving" bit stays set (until reset/home)
+    kShort,      // the axis' next move stops 2 degrees short, reporting "in position" there
   };
   Kind kind = Kind::kDrop;
+  std::size_t axis = 0;  // kStuck, kShort: 0 phi, 1 gamma, 2 theta
   std::uint64_t after_requests = 0;
   std::optional<double> after_seconds;
   std::chrono::milliseconds delay{0};
   std::uint64_t count = 1;
 };
 
-// "KIND[=DELAY][@N|@SECONDSs][xCOUNT]", KIND one of delay, drop, exception, close, fault, estop.
-// Examples: "delay=300ms@5x2", "drop@10", "close@20", "fault@2.5s", "estop@40".
+// "KIND[=VALUE][@N|@SECONDSs][xCOUNT]", KIND one of delay, drop, exception, close, fault, estop,
+// stuck, short. VALUE: the delay of `delay`, the axis (phi, gamma, theta; default phi) of stuck
+// and short, which, like fault and estop, fire once (they arm the axis' next move).
+// Examples: "delay=300ms@5x2", "drop@10", "close@20", "fault@2.5s", "estop@40", "stuck=gamma@30",
+// "short@1.5s".
 // Throws ProfileError (file "--fault") when malformed.
 FaultSpec parse_fault(std::string_view spec);
 
@@ -56,6 +62,12 @@ struct SimOptions {
   std::uint64_t seed = 1;
   std::vector<FaultSpec> faults;
   int max_clients = 16;
+  // The turntable's status (status words, positions, fault code) is refreshed every this many
+  // real milliseconds, as a controller's own cycle does; reads in between see the last refresh.
+  // 0: fresh at every request. The magnetometer is a device of its own and always fresh.
+  std::chrono::milliseconds status_refresh{0};
+  // Report continuous axes in [0, 360), as many controllers do, instead of the unwrapped angle.
+  bool wrap_continuous = false;
 };
 
 class Simulator {

@@ -52,8 +52,10 @@ class StopRequest {
   std::atomic<int> count_{0};
 };
 
-// A device stopped the run (fault, e-stop, link lost after its retries, in-position timeout).
-// The session is marked interrupted with this message; the command exits 3.
+// The turntable's fault or emergency stop stopped the run. The session is marked interrupted
+// with this message; the command exits 3. Any other device failure (link lost after its
+// retries, a connection that cannot be made, a move that times out or stops off target) is
+// rethrown as the drivers::DeviceError it is (exit 1), after the same bookkeeping.
 class DeviceStop : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -73,6 +75,10 @@ struct RunPhase {
 // way the estimate assumed) and the plan's mean step time for the first ETA.
 std::vector<RunPhase> run_phases(const Plan& plan);
 
+// The procedure's sampling rule; without a max_stddev_nT of its own, the profile's
+// [magnetometer] max_sample_std_nT.
+SamplingRule sampling_rule(const Procedure& procedure, const drivers::RigProfile& profile);
+
 enum class RunState {
   kIdle, kPreparing, kMoving, kSettling, kSampling, kStoring, kCompleted, kInterrupted, kFailed
 };
@@ -86,6 +92,9 @@ struct Progress {
   const PlannedAttitude* attitude = nullptr;
   double eta_seconds = 0;  // until the run completes
   std::string message;     // e.g. "retry 1: std z 3.2 nT > 2.0 nT"
+  // The message is one the operator must see now, not a status line to overwrite (a step
+  // stored unstable).
+  bool warning = false;
 };
 
 struct RunDevices {
@@ -94,8 +103,13 @@ struct RunDevices {
   drivers::Fixture* fixture = nullptr;  // none: phases may not set outputs
 };
 
+// A run connects to every device and reads the turntable's status before anything is stored:
+// a rig that cannot be reached leaves no session behind. Throws drivers::ConnectionError
+// (host:port and cause) or drivers::DeviceError.
+void check_rig(const RunDevices& devices);
+
 struct RunOptions {
-  SamplingRule sampling;
+  SamplingRule sampling;  // sampling_rule(): the procedure's, with the profile's std limit
   // Divides every wait of the engine (settle dwell, sample pacing). 1 on a real rig; the
   // simulator's --speed when the engine drives `rig sim`, so that its time scaling holds.
   double time_scale = 1.0;
@@ -131,7 +145,11 @@ class RunEngine {
   bool start_phase(int64_t session_id, const RunPhase& phase);
   void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                 const drivers::Attitude& command, int index);
-  void settle();
+  void settle(const drivers::Attitude& command);
+  // Samples the attitude, retrying a block that is unstable or not taken at rest.
+  struct Sampled;
+  Sampled sample_at_rest(const PlannedAttitude& attitude, const drivers::Attitude& command,
+                         drivers::Clock::time_point step_start);
   double eta_seconds() const;
   void check_abandon() const;
 
