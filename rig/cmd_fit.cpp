@@ -33,6 +33,7 @@ struct FitArgs {
   std::string chain;
   std::optional<std::string> compose;
   bool no_cross_validation = false;
+  bool include_unstable = false;
 };
 
 FitRequest procedure_defaults(const db::SessionRecord& session) {
@@ -76,6 +77,7 @@ FitRequest request_from(const FitArgs& args, const db::SessionRecord& session) {
     request.lab_field = {std::nullopt, args.lab_field_from};
   }
   request.phase = args.phase;
+  request.include_unstable = args.include_unstable;
   if (!args.chain.empty()) {
     request.chain = parse_chain(args.chain);
     if (!request.chain)
@@ -167,6 +169,8 @@ void register_fit(Commands& commands) {
   cmd->add_option("--lab-field-from", args->lab_field_from,
                   "Estimate the lab field from this session's reference (or only) phase")
       ->excludes(field);
+  cmd->add_flag("--include-unstable", args->include_unstable,
+                "Also fit steps stored unstable (left out by default)");
   cmd->add_option("--phase", args->phase,
                   "Phase to fit: attitude model (default: carrier, else the only one), "
                   "orthogonality (default: the only phase with scans, else reference)");

@@ -70,7 +70,8 @@ json step_json(const db::StepRecord& step) {
           {"stddev_nT", vec(step.stddev_nT)},
           {"total_nT", step.total_nT ? json(*step.total_nT) : json(nullptr)},
           {"samples", step.sample_count},
-          {"status", db::to_string(step.status)}};
+          {"status", db::to_string(step.status)},
+          {"unstable", step.unstable}};
 }
 
 std::string vector_text(const std::optional<solver::Vec3>& v, const std::optional<double>& total) {
@@ -116,9 +117,16 @@ int run_show(const GlobalOptions& global, int64_t id) {
     table.add({step.phase, step.label, std::string(solver::to_string(step.set)),
                fixed(step.commanded.phi_deg, 2), fixed(step.commanded.gamma_deg, 2),
                fixed(step.commanded.theta_deg, 2), vector_text(step.mean_nT, step.total_nT),
-               std::to_string(step.sample_count), std::string(db::to_string(step.status))});
+               std::to_string(step.sample_count),
+               std::string(db::to_string(step.status)) + (step.unstable ? " UNSTABLE" : "")});
   }
   table.print(std::cout);
+  int unstable = 0;
+  for (const auto& step : steps) unstable += step.unstable ? 1 : 0;
+  if (unstable) {
+    std::cout << unstable << " step(s) UNSTABLE after their sampling retries: left out of fits "
+              << "unless rig fit --include-unstable (rig show --json: stddev_nT)\n";
+  }
   return 0;
 }
 

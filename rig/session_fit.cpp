@@ -162,8 +162,9 @@ solver::FitResult fit_plane_scans(const std::vector<db::StepRecord>& steps, int6
   return solver::orthogonality_fit_result(result, seconds);
 }
 
-std::vector<solver::ReadingPair> pairs_of(const db::Store& store, int64_t session_id) {
-  auto pairs = store.reading_pairs(session_id);
+std::vector<solver::ReadingPair> pairs_of(const db::Store& store, int64_t session_id,
+                                          bool include_unstable) {
+  auto pairs = store.reading_pairs(session_id, include_unstable);
   if (pairs.empty())
     throw std::invalid_argument(name_of(session_id) +
                                 " has no reference/carrier pairs to fit: a single-phase session "
@@ -238,14 +239,29 @@ FitRequest procedure_request(const procedures::Procedure& procedure) {
 SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request,
                        const drivers::RigProfile& fallback_profile) {
   const db::SessionRecord session = store.session(session_id);
-  const auto steps = store.steps(session_id);
+  auto steps = store.steps(session_id);
+  // A step stored unstable reaches no fit unless asked for (the pairs filter the same way);
+  // the report says which were left out.
+  std::string left_out;
+  for (const auto& s : steps)
+    if (s.unstable) left_out += (left_out.empty() ? "" : ", ") + s.phase + " " + s.label;
+  if (!request.include_unstable)
+    std::erase_if(steps, [](const db::StepRecord& s) { return s.unstable; });
   SessionFit out{request.options, {}};
+  const auto note_unstable = [&] {
+    if (left_out.empty()) return;
+    out.result.warnings.push_back(
+        (request.include_unstable ? "steps stored unstable, fitted as asked (--include-unstable): "
+                                  : "steps stored unstable, left out of the fit: ") +
+        left_out);
+  };
   solver::FitOptions& options = out.options;
   if (request.compose && options.model != Model::kAffine)
     throw std::invalid_argument("--compose applies to the paired affine fit (--model affine), not "
                                 "to model " + std::string(solver::to_string(options.model)));
   if (options.model == Model::kOrthogonality) {
     out.result = fit_plane_scans(steps, session_id, request.phase);
+    note_unstable();
     return out;
   }
   if (request.orthogonality_from) use_orthogonality_from(store, *request.orthogonality_from, &options);
@@ -259,7 +275,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     const std::string phase = choose_phase(steps, session_id, request.phase, db::kCarrierPhase);
     out.result = solver::fit_attitude(oriented_readings(steps, phase, chain), options, chain_text(chain));
   } else {
-    const auto pairs = pairs_of(store, session_id);
+    const auto pairs = pairs_of(store, session_id, request.include_unstable);
     out.result = solver::fit(pairs, options);
     if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);
     if (request.compose) {
@@ -267,6 +283,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     }
   }
   out.result.lab_field_estimate = estimate;
+  note_unstable();
   return out;
 }
 

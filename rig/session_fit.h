@@ -37,6 +37,8 @@ struct FitRequest {
   // Also fit the sensor's own calibration (attitude or scalar) on the reference phase and
   // compose it with the carrier compensation (affine fits only).
   std::optional<solver::Model> compose;
+  // Also fit steps stored unstable (left out by default: issue 9).
+  bool include_unstable = false;
 };
 
 struct SessionFit {
