@@ -203,3 +203,85 @@ TEST(Profile, EndpointOverridesTheTransport) {
 
 }  // namespace
 }  // namespace rig::drivers
+
+namespace rig::drivers {
+namespace {
+
+const std::string kCommandWordFile = std::string(RIG_PROFILES_DIR) + "/command-word.toml";
+
+TEST(Profile, CommandWordTableReadsEveryAxisFromTheTableStatusWord) {
+  const RigProfile p = load_profile(kCommandWordFile);
+  EXPECT_EQ(p.connection.unit_id, 7);
+  const TurntableProfile& t = p.turntable;
+  ASSERT_EQ(t.status_words.size(), 1u);  // one word for the whole table
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_FALSE(t.axes[i].rate) << i;
+    EXPECT_FALSE(t.axes[i].status) << i;
+    EXPECT_EQ(t.axis_status[i].moving.word, 0u);
+    EXPECT_EQ(t.axis_status[i].moving.bit, 2);
+    EXPECT_EQ(t.axis_status[i].in_position.bit, 3);
+    EXPECT_EQ(t.axes[i].target.format.type, ValueType::kInt32);
+    EXPECT_EQ(t.axes[i].target.format.order, WordOrder::kCdab);
+  }
+  EXPECT_EQ(t.commands.move, 16);
+  EXPECT_EQ(t.timing.latency, std::chrono::milliseconds(25));
+  EXPECT_EQ(t.timing.confirm_timeout, std::chrono::milliseconds(1000));
+  const auto& m = std::get<ModbusMagnetometerProfile>(p.magnetometer.kind);
+  EXPECT_EQ(m.field[0].format.order, WordOrder::kBadc);
+  EXPECT_EQ(m.sample_counter->format.type, ValueType::kUInt16);
+  EXPECT_EQ(p.magnetometer.max_sample_std_nT, 50.0);
+}
+
+TEST(Profile, PerAxisBitsInASharedWordAreReadFromThatWord) {
+  std::string text = default_text();
+  // Every axis' status in input register 2, each axis with bits of its own.
+  for (const auto& [from, bits] :
+       {std::pair{std::string("status   = { table = \"input\", address = 2, type = \"uint16\" }"),
+                  std::string("moving = 0, in_position = 1, homed = 2, limit = 3")},
+        {"status   = { table = \"input\", address = 3, type = \"uint16\" }",
+         "moving = 4, in_position = 5, homed = 6, limit = 7"},
+        {"status   = { table = \"input\", address = 4, type = \"uint16\" }",
+         "moving = 8, in_position = 9, homed = 10, limit = 11"}}) {
+    const auto pos = text.find(from);
+    ASSERT_NE(pos, std::string::npos) << from;
+    text.replace(pos, from.size(),
+                 "status   = { table = \"input\", address = 2, type = \"uint16\" }\n"
+                 "status_bits = { " + bits + " }");
+  }
+  const RigProfile p = parse_profile(text, "lab.toml");
+  ASSERT_EQ(p.turntable.status_words.size(), 2u);  // the table's, and the shared one
+  EXPECT_EQ(p.turntable.axis_status[2].moving.word, 1u);
+  EXPECT_EQ(p.turntable.axis_status[2].moving.bit, 8);
+  EXPECT_EQ(p.turntable.axis_status[1].homed.bit, 6);
+}
+
+TEST(Profile, ABitMeaningTwoThingsIsRefused) {
+  std::string text = default_text();
+  const std::string from = "status   = { table = \"input\", address = 3, type = \"uint16\" }";
+  text.replace(text.find(from), from.size(),
+               "status   = { table = \"input\", address = 2, type = \"uint16\" }\n"
+               "status_bits = { moving = 1, in_position = 0, homed = 2, limit = 3 }");
+  const ProfileError e = error_of(text);
+  EXPECT_NE(e.message().find("turntable.axes.gamma: moving is bit 1"), std::string::npos)
+      << e.what();
+}
+
+TEST(Profile, EveryProblemIsReportedAtOnceWithItsLine) {
+  std::string text = edited("max_rate = 30.0", "max_rate = -30.0");
+  const std::string from = "unit_id = 1";
+  text.replace(text.find(from), from.size(), "unit_id = 999");
+  text.replace(text.find("max_acceleration = 40.0"), 23, "max_acceleration = \"fast\"");
+  const ProfileError e = error_of(text);
+  ASSERT_EQ(e.problems().size(), 3u) << e.what();
+  EXPECT_EQ(e.problems()[0].line(), line_of(text, "unit_id = 999"));
+  EXPECT_EQ(e.problems()[1].line(), line_of(text, "max_rate = -30.0"));
+  EXPECT_EQ(e.problems()[2].line(), line_of(text, "max_acceleration = \"fast\""));
+  const std::string what = e.what();
+  EXPECT_NE(what.find("lab.toml:" + std::to_string(line_of(text, "max_rate = -30.0")) + ": "),
+            std::string::npos)
+      << what;
+  EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 2) << what;
+}
+
+}  // namespace
+}  // namespace rig::drivers

@@ -2,8 +2,10 @@
 # as processes.
 rig_test(engine_tests
   SOURCES run_engine_test.cpp run_command_test.cpp calibration_models_test.cpp
+          command_word_test.cpp
   LIBS rig::procedures rig::db rig::drivers rig::test_support nlohmann_json::nlohmann_json)
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_tests PRIVATE
-  RIG_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples")
+  RIG_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples"
+  RIG_PROFILES_DIR="${PROJECT_SOURCE_DIR}/drivers/profiles")
 add_dependencies(engine_tests rig)

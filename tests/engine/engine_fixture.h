@@ -20,16 +20,27 @@ namespace rig::testing {
 
 inline constexpr double kSpeed = 40.0;  // simulated seconds per real second
 
+// How the simulated device behaves beyond its profile (SimOptions).
+struct SimDevice {
+  std::string profile_file;  // empty: the shipped default profile
+  std::chrono::milliseconds status_refresh{0};
+  bool wrap_continuous = false;
+};
+
 class EngineOnSimulator : public ::testing::Test {
  protected:
   void SetUp() override { start_simulator({}); }
 
   void start_simulator(std::vector<drivers::FaultSpec> faults,
-                       drivers::MagneticTruth truth = drivers::default_truth()) {
+                       drivers::MagneticTruth truth = drivers::default_truth(),
+                       const SimDevice& device = SimDevice()) {
     sim_.reset();
     drivers::SimOptions options;
     options.truth = std::move(truth);
-    options.profile = drivers::load_default_profile();
+    options.profile = device.profile_file.empty() ? drivers::load_default_profile()
+                                                  : drivers::load_profile(device.profile_file);
+    options.status_refresh = device.status_refresh;
+    options.wrap_continuous = device.wrap_continuous;
     options.port = 0;
     options.speed = kSpeed;
     options.seed = 7;
@@ -75,6 +86,8 @@ class EngineOnSimulator : public ::testing::Test {
     auto fixture = drivers::make_fixture(profile_);
     procedures::RunOptions options;
     options.sampling = plan_sampling_;
+    if (!options.sampling.max_stddev_nT)
+      options.sampling.max_stddev_nT = profile_.magnetometer.max_sample_std_nT;
     options.time_scale = kSpeed;
     options.on_progress = std::move(on_progress);
     procedures::UnattendedOperator op;

@@ -13,7 +13,7 @@ namespace {
   throw ProfileError("--fault", 0,
                      "'" + std::string(spec) + "': " + why +
                          " (expected KIND[=VALUE][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
-                         "exception, close, fault, estop, stuck or short)");
+                         "exception, close, fault, estop, stuck, short or noise)");
 }
 
 template <typename T>
@@ -31,7 +31,7 @@ T number(std::string_view spec, std::string_view text, const char* what) {
 bool fires_once(FaultSpec::Kind kind) {
   using Kind = FaultSpec::Kind;
   return kind == Kind::kFault || kind == Kind::kEstop || kind == Kind::kStuck ||
-         kind == Kind::kShort;
+         kind == Kind::kShort || kind == Kind::kNoise;
 }
 
 FaultSpec parse_fault(std::string_view spec) {
@@ -68,6 +68,8 @@ FaultSpec parse_fault(std::string_view spec) {
     f.kind = Kind::kStuck;
   else if (rest == "short")
     f.kind = Kind::kShort;
+  else if (rest == "noise")
+    f.kind = Kind::kNoise;
   else
     bad(spec, "unknown kind '" + std::string(rest) + "'");
   if (f.kind == Kind::kDelay) {
@@ -75,6 +77,12 @@ FaultSpec parse_fault(std::string_view spec) {
       value_text.remove_suffix(2);
     }
     f.delay = std::chrono::milliseconds(number<long>(spec, value_text, "delay"));
+  } else if (f.kind == Kind::kNoise) {
+    if (value_text.size() > 2 && value_text.substr(value_text.size() - 2) == "nT") {
+      value_text.remove_suffix(2);
+    }
+    f.noise_nt = number<double>(spec, value_text, "noise");
+    if (!(f.noise_nt >= 0)) bad(spec, "the noise must be zero or positive (nT)");
   } else if (f.kind == Kind::kStuck || f.kind == Kind::kShort) {
     if (value_text == "gamma")
       f.axis = 1;
@@ -83,11 +91,11 @@ FaultSpec parse_fault(std::string_view spec) {
     else if (!value_text.empty() && value_text != "phi")
       bad(spec, "the axis must be phi, gamma or theta, not '" + std::string(value_text) + "'");
   } else if (!value_text.empty()) {
-    bad(spec, "only delay, stuck and short take a value");
+    bad(spec, "only delay, stuck, short and noise take a value");
   }
   if (!at_text.empty()) {
     if (at_text.back() == 's') {
-      if (!fires_once(f.kind)) bad(spec, "only fault, estop, stuck and short trigger after seconds");
+      if (!fires_once(f.kind)) bad(spec, "only fault, estop, stuck, short and noise trigger after seconds");
       at_text.remove_suffix(1);
       f.after_seconds = number<double>(spec, at_text, "seconds");
       f.after_requests = UINT64_MAX;
@@ -121,6 +129,7 @@ FaultPlan::Action FaultPlan::on_request(std::uint64_t request, double now_s) {
         if (kind == Kind::kEstop) act.raise_estop = true;
         if (kind == Kind::kStuck) act.stuck_axis = a.spec.axis;
         if (kind == Kind::kShort) act.short_axis = a.spec.axis;
+        if (kind == Kind::kNoise) act.noise_nt = a.spec.noise_nt;
       }
       continue;
     }

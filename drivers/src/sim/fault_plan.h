@@ -26,6 +26,7 @@ class FaultPlan {
     bool raise_estop = false;
     std::optional<std::size_t> stuck_axis;
     std::optional<std::size_t> short_axis;
+    std::optional<double> noise_nt;
   };
 
   // Arms `fault` relative to `requests_so_far` and the simulated time `now_s`.

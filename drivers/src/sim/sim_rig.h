@@ -61,6 +61,7 @@ class SimRig {
   void arm_stuck(std::size_t axis) { stuck_armed_.at(axis) = true; }
   void arm_short(std::size_t axis) { short_armed_.at(axis) = true; }
   static constexpr double kShortByDeg = 2.0;
+  void set_noise(double noise_nt) { truth_.noise_nt = noise_nt; }
 
   State state(double now);           // measured angles carry encoder noise
   const Sample& sample(double now);  // a new sample each 1/rate seconds

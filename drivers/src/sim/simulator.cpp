@@ -182,6 +182,7 @@ class Simulator::Impl {
       if (act.raise_estop) rig_.raise_estop(now);
       if (act.stuck_axis) rig_.arm_stuck(*act.stuck_axis);
       if (act.short_axis) rig_.arm_short(*act.short_axis);
+      if (act.noise_nt) rig_.set_noise(*act.noise_nt);
       refresh(now);
     }
     if (act.delay.count() > 0) std::this_thread::sleep_for(act.delay);

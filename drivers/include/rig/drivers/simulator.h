@@ -36,9 +36,11 @@ struct FaultSpec {
     kEstop,      // raise the emergency stop
     kStuck,      // the axis' next move ends but its "moving" bit stays set (until reset/home)
     kShort,      // the axis' next move stops 2 degrees short, reporting "in position" there
+    kNoise,      // from then on the magnetometer's noise is `noise_nt` per axis (1 sigma)
   };
   Kind kind = Kind::kDrop;
   std::size_t axis = 0;  // kStuck, kShort: 0 phi, 1 gamma, 2 theta
+  double noise_nt = 0;   // kNoise
   std::uint64_t after_requests = 0;
   std::optional<double> after_seconds;
   std::chrono::milliseconds delay{0};
@@ -46,8 +48,10 @@ struct FaultSpec {
 };
 
 // "KIND[=VALUE][@N|@SECONDSs][xCOUNT]", KIND one of delay, drop, exception, close, fault, estop,
-// stuck, short. VALUE: the delay of `delay`, the axis (phi, gamma, theta; default phi) of stuck
-// and short, which, like fault and estop, fire once (they arm the axis' next move).
+// stuck, short, noise. VALUE: the delay of `delay`, the axis (phi, gamma, theta; default phi) of
+// stuck and short, which, like fault and estop, fire once (they arm the axis' next move), and
+// the magnetometer noise in nT of `noise` (fires once; a burst is a noise=2000 then a
+// noise=1.5, the truth's usual level).
 // Examples: "delay=300ms@5x2", "drop@10", "close@20", "fault@2.5s", "estop@40", "stuck=gamma@30",
 // "short@1.5s".
 // Throws ProfileError (file "--fault") when malformed.

@@ -1,0 +1,224 @@
+// A vendor-style table from its profile alone (issue 9): the simulator serves
+// drivers/profiles/command-word.toml over loopback (one table-wide status word, command codes,
+// int32 millidegrees, no rate registers, a float32 microtesla magnetometer), refreshes its status
+// on its own cycle and reports the heading in [0, 360); the engine and `rig` drive it.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "engine_fixture.h"
+#include "rig/solver/fit.h"
+
+namespace rig::testing {
+namespace {
+
+const std::string kCommandWord = std::string(RIG_PROFILES_DIR) + "/command-word.toml";
+const std::string kRig = RIG_BINARY;
+
+class CommandWordTable : public EngineOnSimulator {
+ protected:
+  void SetUp() override { start({}); }
+
+  void start(std::vector<drivers::FaultSpec> faults,
+             std::chrono::milliseconds refresh = std::chrono::milliseconds(5)) {
+    start_simulator(std::move(faults), drivers::default_truth(),
+                    {kCommandWord, refresh, /*wrap_continuous=*/true});
+  }
+
+  // Every stored step was sampled at rest where commanded: its measured attitude is on the
+  // command (in the written turn) and its mean field is the simulator's truth there, which a
+  // block taken while turning misses by thousands of nT.
+  void expect_taken_at_rest(int64_t session) {
+    for (const auto& step : store_.steps(session)) {
+      ASSERT_TRUE(step.measured && step.mean_nT) << step.label;
+      const auto& c = step.commanded;
+      const auto& m = *step.measured;
+      EXPECT_NEAR(m.phi_deg, c.phi_deg, 0.02) << step.phase << " " << step.label;
+      EXPECT_NEAR(m.gamma_deg, c.gamma_deg, 0.02) << step.phase << " " << step.label;
+      EXPECT_NEAR(m.theta_deg, c.theta_deg, 0.02) << step.phase << " " << step.label;
+      const bool carrier = step.phase == db::kCarrierPhase;
+      const Eigen::Vector3d truth =
+          sim_->expected_field({c.phi_deg, c.gamma_deg, c.theta_deg}, carrier);
+      EXPECT_LT((*step.mean_nT - truth).cwiseAbs().maxCoeff(), 30.0)
+          << step.phase << " " << step.label;
+    }
+  }
+};
+
+TEST_F(CommandWordTable, PairedRunReachesTheNoiseFloor) {
+  const auto [proc, plan, session] = prepare("paper.toml");
+  procedures::StopRequest stop;
+  const auto outcome = run(session, plan, stop);
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  const auto steps = store_.steps(session);
+  ASSERT_EQ(steps.size(), 26u);
+  for (const auto& step : steps) {
+    // One convention: the written turn, although the device reports [0, 360) and the table was
+    // sent the long way round.
+    EXPECT_LT(std::abs(step.measured->phi_deg - step.commanded.phi_deg), 0.05) << step.label;
+    EXPECT_FALSE(step.unstable) << step.label;
+  }
+  expect_taken_at_rest(session);
+  const auto result = solver::fit(store_.reading_pairs(session), proc.fit);
+  EXPECT_GT(result.fit_set.before.max_abs, 300.0);
+  EXPECT_LT(result.fit_set.after.rms, 5.0);
+  ASSERT_TRUE(result.test_set);
+  EXPECT_LT(result.test_set->after.rms, 10.0);
+  EXPECT_TRUE(table_stopped());
+}
+
+TEST_F(CommandWordTable, StatusRefreshOf5To20MsGivesNoSpuriousFailuresOver200Cycles) {
+  int cycles = 0;
+  for (const int refresh_ms : {5, 10, 15, 20}) {
+    start({}, std::chrono::milliseconds(refresh_ms));
+    for (int i = 0; i < 50; ++i, ++cycles) {
+      // A fresh start each time, as a new `rig` process makes one.
+      drivers::ModbusTurntable table(profile_);
+      // Short moves: the cycle is about the status, not the travel.
+      const drivers::Attitude target{0.25 + 0.25 * (i % 8), 0.5, -0.5};
+      try {
+        table.connect();
+        table.enable();
+        table.home();
+        drivers::wait_homed(table, std::chrono::seconds(30));
+        table.move_to(target);
+        const auto s = drivers::wait_in_position(table, target, std::chrono::seconds(30));
+        EXPECT_NEAR(s.axes[1].position_deg, 0.5, 0.01);
+        table.disable();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "refresh " << refresh_ms << " ms, cycle " << i << ": " << e.what();
+      }
+    }
+  }
+  EXPECT_EQ(cycles, 200);
+}
+
+TEST_F(CommandWordTable, ResumeWhoseFirstMoveIsLongerThanAnyDwellStoresNoReadingTakenInMotion) {
+  const auto [proc, plan, session] = prepare("paper.toml");
+  procedures::StopRequest stop;
+  int stored = 0;
+  const auto first = run(session, plan, stop, [&](const procedures::Progress& p) {
+    if (p.state == procedures::RunState::kStoring && ++stored == 2) stop.request();
+  });
+  ASSERT_EQ(first.status, db::SessionStatus::kInterrupted);
+  {
+    // Leave the table far from every attitude: the resumed run's first move takes longer than
+    // the dwell (0.5 s) many times over.
+    drivers::ModbusTurntable table(profile_);
+    table.connect();
+    table.move_to({200.0, -85.0, 85.0});
+    drivers::wait_in_position(table, {200.0, -85.0, 85.0}, std::chrono::seconds(30));
+  }
+  procedures::StopRequest no_stop;
+  const auto resumed = run(session, plan, no_stop);
+  ASSERT_EQ(resumed.status, db::SessionStatus::kCompleted) << resumed.reason;
+  EXPECT_EQ(store_.steps(session).size(), 26u);
+  expect_taken_at_rest(session);
+}
+
+TEST_F(CommandWordTable, StuckMovingFailsClearlyAsNoFaultAndStoresNothingForTheStep) {
+  start({drivers::parse_fault("stuck=gamma")});  // the first move's gamma never reports done
+  const auto [proc, plan, session] = prepare("quick6.toml");
+  procedures::StopRequest stop;
+  try {
+    run(session, plan, stop);
+    FAIL() << "the run did not fail";
+  } catch (const procedures::DeviceStop& e) {
+    FAIL() << "a stuck axis is no fault of the table (exit 1, not 3): " << e.what();
+  } catch (const drivers::DeviceError& e) {
+    EXPECT_EQ(dynamic_cast<const drivers::DeviceFault*>(&e), nullptr) << e.what();
+    // The table-wide moving bit cannot say which axis: every axis reads as still moving.
+    EXPECT_NE(std::string(e.what()).find("gamma, theta still moving"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(store_.session(session).status, db::SessionStatus::kInterrupted);
+  EXPECT_TRUE(store_.steps(session).empty());
+}
+
+TEST_F(CommandWordTable, StoppingTwoDegreesShortFailsClearlyAndStoresNothingForTheStep) {
+  start({drivers::parse_fault("short=theta")});  // the first move's theta stops 2 deg short
+  const auto [proc, plan, session] = prepare("quick6.toml");
+  procedures::StopRequest stop;
+  try {
+    run(session, plan, stop);
+    FAIL() << "the run did not fail";
+  } catch (const procedures::DeviceStop& e) {
+    FAIL() << "a move short of its target is no fault of the table: " << e.what();
+  } catch (const drivers::DeviceError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("stopped off target: theta at"), std::string::npos) << what;
+    EXPECT_NE(what.find("2.000 deg from"), std::string::npos) << what;
+  }
+  EXPECT_EQ(store_.session(session).status, db::SessionStatus::kInterrupted);
+  EXPECT_TRUE(store_.steps(session).empty());
+}
+
+TEST_F(CommandWordTable, NoiseBurstGivesAnUnstableStepLeftOutOfTheFit) {
+  const auto [proc, plan, session] = prepare("paper.toml");
+  procedures::StopRequest stop;
+  std::vector<std::string> warnings;
+  constexpr int kNoisyStep = 16;  // a carrier step: its pair leaves the fit
+  const auto outcome = run(session, plan, stop, [&](const procedures::Progress& p) {
+    if (p.step != kNoisyStep) return;
+    if (p.state == procedures::RunState::kSettling) sim_->inject(drivers::parse_fault("noise=3000"));
+    if (p.state == procedures::RunState::kStoring && !p.warning)
+      sim_->inject(drivers::parse_fault("noise=1.5"));
+    if (p.warning) warnings.push_back(p.message);
+  });
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  int unstable = 0;
+  for (const auto& step : store_.steps(session)) {
+    if (!step.unstable) continue;
+    ++unstable;
+    EXPECT_EQ(step.phase, db::kCarrierPhase);
+    ASSERT_TRUE(step.stddev_nT);
+    EXPECT_GT(step.stddev_nT->maxCoeff(), *proc.sampling.max_stddev_nT);  // its figures
+  }
+  EXPECT_EQ(unstable, 1);
+  ASSERT_EQ(warnings.size(), 1u);  // said at once, through the progress observer
+  EXPECT_NE(warnings[0].find("UNSTABLE"), std::string::npos) << warnings[0];
+  EXPECT_EQ(store_.reading_pairs(session).size(), 12u);
+  EXPECT_EQ(store_.reading_pairs(session, /*include_unstable=*/true).size(), 13u);
+  const auto result = solver::fit(store_.reading_pairs(session), proc.fit);
+  EXPECT_LT(result.fit_set.after.rms, 5.0);
+}
+
+TEST_F(CommandWordTable, AConnectionThatCannotBeMadeExits1NamingHostPortAndLeavesNoSession) {
+  const int port = sim_->port();
+  sim_.reset();  // nothing listens there any more
+  TempDir dir;
+  const ProcessResult r = run_process(
+      {kRig, "--db", (dir / "rig.db").string(), "--rig", kCommandWord, "--endpoint",
+       "127.0.0.1:" + std::to_string(port), "run",
+       std::string(RIG_PROCEDURES_DIR) + "/quick6.toml", "--yes"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot connect to 127.0.0.1:" + std::to_string(port)), std::string::npos)
+      << r.err;
+  if (std::filesystem::exists(dir / "rig.db")) {
+    const db::Store reader(dir / "rig.db", db::Database::Mode::kReadOnly);
+    EXPECT_TRUE(reader.sessions().empty());
+  }
+}
+
+TEST_F(CommandWordTable, RigMoveReportsWhereTheTableIsAndExits1OffTarget) {
+  const std::string endpoint = "127.0.0.1:" + std::to_string(sim_->port());
+  const ProcessResult ok =
+      run_process({kRig, "--rig", kCommandWord, "--endpoint", endpoint, "move", "325.78", "5", "-5"});
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  const auto at = ok.out.find("in position: phi ");
+  ASSERT_NE(at, std::string::npos) << ok.out;
+  EXPECT_NEAR(std::stod(ok.out.substr(at + 17)), 325.78, 0.01) << ok.out;
+
+  start({drivers::parse_fault("short=phi")});
+  const ProcessResult off = run_process({kRig, "--rig", kCommandWord, "--endpoint",
+                                         "127.0.0.1:" + std::to_string(sim_->port()), "move",
+                                         "40", "0", "0"});
+  EXPECT_EQ(off.status, 1) << off.err;
+  EXPECT_NE(off.err.find("stopped off target: phi at"), std::string::npos) << off.err;
+  EXPECT_NE(off.err.find("deg from 40.000"), std::string::npos) << off.err;
+}
+
+}  // namespace
+}  // namespace rig::testing
