@@ -135,6 +135,38 @@ class RigSimProcess : public ::testing::Test {
   std::unique_ptr<Child> sim_;
 };
 
+// The second shipped profile, with the device behaviours of a real controller: its status on a
+// 5 ms cycle, the heading reported in [0, 360).
+TEST_F(RigSimProcess, ServesTheCommandWordProfileAsAVendorTableWould) {
+  const std::string file = std::string(RIG_PROFILES_DIR) + "/command-word.toml";
+  const int port = start({"--rig", file, "--status-refresh-ms", "5", "--wrap-continuous"});
+  ASSERT_GT(port, 0);
+  EXPECT_NE(sim_->line(seconds(5)).find("serving rig profile 'command-word-table'"),
+            std::string::npos);
+
+  RigProfile profile = load_profile(file);
+  apply_endpoint(profile, endpoint(port));
+  ModbusTurntable turntable(profile);
+  turntable.enable();
+  turntable.home();
+  wait_homed(turntable, seconds(20));
+  // 685.78 deg is the same heading as 325.78: the device reports the latter, and the move is
+  // done all the same.
+  turntable.move_to({685.78, -4.0, 8.0});
+  const TurntableStatus s = wait_in_position(turntable, {685.78, -4.0, 8.0}, seconds(60));
+  EXPECT_NEAR(s.axes[0].position_deg, 325.78, 0.01);
+  EXPECT_NEAR(s.axes[2].position_deg, 8.0, 0.01);
+  ModbusMagnetometer magnetometer(profile);
+  const MagnetometerReading first = magnetometer.read();
+  const MagnetometerReading second = magnetometer.read();
+  EXPECT_NE(*first.sample, *second.sample);  // the uint16 counter moves on
+  EXPECT_NEAR(std::hypot(first.field_nt[0], first.field_nt[1], first.field_nt[2]), 46700.0, 600.0);
+  turntable.stop();
+
+  sim_->terminate();
+  EXPECT_EQ(sim_->wait(), 0);
+}
+
 TEST_F(RigSimProcess, ServesTheDefaultProfileAndStopsOnSigterm) {
   const int port = start();
   ASSERT_GT(port, 0);

@@ -105,5 +105,21 @@ TEST(FaultSpec, ParsesEveryKind) {
   EXPECT_THROW(parse_fault("delay=abc"), ProfileError);
 }
 
+TEST(FaultSpec, ParsesTheDeviceFaultsWithTheirAxisOrNoise) {
+  const FaultSpec stuck = parse_fault("stuck=gamma@30");
+  EXPECT_EQ(stuck.kind, FaultSpec::Kind::kStuck);
+  EXPECT_EQ(stuck.axis, 1u);
+  EXPECT_EQ(stuck.after_requests, 30u);
+  const FaultSpec short_move = parse_fault("short@1.5s");
+  EXPECT_EQ(short_move.kind, FaultSpec::Kind::kShort);
+  EXPECT_EQ(short_move.axis, 0u);  // phi by default
+  EXPECT_EQ(*short_move.after_seconds, 1.5);
+  EXPECT_EQ(parse_fault("short=theta").axis, 2u);
+  EXPECT_EQ(parse_fault("noise=3000nT@4").noise_nt, 3000.0);
+  EXPECT_THROW(parse_fault("stuck=psi"), ProfileError);
+  EXPECT_THROW(parse_fault("noise=-1"), ProfileError);
+  EXPECT_THROW(parse_fault("drop=phi"), ProfileError);
+}
+
 }  // namespace
 }  // namespace rig::drivers
