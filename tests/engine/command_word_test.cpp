@@ -149,7 +149,10 @@ TEST_F(CommandWordTable, StoppingTwoDegreesShortFailsClearlyAndStoresNothingForT
   } catch (const drivers::DeviceError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("stopped off target: theta at"), std::string::npos) << what;
-    EXPECT_NE(what.find("2.000 deg from"), std::string::npos) << what;
+    // "theta at A deg, E deg from T": E is the 2 degrees, give or take the encoder noise.
+    const auto comma = what.find("deg, ", what.find("theta at"));
+    ASSERT_NE(comma, std::string::npos) << what;
+    EXPECT_NEAR(std::abs(std::stod(what.substr(comma + 5))), 2.0, 0.02) << what;
   }
   EXPECT_EQ(store_.session(session).status, db::SessionStatus::kInterrupted);
   EXPECT_TRUE(store_.steps(session).empty());
@@ -183,6 +186,14 @@ TEST_F(CommandWordTable, NoiseBurstGivesAnUnstableStepLeftOutOfTheFit) {
   EXPECT_EQ(store_.reading_pairs(session, /*include_unstable=*/true).size(), 13u);
   const auto result = solver::fit(store_.reading_pairs(session), proc.fit);
   EXPECT_LT(result.fit_set.after.rms, 5.0);
+}
+
+TEST_F(CommandWordTable, TheProfilesStdLimitHoldsWhereTheProcedureSetsNone) {
+  const procedures::Procedure quick = procedure("quick6.toml");  // no max_stddev_nT
+  ASSERT_FALSE(quick.sampling.max_stddev_nT);
+  EXPECT_EQ(procedures::sampling_rule(quick, profile_).max_stddev_nT, 50.0);
+  const procedures::Procedure paper = procedure("paper.toml");  // its own 20 nT wins
+  EXPECT_EQ(procedures::sampling_rule(paper, profile_).max_stddev_nT, 20.0);
 }
 
 TEST_F(CommandWordTable, AConnectionThatCannotBeMadeExits1NamingHostPortAndLeavesNoSession) {

@@ -63,7 +63,7 @@ class EngineOnSimulator : public ::testing::Test {
   };
   Prepared prepare(const std::string& name) {
     Prepared p{procedure(name), {}, 0};
-    plan_sampling_ = p.procedure.sampling;
+    plan_sampling_ = procedures::sampling_rule(p.procedure, profile_);
     p.plan = procedures::plan(p.procedure, profile_);
     p.session = new_session(p.procedure);
     return p;
@@ -86,8 +86,6 @@ class EngineOnSimulator : public ::testing::Test {
     auto fixture = drivers::make_fixture(profile_);
     procedures::RunOptions options;
     options.sampling = plan_sampling_;
-    if (!options.sampling.max_stddev_nT)
-      options.sampling.max_stddev_nT = profile_.magnetometer.max_sample_std_nT;
     options.time_scale = kSpeed;
     options.on_progress = std::move(on_progress);
     procedures::UnattendedOperator op;
