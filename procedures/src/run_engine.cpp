@@ -262,7 +262,15 @@ RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
   };
   Sampled out;
   for (int attempt = 0;; ++attempt) {
-    if (attempt > 0) settle(command);  // a table that moved must come back and hold first
+    if (attempt > 0) {
+      // A table found away from the command (bumped, or a move it had not finished) is sent
+      // back; either way it must hold in position again before the retry.
+      if (out.block.not_at_rest) {
+        enter(RunState::kMoving, "back to the commanded attitude");
+        table.move_to(command);
+      }
+      settle(command);
+    }
     enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
     out.block = take_samples(devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
                              options_.time_scale, step_start, at_rest);

@@ -188,6 +188,36 @@ TEST_F(CommandWordTable, NoiseBurstGivesAnUnstableStepLeftOutOfTheFit) {
   EXPECT_LT(result.fit_set.after.rms, 5.0);
 }
 
+TEST_F(CommandWordTable, ATableBumpedDuringSamplingIsSentBackAndTheBlockRetaken) {
+  const auto [proc, plan, session] = prepare("quick6.toml");
+  procedures::StopRequest stop;
+  constexpr int kBumpedStep = 3;
+  bool bumped = false;
+  // Someone else's client turns the table away while the engine samples (alive to the end: its
+  // destructor's stop would end the bump at once).
+  drivers::ModbusTurntable other(profile_);
+  other.connect();
+  const auto outcome = run(session, plan, stop, [&](const procedures::Progress& p) {
+    if (bumped || p.step != kBumpedStep || p.state != procedures::RunState::kSampling) return;
+    bumped = true;
+    const auto& a = p.attitude->attitude;
+    other.move_to({a.phi_deg + 30.0, a.gamma_deg, a.theta_deg});
+  });
+  ASSERT_TRUE(bumped);
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  for (const auto& step : store_.steps(session)) EXPECT_FALSE(step.unstable) << step.label;
+  expect_taken_at_rest(session);
+  int noted = 0;
+  for (const auto& event : store_.events(session)) {
+    if (event.kind != "unstable") continue;
+    ++noted;
+    EXPECT_TRUE(event.message.find("not at rest") != std::string::npos ||
+                event.message.find("off attitude") != std::string::npos)
+        << event.message;
+  }
+  EXPECT_EQ(noted, 1);
+}
+
 TEST_F(CommandWordTable, TheProfilesStdLimitHoldsWhereTheProcedureSetsNone) {
   const procedures::Procedure quick = procedure("quick6.toml");  // no max_stddev_nT
   ASSERT_FALSE(quick.sampling.max_stddev_nT);
