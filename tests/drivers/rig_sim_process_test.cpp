@@ -206,7 +206,9 @@ TEST_F(RigSimProcess, ProbeAndMoveCommandsTalkToIt) {
 }
 
 TEST_F(RigSimProcess, EmergencyStopExitsThree) {
-  const int port = start({"--fault", "estop@30"});
+  // Request 13 comes before the move can end however slowly rig polls (connect, enable and its
+  // confirmation, homing, the move's writes take more); @30 raced the move's polling under load.
+  const int port = start({"--fault", "estop@12"});
   ASSERT_GT(port, 0);
   const CommandResult move = rig({"--endpoint", endpoint(port), "move", "300", "0", "0"});
   EXPECT_EQ(move.status, 3) << move.out;
