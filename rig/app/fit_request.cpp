@@ -56,6 +56,7 @@ FitRequest request_from(const FitChoices& args, const db::SessionRecord& session
     request.lab_field = {std::nullopt, args.lab_field_from};
   }
   request.phase = args.phase;
+  request.include_unstable = args.include_unstable;
   if (!args.chain.empty()) {
     request.chain = parse_chain(args.chain);
     if (!request.chain)

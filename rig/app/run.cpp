@@ -34,7 +34,7 @@ std::string difference(const std::string& then, const std::string& now) {
 procedures::RunOptions run_options(const RunPlan& run, const RunSettings& settings,
                                    RunObserver& observer) {
   procedures::RunOptions options;
-  options.sampling = run.procedure.sampling;
+  options.sampling = procedures::sampling_rule(run.procedure, run.profile);
   options.time_scale = settings.time_scale;
   options.on_progress = [&observer](const procedures::Progress& p) { observer.progress(p); };
   return options;
@@ -99,6 +99,13 @@ RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProf
   run.plan = procedures::plan(run.procedure, run.profile);
   store.add_event(session.id, "resumed", "resumed on " + host_name());
   return run;
+}
+
+void check_rig_reachable(const drivers::RigProfile& profile) {
+  auto turntable = drivers::make_turntable(profile);
+  auto magnetometer = drivers::make_magnetometer(profile);
+  auto fixture = profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(profile);
+  procedures::check_rig({*turntable, *magnetometer, fixture.get()});
 }
 
 RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,

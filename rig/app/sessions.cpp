@@ -50,7 +50,8 @@ json step_json(const db::StepRecord& step) {
           {"stddev_nT", vec(step.stddev_nT)},
           {"total_nT", step.total_nT ? json(*step.total_nT) : json(nullptr)},
           {"samples", step.sample_count},
-          {"status", db::to_string(step.status)}};
+          {"status", db::to_string(step.status)},
+          {"unstable", step.unstable}};
 }
 
 }  // namespace

@@ -71,6 +71,8 @@ void register_fit(Commands& commands) {
   cmd->add_option("--lab-field-from", args->lab_field_from,
                   "Estimate the lab field from this session's reference (or only) phase")
       ->excludes(field);
+  cmd->add_flag("--include-unstable", args->include_unstable,
+                "Also fit steps stored unstable (left out by default)");
   cmd->add_option("--phase", args->phase,
                   "Phase to fit: attitude model (default: carrier, else the only one), "
                   "orthogonality (default: the only phase with scans, else reference)");

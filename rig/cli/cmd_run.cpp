@@ -25,6 +25,7 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
   // Everything is checked before the database or the rig is touched.
   const app::RunPlan run = app::plan_run(args.procedure, app::load_rig_profile(global.rig()));
   app::require_operator(run.plan, args.yes || operator_present());
+  app::check_rig_reachable(run.profile);  // an unreachable rig leaves no session behind
 
   db::Store store = open_store(global, app::StoreAccess::kCreate);
   app::SessionInfo info;
@@ -59,6 +60,7 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
   const app::RunPlan run =
       app::plan_resume(store, args.session, app::load_rig_profile(global.rig()), args.force, printer);
   app::require_operator(run.plan, args.yes || operator_present());
+  app::check_rig_reachable(run.profile);
   TerminalOperator terminal(printer);
   StopOnSignals signals;
   const app::RunResult result = app::execute_run(

@@ -120,12 +120,16 @@ void ProgressPrinter::progress(const procedures::Progress& p) {
                   p.field_nT->y(), p.field_nT->z());
     line += text;
   }
-  if (terminal_) {
+  if (terminal_ && p.warning) {  // a warning stays on the screen, not overwritten by the next
+    close_line();
+    std::fprintf(stream_, "%s\n", line.c_str());
+    std::fflush(stream_);
+  } else if (terminal_) {
     step_line_ = line;
     eta_seconds_ = p.eta_seconds;
     eta_at_ = std::chrono::steady_clock::now();
     redraw();
-  } else if (p.state == RunState::kStoring || !p.message.empty()) {
+  } else if (p.state == RunState::kStoring || !p.message.empty() || p.warning) {
     // One line a step (and one per retry) for logs, CI and pipes.
     std::fprintf(stream_, "%s, ETA %s\n", line.c_str(), duration_text(p.eta_seconds).c_str());
     std::fflush(stream_);

@@ -9,6 +9,7 @@
 
 #include "process.h"
 #include "rig/db/store.h"
+#include "rig/drivers/errors.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/drivers/simulator.h"
 #include "rig/procedures/plan.h"
@@ -19,16 +20,27 @@ namespace rig::testing {
 
 inline constexpr double kSpeed = 40.0;  // simulated seconds per real second
 
+// How the simulated device behaves beyond its profile (SimOptions).
+struct SimDevice {
+  std::string profile_file;  // empty: the shipped default profile
+  std::chrono::milliseconds status_refresh{0};
+  bool wrap_continuous = false;
+};
+
 class EngineOnSimulator : public ::testing::Test {
  protected:
   void SetUp() override { start_simulator({}); }
 
   void start_simulator(std::vector<drivers::FaultSpec> faults,
-                       drivers::MagneticTruth truth = drivers::default_truth()) {
+                       drivers::MagneticTruth truth = drivers::default_truth(),
+                       const SimDevice& device = SimDevice()) {
     sim_.reset();
     drivers::SimOptions options;
     options.truth = std::move(truth);
-    options.profile = drivers::load_default_profile();
+    options.profile = device.profile_file.empty() ? drivers::load_default_profile()
+                                                  : drivers::load_profile(device.profile_file);
+    options.status_refresh = device.status_refresh;
+    options.wrap_continuous = device.wrap_continuous;
     options.port = 0;
     options.speed = kSpeed;
     options.seed = 7;
@@ -51,7 +63,7 @@ class EngineOnSimulator : public ::testing::Test {
   };
   Prepared prepare(const std::string& name) {
     Prepared p{procedure(name), {}, 0};
-    plan_sampling_ = p.procedure.sampling;
+    plan_sampling_ = procedures::sampling_rule(p.procedure, profile_);
     p.plan = procedures::plan(p.procedure, profile_);
     p.session = new_session(p.procedure);
     return p;

@@ -26,6 +26,7 @@ struct FitChoices {
   std::string chain;  // "+z,+x,+y"
   std::optional<std::string> compose;  // attitude | scalar
   bool no_cross_validation = false;
+  bool include_unstable = false;  // also fit steps stored unstable
 };
 
 // Throws std::invalid_argument for a malformed value or an option the model would ignore.

@@ -62,6 +62,11 @@ int64_t create_run_session(db::Store& store, const RunPlan& run, const SessionIn
 RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProfile& profile,
                     bool force, RunObserver& observer);
 
+// Connects to the rig of `profile` and reads it once (procedures::check_rig), so that a rig
+// that cannot be reached fails (drivers::ConnectionError, naming host:port) before a session
+// is created or resumed.
+void check_rig_reachable(const drivers::RigProfile& profile);
+
 struct RunResult {
   procedures::RunOutcome outcome;
   std::optional<Report> report;  // completed and fitted
