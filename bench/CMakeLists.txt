@@ -14,3 +14,9 @@ target_link_libraries(bench_engine PRIVATE rig::procedures rig::db rig::drivers 
 target_compile_definitions(bench_engine PRIVATE
   RIG_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples")
 rig_target_warnings(bench_engine)
+# shortest-time ordering by size, and its distance from optimal (never run in CI).
+add_executable(bench_ordering bench_ordering.cpp)
+target_link_libraries(bench_ordering PRIVATE rig::procedures rig::drivers benchmark::benchmark)
+target_compile_definitions(bench_ordering PRIVATE
+  RIG_DEFAULT_PROFILE="${PROJECT_SOURCE_DIR}/drivers/profiles/default.toml")
+rig_target_warnings(bench_ordering)

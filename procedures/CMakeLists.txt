@@ -11,6 +11,8 @@ add_library(rig_procedures
   src/plane_scan.cpp
   src/motion.cpp
   src/ordering.cpp
+  src/ordering_exact.cpp
+  src/ordering_local_search.cpp
   src/design_check.cpp
   src/scan_design_check.cpp
   src/plan.cpp

@@ -4,123 +4,68 @@
 #include <limits>
 #include <numeric>
 
+#include "ordering_parts.h"
+
 namespace rig::procedures {
 
+namespace internal {
 namespace {
+// 2 000 nodes keep a 32 MB matrix; above that each cost is recomputed (a few ns).
+constexpr std::size_t kMatrixMaxNodes = 2001;
+}  // namespace
 
-// An improvement must beat this many seconds, so that rounding cannot make it loop.
-constexpr double kGainEpsilon_s = 1e-9;
-// Bound on improving moves applied, so that a very large grid still ends in reasonable time.
-constexpr int kMaxImprovements = 20000;
+MoveCost::MoveCost(const std::vector<drivers::Attitude>& attitudes,
+                   const drivers::Attitude& start, const AxisLimitsSet& limits)
+    : limits_(limits), size_(attitudes.size() + 1) {
+  nodes_.reserve(size_);
+  nodes_.push_back(start);
+  nodes_.insert(nodes_.end(), attitudes.begin(), attitudes.end());
+  if (size_ > kMatrixMaxNodes) return;
+  matrix_.assign(size_ * size_, 0.0);
+  for (std::size_t i = 0; i < size_; ++i)
+    for (std::size_t j = i + 1; j < size_; ++j)
+      matrix_[i * size_ + j] = matrix_[j * size_ + i] = move_time_s(nodes_[i], nodes_[j], limits_);
+}
 
-// Node 0 is the start; attitude i is node i + 1. Symmetric: the time depends only on |travel|.
-class CostMatrix {
- public:
-  CostMatrix(const std::vector<drivers::Attitude>& attitudes, const drivers::Attitude& start,
-             const AxisLimitsSet& limits)
-      : n_(attitudes.size() + 1), cost_(n_ * n_, 0.0) {
-    auto node = [&](std::size_t k) -> const drivers::Attitude& {
-      return k == 0 ? start : attitudes[k - 1];
-    };
-    for (std::size_t i = 0; i < n_; ++i)
-      for (std::size_t j = i + 1; j < n_; ++j)
-        cost_[i * n_ + j] = cost_[j * n_ + i] = move_time_s(node(i), node(j), limits);
-  }
-  double operator()(std::size_t i, std::size_t j) const { return cost_[i * n_ + j]; }
-
- private:
-  std::size_t n_;
-  std::vector<double> cost_;
-};
-
-// A path is the node sequence 0, p1, ..., pn; the end is free (cost 0 past the last node).
-using Path = std::vector<std::size_t>;
-
-double path_cost(const Path& path, const CostMatrix& c) {
+double path_cost(const Path& path, const MoveCost& cost) {
   double total = 0.0;
-  for (std::size_t k = 1; k < path.size(); ++k) total += c(path[k - 1], path[k]);
+  for (std::size_t k = 1; k < path.size(); ++k) total += cost(path[k - 1], path[k]);
   return total;
 }
+}  // namespace internal
 
-Path nearest_neighbour(std::size_t n, const CostMatrix& c) {
-  Path path{0};
-  std::vector<bool> used(n + 1, false);
-  used[0] = true;
-  for (std::size_t step = 0; step < n; ++step) {
-    std::size_t best = 0;
-    double best_cost = std::numeric_limits<double>::infinity();
-    for (std::size_t j = 1; j <= n; ++j) {
-      if (!used[j] && c(path.back(), j) < best_cost - kGainEpsilon_s) {
-        best = j;
-        best_cost = c(path.back(), j);
-      }
-    }
-    used[best] = true;
-    path.push_back(best);
-  }
-  return path;
+namespace {
+// Neighbour lists of this length find nearly every improving move of a full search
+// (Johnson & McGeoch) at a fraction of its cost.
+constexpr std::size_t kNeighbours = 12;
+// Candidate moves evaluated per local search: about 3 s at 10 000 attitudes on the bench
+// machine, and a local optimum long before that for a few hundred.
+constexpr std::int64_t kMaxEvaluations = 40'000'000;
+
+std::vector<std::size_t> to_order(const internal::Path& path) {
+  std::vector<std::size_t> order;
+  order.reserve(path.size() - 1);
+  for (std::size_t k = 1; k < path.size(); ++k) order.push_back(path[k] - 1);
+  return order;
 }
 
-// 2-opt: reversing path[i..j] changes only the two edges at its ends (the cost is symmetric).
-bool improve_two_opt(Path& path, const CostMatrix& c) {
-  const std::size_t last = path.size() - 1;
-  for (std::size_t i = 1; i < last; ++i) {
-    for (std::size_t j = i + 1; j <= last; ++j) {
-      double gain = c(path[i - 1], path[i]) - c(path[i - 1], path[j]);
-      if (j < last) gain += c(path[j], path[j + 1]) - c(path[i], path[j + 1]);
-      if (gain > kGainEpsilon_s) {
-        std::reverse(path.begin() + static_cast<std::ptrdiff_t>(i),
-                     path.begin() + static_cast<std::ptrdiff_t>(j) + 1);
-        return true;
-      }
-    }
+internal::Path best_local_search(const internal::MoveCost& cost) {
+  const std::size_t n = cost.nodes() - 1;
+  const auto neighbours = internal::nearest_neighbours(cost, std::min(kNeighbours, n - 1));
+  internal::Path as_written(n + 1);
+  std::iota(as_written.begin(), as_written.end(), std::size_t{0});
+  const internal::Path from_nearest = internal::improve_path(
+      internal::nearest_neighbour_path(cost, neighbours), cost, neighbours, kMaxEvaluations / 2);
+  const internal::Path from_written =
+      internal::improve_path(as_written, cost, neighbours, kMaxEvaluations / 2);
+  const internal::Path* best = &as_written;
+  for (const internal::Path* candidate : {&from_nearest, &from_written}) {
+    if (internal::path_cost(*candidate, cost) <
+        internal::path_cost(*best, cost) - internal::kGainEpsilon_s)
+      best = candidate;
   }
-  return false;
+  return *best;
 }
-
-// Or-opt: take path[i..i+len-1] out and put it between two neighbours elsewhere, as it was or
-// reversed.
-bool improve_or_opt(Path& path, const CostMatrix& c) {
-  const std::size_t last = path.size() - 1;
-  for (std::size_t len = 1; len <= 3; ++len) {
-    for (std::size_t i = 1; i + len - 1 <= last; ++i) {
-      const std::size_t e = i + len - 1;
-      const std::size_t front_node = path[i];
-      const std::size_t back_node = path[e];
-      double removed = c(path[i - 1], front_node);
-      if (e < last) removed += c(back_node, path[e + 1]) - c(path[i - 1], path[e + 1]);
-      Path rest(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(i));
-      rest.insert(rest.end(), path.begin() + static_cast<std::ptrdiff_t>(e) + 1, path.end());
-      for (std::size_t k = 0; k < rest.size(); ++k) {  // insert after rest[k]
-        if (k == i - 1) continue;                      // where it came from
-        const bool at_end = k + 1 == rest.size();
-        for (int reversed = 0; reversed < 2; ++reversed) {
-          const std::size_t head = reversed ? back_node : front_node;
-          const std::size_t tail = reversed ? front_node : back_node;
-          double added = c(rest[k], head);
-          if (!at_end) added += c(tail, rest[k + 1]) - c(rest[k], rest[k + 1]);
-          if (removed - added > kGainEpsilon_s) {
-            Path segment(path.begin() + static_cast<std::ptrdiff_t>(i),
-                         path.begin() + static_cast<std::ptrdiff_t>(e) + 1);
-            if (reversed) std::reverse(segment.begin(), segment.end());
-            rest.insert(rest.begin() + static_cast<std::ptrdiff_t>(k) + 1, segment.begin(),
-                        segment.end());
-            path = std::move(rest);
-            return true;
-          }
-        }
-      }
-    }
-  }
-  return false;
-}
-
-void improve(Path& path, const CostMatrix& c) {
-  for (int applied = 0; applied < kMaxImprovements; ++applied) {
-    if (!improve_two_opt(path, c) && !improve_or_opt(path, c)) return;
-  }
-}
-
 }  // namespace
 
 double path_move_time_s(const std::vector<drivers::Attitude>& attitudes,
@@ -137,26 +82,46 @@ double path_move_time_s(const std::vector<drivers::Attitude>& attitudes,
 
 std::vector<std::size_t> shortest_time_order(const std::vector<drivers::Attitude>& attitudes,
                                              const drivers::Attitude& start,
-                                             const AxisLimitsSet& limits) {
+                                             const AxisLimitsSet& limits,
+                                             OrderingMethod method) {
   const std::size_t n = attitudes.size();
-  std::vector<std::size_t> written(n);
-  std::iota(written.begin(), written.end(), std::size_t{0});
-  if (n < 2) return written;
-
-  const CostMatrix c(attitudes, start, limits);
-  Path as_written{0};
-  for (std::size_t k = 1; k <= n; ++k) as_written.push_back(k);
-  Path from_written = as_written;
-  Path from_nearest = nearest_neighbour(n, c);
-  improve(from_written, c);
-  improve(from_nearest, c);
-  const Path* best = &as_written;
-  for (const Path* candidate : {&from_nearest, &from_written}) {
-    if (path_cost(*candidate, c) < path_cost(*best, c) - kGainEpsilon_s) best = candidate;
+  if (n < 2) {
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    return order;
   }
-  std::vector<std::size_t> order;
-  for (std::size_t k = 1; k < best->size(); ++k) order.push_back((*best)[k] - 1);
-  return order;
+  const internal::MoveCost cost(attitudes, start, limits);
+  if (method == OrderingMethod::kAuto && n <= kExactOrderingMax)
+    return to_order(internal::exact_path(cost));
+  return to_order(best_local_search(cost));
+}
+
+// Prim's algorithm on the complete graph of the start and the attitudes, O(n^2) without storing
+// the graph.
+double path_lower_bound_s(const std::vector<drivers::Attitude>& attitudes,
+                          const drivers::Attitude& start, const AxisLimitsSet& limits) {
+  std::vector<drivers::Attitude> nodes{start};
+  nodes.insert(nodes.end(), attitudes.begin(), attitudes.end());
+  std::vector<double> link(nodes.size(), std::numeric_limits<double>::infinity());
+  std::vector<bool> in_tree(nodes.size(), false);
+  link[0] = 0.0;
+  double total = 0.0;
+  for (std::size_t added = 0; added < nodes.size(); ++added) {
+    std::size_t next = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < nodes.size(); ++j) {
+      if (!in_tree[j] && link[j] < best) {
+        best = link[j];
+        next = j;
+      }
+    }
+    in_tree[next] = true;
+    total += best;
+    for (std::size_t j = 0; j < nodes.size(); ++j) {
+      if (!in_tree[j]) link[j] = std::min(link[j], move_time_s(nodes[next], nodes[j], limits));
+    }
+  }
+  return total;
 }
 
 }  // namespace rig::procedures

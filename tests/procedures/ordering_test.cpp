@@ -57,6 +57,70 @@ TEST(ShortestTimeOrder, MatchesTheExhaustiveOptimumOnSmallSets) {
   EXPECT_GE(optimal, 15);
 }
 
+std::vector<drivers::Attitude> random_attitudes(std::mt19937& random, std::size_t n) {
+  std::uniform_real_distribution<double> heading(0, 360), tilt(-90, 90);
+  std::vector<drivers::Attitude> attitudes;
+  for (std::size_t k = 0; k < n; ++k)
+    attitudes.push_back({heading(random), tilt(random), tilt(random)});
+  return attitudes;
+}
+
+double brute_force_optimum(const std::vector<drivers::Attitude>& attitudes) {
+  auto order = identity(attitudes.size());
+  double best = path_move_time_s(attitudes, order, {0, 0, 0}, limits());
+  while (std::next_permutation(order.begin(), order.end()))
+    best = std::min(best, path_move_time_s(attitudes, order, {0, 0, 0}, limits()));
+  return best;
+}
+
+TEST(ShortestTimeOrder, IsExactlyOptimalUpToTheExactBound) {
+  std::mt19937 random(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto attitudes = random_attitudes(random, 8);
+    const double found = path_move_time_s(
+        attitudes, shortest_time_order(attitudes, {0, 0, 0}, limits()), {0, 0, 0}, limits());
+    EXPECT_NEAR(found, brute_force_optimum(attitudes), 1e-9) << "trial " << trial;
+  }
+}
+
+// The local search measured against the exact optimum at the largest exact size.
+TEST(ShortestTimeOrder, LocalSearchEndsWithinAFewPercentOfTheOptimum) {
+  std::mt19937 random(12);
+  double worst_gap = 0, sum_gap = 0;
+  constexpr int kTrials = 20;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const auto attitudes = random_attitudes(random, kExactOrderingMax);
+    const auto exact = shortest_time_order(attitudes, {0, 0, 0}, limits());
+    const auto local =
+        shortest_time_order(attitudes, {0, 0, 0}, limits(), OrderingMethod::kLocalSearch);
+    const double optimum = path_move_time_s(attitudes, exact, {0, 0, 0}, limits());
+    const double gap = path_move_time_s(attitudes, local, {0, 0, 0}, limits()) / optimum - 1;
+    ASSERT_GE(gap, -1e-12) << "the local search beat the exact optimum, trial " << trial;
+    EXPECT_LE(path_lower_bound_s(attitudes, {0, 0, 0}, limits()), optimum + 1e-9);
+    worst_gap = std::max(worst_gap, gap);
+    sum_gap += gap;
+  }
+  EXPECT_LE(sum_gap / kTrials, 0.03);
+  EXPECT_LE(worst_gap, 0.12);
+}
+
+// Thousands of attitudes: the matrix-free path (above 2 000 nodes) and the evaluation budget.
+TEST(ShortestTimeOrder, OrdersThousandsOfAttitudesWithoutTheFullMatrix) {
+  std::mt19937 random(13);
+  const auto attitudes = random_attitudes(random, 2500);
+  const drivers::Attitude start{0, 0, 0};
+  const auto order = shortest_time_order(attitudes, start, limits());
+  auto sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  ASSERT_EQ(sorted, identity(attitudes.size()));
+  const double found = path_move_time_s(attitudes, order, start, limits());
+  const double written = path_move_time_s(attitudes, identity(attitudes.size()), start, limits());
+  const double bound = path_lower_bound_s(attitudes, start, limits());
+  EXPECT_LT(found, 0.25 * written);  // random order wanders; a good path is much shorter
+  EXPECT_GE(found, bound);
+  EXPECT_LE(found, 1.6 * bound) << "found " << found << " s, lower bound " << bound << " s";
+}
+
 TEST(ShortestTimeOrder, NeverSlowerThanAsWrittenOnRandomSets) {
   std::mt19937 random(20121);  // fixed seed: the same sets on every run
   std::uniform_real_distribution<double> heading(0, 360), tilt(-90, 90);
