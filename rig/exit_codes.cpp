@@ -32,6 +32,8 @@ int report_current_exception() noexcept {
     return fail(kExitBadInput, e.what());
   } catch (const std::invalid_argument& e) {
     return fail(kExitBadInput, e.what());
+  } catch (const db::DatabaseRefused& e) {  // the user named a file rig will not use
+    return fail(kExitBadInput, e.what());
   } catch (const db::Error& e) {
     return fail(kExitFailure, e.what());
   } catch (const procedures::DeviceStop& e) {  // a device stopped a run

@@ -32,6 +32,31 @@ void exec_noexcept(sqlite3* db, const char* sql) noexcept {
   sqlite3_exec(db, sql, nullptr, nullptr, nullptr);
 }
 
+// What the path names, before SQLite sees it: SQLite would open '' and ':memory:' as
+// temporary databases (a whole run kept nowhere) and block opening a FIFO.
+void refuse_unusable_path(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (name.empty()) throw DatabaseRefused("no database file given (--db '')", SQLITE_MISUSE);
+  if (name == ":memory:" || name.rfind("file:", 0) == 0) {
+    throw DatabaseRefused("database '" + name +
+                              "' is not a file: rig keeps every reading in a database file; "
+                              "give a file path",
+                          SQLITE_MISUSE);
+  }
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);  // follows symlinks
+  if (ec || status.type() == std::filesystem::file_type::not_found) return;  // SQLite says why
+  if (status.type() == std::filesystem::file_type::directory) {
+    throw DatabaseRefused("database " + name + " is a directory, not a database file",
+                          SQLITE_CANTOPEN);
+  }
+  if (status.type() != std::filesystem::file_type::regular) {
+    throw DatabaseRefused("database " + name +
+                              " is not a regular file (a FIFO, socket or device); give a file",
+                          SQLITE_CANTOPEN);
+  }
+}
+
 }  // namespace
 
 // ---- Database ----
@@ -42,6 +67,7 @@ void Database::Closer::operator()(sqlite3* db) const noexcept {
 }
 
 Database::Database(const std::filesystem::path& path, Mode mode) : path_(path) {
+  refuse_unusable_path(path);
   const int flags =
       mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
   sqlite3* raw = nullptr;
@@ -53,14 +79,20 @@ Database::Database(const std::filesystem::path& path, Mode mode) : path_(path) {
   sqlite3_busy_timeout(db_.get(), 5000);
   try {
     exec(db_.get(), "PRAGMA foreign_keys = ON");
-    // WAL lets readers proceed while a writer holds its transaction open. Read-only
-    // connections cannot change the journal mode; they use whatever the writer set.
-    if (mode == Mode::kReadWrite) exec(db_.get(), "PRAGMA journal_mode = WAL");
     // The first read of the file: where a file that is no database shows.
     (void)schema_version();
   } catch (const Error& e) {
+    if ((e.code() & 0xff) == SQLITE_NOTADB) {
+      throw DatabaseRefused("database " + path.string() + " is not an SQLite database file",
+                            e.code());
+    }
     throw Error("database " + path.string() + ": " + e.what(), e.code());
   }
+  // Before the journal mode changes: a file that is refused is left exactly as it was.
+  refuse_foreign_schema(*this);
+  // WAL lets readers proceed while a writer holds its transaction open. Read-only
+  // connections cannot change the journal mode; they use whatever the writer set.
+  if (mode == Mode::kReadWrite) execute("PRAGMA journal_mode = WAL");
   migrate(*this, mode);
 }
 

@@ -5,8 +5,11 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
+#include <cassert>
 #include <array>
 #include <string>
+#include <vector>
 
 namespace rig::db {
 namespace {
@@ -127,20 +130,67 @@ constexpr std::array kMigrations = {kSchema1};
 
 int read_version(const Database& db) { return db.schema_version(); }
 
+// Tables and views other than SQLite's own, in name order.
+std::vector<std::string> schema_objects(const Database& db) {
+  Statement query(db,
+                  "SELECT name FROM sqlite_schema WHERE type IN ('table', 'view') "
+                  "AND name NOT LIKE 'sqlite_%' ORDER BY name");
+  std::vector<std::string> names;
+  while (query.step()) names.push_back(query.get_text(0));
+  return names;
+}
+
+std::string listed(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size() && i < 5; ++i) out += (i ? ", " : "") + names[i];
+  if (names.size() > 5) out += ", ...";
+  return out;
+}
+
 }  // namespace
 
 int current_schema_version() { return static_cast<int>(kMigrations.size()); }
+
+void refuse_foreign_schema(const Database& db) {
+  const int current = current_schema_version();
+  const std::string where = db.path().string();
+  const int version = read_version(db);
+  if (version < 0) {
+    throw DatabaseRefused("database " + where + " has schema version " +
+                              std::to_string(version) +
+                              ", which rig never writes: it is not rig's database, or damaged",
+                          SQLITE_ERROR);
+  }
+  if (version > current) {
+    throw DatabaseRefused("database " + where + " has schema version " +
+                              std::to_string(version) + ", newer than this rig understands (" +
+                              std::to_string(current) + "); use a newer rig",
+                          SQLITE_ERROR);
+  }
+  const auto objects = schema_objects(db);
+  if (version == 0 && !objects.empty()) {
+    throw DatabaseRefused("database " + where + " is another program's SQLite database (it has " +
+                              listed(objects) +
+                              " and no rig schema version); rig keeps its own file: give "
+                              "another --db",
+                          SQLITE_ERROR);
+  }
+  const bool rigs = std::find(objects.begin(), objects.end(), "sessions") != objects.end() &&
+                    std::find(objects.begin(), objects.end(), "steps") != objects.end();
+  if (version > 0 && !rigs) {
+    throw DatabaseRefused("database " + where + " has schema version " +
+                              std::to_string(version) + " but not rig's tables (it has " +
+                              (objects.empty() ? std::string("none") : listed(objects)) +
+                              "): it is not rig's database",
+                          SQLITE_ERROR);
+  }
+}
 
 void migrate(Database& db, Database::Mode mode) {
   const int current = current_schema_version();
   const std::string where = db.path().string();
   const int version = read_version(db);
-  if (version > current) {
-    throw Error("database " + where + " has schema version " + std::to_string(version) +
-                    ", newer than this rig understands (" + std::to_string(current) +
-                    "); use a newer rig",
-                SQLITE_ERROR);
-  }
+  assert(version >= 0 && version <= current);  // refuse_foreign_schema ran on open
   if (version == current) return;
   if (mode == Database::Mode::kReadOnly) {
     throw Error("database " + where + " has schema version " + std::to_string(version) +

@@ -8,6 +8,11 @@ namespace rig::db {
 // The schema version this build writes and reads.
 int current_schema_version();
 
+// Throws DatabaseRefused unless the file is empty or rig's: a negative or newer user_version,
+// tables without a rig schema version (another program's database), or a version without
+// rig's tables. Reads only.
+void refuse_foreign_schema(const Database& db);
+
 // Brings the database forward to current_schema_version(), one transaction per migration.
 // Throws Error for a database newer than this build, and for a read-only open of an older one
 // (which cannot be migrated; the message says to open it read-write once).

@@ -1,6 +1,11 @@
 #include "rig/db/database.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/stat.h>
+
+#include <fstream>
+#include <iterator>
 
 #include "rig/db/store.h"
 #include "temp_db.h"
@@ -68,10 +73,7 @@ TEST(Database, NewerSchemaIsRefused) {
 
 TEST(Database, ReadOnlyOpenOfOldSchemaAsksForReadWriteOpen) {
   TempDir dir;
-  {
-    Database db(dir.db());
-    db.execute("PRAGMA user_version = 0");
-  }
+  dir.write("rig.db", "");  // version 0 without tables: what the first migration starts from
   try {
     Database db(dir.db(), Database::Mode::kReadOnly);
     FAIL() << "read-only open migrated or accepted an old schema";
@@ -202,6 +204,104 @@ TEST(Transaction, AnotherConnectionReadsWhileAWriterHoldsItsTransaction) {
   }
   EXPECT_EQ(reader.sessions().size(), 2u);
   EXPECT_EQ(reader.steps(first).size(), 1u);
+}
+
+
+// The DatabaseRefused message of opening `path`, "" when it opened.
+std::string refusal(const std::filesystem::path& path,
+                    Database::Mode mode = Database::Mode::kReadWrite) {
+  try {
+    Database db(path, mode);
+  } catch (const DatabaseRefused& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Read with SQLite itself: a Database refuses these files.
+std::string journal_mode(const std::filesystem::path& path) {
+  sqlite3* raw = nullptr;
+  std::string mode;
+  if (sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_exec(
+        raw, "PRAGMA journal_mode",
+        [](void* out, int, char** values, char**) {
+          *static_cast<std::string*>(out) = values[0] ? values[0] : "";
+          return 0;
+        },
+        &mode, nullptr);
+  }
+  sqlite3_close(raw);
+  return mode;
+}
+
+// Issue 10: '' and ':memory:' ran a whole calibration and kept nothing.
+TEST(Database, RefusesNamesThatKeepNothing) {
+  EXPECT_NE(refusal("").find("no database file"), std::string::npos);
+  EXPECT_NE(refusal(":memory:").find("not a file"), std::string::npos);
+  EXPECT_NE(refusal("file:x.db?mode=memory").find("not a file"), std::string::npos);
+}
+
+TEST(Database, RefusesADirectoryAndAFifoWithoutBlocking) {
+  TempDir dir;
+  EXPECT_NE(refusal(dir.path()).find("is a directory"), std::string::npos);
+  const auto fifo = dir.path() / "pipe";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(refusal(fifo).find("not a regular file"), std::string::npos);
+}
+
+TEST(Database, ATextFileIsRefusedAsNoDatabaseAndLeftUnchanged) {
+  TempDir dir;
+  const std::string text = "label,set,phi_deg\nthis is not SQLite at all\n";
+  const auto file = dir.write("readings.csv", text);
+  EXPECT_NE(refusal(file).find("is not an SQLite database"), std::string::npos);
+  std::ifstream in(file, std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), text);
+}
+
+// Issue 10: another program's database silently got rig's tables, and was switched to WAL.
+TEST(Database, AnotherProgramsDatabaseIsRefusedAndLeftInItsJournalMode) {
+  TempDir dir;
+  const auto file = dir.path() / "other.sqlite";
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "CREATE TABLE contacts (name TEXT)", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  const std::string message = refusal(file);
+  EXPECT_NE(message.find("another program's"), std::string::npos) << message;
+  EXPECT_NE(message.find("contacts"), std::string::npos) << message;
+  EXPECT_EQ(journal_mode(file), "delete");
+}
+
+// Issue 10: a negative user_version indexed the migrations out of bounds (UBSan), then re-ran
+// the schema and left the file unusable.
+TEST(Database, NegativeSchemaVersionIsRefusedAndLeftAsItWas) {
+  TempDir dir;
+  {
+    Database db(dir.db());
+    db.execute("PRAGMA journal_mode = DELETE");
+    db.execute("PRAGMA user_version = -3");
+  }
+  const std::string message = refusal(dir.db());
+  EXPECT_NE(message.find("schema version -3"), std::string::npos) << message;
+  EXPECT_NE(refusal(dir.db(), Database::Mode::kReadOnly).find("-3"), std::string::npos);
+  EXPECT_EQ(journal_mode(dir.db()), "delete");
+}
+
+TEST(Database, AVersionWithoutRigsTablesIsRefused) {
+  TempDir dir;
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(dir.db().c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, "CREATE TABLE t (x); PRAGMA user_version = 1", nullptr, nullptr,
+                           nullptr),
+              SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  EXPECT_NE(refusal(dir.db()).find("not rig's tables"), std::string::npos);
 }
 
 }  // namespace

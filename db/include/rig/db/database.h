@@ -26,12 +26,21 @@ class Error : public std::runtime_error {
   int code_;
 };
 
+// A file the user named that rig will not use as its store: no path, an in-memory name, a
+// directory, FIFO or device, a file that is no SQLite database, another program's database, or
+// a schema version rig does not write. The user's to fix (exit 2); nothing was written to it.
+class DatabaseRefused : public Error {
+ public:
+  using Error::Error;
+};
+
 class Database {
  public:
   enum class Mode { kReadWrite, kReadOnly };
   // Opens (creating in kReadWrite) the file, turns on WAL and foreign keys, sets a busy
   // timeout so that a reader and a writing run can share the file, and migrates the schema
-  // forward to the current version (PRAGMA user_version).
+  // forward to the current version (PRAGMA user_version). Throws DatabaseRefused, before it
+  // writes or changes anything, for a file that is not (or cannot become) rig's store.
   explicit Database(const std::filesystem::path& path, Mode mode = Mode::kReadWrite);
   ~Database();
   Database(Database&&) noexcept;
