@@ -116,6 +116,18 @@ void refuse_own_entry_point(Model model) {
 
 }  // namespace
 
+// A reading far outside any physical field (1e308 nT, say) can drive the cost to infinity while
+// the parameters stay finite but meaningless: neither is a fit.
+void refuse_non_finite(const Estimate& estimate) {
+  const bool finite = std::isfinite(estimate.summary.final_cost) && estimate.M.allFinite() &&
+                      estimate.b.allFinite() && estimate.A.allFinite();
+  if (!finite) {
+    throw DataError("the solver ended with a non-finite cost or correction (" +
+                    estimate.summary.termination +
+                    "): some reading is far outside any physical field; check the data");
+  }
+}
+
 Vec3 correct(const Mat3& M, const Vec3& b, const Vec3& measured_nT) {
   return M * (measured_nT - b);
 }
@@ -126,6 +138,7 @@ FitResult internal::fit_gathered(const std::vector<ReadingPair>& readings, const
   request.loss = internal::LossFunction(options.loss, options.loss_scale_nT);
   request.max_evaluations = options.max_iterations;
   const Estimate estimate = internal::estimate_model(options.model, data, request);
+  refuse_non_finite(estimate);
 
   FitResult result;
   result.model = options.model;

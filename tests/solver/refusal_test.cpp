@@ -64,6 +64,24 @@ TEST(AffineFit, RefusesAnEmptyFitSet) {
   EXPECT_NE(message.find("no readings in the fit set"), std::string::npos) << message;
 }
 
+// Issue 10: one reading of 1e308 nT ended in FAILURE with an infinite cost, and was stored.
+TEST(AffineFit, RefusesAFitWhoseCostIsNotFinite) {
+  auto readings = testing::simulate(Simulation{}, 12, 0, 45);
+  readings[3].measured_nT.x() = 1e308;
+  const std::string message = data_error(readings, FitOptions{});
+  EXPECT_NE(message.find("non-finite cost"), std::string::npos) << message;
+}
+
+TEST(ScalarFit, RefusesAReadingOfMinus1e308) {
+  auto readings = testing::simulate(Simulation{}, 24, 0, 46);
+  readings[5].measured_nT.y() = -1e308;
+  FitOptions options;
+  options.model = Model::kScalar;
+  // Refused one way or another (here the outlier flattens the centred measurements), never
+  // a fit.
+  EXPECT_FALSE(data_error(readings, options).empty());
+}
+
 TEST(AffineFit, WarnsWhenPoorlyConditioned) {
   // All attitudes within a few degrees of level: the references fill a small cap, nearly
   // (but not exactly) a plane, and the constant column is nearly a combination of the rest.
