@@ -6,6 +6,7 @@ add_library(rig_db
   src/fit_json.cpp
   src/csv_import.cpp
   src/sha256.cpp
+  src/utf8.cpp
 )
 add_library(rig::db ALIAS rig_db)
 target_include_directories(rig_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,5 +1,8 @@
-// rig import FILE.csv [--sensor SERIAL] [--notes TEXT]
+// rig import FILE.csv [--sensor SERIAL] [--notes TEXT] [--max-field-nT X] [--max-angle-deg Y]
+#include <cmath>
 #include <iostream>
+#include <stdexcept>
+#include <utility>
 #include <memory>
 
 #include "command.h"
@@ -15,11 +18,17 @@ struct ImportArgs {
   std::string file;
   std::string sensor;
   std::string notes;
+  db::CsvLimits limits;
 };
 
 int run_import(const GlobalOptions& global, const ImportArgs& args) {
+  for (const auto& [name, limit] : {std::pair{"--max-field-nT", args.limits.max_field_nT},
+                                    std::pair{"--max-angle-deg", args.limits.max_angle_deg}}) {
+    if (!(std::isfinite(limit) && limit > 0))
+      throw std::invalid_argument(std::string(name) + " must be a finite number above 0");
+  }
   // Parse before the database is even opened, so that a bad file leaves no trace at all.
-  const db::ParsedCsv parsed = db::parse_reading_csv(args.file);
+  const db::ParsedCsv parsed = db::parse_reading_csv(args.file, args.limits);
   db::Store store = open_store(global, /*write=*/true);
   db::ImportOptions options;
   if (!args.sensor.empty()) options.sensor = args.sensor;
@@ -45,6 +54,10 @@ void register_import(Commands& commands) {
       ->required();
   cmd->add_option("--sensor", args->sensor, "Serial number of the sensor");
   cmd->add_option("--notes", args->notes, "Free text stored with the session");
+  cmd->add_option("--max-field-nT", args->limits.max_field_nT,
+                  "Refuse field values beyond +-this (default 1e7 nT)");
+  cmd->add_option("--max-angle-deg", args->limits.max_angle_deg,
+                  "Refuse angles beyond +-this (default 3600 degrees)");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_import(commands.global, *args); };
   });

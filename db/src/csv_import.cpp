@@ -17,12 +17,15 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <system_error>
 
 #include "sha256.h"
+#include "utf8.h"
 
 namespace rig::db {
 namespace {
@@ -117,9 +120,21 @@ std::vector<std::string_view> split_fields(std::string_view line) {
   }
 }
 
+// Digits of a number's mantissa: what a file cut mid-number loses.
+int mantissa_digits(std::string_view text) {
+  int digits = 0;
+  for (char c : text) {
+    if (c == 'e' || c == 'E') break;
+    digits += std::isdigit(static_cast<unsigned char>(c)) ? 1 : 0;
+  }
+  return digits;
+}
+
+bool is_angle(int column) { return column == kPhi || column == kGamma || column == kTheta; }
+
 class Parser {
  public:
-  explicit Parser(std::string file) : file_(std::move(file)) {}
+  Parser(std::string file, const CsvLimits& limits) : file_(std::move(file)), limits_(limits) {}
 
   [[noreturn]] void fail(int line, int column, const std::string& what) const {
     throw InputError(file_, line, column, what);
@@ -222,6 +237,7 @@ class Parser {
   std::string check_label(const Line& line, int column, std::string_view text,
                           std::map<std::string, int, std::less<>>& first_line) const {
     if (text.empty()) fail(line.number, column, "empty label");
+    if (!valid_utf8(text)) fail(line.number, column, "label is not valid UTF-8");
     const auto [first, inserted] = first_line.try_emplace(std::string(text), line.number);
     if (!inserted) {
       fail(line.number, column,
@@ -259,11 +275,52 @@ class Parser {
     if (!std::isfinite(value)) {
       fail(line.number, column, name + ": '" + std::string(text) + "' is not finite");
     }
+    const double limit = is_angle(c) ? limits_.max_angle_deg : limits_.max_field_nT;
+    if (std::abs(value) > limit) {
+      fail(line.number, column,
+           name + ": '" + std::string(text) + "' is outside +-" + format_limit(limit) +
+               (is_angle(c) ? " degrees" : " nT") + " (a unit or typing mistake?)");
+    }
     return value;
   }
 
+  static std::string format_limit(double limit) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", limit);
+    return text;
+  }
+
   std::string file_;
+  CsvLimits limits_;
 };
+
+// A file that ends without a newline may have been cut mid-number (a copy or download that
+// stopped): the last row then still parses, with a shorter last value. Refused when that value
+// has fewer digits than every other value of its column; a complete one only needs the newline.
+void check_not_cut_off(const std::string& name, std::string_view bytes,
+                       const std::vector<Line>& lines, const Header& header) {
+  if (bytes.empty() || bytes.back() == '\n' || lines.size() < 3) return;
+  const Line& last = lines.back();
+  const std::size_t after = static_cast<std::size_t>(last.text.data() - bytes.data()) +
+                            last.text.size();
+  if (bytes.substr(after).find('\n') != std::string_view::npos) return;  // a comment came last
+  const std::size_t field = header.count - 1;
+  const Column column = header.column_at[field];
+  if (column == kLabel || column == kSet) return;
+  int fewest = std::numeric_limits<int>::max();
+  for (std::size_t i = 1; i + 1 < lines.size(); ++i)
+    fewest = std::min(fewest, mantissa_digits(split_fields(lines[i].text)[field]));
+  const std::string_view value = split_fields(last.text)[field];
+  const int digits = mantissa_digits(value);
+  if (digits >= fewest) return;
+  throw InputError(name, last.number, static_cast<int>(field) + 1,
+                   "the file ends without a newline, and its last value '" + std::string(value) +
+                       "' has " + std::to_string(digits) + " digits where every other " +
+                       std::string(kColumnNames[column]) + " has at least " +
+                       std::to_string(fewest) +
+                       ": the file looks cut off; if the value is complete, end the file with a "
+                       "newline");
+}
 
 }  // namespace
 
@@ -275,12 +332,15 @@ InputError::InputError(std::string file, int line, int column, const std::string
       line_(line),
       column_(column) {}
 
-ParsedCsv parse_reading_csv(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  const std::string bytes = read_bytes(file);
+ParsedCsv parse_reading_csv(const std::filesystem::path& file, const CsvLimits& limits) {
+  return parse_reading_csv_bytes(read_bytes(file), file.string(), limits);
+}
+
+ParsedCsv parse_reading_csv_bytes(std::string_view bytes, const std::string& name,
+                                  const CsvLimits& limits) {
   const std::vector<Line> lines = content_lines(bytes);
   if (lines.empty()) throw InputError(name, 0, 0, "no readings (the file is empty)");
-  const Parser parser(name);
+  const Parser parser(name, limits);
   const Header header = parser.header(lines.front());
   if (lines.size() == 1) throw InputError(name, 0, 0, "no readings (only a header)");
   ParsedCsv parsed;
@@ -288,13 +348,14 @@ ParsedCsv parse_reading_csv(const std::filesystem::path& file) {
   for (size_t i = 1; i < lines.size(); ++i) {
     parsed.pairs.push_back(parser.row(lines[i], header, first_line));
   }
+  check_not_cut_off(name, bytes, lines, header);  // after the rows: they are well-formed
   parsed.sha256 = sha256_hex(bytes);
   return parsed;
 }
 
 ImportResult import_csv(Store& store, const std::filesystem::path& file,
                         const ImportOptions& options) {
-  const ParsedCsv parsed = parse_reading_csv(file);  // throws before anything is written
+  const ParsedCsv parsed = parse_reading_csv(file, options.limits);  // throws before anything is written
   return import_readings(store, file, parsed, options);
 }
 

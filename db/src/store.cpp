@@ -6,8 +6,11 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <stdexcept>
+#include <utility>
 
 #include "rig/db/fit_json.h"
+#include "utf8.h"
 #include "write_scope.h"
 
 namespace rig::db {
@@ -188,6 +191,13 @@ void Store::require_session(int64_t id) const {
 }
 
 int64_t Store::create_session(const NewSession& session) {
+  // JSON (show --json, exports) can carry only UTF-8: refuse other bytes where they come in.
+  for (const auto& [field, text] : {std::pair{"sensor", &session.sensor},
+                                    std::pair{"operator", &session.operator_name},
+                                    std::pair{"notes", &session.notes}}) {
+    if (*text && !valid_utf8(**text))
+      throw std::invalid_argument(std::string(field) + " is not valid UTF-8");
+  }
   Statement insert(db_,
                    "INSERT INTO sessions (created, updated, source, sensor, operator, notes, "
                    "source_file, source_sha256, rig_profile, procedure, host, tool_version) "

@@ -178,6 +178,36 @@ struct BadCase {
   const char* message;  // a part of what()
 };
 
+TEST(CsvImport, ACompleteLastLineWithoutNewlineImports) {
+  TempDir dir;
+  const auto file = dir.write("ok.csv", kHeader + "a,fit,0,0,0,1,2,3,4,5,36443\n"
+                                                  "b,fit,0,0,0,1,2,3,4,5,-42141.5\n"
+                                                  "c,fit,0,0,0,1,2,3,4,5,38534");
+  EXPECT_EQ(parse_reading_csv(file).pairs.size(), 3u);
+}
+
+TEST(CsvImport, ALastLineWithItsNewlineIsNeverTakenForCutOff) {
+  TempDir dir;
+  const auto file =
+      dir.write("ok.csv", kHeader + "a,fit,0,0,0,1,2,3,4,5,36443\nb,fit,0,0,0,1,2,3,4,5,7\n");
+  EXPECT_EQ(parse_reading_csv(file).pairs.size(), 2u);
+}
+
+TEST(CsvImport, TheRangeCanBeWidened) {
+  TempDir dir;
+  const auto file = dir.write("wide.csv", kHeader + "a,fit,7200,0,0,1,2,3,4e7,5,6\n");
+  EXPECT_THROW(parse_reading_csv(file), InputError);
+  const auto parsed = parse_reading_csv(file, {.max_field_nT = 1e8, .max_angle_deg = 7200});
+  ASSERT_EQ(parsed.pairs.size(), 1u);
+  EXPECT_EQ(parsed.pairs[0].measured_nT.x(), 4e7);
+}
+
+TEST(CsvImport, LabelsInUtf8Import) {
+  TempDir dir;
+  const auto file = dir.write("utf8.csv", kHeader + "\xCE\xA9-\xE2\x82\xAC-\xF0\x9F\xA7\xAD,fit,0,0,0,1,2,3,4,5,6\n");
+  EXPECT_EQ(parse_reading_csv(file).pairs.at(0).label, "\xCE\xA9-\xE2\x82\xAC-\xF0\x9F\xA7\xAD");
+}
+
 class CsvImportBad : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(CsvImportBad, IsRefusedWithLineAndColumnAndWritesNothing) {
@@ -254,7 +284,23 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"Quoted", kHeader + "\"a\",fit,0,0,0,1,2,3,4,5,6\n", 2, 1, "quoted"},
         BadCase{"EmptyFile", "", 0, 0, "no readings"},
         BadCase{"OnlyCommentsAndBlanks", "\xEF\xBB\xBF\r\n# nothing\n\n", 0, 0, "no readings"},
-        BadCase{"HeaderOnly", kHeader, 0, 0, "no readings"}),
+        BadCase{"HeaderOnly", kHeader, 0, 0, "no readings"},
+        // Issue 10: values outside any physical range, labels of invalid UTF-8, a cut-off file.
+        BadCase{"FieldOutOfRange", kHeader + "a,fit,0,0,0,1,2,3,4e7,5,6\n", 2, 9,
+                "meas_x: '4e7' is outside +-1e+07 nT"},
+        BadCase{"HugeField", kHeader + "a,fit,0,0,0,1,2,3,4,5,1e308\n", 2, 11, "outside"},
+        BadCase{"AngleOutOfRange", kHeader + "a,fit,0,-3600.5,0,1,2,3,4,5,6\n", 2, 4,
+                "gamma_deg: '-3600.5' is outside +-3600 degrees"},
+        BadCase{"InvalidUtf8Label", kHeader + "a\xff,fit,0,0,0,1,2,3,4,5,6\n", 2, 1,
+                "label is not valid UTF-8"},
+        BadCase{"OverlongUtf8Label", kHeader + "\xC0\xAF,fit,0,0,0,1,2,3,4,5,6\n", 2, 1,
+                "not valid UTF-8"},
+        BadCase{"TruncatedUtf8Label", kHeader + "ab\xE2\x82,fit,0,0,0,1,2,3,4,5,6\n", 2, 1,
+                "not valid UTF-8"},
+        BadCase{"CutOffLastLine",
+                kHeader + "a,fit,0,0,0,1,2,3,4,5,36443\nb,fit,0,0,0,1,2,3,4,5,42141\n"
+                          "c,fit,0,0,0,1,2,3,4,5,385",
+                4, 11, "looks cut off"}),
     bad_case_name);
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rig/db/store.h"
@@ -30,18 +31,33 @@ class InputError : public std::runtime_error {
   int column_;
 };
 
+// The physical range a reading must lie in: a value outside it is a unit or typing mistake
+// (a field in pT, an angle in millidegrees), refused at its line and column.
+struct CsvLimits {
+  double max_field_nT = 1e7;     // |component| and totals; the Earth's field is about 5e4 nT
+  double max_angle_deg = 3600;   // ten turns either way
+};
+
 struct ParsedCsv {
   std::vector<solver::ReadingPair> pairs{};
   std::string sha256{};  // hex, of the file's bytes
 };
 
-// Parses and checks the whole file; throws InputError on the first problem.
-ParsedCsv parse_reading_csv(const std::filesystem::path& file);
+// Parses and checks the whole file; throws InputError on the first problem. Besides the
+// format: values within `limits`, labels valid UTF-8, and a last line without its newline
+// must not look cut off (its last value may not have fewer digits than every other value of
+// that column).
+ParsedCsv parse_reading_csv(const std::filesystem::path& file, const CsvLimits& limits = {});
+
+// The same for a file's bytes already in memory; `name` is what messages call the file.
+ParsedCsv parse_reading_csv_bytes(std::string_view bytes, const std::string& name,
+                                  const CsvLimits& limits = {});
 
 struct ImportOptions {
   std::optional<std::string> sensor{};
   std::optional<std::string> notes{};
   std::string tool_version{};
+  CsvLimits limits{};
 };
 
 struct ImportResult {
