@@ -2,8 +2,12 @@
 
 #include <Eigen/LU>  // determinant(): Core alone declares it without a definition
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <toml++/toml.h>
+
+#include "rig/drivers/toml_guard.h"
 
 namespace rig::cli {
 
@@ -17,9 +21,15 @@ namespace {
 }  // namespace
 
 solver::Mat3 read_orthogonality_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (const auto problem = drivers::check_toml_shape(text))
+    throw std::invalid_argument(path + ":" + std::to_string(problem->line) + ": " +
+                                problem->message);
   toml::table table;
   try {
-    table = toml::parse_file(path);
+    table = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     throw std::invalid_argument(path + ":" + std::to_string(e.source().begin.line) + ": " +
                                 std::string(e.description()));

@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include <array>
+#include <cmath>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "rig/drivers/errors.h"
+#include "rig/drivers/toml_guard.h"
 
 namespace rig::drivers::detail {
 
@@ -64,7 +66,7 @@ class TomlSection {
     if (!node) return std::nullopt;
     if (node->is_integer()) return static_cast<double>(node->as_integer()->get());
     if (!node->is_floating_point()) fail(line_of(*node), "'" + full(key) + "' must be a number");
-    return node->as_floating_point()->get();
+    return finite(*node, key, node->as_floating_point()->get());
   }
   std::optional<long long> integer(std::string_view key, bool required = false) const {
     const toml::node* node = lookup(key, required);
@@ -94,7 +96,7 @@ class TomlSection {
       if (item.is_integer())
         out[i] = static_cast<double>(item.as_integer()->get());
       else if (item.is_floating_point())
-        out[i] = item.as_floating_point()->get();
+        out[i] = finite(item, key, item.as_floating_point()->get());
       else
         fail(line_of(item), "'" + full(key) + "' must be an array of numbers");
     }
@@ -111,6 +113,12 @@ class TomlSection {
   }
 
   static int line_of(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
+
+  // nan and inf are TOML floats, and would reach a device's rate register (issue 10).
+  double finite(const toml::node& node, std::string_view key, double value) const {
+    if (!std::isfinite(value)) fail(line_of(node), "'" + full(key) + "' must be a finite number");
+    return value;
+  }
 
  private:
   std::string full(std::string_view key) const {
@@ -129,6 +137,8 @@ class TomlSection {
 
 // Parses TOML text; syntax errors become ProfileError with the parser's line.
 inline toml::table parse_toml(const std::string& text, const std::string& file) {
+  if (const auto problem = check_toml_shape(text))
+    throw ProfileError(file, problem->line, problem->message);
   try {
     return toml::parse(text, file);
   } catch (const toml::parse_error& e) {

@@ -20,6 +20,19 @@ constexpr std::size_t kMaxAttitudes = 10000;
 constexpr double kMinScanStep_deg = 0.1;
 constexpr double kMaxScanStep_deg = 180.0;
 
+// An attitude angle: beyond ten turns it is a typing mistake, and 1e308 would be "planned" on
+// rotations the table never makes (cos and sin of it are noise).
+constexpr double kMaxAngle_deg = 3600.0;
+
+std::optional<double> read_angle(Fields& fields, std::string_view key, bool required = false) {
+  const auto value = fields.number(key, required);
+  if (value && std::abs(*value) > kMaxAngle_deg) {
+    fields.error(key, "must be within +-3600 degrees");
+    return std::nullopt;
+  }
+  return value;
+}
+
 std::optional<solver::ReadingSet> read_set(Fields& fields) {
   const auto text = fields.string("set");
   if (!text) return solver::ReadingSet::kFit;
@@ -44,7 +57,7 @@ void read_explicit(Fields& fields, Procedure& procedure) {
   }
   bool ok = !attitude.label.empty();
   for (std::size_t axis = 0; axis < 3; ++axis) {
-    const auto value = fields.number(drivers::kAxisNames[axis], true);
+    const auto value = read_angle(fields, drivers::kAxisNames[axis], true);
     ok = ok && value.has_value();
     if (value) attitude.attitude[axis] = *value;
   }
@@ -61,8 +74,9 @@ std::optional<AxisRange> read_axis_range(Fields& fields, const char* axis) {
   const toml::node* node = fields.node(axis);
   if (!node) return AxisRange{0.0, 0.0, 1.0};  // an axis not given stays at 0
   if (node->is_integer() || node->is_floating_point()) {
-    const double value = *fields.number(axis);
-    return AxisRange{value, value, 1.0};
+    const auto value = read_angle(fields, axis);
+    if (!value) return std::nullopt;
+    return AxisRange{*value, *value, 1.0};
   }
   const toml::table* table = node->as_table();
   if (!table) {
@@ -70,8 +84,8 @@ std::optional<AxisRange> read_axis_range(Fields& fields, const char* axis) {
     return std::nullopt;
   }
   Fields range(*table, fields.full(axis), fields.problems());
-  const auto from = range.number("from", true);
-  const auto to = range.number("to", true);
+  const auto from = read_angle(range, "from", true);
+  const auto to = read_angle(range, "to", true);
   const auto step = range.number("step", true);
   range.finish();
   if (!from || !to || !step) return std::nullopt;

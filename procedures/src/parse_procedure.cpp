@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "parse_parts.h"
+#include "rig/drivers/toml_guard.h"
 
 namespace rig::procedures {
 
@@ -203,6 +204,8 @@ void read_lab_field(Fields& top, Procedure& procedure) {
 
 Procedure parse_procedure(const std::string& text, const std::string& source_name) {
   toml::table root;
+  if (const auto problem = drivers::check_toml_shape(text))
+    throw ProcedureError(source_name, problem->line, problem->message);
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {

@@ -10,4 +10,5 @@ rig_test(drivers_tests
     mbpoll_test.cpp
     rig_sim_process_test.cpp
     modbus_rtu_test.cpp
+    toml_guard_test.cpp
   LIBS rig::drivers PkgConfig::MODBUS)

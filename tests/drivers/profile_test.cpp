@@ -116,6 +116,17 @@ TEST(Profile, ImpossibleLimitIsRefused) {
   EXPECT_NE(rate.message().find("max_rate: must be positive"), std::string::npos) << rate.what();
 }
 
+// Issue 10: max_rate = nan or inf reached the controller's rate register.
+TEST(Profile, NanAndInfinityAreRefusedAtTheirLine) {
+  for (const std::string value : {"nan", "inf", "-inf", "+nan"}) {
+    const std::string text = edited("max_rate = 30.0", "max_rate = " + value);
+    const ProfileError e = error_of(text);
+    EXPECT_EQ(e.line(), line_of(text, "max_rate = " + value)) << value;
+    EXPECT_NE(std::string(e.what()).find("must be a finite number"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Profile, BadEnumerationsAreRefused) {
   EXPECT_NE(error_of(edited("type = \"uint16\" }\nstatus", "type = \"word\" }\nstatus"))
                 .message()

@@ -179,6 +179,27 @@ TEST(ParseProcedure, BadValueRangesAreErrors) {
   EXPECT_TRUE(has_problem(problems, 33, "'lab_field.inclination_deg' must be -90 .. 90"));
 }
 
+// Issue 10: phi = 1e308 ran, and was fitted on rotations the table never made.
+TEST(ParseProcedure, AnglesBeyondTenTurnsAreErrors) {
+  const auto problems = parse_problems(
+      kHeader +
+      "[[attitude]]\nlabel = \"a\"\nphi = 1e308\ngamma = 0\ntheta = 0\n"        // 4..8
+      "[[attitude]]\nlabel = \"b\"\nphi = 0\ngamma = -3600.5\ntheta = 0\n"      // 9..13
+      "[[generate]]\nkind = \"grid\"\nphi = { from = 0, to = 4000, step = 90 }\n"  // 14..16
+      "theta = 5000\n");                                                        // 17
+  EXPECT_TRUE(has_problem(problems, 6, "'attitude[1].phi' must be within +-3600 degrees"));
+  EXPECT_TRUE(has_problem(problems, 12, "'attitude[2].gamma' must be within +-3600"));
+  EXPECT_TRUE(has_problem(problems, 16, "'generate[1].phi.to' must be within +-3600"));
+  EXPECT_TRUE(has_problem(problems, 17, "'generate[1].theta' must be within +-3600"));
+}
+
+// Issue 10: an 80 KB file with a 40 000-segment dotted header overflowed toml++'s stack.
+TEST(ParseProcedure, AHugeDottedHeaderIsAnErrorAtItsLineNotACrash) {
+  std::string key = "a";
+  for (int i = 0; i < 40000; ++i) key += ".a";
+  EXPECT_TRUE(has_problem(parse_problems(kHeader + "[" + key + "]\n"), 4, "dotted parts"));
+}
+
 TEST(ParseProcedure, FitSourcesNameSessionsAndTheSensorsModel) {
   const Procedure p = parse_procedure(kHeader + kAttitude +
                                           "[fit]\nmodel = \"attitude\"\northogonality_from = 3\n"
