@@ -14,6 +14,8 @@ add_executable(rig
   report_text.cpp
   report_sections.cpp
   export_formats.cpp
+  text_escape.cpp
+  output_file.cpp
   cmd_validate.cpp
   rig_options.cpp
   cmd_sim.cpp

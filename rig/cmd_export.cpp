@@ -1,11 +1,11 @@
 // rig export ID [--fit N] --format json|csv|c-header [-o FILE]
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "command.h"
 #include "export_formats.h"
 #include "output.h"
+#include "output_file.h"
 
 namespace rig::cli {
 
@@ -25,21 +25,6 @@ std::string render(const ExportArgs& args, const db::SessionRecord& session,
   return export_c_header(session, fit);
 }
 
-// Writes beside the target and renames, so a reader never sees half a coefficient file.
-void write_file(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + partial);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("failed writing " + partial);
-  }
-  std::error_code error;
-  std::filesystem::rename(partial, path, error);
-  if (error) throw std::runtime_error("cannot rename " + partial + " to " + path + ": " + error.message());
-}
-
 int run_export(const GlobalOptions& global, const ExportArgs& args) {
   const db::Store store = open_store(global, /*write=*/false);
   const db::SessionRecord session = store.session(args.session);
@@ -48,7 +33,7 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
   if (args.output.empty() || args.output == "-") {
     std::cout << text;
   } else {
-    write_file(args.output, text);
+    write_output_file(args.output, text, database_files(global.db_path));
     std::cerr << "wrote " << args.format << " of session " << session.id << " fit " << fit.id
               << " to " << args.output << '\n';
   }

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "text_escape.h"
+
 namespace rig::cli {
 
 namespace {
@@ -192,7 +194,7 @@ std::string export_c_header(const db::SessionRecord& session, const db::FitRecor
       << fit.id << " (" << solver::to_string(r.model) << ", " << solver::to_string(r.loss)
       << (r.composition ? ", composed with the sensor's own calibration" : "") << "), "
       << fit.created << ".\n"
-      << " * Sensor: " << session.sensor.value_or("unspecified") << ".\n"
+      << " * Sensor: " << c_comment_text(session.sensor.value_or("unspecified")) << ".\n"
       << " * Apply to a raw reading Fm in nT: F^ = M (Fm - b). Valid C89, C99 and C++. */\n"
       << "#ifndef RIG_CALIBRATION_H\n#define RIG_CALIBRATION_H\n\n"
       << "/* C89 has no inline; C99 and C++ do. */\n"

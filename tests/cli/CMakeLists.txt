@@ -1,7 +1,7 @@
 # The `rig` command driven as a user drives it: the real executable on a temporary database.
 rig_test(cli_tests
   SOURCES import_command_test.cpp fit_command_test.cpp export_command_test.cpp
-          fit_models_command_test.cpp
+          fit_models_command_test.cpp export_safety_test.cpp
   LIBS rig::test_support nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_include_directories(cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(cli_tests rig)
