@@ -13,9 +13,12 @@ endif()
 option(RIG_WERROR "Treat compiler warnings as errors" OFF)
 option(RIG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RIG_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(RIG_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RIG_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; instruments every target)" OFF)
 
 include(cmake/RigDependencies.cmake)
 include(cmake/RigWarnings.cmake)
+include(cmake/RigSanitize.cmake)
 include(GoogleTest)
 include(cmake/RigTesting.cmake)
 
