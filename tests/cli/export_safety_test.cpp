@@ -32,7 +32,8 @@ class ExportSafety : public RigCommand {
 };
 
 TEST_F(ExportSafety, RefusesTheDatabaseItselfAndItsWalAndLeavesThemWhole) {
-  for (const std::string& target : {db_path(), db_path() + "-wal", "./" + db_path()}) {
+  for (const std::string& target : {db_path(), db_path() + "-wal",
+                                    (dir_.path() / "." / "rig.db").string()}) {
     const ProcessResult r = export_to(target);
     EXPECT_EQ(r.status, 2) << target << ": " << r.err;
     EXPECT_NE(r.err.find("part of the database"), std::string::npos) << r.err;
@@ -80,7 +81,7 @@ TEST_F(ExportSafety, AFifoOrADirectoryIsRefusedWithoutBlocking) {
   const ProcessResult r = export_to(fifo);
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_TRUE(fs::is_fifo(fifo));
-  EXPECT_EQ(export_to(dir_).status, 2);
+  EXPECT_EQ(export_to(dir_.path()).status, 2);
 }
 
 TEST_F(ExportSafety, AMissingFolderNamesTheUsersPathAndTheReason) {
@@ -102,7 +103,12 @@ TEST_F(RigCommand, ASensorSerialCannotBreakOutOfTheCHeadersComment) {
   const std::string text = read_text(header);
   EXPECT_NE(text.find("X* /\\x0A#include \"evil.h\"\\x0A/ *"), std::string::npos) << text;
   const fs::path program = dir_ / "use.c";
-  write_text(program, "#include \"rig_calibration.h\"\nint main(void) { return 0; }\n");
+  write_text(program, "#include \"rig_calibration.h\"\n"
+                      "int main(void) {\n"
+                      "  double in[3] = {0, 0, 0}, out[3];\n"
+                      "  rig_calibration_apply(in, out);\n"
+                      "  return out[0] != out[0];\n"
+                      "}\n");
   const ProcessResult cc = run_process({"/usr/bin/cc", "-std=c89", "-pedantic", "-Wall", "-Werror",
                                         "-o", (dir_ / "use").string(), program.string()});
   EXPECT_EQ(cc.status, 0) << cc.err;
