@@ -10,6 +10,7 @@ add_library(rig_app STATIC
   fit_request.cpp
   report.cpp
   export_formats.cpp
+  text_escape.cpp
   sessions.cpp
   validate.cpp
   process.cpp

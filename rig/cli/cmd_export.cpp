@@ -25,7 +25,7 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
   const app::Report report = app::load_report(store, args.session, args.fit);
   const std::string text = app::render_export(report, *format);
   const bool to_stdout = args.output.empty() || args.output == "-";
-  if (!to_stdout) app::write_file_atomically(args.output, text);
+  if (!to_stdout) app::write_file_atomically(args.output, text, app::database_files(global.db_path));
   if (global.json && to_stdout && *format == app::ExportFormat::kJson) {
     std::cout << text;  // the contract is already one JSON object
   } else if (global.json) {
