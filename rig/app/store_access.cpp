@@ -68,6 +68,8 @@ db::Store open_existing_or_new(const std::filesystem::path& path, StoreAccess ac
 db::Store open_store(const std::filesystem::path& path, StoreAccess access) {
   try {
     return open_existing_or_new(path, access);
+  } catch (const db::DatabaseRefused&) {
+    throw;  // already names the file and what is wrong with it; the user's to fix (exit 2)
   } catch (const db::Error& e) {
     throw std::runtime_error("cannot open database " + path.string() + ": " + e.reason());
   }

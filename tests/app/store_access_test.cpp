@@ -73,7 +73,9 @@ TEST(OpenStore, AFileThatIsNoDatabaseNamesThePathAndNoStatement) {
     FAIL() << "opened a text file";
   } catch (const std::runtime_error& e) {
     const std::string what = e.what();
-    EXPECT_EQ(what.rfind("cannot open database " + path.string() + ": ", 0), 0u) << what;
+    // Issue 10: a file that is no database is the user's to fix (DatabaseRefused, exit 2).
+    EXPECT_NE(dynamic_cast<const db::DatabaseRefused*>(&e), nullptr) << what;
+    EXPECT_EQ(what, "database " + path.string() + " is not an SQLite database file");
     EXPECT_EQ(what.find("PRAGMA"), std::string::npos) << what;
     EXPECT_EQ(what.find("SELECT"), std::string::npos) << what;
   }

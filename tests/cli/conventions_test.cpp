@@ -89,7 +89,7 @@ TEST_F(RigCommand, ErrorsNameTheUsersPathAndTheReasonAndNoInternals) {
 
   write_text(dir_ / "junk.db", std::string(4096, 'x'));
   const ProcessResult junk = run_process({kRig, "--db", (dir_ / "junk.db").string(), "sessions"});
-  EXPECT_EQ(junk.status, 1);
+  EXPECT_EQ(junk.status, 2);  // issue 10: not a database is the user's to fix
   EXPECT_EQ(junk.err.find("PRAGMA"), std::string::npos) << junk.err;
   EXPECT_NE(junk.err.find((dir_ / "junk.db").string()), std::string::npos) << junk.err;
 }
