@@ -1,6 +1,7 @@
 #include "rig/drivers/profile.h"
 #include "rig/drivers/spelling.h"
 
+#include <cmath>
 #include <unistd.h>
 
 #include <algorithm>
@@ -88,6 +89,9 @@ int int_in(const TomlSection& s, std::string_view key, long long lo, long long h
   return static_cast<int>(*v);
 }
 
+constexpr double kMinScale = 1e-9;
+constexpr double kMaxScale = 1e9;
+
 Register parse_register(const TomlSection& parent, std::string_view key) {
   const auto s = parent.section(key, true);
   s->allow_only({"table", "address", "type", "order", "scale", "offset"});
@@ -122,7 +126,10 @@ Register parse_register(const TomlSection& parent, std::string_view key) {
     r.format.order = *parsed;
   }
   r.format.scale = s->number("scale").value_or(1.0);
-  if (r.format.scale == 0.0) s->fail_key("scale", "must not be zero");
+  // A scale beyond these is a mistake, and near zero it cannot be inverted to encode a target
+  // (found by fuzz_codec: a subnormal scale).
+  if (!(std::abs(r.format.scale) >= kMinScale && std::abs(r.format.scale) <= kMaxScale))
+    s->fail_key("scale", "must be non-zero and within 1e-9 .. 1e9 in magnitude");
   r.format.offset = s->number("offset").value_or(0.0);
   if (r.address + r.count() > 65536) s->fail(s->line(), s->path() + ": runs past address 65535");
   return r;
@@ -470,7 +477,8 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
       s.fail_key("pattern", e.what());
     }
     p.scale = s.number("scale").value_or(1.0);
-    if (p.scale == 0.0) s.fail_key("scale", "must not be zero");
+    if (!(std::abs(p.scale) >= kMinScale && std::abs(p.scale) <= kMaxScale))
+      s.fail_key("scale", "must be non-zero and within 1e-9 .. 1e9 in magnitude");
     p.read_timeout =
         std::chrono::milliseconds(int_in(s, "read_timeout_ms", 1, 600'000, false, 2000));
     m.kind = std::move(p);

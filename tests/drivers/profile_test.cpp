@@ -127,6 +127,18 @@ TEST(Profile, NanAndInfinityAreRefusedAtTheirLine) {
   }
 }
 
+// fuzz_codec found that a subnormal scale cannot be inverted to encode a target.
+TEST(Profile, AScaleNearZeroOrHugeIsRefused) {
+  for (const std::string scale : {"0.0", "1e-310", "-1e-12", "1e12"}) {
+    const std::string text = edited(
+        "target   = { table = \"holding\", address = 10, type = \"float32\", order = \"cdab\" }",
+        "target   = { table = \"holding\", address = 10, type = \"float32\", order = \"cdab\", "
+        "scale = " + scale + " }");
+    EXPECT_NE(std::string(error_of(text).what()).find("within 1e-9 .. 1e9"), std::string::npos)
+        << scale;
+  }
+}
+
 TEST(Profile, BadEnumerationsAreRefused) {
   EXPECT_NE(error_of(edited("type = \"uint16\" }\nstatus", "type = \"word\" }\nstatus"))
                 .message()

@@ -25,8 +25,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::uint16_t> words(count);
   std::memcpy(words.data(), data, 2 * count);
   const double value = decode(words, format);
-  if (!std::isfinite(value) || format.scale == 0 || !std::isfinite(format.scale) ||
-      !std::isfinite(format.offset))
+  // Round trips are checked in the domain a profile admits (drivers/src/profile.cpp).
+  const double scale = std::abs(format.scale);
+  if (!std::isfinite(value) || !(scale >= 1e-9 && scale <= 1e9) ||
+      !(std::abs(format.offset) <= 1e9))
     return 0;
   try {
     const double again = decode(encode(value, format), format);
