@@ -3,6 +3,7 @@ add_library(rig_db
   src/database.cpp
   src/migrations.cpp
   src/store.cpp
+  src/store_leases.cpp
   src/fit_json.cpp
   src/csv_import.cpp
   src/sha256.cpp

@@ -144,8 +144,24 @@ WHERE c.phase = 'carrier' AND c.status = 'completed' AND c.mean_x_nt IS NOT NULL
   AND r.status = 'completed' AND (r.mean_x_nt IS NOT NULL OR r.total_nt IS NOT NULL);
 )sql";
 
+// Version 3: who is driving a running session (issue 10). One row while a process runs the
+// session, taken in a write transaction so that two processes can never both hold it, and
+// removed when the run ends. A process that dies leaves its row: the next rig on that host
+// sees the pid gone (or reused: process_start differs) and marks the session interrupted.
+// heartbeat is refreshed as the run goes, so that another host can tell a stale lease.
+constexpr const char* kSchema3 = R"sql(
+CREATE TABLE run_leases (
+  session_id    INTEGER PRIMARY KEY REFERENCES sessions(id),
+  host          TEXT NOT NULL CHECK (host <> ''),
+  pid           INTEGER NOT NULL CHECK (pid > 0),
+  process_start TEXT NOT NULL,
+  acquired      TEXT NOT NULL,
+  heartbeat     TEXT NOT NULL
+) STRICT;
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3};
 
 int read_version(const Database& db) { return db.schema_version(); }
 

@@ -134,8 +134,7 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
         const int step_index = index++;
         if (done.count({phase.phase.name, attitude.label})) continue;
         if (stop_.stop_requested()) {
-          finish(db::SessionStatus::kInterrupted, "stopped by the operator (Ctrl-C)",
-                 RunState::kInterrupted);
+          finish(db::SessionStatus::kInterrupted, stop_.reason(), RunState::kInterrupted);
           return outcome;
         }
         progress_.step = outcome.steps_already_done + outcome.steps_completed + 1;
@@ -147,7 +146,7 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     finish(db::SessionStatus::kCompleted, "", RunState::kCompleted);
     return outcome;
   } catch (const Abandoned&) {
-    finish(db::SessionStatus::kInterrupted, "abandoned by the operator (second Ctrl-C)",
+    finish(db::SessionStatus::kInterrupted, stop_.reason() + ", the current step abandoned",
            RunState::kInterrupted);
     return outcome;
   } catch (const drivers::DeviceFault& e) {

@@ -5,6 +5,7 @@
 
 #include "process.h"
 #include "rig/app/fit_request.h"
+#include "rig/app/session_fit.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/solver/fit.h"
 
@@ -30,18 +31,71 @@ std::string difference(const std::string& then, const std::string& now) {
   return out;
 }
 
-// Forwards the engine's progress to the observer.
+// The session's run lease, held while this process drives it (issue 10): two processes can
+// never drive one session, and a dead one is found by the next command (process.h).
+class HeldLease {
+ public:
+  HeldLease(db::Store& store, int64_t session_id, bool take_over_stale)
+      : store_(store), lease_(our_lease(session_id)) {
+    store_.acquire_lease(lease_, [take_over_stale](const db::RunLease& holder) {
+      return lease_holder_gone(holder) || (take_over_stale && lease_stale(holder));
+    });
+    beat_at_ = std::chrono::steady_clock::now();
+  }
+  ~HeldLease() { store_.release_lease(lease_.session_id, lease_.pid); }
+  HeldLease(const HeldLease&) = delete;
+  HeldLease& operator=(const HeldLease&) = delete;
+
+  // On the engine's thread, at its state changes. A lease taken over by another process means
+  // two would drive the table: this one stops (the engine stops the turntable on the throw).
+  void beat() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - beat_at_ < kLeaseHeartbeat) return;
+    beat_at_ = now;
+    if (!store_.touch_lease(lease_.session_id, lease_.pid))
+      throw std::runtime_error("session " + std::to_string(lease_.session_id) +
+                               " was taken over by another process (rig resume --force): "
+                               "this run stops");
+  }
+
+ private:
+  db::Store& store_;
+  db::RunLease lease_;
+  std::chrono::steady_clock::time_point beat_at_;
+};
+
+// Forwards the engine's progress to the observer, and keeps the lease alive.
 procedures::RunOptions run_options(const RunPlan& run, const RunSettings& settings,
-                                   RunObserver& observer) {
+                                   RunObserver& observer, HeldLease& lease) {
   procedures::RunOptions options;
   options.sampling = procedures::sampling_rule(run.procedure, run.profile);
   options.time_scale = settings.time_scale;
-  options.on_progress = [&observer](const procedures::Progress& p) { observer.progress(p); };
+  options.on_progress = [&observer, &lease](const procedures::Progress& p) {
+    lease.beat();
+    observer.progress(p);
+  };
   return options;
 }
 
 bool paired(solver::Model model) {
   return model == solver::Model::kAffine || model == solver::Model::kScalar;
+}
+
+// A session another process still drives cannot be resumed; --force takes over only a lease
+// whose holder is provably gone or, on another host, has been silent for kLeaseStaleAfter.
+void refuse_live_lease(const db::Store& store, int64_t session_id, bool force) {
+  for (const auto& lease : store.leases()) {
+    if (lease.session_id != session_id || lease_holder_gone(lease)) continue;
+    const std::string name = session_name(session_id);
+    if (lease.host == host_name())
+      throw std::invalid_argument(name + " is being run by " + holder_name(lease) +
+                                  ": stop that run first (--force never takes over a live one)");
+    if (!force || !lease_stale(lease))
+      throw std::invalid_argument(
+          name + " is being run by " + holder_name(lease) + " (last heartbeat " + lease.heartbeat +
+          "); if that process is gone, --force takes over once its heartbeat is " +
+          std::to_string(kLeaseStaleAfter.count()) + " s old");
+  }
 }
 
 }  // namespace
@@ -63,6 +117,7 @@ RunPlan plan_run(const std::filesystem::path& procedure_file, const drivers::Rig
 }
 
 int64_t create_run_session(db::Store& store, const RunPlan& run, const SessionInfo& info) {
+  check_fit_sources(store, run.procedure, run.profile);  // before anything is stored or moves
   db::NewSession session;
   session.source = "run";
   if (!info.sensor.empty()) session.sensor = info.sensor;
@@ -85,10 +140,7 @@ RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProf
   if (session.status == db::SessionStatus::kCompleted)
     throw std::invalid_argument(name + " is already completed");
   if (session.status == db::SessionStatus::kRunning) {
-    if (driven_by_live_process(store, session.id) && !force)
-      throw std::invalid_argument(name +
-                                  " is being run by a live process on this host; stop it first "
-                                  "(or pass --force)");
+    refuse_live_lease(store, session.id, force);
     observer.note(name + " was left running (the process died?): resuming it");
   }
   if (profile.text != *session.rig_profile && !force)
@@ -97,6 +149,7 @@ RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProf
                                 difference(*session.rig_profile, profile.text));
   RunPlan run{procedures::parse_procedure(*session.procedure, name + " procedure"), {}, profile};
   run.plan = procedures::plan(run.procedure, run.profile);
+  check_fit_sources(store, run.procedure, run.profile);
   store.add_event(session.id, "resumed", "resumed on " + host_name());
   return run;
 }
@@ -119,9 +172,10 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
   procedures::Operator& answering =
       settings.unattended ? static_cast<procedures::Operator&>(unattended) : op;
 
+  HeldLease lease(store, session_id, settings.take_over_stale_lease);
   procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store,
-                               run_options(run, settings, observer), answering, stop);
-  // Who is driving the session, so that `rig resume` can tell a dead run from a live one.
+                               run_options(run, settings, observer, lease), answering, stop);
+  // Who drove the session, for its history (the lease goes when the run ends).
   store.add_event(session_id, kProcessEvent, process_identity());
   RunResult result{engine.run(session_id, procedures::run_phases(run.plan)), std::nullopt};
   if (result.outcome.status != db::SessionStatus::kCompleted) return result;

@@ -236,6 +236,28 @@ FitRequest procedure_request(const procedures::Procedure& procedure) {
   return request;
 }
 
+void check_fit_sources(const db::Store& store, const procedures::Procedure& procedure,
+                       const drivers::RigProfile& profile) {
+  const FitRequest request = procedure_request(procedure);
+  const std::string where = "procedure " + procedure.name + " [fit]: ";
+  try {
+    if (request.orthogonality_from) {
+      solver::FitOptions options;
+      use_orthogonality_from(store, *request.orthogonality_from, &options);
+    }
+    if (request.lab_field.from_session) {
+      std::optional<solver::LabFieldEstimate> estimate;
+      estimated_lab_field(store, request, profile, &estimate);
+    }
+  } catch (const db::NotFound& e) {
+    throw std::invalid_argument(where + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + e.what());
+  } catch (const solver::DataError& e) {
+    throw std::invalid_argument(where + e.what());
+  }
+}
+
 SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request,
                        const drivers::RigProfile& fallback_profile) {
   const db::SessionRecord session = store.session(session_id);

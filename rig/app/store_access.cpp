@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "process.h"
+
 namespace rig::app {
 
 namespace {
@@ -63,11 +65,30 @@ db::Store open_existing_or_new(const std::filesystem::path& path, StoreAccess ac
   return db::Store(path, db::Database::Mode::kReadWrite);
 }
 
+// Sessions left running by a process that is gone are marked interrupted by the next command
+// that opens the database (issue 10), so that nobody reads `running` for a dead run. A reading
+// command does it too when it may write the file; an archive is left as it is.
+db::Store with_abandoned_runs_interrupted(const std::filesystem::path& path, StoreAccess access,
+                                          db::Store store) {
+  if (access != StoreAccess::kRead) {
+    interrupt_abandoned_runs(store);
+    return store;
+  }
+  bool any_gone = false;
+  for (const auto& lease : store.leases()) any_gone = any_gone || lease_holder_gone(lease);
+  if (!any_gone || !writable(path) || !writable(folder_of(path))) return store;
+  {
+    db::Store writer(path, db::Database::Mode::kReadWrite);
+    interrupt_abandoned_runs(writer);
+  }
+  return open_read_only(path);
+}
+
 }  // namespace
 
 db::Store open_store(const std::filesystem::path& path, StoreAccess access) {
   try {
-    return open_existing_or_new(path, access);
+    return with_abandoned_runs_interrupted(path, access, open_existing_or_new(path, access));
   } catch (const db::DatabaseRefused&) {
     throw;  // already names the file and what is wrong with it; the user's to fix (exit 2)
   } catch (const db::Error& e) {

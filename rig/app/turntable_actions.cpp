@@ -2,6 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <iomanip>
+#include <sstream>
+#include <thread>
+
+#include "rig/drivers/errors.h"
 #include "rig/drivers/modbus_devices.h"
 
 namespace rig::app {
@@ -21,15 +26,100 @@ drivers::TurntableStatus reset_turntable(const drivers::RigProfile& profile) {
   return turntable->status();
 }
 
-drivers::TurntableStatus home_turntable(const drivers::RigProfile& profile,
-                                        std::chrono::milliseconds timeout) {
+namespace {
+
+// Polls until done(status); stops the turntable on fault, timeout, a stop request, or a move
+// that ended off target (done() throws).
+template <typename Done>
+std::optional<drivers::TurntableStatus> wait(drivers::Turntable& t, std::chrono::milliseconds timeout,
+                                             const char* what, const procedures::StopRequest& stop,
+                                             Done done) {
+  const auto deadline = drivers::Clock::now() + timeout;
+  for (;;) {
+    if (stop.stop_requested()) {
+      t.stop();
+      return std::nullopt;
+    }
+    const drivers::TurntableStatus s = t.status();
+    if (s.fault || s.estop) {
+      t.stop();
+      throw drivers::DeviceFault(
+          "turntable", what,
+          s.estop ? drivers::DeviceFault::Kind::kEmergencyStop : drivers::DeviceFault::Kind::kFault,
+          s.fault_code);
+    }
+    try {
+      if (done(s)) return s;
+    } catch (const drivers::DeviceError&) {
+      t.stop();
+      throw;
+    }
+    if (drivers::Clock::now() > deadline) {
+      t.stop();
+      const auto m = s.measured();
+      std::ostringstream text;
+      text << std::fixed << std::setprecision(3) << "timed out; measured phi " << m.phi_deg
+           << "  gamma " << m.gamma_deg << "  theta " << m.theta_deg << " deg";
+      throw drivers::DeviceError("turntable", what, std::nullopt, text.str());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void tell(const ActionNote& note, const std::string& message) {
+  if (note) note(message);
+}
+
+// Enabled and homed, ready to move; false when stopped on the way.
+bool ready(drivers::Turntable& turntable, std::chrono::milliseconds timeout,
+           const procedures::StopRequest& stop, const ActionNote& note) {
+  const drivers::TurntableStatus s = turntable.status();
+  if (!s.enabled && !s.fault && !s.estop) turntable.enable();
+  if (s.all_homed()) return true;
+  tell(note, "homing");
+  turntable.home();
+  return wait(turntable, timeout, "home", stop, [](const drivers::TurntableStatus& st) {
+           return st.all_homed() && !st.any_moving();
+         }).has_value();
+}
+
+}  // namespace
+
+std::optional<drivers::TurntableStatus> home_turntable(const drivers::RigProfile& profile,
+                                                       std::chrono::milliseconds timeout,
+                                                       const procedures::StopRequest& stop,
+                                                       const ActionNote& note) {
   auto turntable = drivers::make_turntable(profile);
   turntable->connect();
   const drivers::TurntableStatus before = turntable->status();
   if (!before.enabled && !before.fault && !before.estop) turntable->enable();
+  tell(note, "homing");
   turntable->home();
-  return drivers::wait_homed(*turntable,
-                             std::chrono::duration_cast<drivers::Clock::duration>(timeout));
+  return wait(*turntable, timeout, "home", stop, [](const drivers::TurntableStatus& st) {
+    return st.all_homed() && !st.any_moving();
+  });
+}
+
+std::optional<drivers::TurntableStatus> move_turntable(const drivers::RigProfile& profile,
+                                                       const drivers::Attitude& target,
+                                                       const drivers::Rates& rates,
+                                                       std::chrono::milliseconds timeout,
+                                                       const procedures::StopRequest& stop,
+                                                       const ActionNote& note) {
+  // Refused before connecting: nothing moves, nothing is written.
+  drivers::check_move(profile.turntable.limits, target, rates);
+  auto turntable = drivers::make_turntable(profile);
+  turntable->connect();
+  if (!ready(*turntable, timeout, stop, note)) return std::nullopt;
+  std::ostringstream where;
+  where << "moving to " << target.phi_deg << ", " << target.gamma_deg << ", " << target.theta_deg
+        << " deg";
+  tell(note, where.str());
+  turntable->move_to(target, rates);
+  drivers::MoveCheck check(turntable->limits(), turntable->timing(), target);
+  return wait(*turntable, timeout, "move_to", stop, [&](const drivers::TurntableStatus& st) {
+    return check.done(st, drivers::Clock::now());
+  });
 }
 
 nlohmann::json turntable_status_json(const drivers::TurntableStatus& status) {

@@ -41,7 +41,7 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
   TerminalOperator terminal(printer);
   StopOnSignals signals;
   const app::RunResult result = app::execute_run(
-      store, id, run, {args.yes, args.time_scale}, terminal, signals.request(), printer);
+      store, id, run, {args.yes, args.time_scale, false}, terminal, signals.request(), printer);
   printer.finish();
   return finish_run(global, id, result, signals,
                     resume_command(global, id, args.time_scale, args.yes));
@@ -64,7 +64,7 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
   TerminalOperator terminal(printer);
   StopOnSignals signals;
   const app::RunResult result = app::execute_run(
-      store, args.session, run, {args.yes, args.time_scale}, terminal, signals.request(), printer);
+      store, args.session, run, {args.yes, args.time_scale, args.force}, terminal, signals.request(), printer);
   printer.finish();
   return finish_run(global, args.session, result, signals,
                     resume_command(global, args.session, args.time_scale, args.yes));
@@ -97,7 +97,7 @@ void register_resume(Commands& commands) {
   CLI::App* cmd = add_command(commands, "resume", "Continue an interrupted run");
   cmd->add_option("id", args->session, "Session id")->required();
   cmd->add_flag("--force", args->force,
-                "Resume even though the rig profile changed or another process seems to run it");
+                "Resume even though the rig profile changed, or take over the lease of a run on another host whose heartbeat stopped");
   cmd->add_flag("--yes", args->yes, "Unattended: confirm every operator prompt");
   add_time_scale(cmd, args->time_scale);
   cmd->callback([&commands, args] {

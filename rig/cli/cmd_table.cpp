@@ -5,6 +5,7 @@
 #include "command.h"
 #include "output.h"
 #include "rig/app/turntable_actions.h"
+#include "run_output.h"
 #include "turntable_text.h"
 
 namespace rig::cli {
@@ -42,7 +43,14 @@ void register_table(Commands& commands) {
     commands.selected = [&commands, timeout_s] {
       const GlobalOptions& g = commands.global;
       const auto timeout = std::chrono::milliseconds(static_cast<long long>(*timeout_s * 1e3));
-      return print_status(g, "homed", app::home_turntable(app::load_rig_profile(g.rig()), timeout));
+      StopOnSignals signals;
+      const auto homed =
+          app::home_turntable(app::load_rig_profile(g.rig()), timeout, signals.request());
+      if (!homed) {
+        std::cerr << "rig home: " << signals.request().reason() << "; the turntable was stopped\n";
+        return signals.exit_status();
+      }
+      return print_status(g, "homed", *homed);
     };
   });
 

@@ -46,6 +46,8 @@ int report_current_exception() noexcept {
     return fail(kExitBadInput, e.what());
   } catch (const db::DatabaseRefused& e) {  // the user named a file rig will not use
     return fail(kExitBadInput, e.what());
+  } catch (const db::LeaseHeld& e) {  // another process drives the session
+    return fail(kExitBadInput, e.what());
   } catch (const db::Error& e) {  // SQLite's reason; the statement is for a debugger, not here
     return fail(kExitFailure, "database error: " + e.reason());
   } catch (const procedures::DeviceStop& e) {  // a device stopped a run

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <iostream>
 
 #include "exit_codes.h"
@@ -25,9 +26,20 @@ std::string duration_text(double seconds) {
 procedures::StopRequest* g_stop = nullptr;  // for the signal handler only
 volatile std::sig_atomic_t g_last_signal = 0;
 
+// Every signal that would end the process ends the run instead, with the turntable stopped and
+// the session marked interrupted with the signal's reason (issue 10). A second signal of any
+// kind abandons the current step at once; SIGQUIT does so at once.
+constexpr std::array kStopSignals = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
 void on_stop_signal(int signal) {
-  g_last_signal = signal;
-  if (g_stop) g_stop->request();  // atomics only: async-signal-safe
+  if (g_last_signal == 0) g_last_signal = signal;
+  if (!g_stop) return;
+  switch (signal) {  // atomics only: async-signal-safe
+    case SIGTERM: g_stop->request("terminated (SIGTERM)"); break;
+    case SIGHUP: g_stop->request("hangup (SIGHUP: the terminal or SSH session went away)"); break;
+    case SIGQUIT: g_stop->abandon("quit (SIGQUIT)"); break;
+    default: g_stop->request(procedures::StopRequest::kOperatorStop); break;
+  }
 }
 
 // Quoted for a POSIX shell when it needs to be.
@@ -150,17 +162,21 @@ StopOnSignals::StopOnSignals() {
   struct sigaction action {};
   action.sa_handler = on_stop_signal;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, &old_int_);
-  sigaction(SIGTERM, &action, &old_term_);
+  // No SA_RESTART: a blocking read (the operator's prompt) returns, and the run ends.
+  for (std::size_t i = 0; i < kStopSignals.size(); ++i)
+    sigaction(kStopSignals[i], &action, &old_[i]);
 }
 
 StopOnSignals::~StopOnSignals() {
-  sigaction(SIGINT, &old_int_, nullptr);
-  sigaction(SIGTERM, &old_term_, nullptr);
+  for (std::size_t i = 0; i < kStopSignals.size(); ++i) sigaction(kStopSignals[i], &old_[i], nullptr);
   g_stop = nullptr;
 }
 
 int StopOnSignals::last_signal() const { return g_last_signal; }
+
+int StopOnSignals::exit_status() const {
+  return g_last_signal ? 128 + g_last_signal : kExitInterrupted;
+}
 
 bool operator_present() { return isatty(STDIN_FILENO) != 0; }
 
@@ -179,9 +195,8 @@ int finish_run(const GlobalOptions& global, int64_t session_id, const app::RunRe
                const StopOnSignals& signals, const std::string& hint) {
   const procedures::RunOutcome& outcome = result.outcome;
   if (outcome.status != db::SessionStatus::kCompleted) {
-    const bool terminated = signals.last_signal() == SIGTERM;
-    const int status = terminated ? kExitTerminated : kExitInterrupted;
-    const std::string why = terminated ? "terminated" : outcome.reason;
+    const int status = signals.exit_status();
+    const std::string& why = outcome.reason;
     std::cerr << "rig: session " << session_id << " interrupted after " << outcome.steps_completed
               << " new steps (" << why << ")" << (hint.empty() ? "" : "; continue with: " + hint)
               << '\n';

@@ -3,6 +3,8 @@
 // prompts, SIGINT/SIGTERM, and how the run's end is printed.
 #pragma once
 
+#include <array>
+
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -57,7 +59,8 @@ class TerminalOperator final : public procedures::Operator {
   ProgressPrinter& printer_;
 };
 
-// Routes SIGINT and SIGTERM to a StopRequest while alive; restores the old handlers after.
+// Routes SIGINT, SIGTERM, SIGHUP and SIGQUIT to a StopRequest while alive (each with its own
+// reason); restores the old handlers after.
 class StopOnSignals {
  public:
   StopOnSignals();
@@ -67,11 +70,13 @@ class StopOnSignals {
 
   const procedures::StopRequest& request() const { return stop_; }
   int last_signal() const;  // 0 when none came
+  // 128 + the first signal (130 Ctrl-C, 143 SIGTERM, 129 SIGHUP, 131 SIGQUIT); 130 without one
+  // (the operator declined a prompt).
+  int exit_status() const;
 
  private:
   procedures::StopRequest stop_;
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
+  std::array<struct sigaction, 4> old_{};
 };
 
 // True when stdin is a terminal: someone can answer a prompt.

@@ -97,9 +97,11 @@ TEST_F(AppRun, ResumingWithAnotherProfileIsRefusedUnlessForced) {
 }
 
 TEST_F(AppRun, TheTurntableActionsHomeStopAndResetTheTable) {
-  const drivers::TurntableStatus homed = home_turntable(profile_, std::chrono::seconds(60));
-  EXPECT_TRUE(homed.all_homed());
-  EXPECT_TRUE(homed.enabled);
+  procedures::StopRequest no_stop;
+  const auto homed = home_turntable(profile_, std::chrono::seconds(60), no_stop);
+  ASSERT_TRUE(homed);
+  EXPECT_TRUE(homed->all_homed());
+  EXPECT_TRUE(homed->enabled);
   const drivers::TurntableStatus stopped = stop_turntable(profile_);
   EXPECT_FALSE(stopped.any_moving());
   const drivers::TurntableStatus reset = reset_turntable(profile_);

@@ -83,12 +83,26 @@ TEST_F(RunCommand, KilledMidPhaseThenResumedLosesAndDuplicatesNothing) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     ASSERT_TRUE(run.running()) << read_text(run_dir_ / "child.stderr");
-    // While the run is alive, nobody else may take the session over.
-    const ProcessResult stolen = run_process(rig({"resume", "1", "--yes"}));
-    EXPECT_EQ(stolen.status, 2);
-    EXPECT_NE(stolen.err.find("live process"), std::string::npos) << stolen.err;
+    // While the run is alive, nobody else may take the session over, not even with --force.
+    for (const bool force : {false, true}) {
+      auto args = rig({"resume", "1", "--yes"});
+      if (force) args.push_back("--force");
+      const ProcessResult stolen = run_process(args);
+      EXPECT_EQ(stolen.status, 2) << stolen.err;
+      EXPECT_NE(stolen.err.find("is being run by pid"), std::string::npos) << stolen.err;
+    }
+    EXPECT_TRUE(run.running());
     run.kill(SIGKILL);
     EXPECT_EQ(run.wait(), 128 + SIGKILL);
+  }
+  // The next command finds the dead run and says so.
+  const ProcessResult listed = run_process(rig({"--json", "sessions"}));
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  EXPECT_NE(listed.out.find("\"interrupted\""), std::string::npos) << listed.out;
+  {
+    const db::Store reader(db_file_, db::Database::Mode::kReadOnly);
+    const auto reason = reader.session(1).status_reason.value_or("");
+    EXPECT_NE(reason.find("is gone"), std::string::npos) << reason;
   }
   const size_t before_resume = stored_steps(db_file_, 1);
   EXPECT_GE(before_resume, 5u);

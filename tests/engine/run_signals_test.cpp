@@ -55,7 +55,7 @@ TEST_F(RunSignals, SigtermExits143AndThePrintedResumeCommandFinishesTheRun) {
     EXPECT_EQ(run.wait(), 143);
     err = read_text(dir_ / "child.stderr");
   }
-  EXPECT_NE(err.find("(terminated)"), std::string::npos) << err;
+  EXPECT_NE(err.find("(terminated (SIGTERM))"), std::string::npos) << err;
   const std::string marker = "continue with: ";
   const auto at = err.find(marker);
   ASSERT_NE(at, std::string::npos) << err;

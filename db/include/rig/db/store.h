@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -115,6 +116,28 @@ struct EventRecord {
   std::string message{};
 };
 
+// The process driving a running session (Store::acquire_lease). process_start tells a pid the
+// kernel reused from the process that took the lease; times are UTC ISO-8601.
+struct RunLease {
+  int64_t session_id = 0;
+  std::string host{};
+  int64_t pid = 0;
+  std::string process_start{};
+  std::string acquired{};
+  std::string heartbeat{};
+};
+
+// Another process holds the session's lease and may still be driving the table.
+class LeaseHeld : public Error {
+ public:
+  LeaseHeld(const std::string& message, RunLease holder)
+      : Error(message, 0), holder_(std::move(holder)) {}
+  const RunLease& holder() const noexcept { return holder_; }
+
+ private:
+  RunLease holder_;
+};
+
 class Store {
  public:
   explicit Store(const std::filesystem::path& path,
@@ -147,6 +170,21 @@ class Store {
 
   void add_event(int64_t session_id, std::string_view kind, std::string_view message);
   std::vector<EventRecord> events(int64_t session_id) const;
+
+  // Takes the session's run lease for `lease` (session_id, host, pid, process_start; the times
+  // are set here), in one write transaction. A lease already there is replaced only when
+  // `may_take_over(holder)` says so; else LeaseHeld. Throws NotFound for an unknown session.
+  void acquire_lease(const RunLease& lease,
+                     const std::function<bool(const RunLease& holder)>& may_take_over);
+  // Refreshes the heartbeat of our lease; false when it is no longer ours (taken over).
+  bool touch_lease(int64_t session_id, int64_t pid);
+  // Gives the lease back (when it is still ours); never throws.
+  void release_lease(int64_t session_id, int64_t pid) noexcept;
+  std::vector<RunLease> leases() const;
+  // Marks a session left `running` by a process that is gone as interrupted with `reason`,
+  // drops its lease and records an event, in one transaction. False when the session is no
+  // longer running or its lease changed hands meanwhile (`pid` 0: it had none).
+  bool interrupt_abandoned(int64_t session_id, int64_t pid, const std::string& reason);
 
  private:
   void require_session(int64_t id) const;  // throws NotFound

@@ -42,16 +42,37 @@ class UnattendedOperator final : public Operator {
 };
 
 // Set from a signal handler (atomics only, so async-signal-safe). The first request stops
-// the run once the current step is stored; the second abandons the current step at once.
+// the run once the current step is stored; the second (or an abandon) gives up the current
+// step at once. The first reason given is the one stored with the session.
 class StopRequest {
  public:
-  void request() noexcept { count_.fetch_add(1, std::memory_order_relaxed); }
+  // `reason` must outlive the request (a string literal): a signal handler cannot allocate.
+  void request(const char* reason = kOperatorStop) noexcept {
+    note(reason);
+    count_.fetch_add(1, std::memory_order_relaxed);
+  }
+  void abandon(const char* reason) noexcept {
+    note(reason);
+    count_.fetch_add(2, std::memory_order_relaxed);
+  }
   bool stop_requested() const noexcept { return count_.load(std::memory_order_relaxed) > 0; }
   bool abandon_requested() const noexcept { return count_.load(std::memory_order_relaxed) > 1; }
+  std::string reason() const {
+    const char* r = reason_.load(std::memory_order_relaxed);
+    return r ? r : kOperatorStop;
+  }
+
+  static constexpr const char* kOperatorStop = "stopped by the operator (Ctrl-C)";
 
  private:
+  void note(const char* reason) noexcept {
+    const char* none = nullptr;
+    reason_.compare_exchange_strong(none, reason, std::memory_order_relaxed);
+  }
   std::atomic<int> count_{0};
+  std::atomic<const char*> reason_{nullptr};
 };
+static_assert(std::atomic<const char*>::is_always_lock_free, "StopRequest is used by signal handlers");
 
 // The turntable's fault or emergency stop stopped the run. The session is marked interrupted
 // with this message; the command exits 3. Any other device failure (link lost after its

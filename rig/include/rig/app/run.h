@@ -34,6 +34,9 @@ class RunObserver {
 struct RunSettings {
   bool unattended = false;  // confirm every prompt (--yes)
   double time_scale = 1.0;  // the simulator's --speed
+  // resume --force: take over a lease of another host whose heartbeat went stale. A lease
+  // held by a live process on this host is never taken over.
+  bool take_over_stale_lease = false;
 };
 
 struct RunPlan {
@@ -72,6 +75,7 @@ struct RunResult {
   std::optional<Report> report;  // completed and fitted
 };
 
+// Holds the session's run lease throughout (db::LeaseHeld when another process holds it).
 // Throws procedures::DeviceStop after a device failure (the session is interrupted and the
 // turntable stopped by then), std::invalid_argument / solver::DataError when the final fit
 // cannot be made.

@@ -49,6 +49,12 @@ struct SessionFit {
 // What the procedure's [fit] asks for (its options and FitSources).
 FitRequest procedure_request(const procedures::Procedure& procedure);
 
+// The sessions a procedure's [fit] names (orthogonality_from, lab_field_from) exist and can
+// give what is asked of them, so that a run does not find out after its last step. Throws
+// std::invalid_argument naming the procedure and the session.
+void check_fit_sources(const db::Store& store, const procedures::Procedure& procedure,
+                       const drivers::RigProfile& profile);
+
 // Throws std::invalid_argument (exit 2) for a request the session cannot serve (no pairs, no
 // such phase, no lab field, no orthogonality fit in the named session), solver::DataError when
 // the data cannot determine the model, db::NotFound for unknown sessions.
