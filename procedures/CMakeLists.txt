@@ -6,6 +6,7 @@ add_library(rig_procedures
   src/toml_fields.cpp
   src/parse_procedure.cpp
   src/parse_attitudes.cpp
+  src/parse_acceptance.cpp
   src/generators.cpp
   src/direction_solver.cpp
   src/plane_scan.cpp

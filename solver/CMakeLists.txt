@@ -13,6 +13,7 @@ add_library(rig_solver
   src/scalar_start.cpp
   src/scalar.cpp
   src/coverage.cpp
+  src/coverage_public.cpp
   src/orthogonality.cpp
   src/orthogonality_fit.cpp
   src/attitude.cpp

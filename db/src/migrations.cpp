@@ -160,8 +160,20 @@ CREATE TABLE run_leases (
 ) STRICT;
 )sql";
 
+// Version 4: fits are managed (issue 12). A fit is a candidate, rejected by the quality gates
+// (with its reasons, a JSON array of sentences), or the session's one accepted fit, recorded
+// with who accepted it and when. The partial unique index keeps it one per session.
+constexpr const char* kSchema4 = R"sql(
+ALTER TABLE fits ADD COLUMN status TEXT NOT NULL DEFAULT 'candidate'
+  CHECK (status IN ('candidate', 'accepted', 'rejected'));
+ALTER TABLE fits ADD COLUMN reasons TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(reasons));
+ALTER TABLE fits ADD COLUMN accepted_by TEXT;
+ALTER TABLE fits ADD COLUMN accepted_at TEXT;
+CREATE UNIQUE INDEX fits_one_accepted ON fits(session_id) WHERE status = 'accepted';
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4};
 
 int read_version(const Database& db) { return db.schema_version(); }
 

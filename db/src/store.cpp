@@ -110,6 +110,8 @@ StepRecord read_step(const Statement& s) {
   return r;
 }
 
+FitStatus fit_status_from_string(const std::string& text);
+
 FitRecord read_fit(const Statement& s) {
   FitRecord r;
   r.id = s.get_int(0);
@@ -118,18 +120,40 @@ FitRecord read_fit(const Statement& s) {
   try {
     r.options = fit_options_from_json(nlohmann::json::parse(s.get_text(3)));
     r.result = fit_result_from_json(nlohmann::json::parse(s.get_text(4)));
+    r.reasons = nlohmann::json::parse(s.get_text(6)).get<std::vector<std::string>>();
   } catch (const nlohmann::json::exception& e) {
     throw Error("fit " + std::to_string(r.id) + ": stored JSON does not parse: " + e.what(),
                 SQLITE_MISMATCH);
   } catch (const Error& e) {
     throw Error("fit " + std::to_string(r.id) + ": " + e.what(), e.code());
   }
+  r.status = fit_status_from_string(s.get_text(5));
+  if (!s.is_null(7)) r.accepted_by = s.get_text(7);
+  if (!s.is_null(8)) r.accepted_at = s.get_text(8);
   return r;
 }
 
-constexpr const char* kFitColumns = "id, session_id, created, options, result FROM fits ";
+constexpr const char* kFitColumns =
+    "id, session_id, created, options, result, status, reasons, accepted_by, accepted_at "
+    "FROM fits ";
+
+FitStatus fit_status_from_string(const std::string& text) {
+  if (text == "candidate") return FitStatus::kCandidate;
+  if (text == "accepted") return FitStatus::kAccepted;
+  if (text == "rejected") return FitStatus::kRejected;
+  throw Error("unknown fit status '" + text + "' in the database", SQLITE_CORRUPT);
+}
 
 }  // namespace
+
+std::string_view to_string(FitStatus status) {
+  switch (status) {
+    case FitStatus::kCandidate: return "candidate";
+    case FitStatus::kAccepted: return "accepted";
+    case FitStatus::kRejected: return "rejected";
+  }
+  return "unknown";
+}
 
 std::string_view to_string(SessionStatus status) {
   switch (status) {
@@ -341,7 +365,9 @@ std::vector<solver::ReadingPair> Store::reading_pairs(int64_t session_id,
 }
 
 int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
-                       const solver::FitResult& result) {
+                       const solver::FitResult& result, const FitVerdict& verdict) {
+  if (verdict.status == FitStatus::kAccepted)
+    throw std::invalid_argument("a fit is accepted with Store::accept_fit, not when it is added");
   WriteScope scope(db_);
   require_session(session_id);
   const nlohmann::json whole = to_json(result);
@@ -352,8 +378,8 @@ int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
       {"cross_validation_method", whole.at("cross_validation_method")}};
   Statement insert(db_,
                    "INSERT INTO fits (session_id, created, model, loss, options, parameters, "
-                   "statistics, summary, result, after_rms_nt) "
-                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                   "statistics, summary, result, after_rms_nt, status, reasons) "
+                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   insert.bind(1, session_id)
       .bind(2, utc_now_iso8601())
       .bind(3, to_string(result.model))
@@ -363,7 +389,9 @@ int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
       .bind(7, statistics.dump())
       .bind(8, whole.at("summary").dump())
       .bind(9, whole.dump())
-      .bind(10, result.fit_set.after.rms);
+      .bind(10, result.fit_set.after.rms)
+      .bind(11, to_string(verdict.status))
+      .bind(12, nlohmann::json(verdict.reasons).dump());
   insert.run();
   const int64_t id = db_.last_insert_rowid();
   scope.commit();
@@ -384,6 +412,31 @@ FitRecord Store::fit(int64_t session_id, std::optional<int64_t> fit_id) const {
                                 std::to_string(session_id) + where
                           : "session " + std::to_string(session_id) + " has no fits" + where);
   }
+  return read_fit(query);
+}
+
+void Store::accept_fit(int64_t session_id, int64_t fit_id, const std::string& by) {
+  WriteScope scope(db_);
+  fit(session_id, fit_id);  // NotFound names the fit and the session
+  Statement demote(db_,
+                   "UPDATE fits SET status = 'candidate', accepted_by = NULL, accepted_at = NULL "
+                   "WHERE session_id = ? AND status = 'accepted'");
+  demote.bind(1, session_id);
+  demote.run();
+  Statement accept(db_,
+                   "UPDATE fits SET status = 'accepted', accepted_by = ?, accepted_at = ? "
+                   "WHERE session_id = ? AND id = ?");
+  accept.bind(1, by).bind(2, utc_now_iso8601()).bind(3, session_id).bind(4, fit_id);
+  accept.run();
+  scope.commit();
+}
+
+std::optional<FitRecord> Store::accepted_fit(int64_t session_id) const {
+  require_session(session_id);
+  Statement query(db_, std::string("SELECT ") + kFitColumns +
+                           "WHERE session_id = ? AND status = 'accepted'");
+  query.bind(1, session_id);
+  if (!query.step()) return std::nullopt;
   return read_fit(query);
 }
 

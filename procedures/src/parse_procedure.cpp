@@ -112,7 +112,7 @@ void read_sampling(Fields& top, Procedure& procedure) {
   fields.finish();
 }
 
-// Session ids are checked against the store by `rig`, when the fit is made.
+// Session ids are checked against the store by rig::app before a run starts.
 void read_fit_sources(Fields& fields, FitSources& sources) {
   for (const auto& [key, target] : {std::pair{"orthogonality_from", &sources.orthogonality_from},
                                     std::pair{"lab_field_from", &sources.lab_field_from}}) {
@@ -237,6 +237,7 @@ Procedure parse_procedure(const std::string& text, const std::string& source_nam
   internal::read_attitudes(top, procedure);
   internal::read_fit(top, procedure);
   internal::read_lab_field(top, procedure);
+  internal::read_acceptance(top, procedure);
   top.finish();
   problems.throw_if_any();
   return procedure;

@@ -8,6 +8,8 @@ add_library(rig_app STATIC
   orthogonality_file.cpp
   session_fit.cpp
   fit_request.cpp
+  fit_verdict.cpp
+  fits.cpp
   report.cpp
   export_formats.cpp
   text_escape.cpp

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rig/app/fit_verdict.h"
 #include "rig/app/orthogonality_file.h"
 #include "rig/procedures/procedure.h"
 
@@ -101,11 +102,24 @@ FitRequest fit_request(const FitChoices& choices, const db::SessionRecord& sessi
   return request;
 }
 
-Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& request,
-                     const drivers::RigProfile& fallback_profile) {
-  const SessionFit made = fit_session(store, session_id, request, fallback_profile);
-  const int64_t fit_id = store.add_fit(session_id, made.options, made.result);
+Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& request) {
+  const SessionFit made = fit_session(store, session_id, request);
+  const int64_t fit_id = store.add_fit(session_id, made.options, made.result,
+                                       judge_fit(made.result, request.acceptance));
   return load_report(store, session_id, fit_id);
+}
+
+Report fit_preview(const db::Store& store, int64_t session_id, const FitRequest& request) {
+  SessionFit made = fit_session(store, session_id, request);
+  const db::FitVerdict verdict = judge_fit(made.result, request.acceptance);
+  db::FitRecord fit;
+  fit.session_id = session_id;
+  fit.created = db::utc_now_iso8601();
+  fit.options = std::move(made.options);
+  fit.result = std::move(made.result);
+  fit.status = verdict.status;
+  fit.reasons = verdict.reasons;
+  return {store.session(session_id), std::move(fit)};
 }
 
 }  // namespace rig::app

@@ -12,8 +12,13 @@ Report load_report(const db::Store& store, int64_t session_id, std::optional<int
 }
 
 nlohmann::json report_json(const Report& report) {
+  const db::FitRecord& fit = report.fit;
   return {{"session", report.session.id},
-          {"fit", report.fit.id},
+          {"fit", fit.id == 0 ? nlohmann::json(nullptr) : nlohmann::json(fit.id)},  // 0: not stored
+          {"status", db::to_string(fit.status)},
+          {"reasons", fit.reasons},
+          {"accepted_by", fit.accepted_by ? nlohmann::json(*fit.accepted_by) : nullptr},
+          {"accepted_at", fit.accepted_at ? nlohmann::json(*fit.accepted_at) : nullptr},
           {"created", report.fit.created},
           {"options", db::to_json(report.fit.options)},
           {"result", db::to_json(report.fit.result)}};

@@ -117,7 +117,7 @@ RunPlan plan_run(const std::filesystem::path& procedure_file, const drivers::Rig
 }
 
 int64_t create_run_session(db::Store& store, const RunPlan& run, const SessionInfo& info) {
-  check_fit_sources(store, run.procedure, run.profile);  // before anything is stored or moves
+  check_fit_sources(store, run.procedure);  // before anything is stored or moves
   db::NewSession session;
   session.source = "run";
   if (!info.sensor.empty()) session.sensor = info.sensor;
@@ -149,7 +149,7 @@ RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProf
                                 difference(*session.rig_profile, profile.text));
   RunPlan run{procedures::parse_procedure(*session.procedure, name + " procedure"), {}, profile};
   run.plan = procedures::plan(run.procedure, run.profile);
-  check_fit_sources(store, run.procedure, run.profile);
+  check_fit_sources(store, run.procedure);
   store.add_event(session.id, "resumed", "resumed on " + host_name());
   return run;
 }
@@ -188,7 +188,7 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                   std::to_string(session_id) + " --model attitude");
     return result;
   }
-  result.report = fit_and_store(store, session_id, procedure_request(run.procedure), run.profile);
+  result.report = fit_and_store(store, session_id, procedure_request(run.procedure));
   return result;
 }
 

@@ -8,6 +8,7 @@
 
 #include "rig/drivers/kinematics.h"
 #include "rig/procedures/plane_scan.h"
+#include "rig/solver/coverage.h"
 #include "rig/solver/orthogonality.h"
 
 namespace rig::app {
@@ -81,18 +82,28 @@ std::vector<solver::OrientedReading> oriented_readings(const std::vector<db::Ste
   return out;
 }
 
-drivers::KinematicChain chain_for(const FitRequest& request, const drivers::RigProfile& profile) {
-  return request.chain.value_or(profile.kinematics);
+// The profile stored with a run. An import has none, and borrows none (issue 12): the shipped
+// profile's chain and lab field are another rig's facts, not this session's.
+std::optional<drivers::RigProfile> stored_profile(const db::SessionRecord& session) {
+  if (!session.rig_profile) return std::nullopt;
+  return drivers::parse_profile(*session.rig_profile, name_of(session.id) + " rig profile");
+}
+
+drivers::KinematicChain chain_for(const FitRequest& request, const db::SessionRecord& session) {
+  if (request.chain) return *request.chain;
+  if (const auto profile = stored_profile(session)) return profile->kinematics;
+  throw std::invalid_argument(name_of(session.id) +
+                              " was imported: it has no rig profile, so its kinematic chain is "
+                              "unknown; give --chain outer,middle,inner (e.g. +z,+x,+y)");
 }
 
 solver::LabField estimated_lab_field(const db::Store& store, const FitRequest& request,
-                                     const drivers::RigProfile& fallback,
                                      std::optional<solver::LabFieldEstimate>* estimate) {
   const int64_t id = *request.lab_field.from_session;
   const db::SessionRecord session = store.session(id);
   const auto steps = store.steps(id);
   const std::string phase = choose_phase(steps, id, std::nullopt, db::kReferencePhase);
-  const auto chain = chain_for(request, session_profile(session, fallback));
+  const auto chain = chain_for(request, session);
   const auto readings = oriented_readings(steps, phase, chain);
   *estimate = solver::estimate_lab_field(
       readings, name_of(id) + " " + phase + " phase (" + std::to_string(readings.size()) +
@@ -101,17 +112,22 @@ solver::LabField estimated_lab_field(const db::Store& store, const FitRequest& r
 }
 
 solver::LabField lab_field_for(const db::Store& store, const FitRequest& request,
-                               const drivers::RigProfile& profile,
-                               const drivers::RigProfile& fallback,
+                               const db::SessionRecord& session,
                                std::optional<solver::LabFieldEstimate>* estimate) {
   if (request.lab_field.given_nT) return {*request.lab_field.given_nT, {0, 0, 0}, "--lab-field"};
-  if (request.lab_field.from_session) return estimated_lab_field(store, request, fallback, estimate);
-  if (!profile.site)
-    throw std::invalid_argument("rig profile '" + profile.name +
+  if (request.lab_field.from_session) return estimated_lab_field(store, request, estimate);
+  const auto profile = stored_profile(session);
+  if (!profile)
+    throw std::invalid_argument(name_of(session.id) +
+                                " was imported: it has no rig profile, so no lab field comes with "
+                                "it; give --lab-field X,Y,Z (nT, table frame) or --lab-field-from "
+                                "SESSION");
+  if (!profile->site)
+    throw std::invalid_argument("rig profile '" + profile->name +
                                 "' states no [site] lab_field: give --lab-field X,Y,Z (nT, table "
                                 "frame) or --lab-field-from SESSION");
-  return {profile.site->lab_field_nT, profile.site->uncertainty_nT,
-          "profile '" + profile.name + "' [site]"};
+  return {profile->site->lab_field_nT, profile->site->uncertainty_nT,
+          "profile '" + profile->name + "' [site]"};
 }
 
 void use_orthogonality_from(const db::Store& store, int64_t session_id,
@@ -199,11 +215,6 @@ void compose_sensor(const std::vector<db::StepRecord>& steps, int64_t session_id
 
 }  // namespace
 
-drivers::RigProfile session_profile(const db::SessionRecord& session,
-                                    const drivers::RigProfile& fallback) {
-  if (!session.rig_profile) return fallback;
-  return drivers::parse_profile(*session.rig_profile, name_of(session.id) + " rig profile");
-}
 
 // Two neighbouring links about the same axis would make a two-axis table: not a chain.
 std::optional<drivers::KinematicChain> parse_chain(const std::string& text) {
@@ -233,11 +244,11 @@ FitRequest procedure_request(const procedures::Procedure& procedure) {
   request.orthogonality_from = procedure.fit_sources.orthogonality_from;
   request.lab_field.from_session = procedure.fit_sources.lab_field_from;
   request.compose = procedure.fit_sources.compose;
+  request.acceptance = procedure.acceptance;
   return request;
 }
 
-void check_fit_sources(const db::Store& store, const procedures::Procedure& procedure,
-                       const drivers::RigProfile& profile) {
+void check_fit_sources(const db::Store& store, const procedures::Procedure& procedure) {
   const FitRequest request = procedure_request(procedure);
   const std::string where = "procedure " + procedure.name + " [fit]: ";
   try {
@@ -247,7 +258,7 @@ void check_fit_sources(const db::Store& store, const procedures::Procedure& proc
     }
     if (request.lab_field.from_session) {
       std::optional<solver::LabFieldEstimate> estimate;
-      estimated_lab_field(store, request, profile, &estimate);
+      estimated_lab_field(store, request, &estimate);
     }
   } catch (const db::NotFound& e) {
     throw std::invalid_argument(where + e.what());
@@ -258,8 +269,7 @@ void check_fit_sources(const db::Store& store, const procedures::Procedure& proc
   }
 }
 
-SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request,
-                       const drivers::RigProfile& fallback_profile) {
+SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request) {
   const db::SessionRecord session = store.session(session_id);
   auto steps = store.steps(session_id);
   // A step stored unstable reaches no fit unless asked for (the pairs filter the same way);
@@ -287,17 +297,25 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     return out;
   }
   if (request.orthogonality_from) use_orthogonality_from(store, *request.orthogonality_from, &options);
-  const drivers::RigProfile profile = session_profile(session, fallback_profile);
-  const drivers::KinematicChain chain = chain_for(request, profile);
   std::optional<solver::LabFieldEstimate> estimate;
   const bool needs_field = options.model == Model::kAttitude || request.compose;
-  if (needs_field) options.lab_field = lab_field_for(store, request, profile, fallback_profile, &estimate);
+  drivers::KinematicChain chain;
+  if (needs_field) {
+    chain = chain_for(request, session);
+    options.lab_field = lab_field_for(store, request, session, &estimate);
+  }
 
+  std::vector<solver::Vec3> measured;  // the fit set's readings, for the sphere coverage
   if (options.model == Model::kAttitude) {
     const std::string phase = choose_phase(steps, session_id, request.phase, db::kCarrierPhase);
-    out.result = solver::fit_attitude(oriented_readings(steps, phase, chain), options, chain_text(chain));
+    const auto readings = oriented_readings(steps, phase, chain);
+    for (const auto& r : readings)
+      if (r.set == solver::ReadingSet::kFit) measured.push_back(r.measured_nT);
+    out.result = solver::fit_attitude(readings, options, chain_text(chain));
   } else {
     const auto pairs = pairs_of(store, session_id, request.include_unstable);
+    for (const auto& p : pairs)
+      if (p.set == solver::ReadingSet::kFit) measured.push_back(p.measured_nT);
     out.result = solver::fit(pairs, options);
     if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);
     if (request.compose) {
@@ -305,6 +323,8 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     }
   }
   out.result.lab_field_estimate = estimate;
+  if (!out.result.sphere_coverage && !measured.empty())
+    out.result.sphere_coverage = solver::direction_coverage(measured, out.result.b);
   note_unstable();
   return out;
 }

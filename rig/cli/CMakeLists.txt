@@ -15,6 +15,7 @@ add_executable(rig
   cmd_import.cpp
   cmd_sessions.cpp
   cmd_fit.cpp
+  cmd_fits.cpp
   cmd_export.cpp
   cmd_validate.cpp
   cmd_sim.cpp

@@ -15,13 +15,18 @@ namespace {
 
 struct FitArgs : app::FitChoices {
   int64_t session = 0;
+  bool dry_run = false;
 };
 
 int run_fit(const GlobalOptions& global, const FitArgs& args) {
-  db::Store store = open_store(global, app::StoreAccess::kWrite);
+  // A dry run stores nothing, so it reads as the reading commands do (an archive too).
+  db::Store store =
+      open_store(global, args.dry_run ? app::StoreAccess::kRead : app::StoreAccess::kWrite);
   const app::FitRequest request = app::fit_request(args, store.session(args.session));
-  const app::Report report =
-      app::fit_and_store(store, args.session, request, app::load_rig_profile(global.rig()));
+  const app::Report report = args.dry_run ? app::fit_preview(store, args.session, request)
+                                          : app::fit_and_store(store, args.session, request);
+  if (!args.dry_run && report.fit.status == db::FitStatus::kRejected)
+    std::cerr << "rig: fit " << report.fit.id << " stored REJECTED: export refuses it\n";
   if (global.json) print_json(app::report_json(report));
   else print_report_text(std::cout, report);
   return 0;
@@ -67,7 +72,7 @@ void register_fit(Commands& commands) {
       ->excludes(c_file);
   auto* field = cmd->add_option("--lab-field", args->lab_field,
                                 "Lab field X,Y,Z in nT, table frame (attitude model; default: "
-                                "the rig profile's [site])");
+                                "the session's rig profile's [site]; an import has none)");
   cmd->add_option("--lab-field-from", args->lab_field_from,
                   "Estimate the lab field from this session's reference (or only) phase")
       ->excludes(field);
@@ -77,13 +82,15 @@ void register_fit(Commands& commands) {
                   "Phase to fit: attitude model (default: carrier, else the only one), "
                   "orthogonality (default: the only phase with scans, else reference)");
   cmd->add_option("--chain", args->chain,
-                  "Kinematic chain outer,middle,inner, e.g. +z,+x,+y (default: the profile's)");
+                  "Kinematic chain outer,middle,inner, e.g. +z,+x,+y (default: the session's rig "
+                  "profile's; an import has none)");
   cmd->add_option("--compose", args->compose,
                   "Also calibrate the sensor itself on the reference phase (attitude or scalar) "
                   "and compose it with the carrier compensation")
       ->check(CLI::IsMember({"attitude", "scalar"}));
   cmd->add_flag("--no-cross-validation", args->no_cross_validation,
                 "Skip leave-one-out / k-fold cross-validation");
+  cmd->add_flag("--dry-run", args->dry_run, "Fit and print the report; store nothing");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_fit(commands.global, *args); };
   });

@@ -43,6 +43,8 @@ void register_import(Commands& commands);
 void register_sessions(Commands& commands);
 void register_show(Commands& commands);
 void register_fit(Commands& commands);
+void register_fits(Commands& commands);
+void register_accept(Commands& commands);
 void register_report(Commands& commands);
 void register_export(Commands& commands);
 void register_validate(Commands& commands);

@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
   register_sessions(commands);
   register_show(commands);
   register_fit(commands);
+  register_fits(commands);
+  register_accept(commands);
   register_report(commands);
   register_export(commands);
   register_validate(commands);

@@ -117,13 +117,36 @@ void print_diagnostics(std::ostream& out, const FitResult& r) {
 
 }  // namespace
 
+namespace {
+
+// The verdict comes first: whether this fit may go out, and why not.
+void print_verdict(std::ostream& out, const db::FitRecord& fit) {
+  switch (fit.status) {
+    case db::FitStatus::kAccepted:
+      out << "Verdict: ACCEPTED by " << fit.accepted_by.value_or("?") << " at "
+          << fit.accepted_at.value_or("?") << "\n";
+      break;
+    case db::FitStatus::kRejected:
+      out << "Verdict: REJECTED, export refuses it\n";
+      for (const auto& reason : fit.reasons) out << "  - " << reason << '\n';
+      break;
+    case db::FitStatus::kCandidate:
+      out << "Verdict: candidate (passed the quality gates; not accepted yet)\n";
+      break;
+  }
+}
+
+}  // namespace
+
 void print_report_text(std::ostream& out, const app::Report& report) {
   const db::SessionRecord& session = report.session;
   const db::FitRecord& fit = report.fit;
   const FitResult& r = fit.result;
+  print_verdict(out, fit);
   out << "Session " << session.id << " (" << session.source;
   if (session.sensor) out << ", sensor " << *session.sensor;
-  out << "), fit " << fit.id << ", " << fit.created << "\n";
+  out << "), " << (fit.id ? "fit " + std::to_string(fit.id) : std::string("fit not stored (--dry-run)"))
+      << ", " << fit.created << "\n";
   out << "Model " << solver::to_string(r.model) << ", loss " << solver::to_string(r.loss);
   if (r.loss != solver::Loss::kL2) out << " (scale " << fixed(r.loss_scale_nT, 1) << " nT)";
   out << "\n\n";

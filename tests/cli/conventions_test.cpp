@@ -77,6 +77,7 @@ TEST_F(RigCommand, ExportAsCsvWithJsonIsOneJsonObject) {
 TEST_F(RigCommand, ErrorsNameTheUsersPathAndTheReasonAndNoInternals) {
   import_paper();
   ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // else export warns it takes the latest
   const std::string target = (dir_ / "missing" / "y.json").string();
   const ProcessResult r = rig({"export", "1", "--format", "json", "-o", target});
   EXPECT_EQ(r.status, 1);

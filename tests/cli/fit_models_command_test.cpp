@@ -89,9 +89,14 @@ TEST_F(RigCommand, AttitudeModelOnThePaperEstimatesTheLabFieldThroughItsChain) {
     EXPECT_TRUE(contains(text.out, part)) << "missing '" << part << "' in\n" << text.out;
 }
 
-TEST_F(RigCommand, AttitudeModelOnThePaperThroughTheDefaultChainScattersWidely) {
+TEST_F(RigCommand, AttitudeModelOnAnImportNeedsItsChainAndThroughTheUsualOneScattersWidely) {
   import_paper();
-  const json r = rig_json({"fit", "1", "--model", "attitude", "--lab-field-from", "1"})["result"];
+  // An import has no rig profile: the shipped profile's chain is another rig's fact.
+  const ProcessResult refused = rig({"fit", "1", "--model", "attitude", "--lab-field-from", "1"});
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_TRUE(contains(refused.err, "give --chain")) << refused.err;
+  const json r = rig_json({"fit", "1", "--model", "attitude", "--lab-field-from", "1", "--chain",
+                           "+z,+x,+y"})["result"];
   EXPECT_GT(r["lab_field_estimate"]["rms_residual_nT"].get<double>(), 10000.0);  // 14401.1
   EXPECT_EQ(r["attitude"]["chain"], "+z,+x,+y");
 }
@@ -161,7 +166,9 @@ TEST_F(RigCommand, FitRefusesWhatItCannotDoWithExitTwo) {
   import_paper();
   const std::string no_site = profile_without_site(dir_);
   const std::vector<Refusal> refusals = {
-      {{"--rig", no_site, "fit", "1", "--model", "attitude"}, "[site]"},
+      // An import borrows neither the chain nor the lab field of a profile, shipped or given.
+      {{"--rig", no_site, "fit", "1", "--model", "attitude"}, "was imported"},
+      {{"fit", "1", "--model", "attitude", "--chain", "+z,+x,+y"}, "no lab field comes with it"},
       {{"fit", "1", "--orthogonality-from", "1"}, "no orthogonality fit"},
       {{"fit", "1", "--model", "orthogonality"}, "plane-scan"},
       {{"fit", "1", "--model", "attitude", "--lab-field", "1,2"}, "--lab-field"},
@@ -170,8 +177,10 @@ TEST_F(RigCommand, FitRefusesWhatItCannotDoWithExitTwo) {
       {{"fit", "1", "--model", "attitude", "--chain", "+z,-x"}, "--chain"},
       {{"fit", "1", "--model", "attitude", "--lab-field", "1,2,3", "--lab-field-from", "1"},
        "excludes"},
-      {{"fit", "1", "--model", "attitude", "--lab-field-from", "9"}, "9"},
-      {{"fit", "1", "--model", "attitude", "--phase", "nope"}, "phase 'nope'"},
+      {{"fit", "1", "--model", "attitude", "--lab-field-from", "9", "--chain", "+z,+x,+y"}, "9"},
+      {{"fit", "1", "--model", "attitude", "--lab-field", "1,2,3", "--chain", "+z,+x,+y",
+        "--phase", "nope"},
+       "phase 'nope'"},
       {{"fit", "1", "--model", "attitude", "--chain", "+z,+z,+y"}, "--chain"},
       // Options the chosen model would ignore.
       {{"fit", "1", "--model", "affine", "--lab-field", "1,2,3"}, "--lab-field is used only"},

@@ -101,12 +101,26 @@ struct Sample {
   std::optional<double> temperature_C{};
 };
 
+// A fit's standing (issue 12): every new fit is a candidate unless the quality gates rejected
+// it; one fit per session may be accepted, and that is the one exported.
+enum class FitStatus { kCandidate, kAccepted, kRejected };
+std::string_view to_string(FitStatus status);
+
+struct FitVerdict {
+  FitStatus status = FitStatus::kCandidate;  // candidate or rejected when a fit is added
+  std::vector<std::string> reasons{};         // why it was rejected, one sentence each
+};
+
 struct FitRecord {
   int64_t id = 0;
   int64_t session_id = 0;
   std::string created{};
   solver::FitOptions options{};
   solver::FitResult result{};
+  FitStatus status = FitStatus::kCandidate;
+  std::vector<std::string> reasons{};
+  std::optional<std::string> accepted_by{};
+  std::optional<std::string> accepted_at{};
 };
 
 struct EventRecord {
@@ -163,7 +177,11 @@ class Store {
                                                  bool include_unstable = false) const;
 
   int64_t add_fit(int64_t session_id, const solver::FitOptions& options,
-                  const solver::FitResult& result);
+                  const solver::FitResult& result, const FitVerdict& verdict = {});
+  // Makes `fit_id` the session's accepted fit (the one accepted before becomes a candidate
+  // again), recorded with `by` and the time, in one transaction. Throws NotFound.
+  void accept_fit(int64_t session_id, int64_t fit_id, const std::string& by);
+  std::optional<FitRecord> accepted_fit(int64_t session_id) const;
   // The given fit of the session, or its latest when fit_id is empty. Throws NotFound.
   FitRecord fit(int64_t session_id, std::optional<int64_t> fit_id = std::nullopt) const;
   std::vector<FitRecord> fits(int64_t session_id) const;

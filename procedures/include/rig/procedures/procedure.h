@@ -126,6 +126,16 @@ struct FitSources {
   std::optional<solver::Model> compose;            // the sensor's own model: attitude or scalar
 };
 
+// [acceptance]: what a fit of this procedure must meet to be accepted. A fit that breaks a
+// limit (or is worse after than before on any set) is stored rejected with the reasons, and
+// export refuses it (rig::app::judge_fit).
+struct Acceptance {
+  std::optional<double> max_after_rms_nT;  // on the fit set, the test set and cross-validated
+  std::optional<double> max_abs_error_nT;  // the largest |after| of any reading not an outlier
+  std::optional<double> max_condition;     // of the fit's design (FitResult::condition_number)
+  std::optional<double> min_coverage;      // 0..1: share of the sphere the field directions cover
+};
+
 struct Procedure {
   std::string name;
   std::filesystem::path source;
@@ -136,6 +146,7 @@ struct Procedure {
   Ordering ordering = Ordering::kAsWritten;
   solver::FitOptions fit;                  // the model to fit at the end and its options
   FitSources fit_sources;
+  Acceptance acceptance;
 
   // Added by the planner's side (see plan.h): the engine should take its attitudes from
   // plan(), which resolves these and orders each phase.

@@ -32,8 +32,11 @@ struct FitChoices {
 // Throws std::invalid_argument for a malformed value or an option the model would ignore.
 FitRequest fit_request(const FitChoices& choices, const db::SessionRecord& session);
 
-// Fits the session, stores the fit and returns its report.
-Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& request,
-                     const drivers::RigProfile& fallback_profile);
+// Fits the session, judges the fit (judge_fit: stored rejected with its reasons, or a
+// candidate), stores it and returns its report.
+Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& request);
+
+// The same fit and verdict, stored nowhere (rig fit --dry-run): the report's fit has id 0.
+Report fit_preview(const db::Store& store, int64_t session_id, const FitRequest& request);
 
 }  // namespace rig::app

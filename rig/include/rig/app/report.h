@@ -19,7 +19,8 @@ struct Report {
 Report load_report(const db::Store& store, int64_t session_id,
                    std::optional<int64_t> fit_id = std::nullopt);
 
-// The JSON renderer: {"session", "fit", "created", "options", "result"}.
+// The JSON renderer: {"session", "fit" (null when not stored), "status", "reasons",
+// "accepted_by", "accepted_at", "created", "options", "result"}.
 nlohmann::json report_json(const Report& report);
 
 }  // namespace rig::app

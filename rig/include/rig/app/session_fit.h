@@ -6,8 +6,9 @@
 //                   through the kinematic chain: F = R^T B_lab
 //   orthogonality   the plane-scan steps (labels scan-<axis>-f|b<angle>, procedures/plane_scan.h)
 //
-// The rig profile behind a session is the one stored with it (a run), else the one given with
-// --rig or the shipped default (an import): it gives the kinematic chain and the site's field.
+// The rig profile behind a session is the one stored with it (a run): it gives the kinematic
+// chain and the site's field. An import has none and borrows none: the attitude model and
+// --compose on an import need --lab-field / --lab-field-from and --chain.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +40,8 @@ struct FitRequest {
   std::optional<solver::Model> compose;
   // Also fit steps stored unstable (left out by default: issue 9).
   bool include_unstable = false;
+  // The quality gates beyond "not worse than before" (the procedure's [acceptance]).
+  procedures::Acceptance acceptance;
 };
 
 struct SessionFit {
@@ -52,18 +55,12 @@ FitRequest procedure_request(const procedures::Procedure& procedure);
 // The sessions a procedure's [fit] names (orthogonality_from, lab_field_from) exist and can
 // give what is asked of them, so that a run does not find out after its last step. Throws
 // std::invalid_argument naming the procedure and the session.
-void check_fit_sources(const db::Store& store, const procedures::Procedure& procedure,
-                       const drivers::RigProfile& profile);
+void check_fit_sources(const db::Store& store, const procedures::Procedure& procedure);
 
 // Throws std::invalid_argument (exit 2) for a request the session cannot serve (no pairs, no
 // such phase, no lab field, no orthogonality fit in the named session), solver::DataError when
 // the data cannot determine the model, db::NotFound for unknown sessions.
-SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request,
-                       const drivers::RigProfile& fallback_profile);
-
-// The profile a session ran with, or `fallback` when it has none stored (imports).
-drivers::RigProfile session_profile(const db::SessionRecord& session,
-                                    const drivers::RigProfile& fallback);
+SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request);
 
 // "+z,+x,+y" <-> chain; nullopt when malformed.
 std::optional<drivers::KinematicChain> parse_chain(const std::string& text);

@@ -1,0 +1,91 @@
+#include "rig/app/fits.h"
+
+#include <pwd.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace rig::app {
+
+namespace {
+
+std::string reasons_text(const db::FitRecord& fit) {
+  std::string out;
+  for (const auto& r : fit.reasons) out += (out.empty() ? "" : "; ") + r;
+  return out.empty() ? "no reason recorded" : out;
+}
+
+std::string fit_name(const db::FitRecord& fit) {
+  return "fit " + std::to_string(fit.id) + " of session " + std::to_string(fit.session_id);
+}
+
+nlohmann::json optional_number(const std::optional<solver::SetSummary>& set) {
+  if (!set || set->after.n == 0) return nullptr;
+  return set->after.rms;
+}
+
+}  // namespace
+
+ExportChoice choose_export_fit(const db::Store& store, int64_t session_id,
+                               std::optional<int64_t> fit_id, bool force) {
+  ExportChoice choice{load_report(store, session_id, fit_id), std::nullopt};
+  if (!fit_id) {
+    if (auto accepted = store.accepted_fit(session_id)) {
+      choice.report.fit = std::move(*accepted);
+    } else {
+      choice.warning = "session " + std::to_string(session_id) +
+                       " has no accepted fit: exporting its latest, fit " +
+                       std::to_string(choice.report.fit.id) + " (accept one with rig accept " +
+                       std::to_string(session_id) + " --fit N)";
+    }
+  }
+  const db::FitRecord& fit = choice.report.fit;
+  if (fit.status == db::FitStatus::kRejected && !force)
+    throw std::invalid_argument(fit_name(fit) + " was rejected: " + reasons_text(fit) +
+                                "; export it anyway with --force");
+  return choice;
+}
+
+db::FitRecord accept_fit(db::Store& store, int64_t session_id, int64_t fit_id,
+                         const std::string& by, bool force) {
+  const db::FitRecord fit = store.fit(session_id, fit_id);
+  if (fit.status == db::FitStatus::kRejected && !force)
+    throw std::invalid_argument(fit_name(fit) + " was rejected: " + reasons_text(fit) +
+                                "; accept it anyway with --force");
+  if (by.empty()) throw std::invalid_argument("--by: who accepts must not be empty");
+  store.accept_fit(session_id, fit_id, by);
+  return store.fit(session_id, fit_id);
+}
+
+std::string current_user() {
+  if (const char* user = std::getenv("USER"); user && *user) return user;
+  if (const passwd* entry = getpwuid(getuid()); entry && entry->pw_name) return entry->pw_name;
+  return "uid " + std::to_string(getuid());
+}
+
+nlohmann::json fits_json(const std::vector<db::FitRecord>& fits) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& f : fits) {
+    const solver::FitResult& r = f.result;
+    out.push_back({{"id", f.id},
+                   {"model", solver::to_string(r.model)},
+                   {"loss", solver::to_string(r.loss)},
+                   {"created", f.created},
+                   {"n_fit", r.fit_set.after.n},
+                   {"n_test", r.test_set ? r.test_set->after.n : 0},
+                   {"after_rms_fit_nT", r.fit_set.after.n ? nlohmann::json(r.fit_set.after.rms)
+                                                          : nlohmann::json(nullptr)},
+                   {"after_rms_test_nT", optional_number(r.test_set)},
+                   {"after_rms_cv_nT", optional_number(r.cross_validation)},
+                   {"condition_number", r.condition_number},
+                   {"status", db::to_string(f.status)},
+                   {"reasons", f.reasons},
+                   {"accepted_by", f.accepted_by ? nlohmann::json(*f.accepted_by) : nullptr},
+                   {"accepted_at", f.accepted_at ? nlohmann::json(*f.accepted_at) : nullptr}});
+  }
+  return out;
+}
+
+}  // namespace rig::app

@@ -1,0 +1,101 @@
+// rig fits ID: a session's fits with their standing; rig accept ID --fit N [--by NAME] [--force]
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "command.h"
+#include "output.h"
+#include "rig/app/fits.h"
+#include "rig/app/store_access.h"
+#include "table.h"
+
+namespace rig::cli {
+
+namespace {
+
+std::string rms_text(const nlohmann::json& value) {
+  return value.is_null() ? "-" : fixed(value.get<double>(), 1);
+}
+
+int run_fits(const GlobalOptions& global, int64_t session) {
+  const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const nlohmann::json fits = app::fits_json(store.fits(session));
+  if (global.json) {
+    print_json({{"session", session}, {"fits", fits}});
+    return 0;
+  }
+  if (fits.empty()) {
+    std::cerr << "session " << session << " has no fits yet (rig fit " << session << ")\n";
+    return 0;
+  }
+  Table table({"fit", "model", "loss", "created", "n fit", "n test", "after fit", "after test",
+               "after cv", "condition", "status"});
+  for (const auto& f : fits) {
+    std::string status = f["status"].get<std::string>();
+    if (!f["accepted_by"].is_null()) status += " by " + f["accepted_by"].get<std::string>();
+    table.add({std::to_string(f["id"].get<int64_t>()), f["model"], f["loss"], f["created"],
+               std::to_string(f["n_fit"].get<int>()), std::to_string(f["n_test"].get<int>()),
+               rms_text(f["after_rms_fit_nT"]), rms_text(f["after_rms_test_nT"]),
+               rms_text(f["after_rms_cv_nT"]), fixed(f["condition_number"].get<double>(), 1),
+               status});
+  }
+  std::cout << "Fits of session " << session << " (after RMS in nT)\n";
+  table.print(std::cout);
+  for (const auto& f : fits) {
+    for (const auto& reason : f["reasons"])
+      std::cout << "fit " << f["id"].get<int64_t>() << " rejected: " << reason.get<std::string>()
+                << '\n';
+  }
+  return 0;
+}
+
+struct AcceptArgs {
+  int64_t session = 0;
+  int64_t fit = 0;
+  std::string by;
+  bool force = false;
+};
+
+int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
+  db::Store store = open_store(global, app::StoreAccess::kWrite);
+  const db::FitRecord fit = app::accept_fit(store, args.session, args.fit,
+                                            args.by.empty() ? app::current_user() : args.by,
+                                            args.force);
+  if (global.json) {
+    print_json({{"session", args.session},
+                {"fit", fit.id},
+                {"status", db::to_string(fit.status)},
+                {"accepted_by", fit.accepted_by.value_or("")},
+                {"accepted_at", fit.accepted_at.value_or("")}});
+  } else {
+    std::cerr << "session " << args.session << ": fit " << fit.id << " accepted by "
+              << fit.accepted_by.value_or("") << "; rig export takes it from now on\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_fits(Commands& commands) {
+  auto session = std::make_shared<int64_t>(0);
+  CLI::App* cmd = add_command(commands, "fits", "List a session's fits and which is accepted");
+  cmd->add_option("id", *session, "Session id")->required();
+  cmd->callback([&commands, session] {
+    commands.selected = [&commands, session] { return run_fits(commands.global, *session); };
+  });
+}
+
+void register_accept(Commands& commands) {
+  auto args = std::make_shared<AcceptArgs>();
+  CLI::App* cmd = add_command(commands, "accept",
+                              "Accept a fit of a session: the one rig export takes");
+  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("--fit", args->fit, "Fit id (rig fits ID lists them)")->required();
+  cmd->add_option("--by", args->by, "Who accepts (default: the login name)");
+  cmd->add_flag("--force", args->force, "Accept a fit that the quality gates rejected");
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_accept(commands.global, *args); };
+  });
+}
+
+}  // namespace rig::cli

@@ -1,0 +1,39 @@
+// Managing a session's fits (issue 12): listing them, accepting one, and choosing the one that
+// goes out. The accepted fit is what export takes; a rejected one never goes out by accident.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/app/report.h"
+#include "rig/db/store.h"
+
+namespace rig::app {
+
+struct ExportChoice {
+  Report report;
+  std::optional<std::string> warning;  // e.g. no accepted fit: the latest was taken
+};
+
+// The fit to export: `fit_id` when given, else the session's accepted fit, else its latest
+// with a warning. A rejected fit is refused with std::invalid_argument naming its reasons
+// unless `force`. Throws db::NotFound for an unknown session or fit, or a session with none.
+ExportChoice choose_export_fit(const db::Store& store, int64_t session_id,
+                               std::optional<int64_t> fit_id, bool force);
+
+// Makes `fit_id` the session's accepted fit, by `by`. A rejected fit is refused with
+// std::invalid_argument (its reasons) unless `force`. Returns the fit as accepted.
+db::FitRecord accept_fit(db::Store& store, int64_t session_id, int64_t fit_id,
+                         const std::string& by, bool force);
+
+// Who accepts when nobody says: the login name ($USER, else the password entry, else "uid N").
+std::string current_user();
+
+// `rig fits --json`: one object per fit with id, model, loss, created, n fit/test, after RMS
+// (fit, test, cross-validated), condition number, status, reasons, accepted by and at.
+nlohmann::json fits_json(const std::vector<db::FitRecord>& fits);
+
+}  // namespace rig::app

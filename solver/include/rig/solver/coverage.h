@@ -1,0 +1,15 @@
+// How much of the sphere a set of field directions covers: the share of the 20 equal-area faces
+// of an icosahedron that the directions of measured - b fall into (0..1). The scalar model
+// reports it itself; the application computes it for every model, for the acceptance limit
+// `min_coverage` and the report.
+#pragma once
+
+#include <vector>
+
+#include "rig/solver/reading.h"
+
+namespace rig::solver {
+
+double direction_coverage(const std::vector<Vec3>& measured_nT, const Vec3& b_nT);
+
+}  // namespace rig::solver
