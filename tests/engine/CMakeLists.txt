@@ -3,7 +3,7 @@
 rig_test(engine_tests
   SOURCES run_engine_test.cpp run_command_test.cpp calibration_models_test.cpp
           run_signals_test.cpp run_progress_test.cpp
-          command_word_test.cpp
+          command_word_test.cpp fault_matrix_test.cpp
   LIBS rig::procedures rig::db rig::drivers rig::test_support nlohmann_json::nlohmann_json)
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_tests PRIVATE
