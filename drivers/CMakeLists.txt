@@ -5,6 +5,7 @@
 add_library(rig_drivers
   src/errors.cpp
   src/toml_guard.cpp
+  src/toml_messages.cpp
   src/register_codec.cpp
   src/kinematics.cpp
   src/profile.cpp

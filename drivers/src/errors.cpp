@@ -6,7 +6,10 @@ namespace rig::drivers {
 
 namespace {
 
-std::string located(const std::string& file, int line, const std::string& message) {
+std::string located(const std::string& file, int line, int column, const std::string& message) {
+  if (line > 0 && column > 0) {
+    return file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + message;
+  }
   if (line > 0) return file + ":" + std::to_string(line) + ": " + message;
   return file + ": " + message;
 }
@@ -32,7 +35,14 @@ std::string joined(const std::vector<ProfileError>& problems) {
 }  // namespace
 
 ProfileError::ProfileError(std::string file, int line, const std::string& message)
-    : Error(located(file, line, message)), file_(std::move(file)), line_(line), message_(message) {
+    : ProfileError(std::move(file), line, 0, message) {}
+
+ProfileError::ProfileError(std::string file, int line, int column, const std::string& message)
+    : Error(located(file, line, column, message)),
+      file_(std::move(file)),
+      line_(line),
+      column_(column),
+      message_(message) {
   problems_.push_back(*this);
 }
 
@@ -40,6 +50,7 @@ ProfileError::ProfileError(std::vector<ProfileError> problems)
     : Error(joined(problems)),
       file_(problems.at(0).file()),
       line_(problems.front().line()),
+      column_(problems.front().column()),
       message_(problems.front().message()),
       problems_(std::move(problems)) {}
 

@@ -17,6 +17,7 @@
 
 #include "rig/drivers/errors.h"
 #include "rig/drivers/toml_guard.h"
+#include "rig/drivers/toml_messages.h"
 
 namespace rig::drivers::detail {
 
@@ -140,14 +141,16 @@ class TomlSection {
   const std::string* file_;
 };
 
-// Parses TOML text; syntax errors become ProfileError with the parser's line.
+// Parses TOML text; a syntax error becomes ProfileError "file:line:column: plain words".
 inline toml::table parse_toml(const std::string& text, const std::string& file) {
   if (const auto problem = check_toml_shape(text))
     throw ProfileError(file, problem->line, problem->message);
   try {
     return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    throw ProfileError(file, static_cast<int>(e.source().begin.line), std::string(e.description()));
+    const int line = static_cast<int>(e.source().begin.line);
+    const int column = static_cast<int>(e.source().begin.column);
+    throw ProfileError(file, line, column, plain_toml_error(e.description(), text, line, column));
   }
 }
 

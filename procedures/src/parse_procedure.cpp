@@ -5,6 +5,7 @@
 
 #include "parse_parts.h"
 #include "rig/drivers/toml_guard.h"
+#include "rig/drivers/toml_messages.h"
 
 namespace rig::procedures {
 
@@ -209,8 +210,12 @@ Procedure parse_procedure(const std::string& text, const std::string& source_nam
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    throw ProcedureError(source_name, static_cast<int>(e.source().begin.line),
-                         std::string(e.description()));
+    // Diagnostic has no column of its own: the sentence carries it.
+    const int line = static_cast<int>(e.source().begin.line);
+    const int column = static_cast<int>(e.source().begin.column);
+    throw ProcedureError(source_name, line,
+                         drivers::plain_toml_error(e.description(), text, line, column) +
+                             " (column " + std::to_string(column) + ")");
   }
   internal::Problems problems(source_name);
   internal::Fields top(root, "", problems);

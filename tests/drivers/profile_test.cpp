@@ -156,6 +156,75 @@ TEST(Profile, SyntaxErrorHasALine) {
   EXPECT_EQ(e.line(), line_of(text, "retries = = 3"));
 }
 
+// ---- Issue 11: TOML syntax errors in plain words, at line and column -------------------------
+
+// "lab.toml:LINE:COLUMN: message" for the text's one syntax error.
+std::string syntax_error_of(const std::string& text) {
+  const ProfileError e = error_of(text);
+  EXPECT_GT(e.column(), 0) << e.what();
+  const std::string what = e.what();
+  EXPECT_EQ(what.find("Error while parsing"), std::string::npos) << what;
+  return what;
+}
+
+TEST(ProfileSyntax, AnUnclosedTableHeaderSaysWhatIsMissing) {
+  const std::string text = edited("[turntable.commands]", "[turntable.commands");
+  EXPECT_EQ(syntax_error_of(text), "lab.toml:" + std::to_string(line_of(text, "[turntable.commands")) +
+                                       ":20: expected ']' to close the table header");
+}
+
+TEST(ProfileSyntax, ABareWordIsNotAValue) {
+  const std::string text = edited("retries = 3", "retries = three");
+  const ProfileError e = error_of(text);
+  // toml++ stops inside the word (after trying `true`); the word is quoted whole all the same.
+  EXPECT_GE(e.column(), 11);
+  EXPECT_LE(e.column(), 15);
+  EXPECT_EQ(syntax_error_of(text),
+            "lab.toml:" + std::to_string(line_of(text, "retries = three")) + ":" +
+                std::to_string(e.column()) +
+                ": 'three' is not a value: text needs quotes (\"three\"); numbers, true and "
+                "false do not");
+}
+
+TEST(ProfileSyntax, ADuplicateKeyIsNamed) {
+  const std::string text = edited("retries = 3", "retries = 3\nretries = 4");
+  EXPECT_EQ(syntax_error_of(text), "lab.toml:" + std::to_string(line_of(text, "retries = 4")) +
+                                       ":11: duplicate key 'retries': it is already set above");
+}
+
+TEST(ProfileSyntax, ADuplicateTableIsNamed) {
+  const std::string text = edited("[fixture.outputs]", "[site]\n[fixture.outputs]");
+  EXPECT_EQ(syntax_error_of(text), "lab.toml:" + std::to_string(line_of(text, "[site]\nlab_field")) +
+                                       ":1: table [site] is defined twice");
+}
+
+TEST(ProfileSyntax, AMalformedNumberAndAnUnclosedStringAreSaidPlainly) {
+  EXPECT_NE(syntax_error_of(edited("retries = 3", "retries = 3.0.1")).find("'3.0.1' is not a valid number"),
+            std::string::npos);
+  EXPECT_NE(syntax_error_of(edited("name = \"rig-sim\"", "name = \"rig-sim"))
+                .find("the string is not closed: its closing \" is missing on this line"),
+            std::string::npos);
+}
+
+TEST(ProfileSyntax, TextAfterATableHeaderIsNamed) {
+  const std::string text = edited("[fixture.outputs]", "[fixture.outputs] carrier = 0");
+  EXPECT_EQ(syntax_error_of(text),
+            "lab.toml:" + std::to_string(line_of(text, "[fixture.outputs]")) +
+                ":19: unexpected 'c' after the table header: only a comment may follow its ']'");
+}
+
+TEST(ProfileSyntax, AnUnknownKeySuggestsTheNearestOne) {
+  const std::string text = edited("max_rate = 30.0", "max_rat = 30.0");
+  const ProfileError e = error_of(text);
+  EXPECT_NE(std::string(e.what()).find(
+                "lab.toml:" + std::to_string(line_of(text, "max_rat = 30.0")) +
+                ": unknown key 'turntable.axes.phi.max_rat'; did you mean "
+                "'turntable.axes.phi.max_rate'?"),
+            std::string::npos)
+      << e.what();
+}
+
+
 TEST(Profile, ReadsAnRtuConnectionAndASerialMagnetometer) {
   std::string text = edited(
       "transport = \"tcp\"          # \"tcp\" (host, port) or \"rtu\" "

@@ -89,6 +89,30 @@ TEST(MagneticTruth, ParsesAFileAndRefusesUnknownKeys) {
   }
 }
 
+// Issue 11: a truth file's syntax errors in plain words, at line and column.
+TEST(MagneticTruth, SyntaxErrorsAreInPlainWords) {
+  const auto what_of = [](const std::string& text) -> std::string {
+    try {
+      parse_truth(text, "truth.toml");
+    } catch (const ProfileError& e) {
+      return e.what();
+    }
+    return "parsed";
+  };
+  EXPECT_EQ(what_of("[sensor\nnoise = 1\n"),
+            "truth.toml:1:8: expected ']' to close the table header");
+  EXPECT_EQ(what_of("[sensor]\nnoise = low\n"),
+            "truth.toml:2:9: 'low' is not a value: text needs quotes (\"low\"); numbers, true and "
+            "false do not");
+  EXPECT_EQ(what_of("[sensor]\nnoise = 1\nnoise = 2\n"),
+            "truth.toml:3:9: duplicate key 'noise': it is already set above");
+  EXPECT_EQ(what_of("[field]\nlab = [1, 2, 3\n"),
+            "truth.toml:2:16: the array is not closed: its ']' is missing");
+  EXPECT_EQ(what_of("[field]\nlab = [1, 2, 3\n[sensor]\n"),
+            "truth.toml:3:1: expected ',' or ']' in the array, found '[' (is its closing ']' "
+            "missing?)");
+}
+
 TEST(FaultSpec, ParsesEveryKind) {
   const FaultSpec d = parse_fault("delay=300ms@5x2");
   EXPECT_EQ(d.kind, FaultSpec::Kind::kDelay);

@@ -89,6 +89,33 @@ TEST(ParseProcedure, SyntaxErrorNamesTheLine) {
   EXPECT_EQ(problems[0].file, "test.toml");
 }
 
+// Issue 11: toml++'s own words ("Error while parsing ...") never reach the user.
+TEST(ParseProcedure, SyntaxErrorsAreInPlainWordsWithTheirColumn) {
+  const auto header = parse_problems("name = \"t\"\n[[phase]\n");
+  ASSERT_EQ(header.size(), 1u);
+  EXPECT_EQ(header[0].to_string(),
+            "test.toml:2: expected ']]' to close the [[array of tables]] header (column 9)");
+  const auto value = parse_problems(kHeader + "[sampling]\nsamples = many\n");
+  ASSERT_EQ(value.size(), 1u);
+  EXPECT_EQ(value[0].to_string(),
+            "test.toml:5: 'many' is not a value: text needs quotes (\"many\"); numbers, true and "
+            "false do not (column 11)");
+  const auto twice = parse_problems(kHeader + "[sampling]\nsamples = 3\nsamples = 4\n");
+  ASSERT_EQ(twice.size(), 1u);
+  EXPECT_EQ(twice[0].to_string(),
+            "test.toml:6: duplicate key 'samples': it is already set above (column 11)");
+  for (const auto& d : {header[0], value[0], twice[0]})
+    EXPECT_EQ(d.message.find("Error while parsing"), std::string::npos) << d.message;
+}
+
+TEST(ParseProcedure, UnknownKeysSuggestTheNearestKnownOne) {
+  const auto problems = parse_problems(kHeader + "[sampling]\nsample = 3\nsetle_s = 1\n");
+  EXPECT_TRUE(has_problem(problems, 5,
+                          "unknown key 'sampling.sample'; did you mean 'sampling.samples'?"));
+  EXPECT_TRUE(has_problem(problems, 6,
+                          "unknown key 'sampling.setle_s'; did you mean 'sampling.settle_s'?"));
+}
+
 TEST(ParseProcedure, UnknownKeysAreErrorsWithTheirLines) {
   const auto problems =
       parse_problems("name = \"t\"\ncolour = 1\n[[phase]]\nname = \"r\"\nfixtur = {}\n" +

@@ -17,21 +17,24 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// A rig profile or simulator truth file is wrong. what() is "file:line: what is wrong"; when a
-// file has several problems, one such line for each (file(), line() and message() are the
-// first's, problems() has them all).
+// A rig profile or simulator truth file is wrong. what() is "file:line: what is wrong", or
+// "file:line:column: what is wrong" for a syntax error; when a file has several problems, one
+// such line for each (file(), line() and message() are the first's, problems() has them all).
 class ProfileError : public Error {
  public:
   ProfileError(std::string file, int line, const std::string& message);
+  ProfileError(std::string file, int line, int column, const std::string& message);
   explicit ProfileError(std::vector<ProfileError> problems);  // at least one
   const std::string& file() const noexcept { return file_; }
   int line() const noexcept { return line_; }  // 0 when the problem has no single line
+  int column() const noexcept { return column_; }  // 0 unless a syntax error
   const std::string& message() const noexcept { return message_; }
   const std::vector<ProfileError>& problems() const noexcept { return problems_; }
 
  private:
   std::string file_;
   int line_;
+  int column_ = 0;
   std::string message_;
   std::vector<ProfileError> problems_;
 };
