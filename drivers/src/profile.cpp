@@ -41,6 +41,7 @@ std::vector<const Register*> RigProfile::all_registers() const {
   for (const auto& word : turntable.status_words) out.push_back(&word);
   if (turntable.status_words.empty()) out.push_back(&turntable.status);
   if (turntable.fault_code) out.push_back(&*turntable.fault_code);
+  if (turntable.watchdog) out.push_back(&turntable.watchdog->counter);
   for (const auto& axis : turntable.axes) {
     out.insert(out.end(), {&axis.target, &axis.position});
     if (axis.rate) out.push_back(&*axis.rate);
@@ -79,18 +80,64 @@ class Problems {
   std::vector<ProfileError> list_;
 };
 
+// "2.5", "0", "1e+308": a value as the person wrote it, for "(got ...)".
+std::string shown(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 int int_in(const TomlSection& s, std::string_view key, long long lo, long long hi, bool required,
            int fallback) {
   const auto v = s.integer(key, required);
   if (!v) return fallback;
   if (*v < lo || *v > hi) {
-    s.fail_key(key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+    s.fail_key(key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) +
+                        " (got " + std::to_string(*v) + ")");
   }
   return static_cast<int>(*v);
 }
 
+// A time in whole milliseconds, at least `lo` (0 for a latency, 1 for a timeout) and at most
+// `hi`: "turntable.stop_timeout_ms must be > 0 ms and at most 600000 ms (got 0)".
+std::chrono::milliseconds ms_in(const TomlSection& s, std::string_view key, long long lo,
+                                long long hi, std::chrono::milliseconds fallback,
+                                bool required = false) {
+  const auto v = s.integer(key, required);
+  if (!v) return fallback;
+  if (*v < lo || *v > hi) {
+    const std::string low = lo == 0 ? ">= 0 ms" : lo == 1 ? "> 0 ms" : ">= " + std::to_string(lo) + " ms";
+    s.fail_value(key, "must be " + low + " and at most " + std::to_string(hi) + " ms (got " +
+                          std::to_string(*v) + ")");
+  }
+  return std::chrono::milliseconds(*v);
+}
+
+// A physical quantity in (0, hi] of `unit`: "turntable.axes.phi.max_rate must be > 0 deg/s
+// (got 0)". Bounded above so that a slip of the exponent (1e308) never reaches a device or the
+// planner's arithmetic.
+double positive_up_to(const TomlSection& s, std::string_view key, double hi, const char* unit) {
+  const double v = *s.number(key, true);
+  if (!(v > 0)) s.fail_value(key, "must be > 0 " + std::string(unit) + " (got " + shown(v) + ")");
+  if (v > hi) {
+    s.fail_value(key, "must be at most " + shown(hi) + " " + unit + " (got " + shown(v) + ")");
+  }
+  return v;
+}
+
 constexpr double kMinScale = 1e-9;
 constexpr double kMaxScale = 1e9;
+
+// Physical bounds: no turntable this software drives comes near them, so a value beyond is a
+// typo (a missing decimal point, a value in the wrong unit), refused before it reaches a device.
+constexpr double kMaxRateDegS = 3600.0;       // ten turns a second
+constexpr double kMaxAccelerationDegS2 = 1e5;
+constexpr double kMaxInPositionDeg = 10.0;    // a window wider than this is not "in position"
+constexpr long long kMaxTimeoutMs = 600'000;  // ten minutes
+constexpr long long kMaxLatencyMs = 60'000;
+// The heartbeat writes every period / 4: below 20 ms that is faster than a Modbus exchange.
+constexpr long long kMinWatchdogMs = 20;
+constexpr long long kMaxWatchdogMs = 60'000;
 
 Register parse_register(const TomlSection& parent, std::string_view key) {
   const auto s = parent.section(key, true);
@@ -182,11 +229,9 @@ Connection parse_connection(const TomlSection& s) {
     s.fail_key("transport", "must be \"tcp\" or \"rtu\", not '" + transport + "'");
   }
   c.unit_id = int_in(s, "unit_id", 0, 247, false, c.unit_id);
-  c.response_timeout = std::chrono::milliseconds(int_in(
-      s, "response_timeout_ms", 1, 600'000, false, static_cast<int>(c.response_timeout.count())));
+  c.response_timeout = ms_in(s, "response_timeout_ms", 1, kMaxTimeoutMs, c.response_timeout);
   c.retries = int_in(s, "retries", 0, 100, false, c.retries);
-  c.retry_backoff = std::chrono::milliseconds(
-      int_in(s, "retry_backoff_ms", 0, 60'000, false, static_cast<int>(c.retry_backoff.count())));
+  c.retry_backoff = ms_in(s, "retry_backoff_ms", 0, 60'000, c.retry_backoff);
   return c;
 }
 
@@ -221,25 +266,36 @@ void parse_axis_bits(const TomlSection& s, AxisStatusBits& bits) {
                              bits);
 }
 
-void parse_axis_limits(const TomlSection& s, AxisLimits& limits) {
-  limits.continuous = s.boolean("continuous").value_or(false);
+void parse_angle_range(const TomlSection& s, AxisLimits& limits) {
+  limits.min_deg = *s.number("min", true);
+  limits.max_deg = *s.number("max", true);
+  if (limits.min_deg >= limits.max_deg) {
+    s.fail_value("max", "must be > min (" + shown(limits.min_deg) + " deg) (got " +
+                            shown(limits.max_deg) + ")");
+  }
+}
+
+// Each limit on its own, so that every wrong one is reported.
+void parse_axis_limits(const TomlSection& s, AxisLimits& limits, Problems& problems) {
+  problems.check([&] { limits.continuous = s.boolean("continuous").value_or(false); });
   if (limits.continuous) {
     for (auto key : {"min", "max"}) {
-      if (s.has(key)) s.fail_key(key, "a continuous axis has no angle limits");
+      if (!s.has(key)) continue;
+      problems.check([&] { s.fail_key(key, "a continuous axis has no angle limits"); });
     }
   } else {
-    limits.min_deg = *s.number("min", true);
-    limits.max_deg = *s.number("max", true);
-    if (limits.min_deg >= limits.max_deg) {
-      s.fail_key("max", "must be greater than min (" + std::to_string(limits.min_deg) + ")");
-    }
+    problems.check([&] { parse_angle_range(s, limits); });
   }
-  limits.max_rate_deg_s = *s.number("max_rate", true);
-  if (limits.max_rate_deg_s <= 0) s.fail_key("max_rate", "must be positive");
-  limits.max_acceleration_deg_s2 = *s.number("max_acceleration", true);
-  if (limits.max_acceleration_deg_s2 <= 0) s.fail_key("max_acceleration", "must be positive");
-  limits.in_position_deg = *s.number("in_position", true);
-  if (limits.in_position_deg <= 0) s.fail_key("in_position", "must be positive");
+  problems.check([&] {
+    limits.max_rate_deg_s = positive_up_to(s, "max_rate", kMaxRateDegS, "deg/s");
+  });
+  problems.check([&] {
+    limits.max_acceleration_deg_s2 =
+        positive_up_to(s, "max_acceleration", kMaxAccelerationDegS2, "deg/s^2");
+  });
+  problems.check([&] {
+    limits.in_position_deg = positive_up_to(s, "in_position", kMaxInPositionDeg, "deg");
+  });
 }
 
 // `rate` and `status` are optional: without a rate register the device moves at its own speed;
@@ -250,7 +306,7 @@ void parse_axis(const TomlSection& s, AxisRegisters& regs, AxisLimits& limits,
     s.allow_only({"continuous", "min", "max", "max_rate", "max_acceleration", "in_position",
                   "target", "rate", "position", "status", "status_bits"});
   });
-  problems.check([&] { parse_axis_limits(s, limits); });
+  parse_axis_limits(s, limits, problems);
   problems.check([&] {
     regs.target = parse_register(s, "target");
     require_table(s, regs.target, {Table::kHolding});
@@ -336,14 +392,43 @@ void derive_status(TurntableProfile& t, const std::string& file, Problems& probl
 }
 
 void parse_timing(const TomlSection& s, StatusTiming& timing) {
-  timing.latency = std::chrono::milliseconds(
-      int_in(s, "status_latency_ms", 0, 60'000, false, static_cast<int>(timing.latency.count())));
-  timing.confirm_timeout = std::chrono::milliseconds(int_in(
-      s, "confirm_timeout_ms", 1, 600'000, false, static_cast<int>(timing.confirm_timeout.count())));
+  timing.latency = ms_in(s, "status_latency_ms", 0, kMaxLatencyMs, timing.latency);
+  timing.confirm_timeout = ms_in(s, "confirm_timeout_ms", 1, kMaxTimeoutMs, timing.confirm_timeout);
   if (timing.confirm_timeout <= timing.latency) {
     s.fail_key("confirm_timeout_ms", "must be longer than status_latency_ms (" +
                                          std::to_string(timing.latency.count()) + " ms)");
   }
+}
+
+// A stop is confirmed only by a status read after the latency: a shorter stop timeout could
+// never confirm one.
+std::chrono::milliseconds parse_stop_timeout(const TomlSection& s, const StatusTiming& timing,
+                                             std::chrono::milliseconds fallback) {
+  const auto timeout = ms_in(s, "stop_timeout_ms", 1, kMaxTimeoutMs, fallback);
+  if (timeout <= timing.latency) {
+    s.fail_key("stop_timeout_ms", "must be longer than status_latency_ms (" +
+                                      std::to_string(timing.latency.count()) + " ms)");
+  }
+  return timeout;
+}
+
+// [turntable.watchdog]: the counter register the Heartbeat writes (1..65535, raw) and the
+// device's period.
+WatchdogProfile parse_watchdog(const TomlSection& s) {
+  s.allow_only({"register", "period_ms"});
+  WatchdogProfile w;
+  w.counter = parse_register(s, "register");
+  require_table(s, w.counter, {Table::kHolding});
+  const ValueType type = w.counter.format.type;
+  if (type != ValueType::kUInt16 && type != ValueType::kUInt32 && type != ValueType::kInt32) {
+    s.fail(w.counter.line, w.counter.name + ": must be uint16, uint32 or int32 (the counter "
+                                            "runs to 65535)");
+  }
+  if (w.counter.format.scale != 1.0 || w.counter.format.offset != 0.0) {
+    s.fail(w.counter.line, w.counter.name + ": the counter is written raw: no scale or offset");
+  }
+  w.period = ms_in(s, "period_ms", kMinWatchdogMs, kMaxWatchdogMs, w.period, true);
+  return w;
 }
 
 void parse_commands(const TomlSection& s, TurntableProfile& t) {
@@ -389,10 +474,14 @@ TurntableProfile parse_turntable(const TomlSection& s, const std::string& file,
   TurntableProfile t;
   problems.check([&] {
     s.allow_only({"registers", "commands", "status_bits", "axis_status_bits", "axes",
-                  "status_latency_ms", "confirm_timeout_ms"});
+                  "status_latency_ms", "confirm_timeout_ms", "stop_timeout_ms", "watchdog"});
   });
   problems.check([&] { parse_turntable_registers(s, t, problems); });
   problems.check([&] { parse_timing(s, t.timing); });
+  problems.check([&] { t.stop_timeout = parse_stop_timeout(s, t.timing, t.stop_timeout); });
+  problems.check([&] {
+    if (const auto w = s.section("watchdog")) t.watchdog = parse_watchdog(*w);
+  });
   problems.check([&] { parse_commands(s, t); });
   problems.check([&] {
     if (const auto b = s.section("status_bits")) {
@@ -443,8 +532,7 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
     s.allow_only({"kind", "unit_id", "sample_timeout_ms", "registers", "max_sample_std_nT"});
     ModbusMagnetometerProfile p;
     if (s.has("unit_id")) p.unit_id = int_in(s, "unit_id", 0, 247, true, 1);
-    p.sample_timeout =
-        std::chrono::milliseconds(int_in(s, "sample_timeout_ms", 1, 600'000, false, 2000));
+    p.sample_timeout = ms_in(s, "sample_timeout_ms", 1, kMaxTimeoutMs, p.sample_timeout);
     const auto regs = s.section("registers", true);
     regs->allow_only({"x", "y", "z", "temperature", "sample_counter"});
     const std::array<const char*, 3> axes{"x", "y", "z"};
@@ -479,8 +567,7 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
     p.scale = s.number("scale").value_or(1.0);
     if (!(std::abs(p.scale) >= kMinScale && std::abs(p.scale) <= kMaxScale))
       s.fail_key("scale", "must be non-zero and within 1e-9 .. 1e9 in magnitude");
-    p.read_timeout =
-        std::chrono::milliseconds(int_in(s, "read_timeout_ms", 1, 600'000, false, 2000));
+    p.read_timeout = ms_in(s, "read_timeout_ms", 1, kMaxTimeoutMs, p.read_timeout);
     m.kind = std::move(p);
   } else {
     s.fail_key("kind", "must be \"modbus\" or \"serial\", not '" + kind + "'");

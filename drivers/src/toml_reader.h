@@ -38,6 +38,10 @@ class TomlSection {
     const toml::node* node = table_->get(key);
     fail(node ? line_of(*node) : line(), full(key) + ": " + message);
   }
+  // "path.key must be > 0 deg/s (got 0)": a sentence about the key's value.
+  [[noreturn]] void fail_value(std::string_view key, const std::string& must) const {
+    fail(key_line(key), full(key) + " " + must);
+  }
 
   // Unknown keys are errors: a typo must not silently fall back to a default.
   void allow_only(std::initializer_list<std::string_view> keys) const {

@@ -109,11 +109,10 @@ TEST(Profile, ImpossibleLimitIsRefused) {
       "in_position = 0.01\ntarget   = { table = \"holding\", address = 14");
   const ProfileError e = error_of(text);
   EXPECT_EQ(e.line(), line_of(text, "max = 10.0"));
-  EXPECT_NE(e.message().find("turntable.axes.theta.max: must be greater than min"),
-            std::string::npos)
-      << e.what();
+  EXPECT_EQ(e.message(), "turntable.axes.theta.max must be > min (10 deg) (got 10)") << e.what();
   const ProfileError rate = error_of(edited("max_rate = 30.0", "max_rate = -1"));
-  EXPECT_NE(rate.message().find("max_rate: must be positive"), std::string::npos) << rate.what();
+  EXPECT_EQ(rate.message(), "turntable.axes.phi.max_rate must be > 0 deg/s (got -1)")
+      << rate.what();
 }
 
 // Issue 10: max_rate = nan or inf reached the controller's rate register.
@@ -154,6 +153,143 @@ TEST(Profile, SyntaxErrorHasALine) {
   const std::string text = edited("retries = 3", "retries = = 3");
   const ProfileError e = error_of(text);
   EXPECT_EQ(e.line(), line_of(text, "retries = = 3"));
+}
+
+// ---- Issue 10: physical ranges, each refused in words with the value that was given --------
+
+// The message of the one problem `from` -> `to` causes.
+std::string problem_of(const std::string& from, const std::string& to) {
+  const ProfileError e = error_of(edited(from, to));
+  EXPECT_EQ(e.problems().size(), 1u) << e.what();
+  return e.message();
+}
+
+TEST(ProfileRanges, MaxRateMustBePositive) {
+  EXPECT_EQ(problem_of("max_rate = 30.0", "max_rate = 0"),
+            "turntable.axes.phi.max_rate must be > 0 deg/s (got 0)");
+}
+
+TEST(ProfileRanges, MaxRateIsBoundedAndAHugeOneIsShownAsWritten) {
+  EXPECT_EQ(problem_of("max_rate = 30.0", "max_rate = 1e308"),
+            "turntable.axes.phi.max_rate must be at most 3600 deg/s (got 1e+308)");
+  EXPECT_NO_THROW(parse_profile(edited("max_rate = 30.0", "max_rate = 3600.0"), "lab.toml"));
+}
+
+TEST(ProfileRanges, MaxAccelerationMustBePositiveAndBounded) {
+  EXPECT_EQ(problem_of("max_acceleration = 60.0", "max_acceleration = 0.0"),
+            "turntable.axes.phi.max_acceleration must be > 0 deg/s^2 (got 0)");
+  EXPECT_EQ(problem_of("max_acceleration = 60.0", "max_acceleration = 2e5"),
+            "turntable.axes.phi.max_acceleration must be at most 100000 deg/s^2 (got 200000)");
+}
+
+TEST(ProfileRanges, MinMustBeBelowMaxOnALimitedAxis) {
+  EXPECT_EQ(problem_of("min = -90.0\nmax = 90.0\nmax_rate = 20.0\nmax_acceleration = 40.0\n"
+                       "in_position = 0.01\ntarget   = { table = \"holding\", address = 12",
+                       "min = 20.0\nmax = -20.0\nmax_rate = 20.0\nmax_acceleration = 40.0\n"
+                       "in_position = 0.01\ntarget   = { table = \"holding\", address = 12"),
+            "turntable.axes.gamma.max must be > min (20 deg) (got -20)");
+}
+
+TEST(ProfileRanges, InPositionWindowMustBePositiveAndSane) {
+  const std::string phi = "in_position = 0.01\ntarget   = { table = \"holding\", address = 10";
+  const std::string rest = "\ntarget   = { table = \"holding\", address = 10";
+  EXPECT_EQ(problem_of(phi, "in_position = 0" + rest),
+            "turntable.axes.phi.in_position must be > 0 deg (got 0)");
+  EXPECT_EQ(problem_of(phi, "in_position = 45.0" + rest),
+            "turntable.axes.phi.in_position must be at most 10 deg (got 45)");
+}
+
+TEST(ProfileRanges, TimeoutsMustBePositiveAndBounded) {
+  EXPECT_EQ(problem_of("response_timeout_ms = 500", "response_timeout_ms = 0"),
+            "connection.response_timeout_ms must be > 0 ms and at most 600000 ms (got 0)");
+  EXPECT_EQ(problem_of("sample_timeout_ms = 2000", "sample_timeout_ms = 1000000000"),
+            "magnetometer.sample_timeout_ms must be > 0 ms and at most 600000 ms (got 1000000000)");
+  EXPECT_EQ(problem_of("[turntable.registers]", "[turntable]\nconfirm_timeout_ms = 0\n"
+                                                "[turntable.registers]"),
+            "turntable.confirm_timeout_ms must be > 0 ms and at most 600000 ms (got 0)");
+}
+
+TEST(ProfileRanges, LatencyMayBeZeroButNotNegative) {
+  EXPECT_EQ(problem_of("[turntable.registers]", "[turntable]\nstatus_latency_ms = -1\n"
+                                                "[turntable.registers]"),
+            "turntable.status_latency_ms must be >= 0 ms and at most 60000 ms (got -1)");
+  EXPECT_EQ(problem_of("retry_backoff_ms = 20", "retry_backoff_ms = -5"),
+            "connection.retry_backoff_ms must be >= 0 ms and at most 60000 ms (got -5)");
+}
+
+TEST(ProfileRanges, StopTimeoutDefaultsToFiveSecondsAndIsBounded) {
+  EXPECT_EQ(load_default_profile().turntable.stop_timeout, std::chrono::milliseconds(5000));
+  const RigProfile p = parse_profile(
+      edited("[turntable.registers]", "[turntable]\nstop_timeout_ms = 750\n[turntable.registers]"),
+      "lab.toml");
+  EXPECT_EQ(p.turntable.stop_timeout, std::chrono::milliseconds(750));
+  EXPECT_EQ(problem_of("[turntable.registers]", "[turntable]\nstop_timeout_ms = 0\n"
+                                                "[turntable.registers]"),
+            "turntable.stop_timeout_ms must be > 0 ms and at most 600000 ms (got 0)");
+  EXPECT_EQ(problem_of("[turntable.registers]", "[turntable]\nstop_timeout_ms = 600001\n"
+                                                "[turntable.registers]"),
+            "turntable.stop_timeout_ms must be > 0 ms and at most 600000 ms (got 600001)");
+}
+
+TEST(ProfileRanges, EveryRangeProblemIsReportedAtOnce) {
+  std::string text = edited("max_rate = 30.0", "max_rate = 0");
+  text.replace(text.find("in_position = 0.01"), 18, "in_position = 50.0");
+  text.replace(text.find("max_acceleration = 60.0"), 23, "max_acceleration = -1");
+  const ProfileError e = error_of(text);
+  ASSERT_EQ(e.problems().size(), 3u) << e.what();
+  EXPECT_EQ(e.problems()[0].line(), line_of(text, "max_rate = 0"));
+  EXPECT_EQ(e.problems()[1].line(), line_of(text, "max_acceleration = -1"));
+  EXPECT_EQ(e.problems()[2].line(), line_of(text, "in_position = 50.0"));
+}
+
+// ---- Issue 10: the controller's watchdog ----------------------------------------------------
+
+TEST(ProfileWatchdog, TheDefaultProfileHasOne) {
+  const RigProfile p = load_default_profile();
+  ASSERT_TRUE(p.turntable.watchdog);
+  EXPECT_EQ(p.turntable.watchdog->counter.table, Table::kHolding);
+  EXPECT_EQ(p.turntable.watchdog->counter.address, 30);
+  EXPECT_EQ(p.turntable.watchdog->period, std::chrono::milliseconds(1000));
+  EXPECT_EQ(p.turntable.watchdog->counter.name, "turntable.watchdog.register");
+  const auto regs = p.all_registers();
+  EXPECT_NE(std::find(regs.begin(), regs.end(), &p.turntable.watchdog->counter), regs.end());
+}
+
+TEST(ProfileWatchdog, IsOptional) {
+  const std::string text = edited(
+      "[turntable.watchdog]\nregister = { table = \"holding\", address = 30, type = \"uint16\" }\n"
+      "period_ms = 1000\n",
+      "");
+  EXPECT_FALSE(parse_profile(text, "lab.toml").turntable.watchdog);
+}
+
+TEST(ProfileWatchdog, PeriodIsBounded) {
+  EXPECT_EQ(problem_of("period_ms = 1000", "period_ms = 5"),
+            "turntable.watchdog.period_ms must be >= 20 ms and at most 60000 ms (got 5)");
+  EXPECT_EQ(problem_of("period_ms = 1000", "period_ms = 3600000"),
+            "turntable.watchdog.period_ms must be >= 20 ms and at most 60000 ms (got 3600000)");
+  EXPECT_EQ(problem_of("period_ms = 1000\n", ""),
+            "missing required key 'turntable.watchdog.period_ms'");
+}
+
+TEST(ProfileWatchdog, RegisterIsARawHoldingCounter) {
+  const std::string reg = "register = { table = \"holding\", address = 30, type = \"uint16\" }";
+  EXPECT_NE(problem_of(reg, "register = { table = \"input\", address = 30, type = \"uint16\" }")
+                .find("turntable.watchdog.register: must be in the holding table"),
+            std::string::npos);
+  EXPECT_NE(problem_of(reg, "register = { table = \"holding\", address = 30, type = \"int16\" }")
+                .find("must be uint16, uint32 or int32"),
+            std::string::npos);
+  EXPECT_NE(problem_of(reg, "register = { table = \"holding\", address = 30, type = \"uint16\", "
+                            "scale = 2.0 }")
+                .find("no scale or offset"),
+            std::string::npos);
+  EXPECT_NE(problem_of(reg, "register = { table = \"holding\", address = 0, type = \"uint16\" }")
+                .find("overlaps turntable.registers.command"),
+            std::string::npos);
+  EXPECT_EQ(problem_of("period_ms = 1000", "perod_ms = 1000"),
+            "unknown key 'turntable.watchdog.perod_ms'; did you mean "
+            "'turntable.watchdog.period_ms'?");
 }
 
 // ---- Issue 11: TOML syntax errors in plain words, at line and column -------------------------
@@ -223,7 +359,6 @@ TEST(ProfileSyntax, AnUnknownKeySuggestsTheNearestOne) {
             std::string::npos)
       << e.what();
 }
-
 
 TEST(Profile, ReadsAnRtuConnectionAndASerialMagnetometer) {
   std::string text = edited(

@@ -118,6 +118,14 @@ struct StatusTiming {
   std::chrono::milliseconds confirm_timeout{2000};
 };
 
+// The device's watchdog (`[turntable.watchdog]`): a holding register the controller expects a
+// changing non-zero value in at least every `period`; when none comes, it stops every axis and
+// faults. Writing 0 disarms it. rig::drivers::Heartbeat keeps it fed.
+struct WatchdogProfile {
+  Register counter;  // holding, written raw (no scale or offset): 1..65535, wrapping
+  std::chrono::milliseconds period{1000};
+};
+
 struct TurntableProfile {
   Register command;                    // holding: CommandCodes written here
   Register status;                     // input: StatusBits
@@ -127,6 +135,10 @@ struct TurntableProfile {
   CommandCodes commands;
   StatusBits status_bits;
   StatusTiming timing;
+  // Turntable::stop() keeps commanding a stop and reading the status this long for every axis
+  // to show at rest (`turntable.stop_timeout_ms`), reconnecting between attempts.
+  std::chrono::milliseconds stop_timeout{5000};
+  std::optional<WatchdogProfile> watchdog;
   // Derived by the parser: the distinct status words (status_words[0] is `status`) and where
   // each axis' flags are in them. The driver reads and the simulator writes exactly these.
   std::vector<Register> status_words;
