@@ -19,6 +19,7 @@ add_library(rig_drivers
   src/sim/axis_motion.cpp
   src/sim/sim_rig.cpp
   src/sim/fault_plan.cpp
+  src/sim/command_log.cpp
   src/sim/simulator.cpp
 )
 add_library(rig::drivers ALIAS rig_drivers)

@@ -19,6 +19,7 @@ struct SimArgs {
   std::vector<std::string> faults;
   int status_refresh_ms = 0;
   bool wrap_continuous = false;
+  std::string command_log;
 };
 
 drivers::Simulator* g_running = nullptr;  // for the signal handler only
@@ -50,6 +51,9 @@ int run_sim(const GlobalOptions& global, const SimArgs& args) {
   for (const auto& f : args.faults) options.faults.push_back(drivers::parse_fault(f));
   options.status_refresh = std::chrono::milliseconds(args.status_refresh_ms);
   options.wrap_continuous = args.wrap_continuous;
+  options.command_log = args.command_log;
+  // The device's own doings (its watchdog tripping) are log lines: stderr, one each.
+  options.on_event = [](const std::string& event) { std::cerr << "rig sim: " << event << std::endl; };
 
   drivers::Simulator sim(std::move(options));
   g_running = &sim;
@@ -93,6 +97,9 @@ void register_sim(Commands& commands) {
       ->check(CLI::Range(0, 10000));
   cmd->add_flag("--wrap-continuous", args->wrap_continuous,
                 "Report continuous axes in [0, 360) instead of unwrapped");
+  cmd->add_option("--command-log", args->command_log,
+                  "Append one line per write to the turntable's command register to FILE: "
+                  "\"<real seconds since start> <command name or code>\", flushed each line");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_sim(commands.global, *args); };
   });

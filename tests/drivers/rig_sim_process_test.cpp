@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <modbus/modbus.h>
+
 #include "rig/drivers/errors.h"
 #include "rig/drivers/modbus_devices.h"
 
@@ -116,10 +118,10 @@ class RigSimProcess : public ::testing::Test {
     if (!std::filesystem::exists(RIG_BINARY)) GTEST_SKIP() << RIG_BINARY << " is not built";
   }
   // Starts `rig sim` with extra arguments; returns the port from its ready line.
-  int start(std::vector<std::string> extra = {}) {
+  int start(std::vector<std::string> extra = {}, bool merge_stderr = false) {
     std::vector<std::string> args{RIG_BINARY, "sim", "--port", "0", "--speed", "25", "--seed", "3"};
     args.insert(args.end(), extra.begin(), extra.end());
-    sim_ = std::make_unique<Child>(args);
+    sim_ = std::make_unique<Child>(args, merge_stderr);
     EXPECT_TRUE(sim_->started());
     const std::string ready = sim_->line(std::chrono::seconds(20));
     std::smatch m;
@@ -212,6 +214,49 @@ TEST_F(RigSimProcess, EmergencyStopExitsThree) {
   ASSERT_GT(port, 0);
   const CommandResult move = rig({"--endpoint", endpoint(port), "move", "300", "0", "0"});
   EXPECT_EQ(move.status, 3) << move.out;
+}
+
+// Issue 10: the shipped profile's watchdog (1000 ms) trips in `rig sim` with one stderr line,
+// and --command-log records what the table was told.
+TEST_F(RigSimProcess, WatchdogTripsWithOneLineAndCommandsAreLogged) {
+  const auto log = std::filesystem::temp_directory_path() /
+                   ("rig-sim-commands-" + std::to_string(getpid()) + ".txt");
+  std::filesystem::remove(log);
+  const int port = start({"--command-log", log.string()}, /*merge_stderr=*/true);
+  ASSERT_GT(port, 0);
+  RigProfile profile = load_default_profile();
+  apply_endpoint(profile, endpoint(port));
+  ModbusTurntable turntable(profile);
+  turntable.enable();
+  turntable.home();
+  wait_homed(turntable, seconds(10));
+  turntable.move_to({3000.0, 0.0, 0.0});  // 4 real seconds at --speed 25
+  // One beat, then silence, as from a rig process that hung mid-move.
+  modbus_t* hung = modbus_new_tcp("127.0.0.1", port);
+  ASSERT_NE(hung, nullptr);
+  modbus_set_slave(hung, profile.connection.unit_id);
+  ASSERT_EQ(modbus_connect(hung), 0);
+  EXPECT_EQ(modbus_write_register(hung, profile.turntable.watchdog->counter.address, 1), 1);
+  modbus_close(hung);
+  modbus_free(hung);
+  std::string line;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(5);
+  while (line.find("rig sim: watchdog") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline)
+    line = sim_->line(seconds(5));
+  EXPECT_EQ(line, "rig sim: watchdog: no heartbeat within 1000 ms; every axis stopped, fault 0x57");
+  const TurntableStatus s = turntable.status();
+  EXPECT_TRUE(s.fault);
+  EXPECT_EQ(s.fault_code, 0x57);
+  EXPECT_FALSE(s.any_moving());
+
+  std::ifstream in(log);
+  std::vector<std::string> names;
+  for (std::string entry; std::getline(in, entry);) names.push_back(entry.substr(entry.find(' ') + 1));
+  EXPECT_EQ(names, (std::vector<std::string>{"enable", "home", "move"}));
+  sim_->terminate();
+  EXPECT_EQ(sim_->wait(), 0);
+  std::filesystem::remove(log);
 }
 
 TEST_F(RigSimProcess, BadProfileExitsTwoWithFileAndLine) {

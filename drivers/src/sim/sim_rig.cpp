@@ -122,6 +122,13 @@ Attitude SimRig::true_attitude(double now) const {
   return {axes_[0].position(now), axes_[1].position(now), axes_[2].position(now)};
 }
 
+bool SimRig::any_moving(double now) const {
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (axes_[i].moving(now) || stuck_[i]) return true;
+  }
+  return false;
+}
+
 Eigen::Vector3d SimRig::expected_field(const Attitude& attitude, bool carrier) const {
   return truth_.expected_field(attitude_rotation(chain_, attitude), carrier);
 }

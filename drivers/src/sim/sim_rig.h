@@ -15,6 +15,7 @@
 #include "axis_motion.h"
 #include "rig/drivers/magnetic_truth.h"
 #include "rig/drivers/profile.h"
+#include "rig/drivers/simulator.h"
 
 namespace rig::drivers::sim {
 
@@ -25,6 +26,7 @@ inline constexpr std::uint16_t kFaultNotEnabled = 2;  // motion commanded while 
 inline constexpr std::uint16_t kFaultNotHomed = 3;    // move before homing
 inline constexpr std::uint16_t kFaultBadCommand = 4;  // unknown command value
 inline constexpr std::uint16_t kFaultInjected = 9;    // fault injection
+inline constexpr std::uint16_t kFaultWatchdog = kWatchdogFaultCode;  // 0x57, no heartbeat
 
 class SimRig {
  public:
@@ -66,6 +68,7 @@ class SimRig {
   State state(double now);           // measured angles carry encoder noise
   const Sample& sample(double now);  // a new sample each 1/rate seconds
   Attitude true_attitude(double now) const;
+  bool any_moving(double now) const;  // without the encoder noise state() draws
   Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
   Mode mode() const { return mode_; }
 

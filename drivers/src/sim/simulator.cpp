@@ -11,14 +11,17 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <thread>
 
+#include "command_log.h"
 #include "fault_plan.h"
 #include "rig/drivers/errors.h"
-#include "sim_rig.h"
 #include "rig/drivers/unique_fd.h"
+#include "sim_rig.h"
+#include "watchdog.h"
 
 namespace rig::drivers {
 
@@ -61,7 +64,9 @@ class Simulator::Impl {
   explicit Impl(SimOptions options)
       : options_(std::move(options)),
         rig_(options_.profile, options_.truth, options_.seed),
+        commands_(options_.profile.turntable.commands, options_.command_log),
         start_(SteadyClock::now()) {
+    if (const auto& w = options_.profile.turntable.watchdog) watchdog_.emplace(w->period);
     const auto& outputs = options_.profile.fixture.outputs;
     if (!outputs.empty()) {
       const auto it = outputs.find(options_.truth.carrier_output);
@@ -129,11 +134,15 @@ class Simulator::Impl {
         FD_SET(c.get(), &set);
         max_fd = std::max(max_fd, c.get());
       }
-      if (select(max_fd + 1, &set, nullptr, nullptr, nullptr) < 0) {
+      timeval wait{};
+      const bool timed = watchdog_wait(wait);
+      if (select(max_fd + 1, &set, nullptr, nullptr, timed ? &wait : nullptr) < 0) {
         if (errno == EINTR) continue;
         return;
       }
       if (FD_ISSET(wake_read_.get(), &set)) return;
+      // Before any request is served: one that arrives after the deadline is too late.
+      check_watchdog();
       if (FD_ISSET(listen_.get(), &set)) {
         UniqueFd client(::accept4(listen_.get(), nullptr, nullptr, SOCK_CLOEXEC));
         if (client && static_cast<int>(clients.size()) < options_.max_clients) {
@@ -159,14 +168,47 @@ class Simulator::Impl {
     return options_.speed * std::chrono::duration<double>(SteadyClock::now() - start_).count();
   }
 
-  mutable std::mutex mutex_;  // guards rig_, faults_, requests_ (tests read them)
+  double real_time() const {
+    return std::chrono::duration<double>(SteadyClock::now() - start_).count();
+  }
+
+  mutable std::mutex mutex_;  // guards rig_, faults_, requests_, commands_ (tests read them)
   SimOptions options_;
   sim::SimRig rig_;
   sim::FaultPlan faults_;
+  sim::CommandLog commands_;
   std::uint64_t requests_ = 0;
   int port_ = 0;
 
  private:
+  // How long select() may sleep before the armed watchdog's deadline; false when not armed.
+  bool watchdog_wait(timeval& wait) {
+    std::lock_guard lock(mutex_);
+    if (!watchdog_ || !watchdog_->deadline()) return false;
+    const auto left = std::max(SteadyClock::duration::zero(),
+                               *watchdog_->deadline() - SteadyClock::now());
+    const auto us = std::chrono::duration_cast<std::chrono::microseconds>(left).count() + 1;
+    wait.tv_sec = static_cast<time_t>(us / 1'000'000);
+    wait.tv_usec = static_cast<suseconds_t>(us % 1'000'000);
+    return true;
+  }
+
+  // The watchdog trips as a real controller's does: every axis stops at once, and the fault
+  // stays until reset.
+  void check_watchdog() {
+    std::string event;
+    {
+      std::lock_guard lock(mutex_);
+      if (!watchdog_ || !watchdog_->trips(SteadyClock::now())) return;
+      rig_.raise_fault(sim::kFaultWatchdog, sim_time());
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02X", sim::kFaultWatchdog);
+      event = "watchdog: no heartbeat within " + std::to_string(watchdog_->period().count()) +
+              " ms; every axis stopped, fault " + code;
+    }
+    if (options_.on_event) options_.on_event(event);
+  }
+
   // One request from one client; false when that client's connection is finished.
   bool serve(int fd, std::uint8_t* query) {
     modbus_set_socket(ctx_.get(), fd);
@@ -312,7 +354,14 @@ class Simulator::Impl {
         // No rate register: the table moves at its own (the profile's maximum) speed.
         rates[i] = t.axes[i].rate ? get(*t.axes[i].rate) : 0.0;
       }
-      rig_.command(static_cast<int>(std::lround(get(t.command))), target, rates, sim_time());
+      const int code = static_cast<int>(std::lround(get(t.command)));
+      commands_.record(code, real_time());
+      rig_.command(code, target, rates, sim_time());
+    }
+    if ((function == MODBUS_FC_WRITE_SINGLE_REGISTER ||
+         function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) &&
+        watchdog_ && covers(t.watchdog->counter.address)) {
+      watchdog_->written(get(t.watchdog->counter), SteadyClock::now());
     }
     if ((function == MODBUS_FC_WRITE_SINGLE_COIL || function == MODBUS_FC_WRITE_MULTIPLE_COILS) &&
         carrier_coil_ && covers(*carrier_coil_)) {
@@ -324,6 +373,7 @@ class Simulator::Impl {
   SteadyClock::time_point last_refresh_{};
   bool refreshed_ = false;
   std::optional<int> carrier_coil_;
+  std::optional<sim::Watchdog> watchdog_;
   std::unique_ptr<modbus_t, ServerContextDeleter> ctx_;
   std::unique_ptr<modbus_mapping_t, MappingDeleter> mapping_;
   UniqueFd listen_;
@@ -365,5 +415,15 @@ std::uint64_t Simulator::requests_served() const {
 }
 
 double Simulator::sim_time() const { return impl_->sim_time(); }
+
+bool Simulator::any_axis_moving() const {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->rig_.any_moving(impl_->sim_time());
+}
+
+std::optional<SimCommand> Simulator::last_command() const {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->commands_.last();
+}
 
 }  // namespace rig::drivers

@@ -10,6 +10,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -57,6 +59,18 @@ struct FaultSpec {
 // Throws ProfileError (file "--fault") when malformed.
 FaultSpec parse_fault(std::string_view spec);
 
+// The fault code the simulated turntable reports when its watchdog trips: armed by a non-zero
+// write to the profile's [turntable.watchdog] register, and no further write came within
+// period_ms. Every axis is stopped at once; `reset` clears it as any fault.
+inline constexpr std::uint16_t kWatchdogFaultCode = 0x57;
+
+// A write to the turntable's command register, as the simulator received it.
+struct SimCommand {
+  double seconds = 0.0;  // real (not simulated) seconds since the simulator started
+  int code = 0;
+  std::string name;  // "enable", "disable", "home", "move", "stop", "reset", else the code
+};
+
 struct SimOptions {
   RigProfile profile;
   MagneticTruth truth = default_truth();
@@ -72,12 +86,19 @@ struct SimOptions {
   std::chrono::milliseconds status_refresh{0};
   // Report continuous axes in [0, 360), as many controllers do, instead of the unwrapped angle.
   bool wrap_continuous = false;
+  // When set, one line per write to the command register is appended to this file,
+  // "<real seconds since start> <command name or code>", flushed at once (for tests and
+  // people checking what the table was last told).
+  std::filesystem::path command_log;
+  // Told one line for a person when something happens on the device's own initiative (the
+  // watchdog tripping). Called on the serving thread; `rig sim` prints it to stderr.
+  std::function<void(const std::string&)> on_event;
 };
 
 class Simulator {
  public:
-  // Binds and listens; throws DeviceError when the port cannot be bound, ProfileError when the
-  // profile has no Modbus magnetometer and the truth names an unknown carrier output.
+  // Binds and listens; throws DeviceError when the port cannot be bound or the command log
+  // cannot be opened, ProfileError when the truth names an unknown carrier output.
   explicit Simulator(SimOptions options);
   ~Simulator();  // stop()
   Simulator(const Simulator&) = delete;
@@ -100,6 +121,8 @@ class Simulator {
   Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
   std::uint64_t requests_served() const;
   double sim_time() const;  // simulated seconds since construction
+  bool any_axis_moving() const;
+  std::optional<SimCommand> last_command() const;  // none before the first
 
  private:
   class Impl;
