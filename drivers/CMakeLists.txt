@@ -14,6 +14,7 @@ add_library(rig_drivers
   src/modbus_turntable.cpp
   src/modbus_magnetometer.cpp
   src/modbus_fixture.cpp
+  src/heartbeat.cpp
   src/serial_line_magnetometer.cpp
   src/sim/truth.cpp
   src/sim/axis_motion.cpp
