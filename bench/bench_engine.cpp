@@ -82,7 +82,7 @@ class InstantTurntable final : public drivers::Turntable {
   void move_to(const drivers::Attitude& target, const drivers::Rates&) override {
     position_ = target;
   }
-  void stop() noexcept override {}
+  bool stop() noexcept override { return true; }
   void reset_fault() override {}
   drivers::TurntableStatus status() override {
     drivers::TurntableStatus s;

@@ -103,13 +103,17 @@ bool MoveCheck::done(const TurntableStatus& status, Clock::time_point now) {
 
 namespace {
 
+// Every way out but success commands a stop first (DESIGN.md: on any exit path the turntable
+// is commanded to stop); stop()'s own result is not the caller's error, so it is not reported.
 template <typename Done, typename Pending>
 TurntableStatus wait_for(Turntable& turntable, Clock::duration timeout, Clock::duration poll,
-                         const char* what, Done done, Pending pending) {
+                         const std::function<void()>& on_poll, const char* what, Done done,
+                         Pending pending) {
   const auto deadline = Clock::now() + timeout;
   for (;;) {
     TurntableStatus s;
     try {
+      if (on_poll) on_poll();
       s = turntable.status();
     } catch (...) {
       turntable.stop();
@@ -140,17 +144,19 @@ TurntableStatus wait_for(Turntable& turntable, Clock::duration timeout, Clock::d
 }  // namespace
 
 TurntableStatus wait_in_position(Turntable& turntable, const Attitude& target,
-                                 Clock::duration timeout, Clock::duration poll) {
+                                 Clock::duration timeout, Clock::duration poll,
+                                 const std::function<void()>& on_poll) {
   MoveCheck check(turntable.limits(), turntable.timing(), target);
   return wait_for(
-      turntable, timeout, poll, "wait_in_position",
+      turntable, timeout, poll, on_poll, "wait_in_position",
       [&](const TurntableStatus& s) { return check.done(s, Clock::now()); },
       [&](const TurntableStatus& s) { return check.pending(s); });
 }
 
-TurntableStatus wait_homed(Turntable& turntable, Clock::duration timeout, Clock::duration poll) {
+TurntableStatus wait_homed(Turntable& turntable, Clock::duration timeout, Clock::duration poll,
+                           const std::function<void()>& on_poll) {
   return wait_for(
-      turntable, timeout, poll, "wait_homed",
+      turntable, timeout, poll, on_poll, "wait_homed",
       [](const TurntableStatus& s) { return s.all_homed() && !s.any_moving(); },
       [](const TurntableStatus& s) { return s.any_moving() ? "still moving" : "not homed"; });
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <thread>
+#include <utility>
 
 #include "rig/drivers/errors.h"
 
@@ -275,6 +276,19 @@ bool ModbusConnection::try_write_register(int address, std::uint16_t value) noex
   } catch (...) {
   }
   return false;
+}
+
+std::optional<std::vector<std::vector<std::uint16_t>>> ModbusConnection::try_read_many(
+    std::span<const Register* const> regs) noexcept {
+  // One attempt each: transact() makes 1 + retries of them.
+  const int retries = std::exchange(config_.retries, 0);
+  std::optional<std::vector<std::vector<std::uint16_t>>> words;
+  try {
+    words = read_many(regs);
+  } catch (...) {
+  }
+  config_.retries = retries;
+  return words;
 }
 
 }  // namespace rig::drivers::detail

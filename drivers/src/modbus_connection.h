@@ -55,8 +55,12 @@ class ModbusConnection {
   // True when read_many() needs a single request for these registers.
   static bool single_request(std::span<const Register* const> regs);
 
-  // Best effort, never throws: one attempt, reconnecting first when the link is broken.
+  // Best effort, never throws: one attempt, reconnecting first when the link is broken. For
+  // callers with a deadline of their own (Turntable::stop()), which do their own retrying.
   bool try_write_register(int address, std::uint16_t value) noexcept;
+  // read_many() with one attempt per request; nullopt on any failure.
+  std::optional<std::vector<std::vector<std::uint16_t>>> try_read_many(
+      std::span<const Register* const> regs) noexcept;
 
  private:
   struct ContextDeleter {

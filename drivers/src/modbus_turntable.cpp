@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -11,6 +12,10 @@ namespace {
 
 constexpr const char* kDevice = "turntable";
 constexpr auto kConfirmPoll = std::chrono::milliseconds(2);
+// Between stop attempts: short, since the table may be moving, doubled up to a cap so that a
+// controller rebooting is not flooded.
+constexpr auto kStopBackoff = std::chrono::milliseconds(10);
+constexpr auto kMaxStopBackoff = std::chrono::milliseconds(200);
 
 bool bit(std::uint16_t word, int n) { return (word >> n) & 1u; }
 
@@ -127,30 +132,67 @@ void ModbusTurntable::move_to(const Attitude& target, const Rates& rates) {
   command(profile_.commands.move, "move_to");
 }
 
-void ModbusTurntable::stop() noexcept {
-  const auto code = static_cast<std::uint16_t>(profile_.commands.stop);
-  // A second attempt on a fresh link when the first fails (a dropped or closed connection).
-  if (!link_->try_write_register(profile_.command.address, code) &&
-      !link_->try_write_register(profile_.command.address, code)) {
-    return;
-  }
-  motion_commanded_ = false;
-  // Best effort, as the rest of stop(): wait for the status to show every axis at rest.
-  try {
-    const auto at_rest = [](const TurntableStatus& s) { return !s.any_moving(); };
-    confirm("stop", nullptr, at_rest, true);
-  } catch (const DeviceError&) {
-    // Nothing more a stop can do; the caller's own error (if any) is the one to report.
+// A stop that matters most when the link is at its worst (the reason a run is ending may be a
+// dropped connection): every attempt is one write and single-attempt reads, so that the whole
+// stays within turntable.stop_timeout_ms plus about one response timeout.
+bool ModbusTurntable::stop() noexcept {
+  const auto deadline = Clock::now() + profile_.stop_timeout;
+  auto backoff = kStopBackoff;
+  for (;;) {
+    if (stop_once(deadline)) {
+      motion_commanded_ = false;
+      return true;
+    }
+    if (Clock::now() + backoff >= deadline) return false;
+    // The next attempt on a fresh connection: a half-open one would swallow it too.
+    link_->close();
+    std::this_thread::sleep_for(backoff);
+    backoff = std::min(backoff * 2, kMaxStopBackoff);
   }
 }
 
-TurntableStatus ModbusTurntable::status() {
-  const auto& words_of = profile_.status_words;
+bool ModbusTurntable::stop_once(Clock::time_point deadline) noexcept {
+  if (!link_->try_write_register(profile_.command.address,
+                                 static_cast<std::uint16_t>(profile_.commands.stop))) {
+    return false;
+  }
+  const auto sent = Clock::now();
+  // A status read sooner than the latency may predate the stop: "at rest" then means nothing.
+  const auto believed = sent + profile_.timing.latency;
+  const Clock::time_point give_up = std::min(deadline, sent + profile_.timing.confirm_timeout);
+  for (;;) {
+    const auto s = try_status();
+    if (!s) return false;
+    const auto now = Clock::now();
+    if (now >= believed && !s->any_moving()) return true;
+    if (now >= give_up) return false;
+    std::this_thread::sleep_for(kConfirmPoll);
+  }
+}
+
+std::vector<const Register*> ModbusTurntable::status_registers() const {
   std::vector<const Register*> regs;
-  for (const auto& w : words_of) regs.push_back(&w);
+  for (const auto& w : profile_.status_words) regs.push_back(&w);
   if (profile_.fault_code) regs.push_back(&*profile_.fault_code);
   for (const auto& axis : profile_.axes) regs.push_back(&axis.position);
-  const auto words = link_->read_many(regs);
+  return regs;
+}
+
+TurntableStatus ModbusTurntable::status() { return decode_status(link_->read_many(status_registers())); }
+
+std::optional<TurntableStatus> ModbusTurntable::try_status() noexcept {
+  try {
+    if (const auto words = link_->try_read_many(status_registers())) return decode_status(*words);
+  } catch (...) {
+    // A reply of the wrong size: no status, as for a failed read.
+  }
+  return std::nullopt;
+}
+
+// `words` holds the words of status_registers(), in order.
+TurntableStatus ModbusTurntable::decode_status(
+    const std::vector<std::vector<std::uint16_t>>& words) const {
+  const auto& words_of = profile_.status_words;
   std::vector<std::uint16_t> status_words;
   std::size_t k = 0;
   for (const auto& w : words_of) status_words.push_back(as_word(words[k++], w));

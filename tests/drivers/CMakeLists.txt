@@ -11,6 +11,7 @@ rig_test(drivers_tests
     rig_sim_process_test.cpp
     modbus_rtu_test.cpp
     toml_guard_test.cpp
+    stop_test.cpp
     watchdog_test.cpp
     command_log_test.cpp
   LIBS rig::drivers PkgConfig::MODBUS)

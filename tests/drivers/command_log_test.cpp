@@ -77,7 +77,7 @@ TEST(CommandLogFile, HasOneFlushedLinePerCommandAppended) {
   turntable.enable();
   turntable.home();
   wait_homed(turntable, seconds(5));
-  turntable.stop();
+  EXPECT_TRUE(turntable.stop());
   // Read while the simulator still runs: each line is flushed as it is written.
   const auto lines = lines_of(path);
   ASSERT_EQ(lines.size(), 4u);

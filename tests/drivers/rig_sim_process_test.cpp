@@ -249,11 +249,12 @@ TEST_F(RigSimProcess, WatchdogTripsWithOneLineAndCommandsAreLogged) {
   EXPECT_TRUE(s.fault);
   EXPECT_EQ(s.fault_code, 0x57);
   EXPECT_FALSE(s.any_moving());
+  EXPECT_TRUE(turntable.stop());  // at rest already: confirmed at once
 
   std::ifstream in(log);
   std::vector<std::string> names;
   for (std::string entry; std::getline(in, entry);) names.push_back(entry.substr(entry.find(' ') + 1));
-  EXPECT_EQ(names, (std::vector<std::string>{"enable", "home", "move"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"enable", "home", "move", "stop"}));
   sim_->terminate();
   EXPECT_EQ(sim_->wait(), 0);
   std::filesystem::remove(log);

@@ -214,8 +214,8 @@ TEST_F(Drivers, FaultAfterSimulatedSecondsFires) {
 TEST_F(Drivers, StopIsSafeWhenTheServerIsGone) {
   ready();
   turntable_->move_to({30.0, 0.0, 0.0});
-  sim_.reset();                                 // the server disappears
-  EXPECT_NO_FATAL_FAILURE(turntable_->stop());  // noexcept, best effort
+  sim_.reset();                       // the server disappears
+  EXPECT_FALSE(turntable_->stop());  // noexcept: it says it could not confirm the stop
   EXPECT_THROW(turntable_->status(), DeviceError);
 }
 

@@ -28,6 +28,9 @@ class SimTest : public ::testing::Test {
     client_.connection.response_timeout = std::chrono::milliseconds(150);
     client_.connection.retries = 2;
     client_.connection.retry_backoff = std::chrono::milliseconds(2);
+    // A driver destroyed after the server (TearDown's order) stops the table in vain; this
+    // bounds how long it keeps trying.
+    client_.turntable.stop_timeout = std::chrono::milliseconds(500);
   }
   void TearDown() override { sim_.reset(); }
 

@@ -9,6 +9,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,8 +60,11 @@ class Turntable {
   // Starts a move. Refused with LimitError, before anything is written, when a target is
   // outside the axis' limits or a rate above its maximum; DeviceFault on fault or e-stop.
   virtual void move_to(const Attitude& target, const Rates& rates = {}) = 0;
-  // Commands every axis to stop. Best effort, never throws: safe on every exit path.
-  virtual void stop() noexcept = 0;
+  // Commands every axis to stop and waits for the device to show it. Never throws, so it is
+  // safe on every exit path: true once the status shows every axis at rest; false when that
+  // could not be confirmed within a bounded time (the profile's turntable.stop_timeout_ms for
+  // the Modbus driver, which keeps re-sending the command and reconnecting until then).
+  virtual bool stop() noexcept = 0;
   virtual void reset_fault() = 0;
   virtual TurntableStatus status() = 0;
   virtual const std::array<AxisLimits, 3>& limits() const noexcept = 0;
@@ -120,13 +124,17 @@ class MoveCheck {
 
 // Polls until the move to `target` is done (MoveCheck). Throws DeviceFault on fault or e-stop
 // and DeviceError on timeout or a stop off target; the turntable is commanded to stop before
-// either is thrown.
+// either is thrown. `on_poll` runs before every status read: whatever it throws (a Ctrl-C
+// flag, an operator's abort) propagates too, after the stop, so that a wait can be
+// interrupted within one poll period.
 TurntableStatus wait_in_position(Turntable& turntable, const Attitude& target,
                                  Clock::duration timeout,
-                                 Clock::duration poll = std::chrono::milliseconds(5));
+                                 Clock::duration poll = std::chrono::milliseconds(5),
+                                 const std::function<void()>& on_poll = {});
 // Same for homing: every axis homed and none moving.
 TurntableStatus wait_homed(Turntable& turntable, Clock::duration timeout,
-                           Clock::duration poll = std::chrono::milliseconds(5));
+                           Clock::duration poll = std::chrono::milliseconds(5),
+                           const std::function<void()>& on_poll = {});
 
 // Throws LimitError when an attitude or rates break the profile limits (what move_to checks).
 void check_move(const std::array<AxisLimits, 3>& limits, const Attitude& target,

@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "rig/drivers/devices.h"
 #include "rig/drivers/profile.h"
@@ -27,7 +28,7 @@ class ModbusTurntable final : public Turntable {
   void disable() override;
   void home() override;
   void move_to(const Attitude& target, const Rates& rates = {}) override;
-  void stop() noexcept override;
+  bool stop() noexcept override;
   void reset_fault() override;
   TurntableStatus status() override;
   const std::array<AxisLimits, 3>& limits() const noexcept override { return profile_.limits; }
@@ -41,6 +42,13 @@ class ModbusTurntable final : public Turntable {
                           bool fault_expected);
   // DeviceFault when the status shows a fault or e-stop.
   void throw_if_faulted(const TurntableStatus& s, const char* function) const;
+  // One stop attempt: the command written once, then the status polled until every axis is at
+  // rest (true), a read fails, the confirm timeout passes or `deadline` (false).
+  bool stop_once(Clock::time_point deadline) noexcept;
+  // status() with single-attempt reads, for stop(); nullopt when the read fails.
+  std::optional<TurntableStatus> try_status() noexcept;
+  std::vector<const Register*> status_registers() const;
+  TurntableStatus decode_status(const std::vector<std::vector<std::uint16_t>>& words) const;
 
   TurntableProfile profile_;
   std::unique_ptr<detail::ModbusConnection> link_;
