@@ -47,9 +47,10 @@ struct TurntableStatus {
 // Per-axis commanded rates in deg/s; nullopt means the axis' profile maximum.
 using Rates = std::array<std::optional<double>, 3>;
 
-// Commands that change the device's state (enable, disable, home, reset_fault, stop) return once
-// the status shows them, within the profile's confirm timeout; home() and move_to() return once
-// the motion is commanded, and wait_homed() / wait_in_position() wait for it to end.
+// Commands that change the device's state (enable, disable, home, reset_fault) return once the
+// status shows them, within the profile's confirm timeout (stop() says whether it could confirm
+// instead of throwing); home() and move_to() return once the motion is commanded, and
+// wait_homed() / wait_in_position() wait for it to end.
 class Turntable {
  public:
   virtual ~Turntable() = default;
