@@ -54,6 +54,9 @@ std::set<std::pair<std::string, std::string>> completed_steps(const db::Store& s
 
 }  // namespace
 
+StopUnconfirmed::StopUnconfirmed(const std::string& why)
+    : DeviceStop(why.empty() ? std::string(kWarning) : why + "; " + kWarning) {}
+
 std::string_view to_string(RunState state) {
   switch (state) {
     case RunState::kIdle: return "idle";
@@ -100,14 +103,22 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     }
   }
 
+  // The stop first, then the bookkeeping. A stop the table did not confirm is said in the
+  // session and thrown (exit 3): nobody may believe a table at rest that may not be.
   auto finish = [&](db::SessionStatus status, const std::string& reason, RunState state) {
-    devices_.turntable.stop();
+    const bool stopped = devices_.turntable.stop();
+    std::string why = reason;
+    if (!stopped) {
+      why = StopUnconfirmed(reason).what();
+      status = db::SessionStatus::kInterrupted;
+      state = RunState::kInterrupted;
+    }
     outcome.status = status;
-    outcome.reason = reason;
-    store_.set_session_status(session_id, status, reason.empty() ? std::nullopt
-                                                                 : std::optional(reason));
-    store_.add_event(session_id, to_string(state), reason.empty() ? "run ended" : reason);
-    enter(state, reason);
+    outcome.reason = why;
+    store_.set_session_status(session_id, status, why.empty() ? std::nullopt : std::optional(why));
+    store_.add_event(session_id, to_string(state), why.empty() ? "run ended" : why);
+    enter(state, why);
+    if (!stopped) throw StopUnconfirmed(reason);
   };
 
   try {
@@ -145,6 +156,8 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     }
     finish(db::SessionStatus::kCompleted, "", RunState::kCompleted);
     return outcome;
+  } catch (const StopUnconfirmed&) {
+    throw;  // finish() has done the bookkeeping
   } catch (const Abandoned&) {
     finish(db::SessionStatus::kInterrupted, stop_.reason() + ", the current step abandoned",
            RunState::kInterrupted);
@@ -158,13 +171,15 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     throw;
   } catch (const std::exception& e) {
     // Stop first: the database may be what failed, and the turntable matters more.
-    devices_.turntable.stop();
+    const bool stopped = devices_.turntable.stop();
+    const std::string why = stopped ? std::string(e.what()) : StopUnconfirmed(e.what()).what();
     try {
-      store_.set_session_status(session_id, db::SessionStatus::kFailed, std::string(e.what()));
+      store_.set_session_status(session_id, db::SessionStatus::kFailed, why);
     } catch (const std::exception&) {
       // The original error is the one to report; the status could not be stored with it.
     }
-    enter(RunState::kFailed, e.what());
+    enter(RunState::kFailed, why);
+    if (!stopped) throw StopUnconfirmed(e.what());
     throw;
   }
 }
@@ -181,8 +196,11 @@ void RunEngine::prepare(int64_t session_id) {
 void RunEngine::home(int64_t session_id) {
   enter(RunState::kPreparing, "homing");
   devices_.turntable.home();
-  drivers::wait_homed(devices_.turntable, std::chrono::duration_cast<Clock::duration>(
-                                              options_.home_timeout / options_.time_scale));
+  // The second Ctrl-C acts within a poll period here too, not when homing is over.
+  drivers::wait_homed(devices_.turntable,
+                      std::chrono::duration_cast<Clock::duration>(options_.home_timeout /
+                                                                  options_.time_scale),
+                      std::chrono::milliseconds(5), [this] { check_abandon(); });
   store_.add_event(session_id, "homed", "turntable homed");
 }
 

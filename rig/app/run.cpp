@@ -6,6 +6,7 @@
 #include "process.h"
 #include "rig/app/fit_request.h"
 #include "rig/app/session_fit.h"
+#include "rig/drivers/heartbeat.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/solver/fit.h"
 
@@ -177,7 +178,14 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                                run_options(run, settings, observer, lease), answering, stop);
   // Who drove the session, for its history (the lease goes when the run ends).
   store.add_event(session_id, kProcessEvent, process_identity());
-  RunResult result{engine.run(session_id, procedures::run_phases(run.plan)), std::nullopt};
+  RunResult result;
+  {
+    // Fed from its own thread while the engine drives the table: if this process dies or the
+    // link goes, the controller's watchdog stops the table (a profile without one: a no-op).
+    drivers::Heartbeat heartbeat(run.profile);
+    heartbeat.start();
+    result.outcome = engine.run(session_id, procedures::run_phases(run.plan));
+  }
   if (result.outcome.status != db::SessionStatus::kCompleted) return result;
 
   const solver::Model model = run.procedure.fit.model;

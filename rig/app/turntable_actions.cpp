@@ -7,14 +7,24 @@
 #include <thread>
 
 #include "rig/drivers/errors.h"
+#include "rig/drivers/heartbeat.h"
 #include "rig/drivers/modbus_devices.h"
 
 namespace rig::app {
 
+namespace {
+
+// A stop the table did not confirm is never a quiet return.
+void stop_or_warn(drivers::Turntable& t, const std::string& why) {
+  if (!t.stop()) throw procedures::StopUnconfirmed(why);
+}
+
+}  // namespace
+
 drivers::TurntableStatus stop_turntable(const drivers::RigProfile& profile) {
   auto turntable = drivers::make_turntable(profile);
   turntable->connect();
-  turntable->stop();
+  stop_or_warn(*turntable, "rig stop");
   return turntable->status();
 }
 
@@ -37,12 +47,12 @@ std::optional<drivers::TurntableStatus> wait(drivers::Turntable& t, std::chrono:
   const auto deadline = drivers::Clock::now() + timeout;
   for (;;) {
     if (stop.stop_requested()) {
-      t.stop();
+      stop_or_warn(t, stop.reason());
       return std::nullopt;
     }
     const drivers::TurntableStatus s = t.status();
     if (s.fault || s.estop) {
-      t.stop();
+      stop_or_warn(t, std::string(what) + ": the turntable faulted");
       throw drivers::DeviceFault(
           "turntable", what,
           s.estop ? drivers::DeviceFault::Kind::kEmergencyStop : drivers::DeviceFault::Kind::kFault,
@@ -50,12 +60,12 @@ std::optional<drivers::TurntableStatus> wait(drivers::Turntable& t, std::chrono:
     }
     try {
       if (done(s)) return s;
-    } catch (const drivers::DeviceError&) {
-      t.stop();
+    } catch (const drivers::DeviceError& e) {
+      stop_or_warn(t, e.what());
       throw;
     }
     if (drivers::Clock::now() > deadline) {
-      t.stop();
+      stop_or_warn(t, std::string(what) + " timed out");
       const auto m = s.measured();
       std::ostringstream text;
       text << std::fixed << std::setprecision(3) << "timed out; measured phi " << m.phi_deg
@@ -91,6 +101,8 @@ std::optional<drivers::TurntableStatus> home_turntable(const drivers::RigProfile
                                                        const ActionNote& note) {
   auto turntable = drivers::make_turntable(profile);
   turntable->connect();
+  drivers::Heartbeat heartbeat(profile);  // the watchdog stops the table if we die meanwhile
+  heartbeat.start();
   const drivers::TurntableStatus before = turntable->status();
   if (!before.enabled && !before.fault && !before.estop) turntable->enable();
   tell(note, "homing");
@@ -110,6 +122,8 @@ std::optional<drivers::TurntableStatus> move_turntable(const drivers::RigProfile
   drivers::check_move(profile.turntable.limits, target, rates);
   auto turntable = drivers::make_turntable(profile);
   turntable->connect();
+  drivers::Heartbeat heartbeat(profile);
+  heartbeat.start();
   if (!ready(*turntable, timeout, stop, note)) return std::nullopt;
   std::ostringstream where;
   where << "moving to " << target.phi_deg << ", " << target.gamma_deg << ", " << target.theta_deg

@@ -140,8 +140,8 @@ INSTANTIATE_TEST_SUITE_P(EverySignal, SignalDuringRun,
                                            SignalCase{SIGTERM, "SIGTERM"},
                                            SignalCase{SIGHUP, "SIGHUP"},
                                            SignalCase{SIGQUIT, "SIGQUIT"}),
-                         [](const auto& info) {
-                           switch (info.param.signal) {
+                         [](const auto& test) {
+                           switch (test.param.signal) {
                              case SIGINT: return std::string("Int");
                              case SIGTERM: return std::string("Term");
                              case SIGHUP: return std::string("Hup");
@@ -194,12 +194,12 @@ TEST_F(FaultMatrix, SigkillMidMoveIsStoppedByTheWatchdog) {
   run.kill(SIGKILL);
   EXPECT_EQ(run.wait(), 128 + SIGKILL);
   EXPECT_NE(last_command(), "stop");  // nobody told it
-  expect_table_at_rest();
   drivers::ModbusTurntable table(profile_);
   table.connect();
-  const drivers::TurntableStatus s = table.status();
-  EXPECT_TRUE(s.fault);
-  EXPECT_EQ(s.fault_code, drivers::kWatchdogFaultCode);
+  // Within the watchdog's period (1 s) and a margin, the controller stops and faults itself.
+  EXPECT_TRUE(wait_for([&] { return table.status().fault; }, 3000ms));
+  EXPECT_EQ(table.status().fault_code, drivers::kWatchdogFaultCode);
+  expect_table_at_rest();
 
   const ProcessResult listed = run_process(rig({"sessions"}));
   ASSERT_EQ(listed.status, 0) << listed.err;
@@ -213,14 +213,17 @@ TEST_F(FaultMatrix, ALinkLostForGoodIsStoppedByTheWatchdogAndSaidLoudly) {
   ChildProcess run(run_args("paper.toml"), run_dir_.path());
   ASSERT_TRUE(wait_for([&] { return completed_steps() >= 1 || !run.running(); }, 60s));
   ASSERT_TRUE(wait_for([&] { return sim_->any_axis_moving(); }, 20s));
-  sim_->inject(drivers::parse_fault("dropx100000000"));
+  drivers::FaultSpec lost;
+  lost.kind = drivers::FaultSpec::Kind::kDrop;
+  lost.count = 100000000;  // every request from now on goes unanswered
+  sim_->inject(lost);
   EXPECT_EQ(run.wait(), 3) << read_text(run_dir_ / "child.stderr");
   const std::string err = read_text(run_dir_ / "child.stderr");
-  EXPECT_NE(err.find("may still be moving"), std::string::npos) << err;
+  EXPECT_NE(err.find("MAY STILL BE MOVING"), std::string::npos) << err;
   expect_table_at_rest();
   const db::Store reader(db_file_, db::Database::Mode::kReadOnly);
   EXPECT_EQ(reader.session(1).status, db::SessionStatus::kInterrupted);
-  EXPECT_NE(reader.session(1).status_reason.value_or("").find("may still be moving"),
+  EXPECT_NE(reader.session(1).status_reason.value_or("").find("MAY STILL BE MOVING"),
             std::string::npos);
 }
 
@@ -231,7 +234,10 @@ TEST_F(FaultMatrix, AStopWhoseFirstAttemptsAreDroppedIsRetriedUntilConfirmed) {
   ChildProcess run(run_args("paper.toml"), run_dir_.path());
   ASSERT_TRUE(wait_for([&] { return completed_steps() >= 1 || !run.running(); }, 60s));
   ASSERT_TRUE(wait_for([&] { return sim_->any_axis_moving(); }, 20s));
-  sim_->inject(drivers::parse_fault("dropx10"));
+  drivers::FaultSpec dropped;
+  dropped.kind = drivers::FaultSpec::Kind::kDrop;
+  dropped.count = 10;
+  sim_->inject(dropped);
   run.kill(SIGQUIT);  // at once: the stop is the next thing rig sends
   EXPECT_EQ(run.wait(), 131) << read_text(run_dir_ / "child.stderr");
   EXPECT_EQ(last_command(), "stop");

@@ -91,8 +91,11 @@ TEST_F(EngineOnSimulator, EmergencyStopMidRunInterruptsWithTheReasonAndStopsTheT
   EXPECT_TRUE(table_stopped());
 }
 
-TEST_F(EngineOnSimulator, LinkLostAfterRetriesStopsTheRunAsADeviceFailure) {
+// A link lost for good: the stop cannot be confirmed either, and that is what the run ends with
+// (exit 3, "may still be moving"), not a quiet device error.
+TEST_F(EngineOnSimulator, LinkLostAfterRetriesEndsWithAnUnconfirmedStop) {
   const auto [proc, plan, session] = prepare("quick6.toml");
+  profile_.turntable.stop_timeout = std::chrono::milliseconds(500);  // keeps the test short
   procedures::StopRequest stop;
   int stored = 0;
   EXPECT_THROW(run(session, plan, stop,
@@ -104,8 +107,11 @@ TEST_F(EngineOnSimulator, LinkLostAfterRetriesStopsTheRunAsADeviceFailure) {
                        sim_->inject(drop);
                      }
                    }),
-               drivers::DeviceError);  // not DeviceStop: a lost link is no fault (exit 1)
-  EXPECT_EQ(store_.session(session).status, db::SessionStatus::kInterrupted);
+               procedures::StopUnconfirmed);
+  const db::SessionRecord s = store_.session(session);
+  EXPECT_EQ(s.status, db::SessionStatus::kInterrupted);
+  EXPECT_NE(s.status_reason.value_or("").find("MAY STILL BE MOVING"), std::string::npos)
+      << s.status_reason.value_or("");
   EXPECT_EQ(store_.steps(session).size(), 1u);
 }
 

@@ -8,7 +8,8 @@
 //                   any state -> kInterrupted (Ctrl-C, operator declined, device failure)
 //                   any state -> kFailed      (anything else: database, programming error)
 //
-// On every path out of run() the turntable is commanded to stop.
+// On every path out of run() the turntable is commanded to stop, and the stop confirmed; an
+// unconfirmed stop is StopUnconfirmed.
 #pragma once
 
 #include <atomic>
@@ -81,6 +82,18 @@ static_assert(std::atomic<const char*>::is_always_lock_free, "StopRequest is use
 class DeviceStop : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// The turntable did not confirm a stop within the profile's stop_timeout_ms (the link is gone,
+// or the controller does not answer): it may still be moving. Thrown after the session is
+// marked interrupted with that said; the command exits 3 with it, loudly. Replaces whatever
+// error ended the run, which is kept at the front of the message.
+class StopUnconfirmed : public DeviceStop {
+ public:
+  explicit StopUnconfirmed(const std::string& why);
+  static constexpr const char* kWarning =
+      "THE TURNTABLE MAY STILL BE MOVING: rig could not confirm its stop; check the table (or "
+      "press its emergency stop) before anyone goes near it";
 };
 
 // One phase with its attitudes in run order.
