@@ -118,20 +118,20 @@ TEST_F(CommandWordTable, ResumeWhoseFirstMoveIsLongerThanAnyDwellStoresNoReading
   expect_taken_at_rest(session);
 }
 
-TEST_F(CommandWordTable, StuckMovingFailsClearlyAsNoFaultAndStoresNothingForTheStep) {
+TEST_F(CommandWordTable, StuckMovingFailsLoudlyAndStoresNothingForTheStep) {
   start({drivers::parse_fault("stuck=gamma")});  // the first move's gamma never reports done
   const auto [proc, plan, session] = prepare("quick6.toml");
   procedures::StopRequest stop;
+  // An axis that still reads "moving" after the stop cannot be confirmed at rest: that is
+  // said loudly (exit 3), with the cause first.
   try {
     run(session, plan, stop);
     FAIL() << "the run did not fail";
-  } catch (const procedures::DeviceStop& e) {
-    FAIL() << "a stuck axis is no fault of the table (exit 1, not 3): " << e.what();
-  } catch (const drivers::DeviceError& e) {
-    EXPECT_EQ(dynamic_cast<const drivers::DeviceFault*>(&e), nullptr) << e.what();
+  } catch (const procedures::StopUnconfirmed& e) {
     // The table-wide moving bit cannot say which axis: every axis reads as still moving.
     EXPECT_NE(std::string(e.what()).find("gamma, theta still moving"), std::string::npos)
         << e.what();
+    EXPECT_NE(std::string(e.what()).find("MAY STILL BE MOVING"), std::string::npos) << e.what();
   }
   EXPECT_EQ(store_.session(session).status, db::SessionStatus::kInterrupted);
   EXPECT_TRUE(store_.steps(session).empty());
