@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "rig/drivers/toml_messages.h"
+
 #include "rig/drivers/toml_guard.h"
 
 namespace rig::app {
@@ -31,8 +33,10 @@ solver::Mat3 read_orthogonality_file(const std::string& path) {
   try {
     table = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    throw std::invalid_argument(path + ":" + std::to_string(e.source().begin.line) + ": " +
-                                std::string(e.description()));
+    const int line = static_cast<int>(e.source().begin.line);
+    const int column = static_cast<int>(e.source().begin.column);
+    throw std::invalid_argument(path + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                                ": " + drivers::plain_toml_error(e.description(), text, line, column));
   }
   for (const auto& [key, node] : table) {
     if (key.str() != "C") fail(path, node.source(), "unknown key '" + std::string(key.str()) + "' (expected C)");
