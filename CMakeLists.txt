@@ -27,6 +27,7 @@ add_subdirectory(solver)
 add_subdirectory(drivers)
 add_subdirectory(procedures)
 add_subdirectory(db)
+add_subdirectory(plot)
 add_subdirectory(rig)
 
 # The libraries' precompiled headers, set here so that each folder's CMakeLists stays about

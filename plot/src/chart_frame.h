@@ -1,0 +1,46 @@
+// The frame the cartesian charts draw in (private to plot/): plot area, y axis with grid lines,
+// category labels, legend.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rig/plot/axis.h"
+#include "rig/plot/chart.h"
+#include "rig/plot/svg.h"
+
+namespace rig::plot::detail {
+
+Rect plot_area(double width, double height, const ChartMargins& margins);
+
+// Grid lines and tick labels of a vertical axis at area.x, the axis title turned along it.
+void draw_y_axis(Svg& svg, const Rect& area, const Ticks& ticks, const LinearScale& y,
+                 std::string_view title);
+// The same for a horizontal axis along the area's bottom.
+void draw_x_axis(Svg& svg, const Rect& area, const Ticks& ticks, const LinearScale& x,
+                 std::string_view title);
+// One label under each category's centre; every k-th only when they would overlap.
+void draw_categories(Svg& svg, const Rect& area, const std::vector<std::string>& categories,
+                     const LinearScale& x, std::string_view title);
+// A dashed line at y = 0 when 0 lies inside the axis' domain.
+void draw_zero_line(Svg& svg, const Rect& area, const LinearScale& y);
+
+struct LegendEntry {
+  std::string name;
+  std::string css_class;
+  bool round = false;  // a dot (scatter) instead of a square (bars)
+};
+// In one row above the area, right-aligned.
+void draw_legend(Svg& svg, const Rect& area, const std::vector<LegendEntry>& entries);
+
+// The ticks and scale of a value axis over [lo, hi] (0 included when `with_zero`), the domain
+// widened to the outer ticks so that the axis ends on a labelled line.
+struct ValueAxis {
+  Ticks ticks;
+  LinearScale scale;
+};
+ValueAxis value_axis(double lo, double hi, bool with_zero, double range_from, double range_to,
+                     int target_count);
+
+}  // namespace rig::plot::detail

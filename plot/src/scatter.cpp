@@ -1,0 +1,109 @@
+#include "rig/plot/scatter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "chart_frame.h"
+
+namespace rig::plot {
+
+namespace {
+
+bool finite(const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+std::string series_class(const ScatterChart& chart, std::size_t s) {
+  const std::string& given = chart.series[s].css_class;
+  return given.empty() ? default_series_class(s) : given;
+}
+
+void draw_marker(Svg& svg, Marker marker, Point at, double r, const std::string& css_class,
+                 const std::string& tooltip) {
+  switch (marker) {
+    case Marker::kCircle:
+      svg.circle(at, r, css_class, tooltip);
+      return;
+    case Marker::kSquare: {
+      const double half = r * 0.886;  // same area as the circle: (2h)^2 = pi r^2
+      svg.rect({at.x - half, at.y - half, 2 * half, 2 * half}, css_class, tooltip);
+      return;
+    }
+    case Marker::kTriangle: {
+      // Equilateral, centred on its centroid, a little larger than the circle to match.
+      const double s = r * 1.35;
+      PathData d;
+      d.move_to({at.x, at.y - s})
+          .line_to({at.x + s * 0.866, at.y + s * 0.5})
+          .line_to({at.x - s * 0.866, at.y + s * 0.5})
+          .close();
+      svg.path(d.str(), css_class, tooltip);
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+ScatterLayout layout_scatter(const ScatterChart& chart) {
+  ScatterLayout layout;
+  layout.area = detail::plot_area(chart.width, chart.height, chart.margins);
+  const Rect& area = layout.area;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+  for (const auto& s : chart.series)
+    for (const auto& p : s.points) {
+      if (!finite(p)) continue;
+      x_lo = std::min(x_lo, p.x), x_hi = std::max(x_hi, p.x);
+      y_lo = std::min(y_lo, p.y), y_hi = std::max(y_hi, p.y);
+    }
+  if (x_lo > x_hi) x_lo = x_hi = y_lo = y_hi = 0;
+  const auto y_axis = detail::value_axis(y_lo, y_hi, chart.y_includes_zero, area.bottom(), area.y,
+                                         chart.target_ticks);
+  layout.y_ticks = y_axis.ticks;
+  layout.y = y_axis.scale;
+  if (chart.x_categories.empty()) {
+    const auto x_axis =
+        detail::value_axis(x_lo, x_hi, false, area.x, area.right(), chart.target_ticks);
+    layout.x_ticks = x_axis.ticks;
+    layout.x = x_axis.scale;
+  } else {
+    layout.x = LinearScale(-0.5, static_cast<double>(chart.x_categories.size()) - 0.5, area.x,
+                           area.right());
+  }
+  for (std::size_t s = 0; s < chart.series.size(); ++s) {
+    const auto& points = chart.series[s].points;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (finite(points[i]))
+        layout.marks.push_back({s, i, {layout.x(points[i].x), layout.y(points[i].y)}});
+  }
+  return layout;
+}
+
+std::string render_scatter(const ScatterChart& chart) {
+  const ScatterLayout layout = layout_scatter(chart);
+  Svg svg(chart.width, chart.height, chart.label, "chart scatter");
+  detail::draw_y_axis(svg, layout.area, layout.y_ticks, layout.y, chart.y_label);
+  if (chart.x_categories.empty())
+    detail::draw_x_axis(svg, layout.area, layout.x_ticks, layout.x, chart.x_label);
+  else
+    detail::draw_categories(svg, layout.area, chart.x_categories, layout.x, chart.x_label);
+  if (chart.y_includes_zero) detail::draw_zero_line(svg, layout.area, layout.y);
+  std::vector<detail::LegendEntry> legend;
+  for (std::size_t s = 0; s < chart.series.size(); ++s)
+    legend.push_back({chart.series[s].name, series_class(chart, s), true});
+  detail::draw_legend(svg, layout.area, legend);
+  svg.begin_group("marks");
+  for (const auto& m : layout.marks) {
+    const auto& series = chart.series[m.series];
+    const std::string tip = m.index < series.tooltips.size() ? series.tooltips[m.index] : "";
+    draw_marker(svg, series.marker, m.at, chart.marker_radius,
+                series_class(chart, m.series) + " mark", tip);
+  }
+  svg.end_group();
+  if (layout.marks.empty())
+    svg.text({layout.area.x + layout.area.width / 2, layout.area.y + layout.area.height / 2},
+             "no values", Anchor::kMiddle, "empty-note");
+  return svg.str();
+}
+
+}  // namespace rig::plot
