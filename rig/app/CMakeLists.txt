@@ -11,6 +11,7 @@ add_library(rig_app STATIC
   fit_verdict.cpp
   fits.cpp
   report.cpp
+  report_html.cpp
   export_formats.cpp
   text_escape.cpp
   sessions.cpp
@@ -26,7 +27,7 @@ target_include_directories(rig_app PUBLIC ${PROJECT_SOURCE_DIR}/rig/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rig_app
   PUBLIC rig::db rig::solver rig::drivers rig::procedures nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus)
+  PRIVATE tomlplusplus::tomlplusplus rig::plot OpenSSL::Crypto)
 target_compile_definitions(rig_app PRIVATE
   RIG_SOURCE_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples")
 rig_target_warnings(rig_app)

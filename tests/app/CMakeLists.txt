@@ -1,7 +1,7 @@
 # rig::app called as the front ends call it: no process, no terminal.
 rig_test(app_tests
   SOURCES store_access_test.cpp files_test.cpp fit_test.cpp sessions_test.cpp run_test.cpp
-          lease_test.cpp
+          lease_test.cpp report_html_test.cpp
   LIBS rig::app rig::test_support)
 target_compile_definitions(app_tests PRIVATE
   RIG_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples")

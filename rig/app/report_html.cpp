@@ -1,0 +1,748 @@
+// The HTML report. Two halves: what the page needs beyond the report model is read from the
+// store first (PageData: steps, events, the field directions, the retries, the names and hash
+// of the stored texts), then the sections format what they are given (STYLE.md, 14). Markup
+// comes from literals here and from rig::plot; every other string goes through Html::text()
+// or an attribute value, both escaped (STYLE.md, 13).
+#include "rig/app/report_html.h"
+
+#include <openssl/evp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+#include <map>
+
+#include "rig/drivers/profile.h"
+#include "rig/plot/bar_chart.h"
+#include "rig/plot/scatter.h"
+#include "rig/plot/sphere_map.h"
+#include "rig/plot/svg.h"
+#include "rig/plot/timeline.h"
+#include "rig/procedures/procedure.h"
+
+namespace rig::app {
+namespace {
+
+using solver::FitResult;
+using solver::Mat3;
+using solver::ReadingSet;
+using solver::Vec3;
+
+// ---------------------------------------------------------------------------------------------
+// Markup: tags and attribute names are literals of this file; text and values are escaped.
+
+struct Attr {
+  std::string_view name;
+  std::string_view value;
+};
+
+class Html {
+ public:
+  Html& open(std::string_view tag, std::initializer_list<Attr> attrs = {}) {
+    out_ += '<';
+    out_ += tag;
+    for (const Attr& a : attrs) {
+      if (a.value.empty()) continue;  // class="" and the like say nothing
+      out_ += ' ';
+      out_ += a.name;
+      out_ += "=\"" + plot::escape_xml(a.value) + '"';
+    }
+    out_ += '>';
+    return *this;
+  }
+  Html& close(std::string_view tag) {
+    out_ += "</";
+    out_ += tag;
+    out_ += '>';
+    return *this;
+  }
+  Html& text(std::string_view text) {
+    out_ += plot::escape_xml(text);
+    return *this;
+  }
+  Html& element(std::string_view tag, std::string_view text,
+                std::initializer_list<Attr> attrs = {}) {
+    return open(tag, attrs).text(text).close(tag);
+  }
+  // An <svg> from rig::plot, which escapes its own text.
+  Html& figure(const std::string& svg, std::string_view caption) {
+    open("figure").raw(svg).element("figcaption", caption).close("figure");
+    return *this;
+  }
+  std::string str() && { return std::move(out_); }
+
+  Html& raw(std::string_view markup) {  // literals and rig::plot output only
+    out_ += markup;
+    return *this;
+  }
+
+ private:
+  std::string out_;
+};
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  std::string s = text;
+  if (s.find_first_not_of("-0.") == std::string::npos && s.front() == '-') s.erase(0, 1);
+  return s;
+}
+
+struct Column {
+  std::string title;
+  bool numeric = false;
+};
+
+void table(Html& h, const std::vector<Column>& columns,
+           const std::vector<std::vector<std::string>>& rows, std::string_view css_class = {}) {
+  h.open("table", {{"class", css_class}}).open("thead").open("tr");
+  for (const auto& c : columns) h.element("th", c.title, {{"class", c.numeric ? "num" : ""}});
+  h.close("tr").close("thead").open("tbody");
+  for (const auto& row : rows) {
+    h.open("tr");
+    for (std::size_t i = 0; i < row.size(); ++i)
+      h.element("td", row[i], {{"class", i < columns.size() && columns[i].numeric ? "num" : ""}});
+    h.close("tr");
+  }
+  h.close("tbody").close("table");
+}
+
+void matrix(Html& h, std::string_view name, const Mat3& m, int decimals) {
+  h.open("div", {{"class", "matrix"}})
+      .element("span", std::string(name) + " =", {{"class", "name"}});
+  h.open("table", {{"class", "matrix"}});
+  for (int r = 0; r < 3; ++r) {
+    h.open("tr");
+    for (int c = 0; c < 3; ++c) h.element("td", fixed(m(r, c), decimals), {{"class", "num"}});
+    h.close("tr");
+  }
+  h.close("table").close("div");
+}
+
+void vector3(Html& h, std::string_view name, const Vec3& v, int decimals, std::string_view unit) {
+  h.open("div", {{"class", "matrix"}})
+      .element("span", std::string(name) + " =", {{"class", "name"}});
+  h.open("table", {{"class", "matrix"}});
+  for (int r = 0; r < 3; ++r)
+    h.open("tr").element("td", fixed(v(r), decimals), {{"class", "num"}}).close("tr");
+  h.close("table").element("span", unit, {{"class", "unit"}}).close("div");
+}
+
+// ---------------------------------------------------------------------------------------------
+// What the page needs from the store beyond the report model.
+
+// "2026-12-14T08:05:48.123Z" (db::utc_now_iso8601, also without the fraction) -> seconds since
+// 1970; nullopt for any other form.
+std::optional<double> iso8601_seconds(const std::string& text) {
+  int y = 0, mo = 0, d = 0, h = 0, mi = 0, consumed = 0;
+  double s = 0;
+  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lf%n", &y, &mo, &d, &h, &mi, &s, &consumed) !=
+          6 ||
+      text.substr(static_cast<std::size_t>(consumed)) != "Z")
+    return std::nullopt;
+  // Days from civil (H. Hinnant, "chrono-Compatible Low-Level Date Algorithms").
+  y -= mo <= 2;
+  const int era = (y >= 0 ? y : y - 399) / 400;
+  const int yoe = y - era * 400;
+  const int doy = (153 * (mo + (mo > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const int doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  const double days = era * 146097.0 + doe - 719468;
+  return days * 86400 + h * 3600 + mi * 60 + s;
+}
+
+// Interim: the store keeps the profile's text but not its hash (see the hand-over notes).
+std::string sha256_hex(std::string_view bytes) {
+  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
+  unsigned int length = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), digest.data(), &length, EVP_sha256(), nullptr) != 1)
+    return "-";
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int i = 0; i < length; ++i) (hex += kHex[digest[i] >> 4]) += kHex[digest[i] & 15];
+  return hex;
+}
+
+struct StepView {
+  std::size_t step = 0;           // index into PageData::steps
+  std::optional<double> start_s;  // since the session's first recorded time
+  std::optional<double> end_s;
+  int failed_attempts = 0;  // "unstable" events recorded with the step
+};
+
+struct PageData {
+  std::vector<db::StepRecord> steps;
+  std::vector<db::EventRecord> events;
+  std::vector<StepView> step_views;
+  std::vector<std::optional<double>> event_s;  // per event, since the same origin
+  // Per reading of the fit (same order): the measured field, sensor frame.
+  std::vector<std::optional<Vec3>> directions;
+  std::string profile_name, profile_sha256, procedure_name;
+};
+
+PageData read_page_data(const Report& report, const db::Store& store) {
+  PageData data;
+  const int64_t id = report.session.id;
+  data.steps = store.steps(id);
+  data.events = store.events(id);
+
+  // Time 0 is the first step's start or the first event, whichever came first.
+  std::optional<double> origin;
+  const auto earliest = [&](const std::optional<std::string>& time) {
+    if (const auto t = time ? iso8601_seconds(*time) : std::nullopt)
+      origin = std::min(origin.value_or(*t), *t);
+  };
+  for (const auto& s : data.steps) earliest(s.started);
+  if (origin)  // events alone (an import) make no timeline
+    for (const auto& e : data.events) earliest(e.time);
+  for (std::size_t i = 0; i < data.steps.size(); ++i) {
+    const db::StepRecord& s = data.steps[i];
+    StepView v{i, {}, {}, 0};
+    if (origin && s.started && s.finished) {
+      const auto a = iso8601_seconds(*s.started), b = iso8601_seconds(*s.finished);
+      if (a && b) v.start_s = *a - *origin, v.end_s = *b - *origin;
+    }
+    data.step_views.push_back(v);
+  }
+  // The engine records a step's "unstable" notes right after storing it, before the next step
+  // starts: each belongs to the step that finished last before it (ISO-8601 UTC strings of one
+  // format sort as times).
+  for (const auto& e : data.events) {
+    const auto t = iso8601_seconds(e.time);
+    data.event_s.push_back(origin && t ? std::optional<double>(*t - *origin) : std::nullopt);
+    if (e.kind != "unstable") continue;
+    StepView* owner = nullptr;
+    for (auto& v : data.step_views) {
+      const auto& finished = data.steps[v.step].finished;
+      if (finished && *finished <= e.time &&
+          (!owner || *data.steps[owner->step].finished < *finished))
+        owner = &v;
+    }
+    if (owner) ++owner->failed_attempts;
+  }
+  // The field each reading measured: its carrier step's average, else any step of that label.
+  for (const auto& r : report.fit.result.readings) {
+    const db::StepRecord* best = nullptr;
+    for (const auto& s : data.steps) {
+      if (s.label != r.label || !s.mean_nT) continue;
+      if (!best || (s.phase == db::kCarrierPhase && best->phase != db::kCarrierPhase)) best = &s;
+    }
+    data.directions.push_back(best ? best->mean_nT : std::nullopt);
+  }
+  const auto& session = report.session;
+  if (session.rig_profile) {
+    data.profile_sha256 = sha256_hex(*session.rig_profile);
+    try {
+      data.profile_name = drivers::parse_profile(*session.rig_profile, "stored profile").name;
+    } catch (const std::exception&) {
+      data.profile_name = "(the stored text does not parse)";
+    }
+  }
+  if (session.procedure) {
+    try {
+      data.procedure_name =
+          procedures::parse_procedure(*session.procedure, "stored procedure").name;
+    } catch (const std::exception&) {
+      data.procedure_name = "(the stored text does not parse)";
+    }
+  }
+  return data;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sections.
+
+std::string set_name(ReadingSet set) { return std::string(solver::to_string(set)); }
+
+void section_verdict(Html& h, const Report& report, const std::optional<ReportVerdict>& verdict) {
+  const FitResult& r = report.fit.result;
+  h.open("section", {{"id", "verdict"}}).element("h2", "Verdict");
+  const std::string status = verdict ? verdict->status : "not assessed";
+  const bool known = status == "accepted" || status == "rejected" || status == "candidate";
+  h.open("p", {{"class", "verdict"}})
+      .element("span", status, {{"class", known ? "status status-" + status : "status"}})
+      .close("p");
+  if (!verdict)
+    h.element("p", "No verdict was given for this fit.", {{"class", "note"}});
+  else if (!verdict->reasons.empty()) {
+    h.open("ul", {{"class", "reasons"}});
+    for (const auto& reason : verdict->reasons) h.element("li", reason);
+    h.close("ul");
+  }
+  std::vector<std::vector<std::string>> rows;
+  const auto row = [&](const std::string& set, const solver::SetSummary& s) {
+    rows.push_back({set, std::to_string(s.after.n), fixed(s.before.rms, 1), fixed(s.after.rms, 1),
+                    fixed(s.after.max_abs, 1)});
+  };
+  if (r.fit_set.after.n) row("fit", r.fit_set);
+  if (r.test_set) row("test", *r.test_set);
+  if (r.cross_validation) row(r.cross_validation_method, *r.cross_validation);
+  if (!rows.empty())
+    table(h,
+          {{"set"},
+           {"n", true},
+           {"rms before, nT", true},
+           {"rms after, nT", true},
+           {"max |e| after, nT", true}},
+          rows, "key-figures");
+  if (!r.outliers.empty()) {
+    std::string list;
+    for (const auto& o : r.outliers) list += (list.empty() ? "" : ", ") + o;
+    h.element("p", "Outliers: " + list, {{"class", "warning"}});
+  }
+  for (const auto& w : r.warnings) h.element("p", "Warning: " + w, {{"class", "warning"}});
+  h.close("section");
+}
+
+plot::BarChart error_chart(const FitResult& r, ReadingSet set, bool with_cv) {
+  plot::BarChart chart;
+  chart.label = "Total-field error per reading, " + set_name(set) + " set";
+  chart.y_label = "error, nT";
+  chart.unit = "nT";
+  chart.series = {{"before", "before", {}}, {"after", "after", {}}};
+  if (with_cv)
+    chart.series.push_back({"after, left out (" + r.cross_validation_method + ")", "cv", {}});
+  for (const auto& x : r.readings) {
+    if (x.set != set) continue;
+    chart.categories.push_back(x.label);
+    chart.series[0].values.push_back(x.before_nT);
+    chart.series[1].values.push_back(x.after_nT);
+    if (with_cv) chart.series[2].values.push_back(x.cv_after_nT);
+  }
+  return chart;
+}
+
+// Every reading's after error on a scale of its own: beside the before errors, the after bars
+// are often a few pixels high.
+plot::BarChart after_chart(const FitResult& r, bool with_cv) {
+  plot::BarChart chart;
+  chart.label = "Total-field error after compensation per reading, on its own scale";
+  chart.y_label = "error, nT";
+  chart.unit = "nT";
+  chart.height = 220;
+  chart.series = {{"after", "after", {}}};
+  if (with_cv)
+    chart.series.push_back({"after, left out (" + r.cross_validation_method + ")", "cv", {}});
+  for (const auto& x : r.readings) {
+    chart.categories.push_back(x.label);
+    chart.series[0].values.push_back(x.after_nT);
+    if (with_cv) chart.series[1].values.push_back(x.cv_after_nT);
+  }
+  return chart;
+}
+
+void section_errors(Html& h, const Report& report) {
+  const FitResult& r = report.fit.result;
+  h.open("section", {{"id", "errors"}}).element("h2", "Total-field error, before and after");
+  if (r.readings.empty()) {
+    h.element("p", "This fit has no per-reading errors.", {{"class", "note"}}).close("section");
+    return;
+  }
+  const bool cv = std::any_of(r.readings.begin(), r.readings.end(),
+                              [](const auto& x) { return x.cv_after_nT.has_value(); });
+  h.figure(plot::render_bar_chart(error_chart(r, ReadingSet::kFit, cv)),
+           "Fit set: before |Fm| \xE2\x88\x92 |F|, after |F^| \xE2\x88\x92 |F|" +
+               std::string(cv ? ", and after with the reading left out of the fit (" +
+                                    r.cross_validation_method + ")"
+                              : "") +
+               ".");
+  const bool test = std::any_of(r.readings.begin(), r.readings.end(),
+                                [](const auto& x) { return x.set == ReadingSet::kTest; });
+  if (test)
+    h.figure(plot::render_bar_chart(error_chart(r, ReadingSet::kTest, false)),
+             "Test set: readings not used by the fit.");
+  else
+    h.element("p", "No test readings: the session holds none out.", {{"class", "note"}});
+  h.figure(plot::render_bar_chart(after_chart(r, cv)),
+           std::string("After compensation only, on its own scale: the fit readings") +
+               (test ? ", then the test readings." : "."));
+
+  std::vector<std::vector<std::string>> rows;
+  const auto add = [&](const std::string& set, const solver::SetSummary& s) {
+    for (const auto* e : {&s.before, &s.after})
+      rows.push_back({set, e == &s.before ? "before" : "after", std::to_string(e->n),
+                      fixed(e->min, 1), fixed(e->max, 1), fixed(e->mean, 1), fixed(e->rms, 1),
+                      fixed(e->max_abs, 1)});
+  };
+  add("fit", r.fit_set);
+  if (r.test_set) add("test", *r.test_set);
+  if (r.cross_validation) add(r.cross_validation_method, *r.cross_validation);
+  table(h,
+        {{"set"},
+         {""},
+         {"n", true},
+         {"min", true},
+         {"max", true},
+         {"mean", true},
+         {"rms", true},
+         {"max |e|", true}},
+        rows);
+  rows.clear();
+  for (const auto& x : r.readings)
+    rows.push_back({x.label, set_name(x.set), fixed(x.before_nT, 1), fixed(x.after_nT, 1),
+                    x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-",
+                    x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-",
+                    x.outlier ? "outlier" : ""});
+  h.open("details").element("summary", "Per reading, nT");
+  table(h,
+        {{"label"},
+         {"set"},
+         {"before", true},
+         {"after", true},
+         {"left out", true},
+         {"|F^ \xE2\x88\x92 F|", true},
+         {""}},
+        rows);
+  h.close("details").close("section");
+}
+
+void section_residuals(Html& h, const Report& report) {
+  const FitResult& r = report.fit.result;
+  h.open("section", {{"id", "residuals"}}).element("h2", "Residuals per axis");
+  plot::ScatterChart chart;
+  chart.label = "Vector residual F^ \xE2\x88\x92 F per axis and reading";
+  chart.y_label = "residual, nT";
+  const char* axes[] = {"x", "y", "z"};
+  const plot::Marker markers[] = {plot::Marker::kCircle, plot::Marker::kSquare,
+                                  plot::Marker::kTriangle};
+  for (int a = 0; a < 3; ++a)
+    chart.series.push_back({axes[a], std::string("axis-") + axes[a], markers[a], {}, {}});
+  for (std::size_t i = 0; i < r.readings.size(); ++i) {
+    const auto& x = r.readings[i];
+    chart.x_categories.push_back(x.label);
+    if (!x.vector_residual_nT) continue;
+    for (int a = 0; a < 3; ++a) {
+      const double v = (*x.vector_residual_nT)(a);
+      chart.series[static_cast<std::size_t>(a)].points.push_back(
+          {static_cast<double>(i) + 0.22 * (a - 1), v});
+      chart.series[static_cast<std::size_t>(a)].tooltips.push_back(
+          x.label + " (" + set_name(x.set) + "), " + axes[a] + ": " + fixed(v, 1) + " nT");
+    }
+  }
+  if (chart.series[0].points.empty())
+    h.element("p",
+              "No vector residuals: the references are totals only (or the fit has no readings).",
+              {{"class", "note"}});
+  else
+    h.figure(plot::render_scatter(chart),
+             "Residual of the corrected field against the reference, F^ \xE2\x88\x92 F, sensor "
+             "axes x, y, z; fit and test readings in the fit's order.");
+  h.close("section");
+}
+
+void section_coverage(Html& h, const Report& report, const PageData& data) {
+  const FitResult& r = report.fit.result;
+  h.open("section", {{"id", "coverage"}}).element("h2", "Coverage of the sphere");
+  plot::SphereMap map;
+  map.label = "Field directions in the sensor frame, Lambert azimuthal equal-area";
+  map.series = {{"fit", "set-fit", {}, {}}, {"test", "set-test", {}, {}}};
+  for (std::size_t i = 0; i < r.readings.size(); ++i) {
+    if (!data.directions[i]) continue;
+    const Vec3& f = *data.directions[i];
+    auto& series = map.series[r.readings[i].set == ReadingSet::kFit ? 0 : 1];
+    series.directions.push_back({f.x(), f.y(), f.z()});
+    series.tooltips.push_back(r.readings[i].label + ": [" + fixed(f.x(), 0) + ", " +
+                              fixed(f.y(), 0) + ", " + fixed(f.z(), 0) + "] nT");
+  }
+  if (map.series[1].directions.empty()) map.series.pop_back();
+  if (map.series.front().directions.empty() && map.series.size() == 1) {
+    h.element("p", "No measured field directions for this fit's readings.", {{"class", "note"}});
+  } else {
+    std::string caption =
+        "Direction of the measured field Fm (the carrier phase's average) in the sensor frame "
+        "at each reading. Lambert azimuthal equal-area projection, one disc per hemisphere, "
+        "each seen from outside the sphere; equal areas on the sphere are equal areas on the "
+        "map. Circles: 30\xC2\xB0 and 60\xC2\xB0 from each pole.";
+    if (r.sphere_coverage)
+      caption += " The fit's sphere coverage (share of the 20 icosahedron faces hit): " +
+                 fixed(100 * *r.sphere_coverage, 0) + "%.";
+    h.figure(plot::render_sphere_map(map), caption);
+  }
+  h.close("section");
+}
+
+void section_parameters(Html& h, const Report& report) {
+  const FitResult& r = report.fit.result;
+  const bool angles = r.model == solver::Model::kOrthogonality;
+  h.open("section", {{"id", "parameters"}}).element("h2", "Parameters");
+  h.element(
+      "p",
+      "Model " + std::string(solver::to_string(r.model)) + ", loss " +
+          std::string(solver::to_string(r.loss)) +
+          (r.loss == solver::Loss::kL2 ? "" : " (scale " + fixed(r.loss_scale_nT, 1) + " nT)") +
+          ". Correction F^ = M (Fm \xE2\x88\x92 b)" +
+          (r.model == solver::Model::kScalar ? "." : ", M = A\xE2\x81\xBB\xC2\xB9."));
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& p : r.parameters) {
+    const bool field = !angles && !p.name.empty() && p.name[0] == 'b';  // nT; else unitless
+    rows.push_back({p.name, fixed(p.value, field ? 2 : 6), fixed(p.std_error, field ? 2 : 6),
+                    angles  ? "deg"
+                    : field ? "nT"
+                            : ""});
+  }
+  table(h, {{"name"}, {"value", true}, {"std error", true}, {"unit"}}, rows, "parameters");
+  if (!angles) {
+    h.open("div", {{"class", "matrices"}});
+    if (r.model != solver::Model::kScalar) matrix(h, "A", r.A, 5);
+    matrix(h, "M", r.M, 6);
+    vector3(h, "b", r.b, 2, "nT");
+    h.close("div");
+  }
+  if (r.decomposition) {
+    const auto& d = *r.decomposition;
+    h.element("h3", "Decomposition A = K C, b = (K + I) Fc (paper eq. 15)");
+    if (!d.orthogonality_given)
+      h.element("p", "C = I: the sensor's axes taken as orthogonal.", {{"class", "note"}});
+    else if (!report.fit.options.orthogonality_source.empty())
+      h.element("p", "C from " + report.fit.options.orthogonality_source + ".");
+    h.open("div", {{"class", "matrices"}});
+    if (d.orthogonality_given) matrix(h, "C", d.C, 6);
+    matrix(h, "K", d.K, 5);
+    vector3(h, "Fc", d.Fc, 2, "nT");
+    h.close("div");
+  }
+  if (r.orthogonality) {
+    h.element("h3",
+              "Sensor non-orthogonality from plane scans (paper eqs. 1\xE2\x80\x93"
+              "4)");
+    h.open("div", {{"class", "matrices"}});
+    matrix(h, "C", r.orthogonality->C, 8);
+    h.close("div");
+  }
+  if (r.composition) {
+    const auto& c = *r.composition;
+    h.element("h3", "Composed correction: the sensor's own calibration (" + c.sensor_source +
+                        ") after the carrier compensation");
+    h.element("p",
+              "F^ = M (Fm \xE2\x88\x92 b), M = M_s M_c, b = b_c + M_c\xE2\x81\xBB\xC2\xB9 b_s");
+    h.open("div", {{"class", "matrices"}});
+    matrix(h, "M_s", c.sensor_M, 6);
+    vector3(h, "b_s", c.sensor_b, 2, "nT");
+    matrix(h, "M", c.M, 6);
+    vector3(h, "b", c.b, 2, "nT");
+    h.close("div");
+    rows.clear();
+    for (const auto& stage : c.stages)
+      for (const auto& [set, e] : {std::pair{"fit", &stage.fit}, std::pair{"test", &stage.test}})
+        if (e->n)
+          rows.push_back({stage.name, set, std::to_string(e->n), fixed(e->mean, 1),
+                          fixed(e->rms, 1), fixed(e->max_abs, 1)});
+    table(h,
+          {{"stage"},
+           {"set"},
+           {"n", true},
+           {"mean, nT", true},
+           {"rms, nT", true},
+           {"max |e|, nT", true}},
+          rows);
+  }
+  const auto* field = r.attitude ? &r.attitude->lab_field : nullptr;
+  if (!field && r.lab_field_estimate) field = &r.lab_field_estimate->lab_field;
+  if (field)
+    h.element("p", "Lab field (table frame) [" + fixed(field->field_nT.x(), 1) + ", " +
+                       fixed(field->field_nT.y(), 1) + ", " + fixed(field->field_nT.z(), 1) +
+                       "] nT, |B| " + fixed(field->field_nT.norm(), 1) + " nT, from " +
+                       field->source + ".");
+  if (r.attitude)
+    h.element("p", "Kinematic chain " + r.attitude->chain + "; sensor frame turned " +
+                       fixed(r.attitude->frame.angle_deg, 3) + "\xC2\xB0 from the table's.");
+  const auto& s = r.summary;
+  h.element(
+      "p",
+      "Condition number " + fixed(r.condition_number, 1) + ". Solver " + s.algorithm +
+          (angles ? ""
+                  : ", " + s.termination + ", " + std::to_string(s.iterations) + " evaluations") +
+          ", " + fixed(1e3 * s.seconds, 1) + " ms.",
+      {{"class", "note"}});
+  h.close("section");
+}
+
+void section_timeline(Html& h, const PageData& data) {
+  h.open("section", {{"id", "timeline"}}).element("h2", "Run timeline");
+  int retries = 0, unstable = 0;
+  plot::TimelineChart chart;
+  chart.label = "Steps and events over the run";
+  chart.marks_row = "events";
+  std::map<std::string, std::size_t> rows;
+  std::vector<std::vector<std::string>> table_rows;
+  for (const auto& v : data.step_views) {
+    const db::StepRecord& s = data.steps[v.step];
+    const int step_retries = std::max(0, v.failed_attempts - (s.unstable ? 1 : 0));
+    retries += step_retries;
+    unstable += s.unstable;
+    if (v.start_s && v.end_s) {
+      const auto [it, added] = rows.try_emplace(s.phase, chart.rows.size());
+      if (added) chart.rows.push_back(s.phase);
+      chart.spans.push_back(
+          {it->second, *v.start_s, *v.end_s,
+           s.unstable     ? "span-unstable"
+           : step_retries ? "span-retried"
+                          : "span-ok",
+           s.phase + " " + s.label + ": " + fixed(*v.end_s - *v.start_s, 1) + " s" +
+               (step_retries ? ", " + std::to_string(step_retries) + " retries" : "") +
+               (s.unstable ? ", stored unstable" : "")});
+    }
+    table_rows.push_back({std::to_string(s.index), s.phase, s.label, set_name(s.set),
+                          s.started.value_or("-"), s.finished.value_or("-"),
+                          v.start_s && v.end_s ? fixed(*v.end_s - *v.start_s, 2) : "-",
+                          std::to_string(s.sample_count), std::to_string(step_retries),
+                          std::string(db::to_string(s.status)) + (s.unstable ? ", unstable" : "")});
+  }
+  for (std::size_t i = 0; i < data.events.size(); ++i)
+    if (data.event_s[i] && !chart.spans.empty())
+      chart.marks.push_back({*data.event_s[i],
+                             data.events[i].kind == "unstable" ? "event-unstable" : "event",
+                             data.events[i].kind + ": " + data.events[i].message});
+  h.element("p", std::to_string(data.steps.size()) + " steps, " + std::to_string(retries) +
+                     " retries, " + std::to_string(unstable) +
+                     " stored unstable (left out of fits), " + std::to_string(data.events.size()) +
+                     " events.");
+  if (chart.spans.empty())
+    h.element("p", "No step times recorded (an imported session has none): no timeline.",
+              {{"class", "note"}});
+  else
+    h.figure(plot::render_timeline(chart),
+             "Each step from its start to its stored readings, by phase (amber: retried, red: "
+             "stored unstable); events below (red: an unstable sampling attempt).");
+  if (!table_rows.empty()) {
+    h.open("details").element("summary", "Steps");
+    table(h,
+          {{"#", true},
+           {"phase"},
+           {"label"},
+           {"set"},
+           {"started"},
+           {"finished"},
+           {"duration, s", true},
+           {"samples", true},
+           {"retries", true},
+           {"status"}},
+          table_rows, "steps");
+    h.close("details");
+  }
+  table_rows.clear();
+  for (const auto& e : data.events) table_rows.push_back({e.time, e.kind, e.message});
+  if (!table_rows.empty()) {
+    h.element("h3", "Events");
+    table(h, {{"time"}, {"kind"}, {"message"}}, table_rows, "events");
+  }
+  h.close("section");
+}
+
+void definition(Html& h, std::string_view term, const std::optional<std::string>& value) {
+  h.element("dt", term).element("dd", value && !value->empty() ? *value : "-");
+}
+
+void section_provenance(Html& h, const Report& report, const PageData& data,
+                        const std::string& software_version) {
+  const db::SessionRecord& s = report.session;
+  const db::FitRecord& f = report.fit;
+  h.open("section", {{"id", "provenance"}}).element("h2", "Provenance").open("dl");
+  definition(h, "Session",
+             std::to_string(s.id) + " (" + s.source + "), " + std::string(db::to_string(s.status)) +
+                 (s.status_reason ? ": " + *s.status_reason : ""));
+  definition(h, "Created, updated", s.created + ", " + s.updated);
+  definition(h, "Fit", std::to_string(f.id) + ", " + f.created);
+  definition(h, "Sensor", s.sensor);
+  definition(h, "Operator", s.operator_name);
+  definition(h, "Host", s.host);
+  definition(h, "Notes", s.notes);
+  if (s.source_file)
+    definition(h, s.source == "import" ? "Imported from" : "Procedure file", *s.source_file);
+  if (s.source_sha256) definition(h, "Its SHA-256", *s.source_sha256);
+  definition(h, "Rig profile", s.rig_profile ? data.profile_name : "none stored (an import)");
+  if (s.rig_profile) definition(h, "Its SHA-256", data.profile_sha256);
+  definition(h, "Procedure", s.procedure ? data.procedure_name : "none stored (an import)");
+  definition(h, "Recorded with", "rig " + s.tool_version);
+  definition(h, "Rendered with", "rig " + software_version);
+  h.close("dl");
+  if (s.rig_profile)
+    h.open("details")
+        .element("summary", "Rig profile as run")
+        .element("pre", *s.rig_profile)
+        .close("details");
+  if (s.procedure)
+    h.open("details")
+        .element("summary", "Procedure as run")
+        .element("pre", *s.procedure)
+        .close("details");
+  h.close("section");
+}
+
+constexpr std::string_view kPageCss = R"css(
+@page { size: A4; margin: 14mm 12mm; }
+html { font: 10pt/1.4 system-ui, "DejaVu Sans", Arial, sans-serif; color: #111; background: #fff; }
+body { max-width: 186mm; margin: 0 auto; padding: 6mm 4mm; }
+h1 { font-size: 17pt; margin: 0 0 2pt; } h2 { font-size: 13pt; margin: 0 0 4pt; border-bottom: 1px solid #bbb; }
+h3 { font-size: 11pt; margin: 8pt 0 3pt; }
+section { margin: 0 0 12pt; } figure { margin: 4pt 0 8pt; break-inside: avoid; }
+figcaption { font-size: 8.5pt; color: #444; }
+table { border-collapse: collapse; font-size: 8.5pt; margin: 4pt 0; break-inside: auto; }
+th, td { padding: 1.5pt 5pt; border-bottom: 1px solid #e3e3e3; text-align: left; vertical-align: top; }
+th { border-bottom: 1px solid #999; } .num { text-align: right; font-variant-numeric: tabular-nums; }
+table.events td:nth-child(3) { word-break: break-word; }
+.matrices { display: flex; flex-wrap: wrap; gap: 6pt 18pt; margin: 4pt 0; }
+div.matrix { display: flex; align-items: center; gap: 4pt; }
+table.matrix { border-left: 1.5px solid #333; border-right: 1.5px solid #333; margin: 0; }
+table.matrix td { border: none; padding: 0 4pt; }
+.verdict .status { display: inline-block; padding: 2pt 10pt; border-radius: 3pt; font-weight: 700; font-size: 12pt; background: #eee; border: 1px solid #999; }
+.status-accepted { background: #dff3df !important; border-color: #2e7d32 !important; color: #1b5e20; }
+.status-rejected { background: #fbe0e0 !important; border-color: #c62828 !important; color: #8e1b1b; }
+.status-candidate { background: #fff4d6 !important; border-color: #b7791f !important; color: #7a4f0e; }
+.note { color: #555; font-style: italic; } .warning { color: #8e1b1b; }
+dl { display: grid; grid-template-columns: max-content 1fr; gap: 1pt 10pt; font-size: 9pt; }
+dt { font-weight: 600; } dd { margin: 0; word-break: break-all; }
+pre { font-size: 7.5pt; background: #f6f6f6; padding: 4pt; white-space: pre-wrap; }
+svg .before { fill: #b0b0b0; stroke: #6d6d6d; } svg .after { fill: #1f77b4; stroke: #12476d; }
+svg .cv { fill: #ff9f43; stroke: #a35208; }
+svg .axis-x { fill: #d62728; stroke: #861819; } svg .axis-y { fill: #2ca02c; stroke: #1b631b; }
+svg .axis-z { fill: #1f77b4; stroke: #12476d; }
+svg .set-fit { fill: #1f77b4; stroke: #0b2f4a; } svg .set-test { fill: #ff7f0e; stroke: #7a3d06; }
+svg .span-ok { fill: #6baed6; stroke: #2b6d96; } svg .span-retried { fill: #f0b429; stroke: #8a6100; }
+svg .span-unstable { fill: #d62728; stroke: #861819; }
+svg .event { fill: #999; stroke: #555; } svg .event-unstable { fill: #d62728; stroke: #861819; }
+* { -webkit-print-color-adjust: exact; print-color-adjust: exact; }
+@media print { body { max-width: none; padding: 0; } details { display: none; } }
+)css";
+
+}  // namespace
+
+std::string render_report_html(const Report& report, const db::Store& store,
+                               const std::optional<ReportVerdict>& verdict,
+                               const std::string& software_version) {
+  const PageData data = read_page_data(report, store);
+  const db::SessionRecord& s = report.session;
+  const std::string title =
+      "rig report: session " + std::to_string(s.id) + ", fit " + std::to_string(report.fit.id);
+  Html h;
+  h.raw("<!DOCTYPE html>\n").open("html", {{"lang", "en"}}).open("head");
+  h.raw("<meta charset=\"utf-8\">");
+  // Nothing on the page may load or run anything, even if a value slipped past the escaping.
+  h.raw(
+      "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
+      "style-src 'unsafe-inline'\">");
+  h.raw("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">");
+  h.open("meta", {{"name", "generator"}, {"content", "rig " + software_version}});
+  h.element("title", title);
+  h.open("style").raw(plot::plot_css()).raw(kPageCss).close("style");
+  h.close("head").open("body").open("header").element("h1", "Calibration report");
+  h.element("p",
+            "Session " + std::to_string(s.id) + ", fit " + std::to_string(report.fit.id) +
+                (s.sensor ? ", sensor " + *s.sensor : "") + ", model " +
+                std::string(solver::to_string(report.fit.result.model)) + ", " + report.fit.created,
+            {{"class", "subtitle"}});
+  h.close("header").open("main");
+  section_verdict(h, report, verdict);
+  section_errors(h, report);
+  section_residuals(h, report);
+  section_coverage(h, report, data);
+  section_parameters(h, report);
+  section_timeline(h, data);
+  section_provenance(h, report, data, software_version);
+  h.close("main").close("body").close("html").raw("\n");
+  return std::move(h).str();
+}
+
+}  // namespace rig::app

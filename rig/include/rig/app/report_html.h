@@ -1,0 +1,41 @@
+// The HTML renderer of the report model (`rig report ID --format html -o FILE`): one
+// self-contained page, inline CSS and SVG figures (rig::plot), no script, font or image from
+// anywhere, laid out for A4 when printed. Every text a user gave (sensor, operator, notes,
+// labels, the procedure and profile texts, the verdict's reasons) is escaped by construction.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rig/app/report.h"
+#include "rig/db/store.h"
+
+namespace rig::app {
+
+// What was decided about a fit. The store does not keep it yet: the caller passes it in.
+struct ReportVerdict {
+  std::string status;  // "accepted", "rejected", "candidate"; anything else is shown as given
+  std::vector<std::string> reasons;
+};
+
+// The id attributes of the page's sections, in their order: stable, so that links
+// (report.html#coverage) and tests can name them.
+inline constexpr std::array<std::string_view, 7> kReportHtmlSections = {
+    "verdict", "errors", "residuals", "coverage", "parameters", "timeline", "provenance"};
+// The sections that hold an <svg> figure when the fit and the session have its data (errors
+// and coverage for any fit with readings, residuals for vector references, timeline for runs).
+inline constexpr std::array<std::string_view, 4> kReportHtmlFigureSections = {
+    "errors", "residuals", "coverage", "timeline"};
+
+// The page for `report`. Reads the session's steps and events from `store` (the timeline, the
+// retries, and the measured field directions the coverage map shows). `software_version` is
+// the rig that renders the page (the session's own tool_version is shown beside it). Throws
+// db::NotFound when the session is no longer in the store.
+std::string render_report_html(const Report& report, const db::Store& store,
+                               const std::optional<ReportVerdict>& verdict,
+                               const std::string& software_version);
+
+}  // namespace rig::app
