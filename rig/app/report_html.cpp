@@ -674,12 +674,12 @@ void section_provenance(Html& h, const Report& report, const PageData& data,
 constexpr std::string_view kPageCss = R"css(
 @page { size: A4; margin: 14mm 12mm; }
 html { font: 10pt/1.4 system-ui, "DejaVu Sans", Arial, sans-serif; color: #111; background: #fff; }
-body { max-width: 186mm; margin: 0 auto; padding: 6mm 4mm; }
+body { max-width: 980px; margin: 0 auto; padding: 6mm 4mm; }
 h1 { font-size: 17pt; margin: 0 0 2pt; } h2 { font-size: 13pt; margin: 0 0 4pt; border-bottom: 1px solid #bbb; }
 h3 { font-size: 11pt; margin: 8pt 0 3pt; }
 section { margin: 0 0 12pt; } figure { margin: 4pt 0 8pt; break-inside: avoid; }
 figcaption { font-size: 8.5pt; color: #444; }
-table { border-collapse: collapse; font-size: 8.5pt; margin: 4pt 0; break-inside: auto; }
+table { border-collapse: collapse; font-size: 9pt; margin: 4pt 0; break-inside: auto; }
 th, td { padding: 1.5pt 5pt; border-bottom: 1px solid #e3e3e3; text-align: left; vertical-align: top; }
 th { border-bottom: 1px solid #999; } .num { text-align: right; font-variant-numeric: tabular-nums; }
 table.events td:nth-child(3) { word-break: break-word; }
