@@ -165,9 +165,10 @@ class ReportInBrowser : public ::testing::Test {
 
     const std::string png = chromium_->screenshot(page, dir_ / (name + ".png"));
     expect_png_of_size(png, 1200, 3000);
-    // Measured: a blank 1200 x 3000 page is a few kB; this report is over 100 kB. A tenth of
-    // that margin still tells a painted page from an empty one.
-    EXPECT_GT(png.size(), 10 * blank_png_size()) << "the screenshot looks blank";
+    // A PNG of a blank page is mostly one repeated scanline and compresses to almost nothing.
+    // Measured (chromium 156, Debian 12): the blank page 16.7 kB, the imported report 262 kB,
+    // the run's 226 kB. Four times the blank page leaves a margin of three either way.
+    EXPECT_GT(png.size(), 4 * blank_png_size()) << "the screenshot looks blank";
     screenshot_ = png;
     return dom;
   }
