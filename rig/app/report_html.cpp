@@ -256,19 +256,26 @@ PageData read_page_data(const Report& report, const db::Store& store) {
 
 std::string set_name(ReadingSet set) { return std::string(solver::to_string(set)); }
 
-void section_verdict(Html& h, const Report& report, const std::optional<ReportVerdict>& verdict) {
+void section_verdict(Html& h, const Report& report, const std::optional<ReportVerdict>& given) {
   const FitResult& r = report.fit.result;
+  const db::FitRecord& fit = report.fit;
+  // The stored standing of the fit unless the caller gives another (e.g. a preview's).
+  const ReportVerdict verdict =
+      given.value_or(ReportVerdict{std::string(db::to_string(fit.status)), fit.reasons});
   h.open("section", {{"id", "verdict"}}).element("h2", "Verdict");
-  const std::string status = verdict ? verdict->status : "not assessed";
+  const std::string& status = verdict.status;
   const bool known = status == "accepted" || status == "rejected" || status == "candidate";
   h.open("p", {{"class", "verdict"}})
       .element("span", status, {{"class", known ? "status status-" + status : "status"}})
       .close("p");
-  if (!verdict)
-    h.element("p", "No verdict was given for this fit.", {{"class", "note"}});
-  else if (!verdict->reasons.empty()) {
+  if (!given && fit.status == db::FitStatus::kAccepted && fit.accepted_by)
+    h.element("p", "Accepted by " + *fit.accepted_by +
+                       (fit.accepted_at ? " at " + *fit.accepted_at : std::string()) + ".");
+  if (!given && fit.id == 0)
+    h.element("p", "A preview: this fit is not stored.", {{"class", "note"}});
+  if (!verdict.reasons.empty()) {
     h.open("ul", {{"class", "reasons"}});
-    for (const auto& reason : verdict->reasons) h.element("li", reason);
+    for (const auto& reason : verdict.reasons) h.element("li", reason);
     h.close("ul");
   }
   std::vector<std::vector<std::string>> rows;
@@ -644,7 +651,7 @@ void section_provenance(Html& h, const Report& report, const PageData& data,
              std::to_string(s.id) + " (" + s.source + "), " + std::string(db::to_string(s.status)) +
                  (s.status_reason ? ": " + *s.status_reason : ""));
   definition(h, "Created, updated", s.created + ", " + s.updated);
-  definition(h, "Fit", std::to_string(f.id) + ", " + f.created);
+  definition(h, "Fit", f.id ? std::to_string(f.id) + ", " + f.created : "not stored (a preview)");
   definition(h, "Sensor", s.sensor);
   definition(h, "Operator", s.operator_name);
   definition(h, "Host", s.host);

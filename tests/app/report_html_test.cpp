@@ -37,7 +37,7 @@ class ReportHtml : public ::testing::Test {
   drivers::RigProfile profile_ = load_rig_profile({});
 
   Report fit(int64_t session) {
-    return fit_and_store(store_, session, fit_request({}, store_.session(session)), profile_);
+    return fit_and_store(store_, session, fit_request({}, store_.session(session)));
   }
 
   // A run of the paper's 8 attitudes, as the engine stores it, with hostile text wherever a
@@ -96,7 +96,7 @@ TEST_F(ReportHtml, HasEverySectionInOrderWithItsFigures) {
   EXPECT_EQ(count(timeline, "<svg"), 0);
   EXPECT_NE(timeline.find("16 steps, 0 retries, 0 stored unstable"), std::string::npos);
   const std::string verdict = section(html, "verdict");
-  EXPECT_NE(verdict.find(">not assessed<"), std::string::npos);
+  EXPECT_NE(verdict.find("class=\"status status-candidate\">candidate<"), std::string::npos);
   EXPECT_NE(verdict.find("<td class=\"num\">155.9</td>"), std::string::npos) << verdict;
   const std::string parameters = section(html, "parameters");
   EXPECT_NE(parameters.find(">A11<"), std::string::npos);
@@ -138,6 +138,23 @@ TEST_F(ReportHtml, EscapesEveryTextAUserWrote) {
   EXPECT_NE(provenance.find("<dd>paper</dd>"), std::string::npos);           // its name
   EXPECT_NE(section(html, "timeline").find(img), std::string::npos);         // an event
   EXPECT_NE(html.find("<title>rig report: session"), std::string::npos);
+}
+
+TEST_F(ReportHtml, ShowsTheStoredVerdictUnlessGivenAnother) {
+  const int64_t session = import_paper(store_);
+  const Report candidate = fit(session);
+  store_.accept_fit(session, candidate.fit.id, kImg);
+  const Report accepted = load_report(store_, session);
+  const std::string shown =
+      section(render_report_html(accepted, store_, std::nullopt, "1"), "verdict");
+  EXPECT_NE(shown.find(">accepted<"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("Accepted by &quot;&gt;&lt;img"), std::string::npos) << shown;
+  const std::string given =
+      section(render_report_html(accepted, store_, ReportVerdict{"rejected", {"a reason"}}, "1"),
+              "verdict");
+  EXPECT_NE(given.find("class=\"status status-rejected\">rejected<"), std::string::npos);
+  EXPECT_NE(given.find("<li>a reason</li>"), std::string::npos);
+  EXPECT_EQ(given.find("Accepted by"), std::string::npos);
 }
 
 TEST_F(ReportHtml, HashesTheStoredProfileText) {

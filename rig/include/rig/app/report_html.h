@@ -15,7 +15,8 @@
 
 namespace rig::app {
 
-// What was decided about a fit. The store does not keep it yet: the caller passes it in.
+// What was decided about a fit, when the caller shows another than the stored one
+// (db::FitRecord::status and reasons, which the page shows by default).
 struct ReportVerdict {
   std::string status;  // "accepted", "rejected", "candidate"; anything else is shown as given
   std::vector<std::string> reasons;
@@ -30,7 +31,8 @@ inline constexpr std::array<std::string_view, 7> kReportHtmlSections = {
 inline constexpr std::array<std::string_view, 4> kReportHtmlFigureSections = {
     "errors", "residuals", "coverage", "timeline"};
 
-// The page for `report`. Reads the session's steps and events from `store` (the timeline, the
+// The page for `report`. Its verdict is `verdict` when given, else the fit's stored status,
+// reasons and acceptance. Reads the session's steps and events from `store` (the timeline, the
 // retries, and the measured field directions the coverage map shows). `software_version` is
 // the rig that renders the page (the session's own tool_version is shown beside it). Throws
 // db::NotFound when the session is no longer in the store.
