@@ -17,7 +17,6 @@
 #include "process.h"
 #include "rig/app/demo.h"
 #include "rig/app/fit_request.h"
-#include "rig/app/profiles.h"
 #include "rig/app/report_html.h"
 #include "rig/app/store_access.h"
 #include "rig/db/csv_import.h"
@@ -188,8 +187,7 @@ TEST_F(ReportInBrowser, ShowsEveryFigureOfAnImportedFitAndRunsNoInjectedMarkup) 
   db::ImportOptions options;
   options.sensor = "\"><img src=x onerror=alert(1)><script>alert(2)</script>";
   const int64_t id = db::import_readings(store, file, parsed, options).session_id;
-  const Report report =
-      fit_and_store(store, id, fit_request({}, store.session(id)), load_rig_profile({}));
+  const Report report = fit_and_store(store, id, fit_request({}, store.session(id)));
   const fs::path page = write_page(
       "report.html",
       render_report_html(report, store, ReportVerdict{"candidate", {"<b>not bold</b>"}}, "test"));
@@ -216,12 +214,11 @@ TEST_F(ReportInBrowser, ShowsTheTimelineOfARunAgainstTheSimulator) {
   NoProgress observer;
   const DemoResult demo = run_demo(request, stop, observer);
   ASSERT_TRUE(demo.run.report);
-  db::Store store = open_store(dir_ / "run.db", StoreAccess::kRead);
-  const Report& report = *demo.run.report;
-  const fs::path page = write_page(
-      "run.html",
-      render_report_html(report, store,
-                         ReportVerdict{"accepted", {"test set rms after within limit"}}, "test"));
+  db::Store store = open_store(dir_ / "run.db", StoreAccess::kWrite);
+  store.accept_fit(demo.session_id, demo.run.report->fit.id, "a. operator");
+  const Report report = load_report(store, demo.session_id);
+  const fs::path page =
+      write_page("run.html", render_report_html(report, store, std::nullopt, "test"));
   expect_figures_with_marks(expect_rendered_report(page, "run"), "timeline");
   if (const char* keep = std::getenv("RIG_REPORT_SCREENSHOT"); keep && *keep) {
     rig::testing::write_text(keep, screenshot_);
