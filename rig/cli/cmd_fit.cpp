@@ -7,7 +7,10 @@
 #include "command.h"
 #include "output.h"
 #include "report.h"
+#include "rig/app/files.h"
 #include "rig/app/fit_request.h"
+#include "rig/app/report_html.h"
+#include "version.h"
 
 namespace rig::cli {
 
@@ -36,11 +39,26 @@ struct ReportArgs {
   int64_t session = 0;
   std::optional<int64_t> fit;
   std::string format = "text";
+  std::string output;
 };
 
 int run_report(const GlobalOptions& global, const ReportArgs& args) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const app::Report report = app::load_report(store, args.session, args.fit);
+  if (args.format == "html") {
+    const std::string page = app::render_report_html(report, store, std::nullopt, kVersion);
+    if (args.output.empty() || args.output == "-") {
+      std::cout << page;
+    } else {
+      app::write_file_atomically(args.output, page, app::database_files(global.db_path));
+      if (global.json) print_json({{"session", report.session.id}, {"fit", report.fit.id},
+                                   {"format", "html"}, {"output", args.output}});
+      else std::cerr << "wrote the report of session " << report.session.id << " fit "
+                     << report.fit.id << " to " << args.output << '\n';
+    }
+    return 0;
+  }
+  if (!args.output.empty()) throw std::invalid_argument("-o is for --format html");
   if (global.json || args.format == "json") print_json(app::report_json(report));
   else print_report_text(std::cout, report);
   return 0;
@@ -101,9 +119,11 @@ void register_report(Commands& commands) {
   CLI::App* cmd = add_command(commands, "report", "Print a stored fit again");
   cmd->add_option("id", args->session, "Session id")->required();
   cmd->add_option("--fit", args->fit, "Fit id (default: the session's latest)");
-  cmd->add_option("--format", args->format, "text or json")
-      ->check(CLI::IsMember({"text", "json"}))
+  cmd->add_option("--format", args->format,
+                  "text, json, or html (one self-contained page: inline CSS and SVG, prints on A4)")
+      ->check(CLI::IsMember({"text", "json", "html"}))
       ->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "Output file for --format html (default: stdout)");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_report(commands.global, *args); };
   });

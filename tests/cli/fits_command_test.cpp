@@ -69,5 +69,19 @@ TEST_F(RigCommand, ADryRunPrintsTheFitAndStoresNothing) {
   EXPECT_EQ(rig({"export", "1", "--format", "json"}).status, 2);  // there is nothing to export
 }
 
+TEST_F(RigCommand, ReportWritesOneSelfContainedHtmlPage) {
+  import_paper();
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  const std::string page = (dir_ / "report.html").string();
+  const ProcessResult r = rig({"report", "1", "--format", "html", "-o", page});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = read_text(page);
+  for (const char* part : {"<!DOCTYPE html>", "id=\"verdict\"", "id=\"coverage\"", "<svg"})
+    EXPECT_TRUE(contains(html, part)) << part;
+  EXPECT_FALSE(contains(html, "<script")) << "the page runs nothing";
+  EXPECT_FALSE(contains(html, "http://")) << "the page loads nothing";
+  EXPECT_EQ(rig({"report", "1", "-o", page}).status, 2);  // -o is for the html page
+}
+
 }  // namespace
 }  // namespace rig::testing
