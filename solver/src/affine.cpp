@@ -117,6 +117,8 @@ Estimate fit_affine(const Eigen::Matrix3Xd& reference, const Eigen::Matrix3Xd& m
     refined.u.assign(12, 0.0);
     refined.value = objective(refined.u.data(), nullptr);
     refined.termination = "NOT_REFINED";
+    refined.end_state = kNotRefinedEndState;
+    refined.converged = true;
   }
   const Theta theta = pre.theta(refined.u.data());
 
@@ -129,6 +131,9 @@ Estimate fit_affine(const Eigen::Matrix3Xd& reference, const Eigen::Matrix3Xd& m
   }
   estimate.M = estimate.A.inverse();
   estimate.summary.termination = refined.termination;
+  estimate.summary.end_state = refined.end_state;
+  estimate.summary.converged = refined.converged;
+  if (refined.runs > 1) estimate.summary.algorithm += ", then LD_SLSQP from its best point";
   estimate.summary.iterations = refined.evaluations;
   estimate.summary.final_cost = refined.value * static_cast<double>(n);
   if (request.with_statistics) {

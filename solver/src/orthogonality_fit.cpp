@@ -57,6 +57,8 @@ FitResult orthogonality_fit_result(const OrthogonalityResult& result, double sec
   out.warnings = result.warnings;
   out.summary.algorithm = "linear least squares per sinusoid (eqs. 1-4)";
   out.summary.seconds = seconds;
+  out.summary.end_state = "closed form (linear least squares)";
+  out.summary.converged = true;
   return out;
 }
 

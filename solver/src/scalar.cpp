@@ -176,6 +176,9 @@ Estimate fit_scalar(const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& tot
   const ScalarParams x = x_of(refined.u.data());
   unpack_scalar(x, scale_nT, &estimate.M, &estimate.b);
   estimate.summary.termination = refined.termination;
+  estimate.summary.end_state = refined.end_state;
+  estimate.summary.converged = refined.converged;
+  if (refined.runs > 1) estimate.summary.algorithm += ", then LD_SLSQP from its best point";
   estimate.summary.iterations = refined.evaluations;
   estimate.summary.final_cost = refined.value * static_cast<double>(n);
   if (request.with_statistics) add_statistics(x, scale_nT, measured, total, loss, &estimate);

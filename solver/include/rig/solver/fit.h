@@ -73,15 +73,30 @@ struct FitOptions {
   bool is_valid(std::string* error) const;
 };
 
+// How the fit ended. end_state is what to show a person as the solver's state; termination is
+// NLopt's raw record of it.
 struct SolverSummary {
-  std::string algorithm;    // e.g. "QR + NLopt LD_LBFGS"
-  std::string termination;  // NLopt result, e.g. "FTOL_REACHED"
-  int iterations = 0;       // objective evaluations of the refinement
+  std::string algorithm;  // e.g. "QR + NLopt LD_LBFGS"
+  // NLopt's name of the result of each refinement run, in order, joined by " -> ": one name
+  // ("FTOL_REACHED"), or two when a stalled LBFGS was retried ("ROUNDOFF_LIMITED ->
+  // XTOL_REACHED"). For the record: a raw code such as FAILURE here does not mean the fit is
+  // unusable; end_state says what it means.
+  std::string termination;
+  int iterations = 0;  // objective evaluations of the refinement, retries included
   // sum_i rho(s_i), nT^2: at the closed-form (affine) or algebraic (scalar) start, before any
   // IRLS steps; and at the solution.
   double initial_cost = 0;
   double final_cost = 0;
   double seconds = 0;  // steady-clock time of the whole fit(), cross-validation included
+  // (Fields below were added after the ones above; kept last so that positional
+  // initialisation of the older fields still works.)
+  // In words, e.g. "converged (relative tolerance of the cost reached)", or "stopped at the
+  // best point found: NLopt ended with a round-off limit; the fit is the best of 37
+  // evaluations". A refinement that stalls (NLopt FAILURE or ROUNDOFF_LIMITED) is retried once
+  // with another local method from its best point before it is reported as stopped; the fit is
+  // always the best point found, never worse than the start. Never a bare NLopt code.
+  std::string end_state;
+  bool converged = false;  // a convergence tolerance was met (or the fit is a closed form)
 };
 
 struct Parameter {
