@@ -12,8 +12,10 @@ namespace rig::solver::internal {
 namespace {
 
 // IRLS steps after the closed form for robust losses: they move the start into the basin the
-// robust loss prefers (most of the way for Huber), so LBFGS only polishes.
+// robust loss prefers (most of the way for Huber), so LBFGS only polishes. With a fixed scale,
+// always this many; with the automatic scale, until the scale settles, at most the second.
 constexpr int kIrlsSteps = 5;
+constexpr int kMaxAutomaticIrlsSteps = 50;
 // |det A| below this (A ~ I for a working sensor) means A cannot be inverted for correction.
 constexpr double kMinDeterminant = 1e-6;
 
@@ -76,26 +78,50 @@ Estimate fit_affine(const Eigen::Matrix3Xd& reference, const Eigen::Matrix3Xd& m
                     const EstimateRequest& request) {
   const auto started = std::chrono::steady_clock::now();
   const AffineFrame frame(reference);
-  const LossFunction& loss = request.loss;
   const Eigen::Index n = reference.cols();
 
   Eigen::Matrix4d T_unweighted;
-  Theta start = solve_affine_linear(frame, reference, measured, nullptr, &T_unweighted);
+  const Theta closed_form = solve_affine_linear(frame, reference, measured, nullptr, &T_unweighted);
+  Theta start = closed_form;
   Estimate estimate;
-  estimate.summary.initial_cost =
-      affine_cost(frame, start, reference, measured, loss, nullptr, nullptr, nullptr);
   estimate.summary.algorithm = "QR + NLopt LD_LBFGS";
 
   Eigen::Matrix4d T = T_unweighted;
-  if (loss.kind() != Loss::kL2) {
+  // (An automatic scale is set before the loss is first used; l2 has none.)
+  LossFunction loss(request.loss,
+                    request.robust() && !request.automatic_scale() ? request.loss_scale_nT : 1.0);
+  if (request.robust()) {
+    const bool automatic = request.automatic_scale();
+    const double mean_total_nT = reference.colwise().norm().mean();
     Eigen::VectorXd weights(n);
-    for (int step = 0; step < kIrlsSteps; ++step) {
+    Eigen::VectorXd norms(n);
+    // The scale of the residual norms at theta (the l2 fit's at the first step).
+    const auto scale_at = [&](const Theta& theta) {
+      affine_cost(frame, theta, reference, measured, LossFunction(Loss::kL2, 1.0), nullptr, nullptr,
+                  &norms);
+      return automatic_loss_scale(request.loss, norms, 3, mean_total_nT);
+    };
+    int steps = 0;
+    bool settled = false;
+    for (; steps < (automatic ? kMaxAutomaticIrlsSteps : kIrlsSteps); ++steps) {
+      if (automatic) {
+        const double scale = scale_at(start);
+        settled = steps > 0 && scale_settled(loss.scale_nT(), scale);
+        loss = LossFunction(request.loss, scale);
+        if (settled) break;  // the scale of the refinement, estimated at its start
+      }
       affine_cost(frame, start, reference, measured, loss, nullptr, &weights, nullptr);
       start = solve_affine_linear(frame, reference, measured, &weights, &T);
     }
+    if (automatic && !settled) loss = LossFunction(request.loss, scale_at(start));
     estimate.summary.algorithm =
-        "QR + " + std::to_string(kIrlsSteps) + " IRLS steps + NLopt LD_LBFGS";
+        "QR + " + std::to_string(steps) + (steps == 1 ? " IRLS step" : " IRLS steps") +
+        (automatic ? " (loss scale re-estimated at each)" : "") + " + NLopt LD_LBFGS";
+    estimate.loss_scale_nT = loss.scale_nT();
+    estimate.loss_scale_auto = automatic;
   }
+  estimate.summary.initial_cost =
+      affine_cost(frame, closed_form, reference, measured, loss, nullptr, nullptr, nullptr);
 
   const double root_n = std::sqrt(static_cast<double>(n));
   const Preconditioner pre{start, T.inverse(), root_n};

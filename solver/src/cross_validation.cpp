@@ -7,13 +7,17 @@
 namespace rig::solver::internal {
 namespace {
 
-// The request for a refit. affine + l2: the closed form on the reduced set is exactly the
-// refit's optimum (NLopt only polishes roundoff there), so it stops at the closed form.
+// The request for a refit. A robust loss keeps the scale the full fit used (estimated or
+// given): re-estimating it on n - 1 readings would change it by O(1/n), and a fixed scale keeps
+// each refit one reweighting and one refinement. affine + l2: the closed form on the reduced set
+// is exactly the refit's optimum (NLopt only polishes roundoff there), so it stops at the closed
+// form.
 // scalar: NLopt starts from the full-data solution, which is close to every reduced-set
 // optimum, so each refit takes a few evaluations instead of a full algebraic start.
 EstimateRequest refit_request(const Estimate& full, const FitOptions& options) {
   EstimateRequest request;
-  request.loss = LossFunction(options.loss, options.loss_scale_nT);
+  request.loss = options.loss;
+  if (request.robust()) request.loss_scale_nT = full.loss_scale_nT;
   request.max_evaluations = options.max_iterations;
   request.with_statistics = false;
   request.refine = !(on_affine_path(options.model) && options.loss == Loss::kL2);

@@ -19,11 +19,17 @@ struct Estimate {
   // |M (Fm - b)| - |F| (scalar), nT.
   Eigen::VectorXd residual_nT;
   SolverSummary summary;
+  double loss_scale_nT = 0;  // the robust loss's scale used (0 for l2)
+  bool loss_scale_auto = false;
 };
 
 // What the caller wants beyond A, M and b: cross-validation refits skip the extras.
 struct EstimateRequest {
-  LossFunction loss{Loss::kL2, 1.0};
+  bool robust() const { return loss != Loss::kL2; }
+  bool automatic_scale() const { return robust() && loss_scale_nT == kAutoLossScale; }
+
+  Loss loss = Loss::kL2;
+  double loss_scale_nT = kAutoLossScale;  // > 0: fixed; kAutoLossScale: estimated (fit.h)
   int max_evaluations = 500;
   bool with_statistics = true;  // standard errors, condition number, residuals
   // false: affine stops at the closed form (the l2 optimum already; used by cross-validation).

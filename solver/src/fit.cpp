@@ -19,11 +19,6 @@ namespace {
 using internal::Estimate;
 using internal::FitData;
 
-// Median of the chi-square distribution with 3 degrees of freedom: for Gaussian residuals of
-// per-axis sigma, median(|r|) = sigma sqrt(2.366) for a 3-vector residual r.
-constexpr double kChi3Median = 2.365974;
-// sigma = 1.4826 MAD for a Gaussian scalar residual.
-constexpr double kMadToSigma = 1.4826;
 // scalar: warn below this sphere coverage (half of the 20 icosahedron cells).
 constexpr double kCoverageWarning = 0.5;
 
@@ -33,22 +28,15 @@ std::string format_g(double value) {
   return text;
 }
 
-double median(Eigen::VectorXd values) {
-  const auto n = static_cast<std::size_t>(values.size());
-  auto* middle = values.data() + n / 2;
-  std::nth_element(values.data(), middle, values.data() + n);
-  return *middle;
-}
-
-// The robust per-axis scale of the fit residuals: affine, median |r| / sqrt(chi2_3 median)
-// (r the 3-vector A F + b - Fm); scalar, 1.4826 median |e| (e = |F^| - |F|, centred by the
-// fit). A fit reading is an outlier when |r| (or |e|) exceeds outlier_threshold scales.
+// The robust per-axis scale of the fit residuals (loss.h robust_sigma(), the one the automatic
+// loss scale is made from): affine, median |r| / sqrt(chi2_3 median) (r the 3-vector
+// A F + b - Fm); scalar, 1.4826 median |e| (e = |F^| - |F|, centred by the fit). A fit reading
+// is an outlier when |r| (or |e|) exceeds outlier_threshold scales.
 void flag_outliers(const FitData& data, const Estimate& estimate, Model model, double threshold,
                    FitResult* result) {
   const Eigen::VectorXd magnitude = estimate.residual_nT.cwiseAbs();
   if (magnitude.size() == 0) return;
-  const double sigma = internal::on_affine_path(model) ? median(magnitude) / std::sqrt(kChi3Median)
-                                                       : kMadToSigma * median(magnitude);
+  const double sigma = internal::robust_sigma(magnitude, internal::on_affine_path(model) ? 3 : 1);
   if (!(sigma > 0)) return;
   for (Eigen::Index i = 0; i < magnitude.size(); ++i) {
     if (magnitude(i) <= threshold * sigma) continue;
@@ -135,7 +123,8 @@ Vec3 correct(const Mat3& M, const Vec3& b, const Vec3& measured_nT) {
 FitResult internal::fit_gathered(const std::vector<ReadingPair>& readings, const FitData& data,
                                  const FitOptions& options) {
   internal::EstimateRequest request;
-  request.loss = internal::LossFunction(options.loss, options.loss_scale_nT);
+  request.loss = options.loss;
+  request.loss_scale_nT = options.loss_scale_nT;
   request.max_evaluations = options.max_iterations;
   const Estimate estimate = internal::estimate_model(options.model, data, request);
   refuse_non_finite(estimate);
@@ -143,7 +132,8 @@ FitResult internal::fit_gathered(const std::vector<ReadingPair>& readings, const
   FitResult result;
   result.model = options.model;
   result.loss = options.loss;
-  result.loss_scale_nT = options.loss_scale_nT;
+  result.loss_scale_nT = estimate.loss_scale_nT;
+  result.loss_scale_auto = estimate.loss_scale_auto;
   result.M = estimate.M;
   result.b = estimate.b;
   result.parameters = estimate.parameters;

@@ -67,8 +67,10 @@ std::optional<Loss> loss_from_string(std::string_view text) {
 }
 
 bool FitOptions::is_valid(std::string* error) const {
-  if (!(std::isfinite(loss_scale_nT) && loss_scale_nT > 0)) {
-    return fail(error, "loss_scale_nT must be a positive number of nT");
+  if (!(std::isfinite(loss_scale_nT) && loss_scale_nT >= 0)) {
+    return fail(error,
+                "loss_scale_nT must be a positive number of nT, or 0 (kAutoLossScale) to estimate "
+                "it from the data");
   }
   if (!(std::isfinite(outlier_threshold) && outlier_threshold > 0)) {
     return fail(error, "outlier_threshold must be positive");

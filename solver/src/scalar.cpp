@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "lbfgs.h"
 #include "streaming_qr.h"
@@ -13,6 +14,8 @@ namespace rig::solver::internal {
 namespace {
 
 constexpr int kParameters = 9;
+// Refinement passes with the automatic loss scale, at most (it settles in a few).
+constexpr int kMaxScalePasses = 10;
 using Square = Eigen::Matrix<double, kParameters, kParameters>;
 
 // R of the Jacobian of e_i = |M (Fm_i - b)| - |F_i| in x, rows weighted by sqrt(w_i)
@@ -81,6 +84,52 @@ void add_statistics(const ScalarParams& x, double scale_nT, const Eigen::Matrix3
   estimate->condition_number = sigma(0) / sigma(kParameters - 1);
 }
 
+// One NLopt refinement from x_start with at most `budget` evaluations, preconditioned:
+// x = x_start + sqrt(n) T^-1 u, objective = cost / n, with W^1/2 J = Q T at the start, so that
+// the Gauss-Newton Hessian in u is 2 I (as for affine). The result's u is in those variables
+// (Refined::x is the point in the model's unknowns).
+struct Preconditioned {
+  ScalarParams start;
+  Square T_inverse;
+  double root_n;
+  ScalarParams x(const double* u) const {
+    return start + root_n * T_inverse * Eigen::Map<const ScalarParams>(u);
+  }
+};
+
+Preconditioned precondition(const ScalarParams& x_start, double scale_nT,
+                            const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& total,
+                            const LossFunction& loss) {
+  Eigen::VectorXd weights(measured.cols());
+  scalar_cost(x_start, scale_nT, measured, total, loss, nullptr, &weights, nullptr);
+  return {x_start, jacobian_factor(x_start, scale_nT, measured, &weights).inverse(),
+          std::sqrt(static_cast<double>(measured.cols()))};
+}
+
+struct Refined {
+  LbfgsResult lbfgs;
+  ScalarParams x;  // lbfgs.u in the model's unknowns
+};
+
+Refined refine(const ScalarParams& x_start, double scale_nT, const Eigen::Matrix3Xd& measured,
+               const Eigen::VectorXd& total, const LossFunction& loss, int budget) {
+  const Preconditioned pre = precondition(x_start, scale_nT, measured, total, loss);
+  const double inverse_n = 1.0 / static_cast<double>(measured.cols());
+  const Objective objective = [&](const double* u, double* gradient) {
+    ScalarParams grad;
+    const double cost = scalar_cost(pre.x(u), scale_nT, measured, total, loss,
+                                    gradient ? &grad : nullptr, nullptr, nullptr);
+    if (gradient) {
+      Eigen::Map<ScalarParams> out(gradient);
+      out = (pre.root_n * inverse_n) * pre.T_inverse.transpose() * grad;
+    }
+    return cost * inverse_n;
+  };
+  LbfgsResult result = minimise_lbfgs(kParameters, objective, budget);
+  const ScalarParams x = pre.x(result.u.data());
+  return {std::move(result), x};
+}
+
 }  // namespace
 
 ScalarParams pack_scalar(const Mat3& M, const Vec3& b, double scale_nT) {
@@ -138,7 +187,6 @@ Estimate fit_scalar(const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& tot
   }
   check_not_planar(measured);
   const double scale_nT = total.mean();
-  const LossFunction& loss = request.loss;
 
   Estimate estimate;
   if (request.warm_start) {
@@ -150,36 +198,61 @@ Estimate fit_scalar(const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& tot
     estimate.summary.algorithm = "algebraic ellipsoid (QR/SVD) + NLopt LD_LBFGS";
   }
   const ScalarParams x0 = pack_scalar(estimate.M, estimate.b, scale_nT);
-  Eigen::VectorXd weights(n);
-  estimate.summary.initial_cost =
-      scalar_cost(x0, scale_nT, measured, total, loss, nullptr, &weights, nullptr);
+  Eigen::VectorXd residuals(n);
+  // The automatic scale of the residuals at x.
+  const auto scale_at = [&](const ScalarParams& x) {
+    scalar_cost(x, scale_nT, measured, total, LossFunction(Loss::kL2, 1.0), nullptr, nullptr,
+                &residuals);
+    return automatic_loss_scale(request.loss, residuals, 1, scale_nT);
+  };
+  const bool automatic = request.automatic_scale();
+  double first_scale_nT = 1.0;  // l2 has none
+  if (automatic) {
+    first_scale_nT = scale_at(x0);
+  } else if (request.robust()) {
+    first_scale_nT = request.loss_scale_nT;
+  }
+  LossFunction loss(request.loss, first_scale_nT);
 
-  // x = x0 + sqrt(n) T^-1 u, objective = cost / n, with W^1/2 J = Q T at the start: the
-  // Gauss-Newton Hessian in u is 2 I (as for affine).
-  const Square T_inverse = jacobian_factor(x0, scale_nT, measured, &weights).inverse();
-  const double root_n = std::sqrt(static_cast<double>(n));
-  const double inverse_n = 1.0 / static_cast<double>(n);
-  const auto x_of = [&](const double* u) {
-    return ScalarParams(x0 + root_n * T_inverse * Eigen::Map<const ScalarParams>(u));
-  };
-  const Objective objective = [&](const double* u, double* gradient) {
-    ScalarParams grad;
-    const double cost = scalar_cost(x_of(u), scale_nT, measured, total, loss,
-                                    gradient ? &grad : nullptr, nullptr, nullptr);
-    if (gradient) {
-      Eigen::Map<ScalarParams> out(gradient);
-      out = (root_n * inverse_n) * T_inverse.transpose() * grad;
-    }
-    return cost * inverse_n;
-  };
-  const LbfgsResult refined = minimise_lbfgs(kParameters, objective, request.max_evaluations);
-  const ScalarParams x = x_of(refined.u.data());
+  // Refinement passes: one with a fixed scale; with the automatic scale, until the scale
+  // re-estimated at a pass's solution settles. Each pass may use max_evaluations.
+  ScalarParams x = x0;
+  LbfgsResult refined;
+  int evaluations = 0;
+  int passes = 0;
+  while (true) {
+    Refined pass = refine(x, scale_nT, measured, total, loss, request.max_evaluations);
+    refined = std::move(pass.lbfgs);
+    x = pass.x;
+    evaluations += refined.evaluations;
+    ++passes;
+    if (!automatic || passes == kMaxScalePasses) break;
+    const double next = scale_at(x);
+    if (scale_settled(loss.scale_nT(), next)) break;
+    loss = LossFunction(request.loss, next);
+  }
+  if (automatic) {
+    estimate.summary.algorithm += " (" + std::to_string(passes) +
+                                  (passes == 1 ? " pass" : " passes") +
+                                  ", loss scale re-estimated after each)";
+  }
+  if (request.robust()) {
+    estimate.loss_scale_nT = loss.scale_nT();
+    estimate.loss_scale_auto = automatic;
+  }
+  estimate.summary.initial_cost =
+      scalar_cost(x0, scale_nT, measured, total, loss, nullptr, nullptr, nullptr);
   unpack_scalar(x, scale_nT, &estimate.M, &estimate.b);
   estimate.summary.termination = refined.termination;
   estimate.summary.end_state = refined.end_state;
+  if (passes > 1 && !refined.converged) {
+    estimate.summary.end_state += " (in the last of " + std::to_string(passes) +
+                                  " refinement passes, " + std::to_string(evaluations) +
+                                  " evaluations in all)";
+  }
   estimate.summary.converged = refined.converged;
   if (refined.runs > 1) estimate.summary.algorithm += ", then LD_SLSQP from its best point";
-  estimate.summary.iterations = refined.evaluations;
+  estimate.summary.iterations = evaluations;
   estimate.summary.final_cost = refined.value * static_cast<double>(n);
   if (request.with_statistics) add_statistics(x, scale_nT, measured, total, loss, &estimate);
   estimate.summary.seconds =

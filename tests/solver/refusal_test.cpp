@@ -1,6 +1,7 @@
 // What fit() refuses, and the warnings it gives instead of refusing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -120,8 +121,9 @@ TEST(FitOptions, RejectsUnusableValues) {
     const bool valid = options.is_valid(&error);
     return !valid && !error.empty();
   };
-  EXPECT_TRUE(invalid([](FitOptions& o) { o.loss_scale_nT = 0; }));
   EXPECT_TRUE(invalid([](FitOptions& o) { o.loss_scale_nT = -5; }));
+  EXPECT_TRUE(invalid([](FitOptions& o) { o.loss_scale_nT = std::nan(""); }));
+  EXPECT_TRUE(invalid([](FitOptions& o) { o.loss_scale_nT = HUGE_VAL; }));
   EXPECT_TRUE(invalid([](FitOptions& o) { o.outlier_threshold = 0; }));
   EXPECT_TRUE(invalid([](FitOptions& o) { o.k_folds = 1; }));
   EXPECT_TRUE(invalid([](FitOptions& o) { o.leave_one_out_max = -1; }));
@@ -130,6 +132,16 @@ TEST(FitOptions, RejectsUnusableValues) {
   EXPECT_TRUE(invalid([](FitOptions& o) { o.orthogonality = Mat3::Zero(); }));
   std::string error;
   EXPECT_TRUE(FitOptions{}.is_valid(&error)) << error;
+}
+
+TEST(FitOptions, TheLossScaleIsAutomaticByDefaultAndAFixedOneIsKept) {
+  EXPECT_EQ(FitOptions{}.loss_scale_nT, kAutoLossScale);
+  EXPECT_TRUE(FitOptions{}.auto_loss_scale());
+  FitOptions fixed;
+  fixed.loss_scale_nT = 25;
+  EXPECT_FALSE(fixed.auto_loss_scale());
+  std::string error;
+  EXPECT_TRUE(fixed.is_valid(&error)) << error;
 }
 
 TEST(FitOptions, InvalidOptionsMakeFitThrowInvalidArgument) {

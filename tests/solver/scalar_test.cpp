@@ -88,6 +88,30 @@ TEST(ScalarFit, HuberFlagsACorruptedReading) {
   EXPECT_LT(std::abs(result.b.x() - scalar_simulation().truth.b.x()), 10.0);
 }
 
+TEST(ScalarFit, HuberAtTheDefaultScaleFlagsACorruptedReadingAndIgnoresIt) {
+  // As above, without a scale: it is estimated from the data (1.345 sigma, ~13 nT), re-estimated
+  // after each refinement pass. The good readings end as close to the noise as without the
+  // corrupted one (within 5 %).
+  std::vector<ReadingPair> readings = testing::simulate(scalar_simulation(), 60, 0, 36);
+  std::vector<ReadingPair> clean = readings;
+  clean.erase(clean.begin() + 17);
+  readings[17].measured_nT.x() += 2000;
+  FitOptions options = scalar_options();
+  options.loss = Loss::kHuber;
+  const FitResult result = fit(readings, options);
+  EXPECT_EQ(result.outliers, std::vector<std::string>{"f17"});
+  EXPECT_TRUE(result.loss_scale_auto);
+  EXPECT_NEAR(result.loss_scale_nT, 1.345 * scalar_simulation().noise_nT,
+              0.3 * 1.345 * scalar_simulation().noise_nT);
+  double sum = 0;
+  for (std::size_t i = 0; i < result.readings.size(); ++i) {
+    if (i != 17) sum += result.readings[i].after_nT * result.readings[i].after_nT;
+  }
+  const double good_rms = std::sqrt(sum / static_cast<double>(result.readings.size() - 1));
+  EXPECT_LT(good_rms, 1.05 * fit(clean, scalar_options()).fit_set.after.rms);
+  EXPECT_TRUE(result.summary.converged) << result.summary.end_state;
+}
+
 TEST(ScalarFit, WarnsWhenTheDirectionsCoverLittleOfTheSphere) {
   // Three bands (tilts -20, 0, +20 degrees, all headings): enough to fit, but only a band of
   // the sphere is seen.

@@ -45,11 +45,26 @@ struct LabField {
   std::string source;                // e.g. "profile rig-sim [site]", "session 4 reference"
 };
 
+// FitOptions::loss_scale_nT that asks for the scale to be estimated from the data.
+inline constexpr double kAutoLossScale = 0.0;
+
 struct FitOptions {
   Model model = Model::kAffine;
   Loss loss = Loss::kL2;
-  // Scale of the robust loss in nT: residuals below it count quadratically. Unused for l2.
-  double loss_scale_nT = 100.0;
+  // Scale a of the robust loss in nT: readings whose residual |r| is below it count
+  // quadratically (loss.h). Unused for l2.
+  //   kAutoLossScale (0, the default): estimated from the data, so that huber and cauchy work
+  //     without tuning. a = k sigma, with sigma the robust per-axis scale of the residuals
+  //     (1.4826 MAD for a scalar residual; median |r| / sqrt(2.366) for the affine path's
+  //     3-vector, as for outliers below) and k the loss's tuning constant for 95 % efficiency at
+  //     Gaussian residuals (huber 1.345, cauchy 2.385 for scalar; 1.628 and 2.666 for a
+  //     3-vector residual). sigma is taken at the least-squares (affine) or algebraic (scalar)
+  //     start and re-estimated after each reweighting until it settles (affine: each IRLS step;
+  //     scalar: each refinement pass), as robust regression packages do (statsmodels RLM, R's
+  //     MASS::rlm with MAD rescaling); it is floored at 1e-6 of the mean |F| so that a perfect
+  //     fit does not give a = 0. FitResult::loss_scale_nT is the a used.
+  //   > 0: that fixed a, in nT.
+  double loss_scale_nT = kAutoLossScale;
   // A reading is an outlier when its residual exceeds this many robust scales (1.4826 MAD).
   // Exactly: affine, |A F + b - Fm| > threshold * sigma with the per-axis sigma
   // = median_i |A F_i + b - Fm_i| / sqrt(2.366) (2.366 the median of chi-square with 3 degrees
@@ -67,8 +82,11 @@ struct FitOptions {
   int k_folds = 10;
   // Warn when the design's condition number exceeds this.
   double condition_warning = 1e3;
+  // Objective evaluations each NLopt refinement run may use (NLopt's maxeval). The scalar
+  // model with the automatic loss scale makes one run per pass of the scale.
   int max_iterations = 500;
 
+  bool auto_loss_scale() const { return loss_scale_nT == kAutoLossScale; }
   // ceres-style: false with a reason when the options are unusable.
   bool is_valid(std::string* error) const;
 };
@@ -83,8 +101,8 @@ struct SolverSummary {
   // unusable; end_state says what it means.
   std::string termination;
   int iterations = 0;  // objective evaluations of the refinement, retries included
-  // sum_i rho(s_i), nT^2: at the closed-form (affine) or algebraic (scalar) start, before any
-  // IRLS steps; and at the solution.
+  // sum_i rho(s_i), nT^2, with the loss and scale of the refinement: at the closed-form
+  // (affine) or algebraic (scalar) start, before any IRLS steps; and at the solution.
   double initial_cost = 0;
   double final_cost = 0;
   double seconds = 0;  // steady-clock time of the whole fit(), cross-validation included
@@ -173,7 +191,8 @@ struct ReadingResult {
 struct FitResult {
   Model model = Model::kAffine;
   Loss loss = Loss::kL2;
-  double loss_scale_nT = 0;
+  double loss_scale_nT = 0;      // the robust loss's scale a used, nT; 0 for l2
+  bool loss_scale_auto = false;  // a was estimated from the data (FitOptions::loss_scale_nT)
 
   Mat3 A = Mat3::Identity();  // affine only (identity for scalar): Fm = A F + b
   Mat3 M = Mat3::Identity();  // correction: F^ = M (Fm - b)
