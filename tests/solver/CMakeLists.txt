@@ -14,6 +14,7 @@ rig_test(solver_tests SOURCES
   lab_field_test.cpp
   composition_test.cpp
   end_state_test.cpp
+  quality_test.cpp
   LIBS rig::solver)
 # The solver's internals (the NLopt driver) are tested through their own headers too.
 target_include_directories(solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
