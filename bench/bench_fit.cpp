@@ -70,6 +70,9 @@ void run(benchmark::State& state, Model model, Loss loss, bool cross_validate) {
   FitOptions options;
   options.model = model;
   options.loss = loss;
+  // The fixed 100 nT the figures in docs/benchmarks.md were taken with (the default is now the
+  // automatic scale, which adds a few IRLS steps).
+  if (loss != Loss::kL2) options.loss_scale_nT = 100;
   options.cross_validate = cross_validate;
   int evaluations = 0;
   for (auto _ : state) {
