@@ -106,14 +106,15 @@ struct SolverSummary {
   double initial_cost = 0;
   double final_cost = 0;
   double seconds = 0;  // steady-clock time of the whole fit(), cross-validation included
-  // (Fields below were added after the ones above; kept last so that positional
-  // initialisation of the older fields still works.)
+  // (Fields below were added after the ones above: kept last, and with default member
+  // initialisers, so that positional initialisation of the older fields still compiles without
+  // -Wmissing-field-initializers.)
   // In words, e.g. "converged (relative tolerance of the cost reached)", or "stopped at the
   // best point found: NLopt ended with a round-off limit; the fit is the best of 37
   // evaluations". A refinement that stalls (NLopt FAILURE or ROUNDOFF_LIMITED) is retried once
   // with another local method from its best point before it is reported as stopped; the fit is
   // always the best point found, never worse than the start. Never a bare NLopt code.
-  std::string end_state;
+  std::string end_state{};
   bool converged = false;  // a convergence tolerance was met (or the fit is a closed form)
 };
 
