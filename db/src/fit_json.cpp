@@ -161,7 +161,8 @@ json composition_json(const solver::Composition& c) {
 json summary_json(const solver::SolverSummary& s) {
   return {{"algorithm", s.algorithm},           {"termination", s.termination},
           {"iterations", s.iterations},         {"initial_cost", number(s.initial_cost)},
-          {"final_cost", number(s.final_cost)}, {"seconds", number(s.seconds)}};
+          {"final_cost", number(s.final_cost)}, {"seconds", number(s.seconds)},
+          {"end_state", s.end_state},           {"converged", s.converged}};
 }
 
 // ---- reading ----
@@ -367,6 +368,9 @@ solver::SolverSummary get_summary(const json& j) {
   s.initial_cost = number_at(j, "initial_cost");
   s.final_cost = number_at(j, "final_cost");
   s.seconds = number_at(j, "seconds");
+  // Fits stored before the solver told its end in words have neither: the raw code says it.
+  s.end_state = j.value("end_state", "NLopt ended with " + s.termination);
+  s.converged = j.value("converged", false);
   return s;
 }
 
@@ -376,6 +380,7 @@ solver::FitResult get_result(const json& j) {
   r.model = get_model(j.at("model"));
   r.loss = get_loss(j.at("loss"));
   r.loss_scale_nT = number_at(j, "loss_scale_nT");
+  r.loss_scale_auto = j.value("loss_scale_auto", false);  // fits before the automatic scale
   r.A = get_mat(j.at("A"));
   r.M = get_mat(j.at("M"));
   r.b = get_vec(j.at("b"));
@@ -450,6 +455,7 @@ json to_json(const solver::FitResult& result) {
   return {{"model", std::string(to_string(result.model))},
           {"loss", std::string(to_string(result.loss))},
           {"loss_scale_nT", number(result.loss_scale_nT)},
+          {"loss_scale_auto", result.loss_scale_auto},
           {"A", mat_json(result.A)},
           {"M", mat_json(result.M)},
           {"b", vec_json(result.b)},

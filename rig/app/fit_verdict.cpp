@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string>
 
+#include "rig/solver/quality.h"
+
 namespace rig::app {
 
 namespace {
@@ -29,11 +31,9 @@ std::vector<NamedSet> sets_of(const solver::FitResult& r) {
 
 void judge_errors(const solver::FitResult& r, const procedures::Acceptance& a,
                   std::vector<std::string>& reasons) {
+  for (auto& reason : solver::reasons_worse_than_raw(r)) reasons.push_back(std::move(reason));
   for (const auto& [name, s] : sets_of(r)) {
     if (s->after.n == 0) continue;
-    if (s->after.rms > s->before.rms)
-      reasons.push_back(std::string("after RMS on ") + name + " " + nT(s->after.rms) +
-                        " is worse than before (" + nT(s->before.rms) + ")");
     if (a.max_after_rms_nT && s->after.rms > *a.max_after_rms_nT)
       reasons.push_back(std::string("after RMS on ") + name + " " + nT(s->after.rms) +
                         " is above the procedure's max_after_rms_nT " + nT(*a.max_after_rms_nT));

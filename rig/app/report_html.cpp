@@ -560,7 +560,8 @@ void section_parameters(Html& h, const Report& report) {
       "p",
       "Condition number " + fixed(r.condition_number, 1) + ". Solver " + s.algorithm +
           (angles ? ""
-                  : ", " + s.termination + ", " + std::to_string(s.iterations) + " evaluations") +
+                  : ", " + s.end_state + " (NLopt " + s.termination + "), " +
+                        std::to_string(s.iterations) + " evaluations") +
           ", " + fixed(1e3 * s.seconds, 1) + " ms.",
       {{"class", "note"}});
   h.close("section");

@@ -77,7 +77,9 @@ void register_fit(Commands& commands) {
       ->check(CLI::IsMember({"affine", "scalar", "attitude", "orthogonality"}));
   cmd->add_option("--loss", args->loss, "l2, huber or cauchy (default l2)")
       ->check(CLI::IsMember({"l2", "huber", "cauchy"}));
-  cmd->add_option("--loss-scale", args->loss_scale_nT, "Scale of the robust loss, nT (default 100)")
+  cmd->add_option("--loss-scale", args->loss_scale_nT,
+                  "Scale of the robust loss, nT (default: estimated from the data, from the MAD "
+                  "of the residuals, at every reweighting)")
       ->check(positive_number());
   cmd->add_option("--outlier-threshold", args->outlier_threshold,
                   "Flag readings beyond this many robust scales (default 4)")

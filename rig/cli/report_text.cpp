@@ -110,7 +110,8 @@ void print_diagnostics(std::ostream& out, const FitResult& r) {
   const auto& s = r.summary;
   out << "Solver: " << s.algorithm << ", ";
   if (r.model != solver::Model::kOrthogonality)  // closed form: no iterations, no cost
-    out << s.termination << ", " << s.iterations << " evaluations, cost " << s.initial_cost
+    out << s.end_state << " (NLopt " << s.termination << "), " << s.iterations
+        << " evaluations, cost " << s.initial_cost
         << " -> " << s.final_cost << ", ";
   out << fixed(1e3 * s.seconds, 1) << " ms\n";
 }
@@ -148,7 +149,9 @@ void print_report_text(std::ostream& out, const app::Report& report) {
   out << "), " << (fit.id ? "fit " + std::to_string(fit.id) : std::string("fit not stored (--dry-run)"))
       << ", " << fit.created << "\n";
   out << "Model " << solver::to_string(r.model) << ", loss " << solver::to_string(r.loss);
-  if (r.loss != solver::Loss::kL2) out << " (scale " << fixed(r.loss_scale_nT, 1) << " nT)";
+  if (r.loss != solver::Loss::kL2)
+    out << " (scale " << fixed(r.loss_scale_nT, 1) << " nT"
+        << (fit.options.auto_loss_scale() ? ", estimated from the data" : "") << ")";
   out << "\n\n";
   if (r.model == solver::Model::kOrthogonality) {
     print_orthogonality(out, r);

@@ -321,7 +321,9 @@ TEST(FitJson, FitsStoredBeforeTheNewFieldsStillRead) {
       "cross_validate": true, "leave_one_out_max": 2000, "k_folds": 10,
       "condition_warning": 1000.0, "max_iterations": 500})");
   const auto options = fit_options_from_json(old_options);
-  expect_options_eq(solver::FitOptions{}, options);
+  solver::FitOptions fixed_100;  // stored before the automatic scale: a fixed 100 nT
+  fixed_100.loss_scale_nT = 100.0;
+  expect_options_eq(fixed_100, options);
   EXPECT_TRUE(options.orthogonality_source.empty());
   EXPECT_FALSE(options.lab_field);
 }
