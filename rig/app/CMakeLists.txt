@@ -16,6 +16,7 @@ add_library(rig_app STATIC
   process.cpp
   run.cpp
   demo.cpp
+  import.cpp
   probe.cpp
   turntable_actions.cpp
 )

@@ -7,7 +7,7 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/db/csv_import.h"
+#include "rig/app/import.h"
 #include "version.h"
 
 namespace rig::cli {
@@ -27,14 +27,14 @@ int run_import(const GlobalOptions& global, const ImportArgs& args) {
     if (!(std::isfinite(limit) && limit > 0))
       throw std::invalid_argument(std::string(name) + " must be a finite number above 0");
   }
-  // Parse before the database is even opened, so that a bad file leaves no trace at all.
-  const db::ParsedCsv parsed = db::parse_reading_csv(args.file, args.limits);
-  db::Store store = open_store(global, app::StoreAccess::kCreate);
-  db::ImportOptions options;
-  if (!args.sensor.empty()) options.sensor = args.sensor;
-  if (!args.notes.empty()) options.notes = args.notes;
-  options.tool_version = kVersion;
-  const db::ImportResult result = db::import_readings(store, args.file, parsed, options);
+  app::ImportRequest request;
+  request.file = args.file;
+  request.database = global.db_path;
+  if (!args.sensor.empty()) request.sensor = args.sensor;
+  if (!args.notes.empty()) request.notes = args.notes;
+  request.limits = args.limits;
+  request.tool_version = kVersion;
+  const db::ImportResult result = app::import_session(request);
   if (global.json) {
     print_json({{"session", result.session_id}, {"readings", result.readings}});
   } else {

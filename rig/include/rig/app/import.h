@@ -1,0 +1,26 @@
+// `rig import`: a CSV of paired readings (the format of DESIGN.md, rig/db/csv_import.h) stored
+// as a new session.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "rig/db/csv_import.h"
+
+namespace rig::app {
+
+struct ImportRequest {
+  std::filesystem::path file;      // recorded in the session as given
+  std::filesystem::path database;  // created when missing
+  std::optional<std::string> sensor;
+  std::optional<std::string> notes;
+  db::CsvLimits limits;  // finite and above 0 (the front end checks what it was given)
+  std::string tool_version;
+};
+
+// Parses and checks the whole file before the database is even opened, so that a bad file
+// leaves no trace at all (throws db::InputError); then stores one session in one transaction.
+db::ImportResult import_session(const ImportRequest& request);
+
+}  // namespace rig::app
