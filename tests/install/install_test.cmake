@@ -1,41 +1,144 @@
-# cmake -P install_test.cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=...
-# Installs, moves the prefix (so that no path fixed at install time resolves), runs the demo.
-file(REMOVE_RECURSE ${WORK_DIR})
-file(MAKE_DIRECTORY ${WORK_DIR})
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -P install_test.cmake
+# Installs into a temporary prefix outside both trees, moves the prefix (so that no path fixed
+# at install time resolves), and runs `rig demo` from there with the source and build trees out
+# of reach:
+# - where user namespaces work (unshare --user --map-root-user --mount, or unshare --mount as
+#   root), in a private mount namespace with an empty read-only tmpfs over each tree, so that
+#   the binary's compiled-in fallbacks (RIG_SOURCE_DEFAULT_PROFILE, RIG_SOURCE_PROCEDURES_DIR)
+#   and build/share/rig do not exist for it;
+# - else under `strace -f -e trace=%file`, failing when any file system call names a path
+#   inside either tree.
+# Either way the demo must also say that it used the prefix's profile and procedure.
+
+# A work directory outside both trees (else hiding the trees would hide the prefix too).
+if(DEFINED ENV{TMPDIR} AND IS_DIRECTORY "$ENV{TMPDIR}")
+  set(tmp "$ENV{TMPDIR}")
+else()
+  set(tmp /tmp)
+endif()
+execute_process(COMMAND mktemp -d "${tmp}/rig-install-test.XXXXXX"
+                OUTPUT_VARIABLE WORK_DIR OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE status)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "mktemp -d in ${tmp} failed")
+endif()
+file(REAL_PATH "${WORK_DIR}" WORK_DIR)
+file(REAL_PATH "${SOURCE_DIR}" SOURCE_DIR)
+file(REAL_PATH "${BUILD_DIR}" BUILD_DIR)
+
+macro(fail text)
+  file(REMOVE_RECURSE ${WORK_DIR})
+  message(FATAL_ERROR "${text}")
+endmacro()
+
+foreach(tree ${SOURCE_DIR} ${BUILD_DIR})
+  cmake_path(IS_PREFIX tree "${WORK_DIR}" NORMALIZE inside)
+  if(inside)
+    fail("the temporary directory ${WORK_DIR} is inside ${tree}: set TMPDIR elsewhere")
+  endif()
+endforeach()
+
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/installed
                 RESULT_VARIABLE status OUTPUT_QUIET)
 if(NOT status EQUAL 0)
-  message(FATAL_ERROR "cmake --install failed: ${status}")
+  fail("cmake --install failed: ${status}")
 endif()
 file(RENAME ${WORK_DIR}/installed ${WORK_DIR}/moved)
 set(prefix ${WORK_DIR}/moved)
 foreach(file bin/rig share/rig/default.toml share/rig/procedures/paper.toml share/man/man1/rig.1
              share/bash-completion/completions/rig)
   if(NOT EXISTS ${prefix}/${file})
-    message(FATAL_ERROR "not installed: ${file}")
+    fail("not installed: ${file}")
   endif()
 endforeach()
 
-execute_process(COMMAND ${prefix}/bin/rig demo --speed 50
+# The trees to hide, the deeper first (the build tree is usually inside the source tree: once
+# the source is covered, the build tree under it no longer exists to be covered).
+string(LENGTH "${SOURCE_DIR}" source_length)
+string(LENGTH "${BUILD_DIR}" build_length)
+if(build_length GREATER source_length)
+  set(trees ${BUILD_DIR} ${SOURCE_DIR})
+else()
+  set(trees ${SOURCE_DIR} ${BUILD_DIR})
+endif()
+# In the new mount namespace: an empty read-only tmpfs over each tree, checked to be empty,
+# then the command. Exit 97: the trees could not be hidden (no demo was run). No semicolons:
+# the script is an element of a CMake list.
+set(hide [=[
+for tree in "$@"
+do
+  [ "$tree" = -- ] && break
+  mount -t tmpfs -o ro,size=4k rig-out-of-reach "$tree" 2>/dev/null || exit 97
+done
+for tree in "$@"
+do
+  shift
+  [ "$tree" = -- ] && break
+  [ -z "$(ls -A "$tree")" ] || exit 97
+done
+exec "$@"
+]=])
+
+set(isolation "")
+foreach(unshare_flags "--user;--map-root-user;--mount" "--mount")
+  execute_process(COMMAND unshare ${unshare_flags} sh -c "${hide}" hide ${trees} -- true
+                  RESULT_VARIABLE status OUTPUT_QUIET ERROR_QUIET)
+  if(status EQUAL 0)
+    set(isolation unshare ${unshare_flags} sh -c "${hide}" hide ${trees} --)
+    string(REPLACE ";" " " how "unshare ${unshare_flags}, tmpfs over ${trees}")
+    break()
+  endif()
+endforeach()
+
+set(trace ${WORK_DIR}/file-calls.txt)
+if(NOT isolation)
+  find_program(STRACE strace)  # scripts/test installs it
+  if(NOT STRACE)
+    fail("neither can this user make a mount namespace (unshare) nor is strace installed: "
+         "cannot put the source and build trees out of reach of the installed rig")
+  endif()
+  execute_process(COMMAND ${STRACE} -f -qq -o ${WORK_DIR}/probe.txt true
+                  RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    fail("neither unshare nor strace works here (strace: ${err})")
+  endif()
+  # -s: whole paths, not strace's first 32 characters.
+  set(isolation ${STRACE} -f -qq -s 4096 -e trace=%file -o ${trace})
+  set(how "strace -e trace=%file")
+  message(STATUS "no mount namespace here: tracing the installed rig's file calls instead")
+endif()
+
+execute_process(COMMAND ${isolation} ${prefix}/bin/rig demo --speed 50
                 WORKING_DIRECTORY ${WORK_DIR}
                 RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT status EQUAL 0)
-  message(FATAL_ERROR "rig demo from the prefix exited ${status}:\n${err}")
+  fail("rig demo from the prefix (${how}) exited ${status}:\n${err}")
+endif()
+if(EXISTS ${trace})
+  # The trees as regular expressions: a path may hold + . ( and the like.
+  string(REGEX REPLACE "([][+.*?()^$|\\])" "\\\\\\1" source_re "${SOURCE_DIR}")
+  string(REGEX REPLACE "([][+.*?()^$|\\])" "\\\\\\1" build_re "${BUILD_DIR}")
+  file(STRINGS ${trace} reaching REGEX "\"(${source_re}|${build_re})(/|\")")
+  if(reaching)
+    string(REPLACE ";" "\n" reaching "${reaching}")
+    fail("the installed rig reached into the source or build tree:\n${reaching}")
+  endif()
 endif()
 string(FIND "${err}" "procedure ${prefix}/share/rig/procedures/paper.toml" procedure_at)
 string(FIND "${err}" "profile ${prefix}/share/rig/default.toml" profile_at)
 # The binary's compiled-in fallbacks are the source tree's files: none may show.
-string(FIND "${out}${err}" "${SOURCE_DIR}/procedures/" source_procedure_at)
-string(FIND "${out}${err}" "${SOURCE_DIR}/drivers/" source_profile_at)
-if(procedure_at EQUAL -1 OR profile_at EQUAL -1 OR NOT source_procedure_at EQUAL -1 OR
-   NOT source_profile_at EQUAL -1)
-  message(FATAL_ERROR "the installed rig did not use its own files:\n${err}")
+string(FIND "${out}${err}" "${SOURCE_DIR}/" source_at)
+string(FIND "${out}${err}" "${BUILD_DIR}/" build_at)
+if(procedure_at EQUAL -1 OR profile_at EQUAL -1 OR NOT source_at EQUAL -1 OR
+   NOT build_at EQUAL -1)
+  fail("the installed rig did not use its own files:\n${err}")
 endif()
 string(FIND "${out}" "Model affine" report_at)
 if(report_at EQUAL -1)
-  message(FATAL_ERROR "no report from the installed demo:\n${out}")
+  fail("no report from the installed demo:\n${out}")
 endif()
 if(EXISTS ${WORK_DIR}/rig.db)
-  message(FATAL_ERROR "rig demo without --db left ./rig.db")
+  fail("rig demo without --db left ./rig.db")
 endif()
+message(STATUS "rig demo ran from the moved prefix, source and build trees out of reach "
+               "(${how})")
 file(REMOVE_RECURSE ${WORK_DIR})

@@ -291,12 +291,12 @@ TEST(ParsePlaneScan, BadStepsAndAxesAreRefusedAtTheirLines) {
 const std::string kScanPhase =
     "name = \"t\"\n[[phase]]\nname = \"scan\"\nfixture = { carrier = false }\n";  // 4 lines
 
-PlanOutcome check(const std::string& text) {
+PlanOutcome check_scan(const std::string& text) {
   return check_plan(parse_procedure(text, "test.toml"), default_profile());
 }
 
 TEST(PlanPlaneScan, ShortestTimeOrderingIsRefused) {
-  const PlanOutcome o = check(
+  const PlanOutcome o = check_scan(
       "name = \"t\"\nordering = \"shortest-time\"\n"
       "[[phase]]\nname = \"scan\"\n"
       "[[generate]]\nkind = \"plane-scan\"\n"  // 5, 6
@@ -307,13 +307,13 @@ TEST(PlanPlaneScan, ShortestTimeOrderingIsRefused) {
 }
 
 TEST(PlanPlaneScan, OrthogonalityNeedsAScanAboutEveryAxis) {
-  const PlanOutcome none = check(kScanPhase +
+  const PlanOutcome none = check_scan(kScanPhase +
                                  "[[attitude]]\nlabel = \"a\"\nphi = 0\ngamma = 0\ntheta = 0\n"
                                  "[fit]\nmodel = \"orthogonality\"\n");  // 10, 11
   EXPECT_TRUE(has_problem(none.errors, 11,
                           "the orthogonality model needs a plane scan about each sensor axis (x, y "
                           "and z) in the fit set; there is none about x, y, z"));
-  const PlanOutcome two = check(kScanPhase +
+  const PlanOutcome two = check_scan(kScanPhase +
                                 "[[generate]]\nkind = \"plane-scan\"\naxes = [\"x\", \"y\"]\n"
                                 "[fit]\nmodel = \"orthogonality\"\n");  // 8, 9
   EXPECT_TRUE(has_problem(two.errors, 9, "there is none about z"));
@@ -321,13 +321,13 @@ TEST(PlanPlaneScan, OrthogonalityNeedsAScanAboutEveryAxis) {
 }
 
 TEST(PlanPlaneScan, OrthogonalityNeedsEightDistinctAnglesPerScan) {
-  const PlanOutcome coarse = check(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\nstep = 60\n" +
+  const PlanOutcome coarse = check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\nstep = 60\n" +
                                    "[fit]\nmodel = \"orthogonality\"\n");  // 8, 9
   ASSERT_EQ(coarse.errors.size(), 3u);
   EXPECT_TRUE(has_problem(coarse.errors, 9,
                           "the orthogonality model needs at least 8 distinct angles in each "
                           "plane scan; the plane scan about x has 6"));
-  const PlanOutcome enough = check(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\nstep = 45\n" +
+  const PlanOutcome enough = check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\nstep = 45\n" +
                                    "[fit]\nmodel = \"orthogonality\"\n");
   EXPECT_TRUE(enough.errors.empty()) << enough.errors.front().to_string();
   EXPECT_TRUE(enough.warnings.empty()) << enough.warnings.front().to_string();
@@ -340,7 +340,7 @@ TEST(PlanPlaneScan, OrthogonalityNeedsEightDistinctAnglesPerScan) {
 TEST(PlanPlaneScan, FieldAlongAScanAxisWarns) {
   // A vertical field lies along the heading axis, which every scan of the default rig turns.
   const PlanOutcome o =
-      check(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\n" +
+      check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\n" +
             "[fit]\nmodel = \"orthogonality\"\n[lab_field]\ninclination_deg = 88\n");
   EXPECT_TRUE(o.errors.empty()) << o.errors.front().to_string();
   ASSERT_EQ(o.warnings.size(), 3u);
@@ -350,13 +350,13 @@ TEST(PlanPlaneScan, FieldAlongAScanAxisWarns) {
 }
 
 TEST(PlanPlaneScan, AffineModelOnAPlaneScanWarns) {
-  const PlanOutcome o = check(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\n");
+  const PlanOutcome o = check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\n");
   EXPECT_TRUE(o.errors.empty()) << o.errors.front().to_string();
   EXPECT_TRUE(has_problem(o.warnings, 5, "a plane scan is for [fit] model = \"orthogonality\""));
 }
 
 TEST(PlanPlaneScan, GeneratedScanKeepsItsPlaceAmongWrittenAttitudes) {
-  const PlanOutcome o = check(kScanPhase +
+  const PlanOutcome o = check_scan(kScanPhase +
                               "[[attitude]]\nlabel = \"a\"\nphi = 10\ngamma = 0\ntheta = 0\n"
                               "[[generate]]\nkind = \"plane-scan\"\naxes = [\"z\"]\n"
                               "[[attitude]]\nlabel = \"b\"\nphi = 20\ngamma = 10\ntheta = 0\n"
@@ -415,7 +415,7 @@ TEST(PlanAttitudeModel, HeadingOnlyAttitudesAreDegenerate) {
   for (int k = 0; k < 8; ++k)
     text += "[[attitude]]\nlabel = \"h" + std::to_string(k) +
             "\"\nphi = " + std::to_string(45 * k) + "\ngamma = 0\ntheta = 0\n";
-  const PlanOutcome o = check(text + "[fit]\nmodel = \"attitude\"\n");
+  const PlanOutcome o = check_scan(text + "[fit]\nmodel = \"attitude\"\n");
   ASSERT_EQ(o.errors.size(), 1u);
   EXPECT_NE(o.errors[0].message.find("for the attitude model"), std::string::npos);
   EXPECT_NE(o.errors[0].message.find("is degenerate"), std::string::npos);

@@ -19,7 +19,7 @@ using testing::axis_rotation;
 using testing::kLabField_nT;
 using testing::Sensor;
 
-std::string data_error(const std::vector<OrientedReading>& readings, const FitOptions& options) {
+std::string attitude_data_error(const std::vector<OrientedReading>& readings, const FitOptions& options) {
   try {
     fit_attitude(readings, options, "+z,+y,+x");
   } catch (const DataError& error) {
@@ -139,7 +139,7 @@ TEST(AttitudeFit, RunsTheAffinePathsRobustLossAndOutlierFlagging) {
 
 TEST(AttitudeFit, RefusesFewerThanFourAttitudes) {
   const auto three = testing::sensor_readings(Sensor{}, 3, 0, 1.0, 104);
-  std::string message = data_error(three, attitude_options());
+  std::string message = attitude_data_error(three, attitude_options());
   EXPECT_TRUE(contains(message, "3 distinct fit attitudes")) << message;
   EXPECT_TRUE(contains(message, "at least 4")) << message;
 
@@ -147,10 +147,10 @@ TEST(AttitudeFit, RefusesFewerThanFourAttitudes) {
   auto repeated = three;
   repeated.push_back(three[0]);
   repeated.push_back(testing::sensor_readings(Sensor{}, 0, 1, 1.0, 105)[0]);
-  message = data_error(repeated, attitude_options());
+  message = attitude_data_error(repeated, attitude_options());
   EXPECT_TRUE(contains(message, "3 distinct fit attitudes")) << message;
 
-  message = data_error({}, attitude_options());
+  message = attitude_data_error({}, attitude_options());
   EXPECT_TRUE(contains(message, "0 distinct fit attitudes")) << message;
 }
 
@@ -159,7 +159,7 @@ TEST(AttitudeFit, RefusesRotationsAboutTheLabFieldOnly) {
   std::vector<Mat3> rotations;
   for (int i = 0; i < 12; ++i) rotations.push_back(axis_rotation(30.0 * i, kLabField_nT));
   const std::string message =
-      data_error(exact_readings(Sensor{}, rotations, kLabField_nT), attitude_options());
+      attitude_data_error(exact_readings(Sensor{}, rotations, kLabField_nT), attitude_options());
   EXPECT_TRUE(contains(message, "about the lab field")) << message;
   EXPECT_TRUE(contains(message, "the same at each")) << message;
 }
@@ -170,12 +170,12 @@ TEST(AttitudeFit, RefusesRotationsAboutOneTableAxisAsOnePlane) {
   // B horizontal: the sensor-frame fields are a circle in the xy plane.
   const Vec3 horizontal(20000, 8000, 0);
   std::string message =
-      data_error(exact_readings(Sensor{}, rotations, horizontal), attitude_options(horizontal));
+      attitude_data_error(exact_readings(Sensor{}, rotations, horizontal), attitude_options(horizontal));
   EXPECT_TRUE(contains(message, "24 fit attitudes turn the lab field through one plane only"))
       << message;
   EXPECT_TRUE(contains(message, "tilt the sensor out of it")) << message;
   // B dipping: a cone about z, whose tips still lie in one plane.
-  message = data_error(exact_readings(Sensor{}, rotations, kLabField_nT), attitude_options());
+  message = attitude_data_error(exact_readings(Sensor{}, rotations, kLabField_nT), attitude_options());
   EXPECT_TRUE(contains(message, "plane")) << message;
   // The plane's normal is the axis the table turned about (its sign is arbitrary).
   EXPECT_TRUE(contains(message, "0.000, 1.000) in the sensor frame") ||
