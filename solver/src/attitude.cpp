@@ -16,13 +16,14 @@
 #include <string>
 
 #include "affine.h"
+#include "angles.h"
 #include "fit_data.h"
 #include "rig/solver/fit.h"
 
 namespace rig::solver {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using internal::kDeg;
 // 12 unknowns (eq. 15), 3 equations per attitude: as the affine path (fit_data.cpp).
 constexpr int kMinAttitudes = 4;
 

@@ -27,7 +27,7 @@ constexpr double kMadToSigma = 1.4826;
 // scalar: warn below this sphere coverage (half of the 20 icosahedron cells).
 constexpr double kCoverageWarning = 0.5;
 
-std::string format_g(double value) {
+std::string format_g4(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.4g", value);
   return text;
@@ -78,7 +78,7 @@ void add_model_warnings(const FitOptions& options, const FitData& data, FitResul
   if (result->condition_number > options.condition_warning) {
     result->warnings.push_back(
         "poorly conditioned: the condition number of the normalised design is " +
-        format_g(result->condition_number) + " (above " + format_g(options.condition_warning) +
+        format_g4(result->condition_number) + " (above " + format_g4(options.condition_warning) +
         "); spread the attitudes more widely");
   }
   const bool affine = internal::on_affine_path(options.model);

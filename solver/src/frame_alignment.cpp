@@ -14,12 +14,13 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "angles.h"
 #include "rig/solver/fit.h"
 
 namespace rig::solver {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using internal::kDeg;
 // |Q - Q^T| = 2 sin(angle) below this: the angle is below ~1e-12 rad, roundoff of an identity.
 constexpr double kNoRotation = 1e-12;
 

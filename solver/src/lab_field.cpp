@@ -9,12 +9,13 @@
 #include <numbers>
 #include <string>
 
+#include "angles.h"
 #include "rig/solver/fit.h"
 
 namespace rig::solver {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
+using internal::kDeg;
 
 // B_i = R_i Fr_i, one column per reading, in the readings' order.
 Eigen::Matrix3Xd table_frame_fields(const std::vector<OrientedReading>& readings) {

@@ -8,11 +8,13 @@
 #include <numbers>
 #include <string>
 
+#include "angles.h"
+
 namespace rig::solver {
 namespace {
 
-constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr double kRad = std::numbers::pi / 180.0;
+using internal::kDeg;
+using internal::kRad;
 // Angles closer than this count as the same angle (encoder noise, 0 vs 360).
 constexpr double kSameAngleDeg = kHysteresisAngleTolDeg;
 // A channel's amplitude below this fraction of the largest one means the field is within about

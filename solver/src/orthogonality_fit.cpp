@@ -4,12 +4,13 @@
 #include <numbers>
 #include <string>
 
+#include "angles.h"
 #include "rig/solver/fit.h"
 
 namespace rig::solver {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180.0;
+using internal::kRad;
 
 // First-order standard errors of C's entries from those of the angles (orthogonality.h):
 //   C21 = sin a, C22 = cos a, C31 = sin b, C32 = sin c, C33 = sqrt(1 - sin^2 b - sin^2 c);

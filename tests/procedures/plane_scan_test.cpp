@@ -308,27 +308,29 @@ TEST(PlanPlaneScan, ShortestTimeOrderingIsRefused) {
 
 TEST(PlanPlaneScan, OrthogonalityNeedsAScanAboutEveryAxis) {
   const PlanOutcome none = check_scan(kScanPhase +
-                                 "[[attitude]]\nlabel = \"a\"\nphi = 0\ngamma = 0\ntheta = 0\n"
-                                 "[fit]\nmodel = \"orthogonality\"\n");  // 10, 11
+                                      "[[attitude]]\nlabel = \"a\"\nphi = 0\ngamma = 0\ntheta = 0\n"
+                                      "[fit]\nmodel = \"orthogonality\"\n");  // 10, 11
   EXPECT_TRUE(has_problem(none.errors, 11,
                           "the orthogonality model needs a plane scan about each sensor axis (x, y "
                           "and z) in the fit set; there is none about x, y, z"));
   const PlanOutcome two = check_scan(kScanPhase +
-                                "[[generate]]\nkind = \"plane-scan\"\naxes = [\"x\", \"y\"]\n"
-                                "[fit]\nmodel = \"orthogonality\"\n");  // 8, 9
+                                     "[[generate]]\nkind = \"plane-scan\"\naxes = [\"x\", \"y\"]\n"
+                                     "[fit]\nmodel = \"orthogonality\"\n");  // 8, 9
   EXPECT_TRUE(has_problem(two.errors, 9, "there is none about z"));
   EXPECT_EQ(two.errors.size(), 1u);
 }
 
 TEST(PlanPlaneScan, OrthogonalityNeedsEightDistinctAnglesPerScan) {
-  const PlanOutcome coarse = check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\nstep = 60\n" +
-                                   "[fit]\nmodel = \"orthogonality\"\n");  // 8, 9
+  const PlanOutcome coarse =
+      check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\nstep = 60\n" +
+                 "[fit]\nmodel = \"orthogonality\"\n");  // 8, 9
   ASSERT_EQ(coarse.errors.size(), 3u);
   EXPECT_TRUE(has_problem(coarse.errors, 9,
                           "the orthogonality model needs at least 8 distinct angles in each "
                           "plane scan; the plane scan about x has 6"));
-  const PlanOutcome enough = check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\nstep = 45\n" +
-                                   "[fit]\nmodel = \"orthogonality\"\n");
+  const PlanOutcome enough =
+      check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\nstep = 45\n" +
+                 "[fit]\nmodel = \"orthogonality\"\n");
   EXPECT_TRUE(enough.errors.empty()) << enough.errors.front().to_string();
   EXPECT_TRUE(enough.warnings.empty()) << enough.warnings.front().to_string();
   EXPECT_EQ(enough.plan->design.required_fit, 24);
@@ -341,7 +343,7 @@ TEST(PlanPlaneScan, FieldAlongAScanAxisWarns) {
   // A vertical field lies along the heading axis, which every scan of the default rig turns.
   const PlanOutcome o =
       check_scan(kScanPhase + "[[generate]]\nkind = \"plane-scan\"\n" +
-            "[fit]\nmodel = \"orthogonality\"\n[lab_field]\ninclination_deg = 88\n");
+                 "[fit]\nmodel = \"orthogonality\"\n[lab_field]\ninclination_deg = 88\n");
   EXPECT_TRUE(o.errors.empty()) << o.errors.front().to_string();
   ASSERT_EQ(o.warnings.size(), 3u);
   EXPECT_TRUE(has_problem(o.warnings, 5,
@@ -357,10 +359,10 @@ TEST(PlanPlaneScan, AffineModelOnAPlaneScanWarns) {
 
 TEST(PlanPlaneScan, GeneratedScanKeepsItsPlaceAmongWrittenAttitudes) {
   const PlanOutcome o = check_scan(kScanPhase +
-                              "[[attitude]]\nlabel = \"a\"\nphi = 10\ngamma = 0\ntheta = 0\n"
-                              "[[generate]]\nkind = \"plane-scan\"\naxes = [\"z\"]\n"
-                              "[[attitude]]\nlabel = \"b\"\nphi = 20\ngamma = 10\ntheta = 0\n"
-                              "[[generate]]\nkind = \"paper\"\n");
+                                   "[[attitude]]\nlabel = \"a\"\nphi = 10\ngamma = 0\ntheta = 0\n"
+                                   "[[generate]]\nkind = \"plane-scan\"\naxes = [\"z\"]\n"
+                                   "[[attitude]]\nlabel = \"b\"\nphi = 20\ngamma = 10\ntheta = 0\n"
+                                   "[[generate]]\nkind = \"paper\"\n");
   ASSERT_TRUE(o.plan.has_value()) << o.errors.front().to_string();
   const auto& a = o.plan->attitudes;
   ASSERT_EQ(a.size(), 1u + 25 + 1 + 13);

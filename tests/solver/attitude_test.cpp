@@ -19,7 +19,8 @@ using testing::axis_rotation;
 using testing::kLabField_nT;
 using testing::Sensor;
 
-std::string attitude_data_error(const std::vector<OrientedReading>& readings, const FitOptions& options) {
+std::string attitude_data_error(const std::vector<OrientedReading>& readings,
+                                const FitOptions& options) {
   try {
     fit_attitude(readings, options, "+z,+y,+x");
   } catch (const DataError& error) {
@@ -169,13 +170,14 @@ TEST(AttitudeFit, RefusesRotationsAboutOneTableAxisAsOnePlane) {
   for (int i = 0; i < 24; ++i) rotations.push_back(axis_rotation(15.0 * i, Vec3::UnitZ()));
   // B horizontal: the sensor-frame fields are a circle in the xy plane.
   const Vec3 horizontal(20000, 8000, 0);
-  std::string message =
-      attitude_data_error(exact_readings(Sensor{}, rotations, horizontal), attitude_options(horizontal));
+  std::string message = attitude_data_error(exact_readings(Sensor{}, rotations, horizontal),
+                                            attitude_options(horizontal));
   EXPECT_TRUE(contains(message, "24 fit attitudes turn the lab field through one plane only"))
       << message;
   EXPECT_TRUE(contains(message, "tilt the sensor out of it")) << message;
   // B dipping: a cone about z, whose tips still lie in one plane.
-  message = attitude_data_error(exact_readings(Sensor{}, rotations, kLabField_nT), attitude_options());
+  message =
+      attitude_data_error(exact_readings(Sensor{}, rotations, kLabField_nT), attitude_options());
   EXPECT_TRUE(contains(message, "plane")) << message;
   // The plane's normal is the axis the table turned about (its sign is arbitrary).
   EXPECT_TRUE(contains(message, "0.000, 1.000) in the sensor frame") ||
