@@ -73,7 +73,7 @@ for tree in "$@"
 do
   shift
   [ "$tree" = -- ] && break
-  [ -z "$(ls -A "$tree")" ] || exit 97
+  [ -z "$(ls -A "$tree" 2>/dev/null)" ] || exit 97  # a tree inside one hidden is gone: fine
 done
 exec "$@"
 ]=])
