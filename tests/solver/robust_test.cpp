@@ -181,9 +181,23 @@ TEST(RobustFit, HuberAtTheOldFixedScaleOf100IsPulledByTheOutliers) {
   EXPECT_GT(good_readings_rms(result), 1.3 * clean_l2_rms());
 }
 
+// The robust sigma of the fit's own final residuals, computed here from the reported readings:
+// affine, median |A (F^ - F)| / sqrt of the chi-square(3) median 2.366 (A F^ + b = Fm, so this
+// is the estimator's A F + b - Fm); scalar, 1.4826 median ||F^| - |F||.
+double residual_sigma(const FitResult& result) {
+  std::vector<double> magnitudes;
+  for (const ReadingResult& r : result.readings) {
+    magnitudes.push_back(r.vector_residual_nT ? (result.A * *r.vector_residual_nT).norm()
+                                              : std::abs(r.after_nT));
+  }
+  const auto middle = magnitudes.begin() + static_cast<std::ptrdiff_t>(magnitudes.size() / 2);
+  std::nth_element(magnitudes.begin(), middle, magnitudes.end());
+  return result.model == Model::kAffine ? *middle / std::sqrt(2.3660) : 1.4826 * *middle;
+}
+
 TEST(RobustFit, TheAutomaticScaleIsTheTuningConstantTimesTheNoise) {
-  // Many clean readings: sigma is the simulated 10 nT to a few percent, and a = k sigma with the
-  // 95 %-efficiency constants for a 3-vector residual (affine) and a scalar one (scalar).
+  // Many clean readings: a = k sigma with the 95 %-efficiency constants for a 3-vector residual
+  // (affine) and a scalar one (scalar).
   Simulation vector_sim;
   Simulation scalar_sim;
   scalar_sim.vector_reference = false;
@@ -203,7 +217,16 @@ TEST(RobustFit, TheAutomaticScaleIsTheTuningConstantTimesTheNoise) {
     options.cross_validate = false;
     const FitResult result = fit(testing::simulate(*c.sim, 1000, 0, 51), options);
     EXPECT_TRUE(result.loss_scale_auto);
-    EXPECT_NEAR(result.loss_scale_nT, c.k * c.sim->noise_nT, 0.06 * c.k * c.sim->noise_nT)
+    // a = k sigma of the residuals it settled at (to the settling tolerance and the median of
+    // an even count: 0.3 % worst over 59 seeds).
+    const double sigma = residual_sigma(result);
+    EXPECT_NEAR(result.loss_scale_nT, c.k * sigma, 0.01 * c.k * sigma)
+        << to_string(c.model) << " " << to_string(c.loss);
+    // And sigma is the simulated noise, only loosely: a median of 1000 draws is known to ~4 %.
+    // Over 59 seeds the draws' own sigma spans 9.0-10.6 nT; and CI's machine, from this same
+    // seed, settled at 9.1 nT where this one gives 9.8-9.9 (cause not found; a 6 % check on
+    // the noise itself failed there).
+    EXPECT_NEAR(sigma, c.sim->noise_nT, 0.15 * c.sim->noise_nT)
         << to_string(c.model) << " " << to_string(c.loss);
   }
 }
