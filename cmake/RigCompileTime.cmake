@@ -23,3 +23,32 @@ function(rig_precompile target)
     target_precompile_headers(${target} PRIVATE ${RIG_PCH_BASE} ${ARGN})
   endif()
 endfunction()
+
+# RIG_UNITY_BUILD (on): each library and test executable compiled as one unity batch (one
+# generated .cpp including its files), so that the template instances its files share
+# (nlohmann-json, CLI11, Eigen, GoogleTest) are optimised and emitted once per target instead of
+# once per file (docs/benchmarks.md, "Build", has the figures). Also clean with clang,
+# the sanitizers and the fuzzers (scripts/sanitize).
+option(RIG_UNITY_BUILD "Compile each target's sources in unity batches" ON)
+
+# rig_unity(target batch_size [ALONE file ...]): a unity build of `target`, `batch_size` files
+# a batch; the ALONE files (paths relative to the target's folder) compiled on their own, for
+# file-local names that would collide with another file's in one batch.
+function(rig_unity target batch_size)
+  cmake_parse_arguments(ARG "" "" "ALONE" ${ARGN})
+  if(NOT RIG_UNITY_BUILD)
+    return()
+  endif()
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch_size})
+  get_target_property(folder ${target} SOURCE_DIR)
+  foreach(file ${ARG_ALONE})
+    set_source_files_properties(${folder}/${file} TARGET_DIRECTORY ${target}
+                                PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endforeach()
+  # GCC's -Wsubobject-linkage takes a source file included into a batch for a header: a class
+  # there with a member of a file-local type is no ODR risk in a unity build.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+  endif()
+endfunction()
+

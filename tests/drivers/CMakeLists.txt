@@ -11,6 +11,7 @@ rig_test(drivers_tests
     rig_sim_process_test.cpp
     modbus_rtu_test.cpp
     toml_guard_test.cpp
-  LIBS rig::drivers PkgConfig::MODBUS)
+  LIBS rig::drivers PkgConfig::MODBUS
+  UNITY_ALONE modbus_rtu_test.cpp)  # its Pty is serial_line_test.cpp's name too
 target_compile_definitions(drivers_tests PRIVATE
   RIG_PROFILES_DIR="${PROJECT_SOURCE_DIR}/drivers/profiles")

@@ -4,7 +4,8 @@ rig_test(engine_tests
   SOURCES run_engine_test.cpp run_command_test.cpp calibration_models_test.cpp
           run_signals_test.cpp run_progress_test.cpp
           command_word_test.cpp
-  LIBS rig::procedures rig::db rig::drivers rig::test_support nlohmann_json::nlohmann_json)
+  LIBS rig::procedures rig::db rig::drivers rig::test_support nlohmann_json::nlohmann_json
+  UNITY_ALONE command_word_test.cpp run_signals_test.cpp)  # each has run_command_test's kRig
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_tests PRIVATE
   RIG_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples"
