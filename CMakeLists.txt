@@ -38,15 +38,18 @@ rig_precompile(rig_procedures)
 rig_precompile(rig_app <nlohmann/json.hpp>)
 rig_precompile(rig <nlohmann/json.hpp> <CLI/CLI.hpp>)
 # Unity builds (cmake/RigCompileTime.cmake): 24 files a batch, one batch per library today (a
-# library that grows past 24 files splits). ALONE: files whose
-# file-local names collide with another file's of the same target (kDevice in the Modbus and
-# serial-line drivers; on_stop_signal in cmd_sim.cpp and run_output.cpp).
+# library that grows past 24 files splits). ALONE: files whose file-local names collide with
+# another file's of the same target (kDevice in the Modbus and serial-line drivers;
+# on_stop_signal in cmd_sim.cpp and run_output.cpp).
 rig_unity(rig_solver 24)
 rig_unity(rig_drivers 24 ALONE src/modbus_turntable.cpp src/serial_line_magnetometer.cpp)
 rig_unity(rig_procedures 24)
 rig_unity(rig_db 24)
 rig_unity(rig_app 24)
 rig_unity(rig 24 ALONE cmd_sim.cpp)
+# The application and the command line at -O1 (arguments, reports, file formats); the maths,
+# the devices, the store and the run engine keep -O2.
+rig_front_end(rig_app rig)
 include(cmake/RigInstall.cmake)
 
 if(RIG_BUILD_TESTS)
