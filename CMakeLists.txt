@@ -29,18 +29,11 @@ add_subdirectory(procedures)
 add_subdirectory(db)
 add_subdirectory(rig)
 
-# The libraries' precompiled headers, set here so that each folder's CMakeLists stays about
-# its own sources (cmake/RigCompileTime.cmake).
-rig_precompile(rig_solver <Eigen/Dense>)
-rig_precompile(rig_db <nlohmann/json.hpp>)
-rig_precompile(rig_drivers)
-rig_precompile(rig_procedures)
-rig_precompile(rig_app <nlohmann/json.hpp>)
-rig_precompile(rig <nlohmann/json.hpp> <CLI/CLI.hpp>)
-# Unity builds (cmake/RigCompileTime.cmake): 24 files a batch, one batch per library today (a
-# library that grows past 24 files splits). ALONE: files whose file-local names collide with
-# another file's of the same target (kDevice in the Modbus and serial-line drivers;
-# on_stop_signal in cmd_sim.cpp and run_output.cpp).
+# How the libraries and the command compile (cmake/RigCompileTime.cmake), set here so that each
+# folder's CMakeLists stays about its own sources. Unity builds: 24 files a batch, one batch per
+# library today (a library that grows past 24 files splits). ALONE: files whose file-local
+# names collide with another file's of the same target (kDevice in the Modbus and serial-line
+# drivers; on_stop_signal in cmd_sim.cpp and run_output.cpp).
 rig_unity(rig_solver 24)
 rig_unity(rig_drivers 24 ALONE src/modbus_turntable.cpp src/serial_line_magnetometer.cpp)
 rig_unity(rig_procedures 24)

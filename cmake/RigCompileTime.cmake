@@ -9,20 +9,9 @@ if(NOT RIG_FULL_DEBUG_INFO)
   add_compile_options($<$<CONFIG:RelWithDebInfo>:-g1>)
 endif()
 
-# RIG_PCH (off): precompiled headers for Eigen, nlohmann-json, CLI11 and GoogleTest, once per
-# target. Measured: no gain on these files (parsing is not where their time goes), and GCC 12
-# then reports a false -Warray-bounds inside libstdc++ (rig/app/session_fit.cpp), which
-# -DRIG_WERROR=ON turns into a failed build. Kept as an option for other compilers.
-option(RIG_PCH "Precompile the heavy third-party headers" OFF)
-
-set(RIG_PCH_BASE <Eigen/Core> <Eigen/Geometry> <filesystem> <map> <optional> <string> <vector>)
-
-# rig_precompile(target [header ...]): the base set plus the given headers.
-function(rig_precompile target)
-  if(RIG_PCH)
-    target_precompile_headers(${target} PRIVATE ${RIG_PCH_BASE} ${ARGN})
-  endif()
-endfunction()
+# Precompiled headers (the former RIG_PCH) are gone: they saved nothing measurable per file
+# (parsing is not where the time goes), and with one unity batch per target every header is
+# parsed once per target anyway.
 
 # RIG_UNITY_BUILD (on): each library and test executable compiled as one unity batch (one
 # generated .cpp including its files), so that the template instances its files share

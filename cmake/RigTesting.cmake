@@ -11,7 +11,6 @@ function(rig_test name)
     RIG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     RIG_BINARY="$<TARGET_FILE:rig>")
   rig_target_warnings(${name})
-  rig_precompile(${name} <gtest/gtest.h> <nlohmann/json.hpp>)
   rig_unity(${name} 24 ALONE ${ARG_UNITY_ALONE})
   rig_front_end(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
