@@ -27,6 +27,7 @@ add_subdirectory(solver)
 add_subdirectory(drivers)
 add_subdirectory(procedures)
 add_subdirectory(db)
+add_subdirectory(plot)
 add_subdirectory(rig)
 
 # How the libraries and the command compile (cmake/RigCompileTime.cmake), set here so that each
@@ -38,11 +39,12 @@ rig_unity(rig_solver 24)
 rig_unity(rig_drivers 24 ALONE src/modbus_turntable.cpp src/serial_line_magnetometer.cpp)
 rig_unity(rig_procedures 24)
 rig_unity(rig_db 24)
+rig_unity(rig_plot 24)
 rig_unity(rig_app 24)
 rig_unity(rig 24 ALONE cmd_sim.cpp)
-# The application and the command line at -O1 (arguments, reports, file formats); the maths,
-# the devices, the store and the run engine keep -O2.
-rig_front_end(rig_app rig)
+# The application, its charts and the command line at -O1 (arguments, reports, figures, file
+# formats); the maths, the devices, the store and the run engine keep -O2.
+rig_front_end(rig_plot rig_app rig)
 include(cmake/RigInstall.cmake)
 
 if(RIG_BUILD_TESTS)

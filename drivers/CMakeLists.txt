@@ -5,6 +5,7 @@
 add_library(rig_drivers
   src/errors.cpp
   src/toml_guard.cpp
+  src/toml_messages.cpp
   src/register_codec.cpp
   src/kinematics.cpp
   src/profile.cpp
@@ -13,11 +14,13 @@ add_library(rig_drivers
   src/modbus_turntable.cpp
   src/modbus_magnetometer.cpp
   src/modbus_fixture.cpp
+  src/heartbeat.cpp
   src/serial_line_magnetometer.cpp
   src/sim/truth.cpp
   src/sim/axis_motion.cpp
   src/sim/sim_rig.cpp
   src/sim/fault_plan.cpp
+  src/sim/command_log.cpp
   src/sim/simulator.cpp
 )
 add_library(rig::drivers ALIAS rig_drivers)

@@ -13,12 +13,14 @@ add_library(rig_solver
   src/scalar_start.cpp
   src/scalar.cpp
   src/coverage.cpp
+  src/coverage_public.cpp
   src/orthogonality.cpp
   src/orthogonality_fit.cpp
   src/attitude.cpp
   src/frame_alignment.cpp
   src/lab_field.cpp
   src/composition.cpp
+  src/quality.cpp
 )
 add_library(rig::solver ALIAS rig_solver)
 target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -5,6 +5,7 @@
 
 #include "parse_parts.h"
 #include "rig/drivers/toml_guard.h"
+#include "rig/drivers/toml_messages.h"
 
 namespace rig::procedures {
 
@@ -112,7 +113,7 @@ void read_sampling(Fields& top, Procedure& procedure) {
   fields.finish();
 }
 
-// Session ids are checked against the store by `rig`, when the fit is made.
+// Session ids are checked against the store by rig::app before a run starts.
 void read_fit_sources(Fields& fields, FitSources& sources) {
   for (const auto& [key, target] : {std::pair{"orthogonality_from", &sources.orthogonality_from},
                                     std::pair{"lab_field_from", &sources.lab_field_from}}) {
@@ -209,8 +210,12 @@ Procedure parse_procedure(const std::string& text, const std::string& source_nam
   try {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    throw ProcedureError(source_name, static_cast<int>(e.source().begin.line),
-                         std::string(e.description()));
+    // Diagnostic has no column of its own: the sentence carries it.
+    const int line = static_cast<int>(e.source().begin.line);
+    const int column = static_cast<int>(e.source().begin.column);
+    throw ProcedureError(source_name, line,
+                         drivers::plain_toml_error(e.description(), text, line, column) +
+                             " (column " + std::to_string(column) + ")");
   }
   internal::Problems problems(source_name);
   internal::Fields top(root, "", problems);
@@ -237,6 +242,7 @@ Procedure parse_procedure(const std::string& text, const std::string& source_nam
   internal::read_attitudes(top, procedure);
   internal::read_fit(top, procedure);
   internal::read_lab_field(top, procedure);
+  internal::read_acceptance(top, procedure);
   top.finish();
   problems.throw_if_any();
   return procedure;

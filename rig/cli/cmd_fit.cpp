@@ -7,7 +7,10 @@
 #include "command.h"
 #include "output.h"
 #include "report.h"
+#include "rig/app/files.h"
 #include "rig/app/fit_request.h"
+#include "rig/app/report_html.h"
+#include "version.h"
 
 namespace rig::cli {
 
@@ -15,13 +18,18 @@ namespace {
 
 struct FitArgs : app::FitChoices {
   int64_t session = 0;
+  bool dry_run = false;
 };
 
 int run_fit(const GlobalOptions& global, const FitArgs& args) {
-  db::Store store = open_store(global, app::StoreAccess::kWrite);
+  // A dry run stores nothing, so it reads as the reading commands do (an archive too).
+  db::Store store =
+      open_store(global, args.dry_run ? app::StoreAccess::kRead : app::StoreAccess::kWrite);
   const app::FitRequest request = app::fit_request(args, store.session(args.session));
-  const app::Report report =
-      app::fit_and_store(store, args.session, request, app::load_rig_profile(global.rig()));
+  const app::Report report = args.dry_run ? app::fit_preview(store, args.session, request)
+                                          : app::fit_and_store(store, args.session, request);
+  if (!args.dry_run && report.fit.status == db::FitStatus::kRejected)
+    std::cerr << "rig: fit " << report.fit.id << " stored REJECTED: export refuses it\n";
   if (global.json) print_json(app::report_json(report));
   else print_report_text(std::cout, report);
   return 0;
@@ -31,11 +39,26 @@ struct ReportArgs {
   int64_t session = 0;
   std::optional<int64_t> fit;
   std::string format = "text";
+  std::string output;
 };
 
 int run_report(const GlobalOptions& global, const ReportArgs& args) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const app::Report report = app::load_report(store, args.session, args.fit);
+  if (args.format == "html") {
+    const std::string page = app::render_report_html(report, store, std::nullopt, kVersion);
+    if (args.output.empty() || args.output == "-") {
+      std::cout << page;
+    } else {
+      app::write_file_atomically(args.output, page, app::database_files(global.db_path));
+      if (global.json) print_json({{"session", report.session.id}, {"fit", report.fit.id},
+                                   {"format", "html"}, {"output", args.output}});
+      else std::cerr << "wrote the report of session " << report.session.id << " fit "
+                     << report.fit.id << " to " << args.output << '\n';
+    }
+    return 0;
+  }
+  if (!args.output.empty()) throw std::invalid_argument("-o is for --format html");
   if (global.json || args.format == "json") print_json(app::report_json(report));
   else print_report_text(std::cout, report);
   return 0;
@@ -54,7 +77,9 @@ void register_fit(Commands& commands) {
       ->check(CLI::IsMember({"affine", "scalar", "attitude", "orthogonality"}));
   cmd->add_option("--loss", args->loss, "l2, huber or cauchy (default l2)")
       ->check(CLI::IsMember({"l2", "huber", "cauchy"}));
-  cmd->add_option("--loss-scale", args->loss_scale_nT, "Scale of the robust loss, nT (default 100)")
+  cmd->add_option("--loss-scale", args->loss_scale_nT,
+                  "Scale of the robust loss, nT (default: estimated from the data, from the MAD "
+                  "of the residuals, at every reweighting)")
       ->check(positive_number());
   cmd->add_option("--outlier-threshold", args->outlier_threshold,
                   "Flag readings beyond this many robust scales (default 4)")
@@ -67,7 +92,7 @@ void register_fit(Commands& commands) {
       ->excludes(c_file);
   auto* field = cmd->add_option("--lab-field", args->lab_field,
                                 "Lab field X,Y,Z in nT, table frame (attitude model; default: "
-                                "the rig profile's [site])");
+                                "the session's rig profile's [site]; an import has none)");
   cmd->add_option("--lab-field-from", args->lab_field_from,
                   "Estimate the lab field from this session's reference (or only) phase")
       ->excludes(field);
@@ -77,13 +102,15 @@ void register_fit(Commands& commands) {
                   "Phase to fit: attitude model (default: carrier, else the only one), "
                   "orthogonality (default: the only phase with scans, else reference)");
   cmd->add_option("--chain", args->chain,
-                  "Kinematic chain outer,middle,inner, e.g. +z,+x,+y (default: the profile's)");
+                  "Kinematic chain outer,middle,inner, e.g. +z,+x,+y (default: the session's rig "
+                  "profile's; an import has none)");
   cmd->add_option("--compose", args->compose,
                   "Also calibrate the sensor itself on the reference phase (attitude or scalar) "
                   "and compose it with the carrier compensation")
       ->check(CLI::IsMember({"attitude", "scalar"}));
   cmd->add_flag("--no-cross-validation", args->no_cross_validation,
                 "Skip leave-one-out / k-fold cross-validation");
+  cmd->add_flag("--dry-run", args->dry_run, "Fit and print the report; store nothing");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_fit(commands.global, *args); };
   });
@@ -94,9 +121,11 @@ void register_report(Commands& commands) {
   CLI::App* cmd = add_command(commands, "report", "Print a stored fit again");
   cmd->add_option("id", args->session, "Session id")->required();
   cmd->add_option("--fit", args->fit, "Fit id (default: the session's latest)");
-  cmd->add_option("--format", args->format, "text or json")
-      ->check(CLI::IsMember({"text", "json"}))
+  cmd->add_option("--format", args->format,
+                  "text, json, or html (one self-contained page: inline CSS and SVG, prints on A4)")
+      ->check(CLI::IsMember({"text", "json", "html"}))
       ->capture_default_str();
+  cmd->add_option("-o,--output", args->output, "Output file for --format html (default: stdout)");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_report(commands.global, *args); };
   });

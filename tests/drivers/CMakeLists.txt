@@ -11,7 +11,11 @@ rig_test(drivers_tests
     rig_sim_process_test.cpp
     modbus_rtu_test.cpp
     toml_guard_test.cpp
+    stop_test.cpp
+    watchdog_test.cpp
+    command_log_test.cpp
   LIBS rig::drivers PkgConfig::MODBUS
-  UNITY_ALONE modbus_rtu_test.cpp)  # its Pty is serial_line_test.cpp's name too
+  # Their Pty and kFarAway are serial_line_test.cpp's and stop_test.cpp's names too.
+  UNITY_ALONE modbus_rtu_test.cpp watchdog_test.cpp)
 target_compile_definitions(drivers_tests PRIVATE
   RIG_PROFILES_DIR="${PROJECT_SOURCE_DIR}/drivers/profiles")

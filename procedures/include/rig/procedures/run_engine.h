@@ -8,7 +8,8 @@
 //                   any state -> kInterrupted (Ctrl-C, operator declined, device failure)
 //                   any state -> kFailed      (anything else: database, programming error)
 //
-// On every path out of run() the turntable is commanded to stop.
+// On every path out of run() the turntable is commanded to stop, and the stop confirmed; an
+// unconfirmed stop is StopUnconfirmed.
 #pragma once
 
 #include <atomic>
@@ -42,16 +43,37 @@ class UnattendedOperator final : public Operator {
 };
 
 // Set from a signal handler (atomics only, so async-signal-safe). The first request stops
-// the run once the current step is stored; the second abandons the current step at once.
+// the run once the current step is stored; the second (or an abandon) gives up the current
+// step at once. The first reason given is the one stored with the session.
 class StopRequest {
  public:
-  void request() noexcept { count_.fetch_add(1, std::memory_order_relaxed); }
+  // `reason` must outlive the request (a string literal): a signal handler cannot allocate.
+  void request(const char* reason = kOperatorStop) noexcept {
+    note(reason);
+    count_.fetch_add(1, std::memory_order_relaxed);
+  }
+  void abandon(const char* reason) noexcept {
+    note(reason);
+    count_.fetch_add(2, std::memory_order_relaxed);
+  }
   bool stop_requested() const noexcept { return count_.load(std::memory_order_relaxed) > 0; }
   bool abandon_requested() const noexcept { return count_.load(std::memory_order_relaxed) > 1; }
+  std::string reason() const {
+    const char* r = reason_.load(std::memory_order_relaxed);
+    return r ? r : kOperatorStop;
+  }
+
+  static constexpr const char* kOperatorStop = "stopped by the operator (Ctrl-C)";
 
  private:
+  void note(const char* reason) noexcept {
+    const char* none = nullptr;
+    reason_.compare_exchange_strong(none, reason, std::memory_order_relaxed);
+  }
   std::atomic<int> count_{0};
+  std::atomic<const char*> reason_{nullptr};
 };
+static_assert(std::atomic<const char*>::is_always_lock_free, "StopRequest is used by signal handlers");
 
 // The turntable's fault or emergency stop stopped the run. The session is marked interrupted
 // with this message; the command exits 3. Any other device failure (link lost after its
@@ -60,6 +82,18 @@ class StopRequest {
 class DeviceStop : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// The turntable did not confirm a stop within the profile's stop_timeout_ms (the link is gone,
+// or the controller does not answer): it may still be moving. Thrown after the session is
+// marked interrupted with that said; the command exits 3 with it, loudly. Replaces whatever
+// error ended the run, which is kept at the front of the message.
+class StopUnconfirmed : public DeviceStop {
+ public:
+  explicit StopUnconfirmed(const std::string& why);
+  static constexpr const char* kWarning =
+      "THE TURNTABLE MAY STILL BE MOVING: rig could not confirm its stop; check the table (or "
+      "press its emergency stop) before anyone goes near it";
 };
 
 // One phase with its attitudes in run order.
