@@ -42,11 +42,12 @@ function(rig_unity target batch_size)
 endfunction()
 
 # RIG_FRONT_END_OPTIMIZATION (-O1): one flag, the optimisation of the code whose speed nobody
-# waits for (rig::app and the command line: arguments, reports, file formats; the tests' own
-# code) in place of the build type's -O2. The libraries they call (solver, drivers, db,
-# procedures) keep -O2. Empty: the build type's level everywhere.
+# waits for (rig::app, its charts in rig::plot and the command line: arguments, reports,
+# figures, file formats; the tests' own code) in place of the build type's -O2. The libraries
+# they call (solver, drivers, db, procedures) keep -O2. Empty: the build type's level
+# everywhere.
 set(RIG_FRONT_END_OPTIMIZATION "-O1" CACHE STRING
-    "Optimisation of rig::app, the command line and the tests (empty: the build type's)")
+    "Optimisation of rig::app, rig::plot, the command line, the tests (empty: build type's)")
 
 # rig_front_end(target ...): those targets at RIG_FRONT_END_OPTIMIZATION in RelWithDebInfo and
 # Release.
