@@ -3,6 +3,8 @@
 
 #include <sqlite3.h>
 
+#include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "migrations.h"
@@ -60,20 +62,29 @@ void refuse_unusable_path(const std::filesystem::path& path) {
                           SQLITE_MISUSE);
   }
   std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);  // follows symlinks
+  const auto status = std::filesystem::status(path, ec);                     // follows symlinks
   if (ec || status.type() == std::filesystem::file_type::not_found) return;  // SQLite says why
   if (status.type() == std::filesystem::file_type::directory) {
     throw DatabaseRefused("database " + name + " is a directory, not a database file",
                           SQLITE_CANTOPEN);
   }
   if (status.type() != std::filesystem::file_type::regular) {
-    throw DatabaseRefused("database " + name +
-                              " is not a regular file (a FIFO, socket or device); give a file",
-                          SQLITE_CANTOPEN);
+    throw DatabaseRefused(
+        "database " + name + " is not a regular file (a FIFO, socket or device); give a file",
+        SQLITE_CANTOPEN);
   }
 }
 
 }  // namespace
+
+// The statements of Database::cached(), by their SQL text.
+struct StatementCache {
+  struct Entry {
+    std::unique_ptr<Statement> statement;
+    bool in_use = false;
+  };
+  std::unordered_map<std::string, Entry> by_sql;
+};
 
 // ---- Database ----
 
@@ -82,9 +93,10 @@ void Database::Closer::operator()(sqlite3* db) const noexcept {
   sqlite3_close_v2(db);
 }
 
-Database::Database(const std::filesystem::path& path, Mode mode) : path_(path) {
+Database::Database(const std::filesystem::path& path, Mode mode)
+    : cache_(std::make_unique<StatementCache>()), path_(path) {
   refuse_unusable_path(path);
-  const int flags = mode == Mode::kReadWrite ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
+  const int flags = mode == Mode::kReadWrite  ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
                     : mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
                                               : SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
   const std::string name = mode == Mode::kArchive ? immutable_uri(path) : path.string();
@@ -120,6 +132,21 @@ Database& Database::operator=(Database&&) noexcept = default;
 
 void Database::execute(std::string_view sql) { exec(db_.get(), sql); }
 
+CachedStatement Database::cached(std::string_view sql) const {
+  auto [entry, added] = cache_->by_sql.try_emplace(std::string(sql));
+  if (added) {
+    try {
+      entry->second.statement = std::make_unique<Statement>(*this, sql);
+    } catch (...) {
+      cache_->by_sql.erase(entry);  // no empty entry left for the next use to find
+      throw;
+    }
+  }
+  if (entry->second.in_use) return CachedStatement(std::make_unique<Statement>(*this, sql));
+  entry->second.in_use = true;
+  return CachedStatement(entry->second.statement.get(), &entry->second.in_use);
+}
+
 int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_.get()); }
 
 int Database::schema_version() const {
@@ -132,13 +159,13 @@ int Database::schema_version() const {
 
 void Statement::Finalizer::operator()(sqlite3_stmt* stmt) const noexcept { sqlite3_finalize(stmt); }
 
-Statement::Statement(const Database& db, std::string_view sql) : db_(&db), sql_(sql) {
+Statement::Statement(const Database& db, std::string_view sql) : db_(db.handle()), sql_(sql) {
   sqlite3_stmt* raw = nullptr;
   const char* tail = nullptr;
   const int rc =
       sqlite3_prepare_v2(db.handle(), sql_.data(), static_cast<int>(sql_.size()), &raw, &tail);
   stmt_.reset(raw);
-  if (rc != SQLITE_OK) throw_error(db.handle(), rc, sql_);
+  if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
   if (!raw) throw Error("empty SQL statement: '" + sql_ + "'", SQLITE_MISUSE);
   // One statement per Statement: a second one after ';' would silently never run.
   for (const char* p = tail; p && p < sql_.data() + sql_.size(); ++p) {
@@ -154,13 +181,13 @@ Statement& Statement::operator=(Statement&&) noexcept = default;
 
 Statement& Statement::bind(int index, int64_t value) {
   const int rc = sqlite3_bind_int64(stmt_.get(), index, value);
-  if (rc != SQLITE_OK) throw_error(db_->handle(), rc, sql_);
+  if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
   return *this;
 }
 
 Statement& Statement::bind(int index, double value) {
   const int rc = sqlite3_bind_double(stmt_.get(), index, value);
-  if (rc != SQLITE_OK) throw_error(db_->handle(), rc, sql_);
+  if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
   return *this;
 }
 
@@ -168,13 +195,20 @@ Statement& Statement::bind(int index, std::string_view value) {
   // TRANSIENT: SQLite copies the text, the view need not outlive the binding.
   const int rc = sqlite3_bind_text64(stmt_.get(), index, value.data(), value.size(),
                                      SQLITE_TRANSIENT, SQLITE_UTF8);
-  if (rc != SQLITE_OK) throw_error(db_->handle(), rc, sql_);
+  if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
+  return *this;
+}
+
+Statement& Statement::bind_blob(int index, std::span<const std::byte> bytes) {
+  const int rc =
+      sqlite3_bind_blob64(stmt_.get(), index, bytes.data(), bytes.size(), SQLITE_TRANSIENT);
+  if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
   return *this;
 }
 
 Statement& Statement::bind_null(int index) {
   const int rc = sqlite3_bind_null(stmt_.get(), index);
-  if (rc != SQLITE_OK) throw_error(db_->handle(), rc, sql_);
+  if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
   return *this;
 }
 
@@ -184,7 +218,7 @@ bool Statement::step() {
   if (rc == SQLITE_DONE) return false;
   // Reset so that the statement can be reused after a failure (e.g. a constraint).
   sqlite3_reset(stmt_.get());
-  throw_error(db_->handle(), rc, sql_);
+  throw_error(db_, rc, sql_);
 }
 
 void Statement::run() {
@@ -197,6 +231,26 @@ void Statement::run() {
 }
 
 void Statement::reset() { sqlite3_reset(stmt_.get()); }
+
+void Statement::clear_bindings() { sqlite3_clear_bindings(stmt_.get()); }
+
+// ---- CachedStatement ----
+
+CachedStatement::CachedStatement(std::unique_ptr<Statement> own) noexcept
+    : statement_(own.get()), own_(std::move(own)) {}
+
+CachedStatement::CachedStatement(CachedStatement&& other) noexcept
+    : statement_(other.statement_), in_use_(other.in_use_), own_(std::move(other.own_)) {
+  other.statement_ = nullptr;
+  other.in_use_ = nullptr;
+}
+
+CachedStatement::~CachedStatement() {
+  if (!statement_) return;
+  statement_->reset();
+  statement_->clear_bindings();
+  if (in_use_) *in_use_ = false;
+}
 
 bool Statement::is_null(int column) const {
   return sqlite3_column_type(stmt_.get(), column) == SQLITE_NULL;
@@ -213,6 +267,13 @@ std::string Statement::get_text(int column) const {
   const int bytes = sqlite3_column_bytes(stmt_.get(), column);  // after _text, as documented
   if (!text) return {};
   return std::string(reinterpret_cast<const char*>(text), static_cast<size_t>(bytes));
+}
+
+std::span<const std::byte> Statement::get_blob(int column) const {
+  const void* bytes = sqlite3_column_blob(stmt_.get(), column);
+  const int size = sqlite3_column_bytes(stmt_.get(), column);  // after _blob, as documented
+  if (!bytes) return {};
+  return {static_cast<const std::byte*>(bytes), static_cast<size_t>(size)};
 }
 
 std::optional<int64_t> Statement::get_optional_int(int column) const {
@@ -247,7 +308,8 @@ void Transaction::commit() {
 
 WriteScope::WriteScope(Database& db) : db_(db) {
   savepoint_ = sqlite3_get_autocommit(db.handle()) == 0;
-  db_.execute(savepoint_ ? "SAVEPOINT rig_write" : "BEGIN IMMEDIATE");
+  // Cached: an import opens one savepoint per step inside its transaction.
+  db_.cached(savepoint_ ? "SAVEPOINT rig_write" : "BEGIN IMMEDIATE")->run();
 }
 
 WriteScope::~WriteScope() {
@@ -262,7 +324,7 @@ WriteScope::~WriteScope() {
 }
 
 void WriteScope::commit() {
-  db_.execute(savepoint_ ? "RELEASE rig_write" : "COMMIT");
+  db_.cached(savepoint_ ? "RELEASE rig_write" : "COMMIT")->run();
   done_ = true;
 }
 

@@ -391,7 +391,9 @@ solver::FitResult get_result(const json& j) {
   }
   r.condition_number = number_at(j, "condition_number");
   if (present(j, "sphere_coverage")) r.sphere_coverage = number_at(j, "sphere_coverage");
-  for (const auto& reading : j.at("readings")) r.readings.push_back(get_reading(reading));
+  // Absent in a fit stored without them (schema v5): the store makes them again.
+  if (j.contains("readings"))
+    for (const auto& reading : j.at("readings")) r.readings.push_back(get_reading(reading));
   r.fit_set = get_set_summary(j.at("fit_set"));
   if (present(j, "test_set")) r.test_set = get_set_summary(j.at("test_set"));
   if (present(j, "cross_validation"))
@@ -444,15 +446,16 @@ json to_json(const solver::FitOptions& options) {
           {"max_iterations", options.max_iterations}};
 }
 
-json to_json(const solver::FitResult& result) {
+json to_json(const solver::FitResult& result, bool with_readings) {
   json parameters = json::array();
   for (const auto& p : result.parameters) {
     parameters.push_back(
         {{"name", p.name}, {"value", number(p.value)}, {"std_error", number(p.std_error)}});
   }
   json readings = json::array();
-  for (const auto& r : result.readings) readings.push_back(reading_json(r));
-  return {{"model", std::string(to_string(result.model))},
+  if (with_readings)
+    for (const auto& r : result.readings) readings.push_back(reading_json(r));
+  json out = {{"model", std::string(to_string(result.model))},
           {"loss", std::string(to_string(result.loss))},
           {"loss_scale_nT", number(result.loss_scale_nT)},
           {"loss_scale_auto", result.loss_scale_auto},
@@ -475,6 +478,8 @@ json to_json(const solver::FitResult& result) {
           {"orthogonality", optional(result.orthogonality, orthogonality_json)},
           {"composition", optional(result.composition, composition_json)},
           {"lab_field_estimate", optional(result.lab_field_estimate, lab_field_estimate_json)}};
+  if (!with_readings) out.erase("readings");
+  return out;
 }
 
 solver::FitOptions fit_options_from_json(const json& json_value) {

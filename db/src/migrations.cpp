@@ -172,8 +172,85 @@ ALTER TABLE fits ADD COLUMN accepted_at TEXT;
 CREATE UNIQUE INDEX fits_one_accepted ON fits(session_id) WHERE status = 'accepted';
 )sql";
 
+// Version 5: counts kept, not recounted (issue 13). `rig sessions` read every session's steps
+// and joined them into pairs to count them: 1.35 s with 10^6 readings stored. Each session
+// now carries its counts, kept by triggers on steps, so that every writer (the engine, the
+// importer, a resume) keeps them and a list costs O(sessions). An insert adds to them with two
+// index lookups; an update or a delete of a step, which rig itself never makes, recounts the
+// session. The pairing rule is the reading_pairs view's, in the insert trigger's terms.
+constexpr const char* kSchema5 = R"sql(
+ALTER TABLE sessions ADD COLUMN step_count INTEGER NOT NULL DEFAULT 0 CHECK (step_count >= 0);
+ALTER TABLE sessions ADD COLUMN completed_count INTEGER NOT NULL DEFAULT 0
+  CHECK (completed_count >= 0);
+ALTER TABLE sessions ADD COLUMN field_count INTEGER NOT NULL DEFAULT 0 CHECK (field_count >= 0);
+ALTER TABLE sessions ADD COLUMN pair_count INTEGER NOT NULL DEFAULT 0 CHECK (pair_count >= 0);
+
+CREATE VIEW session_counts AS
+SELECT s.id AS session_id,
+       (SELECT count(*) FROM steps WHERE session_id = s.id) AS step_count,
+       (SELECT count(*) FROM steps WHERE session_id = s.id AND status = 'completed')
+         AS completed_count,
+       (SELECT count(*) FROM steps WHERE session_id = s.id AND status = 'completed'
+          AND (mean_x_nt IS NOT NULL OR total_nt IS NOT NULL)) AS field_count,
+       (SELECT count(*) FROM reading_pairs WHERE session_id = s.id) AS pair_count
+FROM sessions AS s;
+
+UPDATE sessions SET
+  (step_count, completed_count, field_count, pair_count) =
+  (SELECT step_count, completed_count, field_count, pair_count FROM session_counts
+   WHERE session_id = sessions.id);
+
+CREATE TRIGGER steps_counted_on_insert AFTER INSERT ON steps
+BEGIN
+  UPDATE sessions SET
+    step_count = step_count + 1,
+    completed_count = completed_count + (NEW.status = 'completed'),
+    field_count = field_count + (NEW.status = 'completed'
+                                 AND (NEW.mean_x_nt IS NOT NULL OR NEW.total_nt IS NOT NULL)),
+    pair_count = pair_count + (NEW.status = 'completed' AND (
+      (NEW.phase = 'carrier' AND NEW.mean_x_nt IS NOT NULL AND EXISTS (
+         SELECT 1 FROM steps AS r WHERE r.session_id = NEW.session_id AND r.phase = 'reference'
+           AND r.label = NEW.label AND r.status = 'completed'
+           AND (r.mean_x_nt IS NOT NULL OR r.total_nt IS NOT NULL)))
+      OR (NEW.phase = 'reference' AND (NEW.mean_x_nt IS NOT NULL OR NEW.total_nt IS NOT NULL)
+          AND EXISTS (
+         SELECT 1 FROM steps AS c WHERE c.session_id = NEW.session_id AND c.phase = 'carrier'
+           AND c.label = NEW.label AND c.status = 'completed' AND c.mean_x_nt IS NOT NULL))))
+  WHERE id = NEW.session_id;
+END;
+
+CREATE TRIGGER steps_recounted_on_update AFTER UPDATE ON steps
+BEGIN
+  UPDATE sessions SET
+    (step_count, completed_count, field_count, pair_count) =
+    (SELECT step_count, completed_count, field_count, pair_count FROM session_counts
+     WHERE session_id = sessions.id)
+  WHERE id IN (OLD.session_id, NEW.session_id);
+END;
+
+-- A fit made from the session's reading pairs keeps no copy of each reading's result (about
+-- 206 bytes a reading in `result`): its JSON names the pairs instead ("readings_from"), and
+-- the store makes the per-reading results again from them and the correction. Only the
+-- cross-validated errors, which would take the refits again, are kept here: 8 bytes a reading,
+-- little-endian doubles in the pairs' order, NaN where a reading has none. Fits stored before
+-- keep their readings in `result` and read as they did.
+ALTER TABLE fits ADD COLUMN cv_after BLOB;
+
+-- A fit names the steps left out as unstable without reading the others.
+CREATE INDEX steps_unstable ON steps(session_id, idx) WHERE unstable = 1;
+
+CREATE TRIGGER steps_recounted_on_delete AFTER DELETE ON steps
+BEGIN
+  UPDATE sessions SET
+    (step_count, completed_count, field_count, pair_count) =
+    (SELECT step_count, completed_count, field_count, pair_count FROM session_counts
+     WHERE session_id = sessions.id)
+  WHERE id = OLD.session_id;
+END;
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5};
 
 int read_version(const Database& db) { return db.schema_version(); }
 
@@ -240,10 +317,11 @@ void migrate(Database& db, Database::Mode mode) {
   assert(version >= 0 && version <= current);  // refuse_foreign_schema ran on open
   if (version == current) return;
   if (mode != Database::Mode::kReadWrite) {
-    throw Error("database " + where + " has schema version " + std::to_string(version) +
-                    " and needs migrating to " + std::to_string(current) +
-                    ", which a read-only open cannot do; open it read-write once",
-                SQLITE_READONLY);
+    throw SchemaNeedsMigration("database " + where + " has schema version " +
+                                   std::to_string(version) + " and needs migrating to " +
+                                   std::to_string(current) +
+                                   ", which a read-only open cannot do; open it read-write once",
+                               SQLITE_READONLY);
   }
   while (true) {
     Transaction transaction(db);

@@ -3,10 +3,15 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
+#include <bit>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <stdexcept>
+#include <unordered_set>
 #include <utility>
 
 #include "rig/db/fit_json.h"
@@ -54,8 +59,8 @@ constexpr const char* kSessionColumns =
     "s.id, s.created, s.source, s.sensor, s.operator, s.notes, s.source_file, "
     "s.source_sha256, s.rig_profile, s.procedure, s.host, s.tool_version, s.status, "
     "s.status_reason, s.updated, "
-    "(SELECT count(*) FROM reading_pairs AS p WHERE p.session_id = s.id), "
-    "f.id, f.after_rms_nt "
+    "s.pair_count, f.id, f.after_rms_nt, f.model, s.step_count, s.completed_count, "
+    "s.field_count "
     "FROM sessions AS s "
     "LEFT JOIN fits AS f ON f.id = (SELECT max(id) FROM fits WHERE session_id = s.id) ";
 
@@ -79,6 +84,16 @@ SessionRecord read_session(const Statement& s) {
   r.readings = static_cast<int>(s.get_int(15));
   r.latest_fit = s.get_optional_int(16);
   r.latest_fit_after_rms_nT = s.get_optional_double(17);
+  if (r.latest_fit) {
+    const std::string model = s.get_text(18);
+    r.latest_fit_model = solver::model_from_string(model);
+    if (!r.latest_fit_model)
+      throw Error("unknown model '" + model + "' of fit " + std::to_string(*r.latest_fit),
+                  SQLITE_CORRUPT);
+  }
+  r.steps = static_cast<int>(s.get_int(19));
+  r.steps_completed = static_cast<int>(s.get_int(20));
+  r.field_readings = static_cast<int>(s.get_int(21));
   return r;
 }
 
@@ -110,32 +125,51 @@ StepRecord read_step(const Statement& s) {
   return r;
 }
 
-FitStatus fit_status_from_string(const std::string& text);
+constexpr const char* kFitColumns =
+    "id, session_id, created, options, result, status, reasons, accepted_by, accepted_at, "
+    "cv_after FROM fits ";
 
-FitRecord read_fit(const Statement& s) {
-  FitRecord r;
-  r.id = s.get_int(0);
-  r.session_id = s.get_int(1);
-  r.created = s.get_text(2);
-  try {
-    r.options = fit_options_from_json(nlohmann::json::parse(s.get_text(3)));
-    r.result = fit_result_from_json(nlohmann::json::parse(s.get_text(4)));
-    r.reasons = nlohmann::json::parse(s.get_text(6)).get<std::vector<std::string>>();
-  } catch (const nlohmann::json::exception& e) {
-    throw Error("fit " + std::to_string(r.id) + ": stored JSON does not parse: " + e.what(),
-                SQLITE_MISMATCH);
-  } catch (const Error& e) {
-    throw Error("fit " + std::to_string(r.id) + ": " + e.what(), e.code());
-  }
-  r.status = fit_status_from_string(s.get_text(5));
-  if (!s.is_null(7)) r.accepted_by = s.get_text(7);
-  if (!s.is_null(8)) r.accepted_at = s.get_text(8);
-  return r;
+// A fit the store can keep without its per-reading results: one of solver::fit() (affine or
+// scalar, F^ = M (Fm - b) on every pair) made from the pairs `source` names.
+bool compactable(const solver::FitResult& r, const std::optional<PairSource>& source) {
+  using solver::Model;
+  return source && source->count == r.readings.size() &&
+         (r.model == Model::kAffine || r.model == Model::kScalar) && !r.attitude &&
+         !r.orthogonality;
 }
 
-constexpr const char* kFitColumns =
-    "id, session_id, created, options, result, status, reasons, accepted_by, accepted_at "
-    "FROM fits ";
+// The cross-validated errors as little-endian doubles, NaN where a reading has none; empty
+// when no reading has one.
+std::vector<std::byte> cv_after_bytes(const solver::FitResult& r) {
+  const bool any = std::any_of(r.readings.begin(), r.readings.end(),
+                               [](const auto& x) { return x.cv_after_nT.has_value(); });
+  std::vector<std::byte> bytes;
+  if (!any) return bytes;
+  bytes.reserve(8 * r.readings.size());
+  for (const auto& x : r.readings) {
+    const auto bits = std::bit_cast<uint64_t>(x.cv_after_nT.value_or(std::nan("")));
+    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<std::byte>((bits >> (8 * i)) & 0xff));
+  }
+  return bytes;
+}
+
+double cv_after_at(std::span<const std::byte> bytes, std::size_t i) {
+  uint64_t bits = 0;
+  for (int k = 0; k < 8; ++k)
+    bits |= static_cast<uint64_t>(std::to_integer<unsigned>(bytes[8 * i + k])) << (8 * k);
+  return std::bit_cast<double>(bits);
+}
+
+nlohmann::json source_json(const PairSource& source) {
+  return {{"include_unstable", source.include_unstable},
+          {"last_carrier_step", source.last_carrier_step},
+          {"count", source.count}};
+}
+
+PairSource source_from_json(const nlohmann::json& j) {
+  return {j.at("include_unstable").get<bool>(), j.at("last_carrier_step").get<int64_t>(),
+          j.at("count").get<std::size_t>()};
+}
 
 FitStatus fit_status_from_string(const std::string& text) {
   if (text == "candidate") return FitStatus::kCandidate;
@@ -148,9 +182,12 @@ FitStatus fit_status_from_string(const std::string& text) {
 
 std::string_view to_string(FitStatus status) {
   switch (status) {
-    case FitStatus::kCandidate: return "candidate";
-    case FitStatus::kAccepted: return "accepted";
-    case FitStatus::kRejected: return "rejected";
+    case FitStatus::kCandidate:
+      return "candidate";
+    case FitStatus::kAccepted:
+      return "accepted";
+    case FitStatus::kRejected:
+      return "rejected";
   }
   return "unknown";
 }
@@ -208,25 +245,84 @@ std::string utc_now_iso8601() {
 Store::Store(const std::filesystem::path& path, Database::Mode mode) : db_(path, mode) {}
 
 void Store::require_session(int64_t id) const {
-  Statement query(db_, "SELECT 1 FROM sessions WHERE id = ?");
+  auto query_use = db_.cached("SELECT 1 FROM sessions WHERE id = ?");
+  Statement& query = *query_use;
   query.bind(1, id);
   if (!query.step()) {
     throw NotFound("no session " + std::to_string(id) + " in " + db_.path().string());
   }
 }
 
+FitRecord Store::read_fit(const Statement& s, FitReadings readings) const {
+  FitRecord r;
+  r.id = s.get_int(0);
+  r.session_id = s.get_int(1);
+  r.created = s.get_text(2);
+  std::optional<PairSource> source;
+  try {
+    r.options = fit_options_from_json(nlohmann::json::parse(s.get_text(3)));
+    const nlohmann::json result = nlohmann::json::parse(s.get_text(4));
+    r.result = fit_result_from_json(result);
+    if (result.contains("readings_from")) source = source_from_json(result.at("readings_from"));
+    r.reasons = nlohmann::json::parse(s.get_text(6)).get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("fit " + std::to_string(r.id) + ": stored JSON does not parse: " + e.what(),
+                SQLITE_MISMATCH);
+  } catch (const Error& e) {
+    throw Error("fit " + std::to_string(r.id) + ": " + e.what(), e.code());
+  }
+  r.status = fit_status_from_string(s.get_text(5));
+  if (!s.is_null(7)) r.accepted_by = s.get_text(7);
+  if (!s.is_null(8)) r.accepted_at = s.get_text(8);
+  if (source && readings == FitReadings::kWith) make_readings_again(*source, s.get_blob(9), &r);
+  return r;
+}
+
+// The per-reading results of a fit stored without them: evaluated again on the pairs it was
+// made from (solver::evaluate: the same numbers), with its outlier flags and its
+// cross-validated errors.
+void Store::make_readings_again(const PairSource& source, std::span<const std::byte> cv_after,
+                                FitRecord* fit) const {
+  const std::string which =
+      "fit " + std::to_string(fit->id) + " of session " + std::to_string(fit->session_id);
+  const auto pairs =
+      pairs_up_to(fit->session_id, source.include_unstable, source.last_carrier_step, nullptr);
+  if (pairs.size() != source.count) {
+    throw Error(which + " was made from " + std::to_string(source.count) +
+                    " reading pairs, and the session now has " + std::to_string(pairs.size()) +
+                    " up to the same step: its readings changed after the fit",
+                SQLITE_CORRUPT);
+  }
+  if (!cv_after.empty() && cv_after.size() != 8 * pairs.size()) {
+    throw Error(which + ": its cross-validated errors are " + std::to_string(cv_after.size()) +
+                    " bytes for " + std::to_string(pairs.size()) + " readings",
+                SQLITE_CORRUPT);
+  }
+  solver::FitResult& result = fit->result;
+  result.readings = solver::evaluate(pairs, result.M, result.b);
+  const std::unordered_set<std::string> outliers(result.outliers.begin(), result.outliers.end());
+  for (std::size_t i = 0; i < result.readings.size(); ++i) {
+    solver::ReadingResult& reading = result.readings[i];
+    reading.outlier = outliers.contains(reading.label);
+    if (cv_after.empty()) continue;
+    const double cv = cv_after_at(cv_after, i);
+    if (!std::isnan(cv)) reading.cv_after_nT = cv;
+  }
+}
+
 int64_t Store::create_session(const NewSession& session) {
   // JSON (show --json, exports) can carry only UTF-8: refuse other bytes where they come in.
-  for (const auto& [field, text] : {std::pair{"sensor", &session.sensor},
-                                    std::pair{"operator", &session.operator_name},
-                                    std::pair{"notes", &session.notes}}) {
+  for (const auto& [field, text] :
+       {std::pair{"sensor", &session.sensor}, std::pair{"operator", &session.operator_name},
+        std::pair{"notes", &session.notes}}) {
     if (*text && !valid_utf8(**text))
       throw std::invalid_argument(std::string(field) + " is not valid UTF-8");
   }
-  Statement insert(db_,
-                   "INSERT INTO sessions (created, updated, source, sensor, operator, notes, "
-                   "source_file, source_sha256, rig_profile, procedure, host, tool_version) "
-                   "VALUES (?1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+  auto insert_use = db_.cached(
+      "INSERT INTO sessions (created, updated, source, sensor, operator, notes, "
+      "source_file, source_sha256, rig_profile, procedure, host, tool_version) "
+      "VALUES (?1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+  Statement& insert = *insert_use;
   insert.bind(1, utc_now_iso8601())
       .bind(2, session.source)
       .bind(3, session.sensor)
@@ -243,14 +339,16 @@ int64_t Store::create_session(const NewSession& session) {
 }
 
 std::vector<SessionRecord> Store::sessions() const {
-  Statement query(db_, std::string("SELECT ") + kSessionColumns + "ORDER BY s.id");
+  auto query_use = db_.cached(std::string("SELECT ") + kSessionColumns + "ORDER BY s.id");
+  Statement& query = *query_use;
   std::vector<SessionRecord> records;
   while (query.step()) records.push_back(read_session(query));
   return records;
 }
 
 SessionRecord Store::session(int64_t id) const {
-  Statement query(db_, std::string("SELECT ") + kSessionColumns + "WHERE s.id = ?");
+  auto query_use = db_.cached(std::string("SELECT ") + kSessionColumns + "WHERE s.id = ?");
+  Statement& query = *query_use;
   query.bind(1, id);
   if (!query.step()) {
     throw NotFound("no session " + std::to_string(id) + " in " + db_.path().string());
@@ -260,9 +358,10 @@ SessionRecord Store::session(int64_t id) const {
 
 void Store::set_session_status(int64_t id, SessionStatus status,
                                std::optional<std::string> reason) {
-  Statement update(db_,
-                   "UPDATE sessions SET status = ?, status_reason = ?, updated = ? "
-                   "WHERE id = ? RETURNING id");
+  auto update_use = db_.cached(
+      "UPDATE sessions SET status = ?, status_reason = ?, updated = ? "
+      "WHERE id = ? RETURNING id");
+  Statement& update = *update_use;
   update.bind(1, to_string(status)).bind(2, reason).bind(3, utc_now_iso8601()).bind(4, id);
   const bool found = update.step();
   update.reset();
@@ -272,12 +371,13 @@ void Store::set_session_status(int64_t id, SessionStatus status,
 int64_t Store::add_step(int64_t session_id, const Step& step, std::span<const Sample> samples) {
   WriteScope scope(db_);
   require_session(session_id);
-  Statement insert(db_,
-                   "INSERT INTO steps (session_id, phase, idx, label, reading_set, cmd_phi_deg, "
-                   "cmd_gamma_deg, cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, "
-                   "mean_x_nt, mean_y_nt, mean_z_nt, std_x_nt, std_y_nt, std_z_nt, total_nt, "
-                   "started, finished, status, unstable) "
-                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  auto insert_use = db_.cached(
+      "INSERT INTO steps (session_id, phase, idx, label, reading_set, cmd_phi_deg, "
+      "cmd_gamma_deg, cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, "
+      "mean_x_nt, mean_y_nt, mean_z_nt, std_x_nt, std_y_nt, std_z_nt, total_nt, "
+      "started, finished, status, unstable) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  Statement& insert = *insert_use;
   insert.bind(1, session_id)
       .bind(2, step.phase)
       .bind(3, step.index)
@@ -303,33 +403,46 @@ int64_t Store::add_step(int64_t session_id, const Step& step, std::span<const Sa
   insert.run();
   const int64_t step_id = db_.last_insert_rowid();
 
-  Statement sample(db_,
-                   "INSERT INTO samples (step_id, t_s, x_nt, y_nt, z_nt, temperature_c) "
-                   "VALUES (?, ?, ?, ?, ?, ?)");
-  for (const auto& s : samples) {
-    sample.bind(1, step_id).bind(2, s.t_s);
-    bind_vec(sample, 3, s.field_nT);
-    sample.bind(6, s.temperature_C);
-    sample.run();
+  if (!samples.empty()) {  // an imported step has none
+    auto sample_use = db_.cached(
+        "INSERT INTO samples (step_id, t_s, x_nt, y_nt, z_nt, temperature_c) "
+        "VALUES (?, ?, ?, ?, ?, ?)");
+    Statement& sample = *sample_use;
+    for (const auto& s : samples) {
+      sample.bind(1, step_id).bind(2, s.t_s);
+      bind_vec(sample, 3, s.field_nT);
+      sample.bind(6, s.temperature_C);
+      sample.run();
+    }
   }
   scope.commit();
   return step_id;
 }
 
 std::vector<StepRecord> Store::steps(int64_t session_id) const {
-  require_session(session_id);
-  Statement query(db_, std::string("SELECT ") + kStepColumns +
-                           "FROM steps WHERE session_id = ? ORDER BY idx, id");
-  query.bind(1, session_id);
   std::vector<StepRecord> records;
-  while (query.step()) records.push_back(read_step(query));
+  visit_steps(session_id, 0, std::nullopt,
+              [&records](const StepRecord& step) { records.push_back(step); });
   return records;
 }
 
+void Store::visit_steps(int64_t session_id, int64_t offset, std::optional<int64_t> limit,
+                        const std::function<void(const StepRecord&)>& visit) const {
+  if (offset < 0 || (limit && *limit < 0))
+    throw std::invalid_argument("a step offset and limit cannot be negative");
+  require_session(session_id);
+  auto query_use = db_.cached(std::string("SELECT ") + kStepColumns +
+                              "FROM steps WHERE session_id = ? ORDER BY idx, id LIMIT ? OFFSET ?");
+  Statement& query = *query_use;
+  query.bind(1, session_id).bind(2, limit.value_or(-1)).bind(3, offset);  // LIMIT -1: no limit
+  while (query.step()) visit(read_step(query));
+}
+
 std::vector<Sample> Store::samples(int64_t step_id) const {
-  Statement query(db_,
-                  "SELECT t_s, x_nt, y_nt, z_nt, temperature_c FROM samples "
-                  "WHERE step_id = ? ORDER BY id");
+  auto query_use = db_.cached(
+      "SELECT t_s, x_nt, y_nt, z_nt, temperature_c FROM samples "
+      "WHERE step_id = ? ORDER BY id");
+  Statement& query = *query_use;
   query.bind(1, step_id);
   std::vector<Sample> records;
   while (query.step()) {
@@ -338,17 +451,38 @@ std::vector<Sample> Store::samples(int64_t step_id) const {
   return records;
 }
 
-std::vector<solver::ReadingPair> Store::reading_pairs(int64_t session_id,
-                                                     bool include_unstable) const {
+std::vector<std::string> Store::unstable_steps(int64_t session_id) const {
+  require_session(session_id);
+  auto query_use = db_.cached(
+      "SELECT phase, label FROM steps WHERE session_id = ? AND unstable = 1 ORDER BY idx, id");
+  Statement& query = *query_use;
+  query.bind(1, session_id);
+  std::vector<std::string> names;
+  while (query.step()) names.push_back(query.get_text(0) + " " + query.get_text(1));
+  return names;
+}
+
+std::vector<solver::ReadingPair> Store::reading_pairs(int64_t session_id, bool include_unstable,
+                                                      PairSource* source) const {
+  return pairs_up_to(session_id, include_unstable, std::numeric_limits<int64_t>::max(), source);
+}
+
+std::vector<solver::ReadingPair> Store::pairs_up_to(int64_t session_id, bool include_unstable,
+                                                    int64_t last_carrier_step,
+                                                    PairSource* source) const {
   require_session(session_id);
   // The pairing rule is the reading_pairs view of the schema (migrations.cpp).
-  Statement query(db_,
-                  "SELECT label, reading_set, cmd_phi_deg, cmd_gamma_deg, cmd_theta_deg, "
-                  "ref_x_nt, ref_y_nt, ref_z_nt, ref_total_nt, meas_x_nt, meas_y_nt, meas_z_nt "
-                  "FROM reading_pairs WHERE session_id = ? AND (? OR unstable = 0) "
-                  "ORDER BY idx, carrier_step_id");
-  query.bind(1, session_id).bind(2, static_cast<int64_t>(include_unstable ? 1 : 0));
+  auto query_use = db_.cached(
+      "SELECT label, reading_set, cmd_phi_deg, cmd_gamma_deg, cmd_theta_deg, "
+      "ref_x_nt, ref_y_nt, ref_z_nt, ref_total_nt, meas_x_nt, meas_y_nt, meas_z_nt, "
+      "carrier_step_id FROM reading_pairs WHERE session_id = ? AND (? OR unstable = 0) "
+      "AND carrier_step_id <= ? ORDER BY idx, carrier_step_id");
+  Statement& query = *query_use;
+  query.bind(1, session_id)
+      .bind(2, static_cast<int64_t>(include_unstable ? 1 : 0))
+      .bind(3, last_carrier_step);
   std::vector<solver::ReadingPair> pairs;
+  int64_t last = 0;
   while (query.step()) {
     const solver::Attitude attitude{query.get_double(2), query.get_double(3), query.get_double(4)};
     const Vec3 measured = *get_vec(query, 9);
@@ -360,26 +494,32 @@ std::vector<solver::ReadingPair> Store::reading_pairs(int64_t session_id,
       pairs.push_back(solver::make_scalar_pair(query.get_text(0), set_from_column(query, 1),
                                                attitude, query.get_double(8), measured));
     }
+    last = std::max(last, query.get_int(12));
   }
+  if (source) *source = {include_unstable, last, pairs.size()};
   return pairs;
 }
 
 int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
-                       const solver::FitResult& result, const FitVerdict& verdict) {
+                       const solver::FitResult& result, const FitVerdict& verdict,
+                       const std::optional<PairSource>& source) {
   if (verdict.status == FitStatus::kAccepted)
     throw std::invalid_argument("a fit is accepted with Store::accept_fit, not when it is added");
   WriteScope scope(db_);
   require_session(session_id);
-  const nlohmann::json whole = to_json(result);
+  const bool compact = compactable(result, source);
+  nlohmann::json whole = to_json(result, !compact);
+  if (compact) whole["readings_from"] = source_json(*source);
   const nlohmann::json statistics = {
       {"fit_set", whole.at("fit_set")},
       {"test_set", whole.at("test_set")},
       {"cross_validation", whole.at("cross_validation")},
       {"cross_validation_method", whole.at("cross_validation_method")}};
-  Statement insert(db_,
-                   "INSERT INTO fits (session_id, created, model, loss, options, parameters, "
-                   "statistics, summary, result, after_rms_nt, status, reasons) "
-                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  auto insert_use = db_.cached(
+      "INSERT INTO fits (session_id, created, model, loss, options, parameters, "
+      "statistics, summary, result, after_rms_nt, status, reasons, cv_after) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  Statement& insert = *insert_use;
   insert.bind(1, session_id)
       .bind(2, utc_now_iso8601())
       .bind(3, to_string(result.model))
@@ -392,18 +532,27 @@ int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
       .bind(10, result.fit_set.after.rms)
       .bind(11, to_string(verdict.status))
       .bind(12, nlohmann::json(verdict.reasons).dump());
+  const std::vector<std::byte> cv_after =
+      compact ? cv_after_bytes(result) : std::vector<std::byte>{};
+  if (cv_after.empty()) {
+    insert.bind_null(13);
+  } else {
+    insert.bind_blob(13, cv_after);
+  }
   insert.run();
   const int64_t id = db_.last_insert_rowid();
   scope.commit();
   return id;
 }
 
-FitRecord Store::fit(int64_t session_id, std::optional<int64_t> fit_id) const {
+FitRecord Store::fit(int64_t session_id, std::optional<int64_t> fit_id,
+                     FitReadings readings) const {
   require_session(session_id);
-  Statement query(db_,
-                  fit_id ? std::string("SELECT ") + kFitColumns + "WHERE session_id = ? AND id = ?"
-                         : std::string("SELECT ") + kFitColumns +
-                               "WHERE session_id = ? ORDER BY id DESC LIMIT 1");
+  auto query_use =
+      db_.cached(fit_id ? std::string("SELECT ") + kFitColumns + "WHERE session_id = ? AND id = ?"
+                        : std::string("SELECT ") + kFitColumns +
+                              "WHERE session_id = ? ORDER BY id DESC LIMIT 1");
+  Statement& query = *query_use;
   query.bind(1, session_id);
   if (fit_id) query.bind(2, *fit_id);
   if (!query.step()) {
@@ -412,47 +561,54 @@ FitRecord Store::fit(int64_t session_id, std::optional<int64_t> fit_id) const {
                                 std::to_string(session_id) + where
                           : "session " + std::to_string(session_id) + " has no fits" + where);
   }
-  return read_fit(query);
+  return read_fit(query, readings);
 }
 
 void Store::accept_fit(int64_t session_id, int64_t fit_id, const std::string& by) {
   WriteScope scope(db_);
-  fit(session_id, fit_id);  // NotFound names the fit and the session
-  Statement demote(db_,
-                   "UPDATE fits SET status = 'candidate', accepted_by = NULL, accepted_at = NULL "
-                   "WHERE session_id = ? AND status = 'accepted'");
+  fit(session_id, fit_id, FitReadings::kWithout);  // NotFound names the fit and the session
+  auto demote_use = db_.cached(
+      "UPDATE fits SET status = 'candidate', accepted_by = NULL, accepted_at = NULL "
+      "WHERE session_id = ? AND status = 'accepted'");
+  Statement& demote = *demote_use;
   demote.bind(1, session_id);
   demote.run();
-  Statement accept(db_,
-                   "UPDATE fits SET status = 'accepted', accepted_by = ?, accepted_at = ? "
-                   "WHERE session_id = ? AND id = ?");
+  auto accept_use = db_.cached(
+      "UPDATE fits SET status = 'accepted', accepted_by = ?, accepted_at = ? "
+      "WHERE session_id = ? AND id = ?");
+  Statement& accept = *accept_use;
   accept.bind(1, by).bind(2, utc_now_iso8601()).bind(3, session_id).bind(4, fit_id);
   accept.run();
   scope.commit();
 }
 
-std::optional<FitRecord> Store::accepted_fit(int64_t session_id) const {
+std::optional<FitRecord> Store::accepted_fit(int64_t session_id, FitReadings readings) const {
   require_session(session_id);
-  Statement query(db_, std::string("SELECT ") + kFitColumns +
-                           "WHERE session_id = ? AND status = 'accepted'");
+  auto query_use = db_.cached(std::string("SELECT ") + kFitColumns +
+                              "WHERE session_id = ? AND status = 'accepted'");
+  Statement& query = *query_use;
   query.bind(1, session_id);
   if (!query.step()) return std::nullopt;
-  return read_fit(query);
+  return read_fit(query, readings);
 }
 
-std::vector<FitRecord> Store::fits(int64_t session_id) const {
+std::vector<FitRecord> Store::fits(int64_t session_id, FitReadings readings) const {
   require_session(session_id);
-  Statement query(db_, std::string("SELECT ") + kFitColumns + "WHERE session_id = ? ORDER BY id");
+  auto query_use =
+      db_.cached(std::string("SELECT ") + kFitColumns + "WHERE session_id = ? ORDER BY id");
+  Statement& query = *query_use;
   query.bind(1, session_id);
   std::vector<FitRecord> records;
-  while (query.step()) records.push_back(read_fit(query));
+  while (query.step()) records.push_back(read_fit(query, readings));
   return records;
 }
 
 void Store::add_event(int64_t session_id, std::string_view kind, std::string_view message) {
   WriteScope scope(db_);
   require_session(session_id);
-  Statement insert(db_, "INSERT INTO events (session_id, time, kind, message) VALUES (?, ?, ?, ?)");
+  auto insert_use =
+      db_.cached("INSERT INTO events (session_id, time, kind, message) VALUES (?, ?, ?, ?)");
+  Statement& insert = *insert_use;
   insert.bind(1, session_id).bind(2, utc_now_iso8601()).bind(3, kind).bind(4, message);
   insert.run();
   scope.commit();
@@ -460,8 +616,9 @@ void Store::add_event(int64_t session_id, std::string_view kind, std::string_vie
 
 std::vector<EventRecord> Store::events(int64_t session_id) const {
   require_session(session_id);
-  Statement query(db_,
-                  "SELECT id, time, kind, message FROM events WHERE session_id = ? ORDER BY id");
+  auto query_use =
+      db_.cached("SELECT id, time, kind, message FROM events WHERE session_id = ? ORDER BY id");
+  Statement& query = *query_use;
   query.bind(1, session_id);
   std::vector<EventRecord> records;
   while (query.step()) {

@@ -103,9 +103,13 @@ FitRequest fit_request(const FitChoices& choices, const db::SessionRecord& sessi
 }
 
 Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& request) {
-  const SessionFit made = fit_session(store, session_id, request);
-  const int64_t fit_id = store.add_fit(session_id, made.options, made.result,
-                                       judge_fit(made.result, request.acceptance));
+  int64_t fit_id = 0;
+  {
+    const SessionFit made = fit_session(store, session_id, request);
+    fit_id = store.add_fit(session_id, made.options, made.result,
+                           judge_fit(made.result, request.acceptance), made.pairs);
+  }  // the fit in memory is gone before it is read back: one copy at a time
+  // The report is of the fit as stored, read back: what a later `rig report` shows too.
   return load_report(store, session_id, fit_id);
 }
 

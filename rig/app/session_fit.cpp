@@ -179,8 +179,8 @@ solver::FitResult fit_plane_scans(const std::vector<db::StepRecord>& steps, int6
 }
 
 std::vector<solver::ReadingPair> pairs_of(const db::Store& store, int64_t session_id,
-                                          bool include_unstable) {
-  auto pairs = store.reading_pairs(session_id, include_unstable);
+                                          bool include_unstable, db::PairSource* source) {
+  auto pairs = store.reading_pairs(session_id, include_unstable, source);
   if (pairs.empty())
     throw std::invalid_argument(name_of(session_id) +
                                 " has no reference/carrier pairs to fit: a single-phase session "
@@ -271,15 +271,20 @@ void check_fit_sources(const db::Store& store, const procedures::Procedure& proc
 
 SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request) {
   const db::SessionRecord session = store.session(session_id);
-  auto steps = store.steps(session_id);
   // A step stored unstable reaches no fit unless asked for (the pairs filter the same way);
   // the report says which were left out.
   std::string left_out;
-  for (const auto& s : steps)
-    if (s.unstable) left_out += (left_out.empty() ? "" : ", ") + s.phase + " " + s.label;
+  for (const auto& name : store.unstable_steps(session_id))
+    left_out += (left_out.empty() ? "" : ", ") + name;
+  // The steps themselves only for the models that read them (plane scans, attitude, the
+  // sensor's fit of a composition): a paired fit of 10^6 readings needs its pairs alone.
+  const bool reads_steps = request.options.model == Model::kOrthogonality ||
+                           request.options.model == Model::kAttitude || request.compose;
+  std::vector<db::StepRecord> steps;
+  if (reads_steps) steps = store.steps(session_id);
   if (!request.include_unstable)
     std::erase_if(steps, [](const db::StepRecord& s) { return s.unstable; });
-  SessionFit out{request.options, {}};
+  SessionFit out{request.options, {}, {}};
   const auto note_unstable = [&] {
     if (left_out.empty()) return;
     out.result.warnings.push_back(
@@ -313,7 +318,9 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
       if (r.set == solver::ReadingSet::kFit) measured.push_back(r.measured_nT);
     out.result = solver::fit_attitude(readings, options, chain_text(chain));
   } else {
-    const auto pairs = pairs_of(store, session_id, request.include_unstable);
+    db::PairSource source;
+    const auto pairs = pairs_of(store, session_id, request.include_unstable, &source);
+    out.pairs = source;
     for (const auto& p : pairs)
       if (p.set == solver::ReadingSet::kFit) measured.push_back(p.measured_nT);
     out.result = solver::fit(pairs, options);

@@ -10,21 +10,17 @@ namespace {
 
 using nlohmann::json;
 
-SessionSummary summarize(const db::Store& store, db::SessionRecord record,
-                         const std::vector<db::StepRecord>& steps) {
+// From the counts the store keeps with each session: no step is read, no fit parsed.
+SessionSummary summarize(db::SessionRecord record) {
   SessionSummary s;
-  s.steps = static_cast<int>(steps.size());
-  for (const auto& step : steps) {
-    if (step.status != db::StepStatus::kCompleted) continue;
-    ++s.steps_completed;
-    if (step.mean_nT || step.total_nT) ++s.readings;
-  }
-  s.pairs = record.readings;  // the store counts its reading pairs
+  s.steps = record.steps;
+  s.steps_completed = record.steps_completed;
+  s.readings = record.field_readings;
+  s.pairs = record.readings;
   if (record.latest_fit) {
-    const db::FitRecord fit = store.fit(record.id, record.latest_fit);
-    s.latest_fit = fit.id;
-    s.latest_fit_model = std::string(solver::to_string(fit.result.model));
-    if (fit.result.model != solver::Model::kOrthogonality)
+    s.latest_fit = record.latest_fit;
+    s.latest_fit_model = std::string(solver::to_string(*record.latest_fit_model));
+    if (record.latest_fit_model != solver::Model::kOrthogonality)
       s.latest_fit_after_rms_nT = record.latest_fit_after_rms_nT;
   }
   s.record = std::move(record);
@@ -34,6 +30,8 @@ SessionSummary summarize(const db::Store& store, db::SessionRecord record,
 json optional_json(const std::optional<std::string>& value) {
   return value ? json(*value) : json(nullptr);
 }
+
+}  // namespace
 
 json step_json(const db::StepRecord& step) {
   auto vec = [](const std::optional<solver::Vec3>& v) {
@@ -54,21 +52,26 @@ json step_json(const db::StepRecord& step) {
           {"unstable", step.unstable}};
 }
 
-}  // namespace
-
 std::vector<SessionSummary> list_sessions(const db::Store& store) {
   std::vector<SessionSummary> out;
-  for (auto& record : store.sessions()) {
-    const auto steps = store.steps(record.id);
-    out.push_back(summarize(store, std::move(record), steps));
-  }
+  for (auto& record : store.sessions()) out.push_back(summarize(std::move(record)));
   return out;
 }
 
-SessionDetail show_session(const db::Store& store, int64_t session_id) {
+SessionSummary session_summary(const db::Store& store, int64_t session_id) {
+  return summarize(store.session(session_id));
+}
+
+void visit_session_steps(const db::Store& store, int64_t session_id, const StepPage& page,
+                         const std::function<void(const db::StepRecord&)>& visit) {
+  store.visit_steps(session_id, page.offset, page.limit, visit);
+}
+
+SessionDetail show_session(const db::Store& store, int64_t session_id, const StepPage& page) {
   SessionDetail detail;
-  detail.steps = store.steps(session_id);
-  detail.summary = summarize(store, store.session(session_id), detail.steps);
+  detail.summary = session_summary(store, session_id);
+  visit_session_steps(store, session_id, page,
+                      [&detail](const db::StepRecord& step) { detail.steps.push_back(step); });
   return detail;
 }
 

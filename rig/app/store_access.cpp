@@ -33,6 +33,12 @@ bool pending_wal(const std::filesystem::path& path) {
 db::Store open_read_only(const std::filesystem::path& path) {
   try {
     return db::Store(path, db::Database::Mode::kReadOnly);
+  } catch (const db::SchemaNeedsMigration&) {
+    // A store written by an older rig: a reading command migrates it when it may write it
+    // (as every writing command would), rather than refuse to show what is in it.
+    if (!writable(path) || !writable(folder_of(path))) throw;
+    { db::Store migrated(path, db::Database::Mode::kReadWrite); }
+    return db::Store(path, db::Database::Mode::kReadOnly);
   } catch (const db::Error&) {
     if ((writable(path) && writable(folder_of(path))) || pending_wal(path)) throw;
   }

@@ -38,3 +38,14 @@ void evaluate_readings(const std::vector<ReadingPair>& readings, const Mat3& M, 
 }
 
 }  // namespace rig::solver::internal
+
+namespace rig::solver {
+
+std::vector<ReadingResult> evaluate(const std::vector<ReadingPair>& readings, const Mat3& M,
+                                    const Vec3& b) {
+  FitResult result;
+  internal::evaluate_readings(readings, M, b, &result);
+  return std::move(result.readings);
+}
+
+}  // namespace rig::solver

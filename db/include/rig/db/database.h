@@ -3,10 +3,12 @@
 // Destructors never throw. Every SQL string of the project lives inside db/.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -38,6 +40,17 @@ class DatabaseRefused : public Error {
   using Error::Error;
 };
 
+class Statement;
+class CachedStatement;
+struct StatementCache;
+
+// A read-only open of a database whose schema is older than this rig's: it must be opened
+// read-write once to be migrated forward.
+class SchemaNeedsMigration : public Error {
+ public:
+  using Error::Error;
+};
+
 class Database {
  public:
   // kArchive: read-only, and the file taken as immutable (no locks, no -wal or -shm files), for
@@ -55,6 +68,12 @@ class Database {
   Database& operator=(const Database&) = delete;
 
   void execute(std::string_view sql);  // for statements without parameters or results
+  // The statement for `sql`, prepared on its first use and kept for the life of the
+  // connection: for what runs per step or per reading, where preparing costs more than the
+  // statement itself (an import spent two thirds of its time in sqlite3_prepare_v2). The use
+  // resets it and clears its bindings when it goes out of scope. A nested use of the same SQL
+  // while the first is still open gets a statement prepared for it alone.
+  CachedStatement cached(std::string_view sql) const;
   int64_t last_insert_rowid() const;
   int schema_version() const;
   const std::filesystem::path& path() const { return path_; }
@@ -64,6 +83,9 @@ class Database {
   struct Closer {
     void operator()(sqlite3* db) const noexcept;
   };
+  // Before db_: destroyed after it, which close_v2 allows (the close waits for the last
+  // statement), and so that a moved-from Database drops its statements with its handle.
+  std::unique_ptr<StatementCache> cache_;
   std::unique_ptr<sqlite3, Closer> db_;
   std::filesystem::path path_;
 };
@@ -84,6 +106,7 @@ class Statement {
   Statement& bind(int index, std::string_view value);
   Statement& bind(int index, const char* value) { return bind(index, std::string_view(value)); }
   Statement& bind_null(int index);
+  Statement& bind_blob(int index, std::span<const std::byte> bytes);
   template <typename T>
   Statement& bind(int index, const std::optional<T>& value) {
     return value ? bind(index, *value) : bind_null(index);
@@ -92,6 +115,7 @@ class Statement {
   bool step();  // true while a row is available; false when done
   void run();   // step() once, expecting no row
   void reset();
+  void clear_bindings();  // every parameter back to NULL
 
   // Columns are 0-based, as in sqlite3_column_*.
   bool is_null(int column) const;
@@ -101,14 +125,37 @@ class Statement {
   std::optional<int64_t> get_optional_int(int column) const;
   std::optional<double> get_optional_double(int column) const;
   std::optional<std::string> get_optional_text(int column) const;
+  // The column's bytes, valid until the next step(), reset() or get_ of that column.
+  std::span<const std::byte> get_blob(int column) const;
 
  private:
   struct Finalizer {
     void operator()(sqlite3_stmt* stmt) const noexcept;
   };
-  const Database* db_;
+  sqlite3* db_;  // the connection's handle: it stays put when its Database is moved
   std::unique_ptr<sqlite3_stmt, Finalizer> stmt_;
   std::string sql_;
+};
+
+// A use of a statement from Database::cached(): reset, with its bindings cleared, on
+// destruction, so that the next use starts clean and no read transaction is held open.
+class CachedStatement {
+ public:
+  CachedStatement(Statement* cached, bool* in_use) noexcept : statement_(cached), in_use_(in_use) {}
+  explicit CachedStatement(std::unique_ptr<Statement> own) noexcept;
+  ~CachedStatement();
+  CachedStatement(const CachedStatement&) = delete;
+  CachedStatement& operator=(const CachedStatement&) = delete;
+  CachedStatement(CachedStatement&& other) noexcept;
+  CachedStatement& operator=(CachedStatement&&) = delete;
+
+  Statement& operator*() const noexcept { return *statement_; }
+  Statement* operator->() const noexcept { return statement_; }
+
+ private:
+  Statement* statement_;
+  bool* in_use_ = nullptr;            // the cache's flag for a cached statement
+  std::unique_ptr<Statement> own_{};  // a statement prepared for a nested use
 };
 
 class Transaction {

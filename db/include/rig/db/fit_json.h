@@ -9,7 +9,9 @@
 namespace rig::db {
 
 nlohmann::json to_json(const solver::FitOptions& options);
-nlohmann::json to_json(const solver::FitResult& result);
+// with_readings false: without the per-reading results (the "readings" member left out),
+// for a fit whose store makes them again from the session's readings.
+nlohmann::json to_json(const solver::FitResult& result, bool with_readings = true);
 solver::FitOptions fit_options_from_json(const nlohmann::json& json);
 solver::FitResult fit_result_from_json(const nlohmann::json& json);
 

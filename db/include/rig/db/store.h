@@ -68,6 +68,12 @@ struct SessionRecord {
   int readings = 0;       // reading pairs (carrier steps with a matching reference)
   std::optional<int64_t> latest_fit{};
   std::optional<double> latest_fit_after_rms_nT{};  // over the fit set
+  std::optional<solver::Model> latest_fit_model{};
+  // Kept with the session as its steps are stored (schema v5), not recounted: steps in any
+  // status, completed ones, and completed ones with a field (a vector or a total).
+  int steps = 0;
+  int steps_completed = 0;
+  int field_readings = 0;
 };
 
 // One attitude of one phase: commanded and measured angles, the averaged field and its spread.
@@ -108,7 +114,7 @@ std::string_view to_string(FitStatus status);
 
 struct FitVerdict {
   FitStatus status = FitStatus::kCandidate;  // candidate or rejected when a fit is added
-  std::vector<std::string> reasons{};         // why it was rejected, one sentence each
+  std::vector<std::string> reasons{};        // why it was rejected, one sentence each
 };
 
 struct FitRecord {
@@ -152,6 +158,18 @@ class LeaseHeld : public Error {
   RunLease holder_;
 };
 
+// Which of a session's stored pairs a fit was made from (Store::reading_pairs), so that the
+// store can keep the fit without a copy of every reading's result and make them again.
+struct PairSource {
+  bool include_unstable = false;
+  int64_t last_carrier_step = 0;  // the highest carrier step id among the pairs
+  std::size_t count = 0;
+};
+
+// Whether fit records come with their per-reading results (FitResult::readings), which for a
+// fit of many readings are made again from the session's readings when asked for.
+enum class FitReadings { kWith, kWithout };
+
 class Store {
  public:
   explicit Store(const std::filesystem::path& path,
@@ -167,24 +185,37 @@ class Store {
   // Stores a step with its samples; one transaction unless the caller holds one.
   int64_t add_step(int64_t session_id, const Step& step, std::span<const Sample> samples = {});
   std::vector<StepRecord> steps(int64_t session_id) const;
+  // The steps in plan order from `offset`, at most `limit` of them (all when empty), one at a
+  // time: a listing of 10^6 steps in the memory of one.
+  void visit_steps(int64_t session_id, int64_t offset, std::optional<int64_t> limit,
+                   const std::function<void(const StepRecord&)>& visit) const;
   std::vector<Sample> samples(int64_t step_id) const;
+  // "phase label" of each step stored unstable, in plan order (without reading the others).
+  std::vector<std::string> unstable_steps(int64_t session_id) const;
 
   // The session's completed carrier steps paired with its reference steps by label.
   // A carrier step without a completed reference is skipped (no pair, no error), and so is a
   // pair with an unstable step unless `include_unstable`. Ordered by the carrier steps' plan
   // index. Like steps(), fits() and events(): NotFound for an unknown session.
-  std::vector<solver::ReadingPair> reading_pairs(int64_t session_id,
-                                                 bool include_unstable = false) const;
+  // `source`, when given, is set to what add_fit needs to store a fit of these pairs compactly.
+  std::vector<solver::ReadingPair> reading_pairs(int64_t session_id, bool include_unstable = false,
+                                                 PairSource* source = nullptr) const;
 
+  // With `source` (from reading_pairs), a paired fit (affine or scalar) of those pairs is
+  // stored without its per-reading results: its flags and cross-validated errors only; they
+  // are made again from the readings and the correction when read, the same numbers.
   int64_t add_fit(int64_t session_id, const solver::FitOptions& options,
-                  const solver::FitResult& result, const FitVerdict& verdict = {});
+                  const solver::FitResult& result, const FitVerdict& verdict = {},
+                  const std::optional<PairSource>& source = std::nullopt);
   // Makes `fit_id` the session's accepted fit (the one accepted before becomes a candidate
   // again), recorded with `by` and the time, in one transaction. Throws NotFound.
   void accept_fit(int64_t session_id, int64_t fit_id, const std::string& by);
-  std::optional<FitRecord> accepted_fit(int64_t session_id) const;
+  std::optional<FitRecord> accepted_fit(int64_t session_id,
+                                        FitReadings readings = FitReadings::kWith) const;
   // The given fit of the session, or its latest when fit_id is empty. Throws NotFound.
-  FitRecord fit(int64_t session_id, std::optional<int64_t> fit_id = std::nullopt) const;
-  std::vector<FitRecord> fits(int64_t session_id) const;
+  FitRecord fit(int64_t session_id, std::optional<int64_t> fit_id = std::nullopt,
+                FitReadings readings = FitReadings::kWith) const;
+  std::vector<FitRecord> fits(int64_t session_id, FitReadings readings = FitReadings::kWith) const;
 
   void add_event(int64_t session_id, std::string_view kind, std::string_view message);
   std::vector<EventRecord> events(int64_t session_id) const;
@@ -206,6 +237,11 @@ class Store {
 
  private:
   void require_session(int64_t id) const;  // throws NotFound
+  FitRecord read_fit(const Statement& row, FitReadings readings) const;
+  void make_readings_again(const PairSource& source, std::span<const std::byte> cv_after,
+                           FitRecord* fit) const;
+  std::vector<solver::ReadingPair> pairs_up_to(int64_t session_id, bool include_unstable,
+                                               int64_t last_carrier_step, PairSource* source) const;
 
   Database db_;
 };

@@ -47,6 +47,8 @@ struct FitRequest {
 struct SessionFit {
   solver::FitOptions options;  // as used: with C and the lab field filled in
   solver::FitResult result;
+  // The stored pairs a paired fit was made from: the store then keeps it compactly.
+  std::optional<db::PairSource> pairs;
 };
 
 // What the procedure's [fit] asks for (its options and FitSources).

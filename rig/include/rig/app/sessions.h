@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
@@ -30,11 +31,23 @@ struct SessionDetail {
   std::vector<db::StepRecord> steps;
 };
 
+// Which steps of a session to show: from `offset` in plan order, at most `limit`.
+struct StepPage {
+  int64_t offset = 0;
+  std::optional<int64_t> limit{};
+};
+
 std::vector<SessionSummary> list_sessions(const db::Store& store);
-SessionDetail show_session(const db::Store& store, int64_t session_id);  // throws db::NotFound
+SessionSummary session_summary(const db::Store& store, int64_t session_id);  // db::NotFound
+// The summary and the page's steps, in memory (for a page; a whole listing streams with
+// visit_session_steps).
+SessionDetail show_session(const db::Store& store, int64_t session_id, const StepPage& page = {});
+void visit_session_steps(const db::Store& store, int64_t session_id, const StepPage& page,
+                         const std::function<void(const db::StepRecord&)>& visit);
 
 // The JSON renderers; the text ones are the command line's.
 nlohmann::json session_json(const SessionSummary& summary);
 nlohmann::json session_detail_json(const SessionDetail& detail);
+nlohmann::json step_json(const db::StepRecord& step);
 
 }  // namespace rig::app

@@ -231,6 +231,12 @@ struct FitResult {
 // orthogonality: fit_orthogonality()).
 FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& options);
 
+// The per-reading results of fit() for its correction F^ = M (Fm - b): label, set, before,
+// after and the vector residual, the same numbers to the bit (not cv_after_nT nor outlier,
+// which need the fit itself). A stored fit's readings are made again with it (db, schema v5).
+std::vector<ReadingResult> evaluate(const std::vector<ReadingPair>& readings, const Mat3& M,
+                                    const Vec3& b);
+
 // A reading with the rotation of its attitude (sensor -> table, drivers::attitude_rotation()):
 // what the attitude model and the lab-field estimate need.
 struct OrientedReading {
