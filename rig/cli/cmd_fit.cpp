@@ -19,7 +19,22 @@ namespace {
 struct FitArgs : app::FitChoices {
   int64_t session = 0;
   bool dry_run = false;
+  ReadingRows rows;
+  int64_t limit = -1;  // -1: all
 };
+
+// --offset and --limit of the per-reading table: a fit of 10^6 readings need not print them.
+void add_reading_rows(CLI::App* cmd, ReadingRows* rows, int64_t* limit) {
+  cmd->add_option("--offset", rows->offset, "Per-reading rows to skip (text report)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--limit", *limit, "Per-reading rows to print at most (text report; default all)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+ReadingRows rows_of(ReadingRows rows, int64_t limit) {
+  if (limit >= 0) rows.limit = limit;
+  return rows;
+}
 
 int run_fit(const GlobalOptions& global, const FitArgs& args) {
   // A dry run stores nothing, so it reads as the reading commands do (an archive too).
@@ -30,8 +45,10 @@ int run_fit(const GlobalOptions& global, const FitArgs& args) {
                                           : app::fit_and_store(store, args.session, request);
   if (!args.dry_run && report.fit.status == db::FitStatus::kRejected)
     std::cerr << "rig: fit " << report.fit.id << " stored REJECTED: export refuses it\n";
-  if (global.json) print_json(app::report_json(report));
-  else print_report_text(std::cout, report);
+  if (global.json)
+    print_json(app::report_json(report));
+  else
+    print_report_text(std::cout, report, rows_of(args.rows, args.limit));
   return 0;
 }
 
@@ -40,6 +57,8 @@ struct ReportArgs {
   std::optional<int64_t> fit;
   std::string format = "text";
   std::string output;
+  ReadingRows rows;
+  int64_t limit = -1;
 };
 
 int run_report(const GlobalOptions& global, const ReportArgs& args) {
@@ -51,16 +70,22 @@ int run_report(const GlobalOptions& global, const ReportArgs& args) {
       std::cout << page;
     } else {
       app::write_file_atomically(args.output, page, app::database_files(global.db_path));
-      if (global.json) print_json({{"session", report.session.id}, {"fit", report.fit.id},
-                                   {"format", "html"}, {"output", args.output}});
-      else std::cerr << "wrote the report of session " << report.session.id << " fit "
-                     << report.fit.id << " to " << args.output << '\n';
+      if (global.json)
+        print_json({{"session", report.session.id},
+                    {"fit", report.fit.id},
+                    {"format", "html"},
+                    {"output", args.output}});
+      else
+        std::cerr << "wrote the report of session " << report.session.id << " fit " << report.fit.id
+                  << " to " << args.output << '\n';
     }
     return 0;
   }
   if (!args.output.empty()) throw std::invalid_argument("-o is for --format html");
-  if (global.json || args.format == "json") print_json(app::report_json(report));
-  else print_report_text(std::cout, report);
+  if (global.json || args.format == "json")
+    print_json(app::report_json(report));
+  else
+    print_report_text(std::cout, report, rows_of(args.rows, args.limit));
   return 0;
 }
 
@@ -111,6 +136,7 @@ void register_fit(Commands& commands) {
   cmd->add_flag("--no-cross-validation", args->no_cross_validation,
                 "Skip leave-one-out / k-fold cross-validation");
   cmd->add_flag("--dry-run", args->dry_run, "Fit and print the report; store nothing");
+  add_reading_rows(cmd, &args->rows, &args->limit);
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_fit(commands.global, *args); };
   });
@@ -126,6 +152,7 @@ void register_report(Commands& commands) {
       ->check(CLI::IsMember({"text", "json", "html"}))
       ->capture_default_str();
   cmd->add_option("-o,--output", args->output, "Output file for --format html (default: stdout)");
+  add_reading_rows(cmd, &args->rows, &args->limit);
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_report(commands.global, *args); };
   });

@@ -34,8 +34,8 @@ int run_sessions(const GlobalOptions& global) {
     print_json({{"sessions", list}});
     return 0;
   }
-  Table table({"id", "created", "source", "sensor", "status", "steps", "readings", "fit",
-               "after RMS nT"});
+  Table table(
+      {"id", "created", "source", "sensor", "status", "steps", "readings", "fit", "after RMS nT"});
   for (const auto& summary : sessions) {
     const db::SessionRecord& s = summary.record;
     table.add({std::to_string(s.id), s.created, s.source, s.sensor.value_or("-"),
@@ -74,28 +74,62 @@ void print_session_header(const app::SessionSummary& summary) {
   }
 }
 
-int run_show(const GlobalOptions& global, int64_t id) {
+// JSON text indented by `spaces` more, for a document printed piece by piece.
+std::string indented(const std::string& text, int spaces) {
+  const std::string pad(static_cast<size_t>(spaces), ' ');
+  std::string out = pad;
+  for (const char c : text) {
+    out += c;
+    if (c == '\n') out += pad;
+  }
+  return out;
+}
+
+// The session's JSON as print_json would print it, with "steps" the array of its steps last,
+// streamed: a session of 10^6 steps in the memory of one.
+void print_show_json(const db::Store& store, const app::SessionSummary& summary,
+                     const app::StepPage& page) {
+  json head = app::session_json(summary);
+  head.erase("steps");  // the count; `steps` is the array in `rig show --json`
+  std::string text = head.dump(2);
+  text.erase(text.size() - 2);  // the closing "\n}"
+  std::cout << text << ",\n  \"steps\": [";
+  bool first = true;
+  app::visit_session_steps(store, summary.record.id, page, [&](const db::StepRecord& step) {
+    std::cout << (first ? "\n" : ",\n") << indented(app::step_json(step).dump(2), 4);
+    first = false;
+  });
+  std::cout << (first ? "]" : "\n  ]") << "\n}\n";
+}
+
+int run_show(const GlobalOptions& global, int64_t id, const app::StepPage& page) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
-  const app::SessionDetail detail = app::show_session(store, id);
-  const auto& steps = detail.steps;
+  const app::SessionSummary summary = app::session_summary(store, id);
   if (global.json) {
-    print_json(app::session_detail_json(detail));
+    print_show_json(store, summary, page);
     return 0;
   }
-  print_session_header(detail.summary);
+  print_session_header(summary);
   std::cout << '\n';
-  Table table({"phase", "label", "set", "phi", "gamma", "theta", "field nT (x y z)", "samples",
-               "status"});
-  for (const auto& step : steps) {
+  StreamingTable table(
+      {"phase", "label", "set", "phi", "gamma", "theta", "field nT (x y z)", "samples", "status"},
+      std::cout);
+  int shown = 0;
+  int unstable = 0;
+  app::visit_session_steps(store, id, page, [&](const db::StepRecord& step) {
     table.add({step.phase, step.label, std::string(solver::to_string(step.set)),
                fixed(step.commanded.phi_deg, 2), fixed(step.commanded.gamma_deg, 2),
                fixed(step.commanded.theta_deg, 2), vector_text(step.mean_nT, step.total_nT),
                std::to_string(step.sample_count),
                std::string(db::to_string(step.status)) + (step.unstable ? " UNSTABLE" : "")});
+    ++shown;
+    unstable += step.unstable ? 1 : 0;
+  });
+  table.finish();
+  if (shown < summary.steps) {
+    std::cout << "steps " << page.offset + 1 << " to " << page.offset + shown << " of "
+              << summary.steps << " shown (--offset, --limit)\n";
   }
-  table.print(std::cout);
-  int unstable = 0;
-  for (const auto& step : steps) unstable += step.unstable ? 1 : 0;
   if (unstable) {
     std::cout << unstable << " step(s) UNSTABLE after their sampling retries: left out of fits "
               << "unless rig fit --include-unstable (rig show --json: stddev_nT)\n";
@@ -107,17 +141,23 @@ int run_show(const GlobalOptions& global, int64_t id) {
 
 void register_sessions(Commands& commands) {
   CLI::App* cmd = add_command(commands, "sessions", "List the sessions in the database");
-  cmd->callback([&commands] {
-    commands.selected = [&commands] { return run_sessions(commands.global); };
-  });
+  cmd->callback(
+      [&commands] { commands.selected = [&commands] { return run_sessions(commands.global); }; });
 }
 
 void register_show(Commands& commands) {
   auto id = std::make_shared<int64_t>(0);
+  auto page = std::make_shared<app::StepPage>();
+  auto limit = std::make_shared<int64_t>(-1);
   CLI::App* cmd = add_command(commands, "show", "Show a session and its readings");
   cmd->add_option("id", *id, "Session id")->required();
-  cmd->callback([&commands, id] {
-    commands.selected = [&commands, id] { return run_show(commands.global, *id); };
+  cmd->add_option("--offset", page->offset, "Steps to skip, in plan order")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--limit", *limit, "Steps to show at most (default: all)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([&commands, id, page, limit] {
+    if (*limit >= 0) page->limit = *limit;
+    commands.selected = [&commands, id, page] { return run_show(commands.global, *id, *page); };
   });
 }
 

@@ -1,12 +1,21 @@
 // The text renderer of the report model (rig/app/report.h): `rig fit`, `rig report`, `rig run`.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <ostream>
 
 #include "rig/app/report.h"
 
 namespace rig::cli {
 
-void print_report_text(std::ostream& out, const app::Report& report);
+// Which per-reading rows the text report prints: from `offset` (in the fit's order), at most
+// `limit` (all when empty). The summaries are always of every reading.
+struct ReadingRows {
+  int64_t offset = 0;
+  std::optional<int64_t> limit{};
+};
+
+void print_report_text(std::ostream& out, const app::Report& report, const ReadingRows& rows = {});
 
 }  // namespace rig::cli

@@ -62,23 +62,32 @@ void print_model(std::ostream& out, const FitResult& r, const std::string& c_sou
   out << "\n\n";
 }
 
-void print_readings(std::ostream& out, const FitResult& r) {
+// Streamed: the rows of 10^6 readings are never all in memory as text.
+void print_readings(std::ostream& out, const FitResult& r, const ReadingRows& rows) {
   out << "Total-field error per reading, nT (before |Fm|-|F|, after |F^|-|F|)\n";
   const bool any_vector = std::any_of(r.readings.begin(), r.readings.end(),
                                       [](const auto& x) { return x.vector_residual_nT; });
   std::vector<std::string> header{"label", "set", "before", "after", "cv after"};
   if (any_vector) header.push_back("|F^-F|");
   header.push_back("outlier");
-  Table table(header);
-  for (const auto& x : r.readings) {
+  StreamingTable table(header, out);
+  const auto total = static_cast<int64_t>(r.readings.size());
+  const int64_t first = std::min(rows.offset, total);
+  const int64_t last = rows.limit ? std::min(total, first + *rows.limit) : total;
+  for (int64_t i = first; i < last; ++i) {
+    const auto& x = r.readings[static_cast<std::size_t>(i)];
     std::vector<std::string> row{x.label, std::string(solver::to_string(x.set)),
                                  fixed(x.before_nT, 1), fixed(x.after_nT, 1),
                                  x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-"};
     if (any_vector) row.push_back(x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-");
     row.push_back(x.outlier ? "yes" : "");
-    table.add(row);
+    table.add(std::move(row));
   }
-  table.print(out);
+  table.finish();
+  if (last - first < total) {
+    out << "readings " << first + 1 << " to " << last << " of " << total
+        << " shown (--offset, --limit); the summary below is of all\n";
+  }
   out << '\n';
 }
 
@@ -139,7 +148,7 @@ void print_verdict(std::ostream& out, const db::FitRecord& fit) {
 
 }  // namespace
 
-void print_report_text(std::ostream& out, const app::Report& report) {
+void print_report_text(std::ostream& out, const app::Report& report, const ReadingRows& rows) {
   const db::SessionRecord& session = report.session;
   const db::FitRecord& fit = report.fit;
   const FitResult& r = fit.result;
@@ -162,7 +171,7 @@ void print_report_text(std::ostream& out, const app::Report& report) {
   print_lab_field(out, r);
   print_model(out, r, fit.options.orthogonality_source);
   print_parameters(out, r);
-  print_readings(out, r);
+  print_readings(out, r, rows);
   print_summaries(out, r);
   print_composition(out, r);
   print_diagnostics(out, r);
