@@ -18,8 +18,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <system_error>
@@ -301,8 +301,8 @@ void check_not_cut_off(const std::string& name, std::string_view bytes,
                        const std::vector<Line>& lines, const Header& header) {
   if (bytes.empty() || bytes.back() == '\n' || lines.size() < 3) return;
   const Line& last = lines.back();
-  const std::size_t after = static_cast<std::size_t>(last.text.data() - bytes.data()) +
-                            last.text.size();
+  const std::size_t after =
+      static_cast<std::size_t>(last.text.data() - bytes.data()) + last.text.size();
   if (bytes.substr(after).find('\n') != std::string_view::npos) return;  // a comment came last
   const std::size_t field = header.count - 1;
   const Column column = header.column_at[field];
@@ -355,12 +355,21 @@ ParsedCsv parse_reading_csv_bytes(std::string_view bytes, const std::string& nam
 
 ImportResult import_csv(Store& store, const std::filesystem::path& file,
                         const ImportOptions& options) {
-  const ParsedCsv parsed = parse_reading_csv(file, options.limits);  // throws before anything is written
+  const ParsedCsv parsed =
+      parse_reading_csv(file, options.limits);  // throws before anything is written
   return import_readings(store, file, parsed, options);
 }
 
+// Steps written per Store::add_steps: the memory of a thousand, the overhead of none.
+constexpr std::size_t kStepBatch = 1000;
+
 ImportResult import_readings(Store& store, const std::filesystem::path& file,
                              const ParsedCsv& parsed, const ImportOptions& options) {
+  // A bulk import is one transaction: with SQLite's default 2 MB page cache its dirty index
+  // pages spilled to the WAL again and again (a quarter of the import in pwrite at 10^5
+  // readings). The connection is this command's, and gone when it ends.
+  store.database().execute("PRAGMA cache_size = -65536");
+  store.database().execute("PRAGMA temp_store = MEMORY");
   Transaction transaction(store.database());
   NewSession session;
   session.source = "import";
@@ -371,7 +380,10 @@ ImportResult import_readings(Store& store, const std::filesystem::path& file,
   session.tool_version = options.tool_version;
   const int64_t id = store.create_session(session);
 
-  // Per row a reference and a carrier step, as a run of the paper's procedure stores them.
+  // Per row a reference and a carrier step, as a run of the paper's procedure stores them,
+  // written a thousand at a time.
+  std::vector<Step> batch;
+  batch.reserve(kStepBatch);
   int index = 0;
   for (const auto& pair : parsed.pairs) {
     Step step;
@@ -387,13 +399,18 @@ ImportResult import_readings(Store& store, const std::filesystem::path& file,
     } else {
       step.total_nT = pair.reference_total_nT;
     }
-    store.add_step(id, step);
+    batch.push_back(step);
 
     step.phase = kCarrierPhase;
     step.mean_nT = pair.measured_nT;
     step.total_nT.reset();
-    store.add_step(id, step);
+    batch.push_back(std::move(step));
+    if (batch.size() >= kStepBatch) {
+      store.add_steps(id, batch);
+      batch.clear();
+    }
   }
+  store.add_steps(id, batch);
   store.set_session_status(id, SessionStatus::kCompleted);
   transaction.commit();
   return {id, static_cast<int>(parsed.pairs.size())};

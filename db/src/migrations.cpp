@@ -174,10 +174,10 @@ CREATE UNIQUE INDEX fits_one_accepted ON fits(session_id) WHERE status = 'accept
 
 // Version 5: counts kept, not recounted (issue 13). `rig sessions` read every session's steps
 // and joined them into pairs to count them: 1.35 s with 10^6 readings stored. Each session
-// now carries its counts, kept by triggers on steps, so that every writer (the engine, the
-// importer, a resume) keeps them and a list costs O(sessions). An insert adds to them with two
-// index lookups; an update or a delete of a step, which rig itself never makes, recounts the
-// session. The pairing rule is the reading_pairs view's, in the insert trigger's terms.
+// now carries its counts, so that a list costs O(sessions). Store::add_step and add_steps add
+// to them as they insert (an insert trigger would make every insert open a statement journal:
+// an import took twice as long with one); an update or a delete of a step, which rig itself
+// never makes, recounts the session by trigger, so that the counts survive a hand edit.
 constexpr const char* kSchema5 = R"sql(
 ALTER TABLE sessions ADD COLUMN step_count INTEGER NOT NULL DEFAULT 0 CHECK (step_count >= 0);
 ALTER TABLE sessions ADD COLUMN completed_count INTEGER NOT NULL DEFAULT 0
@@ -199,25 +199,6 @@ UPDATE sessions SET
   (step_count, completed_count, field_count, pair_count) =
   (SELECT step_count, completed_count, field_count, pair_count FROM session_counts
    WHERE session_id = sessions.id);
-
-CREATE TRIGGER steps_counted_on_insert AFTER INSERT ON steps
-BEGIN
-  UPDATE sessions SET
-    step_count = step_count + 1,
-    completed_count = completed_count + (NEW.status = 'completed'),
-    field_count = field_count + (NEW.status = 'completed'
-                                 AND (NEW.mean_x_nt IS NOT NULL OR NEW.total_nt IS NOT NULL)),
-    pair_count = pair_count + (NEW.status = 'completed' AND (
-      (NEW.phase = 'carrier' AND NEW.mean_x_nt IS NOT NULL AND EXISTS (
-         SELECT 1 FROM steps AS r WHERE r.session_id = NEW.session_id AND r.phase = 'reference'
-           AND r.label = NEW.label AND r.status = 'completed'
-           AND (r.mean_x_nt IS NOT NULL OR r.total_nt IS NOT NULL)))
-      OR (NEW.phase = 'reference' AND (NEW.mean_x_nt IS NOT NULL OR NEW.total_nt IS NOT NULL)
-          AND EXISTS (
-         SELECT 1 FROM steps AS c WHERE c.session_id = NEW.session_id AND c.phase = 'carrier'
-           AND c.label = NEW.label AND c.status = 'completed' AND c.mean_x_nt IS NOT NULL))))
-  WHERE id = NEW.session_id;
-END;
 
 CREATE TRIGGER steps_recounted_on_update AFTER UPDATE ON steps
 BEGIN

@@ -244,6 +244,8 @@ std::string utc_now_iso8601() {
 
 Store::Store(const std::filesystem::path& path, Database::Mode mode) : db_(path, mode) {}
 
+bool Store::in_transaction() const { return sqlite3_get_autocommit(db_.handle()) == 0; }
+
 void Store::require_session(int64_t id) const {
   auto query_use = db_.cached("SELECT 1 FROM sessions WHERE id = ?");
   Statement& query = *query_use;
@@ -371,6 +373,70 @@ void Store::set_session_status(int64_t id, SessionStatus status,
 int64_t Store::add_step(int64_t session_id, const Step& step, std::span<const Sample> samples) {
   WriteScope scope(db_);
   require_session(session_id);
+  StepCounts counts;
+  const int64_t step_id = insert_step(session_id, step, samples, &counts);
+  add_counts(session_id, counts);
+  scope.commit();
+  return step_id;
+}
+
+void Store::add_steps(int64_t session_id, std::span<const Step> steps) {
+  const auto insert_all = [&] {
+    require_session(session_id);
+    StepCounts counts;
+    for (const Step& step : steps) insert_step(session_id, step, {}, &counts);
+    add_counts(session_id, counts);
+  };
+  if (in_transaction()) {
+    // The caller's transaction is the unit (the importer's: it rolls back the whole file). A
+    // savepoint here would journal every page the batch touches a second time, for nothing.
+    insert_all();
+    return;
+  }
+  Transaction transaction(db_);
+  insert_all();
+  transaction.commit();
+}
+
+// What a new step adds to its session's counts (schema v5). The pairing rule is that of the
+// reading_pairs view: a completed carrier step with a mean and a completed reference step of
+// the same label with a mean or a total; the step completes a pair when its partner is there.
+void Store::count_step(int64_t session_id, const Step& step, StepCounts* counts) const {
+  ++counts->steps;
+  if (step.status != StepStatus::kCompleted) return;
+  ++counts->completed;
+  const bool field = step.mean_nT || step.total_nT;
+  if (field) ++counts->fields;
+  const bool carrier = step.phase == kCarrierPhase && step.mean_nT;
+  const bool reference = step.phase == kReferencePhase && field;
+  if (!carrier && !reference) return;
+  auto partner_use = db_.cached(
+      "SELECT 1 FROM steps WHERE session_id = ? AND phase = ? AND label = ? "
+      "AND status = 'completed' AND (mean_x_nt IS NOT NULL OR (? AND total_nt IS NOT NULL))");
+  Statement& partner = *partner_use;
+  partner.bind(1, session_id)
+      .bind(2, carrier ? kReferencePhase : kCarrierPhase)
+      .bind(3, step.label)
+      .bind(4, static_cast<int64_t>(carrier ? 1 : 0));  // a reference may give a total only
+  if (partner.step()) ++counts->pairs;
+}
+
+void Store::add_counts(int64_t session_id, const StepCounts& counts) {
+  auto update_use = db_.cached(
+      "UPDATE sessions SET step_count = step_count + ?, completed_count = completed_count + ?, "
+      "field_count = field_count + ?, pair_count = pair_count + ? WHERE id = ?");
+  Statement& update = *update_use;
+  update.bind(1, counts.steps)
+      .bind(2, counts.completed)
+      .bind(3, counts.fields)
+      .bind(4, counts.pairs)
+      .bind(5, session_id);
+  update.run();
+}
+
+int64_t Store::insert_step(int64_t session_id, const Step& step, std::span<const Sample> samples,
+                           StepCounts* counts) {
+  count_step(session_id, step, counts);  // before the insert: a step is not its own partner
   auto insert_use = db_.cached(
       "INSERT INTO steps (session_id, phase, idx, label, reading_set, cmd_phi_deg, "
       "cmd_gamma_deg, cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, "
@@ -415,7 +481,6 @@ int64_t Store::add_step(int64_t session_id, const Step& step, std::span<const Sa
       sample.run();
     }
   }
-  scope.commit();
   return step_id;
 }
 

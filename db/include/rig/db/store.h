@@ -184,6 +184,10 @@ class Store {
 
   // Stores a step with its samples; one transaction unless the caller holds one.
   int64_t add_step(int64_t session_id, const Step& step, std::span<const Sample> samples = {});
+  // Steps without samples (an import), for a bulk write: the session is checked once. On its
+  // own, one transaction; inside a caller's transaction, part of it, so that a failure leaves
+  // the steps written so far for the caller's rollback (the importer rolls back the file).
+  void add_steps(int64_t session_id, std::span<const Step> steps);
   std::vector<StepRecord> steps(int64_t session_id) const;
   // The steps in plan order from `offset`, at most `limit` of them (all when empty), one at a
   // time: a listing of 10^6 steps in the memory of one.
@@ -237,6 +241,14 @@ class Store {
 
  private:
   void require_session(int64_t id) const;  // throws NotFound
+  struct StepCounts {
+    int64_t steps = 0, completed = 0, fields = 0, pairs = 0;
+  };
+  int64_t insert_step(int64_t session_id, const Step& step, std::span<const Sample> samples,
+                      StepCounts* counts);
+  void count_step(int64_t session_id, const Step& step, StepCounts* counts) const;
+  void add_counts(int64_t session_id, const StepCounts& counts);
+  bool in_transaction() const;
   FitRecord read_fit(const Statement& row, FitReadings readings) const;
   void make_readings_again(const PairSource& source, std::span<const std::byte> cv_after,
                            FitRecord* fit) const;
