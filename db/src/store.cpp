@@ -547,6 +547,7 @@ std::vector<solver::ReadingPair> Store::pairs_up_to(int64_t session_id, bool inc
       .bind(2, static_cast<int64_t>(include_unstable ? 1 : 0))
       .bind(3, last_carrier_step);
   std::vector<solver::ReadingPair> pairs;
+  pairs.reserve(static_cast<std::size_t>(session(session_id).readings));  // the kept count
   int64_t last = 0;
   while (query.step()) {
     const solver::Attitude attitude{query.get_double(2), query.get_double(3), query.get_double(4)};

@@ -37,7 +37,8 @@ solver::Vec3 parse_lab_field(const std::string& text) {
 FitRequest request_from(const FitChoices& args, const db::SessionRecord& session) {
   FitRequest request = procedure_defaults(session);
   solver::FitOptions& options = request.options;
-  if (args.model) options.model = named(solver::model_from_string(*args.model), "--model", *args.model);
+  if (args.model)
+    options.model = named(solver::model_from_string(*args.model), "--model", *args.model);
   if (args.loss) options.loss = named(solver::loss_from_string(*args.loss), "--loss", *args.loss);
   if (args.loss_scale_nT) options.loss_scale_nT = *args.loss_scale_nT;
   if (args.outlier_threshold) options.outlier_threshold = *args.outlier_threshold;
@@ -61,16 +62,20 @@ FitRequest request_from(const FitChoices& args, const db::SessionRecord& session
   if (!args.chain.empty()) {
     request.chain = parse_chain(args.chain);
     if (!request.chain)
-      throw std::invalid_argument("--chain: expected three links outer,middle,inner such as "
-                                  "+z,+x,+y, not '" + args.chain + "'");
+      throw std::invalid_argument(
+          "--chain: expected three links outer,middle,inner such as "
+          "+z,+x,+y, not '" +
+          args.chain + "'");
   }
   if (args.compose) {
     request.compose = named(solver::model_from_string(*args.compose), "--compose", *args.compose);
     if (*request.compose != solver::Model::kAttitude && *request.compose != solver::Model::kScalar)
-      throw std::invalid_argument("--compose: expected attitude or scalar, not '" + *args.compose + "'");
+      throw std::invalid_argument("--compose: expected attitude or scalar, not '" + *args.compose +
+                                  "'");
   }
   // The procedure's compose belongs to its paired fit; another model asked for here drops it.
-  else if (args.model && options.model != solver::Model::kAffine) request.compose.reset();
+  else if (args.model && options.model != solver::Model::kAffine)
+    request.compose.reset();
   return request;
 }
 
@@ -103,14 +108,18 @@ FitRequest fit_request(const FitChoices& choices, const db::SessionRecord& sessi
 }
 
 Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& request) {
-  int64_t fit_id = 0;
-  {
-    const SessionFit made = fit_session(store, session_id, request);
-    fit_id = store.add_fit(session_id, made.options, made.result,
-                           judge_fit(made.result, request.acceptance), made.pairs);
-  }  // the fit in memory is gone before it is read back: one copy at a time
-  // The report is of the fit as stored, read back: what a later `rig report` shows too.
-  return load_report(store, session_id, fit_id);
+  SessionFit made = fit_session(store, session_id, request);
+  const int64_t fit_id = store.add_fit(session_id, made.options, made.result,
+                                       judge_fit(made.result, request.acceptance), made.pairs);
+  // The report is of the fit as stored, read back (what a later `rig report` shows), but for
+  // the per-reading results of a fit stored without them: those are the ones just made, which
+  // reading them back would evaluate again to the same bits (tests/db/store_scale_test.cpp) at
+  // the cost of reading every pair again.
+  Report report{store.session(session_id),
+                store.fit(session_id, fit_id, db::FitReadings::kWithout)};
+  if (report.fit.result.readings.empty())
+    report.fit.result.readings = std::move(made.result.readings);
+  return report;
 }
 
 Report fit_preview(const db::Store& store, int64_t session_id, const FitRequest& request) {

@@ -57,6 +57,7 @@ FitData subset(const FitData& data, const std::vector<char>& keep) {
   for (const char k : keep) n += k ? 1 : 0;
   FitData out;
   out.readings = data.readings;
+  out.index.reserve(static_cast<std::size_t>(n));
   out.measured.resize(3, n);
   out.total.resize(n);
   if (data.reference.cols() > 0) out.reference.resize(3, n);
