@@ -44,6 +44,26 @@ TEST_F(RigCommand, ShowListsBothPhasesOfEveryReading) {
   EXPECT_EQ(shown["source_sha256"].get<std::string>().size(), 64u);
 }
 
+TEST_F(RigCommand, ShowAndReportPageTheirRowsWithOffsetAndLimit) {
+  import_paper();
+  const json page = rig_json({"show", "1", "--offset", "3", "--limit", "5"});
+  ASSERT_EQ(page["steps"].size(), 5u);
+  const json all = rig_json({"show", "1"});
+  EXPECT_EQ(page["steps"][0], all["steps"][3]);
+  EXPECT_EQ(page["pairs"], 8);  // the summary is of the whole session
+  const ProcessResult text = rig({"show", "1", "--limit", "2"});
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("steps 1 to 2 of 16 shown"), std::string::npos) << text.out;
+  EXPECT_EQ(rig_json({"show", "1", "--offset", "99"})["steps"].size(), 0u);
+  EXPECT_EQ(rig({"show", "1", "--limit", "-1"}).status, 2);
+
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  const ProcessResult report = rig({"report", "1", "--offset", "6", "--limit", "10"});
+  ASSERT_EQ(report.status, 0) << report.err;
+  EXPECT_NE(report.out.find("readings 7 to 8 of 8 shown"), std::string::npos) << report.out;
+  EXPECT_NE(report.out.find("leave-one-out"), std::string::npos);  // the summary is of all
+}
+
 struct BadFile {
   const char* name;
   const char* text;
