@@ -345,6 +345,7 @@ ParsedCsv parse_reading_csv_bytes(std::string_view bytes, const std::string& nam
   if (lines.size() == 1) throw InputError(name, 0, 0, "no readings (only a header)");
   ParsedCsv parsed;
   std::map<std::string, int, std::less<>> first_line;
+  parsed.pairs.reserve(lines.size() - 1);
   for (size_t i = 1; i < lines.size(); ++i) {
     parsed.pairs.push_back(parser.row(lines[i], header, first_line));
   }
