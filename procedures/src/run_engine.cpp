@@ -166,6 +166,14 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     finish(db::SessionStatus::kInterrupted, e.what(), RunState::kInterrupted);
     throw DeviceStop(e.what());
   } catch (const drivers::DeviceError& e) {
+    if (stop_.stop_requested()) {
+      // The operator's stop came first (a signal, say, while a poll was waiting out a flaky
+      // link): the run ends as that stop, with the error said beside it, and the table is
+      // stopped and confirmed all the same.
+      finish(db::SessionStatus::kInterrupted, stop_.reason() + "; then " + e.what(),
+             RunState::kInterrupted);
+      return outcome;
+    }
     // Not a fault of the table (exit 1): the session is resumable all the same.
     finish(db::SessionStatus::kInterrupted, e.what(), RunState::kInterrupted);
     throw;
