@@ -20,9 +20,9 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <map>
 #include <sstream>
 #include <system_error>
+#include <unordered_map>
 
 #include "sha256.h"
 #include "utf8.h"
@@ -110,15 +110,34 @@ std::vector<Line> content_lines(std::string_view bytes) {
   return lines;
 }
 
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
+// Into `fields`, whose capacity is kept from row to row: a million rows, no allocation each.
+void split_fields(std::string_view line, std::vector<std::string_view>& fields) {
+  fields.clear();
   while (true) {
     const size_t comma = line.find(',');
     fields.push_back(trim(line.substr(0, comma)));
-    if (comma == std::string_view::npos) return fields;
+    if (comma == std::string_view::npos) return;
     line.remove_prefix(comma + 1);
   }
 }
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  split_fields(line, fields);
+  return fields;
+}
+
+bool equal_ignoring_case(std::string_view a, std::string_view b) {
+  return a.size() == b.size() &&
+         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+// Where each label was first seen. The labels are views into the file's bytes, which outlive
+// the parse: no copy of each label, no tree of a million strings.
+using FirstLines = std::unordered_map<std::string_view, int>;
 
 // Digits of a number's mantissa: what a file cut mid-number loses.
 int mantissa_digits(std::string_view text) {
@@ -140,20 +159,22 @@ class Parser {
     throw InputError(file_, line, column, what);
   }
 
-  std::vector<std::string_view> fields(const Line& line) const {
-    auto fields = split_fields(line.text);
-    for (size_t i = 0; i < fields.size(); ++i) {
-      if (fields[i].find('"') != std::string_view::npos) {
+  // The line's fields, in a buffer reused from row to row (valid until the next call).
+  const std::vector<std::string_view>& fields(const Line& line) const {
+    split_fields(line.text, fields_);
+    if (line.text.find('"') == std::string_view::npos) return fields_;
+    for (size_t i = 0; i < fields_.size(); ++i) {
+      if (fields_[i].find('"') != std::string_view::npos) {
         fail(line.number, static_cast<int>(i) + 1, "quoted fields are not supported");
       }
     }
-    return fields;
+    return fields_;
   }
 
   Header header(const Line& line) const {
     Header h;
     h.field.fill(-1);
-    const auto names = fields(line);
+    const std::vector<std::string_view> names = fields(line);
     h.count = names.size();
     h.column_at.resize(h.count);
     for (size_t i = 0; i < names.size(); ++i) {
@@ -181,9 +202,8 @@ class Parser {
 
   // One reading; `first_line` remembers where each label was first seen. Fields are checked
   // left to right, so that the first problem reported is the leftmost one.
-  solver::ReadingPair row(const Line& line, const Header& h,
-                          std::map<std::string, int, std::less<>>& first_line) const {
-    const auto values = fields(line);
+  solver::ReadingPair row(const Line& line, const Header& h, FirstLines& first_line) const {
+    const auto& values = fields(line);
     if (values.size() != h.count) {
       const int column = static_cast<int>(std::min(values.size(), h.count)) + 1;
       fail(line.number, column,
@@ -235,10 +255,10 @@ class Parser {
   }
 
   std::string check_label(const Line& line, int column, std::string_view text,
-                          std::map<std::string, int, std::less<>>& first_line) const {
+                          FirstLines& first_line) const {
     if (text.empty()) fail(line.number, column, "empty label");
     if (!valid_utf8(text)) fail(line.number, column, "label is not valid UTF-8");
-    const auto [first, inserted] = first_line.try_emplace(std::string(text), line.number);
+    const auto [first, inserted] = first_line.try_emplace(text, line.number);
     if (!inserted) {
       fail(line.number, column,
            "duplicate label '" + std::string(text) + "' (first on line " +
@@ -248,6 +268,7 @@ class Parser {
   }
 
   solver::ReadingSet check_set(const Line& line, int column, std::string_view text) const {
+    if (equal_ignoring_case(text, "fit")) return solver::ReadingSet::kFit;  // the common case
     const auto set = solver::reading_set_from_string(lower(text));
     if (!set) {
       fail(line.number, column, "unknown set '" + std::string(text) + "' (expected fit or test)");
@@ -257,8 +278,8 @@ class Parser {
 
   // The whole field must be a finite number.
   double parse_number(const Line& line, int column, Column c, std::string_view text) const {
-    const std::string name(kColumnNames[static_cast<size_t>(c)]);
-    if (text.empty()) fail(line.number, column, name + ": empty value");
+    const std::string_view name = kColumnNames[static_cast<size_t>(c)];
+    if (text.empty()) fail(line.number, column, std::string(name) + ": empty value");
     std::string_view digits = text;
     if (digits.front() == '+') digits.remove_prefix(1);  // from_chars refuses a leading '+'
     double value = 0;
@@ -267,18 +288,18 @@ class Parser {
     const bool sign_twice = digits.size() < text.size() && !digits.empty() &&
                             (digits.front() == '-' || digits.front() == '+');
     if (ec == std::errc::result_out_of_range) {
-      fail(line.number, column, name + ": '" + std::string(text) + "' is out of range");
+      fail(line.number, column, std::string(name) + ": '" + std::string(text) + "' is out of range");
     }
     if (ec != std::errc() || ptr != end || sign_twice) {
-      fail(line.number, column, name + ": '" + std::string(text) + "' is not a number");
+      fail(line.number, column, std::string(name) + ": '" + std::string(text) + "' is not a number");
     }
     if (!std::isfinite(value)) {
-      fail(line.number, column, name + ": '" + std::string(text) + "' is not finite");
+      fail(line.number, column, std::string(name) + ": '" + std::string(text) + "' is not finite");
     }
     const double limit = is_angle(c) ? limits_.max_angle_deg : limits_.max_field_nT;
     if (std::abs(value) > limit) {
       fail(line.number, column,
-           name + ": '" + std::string(text) + "' is outside +-" + format_limit(limit) +
+           std::string(name) + ": '" + std::string(text) + "' is outside +-" + format_limit(limit) +
                (is_angle(c) ? " degrees" : " nT") + " (a unit or typing mistake?)");
     }
     return value;
@@ -292,6 +313,7 @@ class Parser {
 
   std::string file_;
   CsvLimits limits_;
+  mutable std::vector<std::string_view> fields_;
 };
 
 // A file that ends without a newline may have been cut mid-number (a copy or download that
@@ -308,8 +330,11 @@ void check_not_cut_off(const std::string& name, std::string_view bytes,
   const Column column = header.column_at[field];
   if (column == kLabel || column == kSet) return;
   int fewest = std::numeric_limits<int>::max();
-  for (std::size_t i = 1; i + 1 < lines.size(); ++i)
-    fewest = std::min(fewest, mantissa_digits(split_fields(lines[i].text)[field]));
+  std::vector<std::string_view> fields;
+  for (std::size_t i = 1; i + 1 < lines.size(); ++i) {
+    split_fields(lines[i].text, fields);
+    fewest = std::min(fewest, mantissa_digits(fields[field]));
+  }
   const std::string_view value = split_fields(last.text)[field];
   const int digits = mantissa_digits(value);
   if (digits >= fewest) return;
@@ -344,7 +369,8 @@ ParsedCsv parse_reading_csv_bytes(std::string_view bytes, const std::string& nam
   const Header header = parser.header(lines.front());
   if (lines.size() == 1) throw InputError(name, 0, 0, "no readings (only a header)");
   ParsedCsv parsed;
-  std::map<std::string, int, std::less<>> first_line;
+  FirstLines first_line;
+  first_line.reserve(lines.size());
   parsed.pairs.reserve(lines.size() - 1);
   for (size_t i = 1; i < lines.size(); ++i) {
     parsed.pairs.push_back(parser.row(lines[i], header, first_line));
@@ -361,17 +387,9 @@ ImportResult import_csv(Store& store, const std::filesystem::path& file,
   return import_readings(store, file, parsed, options);
 }
 
-// Steps written per Store::add_steps: the memory of a thousand, the overhead of none.
-constexpr std::size_t kStepBatch = 1000;
-
 ImportResult import_readings(Store& store, const std::filesystem::path& file,
                              const ParsedCsv& parsed, const ImportOptions& options) {
-  // A bulk import is one transaction: with SQLite's default 2 MB page cache its dirty index
-  // pages spilled to the WAL again and again (a quarter of the import in pwrite at 10^5
-  // readings). The connection is this command's, and gone when it ends.
-  store.database().execute("PRAGMA cache_size = -65536");
-  store.database().execute("PRAGMA temp_store = MEMORY");
-  Transaction transaction(store.database());
+  Transaction transaction(store.database());  // the whole file or nothing
   NewSession session;
   session.source = "import";
   session.sensor = options.sensor;
@@ -380,38 +398,7 @@ ImportResult import_readings(Store& store, const std::filesystem::path& file,
   session.source_sha256 = parsed.sha256;
   session.tool_version = options.tool_version;
   const int64_t id = store.create_session(session);
-
-  // Per row a reference and a carrier step, as a run of the paper's procedure stores them,
-  // written a thousand at a time.
-  std::vector<Step> batch;
-  batch.reserve(kStepBatch);
-  int index = 0;
-  for (const auto& pair : parsed.pairs) {
-    Step step;
-    step.index = index++;
-    step.label = pair.label;
-    step.set = pair.set;
-    step.commanded = pair.attitude;
-    step.status = StepStatus::kCompleted;
-
-    step.phase = kReferencePhase;
-    if (pair.has_reference_vector()) {
-      step.mean_nT = *pair.reference_nT;
-    } else {
-      step.total_nT = pair.reference_total_nT;
-    }
-    batch.push_back(step);
-
-    step.phase = kCarrierPhase;
-    step.mean_nT = pair.measured_nT;
-    step.total_nT.reset();
-    batch.push_back(std::move(step));
-    if (batch.size() >= kStepBatch) {
-      store.add_steps(id, batch);
-      batch.clear();
-    }
-  }
-  store.add_steps(id, batch);
+  store.add_readings(id, parsed.pairs);  // compactly (schema v6): rig shows them as steps
   store.set_session_status(id, SessionStatus::kCompleted);
   transaction.commit();
   return {id, static_cast<int>(parsed.pairs.size())};

@@ -230,8 +230,58 @@ BEGIN
 END;
 )sql";
 
+// Version 6: imported readings stored compactly (issue 13). An import stored two step rows a
+// reading (a reference and a carrier, with three indexes over them): 2.4 s for 10^5 readings,
+// and a fit joined them back into pairs. A block of up to 1024 readings is now one row; the
+// layout is that of reading_blocks.h (labels joined by newlines, a set character each, and
+// little-endian doubles). rig shows each imported reading as the two steps it was before, and
+// keeps the session's counts as it did. Runs still store steps; a session has one or the other.
+// Sessions imported before keep their steps and read as they did.
+constexpr const char* kSchema6 = R"sql(
+CREATE TABLE reading_blocks (
+  id         INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id),
+  first_idx  INTEGER NOT NULL CHECK (first_idx >= 0),
+  count      INTEGER NOT NULL CHECK (count > 0),
+  reference  TEXT NOT NULL CHECK (reference IN ('vector', 'total')),
+  labels     TEXT NOT NULL CHECK (length(labels) - length(replace(labels, char(10), ''))
+                                  = count - 1),
+  sets       TEXT NOT NULL CHECK (length(sets) = count AND sets NOT GLOB '*[^ft]*'),
+  fields     BLOB NOT NULL CHECK (length(fields) =
+                                  count * 8 * (CASE reference WHEN 'vector' THEN 9 ELSE 7 END)),
+  UNIQUE (session_id, first_idx)
+) STRICT;
+
+DROP VIEW session_counts;
+CREATE VIEW session_counts AS
+SELECT s.id AS session_id,
+       (SELECT count(*) FROM steps WHERE session_id = s.id)
+         + 2 * (SELECT coalesce(sum(count), 0) FROM reading_blocks WHERE session_id = s.id)
+         AS step_count,
+       (SELECT count(*) FROM steps WHERE session_id = s.id AND status = 'completed')
+         + 2 * (SELECT coalesce(sum(count), 0) FROM reading_blocks WHERE session_id = s.id)
+         AS completed_count,
+       (SELECT count(*) FROM steps WHERE session_id = s.id AND status = 'completed'
+          AND (mean_x_nt IS NOT NULL OR total_nt IS NOT NULL))
+         + 2 * (SELECT coalesce(sum(count), 0) FROM reading_blocks WHERE session_id = s.id)
+         AS field_count,
+       (SELECT count(*) FROM reading_pairs WHERE session_id = s.id)
+         + (SELECT coalesce(sum(count), 0) FROM reading_blocks WHERE session_id = s.id)
+         AS pair_count
+FROM sessions AS s;
+
+CREATE TRIGGER reading_blocks_recounted_on_delete AFTER DELETE ON reading_blocks
+BEGIN
+  UPDATE sessions SET
+    (step_count, completed_count, field_count, pair_count) =
+    (SELECT step_count, completed_count, field_count, pair_count FROM session_counts
+     WHERE session_id = sessions.id)
+  WHERE id = OLD.session_id;
+END;
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5, kSchema6};
 
 int read_version(const Database& db) { return db.schema_version(); }
 

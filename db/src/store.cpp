@@ -373,29 +373,12 @@ void Store::set_session_status(int64_t id, SessionStatus status,
 int64_t Store::add_step(int64_t session_id, const Step& step, std::span<const Sample> samples) {
   WriteScope scope(db_);
   require_session(session_id);
+  refuse_steps_for_imported(session_id);
   StepCounts counts;
   const int64_t step_id = insert_step(session_id, step, samples, &counts);
   add_counts(session_id, counts);
   scope.commit();
   return step_id;
-}
-
-void Store::add_steps(int64_t session_id, std::span<const Step> steps) {
-  const auto insert_all = [&] {
-    require_session(session_id);
-    StepCounts counts;
-    for (const Step& step : steps) insert_step(session_id, step, {}, &counts);
-    add_counts(session_id, counts);
-  };
-  if (in_transaction()) {
-    // The caller's transaction is the unit (the importer's: it rolls back the whole file). A
-    // savepoint here would journal every page the batch touches a second time, for nothing.
-    insert_all();
-    return;
-  }
-  Transaction transaction(db_);
-  insert_all();
-  transaction.commit();
 }
 
 // What a new step adds to its session's counts (schema v5). The pairing rule is that of the
@@ -496,6 +479,10 @@ void Store::visit_steps(int64_t session_id, int64_t offset, std::optional<int64_
   if (offset < 0 || (limit && *limit < 0))
     throw std::invalid_argument("a step offset and limit cannot be negative");
   require_session(session_id);
+  if (has_reading_blocks(session_id)) {
+    visit_imported_steps(session_id, offset, limit, visit);
+    return;
+  }
   auto query_use = db_.cached(std::string("SELECT ") + kStepColumns +
                               "FROM steps WHERE session_id = ? ORDER BY idx, id LIMIT ? OFFSET ?");
   Statement& query = *query_use;
@@ -536,6 +523,13 @@ std::vector<solver::ReadingPair> Store::pairs_up_to(int64_t session_id, bool inc
                                                     int64_t last_carrier_step,
                                                     PairSource* source) const {
   require_session(session_id);
+  std::vector<solver::ReadingPair> pairs;
+  pairs.reserve(static_cast<std::size_t>(session(session_id).readings));  // the kept count
+  if (has_reading_blocks(session_id)) {  // imported: no unstable steps, no steps added later
+    visit_reading_blocks(session_id, 0, std::nullopt, &pairs, [](int64_t) {});
+    if (source) *source = {include_unstable, 0, pairs.size()};
+    return pairs;
+  }
   // The pairing rule is the reading_pairs view of the schema (migrations.cpp).
   auto query_use = db_.cached(
       "SELECT label, reading_set, cmd_phi_deg, cmd_gamma_deg, cmd_theta_deg, "
@@ -546,8 +540,6 @@ std::vector<solver::ReadingPair> Store::pairs_up_to(int64_t session_id, bool inc
   query.bind(1, session_id)
       .bind(2, static_cast<int64_t>(include_unstable ? 1 : 0))
       .bind(3, last_carrier_step);
-  std::vector<solver::ReadingPair> pairs;
-  pairs.reserve(static_cast<std::size_t>(session(session_id).readings));  // the kept count
   int64_t last = 0;
   while (query.step()) {
     const solver::Attitude attitude{query.get_double(2), query.get_double(3), query.get_double(4)};

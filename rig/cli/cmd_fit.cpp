@@ -16,23 +16,37 @@ namespace rig::cli {
 
 namespace {
 
+// The per-reading table's default length: every reading of a lab session (the paper's have
+// 9 to 30), not a million lines of an imported archive. The footer says how to see the rest.
+constexpr int64_t kDefaultReadingRows = 1000;
+
+struct ReadingRowArgs {
+  ReadingRows rows;
+  int64_t limit = kDefaultReadingRows;
+  bool all = false;
+};
+
 struct FitArgs : app::FitChoices {
   int64_t session = 0;
   bool dry_run = false;
-  ReadingRows rows;
-  int64_t limit = -1;  // -1: all
+  ReadingRowArgs rows;
 };
 
-// --offset and --limit of the per-reading table: a fit of 10^6 readings need not print them.
-void add_reading_rows(CLI::App* cmd, ReadingRows* rows, int64_t* limit) {
-  cmd->add_option("--offset", rows->offset, "Per-reading rows to skip (text report)")
+// --offset, --limit and --all-readings of the per-reading table of the text report.
+void add_reading_rows(CLI::App* cmd, ReadingRowArgs* rows) {
+  cmd->add_option("--offset", rows->rows.offset, "Per-reading rows to skip (text report)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--limit", *limit, "Per-reading rows to print at most (text report; default all)")
-      ->check(CLI::NonNegativeNumber);
+  auto* limit = cmd->add_option("--limit", rows->limit,
+                                "Per-reading rows to print at most (text report; default " +
+                                    std::to_string(kDefaultReadingRows) + ")")
+                    ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--all-readings", rows->all, "Print every reading's row (text report)")
+      ->excludes(limit);
 }
 
-ReadingRows rows_of(ReadingRows rows, int64_t limit) {
-  if (limit >= 0) rows.limit = limit;
+ReadingRows rows_of(const ReadingRowArgs& args) {
+  ReadingRows rows = args.rows;
+  if (!args.all) rows.limit = args.limit;
   return rows;
 }
 
@@ -48,7 +62,7 @@ int run_fit(const GlobalOptions& global, const FitArgs& args) {
   if (global.json)
     print_json(app::report_json(report));
   else
-    print_report_text(std::cout, report, rows_of(args.rows, args.limit));
+    print_report_text(std::cout, report, rows_of(args.rows));
   return 0;
 }
 
@@ -57,8 +71,7 @@ struct ReportArgs {
   std::optional<int64_t> fit;
   std::string format = "text";
   std::string output;
-  ReadingRows rows;
-  int64_t limit = -1;
+  ReadingRowArgs rows;
 };
 
 int run_report(const GlobalOptions& global, const ReportArgs& args) {
@@ -85,7 +98,7 @@ int run_report(const GlobalOptions& global, const ReportArgs& args) {
   if (global.json || args.format == "json")
     print_json(app::report_json(report));
   else
-    print_report_text(std::cout, report, rows_of(args.rows, args.limit));
+    print_report_text(std::cout, report, rows_of(args.rows));
   return 0;
 }
 
@@ -136,7 +149,7 @@ void register_fit(Commands& commands) {
   cmd->add_flag("--no-cross-validation", args->no_cross_validation,
                 "Skip leave-one-out / k-fold cross-validation");
   cmd->add_flag("--dry-run", args->dry_run, "Fit and print the report; store nothing");
-  add_reading_rows(cmd, &args->rows, &args->limit);
+  add_reading_rows(cmd, &args->rows);
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_fit(commands.global, *args); };
   });
@@ -152,7 +165,7 @@ void register_report(Commands& commands) {
       ->check(CLI::IsMember({"text", "json", "html"}))
       ->capture_default_str();
   cmd->add_option("-o,--output", args->output, "Output file for --format html (default: stdout)");
-  add_reading_rows(cmd, &args->rows, &args->limit);
+  add_reading_rows(cmd, &args->rows);
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_report(commands.global, *args); };
   });

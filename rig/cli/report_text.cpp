@@ -86,7 +86,7 @@ void print_readings(std::ostream& out, const FitResult& r, const ReadingRows& ro
   table.finish();
   if (last - first < total) {
     out << "readings " << first + 1 << " to " << last << " of " << total
-        << " shown (--offset, --limit); the summary below is of all\n";
+        << " shown (--offset, --limit, --all-readings); the summary below is of all\n";
   }
   out << '\n';
 }

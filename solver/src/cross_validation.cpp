@@ -37,11 +37,13 @@ void cross_validate(const std::vector<ReadingPair>& readings, const FitData& dat
 
   std::vector<double> cv_after(static_cast<std::size_t>(n));
   std::vector<char> keep(static_cast<std::size_t>(n));
+  FitData fold_data;  // one buffer for every fold
   for (Eigen::Index fold = 0; fold < folds; ++fold) {
     for (Eigen::Index i = 0; i < n; ++i) keep[static_cast<std::size_t>(i)] = i % folds != fold;
     Estimate refit;
     try {
-      refit = estimate_model(options.model, subset(data, keep), request);
+      subset_into(data, keep, &fold_data);
+      refit = estimate_model(options.model, fold_data, request);
     } catch (const DataError& error) {
       const std::string left_out =
           leave_one_out

@@ -53,24 +53,30 @@ FitData gather_fit_data(const std::vector<ReadingPair>& readings, Model model) {
 }
 
 FitData subset(const FitData& data, const std::vector<char>& keep) {
+  FitData out;
+  subset_into(data, keep, &out);
+  return out;
+}
+
+void subset_into(const FitData& data, const std::vector<char>& keep, FitData* out) {
   Eigen::Index n = 0;
   for (const char k : keep) n += k ? 1 : 0;
-  FitData out;
-  out.readings = data.readings;
-  out.index.reserve(static_cast<std::size_t>(n));
-  out.measured.resize(3, n);
-  out.total.resize(n);
-  if (data.reference.cols() > 0) out.reference.resize(3, n);
+  out->readings = data.readings;
+  out->index.clear();
+  out->index.reserve(static_cast<std::size_t>(n));
+  // conservativeResize keeps the allocation when the size only shrinks or stays.
+  out->measured.conservativeResize(3, n);
+  out->total.conservativeResize(n);
+  out->reference.conservativeResize(3, data.reference.cols() > 0 ? n : 0);
   Eigen::Index j = 0;
   for (Eigen::Index i = 0; i < data.size(); ++i) {
     if (!keep[static_cast<std::size_t>(i)]) continue;
-    out.index.push_back(data.index[static_cast<std::size_t>(i)]);
-    out.measured.col(j) = data.measured.col(i);
-    out.total(j) = data.total(i);
-    if (data.reference.cols() > 0) out.reference.col(j) = data.reference.col(i);
+    out->index.push_back(data.index[static_cast<std::size_t>(i)]);
+    out->measured.col(j) = data.measured.col(i);
+    out->total(j) = data.total(i);
+    if (data.reference.cols() > 0) out->reference.col(j) = data.reference.col(i);
     ++j;
   }
-  return out;
 }
 
 int count_distinct_attitudes(const FitData& data, int limit) {

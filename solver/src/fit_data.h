@@ -33,6 +33,10 @@ FitData gather_fit_data(const std::vector<ReadingPair>& readings, Model model);
 
 // The columns whose keep[i] is true.
 FitData subset(const FitData& data, const std::vector<char>& keep);
+// The same into `out`, whose storage is reused when it is large enough: cross-validation's
+// folds are all about the same size, and on a VM each fresh page of a new fold costs a fault
+// (they were most of a 10-fold cross-validation of 10^5 readings).
+void subset_into(const FitData& data, const std::vector<char>& keep, FitData* out);
 
 // Distinct attitudes (equal (phi, gamma, theta) triples count once), counted up to `limit`.
 int count_distinct_attitudes(const FitData& data, int limit);

@@ -161,12 +161,14 @@ TEST(CsvImport, MissingFileIsAnInputError) {
 TEST(CsvImport, FailureMidImportLeavesNothing) {
   TempDir dir;
   Store store(dir.db());
-  // A write failure after some steps are stored: the whole import must roll back.
+  // A write failure after the readings are stored (marking the session complete, the last
+  // write): the whole import must roll back.
   store.database().execute(
-      "CREATE TRIGGER fail_t5 BEFORE INSERT ON steps WHEN NEW.label = 't5' "
-      "AND NEW.phase = 'carrier' BEGIN SELECT RAISE(ABORT, 'injected failure'); END");
+      "CREATE TRIGGER fail_completion BEFORE UPDATE OF status ON sessions "
+      "WHEN NEW.status = 'completed' BEGIN SELECT RAISE(ABORT, 'injected failure'); END");
   EXPECT_THROW(import_csv(store, test_data("paper-table1.csv"), {.tool_version = "t"}), Error);
   EXPECT_TRUE(store.sessions().empty());
+  EXPECT_EQ(count_rows(store, "reading_blocks"), 0);
   EXPECT_EQ(count_rows(store, "steps"), 0);
 }
 
@@ -225,7 +227,8 @@ TEST_P(CsvImportBad, IsRefusedWithLineAndColumnAndWritesNothing) {
     EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
   }
   EXPECT_EQ(store.sessions().size(), 1u);
-  EXPECT_EQ(count_rows(store, "steps"), 16);
+  EXPECT_EQ(count_rows(store, "reading_blocks"), 1);  // the 8 readings of the first file
+  EXPECT_EQ(store.session(1).readings, 8);
 }
 
 std::string bad_case_name(const ::testing::TestParamInfo<BadCase>& param) {

@@ -65,8 +65,8 @@ struct ImportResult {
   int readings = 0;
 };
 
-// Parses the file first (nothing is written on a bad file), then stores one session with a
-// reference and a carrier step per row in a single transaction.
+// Parses the file first (nothing is written on a bad file), then stores one session with the
+// file's readings (Store::add_readings) in a single transaction.
 ImportResult import_csv(Store& store, const std::filesystem::path& file,
                         const ImportOptions& options);
 

@@ -184,10 +184,15 @@ class Store {
 
   // Stores a step with its samples; one transaction unless the caller holds one.
   int64_t add_step(int64_t session_id, const Step& step, std::span<const Sample> samples = {});
-  // Steps without samples (an import), for a bulk write: the session is checked once. On its
-  // own, one transaction; inside a caller's transaction, part of it, so that a failure leaves
-  // the steps written so far for the caller's rollback (the importer rolls back the file).
-  void add_steps(int64_t session_id, std::span<const Step> steps);
+  // Imported readings (schema v6), stored compactly: a row of up to 1024 readings. A session
+  // holds imported readings or steps, not both, and gets its readings in one call: this throws
+  // std::logic_error for a session that has steps or readings already, and
+  // std::invalid_argument for a duplicate label, a label with a newline, or readings with
+  // both reference forms (vectors and totals). They read back as steps do: each reading is a
+  // completed reference step and a completed carrier step of its index, in steps() and
+  // visit_steps() (with id 0: they have no row of their own), a pair in reading_pairs(), and
+  // in the session's counts. On its own, one transaction; inside a caller's, part of it.
+  void add_readings(int64_t session_id, std::span<const solver::ReadingPair> readings);
   std::vector<StepRecord> steps(int64_t session_id) const;
   // The steps in plan order from `offset`, at most `limit` of them (all when empty), one at a
   // time: a listing of 10^6 steps in the memory of one.
@@ -254,6 +259,15 @@ class Store {
                            FitRecord* fit) const;
   std::vector<solver::ReadingPair> pairs_up_to(int64_t session_id, bool include_unstable,
                                                int64_t last_carrier_step, PairSource* source) const;
+  bool has_reading_blocks(int64_t session_id) const;
+  void refuse_steps_for_imported(int64_t session_id) const;
+  // The blocks that hold imported readings `first` .. first + limit - 1 (to the last when
+  // empty), in order: each is appended to `*readings`, then `visit` is told where it started.
+  void visit_reading_blocks(int64_t session_id, int64_t first, std::optional<int64_t> limit,
+                            std::vector<solver::ReadingPair>* readings,
+                            const std::function<void(int64_t first_index)>& visit) const;
+  void visit_imported_steps(int64_t session_id, int64_t offset, std::optional<int64_t> limit,
+                            const std::function<void(const StepRecord&)>& visit) const;
 
   Database db_;
 };

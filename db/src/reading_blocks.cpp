@@ -1,0 +1,141 @@
+#include "reading_blocks.h"
+
+#include <sqlite3.h>
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+
+#include "rig/db/database.h"
+
+namespace rig::db::blocks {
+namespace {
+
+void put_double(double value, std::byte* out) {
+  auto bits = std::bit_cast<uint64_t>(value);
+  for (int i = 0; i < 8; ++i) {
+    out[i] = static_cast<std::byte>(bits & 0xff);
+    bits >>= 8;
+  }
+}
+
+double get_double(const std::byte* in) {
+  uint64_t bits = 0;
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(&bits, in, 8);
+  } else {
+    for (int i = 7; i >= 0; --i) bits = (bits << 8) | static_cast<uint64_t>(in[i]);
+  }
+  return std::bit_cast<double>(bits);
+}
+
+[[noreturn]] void corrupt(const std::string& what) {
+  throw Error("a block of imported readings " + what + " (a damaged or hand-edited database?)",
+              SQLITE_CORRUPT);
+}
+
+}  // namespace
+
+std::string_view to_string(Reference reference) {
+  return reference == Reference::kVector ? "vector" : "total";
+}
+
+std::size_t doubles_per_reading(Reference reference) {
+  return reference == Reference::kVector ? 9 : 7;
+}
+
+Reference reference_of(std::span<const solver::ReadingPair> pairs) {
+  return pairs.empty() || pairs.front().has_reference_vector() ? Reference::kVector
+                                                               : Reference::kTotal;
+}
+
+EncodedBlock encode(std::span<const solver::ReadingPair> pairs, Reference reference) {
+  EncodedBlock block;
+  block.reference = reference;
+  block.count = pairs.size();
+  const std::size_t stride = doubles_per_reading(reference);
+  block.fields.resize(8 * stride * pairs.size());
+  block.sets.reserve(pairs.size());
+  std::byte* out = block.fields.data();
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const solver::ReadingPair& pair = pairs[i];
+    if (pair.label.find('\n') != std::string::npos)
+      throw std::invalid_argument("reading label '" + pair.label + "' holds a newline");
+    if (pair.has_reference_vector() != (reference == Reference::kVector))
+      throw std::invalid_argument("reading '" + pair.label +
+                                  "' has another reference form than the readings before it");
+    if (i) block.labels += '\n';
+    block.labels += pair.label;
+    block.sets += pair.set == solver::ReadingSet::kFit ? 'f' : 't';
+    const auto put = [&out](double value) {
+      put_double(value, out);
+      out += 8;
+    };
+    put(pair.attitude.phi_deg);
+    put(pair.attitude.gamma_deg);
+    put(pair.attitude.theta_deg);
+    if (reference == Reference::kVector) {
+      for (int k = 0; k < 3; ++k) put((*pair.reference_nT)(k));
+    } else {
+      put(pair.reference_total_nT);
+    }
+    for (int k = 0; k < 3; ++k) put(pair.measured_nT(k));
+  }
+  return block;
+}
+
+void decode(const BlockView& block, std::vector<solver::ReadingPair>* out) {
+  Reference reference = Reference::kVector;
+  if (block.reference == "total") {
+    reference = Reference::kTotal;
+  } else if (block.reference != "vector") {
+    corrupt("has the reference form '" + std::string(block.reference) + "'");
+  }
+  const std::size_t stride = doubles_per_reading(reference);
+  if (block.sets.size() != block.count || block.fields.size() != 8 * stride * block.count)
+    corrupt("has " + std::to_string(block.sets.size()) + " sets and " +
+            std::to_string(block.fields.size()) + " bytes of fields for " +
+            std::to_string(block.count) + " readings");
+  std::string_view labels = block.labels;
+  const std::byte* in = block.fields.data();
+  const auto next = [&in] {
+    const double value = get_double(in);
+    in += 8;
+    return value;
+  };
+  for (std::size_t i = 0; i < block.count; ++i) {
+    const std::size_t end = labels.find('\n');
+    if ((end == std::string_view::npos) != (i + 1 == block.count))
+      corrupt("has labels that do not match its count of " + std::to_string(block.count));
+    std::string label(labels.substr(0, end));
+    labels.remove_prefix(end == std::string_view::npos ? labels.size() : end + 1);
+    const char set_char = block.sets[i];
+    if (set_char != 'f' && set_char != 't') corrupt("has the set '" + std::string(1, set_char) + "'");
+    const solver::ReadingSet set = set_char == 'f' ? solver::ReadingSet::kFit
+                                                   : solver::ReadingSet::kTest;
+    solver::Attitude attitude;
+    attitude.phi_deg = next();
+    attitude.gamma_deg = next();
+    attitude.theta_deg = next();
+    // One value a statement: the order of a constructor's arguments is unspecified.
+    solver::Vec3 reference_nT;
+    double total_nT = 0;
+    if (reference == Reference::kVector) {
+      for (int k = 0; k < 3; ++k) reference_nT(k) = next();
+    } else {
+      total_nT = next();
+    }
+    solver::Vec3 measured_nT;
+    for (int k = 0; k < 3; ++k) measured_nT(k) = next();
+    if (reference == Reference::kVector) {
+      out->push_back(
+          solver::make_vector_pair(std::move(label), set, attitude, reference_nT, measured_nT));
+    } else {
+      out->push_back(
+          solver::make_scalar_pair(std::move(label), set, attitude, total_nT, measured_nT));
+    }
+  }
+}
+
+}  // namespace rig::db::blocks
