@@ -1,6 +1,9 @@
 """The import a lab engineer would script instead of `rig import`: the csv module and sqlite3
-executemany, into rig's own schema, storing what rig stores for an import (one session; per
-CSV row a 'reference' and a 'carrier' step, completed, with the same idx and label).
+executemany, into rig's own schema, storing the readings as rows of its steps table, as rig
+itself did for an import before schema v6 (one session; per CSV row a 'reference' and a
+'carrier' step, completed, with the same idx and label). rig reads such a session as it reads
+its own; since v6 rig stores an import in reading_blocks, and dbtool.py same-steps compares
+the two.
 
 The database must already hold rig's schema (the benchmark makes it with a small `rig import`).
 

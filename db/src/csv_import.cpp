@@ -20,7 +20,6 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <system_error>
 #include <unordered_map>
 
@@ -86,10 +85,21 @@ std::string read_bytes(const std::filesystem::path& file) {
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), 0, 0, "cannot open file");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
+  // One read into a buffer of the file's size: a stringstream of the whole file copied it
+  // twice (a quarter of an import of 10^6 readings). Then whatever is left: a pipe has no size,
+  // and a file may grow while it is read.
+  std::string bytes;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (!ec && size > 0) {
+    bytes.resize(static_cast<std::size_t>(size));
+    in.read(bytes.data(), static_cast<std::streamsize>(size));
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  }
+  std::array<char, 1 << 16> piece;
+  while (in.read(piece.data(), piece.size()) || in.gcount() > 0)
+    bytes.append(piece.data(), static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw InputError(file.string(), 0, 0, "cannot read file");
-  return std::move(bytes).str();
+  return bytes;
 }
 
 // The lines that carry data: without the BOM, line endings, blank lines and comments.

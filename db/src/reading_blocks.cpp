@@ -57,6 +57,9 @@ EncodedBlock encode(std::span<const solver::ReadingPair> pairs, Reference refere
   const std::size_t stride = doubles_per_reading(reference);
   block.fields.resize(8 * stride * pairs.size());
   block.sets.reserve(pairs.size());
+  std::size_t label_bytes = 0;
+  for (const auto& pair : pairs) label_bytes += pair.label.size() + 1;
+  block.labels.reserve(label_bytes);
   std::byte* out = block.fields.data();
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const solver::ReadingPair& pair = pairs[i];

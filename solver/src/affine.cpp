@@ -16,8 +16,6 @@ namespace {
 // always this many; with the automatic scale, until the scale settles, at most the second.
 constexpr int kIrlsSteps = 5;
 constexpr int kMaxAutomaticIrlsSteps = 50;
-// |det A| below this (A ~ I for a working sensor) means A cannot be inverted for correction.
-constexpr double kMinDeterminant = 1e-6;
 
 // Theta = start + sqrt(n) T^-1 U, objective = cost / n: with sqrt(W)[f 1] = Q T, the
 // Gauss-Newton Hessian in U is then 2 I and U is in nT of RMS residual change per reading.

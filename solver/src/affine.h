@@ -24,6 +24,9 @@ inline constexpr double kCoplanarRatio = 1e-3;
 // double precision leaves ~1e-16 relative), not a direction the data measured.
 inline constexpr double kSameReferenceRelative = 1e-9;
 
+// |det A| below this (A ~ I for a working sensor) means A cannot be inverted for correction.
+inline constexpr double kMinDeterminant = 1e-6;
+
 // How the centred references F_i - F0 spread: their RMS length and the ratio of the smallest
 // to the largest singular value, with the unit normal of their best-fit plane (the singular
 // vector of the smallest).

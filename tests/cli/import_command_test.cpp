@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "cli_test_util.h"
 
@@ -62,6 +64,37 @@ TEST_F(RigCommand, ShowAndReportPageTheirRowsWithOffsetAndLimit) {
   ASSERT_EQ(report.status, 0) << report.err;
   EXPECT_NE(report.out.find("readings 7 to 8 of 8 shown"), std::string::npos) << report.out;
   EXPECT_NE(report.out.find("leave-one-out"), std::string::npos);  // the summary is of all
+}
+
+// An imported archive of 1200 readings: the text report lists the first 1000 by default and
+// says so; --all-readings lists every one.
+TEST_F(RigCommand, TheTextReportListsAThousandReadingsUnlessAskedForAll) {
+  const auto csv = std::filesystem::path(db_path()).parent_path() / "archive.csv";
+  {
+    std::ofstream out(csv);
+    out << "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
+    for (int i = 0; i < 1200; ++i) {  // the field over a sphere of attitudes, A = 1.01 I
+      const double phi = 0.3 * i, gamma = (i * 37) % 170 - 85.0;
+      const double x = 48000 * std::cos(gamma * M_PI / 180) * std::cos(phi * M_PI / 180);
+      const double y = 48000 * std::cos(gamma * M_PI / 180) * std::sin(phi * M_PI / 180);
+      const double z = 48000 * std::sin(gamma * M_PI / 180);
+      out << "r" << i << ",fit," << phi << ',' << gamma << ",0," << x << ',' << y << ',' << z
+          << ',' << 1.01 * x + 120 << ',' << 1.01 * y - 80 << ',' << 1.01 * z + 40 << '\n';
+    }
+  }
+  ASSERT_EQ(rig({"import", csv.string()}).status, 0);
+  const ProcessResult fit = rig({"fit", "1"});
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  EXPECT_NE(fit.out.find("readings 1 to 1000 of 1200 shown (--offset, --limit, --all-readings)"),
+            std::string::npos)
+      << fit.out;
+  EXPECT_NE(fit.out.find("\nr999 "), std::string::npos);
+  EXPECT_EQ(fit.out.find("\nr1000 "), std::string::npos);
+  const ProcessResult all = rig({"report", "1", "--all-readings"});
+  ASSERT_EQ(all.status, 0) << all.err;
+  EXPECT_NE(all.out.find("\nr1199 "), std::string::npos);
+  EXPECT_EQ(all.out.find(" shown (--offset"), std::string::npos);
+  EXPECT_EQ(rig({"report", "1", "--all-readings", "--limit", "5"}).status, 2);
 }
 
 struct BadFile {
