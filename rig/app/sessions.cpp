@@ -37,7 +37,8 @@ json step_json(const db::StepRecord& step) {
   auto vec = [](const std::optional<solver::Vec3>& v) {
     return v ? json::array({v->x(), v->y(), v->z()}) : json(nullptr);
   };
-  return {{"id", step.id},
+  // An imported reading's steps have no row of their own (schema v6): their id is null.
+  return {{"id", step.id != 0 ? json(step.id) : json(nullptr)},
           {"phase", step.phase},
           {"index", step.index},
           {"label", step.label},
