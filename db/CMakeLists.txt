@@ -6,6 +6,7 @@ add_library(rig_db
   src/store_leases.cpp
   src/store_readings.cpp
   src/reading_blocks.cpp
+  src/labels.cpp
   src/fit_json.cpp
   src/csv_import.cpp
   src/sha256.cpp

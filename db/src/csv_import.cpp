@@ -21,8 +21,9 @@
 #include <fstream>
 #include <limits>
 #include <system_error>
-#include <unordered_map>
 
+#include "labels.h"
+#include "rig/solver/huge_pages.h"
 #include "sha256.h"
 #include "utf8.h"
 
@@ -91,6 +92,8 @@ std::string read_bytes(const std::filesystem::path& file) {
   std::string bytes;
   const auto size = std::filesystem::file_size(file, ec);
   if (!ec && size > 0) {
+    bytes.reserve(static_cast<std::size_t>(size));
+    solver::advise_huge_pages(bytes.data(), bytes.capacity());
     bytes.resize(static_cast<std::size_t>(size));
     in.read(bytes.data(), static_cast<std::streamsize>(size));
     bytes.resize(static_cast<std::size_t>(in.gcount()));
@@ -107,6 +110,9 @@ std::vector<Line> content_lines(std::string_view bytes) {
   constexpr std::string_view kBom = "\xEF\xBB\xBF";
   if (bytes.substr(0, kBom.size()) == kBom) bytes.remove_prefix(kBom.size());
   std::vector<Line> lines;
+  // At most a line a newline; the bytes were read, so this reserves for the real count only.
+  lines.reserve(static_cast<std::size_t>(std::count(bytes.begin(), bytes.end(), '\n')) + 1);
+  solver::advise_huge_pages(lines.data(), lines.capacity() * sizeof(Line));
   int number = 0;
   while (!bytes.empty()) {
     const size_t end = bytes.find('\n');
@@ -145,9 +151,8 @@ bool equal_ignoring_case(std::string_view a, std::string_view b) {
          });
 }
 
-// Where each label was first seen. The labels are views into the file's bytes, which outlive
-// the parse: no copy of each label, no tree of a million strings.
-using FirstLines = std::unordered_map<std::string_view, int>;
+// The labels in row order, as views into the file's bytes (which outlive the parse).
+using Labels = std::vector<std::string_view>;
 
 // Digits of a number's mantissa: what a file cut mid-number loses.
 int mantissa_digits(std::string_view text) {
@@ -210,9 +215,9 @@ class Parser {
     return h;
   }
 
-  // One reading; `first_line` remembers where each label was first seen. Fields are checked
+  // One reading; its label is added to `labels` when its field is reached. Fields are checked
   // left to right, so that the first problem reported is the leftmost one.
-  solver::ReadingPair row(const Line& line, const Header& h, FirstLines& first_line) const {
+  solver::ReadingPair row(const Line& line, const Header& h, Labels& labels) const {
     const auto& values = fields(line);
     if (values.size() != h.count) {
       const int column = static_cast<int>(std::min(values.size(), h.count)) + 1;
@@ -227,7 +232,7 @@ class Parser {
       const int column = static_cast<int>(i) + 1;
       const Column c = h.column_at[i];
       if (c == kLabel) {
-        label = check_label(line, column, values[i], first_line);
+        label = check_label(line, column, values[i], labels);
       } else if (c == kSet) {
         set = check_set(line, column, values[i]);
       } else {
@@ -264,16 +269,12 @@ class Parser {
     }
   }
 
+  // Empty and invalid labels here; repeated ones by parse_reading_csv_bytes, over all of them.
   std::string check_label(const Line& line, int column, std::string_view text,
-                          FirstLines& first_line) const {
+                          std::vector<std::string_view>& labels) const {
     if (text.empty()) fail(line.number, column, "empty label");
     if (!valid_utf8(text)) fail(line.number, column, "label is not valid UTF-8");
-    const auto [first, inserted] = first_line.try_emplace(text, line.number);
-    if (!inserted) {
-      fail(line.number, column,
-           "duplicate label '" + std::string(text) + "' (first on line " +
-               std::to_string(first->second) + ")");
-    }
+    labels.push_back(text);
     return std::string(text);
   }
 
@@ -379,12 +380,28 @@ ParsedCsv parse_reading_csv_bytes(std::string_view bytes, const std::string& nam
   const Header header = parser.header(lines.front());
   if (lines.size() == 1) throw InputError(name, 0, 0, "no readings (only a header)");
   ParsedCsv parsed;
-  FirstLines first_line;
-  first_line.reserve(lines.size());
+  Labels labels;
+  labels.reserve(lines.size() - 1);
   parsed.pairs.reserve(lines.size() - 1);
-  for (size_t i = 1; i < lines.size(); ++i) {
-    parsed.pairs.push_back(parser.row(lines[i], header, first_line));
+  solver::advise_huge_pages(parsed.pairs.data(),
+                            parsed.pairs.capacity() * sizeof(solver::ReadingPair));
+  // A repeated label is reported where it is reached, as any other problem: before a later
+  // problem, and before one further right on its own row.
+  const auto refuse_repeated_label = [&] {
+    const auto repeat = first_repeated_label(labels);
+    if (!repeat) return;
+    throw InputError(name, lines[repeat->at + 1].number, header.field[kLabel] + 1,
+                     "duplicate label '" + std::string(labels[repeat->at]) + "' (first on line " +
+                         std::to_string(lines[repeat->first + 1].number) + ")");
+  };
+  try {
+    for (size_t i = 1; i < lines.size(); ++i)
+      parsed.pairs.push_back(parser.row(lines[i], header, labels));
+  } catch (const InputError&) {
+    refuse_repeated_label();  // the labels reached before the problem
+    throw;
   }
+  refuse_repeated_label();
   check_not_cut_off(name, bytes, lines, header);  // after the rows: they are well-formed
   parsed.sha256 = sha256_hex(bytes);
   return parsed;

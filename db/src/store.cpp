@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "rig/db/fit_json.h"
+#include "rig/solver/huge_pages.h"
 #include "utf8.h"
 #include "write_scope.h"
 
@@ -525,6 +526,7 @@ std::vector<solver::ReadingPair> Store::pairs_up_to(int64_t session_id, bool inc
   require_session(session_id);
   std::vector<solver::ReadingPair> pairs;
   pairs.reserve(static_cast<std::size_t>(session(session_id).readings));  // the kept count
+  solver::advise_huge_pages(pairs.data(), pairs.capacity() * sizeof(solver::ReadingPair));
   if (has_reading_blocks(session_id)) {  // imported: no unstable steps, no steps added later
     visit_reading_blocks(session_id, 0, std::nullopt, &pairs, [](int64_t) {});
     if (source) *source = {include_unstable, 0, pairs.size()};

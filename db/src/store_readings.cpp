@@ -5,8 +5,9 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
-#include <unordered_set>
+#include <vector>
 
+#include "labels.h"
 #include "reading_blocks.h"
 #include "rig/db/store.h"
 #include "write_scope.h"
@@ -15,13 +16,14 @@ namespace rig::db {
 namespace {
 
 void check_labels(std::span<const solver::ReadingPair> readings) {
-  std::unordered_set<std::string_view> seen;
-  seen.reserve(readings.size());
+  std::vector<std::string_view> labels;
+  labels.reserve(readings.size());
   for (const auto& reading : readings) {
     if (reading.label.empty()) throw std::invalid_argument("a reading has an empty label");
-    if (!seen.insert(reading.label).second)
-      throw std::invalid_argument("duplicate reading label '" + reading.label + "'");
+    labels.push_back(reading.label);
   }
+  if (const auto repeat = first_repeated_label(labels))
+    throw std::invalid_argument("duplicate reading label '" + readings[repeat->at].label + "'");
 }
 
 std::string_view text_of(std::span<const std::byte> bytes) {

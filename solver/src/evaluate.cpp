@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "rig/solver/huge_pages.h"
+
 namespace rig::solver::internal {
 
 void evaluate_readings(const std::vector<ReadingPair>& readings, const Mat3& M, const Vec3& b,
@@ -16,6 +18,7 @@ void evaluate_readings(const std::vector<ReadingPair>& readings, const Mat3& M, 
   test_after.reserve(readings.size() - n_fit);
   result->readings.clear();
   result->readings.reserve(readings.size());
+  advise_huge_pages(result->readings.data(), result->readings.capacity() * sizeof(ReadingResult));
   for (const ReadingPair& reading : readings) {
     ReadingResult out;
     out.label = reading.label;

@@ -277,6 +277,25 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"DuplicateLabel",
                 kHeader + kRow + "\n# c\nb,fit,0,0,0,1,2,3,4,5,6\na,test,0,0,0,1,2,3,4,5,6\n", 6, 1,
                 "duplicate label 'a' (first on line 2)"},
+        // A repeat is reported where it is reached: before a later problem, after an earlier
+        // one, and before one further right on its own row; the earliest repeat first.
+        BadCase{"DuplicateLabelBeforeABadNumber",
+                kHeader + kRow + "a,fit,0,0,0,1,2,3,4,5,6\nb,fit,0,0,0,1,2,3,4,5,x\n", 3, 1,
+                "duplicate label 'a' (first on line 2)"},
+        BadCase{"BadNumberBeforeADuplicateLabel",
+                kHeader + kRow + "b,fit,0,0,0,1,2,3,4,5,x\na,fit,0,0,0,1,2,3,4,5,6\n", 3, 11,
+                "meas_z: 'x' is not a number"},
+        BadCase{"DuplicateLabelLeftOfABadNumberOnItsRow",
+                kHeader + kRow + "a,fit,0,0,0,1,2,3,4,5,x\n", 3, 1,
+                "duplicate label 'a' (first on line 2)"},
+        BadCase{"BadNumberLeftOfADuplicateLabelOnItsRow",
+                "meas_z,label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y\n"
+                "6,a,fit,0,0,0,1,2,3,4,5\nx,a,fit,0,0,0,1,2,3,4,5\n",
+                3, 1, "meas_z: 'x' is not a number"},
+        BadCase{"TheEarliestOfTwoRepeats",
+                kHeader + "b,fit,0,0,0,1,2,3,4,5,6\n" + kRow + "c,fit,0,0,0,1,2,3,4,5,6\n" +
+                    "a,fit,0,0,0,1,2,3,4,5,6\n" + "b,fit,0,0,0,1,2,3,4,5,6\n",
+                5, 1, "duplicate label 'a' (first on line 3)"},
         BadCase{"UnknownSet", kHeader + "a,train,0,0,0,1,2,3,4,5,6\n", 2, 2,
                 "unknown set 'train' (expected fit or test)"},
         BadCase{"EmptyLabel", kHeader + " ,fit,0,0,0,1,2,3,4,5,6\n", 2, 1, "empty label"},
