@@ -4,6 +4,7 @@ add_library(rig_db
   src/migrations.cpp
   src/store.cpp
   src/store_leases.cpp
+  src/store_admin.cpp
   src/fit_json.cpp
   src/csv_import.cpp
   src/sha256.cpp

@@ -230,8 +230,21 @@ BEGIN
 END;
 )sql";
 
+// Version 6: tags on sessions (issue 14: rig tag, rig serve). A tag is a short name a person
+// gives a session ("golden", "rework"), one row per tag, so that a list can filter on it by
+// index. Deleting a session deletes its tags (Store::delete_session deletes them anyway).
+constexpr const char* kSchema6 = R"sql(
+CREATE TABLE session_tags (
+  session_id INTEGER NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  tag        TEXT NOT NULL CHECK (length(tag) BETWEEN 1 AND 64),
+  created    TEXT NOT NULL,
+  PRIMARY KEY (session_id, tag)
+) STRICT, WITHOUT ROWID;
+CREATE INDEX session_tags_tag ON session_tags(tag, session_id);
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5, kSchema6};
 
 int read_version(const Database& db) { return db.schema_version(); }
 

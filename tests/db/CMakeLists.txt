@@ -1,5 +1,5 @@
 # tests for db: the store, its schema and migrations, the CSV importer, fit JSON.
 rig_test(db_tests
   SOURCES database_test.cpp store_test.cpp csv_import_test.cpp fit_json_test.cpp lease_test.cpp
-          fit_status_test.cpp store_scale_test.cpp
+          fit_status_test.cpp store_scale_test.cpp store_admin_test.cpp
   LIBS rig::db SQLite::SQLite3)

@@ -170,6 +170,25 @@ struct PairSource {
 // fit of many readings are made again from the session's readings when asked for.
 enum class FitReadings { kWith, kWithout };
 
+// What Store::find_sessions selects; every field given must match.
+struct SessionQuery {
+  std::optional<std::string> sensor{};     // a part of the serial
+  std::optional<SessionStatus> status{};
+  std::optional<std::string> procedure{};  // the `name` of the procedure the session ran
+  std::optional<std::string> tag{};
+  std::optional<std::string> created_from{};  // UTC date or time, ISO-8601, inclusive
+  std::optional<std::string> created_to{};    // exclusive
+};
+
+struct SessionSearch {
+  int64_t total = 0;  // sessions that match, over all pages
+  std::vector<SessionRecord> sessions{};
+};
+
+// The `name = "..."` of a procedure's TOML text, read from its top-level keys without a TOML
+// parser (db/ has none): empty when there is none.
+std::string procedure_name(std::string_view procedure_toml);
+
 class Store {
  public:
   explicit Store(const std::filesystem::path& path,
@@ -238,6 +257,28 @@ class Store {
   // drops its lease and records an event, in one transaction. False when the session is no
   // longer running or its lease changed hands meanwhile (`pid` 0: it had none).
   bool interrupt_abandoned(int64_t session_id, int64_t pid, const std::string& reason);
+
+  // Session administration (issue 14: rig tag, rig note, rig delete, rig serve; store_admin.cpp).
+  // Each change is one write transaction with an event that says what changed and who did it.
+
+  // One page of the sessions that match `query`, newest first, and how many match in all.
+  SessionSearch find_sessions(const SessionQuery& query, int64_t offset, int64_t limit) const;
+  // The session's tags, in name order (schema: session_tags). Throws NotFound.
+  std::vector<std::string> tags(int64_t session_id) const;
+  // Adds the tags the session does not have yet; removes the given ones it has. A tag is 1 to
+  // 64 characters of UTF-8 without control characters or surrounding spaces
+  // (std::invalid_argument otherwise, before anything is written). Returns the tags after.
+  std::vector<std::string> add_tags(int64_t session_id, std::span<const std::string> tags,
+                                    const std::string& by);
+  std::vector<std::string> remove_tags(int64_t session_id, std::span<const std::string> tags,
+                                       const std::string& by);
+  // Replaces the session's notes (empty: none), the old text kept in the event.
+  void set_notes(int64_t session_id, const std::string& notes, const std::string& by);
+  // Corrects the sensor serial recorded with the session (empty: none), the old one in the event.
+  void set_sensor(int64_t session_id, const std::string& sensor, const std::string& by);
+  // Deletes the session and everything of it (steps, samples, fits, events, tags), in one
+  // transaction. Refused (LeaseHeld) while a process holds its run lease. Throws NotFound.
+  void delete_session(int64_t session_id);
 
  private:
   void require_session(int64_t id) const;  // throws NotFound
