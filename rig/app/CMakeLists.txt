@@ -12,6 +12,8 @@ add_library(rig_app STATIC
   fits.cpp
   report.cpp
   report_html.cpp
+  html.cpp
+  session_admin.cpp
   export_formats.cpp
   text_escape.cpp
   sessions.cpp

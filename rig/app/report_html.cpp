@@ -5,6 +5,9 @@
 // or an attribute value, both escaped (STYLE.md, 13).
 #include "rig/app/report_html.h"
 
+#include "rig/app/html.h"
+#include "rig/app/sessions.h"
+
 #include <openssl/evp.h>
 
 #include <algorithm>
@@ -29,58 +32,6 @@ using solver::FitResult;
 using solver::Mat3;
 using solver::ReadingSet;
 using solver::Vec3;
-
-// ---------------------------------------------------------------------------------------------
-// Markup: tags and attribute names are literals of this file; text and values are escaped.
-
-struct Attr {
-  std::string_view name;
-  std::string_view value;
-};
-
-class Html {
- public:
-  Html& open(std::string_view tag, std::initializer_list<Attr> attrs = {}) {
-    out_ += '<';
-    out_ += tag;
-    for (const Attr& a : attrs) {
-      if (a.value.empty()) continue;  // class="" and the like say nothing
-      out_ += ' ';
-      out_ += a.name;
-      out_ += "=\"" + plot::escape_xml(a.value) + '"';
-    }
-    out_ += '>';
-    return *this;
-  }
-  Html& close(std::string_view tag) {
-    out_ += "</";
-    out_ += tag;
-    out_ += '>';
-    return *this;
-  }
-  Html& text(std::string_view text) {
-    out_ += plot::escape_xml(text);
-    return *this;
-  }
-  Html& element(std::string_view tag, std::string_view text,
-                std::initializer_list<Attr> attrs = {}) {
-    return open(tag, attrs).text(text).close(tag);
-  }
-  // An <svg> from rig::plot, which escapes its own text.
-  Html& figure(const std::string& svg, std::string_view caption) {
-    open("figure").raw(svg).element("figcaption", caption).close("figure");
-    return *this;
-  }
-  std::string str() && { return std::move(out_); }
-
-  Html& raw(std::string_view markup) {  // literals and rig::plot output only
-    out_ += markup;
-    return *this;
-  }
-
- private:
-  std::string out_;
-};
 
 std::string fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "-";
@@ -206,22 +157,13 @@ PageData read_page_data(const Report& report, const db::Store& store) {
     }
     data.step_views.push_back(v);
   }
-  // The engine records a step's "unstable" notes right after storing it, before the next step
-  // starts: each belongs to the step that finished last before it (ISO-8601 UTC strings of one
-  // format sort as times).
   for (const auto& e : data.events) {
     const auto t = iso8601_seconds(e.time);
     data.event_s.push_back(origin && t ? std::optional<double>(*t - *origin) : std::nullopt);
-    if (e.kind != "unstable") continue;
-    StepView* owner = nullptr;
-    for (auto& v : data.step_views) {
-      const auto& finished = data.steps[v.step].finished;
-      if (finished && *finished <= e.time &&
-          (!owner || *data.steps[owner->step].finished < *finished))
-        owner = &v;
-    }
-    if (owner) ++owner->failed_attempts;
   }
+  const std::vector<int> attempts = unstable_attempts(data.steps, data.events);
+  for (std::size_t i = 0; i < data.step_views.size(); ++i)
+    data.step_views[i].failed_attempts = attempts[i];
   // The field each reading measured: its carrier step's average, else any step of that label.
   for (const auto& r : report.fit.result.readings) {
     const db::StepRecord* best = nullptr;
@@ -717,10 +659,26 @@ svg .event { fill: #999; stroke: #555; } svg .event-unstable { fill: #d62728; st
 
 }  // namespace
 
+std::string report_html_css() { return std::string(plot::plot_css()) + std::string(kPageCss); }
+
+std::string render_report_sections(const Report& report, const db::Store& store,
+                                   const std::optional<ReportVerdict>& verdict,
+                                   const std::string& software_version) {
+  const PageData data = read_page_data(report, store);
+  Html h;
+  section_verdict(h, report, verdict);
+  section_errors(h, report);
+  section_residuals(h, report);
+  section_coverage(h, report, data);
+  section_parameters(h, report);
+  section_timeline(h, data);
+  section_provenance(h, report, data, software_version);
+  return std::move(h).str();
+}
+
 std::string render_report_html(const Report& report, const db::Store& store,
                                const std::optional<ReportVerdict>& verdict,
                                const std::string& software_version) {
-  const PageData data = read_page_data(report, store);
   const db::SessionRecord& s = report.session;
   const std::string title =
       "rig report: session " + std::to_string(s.id) + ", fit " + std::to_string(report.fit.id);
@@ -734,7 +692,7 @@ std::string render_report_html(const Report& report, const db::Store& store,
   h.raw("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">");
   h.open("meta", {{"name", "generator"}, {"content", "rig " + software_version}});
   h.element("title", title);
-  h.open("style").raw(plot::plot_css()).raw(kPageCss).close("style");
+  h.open("style").raw(report_html_css()).close("style");
   h.close("head").open("body").open("header").element("h1", "Calibration report");
   h.element("p",
             "Session " + std::to_string(s.id) + ", fit " + std::to_string(report.fit.id) +
@@ -742,13 +700,7 @@ std::string render_report_html(const Report& report, const db::Store& store,
                 std::string(solver::to_string(report.fit.result.model)) + ", " + report.fit.created,
             {{"class", "subtitle"}});
   h.close("header").open("main");
-  section_verdict(h, report, verdict);
-  section_errors(h, report);
-  section_residuals(h, report);
-  section_coverage(h, report, data);
-  section_parameters(h, report);
-  section_timeline(h, data);
-  section_provenance(h, report, data, software_version);
+  h.raw(render_report_sections(report, store, verdict, software_version));
   h.close("main").close("body").close("html").raw("\n");
   return std::move(h).str();
 }

@@ -11,7 +11,7 @@ namespace {
 using nlohmann::json;
 
 // From the counts the store keeps with each session: no step is read, no fit parsed.
-SessionSummary summarize(db::SessionRecord record) {
+SessionSummary summarize(const db::Store& store, db::SessionRecord record) {
   SessionSummary s;
   s.steps = record.steps;
   s.steps_completed = record.steps_completed;
@@ -23,6 +23,7 @@ SessionSummary summarize(db::SessionRecord record) {
     if (record.latest_fit_model != solver::Model::kOrthogonality)
       s.latest_fit_after_rms_nT = record.latest_fit_after_rms_nT;
   }
+  s.tags = store.tags(record.id);
   s.record = std::move(record);
   return s;
 }
@@ -54,12 +55,33 @@ json step_json(const db::StepRecord& step) {
 
 std::vector<SessionSummary> list_sessions(const db::Store& store) {
   std::vector<SessionSummary> out;
-  for (auto& record : store.sessions()) out.push_back(summarize(std::move(record)));
+  for (auto& record : store.sessions()) out.push_back(summarize(store, std::move(record)));
   return out;
 }
 
 SessionSummary session_summary(const db::Store& store, int64_t session_id) {
-  return summarize(store.session(session_id));
+  return summarize(store, store.session(session_id));
+}
+
+SessionSummary session_summary(const db::Store& store, db::SessionRecord record) {
+  return summarize(store, std::move(record));
+}
+
+std::vector<int> unstable_attempts(const std::vector<db::StepRecord>& steps,
+                                  const std::vector<db::EventRecord>& events) {
+  std::vector<int> attempts(steps.size(), 0);
+  // ISO-8601 UTC strings of one format sort as times.
+  for (const auto& e : events) {
+    if (e.kind != "unstable") continue;
+    std::optional<std::size_t> owner;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const auto& finished = steps[i].finished;
+      if (finished && *finished <= e.time && (!owner || *steps[*owner].finished < *finished))
+        owner = i;
+    }
+    if (owner) ++attempts[*owner];
+  }
+  return attempts;
 }
 
 void visit_session_steps(const db::Store& store, int64_t session_id, const StepPage& page,
@@ -94,6 +116,7 @@ json session_json(const SessionSummary& summary) {
           {"pairs", summary.pairs},
           {"latest_fit", summary.latest_fit ? json(*summary.latest_fit) : json(nullptr)},
           {"latest_fit_model", optional_json(summary.latest_fit_model)},
+          {"tags", summary.tags},
           {"latest_fit_after_rms_nT", summary.latest_fit_after_rms_nT
                                           ? json(*summary.latest_fit_after_rms_nT)
                                           : json(nullptr)}};

@@ -40,4 +40,11 @@ std::string render_report_html(const Report& report, const db::Store& store,
                                const std::optional<ReportVerdict>& verdict,
                                const std::string& software_version);
 
+// The same report for a page of another front end (rig serve's session page): the sections
+// alone, in kReportHtmlSections order, and the stylesheet they are drawn with.
+std::string render_report_sections(const Report& report, const db::Store& store,
+                                   const std::optional<ReportVerdict>& verdict,
+                                   const std::string& software_version);
+std::string report_html_css();
+
 }  // namespace rig::app

@@ -24,6 +24,7 @@ struct SessionSummary {
   // The latest fit's after-compensation RMS of its fit set; none for a fit that has no
   // correction to judge (an orthogonality fit gives C, not corrected readings).
   std::optional<double> latest_fit_after_rms_nT;
+  std::vector<std::string> tags;  // in name order (rig tag)
 };
 
 struct SessionDetail {
@@ -39,6 +40,7 @@ struct StepPage {
 
 std::vector<SessionSummary> list_sessions(const db::Store& store);
 SessionSummary session_summary(const db::Store& store, int64_t session_id);  // db::NotFound
+SessionSummary session_summary(const db::Store& store, db::SessionRecord record);
 // The summary and the page's steps, in memory (for a page; a whole listing streams with
 // visit_session_steps).
 SessionDetail show_session(const db::Store& store, int64_t session_id, const StepPage& page = {});
@@ -49,5 +51,14 @@ void visit_session_steps(const db::Store& store, int64_t session_id, const StepP
 nlohmann::json session_json(const SessionSummary& summary);
 nlohmann::json session_detail_json(const SessionDetail& detail);
 nlohmann::json step_json(const db::StepRecord& step);
+
+// Per step, how many of its sampling attempts were unstable (its retries, and one more when it
+// was stored unstable all the same): the engine
+// records each as an "unstable" event right after the step is stored and before the next one
+// starts, so an event belongs to the step that finished last before it. `steps` in plan order
+// (a page of them: the events after the page's last step but before the next started belong to
+// that next step, so pass one step beyond the page when there is one).
+std::vector<int> unstable_attempts(const std::vector<db::StepRecord>& steps,
+                                  const std::vector<db::EventRecord>& events);
 
 }  // namespace rig::app
