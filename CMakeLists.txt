@@ -41,10 +41,11 @@ rig_unity(rig_procedures 24)
 rig_unity(rig_db 24)
 rig_unity(rig_plot 24)
 rig_unity(rig_app 24)
-rig_unity(rig 24 ALONE cmd_sim.cpp)
+rig_unity(rig_web 24)
+rig_unity(rig 24 ALONE cmd_sim.cpp cmd_serve.cpp)
 # The application, its charts and the command line at -O1 (arguments, reports, figures, file
 # formats); the maths, the devices, the store and the run engine keep -O2.
-rig_front_end(rig_plot rig_app rig)
+rig_front_end(rig_plot rig_app rig_web rig)
 include(cmake/RigInstall.cmake)
 
 if(RIG_BUILD_TESTS)

@@ -24,7 +24,9 @@ add_executable(rig
   cmd_table.cpp
   cmd_run.cpp
   cmd_demo.cpp
+  cmd_serve.cpp
+  cmd_manage.cpp
 )
 target_include_directories(rig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(rig PRIVATE rig::app CLI11::CLI11)
+target_link_libraries(rig PRIVATE rig::app rig::web CLI11::CLI11)
 rig_target_warnings(rig)

@@ -55,6 +55,11 @@ void register_table(Commands& commands);  // stop, home, reset
 void register_run(Commands& commands);
 void register_resume(Commands& commands);
 void register_demo(Commands& commands);
+void register_serve(Commands& commands);
+void register_tag(Commands& commands);
+void register_note(Commands& commands);
+void register_sensor(Commands& commands);
+void register_delete(Commands& commands);
 void register_help(Commands& commands);
 
 }  // namespace rig::cli

@@ -70,6 +70,11 @@ int main(int argc, char** argv) {
   register_run(commands);
   register_resume(commands);
   register_demo(commands);
+  register_serve(commands);
+  register_tag(commands);
+  register_note(commands);
+  register_sensor(commands);
+  register_delete(commands);
   register_help(commands);
 
   const FirstLook look = first_look(argc, argv);

@@ -14,6 +14,7 @@
 #include <optional>
 #include <sstream>
 
+#include "chromium.h"
 #include "process.h"
 #include "rig/app/demo.h"
 #include "rig/app/fit_request.h"
@@ -25,70 +26,9 @@ namespace rig::app {
 namespace {
 
 namespace fs = std::filesystem;
+using rig::testing::Chromium;
+using rig::testing::find_chromium;
 using rig::testing::TempDir;
-
-// The first of `names` that is an executable file in a directory of PATH (posix_spawn, which
-// run_process uses, does not search PATH).
-std::optional<std::string> find_on_path(std::initializer_list<const char*> names) {
-  const char* path = std::getenv("PATH");
-  std::stringstream dirs(path ? path : "");
-  for (std::string dir; std::getline(dirs, dir, ':');)
-    for (const char* name : names) {
-      const fs::path candidate = fs::path(dir) / name;
-      std::error_code ec;
-      if (fs::is_regular_file(candidate, ec) && access(candidate.c_str(), X_OK) == 0)
-        return candidate.string();
-    }
-  return std::nullopt;
-}
-
-// RIG_CHROMIUM, else `chromium` (Debian's package) or `chromium-browser` on the PATH.
-std::optional<std::string> find_chromium() {
-  if (const char* given = std::getenv("RIG_CHROMIUM"); given && *given) return given;
-  return find_on_path({"chromium", "chromium-browser"});
-}
-
-class Chromium {
- public:
-  Chromium(std::string program, const fs::path& scratch)
-      : program_(std::move(program)), profile_(scratch / "chromium-profile") {}
-
-  // The command lines are the ones the README gives; a private profile directory so that
-  // tests running at once do not share one, and `timeout` so that a stuck browser fails the
-  // test instead of hanging it.
-  std::vector<std::string> command(const std::vector<std::string>& args) const {
-    std::vector<std::string> argv;
-    if (timeout_) argv = {*timeout_, "90"};
-    for (const std::string& a :
-         {program_, std::string("--headless"), std::string("--no-sandbox"),
-          std::string("--disable-gpu"), "--user-data-dir=" + profile_.string()})
-      argv.push_back(a);
-    argv.insert(argv.end(), args.begin(), args.end());
-    return argv;
-  }
-
-  std::string dump_dom(const fs::path& page) const {
-    const auto result =
-        rig::testing::run_process(command({"--dump-dom", "file://" + page.string()}));
-    EXPECT_EQ(result.status, 0) << result.err;
-    return result.out;
-  }
-
-  // PNG bytes of the page at 1200 x 3000.
-  std::string screenshot(const fs::path& page, const fs::path& png) const {
-    const auto result = rig::testing::run_process(
-        command({"--screenshot=" + png.string(), "--window-size=1200,3000", "--hide-scrollbars",
-                 "file://" + page.string()}));
-    EXPECT_EQ(result.status, 0) << result.err;
-    std::ifstream in(png, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  }
-
- private:
-  std::string program_;
-  fs::path profile_;
-  std::optional<std::string> timeout_ = find_on_path({"timeout"});
-};
 
 int count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -148,21 +88,21 @@ class ReportInBrowser : public ::testing::Test {
     static std::size_t size = 0;  // one browser start per test program is enough
     if (size) return size;
     const fs::path page = write_page("blank.html", "<!DOCTYPE html><html><body></body></html>");
-    const std::string png = chromium_->screenshot(page, dir_ / "blank.png");
+    const std::string png = chromium_->screenshot("file://" + page.string(), dir_ / "blank.png");
     expect_png_of_size(png, 1200, 3000);
     return size = png.size();
   }
 
   // The DOM chromium built from the page, after checking it and the page's screenshot.
   std::string expect_rendered_report(const fs::path& page, const std::string& name) {
-    const std::string dom = chromium_->dump_dom(page);
+    const std::string dom = chromium_->dump_dom("file://" + page.string());
     for (const auto id : kReportHtmlSections)
       EXPECT_NE(dom.find("<section id=\"" + std::string(id) + "\""), std::string::npos) << id;
     EXPECT_EQ(dom.find("<script"), std::string::npos);
     EXPECT_EQ(dom.find("<img"), std::string::npos);
     for (const auto id : {"errors", "residuals", "coverage"}) expect_figures_with_marks(dom, id);
 
-    const std::string png = chromium_->screenshot(page, dir_ / (name + ".png"));
+    const std::string png = chromium_->screenshot("file://" + page.string(), dir_ / (name + ".png"));
     expect_png_of_size(png, 1200, 3000);
     // A PNG of a blank page is mostly one repeated scanline and compresses to almost nothing.
     // Measured (chromium 156, Debian 12): the blank page 16.7 kB, the imported report 262 kB,

@@ -1,0 +1,119 @@
+// Session management: rig tag ID TAG... [--remove], rig note ID TEXT, rig sensor ID SERIAL,
+// rig delete ID --yes. Each change is recorded as an event of the session, with who made it.
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "output.h"
+#include "rig/app/fits.h"
+#include "rig/app/session_admin.h"
+
+namespace rig::cli {
+
+namespace {
+
+struct TagArgs {
+  int64_t session = 0;
+  std::vector<std::string> tags;
+  bool remove = false;
+};
+
+int run_tag(const GlobalOptions& global, const TagArgs& args) {
+  db::Store store = open_store(global, app::StoreAccess::kWrite);
+  const auto tags = args.remove ? app::remove_tags(store, args.session, args.tags, app::current_user())
+                                : app::add_tags(store, args.session, args.tags, app::current_user());
+  if (global.json) {
+    print_json({{"session", args.session}, {"tags", tags}});
+  } else {
+    std::cout << "session " << args.session << " tags:";
+    for (const auto& t : tags) std::cout << ' ' << t;
+    std::cout << (tags.empty() ? " none\n" : "\n");
+  }
+  return 0;
+}
+
+struct TextArgs {
+  int64_t session = 0;
+  std::string text;
+};
+
+int run_note(const GlobalOptions& global, const TextArgs& args) {
+  db::Store store = open_store(global, app::StoreAccess::kWrite);
+  app::set_notes(store, args.session, args.text, app::current_user());
+  if (global.json)
+    print_json({{"session", args.session}, {"notes", args.text}});
+  else
+    std::cerr << "session " << args.session << ": notes saved\n";
+  return 0;
+}
+
+int run_sensor(const GlobalOptions& global, const TextArgs& args) {
+  db::Store store = open_store(global, app::StoreAccess::kWrite);
+  app::correct_sensor(store, args.session, args.text, app::current_user());
+  if (global.json)
+    print_json({{"session", args.session}, {"sensor", args.text}});
+  else
+    std::cerr << "session " << args.session << ": sensor serial is now '" << args.text << "'\n";
+  return 0;
+}
+
+struct DeleteArgs {
+  int64_t session = 0;
+  bool yes = false;
+};
+
+int run_delete(const GlobalOptions& global, const DeleteArgs& args) {
+  db::Store store = open_store(global, app::StoreAccess::kWrite);
+  const db::SessionRecord gone = app::delete_session(store, args.session, args.yes);
+  if (global.json)
+    print_json({{"session", gone.id}, {"deleted", true}, {"steps", gone.steps}});
+  else
+    std::cerr << "session " << gone.id << " deleted (" << gone.steps << " steps)\n";
+  return 0;
+}
+
+}  // namespace
+
+void register_tag(Commands& commands) {
+  auto args = std::make_shared<TagArgs>();
+  CLI::App* cmd = add_command(commands, "tag", "Tag a session (or remove tags with --remove)");
+  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("tags", args->tags, "Tags (1 to 64 characters each)")->required();
+  cmd->add_flag("--remove", args->remove, "Remove the tags instead");
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_tag(commands.global, *args); };
+  });
+}
+
+void register_note(Commands& commands) {
+  auto args = std::make_shared<TextArgs>();
+  CLI::App* cmd = add_command(commands, "note", "Set a session's notes ('' clears them)");
+  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("text", args->text, "The notes")->required();
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_note(commands.global, *args); };
+  });
+}
+
+void register_sensor(Commands& commands) {
+  auto args = std::make_shared<TextArgs>();
+  CLI::App* cmd = add_command(commands, "sensor", "Correct the sensor serial of a session");
+  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("serial", args->text, "The right serial ('' clears it)")->required();
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_sensor(commands.global, *args); };
+  });
+}
+
+void register_delete(Commands& commands) {
+  auto args = std::make_shared<DeleteArgs>();
+  CLI::App* cmd = add_command(commands, "delete",
+                              "Delete a session and all of it, in one transaction (needs --yes)");
+  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_flag("--yes", args->yes, "Confirm the deletion");
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_delete(commands.global, *args); };
+  });
+}
+
+}  // namespace rig::cli

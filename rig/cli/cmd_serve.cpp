@@ -1,0 +1,102 @@
+// rig serve [--port N] [--bind ADDR] [--allow-edit]: the web front end (rig::web) on
+// 127.0.0.1. Prints `listening http://HOST:PORT` when it accepts connections; SIGINT or
+// SIGTERM stops it after the requests in flight (exit 0, as `rig sim`: a server's end).
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "command.h"
+#include "exit_codes.h"
+#include "rig/app/store_access.h"
+#include "rig/web/server.h"
+#include "version.h"
+
+namespace rig::cli {
+
+namespace {
+
+struct ServeArgs {
+  int port = 8080;
+  std::string bind = "127.0.0.1";
+  bool allow_edit = false;
+};
+
+int g_stop_pipe[2] = {-1, -1};  // the signal handler's one write goes here
+
+void on_stop_signal(int signal) {
+  const unsigned char byte = static_cast<unsigned char>(signal);
+  [[maybe_unused]] const auto written = write(g_stop_pipe[1], &byte, 1);  // async-signal-safe
+}
+
+bool is_loopback(const std::string& address) {
+  return address == "127.0.0.1" || address == "::1" || address == "localhost";
+}
+
+int run_serve(const GlobalOptions& global, const ServeArgs& args) {
+  // The database must be there and readable now, not at the first request.
+  { const db::Store check = app::open_store(global.db_path, app::StoreAccess::kRead); }
+  web::ServeOptions options;
+  options.db_path = global.db_path;
+  options.bind_address = args.bind;
+  options.port = args.port;
+  options.allow_edit = args.allow_edit;
+  options.software_version = kVersion;
+  web::Server server(options);
+  if (!is_loopback(args.bind))
+    std::cerr << "rig serve: WARNING: listening on " << args.bind
+              << ", not on 127.0.0.1: whoever can reach that address can read every session"
+              << (args.allow_edit ? ", and change or delete them" : "") << '\n';
+
+  if (pipe2(g_stop_pipe, O_CLOEXEC) != 0) throw std::runtime_error("pipe2 failed");
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  // The stop is asked of the server from a thread, not from the handler: httplib's stop()
+  // is not async-signal-safe. The same pipe wakes the thread when the server ends otherwise.
+  std::thread watcher([&server] {
+    unsigned char byte = 0;
+    while (read(g_stop_pipe[0], &byte, 1) < 0 && errno == EINTR) {
+    }
+    server.stop();
+  });
+
+  // The ready line tests wait for: one line, flushed.
+  std::cout << "listening " << server.url() << std::endl;
+  server.run();
+  on_stop_signal(0);  // wakes the watcher if no signal did
+  watcher.join();
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  close(g_stop_pipe[0]);
+  close(g_stop_pipe[1]);
+  std::cerr << "rig serve: stopped\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_serve(Commands& commands) {
+  auto args = std::make_shared<ServeArgs>();
+  CLI::App* cmd = add_command(commands, "serve",
+                              "Web pages and a JSON API over the database, on 127.0.0.1");
+  cmd->add_option("--port", args->port, "TCP port; 0 picks a free one")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--bind", args->bind,
+                  "Address to listen on (default 127.0.0.1; another one is warned about)")
+      ->capture_default_str();
+  cmd->add_flag("--allow-edit", args->allow_edit,
+                "Allow tags, notes, serial corrections and deletions from the pages (POST with a "
+                "CSRF token, same origin only)");
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_serve(commands.global, *args); };
+  });
+}
+
+}  // namespace rig::cli

@@ -1,0 +1,106 @@
+// The JSON API under /api/: the objects of the command line's --json, from the same rig::app
+// renderers (session_json, step_json, fits_json, report_json), so that a program reads one
+// shape whichever front end it asks.
+//
+//   GET /api/sessions?sensor=&status=&procedure=&tag=&from=&to=&offset=&limit=
+//   GET /api/sessions/ID                          rig show --json, without the steps
+//   GET /api/sessions/ID/steps?offset=&limit=     its steps, a page at a time
+//   GET /api/sessions/ID/fits                     rig fits --json
+//   GET /api/sessions/ID/report                   rig report --json (the latest fit)
+//   GET /api/sessions/ID/fits/N/report            rig report --json --fit N
+#include <nlohmann/json.hpp>
+
+#include "rig/app/fits.h"
+#include "rig/app/report.h"
+#include "rig/app/session_admin.h"
+#include "rig/app/sessions.h"
+#include "routes.h"
+
+namespace rig::web {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr int64_t kMaxStepPage = 10000;
+
+void send_json(httplib::Response& res, const json& body, int status = 200) {
+  res.status = status;
+  res.set_content(body.dump(2) + "\n", "application/json");
+}
+
+// A JSON route: the handler's object, or {"error": ..., "status": N} with that status.
+httplib::Server::Handler json_route(const Context& context,
+                                    std::function<json(const Context&, const httplib::Request&)> fn) {
+  return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res) {
+    try {
+      send_json(res, fn(context, req));
+    } catch (...) {
+      const Failure failure = current_failure();
+      send_json(res, {{"error", failure.message}, {"status", failure.status}}, failure.status);
+    }
+  };
+}
+
+}  // namespace
+
+app::SessionFilter session_filter(const httplib::Request& req) {
+  return {param(req, "sensor"), param(req, "status"), param(req, "procedure"), param(req, "tag"),
+          param(req, "from"),   param(req, "to")};
+}
+
+void add_api_routes(httplib::Server& server, const Context& context) {
+  server.Get("/api/sessions", json_route(context, [](const Context& c, const httplib::Request& req) {
+               const db::Store store = c.open(app::StoreAccess::kRead);
+               const app::SessionPageRequest page{
+                   int_param(req, "offset", 0, 0, INT64_MAX),
+                   int_param(req, "limit", 50, 0, app::kMaxSessionPage)};
+               return app::session_list_json(app::find_sessions(store, session_filter(req), page));
+             }));
+  server.Get(R"(/api/sessions/(\d+))",
+             json_route(context, [](const Context& c, const httplib::Request& req) {
+               const db::Store store = c.open(app::StoreAccess::kRead);
+               return app::session_json(app::session_summary(store, id_match(req)));
+             }));
+  server.Get(R"(/api/sessions/(\d+)/steps)",
+             json_route(context, [](const Context& c, const httplib::Request& req) {
+               const db::Store store = c.open(app::StoreAccess::kRead);
+               const int64_t id = id_match(req);
+               const app::SessionSummary summary = app::session_summary(store, id);
+               const app::StepPage page{int_param(req, "offset", 0, 0, INT64_MAX),
+                                        int_param(req, "limit", 1000, 0, kMaxStepPage)};
+               json steps = json::array();
+               app::visit_session_steps(store, id, page, [&steps](const db::StepRecord& step) {
+                 steps.push_back(app::step_json(step));
+               });
+               return json{{"session", id},
+                           {"total", summary.steps},
+                           {"offset", page.offset},
+                           {"limit", *page.limit},
+                           {"steps", steps}};
+             }));
+  server.Get(R"(/api/sessions/(\d+)/fits)",
+             json_route(context, [](const Context& c, const httplib::Request& req) {
+               const db::Store store = c.open(app::StoreAccess::kRead);
+               const int64_t id = id_match(req);
+               // The list's figures are the fits' summaries: no per-reading results needed.
+               return json{{"session", id},
+                           {"fits", app::fits_json(store.fits(id, db::FitReadings::kWithout))}};
+             }));
+  server.Get(R"(/api/sessions/(\d+)/report)",
+             json_route(context, [](const Context& c, const httplib::Request& req) {
+               const db::Store store = c.open(app::StoreAccess::kRead);
+               return app::report_json(app::load_report(store, id_match(req)));
+             }));
+  server.Get(R"(/api/sessions/(\d+)/fits/(\d+)/report)",
+             json_route(context, [](const Context& c, const httplib::Request& req) {
+               const db::Store store = c.open(app::StoreAccess::kRead);
+               return app::report_json(app::load_report(store, id_match(req), id_match(req, 2)));
+             }));
+  // Anything else under /api/ is a JSON 404, not a page.
+  server.Get(R"(/api/.*)", json_route(context, [](const Context&, const httplib::Request& req) -> json {
+               throw db::NotFound("no such API path: " + req.path);
+             }));
+}
+
+}  // namespace rig::web

@@ -1,0 +1,111 @@
+// The writing routes, only when rig serve runs with --allow-edit: POST only, each checked
+// before anything is opened for writing (issue 14, "Security"):
+//   - the form's csrf field is this server's token (a page of another site cannot read it);
+//   - the request's Origin is this server (the Host was checked before routing), so that a
+//     cross-origin form post is refused even by a browser that sent the token somehow.
+// Then the same rig::app call as `rig tag`, `rig note`, `rig sensor` and `rig delete --yes`.
+#include <sstream>
+
+#include "page.h"
+
+namespace rig::web {
+
+namespace {
+
+class Forbidden : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Equal strings, in a time that does not depend on where they differ.
+bool same_secret(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+void check_write(const Context& c, const httplib::Request& req) {
+  const std::string origin = req.get_header_value("Origin");
+  const std::string host = req.get_header_value("Host");
+  if (origin.empty() || origin != "http://" + host)
+    throw Forbidden("a write must come from a page of this server (Origin '" + origin +
+                    "', this server " + host + ")");
+  if (!same_secret(req.get_param_value("csrf"), c.csrf_token))
+    throw Forbidden("the form's CSRF token is missing or not this server's: reload the page");
+}
+
+std::vector<std::string> words(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string word; in >> word;) out.push_back(word);
+  return out;
+}
+
+std::string who(const httplib::Request& req) { return "rig serve client " + req.remote_addr; }
+
+// A write route: on success a redirect (303, so that a reload does not post again) to
+// `where`; a refused write 403, a bad value 400, an unknown session 404, with a page.
+httplib::Server::Handler write_route(
+    const Context& context,
+    std::function<std::string(const Context&, const httplib::Request&, db::Store&)> fn) {
+  return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res) {
+    try {
+      try {
+        check_write(context, req);
+      } catch (const Forbidden& e) {
+        app::Html h;
+        h.element("h1", "Refused").element("p", e.what(), {{"class", "error"}});
+        send_page(res, context, "refused", h, {}, 403);
+        return;
+      }
+      db::Store store = context.open(app::StoreAccess::kWrite);
+      res.set_redirect(fn(context, req, store), 303);
+    } catch (...) {
+      const Failure failure = current_failure();
+      app::Html h;
+      h.element("h1", "Not done").element("p", failure.message, {{"class", "error"}});
+      h.open("p").element("a", "Back to the sessions", {{"href", "/"}}).close("p");
+      send_page(res, context, "not done", h, {}, failure.status);
+    }
+  };
+}
+
+std::string session_path(int64_t id) { return "/sessions/" + std::to_string(id); }
+
+}  // namespace
+
+void add_edit_routes(httplib::Server& server, const Context& context) {
+  server.Post(R"(/sessions/(\d+)/tags)",
+              write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
+                const int64_t id = id_match(req);
+                const auto add = words(req.get_param_value("add"));
+                const auto remove = words(req.get_param_value("remove"));
+                if (add.empty() && remove.empty()) throw std::invalid_argument("no tag given");
+                if (!add.empty()) app::add_tags(store, id, add, who(req));
+                if (!remove.empty()) app::remove_tags(store, id, remove, who(req));
+                return session_path(id);
+              }));
+  server.Post(R"(/sessions/(\d+)/notes)",
+              write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
+                const int64_t id = id_match(req);
+                if (!req.has_param("notes")) throw std::invalid_argument("notes: missing");
+                app::set_notes(store, id, req.get_param_value("notes"), who(req));
+                return session_path(id);
+              }));
+  server.Post(R"(/sessions/(\d+)/sensor)",
+              write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
+                const int64_t id = id_match(req);
+                if (!req.has_param("sensor")) throw std::invalid_argument("sensor: missing");
+                app::correct_sensor(store, id, req.get_param_value("sensor"), who(req));
+                return session_path(id);
+              }));
+  server.Post(R"(/sessions/(\d+)/delete)",
+              write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
+                app::delete_session(store, id_match(req), req.get_param_value("confirm") == "yes");
+                return std::string("/");
+              }));
+}
+
+}  // namespace rig::web

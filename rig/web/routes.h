@@ -1,0 +1,53 @@
+// What the route files of rig/web share (private to rig/web): the server's settings, how a
+// request opens the store, the parsing of query values, and the one place where an exception
+// becomes an HTTP status.
+#pragma once
+
+#include "http.h"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "rig/app/session_admin.h"
+#include "rig/app/store_access.h"
+#include "rig/db/store.h"
+#include "rig/web/server.h"
+
+namespace rig::web {
+
+struct Context {
+  ServeOptions options;
+  std::string csrf_token;  // random per server process; every form carries it
+
+  // A connection of its own per request: SQLite connections are not shared between the
+  // server's threads, and a reader in WAL mode sees every step a run has committed.
+  db::Store open(app::StoreAccess access) const { return app::open_store(options.db_path, access); }
+};
+
+// The HTTP status for the exception in flight, and its message: db::NotFound 404; a bad value
+// (std::invalid_argument, solver::DataError, db::InputError) 400; db::LeaseHeld 409; anything
+// else 500.
+struct Failure {
+  int status = 500;
+  std::string message;
+};
+Failure current_failure() noexcept;
+
+// A query or form value: nullopt when absent or empty.
+std::optional<std::string> param(const httplib::Request& req, const std::string& name);
+// An integer value within [min, max], `fallback` when absent; std::invalid_argument naming
+// the parameter when it is not one.
+int64_t int_param(const httplib::Request& req, const std::string& name, int64_t fallback,
+                  int64_t min, int64_t max);
+// The id captured by a route's regex group `group`, e.g. /sessions/(\d+).
+int64_t id_match(const httplib::Request& req, std::size_t group = 1);
+// The sessions filter of a list's query: sensor, status, procedure, tag, from, to.
+app::SessionFilter session_filter(const httplib::Request& req);
+
+void add_api_routes(httplib::Server& server, const Context& context);
+void add_page_routes(httplib::Server& server, const Context& context);
+void add_edit_routes(httplib::Server& server, const Context& context);
+
+}  // namespace rig::web

@@ -1,0 +1,188 @@
+#include "rig/web/server.h"
+
+#include "http.h"
+
+#include <sys/socket.h>
+
+#include <array>
+#include <atomic>
+#include <thread>
+#include <charconv>
+#include <random>
+#include <stdexcept>
+
+#include "rig/db/csv_import.h"
+#include "rig/solver/fit.h"
+#include "routes.h"
+
+namespace rig::web {
+
+namespace {
+
+// 256 bits from the system's random source (std::random_device reads getrandom/urandom on
+// Linux), as hex: the token a cross-site page cannot know.
+std::string random_token() {
+  std::random_device source;
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string token;
+  for (int i = 0; i < 8; ++i) {
+    const auto word = static_cast<uint32_t>(source());
+    for (int shift = 28; shift >= 0; shift -= 4) token += kHex[(word >> shift) & 0xf];
+  }
+  return token;
+}
+
+// The Host values that name this server: what a browser sends for a URL of ours. Anything
+// else is a page of another site that had its name resolve to us (DNS rebinding).
+bool host_is_ours(const std::string& host, const std::string& bind, int port) {
+  const std::string suffix = ":" + std::to_string(port);
+  for (const std::string& name : {std::string("127.0.0.1"), std::string("localhost"),
+                                  std::string("[::1]"), bind,
+                                  bind.find(':') != std::string::npos ? "[" + bind + "]" : bind})
+    if (host == name + suffix) return true;
+  return false;
+}
+
+}  // namespace
+
+Failure current_failure() noexcept {
+  try {
+    throw;
+  } catch (const db::NotFound& e) {
+    return {404, e.what()};
+  } catch (const db::LeaseHeld& e) {
+    return {409, e.what()};
+  } catch (const db::InputError& e) {
+    return {400, e.what()};
+  } catch (const solver::DataError& e) {
+    return {400, e.what()};
+  } catch (const std::invalid_argument& e) {
+    return {400, e.what()};
+  } catch (const db::Error& e) {
+    return {500, "database error: " + e.reason()};
+  } catch (const std::exception& e) {
+    return {500, e.what()};
+  } catch (...) {
+    return {500, "unknown error"};
+  }
+}
+
+std::optional<std::string> param(const httplib::Request& req, const std::string& name) {
+  if (!req.has_param(name.c_str())) return std::nullopt;
+  std::string value = req.get_param_value(name.c_str());
+  if (value.empty()) return std::nullopt;
+  return value;
+}
+
+int64_t int_param(const httplib::Request& req, const std::string& name, int64_t fallback,
+                  int64_t min, int64_t max) {
+  const auto text = param(req, name);
+  if (!text) return fallback;
+  int64_t value = 0;
+  const auto [end, error] = std::from_chars(text->data(), text->data() + text->size(), value);
+  if (error != std::errc() || end != text->data() + text->size() || value < min || value > max)
+    throw std::invalid_argument(name + ": '" + *text + "' is not a whole number from " +
+                                std::to_string(min) + " to " + std::to_string(max));
+  return value;
+}
+
+int64_t id_match(const httplib::Request& req, std::size_t group) {
+  const std::string text = req.matches[static_cast<int>(group)].str();
+  int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size())
+    throw db::NotFound("no such id: " + text);  // digits beyond int64: nothing has that id
+  return value;
+}
+
+struct Server::Impl {
+  Context context;
+  httplib::Server http;
+  int port = 0;
+  // httplib's stop() acts only once its listen loop runs: a stop asked before that must not be
+  // lost (run() checks it), nor one asked while run() is starting (stop() waits for the loop).
+  std::atomic<bool> stop_requested{false};
+  std::atomic<bool> run_active{false};
+};
+
+Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->context.options = std::move(options);
+  impl_->context.csrf_token = random_token();
+  const ServeOptions& o = impl_->context.options;
+  httplib::Server& http = impl_->http;
+
+  // SO_REUSEADDR only: httplib's default adds SO_REUSEPORT, which would let another process of
+  // this user bind our port beside us and take a share of the connections.
+  http.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+  http.set_payload_max_length(o.max_body_bytes);
+  http.set_read_timeout(o.read_timeout);
+  http.set_write_timeout(o.write_timeout);
+  http.set_keep_alive_timeout(5);
+  http.set_keep_alive_max_count(100);
+  http.set_default_headers({{"X-Content-Type-Options", "nosniff"},
+                            {"X-Frame-Options", "DENY"},
+                            {"Referrer-Policy", "no-referrer"},
+                            {"Cache-Control", "no-store"}});
+
+  if (o.port == 0) {
+    impl_->port = http.bind_to_any_port(o.bind_address);
+  } else {
+    impl_->port = http.bind_to_port(o.bind_address, o.port) ? o.port : -1;
+  }
+  if (impl_->port <= 0)
+    throw BindError("cannot listen on " + o.bind_address + ":" + std::to_string(o.port) +
+                    " (in use, or not an address of this machine)");
+
+  const std::string bind = o.bind_address;
+  const int port = impl_->port;
+  http.set_pre_routing_handler([bind, port](const httplib::Request& req, httplib::Response& res) {
+    if (!host_is_ours(req.get_header_value("Host"), bind, port)) {
+      res.status = 421;  // Misdirected Request
+      res.set_content("this server answers only to its own address\n", "text/plain");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (req.method != "GET" && req.method != "HEAD" && req.method != "POST") {
+      res.status = 405;
+      res.set_content("method not allowed\n", "text/plain");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (res.body.empty())
+      res.set_content("HTTP status " + std::to_string(res.status) + "\n", "text/plain");
+  });
+
+  add_api_routes(http, impl_->context);
+  add_page_routes(http, impl_->context);
+  if (o.allow_edit) add_edit_routes(http, impl_->context);
+}
+
+Server::~Server() { stop(); }
+
+int Server::port() const { return impl_->port; }
+
+const std::string& Server::bind_address() const { return impl_->context.options.bind_address; }
+
+std::string Server::url() const {
+  const std::string& host = bind_address();
+  return "http://" + (host.find(':') != std::string::npos ? "[" + host + "]" : host) + ":" +
+         std::to_string(port());
+}
+
+void Server::run() {
+  impl_->run_active = true;
+  if (!impl_->stop_requested) impl_->http.listen_after_bind();
+  impl_->run_active = false;
+}
+
+void Server::stop() {
+  impl_->stop_requested = true;
+  while (impl_->run_active && !impl_->http.is_running()) std::this_thread::yield();
+  impl_->http.stop();
+}
+
+}  // namespace rig::web

@@ -1,0 +1,147 @@
+// The writing routes: absent without --allow-edit; with it, POST only, with this server's CSRF
+// token and an Origin that is this server; a cross-origin write is refused and changes nothing.
+#include <regex>
+
+#include "web_test_util.h"
+
+namespace rig::web {
+namespace {
+
+using testing::RunningServer;
+using testing::ServedDatabase;
+
+class Editing : public ServedDatabase {
+ protected:
+  void SetUp() override {
+    db::Store s = store();
+    id_ = testing::import_and_fit(s, "MAG-0001");
+    path_ = "/sessions/" + std::to_string(id_);
+  }
+  // The token of the session page's forms, as a browser would find it.
+  std::string token(RunningServer& server) {
+    const auto res = server.client()->Get(path_);
+    EXPECT_TRUE(res && res->status == 200);
+    std::smatch m;
+    const std::regex field(R"re(<input type="hidden" name="csrf" value="([0-9a-f]+)">)re");
+    if (!res || !std::regex_search(res->body, m, field)) {
+      ADD_FAILURE() << "no csrf field on the page";
+      return {};
+    }
+    return m[1];
+  }
+  httplib::Result post(RunningServer& server, const std::string& action, httplib::Params form,
+                       httplib::Headers headers) {
+    return server.client()->Post(path_ + action, headers, form);
+  }
+  std::vector<std::string> tags() const { return store(app::StoreAccess::kRead).tags(id_); }
+
+  int64_t id_ = 0;
+  std::string path_;
+};
+
+TEST_F(Editing, AReadOnlyServerHasNoWritingRoutes) {
+  RunningServer server(options(false));
+  const auto res = post(server, "/tags", {{"add", "golden"}}, {{"Origin", server.origin()}});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 404);
+  EXPECT_TRUE(tags().empty());
+}
+
+TEST_F(Editing, TagsNotesAndTheSerialAreWrittenByASameOriginPostWithTheToken) {
+  RunningServer server(options(true));
+  const std::string csrf = token(server);
+  const httplib::Headers same{{"Origin", server.origin()}};
+  auto res = post(server, "/tags", {{"csrf", csrf}, {"add", "golden rework"}}, same);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 303);
+  EXPECT_EQ(res->get_header_value("Location"), path_);
+  EXPECT_EQ(tags(), (std::vector<std::string>{"golden", "rework"}));
+  res = post(server, "/tags", {{"csrf", csrf}, {"remove", "rework"}}, same);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(tags(), std::vector<std::string>{"golden"});
+
+  const std::string xss = "<script>alert('note')</script>";
+  res = post(server, "/notes", {{"csrf", csrf}, {"notes", xss}}, same);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 303);
+  res = post(server, "/sensor", {{"csrf", csrf}, {"sensor", "MAG-0002"}}, same);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 303);
+  const db::SessionRecord record = store(app::StoreAccess::kRead).session(id_);
+  EXPECT_EQ(record.notes, xss);
+  EXPECT_EQ(record.sensor, "MAG-0002");
+  const auto page = server.client()->Get(path_);
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->body.find("<script"), std::string::npos);
+  EXPECT_NE(page->body.find("&lt;script&gt;alert(&#39;note&#39;)"), std::string::npos);
+}
+
+TEST_F(Editing, AWriteWithoutTheTokenOrFromAnotherOriginIsRefusedAndChangesNothing) {
+  RunningServer server(options(true));
+  const std::string csrf = token(server);
+  const struct {
+    const char* what;
+    httplib::Params form;
+    httplib::Headers headers;
+  } refused[] = {
+      {"no token", {{"add", "x"}}, {{"Origin", server.origin()}}},
+      {"a wrong token", {{"csrf", std::string(csrf.size(), '0')}, {"add", "x"}},
+       {{"Origin", server.origin()}}},
+      {"a short token", {{"csrf", csrf.substr(1)}, {"add", "x"}}, {{"Origin", server.origin()}}},
+      {"another site's page", {{"csrf", csrf}, {"add", "x"}}, {{"Origin", "http://evil.example"}}},
+      {"another port of this host",
+       {{"csrf", csrf}, {"add", "x"}},
+       {{"Origin", "http://127.0.0.1:" + std::to_string(server.port() + 1)}}},
+      {"no Origin", {{"csrf", csrf}, {"add", "x"}}, {}},
+      {"an opaque origin", {{"csrf", csrf}, {"add", "x"}}, {{"Origin", "null"}}},
+  };
+  for (const auto& r : refused) {
+    const auto res = post(server, "/tags", r.form, r.headers);
+    ASSERT_TRUE(res) << r.what;
+    EXPECT_EQ(res->status, 403) << r.what;
+  }
+  // A form of another site that names this server in Host but is sent to it by DNS rebinding.
+  const auto rebound = post(server, "/tags", {{"csrf", csrf}, {"add", "x"}},
+                            {{"Origin", "http://evil.example:" + std::to_string(server.port())},
+                             {"Host", "evil.example:" + std::to_string(server.port())}});
+  ASSERT_TRUE(rebound);
+  EXPECT_EQ(rebound->status, 421);
+  // A GET never writes.
+  const auto get = server.client()->Get(path_ + "/tags?add=x&csrf=" + csrf);
+  ASSERT_TRUE(get);
+  EXPECT_EQ(get->status, 404);
+  EXPECT_TRUE(tags().empty());
+  EXPECT_TRUE(store(app::StoreAccess::kRead).events(id_).empty());
+}
+
+TEST_F(Editing, ADeletionNeedsItsConfirmationAndThenTakesTheWholeSession) {
+  RunningServer server(options(true));
+  const std::string csrf = token(server);
+  const httplib::Headers same{{"Origin", server.origin()}};
+  auto res = post(server, "/delete", {{"csrf", csrf}}, same);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  EXPECT_NE(res->body.find("confirmation"), std::string::npos);
+  EXPECT_NO_THROW(store(app::StoreAccess::kRead).session(id_));
+  res = post(server, "/delete", {{"csrf", csrf}, {"confirm", "yes"}}, same);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 303);
+  EXPECT_EQ(res->get_header_value("Location"), "/");
+  EXPECT_THROW(store(app::StoreAccess::kRead).session(id_), db::NotFound);
+  const auto gone = server.client()->Get(path_);
+  ASSERT_TRUE(gone);
+  EXPECT_EQ(gone->status, 404);
+}
+
+TEST_F(Editing, ABadTagIsABadRequestAndWritesNothing) {
+  RunningServer server(options(true));
+  const std::string csrf = token(server);
+  const auto res = post(server, "/tags", {{"csrf", csrf}, {"add", "ok " + std::string(70, 'x')}},
+                        {{"Origin", server.origin()}});
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  EXPECT_TRUE(tags().empty());
+}
+
+}  // namespace
+}  // namespace rig::web

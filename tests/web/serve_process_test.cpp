@@ -1,0 +1,91 @@
+// `rig serve` as a process, as a lab runs it: it prints its ready line, answers on
+// 127.0.0.1, warns when bound elsewhere, and SIGINT or SIGTERM (sent by pid) stops it cleanly.
+#include <signal.h>
+
+#include <chrono>
+#include <regex>
+#include <thread>
+
+#include "web_test_util.h"
+
+namespace rig::web {
+namespace {
+
+using testing::ServedDatabase;
+namespace fs = std::filesystem;
+
+class ServeProcess : public ServedDatabase {
+ protected:
+  void SetUp() override {
+    db::Store s = store();
+    testing::import_and_fit(s, "MAG-0001");
+  }
+  // Starts rig serve with `extra`; the port of its ready line (0 when none came in 20 s).
+  int start(std::vector<std::string> extra) {
+    std::vector<std::string> args{RIG_BINARY, "serve", "--port", "0", "--db", db_path().string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    fs::create_directories(dir_ / "serve");
+    child_ = std::make_unique<rig::testing::ChildProcess>(args, dir_ / "serve");
+    const std::regex ready(R"(listening http://([0-9.]+):(\d+)\n)");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < deadline && child_->running()) {
+      std::smatch m;
+      const std::string out = rig::testing::read_text(dir_ / "serve" / "child.stdout");
+      if (std::regex_search(out, m, ready)) {
+        host_ = m[1];
+        return std::stoi(m[2]);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // waiting, not asserting
+    }
+    ADD_FAILURE() << "no ready line: " << rig::testing::read_text(dir_ / "serve" / "child.stderr");
+    return 0;
+  }
+  std::string err() const { return rig::testing::read_text(dir_ / "serve" / "child.stderr"); }
+
+  std::unique_ptr<rig::testing::ChildProcess> child_;
+  std::string host_;
+};
+
+TEST_F(ServeProcess, PrintsItsAddressServesAndStopsOnSigterm) {
+  const int port = start({});
+  ASSERT_GT(port, 0);
+  EXPECT_EQ(host_, "127.0.0.1");
+  httplib::Client client("127.0.0.1", port);
+  client.set_read_timeout(20);
+  const auto res = client.Get("/api/sessions");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_NE(res->body.find("MAG-0001"), std::string::npos);
+  child_->kill(SIGTERM);
+  EXPECT_EQ(child_->wait(), 0);
+  EXPECT_NE(err().find("rig serve: stopped"), std::string::npos) << err();
+  EXPECT_EQ(err().find("WARNING"), std::string::npos);
+}
+
+TEST_F(ServeProcess, StopsOnSigint) {
+  ASSERT_GT(start({}), 0);
+  child_->kill(SIGINT);
+  EXPECT_EQ(child_->wait(), 0);
+}
+
+// 127.0.0.2 stands for "another address" without opening the test's database to the network.
+TEST_F(ServeProcess, WarnsWhenItListensOnAnotherAddress) {
+  const int port = start({"--bind", "127.0.0.2", "--allow-edit"});
+  ASSERT_GT(port, 0);
+  EXPECT_EQ(host_, "127.0.0.2");
+  EXPECT_NE(err().find("WARNING: listening on 127.0.0.2, not on 127.0.0.1"), std::string::npos)
+      << err();
+  EXPECT_NE(err().find("change or delete"), std::string::npos) << err();
+  child_->kill(SIGTERM);
+  EXPECT_EQ(child_->wait(), 0);
+}
+
+TEST_F(ServeProcess, RefusesADatabaseThatIsNotThere) {
+  const auto r = rig::testing::run_process(
+      {RIG_BINARY, "serve", "--port", "0", "--db", (dir_ / "missing.db").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("missing.db"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace rig::web
