@@ -14,6 +14,7 @@ add_library(rig_app STATIC
   report_html.cpp
   html.cpp
   session_admin.cpp
+  compare.cpp
   export_formats.cpp
   text_escape.cpp
   sessions.cpp

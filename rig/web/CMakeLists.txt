@@ -8,6 +8,7 @@ add_library(rig_web STATIC
   api.cpp
   pages.cpp
   edit.cpp
+  compare.cpp
 )
 add_library(rig::web ALIAS rig_web)
 target_include_directories(rig_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

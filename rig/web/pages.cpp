@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
+#include "rig/app/compare.h"
 #include "rig/app/fits.h"
 #include "rig/app/report.h"
 #include "rig/app/report_html.h"
@@ -189,12 +190,10 @@ void edit_forms(Html& h, const Context& c, const app::SessionSummary& summary) {
 }
 
 // The fit the page shows: ?fit=N, else the accepted one, else the latest.
-std::optional<int64_t> shown_fit(const httplib::Request& req, const nlohmann::json& fits) {
+std::optional<int64_t> shown_fit(const httplib::Request& req, const db::Store& store,
+                                 int64_t session) {
   if (const auto given = param(req, "fit")) return int_param(req, "fit", 0, 1, INT64_MAX);
-  for (const auto& f : fits)
-    if (f["status"] == "accepted") return f["id"].get<int64_t>();
-  if (!fits.empty()) return fits.back()["id"].get<int64_t>();
-  return std::nullopt;
+  return app::preferred_fit(store, session);
 }
 
 std::string rms_text(const nlohmann::json& value) {
@@ -237,9 +236,25 @@ void fits_section(Html& h, int64_t session, const nlohmann::json& fits,
     h.open("td").element("a", "report",
                          {{"href", "/sessions/" + std::to_string(session) + "?fit=" +
                                        std::to_string(id) + "#report"}});
+    if (shown && *shown != id)
+      h.raw(" ").element("a", "compare",
+                         {{"href", "/compare" + query_string({{"a", std::to_string(session) + ":" +
+                                                                        std::to_string(*shown)},
+                                                              {"b", std::to_string(session) + ":" +
+                                                                        std::to_string(id)}})}});
     h.close("td").close("tr");
   }
-  h.close("tbody").close("table").close("section");
+  h.close("tbody").close("table");
+  if (shown) {
+    // Another session's fit (of the same sensor) beside this one.
+    h.open("form", {{"class", "edit"}, {"method", "get"}, {"action", "/compare"}});
+    h.open("input", {{"type", "hidden"}, {"name", "a"},
+                     {"value", std::to_string(session) + ":" + std::to_string(*shown)}});
+    h.open("label").text("compare fit " + std::to_string(*shown) + " with SESSION[:FIT]");
+    h.open("input", {{"name", "b"}, {"type", "text"}}).close("label");
+    h.raw("<button type=\"submit\">Compare</button>").close("form");
+  }
+  h.close("section");
 }
 
 std::string attitude_text(const solver::Attitude& a) {
@@ -300,7 +315,7 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
   const int64_t id = id_match(req);
   const app::SessionSummary summary = app::session_summary(store, id);
   const nlohmann::json fits = app::fits_json(store.fits(id, db::FitReadings::kWithout));
-  const std::optional<int64_t> shown = shown_fit(req, fits);
+  const std::optional<int64_t> shown = shown_fit(req, store, id);
 
   Html h;
   session_header(h, summary);

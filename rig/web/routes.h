@@ -49,5 +49,6 @@ app::SessionFilter session_filter(const httplib::Request& req);
 void add_api_routes(httplib::Server& server, const Context& context);
 void add_page_routes(httplib::Server& server, const Context& context);
 void add_edit_routes(httplib::Server& server, const Context& context);
+void add_compare_routes(httplib::Server& server, const Context& context);
 
 }  // namespace rig::web

@@ -156,6 +156,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
       res.set_content("HTTP status " + std::to_string(res.status) + "\n", "text/plain");
   });
 
+  add_compare_routes(http, impl_->context);  // before /api/.* takes every other API path
   add_api_routes(http, impl_->context);
   add_page_routes(http, impl_->context);
   if (o.allow_edit) add_edit_routes(http, impl_->context);

@@ -80,7 +80,7 @@ TEST_F(Pages, ASessionShowsItsStepsFitsNotesTagsAndTheAcceptedFitsReportInline) 
   for (const char* id : {"verdict", "errors", "residuals", "coverage", "parameters", "provenance"})
     EXPECT_NE(html.find("<section id=\"" + std::string(id) + "\""), std::string::npos) << id;
   EXPECT_GE(count(html, "<svg"), 3);
-  EXPECT_EQ(html.find("<form"), std::string::npos);  // read-only: no forms to post
+  EXPECT_EQ(html.find("method=\"post\""), std::string::npos);  // read-only: nothing to post
 }
 
 TEST_F(Pages, ASessionPageEscapesTheSerialTheNoteAndTheTags) {
