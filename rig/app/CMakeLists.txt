@@ -15,6 +15,8 @@ add_library(rig_app STATIC
   html.cpp
   session_admin.cpp
   compare.cpp
+  iso_time.cpp
+  live.cpp
   export_formats.cpp
   text_escape.cpp
   sessions.cpp

@@ -20,7 +20,7 @@ bool parse_id(std::string_view text, int64_t* out) {
   return error == std::errc() && end == text.data() + text.size() && *out > 0;
 }
 
-std::string fixed(std::optional<double> v, int decimals) {
+std::string decimals_text(std::optional<double> v, int decimals) {
   if (!v || !std::isfinite(*v)) return "-";
   char text[64];
   std::snprintf(text, sizeof text, "%.*f", decimals, *v);
@@ -135,14 +135,14 @@ std::string render_comparison_html(const FitComparison& c) {
     h.element("td", r->session.sensor.value_or("-"));
     h.element("td", solver::to_string(f.model)).element("td", solver::to_string(f.loss));
     h.element("td", std::to_string(f.fit_set.after.n), {{"class", "num"}});
-    h.element("td", fixed(f.fit_set.after.n ? std::optional(f.fit_set.after.rms) : std::nullopt, 1),
+    h.element("td", decimals_text(f.fit_set.after.n ? std::optional(f.fit_set.after.rms) : std::nullopt, 1),
               {{"class", "num"}});
-    h.element("td", fixed(f.test_set ? std::optional(f.test_set->after.rms) : std::nullopt, 1),
+    h.element("td", decimals_text(f.test_set ? std::optional(f.test_set->after.rms) : std::nullopt, 1),
               {{"class", "num"}});
     h.element("td",
-              fixed(f.cross_validation ? std::optional(f.cross_validation->after.rms) : std::nullopt, 1),
+              decimals_text(f.cross_validation ? std::optional(f.cross_validation->after.rms) : std::nullopt, 1),
               {{"class", "num"}});
-    h.element("td", fixed(f.condition_number, 1), {{"class", "num"}}).close("tr");
+    h.element("td", decimals_text(f.condition_number, 1), {{"class", "num"}}).close("tr");
   }
   h.close("tbody").close("table").close("section");
 
@@ -163,8 +163,8 @@ std::string render_comparison_html(const FitComparison& c) {
       return x ? std::optional(x->std_error) : std::nullopt;
     };
     h.open("tr", {{"data-parameter", p.name}}).element("td", p.name);
-    for (const auto& text : {fixed(value(p.a), 5), fixed(se(p.a), 5), fixed(value(p.b), 5),
-                             fixed(se(p.b), 5), fixed(p.difference, 5), fixed(p.sigmas, 1)})
+    for (const auto& text : {decimals_text(value(p.a), 5), decimals_text(se(p.a), 5), decimals_text(value(p.b), 5),
+                             decimals_text(se(p.b), 5), decimals_text(p.difference, 5), decimals_text(p.sigmas, 1)})
       h.element("td", text, {{"class", "num"}});
     h.close("tr");
   }
@@ -190,8 +190,8 @@ std::string render_comparison_html(const FitComparison& c) {
   for (const auto& r : c.readings) {
     h.open("tr", {{"data-reading", r.label}}).element("td", r.label);
     h.element("td", solver::to_string(r.set));
-    h.element("td", fixed(r.a_after_nT, 1), {{"class", "num"}});
-    h.element("td", fixed(r.b_after_nT, 1), {{"class", "num"}}).close("tr");
+    h.element("td", decimals_text(r.a_after_nT, 1), {{"class", "num"}});
+    h.element("td", decimals_text(r.b_after_nT, 1), {{"class", "num"}}).close("tr");
   }
   h.close("tbody").close("table").close("section");
   return std::move(h).str();

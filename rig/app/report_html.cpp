@@ -5,6 +5,7 @@
 // or an attribute value, both escaped (STYLE.md, 13).
 #include "rig/app/report_html.h"
 
+#include "iso_time.h"
 #include "rig/app/html.h"
 #include "rig/app/sessions.h"
 
@@ -84,25 +85,6 @@ void vector3(Html& h, std::string_view name, const Vec3& v, int decimals, std::s
 
 // ---------------------------------------------------------------------------------------------
 // What the page needs from the store beyond the report model.
-
-// "2026-12-14T08:05:48.123Z" (db::utc_now_iso8601, also without the fraction) -> seconds since
-// 1970; nullopt for any other form.
-std::optional<double> iso8601_seconds(const std::string& text) {
-  int y = 0, mo = 0, d = 0, h = 0, mi = 0, consumed = 0;
-  double s = 0;
-  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%lf%n", &y, &mo, &d, &h, &mi, &s, &consumed) !=
-          6 ||
-      text.substr(static_cast<std::size_t>(consumed)) != "Z")
-    return std::nullopt;
-  // Days from civil (H. Hinnant, "chrono-Compatible Low-Level Date Algorithms").
-  y -= mo <= 2;
-  const int era = (y >= 0 ? y : y - 399) / 400;
-  const int yoe = y - era * 400;
-  const int doy = (153 * (mo + (mo > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const int doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  const double days = era * 146097.0 + doe - 719468;
-  return days * 86400 + h * 3600 + mi * 60 + s;
-}
 
 // Interim: the store keeps the profile's text but not its hash (see the hand-over notes).
 std::string sha256_hex(std::string_view bytes) {

@@ -9,6 +9,7 @@ add_library(rig_web STATIC
   pages.cpp
   edit.cpp
   compare.cpp
+  live.cpp
 )
 add_library(rig::web ALIAS rig_web)
 target_include_directories(rig_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

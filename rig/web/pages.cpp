@@ -128,6 +128,10 @@ void definition(Html& h, std::string_view term, const std::optional<std::string>
 void session_header(Html& h, const app::SessionSummary& summary) {
   const db::SessionRecord& s = summary.record;
   h.element("h1", "Session " + std::to_string(s.id) + (s.sensor ? ", sensor " + *s.sensor : ""));
+  if (s.source == "run")
+    h.open("p").element("a", s.status == db::SessionStatus::kRunning ? "watch the run live" : "the run's live page",
+                        {{"href", "/sessions/" + std::to_string(s.id) + "/live"}})
+        .close("p");
   h.open("dl", {{"class", "session"}});
   definition(h, "created", s.created);
   definition(h, "source", s.source);
@@ -255,15 +259,6 @@ void fits_section(Html& h, int64_t session, const nlohmann::json& fits,
     h.raw("<button type=\"submit\">Compare</button>").close("form");
   }
   h.close("section");
-}
-
-std::string attitude_text(const solver::Attitude& a) {
-  return number(a.phi_deg, 2) + " " + number(a.gamma_deg, 2) + " " + number(a.theta_deg, 2);
-}
-
-std::string vector_text(const std::optional<solver::Vec3>& v, int decimals) {
-  if (!v) return "-";
-  return number(v->x(), decimals) + " " + number(v->y(), decimals) + " " + number(v->z(), decimals);
 }
 
 void steps_section(Html& h, const db::Store& store, const app::SessionSummary& summary,

@@ -50,5 +50,6 @@ void add_api_routes(httplib::Server& server, const Context& context);
 void add_page_routes(httplib::Server& server, const Context& context);
 void add_edit_routes(httplib::Server& server, const Context& context);
 void add_compare_routes(httplib::Server& server, const Context& context);
+void add_live_routes(httplib::Server& server, const Context& context);
 
 }  // namespace rig::web

@@ -157,6 +157,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
   });
 
   add_compare_routes(http, impl_->context);  // before /api/.* takes every other API path
+  add_live_routes(http, impl_->context);
   add_api_routes(http, impl_->context);
   add_page_routes(http, impl_->context);
   if (o.allow_edit) add_edit_routes(http, impl_->context);

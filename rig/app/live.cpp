@@ -1,0 +1,135 @@
+#include "rig/app/live.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <utility>
+
+#include "iso_time.h"
+#include "rig/drivers/profile.h"
+#include "rig/plot/sphere_map.h"
+#include "rig/procedures/plan.h"
+#include "rig/procedures/procedure.h"
+
+namespace rig::app {
+
+namespace {
+
+using nlohmann::json;
+
+json number_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+// The plan the run walks, made again from the texts stored with the session; none for an
+// import, or texts that no longer plan (the run itself would have refused them).
+std::optional<procedures::Plan> stored_plan(const db::SessionRecord& s) {
+  if (!s.procedure || !s.rig_profile) return std::nullopt;
+  try {
+    return procedures::plan(procedures::parse_procedure(*s.procedure, "stored procedure"),
+                            drivers::parse_profile(*s.rig_profile, "stored profile"));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::string coverage_svg(const std::vector<db::StepRecord>& steps) {
+  plot::SphereMap map;
+  map.label = "Measured field directions so far, sensor frame, Lambert azimuthal equal-area";
+  plot::SphereSeries measured{"measured", "set-fit", {}, {}};
+  for (const auto& s : steps) {
+    if (!s.mean_nT || s.status != db::StepStatus::kCompleted) continue;
+    measured.directions.push_back({s.mean_nT->x(), s.mean_nT->y(), s.mean_nT->z()});
+    measured.tooltips.push_back(s.phase + " " + s.label);
+  }
+  map.series.push_back(std::move(measured));
+  return plot::render_sphere_map(map);
+}
+
+}  // namespace
+
+LiveRun live_run(const db::Store& store, int64_t session_id) {
+  LiveRun live;
+  live.summary = session_summary(store, session_id);
+  const db::SessionRecord& s = live.summary.record;
+  live.running = s.status == db::SessionStatus::kRunning;
+  const std::vector<db::StepRecord> steps = store.steps(session_id);
+
+  std::set<std::pair<std::string, std::string>> stored;
+  std::optional<double> first_start, last_end;
+  for (const auto& step : steps) {
+    stored.emplace(step.phase, step.label);
+    if (const auto t = step.started ? iso8601_seconds(*step.started) : std::nullopt)
+      first_start = std::min(first_start.value_or(*t), *t);
+    if (const auto t = step.finished ? iso8601_seconds(*step.finished) : std::nullopt)
+      last_end = std::max(last_end.value_or(*t), *t);
+  }
+  if (first_start && last_end) live.elapsed_s = *last_end - *first_start;
+
+  if (const auto plan = stored_plan(s)) {
+    double done_estimate_s = 0, left_estimate_s = 0;
+    for (const auto& phase : plan->phases) {
+      for (const auto& step : phase.steps) {
+        ++live.planned_steps;
+        const bool done = stored.contains({phase.phase.name, step.target.label});
+        (done ? done_estimate_s : left_estimate_s) += step.estimate.total_s();
+        if (!done && !live.next)
+          live.next = LiveStep{phase.phase.name, step.target.label,
+                               {step.commanded.phi_deg, step.commanded.gamma_deg,
+                                step.commanded.theta_deg}};
+      }
+    }
+    if (live.elapsed_s && done_estimate_s > 0) {
+      // The plan's estimate does not know the simulator's time scale or the retries: the
+      // steps so far say how the run compares with it.
+      const double scale = *live.elapsed_s / done_estimate_s;
+      const double since_last = live.running ? std::max(0.0, now_seconds() - *last_end) : 0.0;
+      live.eta_s = std::max(0.0, left_estimate_s * scale - since_last);
+    }
+  }
+
+  if (!steps.empty()) {
+    // Plan order is the order steps were stored in (ids grow as they are written).
+    const auto last = std::max_element(steps.begin(), steps.end(),
+                                       [](const auto& a, const auto& b) { return a.id < b.id; });
+    live.last_step = *last;
+    std::vector<db::Sample> samples = store.samples(last->id);
+    if (samples.size() > kLiveSamples)
+      samples.erase(samples.begin(), samples.end() - static_cast<std::ptrdiff_t>(kLiveSamples));
+    live.last_samples = std::move(samples);
+  }
+  std::vector<db::EventRecord> events = store.events(session_id);
+  if (events.size() > kLiveEvents)
+    events.erase(events.begin(), events.end() - static_cast<std::ptrdiff_t>(kLiveEvents));
+  live.events = std::move(events);
+  live.coverage_svg = coverage_svg(steps);
+  return live;
+}
+
+json live_run_json(const LiveRun& live) {
+  json samples = json::array();
+  for (const auto& x : live.last_samples)
+    samples.push_back({{"t_s", x.t_s}, {"field_nT", {x.field_nT.x(), x.field_nT.y(), x.field_nT.z()}}});
+  json events = json::array();
+  for (const auto& e : live.events)
+    events.push_back({{"id", e.id}, {"time", e.time}, {"kind", e.kind}, {"message", e.message}});
+  json next = nullptr;
+  if (live.next)
+    next = {{"phase", live.next->phase},
+            {"label", live.next->label},
+            {"commanded_deg",
+             {live.next->commanded.phi_deg, live.next->commanded.gamma_deg,
+              live.next->commanded.theta_deg}}};
+  return {{"session", session_json(live.summary)},
+          {"running", live.running},
+          {"planned_steps", live.planned_steps},
+          {"stored_steps", live.summary.steps},
+          {"completed_steps", live.summary.steps_completed},
+          {"elapsed_s", number_or_null(live.elapsed_s)},
+          {"eta_s", number_or_null(live.eta_s)},
+          {"next", next},
+          {"last_step", live.last_step ? step_json(*live.last_step) : json(nullptr)},
+          {"last_samples", samples},
+          {"events", events},
+          {"coverage_svg", live.coverage_svg}};
+}
+
+}  // namespace rig::app

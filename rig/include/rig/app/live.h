@@ -1,0 +1,51 @@
+// A run as it goes, read from the store by another process (WAL lets a reader in while
+// `rig run` writes): what the live page of rig serve shows. Everything comes from what the run
+// has committed and from its stored procedure and profile, planned again here, so the reader
+// needs no line to the running process.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/app/sessions.h"
+#include "rig/db/store.h"
+
+namespace rig::app {
+
+struct LiveStep {  // a planned step not stored yet: where the table goes next
+  std::string phase;
+  std::string label;
+  solver::Attitude commanded;
+};
+
+struct LiveRun {
+  SessionSummary summary;
+  bool running = false;   // status running: more steps may come
+  int planned_steps = 0;  // the plan's steps (0 when the session has no plan: an import)
+  std::optional<double> elapsed_s;  // from the first step's start to the last one's end
+  // What the plan estimates for the steps to come, scaled by how long the stored steps took
+  // against their estimates, less the time since the last step ended; none without a plan or
+  // before the first step.
+  std::optional<double> eta_s;
+  std::optional<LiveStep> next;
+  std::optional<db::StepRecord> last_step;
+  std::vector<db::Sample> last_samples;  // of the last step, at most kLiveSamples
+  std::vector<db::EventRecord> events;   // the latest, at most kLiveEvents, oldest first
+  std::string coverage_svg;  // the measured field directions so far, equal-area map (rig::plot)
+};
+
+inline constexpr std::size_t kLiveSamples = 20;
+inline constexpr std::size_t kLiveEvents = 20;
+
+// Throws db::NotFound.
+LiveRun live_run(const db::Store& store, int64_t session_id);
+
+// {"session": session_json, "running", "planned_steps", "stored_steps", "completed_steps",
+//  "elapsed_s", "eta_s", "next", "last_step": step_json, "last_samples", "events",
+//  "coverage_svg"}
+nlohmann::json live_run_json(const LiveRun& live);
+
+}  // namespace rig::app
