@@ -3,6 +3,7 @@
 #include "http.h"
 
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <array>
 #include <atomic>
@@ -95,9 +96,23 @@ int64_t id_match(const httplib::Request& req, std::size_t group) {
   return value;
 }
 
+namespace {
+
+// httplib closes its listening socket when its listen loop is stopped; one bound and never
+// run (a server stopped before it ran) would keep it open, and the port taken, until exit.
+class HttpServer : public httplib::Server {
+ public:
+  ~HttpServer() override {
+    const socket_t sock = svr_sock_.exchange(INVALID_SOCKET);
+    if (sock != INVALID_SOCKET) close(sock);
+  }
+};
+
+}  // namespace
+
 struct Server::Impl {
   Context context;
-  httplib::Server http;
+  HttpServer http;
   int port = 0;
   // httplib's stop() acts only once its listen loop runs: a stop asked before that must not be
   // lost (run() checks it), nor one asked while run() is starting (stop() waits for the loop).

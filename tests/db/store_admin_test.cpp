@@ -123,7 +123,7 @@ TEST(Tags, ThatAreEmptyTooLongPaddedOrNotTextAreRefusedBeforeAnyIsWritten) {
   TempDir dir;
   Store store(dir.db());
   const int64_t id = session_with_steps(store, {}, 1);
-  for (const std::string bad : {std::string(""), std::string(65, 'x'), std::string(" lead"),
+  for (const std::string& bad : {std::string(""), std::string(65, 'x'), std::string(" lead"),
                                 std::string("trail "), std::string("a\nb"), std::string("\xff")}) {
     const std::vector<std::string> tags{"fine", bad};
     EXPECT_THROW(store.add_tags(id, tags, "t"), std::invalid_argument) << bad;

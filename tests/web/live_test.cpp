@@ -188,8 +188,9 @@ TEST_F(ServedDatabase, TheLivePageShowsTheStepCountAdvanceWhileRigRunWrites) {
 
   Program sim({RIG_BINARY, "sim", "--port", "0", "--speed", "10", "--seed", "5"}, dir_ / "sim");
   std::smatch m;
+  std::string sim_out;  // m points into it: it outlives the search
   const std::regex ready(R"(listening 127\.0\.0\.1:(\d+)\n)");
-  ASSERT_TRUE(eventually([&] { const std::string o = sim.out(); return std::regex_search(o, m, ready); },
+  ASSERT_TRUE(eventually([&] { return std::regex_search(sim_out = sim.out(), m, ready); },
                          std::chrono::seconds(20)))
       << sim.err();
   const std::string endpoint = "127.0.0.1:" + m[1].str();
