@@ -104,8 +104,7 @@ std::string procedure_name(std::string_view text) {
   return {};
 }
 
-SessionSearch Store::find_sessions(const SessionQuery& query, int64_t offset,
-                                   int64_t limit) const {
+SessionSearch Store::find_sessions(const SessionQuery& query, int64_t offset, int64_t limit) const {
   if (offset < 0 || limit < 0) throw std::invalid_argument("offset and limit must be >= 0");
   SessionSearch out;
   std::vector<int64_t> ids;
@@ -122,8 +121,8 @@ SessionSearch Store::find_sessions(const SessionQuery& query, int64_t offset,
   } else {
     // The procedure's name is in its TOML text, which SQL cannot read: the other filters
     // narrow the sessions in SQL, and the names are read here, one text at a time.
-    auto scan_use =
-        db_.cached(std::string("SELECT s.id, s.procedure ") + kSessionFilter + "ORDER BY s.id DESC");
+    auto scan_use = db_.cached(std::string("SELECT s.id, s.procedure ") + kSessionFilter +
+                               "ORDER BY s.id DESC");
     bind_filter(*scan_use, query);
     while (scan_use->step()) {
       if (scan_use->is_null(1)) continue;
@@ -221,12 +220,13 @@ void Store::delete_session(int64_t session_id) {
   Transaction transaction(db_);
   require_session(session_id);
   {
-    auto lease_use = db_.cached("SELECT host, pid, process_start, acquired, heartbeat "
-                                "FROM run_leases WHERE session_id = ?");
+    auto lease_use = db_.cached(
+        "SELECT host, pid, process_start, acquired, heartbeat "
+        "FROM run_leases WHERE session_id = ?");
     Statement& lease = *lease_use;
     lease.bind(1, session_id);
     if (lease.step()) {
-      const RunLease holder{session_id,       lease.get_text(0), lease.get_int(1),
+      const RunLease holder{session_id,        lease.get_text(0), lease.get_int(1),
                             lease.get_text(2), lease.get_text(3), lease.get_text(4)};
       throw LeaseHeld("session " + std::to_string(session_id) + " is being run by pid " +
                           std::to_string(holder.pid) + " on " + holder.host +
@@ -238,13 +238,12 @@ void Store::delete_session(int64_t session_id) {
   // recounts a session on each deleted step then finds no session to update, instead of
   // recounting it once per step (quadratic in the steps of a large session).
   db_.execute("PRAGMA defer_foreign_keys = ON");
-  for (const char* sql : {"DELETE FROM sessions WHERE id = ?1",
-                          "DELETE FROM session_tags WHERE session_id = ?1",
-                          "DELETE FROM samples WHERE step_id IN "
-                          "(SELECT id FROM steps WHERE session_id = ?1)",
-                          "DELETE FROM steps WHERE session_id = ?1",
-                          "DELETE FROM fits WHERE session_id = ?1",
-                          "DELETE FROM events WHERE session_id = ?1"}) {
+  for (const char* sql :
+       {"DELETE FROM sessions WHERE id = ?1", "DELETE FROM session_tags WHERE session_id = ?1",
+        "DELETE FROM samples WHERE step_id IN "
+        "(SELECT id FROM steps WHERE session_id = ?1)",
+        "DELETE FROM steps WHERE session_id = ?1", "DELETE FROM fits WHERE session_id = ?1",
+        "DELETE FROM events WHERE session_id = ?1"}) {
     Statement remove(db_, sql);
     remove.bind(1, session_id);
     remove.run();

@@ -46,11 +46,10 @@ FitRef parse_fit_ref(const std::string& field, const std::string& text) {
   FitRef ref;
   const auto colon = text.find(':');
   int64_t fit = 0;
-  const bool ok = parse_id(std::string_view(text).substr(0, colon), &ref.session) &&
-                  (colon == std::string::npos ||
-                   parse_id(std::string_view(text).substr(colon + 1), &fit));
-  if (!ok)
-    throw std::invalid_argument(field + ": '" + text + "' is not SESSION or SESSION:FIT");
+  const bool ok =
+      parse_id(std::string_view(text).substr(0, colon), &ref.session) &&
+      (colon == std::string::npos || parse_id(std::string_view(text).substr(colon + 1), &fit));
+  if (!ok) throw std::invalid_argument(field + ": '" + text + "' is not SESSION or SESSION:FIT");
   if (colon != std::string::npos) ref.fit = fit;
   return ref;
 }
@@ -82,7 +81,8 @@ FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef
   for (const auto& p : c.b.fit.result.parameters) {
     auto row = std::find_if(c.parameters.begin(), c.parameters.end(),
                             [&p](const ParameterRow& r) { return r.name == p.name; });
-    if (row == c.parameters.end()) row = c.parameters.insert(c.parameters.end(), {p.name, {}, {}, {}, {}});
+    if (row == c.parameters.end())
+      row = c.parameters.insert(c.parameters.end(), {p.name, {}, {}, {}, {}});
     row->b = p;
   }
   for (auto& row : c.parameters) {
@@ -91,11 +91,13 @@ FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef
     const double se = std::hypot(row.a->std_error, row.b->std_error);
     if (se > 0) row.sigmas = std::abs(*row.difference) / se;
   }
-  for (const auto& r : c.a.fit.result.readings) c.readings.push_back({r.label, r.set, r.after_nT, {}});
+  for (const auto& r : c.a.fit.result.readings)
+    c.readings.push_back({r.label, r.set, r.after_nT, {}});
   for (const auto& r : c.b.fit.result.readings) {
     auto row = std::find_if(c.readings.begin(), c.readings.end(),
                             [&r](const ReadingRow& x) { return x.label == r.label; });
-    if (row == c.readings.end()) row = c.readings.insert(c.readings.end(), {r.label, r.set, {}, {}});
+    if (row == c.readings.end())
+      row = c.readings.insert(c.readings.end(), {r.label, r.set, {}, {}});
     row->b_after_nT = r.after_nT;
   }
   return c;
@@ -135,13 +137,18 @@ std::string render_comparison_html(const FitComparison& c) {
     h.element("td", r->session.sensor.value_or("-"));
     h.element("td", solver::to_string(f.model)).element("td", solver::to_string(f.loss));
     h.element("td", std::to_string(f.fit_set.after.n), {{"class", "num"}});
-    h.element("td", decimals_text(f.fit_set.after.n ? std::optional(f.fit_set.after.rms) : std::nullopt, 1),
-              {{"class", "num"}});
-    h.element("td", decimals_text(f.test_set ? std::optional(f.test_set->after.rms) : std::nullopt, 1),
-              {{"class", "num"}});
+    h.element(
+        "td",
+        decimals_text(f.fit_set.after.n ? std::optional(f.fit_set.after.rms) : std::nullopt, 1),
+        {{"class", "num"}});
     h.element("td",
-              decimals_text(f.cross_validation ? std::optional(f.cross_validation->after.rms) : std::nullopt, 1),
+              decimals_text(f.test_set ? std::optional(f.test_set->after.rms) : std::nullopt, 1),
               {{"class", "num"}});
+    h.element(
+        "td",
+        decimals_text(
+            f.cross_validation ? std::optional(f.cross_validation->after.rms) : std::nullopt, 1),
+        {{"class", "num"}});
     h.element("td", decimals_text(f.condition_number, 1), {{"class", "num"}}).close("tr");
   }
   h.close("tbody").close("table").close("section");
@@ -163,8 +170,9 @@ std::string render_comparison_html(const FitComparison& c) {
       return x ? std::optional(x->std_error) : std::nullopt;
     };
     h.open("tr", {{"data-parameter", p.name}}).element("td", p.name);
-    for (const auto& text : {decimals_text(value(p.a), 5), decimals_text(se(p.a), 5), decimals_text(value(p.b), 5),
-                             decimals_text(se(p.b), 5), decimals_text(p.difference, 5), decimals_text(p.sigmas, 1)})
+    for (const auto& text :
+         {decimals_text(value(p.a), 5), decimals_text(se(p.a), 5), decimals_text(value(p.b), 5),
+          decimals_text(se(p.b), 5), decimals_text(p.difference, 5), decimals_text(p.sigmas, 1)})
       h.element("td", text, {{"class", "num"}});
     h.close("tr");
   }

@@ -72,9 +72,10 @@ LiveRun live_run(const db::Store& store, int64_t session_id) {
         const bool done = stored.contains({phase.phase.name, step.target.label});
         (done ? done_estimate_s : left_estimate_s) += step.estimate.total_s();
         if (!done && !live.next)
-          live.next = LiveStep{phase.phase.name, step.target.label,
-                               {step.commanded.phi_deg, step.commanded.gamma_deg,
-                                step.commanded.theta_deg}};
+          live.next = LiveStep{
+              phase.phase.name,
+              step.target.label,
+              {step.commanded.phi_deg, step.commanded.gamma_deg, step.commanded.theta_deg}};
       }
     }
     if (live.elapsed_s && done_estimate_s > 0) {
@@ -107,7 +108,8 @@ LiveRun live_run(const db::Store& store, int64_t session_id) {
 json live_run_json(const LiveRun& live) {
   json samples = json::array();
   for (const auto& x : live.last_samples)
-    samples.push_back({{"t_s", x.t_s}, {"field_nT", {x.field_nT.x(), x.field_nT.y(), x.field_nT.z()}}});
+    samples.push_back(
+        {{"t_s", x.t_s}, {"field_nT", {x.field_nT.x(), x.field_nT.y(), x.field_nT.z()}}});
   json events = json::array();
   for (const auto& e : live.events)
     events.push_back({{"id", e.id}, {"time", e.time}, {"kind", e.kind}, {"message", e.message}});

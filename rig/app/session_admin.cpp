@@ -60,8 +60,7 @@ SessionList find_sessions(const db::Store& store, const SessionFilter& filter,
                           const SessionPageRequest& page) {
   if (page.offset < 0) throw std::invalid_argument("offset: must be >= 0");
   if (page.limit < 0 || page.limit > kMaxSessionPage)
-    throw std::invalid_argument("limit: must be between 0 and " +
-                                std::to_string(kMaxSessionPage));
+    throw std::invalid_argument("limit: must be between 0 and " + std::to_string(kMaxSessionPage));
   const db::SessionSearch found = store.find_sessions(to_query(filter), page.offset, page.limit);
   SessionList list{filter, page, found.total, {}};
   for (const auto& record : found.sessions) list.sessions.push_back(session_summary(store, record));
@@ -102,11 +101,11 @@ void correct_sensor(db::Store& store, int64_t session_id, const std::string& sen
 db::SessionRecord delete_session(db::Store& store, int64_t session_id, bool confirmed) {
   db::SessionRecord record = store.session(session_id);  // NotFound first: a typo says so
   if (!confirmed)
-    throw std::invalid_argument("session " + std::to_string(session_id) + " (" +
-                                std::to_string(record.steps) + " steps" +
-                                (record.latest_fit ? ", fits" : "") +
-                                ") is not deleted without a confirmation (rig delete --yes; on the page, the "
-                                "confirmation box)");
+    throw std::invalid_argument(
+        "session " + std::to_string(session_id) + " (" + std::to_string(record.steps) + " steps" +
+        (record.latest_fit ? ", fits" : "") +
+        ") is not deleted without a confirmation (rig delete --yes; on the page, the "
+        "confirmation box)");
   store.delete_session(session_id);
   return record;
 }

@@ -20,8 +20,9 @@ struct TagArgs {
 
 int run_tag(const GlobalOptions& global, const TagArgs& args) {
   db::Store store = open_store(global, app::StoreAccess::kWrite);
-  const auto tags = args.remove ? app::remove_tags(store, args.session, args.tags, app::current_user())
-                                : app::add_tags(store, args.session, args.tags, app::current_user());
+  const auto tags = args.remove
+                        ? app::remove_tags(store, args.session, args.tags, app::current_user())
+                        : app::add_tags(store, args.session, args.tags, app::current_user());
   if (global.json) {
     print_json({{"session", args.session}, {"tags", tags}});
   } else {

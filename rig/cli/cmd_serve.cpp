@@ -83,8 +83,8 @@ int run_serve(const GlobalOptions& global, const ServeArgs& args) {
 
 void register_serve(Commands& commands) {
   auto args = std::make_shared<ServeArgs>();
-  CLI::App* cmd = add_command(commands, "serve",
-                              "Web pages and a JSON API over the database, on 127.0.0.1");
+  CLI::App* cmd =
+      add_command(commands, "serve", "Web pages and a JSON API over the database, on 127.0.0.1");
   cmd->add_option("--port", args->port, "TCP port; 0 picks a free one")
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));

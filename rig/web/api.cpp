@@ -30,8 +30,8 @@ void send_json(httplib::Response& res, const json& body, int status = 200) {
 }
 
 // A JSON route: the handler's object, or {"error": ..., "status": N} with that status.
-httplib::Server::Handler json_route(const Context& context,
-                                    std::function<json(const Context&, const httplib::Request&)> fn) {
+httplib::Server::Handler json_route(
+    const Context& context, std::function<json(const Context&, const httplib::Request&)> fn) {
   return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res) {
     try {
       send_json(res, fn(context, req));
@@ -45,18 +45,18 @@ httplib::Server::Handler json_route(const Context& context,
 }  // namespace
 
 app::SessionFilter session_filter(const httplib::Request& req) {
-  return {param(req, "sensor"), param(req, "status"), param(req, "procedure"), param(req, "tag"),
-          param(req, "from"),   param(req, "to")};
+  return {param(req, "sensor"), param(req, "status"), param(req, "procedure"),
+          param(req, "tag"),    param(req, "from"),   param(req, "to")};
 }
 
 void add_api_routes(httplib::Server& server, const Context& context) {
-  server.Get("/api/sessions", json_route(context, [](const Context& c, const httplib::Request& req) {
-               const db::Store store = c.open(app::StoreAccess::kRead);
-               const app::SessionPageRequest page{
-                   int_param(req, "offset", 0, 0, INT64_MAX),
-                   int_param(req, "limit", 50, 0, app::kMaxSessionPage)};
-               return app::session_list_json(app::find_sessions(store, session_filter(req), page));
-             }));
+  server.Get(
+      "/api/sessions", json_route(context, [](const Context& c, const httplib::Request& req) {
+        const db::Store store = c.open(app::StoreAccess::kRead);
+        const app::SessionPageRequest page{int_param(req, "offset", 0, 0, INT64_MAX),
+                                           int_param(req, "limit", 50, 0, app::kMaxSessionPage)};
+        return app::session_list_json(app::find_sessions(store, session_filter(req), page));
+      }));
   server.Get(R"(/api/sessions/(\d+))",
              json_route(context, [](const Context& c, const httplib::Request& req) {
                const db::Store store = c.open(app::StoreAccess::kRead);
@@ -98,7 +98,8 @@ void add_api_routes(httplib::Server& server, const Context& context) {
                return app::report_json(app::load_report(store, id_match(req), id_match(req, 2)));
              }));
   // Anything else under /api/ is a JSON 404, not a page.
-  server.Get(R"(/api/.*)", json_route(context, [](const Context&, const httplib::Request& req) -> json {
+  server.Get(R"(/api/.*)",
+             json_route(context, [](const Context&, const httplib::Request& req) -> json {
                throw db::NotFound("no such API path: " + req.path);
              }));
 }

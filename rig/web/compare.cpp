@@ -1,10 +1,11 @@
 // Two fits side by side: /compare?a=SESSION[:FIT]&b=SESSION[:FIT] (the page) and /api/compare
 // (the same comparison model as JSON). A session without :FIT means its accepted fit, else
 // its latest; two sessions must be of the same sensor.
+#include "rig/app/compare.h"
+
 #include <nlohmann/json.hpp>
 
 #include "page.h"
-#include "rig/app/compare.h"
 
 namespace rig::web {
 
@@ -28,10 +29,11 @@ void compare_page(const Context& c, const httplib::Request& req, httplib::Respon
                       std::to_string(comparison.b.session.id));
   h.open("p");
   for (const auto& [name, r] : {std::pair{"A", &comparison.a}, std::pair{"B", &comparison.b}})
-    h.element("a", std::string(name) + ": session " + std::to_string(r->session.id) + ", fit " +
-                       std::to_string(r->fit.id),
-              {{"href", "/sessions/" + std::to_string(r->session.id) + "?fit=" +
-                            std::to_string(r->fit.id) + "#report"}})
+    h.element("a",
+              std::string(name) + ": session " + std::to_string(r->session.id) + ", fit " +
+                  std::to_string(r->fit.id),
+              {{"href", "/sessions/" + std::to_string(r->session.id) +
+                            "?fit=" + std::to_string(r->fit.id) + "#report"}})
         .raw(" ");
   h.close("p");
   h.raw(app::render_comparison_html(comparison));
@@ -51,9 +53,9 @@ void add_compare_routes(httplib::Server& server, const Context& context) {
     } catch (...) {
       const Failure failure = current_failure();
       res.status = failure.status;
-      res.set_content(nlohmann::json{{"error", failure.message}, {"status", failure.status}}.dump(2) +
-                          "\n",
-                      "application/json");
+      res.set_content(
+          nlohmann::json{{"error", failure.message}, {"status", failure.status}}.dump(2) + "\n",
+          "application/json");
     }
   });
 }

@@ -21,8 +21,7 @@ class Forbidden : public std::runtime_error {
 bool same_secret(const std::string& a, const std::string& b) {
   if (a.size() != b.size()) return false;
   unsigned char diff = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
   return diff == 0;
 }
 
@@ -77,35 +76,39 @@ std::string session_path(int64_t id) { return "/sessions/" + std::to_string(id);
 }  // namespace
 
 void add_edit_routes(httplib::Server& server, const Context& context) {
-  server.Post(R"(/sessions/(\d+)/tags)",
-              write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
-                const int64_t id = id_match(req);
-                const auto add = words(req.get_param_value("add"));
-                const auto remove = words(req.get_param_value("remove"));
-                if (add.empty() && remove.empty()) throw std::invalid_argument("no tag given");
-                if (!add.empty()) app::add_tags(store, id, add, who(req));
-                if (!remove.empty()) app::remove_tags(store, id, remove, who(req));
-                return session_path(id);
-              }));
-  server.Post(R"(/sessions/(\d+)/notes)",
-              write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
-                const int64_t id = id_match(req);
-                if (!req.has_param("notes")) throw std::invalid_argument("notes: missing");
-                app::set_notes(store, id, req.get_param_value("notes"), who(req));
-                return session_path(id);
-              }));
-  server.Post(R"(/sessions/(\d+)/sensor)",
-              write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
-                const int64_t id = id_match(req);
-                if (!req.has_param("sensor")) throw std::invalid_argument("sensor: missing");
-                app::correct_sensor(store, id, req.get_param_value("sensor"), who(req));
-                return session_path(id);
-              }));
-  server.Post(R"(/sessions/(\d+)/delete)",
-              write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
-                app::delete_session(store, id_match(req), req.get_param_value("confirm") == "yes");
-                return std::string("/");
-              }));
+  server.Post(
+      R"(/sessions/(\d+)/tags)",
+      write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
+        const int64_t id = id_match(req);
+        const auto add = words(req.get_param_value("add"));
+        const auto remove = words(req.get_param_value("remove"));
+        if (add.empty() && remove.empty()) throw std::invalid_argument("no tag given");
+        if (!add.empty()) app::add_tags(store, id, add, who(req));
+        if (!remove.empty()) app::remove_tags(store, id, remove, who(req));
+        return session_path(id);
+      }));
+  server.Post(
+      R"(/sessions/(\d+)/notes)",
+      write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
+        const int64_t id = id_match(req);
+        if (!req.has_param("notes")) throw std::invalid_argument("notes: missing");
+        app::set_notes(store, id, req.get_param_value("notes"), who(req));
+        return session_path(id);
+      }));
+  server.Post(
+      R"(/sessions/(\d+)/sensor)",
+      write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
+        const int64_t id = id_match(req);
+        if (!req.has_param("sensor")) throw std::invalid_argument("sensor: missing");
+        app::correct_sensor(store, id, req.get_param_value("sensor"), who(req));
+        return session_path(id);
+      }));
+  server.Post(
+      R"(/sessions/(\d+)/delete)",
+      write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
+        app::delete_session(store, id_match(req), req.get_param_value("confirm") == "yes");
+        return std::string("/");
+      }));
 }
 
 }  // namespace rig::web

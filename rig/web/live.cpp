@@ -5,13 +5,14 @@
 // ms: a page hears of each step when it is stored, without asking many times a second. The
 // script writes what it gets as text (textContent), never as markup; the coverage map is
 // rig::plot's SVG, parsed as an inert document.
+#include "rig/app/live.h"
+
 #include <atomic>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "page.h"
-#include "rig/app/live.h"
 
 namespace rig::web {
 
@@ -119,14 +120,15 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
                  {"data-initial-completed", std::to_string(live.summary.steps_completed)},
                  {"data-completed", std::to_string(live.summary.steps_completed)},
                  {"data-updates", "0"}});
-  h.element("h1", "Session " + std::to_string(id) + (s.sensor ? ", sensor " + *s.sensor : "") +
-                      ", live");
+  h.element("h1",
+            "Session " + std::to_string(id) + (s.sensor ? ", sensor " + *s.sensor : "") + ", live");
   h.open("p").element("a", "the session's page", {{"href", "/sessions/" + std::to_string(id)}});
   h.close("p");
   h.open("section", {{"id", "progress"}}).element("h2", "Progress");
-  h.open("p").text("state ").element("strong", std::string(db::to_string(s.status)) +
-                                                   (s.status_reason ? " (" + *s.status_reason + ")" : ""),
-                                     {{"id", "state"}});
+  h.open("p").text("state ").element(
+      "strong",
+      std::string(db::to_string(s.status)) + (s.status_reason ? " (" + *s.status_reason + ")" : ""),
+      {{"id", "state"}});
   h.close("p").open("p").text("steps ");
   h.element("strong", std::to_string(live.summary.steps_completed), {{"id", "completed"}});
   h.text(" of ").element("span", std::to_string(live.planned_steps), {{"id", "planned"}});
@@ -136,17 +138,19 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
   h.close("progress").close("p");
   h.open("p").text("ETA ").element("strong", live.eta_s ? number(*live.eta_s, 0) + " s" : "-",
                                    {{"id", "eta"}});
-  h.text(", elapsed ").element("span", live.elapsed_s ? number(*live.elapsed_s, 0) + " s" : "-",
-                               {{"id", "elapsed"}});
+  h.text(", elapsed ")
+      .element("span", live.elapsed_s ? number(*live.elapsed_s, 0) + " s" : "-",
+               {{"id", "elapsed"}});
   h.close("p").close("section");
 
   h.open("section", {{"id", "attitude"}}).element("h2", "Where the table is");
   h.open("dl");
-  h.element("dt", "next").element("dd",
-                                  live.next ? live.next->phase + " " + live.next->label + " at " +
-                                                  attitude_text(live.next->commanded) + " deg"
-                                            : "-",
-                                  {{"id", "next"}});
+  h.element("dt", "next")
+      .element("dd",
+               live.next ? live.next->phase + " " + live.next->label + " at " +
+                               attitude_text(live.next->commanded) + " deg"
+                         : "-",
+               {{"id", "next"}});
   const auto& last = live.last_step;
   h.element("dt", "last stored")
       .element("dd",
@@ -154,7 +158,8 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
                           " deg" + (last->unstable ? " UNSTABLE" : "")
                     : "-",
                {{"id", "last"}});
-  h.element("dt", "its field nT").element("dd", last ? vector_text(last->mean_nT, 1) : "-", {{"id", "field"}});
+  h.element("dt", "its field nT")
+      .element("dd", last ? vector_text(last->mean_nT, 1) : "-", {{"id", "field"}});
   h.element("dt", "its noise (sample std) nT")
       .element("dd", last ? vector_text(last->stddev_nT, 2) : "-", {{"id", "noise"}});
   h.close("dl").close("section");
@@ -167,8 +172,12 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
   for (const char* t : {"t s", "x nT", "y nT", "z nT"}) h.element("th", t);
   h.close("tr").close("thead").open("tbody", {{"id", "samples"}});
   for (const auto& x : live.last_samples)
-    h.open("tr").element("td", number(x.t_s, 2)).element("td", number(x.field_nT.x(), 1))
-        .element("td", number(x.field_nT.y(), 1)).element("td", number(x.field_nT.z(), 1)).close("tr");
+    h.open("tr")
+        .element("td", number(x.t_s, 2))
+        .element("td", number(x.field_nT.x(), 1))
+        .element("td", number(x.field_nT.y(), 1))
+        .element("td", number(x.field_nT.z(), 1))
+        .close("tr");
   h.close("tbody").close("table").close("section");
 
   h.open("section", {{"id", "live-events"}}).element("h2", "Events");
@@ -211,19 +220,18 @@ void add_live_routes(httplib::Server& server, const Context& context) {
   server.Get("/assets/live.js", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(std::string(kLiveScript), "text/javascript; charset=utf-8");
   });
-  server.Get(R"(/api/sessions/(\d+)/live)",
-             [&context](const httplib::Request& req, httplib::Response& res) {
-               try {
-                 res.set_content(live_json(context, req).dump(2) + "\n", "application/json");
-               } catch (...) {
-                 const Failure failure = current_failure();
-                 res.status = failure.status;
-                 res.set_content(nlohmann::json{{"error", failure.message},
-                                                {"status", failure.status}}
-                                         .dump(2) + "\n",
-                                 "application/json");
-               }
-             });
+  server.Get(R"(/api/sessions/(\d+)/live)", [&context](const httplib::Request& req,
+                                                       httplib::Response& res) {
+    try {
+      res.set_content(live_json(context, req).dump(2) + "\n", "application/json");
+    } catch (...) {
+      const Failure failure = current_failure();
+      res.status = failure.status;
+      res.set_content(
+          nlohmann::json{{"error", failure.message}, {"status", failure.status}}.dump(2) + "\n",
+          "application/json");
+    }
+  });
 }
 
 }  // namespace rig::web

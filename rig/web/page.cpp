@@ -82,7 +82,8 @@ void send_page(httplib::Response& res, const Context& context, std::string_view 
   h.open("meta", {{"name", "generator"}, {"content", "rig " + context.options.software_version}});
   h.element("title", std::string(title) + " - rig");
   h.open("style").raw(app::report_html_css()).raw(kWebCss).close("style");
-  for (const auto& src : scripts) h.open("script", {{"src", src}, {"defer", "defer"}}).close("script");
+  for (const auto& src : scripts)
+    h.open("script", {{"src", src}, {"defer", "defer"}}).close("script");
   h.close("head").open("body");
   h.open("nav").element("span", "rig", {{"class", "brand"}});
   h.element("a", "Sessions", {{"href", "/"}});

@@ -3,14 +3,13 @@
 // the few formatting helpers. Markup through app::Html only: every text escaped.
 #pragma once
 
-#include "http.h"
-
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "http.h"
 #include "rig/app/html.h"
 #include "rig/solver/reading.h"
 #include "routes.h"

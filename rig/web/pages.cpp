@@ -29,14 +29,14 @@ void tags_inline(Html& h, const std::vector<std::string>& tags) {
 }
 
 // Previous / next links of a paged list, keeping its other parameters.
-void pager(Html& h, const std::string& path,
-           std::vector<std::pair<std::string, std::string>> keep, int64_t offset, int64_t limit,
-           int64_t total, std::string_view what) {
+void pager(Html& h, const std::string& path, std::vector<std::pair<std::string, std::string>> keep,
+           int64_t offset, int64_t limit, int64_t total, std::string_view what) {
   h.open("div", {{"class", "pager"}});
   const int64_t last = std::min(total, offset + limit);
-  h.element("span", total == 0 ? "no " + std::string(what)
-                               : std::string(what) + " " + std::to_string(offset + 1) + " to " +
-                                     std::to_string(last) + " of " + std::to_string(total),
+  h.element("span",
+            total == 0 ? "no " + std::string(what)
+                       : std::string(what) + " " + std::to_string(offset + 1) + " to " +
+                             std::to_string(last) + " of " + std::to_string(total),
             {{"class", "count"}});
   keep.emplace_back("limit", std::to_string(limit));
   const auto link = [&](int64_t at, std::string_view text, std::string_view rel) {
@@ -59,7 +59,8 @@ void filter_form(Html& h, const app::SessionFilter& f, int64_t limit) {
   };
   input("sensor", "sensor", f.sensor, "search");
   h.open("label").text("status").open("select", {{"name", "status"}});
-  for (const std::string_view s : {"", "created", "running", "completed", "interrupted", "failed"}) {
+  for (const std::string_view s :
+       {"", "created", "running", "completed", "interrupted", "failed"}) {
     if (f.status && *f.status == s)
       h.open("option", {{"value", s}, {"selected", "selected"}});
     else
@@ -88,9 +89,9 @@ void sessions_page(const Context& c, const httplib::Request& req, httplib::Respo
   h.element("h1", "Sessions");
   filter_form(h, filter, page.limit);
   const std::vector<std::pair<std::string, std::string>> keep = {
-      {"sensor", filter.sensor.value_or("")},   {"status", filter.status.value_or("")},
+      {"sensor", filter.sensor.value_or("")},       {"status", filter.status.value_or("")},
       {"procedure", filter.procedure.value_or("")}, {"tag", filter.tag.value_or("")},
-      {"from", filter.from_date.value_or("")},  {"to", filter.to_date.value_or("")}};
+      {"from", filter.from_date.value_or("")},      {"to", filter.to_date.value_or("")}};
   pager(h, "/", keep, page.offset, page.limit, list.total, "sessions");
   h.open("table", {{"class", "sessions"}, {"id", "sessions"}}).open("thead").open("tr");
   for (const char* title : {"id", "created", "source", "sensor", "operator", "status", "steps",
@@ -101,7 +102,9 @@ void sessions_page(const Context& c, const httplib::Request& req, httplib::Respo
     const db::SessionRecord& r = s.record;
     const std::string href = "/sessions/" + std::to_string(r.id);
     h.open("tr", {{"data-session", std::to_string(r.id)}});
-    h.open("td", {{"class", "num"}}).element("a", std::to_string(r.id), {{"href", href}}).close("td");
+    h.open("td", {{"class", "num"}})
+        .element("a", std::to_string(r.id), {{"href", href}})
+        .close("td");
     h.element("td", r.created);
     h.element("td", r.source);
     h.element("td", r.sensor.value_or("-"));
@@ -109,8 +112,9 @@ void sessions_page(const Context& c, const httplib::Request& req, httplib::Respo
     h.element("td", db::to_string(r.status));
     h.element("td", steps_text(s), {{"class", "num"}});
     h.element("td", std::to_string(s.readings), {{"class", "num"}});
-    h.element("td", s.latest_fit ? std::to_string(*s.latest_fit) + " " + s.latest_fit_model.value_or("")
-                                 : "-");
+    h.element("td", s.latest_fit
+                        ? std::to_string(*s.latest_fit) + " " + s.latest_fit_model.value_or("")
+                        : "-");
     h.element("td", number(s.latest_fit_after_rms_nT, 1), {{"class", "num"}});
     h.open("td");
     tags_inline(h, s.tags);
@@ -129,14 +133,18 @@ void session_header(Html& h, const app::SessionSummary& summary) {
   const db::SessionRecord& s = summary.record;
   h.element("h1", "Session " + std::to_string(s.id) + (s.sensor ? ", sensor " + *s.sensor : ""));
   if (s.source == "run")
-    h.open("p").element("a", s.status == db::SessionStatus::kRunning ? "watch the run live" : "the run's live page",
-                        {{"href", "/sessions/" + std::to_string(s.id) + "/live"}})
+    h.open("p")
+        .element(
+            "a",
+            s.status == db::SessionStatus::kRunning ? "watch the run live" : "the run's live page",
+            {{"href", "/sessions/" + std::to_string(s.id) + "/live"}})
         .close("p");
   h.open("dl", {{"class", "session"}});
   definition(h, "created", s.created);
   definition(h, "source", s.source);
-  definition(h, "status", std::string(db::to_string(s.status)) +
-                              (s.status_reason ? " (" + *s.status_reason + ")" : ""));
+  definition(h, "status",
+             std::string(db::to_string(s.status)) +
+                 (s.status_reason ? " (" + *s.status_reason + ")" : ""));
   definition(h, "sensor", s.sensor);
   definition(h, "operator", s.operator_name);
   definition(h, "file", s.source_file);
@@ -144,8 +152,9 @@ void session_header(Html& h, const app::SessionSummary& summary) {
   definition(h, "host", s.host);
   definition(h, "rig version", s.tool_version);
   definition(h, "steps", steps_text(summary));
-  definition(h, "readings", std::to_string(summary.readings) + " (" +
-                                std::to_string(summary.pairs) + " reference/carrier pairs)");
+  definition(h, "readings",
+             std::to_string(summary.readings) + " (" + std::to_string(summary.pairs) +
+                 " reference/carrier pairs)");
   h.close("dl");
   h.open("section", {{"id", "tags"}}).element("h2", "Tags and notes").open("p");
   if (summary.tags.empty()) h.element("span", "no tags", {{"class", "note"}});
@@ -180,8 +189,8 @@ void edit_forms(Html& h, const Context& c, const app::SessionSummary& summary) {
   h.raw("<button type=\"submit\">Save notes</button>").close("form");
   form("/sensor");
   h.open("label").text("sensor serial");
-  h.open("input", {{"name", "sensor"}, {"type", "text"},
-                   {"value", summary.record.sensor.value_or("")}})
+  h.open("input",
+         {{"name", "sensor"}, {"type", "text"}, {"value", summary.record.sensor.value_or("")}})
       .close("label");
   h.raw("<button type=\"submit\">Correct the serial</button>").close("form");
   h.open("div", {{"class", "danger"}});
@@ -238,21 +247,23 @@ void fits_section(Html& h, int64_t session, const nlohmann::json& fits,
     for (const auto& reason : f["reasons"]) standing += "; " + reason.get<std::string>();
     h.element("td", standing, {{"class", "status-" + status}});
     h.open("td").element("a", "report",
-                         {{"href", "/sessions/" + std::to_string(session) + "?fit=" +
-                                       std::to_string(id) + "#report"}});
+                         {{"href", "/sessions/" + std::to_string(session) +
+                                       "?fit=" + std::to_string(id) + "#report"}});
     if (shown && *shown != id)
-      h.raw(" ").element("a", "compare",
-                         {{"href", "/compare" + query_string({{"a", std::to_string(session) + ":" +
-                                                                        std::to_string(*shown)},
-                                                              {"b", std::to_string(session) + ":" +
-                                                                        std::to_string(id)}})}});
+      h.raw(" ").element(
+          "a", "compare",
+          {{"href",
+            "/compare" +
+                query_string({{"a", std::to_string(session) + ":" + std::to_string(*shown)},
+                              {"b", std::to_string(session) + ":" + std::to_string(id)}})}});
     h.close("td").close("tr");
   }
   h.close("tbody").close("table");
   if (shown) {
     // Another session's fit (of the same sensor) beside this one.
     h.open("form", {{"class", "edit"}, {"method", "get"}, {"action", "/compare"}});
-    h.open("input", {{"type", "hidden"}, {"name", "a"},
+    h.open("input", {{"type", "hidden"},
+                     {"name", "a"},
                      {"value", std::to_string(session) + ":" + std::to_string(*shown)}});
     h.open("label").text("compare fit " + std::to_string(*shown) + " with SESSION[:FIT]");
     h.open("input", {{"name", "b"}, {"type", "text"}}).close("label");
@@ -285,7 +296,8 @@ void steps_section(Html& h, const db::Store& store, const app::SessionSummary& s
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const db::StepRecord& s = steps[i];
     const int retries = std::max(0, attempts[i] - (s.unstable ? 1 : 0));
-    h.open("tr", {{"data-step", std::to_string(s.id)}, {"class", s.unstable ? "unstable-row" : ""}});
+    h.open("tr",
+           {{"data-step", std::to_string(s.id)}, {"class", s.unstable ? "unstable-row" : ""}});
     h.element("td", std::to_string(s.index + 1), {{"class", "num"}});
     h.element("td", s.phase);
     h.element("td", s.label);

@@ -3,13 +3,12 @@
 // becomes an HTTP status.
 #pragma once
 
-#include "http.h"
-
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 
+#include "http.h"
 #include "rig/app/session_admin.h"
 #include "rig/app/store_access.h"
 #include "rig/db/store.h"

@@ -1,17 +1,16 @@
 #include "rig/web/server.h"
 
-#include "http.h"
-
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
-#include <thread>
 #include <charconv>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
+#include "http.h"
 #include "rig/db/csv_import.h"
 #include "rig/solver/fit.h"
 #include "routes.h"
@@ -37,9 +36,9 @@ std::string random_token() {
 // else is a page of another site that had its name resolve to us (DNS rebinding).
 bool host_is_ours(const std::string& host, const std::string& bind, int port) {
   const std::string suffix = ":" + std::to_string(port);
-  for (const std::string& name : {std::string("127.0.0.1"), std::string("localhost"),
-                                  std::string("[::1]"), bind,
-                                  bind.find(':') != std::string::npos ? "[" + bind + "]" : bind})
+  for (const std::string& name :
+       {std::string("127.0.0.1"), std::string("localhost"), std::string("[::1]"), bind,
+        bind.find(':') != std::string::npos ? "[" + bind + "]" : bind})
     if (host == name + suffix) return true;
   return false;
 }

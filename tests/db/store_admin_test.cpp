@@ -32,7 +32,8 @@ int64_t session_with_steps(Store& store, NewSession info, int pairs) {
   const Sample samples[] = {{0.0, Vec3(1, 2, 3), {}}, {0.1, Vec3(1, 2, 3), {}}};
   for (int i = 0; i < pairs; ++i) {
     for (const auto phase : {kReferencePhase, kCarrierPhase}) {
-      Step step{.phase = std::string(phase), .index = 2 * i + (phase == kCarrierPhase),
+      Step step{.phase = std::string(phase),
+                .index = 2 * i + (phase == kCarrierPhase),
                 .label = "a" + std::to_string(i)};
       step.status = StepStatus::kCompleted;
       step.mean_nT = Vec3(1000 + i, 2, 3);
@@ -124,7 +125,7 @@ TEST(Tags, ThatAreEmptyTooLongPaddedOrNotTextAreRefusedBeforeAnyIsWritten) {
   Store store(dir.db());
   const int64_t id = session_with_steps(store, {}, 1);
   for (const std::string& bad : {std::string(""), std::string(65, 'x'), std::string(" lead"),
-                                std::string("trail "), std::string("a\nb"), std::string("\xff")}) {
+                                 std::string("trail "), std::string("a\nb"), std::string("\xff")}) {
     const std::vector<std::string> tags{"fine", bad};
     EXPECT_THROW(store.add_tags(id, tags, "t"), std::invalid_argument) << bad;
   }
@@ -165,13 +166,12 @@ TEST(DeleteSession, RemovesTheSessionAndAllOfItAndNothingOfAnother) {
   }
   store.delete_session(gone);
   EXPECT_THROW(store.session(gone), NotFound);
-  for (const char* sql :
-       {"SELECT count(*) FROM steps WHERE session_id = ?",
-        "SELECT count(*) FROM events WHERE session_id = ?",
-        "SELECT count(*) FROM session_tags WHERE session_id = ?",
-        "SELECT count(*) FROM fits WHERE session_id = ?",
-        "SELECT count(*) FROM samples JOIN steps ON steps.id = samples.step_id "
-        "WHERE steps.session_id = ?"})
+  for (const char* sql : {"SELECT count(*) FROM steps WHERE session_id = ?",
+                          "SELECT count(*) FROM events WHERE session_id = ?",
+                          "SELECT count(*) FROM session_tags WHERE session_id = ?",
+                          "SELECT count(*) FROM fits WHERE session_id = ?",
+                          "SELECT count(*) FROM samples JOIN steps ON steps.id = samples.step_id "
+                          "WHERE steps.session_id = ?"})
     EXPECT_EQ(count(store, sql, gone), 0) << sql;
   EXPECT_EQ(count(store, "SELECT count(*) FROM samples WHERE ?1 = ?1", 0), 12);  // kept: 6 steps
   const SessionRecord other = store.session(kept);

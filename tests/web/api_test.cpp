@@ -105,8 +105,8 @@ TEST_F(Api, UnknownSessionsFitsAndPathsAreNotFoundInJson) {
   RunningServer server(options());
   for (const std::string& path : std::vector<std::string>{
            "/api/sessions/999", "/api/sessions/999/steps", "/api/sessions/999/fits",
-        "/api/sessions/" + std::to_string(first_) + "/fits/999/report", "/api/nothing",
-        "/api/sessions/99999999999999999999999"}) {
+           "/api/sessions/" + std::to_string(first_) + "/fits/999/report", "/api/nothing",
+           "/api/sessions/99999999999999999999999"}) {
     const json error = get(server, path, 404);
     EXPECT_EQ(error["status"], 404) << path;
   }
@@ -118,7 +118,8 @@ TEST_F(Api, PagesThroughThousandsOfSessions) {
     db::Store s = store();
     db::Transaction transaction(s.database());
     for (int i = 0; i < 3000; ++i)
-      s.create_session({.source = "run", .sensor = "BULK-" + std::to_string(i), .tool_version = "t"});
+      s.create_session(
+          {.source = "run", .sensor = "BULK-" + std::to_string(i), .tool_version = "t"});
     transaction.commit();
   }
   RunningServer server(options());

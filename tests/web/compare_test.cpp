@@ -50,7 +50,8 @@ TEST_F(Compare, TwoFitsOfASessionPairTheirParametersAndReadings) {
     EXPECT_EQ(p["name"], a_parameters[i]["name"]);
     const double a = p["a"]["value"], b = p["b"]["value"];
     EXPECT_DOUBLE_EQ(p["difference"].get<double>(), b - a);
-    const double se = std::hypot(p["a"]["std_error"].get<double>(), p["b"]["std_error"].get<double>());
+    const double se =
+        std::hypot(p["a"]["std_error"].get<double>(), p["b"]["std_error"].get<double>());
     EXPECT_NEAR(p["sigmas"].get<double>(), std::abs(b - a) / se, 1e-12);
   }
   const json& readings = c["readings"];
@@ -69,7 +70,8 @@ TEST_F(Compare, TwoSessionsOfOneSensorCompareAndOfTwoSensorsDoNot) {
   EXPECT_EQ(c["a"]["fit"], huber_fit_);  // the latest, none being accepted
   EXPECT_EQ(c["b"]["session"], again_);
   for (const auto& p : c["parameters"]) EXPECT_TRUE(p["sigmas"].is_number()) << p;
-  const json refused = api(server, "a=" + std::to_string(first_) + "&b=" + std::to_string(other_), 400);
+  const json refused =
+      api(server, "a=" + std::to_string(first_) + "&b=" + std::to_string(other_), 400);
   EXPECT_NE(refused["error"].get<std::string>().find("same sensor"), std::string::npos);
   EXPECT_EQ(api(server, "a=" + std::to_string(first_) + "&b=99", 404)["status"], 404);
   EXPECT_EQ(api(server, "a=1:x&b=2", 400)["status"], 400);
@@ -104,8 +106,8 @@ TEST_F(Compare, ThePageEscapesTheSerial) {
     testing::import_and_fit(s, "<b>FLUX-9</b>");
   }
   RunningServer server(options());
-  const auto res = server.client()->Get("/compare?a=" + std::to_string(other_) + "&b=" +
-                                        std::to_string(other_ + 1));
+  const auto res = server.client()->Get("/compare?a=" + std::to_string(other_) +
+                                        "&b=" + std::to_string(other_ + 1));
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200) << res->body;
   EXPECT_EQ(res->body.find("<b>FLUX"), std::string::npos);

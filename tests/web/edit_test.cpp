@@ -85,7 +85,8 @@ TEST_F(Editing, AWriteWithoutTheTokenOrFromAnotherOriginIsRefusedAndChangesNothi
     httplib::Headers headers;
   } refused[] = {
       {"no token", {{"add", "x"}}, {{"Origin", server.origin()}}},
-      {"a wrong token", {{"csrf", std::string(csrf.size(), '0')}, {"add", "x"}},
+      {"a wrong token",
+       {{"csrf", std::string(csrf.size(), '0')}, {"add", "x"}},
        {{"Origin", server.origin()}}},
       {"a short token", {{"csrf", csrf.substr(1)}, {"add", "x"}}, {{"Origin", server.origin()}}},
       {"another site's page", {{"csrf", csrf}, {"add", "x"}}, {{"Origin", "http://evil.example"}}},

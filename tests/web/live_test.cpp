@@ -3,6 +3,8 @@
 // while `rig run` drives `rig sim`: the step count shown advances without a reload.
 //
 // RIG_SERVE_SCREENSHOTS=DIR keeps the live page's screenshot there (docs/serve-live.png).
+#include "rig/app/live.h"
+
 #include <signal.h>
 
 #include <chrono>
@@ -13,7 +15,6 @@
 
 #include "chromium.h"
 #include "png_pixels.h"
-#include "rig/app/live.h"
 #include "rig/app/profiles.h"
 #include "rig/app/run.h"
 #include "web_test_util.h"
@@ -40,7 +41,8 @@ class LiveApi : public ServedDatabase {
   void store_step(int i) {
     db::Store s = store(app::StoreAccess::kWrite);
     const auto& planned = run_.plan.phases[0].steps[static_cast<std::size_t>(i)];
-    db::Step step{.phase = run_.plan.phases[0].phase.name, .index = i, .label = planned.target.label};
+    db::Step step{
+        .phase = run_.plan.phases[0].phase.name, .index = i, .label = planned.target.label};
     step.commanded = {planned.commanded.phi_deg, planned.commanded.gamma_deg,
                       planned.commanded.theta_deg};
     step.measured = step.commanded;
@@ -50,7 +52,8 @@ class LiveApi : public ServedDatabase {
     step.started = "2026-12-16T10:00:" + std::to_string(10 + 2 * i) + ".000Z";
     step.finished = "2026-12-16T10:00:" + std::to_string(11 + 2 * i) + ".000Z";
     std::vector<db::Sample> samples;
-    for (int k = 0; k < 30; ++k) samples.push_back({0.1 * k, solver::Vec3(20000 + k, 5000, 40000), {}});
+    for (int k = 0; k < 30; ++k)
+      samples.push_back({0.1 * k, solver::Vec3(20000 + k, 5000, 40000), {}});
     s.add_step(id_, step, samples);
     s.add_event(id_, "step", "reference " + planned.target.label + " stored");
   }
@@ -82,7 +85,8 @@ TEST_F(LiveApi, SaysTheProgressTheNextAttitudeTheLastSamplesAndTheEta) {
   EXPECT_EQ(l["stored_steps"], 2);
   EXPECT_EQ(l["next"]["label"], run_.plan.phases[0].steps[2].target.label);
   const auto& third = run_.plan.phases[0].steps[2].commanded;
-  EXPECT_EQ(l["next"]["commanded_deg"], json::array({third.phi_deg, third.gamma_deg, third.theta_deg}));
+  EXPECT_EQ(l["next"]["commanded_deg"],
+            json::array({third.phi_deg, third.gamma_deg, third.theta_deg}));
   EXPECT_EQ(l["last_step"]["label"], run_.plan.phases[0].steps[1].target.label);
   EXPECT_EQ(l["last_step"]["stddev_nT"], json::array({1.0, 2.0, 3.0}));
   ASSERT_EQ(l["last_samples"].size(), app::kLiveSamples);  // the last 20 of 30
@@ -98,7 +102,8 @@ TEST_F(LiveApi, SaysTheProgressTheNextAttitudeTheLastSamplesAndTheEta) {
 TEST_F(LiveApi, AnswersAWaitingRequestWhenTheNextStepIsStored) {
   RunningServer server(options());
   store_step(0);
-  auto waiting = std::async(std::launch::async, [&] { return live(server, "?after=1&wait_ms=10000"); });
+  auto waiting =
+      std::async(std::launch::async, [&] { return live(server, "?after=1&wait_ms=10000"); });
   // It waits while nothing changes...
   EXPECT_EQ(waiting.wait_for(std::chrono::milliseconds(400)), std::future_status::timeout);
   store_step(1);
@@ -114,7 +119,8 @@ TEST_F(LiveApi, DoesNotWaitForARunThatEndedOrWithoutAKnownCount) {
   store(app::StoreAccess::kWrite).set_session_status(id_, db::SessionStatus::kInterrupted, "test");
   EXPECT_FALSE(live(server, "?after=0&wait_ms=10000")["running"]);
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
-  const auto bad = server.client()->Get("/api/sessions/" + std::to_string(id_) + "/live?wait_ms=99999");
+  const auto bad =
+      server.client()->Get("/api/sessions/" + std::to_string(id_) + "/live?wait_ms=99999");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
 }
@@ -194,10 +200,10 @@ TEST_F(ServedDatabase, TheLivePageShowsTheStepCountAdvanceWhileRigRunWrites) {
                          std::chrono::seconds(20)))
       << sim.err();
   const std::string endpoint = "127.0.0.1:" + m[1].str();
-  Program run({RIG_BINARY, "run", std::string(RIG_PROCEDURES_DIR) + "/sphere24.toml", "--endpoint",
-               endpoint, "--time-scale", "10", "--yes", "--sensor", "LIVE-7", "--db",
-               db_path().string()},
-              dir_ / "run");
+  Program run(
+      {RIG_BINARY, "run", std::string(RIG_PROCEDURES_DIR) + "/sphere24.toml", "--endpoint",
+       endpoint, "--time-scale", "10", "--yes", "--sensor", "LIVE-7", "--db", db_path().string()},
+      dir_ / "run");
   // The page is loaded once the run has stored its first step.
   ASSERT_TRUE(eventually(
       [&] {
@@ -214,8 +220,8 @@ TEST_F(ServedDatabase, TheLivePageShowsTheStepCountAdvanceWhileRigRunWrites) {
   RunningServer server(options());
   // Chromium's virtual time runs the page's timers at once but waits for its requests, which
   // the server answers as the run stores steps: the page polls, in real time, until the budget.
-  const std::string dom = chromium.dump_dom(server.origin() + "/sessions/1/live",
-                                            {"--virtual-time-budget=3000"});
+  const std::string dom =
+      chromium.dump_dom(server.origin() + "/sessions/1/live", {"--virtual-time-budget=3000"});
   const int initial = attribute(dom, "data-initial-completed");
   const int shown = attribute(dom, "data-completed");
   const int updates = attribute(dom, "data-updates");
@@ -223,13 +229,14 @@ TEST_F(ServedDatabase, TheLivePageShowsTheStepCountAdvanceWhileRigRunWrites) {
   EXPECT_GT(updates, 1);
   EXPECT_GT(shown, initial) << "the page's step count did not advance";
   std::smatch counted;
-  ASSERT_TRUE(std::regex_search(dom, counted, std::regex(R"re(<strong id="completed">(\d+)</strong>)re")));
+  ASSERT_TRUE(
+      std::regex_search(dom, counted, std::regex(R"re(<strong id="completed">(\d+)</strong>)re")));
   EXPECT_EQ(std::stoi(counted[1]), shown);
   EXPECT_NE(dom.find("<svg"), std::string::npos);
   EXPECT_NE(dom.find("LIVE-7"), std::string::npos);
 
-  const std::string png = chromium.screenshot(server.origin() + "/sessions/1/live",
-                                              dir_ / "live.png", 1400);
+  const std::string png =
+      chromium.screenshot(server.origin() + "/sessions/1/live", dir_ / "live.png", 1400);
   EXPECT_GT(testing::pixel_stats(testing::decode_png(png)).variance, 300.0);
   if (const char* keep = std::getenv("RIG_SERVE_SCREENSHOTS"); keep && *keep)
     rig::testing::write_text(fs::path(keep) / "serve-live.png", png);

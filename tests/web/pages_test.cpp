@@ -57,7 +57,8 @@ TEST_F(Pages, TheSessionsListFiltersAndKeepsItsFiltersInThePagerLinks) {
     db::Store s = store();
     db::Transaction transaction(s.database());
     for (int i = 0; i < 120; ++i)
-      s.create_session({.source = "run", .sensor = "BULK-" + std::to_string(i), .tool_version = "t"});
+      s.create_session(
+          {.source = "run", .sensor = "BULK-" + std::to_string(i), .tool_version = "t"});
     transaction.commit();
   }
   RunningServer server(options());
@@ -108,10 +109,11 @@ TEST_F(Pages, NoPathReachesAFileOutsideTheRoutes) {
   std::filesystem::create_symlink("/etc/passwd", dir_ / "passwd");
   RunningServer server(options());
   for (const std::string& path : std::vector<std::string>{
-           "/../../../../etc/passwd", "/%2e%2e/%2e%2e/%2e%2e/etc/passwd", "/..%2f..%2f..%2fetc%2fpasswd",
-        "/sessions/..%2f..%2f..%2fetc%2fpasswd", "/sessions/1/../../../etc/passwd",
-        "/sessions/%2e%2e%5c%2e%2e%5cetc%5cpasswd", "/passwd", "/rig.db", "/static/../rig.db",
-        "/sessions/1%00", "/api/sessions/1%2f..%2f..%2frig.db"}) {
+           "/../../../../etc/passwd", "/%2e%2e/%2e%2e/%2e%2e/etc/passwd",
+           "/..%2f..%2f..%2fetc%2fpasswd", "/sessions/..%2f..%2f..%2fetc%2fpasswd",
+           "/sessions/1/../../../etc/passwd", "/sessions/%2e%2e%5c%2e%2e%5cetc%5cpasswd", "/passwd",
+           "/rig.db", "/static/../rig.db", "/sessions/1%00",
+           "/api/sessions/1%2f..%2f..%2frig.db"}) {
     const auto res = server.client()->Get(path);
     ASSERT_TRUE(res) << path;
     EXPECT_TRUE(res->status == 404 || res->status == 400) << path << ": " << res->status;

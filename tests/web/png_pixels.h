@@ -70,16 +70,25 @@ inline Pixels decode_png(const std::string& png) {
       const int c = i >= static_cast<std::size_t>(channels) ? previous[i - channels] : 0;
       int predicted = 0;
       switch (filter) {
-        case 0: predicted = 0; break;
-        case 1: predicted = a; break;
-        case 2: predicted = b; break;
-        case 3: predicted = (a + b) / 2; break;
+        case 0:
+          predicted = 0;
+          break;
+        case 1:
+          predicted = a;
+          break;
+        case 2:
+          predicted = b;
+          break;
+        case 3:
+          predicted = (a + b) / 2;
+          break;
         case 4: {
           const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
           predicted = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
           break;
         }
-        default: throw std::runtime_error("PNG filter " + std::to_string(filter));
+        default:
+          throw std::runtime_error("PNG filter " + std::to_string(filter));
       }
       row[i] = static_cast<unsigned char>(line[1 + i] + predicted);
     }

@@ -58,8 +58,8 @@ TEST_F(ServedDatabase, AnswersOnlyRequestsThatNameItInTheirHost) {
     EXPECT_EQ(res->status, 421) << host;
     EXPECT_EQ(res->body.find("sessions\""), std::string::npos);
   }
-  const auto local = client->Get("/api/sessions",
-                                 {{"Host", "localhost:" + std::to_string(server.port())}});
+  const auto local =
+      client->Get("/api/sessions", {{"Host", "localhost:" + std::to_string(server.port())}});
   ASSERT_TRUE(local);
   EXPECT_EQ(local->status, 200);
 }
@@ -74,8 +74,8 @@ TEST_F(ServedDatabase, RefusesMethodsItDoesNotServeAndBodiesBeyondItsLimit) {
   ASSERT_TRUE(put);
   EXPECT_EQ(put->status, 405);
   const std::string big(4096, 'x');
-  const auto post = client->Post("/sessions/1/notes", {{"Origin", server.origin()}},
-                                 "notes=" + big, "application/x-www-form-urlencoded");
+  const auto post = client->Post("/sessions/1/notes", {{"Origin", server.origin()}}, "notes=" + big,
+                                 "application/x-www-form-urlencoded");
   ASSERT_TRUE(post);
   EXPECT_EQ(post->status, 413);
 }

@@ -31,7 +31,8 @@ inline int64_t import_and_fit(db::Store& store, const std::string& sensor,
   db::ImportOptions options;
   options.sensor = sensor;
   if (!notes.empty()) options.notes = notes;
-  const int64_t id = db::import_readings(store, file, db::parse_reading_csv(file), options).session_id;
+  const int64_t id =
+      db::import_readings(store, file, db::parse_reading_csv(file), options).session_id;
   app::fit_and_store(store, id, app::fit_request({}, store.session(id)));
   return id;
 }

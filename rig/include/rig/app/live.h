@@ -23,8 +23,8 @@ struct LiveStep {  // a planned step not stored yet: where the table goes next
 
 struct LiveRun {
   SessionSummary summary;
-  bool running = false;   // status running: more steps may come
-  int planned_steps = 0;  // the plan's steps (0 when the session has no plan: an import)
+  bool running = false;             // status running: more steps may come
+  int planned_steps = 0;            // the plan's steps (0 when the session has no plan: an import)
   std::optional<double> elapsed_s;  // from the first step's start to the last one's end
   // What the plan estimates for the steps to come, scaled by how long the stored steps took
   // against their estimates, less the time since the last step ended; none without a plan or

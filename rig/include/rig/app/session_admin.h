@@ -34,7 +34,7 @@ inline constexpr int64_t kMaxSessionPage = 1000;
 struct SessionList {
   SessionFilter filter;
   SessionPageRequest page;
-  int64_t total = 0;  // sessions that match, over all pages
+  int64_t total = 0;                     // sessions that match, over all pages
   std::vector<SessionSummary> sessions;  // newest first
 };
 

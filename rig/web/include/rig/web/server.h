@@ -20,13 +20,13 @@
 namespace rig::web {
 
 struct ServeOptions {
-  std::filesystem::path db_path;      // opened per request: read-only, or for writing
+  std::filesystem::path db_path;  // opened per request: read-only, or for writing
   std::string bind_address = "127.0.0.1";
-  int port = 0;                       // 0: a free one, chosen when the server binds
-  bool allow_edit = false;            // tags, notes, sensor serials, deletions
-  std::string software_version;       // shown on the pages and in the report
+  int port = 0;                  // 0: a free one, chosen when the server binds
+  bool allow_edit = false;       // tags, notes, sensor serials, deletions
+  std::string software_version;  // shown on the pages and in the report
   std::size_t max_body_bytes = 64 * 1024;
-  std::chrono::seconds read_timeout{5};   // a client slower than this is dropped
+  std::chrono::seconds read_timeout{5};  // a client slower than this is dropped
   std::chrono::seconds write_timeout{5};
 };
 
