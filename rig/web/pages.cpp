@@ -94,8 +94,8 @@ void sessions_page(const Context& c, const httplib::Request& req, httplib::Respo
       {"from", filter.from_date.value_or("")},      {"to", filter.to_date.value_or("")}};
   pager(h, "/", keep, page.offset, page.limit, list.total, "sessions");
   h.open("table", {{"class", "sessions"}, {"id", "sessions"}}).open("thead").open("tr");
-  for (const char* title : {"id", "created", "source", "sensor", "operator", "status", "steps",
-                            "readings", "latest fit", "after RMS nT", "tags"})
+  for (const char* title : {"id", "created", "source", "procedure", "sensor", "operator", "status",
+                            "steps", "readings", "latest fit", "after RMS nT", "tags"})
     h.element("th", title);
   h.close("tr").close("thead").open("tbody");
   for (const auto& s : list.sessions) {
@@ -107,6 +107,8 @@ void sessions_page(const Context& c, const httplib::Request& req, httplib::Respo
         .close("td");
     h.element("td", r.created);
     h.element("td", r.source);
+    const std::string procedure = r.procedure ? db::procedure_name(*r.procedure) : "";
+    h.element("td", procedure.empty() ? "-" : procedure);
     h.element("td", r.sensor.value_or("-"));
     h.element("td", r.operator_name.value_or("-"));
     h.element("td", db::to_string(r.status));

@@ -86,6 +86,7 @@ TEST_F(PagesInBrowser, TheSessionsPageShowsARowPerSessionAndIsPainted) {
   const std::string dom = chromium_->dump_dom(server.origin() + "/");
   EXPECT_EQ(count(dom, "<tr data-session="), 4);
   EXPECT_NE(dom.find("FVM-400 #17"), std::string::npos);
+  EXPECT_EQ(count(dom, "<td>paper</td>"), 1);  // the run's procedure; the imports ran none
   EXPECT_NE(dom.find("golden"), std::string::npos);
   EXPECT_EQ(dom.find("<script>alert"), std::string::npos);
   EXPECT_NE(dom.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
