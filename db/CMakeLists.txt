@@ -4,6 +4,9 @@ add_library(rig_db
   src/migrations.cpp
   src/store.cpp
   src/store_leases.cpp
+  src/store_readings.cpp
+  src/reading_blocks.cpp
+  src/labels.cpp
   src/store_admin.cpp
   src/fit_json.cpp
   src/csv_import.cpp

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "rig/solver/huge_pages.h"
+
 #include "affine.h"
 #include "scalar.h"
 
@@ -43,6 +45,8 @@ FitData gather_fit_data(const std::vector<ReadingPair>& readings, Model model) {
   data.measured.resize(3, n);
   data.total.resize(n);
   if (on_affine_path(model)) data.reference.resize(3, n);
+  advise_huge_pages(data.measured.data(), sizeof(double) * 3 * static_cast<std::size_t>(n));
+  advise_huge_pages(data.reference.data(), sizeof(double) * 3 * static_cast<std::size_t>(data.reference.cols()));
   for (Eigen::Index k = 0; k < n; ++k) {
     const ReadingPair& reading = readings[data.index[static_cast<std::size_t>(k)]];
     data.measured.col(k) = reading.measured_nT;
@@ -53,24 +57,30 @@ FitData gather_fit_data(const std::vector<ReadingPair>& readings, Model model) {
 }
 
 FitData subset(const FitData& data, const std::vector<char>& keep) {
+  FitData out;
+  subset_into(data, keep, &out);
+  return out;
+}
+
+void subset_into(const FitData& data, const std::vector<char>& keep, FitData* out) {
   Eigen::Index n = 0;
   for (const char k : keep) n += k ? 1 : 0;
-  FitData out;
-  out.readings = data.readings;
-  out.index.reserve(static_cast<std::size_t>(n));
-  out.measured.resize(3, n);
-  out.total.resize(n);
-  if (data.reference.cols() > 0) out.reference.resize(3, n);
+  out->readings = data.readings;
+  out->index.clear();
+  out->index.reserve(static_cast<std::size_t>(n));
+  // conservativeResize keeps the allocation when the size only shrinks or stays.
+  out->measured.conservativeResize(3, n);
+  out->total.conservativeResize(n);
+  out->reference.conservativeResize(3, data.reference.cols() > 0 ? n : 0);
   Eigen::Index j = 0;
   for (Eigen::Index i = 0; i < data.size(); ++i) {
     if (!keep[static_cast<std::size_t>(i)]) continue;
-    out.index.push_back(data.index[static_cast<std::size_t>(i)]);
-    out.measured.col(j) = data.measured.col(i);
-    out.total(j) = data.total(i);
-    if (data.reference.cols() > 0) out.reference.col(j) = data.reference.col(i);
+    out->index.push_back(data.index[static_cast<std::size_t>(i)]);
+    out->measured.col(j) = data.measured.col(i);
+    out->total(j) = data.total(i);
+    if (data.reference.cols() > 0) out->reference.col(j) = data.reference.col(i);
     ++j;
   }
-  return out;
 }
 
 int count_distinct_attitudes(const FitData& data, int limit) {

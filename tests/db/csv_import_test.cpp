@@ -161,12 +161,14 @@ TEST(CsvImport, MissingFileIsAnInputError) {
 TEST(CsvImport, FailureMidImportLeavesNothing) {
   TempDir dir;
   Store store(dir.db());
-  // A write failure after some steps are stored: the whole import must roll back.
+  // A write failure after the readings are stored (marking the session complete, the last
+  // write): the whole import must roll back.
   store.database().execute(
-      "CREATE TRIGGER fail_t5 BEFORE INSERT ON steps WHEN NEW.label = 't5' "
-      "AND NEW.phase = 'carrier' BEGIN SELECT RAISE(ABORT, 'injected failure'); END");
+      "CREATE TRIGGER fail_completion BEFORE UPDATE OF status ON sessions "
+      "WHEN NEW.status = 'completed' BEGIN SELECT RAISE(ABORT, 'injected failure'); END");
   EXPECT_THROW(import_csv(store, test_data("paper-table1.csv"), {.tool_version = "t"}), Error);
   EXPECT_TRUE(store.sessions().empty());
+  EXPECT_EQ(count_rows(store, "reading_blocks"), 0);
   EXPECT_EQ(count_rows(store, "steps"), 0);
 }
 
@@ -225,7 +227,8 @@ TEST_P(CsvImportBad, IsRefusedWithLineAndColumnAndWritesNothing) {
     EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
   }
   EXPECT_EQ(store.sessions().size(), 1u);
-  EXPECT_EQ(count_rows(store, "steps"), 16);
+  EXPECT_EQ(count_rows(store, "reading_blocks"), 1);  // the 8 readings of the first file
+  EXPECT_EQ(store.session(1).readings, 8);
 }
 
 std::string bad_case_name(const ::testing::TestParamInfo<BadCase>& param) {
@@ -274,6 +277,25 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"DuplicateLabel",
                 kHeader + kRow + "\n# c\nb,fit,0,0,0,1,2,3,4,5,6\na,test,0,0,0,1,2,3,4,5,6\n", 6, 1,
                 "duplicate label 'a' (first on line 2)"},
+        // A repeat is reported where it is reached: before a later problem, after an earlier
+        // one, and before one further right on its own row; the earliest repeat first.
+        BadCase{"DuplicateLabelBeforeABadNumber",
+                kHeader + kRow + "a,fit,0,0,0,1,2,3,4,5,6\nb,fit,0,0,0,1,2,3,4,5,x\n", 3, 1,
+                "duplicate label 'a' (first on line 2)"},
+        BadCase{"BadNumberBeforeADuplicateLabel",
+                kHeader + kRow + "b,fit,0,0,0,1,2,3,4,5,x\na,fit,0,0,0,1,2,3,4,5,6\n", 3, 11,
+                "meas_z: 'x' is not a number"},
+        BadCase{"DuplicateLabelLeftOfABadNumberOnItsRow",
+                kHeader + kRow + "a,fit,0,0,0,1,2,3,4,5,x\n", 3, 1,
+                "duplicate label 'a' (first on line 2)"},
+        BadCase{"BadNumberLeftOfADuplicateLabelOnItsRow",
+                "meas_z,label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y\n"
+                "6,a,fit,0,0,0,1,2,3,4,5\nx,a,fit,0,0,0,1,2,3,4,5\n",
+                3, 1, "meas_z: 'x' is not a number"},
+        BadCase{"TheEarliestOfTwoRepeats",
+                kHeader + "b,fit,0,0,0,1,2,3,4,5,6\n" + kRow + "c,fit,0,0,0,1,2,3,4,5,6\n" +
+                    "a,fit,0,0,0,1,2,3,4,5,6\n" + "b,fit,0,0,0,1,2,3,4,5,6\n",
+                5, 1, "duplicate label 'a' (first on line 3)"},
         BadCase{"UnknownSet", kHeader + "a,train,0,0,0,1,2,3,4,5,6\n", 2, 2,
                 "unknown set 'train' (expected fit or test)"},
         BadCase{"EmptyLabel", kHeader + " ,fit,0,0,0,1,2,3,4,5,6\n", 2, 1, "empty label"},

@@ -194,8 +194,9 @@ TEST(DeleteSession, IsRefusedWhileARunHoldsTheSessionAndChangesNothing) {
 }
 
 // ---- A database made by schema v5 (tests/data/schema-v5, written by rig at 97bbee9) ----
+// It is migrated through v6 (reading blocks) to v7: session_tags applies to what v6 leaves.
 
-TEST(SchemaV5Database, GetsSessionTagsAndKeepsItsSessionsAndFits) {
+TEST(SchemaV5Database, GetsSessionTagsThroughV6AndKeepsItsSessionsAndFits) {
   TempDir dir;
   const auto fixture = std::filesystem::path(RIG_TEST_DATA_DIR) / "schema-v5";
   std::filesystem::copy_file(fixture / "v5.db", dir.db());
@@ -210,19 +211,20 @@ TEST(SchemaV5Database, GetsSessionTagsAndKeepsItsSessionsAndFits) {
     sqlite3_close(raw);
   }
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 6);
+  EXPECT_EQ(store.database().schema_version(), 7);
   const SessionSearch all = store.find_sessions({}, 0, 10);
   ASSERT_EQ(all.total, 2);
   const SessionRecord first = store.session(1);
-  EXPECT_EQ(first.sensor, "MAG-0042");
-  EXPECT_EQ(first.notes, "imported at schema v5");
+  EXPECT_EQ(first.sensor, "FVM-400");
+  EXPECT_EQ(first.notes, "schema v5 fixture");
   EXPECT_EQ(first.readings, 8);
   EXPECT_EQ(store.fit(1).result.readings.size(), 8u);
   EXPECT_TRUE(store.tags(1).empty());
   EXPECT_EQ(store.add_tags(1, std::vector<std::string>{"paper"}, "t"),
             std::vector<std::string>{"paper"});
   EXPECT_EQ(ids(store.find_sessions({.tag = "paper"}, 0, 10)), std::vector<int64_t>{1});
-  store.delete_session(2);
+  EXPECT_EQ(ids(store.find_sessions({.procedure = "paper"}, 0, 10)), std::vector<int64_t>{2});
+  store.delete_session(2);  // the run: steps, samples, events, a fit
   EXPECT_EQ(store.find_sessions({}, 0, 10).total, 1);
 }
 
