@@ -7,6 +7,7 @@ add_library(rig_db
   src/store_readings.cpp
   src/reading_blocks.cpp
   src/labels.cpp
+  src/store_admin.cpp
   src/fit_json.cpp
   src/csv_import.cpp
   src/sha256.cpp

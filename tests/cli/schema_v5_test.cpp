@@ -19,11 +19,22 @@ json fixture_json(const std::string& name) {
   return json::parse(in);
 }
 
+// A session's JSON without what rig added after v5: its tags (schema v7, issue 14), which
+// every session of the fixture has none of.
+json as_v5_printed(json session) {
+  EXPECT_EQ(session["tags"], json::array());
+  session.erase("tags");
+  return session;
+}
+
 TEST_F(RigCommand, ADatabaseOfSchemaV5IsMigratedAndReadsAsItDid) {
   std::filesystem::copy_file(kData + "/schema-v5/v5.db", db_path());
-  EXPECT_EQ(rig_json({"sessions"}), fixture_json("sessions.json"));
+  json sessions = rig_json({"sessions"});
+  for (auto& session : sessions["sessions"]) session = as_v5_printed(session);
+  EXPECT_EQ(sessions, fixture_json("sessions.json"));
   for (const std::string id : {"1", "2"}) {
-    EXPECT_EQ(rig_json({"show", id}), fixture_json("show-" + id + ".json")) << "session " << id;
+    EXPECT_EQ(as_v5_printed(rig_json({"show", id})), fixture_json("show-" + id + ".json"))
+        << "session " << id;
     EXPECT_EQ(rig_json({"report", id}), fixture_json("report-" + id + ".json")) << "session " << id;
   }
 
