@@ -24,12 +24,13 @@ using nlohmann::json;
 
 constexpr int64_t kMaxStepPage = 10000;
 
-void send_json(httplib::Response& res, const json& body, int status = 200) {
+}  // namespace
+
+void send_json(httplib::Response& res, const json& body, int status) {
   res.status = status;
   res.set_content(body.dump(2) + "\n", "application/json");
 }
 
-// A JSON route: the handler's object, or {"error": ..., "status": N} with that status.
 httplib::Server::Handler json_route(
     const Context& context, std::function<json(const Context&, const httplib::Request&)> fn) {
   return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res) {
@@ -41,8 +42,6 @@ httplib::Server::Handler json_route(
     }
   };
 }
-
-}  // namespace
 
 app::SessionFilter session_filter(const httplib::Request& req) {
   return {param(req, "sensor"), param(req, "status"), param(req, "procedure"),

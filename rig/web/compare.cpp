@@ -44,20 +44,12 @@ void compare_page(const Context& c, const httplib::Request& req, httplib::Respon
 
 void add_compare_routes(httplib::Server& server, const Context& context) {
   server.Get("/compare", page_route(context, compare_page));
-  server.Get("/api/compare", [&context](const httplib::Request& req, httplib::Response& res) {
-    try {
-      const db::Store store = context.open(app::StoreAccess::kRead);
-      const auto [a, b] = refs(req);
-      res.set_content(app::comparison_json(app::compare_fits(store, a, b)).dump(2) + "\n",
-                      "application/json");
-    } catch (...) {
-      const Failure failure = current_failure();
-      res.status = failure.status;
-      res.set_content(
-          nlohmann::json{{"error", failure.message}, {"status", failure.status}}.dump(2) + "\n",
-          "application/json");
-    }
-  });
+  server.Get("/api/compare",
+             json_route(context, [](const Context& c, const httplib::Request& req) {
+               const db::Store store = c.open(app::StoreAccess::kRead);
+               const auto [a, b] = refs(req);
+               return app::comparison_json(app::compare_fits(store, a, b));
+             }));
 }
 
 }  // namespace rig::web

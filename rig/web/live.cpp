@@ -220,18 +220,7 @@ void add_live_routes(httplib::Server& server, const Context& context) {
   server.Get("/assets/live.js", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(std::string(kLiveScript), "text/javascript; charset=utf-8");
   });
-  server.Get(R"(/api/sessions/(\d+)/live)", [&context](const httplib::Request& req,
-                                                       httplib::Response& res) {
-    try {
-      res.set_content(live_json(context, req).dump(2) + "\n", "application/json");
-    } catch (...) {
-      const Failure failure = current_failure();
-      res.status = failure.status;
-      res.set_content(
-          nlohmann::json{{"error", failure.message}, {"status", failure.status}}.dump(2) + "\n",
-          "application/json");
-    }
-  });
+  server.Get(R"(/api/sessions/(\d+)/live)", json_route(context, live_json));
 }
 
 }  // namespace rig::web

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "http.h"
@@ -33,6 +34,13 @@ struct Failure {
   std::string message;
 };
 Failure current_failure() noexcept;
+
+void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
+// A JSON route: the handler's object, or {"error": ..., "status": N} with the status of
+// current_failure().
+httplib::Server::Handler json_route(
+    const Context& context,
+    std::function<nlohmann::json(const Context&, const httplib::Request&)> fn);
 
 // A query or form value: nullopt when absent or empty.
 std::optional<std::string> param(const httplib::Request& req, const std::string& name);
