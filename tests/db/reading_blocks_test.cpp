@@ -236,6 +236,20 @@ TEST(ImportedReadings, ABlockThatDisagreesWithItselfIsRefusedByTheSchema) {
   }
 }
 
+TEST(ImportedReadings, AreDeletedWithTheirSessionAndNoOtherSessionsReadings) {
+  TempDir dir;
+  Store store(dir.db());
+  const int64_t gone = imported(store, readings(2500, true));
+  const int64_t kept = imported(store, readings(30, false, 8));
+  store.delete_session(gone);
+  EXPECT_THROW(store.session(gone), NotFound);
+  EXPECT_EQ(count_of(store, "SELECT count(*) FROM reading_blocks WHERE session_id = " +
+                                std::to_string(gone)),
+            0);
+  EXPECT_EQ(store.session(kept).readings, 30);
+  EXPECT_EQ(store.reading_pairs(kept).size(), 30u);
+}
+
 // A compact fit of imported readings reads back the numbers it was made with.
 TEST(ImportedReadings, AStoredFitOfThemReadsBackItsReadings) {
   TempDir dir;
