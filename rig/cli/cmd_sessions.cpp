@@ -5,6 +5,7 @@
 
 #include "command.h"
 #include "output.h"
+#include "rig/app/session_admin.h"
 #include "rig/app/sessions.h"
 #include "table.h"
 
@@ -25,25 +26,52 @@ std::string fit_text(const app::SessionSummary& s) {
   return std::to_string(*s.latest_fit) + " " + s.latest_fit_model.value_or("");
 }
 
-int run_sessions(const GlobalOptions& global) {
-  const db::Store store = open_store(global, app::StoreAccess::kRead);
-  const auto sessions = app::list_sessions(store);
-  if (global.json) {
-    json list = json::array();
-    for (const auto& s : sessions) list.push_back(app::session_json(s));
-    print_json({{"sessions", list}});
-    return 0;
-  }
-  Table table(
-      {"id", "created", "source", "sensor", "status", "steps", "readings", "fit", "after RMS nT"});
+struct SessionsArgs {
+  app::SessionFilter filter;
+  app::SessionPageRequest page;
+  bool paged = false;  // a filter or a page was asked for
+};
+
+void print_sessions_table(const std::vector<app::SessionSummary>& sessions) {
+  Table table({"id", "created", "source", "sensor", "status", "steps", "readings", "fit",
+               "after RMS nT", "tags"});
   for (const auto& summary : sessions) {
     const db::SessionRecord& s = summary.record;
+    std::string tags;
+    for (const auto& tag : summary.tags) tags += (tags.empty() ? "" : ",") + tag;
     table.add({std::to_string(s.id), s.created, s.source, s.sensor.value_or("-"),
                std::string(db::to_string(s.status)), steps_text(summary),
                std::to_string(summary.readings), fit_text(summary),
-               summary.latest_fit_after_rms_nT ? fixed(*summary.latest_fit_after_rms_nT, 1) : "-"});
+               summary.latest_fit_after_rms_nT ? fixed(*summary.latest_fit_after_rms_nT, 1) : "-",
+               tags.empty() ? "-" : tags});
   }
   table.print(std::cout);
+}
+
+int run_sessions(const GlobalOptions& global, const SessionsArgs& args) {
+  const db::Store store = open_store(global, app::StoreAccess::kRead);
+  if (!args.paged) {  // every session, oldest first, as always
+    const auto sessions = app::list_sessions(store);
+    if (global.json) {
+      json list = json::array();
+      for (const auto& s : sessions) list.push_back(app::session_json(s));
+      print_json({{"sessions", list}});
+    } else {
+      print_sessions_table(sessions);
+    }
+    return 0;
+  }
+  // The filters and pages of rig serve's list: newest first.
+  const app::SessionList found = app::find_sessions(store, args.filter, args.page);
+  if (global.json) {
+    print_json(app::session_list_json(found));
+    return 0;
+  }
+  print_sessions_table(found.sessions);
+  const int64_t first = found.sessions.empty() ? 0 : found.page.offset + 1;
+  std::cout << "sessions " << first << " to "
+            << found.page.offset + static_cast<int64_t>(found.sessions.size()) << " of "
+            << found.total << " that match, newest first (--offset, --limit)\n";
   return 0;
 }
 
@@ -140,9 +168,31 @@ int run_show(const GlobalOptions& global, int64_t id, const app::StepPage& page)
 }  // namespace
 
 void register_sessions(Commands& commands) {
-  CLI::App* cmd = add_command(commands, "sessions", "List the sessions in the database");
-  cmd->callback(
-      [&commands] { commands.selected = [&commands] { return run_sessions(commands.global); }; });
+  auto args = std::make_shared<SessionsArgs>();
+  CLI::App* cmd = add_command(commands, "sessions",
+                              "List the sessions in the database (all, oldest first; with a "
+                              "filter or a page, those that match, newest first)");
+  app::SessionFilter& f = args->filter;
+  cmd->add_option("--sensor", f.sensor, "Sessions whose sensor serial contains this");
+  cmd->add_option("--status", f.status,
+                  "created, running, completed, interrupted or failed");
+  cmd->add_option("--procedure", f.procedure, "Sessions run with the procedure of this name");
+  cmd->add_option("--tag", f.tag, "Sessions with this tag");
+  cmd->add_option("--from", f.from_date, "Sessions created on or after this day (YYYY-MM-DD, UTC)");
+  cmd->add_option("--to", f.to_date, "Sessions created on or before this day (YYYY-MM-DD, UTC)");
+  cmd->add_option("--offset", args->page.offset, "Matching sessions to skip")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--limit", args->page.limit,
+                  "Matching sessions to list at most (default 50, at most " +
+                      std::to_string(app::kMaxSessionPage) + ")")
+      ->check(CLI::Range(int64_t{0}, app::kMaxSessionPage));
+  cmd->callback([&commands, args, cmd] {
+    args->paged = false;
+    for (const char* name :
+         {"--sensor", "--status", "--procedure", "--tag", "--from", "--to", "--offset", "--limit"})
+      args->paged = args->paged || cmd->count(name) > 0;
+    commands.selected = [&commands, args] { return run_sessions(commands.global, *args); };
+  });
 }
 
 void register_show(Commands& commands) {

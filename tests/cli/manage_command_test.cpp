@@ -20,6 +20,42 @@ TEST_F(ManageCommand, TagsAreAddedAndRemovedAndShownWithTheSession) {
   EXPECT_EQ(text.out, "session 1 tags: golden paper\n");
 }
 
+// The list's filters and pages, as rig serve's list has them: newest first, with the total.
+TEST_F(ManageCommand, SessionsAreFilteredAndPagedOnTheCommandLine) {
+  for (const char* serial : {"A-1", "A-2", "B-1"})
+    ASSERT_EQ(rig({"import", kData + "/paper-table1.csv", "--sensor", serial}).status, 0);
+  ASSERT_EQ(rig({"tag", "1", "golden"}).status, 0);
+  const json a = rig_json({"sessions", "--sensor", "A-"});
+  EXPECT_EQ(a["total"], 2);
+  ASSERT_EQ(a["sessions"].size(), 2u);
+  EXPECT_EQ(a["sessions"][0]["id"], 2);  // newest first
+  EXPECT_EQ(a["sessions"][1]["id"], 1);
+  const json golden = rig_json({"sessions", "--tag", "golden"});
+  ASSERT_EQ(golden["sessions"].size(), 1u);
+  EXPECT_EQ(golden["sessions"][0]["sensor"], "A-1");
+  const json page = rig_json({"sessions", "--offset", "1", "--limit", "1"});
+  EXPECT_EQ(page["total"], 3);
+  ASSERT_EQ(page["sessions"].size(), 1u);
+  EXPECT_EQ(page["sessions"][0]["id"], 2);
+  EXPECT_EQ(rig_json({"sessions", "--status", "failed"})["total"], 0);
+  // Without a filter or a page: every session, oldest first, as before.
+  const json all = rig_json({"sessions"});
+  ASSERT_EQ(all["sessions"].size(), 3u);
+  EXPECT_EQ(all["sessions"][0]["id"], 1);
+  EXPECT_FALSE(all.contains("total"));
+
+  const ProcessResult text = rig({"sessions", "--sensor", "B"});
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("B-1"), std::string::npos);
+  EXPECT_EQ(text.out.find("A-1"), std::string::npos);
+  EXPECT_NE(text.out.find("sessions 1 to 1 of 1 that match"), std::string::npos) << text.out;
+  const ProcessResult bad = rig({"sessions", "--status", "done"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("status"), std::string::npos) << bad.err;
+  EXPECT_EQ(rig({"sessions", "--from", "16/12/2026"}).status, 2);
+  EXPECT_EQ(rig({"sessions", "--limit", "5000"}).status, 2);
+}
+
 TEST_F(ManageCommand, ABadTagOrAnUnknownSessionIsABadInputAndChangesNothing) {
   import_paper();
   const ProcessResult bad = rig({"tag", "1", "ok", std::string(65, 'x')});
