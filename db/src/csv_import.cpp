@@ -144,8 +144,7 @@ std::vector<std::string_view> split_fields(std::string_view line) {
 }
 
 bool equal_ignoring_case(std::string_view a, std::string_view b) {
-  return a.size() == b.size() &&
-         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return std::tolower(static_cast<unsigned char>(x)) ==
                   std::tolower(static_cast<unsigned char>(y));
          });
@@ -299,10 +298,12 @@ class Parser {
     const bool sign_twice = digits.size() < text.size() && !digits.empty() &&
                             (digits.front() == '-' || digits.front() == '+');
     if (ec == std::errc::result_out_of_range) {
-      fail(line.number, column, std::string(name) + ": '" + std::string(text) + "' is out of range");
+      fail(line.number, column,
+           std::string(name) + ": '" + std::string(text) + "' is out of range");
     }
     if (ec != std::errc() || ptr != end || sign_twice) {
-      fail(line.number, column, std::string(name) + ": '" + std::string(text) + "' is not a number");
+      fail(line.number, column,
+           std::string(name) + ": '" + std::string(text) + "' is not a number");
     }
     if (!std::isfinite(value)) {
       fail(line.number, column, std::string(name) + ": '" + std::string(text) + "' is not finite");

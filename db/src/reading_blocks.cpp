@@ -114,9 +114,10 @@ void decode(const BlockView& block, std::vector<solver::ReadingPair>* out) {
     std::string label(labels.substr(0, end));
     labels.remove_prefix(end == std::string_view::npos ? labels.size() : end + 1);
     const char set_char = block.sets[i];
-    if (set_char != 'f' && set_char != 't') corrupt("has the set '" + std::string(1, set_char) + "'");
-    const solver::ReadingSet set = set_char == 'f' ? solver::ReadingSet::kFit
-                                                   : solver::ReadingSet::kTest;
+    if (set_char != 'f' && set_char != 't')
+      corrupt("has the set '" + std::string(1, set_char) + "'");
+    const solver::ReadingSet set =
+        set_char == 'f' ? solver::ReadingSet::kFit : solver::ReadingSet::kTest;
     solver::Attitude attitude;
     attitude.phi_deg = next();
     attitude.gamma_deg = next();

@@ -31,9 +31,8 @@ std::string_view text_of(std::span<const std::byte> bytes) {
 }
 
 // The two steps an imported reading stood for before schema v6, as the importer stored them.
-void visit_as_steps(const solver::ReadingPair& reading, int64_t session_id, int index,
-                    int64_t skip, int64_t* left,
-                    const std::function<void(const StepRecord&)>& visit) {
+void visit_as_steps(const solver::ReadingPair& reading, int64_t session_id, int index, int64_t skip,
+                    int64_t* left, const std::function<void(const StepRecord&)>& visit) {
   StepRecord step;
   step.session_id = session_id;
   step.index = index;
@@ -141,20 +140,20 @@ void Store::visit_imported_steps(int64_t session_id, int64_t offset, std::option
                                  const std::function<void(const StepRecord&)>& visit) const {
   if (limit && *limit == 0) return;
   int64_t left = limit.value_or(-1);
-  const int64_t first_reading = offset / 2;  // two steps a reading
+  const int64_t first_reading = offset / 2;   // two steps a reading
   std::vector<solver::ReadingPair> readings;  // one block at a time
-  visit_reading_blocks(
-      session_id, first_reading,
-      limit ? std::optional<int64_t>((offset % 2 + *limit + 1) / 2) : std::nullopt, &readings,
-      [&](int64_t first_index) {
-        for (std::size_t i = 0; i < readings.size() && left != 0; ++i) {
-          const int64_t index = first_index + static_cast<int64_t>(i);
-          if (index < first_reading) continue;
-          const int64_t skip = index == first_reading ? offset % 2 : 0;
-          visit_as_steps(readings[i], session_id, static_cast<int>(index), skip, &left, visit);
-        }
-        readings.clear();
-      });
+  visit_reading_blocks(session_id, first_reading,
+                       limit ? std::optional<int64_t>((offset % 2 + *limit + 1) / 2) : std::nullopt,
+                       &readings, [&](int64_t first_index) {
+                         for (std::size_t i = 0; i < readings.size() && left != 0; ++i) {
+                           const int64_t index = first_index + static_cast<int64_t>(i);
+                           if (index < first_reading) continue;
+                           const int64_t skip = index == first_reading ? offset % 2 : 0;
+                           visit_as_steps(readings[i], session_id, static_cast<int>(index), skip,
+                                          &left, visit);
+                         }
+                         readings.clear();
+                       });
 }
 
 }  // namespace rig::db

@@ -150,7 +150,8 @@ std::string method_of(const FitData& data, const FitOptions& options) {
 void cross_validate(const std::vector<ReadingPair>& readings, const FitData& data,
                     const Estimate& full, const FitOptions& options, FitResult* result) {
   const Eigen::Index n = data.size();
-  const bool k_fold = n > options.leave_one_out_max && std::min<Eigen::Index>(options.k_folds, n) > 1;
+  const bool k_fold =
+      n > options.leave_one_out_max && std::min<Eigen::Index>(options.k_folds, n) > 1;
   if (k_fold && on_affine_path(options.model) && options.loss == Loss::kL2 &&
       cross_validate_affine_folds(data, std::min<Eigen::Index>(options.k_folds, n),
                                   method_of(data, options), result)) {
@@ -160,8 +161,7 @@ void cross_validate(const std::vector<ReadingPair>& readings, const FitData& dat
 }
 
 void cross_validate_by_refits(const std::vector<ReadingPair>& readings, const FitData& data,
-                              const Estimate& full, const FitOptions& options,
-                              FitResult* result) {
+                              const Estimate& full, const FitOptions& options, FitResult* result) {
   const Eigen::Index n = data.size();
   const bool leave_one_out = n <= options.leave_one_out_max;
   const Eigen::Index folds = leave_one_out ? n : std::min<Eigen::Index>(options.k_folds, n);

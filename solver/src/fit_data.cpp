@@ -4,9 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "rig/solver/huge_pages.h"
-
 #include "affine.h"
+#include "rig/solver/huge_pages.h"
 #include "scalar.h"
 
 namespace rig::solver::internal {
@@ -46,7 +45,8 @@ FitData gather_fit_data(const std::vector<ReadingPair>& readings, Model model) {
   data.total.resize(n);
   if (on_affine_path(model)) data.reference.resize(3, n);
   advise_huge_pages(data.measured.data(), sizeof(double) * 3 * static_cast<std::size_t>(n));
-  advise_huge_pages(data.reference.data(), sizeof(double) * 3 * static_cast<std::size_t>(data.reference.cols()));
+  advise_huge_pages(data.reference.data(),
+                    sizeof(double) * 3 * static_cast<std::size_t>(data.reference.cols()));
   for (Eigen::Index k = 0; k < n; ++k) {
     const ReadingPair& reading = readings[data.index[static_cast<std::size_t>(k)]];
     data.measured.col(k) = reading.measured_nT;

@@ -35,9 +35,9 @@ std::vector<ReadingPair> readings(int n, bool vectors, unsigned seed = 5) {
     const Vec3 reference(field(rng), field(rng), field(rng));
     const Vec3 measured(field(rng), field(rng), field(rng));
     const std::string label = "r" + std::to_string(i);
-    out.push_back(vectors ? solver::make_vector_pair(label, set, attitude, reference, measured)
-                          : solver::make_scalar_pair(label, set, attitude, reference.norm(),
-                                                     measured));
+    out.push_back(vectors
+                      ? solver::make_vector_pair(label, set, attitude, reference, measured)
+                      : solver::make_scalar_pair(label, set, attitude, reference.norm(), measured));
   }
   return out;
 }
@@ -150,8 +150,8 @@ TEST(ImportedReadings, ArePagedAsAReferenceAndACarrierStepEach) {
       std::vector<StepRecord> got;
       store.visit_steps(id, offset, limit, [&got](const StepRecord& s) { got.push_back(s); });
       const auto first = std::min<std::size_t>(static_cast<std::size_t>(offset), all.size());
-      const auto last = limit ? std::min(all.size(), first + static_cast<std::size_t>(*limit))
-                              : all.size();
+      const auto last =
+          limit ? std::min(all.size(), first + static_cast<std::size_t>(*limit)) : all.size();
       ASSERT_EQ(got.size(), last - first) << "offset " << offset << " limit " << limit.value_or(-1);
       for (std::size_t k = 0; k < got.size(); ++k) {
         const Step& want = all[first + k];
@@ -226,12 +226,11 @@ TEST(ImportedReadings, ABlockThatDisagreesWithItselfIsRefusedByTheSchema) {
   TempDir dir;
   Store store(dir.db());
   imported(store, readings(5, true));
-  for (const char* edit : {"UPDATE reading_blocks SET sets = 'ffxff'",
-                           "UPDATE reading_blocks SET sets = 'ffff'",
-                           "UPDATE reading_blocks SET labels = 'r0\nr1'",
-                           "UPDATE reading_blocks SET fields = zeroblob(8)",
-                           "UPDATE reading_blocks SET reference = 'total'",
-                           "UPDATE reading_blocks SET count = 4"}) {
+  for (const char* edit :
+       {"UPDATE reading_blocks SET sets = 'ffxff'", "UPDATE reading_blocks SET sets = 'ffff'",
+        "UPDATE reading_blocks SET labels = 'r0\nr1'",
+        "UPDATE reading_blocks SET fields = zeroblob(8)",
+        "UPDATE reading_blocks SET reference = 'total'", "UPDATE reading_blocks SET count = 4"}) {
     EXPECT_THROW(store.database().execute(edit), Error) << edit;
   }
 }

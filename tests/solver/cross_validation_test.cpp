@@ -62,14 +62,16 @@ TEST(CrossValidation, TheAffineFoldShortcutGivesTheRefitsNumbers) {
   double worst = 0;
   for (std::size_t i = 0; i < fast.readings.size(); ++i) {
     ASSERT_TRUE(fast.readings[i].cv_after_nT && slow.readings[i].cv_after_nT) << i;
-    worst = std::max(worst, std::abs(*fast.readings[i].cv_after_nT - *slow.readings[i].cv_after_nT));
+    worst =
+        std::max(worst, std::abs(*fast.readings[i].cv_after_nT - *slow.readings[i].cv_after_nT));
   }
   EXPECT_LT(worst, 1e-6);  // nT, of errors of about 10 nT: roundoff, not another estimate
   ASSERT_TRUE(fast.cross_validation && slow.cross_validation);
   EXPECT_NEAR(fast.cross_validation->after.rms, slow.cross_validation->after.rms, 1e-9);
   // And the cross-validated errors are those of refits, not of the full fit.
   double moved = 0;
-  for (const auto& r : fast.readings) moved = std::max(moved, std::abs(*r.cv_after_nT - r.after_nT));
+  for (const auto& r : fast.readings)
+    moved = std::max(moved, std::abs(*r.cv_after_nT - r.after_nT));
   EXPECT_GT(moved, 1e-3);
 }
 
