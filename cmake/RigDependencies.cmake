@@ -16,3 +16,5 @@ endif()
 # libmodbus ships only a pkg-config file (drivers/ creates the imported target).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET GLOBAL libmodbus)
+# libpqxx, for the central PostgreSQL store (db/, issue 16); its .pc file omits libpq.
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET GLOBAL libpqxx libpq)

@@ -1,7 +1,11 @@
-# rig::db: the SQLite store. Every SQL string of the project is in this folder.
+# rig::db: the store, an SQLite file on each rig or the lab's central PostgreSQL (libpqxx).
+# Every SQL string of the project is in this folder.
 add_library(rig_db
   src/database.cpp
   src/migrations.cpp
+  src/central_schema.cpp
+  src/pg_connection.cpp
+  src/push.cpp
   src/store.cpp
   src/store_leases.cpp
   src/store_readings.cpp
@@ -14,8 +18,10 @@ add_library(rig_db
   src/utf8.cpp
 )
 add_library(rig::db ALIAS rig_db)
+# libpqxx's headers stay in the one file that talks to the server.
+set_source_files_properties(src/pg_connection.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(rig_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(rig_db PUBLIC rig::solver nlohmann_json::nlohmann_json
-                             PRIVATE SQLite::SQLite3 OpenSSL::Crypto)
+                             PRIVATE SQLite::SQLite3 OpenSSL::Crypto PkgConfig::PQXX)
 rig_target_warnings(rig_db)

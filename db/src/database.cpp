@@ -3,11 +3,14 @@
 
 #include <sqlite3.h>
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <unordered_map>
 #include <utility>
 
 #include "migrations.h"
+#include "pg_connection.h"
 #include "write_scope.h"
 
 namespace rig::db {
@@ -52,6 +55,15 @@ std::string immutable_uri(const std::filesystem::path& path) {
 
 // What the path names, before SQLite sees it: SQLite would open '' and ':memory:' as
 // temporary databases (a whole run kept nowhere) and block opening a FIFO.
+// 17 significant digits: the server reads back exactly the double that was bound.
+std::string exact_text(double value) {
+  if (std::isnan(value)) return "NaN";
+  if (std::isinf(value)) return value > 0 ? "Infinity" : "-Infinity";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
 void refuse_unusable_path(const std::filesystem::path& path) {
   const std::string name = path.string();
   if (name.empty()) throw DatabaseRefused("no database file given (--db '')", SQLITE_MISUSE);
@@ -93,8 +105,18 @@ void Database::Closer::operator()(sqlite3* db) const noexcept {
   sqlite3_close_v2(db);
 }
 
+bool is_central_location(std::string_view location) { return is_postgres_location(location); }
+
 Database::Database(const std::filesystem::path& path, Mode mode)
     : cache_(std::make_unique<StatementCache>()), path_(path) {
+  if (is_central_location(path.native())) {
+    pg_ = std::make_unique<PgConnection>(path.native());
+    path_ = pg_->location();
+    // A reading command cannot change the central store by mistake: the server refuses.
+    if (mode != Mode::kReadWrite) execute("SET default_transaction_read_only = on");
+    migrate_central(*this, mode);
+    return;
+  }
   refuse_unusable_path(path);
   const int flags = mode == Mode::kReadWrite  ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
                     : mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
@@ -130,7 +152,25 @@ Database::~Database() = default;
 Database::Database(Database&&) noexcept = default;
 Database& Database::operator=(Database&&) noexcept = default;
 
-void Database::execute(std::string_view sql) { exec(db_.get(), sql); }
+void Database::execute(std::string_view sql) {
+  if (pg_) {
+    pg_->execute(sql);
+    return;
+  }
+  exec(db_.get(), sql);
+}
+
+void Database::execute_noexcept(const char* sql) noexcept {
+  if (pg_) {
+    pg_->execute_noexcept(sql);
+    return;
+  }
+  exec_noexcept(db_.get(), sql);
+}
+
+bool Database::in_transaction() const {
+  return pg_ ? pg_->in_transaction() : sqlite3_get_autocommit(db_.get()) == 0;
+}
 
 CachedStatement Database::cached(std::string_view sql) const {
   auto [entry, added] = cache_->by_sql.try_emplace(std::string(sql));
@@ -147,9 +187,13 @@ CachedStatement Database::cached(std::string_view sql) const {
   return CachedStatement(entry->second.statement.get(), &entry->second.in_use);
 }
 
-int64_t Database::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_.get()); }
+int64_t Database::last_insert_rowid() const {
+  if (pg_) throw std::logic_error("last_insert_rowid on the central store: use RETURNING id");
+  return sqlite3_last_insert_rowid(db_.get());
+}
 
 int Database::schema_version() const {
+  if (pg_) return central_schema_version(*this);
   Statement query(*this, "PRAGMA user_version");
   query.step();
   return static_cast<int>(query.get_int(0));
@@ -160,6 +204,10 @@ int Database::schema_version() const {
 void Statement::Finalizer::operator()(sqlite3_stmt* stmt) const noexcept { sqlite3_finalize(stmt); }
 
 Statement::Statement(const Database& db, std::string_view sql) : db_(db.handle()), sql_(sql) {
+  if (db.central()) {
+    pg_ = std::make_unique<PgStatement>(*db.central(), sql);
+    return;
+  }
   sqlite3_stmt* raw = nullptr;
   const char* tail = nullptr;
   const int rc =
@@ -180,18 +228,30 @@ Statement::Statement(Statement&&) noexcept = default;
 Statement& Statement::operator=(Statement&&) noexcept = default;
 
 Statement& Statement::bind(int index, int64_t value) {
+  if (pg_) {
+    pg_->bind(index, std::to_string(value));
+    return *this;
+  }
   const int rc = sqlite3_bind_int64(stmt_.get(), index, value);
   if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
   return *this;
 }
 
 Statement& Statement::bind(int index, double value) {
+  if (pg_) {
+    pg_->bind(index, exact_text(value));
+    return *this;
+  }
   const int rc = sqlite3_bind_double(stmt_.get(), index, value);
   if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
   return *this;
 }
 
 Statement& Statement::bind(int index, std::string_view value) {
+  if (pg_) {
+    pg_->bind(index, std::string(value));
+    return *this;
+  }
   // TRANSIENT: SQLite copies the text, the view need not outlive the binding.
   const int rc = sqlite3_bind_text64(stmt_.get(), index, value.data(), value.size(),
                                      SQLITE_TRANSIENT, SQLITE_UTF8);
@@ -200,6 +260,10 @@ Statement& Statement::bind(int index, std::string_view value) {
 }
 
 Statement& Statement::bind_blob(int index, std::span<const std::byte> bytes) {
+  if (pg_) {
+    pg_->bind_blob(index, bytes);
+    return *this;
+  }
   const int rc =
       sqlite3_bind_blob64(stmt_.get(), index, bytes.data(), bytes.size(), SQLITE_TRANSIENT);
   if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
@@ -207,12 +271,17 @@ Statement& Statement::bind_blob(int index, std::span<const std::byte> bytes) {
 }
 
 Statement& Statement::bind_null(int index) {
+  if (pg_) {
+    pg_->bind(index, std::nullopt);
+    return *this;
+  }
   const int rc = sqlite3_bind_null(stmt_.get(), index);
   if (rc != SQLITE_OK) throw_error(db_, rc, sql_);
   return *this;
 }
 
 bool Statement::step() {
+  if (pg_) return pg_->step();
   const int rc = sqlite3_step(stmt_.get());
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;
@@ -223,16 +292,28 @@ bool Statement::step() {
 
 void Statement::run() {
   if (step()) {
-    sqlite3_reset(stmt_.get());
+    reset();
     throw Error("statement returned a row where none was expected: " + sql_, SQLITE_MISUSE);
   }
   // Ready for the next set of bindings (bindings are kept).
+  reset();
+}
+
+void Statement::reset() {
+  if (pg_) {
+    pg_->reset();
+    return;
+  }
   sqlite3_reset(stmt_.get());
 }
 
-void Statement::reset() { sqlite3_reset(stmt_.get()); }
-
-void Statement::clear_bindings() { sqlite3_clear_bindings(stmt_.get()); }
+void Statement::clear_bindings() {
+  if (pg_) {
+    pg_->clear_bindings();
+    return;
+  }
+  sqlite3_clear_bindings(stmt_.get());
+}
 
 // ---- CachedStatement ----
 
@@ -253,16 +334,22 @@ CachedStatement::~CachedStatement() {
 }
 
 bool Statement::is_null(int column) const {
+  if (pg_) return pg_->is_null(column);
   return sqlite3_column_type(stmt_.get(), column) == SQLITE_NULL;
 }
 
-int64_t Statement::get_int(int column) const { return sqlite3_column_int64(stmt_.get(), column); }
+int64_t Statement::get_int(int column) const {
+  if (pg_) return pg_->get_int(column);
+  return sqlite3_column_int64(stmt_.get(), column);
+}
 
 double Statement::get_double(int column) const {
+  if (pg_) return pg_->get_double(column);
   return sqlite3_column_double(stmt_.get(), column);
 }
 
 std::string Statement::get_text(int column) const {
+  if (pg_) return pg_->get_text(column);
   const unsigned char* text = sqlite3_column_text(stmt_.get(), column);
   const int bytes = sqlite3_column_bytes(stmt_.get(), column);  // after _text, as documented
   if (!text) return {};
@@ -270,6 +357,7 @@ std::string Statement::get_text(int column) const {
 }
 
 std::span<const std::byte> Statement::get_blob(int column) const {
+  if (pg_) return pg_->get_blob(column);
   const void* bytes = sqlite3_column_blob(stmt_.get(), column);
   const int size = sqlite3_column_bytes(stmt_.get(), column);  // after _blob, as documented
   if (!bytes) return {};
@@ -296,7 +384,7 @@ std::optional<std::string> Statement::get_optional_text(int column) const {
 Transaction::Transaction(Database& db) : db_(db) { db_.execute("BEGIN IMMEDIATE"); }
 
 Transaction::~Transaction() {
-  if (!done_) exec_noexcept(db_.handle(), "ROLLBACK");
+  if (!done_) db_.execute_noexcept("ROLLBACK");
 }
 
 void Transaction::commit() {
@@ -307,7 +395,7 @@ void Transaction::commit() {
 // ---- WriteScope ----
 
 WriteScope::WriteScope(Database& db) : db_(db) {
-  savepoint_ = sqlite3_get_autocommit(db.handle()) == 0;
+  savepoint_ = db.in_transaction();
   // Cached: an import opens one savepoint per step inside its transaction.
   db_.cached(savepoint_ ? "SAVEPOINT rig_write" : "BEGIN IMMEDIATE")->run();
 }
@@ -316,10 +404,10 @@ WriteScope::~WriteScope() {
   if (done_) return;
   // ROLLBACK TO undoes the savepoint's work but keeps it on the stack; RELEASE pops it.
   if (savepoint_) {
-    exec_noexcept(db_.handle(), "ROLLBACK TO rig_write");
-    exec_noexcept(db_.handle(), "RELEASE rig_write");
+    db_.execute_noexcept("ROLLBACK TO rig_write");
+    db_.execute_noexcept("RELEASE rig_write");
   } else {
-    exec_noexcept(db_.handle(), "ROLLBACK");
+    db_.execute_noexcept("ROLLBACK");
   }
 }
 

@@ -293,9 +293,28 @@ CREATE TABLE session_tags (
 CREATE INDEX session_tags_tag ON session_tags(tag, session_id);
 )sql";
 
+// Version 8: the central store (issue 16). A session carries a UUID that finds it in any store,
+// made when it is created and here for the sessions before (random, version 4). A session
+// pushed to the central store keeps where it came from (origin_host, origin_path, origin_id)
+// and the SHA-256 of what was pushed (content_sha256): columns the rig's own file leaves NULL,
+// there so that one SQL text serves both stores.
+constexpr const char* kSchema8 = R"sql(
+ALTER TABLE sessions ADD COLUMN uuid TEXT CHECK (uuid IS NULL OR length(uuid) = 36);
+UPDATE sessions SET uuid =
+  lower(hex(randomblob(4))) || '-' || lower(hex(randomblob(2))) || '-4' ||
+  substr(lower(hex(randomblob(2))), 2) || '-' || substr('89ab', 1 + abs(random() % 4), 1) ||
+  substr(lower(hex(randomblob(2))), 2) || '-' || lower(hex(randomblob(6)));
+CREATE UNIQUE INDEX sessions_uuid ON sessions(uuid);
+ALTER TABLE sessions ADD COLUMN origin_host TEXT;
+ALTER TABLE sessions ADD COLUMN origin_path TEXT;
+ALTER TABLE sessions ADD COLUMN origin_id INTEGER;
+ALTER TABLE sessions ADD COLUMN content_sha256 TEXT
+  CHECK (content_sha256 IS NULL OR length(content_sha256) = 64);
+)sql";
+
 // Index i holds the migration from version i to i + 1.
 constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5, kSchema6,
-                                     kSchema7};
+                                     kSchema7, kSchema8};
 
 int read_version(const Database& db) { return db.schema_version(); }
 

@@ -18,4 +18,9 @@ void refuse_foreign_schema(const Database& db);
 // (which cannot be migrated; the message says to open it read-write once).
 void migrate(Database& db, Database::Mode mode);
 
+// The central store (central_schema.cpp): its version (0 before rig made its tables), and its
+// migration to current_schema_version(), or DatabaseRefused / SchemaNeedsMigration as above.
+int central_schema_version(const Database& db);
+void migrate_central(Database& db, Database::Mode mode);
+
 }  // namespace rig::db

@@ -8,7 +8,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cctype>
 #include <ctime>
+#include <random>
 #include <limits>
 #include <stdexcept>
 #include <unordered_set>
@@ -61,7 +63,7 @@ constexpr const char* kSessionColumns =
     "s.source_sha256, s.rig_profile, s.procedure, s.host, s.tool_version, s.status, "
     "s.status_reason, s.updated, "
     "s.pair_count, f.id, f.after_rms_nt, f.model, s.step_count, s.completed_count, "
-    "s.field_count "
+    "s.field_count, s.uuid, s.origin_host, s.origin_path, s.origin_id, s.content_sha256 "
     "FROM sessions AS s "
     "LEFT JOIN fits AS f ON f.id = (SELECT max(id) FROM fits WHERE session_id = s.id) ";
 
@@ -95,6 +97,11 @@ SessionRecord read_session(const Statement& s) {
   r.steps = static_cast<int>(s.get_int(19));
   r.steps_completed = static_cast<int>(s.get_int(20));
   r.field_readings = static_cast<int>(s.get_int(21));
+  r.uuid = s.get_text(22);
+  if (!s.is_null(23)) {
+    r.origin = SessionOrigin{s.get_text(23), s.get_text(24), s.get_int(25),
+                             s.get_optional_text(26).value_or("")};
+  }
   return r;
 }
 
@@ -243,9 +250,33 @@ std::string utc_now_iso8601() {
   return text;
 }
 
+std::string new_uuid() {
+  static thread_local std::mt19937_64 bits{std::random_device{}()};
+  const uint64_t high = (bits() & ~0xf000ULL) | 0x4000ULL;                     // version 4
+  const uint64_t low = (bits() & 0x3fffffffffffffffULL) | 0x8000000000000000ULL;  // variant 1
+  char text[40];
+  std::snprintf(text, sizeof text, "%08llx-%04llx-%04llx-%04llx-%012llx",
+                static_cast<unsigned long long>(high >> 32),
+                static_cast<unsigned long long>((high >> 16) & 0xffff),
+                static_cast<unsigned long long>(high & 0xffff),
+                static_cast<unsigned long long>(low >> 48),
+                static_cast<unsigned long long>(low & 0xffffffffffffULL));
+  return text;
+}
+
+bool is_uuid(std::string_view text) {
+  if (text.size() != 36) return false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const bool dash = i == 8 || i == 13 || i == 18 || i == 23;
+    if (dash != (text[i] == '-')) return false;
+    if (!dash && !std::isxdigit(static_cast<unsigned char>(text[i]))) return false;
+  }
+  return true;
+}
+
 Store::Store(const std::filesystem::path& path, Database::Mode mode) : db_(path, mode) {}
 
-bool Store::in_transaction() const { return sqlite3_get_autocommit(db_.handle()) == 0; }
+bool Store::in_transaction() const { return db_.in_transaction(); }
 
 void Store::require_session(int64_t id) const {
   auto query_use = db_.cached("SELECT 1 FROM sessions WHERE id = ?");
@@ -323,8 +354,8 @@ int64_t Store::create_session(const NewSession& session) {
   }
   auto insert_use = db_.cached(
       "INSERT INTO sessions (created, updated, source, sensor, operator, notes, "
-      "source_file, source_sha256, rig_profile, procedure, host, tool_version) "
-      "VALUES (?1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+      "source_file, source_sha256, rig_profile, procedure, host, tool_version, uuid) "
+      "VALUES (?1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12) RETURNING id");
   Statement& insert = *insert_use;
   insert.bind(1, utc_now_iso8601())
       .bind(2, session.source)
@@ -336,9 +367,12 @@ int64_t Store::create_session(const NewSession& session) {
       .bind(8, session.rig_profile)
       .bind(9, session.procedure)
       .bind(10, session.host)
-      .bind(11, session.tool_version);
-  insert.run();
-  return db_.last_insert_rowid();
+      .bind(11, session.tool_version)
+      .bind(12, new_uuid());
+  insert.step();
+  const int64_t id = insert.get_int(0);
+  insert.reset();
+  return id;
 }
 
 std::vector<SessionRecord> Store::sessions() const {
@@ -347,6 +381,13 @@ std::vector<SessionRecord> Store::sessions() const {
   std::vector<SessionRecord> records;
   while (query.step()) records.push_back(read_session(query));
   return records;
+}
+
+std::optional<int64_t> Store::session_id_by_uuid(std::string_view uuid) const {
+  auto query_use = db_.cached("SELECT id FROM sessions WHERE uuid = ?");
+  query_use->bind(1, uuid);
+  if (!query_use->step()) return std::nullopt;
+  return query_use->get_int(0);
 }
 
 SessionRecord Store::session(int64_t id) const {
@@ -426,7 +467,7 @@ int64_t Store::insert_step(int64_t session_id, const Step& step, std::span<const
       "cmd_gamma_deg, cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, "
       "mean_x_nt, mean_y_nt, mean_z_nt, std_x_nt, std_y_nt, std_z_nt, total_nt, "
       "started, finished, status, unstable) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id");
   Statement& insert = *insert_use;
   insert.bind(1, session_id)
       .bind(2, step.phase)
@@ -450,8 +491,9 @@ int64_t Store::insert_step(int64_t session_id, const Step& step, std::span<const
       .bind(20, step.finished)
       .bind(21, to_string(step.status))
       .bind(22, static_cast<int64_t>(step.unstable ? 1 : 0));
-  insert.run();
-  const int64_t step_id = db_.last_insert_rowid();
+  insert.step();
+  const int64_t step_id = insert.get_int(0);
+  insert.reset();
 
   if (!samples.empty()) {  // an imported step has none
     auto sample_use = db_.cached(
@@ -487,7 +529,9 @@ void Store::visit_steps(int64_t session_id, int64_t offset, std::optional<int64_
   auto query_use = db_.cached(std::string("SELECT ") + kStepColumns +
                               "FROM steps WHERE session_id = ? ORDER BY idx, id LIMIT ? OFFSET ?");
   Statement& query = *query_use;
-  query.bind(1, session_id).bind(2, limit.value_or(-1)).bind(3, offset);  // LIMIT -1: no limit
+  query.bind(1, session_id)
+      .bind(2, limit.value_or(std::numeric_limits<int64_t>::max()))  // both stores' "no limit"
+      .bind(3, offset);
   while (query.step()) visit(read_step(query));
 }
 
@@ -578,7 +622,7 @@ int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
   auto insert_use = db_.cached(
       "INSERT INTO fits (session_id, created, model, loss, options, parameters, "
       "statistics, summary, result, after_rms_nt, status, reasons, cv_after) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id");
   Statement& insert = *insert_use;
   insert.bind(1, session_id)
       .bind(2, utc_now_iso8601())
@@ -599,8 +643,9 @@ int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
   } else {
     insert.bind_blob(13, cv_after);
   }
-  insert.run();
-  const int64_t id = db_.last_insert_rowid();
+  insert.step();
+  const int64_t id = insert.get_int(0);
+  insert.reset();
   scope.commit();
   return id;
 }
@@ -624,9 +669,29 @@ FitRecord Store::fit(int64_t session_id, std::optional<int64_t> fit_id,
   return read_fit(query, readings);
 }
 
-void Store::accept_fit(int64_t session_id, int64_t fit_id, const std::string& by) {
+void Store::accept_fit(int64_t session_id, int64_t fit_id, const std::string& by,
+                       std::optional<AcceptedBefore> seen) {
   WriteScope scope(db_);
+  if (db_.backend() == Backend::kPostgres) {
+    // Two accepts of one session wait for each other here; the second then sees the first.
+    auto lock_use = db_.cached("SELECT id FROM sessions WHERE id = ? FOR UPDATE");
+    lock_use->bind(1, session_id);
+    lock_use->step();
+  }
   fit(session_id, fit_id, FitReadings::kWithout);  // NotFound names the fit and the session
+  if (seen) {
+    const std::optional<FitRecord> now = accepted_fit(session_id, FitReadings::kWithout);
+    const std::optional<int64_t> now_id = now ? std::optional(now->id) : std::nullopt;
+    if (now_id != seen->fit) {
+      throw AcceptConflict(
+          now ? "fit " + std::to_string(now->id) + " of session " + std::to_string(session_id) +
+                    " was accepted by " + now->accepted_by.value_or("someone") + " at " +
+                    now->accepted_at.value_or("?") + " while fit " + std::to_string(fit_id) +
+                    " was being accepted; nothing was changed (look again, then accept)"
+              : "the accepted fit of session " + std::to_string(session_id) +
+                    " was withdrawn meanwhile; nothing was changed (look again, then accept)");
+    }
+  }
   auto demote_use = db_.cached(
       "UPDATE fits SET status = 'candidate', accepted_by = NULL, accepted_at = NULL "
       "WHERE session_id = ? AND status = 'accepted'");

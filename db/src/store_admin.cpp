@@ -237,7 +237,8 @@ void Store::delete_session(int64_t session_id) {
   // The session row goes first, with the foreign keys checked at commit: the trigger that
   // recounts a session on each deleted step then finds no session to update, instead of
   // recounting it once per step (quadratic in the steps of a large session).
-  db_.execute("PRAGMA defer_foreign_keys = ON");
+  db_.execute(db_.backend() == Backend::kPostgres ? "SET CONSTRAINTS ALL DEFERRED"
+                                                  : "PRAGMA defer_foreign_keys = ON");
   for (const char* sql :
        {"DELETE FROM sessions WHERE id = ?1", "DELETE FROM session_tags WHERE session_id = ?1",
         "DELETE FROM samples WHERE step_id IN "

@@ -121,7 +121,8 @@ void Store::visit_reading_blocks(int64_t session_id, int64_t first, std::optiona
   // The blocks that hold readings first .. first + limit - 1.
   auto query_use = db_.cached(
       "SELECT first_idx, count, reference, labels, sets, fields FROM reading_blocks "
-      "WHERE session_id = ? AND first_idx + count > ? AND (? < 0 OR first_idx < ? + ?) "
+      "WHERE session_id = ? AND first_idx + count > ? "
+      "AND (CAST(? AS BIGINT) < 0 OR first_idx < CAST(? AS BIGINT) + CAST(? AS BIGINT)) "
       "ORDER BY first_idx");
   Statement& query = *query_use;
   const int64_t wanted = limit.value_or(-1);

@@ -18,6 +18,7 @@ add_library(rig_app STATIC
   iso_time.cpp
   live.cpp
   export_formats.cpp
+  push.cpp
   text_escape.cpp
   sessions.cpp
   validate.cpp

@@ -11,6 +11,8 @@
 #include <string>
 #include <utility>
 
+#include "rig/db/database.h"
+
 namespace rig::app {
 namespace {
 
@@ -92,6 +94,7 @@ std::optional<mode_t> check_target(const fs::path& target,
 }  // namespace
 
 std::vector<fs::path> database_files(const fs::path& database) {
+  if (db::is_central_location(database.native())) return {};  // no file of ours to protect
   return {database, fs::path(database.string() + "-wal"), fs::path(database.string() + "-shm"),
           fs::path(database.string() + "-journal")};
 }

@@ -55,7 +55,11 @@ db::FitRecord accept_fit(db::Store& store, int64_t session_id, int64_t fit_id,
     throw std::invalid_argument(fit_name(fit) + " was rejected: " + reasons_text(fit) +
                                 "; accept it anyway with --force");
   if (by.empty()) throw std::invalid_argument("--by: who accepts must not be empty");
-  store.accept_fit(session_id, fit_id, by);
+  // What this person saw: should someone else accept meanwhile (two reviewers on the central
+  // store), theirs stands and this one is refused with db::AcceptConflict.
+  const std::optional<db::FitRecord> before = store.accepted_fit(session_id, db::FitReadings::kWithout);
+  store.accept_fit(session_id, fit_id, by,
+                   db::AcceptedBefore{before ? std::optional(before->id) : std::nullopt});
   return store.fit(session_id, fit_id);
 }
 

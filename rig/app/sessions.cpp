@@ -100,7 +100,15 @@ SessionDetail show_session(const db::Store& store, int64_t session_id, const Ste
 
 json session_json(const SessionSummary& summary) {
   const db::SessionRecord& s = summary.record;
+  json origin = nullptr;  // where a session of the central store was pushed from
+  if (s.origin)
+    origin = {{"host", s.origin->host},
+              {"database", s.origin->path},
+              {"id", s.origin->id},
+              {"content_sha256", s.origin->content_sha256}};
   return {{"id", s.id},
+          {"uuid", s.uuid},
+          {"origin", origin},
           {"created", s.created},
           {"source", s.source},
           {"sensor", optional_json(s.sensor)},

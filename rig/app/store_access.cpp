@@ -92,7 +92,31 @@ db::Store with_abandoned_runs_interrupted(const std::filesystem::path& path, Sto
 
 }  // namespace
 
+// The lab's central store (issue 16): sessions are made on the rigs and pushed to it, so the
+// commands that make sessions refuse it; there are no run leases there to look after.
+db::Store open_central(const std::filesystem::path& url, StoreAccess access) {
+  if (access == StoreAccess::kCreate)
+    throw std::invalid_argument(
+        "the central store " + db::redacted_location(url.native()) +
+        " takes sessions pushed from the rigs: run or import on a rig (its own SQLite file, "
+        "--db FILE), then copy the sessions with rig push --to URL");
+  if (access != StoreAccess::kRead) return db::Store(url, db::Database::Mode::kReadWrite);
+  db::Store store(url, db::Database::Mode::kReadOnly);
+  // One snapshot for the whole read (a command, a page): while pushes commit, a reader sees
+  // every session as of one moment, whole, never its row from before and its steps after.
+  store.database().execute("BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY");
+  return store;
+}
+
+void require_rig_store(const std::filesystem::path& path, std::string_view command) {
+  if (!db::is_central_location(path.native())) return;
+  throw std::invalid_argument(std::string(command) + " writes the rig's own SQLite file, never " +
+                              "the central store " + db::redacted_location(path.native()) +
+                              ": give --db FILE, then copy the session with rig push --to URL");
+}
+
 db::Store open_store(const std::filesystem::path& path, StoreAccess access) {
+  if (db::is_central_location(path.native())) return open_central(path, access);
   try {
     return with_abandoned_runs_interrupted(path, access, open_existing_or_new(path, access));
   } catch (const db::DatabaseRefused&) {

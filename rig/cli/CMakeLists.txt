@@ -26,6 +26,7 @@ add_executable(rig
   cmd_demo.cpp
   cmd_serve.cpp
   cmd_manage.cpp
+  cmd_push.cpp
 )
 target_include_directories(rig PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(rig PRIVATE rig::app rig::web CLI11::CLI11)

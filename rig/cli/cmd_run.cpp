@@ -6,6 +6,7 @@
 #include "output.h"
 #include "rig/app/run.h"
 #include "rig/app/profiles.h"
+#include "rig/app/store_access.h"
 #include "run_output.h"
 #include "version.h"
 
@@ -23,6 +24,7 @@ struct RunArgs {
 
 int run_run(const GlobalOptions& global, const RunArgs& args) {
   // Everything is checked before the database or the rig is touched.
+  app::require_rig_store(global.db_path, "rig run");
   const app::RunPlan run = app::plan_run(args.procedure, app::load_rig_profile(global.rig()));
   app::require_operator(run.plan, args.yes || operator_present());
   app::check_rig_reachable(run.profile);  // an unreachable rig leaves no session behind
@@ -55,6 +57,7 @@ struct ResumeArgs {
 };
 
 int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
+  app::require_rig_store(global.db_path, "rig resume");
   db::Store store = open_store(global, app::StoreAccess::kWrite);
   ProgressPrinter printer(stderr);
   const app::RunPlan run =

@@ -6,7 +6,7 @@ namespace rig::cli {
 
 void add_global_options(CLI::App& app, GlobalOptions& global) {
   constexpr const char* kGroup = "Global options";
-  app.add_option("--db", global.db_path, "SQLite database (default ./rig.db or $RIG_DB)")
+  app.add_option("--db", global.db_path, "SQLite database file, or the central store postgresql://... (default ./rig.db or $RIG_DB)")
       ->each([&global](const std::string&) { global.db_explicit = true; })
       ->group(kGroup);
   app.add_flag("--json", global.json, "Print one JSON object on stdout (errors too)")->group(kGroup);

@@ -60,6 +60,7 @@ void register_tag(Commands& commands);
 void register_note(Commands& commands);
 void register_sensor(Commands& commands);
 void register_delete(Commands& commands);
+void register_push(Commands& commands);
 void register_help(Commands& commands);
 
 }  // namespace rig::cli

@@ -75,6 +75,7 @@ int main(int argc, char** argv) {
   register_note(commands);
   register_sensor(commands);
   register_delete(commands);
+  register_push(commands);
   register_help(commands);
 
   const FirstLook look = first_look(argc, argv);

@@ -20,16 +20,22 @@ json fixture_json(const std::string& name) {
 }
 
 // A session's JSON without what rig added after v5: its tags (schema v7, issue 14), which
-// every session of the fixture has none of.
+// every session of the fixture has none of, and its UUID and origin (schema v8, issue 16): a
+// UUID the migration gave it, and no origin (it was made here, not pushed).
 json as_v5_printed(json session) {
   EXPECT_EQ(session["tags"], json::array());
-  session.erase("tags");
+  EXPECT_TRUE(session["uuid"].is_string() && session["uuid"].get<std::string>().size() == 36)
+      << session["uuid"];
+  EXPECT_TRUE(session["origin"].is_null());
+  for (const char* added : {"tags", "uuid", "origin"}) session.erase(added);
   return session;
 }
 
 TEST_F(RigCommand, ADatabaseOfSchemaV5IsMigratedAndReadsAsItDid) {
   std::filesystem::copy_file(kData + "/schema-v5/v5.db", db_path());
   json sessions = rig_json({"sessions"});
+  ASSERT_EQ(sessions["sessions"].size(), 2u);
+  EXPECT_NE(sessions["sessions"][0]["uuid"], sessions["sessions"][1]["uuid"]);
   for (auto& session : sessions["sessions"]) session = as_v5_printed(session);
   EXPECT_EQ(sessions, fixture_json("sessions.json"));
   for (const std::string id : {"1", "2"}) {

@@ -211,7 +211,7 @@ TEST(SchemaV5Database, GetsSessionTagsThroughV6AndKeepsItsSessionsAndFits) {
     sqlite3_close(raw);
   }
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 7);
+  EXPECT_EQ(store.database().schema_version(), 8);
   const SessionSearch all = store.find_sessions({}, 0, 10);
   ASSERT_EQ(all.total, 2);
   const SessionRecord first = store.session(1);

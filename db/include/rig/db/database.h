@@ -43,6 +43,16 @@ class DatabaseRefused : public Error {
 class Statement;
 class CachedStatement;
 struct StatementCache;
+class PgConnection;
+class PgStatement;
+
+// Where a store lives: an SQLite file on the rig, or the lab's central PostgreSQL server.
+enum class Backend { kSqlite, kPostgres };
+
+// A postgresql:// or postgres:// URL: the central store (`rig --db`, `rig push --to`).
+bool is_central_location(std::string_view location);
+// The location with any password replaced by "***", for messages and records.
+std::string redacted_location(std::string_view location);
 
 // A read-only open of a database whose schema is older than this rig's: it must be opened
 // read-write once to be migrated forward.
@@ -60,6 +70,8 @@ class Database {
   // timeout so that a reader and a writing run can share the file, and migrates the schema
   // forward to the current version (PRAGMA user_version). Throws DatabaseRefused, before it
   // writes or changes anything, for a file that is not (or cannot become) rig's store.
+  // A postgresql:// URL connects to the central store instead, creating or migrating its
+  // schema to the same version (kReadOnly: a read-only session, which refuses writes).
   explicit Database(const std::filesystem::path& path, Mode mode = Mode::kReadWrite);
   ~Database();
   Database(Database&&) noexcept;
@@ -74,10 +86,15 @@ class Database {
   // resets it and clears its bindings when it goes out of scope. A nested use of the same SQL
   // while the first is still open gets a statement prepared for it alone.
   CachedStatement cached(std::string_view sql) const;
-  int64_t last_insert_rowid() const;
+  int64_t last_insert_rowid() const;  // SQLite only; the store's inserts say RETURNING id
   int schema_version() const;
+  // The file, or the central store's URL with its password hidden: for messages.
   const std::filesystem::path& path() const { return path_; }
-  sqlite3* handle() const { return db_.get(); }
+  sqlite3* handle() const { return db_.get(); }  // null for the central store
+  Backend backend() const { return pg_ ? Backend::kPostgres : Backend::kSqlite; }
+  bool in_transaction() const;
+  void execute_noexcept(const char* sql) noexcept;  // for rollbacks in destructors
+  PgConnection* central() const { return pg_.get(); }
 
  private:
   struct Closer {
@@ -87,6 +104,7 @@ class Database {
   // statement), and so that a moved-from Database drops its statements with its handle.
   std::unique_ptr<StatementCache> cache_;
   std::unique_ptr<sqlite3, Closer> db_;
+  std::unique_ptr<PgConnection> pg_;
   std::filesystem::path path_;
 };
 
@@ -134,6 +152,7 @@ class Statement {
   };
   sqlite3* db_;  // the connection's handle: it stays put when its Database is moved
   std::unique_ptr<sqlite3_stmt, Finalizer> stmt_;
+  std::unique_ptr<PgStatement> pg_;  // instead of stmt_, on the central store
   std::string sql_;
 };
 

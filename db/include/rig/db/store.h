@@ -49,8 +49,18 @@ struct NewSession {
   std::string tool_version{};
 };
 
-struct SessionRecord {
+// Where a session in the central store came from (rig push): the rig's host, its database file
+// and the session's id there, and the SHA-256 of the content pushed (push.h).
+struct SessionOrigin {
+  std::string host{};
+  std::string path{};
   int64_t id = 0;
+  std::string content_sha256{};
+};
+
+struct SessionRecord {
+  int64_t id = 0;  // the store's own: a pushed session has another id centrally
+  std::string uuid{};  // the same in every store (schema v8)
   std::string created{};  // UTC ISO-8601
   std::string source{};
   std::optional<std::string> sensor{};
@@ -74,6 +84,7 @@ struct SessionRecord {
   int steps = 0;
   int steps_completed = 0;
   int field_readings = 0;
+  std::optional<SessionOrigin> origin{};  // central store only
 };
 
 // One attitude of one phase: commanded and measured angles, the averaged field and its spread.
@@ -147,6 +158,18 @@ struct RunLease {
   std::string heartbeat{};
 };
 
+// Someone else accepted a fit of the session between the accepting person's look and their
+// accept: nothing was changed; they are told whose accept won.
+class AcceptConflict : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What the person accepting a fit saw: the session's accepted fit then (none: nullopt).
+struct AcceptedBefore {
+  std::optional<int64_t> fit{};
+};
+
 // Another process holds the session's lease and may still be driving the table.
 class LeaseHeld : public Error {
  public:
@@ -198,6 +221,8 @@ class Store {
   int64_t create_session(const NewSession& session);
   std::vector<SessionRecord> sessions() const;
   SessionRecord session(int64_t id) const;  // throws NotFound
+  // The id here of the session with this UUID (schema v8), if this store has it.
+  std::optional<int64_t> session_id_by_uuid(std::string_view uuid) const;
   void set_session_status(int64_t id, SessionStatus status,
                           std::optional<std::string> reason = std::nullopt);
 
@@ -236,8 +261,12 @@ class Store {
                   const solver::FitResult& result, const FitVerdict& verdict = {},
                   const std::optional<PairSource>& source = std::nullopt);
   // Makes `fit_id` the session's accepted fit (the one accepted before becomes a candidate
-  // again), recorded with `by` and the time, in one transaction. Throws NotFound.
-  void accept_fit(int64_t session_id, int64_t fit_id, const std::string& by);
+  // again), recorded with `by` and the time, in one transaction. Throws NotFound. With `seen`,
+  // throws AcceptConflict, changing nothing, when the session's accepted fit is no longer the
+  // one seen: two people accepting at once, one wins and the other is told (the session row
+  // is locked for the check on PostgreSQL; SQLite's writers are serialized anyway).
+  void accept_fit(int64_t session_id, int64_t fit_id, const std::string& by,
+                  std::optional<AcceptedBefore> seen = std::nullopt);
   std::optional<FitRecord> accepted_fit(int64_t session_id,
                                         FitReadings readings = FitReadings::kWith) const;
   // The given fit of the session, or its latest when fit_id is empty. Throws NotFound.
@@ -316,5 +345,9 @@ class Store {
 
 // UTC now as ISO-8601 with milliseconds, e.g. 2026-12-14T08:05:48.123Z.
 std::string utc_now_iso8601();
+
+// A random (version 4) UUID in its 36-character text form.
+std::string new_uuid();
+bool is_uuid(std::string_view text);
 
 }  // namespace rig::db

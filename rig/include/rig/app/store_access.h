@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 
 #include "rig/db/store.h"
 
@@ -15,7 +16,12 @@ enum class StoreAccess {
   kCreate,  // created when missing (import, run, demo)
 };
 
+// A run drives the table and must never wait on the network: it writes the rig's own SQLite
+// file. Throws std::invalid_argument, with the hint to push, for the central store's URL.
+void require_rig_store(const std::filesystem::path& path, std::string_view command);
+
 // Throws std::invalid_argument naming the path when it does not exist (kRead, kWrite).
+// The central store (postgresql://) is opened for reading and fitting; kCreate refuses it.
 db::Store open_store(const std::filesystem::path& path, StoreAccess access);
 
 }  // namespace rig::app

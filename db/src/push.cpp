@@ -1,0 +1,570 @@
+// rig push: one session of a rig's SQLite store into the central PostgreSQL store (push.h).
+#include "rig/db/push.h"
+
+#include <algorithm>
+#include <bit>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+
+#include "sha256.h"
+#include "write_scope.h"
+
+namespace rig::db {
+namespace {
+
+enum class PushKind { kInt, kReal, kText, kBlob };
+
+struct PushColumn {
+  const char* name;
+  PushKind kind;
+};
+
+struct PushValue {
+  bool null = true;
+  PushKind kind = PushKind::kInt;
+  int64_t i = 0;
+  double d = 0;
+  std::string s{};
+  std::vector<std::byte> b{};
+};
+using PushRow = std::vector<PushValue>;
+
+// What a push copies, table by table, in the order of the columns below. The first column of
+// steps, fits and events is the row's id on the rig (not copied: the central store gives its
+// own), and of samples the local step it belongs to.
+const std::vector<PushColumn> kPushSession = {
+    {"created", PushKind::kText},       {"updated", PushKind::kText},         {"source", PushKind::kText},
+    {"sensor", PushKind::kText},        {"operator", PushKind::kText},        {"notes", PushKind::kText},
+    {"source_file", PushKind::kText},   {"source_sha256", PushKind::kText},   {"rig_profile", PushKind::kText},
+    {"procedure", PushKind::kText},     {"host", PushKind::kText},            {"tool_version", PushKind::kText},
+    {"status", PushKind::kText},        {"status_reason", PushKind::kText},   {"step_count", PushKind::kInt},
+    {"completed_count", PushKind::kInt}, {"field_count", PushKind::kInt},     {"pair_count", PushKind::kInt},
+    {"uuid", PushKind::kText}};
+const std::vector<PushColumn> kPushStep = {
+    {"id", PushKind::kInt},           {"phase", PushKind::kText},        {"idx", PushKind::kInt},
+    {"label", PushKind::kText},       {"reading_set", PushKind::kText},  {"cmd_phi_deg", PushKind::kReal},
+    {"cmd_gamma_deg", PushKind::kReal}, {"cmd_theta_deg", PushKind::kReal}, {"meas_phi_deg", PushKind::kReal},
+    {"meas_gamma_deg", PushKind::kReal}, {"meas_theta_deg", PushKind::kReal}, {"mean_x_nt", PushKind::kReal},
+    {"mean_y_nt", PushKind::kReal},   {"mean_z_nt", PushKind::kReal},    {"std_x_nt", PushKind::kReal},
+    {"std_y_nt", PushKind::kReal},    {"std_z_nt", PushKind::kReal},     {"total_nt", PushKind::kReal},
+    {"started", PushKind::kText},     {"finished", PushKind::kText},     {"status", PushKind::kText},
+    {"unstable", PushKind::kInt}};
+const std::vector<PushColumn> kPushSample = {{"step_id", PushKind::kInt}, {"t_s", PushKind::kReal},
+                                            {"x_nt", PushKind::kReal},   {"y_nt", PushKind::kReal},
+                                            {"z_nt", PushKind::kReal},   {"temperature_c", PushKind::kReal}};
+const std::vector<PushColumn> kPushBlock = {{"first_idx", PushKind::kInt}, {"count", PushKind::kInt},
+                                           {"reference", PushKind::kText}, {"labels", PushKind::kText},
+                                           {"sets", PushKind::kText},      {"fields", PushKind::kBlob}};
+const std::vector<PushColumn> kPushFit = {
+    {"id", PushKind::kInt},          {"created", PushKind::kText},     {"model", PushKind::kText},
+    {"loss", PushKind::kText},       {"options", PushKind::kText},     {"parameters", PushKind::kText},
+    {"statistics", PushKind::kText}, {"summary", PushKind::kText},     {"result", PushKind::kText},
+    {"after_rms_nt", PushKind::kReal}, {"status", PushKind::kText},    {"reasons", PushKind::kText},
+    {"accepted_by", PushKind::kText}, {"accepted_at", PushKind::kText}, {"cv_after", PushKind::kBlob}};
+const std::vector<PushColumn> kPushEvent = {{"id", PushKind::kInt}, {"time", PushKind::kText},
+                                           {"kind", PushKind::kText}, {"message", PushKind::kText}};
+const std::vector<PushColumn> kPushTag = {{"tag", PushKind::kText}, {"created", PushKind::kText}};
+
+struct SessionContent {
+  PushRow session;
+  std::vector<PushRow> steps, samples, blocks, fits, events, tags;
+};
+
+std::string column_list(const std::vector<PushColumn>& columns, std::size_t from = 0) {
+  std::string out;
+  for (std::size_t i = from; i < columns.size(); ++i) out += (i > from ? ", " : "") + std::string(columns[i].name);
+  return out;
+}
+
+PushRow read_row(const Statement& s, const std::vector<PushColumn>& columns) {
+  PushRow row(columns.size());
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    PushValue& v = row[c];
+    const int at = static_cast<int>(c);
+    v.kind = columns[c].kind;
+    v.null = s.is_null(at);
+    if (v.null) continue;
+    switch (v.kind) {
+      case PushKind::kInt: v.i = s.get_int(at); break;
+      case PushKind::kReal: v.d = s.get_double(at); break;
+      case PushKind::kText: v.s = s.get_text(at); break;
+      case PushKind::kBlob: {
+        const auto bytes = s.get_blob(at);
+        v.b.assign(bytes.begin(), bytes.end());
+        break;
+      }
+    }
+  }
+  return row;
+}
+
+std::vector<PushRow> read_rows(const Database& db, const std::string& sql, int64_t session_id,
+                           const std::vector<PushColumn>& columns) {
+  Statement query(db, sql);
+  query.bind(1, session_id);
+  std::vector<PushRow> rows;
+  while (query.step()) rows.push_back(read_row(query, columns));
+  return rows;
+}
+
+// A read transaction on the rig's file: the session is read as of one moment, while a run
+// may be writing another (WAL); it writes nothing, so it never waits for the writer.
+class ReadSnapshot {
+ public:
+  explicit ReadSnapshot(Database& db) : db_(db) { db_.execute("BEGIN DEFERRED"); }
+  ~ReadSnapshot() { db_.execute_noexcept("COMMIT"); }
+  ReadSnapshot(const ReadSnapshot&) = delete;
+  ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+
+ private:
+  Database& db_;
+};
+
+SessionContent read_content(Database& db, int64_t id) {
+  SessionContent c;
+  auto sessions = read_rows(db, "SELECT " + column_list(kPushSession) + " FROM sessions WHERE id = ?",
+                            id, kPushSession);
+  if (sessions.empty()) throw NotFound("no session " + std::to_string(id) + " in " + db.path().string());
+  c.session = std::move(sessions.front());
+  c.steps = read_rows(db, "SELECT " + column_list(kPushStep) +
+                              " FROM steps WHERE session_id = ? ORDER BY id",
+                      id, kPushStep);
+  c.samples = read_rows(db, "SELECT " + column_list(kPushSample) +
+                                " FROM samples WHERE step_id IN (SELECT id FROM steps WHERE "
+                                "session_id = ?) ORDER BY id",
+                        id, kPushSample);
+  c.blocks = read_rows(db, "SELECT " + column_list(kPushBlock) +
+                               " FROM reading_blocks WHERE session_id = ? ORDER BY first_idx",
+                       id, kPushBlock);
+  c.fits = read_rows(db, "SELECT " + column_list(kPushFit) +
+                             " FROM fits WHERE session_id = ? ORDER BY id",
+                     id, kPushFit);
+  c.events = read_rows(db, "SELECT " + column_list(kPushEvent) +
+                               " FROM events WHERE session_id = ? ORDER BY id",
+                       id, kPushEvent);
+  c.tags = read_rows(db, "SELECT " + column_list(kPushTag) +
+                             " FROM session_tags WHERE session_id = ? ORDER BY tag",
+                     id, kPushTag);
+  return c;
+}
+
+// ---- the content hash: every value with its kind and length, table by table ----
+
+void put_u64(std::string& out, uint64_t v) {
+  for (int i = 0; i < 8; ++i) out += static_cast<char>((v >> (8 * i)) & 0xff);
+}
+
+void hash_rows(std::string& out, std::string_view table, const std::vector<PushRow>& rows) {
+  out += table;
+  put_u64(out, rows.size());
+  for (const PushRow& row : rows) {
+    for (const PushValue& v : row) {
+      if (v.null) {
+        out += 'n';
+        continue;
+      }
+      switch (v.kind) {
+        case PushKind::kInt: out += 'i'; put_u64(out, static_cast<uint64_t>(v.i)); break;
+        case PushKind::kReal: out += 'r'; put_u64(out, std::bit_cast<uint64_t>(v.d)); break;
+        case PushKind::kText: out += 't'; put_u64(out, v.s.size()); out += v.s; break;
+        case PushKind::kBlob:
+          out += 'b';
+          put_u64(out, v.b.size());
+          out.append(reinterpret_cast<const char*>(v.b.data()), v.b.size());
+          break;
+      }
+    }
+  }
+}
+
+std::string content_sha256(const SessionContent& c) {
+  std::string bytes = "rig-session-content-1";
+  hash_rows(bytes, "sessions", {c.session});
+  hash_rows(bytes, "steps", c.steps);
+  hash_rows(bytes, "samples", c.samples);
+  hash_rows(bytes, "reading_blocks", c.blocks);
+  hash_rows(bytes, "fits", c.fits);
+  hash_rows(bytes, "events", c.events);
+  hash_rows(bytes, "session_tags", c.tags);
+  return sha256_hex(bytes);
+}
+
+// ---- writing centrally ----
+
+void bind_value(Statement& s, int index, const PushValue& v) {
+  if (v.null) {
+    s.bind_null(index);
+    return;
+  }
+  switch (v.kind) {
+    case PushKind::kInt: s.bind(index, v.i); break;
+    case PushKind::kReal: s.bind(index, v.d); break;
+    case PushKind::kText: s.bind(index, v.s); break;
+    case PushKind::kBlob: s.bind_blob(index, v.b); break;
+  }
+}
+
+// Rows as multi-row INSERTs of at most ~30 000 parameters (PostgreSQL takes 65 535), so that
+// 10^5 samples are a few round trips, not 10^5. `prefix` values (e.g. the session id) come
+// first in each row, then the row's columns from `from`.
+int64_t insert_rows(Database& db, const std::string& table, const std::string& prefix_columns,
+                    const std::vector<PushValue>& prefix, const std::vector<PushColumn>& columns,
+                    std::size_t from, const std::vector<const PushRow*>& rows) {
+  if (rows.empty()) return 0;
+  const std::size_t per_row = prefix.size() + columns.size() - from;
+  const std::size_t batch = std::max<std::size_t>(1, std::min<std::size_t>(1000, 30000 / per_row));
+  const std::string head = "INSERT INTO " + table + " (" + prefix_columns +
+                           (prefix_columns.empty() ? "" : ", ") + column_list(columns, from) +
+                           ") VALUES ";
+  std::string row_marks = "(";
+  for (std::size_t k = 0; k < per_row; ++k) row_marks += k ? ", ?" : "?";
+  row_marks += ")";
+  for (std::size_t first = 0; first < rows.size(); first += batch) {
+    const std::size_t n = std::min(batch, rows.size() - first);
+    std::string sql = head;
+    for (std::size_t r = 0; r < n; ++r) sql += (r ? ", " : "") + row_marks;
+    Statement insert(db, sql);
+    int index = 1;
+    for (std::size_t r = 0; r < n; ++r) {
+      for (const PushValue& v : prefix) bind_value(insert, index++, v);
+      const PushRow& row = *rows[first + r];
+      for (std::size_t c = from; c < columns.size(); ++c) bind_value(insert, index++, row[c]);
+    }
+    insert.run();
+  }
+  return static_cast<int64_t>(rows.size());
+}
+
+PushValue int_value(int64_t i) {
+  PushValue v;
+  v.null = false;
+  v.kind = PushKind::kInt;
+  v.i = i;
+  return v;
+}
+
+PushValue text_value(std::string s) {
+  PushValue v;
+  v.null = false;
+  v.kind = PushKind::kText;
+  v.s = std::move(s);
+  return v;
+}
+
+std::vector<const PushRow*> all(const std::vector<PushRow>& rows) {
+  std::vector<const PushRow*> out;
+  out.reserve(rows.size());
+  for (const PushRow& r : rows) out.push_back(&r);
+  return out;
+}
+
+std::vector<int64_t> new_ids(Database& db, const std::string& table, std::size_t n) {
+  std::vector<int64_t> ids;
+  if (n == 0) return ids;
+  Statement query(db, "SELECT nextval(pg_get_serial_sequence(?, 'id')) FROM generate_series(1, ?)");
+  query.bind(1, table).bind(2, static_cast<int64_t>(n));
+  while (query.step()) ids.push_back(query.get_int(0));
+  std::sort(ids.begin(), ids.end());  // in the rig's order: plan order ties break by id
+  return ids;
+}
+
+struct CentralState {
+  int64_t id = 0;
+  std::string content_sha256;
+  std::map<std::pair<std::string, std::string>, int64_t> steps;  // (phase, label) -> id
+  std::set<int64_t> fits, events;                                 // origin ids
+  bool has_blocks = false;
+  bool has_accepted = false;
+  bool notes_edited = false, sensor_edited = false;  // there, by a reviewer
+};
+
+std::set<int64_t> origin_ids(Database& db, const char* table, const char* column, int64_t id) {
+  Statement q(db, std::string("SELECT ") + column + " FROM " + table +
+                      " WHERE session_id = ? AND " + column + " IS NOT NULL");
+  q.bind(1, id);
+  std::set<int64_t> out;
+  while (q.step()) out.insert(q.get_int(0));
+  return out;
+}
+
+bool exists(Database& db, const std::string& sql, int64_t id) {
+  Statement q(db, sql);
+  q.bind(1, id);
+  return q.step();
+}
+
+CentralState central_state(Database& db, int64_t id, std::string sha) {
+  CentralState s;
+  s.id = id;
+  s.content_sha256 = std::move(sha);
+  Statement steps(db, "SELECT phase, label, id FROM steps WHERE session_id = ?");
+  steps.bind(1, id);
+  while (steps.step()) s.steps[{steps.get_text(0), steps.get_text(1)}] = steps.get_int(2);
+  s.fits = origin_ids(db, "fits", "origin_fit_id", id);
+  s.events = origin_ids(db, "events", "origin_event_id", id);
+  s.has_blocks = exists(db, "SELECT 1 FROM reading_blocks WHERE session_id = ?", id);
+  s.has_accepted = exists(db, "SELECT 1 FROM fits WHERE session_id = ? AND status = 'accepted'", id);
+  s.notes_edited = exists(
+      db, "SELECT 1 FROM events WHERE session_id = ? AND kind = 'notes' AND origin_event_id IS NULL",
+      id);
+  s.sensor_edited = exists(
+      db, "SELECT 1 FROM events WHERE session_id = ? AND kind = 'sensor' AND origin_event_id IS NULL",
+      id);
+  return s;
+}
+
+std::string marks(std::size_t n) {
+  std::string out;
+  for (std::size_t k = 0; k < n; ++k) out += k ? ", ?" : "?";
+  return out;
+}
+
+void bind_row(Statement& s, const PushRow& row, int first = 1) {
+  for (std::size_t c = 0; c < row.size(); ++c) bind_value(s, first + static_cast<int>(c), row[c]);
+}
+
+int64_t insert_session(Database& db, const SessionContent& c, const PushOrigin& origin,
+                       int64_t local_id, const std::string& sha) {
+  const int n = static_cast<int>(kPushSession.size());
+  Statement insert(db, "INSERT INTO sessions (" + column_list(kPushSession) +
+                           ", origin_host, origin_path, origin_id, content_sha256) VALUES (" +
+                           marks(kPushSession.size() + 4) + ") RETURNING id");
+  bind_row(insert, c.session);
+  insert.bind(n + 1, origin.host).bind(n + 2, origin.path).bind(n + 3, local_id).bind(n + 4, sha);
+  insert.step();
+  return insert.get_int(0);
+}
+
+// The rig's fields of the session, except a note or serial a reviewer corrected centrally.
+void update_session(Database& db, const SessionContent& c, const CentralState& state,
+                    const PushOrigin& origin, int64_t local_id, const std::string& sha) {
+  std::string set;
+  std::vector<const PushValue*> values;
+  for (std::size_t k = 0; k < kPushSession.size(); ++k) {
+    const std::string name = kPushSession[k].name;
+    if ((name == "notes" && state.notes_edited) || (name == "sensor" && state.sensor_edited))
+      continue;
+    set += (set.empty() ? "" : ", ") + name + " = ?";
+    values.push_back(&c.session[k]);
+  }
+  Statement update(db, "UPDATE sessions SET " + set +
+                           ", origin_host = ?, origin_path = ?, origin_id = ?, content_sha256 = ? "
+                           "WHERE id = ?");
+  int index = 1;
+  for (const PushValue* v : values) bind_value(update, index++, *v);
+  update.bind(index, origin.host).bind(index + 1, origin.path).bind(index + 2, local_id);
+  update.bind(index + 3, sha).bind(index + 4, state.id);
+  update.run();
+}
+
+// A fit stored compactly names the last carrier step it was made from by its id (store.cpp,
+// "readings_from"): the rig's id becomes the central one.
+std::string central_result(const std::string& result, const std::map<int64_t, int64_t>& step_ids) {
+  nlohmann::json j = nlohmann::json::parse(result);
+  if (!j.contains("readings_from")) return result;
+  auto& from = j.at("readings_from");
+  const int64_t last = from.at("last_carrier_step").get<int64_t>();
+  if (last == 0) return result;  // imported readings: no steps
+  const auto found = step_ids.find(last);
+  if (found == step_ids.end())
+    throw Error("fit result names step " + std::to_string(last) + ", which the session lacks", 11);
+  from["last_carrier_step"] = found->second;
+  return j.dump();
+}
+
+struct Writer {
+  Database& db;
+  const SessionContent& c;
+  CentralState& state;
+  PushResult& result;
+
+  // New steps get central ids in the rig's order; those there already keep theirs.
+  std::map<int64_t, int64_t> add_steps() {
+    std::map<int64_t, int64_t> ids;  // rig id -> central id
+    std::vector<const PushRow*> added;
+    for (const PushRow& step : c.steps) {
+      const auto there = state.steps.find({step[1].s, step[3].s});
+      if (there != state.steps.end()) {
+        ids[step[0].i] = there->second;
+      } else {
+        added.push_back(&step);
+      }
+    }
+    const std::vector<int64_t> fresh = new_ids(db, "steps", added.size());
+    std::vector<PushRow> rows;
+    rows.reserve(added.size());
+    for (std::size_t k = 0; k < added.size(); ++k) {
+      ids[(*added[k])[0].i] = fresh[k];
+      PushRow row = *added[k];
+      row[0] = int_value(fresh[k]);
+      rows.push_back(std::move(row));
+    }
+    std::vector<PushColumn> columns = kPushStep;  // with the central id in the first column
+    result.rows += insert_rows(db, "steps", "session_id", {int_value(state.id)}, columns, 0,
+                               all(rows));
+    std::set<int64_t> new_local;
+    for (const PushRow* step : added) new_local.insert((*step)[0].i);
+    std::vector<PushRow> samples;
+    for (const PushRow& sample : c.samples) {
+      if (!new_local.contains(sample[0].i)) continue;
+      PushRow row = sample;
+      row[0] = int_value(ids.at(sample[0].i));
+      samples.push_back(std::move(row));
+    }
+    result.rows += insert_rows(db, "samples", "", {}, kPushSample, 0, all(samples));
+    return ids;
+  }
+
+  void add_fits(const std::map<int64_t, int64_t>& step_ids) {
+    std::vector<PushRow> rows;
+    for (const PushRow& fit : c.fits) {
+      if (state.fits.contains(fit[0].i)) continue;
+      PushRow row = fit;
+      row[8].s = central_result(fit[8].s, step_ids);
+      if (!row[10].null && row[10].s == "accepted") {
+        if (state.has_accepted) {
+          row[10] = text_value("candidate");
+          row[12] = PushValue{};
+          row[13] = PushValue{};
+          result.notes.push_back("fit " + std::to_string(fit[0].i) +
+                                 ", accepted on the rig, arrives as a candidate: the central "
+                                 "store has an accepted fit of the session already");
+        }
+        state.has_accepted = true;
+      }
+      rows.push_back(std::move(row));
+    }
+    // The rig's id goes into origin_fit_id: the columns after it, then it, at the end.
+    std::vector<PushRow> reordered;
+    for (PushRow& row : rows) {
+      PushRow out(row.begin() + 1, row.end());
+      out.push_back(row[0]);
+      reordered.push_back(std::move(out));
+    }
+    std::vector<PushColumn> columns(kPushFit.begin() + 1, kPushFit.end());
+    columns.push_back({"origin_fit_id", PushKind::kInt});
+    result.rows += insert_rows(db, "fits", "session_id", {int_value(state.id)}, columns, 0,
+                               all(reordered));
+  }
+
+  void add_events() {
+    std::vector<PushRow> rows;
+    for (const PushRow& event : c.events) {
+      if (state.events.contains(event[0].i)) continue;
+      PushRow out(event.begin() + 1, event.end());
+      out.push_back(event[0]);
+      rows.push_back(std::move(out));
+    }
+    std::vector<PushColumn> columns(kPushEvent.begin() + 1, kPushEvent.end());
+    columns.push_back({"origin_event_id", PushKind::kInt});
+    result.rows += insert_rows(db, "events", "session_id", {int_value(state.id)}, columns, 0,
+                               all(rows));
+  }
+
+  void add_blocks_and_tags() {
+    if (!state.has_blocks)
+      result.rows += insert_rows(db, "reading_blocks", "session_id", {int_value(state.id)},
+                                 kPushBlock, 0, all(c.blocks));
+    Statement tag(db,
+                  "INSERT INTO session_tags (session_id, tag, created) VALUES (?, ?, ?) "
+                  "ON CONFLICT DO NOTHING");
+    for (const PushRow& row : c.tags) {
+      tag.bind(1, state.id);
+      bind_row(tag, row, 2);
+      tag.run();
+      ++result.rows;
+    }
+  }
+};
+
+void require_backends(Store& local, Store& central) {
+  if (local.database().backend() != Backend::kSqlite)
+    throw std::invalid_argument("rig push copies from a rig's SQLite file; " +
+                                local.database().path().string() + " is a central store");
+  if (central.database().backend() != Backend::kPostgres)
+    throw std::invalid_argument("rig push --to takes a postgresql:// URL, not " +
+                                central.database().path().string());
+}
+
+}  // namespace
+
+std::string_view to_string(PushOutcome outcome) {
+  switch (outcome) {
+    case PushOutcome::kAdded: return "added";
+    case PushOutcome::kUpdated: return "updated";
+    case PushOutcome::kUnchanged: return "unchanged";
+  }
+  return "?";
+}
+
+bool pushable(const SessionRecord& session) {
+  return session.status == SessionStatus::kCompleted ||
+         session.status == SessionStatus::kInterrupted || session.status == SessionStatus::kFailed;
+}
+
+std::string session_content_sha256(Store& local, int64_t local_id) {
+  ReadSnapshot snapshot(local.database());
+  return content_sha256(read_content(local.database(), local_id));
+}
+
+PushResult push_session(Store& local, int64_t local_id, Store& central, const PushOrigin& origin) {
+  require_backends(local, central);
+  const SessionRecord record = local.session(local_id);  // NotFound
+  if (!pushable(record))
+    throw std::invalid_argument("session " + std::to_string(local_id) + " is " +
+                                std::string(to_string(record.status)) +
+                                ": a push takes finished sessions (completed, interrupted or "
+                                "failed); push it when its run has ended");
+  SessionContent content;
+  {
+    ReadSnapshot snapshot(local.database());
+    content = read_content(local.database(), local_id);
+  }
+  PushResult result;
+  result.uuid = record.uuid;
+  result.local_id = local_id;
+  result.content_sha256 = content_sha256(content);
+
+  Database& db = central.database();
+  db.execute("SET application_name = 'rig push'");  // names it in pg_stat_activity
+  Transaction transaction(db);
+  Statement lock(db, "SELECT pg_advisory_xact_lock(hashtextextended(?, 0))");
+  lock.bind(1, result.uuid);
+  lock.step();
+  Statement find(db, "SELECT id, content_sha256 FROM sessions WHERE uuid = ?");
+  find.bind(1, result.uuid);
+  CentralState state;
+  if (find.step()) {
+    state = central_state(db, find.get_int(0), find.get_optional_text(1).value_or(""));
+    result.central_id = state.id;
+    if (state.content_sha256 == result.content_sha256) {
+      result.outcome = PushOutcome::kUnchanged;
+      return result;  // the transaction rolls back: nothing was written
+    }
+    update_session(db, content, state, origin, local_id, result.content_sha256);
+    result.outcome = PushOutcome::kUpdated;
+  } else {
+    state.id = insert_session(db, content, origin, local_id, result.content_sha256);
+    result.central_id = state.id;
+    result.outcome = PushOutcome::kAdded;
+  }
+  ++result.rows;
+  Writer writer{db, content, state, result};
+  const auto step_ids = writer.add_steps();
+  writer.add_fits(step_ids);
+  writer.add_events();
+  writer.add_blocks_and_tags();
+  Statement event(db,
+                  "INSERT INTO events (session_id, time, kind, message) VALUES (?, ?, 'pushed', ?)");
+  event.bind(1, state.id).bind(2, utc_now_iso8601());
+  event.bind(3, std::string(result.outcome == PushOutcome::kAdded ? "added" : "updated") +
+                    " from session " + std::to_string(local_id) + " of " + origin.path + " on " +
+                    origin.host + " (content " + result.content_sha256.substr(0, 12) + ")");
+  event.run();
+  transaction.commit();
+  return result;
+}
+
+}  // namespace rig::db
