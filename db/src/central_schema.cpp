@@ -172,8 +172,14 @@ const std::vector<std::pair<int, const char*>>& central_migrations() {
 
 constexpr int64_t kMigrationLock = 0x7269675f736368;  // "rig_sch": any constant of ours
 
+// Read from pg_class with the statement's snapshot, not by to_regclass(): after waiting for the
+// migration lock, a name lookup may still answer from this backend's cache of before the other
+// rig's commit (its invalidations are taken at the next relation lock), and miss its tables.
 bool has_table(const Database& db, const char* name) {
-  Statement query(db, "SELECT to_regclass(?) IS NOT NULL");
+  Statement query(db,
+                  "SELECT EXISTS (SELECT 1 FROM pg_catalog.pg_class AS c JOIN "
+                  "pg_catalog.pg_namespace AS n ON n.oid = c.relnamespace "
+                  "WHERE n.nspname = current_schema() AND c.relname = ?)");
   query.bind(1, name);
   query.step();
   return query.get_int(0) != 0;

@@ -38,7 +38,9 @@ struct PgConnection::Session {
 };
 
 std::string postgres_sql(std::string_view sql) {
-  if (starts_with_word(sql, "BEGIN")) return "BEGIN";
+  // SQLite's kinds of BEGIN; PostgreSQL's own (BEGIN ISOLATION LEVEL ...) pass as they are.
+  for (const char* kind : {"BEGIN IMMEDIATE", "BEGIN DEFERRED", "BEGIN EXCLUSIVE"})
+    if (sql == kind) return "BEGIN";
   std::string out;
   out.reserve(sql.size() + 16);
   int next = 1;  // SQLite: a bare ? is one more than the largest number so far

@@ -16,8 +16,8 @@
 
 namespace rig::db {
 
-// The text of `?`, `?N` parameters as `$N`, outside quoted text and names; "BEGIN IMMEDIATE"
-// as "BEGIN" (PostgreSQL's writers take their locks row by row).
+// The text of `?`, `?N` parameters as `$N`, outside quoted text and names; SQLite's
+// "BEGIN IMMEDIATE" (and DEFERRED, EXCLUSIVE) as "BEGIN": PostgreSQL's writers lock row by row.
 std::string postgres_sql(std::string_view sqlite_sql);
 
 // A postgresql:// or postgres:// URL (libpq's connection URI), as `--db` and $RIG_CENTRAL

@@ -682,7 +682,8 @@ void Store::accept_fit(int64_t session_id, int64_t fit_id, const std::string& by
   if (seen) {
     const std::optional<FitRecord> now = accepted_fit(session_id, FitReadings::kWithout);
     const std::optional<int64_t> now_id = now ? std::optional(now->id) : std::nullopt;
-    if (now_id != seen->fit) {
+    const std::optional<std::string> now_at = now ? now->accepted_at : std::nullopt;
+    if (now_id != seen->fit || now_at != seen->accepted_at) {
       throw AcceptConflict(
           now ? "fit " + std::to_string(now->id) + " of session " + std::to_string(session_id) +
                     " was accepted by " + now->accepted_by.value_or("someone") + " at " +

@@ -56,13 +56,14 @@ std::string quoted(const std::optional<std::string>& text) {
 }
 
 // The filters of find_sessions as one statement: a filter not given is NULL and matches all.
+// (The casts tell PostgreSQL the parameters' type, which `? IS NULL` alone does not.)
 constexpr const char* kSessionFilter =
     "FROM sessions AS s "
-    "WHERE (?1 IS NULL OR instr(s.sensor, ?1) > 0) "
-    "AND (?2 IS NULL OR s.status = ?2) "
-    "AND (?3 IS NULL OR s.created >= ?3) "
-    "AND (?4 IS NULL OR s.created < ?4) "
-    "AND (?5 IS NULL OR EXISTS (SELECT 1 FROM session_tags AS t "
+    "WHERE (CAST(?1 AS TEXT) IS NULL OR instr(s.sensor, ?1) > 0) "
+    "AND (CAST(?2 AS TEXT) IS NULL OR s.status = ?2) "
+    "AND (CAST(?3 AS TEXT) IS NULL OR s.created >= ?3) "
+    "AND (CAST(?4 AS TEXT) IS NULL OR s.created < ?4) "
+    "AND (CAST(?5 AS TEXT) IS NULL OR EXISTS (SELECT 1 FROM session_tags AS t "
     "                           WHERE t.session_id = s.id AND t.tag = ?5)) ";
 
 void bind_filter(Statement& s, const SessionQuery& q) {

@@ -59,7 +59,8 @@ db::FitRecord accept_fit(db::Store& store, int64_t session_id, int64_t fit_id,
   // store), theirs stands and this one is refused with db::AcceptConflict.
   const std::optional<db::FitRecord> before = store.accepted_fit(session_id, db::FitReadings::kWithout);
   store.accept_fit(session_id, fit_id, by,
-                   db::AcceptedBefore{before ? std::optional(before->id) : std::nullopt});
+                   before ? db::AcceptedBefore{before->id, before->accepted_at}
+                          : db::AcceptedBefore{});
   return store.fit(session_id, fit_id);
 }
 

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 
@@ -55,7 +56,9 @@ PgCluster::PgCluster() : bin_(server_bin()) {
   // No TCP at all: the socket in our folder; fsync off, as the data is thrown away.
   const ProcessResult start = run_process(as_server_user(
       {bin_ + "/pg_ctl", "-D", data, "-l", (dir_ / "server.log").string(), "-w", "-t", "60", "-o",
-       "-c listen_addresses='' -k " + dir_.path().string() + " -c fsync=off -c max_connections=40",
+       "-c listen_addresses='' -k " + dir_.path().string() +
+           " -c fsync=off -c max_connections=40" +
+           (std::getenv("RIG_TEST_PG_LOG_ALL") ? " -c log_statement=all" : ""),
        "start"}));
   if (start.status != 0)
     throw std::runtime_error("pg_ctl start failed: " + start.out + start.err +
@@ -65,6 +68,8 @@ PgCluster::PgCluster() : bin_(server_bin()) {
 
 PgCluster::~PgCluster() {
   if (!started_) return;
+  if (const char* keep = std::getenv("RIG_TEST_PG_LOG_ALL"))  // for a debugger: the server's log
+    fs::copy_file(dir_ / "server.log", keep, fs::copy_options::overwrite_existing);
   run_process(as_server_user(
       {bin_ + "/pg_ctl", "-D", (dir_ / "data").string(), "-m", "immediate", "-w", "stop"}));
 }

@@ -165,9 +165,11 @@ class AcceptConflict : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// What the person accepting a fit saw: the session's accepted fit then (none: nullopt).
+// What the person accepting a fit saw: the session's accepted fit then (none: nullopt), and
+// when it was accepted (the same fit accepted again meanwhile is someone else's decision too).
 struct AcceptedBefore {
   std::optional<int64_t> fit{};
+  std::optional<std::string> accepted_at{};
 };
 
 // Another process holds the session's lease and may still be driving the table.

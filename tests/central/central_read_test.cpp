@@ -1,0 +1,135 @@
+// The read commands, rig fit and rig serve on the central store answer as on the rig's SQLite.
+#include <httplib.h>
+
+#include <chrono>
+#include <filesystem>
+#include <regex>
+#include <thread>
+
+#include "central_fixture.h"
+
+namespace rig::testing {
+namespace {
+
+using nlohmann::json;
+
+class CentralReads : public CentralStore {
+ protected:
+  void SetUp() override {
+    demo(local_, 5);
+    import_paper(local_, "MAG-READ");
+    ASSERT_EQ(rig(local_, {"fit", "2", "--loss", "cauchy"}).status, 0);
+    ASSERT_EQ(rig(local_, {"accept", "1", "--fit", "1", "--by", "alice"}).status, 0);
+    ASSERT_EQ(rig(local_, {"tag", "2", "paper", "golden"}).status, 0);
+    const json pushed = push(local_);
+    ASSERT_EQ(pushed["pushed"].size(), 2u);
+    for (const auto& p : pushed["pushed"]) ids_.push_back(p["central_id"].get<int64_t>());
+  }
+  // The port of `rig serve` on `db`, from its ready line.
+  int serve(const std::string& db, const std::string& name, std::unique_ptr<ChildProcess>* child) {
+    std::filesystem::create_directories(dir_ / name);
+    *child = std::make_unique<ChildProcess>(
+        std::vector<std::string>{kRig, "serve", "--port", "0", "--db", db}, dir_.path() / name);
+    const std::regex ready(R"(listening http://127\.0\.0\.1:(\d+)\n)");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < deadline && (*child)->running()) {
+      std::smatch m;
+      const std::string out = read_text(dir_ / name / "child.stdout");
+      if (std::regex_search(out, m, ready)) return std::stoi(m[1]);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // waiting, not asserting
+    }
+    ADD_FAILURE() << "no ready line: " << read_text(dir_ / name / "child.stderr");
+    return 0;
+  }
+
+  std::string local_ = rig_db("rig-a");
+  std::vector<int64_t> ids_;  // central ids of local sessions 1 and 2
+};
+
+TEST_F(CentralReads, EveryReadCommandGivesTheSameJsonOnBothStores) {
+  EXPECT_EQ(without_ids(rig_json(central_, {"sessions"})), without_ids(rig_json(local_, {"sessions"})));
+  EXPECT_EQ(without_ids(rig_json(central_, {"sessions", "--tag", "golden"})),
+            without_ids(rig_json(local_, {"sessions", "--tag", "golden"})));
+  EXPECT_EQ(without_ids(rig_json(central_, {"sessions", "--sensor", "READ"})),
+            without_ids(rig_json(local_, {"sessions", "--sensor", "READ"})));
+  for (int k = 0; k < 2; ++k) {
+    const std::string here = std::to_string(k + 1), there = std::to_string(ids_[k]);
+    for (std::vector<std::string> command :
+         {std::vector<std::string>{"show"}, {"fits"}, {"report"}, {"show", "--offset", "3", "--limit", "4"}}) {
+      std::vector<std::string> a = command, b = command;
+      a.insert(a.begin() + 1, here);
+      b.insert(b.begin() + 1, there);
+      EXPECT_EQ(without_ids(rig_json(central_, b)), without_ids(rig_json(local_, a)))
+          << command[0] << " of session " << here;
+    }
+    for (const char* format : {"csv", "c-header", "json"}) {
+      const ProcessResult a = rig(local_, {"export", here, "--format", format});
+      const ProcessResult b = rig(central_, {"export", there, "--format", format});
+      ASSERT_EQ(a.status, 0) << a.err;
+      ASSERT_EQ(b.status, 0) << b.err;
+      if (std::string(format) == "json") {
+        EXPECT_EQ(without_ids(json::parse(b.out)), without_ids(json::parse(a.out)));
+      } else if (std::string(format) == "csv") {
+        EXPECT_EQ(b.out, a.out) << format;  // the numbers, digit for digit
+      }
+    }
+  }
+  const json shown = rig_json(central_, {"show", std::to_string(ids_[0])});
+  EXPECT_EQ(shown["origin"]["id"], 1);
+  EXPECT_EQ(shown["uuid"], rig_json(local_, {"show", "1"})["uuid"]);
+}
+
+TEST_F(CentralReads, AFitMadeCentrallyHasTheNumbersOfTheSameFitOnTheRig) {
+  for (int k = 0; k < 2; ++k) {
+    const std::string here = std::to_string(k + 1), there = std::to_string(ids_[k]);
+    for (std::vector<std::string> options :
+         {std::vector<std::string>{}, {"--loss", "huber"}, {"--loss", "cauchy"}}) {
+      std::vector<std::string> a{"fit", here}, b{"fit", there};
+      a.insert(a.end(), options.begin(), options.end());
+      b.insert(b.end(), options.begin(), options.end());
+      const json local_fit = rig_json(local_, a);
+      const json central_fit = rig_json(central_, b);
+      EXPECT_EQ(central_fit["result"]["parameters"], local_fit["result"]["parameters"]);
+      EXPECT_EQ(central_fit["result"]["fit_set"], local_fit["result"]["fit_set"]);
+      EXPECT_EQ(without_ids(central_fit["result"]["readings"]),
+                without_ids(local_fit["result"]["readings"]));
+    }
+  }
+  // The stored central fit reads back as made.
+  const json fits = rig_json(central_, {"fits", std::to_string(ids_[1])})["fits"];
+  EXPECT_EQ(fits.size(), 4u);  // pushed one, made three
+}
+
+TEST_F(CentralReads, RigServeOnTheCentralStoreAnswersAsOnTheRigsFile) {
+  std::unique_ptr<ChildProcess> central_server, local_server;
+  const int central_port = serve(central_, "serve-central", &central_server);
+  const int local_port = serve(local_, "serve-local", &local_server);
+  ASSERT_GT(central_port, 0);
+  ASSERT_GT(local_port, 0);
+  httplib::Client central("127.0.0.1", central_port), local("127.0.0.1", local_port);
+  const auto get = [](httplib::Client& client, const std::string& path) {
+    const auto res = client.Get(path);
+    EXPECT_TRUE(res) << path;
+    if (!res) return json();
+    EXPECT_EQ(res->status, 200) << path << ": " << res->body;
+    return json::parse(res->body);
+  };
+  EXPECT_EQ(without_ids(get(central, "/api/sessions")), without_ids(get(local, "/api/sessions")));
+  for (int k = 0; k < 2; ++k) {
+    const std::string here = "/api/sessions/" + std::to_string(k + 1);
+    const std::string there = "/api/sessions/" + std::to_string(ids_[k]);
+    for (const char* tail : {"", "/steps", "/fits", "/report"})
+      EXPECT_EQ(without_ids(get(central, there + tail)), without_ids(get(local, here + tail))) << tail;
+    const auto page = central.Get("/sessions/" + std::to_string(ids_[k]));
+    ASSERT_TRUE(page);
+    EXPECT_EQ(page->status, 200);
+    EXPECT_NE(page->body.find(k == 0 ? "simulated" : "MAG-READ"), std::string::npos);
+  }
+  const auto list = central.Get("/");
+  ASSERT_TRUE(list);
+  EXPECT_EQ(list->status, 200);
+  EXPECT_NE(list->body.find("MAG-READ"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rig::testing
