@@ -49,6 +49,13 @@ void add_statistics(const AffineFrame& frame, const Eigen::Matrix3Xd& reference,
   const Eigen::Matrix4d L = frame.to_affine_jacobian();
   const Eigen::Matrix4d cov = s2 * L * T_inverse * T_inverse.transpose() * L.transpose();
 
+  // Parameters in the order A11..A33, b1..b3: A_jk is row j, column k of the 4x4 block,
+  // b_j its column 3; different rows j are uncorrelated.
+  estimate->covariance = Eigen::MatrixXd::Zero(12, 12);
+  const auto index = [](int row, int column) { return column < 3 ? 3 * row + column : 9 + row; };
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 4; ++k)
+      for (int l = 0; l < 4; ++l) estimate->covariance(index(j, k), index(j, l)) = cov(k, l);
   estimate->parameters.clear();
   for (int j = 0; j < 3; ++j) {
     for (int k = 0; k < 3; ++k) {

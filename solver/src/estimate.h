@@ -14,6 +14,9 @@ struct Estimate {
   Mat3 M = Mat3::Identity();  // F^ = M (Fm - b)
   Vec3 b = Vec3::Zero();
   std::vector<Parameter> parameters;  // filled when asked for
+  // Full covariance of `parameters`, in their order (their std_error is the root of its
+  // diagonal); empty unless statistics were asked for.
+  Eigen::MatrixXd covariance;
   double condition_number = 0;
   // Per fit reading, the residual the loss sees: |A F + b - Fm| (affine) or
   // |M (Fm - b)| - |F| (scalar), nT.

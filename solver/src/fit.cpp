@@ -137,6 +137,7 @@ FitResult internal::fit_gathered(const std::vector<ReadingPair>& readings, const
   result.M = estimate.M;
   result.b = estimate.b;
   result.parameters = estimate.parameters;
+  if (estimate.covariance.size() > 0) result.covariance = estimate.covariance;
   result.condition_number = estimate.condition_number;
   result.summary = estimate.summary;
   if (internal::on_affine_path(options.model)) {

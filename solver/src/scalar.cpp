@@ -65,6 +65,10 @@ void add_statistics(const ScalarParams& x, double scale_nT, const Eigen::Matrix3
   const double s2 = dof > 0 ? weights.dot(residuals.cwiseProduct(residuals)) / dof : 0.0;
   const Square T_inverse = T.inverse();
   const Square cov = s2 * T_inverse * T_inverse.transpose();
+  // In the parameters' units: b = s x_b.
+  Eigen::VectorXd to_units = Eigen::VectorXd::Ones(kParameters);
+  to_units.tail<3>().setConstant(scale_nT);
+  estimate->covariance = to_units.asDiagonal() * cov * to_units.asDiagonal();
   estimate->parameters.clear();
   for (int e = 0; e < 6; ++e) {
     const int j = kUpperEntries[e][0];

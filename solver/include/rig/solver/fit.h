@@ -223,6 +223,11 @@ struct FitResult {
   std::optional<Composition> composition;            // when a sensor calibration was composed
   // When the lab field (attitude, composition) was estimated from a session: that estimate.
   std::optional<LabFieldEstimate> lab_field_estimate;
+  // The parameters' full covariance, rows and columns in the order of `parameters` (the same
+  // s^2 (J^T W J)^-1 their std_error is the root of the diagonal of). Affine path: the rows of
+  // A with their b are independent and share the 4x4 block of the design (equal noise per
+  // axis). Absent for fits stored before it was kept, and for orthogonality fits.
+  std::optional<Eigen::MatrixXd> covariance;
 };
 
 // Fits `options.model` (affine or scalar) to the readings of set `fit`; evaluates every
