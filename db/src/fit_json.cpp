@@ -45,6 +45,17 @@ json mat_json(const Mat3& m) {
   return rows;
 }
 
+// Row-major rows of a square matrix (the parameters' covariance).
+json square_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(number(m(r, c)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 json stats_json(const solver::ErrorStats& s) {
   return {{"n", s.n},
           {"min", number(s.min)},
@@ -374,6 +385,20 @@ solver::SolverSummary get_summary(const json& j) {
   return s;
 }
 
+// A covariance matrix must be square with one row per parameter.
+Eigen::MatrixXd get_square(const json& j, std::size_t size) {
+  if (!j.is_array() || j.size() != size) fail("covariance: expected " + std::to_string(size) + " rows");
+  const auto n = static_cast<Eigen::Index>(size);
+  Eigen::MatrixXd m(n, n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const json& row = j.at(static_cast<std::size_t>(r));
+    if (!row.is_array() || row.size() != size)
+      fail("covariance: row " + std::to_string(r + 1) + " must have " + std::to_string(size) + " entries");
+    for (Eigen::Index c = 0; c < n; ++c) m(r, c) = get_number(row.at(static_cast<std::size_t>(c)));
+  }
+  return m;
+}
+
 solver::FitResult get_result(const json& j) {
   if (!j.is_object()) fail("a fit result must be an object, found " + j.dump());
   solver::FitResult r;
@@ -389,6 +414,8 @@ solver::FitResult get_result(const json& j) {
     r.parameters.push_back(
         {p.at("name").get<std::string>(), number_at(p, "value"), number_at(p, "std_error")});
   }
+  // Absent in fits stored before the covariance was kept: an empty optional.
+  if (present(j, "covariance")) r.covariance = get_square(j.at("covariance"), r.parameters.size());
   r.condition_number = number_at(j, "condition_number");
   if (present(j, "sphere_coverage")) r.sphere_coverage = number_at(j, "sphere_coverage");
   // Absent in a fit stored without them (schema v5): the store makes them again.
@@ -464,6 +491,7 @@ json to_json(const solver::FitResult& result, bool with_readings) {
           {"b", vec_json(result.b)},
           {"decomposition", optional(result.decomposition, decomposition_json)},
           {"parameters", parameters},
+          {"covariance", optional(result.covariance, square_json)},
           {"condition_number", number(result.condition_number)},
           {"sphere_coverage", optional(result.sphere_coverage, number)},
           {"readings", readings},
