@@ -1,4 +1,6 @@
-// rig export ID [--fit N] --format json|csv|c-header [-o FILE]
+// rig export ID [--fit N] --format json|csv|c-header|ardupilot|px4 [-o FILE]
+//   [--instance N] [--units nT|uT|mG|G|LSB [--lsb-per-unit X]] [--symbol-prefix P]
+//   [--type float|double]
 #include <iostream>
 #include <memory>
 
@@ -18,17 +20,36 @@ struct ExportArgs {
   std::string format;
   std::string output;
   bool force = false;
+  std::optional<int> instance;
+  std::optional<std::string> units;
+  std::optional<double> lsb_per_gauss;
+  std::optional<std::string> symbol_prefix;
+  std::optional<std::string> c_type;
 };
+
+app::ExportOptions export_options(const ExportArgs& args) {
+  app::ExportOptions options;
+  options.instance = args.instance;
+  if (args.units || args.lsb_per_gauss) options.units = app::output_units(args.units, args.lsb_per_gauss);
+  options.symbol_prefix = args.symbol_prefix;
+  if (args.symbol_prefix) app::check_symbol_prefix(*args.symbol_prefix);
+  if (args.c_type) options.c_type = *args.c_type == "float" ? app::CType::kFloat : app::CType::kDouble;
+  return options;
+}
 
 int run_export(const GlobalOptions& global, const ExportArgs& args) {
   const std::optional<app::ExportFormat> format = app::export_format_from_string(args.format);
-  if (!format) throw std::invalid_argument("--format: expected json, csv or c-header");
+  if (!format) throw std::invalid_argument("--format: expected json, csv, c-header, ardupilot or px4");
+  const app::ExportOptions options = export_options(args);
+  app::check_export_options(*format, options);  // before the store is opened: a usage error
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const app::ExportChoice choice =
       app::choose_export_fit(store, args.session, args.fit, args.force);
   if (choice.warning) std::cerr << "rig: warning: " << *choice.warning << '\n';
   const app::Report& report = choice.report;
-  const std::string text = app::render_export(report, *format);
+  const app::ExportText rendered = app::render_export(report, *format, options);
+  for (const auto& w : rendered.warnings) std::cerr << "rig: warning: " << w << '\n';
+  const std::string& text = rendered.text;
   const bool to_stdout = args.output.empty() || args.output == "-";
   if (!to_stdout) app::write_file_atomically(args.output, text, app::database_files(global.db_path));
   if (global.json && to_stdout && *format == app::ExportFormat::kJson) {
@@ -37,7 +58,8 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
     // One JSON object on stdout: where the file went, or its text.
     nlohmann::json out = {{"session", report.session.id},
                           {"fit", report.fit.id},
-                          {"format", args.format}};
+                          {"format", args.format},
+                          {"warnings", rendered.warnings}};
     if (!to_stdout) out["output"] = args.output;
     else out["text"] = text;
     print_json(out);
@@ -59,10 +81,27 @@ void register_export(Commands& commands) {
   cmd->add_option("--fit", args->fit,
                   "Fit id (default: the session's accepted fit, else its latest, with a warning)");
   cmd->add_flag("--force", args->force, "Export a fit that the quality gates rejected");
-  cmd->add_option("--format", args->format, "json, csv or c-header")
+  cmd->add_option("--format", args->format,
+                  "json, csv, c-header, ardupilot (Mission Planner / MAVProxy .param) or px4 "
+                  "(QGroundControl .params)")
       ->required()
-      ->check(CLI::IsMember({"json", "csv", "c-header"}));
+      ->check(CLI::IsMember({"json", "csv", "c-header", "ardupilot", "px4"}));
   cmd->add_option("-o,--output", args->output, "Output file (default: stdout)");
+  cmd->add_option("--instance", args->instance,
+                  "ardupilot: compass 1..3 (default 1: COMPASS_OFS_X; 2: COMPASS_OFS2_X); "
+                  "px4: CAL_MAGn, n = 0..3 (default 0)");
+  cmd->add_option("--units", args->units,
+                  "c-header, csv: the units the firmware's raw readings are in, and the "
+                  "correction's output (nT, uT, mG, G, or LSB with --lsb-per-unit; default nT)")
+      ->check(CLI::IsMember({"nT", "uT", "mG", "G", "LSB"}));
+  cmd->add_option("--lsb-per-unit", args->lsb_per_gauss,
+                  "With --units LSB: the sensor's counts per gauss (LSB/G, its datasheet's "
+                  "sensitivity, e.g. 1090)");
+  cmd->add_option("--symbol-prefix", args->symbol_prefix,
+                  "c-header: prefix of every symbol and of the include guard (default "
+                  "rig_calibration_), so that two sensors' headers do not collide");
+  cmd->add_option("--type", args->c_type, "c-header: float or double (default double)")
+      ->check(CLI::IsMember({"float", "double"}));
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_export(commands.global, *args); };
   });
