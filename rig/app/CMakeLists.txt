@@ -18,6 +18,12 @@ add_library(rig_app STATIC
   iso_time.cpp
   live.cpp
   export_formats.cpp
+  export_common.cpp
+  export_options.cpp
+  autopilot_export.cpp
+  certificate.cpp
+  certificate_html.cpp
+  digest.cpp
   text_escape.cpp
   sessions.cpp
   validate.cpp

@@ -5,11 +5,10 @@
 // or an attribute value, both escaped (STYLE.md, 13).
 #include "rig/app/report_html.h"
 
+#include "digest.h"
 #include "iso_time.h"
 #include "rig/app/html.h"
 #include "rig/app/sessions.h"
-
-#include <openssl/evp.h>
 
 #include <algorithm>
 #include <array>
@@ -85,18 +84,6 @@ void vector3(Html& h, std::string_view name, const Vec3& v, int decimals, std::s
 
 // ---------------------------------------------------------------------------------------------
 // What the page needs from the store beyond the report model.
-
-// Interim: the store keeps the profile's text but not its hash (see the hand-over notes).
-std::string sha256_hex(std::string_view bytes) {
-  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
-  unsigned int length = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), digest.data(), &length, EVP_sha256(), nullptr) != 1)
-    return "-";
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string hex;
-  for (unsigned int i = 0; i < length; ++i) (hex += kHex[digest[i] >> 4]) += kHex[digest[i] & 15];
-  return hex;
-}
 
 struct StepView {
   std::size_t step = 0;           // index into PageData::steps

@@ -17,6 +17,7 @@ add_executable(rig
   cmd_fit.cpp
   cmd_fits.cpp
   cmd_export.cpp
+  cmd_certificate.cpp
   cmd_validate.cpp
   cmd_sim.cpp
   cmd_probe.cpp

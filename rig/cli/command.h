@@ -47,6 +47,7 @@ void register_fits(Commands& commands);
 void register_accept(Commands& commands);
 void register_report(Commands& commands);
 void register_export(Commands& commands);
+void register_certificate(Commands& commands);
 void register_validate(Commands& commands);
 void register_sim(Commands& commands);
 void register_probe(Commands& commands);

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   register_accept(commands);
   register_report(commands);
   register_export(commands);
+  register_certificate(commands);
   register_validate(commands);
   register_sim(commands);
   register_probe(commands);

@@ -1,0 +1,247 @@
+// The certificate's model: the accepted fit's deployed correction with the expanded
+// uncertainty of each parameter, and the corrected total-field error with its uncertainty, both
+// propagated from the fit's parameter covariance by first-order (delta method) Jacobians.
+#include "rig/app/certificate.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+#include "digest.h"
+#include "rig/drivers/profile.h"
+#include "rig/procedures/procedure.h"
+
+namespace rig::app {
+
+namespace {
+
+using solver::Mat3;
+using solver::Vec3;
+constexpr const char* kCertNotRecorded = "not recorded";
+
+std::string cert_or_not_recorded(const std::optional<std::string>& value) {
+  return value && !value->empty() ? *value : kCertNotRecorded;
+}
+
+std::string cert_number(double value, int decimals) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+struct CertCorrection {
+  Mat3 M;
+  Vec3 b;
+};
+
+// The deployed correction as a function of the fit's parameters, in their order. The affine
+// path's parameters are A and b (M = A^-1); the scalar model's are M's upper triangle and b.
+// A composed correction M = M_s A^-1, b = b_c + A b_s (fit.h, Composition) takes the sensor's
+// own calibration (M_s, b_s) as exact: its fit is another session's.
+std::function<CertCorrection(const Eigen::VectorXd&)> cert_correction_map(
+    const solver::FitResult& r) {
+  std::vector<std::pair<char, std::pair<int, int>>> slots;  // 'A' / 'M' / 'b', row, column
+  for (const auto& p : r.parameters) {
+    const char kind = p.name.empty() ? '?' : p.name[0];
+    if ((kind == 'A' || kind == 'M') && p.name.size() == 3)
+      slots.push_back({kind, {p.name[1] - '1', p.name[2] - '1'}});
+    else if (kind == 'b' && p.name.size() == 2)
+      slots.push_back({kind, {p.name[1] - '1', 0}});
+    else
+      throw std::invalid_argument("certificate: parameter '" + p.name + "' is not of a correction");
+  }
+  const bool affine = !slots.empty() && slots.front().first == 'A';
+  return [r, slots, affine](const Eigen::VectorXd& theta) {
+    Mat3 A = r.A;
+    Mat3 M = affine ? Mat3(r.A.inverse()) : r.M;
+    Vec3 b = r.b;
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      const auto [kind, at] = slots[i];
+      const double v = theta(static_cast<Eigen::Index>(i));
+      if (kind == 'A') A(at.first, at.second) = v;
+      if (kind == 'M') M(at.first, at.second) = v;
+      if (kind == 'b') b(at.first) = v;
+    }
+    if (affine) M = A.inverse();
+    if (r.composition) return CertCorrection{r.composition->sensor_M * M, b + A * r.composition->sensor_b};
+    return CertCorrection{M, b};
+  };
+}
+
+// Central differences of f at theta, one column per parameter, with steps of a thousandth of
+// each parameter's standard error (the scale on which the covariance says anything).
+Eigen::MatrixXd cert_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
+                         const Eigen::VectorXd& theta, const Eigen::VectorXd& sigma) {
+  const Eigen::VectorXd f0 = f(theta);
+  Eigen::MatrixXd J(f0.size(), theta.size());
+  for (Eigen::Index k = 0; k < theta.size(); ++k) {
+    const double h = sigma(k) > 0 ? 1e-3 * sigma(k) : 1e-9 * std::max(1.0, std::abs(theta(k)));
+    Eigen::VectorXd up = theta, down = theta;
+    up(k) += h;
+    down(k) -= h;
+    J.col(k) = (f(up) - f(down)) / (2 * h);
+  }
+  return J;
+}
+
+Eigen::VectorXd cert_flatten(const CertCorrection& c) {
+  Eigen::VectorXd v(12);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) v(3 * i + j) = c.M(i, j);
+  v.tail<3>() = c.b;
+  return v;
+}
+
+double cert_rms(const Eigen::VectorXd& e) { return e.size() ? std::sqrt(e.squaredNorm() / e.size()) : 0; }
+
+std::string cert_lab_field_text(const solver::FitOptions& options, const solver::FitResult& r,
+                           const std::vector<solver::ReadingPair>& pairs) {
+  const auto stated = [](const solver::LabField& f) {
+    const double total = f.field_nT.norm();
+    // u(|B|) to first order: the per-axis standard errors projected on B's direction.
+    const double u = total > 0 ? f.field_nT.cwiseProduct(f.std_error_nT).norm() / total : 0;
+    return "|B| = " + cert_number(total, 1) + " nT, U = " + cert_number(kCoverageFactor * u, 1) +
+           " nT (k = 2), from " + (f.source.empty() ? std::string(kCertNotRecorded) : f.source);
+  };
+  if (options.lab_field) return stated(*options.lab_field);
+  if (r.lab_field_estimate) return stated(r.lab_field_estimate->lab_field);
+  if (pairs.size() < 2) return kCertNotRecorded;
+  Eigen::VectorXd totals(static_cast<Eigen::Index>(pairs.size()));
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    totals(static_cast<Eigen::Index>(i)) = pairs[i].reference_total_nT;
+  const double mean = totals.mean();
+  const double sd = std::sqrt((totals.array() - mean).square().sum() / (totals.size() - 1));
+  return "|F| = " + cert_number(mean, 1) + " nT (mean of the " + std::to_string(totals.size()) +
+         " reference readings without the carrier), U = " + cert_number(kCoverageFactor * sd, 1) +
+         " nT (k = 2, from their standard deviation: the reference's variation over the attitudes)";
+}
+
+}  // namespace
+
+Certificate make_certificate(const db::Store& store, int64_t session_id,
+                             const std::string& software_version) {
+  const db::SessionRecord session = store.session(session_id);
+  const std::optional<db::FitRecord> accepted = store.accepted_fit(session_id);
+  if (!accepted)
+    throw std::invalid_argument("session " + std::to_string(session_id) +
+                                " has no accepted fit: a certificate is issued for the accepted "
+                                "fit only (rig accept " + std::to_string(session_id) + " --fit N)");
+  const db::FitRecord& fit = *accepted;
+  const solver::FitResult& r = fit.result;
+  const std::string name = "fit " + std::to_string(fit.id) + " of session " + std::to_string(session_id);
+  if (r.model == solver::Model::kOrthogonality)
+    throw std::invalid_argument(name + " is an orthogonality fit: it has no correction to certify");
+  if (!r.covariance)
+    throw std::invalid_argument(name + " has no parameter covariance (it was stored before rig "
+                                "kept it): fit the session again and accept the new fit");
+
+  Certificate c;
+  c.number = "RIG-" + std::to_string(session_id) + "-" + std::to_string(fit.id);
+  c.issued = db::utc_now_iso8601();
+  c.software_version = software_version;
+  c.sensor = cert_or_not_recorded(session.sensor);
+  c.operator_name = cert_or_not_recorded(session.operator_name);
+  c.accepted_by = cert_or_not_recorded(fit.accepted_by);
+  c.accepted_at = cert_or_not_recorded(fit.accepted_at);
+  c.session_id = session_id;
+  c.fit_id = fit.id;
+  c.session_created = session.created;
+  c.session_source = session.source;
+  c.fit_created = fit.created;
+  c.model = std::string(solver::to_string(r.model));
+  c.loss = std::string(solver::to_string(r.loss));
+  c.composed = r.composition.has_value();
+  c.rig_profile = kCertNotRecorded;
+  c.profile_sha256 = kCertNotRecorded;
+  c.procedure = kCertNotRecorded;
+  if (session.rig_profile) {
+    c.profile_sha256 = sha256_hex(*session.rig_profile);
+    try {
+      c.rig_profile = drivers::parse_profile(*session.rig_profile, "stored profile").name;
+    } catch (const std::exception&) {
+      c.rig_profile = "(the stored text does not parse)";
+    }
+  }
+  if (session.procedure) {
+    try {
+      c.procedure = procedures::parse_procedure(*session.procedure, "stored procedure").name;
+    } catch (const std::exception&) {
+      c.procedure = "(the stored text does not parse)";
+    }
+  }
+
+  const auto n = static_cast<Eigen::Index>(r.parameters.size());
+  Eigen::VectorXd theta(n), sigma(n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    theta(k) = r.parameters[static_cast<std::size_t>(k)].value;
+    sigma(k) = r.parameters[static_cast<std::size_t>(k)].std_error;
+  }
+  const Eigen::MatrixXd& cov = *r.covariance;
+  const auto map = cert_correction_map(r);
+  const auto deployed = [&](const Eigen::VectorXd& t) { return cert_flatten(map(t)); };
+  const Eigen::MatrixXd J = cert_jacobian(deployed, theta, sigma);
+  const Eigen::VectorXd value = deployed(theta);
+  const Eigen::VectorXd u = (J * cov * J.transpose()).diagonal().cwiseMax(0).cwiseSqrt();
+  for (int k = 0; k < 12; ++k) {
+    const std::string pname = k < 9 ? "M" + std::to_string(k / 3 + 1) + std::to_string(k % 3 + 1)
+                                    : "b" + std::to_string(k - 8);
+    c.correction.push_back({pname, value(k), kCoverageFactor * u(k), k < 9 ? "" : "nT"});
+  }
+
+  // The readings the fit was made from, by label, with the set the fit gave them.
+  const std::vector<solver::ReadingPair> pairs = store.reading_pairs(session_id);
+  c.lab_field = cert_lab_field_text(fit.options, r, pairs);
+  std::map<std::string, const solver::ReadingPair*> by_label;
+  for (const auto& p : pairs) by_label[p.label] = &p;
+  for (const solver::ReadingSet set : {solver::ReadingSet::kFit, solver::ReadingSet::kTest}) {
+    std::vector<const solver::ReadingPair*> chosen;
+    std::vector<double> befores, afters;
+    for (const auto& reading : r.readings) {
+      if (reading.set != set) continue;
+      const auto found = by_label.find(reading.label);
+      if (found == by_label.end()) continue;
+      chosen.push_back(found->second);
+      befores.push_back(reading.before_nT);
+      afters.push_back(reading.after_nT);
+    }
+    if (chosen.empty()) continue;
+    const auto m = static_cast<Eigen::Index>(chosen.size());
+    // e_i(theta) = |M (Fm_i - b)| - |F_i|, the corrected total-field errors.
+    const auto errors = [&](const Eigen::VectorXd& t) {
+      const CertCorrection d = map(t);
+      Eigen::VectorXd e(m);
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const auto& p = *chosen[static_cast<std::size_t>(i)];
+        e(i) = (d.M * (p.measured_nT - d.b)).norm() - p.reference_total_nT;
+      }
+      return e;
+    };
+    const Eigen::VectorXd e = errors(theta);
+    // Only where these pairs are what the fit was evaluated on (an attitude fit's reference is
+    // the lab field, not the pairs' reference phase): the same after errors, to roundoff.
+    const Eigen::Map<const Eigen::VectorXd> stored(afters.data(), m);
+    if (!((e - stored).cwiseAbs().maxCoeff() < 1e-6 * (1 + stored.cwiseAbs().maxCoeff()))) continue;
+    const Eigen::MatrixXd Je = cert_jacobian(errors, theta, sigma);
+    const Eigen::VectorXd field_u = (Je * cov * Je.transpose()).diagonal().cwiseMax(0).cwiseSqrt();
+    const auto rms_of = [&](const Eigen::VectorXd& t) {
+      return Eigen::VectorXd::Constant(1, cert_rms(errors(t)));
+    };
+    const Eigen::MatrixXd Jr = cert_jacobian(rms_of, theta, sigma);
+    const double rms_u = std::sqrt(std::max(0.0, (Jr * cov * Jr.transpose())(0, 0)));
+    CertificateResult result;
+    result.set = set == solver::ReadingSet::kFit ? "fit" : "test (held out)";
+    result.n = static_cast<int>(m);
+    result.before_rms_nT = cert_rms(Eigen::Map<const Eigen::VectorXd>(befores.data(), m));
+    result.after_rms_nT = cert_rms(e);
+    result.after_rms_U_nT = kCoverageFactor * rms_u;
+    result.after_max_abs_nT = e.cwiseAbs().maxCoeff();
+    result.field_U_max_nT = kCoverageFactor * field_u.maxCoeff();
+    c.results.push_back(result);
+  }
+  return c;
+}
+
+}  // namespace rig::app

@@ -1,0 +1,56 @@
+// rig certificate ID -o FILE.html: the calibration certificate of the session's accepted fit.
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "output.h"
+#include "rig/app/certificate.h"
+#include "rig/app/files.h"
+#include "version.h"
+
+namespace rig::cli {
+
+namespace {
+
+struct CertificateArgs {
+  int64_t session = 0;
+  std::string output;
+};
+
+int run_certificate(const GlobalOptions& global, const CertificateArgs& args) {
+  const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const app::Certificate certificate = app::make_certificate(store, args.session, kVersion);
+  const std::string html = app::render_certificate_html(certificate);
+  const bool to_stdout = args.output.empty() || args.output == "-";
+  if (!to_stdout) app::write_file_atomically(args.output, html, app::database_files(global.db_path));
+  if (global.json) {
+    nlohmann::json out = {{"session", certificate.session_id},
+                          {"fit", certificate.fit_id},
+                          {"number", certificate.number}};
+    if (!to_stdout) out["output"] = args.output;
+    else out["html"] = html;
+    print_json(out);
+  } else if (to_stdout) {
+    std::cout << html;
+  } else {
+    std::cerr << "wrote certificate " << certificate.number << " (session " << certificate.session_id
+              << ", fit " << certificate.fit_id << ") to " << args.output << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_certificate(Commands& commands) {
+  auto args = std::make_shared<CertificateArgs>();
+  CLI::App* cmd = add_command(commands, "certificate",
+                              "A one-page calibration certificate (HTML, prints on A4) of the "
+                              "session's accepted fit");
+  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("-o,--output", args->output, "Output file (default: stdout)");
+  cmd->callback([&commands, args] {
+    commands.selected = [&commands, args] { return run_certificate(commands.global, *args); };
+  });
+}
+
+}  // namespace rig::cli

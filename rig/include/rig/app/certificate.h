@@ -1,0 +1,59 @@
+// The calibration certificate (`rig certificate`): one printable page for the accepted fit of a
+// session, in the spirit of an ISO/IEC 17025 certificate (docs/certificate.md). The model is
+// computed here, from the store; render_certificate_html() only formats it (STYLE.md, 14).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rig/db/store.h"
+
+namespace rig::app {
+
+inline constexpr double kCoverageFactor = 2.0;  // k of every expanded uncertainty U = k u
+
+struct CertificateParameter {
+  std::string name;  // M11..M33, b1..b3: the deployed correction F^ = M (Fm - b)
+  double value = 0;
+  double expanded_uncertainty = 0;  // U = k u, k = 2
+  std::string unit;                 // "" (M) or "nT" (b)
+};
+
+// The corrected total-field error e = |M (Fm - b)| - |F| over one set of readings.
+struct CertificateResult {
+  std::string set;  // "fit" or "test (held out)"
+  int n = 0;
+  double before_rms_nT = 0;
+  double after_rms_nT = 0;
+  double after_rms_U_nT = 0;  // U of after_rms, from the parameter covariance
+  double after_max_abs_nT = 0;
+  double field_U_max_nT = 0;  // largest U of a corrected total |F^| over the set's readings
+};
+
+struct Certificate {
+  std::string number;  // "RIG-<session>-<fit>"
+  std::string issued;  // UTC ISO-8601 of rendering
+  std::string software_version;
+  std::string sensor, operator_name, accepted_by, accepted_at;  // "not recorded" when missing
+  int64_t session_id = 0;
+  int64_t fit_id = 0;
+  std::string session_created, session_source, fit_created, model, loss;
+  std::string rig_profile, profile_sha256, procedure;  // "not recorded" (an import) when absent
+  std::string lab_field;     // e.g. "|B| = 49 873.2 nT, U = 12.4 nT (k = 2), from ..."
+  bool composed = false;     // the sensor's own calibration is part of the correction
+  std::vector<CertificateParameter> correction;
+  std::vector<CertificateResult> results;
+};
+
+// Throws std::invalid_argument when the session has no accepted fit, when the fit has no
+// correction (orthogonality) or no parameter covariance (stored before rig kept it: fit again
+// and accept the new fit), and db::NotFound for an unknown session.
+Certificate make_certificate(const db::Store& store, int64_t session_id,
+                             const std::string& software_version);
+
+// One self-contained A4 page: inline CSS, no script, no image.
+std::string render_certificate_html(const Certificate& certificate);
+
+}  // namespace rig::app
