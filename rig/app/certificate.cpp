@@ -40,7 +40,7 @@ struct CertCorrection {
 // The deployed correction as a function of the fit's parameters, in their order. The affine
 // path's parameters are A and b (M = A^-1); the scalar model's are M's upper triangle and b.
 // A composed correction M = M_s A^-1, b = b_c + A b_s (fit.h, Composition) takes the sensor's
-// own calibration (M_s, b_s) as exact: its fit is another session's.
+// own calibration (M_s, b_s) as exact: the fit keeps no covariance of that stage.
 std::function<CertCorrection(const Eigen::VectorXd&)> cert_correction_map(
     const solver::FitResult& r) {
   std::vector<std::pair<char, std::pair<int, int>>> slots;  // 'A' / 'M' / 'b', row, column
@@ -103,8 +103,11 @@ std::string cert_lab_field_text(const solver::FitOptions& options, const solver:
     const double total = f.field_nT.norm();
     // u(|B|) to first order: the per-axis standard errors projected on B's direction.
     const double u = total > 0 ? f.field_nT.cwiseProduct(f.std_error_nT).norm() / total : 0;
-    return "|B| = " + cert_number(total, 1) + " nT, U = " + cert_number(kCoverageFactor * u, 1) +
-           " nT (k = 2), from " + (f.source.empty() ? std::string(kCertNotRecorded) : f.source);
+    const std::string uncertainty =
+        u > 0 ? "U = " + cert_number(kCoverageFactor * u, 1) + " nT (k = 2)"
+              : "stated without an uncertainty";
+    return "|B| = " + cert_number(total, 1) + " nT, " + uncertainty + ", from " +
+           (f.source.empty() ? std::string(kCertNotRecorded) : f.source);
   };
   if (options.lab_field) return stated(*options.lab_field);
   if (r.lab_field_estimate) return stated(r.lab_field_estimate->lab_field);
@@ -117,6 +120,65 @@ std::string cert_lab_field_text(const solver::FitOptions& options, const solver:
   return "|F| = " + cert_number(mean, 1) + " nT (mean of the " + std::to_string(totals.size()) +
          " reference readings without the carrier), U = " + cert_number(kCoverageFactor * sd, 1) +
          " nT (k = 2, from their standard deviation: the reference's variation over the attitudes)";
+}
+
+// The corrected total-field error over one set, e_i(theta) = |M (Fm_i - b)| - T_i, with its
+// uncertainty. T_i is the reference |F_i|, or |B_lab| for a composed correction (which
+// corrects to the true field: fit.h, Composition). Empty where the pairs are not what the fit
+// was evaluated on (an attitude fit's reference is the lab field): the errors must be the
+// stored ones (per reading; a composed fit, its "composed" stage RMS) to roundoff.
+std::optional<CertificateResult> cert_set_result(
+    const solver::FitResult& r, const solver::FitOptions& options, solver::ReadingSet set,
+    const std::vector<const solver::ReadingPair*>& chosen, const std::vector<double>& afters,
+    const std::function<CertCorrection(const Eigen::VectorXd&)>& map,
+    const Eigen::VectorXd& theta, const Eigen::VectorXd& sigma) {
+  if (chosen.empty()) return std::nullopt;
+  const bool composed = r.composition.has_value();
+  if (composed && !options.lab_field) return std::nullopt;
+  const auto m = static_cast<Eigen::Index>(chosen.size());
+  Eigen::VectorXd truth(m), before(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const auto& p = *chosen[static_cast<std::size_t>(i)];
+    truth(i) = composed ? options.lab_field->field_nT.norm() : p.reference_total_nT;
+    before(i) = p.measured_nT.norm() - truth(i);
+  }
+  const auto errors = [&](const Eigen::VectorXd& t) {
+    const CertCorrection d = map(t);
+    Eigen::VectorXd e(m);
+    for (Eigen::Index i = 0; i < m; ++i)
+      e(i) = (d.M * (chosen[static_cast<std::size_t>(i)]->measured_nT - d.b)).norm() - truth(i);
+    return e;
+  };
+  const Eigen::VectorXd e = errors(theta);
+  const auto same = [](double a, double b) { return std::abs(a - b) < 1e-6 * (1 + std::abs(b)); };
+  if (composed) {
+    bool found = false;
+    for (const auto& stage : r.composition->stages) {
+      if (stage.name != "composed") continue;
+      const solver::ErrorStats& stats = set == solver::ReadingSet::kFit ? stage.fit : stage.test;
+      found = stats.n == static_cast<int>(m) && same(cert_rms(e), stats.rms);
+    }
+    if (!found) return std::nullopt;
+  } else {
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (!same(e(i), afters[static_cast<std::size_t>(i)])) return std::nullopt;
+  }
+  const Eigen::MatrixXd& cov = *r.covariance;
+  const Eigen::MatrixXd Je = cert_jacobian(errors, theta, sigma);
+  const Eigen::VectorXd field_u = (Je * cov * Je.transpose()).diagonal().cwiseMax(0).cwiseSqrt();
+  const auto rms_of = [&](const Eigen::VectorXd& t) {
+    return Eigen::VectorXd::Constant(1, cert_rms(errors(t)));
+  };
+  const Eigen::MatrixXd Jr = cert_jacobian(rms_of, theta, sigma);
+  CertificateResult result;
+  result.set = set == solver::ReadingSet::kFit ? "fit" : "test (held out)";
+  result.n = static_cast<int>(m);
+  result.before_rms_nT = cert_rms(before);
+  result.after_rms_nT = cert_rms(e);
+  result.after_rms_U_nT = kCoverageFactor * std::sqrt(std::max(0.0, (Jr * cov * Jr.transpose())(0, 0)));
+  result.after_max_abs_nT = e.cwiseAbs().maxCoeff();
+  result.field_U_max_nT = kCoverageFactor * field_u.maxCoeff();
+  return result;
 }
 
 }  // namespace
@@ -198,48 +260,15 @@ Certificate make_certificate(const db::Store& store, int64_t session_id,
   for (const auto& p : pairs) by_label[p.label] = &p;
   for (const solver::ReadingSet set : {solver::ReadingSet::kFit, solver::ReadingSet::kTest}) {
     std::vector<const solver::ReadingPair*> chosen;
-    std::vector<double> befores, afters;
+    std::vector<double> afters;
     for (const auto& reading : r.readings) {
-      if (reading.set != set) continue;
       const auto found = by_label.find(reading.label);
-      if (found == by_label.end()) continue;
+      if (reading.set != set || found == by_label.end()) continue;
       chosen.push_back(found->second);
-      befores.push_back(reading.before_nT);
       afters.push_back(reading.after_nT);
     }
-    if (chosen.empty()) continue;
-    const auto m = static_cast<Eigen::Index>(chosen.size());
-    // e_i(theta) = |M (Fm_i - b)| - |F_i|, the corrected total-field errors.
-    const auto errors = [&](const Eigen::VectorXd& t) {
-      const CertCorrection d = map(t);
-      Eigen::VectorXd e(m);
-      for (Eigen::Index i = 0; i < m; ++i) {
-        const auto& p = *chosen[static_cast<std::size_t>(i)];
-        e(i) = (d.M * (p.measured_nT - d.b)).norm() - p.reference_total_nT;
-      }
-      return e;
-    };
-    const Eigen::VectorXd e = errors(theta);
-    // Only where these pairs are what the fit was evaluated on (an attitude fit's reference is
-    // the lab field, not the pairs' reference phase): the same after errors, to roundoff.
-    const Eigen::Map<const Eigen::VectorXd> stored(afters.data(), m);
-    if (!((e - stored).cwiseAbs().maxCoeff() < 1e-6 * (1 + stored.cwiseAbs().maxCoeff()))) continue;
-    const Eigen::MatrixXd Je = cert_jacobian(errors, theta, sigma);
-    const Eigen::VectorXd field_u = (Je * cov * Je.transpose()).diagonal().cwiseMax(0).cwiseSqrt();
-    const auto rms_of = [&](const Eigen::VectorXd& t) {
-      return Eigen::VectorXd::Constant(1, cert_rms(errors(t)));
-    };
-    const Eigen::MatrixXd Jr = cert_jacobian(rms_of, theta, sigma);
-    const double rms_u = std::sqrt(std::max(0.0, (Jr * cov * Jr.transpose())(0, 0)));
-    CertificateResult result;
-    result.set = set == solver::ReadingSet::kFit ? "fit" : "test (held out)";
-    result.n = static_cast<int>(m);
-    result.before_rms_nT = cert_rms(Eigen::Map<const Eigen::VectorXd>(befores.data(), m));
-    result.after_rms_nT = cert_rms(e);
-    result.after_rms_U_nT = kCoverageFactor * rms_u;
-    result.after_max_abs_nT = e.cwiseAbs().maxCoeff();
-    result.field_U_max_nT = kCoverageFactor * field_u.maxCoeff();
-    c.results.push_back(result);
+    if (auto result = cert_set_result(r, fit.options, set, chosen, afters, map, theta, sigma))
+      c.results.push_back(*result);
   }
   return c;
 }

@@ -52,8 +52,9 @@ void section_method(Html& h, const Certificate& c) {
             "(about 95 % coverage for normal errors).");
   if (c.composed)
     h.element("p",
-              "The correction includes the sensor's own calibration from another fit; its "
-              "uncertainty is not included here (it is taken as exact).",
+              "The correction is composed with the sensor's own calibration (fitted on the "
+              "reference phase against the lab field): its errors are against |B| of the lab "
+              "field, and the sensor stage's uncertainty is not propagated (taken as exact).",
               {{"class", "note"}});
   h.close("section");
 }
@@ -132,7 +133,7 @@ h1 { font-size: 16pt; margin: 0; } header p { margin: 0; text-align: right; font
 h2 { font-size: 10.5pt; margin: 7pt 0 3pt; border-bottom: 1px solid #aaa; }
 section { break-inside: avoid; } p { margin: 2pt 0; text-align: justify; }
 dl { display: grid; grid-template-columns: max-content 1fr; gap: 0 10pt; margin: 0; }
-dt { font-weight: 600; } dd { margin: 0; word-break: break-all; }
+dt { font-weight: 600; } dd { margin: 0; overflow-wrap: anywhere; }
 .blocks { display: flex; gap: 14pt; align-items: flex-start; }
 table { border-collapse: collapse; font-size: 9pt; }
 caption { text-align: left; font-weight: 600; padding-bottom: 2pt; }
