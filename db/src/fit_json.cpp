@@ -1,8 +1,9 @@
 // FitOptions and FitResult as JSON, lossless: every field is written; doubles go through
 // nlohmann's shortest round-trip form, and non-finite ones (which JSON cannot hold and
 // nlohmann would turn into null) as the strings "NaN", "Infinity", "-Infinity". Empty
-// optionals are written as null; on reading, a null or absent key is an empty optional, so
-// that fits stored before a field existed still read.
+// optionals are written as null (but for the covariance, left out when absent); on reading, a
+// null or absent key is an empty optional, so that fits stored before a field existed still
+// read.
 #include "rig/db/fit_json.h"
 
 #include <sqlite3.h>
@@ -387,13 +388,15 @@ solver::SolverSummary get_summary(const json& j) {
 
 // A covariance matrix must be square with one row per parameter.
 Eigen::MatrixXd get_square(const json& j, std::size_t size) {
-  if (!j.is_array() || j.size() != size) fail("covariance: expected " + std::to_string(size) + " rows");
+  if (!j.is_array() || j.size() != size)
+    fail("covariance: expected " + std::to_string(size) + " rows");
   const auto n = static_cast<Eigen::Index>(size);
   Eigen::MatrixXd m(n, n);
   for (Eigen::Index r = 0; r < n; ++r) {
     const json& row = j.at(static_cast<std::size_t>(r));
     if (!row.is_array() || row.size() != size)
-      fail("covariance: row " + std::to_string(r + 1) + " must have " + std::to_string(size) + " entries");
+      fail("covariance: row " + std::to_string(r + 1) + " must have " + std::to_string(size) +
+           " entries");
     for (Eigen::Index c = 0; c < n; ++c) m(r, c) = get_number(row.at(static_cast<std::size_t>(c)));
   }
   return m;
@@ -491,7 +494,6 @@ json to_json(const solver::FitResult& result, bool with_readings) {
           {"b", vec_json(result.b)},
           {"decomposition", optional(result.decomposition, decomposition_json)},
           {"parameters", parameters},
-          {"covariance", optional(result.covariance, square_json)},
           {"condition_number", number(result.condition_number)},
           {"sphere_coverage", optional(result.sphere_coverage, number)},
           {"readings", readings},
@@ -507,6 +509,8 @@ json to_json(const solver::FitResult& result, bool with_readings) {
           {"composition", optional(result.composition, composition_json)},
           {"lab_field_estimate", optional(result.lab_field_estimate, lab_field_estimate_json)}};
   if (!with_readings) out.erase("readings");
+  // Only when there is one: a fit stored before the covariance was kept writes as it did.
+  if (result.covariance) out["covariance"] = square_json(*result.covariance);
   return out;
 }
 
