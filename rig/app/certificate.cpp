@@ -66,7 +66,8 @@ std::function<CertCorrection(const Eigen::VectorXd&)> cert_correction_map(
       if (kind == 'b') b(at.first) = v;
     }
     if (affine) M = A.inverse();
-    if (r.composition) return CertCorrection{r.composition->sensor_M * M, b + A * r.composition->sensor_b};
+    if (r.composition)
+      return CertCorrection{r.composition->sensor_M * M, b + A * r.composition->sensor_b};
     return CertCorrection{M, b};
   };
 }
@@ -74,7 +75,7 @@ std::function<CertCorrection(const Eigen::VectorXd&)> cert_correction_map(
 // Central differences of f at theta, one column per parameter, with steps of a thousandth of
 // each parameter's standard error (the scale on which the covariance says anything).
 Eigen::MatrixXd cert_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                         const Eigen::VectorXd& theta, const Eigen::VectorXd& sigma) {
+                              const Eigen::VectorXd& theta, const Eigen::VectorXd& sigma) {
   const Eigen::VectorXd f0 = f(theta);
   Eigen::MatrixXd J(f0.size(), theta.size());
   for (Eigen::Index k = 0; k < theta.size(); ++k) {
@@ -95,10 +96,12 @@ Eigen::VectorXd cert_flatten(const CertCorrection& c) {
   return v;
 }
 
-double cert_rms(const Eigen::VectorXd& e) { return e.size() ? std::sqrt(e.squaredNorm() / e.size()) : 0; }
+double cert_rms(const Eigen::VectorXd& e) {
+  return e.size() ? std::sqrt(e.squaredNorm() / e.size()) : 0;
+}
 
 std::string cert_lab_field_text(const solver::FitOptions& options, const solver::FitResult& r,
-                           const std::vector<solver::ReadingPair>& pairs) {
+                                const std::vector<solver::ReadingPair>& pairs) {
   const auto stated = [](const solver::LabField& f) {
     const double total = f.field_nT.norm();
     // u(|B|) to first order: the per-axis standard errors projected on B's direction.
@@ -124,22 +127,25 @@ std::string cert_lab_field_text(const solver::FitOptions& options, const solver:
 
 // The corrected total-field error over one set, e_i(theta) = |M (Fm_i - b)| - T_i, with its
 // uncertainty. T_i is the reference |F_i|, or |B_lab| for a composed correction (which
-// corrects to the true field: fit.h, Composition). Empty where the pairs are not what the fit
-// was evaluated on (an attitude fit's reference is the lab field): the errors must be the
-// stored ones (per reading; a composed fit, its "composed" stage RMS) to roundoff.
+// corrects to the true field: fit.h, Composition) and for the attitude model (whose reference
+// is the lab field). Empty where the pairs' carrier readings are not what the fit was
+// evaluated on (an attitude fit of another phase): the errors must be the stored ones (per
+// reading; a composed fit, its "composed" stage RMS) to roundoff.
 std::optional<CertificateResult> cert_set_result(
     const solver::FitResult& r, const solver::FitOptions& options, solver::ReadingSet set,
     const std::vector<const solver::ReadingPair*>& chosen, const std::vector<double>& afters,
-    const std::function<CertCorrection(const Eigen::VectorXd&)>& map,
-    const Eigen::VectorXd& theta, const Eigen::VectorXd& sigma) {
+    const std::function<CertCorrection(const Eigen::VectorXd&)>& map, const Eigen::VectorXd& theta,
+    const Eigen::VectorXd& sigma) {
   if (chosen.empty()) return std::nullopt;
   const bool composed = r.composition.has_value();
-  if (composed && !options.lab_field) return std::nullopt;
+  // Against the lab field: a composed correction, and the attitude model's references.
+  const bool against_lab = composed || r.model == solver::Model::kAttitude;
+  if (against_lab && !options.lab_field) return std::nullopt;
   const auto m = static_cast<Eigen::Index>(chosen.size());
   Eigen::VectorXd truth(m), before(m);
   for (Eigen::Index i = 0; i < m; ++i) {
     const auto& p = *chosen[static_cast<std::size_t>(i)];
-    truth(i) = composed ? options.lab_field->field_nT.norm() : p.reference_total_nT;
+    truth(i) = against_lab ? options.lab_field->field_nT.norm() : p.reference_total_nT;
     before(i) = p.measured_nT.norm() - truth(i);
   }
   const auto errors = [&](const Eigen::VectorXd& t) {
@@ -175,7 +181,8 @@ std::optional<CertificateResult> cert_set_result(
   result.n = static_cast<int>(m);
   result.before_rms_nT = cert_rms(before);
   result.after_rms_nT = cert_rms(e);
-  result.after_rms_U_nT = kCoverageFactor * std::sqrt(std::max(0.0, (Jr * cov * Jr.transpose())(0, 0)));
+  result.after_rms_U_nT =
+      kCoverageFactor * std::sqrt(std::max(0.0, (Jr * cov * Jr.transpose())(0, 0)));
   result.after_max_abs_nT = e.cwiseAbs().maxCoeff();
   result.field_U_max_nT = kCoverageFactor * field_u.maxCoeff();
   return result;
@@ -190,14 +197,17 @@ Certificate make_certificate(const db::Store& store, int64_t session_id,
   if (!accepted)
     throw std::invalid_argument("session " + std::to_string(session_id) +
                                 " has no accepted fit: a certificate is issued for the accepted "
-                                "fit only (rig accept " + std::to_string(session_id) + " --fit N)");
+                                "fit only (rig accept " +
+                                std::to_string(session_id) + " --fit N)");
   const db::FitRecord& fit = *accepted;
   const solver::FitResult& r = fit.result;
-  const std::string name = "fit " + std::to_string(fit.id) + " of session " + std::to_string(session_id);
+  const std::string name =
+      "fit " + std::to_string(fit.id) + " of session " + std::to_string(session_id);
   if (r.model == solver::Model::kOrthogonality)
     throw std::invalid_argument(name + " is an orthogonality fit: it has no correction to certify");
   if (!r.covariance)
-    throw std::invalid_argument(name + " has no parameter covariance (it was stored before rig "
+    throw std::invalid_argument(name +
+                                " has no parameter covariance (it was stored before rig "
                                 "kept it): fit the session again and accept the new fit");
 
   Certificate c;
