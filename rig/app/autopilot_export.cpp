@@ -49,19 +49,19 @@ struct ApDeployed {
 };
 
 ApDeployed ap_deployed(const Report& report, const ExportOptions& options, const char* format,
-                  const char* orientation_parameter) {
+                       const char* orientation_parameter) {
   internal::require_correction(report.fit, format);
   const internal::Correction c = internal::deployed_correction(report.fit.result);
   ApDeployed out;
   out.split = polar_split(c.M);
   out.b_nT = c.b;
   if (out.split.angle_deg > options.rotation_warning_deg) {
-    out.warnings.push_back(
-        "the correction of fit " + std::to_string(report.fit.id) + " includes a rotation of " +
-        ap_rotation_text(out.split) + " (M = R S; the file carries S only, which gives the same " +
-        "total field): the mounting rotation must come from the autopilot's " +
-        orientation_parameter + ", else headings are off by up to " +
-        ap_fixed(out.split.angle_deg, 1) + " deg");
+    out.warnings.push_back("the correction of fit " + std::to_string(report.fit.id) +
+                           " includes a rotation of " + ap_rotation_text(out.split) +
+                           " (M = R S; the file carries S only, which gives the same " +
+                           "total field): the mounting rotation must come from the autopilot's " +
+                           orientation_parameter + ", else headings are off by up to " +
+                           ap_fixed(out.split.angle_deg, 1) + " deg");
   }
   return out;
 }
@@ -71,7 +71,7 @@ void ap_refuse(const std::string& format, const std::string& what) {
 }
 
 void ap_header_comments(std::ostream& out, const Report& report, const ApDeployed& d,
-                     const std::string& prefix) {
+                        const std::string& prefix) {
   out << prefix << "Magnetometer calibration exported by rig: "
       << c_comment_text(internal::provenance(report)) << ".\n"
       << prefix << "Sensor: " << c_comment_text(report.session.sensor.value_or("unspecified"))
@@ -121,16 +121,19 @@ ExportText export_ardupilot(const Report& report, const ExportOptions& options) 
   const char axes[3] = {'X', 'Y', 'Z'};
   for (int k = 0; k < 3; ++k) {
     if (!(diagonal(k) > kArdupilotDiagonalMin && diagonal(k) < kArdupilotDiagonalMax))
-      ap_refuse("ardupilot", std::string("COMPASS_DIA_") + axes[k] + " = " + ap_value(diagonal(k)) +
-                              " is outside 0.2 .. 5, which ArduPilot's compass calibration refuses");
+      ap_refuse("ardupilot",
+                std::string("COMPASS_DIA_") + axes[k] + " = " + ap_value(diagonal(k)) +
+                    " is outside 0.2 .. 5, which ArduPilot's compass calibration refuses");
     if (!(std::abs(off_diagonal(k)) < kArdupilotOffDiagonalMax))
-      ap_refuse("ardupilot", std::string("COMPASS_ODI_") + axes[k] + " = " + ap_value(off_diagonal(k)) +
-                              " is outside -1 .. 1, which ArduPilot's compass calibration refuses");
+      ap_refuse("ardupilot",
+                std::string("COMPASS_ODI_") + axes[k] + " = " + ap_value(off_diagonal(k)) +
+                    " is outside -1 .. 1, which ArduPilot's compass calibration refuses");
   }
   if (!(offsets_mG.norm() < kArdupilotOffsetsMax_mG))
-    ap_refuse("ardupilot", "the offsets' length " + ap_fixed(offsets_mG.norm(), 1) +
-                            " mG exceeds COMPASS_OFFS_MAX's default of 1800 mG: ArduPilot refuses to arm "
-                            "(\"Compass offsets too high\"); move the sensor away from the iron");
+    ap_refuse("ardupilot",
+              "the offsets' length " + ap_fixed(offsets_mG.norm(), 1) +
+                  " mG exceeds COMPASS_OFFS_MAX's default of 1800 mG: ArduPilot refuses to arm "
+                  "(\"Compass offsets too high\"); move the sensor away from the iron");
   std::ostringstream out;
   ap_header_comments(out, report, d, "# ");
   out << "# ArduPilot applies mag = mat * (raw + offsets), raw in milligauss "
@@ -151,8 +154,9 @@ ExportText export_ardupilot(const Report& report, const ExportOptions& options) 
 ExportText export_px4(const Report& report, const ExportOptions& options) {
   const int instance = options.instance.value_or(0);
   if (instance < 0 || instance > kPx4MaxInstance)
-    ap_refuse("--instance", "PX4 has magnetometer calibrations 0 to 3 (CAL_MAG0 .. CAL_MAG3), got " +
-                             std::to_string(instance));
+    ap_refuse("--instance",
+              "PX4 has magnetometer calibrations 0 to 3 (CAL_MAG0 .. CAL_MAG3), got " +
+                  std::to_string(instance));
   const std::string p = "CAL_MAG" + std::to_string(instance) + "_";
   const ApDeployed d = ap_deployed(report, options, "px4", (p + "ROT").c_str());
   const Mat3& S = d.split.symmetric;
@@ -164,13 +168,15 @@ ExportText export_px4(const Report& report, const ExportOptions& options) {
   for (int k = 0; k < 3; ++k) {
     if (!(scale(k) >= kPx4ScaleMin && scale(k) <= kPx4ScaleMax))
       ap_refuse("px4", p + axes[k] + "SCALE = " + ap_value(scale(k)) +
-                        " is outside 0.1 .. 3.0, the parameter's range in PX4");
+                           " is outside 0.1 .. 3.0, the parameter's range in PX4");
   }
-  if (!offsets_G.allFinite() || !off_diagonal.allFinite()) ap_refuse("px4", "offsets are not finite");
+  if (!offsets_G.allFinite() || !off_diagonal.allFinite())
+    ap_refuse("px4", "offsets are not finite");
   std::ostringstream out;
   out << "# Onboard parameters for Vehicle 1\n#\n";
   ap_header_comments(out, report, d, "# ");
-  out << "# PX4 applies scale * (raw - offset), raw in gauss (sensor_calibration/Magnetometer.hpp);\n"
+  out << "# PX4 applies scale * (raw - offset), raw in gauss "
+         "(sensor_calibration/Magnetometer.hpp);\n"
       << "# scale is symmetric with xSCALE on the diagonal and xODIAG = (xy, xz, yz); offset = b.\n"
       << "# " << p << "ID (the device id) is left as the vehicle has it: PX4 uses the calibration\n"
       << "# only for the magnetometer with that id.\n#\n"

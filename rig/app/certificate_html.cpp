@@ -24,14 +24,16 @@ void cert_row(Html& h, std::string_view term, std::string_view value) {
 void section_item(Html& h, const Certificate& c) {
   h.open("section", {{"id", "item"}}).element("h2", "1. Item, facility and procedure").open("dl");
   cert_row(h, "Sensor", c.sensor);
-  cert_row(h, "Session", std::to_string(c.session_id) + " (" + c.session_source + "), recorded " +
-                        c.session_created);
+  cert_row(
+      h, "Session",
+      std::to_string(c.session_id) + " (" + c.session_source + "), recorded " + c.session_created);
   cert_row(h, "Rig profile", c.rig_profile);
   cert_row(h, "Profile SHA-256", c.profile_sha256);
   cert_row(h, "Procedure", c.procedure);
   cert_row(h, "Operator", c.operator_name);
-  cert_row(h, "Fit", std::to_string(c.fit_id) + ": model " + c.model + ", loss " + c.loss + ", " +
-                    c.fit_created + (c.composed ? ", composed with the sensor's own calibration" : ""));
+  cert_row(h, "Fit",
+           std::to_string(c.fit_id) + ": model " + c.model + ", loss " + c.loss + ", " +
+               c.fit_created + (c.composed ? ", composed with the sensor's own calibration" : ""));
   cert_row(h, "Accepted", c.accepted_by + ", " + c.accepted_at);
   cert_row(h, "Lab field", c.lab_field);
   h.close("dl").close("section");
@@ -60,9 +62,13 @@ void section_method(Html& h, const Certificate& c) {
 }
 
 void section_correction(Html& h, const Certificate& c) {
-  h.open("section", {{"id", "correction"}}).element("h2", "3. Correction F\u0302 = M (Fm \u2212 b)");
+  h.open("section", {{"id", "correction"}})
+      .element("h2", "3. Correction F\u0302 = M (Fm \u2212 b)");
   h.open("div", {{"class", "blocks"}});
-  h.open("table", {{"class", "matrix"}}).open("caption").text("M (dimensionless) \u00b1 U").close("caption");
+  h.open("table", {{"class", "matrix"}})
+      .open("caption")
+      .text("M (dimensionless) \u00b1 U")
+      .close("caption");
   for (int i = 0; i < 3; ++i) {
     h.open("tr");
     for (int j = 0; j < 3; ++j) {
@@ -76,8 +82,10 @@ void section_correction(Html& h, const Certificate& c) {
   h.open("table", {{"class", "matrix"}}).open("caption").text("b (nT) \u00b1 U").close("caption");
   for (int i = 0; i < 3; ++i) {
     const CertificateParameter& p = c.correction[static_cast<std::size_t>(9 + i)];
-    h.open("tr").element("td", cert_fixed(p.value, 1) + " \u00b1 " + cert_fixed(p.expanded_uncertainty, 1),
-                         {{"class", "num"}}).close("tr");
+    h.open("tr")
+        .element("td", cert_fixed(p.value, 1) + " \u00b1 " + cert_fixed(p.expanded_uncertainty, 1),
+                 {{"class", "num"}})
+        .close("tr");
   }
   h.close("table").close("div").close("section");
 }
@@ -85,8 +93,10 @@ void section_correction(Html& h, const Certificate& c) {
 void section_results(Html& h, const Certificate& c) {
   h.open("section", {{"id", "results"}}).element("h2", "4. Corrected total-field error");
   if (c.results.empty()) {
-    h.element("p", "Not available: the session's stored readings are not the ones this fit was "
-                   "evaluated on.", {{"class", "note"}});
+    h.element("p",
+              "Not available: the session's stored readings are not the ones this fit was "
+              "evaluated on.",
+              {{"class", "note"}});
     return void(h.close("section"));
   }
   h.open("table", {{"class", "results"}}).open("thead").open("tr");
@@ -96,8 +106,8 @@ void section_results(Html& h, const Certificate& c) {
   h.close("tr").close("thead").open("tbody");
   for (const auto& r : c.results) {
     h.open("tr").element("td", r.set).element("td", std::to_string(r.n), {{"class", "num"}});
-    for (double v : {r.before_rms_nT, r.after_rms_nT, r.after_rms_U_nT, r.after_max_abs_nT,
-                     r.field_U_max_nT})
+    for (double v :
+         {r.before_rms_nT, r.after_rms_nT, r.after_rms_U_nT, r.after_max_abs_nT, r.field_U_max_nT})
       h.element("td", cert_fixed(v, 1), {{"class", "num"}});
     h.close("tr");
   }
@@ -116,8 +126,9 @@ void section_signatures(Html& h, const Certificate& c) {
             "The results relate only to the item calibrated, as mounted during the session named "
             "above. This certificate shall not be reproduced except in full.");
   h.open("div", {{"class", "signatures"}});
-  for (const auto& [role, name] : {std::pair<const char*, const std::string*>{"Calibrated by", &c.operator_name},
-                                   {"Approved by", &c.accepted_by}}) {
+  for (const auto& [role, name] :
+       {std::pair<const char*, const std::string*>{"Calibrated by", &c.operator_name},
+        {"Approved by", &c.accepted_by}}) {
     h.open("div", {{"class", "signature"}}).element("div", "", {{"class", "line"}});
     h.element("p", std::string(role) + ": " + *name).element("p", "Date:").close("div");
   }
@@ -153,14 +164,21 @@ std::string render_certificate_html(const Certificate& c) {
   Html h;
   h.raw("<!DOCTYPE html>\n").open("html", {{"lang", "en"}}).open("head");
   h.raw("<meta charset=\"utf-8\">");
-  h.raw("<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
-        "style-src 'unsafe-inline'\">");
+  h.raw(
+      "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
+      "style-src 'unsafe-inline'\">");
   h.open("meta", {{"name", "generator"}, {"content", "rig " + c.software_version}});
   h.element("title", "Calibration certificate " + c.number);
   h.open("style").raw(kCertificateCss).close("style").close("head").open("body");
   h.open("header").element("h1", "Calibration certificate");
-  h.open("p").text("No. " + c.number).raw("<br>").text("Issued " + c.issued).raw("<br>")
-      .text("Page 1 of 1").close("p").close("header");
+  h.open("p")
+      .text("No. " + c.number)
+      .raw("<br>")
+      .text("Issued " + c.issued)
+      .raw("<br>")
+      .text("Page 1 of 1")
+      .close("p")
+      .close("header");
   h.open("main");
   section_item(h, c);
   section_method(h, c);

@@ -1,5 +1,5 @@
-// SHA-256 of a text, for the pages that identify a stored profile by its hash (private to
-// rig/app: the report and the certificate).
+// SHA-256 of a text, for the pages that identify a stored profile by its hash (the store keeps
+// the profile's text but not its hash). Private to rig/app: the report and the certificate.
 #pragma once
 
 #include <string>

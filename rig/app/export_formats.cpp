@@ -211,11 +211,16 @@ std::string c_header_upper(std::string text) {
 // measured_nT, measured_LSB, ...: the unit in the argument's name.
 std::string c_header_unit_suffix(const OutputUnits& units) {
   switch (units.unit) {
-    case FieldUnit::kNanotesla: return "nT";
-    case FieldUnit::kMicrotesla: return "uT";
-    case FieldUnit::kMilligauss: return "mG";
-    case FieldUnit::kGauss: return "G";
-    case FieldUnit::kLsb: return "LSB";
+    case FieldUnit::kNanotesla:
+      return "nT";
+    case FieldUnit::kMicrotesla:
+      return "uT";
+    case FieldUnit::kMilligauss:
+      return "mG";
+    case FieldUnit::kGauss:
+      return "G";
+    case FieldUnit::kLsb:
+      return "LSB";
   }
   return "nT";
 }
@@ -224,9 +229,10 @@ std::string c_header_unit_suffix(const OutputUnits& units) {
 
 void check_symbol_prefix(const std::string& prefix) {
   const auto alpha = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
-  const auto alnum = [&](char c) { return alpha(c) || std::isdigit(static_cast<unsigned char>(c)); };
-  if (prefix.empty() || !alpha(prefix.front()) ||
-      !std::all_of(prefix.begin(), prefix.end(), alnum))
+  const auto alnum = [&](char c) {
+    return alpha(c) || std::isdigit(static_cast<unsigned char>(c));
+  };
+  if (prefix.empty() || !alpha(prefix.front()) || !std::all_of(prefix.begin(), prefix.end(), alnum))
     throw std::invalid_argument("--symbol-prefix: '" + prefix +
                                 "' is not the start of a C identifier (letters, digits and _, "
                                 "not starting with a digit)");
@@ -248,8 +254,8 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
   const Mat3& M = deployed.M;
   const Vec3 b = deployed.b / units.nT_per_unit();
   std::ostringstream out;
-  out << "/* Magnetometer correction exported by rig: session " << session.id << ", fit "
-      << fit.id << " (" << solver::to_string(r.model) << ", " << solver::to_string(r.loss)
+  out << "/* Magnetometer correction exported by rig: session " << session.id << ", fit " << fit.id
+      << " (" << solver::to_string(r.model) << ", " << solver::to_string(r.loss)
       << (r.composition ? ", composed with the sensor's own calibration" : "") << "), "
       << fit.created << ".\n"
       << " * Sensor: " << c_comment_text(session.sensor.value_or("unspecified")) << ".\n"
@@ -262,8 +268,8 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
       << "#define " << P << "INLINE static\n#endif\n\n"
       << "static const " << t << " " << p << "M[3][3] = {\n";
   for (int i = 0; i < 3; ++i) {
-    out << "    {" << c_header_literal(M(i, 0), type) << ", " << c_header_literal(M(i, 1), type) << ", "
-        << c_header_literal(M(i, 2), type) << "}" << (i < 2 ? "," : "") << "\n";
+    out << "    {" << c_header_literal(M(i, 0), type) << ", " << c_header_literal(M(i, 1), type)
+        << ", " << c_header_literal(M(i, 2), type) << "}" << (i < 2 ? "," : "") << "\n";
   }
   out << "};\n\n/* " << c_comment_text(units.label()) << " */\nstatic const " << t << " " << p
       << "b[3] = {" << c_header_literal(b(0), type) << ", " << c_header_literal(b(1), type) << ", "
@@ -291,11 +297,16 @@ std::optional<ExportFormat> export_format_from_string(std::string_view name) {
 
 std::string_view to_string(ExportFormat format) {
   switch (format) {
-    case ExportFormat::kJson: return "json";
-    case ExportFormat::kCsv: return "csv";
-    case ExportFormat::kCHeader: return "c-header";
-    case ExportFormat::kArdupilot: return "ardupilot";
-    case ExportFormat::kPx4: return "px4";
+    case ExportFormat::kJson:
+      return "json";
+    case ExportFormat::kCsv:
+      return "csv";
+    case ExportFormat::kCHeader:
+      return "c-header";
+    case ExportFormat::kArdupilot:
+      return "ardupilot";
+    case ExportFormat::kPx4:
+      return "px4";
   }
   return "?";
 }
@@ -311,18 +322,24 @@ void check_export_options(ExportFormat format, const ExportOptions& options) {
   if (options.units && format != ExportFormat::kCHeader && format != ExportFormat::kCsv)
     refuse("--units", autopilot ? "c-header and csv: the autopilot's units are fixed"
                                 : "c-header and csv: json is always in nT");
-  if (options.symbol_prefix && format != ExportFormat::kCHeader) refuse("--symbol-prefix", "c-header");
+  if (options.symbol_prefix && format != ExportFormat::kCHeader)
+    refuse("--symbol-prefix", "c-header");
   if (options.c_type && format != ExportFormat::kCHeader) refuse("--type", "c-header");
 }
 
 ExportText render_export(const Report& report, ExportFormat format, const ExportOptions& options) {
   check_export_options(format, options);
   switch (format) {
-    case ExportFormat::kJson: return {export_json(report).dump(2) + "\n", {}};
-    case ExportFormat::kCsv: return {export_csv(report, options.units.value_or(OutputUnits{})), {}};
-    case ExportFormat::kCHeader: return {export_c_header(report, options), {}};
-    case ExportFormat::kArdupilot: return export_ardupilot(report, options);
-    case ExportFormat::kPx4: return export_px4(report, options);
+    case ExportFormat::kJson:
+      return {export_json(report).dump(2) + "\n", {}};
+    case ExportFormat::kCsv:
+      return {export_csv(report, options.units.value_or(OutputUnits{})), {}};
+    case ExportFormat::kCHeader:
+      return {export_c_header(report, options), {}};
+    case ExportFormat::kArdupilot:
+      return export_ardupilot(report, options);
+    case ExportFormat::kPx4:
+      return export_px4(report, options);
   }
   throw std::logic_error("unknown export format");
 }

@@ -22,22 +22,32 @@ std::optional<FieldUnit> field_unit_from_string(std::string_view name) {
 
 std::string_view to_string(FieldUnit unit) {
   switch (unit) {
-    case FieldUnit::kNanotesla: return "nT";
-    case FieldUnit::kMicrotesla: return "uT";
-    case FieldUnit::kMilligauss: return "mG";
-    case FieldUnit::kGauss: return "G";
-    case FieldUnit::kLsb: return "LSB";
+    case FieldUnit::kNanotesla:
+      return "nT";
+    case FieldUnit::kMicrotesla:
+      return "uT";
+    case FieldUnit::kMilligauss:
+      return "mG";
+    case FieldUnit::kGauss:
+      return "G";
+    case FieldUnit::kLsb:
+      return "LSB";
   }
   return "?";
 }
 
 double OutputUnits::nT_per_unit() const {
   switch (unit) {
-    case FieldUnit::kNanotesla: return 1.0;
-    case FieldUnit::kMicrotesla: return 1e3;
-    case FieldUnit::kMilligauss: return 1e2;
-    case FieldUnit::kGauss: return kNanoteslaPerGauss;
-    case FieldUnit::kLsb: return kNanoteslaPerGauss / lsb_per_gauss;
+    case FieldUnit::kNanotesla:
+      return 1.0;
+    case FieldUnit::kMicrotesla:
+      return 1e3;
+    case FieldUnit::kMilligauss:
+      return 1e2;
+    case FieldUnit::kGauss:
+      return kNanoteslaPerGauss;
+    case FieldUnit::kLsb:
+      return kNanoteslaPerGauss / lsb_per_gauss;
   }
   return 1.0;
 }
@@ -55,12 +65,14 @@ OutputUnits output_units(const std::optional<std::string>& units,
   OutputUnits out;
   if (units) {
     const auto unit = field_unit_from_string(*units);
-    if (!unit) throw std::invalid_argument("--units: expected nT, uT, mG, G or LSB, got '" + *units + "'");
+    if (!unit)
+      throw std::invalid_argument("--units: expected nT, uT, mG, G or LSB, got '" + *units + "'");
     out.unit = *unit;
   }
   if (out.unit == FieldUnit::kLsb) {
     if (!lsb_per_gauss)
-      throw std::invalid_argument("--units LSB needs --lsb-per-unit X: the sensor's counts per gauss");
+      throw std::invalid_argument(
+          "--units LSB needs --lsb-per-unit X: the sensor's counts per gauss");
     if (!std::isfinite(*lsb_per_gauss) || !(*lsb_per_gauss > 0))
       throw std::invalid_argument("--lsb-per-unit: expected a positive number of LSB per gauss");
     out.lsb_per_gauss = *lsb_per_gauss;

@@ -22,19 +22,23 @@ int run_certificate(const GlobalOptions& global, const CertificateArgs& args) {
   const app::Certificate certificate = app::make_certificate(store, args.session, kVersion);
   const std::string html = app::render_certificate_html(certificate);
   const bool to_stdout = args.output.empty() || args.output == "-";
-  if (!to_stdout) app::write_file_atomically(args.output, html, app::database_files(global.db_path));
+  if (!to_stdout)
+    app::write_file_atomically(args.output, html, app::database_files(global.db_path));
   if (global.json) {
     nlohmann::json out = {{"session", certificate.session_id},
                           {"fit", certificate.fit_id},
                           {"number", certificate.number}};
-    if (!to_stdout) out["output"] = args.output;
-    else out["html"] = html;
+    if (!to_stdout)
+      out["output"] = args.output;
+    else
+      out["html"] = html;
     print_json(out);
   } else if (to_stdout) {
     std::cout << html;
   } else {
-    std::cerr << "wrote certificate " << certificate.number << " (session " << certificate.session_id
-              << ", fit " << certificate.fit_id << ") to " << args.output << '\n';
+    std::cerr << "wrote certificate " << certificate.number << " (session "
+              << certificate.session_id << ", fit " << certificate.fit_id << ") to " << args.output
+              << '\n';
   }
   return 0;
 }

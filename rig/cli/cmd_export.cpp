@@ -30,16 +30,19 @@ struct ExportArgs {
 app::ExportOptions export_options(const ExportArgs& args) {
   app::ExportOptions options;
   options.instance = args.instance;
-  if (args.units || args.lsb_per_gauss) options.units = app::output_units(args.units, args.lsb_per_gauss);
+  if (args.units || args.lsb_per_gauss)
+    options.units = app::output_units(args.units, args.lsb_per_gauss);
   options.symbol_prefix = args.symbol_prefix;
   if (args.symbol_prefix) app::check_symbol_prefix(*args.symbol_prefix);
-  if (args.c_type) options.c_type = *args.c_type == "float" ? app::CType::kFloat : app::CType::kDouble;
+  if (args.c_type)
+    options.c_type = *args.c_type == "float" ? app::CType::kFloat : app::CType::kDouble;
   return options;
 }
 
 int run_export(const GlobalOptions& global, const ExportArgs& args) {
   const std::optional<app::ExportFormat> format = app::export_format_from_string(args.format);
-  if (!format) throw std::invalid_argument("--format: expected json, csv, c-header, ardupilot or px4");
+  if (!format)
+    throw std::invalid_argument("--format: expected json, csv, c-header, ardupilot or px4");
   const app::ExportOptions options = export_options(args);
   app::check_export_options(*format, options);  // before the store is opened: a usage error
   const db::Store store = open_store(global, app::StoreAccess::kRead);
@@ -51,7 +54,8 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
   for (const auto& w : rendered.warnings) std::cerr << "rig: warning: " << w << '\n';
   const std::string& text = rendered.text;
   const bool to_stdout = args.output.empty() || args.output == "-";
-  if (!to_stdout) app::write_file_atomically(args.output, text, app::database_files(global.db_path));
+  if (!to_stdout)
+    app::write_file_atomically(args.output, text, app::database_files(global.db_path));
   if (global.json && to_stdout && *format == app::ExportFormat::kJson) {
     std::cout << text;  // the contract is already one JSON object
   } else if (global.json) {
@@ -60,8 +64,10 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
                           {"fit", report.fit.id},
                           {"format", args.format},
                           {"warnings", rendered.warnings}};
-    if (!to_stdout) out["output"] = args.output;
-    else out["text"] = text;
+    if (!to_stdout)
+      out["output"] = args.output;
+    else
+      out["text"] = text;
     print_json(out);
   } else if (to_stdout) {
     std::cout << text;
@@ -76,7 +82,8 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
 
 void register_export(Commands& commands) {
   auto args = std::make_shared<ExportArgs>();
-  CLI::App* cmd = add_command(commands, "export", "Export a fit's correction for a deployed sensor");
+  CLI::App* cmd =
+      add_command(commands, "export", "Export a fit's correction for a deployed sensor");
   cmd->add_option("id", args->session, "Session id")->required();
   cmd->add_option("--fit", args->fit,
                   "Fit id (default: the session's accepted fit, else its latest, with a warning)");

@@ -34,8 +34,8 @@ class QuietRun final : public RunObserver {
 // Page objects of a PDF: "/Type /Page" (not "/Type /Pages", the tree above them).
 int pdf_pages(const std::string& pdf) {
   const std::regex page(R"(/Type\s*/Page(?![a-zA-Z]))");
-  return static_cast<int>(std::distance(std::sregex_iterator(pdf.begin(), pdf.end(), page),
-                                        std::sregex_iterator()));
+  return static_cast<int>(
+      std::distance(std::sregex_iterator(pdf.begin(), pdf.end(), page), std::sregex_iterator()));
 }
 
 class CertificateInBrowser : public ::testing::Test {
@@ -99,9 +99,9 @@ TEST_F(CertificateInBrowser, OfARunPrintsAsOnePageWithEverySection) {
   const std::string shot = chromium_->screenshot("file://" + page.string(), png, 1123);
   EXPECT_GT(shot.size(), 20000u) << "the screenshot looks blank";
   if (const char* keep = std::getenv("RIG_CERTIFICATE_SCREENSHOT"); keep && *keep) {
-    const auto small = rig::testing::run_process(chromium_->command(
-        {"--screenshot=" + std::string(keep), "--window-size=794,1123", "--hide-scrollbars",
-         "file://" + page.string()}));
+    const auto small = rig::testing::run_process(
+        chromium_->command({"--screenshot=" + std::string(keep), "--window-size=794,1123",
+                            "--hide-scrollbars", "file://" + page.string()}));
     EXPECT_EQ(small.status, 0) << small.err;
   }
 }

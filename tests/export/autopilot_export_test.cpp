@@ -28,11 +28,11 @@ class AutopilotExport : public RigCommand {
   }
   // A carrier with a few degrees of mounting rotation, hard and soft iron.
   std::string rotated_session(double angle_deg = 4.0) {
-    const Matrix3d soft = (Matrix3d() << 1.03, 0.02, -0.01, 0.02, 0.97, 0.015, -0.01, 0.015, 1.01)
-                              .finished();
-    return session_of(synthetic_csv(rotation_deg(angle_deg, Vector3d(1, 2, 3)) * soft,
-                                    Vector3d(1200, -800, 450)),
-                      "rotated");
+    const Matrix3d soft =
+        (Matrix3d() << 1.03, 0.02, -0.01, 0.02, 0.97, 0.015, -0.01, 0.015, 1.01).finished();
+    return session_of(
+        synthetic_csv(rotation_deg(angle_deg, Vector3d(1, 2, 3)) * soft, Vector3d(1200, -800, 450)),
+        "rotated");
   }
 
   int sessions_ = 0;
@@ -66,8 +66,10 @@ Vector3d px4_correct(const std::map<std::string, double>& p, const std::string& 
 
 TEST_F(AutopilotExport, ArdupilotFileGivesRigsTotalFieldErrorsWithArdupilotsFormula) {
   for (const std::string& id : {std::string("1"), std::string("2")}) {
-    if (id == "1") session_of(read_text(kData + "/paper-table1.csv"), "FVM-400");
-    else rotated_session();
+    if (id == "1")
+      session_of(read_text(kData + "/paper-table1.csv"), "FVM-400");
+    else
+      rotated_session();
     const ProcessResult r = rig({"export", id, "--format", "ardupilot"});
     ASSERT_EQ(r.status, 0) << r.err;
     const auto params = read_ardupilot_params(r.out);
@@ -86,8 +88,10 @@ TEST_F(AutopilotExport, ArdupilotFileGivesRigsTotalFieldErrorsWithArdupilotsForm
 
 TEST_F(AutopilotExport, Px4FileGivesRigsTotalFieldErrorsWithPx4sFormula) {
   for (const std::string& id : {std::string("1"), std::string("2")}) {
-    if (id == "1") session_of(read_text(kData + "/paper-table1.csv"), "FVM-400");
-    else rotated_session();
+    if (id == "1")
+      session_of(read_text(kData + "/paper-table1.csv"), "FVM-400");
+    else
+      rotated_session();
     const ProcessResult r = rig({"export", id, "--format", "px4"});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.out.rfind("# Onboard parameters for Vehicle 1\n", 0), 0u) << r.out;
@@ -156,25 +160,29 @@ TEST_F(AutopilotExport, RotationBeyondADegreeIsWarnedAndWrittenInTheFile) {
     // The rotation's angle, about 4 degrees, is in the file's comment.
     EXPECT_NE(r.out.find("R, the mounting rotation: 4.0"), std::string::npos) << r.out;
   }
-  EXPECT_NE(rig({"export", id, "--format", "ardupilot"}).out.find("COMPASS_ORIENT"), std::string::npos);
+  EXPECT_NE(rig({"export", id, "--format", "ardupilot"}).out.find("COMPASS_ORIENT"),
+            std::string::npos);
   EXPECT_NE(rig({"export", id, "--format", "px4"}).out.find("CAL_MAG0_ROT"), std::string::npos);
 }
 
 TEST_F(AutopilotExport, ValuesTheAutopilotWouldRejectAreRefusedWithTheLimit) {
   // Hard iron of 3 000 mG: beyond COMPASS_OFFS_MAX (1800 mG); PX4 takes any offset.
-  const std::string big_offset = session_of(synthetic_csv(Matrix3d::Identity(), Vector3d(300000, 0, 0)), "iron");
+  const std::string big_offset =
+      session_of(synthetic_csv(Matrix3d::Identity(), Vector3d(300000, 0, 0)), "iron");
   ProcessResult r = rig({"export", big_offset, "--format", "ardupilot"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("COMPASS_OFFS_MAX"), std::string::npos) << r.err;
   EXPECT_EQ(rig({"export", big_offset, "--format", "px4"}).status, 0);
   // A sensor reading a quarter of the field: M = 4 is beyond PX4's 3.0, within ArduPilot's 5.
-  const std::string weak = session_of(synthetic_csv(0.25 * Matrix3d::Identity(), Vector3d::Zero()), "weak");
+  const std::string weak =
+      session_of(synthetic_csv(0.25 * Matrix3d::Identity(), Vector3d::Zero()), "weak");
   r = rig({"export", weak, "--format", "px4"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("CAL_MAG0_XSCALE"), std::string::npos) << r.err;
   EXPECT_EQ(rig({"export", weak, "--format", "ardupilot"}).status, 0);
   // One fifth: M = 5.5 is beyond both.
-  const std::string weaker = session_of(synthetic_csv(Matrix3d(Vector3d(1, 1, 0.18).asDiagonal()), Vector3d::Zero()), "weaker");
+  const std::string weaker = session_of(
+      synthetic_csv(Matrix3d(Vector3d(1, 1, 0.18).asDiagonal()), Vector3d::Zero()), "weaker");
   r = rig({"export", weaker, "--format", "ardupilot"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("COMPASS_DIA_Z"), std::string::npos) << r.err;

@@ -1,11 +1,12 @@
 // The certificate's model: what it refuses, and that its uncertainties are the covariance
 // propagated correctly (against the analytic Jacobian of M = A^-1).
+#include "rig/app/certificate.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "export_test_util.h"
-#include "rig/app/certificate.h"
 #include "rig/app/fit_request.h"
 #include "rig/app/store_access.h"
 #include "rig/db/csv_import.h"
@@ -78,8 +79,10 @@ TEST_F(CertificateModel, PropagatesTheCovarianceToTheDeployedCorrection) {
   const Eigen::VectorXd u = (J * *r.covariance * J.transpose()).diagonal().cwiseSqrt();
   ASSERT_EQ(c.correction.size(), 12u);
   for (int k = 0; k < 12; ++k) {
-    EXPECT_NEAR(c.correction[k].value, k < 9 ? M(k / 3, k % 3) : r.b(k - 9), 1e-12 * (1 + std::abs(r.b.norm())));
-    EXPECT_NEAR(c.correction[k].expanded_uncertainty, 2 * u(k), 1e-5 * 2 * u(k)) << c.correction[k].name;
+    EXPECT_NEAR(c.correction[k].value, k < 9 ? M(k / 3, k % 3) : r.b(k - 9),
+                1e-12 * (1 + std::abs(r.b.norm())));
+    EXPECT_NEAR(c.correction[k].expanded_uncertainty, 2 * u(k), 1e-5 * 2 * u(k))
+        << c.correction[k].name;
   }
   // The fit and the held-out test set, each with an uncertainty of its RMS after error.
   ASSERT_EQ(c.results.size(), 2u);

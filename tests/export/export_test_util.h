@@ -51,7 +51,8 @@ inline std::string synthetic_csv(const Eigen::Matrix3d& A, const Eigen::Vector3d
   for (int i = 0; i < n; ++i) {
     const double z = 1.0 - 2.0 * (i + 0.5) / n;
     const double r = std::sqrt(1.0 - z * z);
-    const Eigen::Vector3d F = 48000.0 * Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    const Eigen::Vector3d F =
+        48000.0 * Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
     const Eigen::Vector3d e(std::sin(1.7 * i), std::cos(2.3 * i), std::sin(0.9 * i + 1));
     const Eigen::Vector3d Fm = A * F + b + noise_nT * e;
     csv << "a" << i << ',' << (i % 4 == 3 ? "test" : "fit") << ',' << 10 * i << ",0,0," << F(0)

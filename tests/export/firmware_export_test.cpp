@@ -57,8 +57,8 @@ TEST_F(RigCommand, EveryUnitAppliedInItsUnitsGivesTheSameCorrectedField) {
     }
   }
   // The header says which units.
-  const ProcessResult header = rig({"export", "1", "--format", "c-header", "--units", "LSB",
-                                    "--lsb-per-unit", "1090"});
+  const ProcessResult header =
+      rig({"export", "1", "--format", "c-header", "--units", "LSB", "--lsb-per-unit", "1090"});
   ASSERT_EQ(header.status, 0) << header.err;
   EXPECT_NE(header.out.find("raw reading Fm in LSB (1090 LSB/G"), std::string::npos) << header.out;
   EXPECT_NE(header.out.find("measured_LSB[3]"), std::string::npos);
@@ -70,13 +70,17 @@ TEST_F(RigCommand, TwoHeadersWithDifferentPrefixesCompileTogetherAndGiveRigsNumb
   import_paper();
   ASSERT_EQ(rig({"fit", "1"}).status, 0);
   const auto csv = dir_ / "second.csv";
-  write_text(csv, synthetic_csv(rotation_deg(3, Vector3d(0, 1, 1)) * 1.02, Vector3d(900, 50, -300)));
+  write_text(csv,
+             synthetic_csv(rotation_deg(3, Vector3d(0, 1, 1)) * 1.02, Vector3d(900, 50, -300)));
   ASSERT_EQ(rig({"import", csv.string(), "--sensor", "second"}).status, 0);
   ASSERT_EQ(rig({"fit", "2"}).status, 0);
   const auto a = dir_ / "mag_a.h", b = dir_ / "mag_b.h";
-  ASSERT_EQ(rig({"export", "1", "--format", "c-header", "--symbol-prefix", "mag_a_", "-o", a.string()}).status, 0);
-  const ProcessResult made = rig({"export", "2", "--format", "c-header", "--symbol-prefix", "mag_b_",
-                                  "--type", "float", "--units", "uT", "-o", b.string()});
+  ASSERT_EQ(
+      rig({"export", "1", "--format", "c-header", "--symbol-prefix", "mag_a_", "-o", a.string()})
+          .status,
+      0);
+  const ProcessResult made = rig({"export", "2", "--format", "c-header", "--symbol-prefix",
+                                  "mag_b_", "--type", "float", "--units", "uT", "-o", b.string()});
   ASSERT_EQ(made.status, 0) << made.err;
   const std::string header_b = read_text(b);
   EXPECT_NE(header_b.find("#ifndef MAG_B_H"), std::string::npos);
@@ -91,8 +95,8 @@ TEST_F(RigCommand, TwoHeadersWithDifferentPrefixesCompileTogetherAndGiveRigsNumb
     const std::string id = std::to_string(s + 1);
     const auto after = after_errors(rig_json({"export", id, "--format", "json"}));
     for (const RawPair& p : raw_pairs(rig_json({"show", id}))) {
-      input << s << ' ' << p.reference.norm() << ' ' << p.measured(0) << ' ' << p.measured(1)
-            << ' ' << p.measured(2) << '\n';
+      input << s << ' ' << p.reference.norm() << ' ' << p.measured(0) << ' ' << p.measured(1) << ' '
+            << p.measured(2) << '\n';
       expected.push_back(after.at(p.label));
     }
   }
@@ -105,16 +109,17 @@ TEST_F(RigCommand, TwoHeadersWithDifferentPrefixesCompileTogetherAndGiveRigsNumb
              "    if (s == 0) {\n      mag_a_apply(raw, out);\n    } else {\n"
              "      raw_uT[0] = (float)(raw[0] / 1000); raw_uT[1] = (float)(raw[1] / 1000);\n"
              "      raw_uT[2] = (float)(raw[2] / 1000);\n      mag_b_apply(raw_uT, out_uT);\n"
-             "      out[0] = 1000.0 * out_uT[0]; out[1] = 1000.0 * out_uT[1]; out[2] = 1000.0 * out_uT[2];\n"
+             "      out[0] = 1000.0 * out_uT[0]; out[1] = 1000.0 * out_uT[1]; out[2] = 1000.0 * "
+             "out_uT[2];\n"
              "    }\n"
              "    printf(\"%.6f\\n\", sqrt(out[0]*out[0]+out[1]*out[1]+out[2]*out[2]) - f);\n"
              "  }\n  return 0;\n}\n");
   write_text(dir_ / "in.txt", input.str());
   const auto exe = dir_ / "two";
   for (const char* standard : {"-std=c89", "-std=c99"}) {
-    const ProcessResult cc = run_process({"/usr/bin/cc", standard, "-pedantic", "-Wall", "-Wextra",
-                                          "-Werror", "-I", dir_.path().string(), "-o",
-                                          exe.string(), program.string(), "-lm"});
+    const ProcessResult cc =
+        run_process({"/usr/bin/cc", standard, "-pedantic", "-Wall", "-Wextra", "-Werror", "-I",
+                     dir_.path().string(), "-o", exe.string(), program.string(), "-lm"});
     ASSERT_EQ(cc.status, 0) << standard << ": " << cc.err;
   }
   const ProcessResult ran =

@@ -41,8 +41,8 @@ struct Certificate {
   int64_t fit_id = 0;
   std::string session_created, session_source, fit_created, model, loss;
   std::string rig_profile, profile_sha256, procedure;  // "not recorded" (an import) when absent
-  std::string lab_field;     // e.g. "|B| = 49 873.2 nT, U = 12.4 nT (k = 2), from ..."
-  bool composed = false;     // the sensor's own calibration is part of the correction
+  std::string lab_field;  // e.g. "|B| = 49 873.2 nT, U = 12.4 nT (k = 2), from ..."
+  bool composed = false;  // the sensor's own calibration is part of the correction
   std::vector<CertificateParameter> correction;
   std::vector<CertificateResult> results;
 };

@@ -41,9 +41,9 @@ struct ExportOptions {
   // ardupilot: compass 1..3 (1 has no number: COMPASS_OFS_X, 2 is COMPASS_OFS2_X);
   // px4: CAL_MAG0..CAL_MAG3. Absent: the first compass (ardupilot 1, px4 0).
   std::optional<int> instance;
-  std::optional<OutputUnits> units;   // c-header, csv; absent: nT
+  std::optional<OutputUnits> units;          // c-header, csv; absent: nT
   std::optional<std::string> symbol_prefix;  // c-header; absent: "rig_calibration_"
-  std::optional<CType> c_type;        // c-header; absent: double
+  std::optional<CType> c_type;               // c-header; absent: double
   // Above this angle the rotation R of M = R S (autopilot exports) is warned about.
   double rotation_warning_deg = 1.0;
 };
