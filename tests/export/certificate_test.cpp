@@ -101,6 +101,27 @@ TEST_F(CertificateModel, PropagatesTheCovarianceToTheDeployedCorrection) {
   EXPECT_EQ(c.profile_sha256, "not recorded");  // an import has no profile
 }
 
+// The scalar model's parameters are M's upper triangle and b themselves: U is twice their
+// standard errors, and M's lower triangle is exactly 0 with U = 0.
+TEST_F(CertificateModel, OfAScalarFitGivesTwiceTheStandardErrors) {
+  const Matrix3d A = (Matrix3d() << 1.02, 0.01, 0, 0.01, 0.98, 0.02, 0, 0.02, 1.01).finished();
+  const int64_t id = import_csv(rig::testing::synthetic_csv(A, Vector3d(500, -200, 100), 40, 20));
+  FitChoices choices;
+  choices.model = "scalar";
+  const Report report = fit_and_store(store_, id, fit_request(choices, store_.session(id)));
+  store_.accept_fit(id, report.fit.id, "a. person");
+  const Certificate c = make_certificate(store_, id, "test");
+  const solver::FitResult r = store_.fit(id, report.fit.id).result;
+  ASSERT_EQ(r.parameters.size(), 9u);
+  ASSERT_TRUE(r.covariance);
+  std::map<std::string, double> sigma;
+  for (const auto& p : r.parameters) sigma[p.name] = p.std_error;
+  for (const auto& p : c.correction) {
+    const double expected = sigma.count(p.name) ? 2 * sigma[p.name] : 0.0;
+    EXPECT_NEAR(p.expanded_uncertainty, expected, 1e-6 * (1 + expected)) << p.name;
+  }
+}
+
 // A stored fit's JSON keeps the covariance, and one written before it reads as none.
 TEST(StoredCovariance, RoundTripsAndIsAbsentInOldFits) {
   solver::FitResult r;
