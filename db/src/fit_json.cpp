@@ -1,8 +1,9 @@
 // FitOptions and FitResult as JSON, lossless: every field is written; doubles go through
 // nlohmann's shortest round-trip form, and non-finite ones (which JSON cannot hold and
 // nlohmann would turn into null) as the strings "NaN", "Infinity", "-Infinity". Empty
-// optionals are written as null; on reading, a null or absent key is an empty optional, so
-// that fits stored before a field existed still read.
+// optionals are written as null (but for the covariance, left out when absent); on reading, a
+// null or absent key is an empty optional, so that fits stored before a field existed still
+// read.
 #include "rig/db/fit_json.h"
 
 #include <sqlite3.h>
@@ -41,6 +42,17 @@ json mat_json(const Mat3& m) {
   json rows = json::array();
   for (int r = 0; r < 3; ++r) {
     rows.push_back(json::array({number(m(r, 0)), number(m(r, 1)), number(m(r, 2))}));
+  }
+  return rows;
+}
+
+// Row-major rows of a square matrix (the parameters' covariance).
+json square_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(number(m(r, c)));
+    rows.push_back(row);
   }
   return rows;
 }
@@ -374,6 +386,22 @@ solver::SolverSummary get_summary(const json& j) {
   return s;
 }
 
+// A covariance matrix must be square with one row per parameter.
+Eigen::MatrixXd get_square(const json& j, std::size_t size) {
+  if (!j.is_array() || j.size() != size)
+    fail("covariance: expected " + std::to_string(size) + " rows");
+  const auto n = static_cast<Eigen::Index>(size);
+  Eigen::MatrixXd m(n, n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const json& row = j.at(static_cast<std::size_t>(r));
+    if (!row.is_array() || row.size() != size)
+      fail("covariance: row " + std::to_string(r + 1) + " must have " + std::to_string(size) +
+           " entries");
+    for (Eigen::Index c = 0; c < n; ++c) m(r, c) = get_number(row.at(static_cast<std::size_t>(c)));
+  }
+  return m;
+}
+
 solver::FitResult get_result(const json& j) {
   if (!j.is_object()) fail("a fit result must be an object, found " + j.dump());
   solver::FitResult r;
@@ -389,6 +417,8 @@ solver::FitResult get_result(const json& j) {
     r.parameters.push_back(
         {p.at("name").get<std::string>(), number_at(p, "value"), number_at(p, "std_error")});
   }
+  // Absent in fits stored before the covariance was kept: an empty optional.
+  if (present(j, "covariance")) r.covariance = get_square(j.at("covariance"), r.parameters.size());
   r.condition_number = number_at(j, "condition_number");
   if (present(j, "sphere_coverage")) r.sphere_coverage = number_at(j, "sphere_coverage");
   // Absent in a fit stored without them (schema v5): the store makes them again.
@@ -479,6 +509,8 @@ json to_json(const solver::FitResult& result, bool with_readings) {
           {"composition", optional(result.composition, composition_json)},
           {"lab_field_estimate", optional(result.lab_field_estimate, lab_field_estimate_json)}};
   if (!with_readings) out.erase("readings");
+  // Only when there is one: a fit stored before the covariance was kept writes as it did.
+  if (result.covariance) out["covariance"] = square_json(*result.covariance);
   return out;
 }
 

@@ -19,6 +19,12 @@ add_library(rig_app STATIC
   live.cpp
   export_formats.cpp
   push.cpp
+  export_common.cpp
+  export_options.cpp
+  autopilot_export.cpp
+  certificate.cpp
+  certificate_html.cpp
+  digest.cpp
   text_escape.cpp
   sessions.cpp
   validate.cpp
