@@ -1,6 +1,8 @@
 #include "rig/app/sessions.h"
 
+#include <charconv>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "rig/solver/fit.h"
 
@@ -58,6 +60,20 @@ std::vector<SessionSummary> list_sessions(const db::Store& store) {
   std::vector<SessionSummary> out;
   for (auto& record : store.sessions()) out.push_back(summarize(store, std::move(record)));
   return out;
+}
+
+int64_t find_session(const db::Store& store, const std::string& text) {
+  if (db::is_uuid(text)) {
+    if (const auto id = store.session_id_by_uuid(text)) return *id;
+    throw db::NotFound("no session with UUID " + text + " in " +
+                       store.database_path().string());
+  }
+  int64_t id = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+  if (ec != std::errc() || end != text.data() + text.size())
+    throw std::invalid_argument("session '" + text + "': expected a session id (a number) or its "
+                                "UUID (rig sessions --json lists both)");
+  return id;
 }
 
 SessionSummary session_summary(const db::Store& store, int64_t session_id) {

@@ -13,13 +13,14 @@ namespace rig::cli {
 namespace {
 
 struct CertificateArgs {
-  int64_t session = 0;
+  SessionArg session;
   std::string output;
 };
 
 int run_certificate(const GlobalOptions& global, const CertificateArgs& args) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
-  const app::Certificate certificate = app::make_certificate(store, args.session, kVersion);
+  const int64_t session = args.session.in(store);
+  const app::Certificate certificate = app::make_certificate(store, session, kVersion);
   const std::string html = app::render_certificate_html(certificate);
   const bool to_stdout = args.output.empty() || args.output == "-";
   if (!to_stdout)
@@ -50,7 +51,7 @@ void register_certificate(Commands& commands) {
   CLI::App* cmd = add_command(commands, "certificate",
                               "A one-page calibration certificate (HTML, prints on A4) of the "
                               "session's accepted fit");
-  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_option("-o,--output", args->output, "Output file (default: stdout)");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_certificate(commands.global, *args); };

@@ -15,7 +15,7 @@ namespace rig::cli {
 namespace {
 
 struct ExportArgs {
-  int64_t session = 0;
+  SessionArg session;
   std::optional<int64_t> fit;
   std::string format;
   std::string output;
@@ -46,8 +46,9 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
   const app::ExportOptions options = export_options(args);
   app::check_export_options(*format, options);  // before the store is opened: a usage error
   const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const int64_t session = args.session.in(store);
   const app::ExportChoice choice =
-      app::choose_export_fit(store, args.session, args.fit, args.force);
+      app::choose_export_fit(store, session, args.fit, args.force);
   if (choice.warning) std::cerr << "rig: warning: " << *choice.warning << '\n';
   const app::Report& report = choice.report;
   const app::ExportText rendered = app::render_export(report, *format, options);
@@ -84,7 +85,7 @@ void register_export(Commands& commands) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd =
       add_command(commands, "export", "Export a fit's correction for a deployed sensor");
-  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_option("--fit", args->fit,
                   "Fit id (default: the session's accepted fit, else its latest, with a warning)");
   cmd->add_flag("--force", args->force, "Export a fit that the quality gates rejected");

@@ -27,7 +27,7 @@ struct ReadingRowArgs {
 };
 
 struct FitArgs : app::FitChoices {
-  int64_t session = 0;
+  SessionArg session;
   bool dry_run = false;
   ReadingRowArgs rows;
 };
@@ -54,9 +54,10 @@ int run_fit(const GlobalOptions& global, const FitArgs& args) {
   // A dry run stores nothing, so it reads as the reading commands do (an archive too).
   db::Store store =
       open_store(global, args.dry_run ? app::StoreAccess::kRead : app::StoreAccess::kWrite);
-  const app::FitRequest request = app::fit_request(args, store.session(args.session));
-  const app::Report report = args.dry_run ? app::fit_preview(store, args.session, request)
-                                          : app::fit_and_store(store, args.session, request);
+  const int64_t session = args.session.in(store);
+  const app::FitRequest request = app::fit_request(args, store.session(session));
+  const app::Report report = args.dry_run ? app::fit_preview(store, session, request)
+                                          : app::fit_and_store(store, session, request);
   if (!args.dry_run && report.fit.status == db::FitStatus::kRejected)
     std::cerr << "rig: fit " << report.fit.id << " stored REJECTED: export refuses it\n";
   if (global.json)
@@ -67,7 +68,7 @@ int run_fit(const GlobalOptions& global, const FitArgs& args) {
 }
 
 struct ReportArgs {
-  int64_t session = 0;
+  SessionArg session;
   std::optional<int64_t> fit;
   std::string format = "text";
   std::string output;
@@ -76,7 +77,8 @@ struct ReportArgs {
 
 int run_report(const GlobalOptions& global, const ReportArgs& args) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
-  const app::Report report = app::load_report(store, args.session, args.fit);
+  const int64_t session = args.session.in(store);
+  const app::Report report = app::load_report(store, session, args.fit);
   if (args.format == "html") {
     const std::string page = app::render_report_html(report, store, std::nullopt, kVersion);
     if (args.output.empty() || args.output == "-") {
@@ -107,7 +109,7 @@ int run_report(const GlobalOptions& global, const ReportArgs& args) {
 void register_fit(Commands& commands) {
   auto args = std::make_shared<FitArgs>();
   CLI::App* cmd = add_command(commands, "fit", "Fit a compensation model to a session");
-  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_option("--model", args->model,
                   "affine (paper eq. 15), scalar (total field only), attitude (one phase against "
                   "the lab field) or orthogonality (plane scans, eqs. 1-4); default: the "
@@ -158,7 +160,7 @@ void register_fit(Commands& commands) {
 void register_report(Commands& commands) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = add_command(commands, "report", "Print a stored fit again");
-  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_option("--fit", args->fit, "Fit id (default: the session's latest)");
   cmd->add_option("--format", args->format,
                   "text, json, or html (one self-contained page: inline CSS and SVG, prints on A4)")

@@ -17,8 +17,9 @@ std::string rms_text(const nlohmann::json& value) {
   return value.is_null() ? "-" : fixed(value.get<double>(), 1);
 }
 
-int run_fits(const GlobalOptions& global, int64_t session) {
+int run_fits(const GlobalOptions& global, const SessionArg& named) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const int64_t session = named.in(store);
   const nlohmann::json fits = app::fits_json(store.fits(session));
   if (global.json) {
     print_json({{"session", session}, {"fits", fits}});
@@ -50,7 +51,7 @@ int run_fits(const GlobalOptions& global, int64_t session) {
 }
 
 struct AcceptArgs {
-  int64_t session = 0;
+  SessionArg session;
   int64_t fit = 0;
   std::string by;
   bool force = false;
@@ -58,17 +59,18 @@ struct AcceptArgs {
 
 int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
   db::Store store = open_store(global, app::StoreAccess::kWrite);
-  const db::FitRecord fit = app::accept_fit(store, args.session, args.fit,
+  const int64_t session = args.session.in(store);
+  const db::FitRecord fit = app::accept_fit(store, session, args.fit,
                                             args.by.empty() ? app::current_user() : args.by,
                                             args.force);
   if (global.json) {
-    print_json({{"session", args.session},
+    print_json({{"session", session},
                 {"fit", fit.id},
                 {"status", db::to_string(fit.status)},
                 {"accepted_by", fit.accepted_by.value_or("")},
                 {"accepted_at", fit.accepted_at.value_or("")}});
   } else {
-    std::cerr << "session " << args.session << ": fit " << fit.id << " accepted by "
+    std::cerr << "session " << session << ": fit " << fit.id << " accepted by "
               << fit.accepted_by.value_or("") << "; rig export takes it from now on\n";
   }
   return 0;
@@ -77,9 +79,9 @@ int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
 }  // namespace
 
 void register_fits(Commands& commands) {
-  auto session = std::make_shared<int64_t>(0);
+  auto session = std::make_shared<SessionArg>();
   CLI::App* cmd = add_command(commands, "fits", "List a session's fits and which is accepted");
-  cmd->add_option("id", *session, "Session id")->required();
+  cmd->add_option("id", session->text, kSessionHelp)->required();
   cmd->callback([&commands, session] {
     commands.selected = [&commands, session] { return run_fits(commands.global, *session); };
   });
@@ -89,7 +91,7 @@ void register_accept(Commands& commands) {
   auto args = std::make_shared<AcceptArgs>();
   CLI::App* cmd = add_command(commands, "accept",
                               "Accept a fit of a session: the one rig export takes");
-  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_option("--fit", args->fit, "Fit id (rig fits ID lists them)")->required();
   cmd->add_option("--by", args->by, "Who accepts (default: the login name)");
   cmd->add_flag("--force", args->force, "Accept a fit that the quality gates rejected");

@@ -50,7 +50,7 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
 }
 
 struct ResumeArgs {
-  int64_t session = 0;
+  SessionArg session;
   bool force = false;
   bool yes = false;
   double time_scale = 1.0;
@@ -59,18 +59,19 @@ struct ResumeArgs {
 int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
   app::require_rig_store(global.db_path, "rig resume");
   db::Store store = open_store(global, app::StoreAccess::kWrite);
+  const int64_t session = args.session.in(store);
   ProgressPrinter printer(stderr);
   const app::RunPlan run =
-      app::plan_resume(store, args.session, app::load_rig_profile(global.rig()), args.force, printer);
+      app::plan_resume(store, session, app::load_rig_profile(global.rig()), args.force, printer);
   app::require_operator(run.plan, args.yes || operator_present());
   app::check_rig_reachable(run.profile);
   TerminalOperator terminal(printer);
   StopOnSignals signals;
   const app::RunResult result = app::execute_run(
-      store, args.session, run, {args.yes, args.time_scale, args.force}, terminal, signals.request(), printer);
+      store, session, run, {args.yes, args.time_scale, args.force}, terminal, signals.request(), printer);
   printer.finish();
-  return finish_run(global, args.session, result, signals,
-                    resume_command(global, args.session, args.time_scale, args.yes));
+  return finish_run(global, session, result, signals,
+                    resume_command(global, session, args.time_scale, args.yes));
 }
 
 void add_time_scale(CLI::App* cmd, double& time_scale) {
@@ -98,7 +99,7 @@ void register_run(Commands& commands) {
 void register_resume(Commands& commands) {
   auto args = std::make_shared<ResumeArgs>();
   CLI::App* cmd = add_command(commands, "resume", "Continue an interrupted run");
-  cmd->add_option("id", args->session, "Session id")->required();
+  cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_flag("--force", args->force,
                 "Resume even though the rig profile changed, or take over the lease of a run on another host whose heartbeat stopped");
   cmd->add_flag("--yes", args->yes, "Unattended: confirm every operator prompt");

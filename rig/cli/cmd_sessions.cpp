@@ -130,8 +130,9 @@ void print_show_json(const db::Store& store, const app::SessionSummary& summary,
   std::cout << (first ? "]" : "\n  ]") << "\n}\n";
 }
 
-int run_show(const GlobalOptions& global, int64_t id, const app::StepPage& page) {
+int run_show(const GlobalOptions& global, const SessionArg& named, const app::StepPage& page) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const int64_t id = named.in(store);
   const app::SessionSummary summary = app::session_summary(store, id);
   if (global.json) {
     print_show_json(store, summary, page);
@@ -196,11 +197,11 @@ void register_sessions(Commands& commands) {
 }
 
 void register_show(Commands& commands) {
-  auto id = std::make_shared<int64_t>(0);
+  auto id = std::make_shared<SessionArg>();
   auto page = std::make_shared<app::StepPage>();
   auto limit = std::make_shared<int64_t>(-1);
   CLI::App* cmd = add_command(commands, "show", "Show a session and its readings");
-  cmd->add_option("id", *id, "Session id")->required();
+  cmd->add_option("id", id->text, kSessionHelp)->required();
   cmd->add_option("--offset", page->offset, "Steps to skip, in plan order")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--limit", *limit, "Steps to show at most (default: all)")

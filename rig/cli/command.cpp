@@ -1,5 +1,7 @@
 #include "command.h"
 
+#include "rig/app/sessions.h"
+
 #include <cmath>
 
 namespace rig::cli {
@@ -37,6 +39,10 @@ CLI::App* add_command(Commands& commands, const std::string& name, const std::st
   CLI::App* cmd = commands.app.add_subcommand(name, about);
   add_global_options(*cmd, commands.global);
   return cmd;
+}
+
+int64_t SessionArg::in(const db::Store& store) const {
+  return app::find_session(store, text);
 }
 
 }  // namespace rig::cli

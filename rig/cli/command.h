@@ -10,6 +10,7 @@
 #include <string>
 
 #include "rig/app/profiles.h"
+#include "rig/db/store.h"
 
 namespace rig::cli {
 
@@ -22,6 +23,14 @@ struct GlobalOptions {
 
   app::RigChoice rig() const { return {rig_profile, endpoint}; }
 };
+
+// A session as the command line names it: its id in the store it is read from, or its UUID,
+// which is the same on the rig and in the central store (rig sessions --json shows it).
+struct SessionArg {
+  std::string text;
+  int64_t in(const db::Store& store) const;  // db::NotFound, or std::invalid_argument
+};
+inline constexpr const char* kSessionHelp = "Session id, or its UUID";
 
 struct Commands {
   CLI::App& app;

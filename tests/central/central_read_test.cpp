@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "central_fixture.h"
@@ -76,7 +77,48 @@ TEST_F(CentralReads, EveryReadCommandGivesTheSameJsonOnBothStores) {
   }
   const json shown = rig_json(central_, {"show", std::to_string(ids_[0])});
   EXPECT_EQ(shown["origin"]["id"], 1);
-  EXPECT_EQ(shown["uuid"], rig_json(local_, {"show", "1"})["uuid"]);
+  const std::string uuid = rig_json(local_, {"show", "1"})["uuid"];
+  EXPECT_EQ(shown["uuid"], uuid);
+  // The UUID names the session in either store.
+  EXPECT_EQ(rig_json(central_, {"show", uuid}), shown);
+  EXPECT_EQ(without_ids(rig_json(local_, {"report", uuid})),
+            without_ids(rig_json(central_, {"report", uuid})));
+  EXPECT_EQ(rig(central_, {"show", "no-such-session"}).status, 2);
+}
+
+// Every line but the comments (which name each store's session and fit ids) of an export.
+std::string values_of(const std::string& text) {
+  std::string out, line;
+  std::istringstream in(text);
+  while (std::getline(in, line))
+    if (!line.starts_with("#")) out += line + "\n";
+  return out;
+}
+
+// The expanded uncertainties a certificate states, in its order.
+std::vector<std::string> uncertainties(const std::string& html) {
+  std::vector<std::string> out;
+  for (std::size_t at = html.find("\u00b1"); at != std::string::npos; at = html.find("\u00b1", at + 1))
+    out.push_back(html.substr(at, html.find('<', at) - at));
+  return out;
+}
+
+TEST_F(CentralReads, AutopilotFilesAndTheCertificateAreTheSameFromTheCentralStore) {
+  for (const char* format : {"ardupilot", "px4"}) {
+    const ProcessResult a = rig(local_, {"export", "1", "--format", format});
+    const ProcessResult b = rig(central_, {"export", std::to_string(ids_[0]), "--format", format});
+    ASSERT_EQ(a.status, 0) << a.err;
+    ASSERT_EQ(b.status, 0) << b.err;
+    EXPECT_EQ(values_of(b.out), values_of(a.out)) << format;
+    EXPECT_FALSE(values_of(a.out).empty());
+  }
+  const std::string here = (dir_ / "local.html").string(), there = (dir_ / "central.html").string();
+  const ProcessResult a = rig(local_, {"certificate", "1", "-o", here});
+  const ProcessResult b = rig(central_, {"certificate", std::to_string(ids_[0]), "-o", there});
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_GT(uncertainties(read_text(here)).size(), 10u);
+  EXPECT_EQ(uncertainties(read_text(there)), uncertainties(read_text(here)));
 }
 
 TEST_F(CentralReads, AFitMadeCentrallyHasTheNumbersOfTheSameFitOnTheRig) {

@@ -41,6 +41,11 @@ struct StepPage {
 std::vector<SessionSummary> list_sessions(const db::Store& store);
 SessionSummary session_summary(const db::Store& store, int64_t session_id);  // db::NotFound
 SessionSummary session_summary(const db::Store& store, db::SessionRecord record);
+
+// The id in `store` of the session a person named: a number is its id there, a UUID finds it
+// in any store (the rig's own or the central one). Throws db::NotFound for a UUID the store
+// does not have, std::invalid_argument for text that is neither.
+int64_t find_session(const db::Store& store, const std::string& id_or_uuid);
 // The summary and the page's steps, in memory (for a page; a whole listing streams with
 // visit_session_steps).
 SessionDetail show_session(const db::Store& store, int64_t session_id, const StepPage& page = {});
