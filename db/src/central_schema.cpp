@@ -143,6 +143,9 @@ CREATE TABLE reading_blocks (
                                    count * 8 * (CASE reference WHEN 'vector' THEN 9 ELSE 7 END)),
   UNIQUE (session_id, first_idx)
 );
+-- Doubles do not compress: stored as they are, without pglz's attempt at each block.
+ALTER TABLE reading_blocks ALTER COLUMN fields SET STORAGE EXTERNAL;
+ALTER TABLE fits ALTER COLUMN cv_after SET STORAGE EXTERNAL;
 CREATE TABLE session_tags (
   session_id BIGINT NOT NULL REFERENCES sessions(id) ON DELETE CASCADE DEFERRABLE,
   tag        TEXT NOT NULL CHECK (length(tag) BETWEEN 1 AND 64),

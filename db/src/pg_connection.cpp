@@ -150,22 +150,35 @@ void PgConnection::execute_noexcept(std::string_view sql) noexcept {
   }
 }
 
-std::unique_ptr<PgConnection::Rows> PgConnection::run(
-    const std::string& sql, const std::vector<std::optional<std::string>>& params) {
+// pqxx 6.4 (Debian 12's) has one way to send a parameter list of a length known only at run
+// time with some parameters in binary: the parameterized invocation, which it marks deprecated
+// in favour of the variadic exec_params (binary, but of a length fixed at compile time).
+// pqxx 7's pqxx::params replaces both; until then, this one use.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+std::unique_ptr<PgConnection::Rows> PgConnection::run(const std::string& sql,
+                                                      const std::vector<Param>& params) {
   if (!session_->work) throw Error("the connection to " + redacted_ + " was lost", kPgErrorCode);
-  std::vector<const char*> values;
-  values.reserve(params.size());
-  for (const auto& p : params) values.push_back(p ? p->c_str() : nullptr);
   std::unique_ptr<Rows> result;
   try {
-    result = std::make_unique<Rows>(
-        Rows{session_->work->exec_params(sql, pqxx::prepare::make_dynamic_params(values))});
+    auto invocation = session_->work->parameterized(sql);
+    for (const Param& p : params) {
+      if (!p.value) {
+        invocation();
+      } else if (p.binary) {
+        invocation(pqxx::binarystring(p.value->data(), p.value->size()));
+      } else {
+        invocation(*p.value);
+      }
+    }
+    result = std::make_unique<Rows>(Rows{invocation.exec()});
   } catch (const std::exception& e) {
     fail(e, sql);
   }
   track(sql);
   return result;
 }
+#pragma GCC diagnostic pop
 
 // ---- PgStatement ----
 
@@ -177,19 +190,12 @@ PgStatement::~PgStatement() = default;
 void PgStatement::bind(int index, std::optional<std::string> text) {
   if (index < 1) throw Error("parameter index " + std::to_string(index) + " in: " + sql_, 25);
   if (params_.size() < static_cast<std::size_t>(index)) params_.resize(index);
-  params_[index - 1] = std::move(text);
+  params_[index - 1] = {std::move(text), false};
 }
 
 void PgStatement::bind_blob(int index, std::span<const std::byte> bytes) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string text = "\\x";  // bytea's hex input format
-  text.reserve(2 + 2 * bytes.size());
-  for (const std::byte b : bytes) {
-    const auto v = std::to_integer<unsigned>(b);
-    text += kHex[v >> 4];
-    text += kHex[v & 0xf];
-  }
-  bind(index, std::move(text));
+  bind(index, std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  params_[index - 1].binary = true;
 }
 
 bool PgStatement::step() {
@@ -211,7 +217,7 @@ void PgStatement::reset() {
 }
 
 void PgStatement::clear_bindings() {
-  for (auto& p : params_) p.reset();
+  for (auto& p : params_) p = {};
 }
 
 const char* PgStatement::cell(int column) const {

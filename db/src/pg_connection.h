@@ -36,9 +36,15 @@ class PgConnection {
   void execute_noexcept(std::string_view sql) noexcept;
   // A statement's result, every row of it (pqxx::result, kept out of this header).
   struct Rows;
-  // One statement with its parameters (null where absent).
-  std::unique_ptr<Rows> run(const std::string& sql,
-                            const std::vector<std::optional<std::string>>& params);
+  // A parameter's value: text that the server converts by the column's type, or the raw
+  // bytes of a bytea (sent in binary: half the bytes of hex, and nothing for the server to
+  // parse). Null when `value` is empty.
+  struct Param {
+    std::optional<std::string> value{};
+    bool binary = false;
+  };
+  // One statement with its parameters.
+  std::unique_ptr<Rows> run(const std::string& sql, const std::vector<Param>& params);
   bool in_transaction() const { return in_transaction_; }
   const std::string& location() const { return redacted_; }
 
@@ -75,7 +81,7 @@ class PgStatement {
   PgConnection& connection_;
   std::string sqlite_sql_;
   std::string sql_;
-  std::vector<std::optional<std::string>> params_;
+  std::vector<PgConnection::Param> params_;
   std::unique_ptr<PgConnection::Rows> result_;
   std::size_t row_ = 0;
   bool executed_ = false;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -69,7 +70,9 @@ const std::vector<PushColumn> kPushTag = {{"tag", PushKind::kText}, {"created", 
 
 struct SessionContent {
   PushRow session;
-  std::vector<PushRow> steps, samples, blocks, fits, events, tags;
+  // Not the reading blocks: 10^5 readings are 7 MB, hashed and copied a block at a time
+  // (visit_blocks), so that a push touches the memory of one batch, not of the session.
+  std::vector<PushRow> steps, samples, fits, events, tags;
 };
 
 std::string column_list(const std::vector<PushColumn>& columns, std::size_t from = 0) {
@@ -135,9 +138,6 @@ SessionContent read_content(Database& db, int64_t id) {
                                 " FROM samples WHERE step_id IN (SELECT id FROM steps WHERE "
                                 "session_id = ?) ORDER BY id",
                         id, kPushSample);
-  c.blocks = read_rows(db, "SELECT " + column_list(kPushBlock) +
-                               " FROM reading_blocks WHERE session_id = ? ORDER BY first_idx",
-                       id, kPushBlock);
   c.fits = read_rows(db, "SELECT " + column_list(kPushFit) +
                              " FROM fits WHERE session_id = ? ORDER BY id",
                      id, kPushFit);
@@ -150,45 +150,83 @@ SessionContent read_content(Database& db, int64_t id) {
   return c;
 }
 
+// The session's reading blocks in order, each as a row of kPushBlock's columns (none is null).
+void visit_blocks(const Database& db, int64_t id, const std::function<void(const Statement&)>& visit) {
+  Statement query(db, "SELECT " + column_list(kPushBlock) +
+                          " FROM reading_blocks WHERE session_id = ? ORDER BY first_idx");
+  query.bind(1, id);
+  while (query.step()) visit(query);
+}
+
 // ---- the content hash: every value with its kind and length, table by table ----
 
-void put_u64(std::string& out, uint64_t v) {
-  for (int i = 0; i < 8; ++i) out += static_cast<char>((v >> (8 * i)) & 0xff);
-}
+// Each piece goes to the digest as it is: the session's 10^5 readings are not copied for it.
+class ContentHash {
+ public:
+  void u64(uint64_t v) {
+    char bytes[8];
+    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<char>((v >> (8 * i)) & 0xff);
+    sha_.update({bytes, 8});
+  }
+  void tag(char c) { sha_.update({&c, 1}); }
+  void bytes(std::string_view b) {
+    u64(b.size());
+    sha_.update(b);
+  }
+  // The session's reading blocks, read one row at a time: as rows() would hash them.
+  void blocks(const Database& db, int64_t id) {
+    sha_.update("reading_blocks");
+    Statement count(db, "SELECT count(*) FROM reading_blocks WHERE session_id = ?");
+    count.bind(1, id);
+    count.step();
+    u64(static_cast<uint64_t>(count.get_int(0)));
+    visit_blocks(db, id, [this](const Statement& row) {
+      tag('i'); u64(static_cast<uint64_t>(row.get_int(0)));
+      tag('i'); u64(static_cast<uint64_t>(row.get_int(1)));
+      for (int text = 2; text <= 4; ++text) {
+        tag('t');
+        bytes(row.get_text(text));
+      }
+      const auto fields = row.get_blob(5);
+      tag('b');
+      bytes({reinterpret_cast<const char*>(fields.data()), fields.size()});
+    });
+  }
+  void rows(std::string_view table, const std::vector<PushRow>& rows) {
+    sha_.update(table);
+    u64(rows.size());
+    for (const PushRow& row : rows)
+      for (const PushValue& v : row) value(v);
+  }
+  std::string hex() { return sha_.hex(); }
 
-void hash_rows(std::string& out, std::string_view table, const std::vector<PushRow>& rows) {
-  out += table;
-  put_u64(out, rows.size());
-  for (const PushRow& row : rows) {
-    for (const PushValue& v : row) {
-      if (v.null) {
-        out += 'n';
-        continue;
-      }
-      switch (v.kind) {
-        case PushKind::kInt: out += 'i'; put_u64(out, static_cast<uint64_t>(v.i)); break;
-        case PushKind::kReal: out += 'r'; put_u64(out, std::bit_cast<uint64_t>(v.d)); break;
-        case PushKind::kText: out += 't'; put_u64(out, v.s.size()); out += v.s; break;
-        case PushKind::kBlob:
-          out += 'b';
-          put_u64(out, v.b.size());
-          out.append(reinterpret_cast<const char*>(v.b.data()), v.b.size());
-          break;
-      }
+ private:
+  void value(const PushValue& v) {
+    if (v.null) return tag('n');
+    switch (v.kind) {
+      case PushKind::kInt: tag('i'); u64(static_cast<uint64_t>(v.i)); break;
+      case PushKind::kReal: tag('r'); u64(std::bit_cast<uint64_t>(v.d)); break;
+      case PushKind::kText: tag('t'); bytes(v.s); break;
+      case PushKind::kBlob:
+        tag('b');
+        bytes({reinterpret_cast<const char*>(v.b.data()), v.b.size()});
+        break;
     }
   }
-}
+  Sha256 sha_;
+};
 
-std::string content_sha256(const SessionContent& c) {
-  std::string bytes = "rig-session-content-1";
-  hash_rows(bytes, "sessions", {c.session});
-  hash_rows(bytes, "steps", c.steps);
-  hash_rows(bytes, "samples", c.samples);
-  hash_rows(bytes, "reading_blocks", c.blocks);
-  hash_rows(bytes, "fits", c.fits);
-  hash_rows(bytes, "events", c.events);
-  hash_rows(bytes, "session_tags", c.tags);
-  return sha256_hex(bytes);
+std::string content_sha256(const Database& db, int64_t id, const SessionContent& c) {
+  ContentHash hash;
+  hash.bytes("rig-session-content-1");
+  hash.rows("sessions", {c.session});
+  hash.rows("steps", c.steps);
+  hash.rows("samples", c.samples);
+  hash.blocks(db, id);
+  hash.rows("fits", c.fits);
+  hash.rows("events", c.events);
+  hash.rows("session_tags", c.tags);
+  return hash.hex();
 }
 
 // ---- writing centrally ----
@@ -206,9 +244,19 @@ void bind_value(Statement& s, int index, const PushValue& v) {
   }
 }
 
-// Rows as multi-row INSERTs of at most ~30 000 parameters (PostgreSQL takes 65 535), so that
-// 10^5 samples are a few round trips, not 10^5. `prefix` values (e.g. the session id) come
-// first in each row, then the row's columns from `from`.
+// Rows as multi-row INSERTs of at most ~30 000 parameters (PostgreSQL takes 65 535) and about
+// 1 MB, so that 10^5 samples are a few round trips, not 10^5, and a session's 7 MB of reading
+// blocks go in statements whose buffers are reused rather than one message of all of them.
+// `prefix` values (e.g. the session id) come first in each row, then the row's columns from
+// `from`.
+constexpr std::size_t kBatchBytes = 1 << 20;
+
+std::size_t size_of(const PushRow& row) {
+  std::size_t bytes = 0;
+  for (const PushValue& v : row) bytes += 8 + v.s.size() + v.b.size();
+  return bytes;
+}
+
 int64_t insert_rows(Database& db, const std::string& table, const std::string& prefix_columns,
                     const std::vector<PushValue>& prefix, const std::vector<PushColumn>& columns,
                     std::size_t from, const std::vector<const PushRow*>& rows) {
@@ -221,8 +269,10 @@ int64_t insert_rows(Database& db, const std::string& table, const std::string& p
   std::string row_marks = "(";
   for (std::size_t k = 0; k < per_row; ++k) row_marks += k ? ", ?" : "?";
   row_marks += ")";
-  for (std::size_t first = 0; first < rows.size(); first += batch) {
-    const std::size_t n = std::min(batch, rows.size() - first);
+  for (std::size_t first = 0, n = 0; first < rows.size(); first += n) {
+    std::size_t bytes = 0;
+    for (n = 0; n < batch && first + n < rows.size() && (n == 0 || bytes < kBatchBytes); ++n)
+      bytes += size_of(*rows[first + n]);
     std::string sql = head;
     for (std::size_t r = 0; r < n; ++r) sql += (r ? ", " : "") + row_marks;
     Statement insert(db, sql);
@@ -376,6 +426,8 @@ std::string central_result(const std::string& result, const std::map<int64_t, in
 
 struct Writer {
   Database& db;
+  const Database& local;
+  int64_t local_id;
   const SessionContent& c;
   CentralState& state;
   PushResult& result;
@@ -463,10 +515,26 @@ struct Writer {
                                all(rows));
   }
 
-  void add_blocks_and_tags() {
-    if (!state.has_blocks)
+  // A batch of about kBatchBytes at a time, its buffers reused for the next.
+  void add_blocks() {
+    std::vector<PushRow> batch;
+    std::size_t bytes = 0;
+    const auto flush = [&] {
       result.rows += insert_rows(db, "reading_blocks", "session_id", {int_value(state.id)},
-                                 kPushBlock, 0, all(c.blocks));
+                                 kPushBlock, 0, all(batch));
+      batch.clear();
+      bytes = 0;
+    };
+    visit_blocks(local, local_id, [&](const Statement& row) {
+      batch.push_back(read_row(row, kPushBlock));
+      bytes += size_of(batch.back());
+      if (bytes >= kBatchBytes) flush();
+    });
+    flush();
+  }
+
+  void add_blocks_and_tags() {
+    if (!state.has_blocks) add_blocks();
     Statement tag(db,
                   "INSERT INTO session_tags (session_id, tag, created) VALUES (?, ?, ?) "
                   "ON CONFLICT DO NOTHING");
@@ -506,7 +574,7 @@ bool pushable(const SessionRecord& session) {
 
 std::string session_content_sha256(Store& local, int64_t local_id) {
   ReadSnapshot snapshot(local.database());
-  return content_sha256(read_content(local.database(), local_id));
+  return content_sha256(local.database(), local_id, read_content(local.database(), local_id));
 }
 
 PushResult push_session(Store& local, int64_t local_id, Store& central, const PushOrigin& origin) {
@@ -517,15 +585,13 @@ PushResult push_session(Store& local, int64_t local_id, Store& central, const Pu
                                 std::string(to_string(record.status)) +
                                 ": a push takes finished sessions (completed, interrupted or "
                                 "failed); push it when its run has ended");
-  SessionContent content;
-  {
-    ReadSnapshot snapshot(local.database());
-    content = read_content(local.database(), local_id);
-  }
+  // One read transaction on the rig's file for the hash and the copy: the same content.
+  ReadSnapshot snapshot(local.database());
+  const SessionContent content = read_content(local.database(), local_id);
   PushResult result;
   result.uuid = record.uuid;
   result.local_id = local_id;
-  result.content_sha256 = content_sha256(content);
+  result.content_sha256 = content_sha256(local.database(), local_id, content);
 
   Database& db = central.database();
   db.execute("SET application_name = 'rig push'");  // names it in pg_stat_activity
@@ -551,7 +617,7 @@ PushResult push_session(Store& local, int64_t local_id, Store& central, const Pu
     result.outcome = PushOutcome::kAdded;
   }
   ++result.rows;
-  Writer writer{db, content, state, result};
+  Writer writer{db, local.database(), local_id, content, state, result};
   const auto step_ids = writer.add_steps();
   writer.add_fits(step_ids);
   writer.add_events();
