@@ -23,5 +23,5 @@ set_source_files_properties(src/pg_connection.cpp PROPERTIES SKIP_UNITY_BUILD_IN
 target_include_directories(rig_db PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(rig_db PUBLIC rig::solver nlohmann_json::nlohmann_json
-                             PRIVATE SQLite::SQLite3 OpenSSL::Crypto PkgConfig::PQXX)
+                             PRIVATE SQLite::SQLite3 OpenSSL::Crypto PkgConfig::PQXX Threads::Threads)
 rig_target_warnings(rig_db)

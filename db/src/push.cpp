@@ -3,6 +3,10 @@
 
 #include <algorithm>
 #include <bit>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -116,7 +120,12 @@ std::vector<PushRow> read_rows(const Database& db, const std::string& sql, int64
 // may be writing another (WAL); it writes nothing, so it never waits for the writer.
 class ReadSnapshot {
  public:
-  explicit ReadSnapshot(Database& db) : db_(db) { db_.execute("BEGIN DEFERRED"); }
+  explicit ReadSnapshot(Database& db) : db_(db) {
+    // The rig's file is read once, front to back: mapped, SQLite reads its pages in place
+    // instead of 2000 pread calls for 10^5 readings (a file rig never shrinks: no VACUUM).
+    db_.execute("PRAGMA mmap_size = 1073741824");
+    db_.execute("BEGIN DEFERRED");
+  }
   ~ReadSnapshot() { db_.execute_noexcept("COMMIT"); }
   ReadSnapshot(const ReadSnapshot&) = delete;
   ReadSnapshot& operator=(const ReadSnapshot&) = delete;
@@ -173,24 +182,31 @@ class ContentHash {
     u64(b.size());
     sha_.update(b);
   }
-  // The session's reading blocks, read one row at a time: as rows() would hash them.
-  void blocks(const Database& db, int64_t id) {
+  // The session's reading blocks, read one row at a time: as rows() would hash them. Their
+  // count first, then each row: block_row() as a push copies it, or blocks() on its own.
+  void block_count(const Database& db, int64_t id) {
     sha_.update("reading_blocks");
     Statement count(db, "SELECT count(*) FROM reading_blocks WHERE session_id = ?");
     count.bind(1, id);
     count.step();
     u64(static_cast<uint64_t>(count.get_int(0)));
-    visit_blocks(db, id, [this](const Statement& row) {
-      tag('i'); u64(static_cast<uint64_t>(row.get_int(0)));
-      tag('i'); u64(static_cast<uint64_t>(row.get_int(1)));
-      for (int text = 2; text <= 4; ++text) {
-        tag('t');
-        bytes(row.get_text(text));
-      }
-      const auto fields = row.get_blob(5);
-      tag('b');
-      bytes({reinterpret_cast<const char*>(fields.data()), fields.size()});
-    });
+  }
+  void block_row(const Statement& row) {
+    tag('i');
+    u64(static_cast<uint64_t>(row.get_int(0)));
+    tag('i');
+    u64(static_cast<uint64_t>(row.get_int(1)));
+    for (int text = 2; text <= 4; ++text) {
+      tag('t');
+      bytes(row.get_text(text));
+    }
+    const auto fields = row.get_blob(5);
+    tag('b');
+    bytes({reinterpret_cast<const char*>(fields.data()), fields.size()});
+  }
+  void blocks(const Database& db, int64_t id) {
+    block_count(db, id);
+    visit_blocks(db, id, [this](const Statement& row) { block_row(row); });
   }
   void rows(std::string_view table, const std::vector<PushRow>& rows) {
     sha_.update(table);
@@ -216,17 +232,27 @@ class ContentHash {
   Sha256 sha_;
 };
 
-std::string content_sha256(const Database& db, int64_t id, const SessionContent& c) {
-  ContentHash hash;
+// The hash in two halves, around the reading blocks: a push of a new session hashes them as it
+// copies them, in one pass over the rig's file instead of two.
+void hash_before_blocks(ContentHash& hash, const SessionContent& c) {
   hash.bytes("rig-session-content-1");
   hash.rows("sessions", {c.session});
   hash.rows("steps", c.steps);
   hash.rows("samples", c.samples);
-  hash.blocks(db, id);
+}
+
+std::string hash_after_blocks(ContentHash& hash, const SessionContent& c) {
   hash.rows("fits", c.fits);
   hash.rows("events", c.events);
   hash.rows("session_tags", c.tags);
   return hash.hex();
+}
+
+std::string content_sha256(const Database& db, int64_t id, const SessionContent& c) {
+  ContentHash hash;
+  hash_before_blocks(hash, c);
+  hash.blocks(db, id);
+  return hash_after_blocks(hash, c);
 }
 
 // ---- writing centrally ----
@@ -382,7 +408,8 @@ int64_t insert_session(Database& db, const SessionContent& c, const PushOrigin& 
                            ", origin_host, origin_path, origin_id, content_sha256) VALUES (" +
                            marks(kPushSession.size() + 4) + ") RETURNING id");
   bind_row(insert, c.session);
-  insert.bind(n + 1, origin.host).bind(n + 2, origin.path).bind(n + 3, local_id).bind(n + 4, sha);
+  insert.bind(n + 1, origin.host).bind(n + 2, origin.path).bind(n + 3, local_id);
+  insert.bind(n + 4, sha.empty() ? std::nullopt : std::optional(sha));  // set once it is known
   insert.step();
   return insert.get_int(0);
 }
@@ -423,6 +450,54 @@ std::string central_result(const std::string& result, const std::map<int64_t, in
   from["last_carrier_step"] = found->second;
   return j.dump();
 }
+
+// One batch of rows handed from the thread that reads the rig's file to the one that writes
+// the central store. take() gives the next (empty when the reader finished) or rethrows the
+// reader's exception; put() waits while a batch is pending, false once the writer cancelled.
+class BatchQueue {
+ public:
+  bool put(std::vector<PushRow> batch) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return !slot_ || cancelled_; });
+    if (cancelled_) return false;
+    slot_ = std::move(batch);
+    changed_.notify_all();
+    return true;
+  }
+  void finish() { close(nullptr); }
+  void fail(std::exception_ptr error) { close(std::move(error)); }
+  void cancel() {
+    std::lock_guard lock(mutex_);
+    cancelled_ = true;
+    changed_.notify_all();
+  }
+  std::optional<std::vector<PushRow>> take() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return slot_ || done_; });
+    if (slot_) {
+      std::optional<std::vector<PushRow>> batch = std::move(slot_);
+      slot_.reset();
+      changed_.notify_all();
+      return batch;
+    }
+    if (error_) std::rethrow_exception(error_);
+    return std::nullopt;
+  }
+
+ private:
+  void close(std::exception_ptr error) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return !slot_ || cancelled_; });  // the last batch taken first
+    done_ = true;
+    error_ = std::move(error);
+    changed_.notify_all();
+  }
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::optional<std::vector<PushRow>> slot_;
+  bool done_ = false, cancelled_ = false;
+  std::exception_ptr error_;
+};
 
 struct Writer {
   Database& db;
@@ -515,26 +590,45 @@ struct Writer {
                                all(rows));
   }
 
-  // A batch of about kBatchBytes at a time, its buffers reused for the next.
-  void add_blocks() {
-    std::vector<PushRow> batch;
-    std::size_t bytes = 0;
-    const auto flush = [&] {
-      result.rows += insert_rows(db, "reading_blocks", "session_id", {int_value(state.id)},
-                                 kPushBlock, 0, all(batch));
-      batch.clear();
-      bytes = 0;
-    };
-    visit_blocks(local, local_id, [&](const Statement& row) {
-      batch.push_back(read_row(row, kPushBlock));
-      bytes += size_of(batch.back());
-      if (bytes >= kBatchBytes) flush();
-    });
-    flush();
+  // A batch of about kBatchBytes at a time; each row into `hash` as it goes by, when given.
+  // The rig's file is read in a thread of its own while the server stores the batch before
+  // (BatchQueue): the two take about as long, and one after the other they took twice as long.
+  void add_blocks(ContentHash* hash) {
+    BatchQueue queue;
+    std::jthread reader([&] { read_batches(hash, queue); });
+    try {
+      while (std::optional<std::vector<PushRow>> batch = queue.take())
+        result.rows += insert_rows(db, "reading_blocks", "session_id", {int_value(state.id)},
+                                   kPushBlock, 0, all(*batch));
+    } catch (...) {
+      queue.cancel();  // the reader stops at its next batch; jthread joins it
+      throw;
+    }
   }
 
-  void add_blocks_and_tags() {
-    if (!state.has_blocks) add_blocks();
+  void read_batches(ContentHash* hash, BatchQueue& queue) {
+    try {
+      std::vector<PushRow> batch;
+      std::size_t bytes = 0;
+      bool open = true;
+      visit_blocks(local, local_id, [&](const Statement& row) {
+        if (!open) return;
+        if (hash) hash->block_row(row);
+        batch.push_back(read_row(row, kPushBlock));
+        bytes += size_of(batch.back());
+        if (bytes < kBatchBytes) return;
+        open = queue.put(std::move(batch));
+        batch = {};
+        bytes = 0;
+      });
+      if (open && !batch.empty()) queue.put(std::move(batch));
+      queue.finish();
+    } catch (...) {
+      queue.fail(std::current_exception());
+    }
+  }
+
+  void add_tags() {
     Statement tag(db,
                   "INSERT INTO session_tags (session_id, tag, created) VALUES (?, ?, ?) "
                   "ON CONFLICT DO NOTHING");
@@ -591,7 +685,6 @@ PushResult push_session(Store& local, int64_t local_id, Store& central, const Pu
   PushResult result;
   result.uuid = record.uuid;
   result.local_id = local_id;
-  result.content_sha256 = content_sha256(local.database(), local_id, content);
 
   Database& db = central.database();
   db.execute("SET application_name = 'rig push'");  // names it in pg_stat_activity
@@ -602,26 +695,39 @@ PushResult push_session(Store& local, int64_t local_id, Store& central, const Pu
   Statement find(db, "SELECT id, content_sha256 FROM sessions WHERE uuid = ?");
   find.bind(1, result.uuid);
   CentralState state;
+  ContentHash hash;
+  hash_before_blocks(hash, content);
+  Writer writer{db, local.database(), local_id, content, state, result};
   if (find.step()) {
     state = central_state(db, find.get_int(0), find.get_optional_text(1).value_or(""));
     result.central_id = state.id;
+    hash.blocks(local.database(), local_id);
+    result.content_sha256 = hash_after_blocks(hash, content);
     if (state.content_sha256 == result.content_sha256) {
       result.outcome = PushOutcome::kUnchanged;
       return result;  // the transaction rolls back: nothing was written
     }
     update_session(db, content, state, origin, local_id, result.content_sha256);
     result.outcome = PushOutcome::kUpdated;
+    const auto step_ids = writer.add_steps();
+    if (!state.has_blocks) writer.add_blocks(nullptr);
+    writer.add_fits(step_ids);
   } else {
-    state.id = insert_session(db, content, origin, local_id, result.content_sha256);
+    state.id = insert_session(db, content, origin, local_id, "");
     result.central_id = state.id;
     result.outcome = PushOutcome::kAdded;
+    const auto step_ids = writer.add_steps();
+    hash.block_count(local.database(), local_id);
+    writer.add_blocks(&hash);
+    result.content_sha256 = hash_after_blocks(hash, content);
+    Statement hashed(db, "UPDATE sessions SET content_sha256 = ? WHERE id = ?");
+    hashed.bind(1, result.content_sha256).bind(2, state.id);
+    hashed.run();
+    writer.add_fits(step_ids);
   }
   ++result.rows;
-  Writer writer{db, local.database(), local_id, content, state, result};
-  const auto step_ids = writer.add_steps();
-  writer.add_fits(step_ids);
   writer.add_events();
-  writer.add_blocks_and_tags();
+  writer.add_tags();
   Statement event(db,
                   "INSERT INTO events (session_id, time, kind, message) VALUES (?, ?, 'pushed', ?)");
   event.bind(1, state.id).bind(2, utc_now_iso8601());
