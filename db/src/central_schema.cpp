@@ -5,6 +5,7 @@
 // rig_schema holds the version; every migration runs in one transaction, under an advisory
 // lock, so that two rigs pushing to a new server at once create it once.
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -188,13 +189,26 @@ bool has_table(const Database& db, const char* name) {
   return query.get_int(0) != 0;
 }
 
-}  // namespace
-
-int central_schema_version(const Database& db) {
-  if (!has_table(db, "rig_schema")) return 0;
+int read_central_version(const Database& db) {
   Statement query(db, "SELECT max(version) FROM rig_schema");
   query.step();
   return static_cast<int>(query.get_int(0));
+}
+
+}  // namespace
+
+// Every command asks this first, on a new backend whose catalog lookups are cold: one query,
+// and the catalog only when it fails (a server rig has not written to yet). Inside a
+// transaction a failed query would abort it, so there the table is looked up first.
+int central_schema_version(const Database& db) {
+  if (db.in_transaction()) return has_table(db, "rig_schema") ? read_central_version(db) : 0;
+  try {
+    return read_central_version(db);
+  } catch (const Error& e) {
+    // 42P01, undefined_table: no rig tables yet; anything else is the server's to report.
+    if (std::string_view(e.what()).find("[42P01]") == std::string_view::npos) throw;
+    return 0;
+  }
 }
 
 void migrate_central(Database& db, Database::Mode mode) {
