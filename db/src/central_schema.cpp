@@ -15,8 +15,9 @@ namespace rig::db {
 namespace {
 
 // Integers are BIGINT (SQLite's are 64-bit), REAL is DOUBLE PRECISION, BLOB is BYTEA; flags
-// stay integers 0/1 as in SQLite. Central only: the origin of a pushed session, fit and event. Foreign keys are deferrable, as delete_session defers them.
-// instr() is SQLite's name for strpos(), which the session filter uses.
+// stay integers 0/1 as in SQLite. Central only: the origin of a pushed session, fit and event.
+// Foreign keys are deferrable, as delete_session defers them. instr() is SQLite's name for
+// strpos(), which the session filter uses.
 constexpr const char* kCentral8 = R"sql(
 CREATE FUNCTION instr(text, text) RETURNS integer
   LANGUAGE sql IMMUTABLE STRICT AS 'SELECT strpos($1, $2)';

@@ -6,8 +6,8 @@
 #include <sqlite3.h>
 
 #include <algorithm>
-#include <cassert>
 #include <array>
+#include <cassert>
 #include <string>
 #include <vector>
 
@@ -313,8 +313,8 @@ ALTER TABLE sessions ADD COLUMN content_sha256 TEXT
 )sql";
 
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5, kSchema6,
-                                     kSchema7, kSchema8};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4,
+                                    kSchema5, kSchema6, kSchema7, kSchema8};
 
 int read_version(const Database& db) { return db.schema_version(); }
 
@@ -344,15 +344,14 @@ void refuse_foreign_schema(const Database& db) {
   const std::string where = db.path().string();
   const int version = read_version(db);
   if (version < 0) {
-    throw DatabaseRefused("database " + where + " has schema version " +
-                              std::to_string(version) +
+    throw DatabaseRefused("database " + where + " has schema version " + std::to_string(version) +
                               ", which rig never writes: it is not rig's database, or damaged",
                           SQLITE_ERROR);
   }
   if (version > current) {
-    throw DatabaseRefused("database " + where + " has schema version " +
-                              std::to_string(version) + ", newer than this rig understands (" +
-                              std::to_string(current) + "); use a newer rig",
+    throw DatabaseRefused("database " + where + " has schema version " + std::to_string(version) +
+                              ", newer than this rig understands (" + std::to_string(current) +
+                              "); use a newer rig",
                           SQLITE_ERROR);
   }
   const auto objects = schema_objects(db);
@@ -366,8 +365,8 @@ void refuse_foreign_schema(const Database& db) {
   const bool rigs = std::find(objects.begin(), objects.end(), "sessions") != objects.end() &&
                     std::find(objects.begin(), objects.end(), "steps") != objects.end();
   if (version > 0 && !rigs) {
-    throw DatabaseRefused("database " + where + " has schema version " +
-                              std::to_string(version) + " but not rig's tables (it has " +
+    throw DatabaseRefused("database " + where + " has schema version " + std::to_string(version) +
+                              " but not rig's tables (it has " +
                               (objects.empty() ? std::string("none") : listed(objects)) +
                               "): it is not rig's database",
                           SQLITE_ERROR);

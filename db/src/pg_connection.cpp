@@ -1,8 +1,8 @@
 #include "pg_connection.h"
 
 #include <charconv>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <pqxx/pqxx>
 
 #include "rig/db/database.h"
@@ -257,7 +257,8 @@ std::span<const std::byte> PgStatement::get_blob(int column) const {
   if (is_null(column)) return {};
   if (blobs_.size() <= static_cast<std::size_t>(column)) blobs_.resize(column + 1);
   auto& bytes = blobs_[column];
-  const pqxx::binarystring decoded(result_->result[static_cast<pqxx::result::size_type>(row_)][column]);
+  const pqxx::binarystring decoded(
+      result_->result[static_cast<pqxx::result::size_type>(row_)][column]);
   bytes.resize(decoded.size());
   std::memcpy(bytes.data(), decoded.data(), decoded.size());
   return bytes;

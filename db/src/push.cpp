@@ -5,13 +5,13 @@
 #include <bit>
 #include <condition_variable>
 #include <exception>
-#include <mutex>
-#include <thread>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "sha256.h"
 #include "write_scope.h"
@@ -40,36 +40,57 @@ using PushRow = std::vector<PushValue>;
 // steps, fits and events is the row's id on the rig (not copied: the central store gives its
 // own), and of samples the local step it belongs to.
 const std::vector<PushColumn> kPushSession = {
-    {"created", PushKind::kText},       {"updated", PushKind::kText},         {"source", PushKind::kText},
-    {"sensor", PushKind::kText},        {"operator", PushKind::kText},        {"notes", PushKind::kText},
-    {"source_file", PushKind::kText},   {"source_sha256", PushKind::kText},   {"rig_profile", PushKind::kText},
-    {"procedure", PushKind::kText},     {"host", PushKind::kText},            {"tool_version", PushKind::kText},
-    {"status", PushKind::kText},        {"status_reason", PushKind::kText},   {"step_count", PushKind::kInt},
-    {"completed_count", PushKind::kInt}, {"field_count", PushKind::kInt},     {"pair_count", PushKind::kInt},
+    {"created", PushKind::kText},     {"updated", PushKind::kText},
+    {"source", PushKind::kText},      {"sensor", PushKind::kText},
+    {"operator", PushKind::kText},    {"notes", PushKind::kText},
+    {"source_file", PushKind::kText}, {"source_sha256", PushKind::kText},
+    {"rig_profile", PushKind::kText}, {"procedure", PushKind::kText},
+    {"host", PushKind::kText},        {"tool_version", PushKind::kText},
+    {"status", PushKind::kText},      {"status_reason", PushKind::kText},
+    {"step_count", PushKind::kInt},   {"completed_count", PushKind::kInt},
+    {"field_count", PushKind::kInt},  {"pair_count", PushKind::kInt},
     {"uuid", PushKind::kText}};
-const std::vector<PushColumn> kPushStep = {
-    {"id", PushKind::kInt},           {"phase", PushKind::kText},        {"idx", PushKind::kInt},
-    {"label", PushKind::kText},       {"reading_set", PushKind::kText},  {"cmd_phi_deg", PushKind::kReal},
-    {"cmd_gamma_deg", PushKind::kReal}, {"cmd_theta_deg", PushKind::kReal}, {"meas_phi_deg", PushKind::kReal},
-    {"meas_gamma_deg", PushKind::kReal}, {"meas_theta_deg", PushKind::kReal}, {"mean_x_nt", PushKind::kReal},
-    {"mean_y_nt", PushKind::kReal},   {"mean_z_nt", PushKind::kReal},    {"std_x_nt", PushKind::kReal},
-    {"std_y_nt", PushKind::kReal},    {"std_z_nt", PushKind::kReal},     {"total_nt", PushKind::kReal},
-    {"started", PushKind::kText},     {"finished", PushKind::kText},     {"status", PushKind::kText},
-    {"unstable", PushKind::kInt}};
-const std::vector<PushColumn> kPushSample = {{"step_id", PushKind::kInt}, {"t_s", PushKind::kReal},
-                                            {"x_nt", PushKind::kReal},   {"y_nt", PushKind::kReal},
-                                            {"z_nt", PushKind::kReal},   {"temperature_c", PushKind::kReal}};
-const std::vector<PushColumn> kPushBlock = {{"first_idx", PushKind::kInt}, {"count", PushKind::kInt},
-                                           {"reference", PushKind::kText}, {"labels", PushKind::kText},
-                                           {"sets", PushKind::kText},      {"fields", PushKind::kBlob}};
+const std::vector<PushColumn> kPushStep = {{"id", PushKind::kInt},
+                                           {"phase", PushKind::kText},
+                                           {"idx", PushKind::kInt},
+                                           {"label", PushKind::kText},
+                                           {"reading_set", PushKind::kText},
+                                           {"cmd_phi_deg", PushKind::kReal},
+                                           {"cmd_gamma_deg", PushKind::kReal},
+                                           {"cmd_theta_deg", PushKind::kReal},
+                                           {"meas_phi_deg", PushKind::kReal},
+                                           {"meas_gamma_deg", PushKind::kReal},
+                                           {"meas_theta_deg", PushKind::kReal},
+                                           {"mean_x_nt", PushKind::kReal},
+                                           {"mean_y_nt", PushKind::kReal},
+                                           {"mean_z_nt", PushKind::kReal},
+                                           {"std_x_nt", PushKind::kReal},
+                                           {"std_y_nt", PushKind::kReal},
+                                           {"std_z_nt", PushKind::kReal},
+                                           {"total_nt", PushKind::kReal},
+                                           {"started", PushKind::kText},
+                                           {"finished", PushKind::kText},
+                                           {"status", PushKind::kText},
+                                           {"unstable", PushKind::kInt}};
+const std::vector<PushColumn> kPushSample = {
+    {"step_id", PushKind::kInt}, {"t_s", PushKind::kReal},  {"x_nt", PushKind::kReal},
+    {"y_nt", PushKind::kReal},   {"z_nt", PushKind::kReal}, {"temperature_c", PushKind::kReal}};
+const std::vector<PushColumn> kPushBlock = {
+    {"first_idx", PushKind::kInt}, {"count", PushKind::kInt}, {"reference", PushKind::kText},
+    {"labels", PushKind::kText},   {"sets", PushKind::kText}, {"fields", PushKind::kBlob}};
 const std::vector<PushColumn> kPushFit = {
-    {"id", PushKind::kInt},          {"created", PushKind::kText},     {"model", PushKind::kText},
-    {"loss", PushKind::kText},       {"options", PushKind::kText},     {"parameters", PushKind::kText},
-    {"statistics", PushKind::kText}, {"summary", PushKind::kText},     {"result", PushKind::kText},
-    {"after_rms_nt", PushKind::kReal}, {"status", PushKind::kText},    {"reasons", PushKind::kText},
-    {"accepted_by", PushKind::kText}, {"accepted_at", PushKind::kText}, {"cv_after", PushKind::kBlob}};
-const std::vector<PushColumn> kPushEvent = {{"id", PushKind::kInt}, {"time", PushKind::kText},
-                                           {"kind", PushKind::kText}, {"message", PushKind::kText}};
+    {"id", PushKind::kInt},           {"created", PushKind::kText},
+    {"model", PushKind::kText},       {"loss", PushKind::kText},
+    {"options", PushKind::kText},     {"parameters", PushKind::kText},
+    {"statistics", PushKind::kText},  {"summary", PushKind::kText},
+    {"result", PushKind::kText},      {"after_rms_nt", PushKind::kReal},
+    {"status", PushKind::kText},      {"reasons", PushKind::kText},
+    {"accepted_by", PushKind::kText}, {"accepted_at", PushKind::kText},
+    {"cv_after", PushKind::kBlob}};
+const std::vector<PushColumn> kPushEvent = {{"id", PushKind::kInt},
+                                            {"time", PushKind::kText},
+                                            {"kind", PushKind::kText},
+                                            {"message", PushKind::kText}};
 const std::vector<PushColumn> kPushTag = {{"tag", PushKind::kText}, {"created", PushKind::kText}};
 
 struct SessionContent {
@@ -81,7 +102,8 @@ struct SessionContent {
 
 std::string column_list(const std::vector<PushColumn>& columns, std::size_t from = 0) {
   std::string out;
-  for (std::size_t i = from; i < columns.size(); ++i) out += (i > from ? ", " : "") + std::string(columns[i].name);
+  for (std::size_t i = from; i < columns.size(); ++i)
+    out += (i > from ? ", " : "") + std::string(columns[i].name);
   return out;
 }
 
@@ -94,9 +116,15 @@ PushRow read_row(const Statement& s, const std::vector<PushColumn>& columns) {
     v.null = s.is_null(at);
     if (v.null) continue;
     switch (v.kind) {
-      case PushKind::kInt: v.i = s.get_int(at); break;
-      case PushKind::kReal: v.d = s.get_double(at); break;
-      case PushKind::kText: v.s = s.get_text(at); break;
+      case PushKind::kInt:
+        v.i = s.get_int(at);
+        break;
+      case PushKind::kReal:
+        v.d = s.get_double(at);
+        break;
+      case PushKind::kText:
+        v.s = s.get_text(at);
+        break;
       case PushKind::kBlob: {
         const auto bytes = s.get_blob(at);
         v.b.assign(bytes.begin(), bytes.end());
@@ -108,7 +136,7 @@ PushRow read_row(const Statement& s, const std::vector<PushColumn>& columns) {
 }
 
 std::vector<PushRow> read_rows(const Database& db, const std::string& sql, int64_t session_id,
-                           const std::vector<PushColumn>& columns) {
+                               const std::vector<PushColumn>& columns) {
   Statement query(db, sql);
   query.bind(1, session_id);
   std::vector<PushRow> rows;
@@ -136,31 +164,35 @@ class ReadSnapshot {
 
 SessionContent read_content(Database& db, int64_t id) {
   SessionContent c;
-  auto sessions = read_rows(db, "SELECT " + column_list(kPushSession) + " FROM sessions WHERE id = ?",
-                            id, kPushSession);
-  if (sessions.empty()) throw NotFound("no session " + std::to_string(id) + " in " + db.path().string());
+  auto sessions = read_rows(
+      db, "SELECT " + column_list(kPushSession) + " FROM sessions WHERE id = ?", id, kPushSession);
+  if (sessions.empty())
+    throw NotFound("no session " + std::to_string(id) + " in " + db.path().string());
   c.session = std::move(sessions.front());
-  c.steps = read_rows(db, "SELECT " + column_list(kPushStep) +
-                              " FROM steps WHERE session_id = ? ORDER BY id",
-                      id, kPushStep);
-  c.samples = read_rows(db, "SELECT " + column_list(kPushSample) +
-                                " FROM samples WHERE step_id IN (SELECT id FROM steps WHERE "
-                                "session_id = ?) ORDER BY id",
+  c.steps = read_rows(
+      db, "SELECT " + column_list(kPushStep) + " FROM steps WHERE session_id = ? ORDER BY id", id,
+      kPushStep);
+  c.samples = read_rows(db,
+                        "SELECT " + column_list(kPushSample) +
+                            " FROM samples WHERE step_id IN (SELECT id FROM steps WHERE "
+                            "session_id = ?) ORDER BY id",
                         id, kPushSample);
-  c.fits = read_rows(db, "SELECT " + column_list(kPushFit) +
-                             " FROM fits WHERE session_id = ? ORDER BY id",
-                     id, kPushFit);
-  c.events = read_rows(db, "SELECT " + column_list(kPushEvent) +
-                               " FROM events WHERE session_id = ? ORDER BY id",
-                       id, kPushEvent);
-  c.tags = read_rows(db, "SELECT " + column_list(kPushTag) +
-                             " FROM session_tags WHERE session_id = ? ORDER BY tag",
-                     id, kPushTag);
+  c.fits = read_rows(
+      db, "SELECT " + column_list(kPushFit) + " FROM fits WHERE session_id = ? ORDER BY id", id,
+      kPushFit);
+  c.events = read_rows(
+      db, "SELECT " + column_list(kPushEvent) + " FROM events WHERE session_id = ? ORDER BY id", id,
+      kPushEvent);
+  c.tags = read_rows(
+      db,
+      "SELECT " + column_list(kPushTag) + " FROM session_tags WHERE session_id = ? ORDER BY tag",
+      id, kPushTag);
   return c;
 }
 
 // The session's reading blocks in order, each as a row of kPushBlock's columns (none is null).
-void visit_blocks(const Database& db, int64_t id, const std::function<void(const Statement&)>& visit) {
+void visit_blocks(const Database& db, int64_t id,
+                  const std::function<void(const Statement&)>& visit) {
   Statement query(db, "SELECT " + column_list(kPushBlock) +
                           " FROM reading_blocks WHERE session_id = ? ORDER BY first_idx");
   query.bind(1, id);
@@ -220,9 +252,18 @@ class ContentHash {
   void value(const PushValue& v) {
     if (v.null) return tag('n');
     switch (v.kind) {
-      case PushKind::kInt: tag('i'); u64(static_cast<uint64_t>(v.i)); break;
-      case PushKind::kReal: tag('r'); u64(std::bit_cast<uint64_t>(v.d)); break;
-      case PushKind::kText: tag('t'); bytes(v.s); break;
+      case PushKind::kInt:
+        tag('i');
+        u64(static_cast<uint64_t>(v.i));
+        break;
+      case PushKind::kReal:
+        tag('r');
+        u64(std::bit_cast<uint64_t>(v.d));
+        break;
+      case PushKind::kText:
+        tag('t');
+        bytes(v.s);
+        break;
       case PushKind::kBlob:
         tag('b');
         bytes({reinterpret_cast<const char*>(v.b.data()), v.b.size()});
@@ -263,10 +304,18 @@ void bind_value(Statement& s, int index, const PushValue& v) {
     return;
   }
   switch (v.kind) {
-    case PushKind::kInt: s.bind(index, v.i); break;
-    case PushKind::kReal: s.bind(index, v.d); break;
-    case PushKind::kText: s.bind(index, v.s); break;
-    case PushKind::kBlob: s.bind_blob(index, v.b); break;
+    case PushKind::kInt:
+      s.bind(index, v.i);
+      break;
+    case PushKind::kReal:
+      s.bind(index, v.d);
+      break;
+    case PushKind::kText:
+      s.bind(index, v.s);
+      break;
+    case PushKind::kBlob:
+      s.bind_blob(index, v.b);
+      break;
   }
 }
 
@@ -350,7 +399,7 @@ struct CentralState {
   int64_t id = 0;
   std::string content_sha256;
   std::map<std::pair<std::string, std::string>, int64_t> steps;  // (phase, label) -> id
-  std::set<int64_t> fits, events;                                 // origin ids
+  std::set<int64_t> fits, events;                                // origin ids
   bool has_blocks = false;
   bool has_accepted = false;
   bool notes_edited = false, sensor_edited = false;  // there, by a reviewer
@@ -381,12 +430,15 @@ CentralState central_state(Database& db, int64_t id, std::string sha) {
   s.fits = origin_ids(db, "fits", "origin_fit_id", id);
   s.events = origin_ids(db, "events", "origin_event_id", id);
   s.has_blocks = exists(db, "SELECT 1 FROM reading_blocks WHERE session_id = ?", id);
-  s.has_accepted = exists(db, "SELECT 1 FROM fits WHERE session_id = ? AND status = 'accepted'", id);
+  s.has_accepted =
+      exists(db, "SELECT 1 FROM fits WHERE session_id = ? AND status = 'accepted'", id);
   s.notes_edited = exists(
-      db, "SELECT 1 FROM events WHERE session_id = ? AND kind = 'notes' AND origin_event_id IS NULL",
+      db,
+      "SELECT 1 FROM events WHERE session_id = ? AND kind = 'notes' AND origin_event_id IS NULL",
       id);
   s.sensor_edited = exists(
-      db, "SELECT 1 FROM events WHERE session_id = ? AND kind = 'sensor' AND origin_event_id IS NULL",
+      db,
+      "SELECT 1 FROM events WHERE session_id = ? AND kind = 'sensor' AND origin_event_id IS NULL",
       id);
   return s;
 }
@@ -529,8 +581,8 @@ struct Writer {
       rows.push_back(std::move(row));
     }
     std::vector<PushColumn> columns = kPushStep;  // with the central id in the first column
-    result.rows += insert_rows(db, "steps", "session_id", {int_value(state.id)}, columns, 0,
-                               all(rows));
+    result.rows +=
+        insert_rows(db, "steps", "session_id", {int_value(state.id)}, columns, 0, all(rows));
     std::set<int64_t> new_local;
     for (const PushRow* step : added) new_local.insert((*step)[0].i);
     std::vector<PushRow> samples;
@@ -572,8 +624,8 @@ struct Writer {
     }
     std::vector<PushColumn> columns(kPushFit.begin() + 1, kPushFit.end());
     columns.push_back({"origin_fit_id", PushKind::kInt});
-    result.rows += insert_rows(db, "fits", "session_id", {int_value(state.id)}, columns, 0,
-                               all(reordered));
+    result.rows +=
+        insert_rows(db, "fits", "session_id", {int_value(state.id)}, columns, 0, all(reordered));
   }
 
   void add_events() {
@@ -586,8 +638,8 @@ struct Writer {
     }
     std::vector<PushColumn> columns(kPushEvent.begin() + 1, kPushEvent.end());
     columns.push_back({"origin_event_id", PushKind::kInt});
-    result.rows += insert_rows(db, "events", "session_id", {int_value(state.id)}, columns, 0,
-                               all(rows));
+    result.rows +=
+        insert_rows(db, "events", "session_id", {int_value(state.id)}, columns, 0, all(rows));
   }
 
   // A batch of about kBatchBytes at a time; each row into `hash` as it goes by, when given.
@@ -654,9 +706,12 @@ void require_backends(Store& local, Store& central) {
 
 std::string_view to_string(PushOutcome outcome) {
   switch (outcome) {
-    case PushOutcome::kAdded: return "added";
-    case PushOutcome::kUpdated: return "updated";
-    case PushOutcome::kUnchanged: return "unchanged";
+    case PushOutcome::kAdded:
+      return "added";
+    case PushOutcome::kUpdated:
+      return "updated";
+    case PushOutcome::kUnchanged:
+      return "unchanged";
   }
   return "?";
 }
@@ -728,8 +783,8 @@ PushResult push_session(Store& local, int64_t local_id, Store& central, const Pu
   ++result.rows;
   writer.add_events();
   writer.add_tags();
-  Statement event(db,
-                  "INSERT INTO events (session_id, time, kind, message) VALUES (?, ?, 'pushed', ?)");
+  Statement event(
+      db, "INSERT INTO events (session_id, time, kind, message) VALUES (?, ?, 'pushed', ?)");
   event.bind(1, state.id).bind(2, utc_now_iso8601());
   event.bind(3, std::string(result.outcome == PushOutcome::kAdded ? "added" : "updated") +
                     " from session " + std::to_string(local_id) + " of " + origin.path + " on " +

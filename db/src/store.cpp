@@ -5,13 +5,13 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cctype>
 #include <ctime>
-#include <random>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <unordered_set>
 #include <utility>
@@ -252,7 +252,7 @@ std::string utc_now_iso8601() {
 
 std::string new_uuid() {
   static thread_local std::mt19937_64 bits{std::random_device{}()};
-  const uint64_t high = (bits() & ~0xf000ULL) | 0x4000ULL;                     // version 4
+  const uint64_t high = (bits() & ~0xf000ULL) | 0x4000ULL;                        // version 4
   const uint64_t low = (bits() & 0x3fffffffffffffffULL) | 0x8000000000000000ULL;  // variant 1
   char text[40];
   std::snprintf(text, sizeof text, "%08llx-%04llx-%04llx-%04llx-%012llx",

@@ -244,9 +244,9 @@ void Store::delete_session(int64_t session_id) {
        {"DELETE FROM sessions WHERE id = ?1", "DELETE FROM session_tags WHERE session_id = ?1",
         "DELETE FROM samples WHERE step_id IN "
         "(SELECT id FROM steps WHERE session_id = ?1)",
-        "DELETE FROM steps WHERE session_id = ?1", "DELETE FROM reading_blocks WHERE session_id = ?1",
-        "DELETE FROM fits WHERE session_id = ?1",
-        "DELETE FROM events WHERE session_id = ?1"}) {
+        "DELETE FROM steps WHERE session_id = ?1",
+        "DELETE FROM reading_blocks WHERE session_id = ?1",
+        "DELETE FROM fits WHERE session_id = ?1", "DELETE FROM events WHERE session_id = ?1"}) {
     Statement remove(db_, sql);
     remove.bind(1, session_id);
     remove.run();

@@ -210,19 +210,7 @@ std::string c_header_upper(std::string text) {
 
 // measured_nT, measured_LSB, ...: the unit in the argument's name.
 std::string c_header_unit_suffix(const OutputUnits& units) {
-  switch (units.unit) {
-    case FieldUnit::kNanotesla:
-      return "nT";
-    case FieldUnit::kMicrotesla:
-      return "uT";
-    case FieldUnit::kMilligauss:
-      return "mG";
-    case FieldUnit::kGauss:
-      return "G";
-    case FieldUnit::kLsb:
-      return "LSB";
-  }
-  return "nT";
+  return std::string(to_string(units.unit));
 }
 
 }  // namespace

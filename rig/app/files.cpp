@@ -109,7 +109,8 @@ void write_file_atomically(const fs::path& target, std::string_view bytes,
     fail_os(target, "cannot set the permissions of", errno);
   if (::fsync(temporary.fd()) != 0) fail_os(target, "cannot write", errno);
   temporary.close_or_throw(target);
-  if (::rename(temporary.path().c_str(), target.c_str()) != 0) fail_os(target, "cannot write", errno);
+  if (::rename(temporary.path().c_str(), target.c_str()) != 0)
+    fail_os(target, "cannot write", errno);
   temporary.renamed();
   // The rename is durable once the folder's entry is on disk.
   const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");

@@ -57,10 +57,11 @@ db::FitRecord accept_fit(db::Store& store, int64_t session_id, int64_t fit_id,
   if (by.empty()) throw std::invalid_argument("--by: who accepts must not be empty");
   // What this person saw: should someone else accept meanwhile (two reviewers on the central
   // store), theirs stands and this one is refused with db::AcceptConflict.
-  const std::optional<db::FitRecord> before = store.accepted_fit(session_id, db::FitReadings::kWithout);
-  store.accept_fit(session_id, fit_id, by,
-                   before ? db::AcceptedBefore{before->id, before->accepted_at}
-                          : db::AcceptedBefore{});
+  const std::optional<db::FitRecord> before =
+      store.accepted_fit(session_id, db::FitReadings::kWithout);
+  store.accept_fit(
+      session_id, fit_id, by,
+      before ? db::AcceptedBefore{before->id, before->accepted_at} : db::AcceptedBefore{});
   return store.fit(session_id, fit_id);
 }
 

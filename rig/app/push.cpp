@@ -43,7 +43,8 @@ PushReport push_sessions(const PushRequest& request) {
       }
     }
   }
-  for (const int64_t id : ids) report.pushed.push_back(db::push_session(local, id, central, origin));
+  for (const int64_t id : ids)
+    report.pushed.push_back(db::push_session(local, id, central, origin));
   return report;
 }
 

@@ -5,11 +5,6 @@
 // or an attribute value, both escaped (STYLE.md, 13).
 #include "rig/app/report_html.h"
 
-#include "digest.h"
-#include "iso_time.h"
-#include "rig/app/html.h"
-#include "rig/app/sessions.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,6 +12,10 @@
 #include <initializer_list>
 #include <map>
 
+#include "digest.h"
+#include "iso_time.h"
+#include "rig/app/html.h"
+#include "rig/app/sessions.h"
 #include "rig/drivers/profile.h"
 #include "rig/plot/bar_chart.h"
 #include "rig/plot/scatter.h"
@@ -467,14 +466,13 @@ void section_parameters(Html& h, const Report& report) {
     h.element("p", "Kinematic chain " + r.attitude->chain + "; sensor frame turned " +
                        fixed(r.attitude->frame.angle_deg, 3) + "\xC2\xB0 from the table's.");
   const auto& s = r.summary;
-  h.element(
-      "p",
-      "Condition number " + fixed(r.condition_number, 1) + ". Solver " + s.algorithm +
-          (angles ? ""
-                  : ", " + s.end_state + " (NLopt " + s.termination + "), " +
-                        std::to_string(s.iterations) + " evaluations") +
-          ", " + fixed(1e3 * s.seconds, 1) + " ms.",
-      {{"class", "note"}});
+  h.element("p",
+            "Condition number " + fixed(r.condition_number, 1) + ". Solver " + s.algorithm +
+                (angles ? ""
+                        : ", " + s.end_state + " (NLopt " + s.termination + "), " +
+                              std::to_string(s.iterations) + " evaluations") +
+                ", " + fixed(1e3 * s.seconds, 1) + " ms.",
+            {{"class", "note"}});
   h.close("section");
 }
 

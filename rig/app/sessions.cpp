@@ -65,13 +65,13 @@ std::vector<SessionSummary> list_sessions(const db::Store& store) {
 int64_t find_session(const db::Store& store, const std::string& text) {
   if (db::is_uuid(text)) {
     if (const auto id = store.session_id_by_uuid(text)) return *id;
-    throw db::NotFound("no session with UUID " + text + " in " +
-                       store.database_path().string());
+    throw db::NotFound("no session with UUID " + text + " in " + store.database_path().string());
   }
   int64_t id = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
   if (ec != std::errc() || end != text.data() + text.size())
-    throw std::invalid_argument("session '" + text + "': expected a session id (a number) or its "
+    throw std::invalid_argument("session '" + text +
+                                "': expected a session id (a number) or its "
                                 "UUID (rig sessions --json lists both)");
   return id;
 }
@@ -85,7 +85,7 @@ SessionSummary session_summary(const db::Store& store, db::SessionRecord record)
 }
 
 std::vector<int> unstable_attempts(const std::vector<db::StepRecord>& steps,
-                                  const std::vector<db::EventRecord>& events) {
+                                   const std::vector<db::EventRecord>& events) {
   std::vector<int> attempts(steps.size(), 0);
   // ISO-8601 UTC strings of one format sort as times.
   for (const auto& e : events) {
@@ -122,29 +122,29 @@ json session_json(const SessionSummary& summary) {
               {"database", s.origin->path},
               {"id", s.origin->id},
               {"content_sha256", s.origin->content_sha256}};
-  return {{"id", s.id},
-          {"uuid", s.uuid},
-          {"origin", origin},
-          {"created", s.created},
-          {"source", s.source},
-          {"sensor", optional_json(s.sensor)},
-          {"operator", optional_json(s.operator_name)},
-          {"notes", optional_json(s.notes)},
-          {"source_file", optional_json(s.source_file)},
-          {"source_sha256", optional_json(s.source_sha256)},
-          {"status", db::to_string(s.status)},
-          {"status_reason", optional_json(s.status_reason)},
-          {"tool_version", s.tool_version},
-          {"steps", summary.steps},
-          {"steps_completed", summary.steps_completed},
-          {"readings", summary.readings},
-          {"pairs", summary.pairs},
-          {"latest_fit", summary.latest_fit ? json(*summary.latest_fit) : json(nullptr)},
-          {"latest_fit_model", optional_json(summary.latest_fit_model)},
-          {"tags", summary.tags},
-          {"latest_fit_after_rms_nT", summary.latest_fit_after_rms_nT
-                                          ? json(*summary.latest_fit_after_rms_nT)
-                                          : json(nullptr)}};
+  return {
+      {"id", s.id},
+      {"uuid", s.uuid},
+      {"origin", origin},
+      {"created", s.created},
+      {"source", s.source},
+      {"sensor", optional_json(s.sensor)},
+      {"operator", optional_json(s.operator_name)},
+      {"notes", optional_json(s.notes)},
+      {"source_file", optional_json(s.source_file)},
+      {"source_sha256", optional_json(s.source_sha256)},
+      {"status", db::to_string(s.status)},
+      {"status_reason", optional_json(s.status_reason)},
+      {"tool_version", s.tool_version},
+      {"steps", summary.steps},
+      {"steps_completed", summary.steps_completed},
+      {"readings", summary.readings},
+      {"pairs", summary.pairs},
+      {"latest_fit", summary.latest_fit ? json(*summary.latest_fit) : json(nullptr)},
+      {"latest_fit_model", optional_json(summary.latest_fit_model)},
+      {"tags", summary.tags},
+      {"latest_fit_after_rms_nT",
+       summary.latest_fit_after_rms_nT ? json(*summary.latest_fit_after_rms_nT) : json(nullptr)}};
 }
 
 json session_detail_json(const SessionDetail& detail) {

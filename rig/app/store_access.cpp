@@ -49,8 +49,8 @@ void require_creatable(const std::filesystem::path& path) {
   std::error_code ec;
   const std::filesystem::path folder = folder_of(path);
   if (!std::filesystem::is_directory(folder, ec))
-    throw std::invalid_argument("cannot create database " + path.string() + ": " +
-                                folder.string() + ": " + std::strerror(ENOENT));
+    throw std::invalid_argument("cannot create database " + path.string() + ": " + folder.string() +
+                                ": " + std::strerror(ENOENT));
   if (!writable(folder))
     throw std::invalid_argument("cannot create database " + path.string() + ": " +
                                 std::strerror(errno));

@@ -60,9 +60,8 @@ struct AcceptArgs {
 int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
   db::Store store = open_store(global, app::StoreAccess::kWrite);
   const int64_t session = args.session.in(store);
-  const db::FitRecord fit = app::accept_fit(store, session, args.fit,
-                                            args.by.empty() ? app::current_user() : args.by,
-                                            args.force);
+  const db::FitRecord fit = app::accept_fit(
+      store, session, args.fit, args.by.empty() ? app::current_user() : args.by, args.force);
   if (global.json) {
     print_json({{"session", session},
                 {"fit", fit.id},
@@ -89,8 +88,8 @@ void register_fits(Commands& commands) {
 
 void register_accept(Commands& commands) {
   auto args = std::make_shared<AcceptArgs>();
-  CLI::App* cmd = add_command(commands, "accept",
-                              "Accept a fit of a session: the one rig export takes");
+  CLI::App* cmd =
+      add_command(commands, "accept", "Accept a fit of a session: the one rig export takes");
   cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_option("--fit", args->fit, "Fit id (rig fits ID lists them)")->required();
   cmd->add_option("--by", args->by, "Who accepts (default: the login name)");

@@ -21,9 +21,8 @@ struct TagArgs {
 int run_tag(const GlobalOptions& global, const TagArgs& args) {
   db::Store store = open_store(global, app::StoreAccess::kWrite);
   const int64_t session = args.session.in(store);
-  const auto tags = args.remove
-                        ? app::remove_tags(store, session, args.tags, app::current_user())
-                        : app::add_tags(store, session, args.tags, app::current_user());
+  const auto tags = args.remove ? app::remove_tags(store, session, args.tags, app::current_user())
+                                : app::add_tags(store, session, args.tags, app::current_user());
   if (global.json) {
     print_json({{"session", session}, {"tags", tags}});
   } else {

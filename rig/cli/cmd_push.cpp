@@ -46,8 +46,8 @@ int run_push(const GlobalOptions& global, const PushArgs& args) {
 
 void register_push(Commands& commands) {
   auto args = std::make_shared<PushArgs>();
-  CLI::App* cmd = add_command(commands, "push",
-                              "Copy finished sessions to the lab's central PostgreSQL store");
+  CLI::App* cmd =
+      add_command(commands, "push", "Copy finished sessions to the lab's central PostgreSQL store");
   cmd->add_option("ids", args->sessions, "Session ids (default: every finished session)");
   cmd->add_option("--to", args->to, "The central store, postgresql://... (default $RIG_CENTRAL)");
   cmd->callback([&commands, args] {

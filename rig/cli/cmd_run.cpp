@@ -4,8 +4,8 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/run.h"
 #include "rig/app/profiles.h"
+#include "rig/app/run.h"
 #include "rig/app/store_access.h"
 #include "run_output.h"
 #include "version.h"
@@ -42,8 +42,8 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
   ProgressPrinter printer(stderr);
   TerminalOperator terminal(printer);
   StopOnSignals signals;
-  const app::RunResult result = app::execute_run(
-      store, id, run, {args.yes, args.time_scale, false}, terminal, signals.request(), printer);
+  const app::RunResult result = app::execute_run(store, id, run, {args.yes, args.time_scale, false},
+                                                 terminal, signals.request(), printer);
   printer.finish();
   return finish_run(global, id, result, signals,
                     resume_command(global, id, args.time_scale, args.yes));
@@ -67,8 +67,9 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
   app::check_rig_reachable(run.profile);
   TerminalOperator terminal(printer);
   StopOnSignals signals;
-  const app::RunResult result = app::execute_run(
-      store, session, run, {args.yes, args.time_scale, args.force}, terminal, signals.request(), printer);
+  const app::RunResult result =
+      app::execute_run(store, session, run, {args.yes, args.time_scale, args.force}, terminal,
+                       signals.request(), printer);
   printer.finish();
   return finish_run(global, session, result, signals,
                     resume_command(global, session, args.time_scale, args.yes));
@@ -101,7 +102,8 @@ void register_resume(Commands& commands) {
   CLI::App* cmd = add_command(commands, "resume", "Continue an interrupted run");
   cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_flag("--force", args->force,
-                "Resume even though the rig profile changed, or take over the lease of a run on another host whose heartbeat stopped");
+                "Resume even though the rig profile changed, or take over the lease of a run on "
+                "another host whose heartbeat stopped");
   cmd->add_flag("--yes", args->yes, "Unattended: confirm every operator prompt");
   add_time_scale(cmd, args->time_scale);
   cmd->callback([&commands, args] {

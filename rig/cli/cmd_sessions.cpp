@@ -175,8 +175,7 @@ void register_sessions(Commands& commands) {
                               "filter or a page, those that match, newest first)");
   app::SessionFilter& f = args->filter;
   cmd->add_option("--sensor", f.sensor, "Sessions whose sensor serial contains this");
-  cmd->add_option("--status", f.status,
-                  "created, running, completed, interrupted or failed");
+  cmd->add_option("--status", f.status, "created, running, completed, interrupted or failed");
   cmd->add_option("--procedure", f.procedure, "Sessions run with the procedure of this name");
   cmd->add_option("--tag", f.tag, "Sessions with this tag");
   cmd->add_option("--from", f.from_date, "Sessions created on or after this day (YYYY-MM-DD, UTC)");

@@ -1,17 +1,20 @@
 #include "command.h"
 
-#include "rig/app/sessions.h"
-
 #include <cmath>
+
+#include "rig/app/sessions.h"
 
 namespace rig::cli {
 
 void add_global_options(CLI::App& app, GlobalOptions& global) {
   constexpr const char* kGroup = "Global options";
-  app.add_option("--db", global.db_path, "SQLite database file, or the central store postgresql://... (default ./rig.db or $RIG_DB)")
+  app.add_option("--db", global.db_path,
+                 "SQLite database file, or the central store postgresql://... (default ./rig.db or "
+                 "$RIG_DB)")
       ->each([&global](const std::string&) { global.db_explicit = true; })
       ->group(kGroup);
-  app.add_flag("--json", global.json, "Print one JSON object on stdout (errors too)")->group(kGroup);
+  app.add_flag("--json", global.json, "Print one JSON object on stdout (errors too)")
+      ->group(kGroup);
   app.add_option("--rig", global.rig_profile, "Rig profile (TOML; default: the shipped profile)")
       ->group(kGroup);
   app.add_option("--endpoint", global.endpoint, "Modbus TCP HOST:PORT, overriding the profile's")
@@ -28,7 +31,8 @@ CLI::Validator positive_number() {
         } catch (const std::exception&) {
           return "expected a number, not '" + text + "'";
         }
-        if (used != text.size() || !std::isfinite(value)) return "expected a number, not '" + text + "'";
+        if (used != text.size() || !std::isfinite(value))
+          return "expected a number, not '" + text + "'";
         if (!(value > 0)) return "must be > 0, not " + text;
         return {};
       },
@@ -41,8 +45,6 @@ CLI::App* add_command(Commands& commands, const std::string& name, const std::st
   return cmd;
 }
 
-int64_t SessionArg::in(const db::Store& store) const {
-  return app::find_session(store, text);
-}
+int64_t SessionArg::in(const db::Store& store) const { return app::find_session(store, text); }
 
 }  // namespace rig::cli

@@ -15,11 +15,11 @@
 namespace rig::cli {
 
 struct GlobalOptions {
-  std::string db_path;      // --db, else $RIG_DB, else ./rig.db
-  bool json = false;        // --json: one JSON object on stdout
-  std::string rig_profile;  // --rig PROFILE (commands that talk to a rig)
-  std::string endpoint;     // --endpoint HOST:PORT
-  bool db_explicit = false; // --db or $RIG_DB was given (rig demo keeps its session then)
+  std::string db_path;       // --db, else $RIG_DB, else ./rig.db
+  bool json = false;         // --json: one JSON object on stdout
+  std::string rig_profile;   // --rig PROFILE (commands that talk to a rig)
+  std::string endpoint;      // --endpoint HOST:PORT
+  bool db_explicit = false;  // --db or $RIG_DB was given (rig demo keeps its session then)
 
   app::RigChoice rig() const { return {rig_profile, endpoint}; }
 };

@@ -33,16 +33,17 @@ class CentralStore : public ::testing::Test {
   std::string rig_db(const std::string& name) const { return (dir_ / (name + ".db")).string(); }
   // A whole simulated calibration run (and its fit) into `db`.
   void demo(const std::string& db, int seed) const {
-    const ProcessResult r = run_process({kRig, "--db", db, "demo", "--speed", "1000", "--seed",
-                                         std::to_string(seed)});
+    const ProcessResult r =
+        run_process({kRig, "--db", db, "demo", "--speed", "1000", "--seed", std::to_string(seed)});
     ASSERT_EQ(r.status, 0) << r.err;
   }
   void import_paper(const std::string& db, const std::string& sensor) const {
-    const ProcessResult r =
-        rig(db, {"import", kData + "/paper-table1.csv", "--sensor", sensor});
+    const ProcessResult r = rig(db, {"import", kData + "/paper-table1.csv", "--sensor", sensor});
     ASSERT_EQ(r.status, 0) << r.err;
   }
-  nlohmann::json push(const std::string& db) const { return rig_json(db, {"push", "--to", central_}); }
+  nlohmann::json push(const std::string& db) const {
+    return rig_json(db, {"push", "--to", central_});
+  }
   // The session of `central` with this UUID: its central id.
   int64_t central_id(const std::string& uuid) const {
     const nlohmann::json listed = rig_json(central_, {"sessions"});  // outlives the loop

@@ -48,15 +48,18 @@ class CentralReads : public CentralStore {
 };
 
 TEST_F(CentralReads, EveryReadCommandGivesTheSameJsonOnBothStores) {
-  EXPECT_EQ(without_ids(rig_json(central_, {"sessions"})), without_ids(rig_json(local_, {"sessions"})));
+  EXPECT_EQ(without_ids(rig_json(central_, {"sessions"})),
+            without_ids(rig_json(local_, {"sessions"})));
   EXPECT_EQ(without_ids(rig_json(central_, {"sessions", "--tag", "golden"})),
             without_ids(rig_json(local_, {"sessions", "--tag", "golden"})));
   EXPECT_EQ(without_ids(rig_json(central_, {"sessions", "--sensor", "READ"})),
             without_ids(rig_json(local_, {"sessions", "--sensor", "READ"})));
   for (int k = 0; k < 2; ++k) {
     const std::string here = std::to_string(k + 1), there = std::to_string(ids_[k]);
-    for (std::vector<std::string> command :
-         {std::vector<std::string>{"show"}, {"fits"}, {"report"}, {"show", "--offset", "3", "--limit", "4"}}) {
+    for (std::vector<std::string> command : {std::vector<std::string>{"show"},
+                                             {"fits"},
+                                             {"report"},
+                                             {"show", "--offset", "3", "--limit", "4"}}) {
       std::vector<std::string> a = command, b = command;
       a.insert(a.begin() + 1, here);
       b.insert(b.begin() + 1, there);
@@ -98,7 +101,8 @@ std::string values_of(const std::string& text) {
 // The expanded uncertainties a certificate states, in its order.
 std::vector<std::string> uncertainties(const std::string& html) {
   std::vector<std::string> out;
-  for (std::size_t at = html.find("\u00b1"); at != std::string::npos; at = html.find("\u00b1", at + 1))
+  for (std::size_t at = html.find("\u00b1"); at != std::string::npos;
+       at = html.find("\u00b1", at + 1))
     out.push_back(html.substr(at, html.find('<', at) - at));
   return out;
 }
@@ -161,7 +165,8 @@ TEST_F(CentralReads, RigServeOnTheCentralStoreAnswersAsOnTheRigsFile) {
     const std::string here = "/api/sessions/" + std::to_string(k + 1);
     const std::string there = "/api/sessions/" + std::to_string(ids_[k]);
     for (const char* tail : {"", "/steps", "/fits", "/report"})
-      EXPECT_EQ(without_ids(get(central, there + tail)), without_ids(get(local, here + tail))) << tail;
+      EXPECT_EQ(without_ids(get(central, there + tail)), without_ids(get(local, here + tail)))
+          << tail;
     const auto page = central.Get("/sessions/" + std::to_string(ids_[k]));
     ASSERT_TRUE(page);
     EXPECT_EQ(page->status, 200);

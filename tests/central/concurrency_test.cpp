@@ -21,8 +21,7 @@ TEST_F(CentralStore, TwoPeopleAcceptingAtOnceOneWinsAndTheOthersAreTold) {
   const int64_t id = push(a)["pushed"][0]["central_id"].get<int64_t>();
   std::vector<int64_t> fits;
   const json listed = rig_json(central_, {"fits", std::to_string(id)});  // outlives the loop
-  for (const auto& f : listed["fits"])
-    fits.push_back(f["id"].get<int64_t>());
+  for (const auto& f : listed["fits"]) fits.push_back(f["id"].get<int64_t>());
   ASSERT_EQ(fits.size(), 4u);
 
   for (int round = 0; round < 3; ++round) {
@@ -65,10 +64,11 @@ TEST_F(CentralStore, TwoPeopleAcceptingAtOnceOneWinsAndTheOthersAreTold) {
   db::Store store(central_);
   const auto now = store.accepted_fit(id, db::FitReadings::kWithout);
   ASSERT_TRUE(now);
-  EXPECT_THROW(store.accept_fit(id, fits[0], "late", db::AcceptedBefore{}),
-               db::AcceptConflict);
-  EXPECT_EQ(rig(central_, {"accept", std::to_string(id), "--fit", std::to_string(fits[0]), "--by",
-                           "bob"}).status, 0);
+  EXPECT_THROW(store.accept_fit(id, fits[0], "late", db::AcceptedBefore{}), db::AcceptConflict);
+  EXPECT_EQ(
+      rig(central_, {"accept", std::to_string(id), "--fit", std::to_string(fits[0]), "--by", "bob"})
+          .status,
+      0);
 }
 
 TEST_F(CentralStore, AReaderWhilePushesCommitSeesWholeSessionsOnly) {
@@ -88,7 +88,8 @@ TEST_F(CentralStore, AReaderWhilePushesCommitSeesWholeSessionsOnly) {
       for (int pass = 0; pass < 3; ++pass) {
         for (const auto& path : rigs) {
           if (pass > 0) {  // the session grew on the rig: a new fit, pushed as an update
-            const ProcessResult fit = rig(path, {"fit", "1", "--loss", pass == 1 ? "huber" : "cauchy"});
+            const ProcessResult fit =
+                rig(path, {"fit", "1", "--loss", pass == 1 ? "huber" : "cauchy"});
             if (fit.status != 0) throw std::runtime_error(fit.err);
           }
           db::Store local(path, db::Database::Mode::kReadOnly);

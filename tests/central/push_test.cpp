@@ -28,12 +28,12 @@ void expect_same_fits(const CentralStore& t, const std::string& local, int64_t l
   const json there = t.rig_json(central, {"fits", std::to_string(central_id)});
   EXPECT_EQ(without_ids(here), without_ids(there)) << "session " << local_id;
   for (std::size_t k = 0; k < here["fits"].size() && k < there["fits"].size(); ++k) {
-    const json a = t.rig_json(local, {"export", std::to_string(local_id), "--fit",
-                                      std::to_string(here["fits"][k]["id"].get<int64_t>()),
-                                      "--format", "json"});
-    const json b = t.rig_json(central, {"export", std::to_string(central_id), "--fit",
-                                        std::to_string(there["fits"][k]["id"].get<int64_t>()),
-                                        "--format", "json"});
+    const json a = t.rig_json(
+        local, {"export", std::to_string(local_id), "--fit",
+                std::to_string(here["fits"][k]["id"].get<int64_t>()), "--format", "json"});
+    const json b = t.rig_json(
+        central, {"export", std::to_string(central_id), "--fit",
+                  std::to_string(there["fits"][k]["id"].get<int64_t>()), "--format", "json"});
     EXPECT_EQ(a["correction"], b["correction"]);
     EXPECT_EQ(a["model"], b["model"]);
     EXPECT_EQ(a["readings"], b["readings"]);
@@ -104,7 +104,7 @@ TEST_F(CentralStore, ASecondPushIsANoOpAndASessionThatGrewIsUpdated) {
   const json session = rig_json(central_, {"show", std::to_string(id)});
   EXPECT_EQ(session["tags"], json::array({"golden"}));
   EXPECT_EQ(session["notes"], "reviewed centrally");  // the reviewer's, not the rig's
-  EXPECT_EQ(session["steps"].size(), 26u);             // no step twice
+  EXPECT_EQ(session["steps"].size(), 26u);            // no step twice
   expect_same_fits(*this, a, 1, id, central_);
   EXPECT_EQ(push(a)["pushed"][0]["outcome"], "unchanged");
 }
@@ -116,7 +116,8 @@ void write_big_csv(const std::filesystem::path& file, int n) {
   out << "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
   for (int i = 0; i < n; ++i) {
     // References over the sphere; the sensor scales, skews and offsets them.
-    const double a = 0.001 * i, b = std::asin(2.0 * ((i * 0.618034) - std::floor(i * 0.618034)) - 1);
+    const double a = 0.001 * i,
+                 b = std::asin(2.0 * ((i * 0.618034) - std::floor(i * 0.618034)) - 1);
     const double x = 50000 * std::cos(a) * std::cos(b), y = 50000 * std::sin(a) * std::cos(b),
                  z = 50000 * std::sin(b);
     out << 'r' << i << ',' << (i % 5 ? "fit" : "test") << ',' << (i % 360) << ",0,0," << x << ','
@@ -178,7 +179,8 @@ TEST_F(CentralStore, RunsAndImportsStayOnTheRigAndPushNeedsACentralUrl) {
   import_paper(a, "MAG-A");
   for (std::vector<std::string> args :
        {std::vector<std::string>{"import", kData + "/paper-table1.csv"},
-        {"run", "procedures/examples/paper.toml", "--yes"}, {"resume", "1", "--yes"}}) {
+        {"run", "procedures/examples/paper.toml", "--yes"},
+        {"resume", "1", "--yes"}}) {
     const ProcessResult r = rig(central_, args);
     EXPECT_EQ(r.status, 2) << args[0] << ": " << r.err;
     EXPECT_NE(r.err.find("rig push --to"), std::string::npos) << args[0] << ": " << r.err;
@@ -189,10 +191,12 @@ TEST_F(CentralStore, RunsAndImportsStayOnTheRigAndPushNeedsACentralUrl) {
   const ProcessResult unset = run_process({kRig, "--db", a, "push"}, {"RIG_CENTRAL="});
   EXPECT_EQ(unset.status, 2);
   EXPECT_NE(unset.err.find("$RIG_CENTRAL"), std::string::npos) << unset.err;
-  const ProcessResult env = run_process({kRig, "--db", a, "--json", "push"}, {"RIG_CENTRAL=" + central_});
+  const ProcessResult env =
+      run_process({kRig, "--db", a, "--json", "push"}, {"RIG_CENTRAL=" + central_});
   ASSERT_EQ(env.status, 0) << env.err;
   EXPECT_EQ(json::parse(env.out)["pushed"][0]["outcome"], "added");
-  const ProcessResult down = rig(a, {"push", "--to", "postgresql://rig@/nothing?host=/nonexistent"});
+  const ProcessResult down =
+      rig(a, {"push", "--to", "postgresql://rig@/nothing?host=/nonexistent"});
   EXPECT_EQ(down.status, 1);
   EXPECT_NE(down.err.find("cannot connect to the central store"), std::string::npos) << down.err;
 }

@@ -35,7 +35,8 @@ TEST(CentralLocation, IsAPostgresqlUrlAndItsPasswordIsNeverShown) {
   EXPECT_FALSE(is_central_location("/data/postgresql://x"));
   EXPECT_EQ(redacted_location("postgresql://lab:s3cret@db.example:5432/rig"),
             "postgresql://lab:***@db.example:5432/rig");
-  EXPECT_EQ(redacted_location("postgresql://lab@db.example/rig"), "postgresql://lab@db.example/rig");
+  EXPECT_EQ(redacted_location("postgresql://lab@db.example/rig"),
+            "postgresql://lab@db.example/rig");
   EXPECT_EQ(redacted_location("postgresql://db.example/rig?host=/tmp"),
             "postgresql://db.example/rig?host=/tmp");
 }

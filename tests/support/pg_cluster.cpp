@@ -56,8 +56,7 @@ PgCluster::PgCluster() : bin_(server_bin()) {
   // No TCP at all: the socket in our folder; fsync off, as the data is thrown away.
   const ProcessResult start = run_process(as_server_user(
       {bin_ + "/pg_ctl", "-D", data, "-l", (dir_ / "server.log").string(), "-w", "-t", "60", "-o",
-       "-c listen_addresses='' -k " + dir_.path().string() +
-           " -c fsync=off -c max_connections=40" +
+       "-c listen_addresses='' -k " + dir_.path().string() + " -c fsync=off -c max_connections=40" +
            (std::getenv("RIG_TEST_PG_LOG_ALL") ? " -c log_statement=all" : ""),
        "start"}));
   if (start.status != 0)
@@ -84,8 +83,8 @@ std::string PgCluster::create_database(const std::string& name) const {
 }
 
 std::string PgCluster::query(const std::string& database, const std::string& sql) const {
-  const ProcessResult r = run_process({"/usr/bin/psql", url(database), "-X", "-q", "-A", "-t",
-                                       "-v", "ON_ERROR_STOP=1", "-c", sql});
+  const ProcessResult r = run_process(
+      {"/usr/bin/psql", url(database), "-X", "-q", "-A", "-t", "-v", "ON_ERROR_STOP=1", "-c", sql});
   if (r.status != 0) throw std::runtime_error("psql: " + sql + ": " + r.err);
   std::string out = r.out;
   while (!out.empty() && out.back() == '\n') out.pop_back();

@@ -36,7 +36,7 @@ struct PushResult {
   int64_t central_id = 0;
   PushOutcome outcome = PushOutcome::kUnchanged;
   std::string content_sha256{};
-  int64_t rows = 0;  // rows written centrally
+  int64_t rows = 0;                  // rows written centrally
   std::vector<std::string> notes{};  // e.g. an accept on the rig that the central store kept out
 };
 

@@ -59,8 +59,8 @@ struct SessionOrigin {
 };
 
 struct SessionRecord {
-  int64_t id = 0;  // the store's own: a pushed session has another id centrally
-  std::string uuid{};  // the same in every store (schema v8)
+  int64_t id = 0;         // the store's own: a pushed session has another id centrally
+  std::string uuid{};     // the same in every store (schema v8)
   std::string created{};  // UTC ISO-8601
   std::string source{};
   std::optional<std::string> sensor{};
@@ -197,7 +197,7 @@ enum class FitReadings { kWith, kWithout };
 
 // What Store::find_sessions selects; every field given must match.
 struct SessionQuery {
-  std::optional<std::string> sensor{};     // a part of the serial
+  std::optional<std::string> sensor{};  // a part of the serial
   std::optional<SessionStatus> status{};
   std::optional<std::string> procedure{};  // the `name` of the procedure the session ran
   std::optional<std::string> tag{};

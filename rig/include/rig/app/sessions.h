@@ -15,10 +15,10 @@ namespace rig::app {
 
 struct SessionSummary {
   db::SessionRecord record;
-  int steps = 0;            // planned or imported, any status
+  int steps = 0;  // planned or imported, any status
   int steps_completed = 0;
-  int readings = 0;         // completed steps with a field (vector or total)
-  int pairs = 0;            // reference/carrier pairs, what the paired models fit
+  int readings = 0;  // completed steps with a field (vector or total)
+  int pairs = 0;     // reference/carrier pairs, what the paired models fit
   std::optional<int64_t> latest_fit;
   std::optional<std::string> latest_fit_model;
   // The latest fit's after-compensation RMS of its fit set; none for a fit that has no
@@ -64,6 +64,6 @@ nlohmann::json step_json(const db::StepRecord& step);
 // (a page of them: the events after the page's last step but before the next started belong to
 // that next step, so pass one step beyond the page when there is one).
 std::vector<int> unstable_attempts(const std::vector<db::StepRecord>& steps,
-                                  const std::vector<db::EventRecord>& events);
+                                   const std::vector<db::EventRecord>& events);
 
 }  // namespace rig::app
