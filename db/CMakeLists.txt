@@ -6,6 +6,7 @@ add_library(rig_db
   src/central_schema.cpp
   src/pg_connection.cpp
   src/push.cpp
+  src/push_content.cpp
   src/store.cpp
   src/store_leases.cpp
   src/store_readings.cpp
