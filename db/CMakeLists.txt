@@ -11,6 +11,7 @@ add_library(rig_db
   src/store_leases.cpp
   src/store_readings.cpp
   src/reading_blocks.cpp
+  src/packed_fields.cpp
   src/labels.cpp
   src/store_admin.cpp
   src/fit_json.cpp

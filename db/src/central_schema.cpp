@@ -169,9 +169,28 @@ WHERE c.phase = 'carrier' AND c.status = 'completed' AND c.mean_x_nt IS NOT NULL
   AND r.status = 'completed' AND (r.mean_x_nt IS NOT NULL OR r.total_nt IS NOT NULL);
 )sql";
 
+// Version 9: a block's encoding (migrations.cpp, kSchema9). A push packs the doubles
+// ('decimal', packed_fields.h); blocks pushed before stay 'f64', and only those are held to
+// v8's length CHECK (PostgreSQL named it, so it is found by what it checks).
+constexpr const char* kCentral9 = R"sql(
+DO $$
+DECLARE length_check text;
+BEGIN
+  SELECT conname INTO STRICT length_check FROM pg_constraint
+  WHERE conrelid = 'reading_blocks'::regclass AND contype = 'c'
+    AND pg_get_constraintdef(oid) LIKE '%octet_length(fields)%';
+  EXECUTE format('ALTER TABLE reading_blocks DROP CONSTRAINT %I', length_check);
+END $$;
+ALTER TABLE reading_blocks ADD COLUMN encoding TEXT NOT NULL DEFAULT 'f64'
+  CHECK (encoding IN ('f64', 'decimal'));
+ALTER TABLE reading_blocks ADD CONSTRAINT reading_blocks_f64_length CHECK (
+  encoding <> 'f64' OR
+  octet_length(fields) = count * 8 * (CASE reference WHEN 'vector' THEN 9 ELSE 7 END));
+)sql";
+
 // (version reached, SQL from the version before; the first creates the store).
 const std::vector<std::pair<int, const char*>>& central_migrations() {
-  static const std::vector<std::pair<int, const char*>> list = {{8, kCentral8}};
+  static const std::vector<std::pair<int, const char*>> list = {{8, kCentral8}, {9, kCentral9}};
   return list;
 }
 
@@ -227,13 +246,16 @@ void migrate_central(Database& db, Database::Mode mode) {
                               " has a sessions table but no rig schema version: it is another "
                               "program's database; give rig a database of its own",
                           1);
+  // A reader never creates rig's tables in a database named by mistake; an older rig's store
+  // it may have migrated (app::open_central does, as for a rig's file).
+  if (mode != Database::Mode::kReadWrite && version == 0)
+    throw DatabaseRefused(
+        "the central store " + where + " holds no rig tables yet: push a session to it first", 1);
   if (mode != Database::Mode::kReadWrite)
-    throw SchemaNeedsMigration(
-        "the central store " + where + " has schema version " + std::to_string(version) +
-            (version == 0 ? " (no rig tables yet: push a session to it first)"
-                          : " and needs migrating to " + std::to_string(current) +
-                                "; push to it, or open it with a writing command, once"),
-        1);
+    throw SchemaNeedsMigration("the central store " + where + " has schema version " +
+                                   std::to_string(version) + " and needs migrating to " +
+                                   std::to_string(current) + " by a writing open, once",
+                               1);
   Transaction transaction(db);
   Statement lock(db, "SELECT pg_advisory_xact_lock(?)");
   lock.bind(1, kMigrationLock);

@@ -312,9 +312,19 @@ ALTER TABLE sessions ADD COLUMN content_sha256 TEXT
   CHECK (content_sha256 IS NULL OR length(content_sha256) = 64);
 )sql";
 
+// Version 9: how a block's fields are encoded (issue 16). The central store packs a pushed
+// block's doubles losslessly ('decimal', db/src/packed_fields.h): 2.5 times fewer bytes for the
+// server to store. A rig's file keeps the documented doubles ('f64', which the length CHECK of
+// v6 requires), readable with Python's struct or numpy as they are; the column is here so that
+// one SQL text reads blocks from both stores.
+constexpr const char* kSchema9 = R"sql(
+ALTER TABLE reading_blocks ADD COLUMN encoding TEXT NOT NULL DEFAULT 'f64'
+  CHECK (encoding = 'f64');
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4,
-                                    kSchema5, kSchema6, kSchema7, kSchema8};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5,
+                                    kSchema6, kSchema7, kSchema8, kSchema9};
 
 int read_version(const Database& db) { return db.schema_version(); }
 

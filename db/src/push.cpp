@@ -376,7 +376,7 @@ struct Writer {
     try {
       while (std::optional<std::vector<PushRow>> batch = queue.take())
         result.rows += insert_rows(db, "reading_blocks", "session_id", {int_value(state.id)},
-                                   kPushBlock, 0, all(*batch));
+                                   kCentralBlock, 0, all(*batch));
     } catch (...) {
       queue.cancel();  // the reader stops at its next batch; jthread joins it
       throw;
@@ -391,7 +391,7 @@ struct Writer {
       visit_blocks(local, local_id, [&](const Statement& row) {
         if (!open) return;
         if (hash) hash->block_row(row);
-        batch.push_back(read_row(row, kPushBlock));
+        batch.push_back(central_block(row));
         bytes += size_of(batch.back());
         if (bytes < kBatchBytes) return;
         open = queue.put(std::move(batch));

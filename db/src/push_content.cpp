@@ -3,6 +3,9 @@
 
 #include <bit>
 
+#include "packed_fields.h"
+#include "reading_blocks.h"
+
 namespace rig::db::pushing {
 
 const std::vector<PushColumn> kPushSession = {
@@ -44,6 +47,11 @@ const std::vector<PushColumn> kPushSample = {
 const std::vector<PushColumn> kPushBlock = {
     {"first_idx", PushKind::kInt}, {"count", PushKind::kInt}, {"reference", PushKind::kText},
     {"labels", PushKind::kText},   {"sets", PushKind::kText}, {"fields", PushKind::kBlob}};
+const std::vector<PushColumn> kCentralBlock = [] {
+  std::vector<PushColumn> columns = kPushBlock;
+  columns.push_back({"encoding", PushKind::kText});
+  return columns;
+}();
 const std::vector<PushColumn> kPushFit = {
     {"id", PushKind::kInt},           {"created", PushKind::kText},
     {"model", PushKind::kText},       {"loss", PushKind::kText},
@@ -92,6 +100,25 @@ PushRow read_row(const Statement& s, const std::vector<PushColumn>& columns) {
     }
   }
   return row;
+}
+
+PushRow central_block(const Statement& row) {
+  const std::vector<PushColumn> before_fields(kPushBlock.begin(), kPushBlock.end() - 1);
+  PushRow out = read_row(row, before_fields);
+  const auto count = static_cast<std::size_t>(out[1].i);
+  const std::size_t stride = blocks::doubles_per_reading(
+      out[2].s == "total" ? blocks::Reference::kTotal : blocks::Reference::kVector);
+  PushValue fields;
+  fields.null = false;
+  fields.kind = PushKind::kBlob;
+  fields.b = blocks::pack_decimal(row.get_blob(5), count, stride);  // throws on a bad size
+  out.push_back(std::move(fields));
+  PushValue encoding;
+  encoding.null = false;
+  encoding.kind = PushKind::kText;
+  encoding.s = "decimal";
+  out.push_back(std::move(encoding));
+  return out;
 }
 
 namespace {

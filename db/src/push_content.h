@@ -47,6 +47,11 @@ struct SessionContent {
   std::vector<PushRow> steps, samples, fits, events, tags;
 };
 
+// A rig's block as the central store keeps it: kPushBlock's columns with the doubles packed
+// (packed_fields.h), then the encoding, 'decimal'. `row` is a row of visit_blocks().
+extern const std::vector<PushColumn> kCentralBlock;
+PushRow central_block(const Statement& row);
+
 std::string column_list(const std::vector<PushColumn>& columns, std::size_t from = 0);
 PushRow read_row(const Statement& s, const std::vector<PushColumn>& columns);
 // Everything of the session but its reading blocks (SessionContent).

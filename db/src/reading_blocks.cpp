@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "packed_fields.h"
 #include "rig/db/database.h"
 
 namespace rig::db::blocks {
@@ -96,12 +97,22 @@ void decode(const BlockView& block, std::vector<solver::ReadingPair>* out) {
     corrupt("has the reference form '" + std::string(block.reference) + "'");
   }
   const std::size_t stride = doubles_per_reading(reference);
-  if (block.sets.size() != block.count || block.fields.size() != 8 * stride * block.count)
-    corrupt("has " + std::to_string(block.sets.size()) + " sets and " +
-            std::to_string(block.fields.size()) + " bytes of fields for " +
+  if (block.sets.size() != block.count)  // before unpacking: count sizes what it allocates
+    corrupt("has " + std::to_string(block.sets.size()) + " sets for " +
+            std::to_string(block.count) + " readings");
+  std::vector<std::byte> unpacked;
+  std::span<const std::byte> fields = block.fields;
+  if (block.encoding == "decimal") {
+    unpacked = unpack_decimal(block.fields, block.count, stride);
+    fields = unpacked;
+  } else if (block.encoding != "f64") {
+    corrupt("has the encoding '" + std::string(block.encoding) + "'");
+  }
+  if (fields.size() != 8 * stride * block.count)
+    corrupt("has " + std::to_string(fields.size()) + " bytes of fields for " +
             std::to_string(block.count) + " readings");
   std::string_view labels = block.labels;
-  const std::byte* in = block.fields.data();
+  const std::byte* in = fields.data();
   const auto next = [&in] {
     const double value = get_double(in);
     in += 8;

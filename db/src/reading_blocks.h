@@ -8,7 +8,9 @@
 //                 ('total' blocks), then meas_x, meas_y, meas_z (nT): 9 or 7 doubles
 //
 // The doubles are the parsed values themselves, so the layout is lossless: the same numbers
-// a step row's REAL columns held before.
+// a step row's REAL columns held before. That layout is the block's encoding 'f64', the only
+// one a rig's file holds; the central store holds 'decimal' blocks too (schema v9), the same
+// doubles packed (packed_fields.h).
 #pragma once
 
 #include <cstddef>
@@ -45,6 +47,7 @@ Reference reference_of(std::span<const solver::ReadingPair> pairs);
 EncodedBlock encode(std::span<const solver::ReadingPair> pairs, Reference reference);
 
 struct BlockView {
+  std::string_view encoding = "f64";
   std::string_view reference;
   std::size_t count = 0;
   std::string_view labels;
@@ -53,7 +56,7 @@ struct BlockView {
 };
 
 // Appends the block's readings to `out`. Throws Error (SQLITE_CORRUPT) when the block does not
-// hold what its columns say: a count, label, set or size that disagree.
+// hold what its columns say: an encoding, count, label, set or size that disagree.
 void decode(const BlockView& block, std::vector<solver::ReadingPair>* out);
 
 }  // namespace rig::db::blocks

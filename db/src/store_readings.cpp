@@ -120,7 +120,7 @@ void Store::visit_reading_blocks(int64_t session_id, int64_t first, std::optiona
                                  const std::function<void(int64_t)>& visit) const {
   // The blocks that hold readings first .. first + limit - 1.
   auto query_use = db_.cached(
-      "SELECT first_idx, count, reference, labels, sets, fields FROM reading_blocks "
+      "SELECT first_idx, count, reference, labels, sets, fields, encoding FROM reading_blocks "
       "WHERE session_id = ? AND first_idx + count > ? "
       "AND (CAST(? AS BIGINT) < 0 OR first_idx < CAST(? AS BIGINT) + CAST(? AS BIGINT)) "
       "ORDER BY first_idx");
@@ -128,9 +128,12 @@ void Store::visit_reading_blocks(int64_t session_id, int64_t first, std::optiona
   const int64_t wanted = limit.value_or(-1);
   query.bind(1, session_id).bind(2, first).bind(3, wanted).bind(4, first).bind(5, wanted);
   while (query.step()) {
-    const std::string reference = query.get_text(2);
-    const blocks::BlockView block{reference, static_cast<std::size_t>(query.get_int(1)),
-                                  text_of(query.get_blob(3)), text_of(query.get_blob(4)),
+    const std::string reference = query.get_text(2), encoding = query.get_text(6);
+    const blocks::BlockView block{encoding,
+                                  reference,
+                                  static_cast<std::size_t>(query.get_int(1)),
+                                  text_of(query.get_blob(3)),
+                                  text_of(query.get_blob(4)),
                                   query.get_blob(5)};
     blocks::decode(block, readings);
     visit(query.get_int(0));

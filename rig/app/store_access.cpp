@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 
 #include "process.h"
@@ -101,11 +102,21 @@ db::Store open_central(const std::filesystem::path& url, StoreAccess access) {
         " takes sessions pushed from the rigs: run or import on a rig (its own SQLite file, "
         "--db FILE), then copy the sessions with rig push --to URL");
   if (access != StoreAccess::kRead) return db::Store(url, db::Database::Mode::kReadWrite);
-  db::Store store(url, db::Database::Mode::kReadOnly);
+  std::optional<db::Store> opened;
+  try {
+    opened.emplace(url, db::Database::Mode::kReadOnly);
+  } catch (const db::SchemaNeedsMigration&) {
+    // A store an older rig made: a reading command migrates it (one transaction, under the
+    // migration lock; a role that may not alter the tables gets the server's refusal), as it
+    // does a rig's file, rather than leave the lab's web UI down until the next push.
+    { db::Store migrated(url, db::Database::Mode::kReadWrite); }
+    opened.emplace(url, db::Database::Mode::kReadOnly);
+  }
+  db::Store& store = *opened;
   // One snapshot for the whole read (a command, a page): while pushes commit, a reader sees
   // every session as of one moment, whole, never its row from before and its steps after.
   store.database().execute("BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY");
-  return store;
+  return std::move(store);
 }
 
 void require_rig_store(const std::filesystem::path& path, std::string_view command) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "rig/db/csv_import.h"
 #include "rig/db/store.h"
 #include "temp_db.h"
 
@@ -211,7 +212,7 @@ TEST(SchemaV5Database, GetsSessionTagsThroughV6AndKeepsItsSessionsAndFits) {
     sqlite3_close(raw);
   }
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 8);
+  EXPECT_EQ(store.database().schema_version(), 9);
   const SessionSearch all = store.find_sessions({}, 0, 10);
   ASSERT_EQ(all.total, 2);
   const SessionRecord first = store.session(1);
@@ -226,6 +227,45 @@ TEST(SchemaV5Database, GetsSessionTagsThroughV6AndKeepsItsSessionsAndFits) {
   EXPECT_EQ(ids(store.find_sessions({.procedure = "paper"}, 0, 10)), std::vector<int64_t>{2});
   store.delete_session(2);  // the run: steps, samples, events, a fit
   EXPECT_EQ(store.find_sessions({}, 0, 10).total, 1);
+}
+
+// ---- A database made by schema v8 (tests/data/schema-v8, written by rig at b1bb6b6) ----
+// v9 gives reading blocks their encoding: the blocks v8 wrote are 'f64' and read as they did.
+
+TEST(SchemaV8Database, KeepsItsReadingBlocksAsDoublesAndReadsThemBitForBit) {
+  TempDir dir;
+  const auto fixture = std::filesystem::path(RIG_TEST_DATA_DIR) / "schema-v8";
+  std::filesystem::copy_file(fixture / "v8.db", dir.db());
+  Store store(dir.db());
+  EXPECT_EQ(store.database().schema_version(), 9);
+  EXPECT_EQ(
+      count(store, "SELECT count(*) FROM reading_blocks WHERE encoding = 'f64' AND session_id <= ?",
+            2),
+      4);
+  const ParsedCsv paper =
+      parse_reading_csv(std::filesystem::path(RIG_TEST_DATA_DIR) / "paper-table1.csv");
+  const ParsedCsv seeded = parse_reading_csv(fixture / "readings-2500.csv");
+  for (const auto& [id, parsed] : {std::pair{1, &paper}, std::pair{2, &seeded}}) {
+    const auto pairs = store.reading_pairs(id);
+    ASSERT_EQ(pairs.size(), parsed->pairs.size());
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const auto& want = parsed->pairs[i];
+      EXPECT_EQ(pairs[i].label, want.label);
+      EXPECT_EQ(pairs[i].attitude, want.attitude);
+      EXPECT_EQ(*pairs[i].reference_nT, *want.reference_nT) << want.label;
+      EXPECT_EQ(pairs[i].measured_nT, want.measured_nT) << want.label;
+    }
+    EXPECT_EQ(store.fit(id).result.readings.size(), pairs.size());
+  }
+  // A rig's file holds doubles only: the documented layout, for Python and numpy.
+  EXPECT_THROW(store.database().execute("UPDATE reading_blocks SET encoding = 'decimal'"), Error);
+  // A new import beside them reads as 'f64' too.
+  const auto added = import_csv(store, fixture / "readings-2500.csv", {.tool_version = "t"});
+  EXPECT_EQ(count(store,
+                  "SELECT count(*) FROM reading_blocks WHERE session_id = ? "
+                  "AND encoding = 'f64'",
+                  added.session_id),
+            3);
 }
 
 }  // namespace
