@@ -370,10 +370,12 @@ struct Writer {
   // A batch of about kBatchBytes at a time; each row into `hash` as it goes by, when given.
   // The rig's file is read in a thread of its own while the server stores the batch before
   // (BatchQueue): the two take about as long, and one after the other they took twice as long.
-  void add_blocks(ContentHash* hash) {
+  // `meanwhile` writes the central store (not the rig's file) while the first batch is read.
+  void add_blocks(ContentHash* hash, const std::function<void()>& meanwhile) {
     BatchQueue queue;
     std::jthread reader([&] { read_batches(hash, queue); });
     try {
+      meanwhile();
       while (std::optional<std::vector<PushRow>> batch = queue.take())
         result.rows += insert_rows(db, "reading_blocks", "session_id", {int_value(state.id)},
                                    kCentralBlock, 0, all(*batch));
@@ -387,16 +389,20 @@ struct Writer {
     try {
       std::vector<PushRow> batch;
       std::size_t bytes = 0;
+      // The server waits for the first batch: a small one (four packed blocks) sets it to work
+      // sooner, and the batches after it are read while it stores the one before.
+      std::size_t enough = kBatchBytes / 8;
       bool open = true;
       visit_blocks(local, local_id, [&](const Statement& row) {
         if (!open) return;
         if (hash) hash->block_row(row);
         batch.push_back(central_block(row));
         bytes += size_of(batch.back());
-        if (bytes < kBatchBytes) return;
+        if (bytes < enough) return;
         open = queue.put(std::move(batch));
         batch = {};
         bytes = 0;
+        enough = kBatchBytes;
       });
       if (open && !batch.empty()) queue.put(std::move(batch));
       queue.finish();
@@ -418,10 +424,13 @@ struct Writer {
   }
 };
 
-void require_backends(Store& local, Store& central) {
+void require_sqlite(Store& local) {
   if (local.database().backend() != Backend::kSqlite)
     throw std::invalid_argument("rig push copies from a rig's SQLite file; " +
                                 local.database().path().string() + " is a central store");
+}
+
+void require_postgres(Store& central) {
   if (central.database().backend() != Backend::kPostgres)
     throw std::invalid_argument("rig push --to takes a postgresql:// URL, not " +
                                 central.database().path().string());
@@ -451,17 +460,44 @@ std::string session_content_sha256(Store& local, int64_t local_id) {
   return content_sha256(local.database(), local_id, read_content(local.database(), local_id));
 }
 
-PushResult push_session(Store& local, int64_t local_id, Store& central, const PushOrigin& origin) {
-  require_backends(local, central);
-  const SessionRecord record = local.session(local_id);  // NotFound
-  if (!pushable(record))
-    throw std::invalid_argument("session " + std::to_string(local_id) + " is " +
-                                std::string(to_string(record.status)) +
-                                ": a push takes finished sessions (completed, interrupted or "
-                                "failed); push it when its run has ended");
+struct PushSource::Read {
+  Read(Store& store, int64_t id) : local(store), local_id(id), record(checked(store, id)) {}
+
+  static SessionRecord checked(Store& local, int64_t local_id) {
+    require_sqlite(local);
+    SessionRecord record = local.session(local_id);  // NotFound
+    if (!pushable(record))
+      throw std::invalid_argument("session " + std::to_string(local_id) + " is " +
+                                  std::string(to_string(record.status)) +
+                                  ": a push takes finished sessions (completed, interrupted or "
+                                  "failed); push it when its run has ended");
+    return record;
+  }
+
+  Store& local;
+  int64_t local_id;
+  SessionRecord record;
   // One read transaction on the rig's file for the hash and the copy: the same content.
-  ReadSnapshot snapshot(local.database());
-  const SessionContent content = read_content(local.database(), local_id);
+  ReadSnapshot snapshot{local.database()};
+  SessionContent content = read_content(local.database(), local_id);
+};
+
+PushSource::PushSource(Store& local, int64_t local_id)
+    : read_(std::make_unique<Read>(local, local_id)) {}
+
+PushSource::~PushSource() = default;
+
+PushResult push_session(Store& local, int64_t local_id, Store& central, const PushOrigin& origin) {
+  PushSource source(local, local_id);
+  return push_session(source, central, origin);
+}
+
+PushResult push_session(PushSource& source, Store& central, const PushOrigin& origin) {
+  require_postgres(central);
+  Store& local = source.read_->local;
+  const int64_t local_id = source.read_->local_id;
+  const SessionRecord& record = source.read_->record;
+  const SessionContent& content = source.read_->content;
   PushResult result;
   result.uuid = record.uuid;
   result.local_id = local_id;
@@ -494,20 +530,25 @@ PushResult push_session(Store& local, int64_t local_id, Store& central, const Pu
     update_session(db, content, state, origin, local_id, result.content_sha256);
     result.outcome = PushOutcome::kUpdated;
     const auto step_ids = writer.add_steps();
-    if (!state.has_blocks) writer.add_blocks(nullptr);
-    writer.add_fits(step_ids);
+    const auto add_fits = [&] { writer.add_fits(step_ids); };
+    if (state.has_blocks) {
+      add_fits();
+    } else {
+      writer.add_blocks(nullptr, add_fits);
+    }
   } else {
     state.id = insert_session(db, content, origin, local_id, "");
     result.central_id = state.id;
     result.outcome = PushOutcome::kAdded;
     const auto step_ids = writer.add_steps();
     hash.block_count(local.database(), local_id);
-    writer.add_blocks(&hash);
+    // The fits go while the first blocks are read: the server stores a fit's 800 kB of
+    // cross-validated errors instead of waiting, and the hash is the same in any order.
+    writer.add_blocks(&hash, [&] { writer.add_fits(step_ids); });
     result.content_sha256 = hash_after_blocks(hash, content);
     Statement hashed(db, "UPDATE sessions SET content_sha256 = ? WHERE id = ?");
     hashed.bind(1, result.content_sha256).bind(2, state.id);
     hashed.run();
-    writer.add_fits(step_ids);
   }
   ++result.rows;
   writer.add_events();

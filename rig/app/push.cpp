@@ -1,6 +1,8 @@
 #include "rig/app/push.h"
 
+#include <future>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "process.h"
@@ -28,10 +30,12 @@ PushReport push_sessions(const PushRequest& request) {
   if (db::is_central_location(request.database.native()))
     throw std::invalid_argument("rig push copies from a rig's SQLite file (--db FILE), not from " +
                                 db::redacted_location(request.database.native()));
+  // The server starts a backend for the connection (about 20 ms) while the rig's file opens.
+  std::future<db::Store> connecting = std::async(std::launch::async, [&request] {
+    return db::Store(request.central, db::Database::Mode::kReadWrite);
+  });
   db::Store local = open_store(request.database, StoreAccess::kRead);
-  db::Store central(request.central, db::Database::Mode::kReadWrite);
   PushReport report;
-  report.central = central.database().path().string();
   const db::PushOrigin origin = origin_of(request.database);
   std::vector<int64_t> ids = request.sessions;
   if (ids.empty()) {
@@ -43,8 +47,19 @@ PushReport push_sessions(const PushRequest& request) {
       }
     }
   }
-  for (const int64_t id : ids)
-    report.pushed.push_back(db::push_session(local, id, central, origin));
+  // The first session is read from the rig's file while the connection is still being made.
+  std::optional<db::PushSource> first;
+  if (!ids.empty()) first.emplace(local, ids.front());
+  db::Store central = connecting.get();
+  report.central = central.database().path().string();
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (k == 0) {
+      report.pushed.push_back(db::push_session(*first, central, origin));
+      first.reset();  // its read transaction ends before the next session's begins
+    } else {
+      report.pushed.push_back(db::push_session(local, ids[k], central, origin));
+    }
+  }
   return report;
 }
 

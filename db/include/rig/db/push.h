@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,11 +45,28 @@ struct PushResult {
 // created or running is refused by push_session (std::invalid_argument).
 bool pushable(const SessionRecord& session);
 
-// Copies session `local_id` of the SQLite store `local` into the PostgreSQL store `central`.
-// Reads the local session in one read transaction, so a run writing meanwhile is seen whole.
-// Throws NotFound for an unknown session, std::invalid_argument for one that is not pushable or
-// a wrong kind of store, and db::Error for the server's failures (nothing of the session is
-// written then).
+// A session of the rig's file as a push copies it, read in one read transaction (held until
+// the push is done) so that a run writing meanwhile is seen whole. Reading it before the
+// central store's connection is up lets the two overlap. Throws NotFound for an unknown
+// session, std::invalid_argument for one that is not pushable or a store that is no SQLite file.
+class PushSource {
+ public:
+  PushSource(Store& local, int64_t local_id);
+  ~PushSource();
+  PushSource(const PushSource&) = delete;
+  PushSource& operator=(const PushSource&) = delete;
+
+ private:
+  struct Read;
+  std::unique_ptr<Read> read_;
+  friend PushResult push_session(PushSource& source, Store& central, const PushOrigin& origin);
+};
+
+// Copies the session into the PostgreSQL store `central`. Throws std::invalid_argument for a
+// central store that is not PostgreSQL, and db::Error for the server's failures (nothing of the
+// session is written then).
+PushResult push_session(PushSource& source, Store& central, const PushOrigin& origin);
+// The same for session `local_id` of `local`, read first.
 PushResult push_session(Store& local, int64_t local_id, Store& central, const PushOrigin& origin);
 
 // The SHA-256 (hex) of what a push copies of the session: its fields, steps, samples, reading
