@@ -128,6 +128,7 @@ struct CentralState {
   bool has_blocks = false;
   bool has_accepted = false;
   bool notes_edited = false, sensor_edited = false;  // there, by a reviewer
+  std::string last_pushed;  // the rig's time of the last push that changed it ("": none)
 };
 
 std::set<int64_t> origin_ids(Database& db, const char* table, const char* column, int64_t id) {
@@ -165,6 +166,9 @@ CentralState central_state(Database& db, int64_t id, std::string sha) {
       db,
       "SELECT 1 FROM events WHERE session_id = ? AND kind = 'sensor' AND origin_event_id IS NULL",
       id);
+  Statement pushed(db, "SELECT max(time) FROM events WHERE session_id = ? AND kind = 'pushed'");
+  pushed.bind(1, id);
+  if (pushed.step()) s.last_pushed = pushed.get_optional_text(0).value_or("");
   return s;
 }
 
@@ -411,11 +415,14 @@ struct Writer {
     }
   }
 
+  // The rig's tags made since the session's last push: one made before is there already, or a
+  // reviewer removed it there, and it stays removed. (Both times are the rig's clock.)
   void add_tags() {
     Statement tag(db,
                   "INSERT INTO session_tags (session_id, tag, created) VALUES (?, ?, ?) "
                   "ON CONFLICT DO NOTHING");
     for (const PushRow& row : c.tags) {
+      if (!state.last_pushed.empty() && row[1].s <= state.last_pushed) continue;
       tag.bind(1, state.id);
       bind_row(tag, row, 2);
       tag.run();
@@ -506,7 +513,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
   db.execute("SET application_name = 'rig push'");  // names it in pg_stat_activity
   // Each batch is a new statement, planned once; a custom plan (the default for the first five
   // runs of a statement) copies every 1 MB bytea parameter into the plan as a constant. The
-  // generic plan leaves them parameters: 60 ms less of a 10^5-reading push, a fifth of it.
+  // generic plan leaves them parameters: 25 ms less of a 10^5-reading push (348 -> 323 ms).
   db.execute("SET plan_cache_mode = force_generic_plan");
   Transaction transaction(db);
   Statement lock(db, "SELECT pg_advisory_xact_lock(hashtextextended(?, 0))");

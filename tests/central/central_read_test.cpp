@@ -27,10 +27,12 @@ class CentralReads : public CentralStore {
     for (const auto& p : pushed["pushed"]) ids_.push_back(p["central_id"].get<int64_t>());
   }
   // The port of `rig serve` on `db`, from its ready line.
-  int serve(const std::string& db, const std::string& name, std::unique_ptr<ChildProcess>* child) {
+  int serve(const std::string& db, const std::string& name, std::unique_ptr<ChildProcess>* child,
+            std::vector<std::string> options = {}) {
     std::filesystem::create_directories(dir_ / name);
-    *child = std::make_unique<ChildProcess>(
-        std::vector<std::string>{kRig, "serve", "--port", "0", "--db", db}, dir_.path() / name);
+    std::vector<std::string> argv{kRig, "serve", "--port", "0", "--db", db};
+    argv.insert(argv.end(), options.begin(), options.end());
+    *child = std::make_unique<ChildProcess>(argv, dir_.path() / name);
     const std::regex ready(R"(listening http://127\.0\.0\.1:(\d+)\n)");
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     while (std::chrono::steady_clock::now() < deadline && (*child)->running()) {
@@ -176,6 +178,51 @@ TEST_F(CentralReads, RigServeOnTheCentralStoreAnswersAsOnTheRigsFile) {
   ASSERT_TRUE(list);
   EXPECT_EQ(list->status, 200);
   EXPECT_NE(list->body.find("MAG-READ"), std::string::npos);
+}
+
+// What a reviewer does on one rig's file, done on the central store: tags, a note and the
+// serial from the command line and from `rig serve --allow-edit`, and a deletion. A push
+// afterwards keeps the reviewer's edits, and brings a deleted session back (the rig has it).
+TEST_F(CentralReads, AReviewerEditsAndDeletesThereAndAPushKeepsTheEdits) {
+  const std::string id = std::to_string(ids_[1]);
+  ASSERT_EQ(rig(central_, {"tag", id, "reviewed"}).status, 0);
+  ASSERT_EQ(rig(central_, {"tag", id, "--remove", "paper"}).status, 0);
+  ASSERT_EQ(rig(central_, {"note", id, "checked against the paper"}).status, 0);
+  std::unique_ptr<ChildProcess> server;
+  const int port = serve(central_, "serve-edit", &server, {"--allow-edit"});
+  ASSERT_GT(port, 0);
+  httplib::Client client("127.0.0.1", port);
+  const auto page = client.Get("/sessions/" + id);
+  ASSERT_TRUE(page);
+  std::smatch m;
+  const std::regex field(R"re(<input type="hidden" name="csrf" value="([0-9a-f]+)">)re");
+  ASSERT_TRUE(std::regex_search(page->body, m, field));
+  const httplib::Headers same{{"Origin", "http://127.0.0.1:" + std::to_string(port)}};
+  const auto posted = client.Post("/sessions/" + id + "/sensor", same,
+                                  httplib::Params{{"csrf", m[1].str()}, {"sensor", "MAG-0099"}});
+  ASSERT_TRUE(posted);
+  EXPECT_EQ(posted->status, 303) << posted->body;
+
+  json shown = rig_json(central_, {"show", id, "--limit", "0"});
+  EXPECT_EQ(shown["tags"], json({"golden", "reviewed"}));
+  EXPECT_EQ(shown["notes"], "checked against the paper");
+  EXPECT_EQ(shown["sensor"], "MAG-0099");
+
+  ASSERT_EQ(rig(local_, {"tag", "2", "rework"}).status, 0);  // the session grew on the rig
+  json pushed = push(local_);
+  EXPECT_EQ(pushed["pushed"][1]["outcome"], "updated");
+  shown = rig_json(central_, {"show", id, "--limit", "0"});
+  // The rig's new tag arrives; "paper", which the rig still has, stays removed.
+  EXPECT_EQ(shown["tags"], json({"golden", "reviewed", "rework"}));
+  EXPECT_EQ(shown["notes"], "checked against the paper");
+  EXPECT_EQ(shown["sensor"], "MAG-0099");
+
+  ASSERT_EQ(rig(central_, {"delete", std::to_string(ids_[0]), "--yes"}).status, 0);
+  EXPECT_EQ(rig_json(central_, {"sessions"})["sessions"].size(), 1u);
+  pushed = push(local_);
+  EXPECT_EQ(pushed["pushed"][0]["outcome"], "added");
+  EXPECT_NE(pushed["pushed"][0]["central_id"], ids_[0]);
+  EXPECT_EQ(rig_json(central_, {"sessions"})["sessions"].size(), 2u);
 }
 
 }  // namespace

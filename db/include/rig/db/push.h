@@ -3,9 +3,9 @@
 // A session is found centrally by its UUID. A push adds what the central store does not have
 // yet and never changes what it holds: the session's own fields (status, counts, times) follow
 // the rig, steps and samples are added by their (phase, label), reading blocks when there are
-// none, fits and events by their id on the rig, tags by name. So a session that grew on the rig
-// (resumed, refitted) is updated, and what reviewers did centrally (a fit made or accepted
-// there, a tag, a note) stays. A fit accepted on the rig is accepted centrally only when the
+// none, fits and events by their id on the rig, tags made on the rig since the last push by
+// name. So a session that grew on the rig (resumed, refitted) is updated, and what reviewers
+// did centrally (a fit made or accepted there, a tag added or removed, a note) stays. A fit accepted on the rig is accepted centrally only when the
 // central session has no accepted fit; else it arrives as a candidate and the result says so.
 // Each session is one transaction on the central store, under a lock on its UUID: a push that
 // is killed leaves the central store as it was for that session, and two rigs (or two pushes of
