@@ -87,20 +87,17 @@ int64_t insert_rows(Database& db, const std::string& table, const std::string& p
   return static_cast<int64_t>(rows.size());
 }
 
-PushValue int_value(int64_t i) {
-  PushValue v;
-  v.null = false;
-  v.kind = PushKind::kInt;
-  v.i = i;
-  return v;
+// A rig's row with its id (the first column) moved to the end, where the central table keeps
+// it as origin_fit_id or origin_event_id; and the columns to match.
+PushRow origin_last(PushRow row) {
+  std::rotate(row.begin(), row.begin() + 1, row.end());
+  return row;
 }
 
-PushValue text_value(std::string s) {
-  PushValue v;
-  v.null = false;
-  v.kind = PushKind::kText;
-  v.s = std::move(s);
-  return v;
+std::vector<PushColumn> origin_last(const std::vector<PushColumn>& columns, const char* origin) {
+  std::vector<PushColumn> out(columns.begin() + 1, columns.end());
+  out.push_back({origin, PushKind::kInt});
+  return out;
 }
 
 std::vector<const PushRow*> all(const std::vector<PushRow>& rows) {
@@ -342,33 +339,18 @@ struct Writer {
         }
         state.has_accepted = true;
       }
-      rows.push_back(std::move(row));
+      rows.push_back(origin_last(std::move(row)));
     }
-    // The rig's id goes into origin_fit_id: the columns after it, then it, at the end.
-    std::vector<PushRow> reordered;
-    for (PushRow& row : rows) {
-      PushRow out(row.begin() + 1, row.end());
-      out.push_back(row[0]);
-      reordered.push_back(std::move(out));
-    }
-    std::vector<PushColumn> columns(kPushFit.begin() + 1, kPushFit.end());
-    columns.push_back({"origin_fit_id", PushKind::kInt});
-    result.rows +=
-        insert_rows(db, "fits", "session_id", {int_value(state.id)}, columns, 0, all(reordered));
+    result.rows += insert_rows(db, "fits", "session_id", {int_value(state.id)},
+                               origin_last(kPushFit, "origin_fit_id"), 0, all(rows));
   }
 
   void add_events() {
     std::vector<PushRow> rows;
-    for (const PushRow& event : c.events) {
-      if (state.events.contains(event[0].i)) continue;
-      PushRow out(event.begin() + 1, event.end());
-      out.push_back(event[0]);
-      rows.push_back(std::move(out));
-    }
-    std::vector<PushColumn> columns(kPushEvent.begin() + 1, kPushEvent.end());
-    columns.push_back({"origin_event_id", PushKind::kInt});
-    result.rows +=
-        insert_rows(db, "events", "session_id", {int_value(state.id)}, columns, 0, all(rows));
+    for (const PushRow& event : c.events)
+      if (!state.events.contains(event[0].i)) rows.push_back(origin_last(event));
+    result.rows += insert_rows(db, "events", "session_id", {int_value(state.id)},
+                               origin_last(kPushEvent, "origin_event_id"), 0, all(rows));
   }
 
   // A batch of about kBatchBytes at a time; each row into `hash` as it goes by, when given.

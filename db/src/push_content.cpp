@@ -102,22 +102,38 @@ PushRow read_row(const Statement& s, const std::vector<PushColumn>& columns) {
   return row;
 }
 
+PushValue int_value(int64_t i) {
+  PushValue v;
+  v.null = false;
+  v.kind = PushKind::kInt;
+  v.i = i;
+  return v;
+}
+
+PushValue text_value(std::string s) {
+  PushValue v;
+  v.null = false;
+  v.kind = PushKind::kText;
+  v.s = std::move(s);
+  return v;
+}
+
+PushValue blob_value(std::vector<std::byte> b) {
+  PushValue v;
+  v.null = false;
+  v.kind = PushKind::kBlob;
+  v.b = std::move(b);
+  return v;
+}
+
 PushRow central_block(const Statement& row) {
   const std::vector<PushColumn> before_fields(kPushBlock.begin(), kPushBlock.end() - 1);
   PushRow out = read_row(row, before_fields);
   const auto count = static_cast<std::size_t>(out[1].i);
   const std::size_t stride = blocks::doubles_per_reading(
       out[2].s == "total" ? blocks::Reference::kTotal : blocks::Reference::kVector);
-  PushValue fields;
-  fields.null = false;
-  fields.kind = PushKind::kBlob;
-  fields.b = blocks::pack_decimal(row.get_blob(5), count, stride);  // throws on a bad size
-  out.push_back(std::move(fields));
-  PushValue encoding;
-  encoding.null = false;
-  encoding.kind = PushKind::kText;
-  encoding.s = "decimal";
-  out.push_back(std::move(encoding));
+  out.push_back(blob_value(blocks::pack_decimal(row.get_blob(5), count, stride)));  // or throws
+  out.push_back(text_value("decimal"));
   return out;
 }
 

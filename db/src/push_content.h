@@ -52,6 +52,10 @@ struct SessionContent {
 extern const std::vector<PushColumn> kCentralBlock;
 PushRow central_block(const Statement& row);
 
+PushValue int_value(int64_t i);
+PushValue text_value(std::string s);
+PushValue blob_value(std::vector<std::byte> b);
+
 std::string column_list(const std::vector<PushColumn>& columns, std::size_t from = 0);
 PushRow read_row(const Statement& s, const std::vector<PushColumn>& columns);
 // Everything of the session but its reading blocks (SessionContent).
