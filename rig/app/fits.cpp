@@ -28,6 +28,39 @@ nlohmann::json optional_number(const std::optional<solver::SetSummary>& set) {
 
 }  // namespace
 
+FitStanding fit_standing(const db::FitRecord& fit) {
+  const bool gates_failed = !fit.reasons.empty();
+  if (fit.status == db::FitStatus::kAccepted)
+    return gates_failed ? FitStanding::kGatesOverridden : FitStanding::kAccepted;
+  // A rejected fit that was force-accepted and later replaced by another accepted fit goes
+  // back to candidate in the store; its failed gates still make it a rejected fit.
+  return gates_failed ? FitStanding::kRejected : FitStanding::kCandidate;
+}
+
+std::string_view to_string(FitStanding standing) {
+  switch (standing) {
+    case FitStanding::kCandidate:
+      return "candidate";
+    case FitStanding::kRejected:
+      return "rejected";
+    case FitStanding::kAccepted:
+      return "accepted";
+    case FitStanding::kGatesOverridden:
+      return "accepted, quality gates overridden";
+  }
+  return "?";
+}
+
+std::string standing_text(const db::FitRecord& fit) {
+  const FitStanding standing = fit_standing(fit);
+  std::string out = std::string(to_string(standing));
+  if (fit.accepted_by) out += " by " + *fit.accepted_by;
+  if (fit.accepted_at) out += " at " + *fit.accepted_at;
+  if (standing == FitStanding::kRejected || standing == FitStanding::kGatesOverridden)
+    out += "; the gates' reasons: " + reasons_text(fit);
+  return out;
+}
+
 ExportChoice choose_export_fit(const db::Store& store, int64_t session_id,
                                std::optional<int64_t> fit_id, bool force) {
   ExportChoice choice{load_report(store, session_id, fit_id), std::nullopt};

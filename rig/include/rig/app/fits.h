@@ -6,6 +6,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rig/app/report.h"
@@ -17,6 +18,16 @@ struct ExportChoice {
   Report report;
   std::optional<std::string> warning;  // e.g. no accepted fit: the latest was taken
 };
+
+// How a fit stands for whoever receives it (an export, a report, the certificate, a page).
+// A fit whose quality gates failed keeps its reasons when someone accepts it with --force:
+// it is then accepted with its gates overridden, and says so wherever it goes.
+enum class FitStanding { kCandidate, kRejected, kAccepted, kGatesOverridden };
+FitStanding fit_standing(const db::FitRecord& fit);
+// "candidate", "rejected", "accepted", "accepted, quality gates overridden".
+std::string_view to_string(FitStanding standing);
+// One line for a person: the standing, who accepted and when, and the gates' reasons.
+std::string standing_text(const db::FitRecord& fit);
 
 // The fit to export: `fit_id` when given, else the session's accepted fit, else its latest
 // with a warning. A rejected fit is refused with std::invalid_argument naming its reasons
