@@ -22,6 +22,8 @@ add_library(rig_app STATIC
   export_common.cpp
   export_options.cpp
   autopilot_export.cpp
+  ardupilot_rotations.cpp
+  px4_thresholds.cpp
   certificate.cpp
   certificate_html.cpp
   digest.cpp

@@ -9,6 +9,7 @@
 
 #include "export_common.h"
 #include "rig/app/autopilot_export.h"
+#include "rig/app/fits.h"
 #include "text_escape.h"
 
 namespace rig::app {
@@ -23,6 +24,7 @@ using internal::Correction;
 using internal::deployed_correction;
 using internal::exact;
 using internal::require_correction;
+using internal::standing_comment;
 
 json matrix_json(const Mat3& m) {
   json rows = json::array();
@@ -119,9 +121,60 @@ void add_model_parts(const db::FitRecord& fit, json& out) {
   }
 }
 
+const solver::CompositionStage* stage_named(const solver::Composition& c, const char* name) {
+  for (const auto& s : c.stages)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+// stats of a composed fit: before = the raw stage, after = the composed stage, per set.
+json composed_stats(const solver::Composition& c) {
+  const auto* raw = stage_named(c, "raw");
+  const auto* composed = stage_named(c, "composed");
+  if (!raw || !composed) return nullptr;
+  const auto set = [](const solver::ErrorStats& before, const solver::ErrorStats& after) {
+    return json{{"n", after.n}, {"before", stats_json(before)}, {"after", stats_json(after)}};
+  };
+  json out = {{"fit", set(raw->fit, composed->fit)}};
+  if (composed->test.n > 0) out["test"] = set(raw->test, composed->test);
+  return out;
+}
+
+// Each reading as the composed correction gives it, against the lab field's |B|; the carrier
+// stage's figures (against the reading's own reference) under the stage's name.
+json composed_readings(const Report& report, const RawReadings& raw) {
+  const Correction deployed = deployed_correction(report.fit.result);
+  json readings = json::array();
+  for (const auto& t : internal::reading_truths(report, raw)) {
+    const solver::ReadingResult& x = *t.reading;
+    readings.push_back({{"label", x.label},
+                        {"set", solver::to_string(x.set)},
+                        {"before", t.measured_nT->norm() - t.truth_nT},
+                        {"after", (deployed.M * (*t.measured_nT - deployed.b)).norm() - t.truth_nT},
+                        {"carrier_before", x.before_nT},
+                        {"carrier_after", x.after_nT},
+                        {"outlier", x.outlier}});
+  }
+  return readings;
+}
+
 }  // namespace
 
-json export_json(const Report& report) {
+RawReadings raw_readings(const db::Store& store, const Report& report) {
+  RawReadings raw;
+  const std::vector<db::StepRecord> steps = store.steps(report.session.id);
+  const bool paired = std::any_of(steps.begin(), steps.end(), [](const db::StepRecord& s) {
+    return s.phase == db::kCarrierPhase;
+  });
+  raw.reserve(steps.size());
+  for (const auto& step : steps) {
+    if (!step.mean_nT || (paired && step.phase != db::kCarrierPhase)) continue;
+    raw.emplace(step.label, *step.mean_nT);
+  }
+  return raw;
+}
+
+json export_json(const Report& report, const RawReadings& raw) {
   const db::SessionRecord& session = report.session;
   const db::FitRecord& fit = report.fit;
   const solver::FitResult& r = fit.result;
@@ -137,12 +190,23 @@ json export_json(const Report& report) {
   out["fit"] = {{"id", fit.id},
                 {"model", solver::to_string(r.model)},
                 {"loss", solver::to_string(r.loss)},
-                {"created", fit.created}};
+                {"created", fit.created},
+                {"status", to_string(fit_standing(fit))},
+                {"accepted_by", optional_text(fit.accepted_by)},
+                {"accepted_at", optional_text(fit.accepted_at)},
+                {"gate_reasons", fit.reasons}};
   add_model_parts(fit, out);
   out["covariance"] = covariance_json(r);
   json stats = {{"fit", set_json(r.fit_set)}};
   if (r.test_set) stats["test"] = set_json(*r.test_set);
   if (r.cross_validation) stats["cv"] = set_json(*r.cross_validation);
+  if (r.composition) {
+    // The composed correction's own figures; the carrier stage's are kept under its name.
+    out["stats"] = composed_stats(*r.composition);
+    out["carrier_stats"] = stats;
+    out["readings"] = composed_readings(report, raw);
+    return out;
+  }
   out["stats"] = stats;
   json readings = json::array();
   for (const auto& x : r.readings) {
@@ -180,13 +244,17 @@ std::string export_csv(const Report& report, const OutputUnits& units) {
   csv_matrix(out, "M", deployed.M);
   // In other units only the deployed correction is given: A, C, K and Fc stay the model's, in nT.
   csv_vector(out, "b", deployed.b / units.nT_per_unit());
-  if (!nT) return out.str();
-  if (has_model_matrix(r)) csv_matrix(out, "A", r.A);
-  if (r.decomposition && r.decomposition->orthogonality_given) {
-    csv_matrix(out, "C", r.decomposition->C);
-    csv_matrix(out, "K", r.decomposition->K);
-    csv_vector(out, "Fc", r.decomposition->Fc);
+  if (nT) {
+    if (has_model_matrix(r)) csv_matrix(out, "A", r.A);
+    if (r.decomposition && r.decomposition->orthogonality_given) {
+      csv_matrix(out, "C", r.decomposition->C);
+      csv_matrix(out, "K", r.decomposition->K);
+      csv_vector(out, "Fc", r.decomposition->Fc);
+    }
   }
+  // Last, so that a reader of the numbers above finds them where it always did.
+  for (const auto& [name, value] : internal::standing_rows(fit))
+    out << name << ',' << internal::csv_field(value) << '\n';
   return out.str();
 }
 
@@ -203,14 +271,29 @@ std::string c_header_literal(double value, CType type) {
   return text + "f";
 }
 
-std::string c_header_upper(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return text;
-}
-
 // measured_nT, measured_LSB, ...: the unit in the argument's name.
 std::string c_header_unit_suffix(const OutputUnits& units) {
   return std::string(to_string(units.unit));
+}
+
+// The header's identifiers are the prefix followed by M, b, apply, INLINE and H; whether
+// they are reserved depends on the prefix alone (C17 7.1.3 and 7.31, C++20 [lex.name]).
+const char* reserved_by_the_standard(const std::string& p) {
+  const auto upper_at = [&](std::size_t i) {
+    return i < p.size() && std::isupper(static_cast<unsigned char>(p[i]));
+  };
+  const auto digit_at = [&](std::size_t i) {
+    return i < p.size() && std::isdigit(static_cast<unsigned char>(p[i]));
+  };
+  if (p.front() == '_') return "names that begin with an underscore";
+  if (p.find("__") != std::string::npos) return "names that contain a double underscore (C++)";
+  if (p.front() == 'E' && (upper_at(1) || digit_at(1) || p.size() == 1))
+    return "macros that begin with E and a digit or capital (errno.h)";
+  if (p.rfind("LC_", 0) == 0 && (upper_at(3) || p.size() == 3))
+    return "macros that begin with LC_ and a capital (locale.h)";
+  if (p.rfind("SIG", 0) == 0 && (upper_at(3) || p.size() == 3 || p[3] == '_'))
+    return "macros that begin with SIG and a capital or SIG_ (signal.h)";
+  return nullptr;
 }
 
 }  // namespace
@@ -224,6 +307,9 @@ void check_symbol_prefix(const std::string& prefix) {
     throw std::invalid_argument("--symbol-prefix: '" + prefix +
                                 "' is not the start of a C identifier (letters, digits and _, "
                                 "not starting with a digit)");
+  if (const char* why = reserved_by_the_standard(prefix))
+    throw std::invalid_argument("--symbol-prefix: '" + prefix +
+                                "' would make identifiers that C and C++ reserve: " + why);
 }
 
 std::string export_c_header(const Report& report, const ExportOptions& options) {
@@ -236,7 +322,6 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
   const OutputUnits units = options.units.value_or(OutputUnits{});
   const std::string t = type == CType::kFloat ? "float" : "double";
   const std::string u = c_header_unit_suffix(units);
-  const std::string P = c_header_upper(p);
   const solver::FitResult& r = fit.result;
   const Correction deployed = deployed_correction(r);
   const Mat3& M = deployed.M;
@@ -246,14 +331,19 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
       << " (" << solver::to_string(r.model) << ", " << solver::to_string(r.loss)
       << (r.composition ? ", composed with the sensor's own calibration" : "") << "), "
       << fit.created << ".\n"
+      << " * " << c_comment_text(standing_comment(fit)) << ".\n"
       << " * Sensor: " << c_comment_text(session.sensor.value_or("unspecified")) << ".\n"
       << " * Apply to a raw reading Fm in " << c_comment_text(units.label())
-      << ": F^ = M (Fm - b), F^ in the same unit. Valid C89, C99 and C++. */\n"
-      << "#ifndef " << P << "H\n#define " << P << "H\n\n"
-      << "/* C89 has no inline; C99 and C++ do. */\n"
+      << ": F^ = M (Fm - b), F^ in the same unit. Valid C89, C99, C11, C17 and C++98 on. */\n"
+      // The guard and the macro keep the prefix's case: prefixes that differ only in case
+      // are two sensors' headers, and must not skip one another.
+      << "#ifndef " << p << "H\n#define " << p << "H\n\n"
+      << "/* C89 has no inline, and warns of a static function a unit does not call. */\n"
       << "#if defined(__cplusplus) || (defined(__STDC_VERSION__) && __STDC_VERSION__ >= 199901L)\n"
-      << "#define " << P << "INLINE static inline\n#else\n"
-      << "#define " << P << "INLINE static\n#endif\n\n"
+      << "#define " << p << "INLINE static inline\n"
+      << "#elif defined(__GNUC__)\n"
+      << "#define " << p << "INLINE static __attribute__((unused))\n#else\n"
+      << "#define " << p << "INLINE static\n#endif\n\n"
       << "static const " << t << " " << p << "M[3][3] = {\n";
   for (int i = 0; i < 3; ++i) {
     out << "    {" << c_header_literal(M(i, 0), type) << ", " << c_header_literal(M(i, 1), type)
@@ -262,7 +352,7 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
   out << "};\n\n/* " << c_comment_text(units.label()) << " */\nstatic const " << t << " " << p
       << "b[3] = {" << c_header_literal(b(0), type) << ", " << c_header_literal(b(1), type) << ", "
       << c_header_literal(b(2), type) << "};\n\n"
-      << P << "INLINE void " << p << "apply(const " << t << " measured_" << u << "[3], " << t
+      << p << "INLINE void " << p << "apply(const " << t << " measured_" << u << "[3], " << t
       << " corrected_" << u << "[3]) {\n"
       << "  int i;\n"
       << "  " << t << " d[3];\n"
@@ -270,7 +360,7 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
       << "  for (i = 0; i < 3; ++i)\n"
       << "    corrected_" << u << "[i] = " << p << "M[i][0] * d[0] + " << p << "M[i][1] * d[1] + "
       << p << "M[i][2] * d[2];\n"
-      << "}\n\n#endif /* " << P << "H */\n";
+      << "}\n\n#endif /* " << p << "H */\n";
   return out.str();
 }
 
@@ -313,27 +403,42 @@ void check_export_options(ExportFormat format, const ExportOptions& options) {
   if (options.symbol_prefix && format != ExportFormat::kCHeader)
     refuse("--symbol-prefix", "c-header");
   if (options.c_type && format != ExportFormat::kCHeader) refuse("--type", "c-header");
+  if (options.orientation && format != ExportFormat::kArdupilot)
+    refuse("--orientation",
+           autopilot ? "ardupilot: PX4 applies CAL_MAGn_ROT after the correction" : "ardupilot");
+  if (options.vehicle_id && format != ExportFormat::kPx4) refuse("--vehicle-id", "px4");
 }
 
-ExportText render_export(const Report& report, ExportFormat format, const ExportOptions& options) {
+ExportText render_export(const Report& report, ExportFormat format, const ExportOptions& options,
+                         const RawReadings& raw) {
   check_export_options(format, options);
+  ExportText out;
   switch (format) {
     case ExportFormat::kJson:
-      return {export_json(report).dump(2) + "\n", {}};
+      out = {export_json(report, raw).dump(2) + "\n", {}};
+      break;
     case ExportFormat::kCsv:
-      return {export_csv(report, options.units.value_or(OutputUnits{})), {}};
+      out = {export_csv(report, options.units.value_or(OutputUnits{})), {}};
+      break;
     case ExportFormat::kCHeader:
-      return {export_c_header(report, options), {}};
+      out = {export_c_header(report, options), {}};
+      break;
     case ExportFormat::kArdupilot:
-      return export_ardupilot(report, options);
+      out = export_ardupilot(report, options);
+      break;
     case ExportFormat::kPx4:
-      return export_px4(report, options);
+      out = export_px4(report, options, raw);
+      break;
   }
-  throw std::logic_error("unknown export format");
+  const FitStanding standing = fit_standing(report.fit);
+  if (standing == FitStanding::kRejected || standing == FitStanding::kGatesOverridden)
+    out.warnings.insert(out.warnings.begin(), "fit " + std::to_string(report.fit.id) + " is " +
+                                                  standing_text(report.fit));
+  return out;
 }
 
-std::string render_export(const Report& report, ExportFormat format) {
-  return render_export(report, format, ExportOptions{}).text;
+std::string render_export(const Report& report, ExportFormat format, const RawReadings& raw) {
+  return render_export(report, format, ExportOptions{}, raw).text;
 }
 
 }  // namespace rig::app

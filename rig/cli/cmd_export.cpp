@@ -1,6 +1,6 @@
 // rig export ID [--fit N] --format json|csv|c-header|ardupilot|px4 [-o FILE]
 //   [--instance N] [--units nT|uT|mG|G|LSB [--lsb-per-unit X]] [--symbol-prefix P]
-//   [--type float|double]
+//   [--type float|double] [--orientation NAME] [--vehicle-id N]
 #include <iostream>
 #include <memory>
 
@@ -25,6 +25,8 @@ struct ExportArgs {
   std::optional<double> lsb_per_gauss;
   std::optional<std::string> symbol_prefix;
   std::optional<std::string> c_type;
+  std::optional<std::string> orientation;
+  std::optional<int> vehicle_id;
 };
 
 app::ExportOptions export_options(const ExportArgs& args) {
@@ -36,6 +38,8 @@ app::ExportOptions export_options(const ExportArgs& args) {
   if (args.symbol_prefix) app::check_symbol_prefix(*args.symbol_prefix);
   if (args.c_type)
     options.c_type = *args.c_type == "float" ? app::CType::kFloat : app::CType::kDouble;
+  options.orientation = args.orientation;
+  options.vehicle_id = args.vehicle_id;
   return options;
 }
 
@@ -50,7 +54,8 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
   const app::ExportChoice choice = app::choose_export_fit(store, session, args.fit, args.force);
   if (choice.warning) std::cerr << "rig: warning: " << *choice.warning << '\n';
   const app::Report& report = choice.report;
-  const app::ExportText rendered = app::render_export(report, *format, options);
+  const app::ExportText rendered =
+      app::render_export(report, *format, options, app::raw_readings(store, report));
   for (const auto& w : rendered.warnings) std::cerr << "rig: warning: " << w << '\n';
   const std::string& text = rendered.text;
   const bool to_stdout = args.output.empty() || args.output == "-";
@@ -107,6 +112,13 @@ void register_export(Commands& commands) {
   cmd->add_option("--symbol-prefix", args->symbol_prefix,
                   "c-header: prefix of every symbol and of the include guard (default "
                   "rig_calibration_), so that two sensors' headers do not collide");
+  cmd->add_option("--orientation", args->orientation,
+                  "ardupilot: the rotation the vehicle applies before the calibration, an "
+                  "ArduPilot Rotation name or number (NONE, YAW_90, ROLL_180, PITCH_270, ...; "
+                  "default NONE), written as COMPASS_ORIENTn; the values are for that frame");
+  cmd->add_option("--vehicle-id", args->vehicle_id,
+                  "px4: the vehicle's MAVLink system id (default 1); QGroundControl refuses a "
+                  "file saved for another id");
   cmd->add_option("--type", args->c_type, "c-header: float or double (default double)")
       ->check(CLI::IsMember({"float", "double"}));
   cmd->callback([&commands, args] {

@@ -50,14 +50,16 @@ TEST_F(AppFit, RefusesOptionsTheModelWouldIgnoreAndUnknownNames) {
 
 TEST_F(AppFit, ExportsTheSameCorrectionInEveryFormat) {
   const Report report = fit_and_store(store_, session_, fit_request({}, store_.session(session_)));
-  const nlohmann::json json = nlohmann::json::parse(render_export(report, ExportFormat::kJson));
+  const nlohmann::json json = nlohmann::json::parse(
+      render_export(report, ExportFormat::kJson, raw_readings(store_, report)));
   EXPECT_EQ(json["format"], "rig-calibration");
   const double m11 = json["correction"]["M"][0][0].get<double>();
-  const std::string csv = render_export(report, ExportFormat::kCsv);
+  const std::string csv = render_export(report, ExportFormat::kCsv, raw_readings(store_, report));
   const auto at = csv.find("\nM11,");
   ASSERT_NE(at, std::string::npos) << csv;
   EXPECT_EQ(std::stod(csv.substr(at + 5)), m11);
-  EXPECT_NE(render_export(report, ExportFormat::kCHeader).find("rig_calibration_apply"),
+  EXPECT_NE(render_export(report, ExportFormat::kCHeader, raw_readings(store_, report))
+                .find("rig_calibration_apply"),
             std::string::npos);
   for (const ExportFormat f : {ExportFormat::kJson, ExportFormat::kCsv, ExportFormat::kCHeader})
     EXPECT_EQ(export_format_from_string(to_string(f)), f);
@@ -70,7 +72,8 @@ TEST_F(AppFit, AGoodFitIsACandidateAndExportWarnsUntilOneIsAccepted) {
   EXPECT_TRUE(first.fit.reasons.empty());
   FitChoices huber;
   huber.loss = "huber";
-  const Report second = fit_and_store(store_, session_, fit_request(huber, store_.session(session_)));
+  const Report second =
+      fit_and_store(store_, session_, fit_request(huber, store_.session(session_)));
   const ExportChoice latest = choose_export_fit(store_, session_, std::nullopt, false);
   EXPECT_EQ(latest.report.fit.id, second.fit.id);
   ASSERT_TRUE(latest.warning);

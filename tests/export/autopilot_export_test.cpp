@@ -73,7 +73,7 @@ TEST_F(AutopilotExport, ArdupilotFileGivesRigsTotalFieldErrorsWithArdupilotsForm
     const ProcessResult r = rig({"export", id, "--format", "ardupilot"});
     ASSERT_EQ(r.status, 0) << r.err;
     const auto params = read_ardupilot_params(r.out);
-    EXPECT_EQ(params.size(), 10u);
+    EXPECT_EQ(params.size(), 11u);  // with COMPASS_ORIENT, the frame the values are for
     EXPECT_EQ(params.at("COMPASS_SCALE"), 0.0);
     const auto after = after_errors(rig_json({"export", id, "--format", "json"}));
     const auto pairs = raw_pairs(rig_json({"show", id}));

@@ -45,6 +45,6 @@ inline constexpr int kPx4MaxInstance = 3;  // CAL_MAG0 .. CAL_MAG3 (4 magnetomet
 inline constexpr int kArdupilotMaxInstance = 3;
 
 ExportText export_ardupilot(const Report& report, const ExportOptions& options);
-ExportText export_px4(const Report& report, const ExportOptions& options);
+ExportText export_px4(const Report& report, const ExportOptions& options, const RawReadings& raw);
 
 }  // namespace rig::app

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "rig/app/export_options.h"
@@ -28,13 +29,20 @@ struct ExportText {
   std::vector<std::string> warnings;  // for the person exporting (also comments in the file)
 };
 
+// The raw reading Fm behind each of the fit's readings, by label (a session's labels are
+// unique): the carrier phase's step, or the only phase's. What a composed fit's per-reading
+// figures and the PX4 file's prediction of what the vehicle applies are computed from.
+using RawReadings = std::unordered_map<std::string, solver::Vec3>;
+RawReadings raw_readings(const db::Store& store, const Report& report);
+
 // The file's text. An orthogonality fit has no correction: every format but json throws
 // std::invalid_argument saying so; so does an option the format does not take, and a value
 // the autopilot would reject (autopilot_export.h).
-ExportText render_export(const Report& report, ExportFormat format, const ExportOptions& options);
-std::string render_export(const Report& report, ExportFormat format);
+ExportText render_export(const Report& report, ExportFormat format, const ExportOptions& options,
+                         const RawReadings& raw);
+std::string render_export(const Report& report, ExportFormat format, const RawReadings& raw);
 
-nlohmann::json export_json(const Report& report);
+nlohmann::json export_json(const Report& report, const RawReadings& raw);
 std::string export_csv(const Report& report, const OutputUnits& units = {});
 std::string export_c_header(const Report& report, const ExportOptions& options = {});
 

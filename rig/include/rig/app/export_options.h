@@ -44,6 +44,11 @@ struct ExportOptions {
   std::optional<OutputUnits> units;          // c-header, csv; absent: nT
   std::optional<std::string> symbol_prefix;  // c-header; absent: "rig_calibration_"
   std::optional<CType> c_type;               // c-header; absent: double
+  // ardupilot: the orientation the vehicle applies before the calibration (COMPASS_ORIENTn,
+  // or AHRS_ORIENTATION for an internal compass), an AP_Math Rotation name; absent: NONE.
+  std::optional<std::string> orientation;
+  // px4: the vehicle's MAVLink system id, which QGroundControl checks on every line.
+  std::optional<int> vehicle_id;
   // Above this angle the rotation R of M = R S (autopilot exports) is warned about.
   double rotation_warning_deg = 1.0;
 };
