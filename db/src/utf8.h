@@ -1,12 +1,4 @@
-// UTF-8 validation (private to db/): text stored must be valid UTF-8, since JSON output of it
-// (show --json, exports) cannot represent anything else.
+// The UTF-8 check is public (rig serve checks requests with it): rig/db/utf8.h.
 #pragma once
 
-#include <string_view>
-
-namespace rig::db {
-
-// RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF.
-bool valid_utf8(std::string_view text);
-
-}  // namespace rig::db
+#include "rig/db/utf8.h"

@@ -99,6 +99,22 @@ void send_page(httplib::Response& res, const Context& context, std::string_view 
   res.set_content(std::move(h).str(), "text/html; charset=utf-8");
 }
 
+void send_error(const httplib::Request& req, httplib::Response& res, int status,
+                const std::string& message) {
+  if (req.path.rfind("/api/", 0) == 0) {
+    send_json(res, {{"error", message}, {"status", status}}, status);
+    return;
+  }
+  const std::string title = "HTTP status " + std::to_string(status);
+  app::Html h;
+  h.raw("<!DOCTYPE html>\n").open("html", {{"lang", "en"}}).open("head");
+  h.raw("<meta charset=\"utf-8\">").element("title", title + " - rig").close("head");
+  h.open("body").element("h1", title).element("p", message).close("body").close("html");
+  res.status = status;
+  res.set_header("Content-Security-Policy", "default-src 'none'; frame-ancestors 'none'");
+  res.set_content(std::move(h).str(), "text/html; charset=utf-8");
+}
+
 httplib::Server::Handler page_route(
     const Context& context,
     std::function<void(const Context&, const httplib::Request&, httplib::Response&)> fn) {

@@ -5,8 +5,8 @@
 
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "http.h"
@@ -36,6 +36,11 @@ struct Failure {
 Failure current_failure() noexcept;
 
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
+// An answer given before routing or instead of a route (421, 405, 400, 413, 503, 404):
+// {"error": message, "status": N} under /api/, as every API answer; elsewhere a short page
+// (not the pages' frame, so that refusing a client costs little).
+void send_error(const httplib::Request& req, httplib::Response& res, int status,
+                const std::string& message);
 // A JSON route: the handler's object, or {"error": ..., "status": N} with the status of
 // current_failure().
 httplib::Server::Handler json_route(

@@ -12,6 +12,7 @@
 
 #include "http.h"
 #include "rig/db/csv_import.h"
+#include "rig/db/utf8.h"
 #include "rig/solver/fit.h"
 #include "routes.h"
 
@@ -41,6 +42,18 @@ bool host_is_ours(const std::string& host, const std::string& bind, int port) {
         bind.find(':') != std::string::npos ? "[" + bind + "]" : bind})
     if (host == name + suffix) return true;
   return false;
+}
+
+// The first part of a request that is not valid UTF-8 once decoded (its path, a query field's
+// name or value), named; nullopt when all are. JSON can carry nothing else, and a
+// route would fail on it later with a 500.
+std::optional<std::string> not_utf8(const httplib::Request& req) {
+  if (!db::valid_utf8(req.path)) return "the path";
+  for (const auto& [name, value] : req.params) {
+    if (!db::valid_utf8(name)) return std::string("a query field's name");
+    if (!db::valid_utf8(value)) return "the query field '" + name + "'";
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -152,22 +165,34 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
 
   const std::string bind = o.bind_address;
   const int port = impl_->port;
+  using Handled = httplib::Server::HandlerResponse;
   http.set_pre_routing_handler([bind, port](const httplib::Request& req, httplib::Response& res) {
     if (!host_is_ours(req.get_header_value("Host"), bind, port)) {
-      res.status = 421;  // Misdirected Request
-      res.set_content("this server answers only to its own address\n", "text/plain");
-      return httplib::Server::HandlerResponse::Handled;
+      send_error(req, res, 421, "this server answers only to its own address");  // Misdirected
+      return Handled::Handled;
     }
     if (req.method != "GET" && req.method != "HEAD" && req.method != "POST") {
-      res.status = 405;
-      res.set_content("method not allowed\n", "text/plain");
-      return httplib::Server::HandlerResponse::Handled;
+      send_error(req, res, 405, "method not allowed");
+      return Handled::Handled;
     }
-    return httplib::Server::HandlerResponse::Unhandled;
+    if (const auto bad = not_utf8(req)) {
+      send_error(req, res, 400, *bad + " is not valid UTF-8");
+      return Handled::Handled;
+    }
+    return Handled::Unhandled;
   });
-  http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
-    if (res.body.empty())
-      res.set_content("HTTP status " + std::to_string(res.status) + "\n", "text/plain");
+  // httplib's own refusals (413 beyond the body limit, 400 for a request it cannot parse, 404
+  // where no route matches) have no body: they get one.
+  const std::size_t max_body = o.max_body_bytes;
+  http.set_error_handler([max_body](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    if (res.status == 413)
+      send_error(req, res, 413,
+                 "the request's body is larger than " + std::to_string(max_body) + " bytes");
+    else if (res.status == 404)
+      send_error(req, res, 404, "no such page: " + req.path);
+    else
+      send_error(req, res, res.status, "the request could not be read");
   });
 
   add_compare_routes(http, impl_->context);  // before /api/.* takes every other API path

@@ -112,6 +112,38 @@ TEST_F(Api, UnknownSessionsFitsAndPathsAreNotFoundInJson) {
   }
 }
 
+// Issue 24, finding 8: bytes that are not UTF-8 once decoded (%FF) in a query or a path are
+// the client's error, told in JSON as every API error, not a 500 in plain text. So are the
+// server's refusals before routing: a method it does not serve, a Host that is not its own.
+TEST_F(Api, EveryErrorIsJsonIncludingBadEncodingsAndRefusalsBeforeRouting) {
+  RunningServer server(options());
+  auto client = server.client();
+  const auto expect_json_error = [](const httplib::Result& res, int status,
+                                    const std::string& what) {
+    ASSERT_TRUE(res) << what;
+    EXPECT_EQ(res->status, status) << what << ": " << res->body;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/json") << what;
+    const json body = json::parse(res->body, nullptr, false);
+    ASSERT_TRUE(body.is_object()) << what << ": " << res->body;
+    EXPECT_EQ(body["status"], status) << what;
+    EXPECT_TRUE(body["error"].is_string()) << what;
+  };
+  for (const std::string path :
+       {"/api/sessions?status=%FF", "/api/sessions?sensor=%C3%28", "/api/sessions?%FF=1",
+        "/api/sessions/1/steps?offset=%ED%A0%80", "/api/sessions/%FF", "/api/compare?a=%FF"})
+    expect_json_error(client->Get(path), 400, path);
+  const auto status = client->Get("/api/sessions?status=%FF");
+  ASSERT_TRUE(status);
+  EXPECT_NE(status->body.find("'status'"), std::string::npos) << status->body;
+  expect_json_error(client->Put("/api/sessions", "{}", "application/json"), 405, "PUT");
+  expect_json_error(client->Get("/api/sessions", {{"Host", "evil.example"}}), 421, "Host");
+  // A page with the same fault is refused with a page.
+  const auto page = client->Get("/?sensor=%FF");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 400);
+  EXPECT_EQ(page->get_header_value("Content-Type"), "text/html; charset=utf-8");
+}
+
 // Thousands of sessions: a page costs its rows, and the total is of all of them.
 TEST_F(Api, PagesThroughThousandsOfSessions) {
   {
