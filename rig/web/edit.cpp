@@ -25,13 +25,29 @@ bool same_secret(const std::string& a, const std::string& b) {
   return diff == 0;
 }
 
-void check_write(const Context& c, const httplib::Request& req) {
+// A form's fields, read from its body by write_route (not by httplib, which caps a form's body
+// at 8 KiB, below the documented 64 KiB of max_body_bytes: issue 24).
+class Form {
+ public:
+  explicit Form(const std::string& body) { httplib::detail::parse_query_text(body, fields_); }
+  bool has(const std::string& name) const { return fields_.count(name) > 0; }
+  // The first value of `name`, "" when absent.
+  std::string value(const std::string& name) const {
+    const auto it = fields_.find(name);
+    return it == fields_.end() ? std::string() : it->second;
+  }
+
+ private:
+  httplib::Params fields_;
+};
+
+void check_write(const Context& c, const httplib::Request& req, const Form& form) {
   const std::string origin = req.get_header_value("Origin");
   const std::string host = req.get_header_value("Host");
   if (origin.empty() || origin != "http://" + host)
     throw Forbidden("a write must come from a page of this server (Origin '" + origin +
                     "', this server " + host + ")");
-  if (!same_secret(req.get_param_value("csrf"), c.csrf_token))
+  if (!same_secret(form.value("csrf"), c.csrf_token))
     throw Forbidden("the form's CSRF token is missing or not this server's: reload the page");
 }
 
@@ -45,14 +61,23 @@ std::vector<std::string> words(const std::string& text) {
 std::string who(const httplib::Request& req) { return "rig serve client " + req.remote_addr; }
 
 // A write route: on success a redirect (303, so that a reload does not post again) to
-// `where`; a refused write 403, a bad value 400, an unknown session 404, with a page.
-httplib::Server::Handler write_route(
-    const Context& context,
-    std::function<std::string(const Context&, const httplib::Request&, db::Store&)> fn) {
-  return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res) {
+// `where`; a refused write 403, a bad value 400, an unknown session 404, with a page. The body
+// is read here, up to max_body_bytes (beyond it httplib answers 413).
+using WriteFn =
+    std::function<std::string(const Context&, const httplib::Request&, const Form&, db::Store&)>;
+httplib::Server::HandlerWithContentReader write_route(const Context& context, WriteFn fn) {
+  return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res,
+                                        const httplib::ContentReader& read_body) {
+    std::string body;
+    if (!read_body([&body](const char* data, std::size_t size) {
+          body.append(data, size);
+          return true;
+        }))
+      return;  // httplib has set the status: 413 beyond the limit, 400 for a body cut short
     try {
+      const Form form(body);
       try {
-        check_write(context, req);
+        check_write(context, req, form);
       } catch (const Forbidden& e) {
         app::Html h;
         h.element("h1", "Refused").element("p", e.what(), {{"class", "error"}});
@@ -60,7 +85,7 @@ httplib::Server::Handler write_route(
         return;
       }
       db::Store store = context.open(app::StoreAccess::kWrite);
-      res.set_redirect(fn(context, req, store), 303);
+      res.set_redirect(fn(context, req, form, store), 303);
     } catch (...) {
       const Failure failure = current_failure();
       app::Html h;
@@ -76,39 +101,39 @@ std::string session_path(int64_t id) { return "/sessions/" + std::to_string(id);
 }  // namespace
 
 void add_edit_routes(httplib::Server& server, const Context& context) {
-  server.Post(
-      R"(/sessions/(\d+)/tags)",
-      write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
-        const int64_t id = id_match(req);
-        const auto add = words(req.get_param_value("add"));
-        const auto remove = words(req.get_param_value("remove"));
-        if (add.empty() && remove.empty()) throw std::invalid_argument("no tag given");
-        if (!add.empty()) app::add_tags(store, id, add, who(req));
-        if (!remove.empty()) app::remove_tags(store, id, remove, who(req));
-        return session_path(id);
-      }));
-  server.Post(
-      R"(/sessions/(\d+)/notes)",
-      write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
-        const int64_t id = id_match(req);
-        if (!req.has_param("notes")) throw std::invalid_argument("notes: missing");
-        app::set_notes(store, id, req.get_param_value("notes"), who(req));
-        return session_path(id);
-      }));
-  server.Post(
-      R"(/sessions/(\d+)/sensor)",
-      write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
-        const int64_t id = id_match(req);
-        if (!req.has_param("sensor")) throw std::invalid_argument("sensor: missing");
-        app::correct_sensor(store, id, req.get_param_value("sensor"), who(req));
-        return session_path(id);
-      }));
-  server.Post(
-      R"(/sessions/(\d+)/delete)",
-      write_route(context, [](const Context&, const httplib::Request& req, db::Store& store) {
-        app::delete_session(store, id_match(req), req.get_param_value("confirm") == "yes");
-        return std::string("/");
-      }));
+  server.Post(R"(/sessions/(\d+)/tags)",
+              write_route(context, [](const Context&, const httplib::Request& req, const Form& form,
+                                      db::Store& store) {
+                const int64_t id = id_match(req);
+                const auto add = words(form.value("add"));
+                const auto remove = words(form.value("remove"));
+                if (add.empty() && remove.empty()) throw std::invalid_argument("no tag given");
+                if (!add.empty()) app::add_tags(store, id, add, who(req));
+                if (!remove.empty()) app::remove_tags(store, id, remove, who(req));
+                return session_path(id);
+              }));
+  server.Post(R"(/sessions/(\d+)/notes)",
+              write_route(context, [](const Context&, const httplib::Request& req, const Form& form,
+                                      db::Store& store) {
+                const int64_t id = id_match(req);
+                if (!form.has("notes")) throw std::invalid_argument("notes: missing");
+                app::set_notes(store, id, form.value("notes"), who(req));
+                return session_path(id);
+              }));
+  server.Post(R"(/sessions/(\d+)/sensor)",
+              write_route(context, [](const Context&, const httplib::Request& req, const Form& form,
+                                      db::Store& store) {
+                const int64_t id = id_match(req);
+                if (!form.has("sensor")) throw std::invalid_argument("sensor: missing");
+                app::correct_sensor(store, id, form.value("sensor"), who(req));
+                return session_path(id);
+              }));
+  server.Post(R"(/sessions/(\d+)/delete)",
+              write_route(context, [](const Context&, const httplib::Request& req, const Form& form,
+                                      db::Store& store) {
+                app::delete_session(store, id_match(req), form.value("confirm") == "yes");
+                return std::string("/");
+              }));
 }
 
 }  // namespace rig::web

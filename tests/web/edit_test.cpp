@@ -39,6 +39,34 @@ class Editing : public ServedDatabase {
   std::string path_;
 };
 
+// Issue 24, finding 7: a form's body may be as large as the documented limit (README: "Bodies
+// are limited to 64 KiB"; a note may hold 64 KiB), not httplib's 8 KiB for forms; beyond the
+// limit it is 413, form or not.
+TEST_F(Editing, ANoteUpToTheBodyLimitSavesFromTheFormAndALargerBodyIs413) {
+  RunningServer server(options(true));
+  const std::string csrf = token(server);
+  const httplib::Headers same{{"Origin", server.origin()}};
+  for (const std::size_t size : {9000u, 30000u, 60000u}) {
+    std::string note;
+    // Characters a form sends as they are, so that the body is the note's size and a little.
+    while (note.size() < size) note += "line-" + std::to_string(note.size()) + "-of-the-note.";
+    note.resize(size);
+    const auto res = post(server, "/notes", {{"csrf", csrf}, {"notes", note}}, same);
+    ASSERT_TRUE(res) << size;
+    EXPECT_EQ(res->status, 303) << size << ": " << res->body.substr(0, 200);
+    const auto saved = store(app::StoreAccess::kRead).session(id_).notes;
+    EXPECT_TRUE(saved == note) << size << " bytes posted, " << saved.value_or("").size()
+                               << " saved";
+  }
+  const std::string beyond(70 * 1024, 'x');
+  for (const std::string type : {"application/x-www-form-urlencoded", "application/json"}) {
+    const auto res =
+        server.client()->Post(path_ + "/notes", same, "csrf=" + csrf + "&notes=" + beyond, type);
+    ASSERT_TRUE(res) << type;
+    EXPECT_EQ(res->status, 413) << type;
+  }
+}
+
 TEST_F(Editing, AReadOnlyServerHasNoWritingRoutes) {
   RunningServer server(options(false));
   const auto res = post(server, "/tags", {{"add", "golden"}}, {{"Origin", server.origin()}});
