@@ -1,9 +1,10 @@
-// rig serve [--port N] [--bind ADDR] [--allow-edit]: the web front end (rig::web) on
-// 127.0.0.1. Prints `listening http://HOST:PORT` when it accepts connections; SIGINT or
-// SIGTERM stops it after the requests in flight (exit 0, as `rig sim`: a server's end).
+// rig serve [--port N] [--bind ADDR] [--allow-edit] [connection limits]: the web front end
+// (rig::web) on 127.0.0.1. Prints `listening http://HOST:PORT` when it accepts connections; SIGINT
+// or SIGTERM stops it after the requests in flight (exit 0, as `rig sim`: a server's end).
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <iostream>
 #include <memory>
@@ -23,6 +24,7 @@ struct ServeArgs {
   int port = 8080;
   std::string bind = "127.0.0.1";
   bool allow_edit = false;
+  web::ServeOptions limits;  // the connection limits; defaults from rig::web
 };
 
 int g_stop_pipe[2] = {-1, -1};  // the signal handler's one write goes here
@@ -39,7 +41,7 @@ bool is_loopback(const std::string& address) {
 int run_serve(const GlobalOptions& global, const ServeArgs& args) {
   // The database must be there and readable now, not at the first request.
   { const db::Store check = app::open_store(global.db_path, app::StoreAccess::kRead); }
-  web::ServeOptions options;
+  web::ServeOptions options = args.limits;
   options.db_path = global.db_path;
   options.bind_address = args.bind;
   options.port = args.port;
@@ -94,6 +96,30 @@ void register_serve(Commands& commands) {
   cmd->add_flag("--allow-edit", args->allow_edit,
                 "Allow tags, notes, serial corrections and deletions from the pages (POST with a "
                 "CSRF token, same origin only)");
+  web::ServeOptions& limits = args->limits;
+  const auto seconds = [cmd](const std::string& name, std::chrono::seconds& value,
+                             const std::string& help) {
+    cmd->add_option_function<int>(
+           name, [&value](int s) { value = std::chrono::seconds(s); }, help)
+        ->default_str(std::to_string(value.count()))
+        ->check(CLI::Range(1, 3600));
+  };
+  seconds("--request-timeout", limits.request_timeout,
+          "Seconds to read a whole request, headers and body; a slower client is dropped");
+  seconds("--keep-alive-timeout", limits.keep_alive_timeout,
+          "Seconds a connection may wait idle for its next request");
+  cmd->add_option("--keep-alive-requests", limits.keep_alive_requests,
+                  "Requests served on one connection before it is closed")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--max-connections", limits.max_connections,
+                  "Connections open at once; beyond them 503")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 900));
+  cmd->add_option("--max-connections-per-client", limits.max_connections_per_client,
+                  "Connections open at once from one client address; beyond them 503")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 900));
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_serve(commands.global, *args); };
   });

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "connections.h"
 #include "http.h"
 #include "rig/db/csv_import.h"
 #include "rig/db/utf8.h"
@@ -108,23 +109,12 @@ int64_t id_match(const httplib::Request& req, std::size_t group) {
   return value;
 }
 
-namespace {
-
-// httplib closes its listening socket when its listen loop is stopped; one bound and never
-// run (a server stopped before it ran) would keep it open, and the port taken, until exit.
-class HttpServer : public httplib::Server {
- public:
-  ~HttpServer() override {
-    const socket_t sock = svr_sock_.exchange(INVALID_SOCKET);
-    if (sock != INVALID_SOCKET) close(sock);
-  }
-};
-
-}  // namespace
-
 struct Server::Impl {
+  explicit Impl(ServeOptions options)
+      : context{std::move(options), random_token()}, http(context.options) {}
+
   Context context;
-  HttpServer http;
+  HttpServer http;  // reads context.options for as long as it runs
   int port = 0;
   // httplib's stop() acts only once its listen loop runs: a stop asked before that must not be
   // lost (run() checks it), nor one asked while run() is starting (stop() waits for the loop).
@@ -132,9 +122,7 @@ struct Server::Impl {
   std::atomic<bool> run_active{false};
 };
 
-Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
-  impl_->context.options = std::move(options);
-  impl_->context.csrf_token = random_token();
+Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
   const ServeOptions& o = impl_->context.options;
   httplib::Server& http = impl_->http;
 
@@ -145,10 +133,12 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
   http.set_payload_max_length(o.max_body_bytes);
-  http.set_read_timeout(o.read_timeout);
+  // Reads are bounded by HttpServer's stream (connections.h); the write timeout is also the
+  // socket's SO_SNDTIMEO, which httplib sets; the keep-alive values only set what a
+  // response's Keep-Alive header says.
   http.set_write_timeout(o.write_timeout);
-  http.set_keep_alive_timeout(5);
-  http.set_keep_alive_max_count(100);
+  http.set_keep_alive_timeout(o.keep_alive_timeout.count());
+  http.set_keep_alive_max_count(o.keep_alive_requests);
   http.set_default_headers({{"X-Content-Type-Options", "nosniff"},
                             {"X-Frame-Options", "DENY"},
                             {"Referrer-Policy", "no-referrer"},
@@ -159,6 +149,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
   } else {
     impl_->port = http.bind_to_port(o.bind_address, o.port) ? o.port : -1;
   }
+  if (impl_->port > 0) impl_->http.widen_backlog();
   if (impl_->port <= 0)
     throw BindError("cannot listen on " + o.bind_address + ":" + std::to_string(o.port) +
                     " (in use, or not an address of this machine)");
@@ -167,6 +158,13 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
   const int port = impl_->port;
   using Handled = httplib::Server::HandlerResponse;
   http.set_pre_routing_handler([bind, port](const httplib::Request& req, httplib::Response& res) {
+    if (HttpServer::over_capacity(req)) {
+      res.set_header("Retry-After", "1");
+      send_error(req, res, 503,
+                 "the server has too many connections open (from this address or in all): try "
+                 "again in a moment");
+      return Handled::Handled;
+    }
     if (!host_is_ours(req.get_header_value("Host"), bind, port)) {
       send_error(req, res, 421, "this server answers only to its own address");  // Misdirected
       return Handled::Handled;
@@ -181,8 +179,8 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>()) {
     }
     return Handled::Unhandled;
   });
-  // httplib's own refusals (413 beyond the body limit, 400 for a request it cannot parse, 404
-  // where no route matches) have no body: they get one.
+  // httplib's own refusals (413 beyond the body limit, 400 for a request it cannot parse or
+  // one not read by its deadline, 404 where no route matches) have no body: they get one.
   const std::size_t max_body = o.max_body_bytes;
   http.set_error_handler([max_body](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;

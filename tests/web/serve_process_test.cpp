@@ -6,6 +6,7 @@
 #include <regex>
 #include <thread>
 
+#include "raw_connection.h"
 #include "web_test_util.h"
 
 namespace rig::web {
@@ -78,6 +79,33 @@ TEST_F(ServeProcess, WarnsWhenItListensOnAnotherAddress) {
   EXPECT_NE(err().find("change or delete"), std::string::npos) << err();
   child_->kill(SIGTERM);
   EXPECT_EQ(child_->wait(), 0);
+}
+
+// The connection limits of rig::web are options of rig serve (issue 24): one connection per
+// client address here, so a second one at once is answered 503; a limit of 0 is a user error.
+TEST_F(ServeProcess, TheConnectionLimitsAreItsOptions) {
+  const int port = start({"--max-connections-per-client", "1", "--keep-alive-timeout", "30",
+                          "--request-timeout", "5", "--keep-alive-requests", "10"});
+  ASSERT_GT(port, 0);
+  testing::RawConnection first(port);
+  ASSERT_TRUE(first.send_get("/api/sessions", port));
+  const auto answered = first.response(std::chrono::seconds(10));
+  ASSERT_TRUE(answered);
+  EXPECT_EQ(answered->rfind("HTTP/1.1 200", 0), 0u) << *answered;
+  EXPECT_NE(answered->find("Keep-Alive: timeout=30, max=10"), std::string::npos) << *answered;
+  testing::RawConnection second(port);
+  ASSERT_TRUE(second.send_get("/api/sessions", port));
+  const auto refused = second.response(std::chrono::seconds(10));
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->rfind("HTTP/1.1 503", 0), 0u) << *refused;
+  child_->kill(SIGTERM);
+  EXPECT_EQ(child_->wait(), 0);
+  for (const std::string option : {"--max-connections", "--request-timeout"}) {
+    const auto r = rig::testing::run_process(
+        {RIG_BINARY, "serve", "--port", "0", "--db", db_path().string(), option, "0"});
+    EXPECT_EQ(r.status, 2) << option;
+    EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+  }
 }
 
 TEST_F(ServeProcess, RefusesADatabaseThatIsNotThere) {

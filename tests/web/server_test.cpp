@@ -1,13 +1,8 @@
 // rig serve's server itself: where it listens, whom it answers, how much it reads and for how
 // long, and that it stops when asked (issue 14, "Security").
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <chrono>
 
+#include "raw_connection.h"
 #include "web_test_util.h"
 
 namespace rig::web {
@@ -80,33 +75,22 @@ TEST_F(ServedDatabase, RefusesMethodsItDoesNotServeAndBodiesBeyondItsLimit) {
   EXPECT_EQ(post->status, 413);
 }
 
-// A client that connects and sends half a request is dropped after the read timeout instead
-// of holding a thread of the server forever (slowloris).
-TEST_F(ServedDatabase, DropsAClientThatStopsSendingAfterTheReadTimeout) {
+// A client that connects and sends half a request is dropped after the request's deadline
+// instead of holding a thread of the server forever (slowloris).
+TEST_F(ServedDatabase, DropsAClientThatStopsSendingAfterTheRequestTimeout) {
   { db::Store s = store(); }
   ServeOptions o = options();
-  o.read_timeout = std::chrono::seconds(1);
+  o.request_timeout = std::chrono::seconds(1);
   RunningServer server(o);
-  const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  ASSERT_GE(fd, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<uint16_t>(server.port()));
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
-  const std::string partial = "GET /api/sessions HTTP/1.1\r\nHost: 127.0.0.1\r\n";
-  ASSERT_EQ(send(fd, partial.data(), partial.size(), 0), static_cast<ssize_t>(partial.size()));
+  testing::RawConnection c(server.port());
+  ASSERT_TRUE(c.connected());
+  ASSERT_TRUE(c.send_text("GET /api/sessions HTTP/1.1\r\nHost: 127.0.0.1\r\n"));
   const auto start = std::chrono::steady_clock::now();
-  pollfd p{fd, POLLIN, 0};
-  ASSERT_EQ(poll(&p, 1, 20000), 1) << "the server kept the slow client for 20 s";
-  // It may say 400 first; then it closes the connection (recv returns 0), and never serves it.
-  std::string answer;
-  char buffer[256];
-  for (ssize_t n; (n = recv(fd, buffer, sizeof buffer, 0)) > 0;)
-    answer.append(buffer, static_cast<std::size_t>(n));
-  EXPECT_EQ(answer.find("200 OK"), std::string::npos) << answer;
+  // It may say 400 first; then it closes the connection, and never serves it.
+  const auto answer = c.response(std::chrono::seconds(20));
+  EXPECT_TRUE(!answer || answer->find("200 OK") == std::string::npos) << answer.value_or("");
+  EXPECT_TRUE(c.closed_within(std::chrono::seconds(20))) << "the server kept the slow client";
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(15));
-  close(fd);
 }
 
 }  // namespace

@@ -6,8 +6,9 @@
 // Security (issue 14): it binds 127.0.0.1 unless told otherwise; it is read-only unless
 // `allow_edit`, and then writes only by POST with the server's CSRF token and an Origin that
 // is this server; every request must name this server in its Host (a page of another site
-// that resolves its name to us, DNS rebinding, is refused). Request sizes are bounded and a
-// slow client times out. No file is served from disk.
+// that resolves its name to us, DNS rebinding, is refused). Request sizes are bounded, a
+// request has a deadline, and connections are capped (issue 24). No file is served from
+// disk.
 #pragma once
 
 #include <chrono>
@@ -25,9 +26,18 @@ struct ServeOptions {
   int port = 0;                  // 0: a free one, chosen when the server binds
   bool allow_edit = false;       // tags, notes, sensor serials, deletions
   std::string software_version;  // shown on the pages and in the report
+  // A request's body, a form's or any other (README: 64 KiB); beyond it 413.
   std::size_t max_body_bytes = 64 * 1024;
-  std::chrono::seconds read_timeout{5};  // a client slower than this is dropped
-  std::chrono::seconds write_timeout{5};
+  // Reading a whole request, its headers and body, however the bytes trickle in: a client
+  // slower than this is answered 400 and dropped.
+  std::chrono::seconds request_timeout{10};
+  std::chrono::seconds write_timeout{5};  // each write of a response
+  // A connection waits this long for its (first or next) request, and serves this many.
+  std::chrono::seconds keep_alive_timeout{5};
+  std::size_t keep_alive_requests = 100;
+  // Connections open at once, in all and per client address; beyond them 503.
+  std::size_t max_connections = 128;
+  std::size_t max_connections_per_client = 32;
 };
 
 // Thrown when the address cannot be bound (in use, not ours): a runtime failure.
