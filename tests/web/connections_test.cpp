@@ -26,6 +26,16 @@ class Connections : public ServedDatabase {
     db::Store s = store();
     testing::import_and_fit(s, "MAG-0001");
   }
+  // `n` connections to the server from `from`, each connected (or the test fails).
+  static std::vector<std::unique_ptr<RawConnection>> connect(const RunningServer& server, int n,
+                                                             const std::string& from) {
+    std::vector<std::unique_ptr<RawConnection>> out;
+    for (int i = 0; i < n; ++i) {
+      out.push_back(std::make_unique<RawConnection>(server.port(), from));
+      EXPECT_TRUE(out.back()->connected()) << i;
+    }
+    return out;
+  }
   // How long a GET of the session list on a new connection takes; fails beyond 60 s.
   static std::future<milliseconds> timed_get(const RunningServer& server) {
     return std::async(std::launch::async, [&server] {
@@ -46,11 +56,7 @@ TEST_F(Connections, SlowClientsAreDroppedAtTheirRequestDeadlineAndHoldNoOneUp) {
   ServeOptions o = options();
   o.request_timeout = seconds(2);
   RunningServer server(o);
-  std::vector<std::unique_ptr<RawConnection>> slow;
-  for (int i = 0; i < 12; ++i) {
-    slow.push_back(std::make_unique<RawConnection>(server.port(), "127.0.0.2"));
-    ASSERT_TRUE(slow.back()->connected());
-  }
+  auto slow = connect(server, 12, "127.0.0.2");
   const std::string header = "GET /api/sessions HTTP/1.1\r\n" + std::string(1000, 'X');
   std::future<milliseconds> get;
   const auto start = std::chrono::steady_clock::now();
@@ -79,11 +85,7 @@ TEST_F(Connections, IdleConnectionsHoldNoOneUp) {
   ServeOptions o = options();
   o.keep_alive_timeout = seconds(30);
   RunningServer server(o);
-  std::vector<std::unique_ptr<RawConnection>> idle;
-  for (int i = 0; i < 20; ++i) {
-    idle.push_back(std::make_unique<RawConnection>(server.port(), "127.0.0.2"));
-    ASSERT_TRUE(idle.back()->connected());
-  }
+  const auto idle = connect(server, 20, "127.0.0.2");
   std::this_thread::sleep_for(milliseconds(200));  // let the server take them in
   EXPECT_LT(timed_get(server).get(), seconds(5)) << "a GET waited for idle connections";
 }
