@@ -145,7 +145,9 @@ double decode(std::span<const std::uint16_t> words, const RegisterFormat& format
       raw = std::bit_cast<double>(bits);
       break;
   }
-  return raw * format.scale + format.offset;
+  // Without an offset the value is only scaled: -0.0 + 0.0 would turn a device's -0.0 into
+  // +0.0, and a copy of a register should come back bit for bit.
+  return format.offset == 0.0 ? raw * format.scale : raw * format.scale + format.offset;
 }
 
 std::vector<std::uint16_t> encode(double value, const RegisterFormat& format) {

@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -105,6 +109,95 @@ TEST(RegisterCodec, RefusesIntegersThatDoNotFit) {
   EXPECT_THROW(encode(4294967296.0, {ValueType::kUInt32}), std::out_of_range);
   EXPECT_THROW(encode(1e6, {ValueType::kInt16, WordOrder::kAbcd, 0.01, 0.0}), std::out_of_range);
   EXPECT_NO_THROW(encode(-32768.0, {ValueType::kInt16}));
+}
+
+// An independent packer: the value's bytes as the machine holds them (memcpy), put in big-endian
+// order A B C D ..., then laid into registers by moving bytes (never words, as the codec does):
+// abcd [A B][C D], badc [B A][D C], cdab the words of abcd reversed, dcba every byte reversed.
+template <typename T>
+Words packed_by_bytes(T value, WordOrder order) {
+  constexpr std::size_t n = sizeof(T);
+  std::uint8_t native[n];
+  std::memcpy(native, &value, n);
+  std::uint8_t be[n];
+  for (std::size_t i = 0; i < n; ++i) {
+    be[i] = std::endian::native == std::endian::little ? native[n - 1 - i] : native[i];
+  }
+  Words words(n / 2);
+  for (std::size_t k = 0; k < n / 2; ++k) {
+    std::uint8_t hi = 0, lo = 0;
+    switch (order) {
+      case WordOrder::kAbcd:
+        hi = be[2 * k];
+        lo = be[2 * k + 1];
+        break;
+      case WordOrder::kBadc:
+        hi = be[2 * k + 1];
+        lo = be[2 * k];
+        break;
+      case WordOrder::kCdab:
+        hi = be[n - 2 - 2 * k];
+        lo = be[n - 1 - 2 * k];
+        break;
+      case WordOrder::kDcba:
+        hi = be[n - 1 - 2 * k];
+        lo = be[n - 2 - 2 * k];
+        break;
+    }
+    words[k] = static_cast<std::uint16_t>(hi << 8 | lo);
+  }
+  return words;
+}
+
+constexpr WordOrder kOrders[] = {WordOrder::kAbcd, WordOrder::kBadc, WordOrder::kCdab,
+                                 WordOrder::kDcba};
+
+template <typename T>
+void expect_both_directions(ValueType type, std::initializer_list<T> values) {
+  for (const T value : values) {
+    for (const WordOrder order : kOrders) {
+      SCOPED_TRACE(std::string(to_string(type)) + " " + std::string(to_string(order)) + " " +
+                   std::to_string(value));
+      const RegisterFormat format{type, order, 1.0, 0.0};
+      const Words bytes = packed_by_bytes(value, order);
+      EXPECT_EQ(encode(static_cast<double>(value), format), bytes);
+      const double back = decode(bytes, format);
+      // Bit for bit: -0.0 keeps its sign, a subnormal its last bit.
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(back),
+                std::bit_cast<std::uint64_t>(static_cast<double>(value)));
+    }
+  }
+}
+
+TEST(RegisterCodec, Float64InEveryOrderMatchesIndependentlyPackedBytes) {
+  expect_both_directions<double>(
+      ValueType::kFloat64,
+      {0.0, -0.0, 1.0, -46700.123456789, 35504.000000001, 4.9e-324 /* smallest subnormal */,
+       2.2250738585072014e-308, std::numeric_limits<double>::max(),
+       -std::numeric_limits<double>::infinity()});
+}
+
+TEST(RegisterCodec, Float32AndIntegersInEveryOrderMatchIndependentlyPackedBytes) {
+  expect_both_directions<float>(ValueType::kFloat32, {0.0f, -0.0f, 46.7f, -1.0e-40f, 3.0e38f});
+  expect_both_directions<std::int32_t>(
+      ValueType::kInt32, {0, -1, 325780, -90000, std::numeric_limits<std::int32_t>::min(),
+                          std::numeric_limits<std::int32_t>::max()});
+  expect_both_directions<std::int16_t>(ValueType::kInt16, {0, -1, -32768, 32767, 12345});
+  expect_both_directions<std::uint16_t>(ValueType::kUInt16, {0, 1, 65535, 0xABCD});
+}
+
+// A uint32 sample counter runs to 2^32 - 1 and wraps to 0: both ends in every order, and the
+// value past the top is refused rather than silently wrapped by the codec (the counter's owner
+// wraps it).
+TEST(RegisterCodec, Uint32CounterBothEndsInEveryOrderAndNoSilentWrap) {
+  expect_both_directions<std::uint32_t>(ValueType::kUInt32,
+                                        {0u, 1u, 0x12345678u, 0xFFFFFFFEu, 0xFFFFFFFFu});
+  for (const WordOrder order : kOrders) {
+    EXPECT_EQ(encode(4294967295.0, {ValueType::kUInt32, order}), (Words{0xFFFF, 0xFFFF}));
+    EXPECT_THROW(encode(4294967296.0, {ValueType::kUInt32, order}), std::out_of_range);
+    // Decoded unsigned: the top is 4294967295, never -1.
+    EXPECT_EQ(decode(Words{0xFFFF, 0xFFFF}, {ValueType::kUInt32, order}), 4294967295.0);
+  }
 }
 
 TEST(RegisterCodec, ParsesTypeAndOrderNames) {
