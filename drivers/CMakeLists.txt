@@ -37,6 +37,9 @@ set(RIG_DEFAULT_PROFILE_SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/profiles/default.toml
 configure_file(${RIG_DEFAULT_PROFILE_SOURCE} ${CMAKE_BINARY_DIR}/share/rig/default.toml COPYONLY)
 target_compile_definitions(rig_drivers PRIVATE
   RIG_SOURCE_DEFAULT_PROFILE="${RIG_DEFAULT_PROFILE_SOURCE}")
-# The second shipped profile (a command-word table), beside it for `rig sim --rig`.
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/profiles/command-word.toml
-               ${CMAKE_BINARY_DIR}/share/rig/command-word.toml COPYONLY)
+# The other shipped profiles (a command-word table, a PLC-driven one), beside it for
+# `rig sim --rig`.
+foreach(profile command-word plc-coils)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/profiles/${profile}.toml
+                 ${CMAKE_BINARY_DIR}/share/rig/${profile}.toml COPYONLY)
+endforeach()

@@ -263,13 +263,16 @@ std::vector<std::vector<std::uint16_t>> ModbusConnection::read_many(
   return out;
 }
 
-bool ModbusConnection::try_write_register(int address, std::uint16_t value) noexcept {
+bool ModbusConnection::try_write(const Register& reg, std::uint16_t value) noexcept {
   try {
     if (state_ != State::kConnected) {
       ctx_.reset();
       open();
     }
-    if (modbus_write_register(ctx_.get(), address, value) == 1) return true;
+    const int n = reg.table == Table::kCoil
+                      ? modbus_write_bit(ctx_.get(), reg.address, value != 0 ? 1 : 0)
+                      : modbus_write_register(ctx_.get(), reg.address, value);
+    if (n == 1) return true;
     modbus_flush(ctx_.get());
     ctx_.reset();
     set_state(State::kBroken);

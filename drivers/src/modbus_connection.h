@@ -57,7 +57,8 @@ class ModbusConnection {
 
   // Best effort, never throws: one attempt, reconnecting first when the link is broken. For
   // callers with a deadline of their own (Turntable::stop()), which do their own retrying.
-  bool try_write_register(int address, std::uint16_t value) noexcept;
+  // A coil is written on (value != 0) or off, a register as the raw value.
+  bool try_write(const Register& reg, std::uint16_t value) noexcept;
   // read_many() with one attempt per request; nullopt on any failure.
   std::optional<std::vector<std::vector<std::uint16_t>>> try_read_many(
       std::span<const Register* const> regs) noexcept;

@@ -19,7 +19,9 @@ constexpr auto kMaxStopBackoff = std::chrono::milliseconds(200);
 
 bool bit(std::uint16_t word, int n) { return (word >> n) & 1u; }
 
+// A discrete input or coil reads as one word, 0 or 1, whatever format the entry carries.
 std::uint16_t as_word(const std::vector<std::uint16_t>& words, const Register& reg) {
+  if (reg.table == Table::kCoil || reg.table == Table::kDiscrete) return words.at(0) != 0;
   return static_cast<std::uint16_t>(std::lround(decode(words, reg.format)));
 }
 
@@ -41,14 +43,62 @@ ModbusTurntable::~ModbusTurntable() {
 
 void ModbusTurntable::connect() { link_->connect(); }
 
-void ModbusTurntable::command(int code, const char* function) {
-  const std::uint16_t word = static_cast<std::uint16_t>(code);
+// Writes a command the way the profile says the device takes it (CommandWrite). A pulse the
+// device clears itself is waited for: until it is cleared the command was not taken.
+void ModbusTurntable::command(TableCommand c, const char* function) {
+  const CommandWrite& w = profile_.command_of(c);
+  const int address =
+      w.kind == CommandWrite::Kind::kCode ? profile_.command->address : w.output.address;
   try {
-    link_->write_registers(profile_.command.address, std::span(&word, 1));
+    switch (w.kind) {
+      case CommandWrite::Kind::kCode: {
+        const auto word = static_cast<std::uint16_t>(w.code);
+        link_->write_registers(address, std::span(&word, 1));
+        return;
+      }
+      case CommandWrite::Kind::kLevel:
+        link_->write_value(w.output, w.on ? 1.0 : 0.0);
+        return;
+      case CommandWrite::Kind::kPulse:
+        link_->write_value(w.output, 1.0);
+        if (w.pulse) {
+          std::this_thread::sleep_for(*w.pulse);
+          link_->write_value(w.output, 0.0);
+          return;
+        }
+        break;
+    }
   } catch (const DeviceError& e) {
     // Name the command, not only the raw write.
-    throw DeviceError(kDevice, function, profile_.command.address, e.what());
+    throw DeviceError(kDevice, function, address, e.what());
   }
+  const auto deadline = Clock::now() + profile_.timing.confirm_timeout;
+  while (link_->read_value(w.output) != 0.0) {
+    if (Clock::now() >= deadline) {
+      throw DeviceError(kDevice, function, address,
+                        "pulse " + describe_output(w.output) +
+                            " not cleared by the device within " +
+                            std::to_string(profile_.timing.confirm_timeout.count()) +
+                            " ms: the command was not taken (turntable.commands." +
+                            std::string(kCommandNames[static_cast<std::size_t>(c)]) + ")");
+    }
+    std::this_thread::sleep_for(kConfirmPoll);
+  }
+}
+
+// stop()'s write: one attempt, never throws. A device-cleared pulse is not waited for: the
+// status says whether the table stopped.
+bool ModbusTurntable::try_command(TableCommand c) noexcept {
+  const CommandWrite& w = profile_.command_of(c);
+  if (w.kind == CommandWrite::Kind::kCode) {
+    return link_->try_write(*profile_.command, static_cast<std::uint16_t>(w.code));
+  }
+  if (!link_->try_write(w.output, w.kind == CommandWrite::Kind::kLevel && !w.on ? 0 : 1)) {
+    return false;
+  }
+  if (w.kind != CommandWrite::Kind::kPulse || !w.pulse) return true;
+  std::this_thread::sleep_for(*w.pulse);
+  return link_->try_write(w.output, 0);
 }
 
 // The device shows a command on its own status cycle: poll until `shown`, or, for a state that
@@ -74,19 +124,19 @@ TurntableStatus ModbusTurntable::confirm(const char* function, const Predicate& 
 }
 
 void ModbusTurntable::enable() {
-  command(profile_.commands.enable, "enable");
+  command(TableCommand::kEnable, "enable");
   const auto enabled = [](const TurntableStatus& s) { return s.enabled; };
   confirm("enable", enabled, enabled, false);
 }
 
 void ModbusTurntable::disable() {
-  command(profile_.commands.disable, "disable");
+  command(TableCommand::kDisable, "disable");
   const auto disabled = [](const TurntableStatus& s) { return !s.enabled; };
   confirm("disable", disabled, disabled, true);
 }
 
 void ModbusTurntable::reset_fault() {
-  command(profile_.commands.reset, "reset_fault");
+  command(TableCommand::kReset, "reset_fault");
   const auto cleared = [](const TurntableStatus& s) { return !s.fault && !s.estop; };
   confirm("reset_fault", cleared, cleared, true);
 }
@@ -96,7 +146,7 @@ void ModbusTurntable::home() {
   throw_if_faulted(s, "home");
   if (!s.enabled) throw DeviceError(kDevice, "home", std::nullopt, "not enabled");
   motion_commanded_ = true;
-  command(profile_.commands.home, "home");
+  command(TableCommand::kHome, "home");
   // Homing shows as motion or a cleared homed bit; a table already at home may finish before
   // the next status refresh, which only the latency tells from "not started yet".
   confirm(
@@ -129,7 +179,7 @@ void ModbusTurntable::move_to(const Attitude& target, const Rates& rates) {
     }
   }
   motion_commanded_ = true;
-  command(profile_.commands.move, "move_to");
+  command(TableCommand::kMove, "move_to");
 }
 
 // A stop that matters most when the link is at its worst (the reason a run is ending may be a
@@ -152,10 +202,7 @@ bool ModbusTurntable::stop() noexcept {
 }
 
 bool ModbusTurntable::stop_once(Clock::time_point deadline) noexcept {
-  if (!link_->try_write_register(profile_.command.address,
-                                 static_cast<std::uint16_t>(profile_.commands.stop))) {
-    return false;
-  }
+  if (!try_command(TableCommand::kStop)) return false;
   const auto sent = Clock::now();
   // A status read sooner than the latency may predate the stop: "at rest" then means nothing.
   const auto believed = sent + profile_.timing.latency;
@@ -178,7 +225,9 @@ std::vector<const Register*> ModbusTurntable::status_registers() const {
   return regs;
 }
 
-TurntableStatus ModbusTurntable::status() { return decode_status(link_->read_many(status_registers())); }
+TurntableStatus ModbusTurntable::status() {
+  return decode_status(link_->read_many(status_registers()));
+}
 
 std::optional<TurntableStatus> ModbusTurntable::try_status() noexcept {
   try {
@@ -198,16 +247,16 @@ TurntableStatus ModbusTurntable::decode_status(
   for (const auto& w : words_of) status_words.push_back(as_word(words[k++], w));
   const auto flag = [&](const StatusBit& b) { return bit(status_words.at(b.word), b.bit); };
   TurntableStatus s;
-  s.enabled = bit(status_words[0], profile_.status_bits.enabled);
-  s.fault = bit(status_words[0], profile_.status_bits.fault);
-  s.estop = bit(status_words[0], profile_.status_bits.estop);
+  s.enabled = flag(profile_.table_status.enabled);
+  s.fault = flag(profile_.table_status.fault);
+  s.estop = flag(profile_.table_status.estop);
   if (profile_.fault_code) s.fault_code = as_word(words[k++], *profile_.fault_code);
   for (std::size_t i = 0; i < 3; ++i) {
     const AxisStatusSource& src = profile_.axis_status[i];
     s.axes[i].moving = flag(src.moving);
     s.axes[i].in_position = flag(src.in_position);
     s.axes[i].homed = flag(src.homed);
-    s.axes[i].limit = flag(src.limit);
+    s.axes[i].limit = src.limit && flag(*src.limit);
     s.axes[i].position_deg = decode(words[k++], profile_.axes[i].position.format);
   }
   return s;

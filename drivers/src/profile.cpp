@@ -1,15 +1,15 @@
 #include "rig/drivers/profile.h"
-#include "rig/drivers/spelling.h"
 
-#include <cmath>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "rig/drivers/serial_line_magnetometer.h"
+#include "rig/drivers/spelling.h"
 #include "toml_reader.h"
 
 namespace rig::drivers {
@@ -36,10 +36,17 @@ int Register::count() const noexcept {
 }
 
 std::vector<const Register*> RigProfile::all_registers() const {
-  std::vector<const Register*> out{&turntable.command};
-  // Status words once each, however many axes share them.
+  std::vector<const Register*> out;
+  if (turntable.command) out.push_back(&*turntable.command);
+  for (const auto& c : turntable.commands) {
+    // `disable` of a level enable is the enable output itself.
+    if (c.kind == CommandWrite::Kind::kPulse || (c.kind == CommandWrite::Kind::kLevel && c.on)) {
+      out.push_back(&c.output);
+    }
+  }
+  // Status words, inputs and coils once each, however many flags share them.
   for (const auto& word : turntable.status_words) out.push_back(&word);
-  if (turntable.status_words.empty()) out.push_back(&turntable.status);
+  if (turntable.status_words.empty() && turntable.status) out.push_back(&*turntable.status);
   if (turntable.fault_code) out.push_back(&*turntable.fault_code);
   if (turntable.watchdog) out.push_back(&turntable.watchdog->counter);
   for (const auto& axis : turntable.axes) {
@@ -50,6 +57,44 @@ std::vector<const Register*> RigProfile::all_registers() const {
     for (const auto& r : m->field) out.push_back(&r);
     if (m->temperature) out.push_back(&*m->temperature);
     if (m->sample_counter) out.push_back(&*m->sample_counter);
+  }
+  return out;
+}
+
+std::string describe_output(const Register& reg) {
+  switch (reg.table) {
+    case Table::kCoil:
+      return "coil " + std::to_string(reg.address);
+    case Table::kDiscrete:
+      return "discrete input " + std::to_string(reg.address);
+    case Table::kInput:
+      return "input register " + std::to_string(reg.address);
+    case Table::kHolding:
+      return "holding register " + std::to_string(reg.address);
+  }
+  return "?";
+}
+
+std::string describe_bit(const Register& word, int bit) {
+  if (word.table == Table::kCoil || word.table == Table::kDiscrete) return describe_output(word);
+  return "bit " + std::to_string(bit) + " of " + describe_output(word);
+}
+
+std::vector<FlagLocation> status_sources(const TurntableProfile& t) {
+  std::vector<FlagLocation> out;
+  const auto add = [&](std::string flag, const StatusBit& b) {
+    out.push_back({std::move(flag), describe_bit(t.status_words.at(b.word), b.bit)});
+  };
+  add("enabled", t.table_status.enabled);
+  add("fault", t.table_status.fault);
+  add("estop", t.table_status.estop);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string axis = std::string(kAxisNames[i]) + " ";
+    const AxisStatusSource& a = t.axis_status[i];
+    add(axis + "moving", a.moving);
+    add(axis + "in_position", a.in_position);
+    add(axis + "homed", a.homed);
+    if (a.limit) add(axis + "limit", *a.limit);
   }
   return out;
 }
@@ -71,8 +116,9 @@ class Problems {
   bool empty() const { return list_.empty(); }
   void throw_if_any() {
     if (list_.empty()) return;
-    std::stable_sort(list_.begin(), list_.end(),
-                     [](const ProfileError& a, const ProfileError& b) { return a.line() < b.line(); });
+    std::stable_sort(list_.begin(), list_.end(), [](const ProfileError& a, const ProfileError& b) {
+      return a.line() < b.line();
+    });
     throw ProfileError(std::move(list_));
   }
 
@@ -106,7 +152,9 @@ std::chrono::milliseconds ms_in(const TomlSection& s, std::string_view key, long
   const auto v = s.integer(key, required);
   if (!v) return fallback;
   if (*v < lo || *v > hi) {
-    const std::string low = lo == 0 ? ">= 0 ms" : lo == 1 ? "> 0 ms" : ">= " + std::to_string(lo) + " ms";
+    const std::string low = lo == 0   ? ">= 0 ms"
+                            : lo == 1 ? "> 0 ms"
+                                      : ">= " + std::to_string(lo) + " ms";
     s.fail_value(key, "must be " + low + " and at most " + std::to_string(hi) + " ms (got " +
                           std::to_string(*v) + ")");
   }
@@ -130,7 +178,7 @@ constexpr double kMaxScale = 1e9;
 
 // Physical bounds: no turntable this software drives comes near them, so a value beyond is a
 // typo (a missing decimal point, a value in the wrong unit), refused before it reaches a device.
-constexpr double kMaxRateDegS = 3600.0;       // ten turns a second
+constexpr double kMaxRateDegS = 3600.0;  // ten turns a second
 constexpr double kMaxAccelerationDegS2 = 1e5;
 constexpr double kMaxInPositionDeg = 10.0;    // a window wider than this is not "in position"
 constexpr long long kMaxTimeoutMs = 600'000;  // ten minutes
@@ -139,9 +187,10 @@ constexpr long long kMaxLatencyMs = 60'000;
 constexpr long long kMinWatchdogMs = 20;
 constexpr long long kMaxWatchdogMs = 60'000;
 
-Register parse_register(const TomlSection& parent, std::string_view key) {
+// `own_keys`: the caller checks the entry's keys itself (a command has two more).
+Register parse_register(const TomlSection& parent, std::string_view key, bool own_keys = false) {
   const auto s = parent.section(key, true);
-  s->allow_only({"table", "address", "type", "order", "scale", "offset"});
+  if (!own_keys) s->allow_only({"table", "address", "type", "order", "scale", "offset"});
   Register r;
   r.name = s->path();
   r.line = s->line();
@@ -235,25 +284,42 @@ Connection parse_connection(const TomlSection& s) {
   return c;
 }
 
+// A flag's value: a bit of the status word (an integer 0..15), or a discrete input or coil of
+// its own ({ table = "discrete", address = N }).
+FlagSource parse_flag(const TomlSection& s, const char* key, FlagSource fallback) {
+  if (!s.has(key)) return fallback;
+  FlagSource f;
+  f.line = s.key_line(key);
+  if (s.table().get(key)->is_table()) {
+    f.input = parse_register(s, key);
+    require_table(s, *f.input, {Table::kDiscrete, Table::kCoil});
+  } else {
+    f.bit = int_in(s, key, 0, 15, true, 0);
+  }
+  return f;
+}
+
 template <typename Bits>
-void parse_bits(const TomlSection& s, std::initializer_list<std::pair<const char*, int Bits::*>> f,
-                Bits& bits) {
+void parse_bits(const TomlSection& s,
+                std::initializer_list<std::pair<const char*, FlagSource Bits::*>> f, Bits& bits) {
   std::vector<std::string_view> names;
   for (const auto& [name, member] : f) names.push_back(name);
   for (const auto& key : s.keys()) {
     if (std::find(names.begin(), names.end(), key) == names.end()) {
       const auto meant = closest_spelling(key, names);
-      s.fail(s.key_line(key), "unknown key '" + s.path() + "." + key + "'" +
-                                  (meant ? "; did you mean '" + s.path() + "." + *meant + "'?" : ""));
+      s.fail(s.key_line(key),
+             "unknown key '" + s.path() + "." + key + "'" +
+                 (meant ? "; did you mean '" + s.path() + "." + *meant + "'?" : ""));
     }
   }
   std::vector<int> seen;
   for (const auto& [name, member] : f) {
-    bits.*member = int_in(s, name, 0, 15, false, bits.*member);
-    if (std::find(seen.begin(), seen.end(), bits.*member) != seen.end()) {
-      s.fail_key(name, "bit " + std::to_string(bits.*member) + " is used twice");
+    bits.*member = parse_flag(s, name, bits.*member);
+    if ((bits.*member).input) continue;
+    if (std::find(seen.begin(), seen.end(), (bits.*member).bit) != seen.end()) {
+      s.fail_key(name, "bit " + std::to_string((bits.*member).bit) + " is used twice");
     }
-    seen.push_back(bits.*member);
+    seen.push_back((bits.*member).bit);
   }
 }
 
@@ -286,16 +352,14 @@ void parse_axis_limits(const TomlSection& s, AxisLimits& limits, Problems& probl
   } else {
     problems.check([&] { parse_angle_range(s, limits); });
   }
-  problems.check([&] {
-    limits.max_rate_deg_s = positive_up_to(s, "max_rate", kMaxRateDegS, "deg/s");
-  });
+  problems.check(
+      [&] { limits.max_rate_deg_s = positive_up_to(s, "max_rate", kMaxRateDegS, "deg/s"); });
   problems.check([&] {
     limits.max_acceleration_deg_s2 =
         positive_up_to(s, "max_acceleration", kMaxAccelerationDegS2, "deg/s^2");
   });
-  problems.check([&] {
-    limits.in_position_deg = positive_up_to(s, "in_position", kMaxInPositionDeg, "deg");
-  });
+  problems.check(
+      [&] { limits.in_position_deg = positive_up_to(s, "in_position", kMaxInPositionDeg, "deg"); });
 }
 
 // `rate` and `status` are optional: without a rate register the device moves at its own speed;
@@ -333,13 +397,15 @@ void parse_axis(const TomlSection& s, AxisRegisters& regs, AxisLimits& limits,
 
 // Index of `reg` among the distinct status words, adding it when new. Two axes naming the same
 // word must describe it the same way.
-std::size_t status_word(std::vector<Register>& words, const Register& reg, const std::string& file) {
+std::size_t status_word(std::vector<Register>& words, const Register& reg,
+                        const std::string& file) {
   for (std::size_t i = 0; i < words.size(); ++i) {
     const Register& w = words[i];
     if (w.table != reg.table || w.address != reg.address) continue;
     if (w.format.type != reg.format.type || w.format.order != reg.format.order) {
-      throw ProfileError(file, reg.line, reg.name + ": the same word as " + w.name +
-                                             " must have the same type and order");
+      throw ProfileError(
+          file, reg.line,
+          reg.name + ": the same word as " + w.name + " must have the same type and order");
     }
     return i;
   }
@@ -347,10 +413,18 @@ std::size_t status_word(std::vector<Register>& words, const Register& reg, const
   return words.size() - 1;
 }
 
-// Derives the status words and each flag's bit, and refuses a bit of one word that would mean
-// two things (the same flag of several axes in one bit is "for every axis", and allowed).
+// "bit 3 of turntable.registers.status" / "discrete input 2": a flag's place, in messages.
+std::string place_of(const Register& word, int bit) {
+  if (word.table == Table::kCoil || word.table == Table::kDiscrete) return describe_output(word);
+  return "bit " + std::to_string(bit) + " of " + word.name;
+}
+
+// Derives the status words (with the discrete inputs and coils flags are read from) and each
+// flag's place in them, and refuses a place that would mean two things (the same flag of
+// several axes in one place is "for every axis", and allowed).
 void derive_status(TurntableProfile& t, const std::string& file, Problems& problems) {
-  t.status_words = {t.status};
+  t.status_words.clear();
+  if (t.status) t.status_words.push_back(*t.status);
   struct Use {
     std::size_t word;
     int bit;
@@ -358,22 +432,50 @@ void derive_status(TurntableProfile& t, const std::string& file, Problems& probl
     std::string owner;
     int line;
   };
-  std::vector<Use> uses{{0, t.status_bits.enabled, "enabled", "turntable.status_bits", 0},
-                        {0, t.status_bits.fault, "fault", "turntable.status_bits", 0},
-                        {0, t.status_bits.estop, "estop", "turntable.status_bits", 0}};
+  std::vector<Use> uses;
+  // A flag's place: its own input, else a bit of `word` (the axis' or the table's status word).
+  const auto place = [&](const FlagSource& f, const std::optional<Register>& word,
+                         const std::string& owner, const char* flag,
+                         int line) -> std::optional<StatusBit> {
+    std::optional<StatusBit> b;
+    problems.check([&] {
+      const int at = f.line ? f.line : line;
+      if (f.input) {
+        b = StatusBit{status_word(t.status_words, *f.input, file), 0};
+      } else if (word) {
+        b = StatusBit{status_word(t.status_words, *word, file), f.bit};
+      } else if (f.line || std::string_view(flag) != "limit") {
+        throw ProfileError(file, at,
+                           owner + "." + flag + ": bit " + std::to_string(f.bit) +
+                               " of a status word, but the profile has none (no "
+                               "turntable.registers.status): give one, or make " +
+                               flag +
+                               " a discrete input or coil, { table = \"discrete\", address = N }");
+      }
+      if (b) uses.push_back({b->word, b->bit, flag, owner, at});
+    });
+    return b;
+  };
+  const int table_line = t.status ? t.status->line : 0;
+  const StatusBits& tb = t.status_bits;
+  const std::string table_owner = "turntable.status_bits";
+  t.table_status.enabled =
+      place(tb.enabled, t.status, table_owner, "enabled", table_line).value_or(StatusBit{});
+  t.table_status.fault =
+      place(tb.fault, t.status, table_owner, "fault", table_line).value_or(StatusBit{});
+  t.table_status.estop =
+      place(tb.estop, t.status, table_owner, "estop", table_line).value_or(StatusBit{});
   for (std::size_t i = 0; i < 3; ++i) {
     const AxisRegisters& axis = t.axes[i];
-    std::size_t word = 0;
-    problems.check([&] { word = axis.status ? status_word(t.status_words, *axis.status, file) : 0; });
+    const std::optional<Register>& word = axis.status ? axis.status : t.status;
     const AxisStatusBits& b = axis.status_bits;
     AxisStatusSource& src = t.axis_status[i];
-    src = {{word, b.moving}, {word, b.in_position}, {word, b.homed}, {word, b.limit}};
     const std::string owner = "turntable.axes." + std::string(kAxisNames[i]);
     const int line = axis.status ? axis.status->line : axis.target.line;
-    for (auto [flag, bit] : {std::pair{"moving", b.moving}, {"in_position", b.in_position},
-                             {"homed", b.homed}, {"limit", b.limit}}) {
-      uses.push_back({word, bit, flag, owner, line});
-    }
+    src.moving = place(b.moving, word, owner, "moving", line).value_or(StatusBit{});
+    src.in_position = place(b.in_position, word, owner, "in_position", line).value_or(StatusBit{});
+    src.homed = place(b.homed, word, owner, "homed", line).value_or(StatusBit{});
+    src.limit = place(b.limit, word, owner, "limit", line);
   }
   for (std::size_t a = 0; a < uses.size(); ++a) {
     for (std::size_t b = 0; b < a; ++b) {
@@ -382,9 +484,9 @@ void derive_status(TurntableProfile& t, const std::string& file, Problems& probl
       if (x.word != y.word || x.bit != y.bit || x.flag == y.flag) continue;
       problems.check([&] {
         throw ProfileError(file, x.line,
-                           x.owner + ": " + x.flag + " is bit " + std::to_string(x.bit) + " of " +
-                               t.status_words[x.word].name + ", which is already " + y.owner +
-                               " " + y.flag);
+                           x.owner + ": " + x.flag + " is " +
+                               place_of(t.status_words[x.word], x.bit) + ", which is already " +
+                               y.owner + " " + y.flag);
       });
       break;
     }
@@ -421,8 +523,9 @@ WatchdogProfile parse_watchdog(const TomlSection& s) {
   require_table(s, w.counter, {Table::kHolding});
   const ValueType type = w.counter.format.type;
   if (type != ValueType::kUInt16 && type != ValueType::kUInt32 && type != ValueType::kInt32) {
-    s.fail(w.counter.line, w.counter.name + ": must be uint16, uint32 or int32 (the counter "
-                                            "runs to 65535)");
+    s.fail(w.counter.line, w.counter.name +
+                               ": must be uint16, uint32 or int32 (the counter "
+                               "runs to 65535)");
   }
   if (w.counter.format.scale != 1.0 || w.counter.format.offset != 0.0) {
     s.fail(w.counter.line, w.counter.name + ": the counter is written raw: no scale or offset");
@@ -431,36 +534,95 @@ WatchdogProfile parse_watchdog(const TomlSection& s) {
   return w;
 }
 
-void parse_commands(const TomlSection& s, TurntableProfile& t) {
-  if (const auto c = s.section("commands")) {
-    c->allow_only({"enable", "disable", "home", "move", "stop", "reset"});
-    auto& k = t.commands;
-    std::vector<int> seen;
-    for (auto [name, member] : {std::pair{"enable", &k.enable},
-                                {"disable", &k.disable},
-                                {"home", &k.home},
-                                {"move", &k.move},
-                                {"stop", &k.stop},
-                                {"reset", &k.reset}}) {
-      *member = int_in(*c, name, 0, 65535, false, *member);
-      if (std::find(seen.begin(), seen.end(), *member) != seen.end()) {
-        c->fail_key(name, "command value " + std::to_string(*member) + " is used twice");
-      }
-      seen.push_back(*member);
+// A command given as an output: { table = "coil"|"holding", address = N, mode = "pulse"|"level",
+// pulse_ms = N }.
+CommandWrite parse_command_output(const TomlSection& commands, const char* name) {
+  const auto e = commands.section(name, true);
+  e->allow_only({"table", "address", "type", "order", "scale", "offset", "mode", "pulse_ms"});
+  CommandWrite w;
+  w.output = parse_register(commands, name, /*own_keys=*/true);
+  require_table(commands, w.output, {Table::kCoil, Table::kHolding});
+  const std::string mode = e->string("mode").value_or("pulse");
+  if (mode == "level") {
+    if (std::string_view(name) != "enable") {
+      e->fail_key("mode", "\"level\" is for enable only (held at 1 while enabled, 0 to disable)");
     }
+    if (e->has("pulse_ms")) e->fail_key("pulse_ms", "is for mode = \"pulse\", not \"level\"");
+    w.kind = CommandWrite::Kind::kLevel;
+  } else if (mode == "pulse") {
+    w.kind = CommandWrite::Kind::kPulse;
+    if (e->has("pulse_ms")) w.pulse = ms_in(*e, "pulse_ms", 1, kMaxLatencyMs, {});
+  } else {
+    e->fail_key("mode", "must be \"pulse\" or \"level\", not '" + mode + "'");
+  }
+  return w;
+}
+
+// Each command a code for the command register (an integer, as a vendor's command word takes
+// it) or an output of its own (a PLC's coils). Without the section every command is a code.
+void parse_commands(const TomlSection& s, TurntableProfile& t, bool has_command_register,
+                    Problems& problems) {
+  const CommandCodes defaults;
+  const std::array<int, 6> codes{defaults.enable, defaults.disable, defaults.home,
+                                 defaults.move,   defaults.stop,    defaults.reset};
+  for (std::size_t i = 0; i < 6; ++i) {
+    t.commands[i] = CommandWrite{};
+    t.commands[i].code = codes[i];
+  }
+  const auto c = s.section("commands");
+  if (c) {
+    problems.check([&] { c->allow_only({"enable", "disable", "home", "move", "stop", "reset"}); });
+  }
+  std::vector<int> seen;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const char* name = kCommandNames[i].data();
+    problems.check([&] {
+      CommandWrite& w = t.commands[i];
+      const auto k = static_cast<TableCommand>(i);
+      const bool given = c && c->has(name);
+      const int line = given ? c->key_line(name) : c ? c->line() : s.line();
+      if (given && c->table().get(name)->is_table()) {
+        w = parse_command_output(*c, name);
+        return;
+      }
+      if (k == TableCommand::kDisable &&
+          t.command_of(TableCommand::kEnable).kind == CommandWrite::Kind::kLevel) {
+        if (given) {
+          c->fail_key(name,
+                      "is the level enable output set to 0 (enable has mode = \"level\"): "
+                      "leave it out");
+        }
+        w = t.command_of(TableCommand::kEnable);
+        w.on = false;
+        return;
+      }
+      if (given) w.code = int_in(*c, name, 0, 65535, true, 0);
+      if (!has_command_register) {
+        s.fail(line, "turntable.commands." + std::string(name) +
+                         ": a command code needs turntable.registers.command; without one, "
+                         "give it as an output, { table = \"coil\", address = N }");
+      }
+      if (std::find(seen.begin(), seen.end(), w.code) != seen.end()) {
+        c->fail_key(name, "command value " + std::to_string(w.code) + " is used twice");
+      }
+      seen.push_back(w.code);
+    });
   }
 }
 
+// `command` is needed only by commands given as codes, `status` only by flags given as bits.
 void parse_turntable_registers(const TomlSection& s, TurntableProfile& t, Problems& problems) {
   const auto regs = s.section("registers", true);
   regs->allow_only({"command", "status", "fault_code"});
   problems.check([&] {
+    if (!regs->has("command")) return;
     t.command = parse_register(*regs, "command");
-    require_table(*regs, t.command, {Table::kHolding});
+    require_table(*regs, *t.command, {Table::kHolding});
   });
   problems.check([&] {
+    if (!regs->has("status")) return;
     t.status = parse_register(*regs, "status");
-    require_table(*regs, t.status, {Table::kInput, Table::kHolding});
+    require_table(*regs, *t.status, {Table::kInput, Table::kHolding});
   });
   problems.check([&] {
     if (!regs->has("fault_code")) return;
@@ -482,7 +644,10 @@ TurntableProfile parse_turntable(const TomlSection& s, const std::string& file,
   problems.check([&] {
     if (const auto w = s.section("watchdog")) t.watchdog = parse_watchdog(*w);
   });
-  problems.check([&] { parse_commands(s, t); });
+  problems.check([&] {
+    const auto regs = s.section("registers");
+    parse_commands(s, t, regs && regs->has("command"), problems);
+  });
   problems.check([&] {
     if (const auto b = s.section("status_bits")) {
       parse_bits<StatusBits>(*b,

@@ -31,9 +31,13 @@ void on_stop_signal(int) {
 void print_served(const drivers::RigProfile& profile, std::ostream& out) {
   out << "serving rig profile '" << profile.name << "' (" << profile.source.string() << ")\n";
   for (const drivers::Register* r : profile.all_registers()) {
-    out << "  " << drivers::to_string(r->table) << ' ' << r->address << ' '
-        << drivers::to_string(r->format.type) << ' ' << drivers::to_string(r->format.order) << "  "
-        << r->name << '\n';
+    out << "  " << drivers::to_string(r->table) << ' ' << r->address << ' ';
+    // A coil or discrete input is one bit: no type or order.
+    if (r->table == drivers::Table::kHolding || r->table == drivers::Table::kInput) {
+      out << drivers::to_string(r->format.type) << ' ' << drivers::to_string(r->format.order)
+          << ' ';
+    }
+    out << ' ' << r->name << '\n';
   }
   for (const auto& [name, coil] : profile.fixture.outputs) {
     out << "  coil " << coil << "  fixture.outputs." << name << '\n';

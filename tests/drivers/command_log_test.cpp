@@ -39,7 +39,7 @@ TEST_F(CommandLogTest, LastCommandIsWhatTheTableWasLastTold) {
   wait_homed(turntable, seconds(5));
   turntable.move_to({10.0, 0.0, 0.0});
   EXPECT_EQ(sim_->last_command()->name, "move");
-  EXPECT_EQ(sim_->last_command()->code, client_.turntable.commands.move);
+  EXPECT_EQ(sim_->last_command()->code, client_.turntable.command_of(TableCommand::kMove).code);
   turntable.stop();
   EXPECT_EQ(sim_->last_command()->name, "stop");
   EXPECT_GT(sim_->last_command()->seconds, 0.0);
@@ -50,7 +50,7 @@ TEST_F(CommandLogTest, ACodeThatIsNoCommandIsLoggedAsItsNumber) {
   ASSERT_NE(ctx, nullptr);
   modbus_set_slave(ctx, 1);
   ASSERT_EQ(modbus_connect(ctx), 0);
-  EXPECT_EQ(modbus_write_register(ctx, client_.turntable.command.address, 77), 1);
+  EXPECT_EQ(modbus_write_register(ctx, client_.turntable.command->address, 77), 1);
   modbus_close(ctx);
   modbus_free(ctx);
   ASSERT_TRUE(sim_->last_command());

@@ -92,8 +92,7 @@ TEST(Profile, OverlappingRegistersAreRefused) {
 
 TEST(Profile, MissingRequiredRegisterIsRefused) {
   const std::string text = edited(
-      "position = { table = \"input\", address = 12, type = \"float32\", order = \"cdab\" }\n",
-      "");
+      "position = { table = \"input\", address = 12, type = \"float32\", order = \"cdab\" }\n", "");
   const ProfileError e = error_of(text);
   EXPECT_EQ(e.line(), line_of(text, "[turntable.axes.gamma]"));
   EXPECT_NE(e.message().find("missing required table 'turntable.axes.gamma.position'"),
@@ -121,8 +120,7 @@ TEST(Profile, NanAndInfinityAreRefusedAtTheirLine) {
     const std::string text = edited("max_rate = 30.0", "max_rate = " + value);
     const ProfileError e = error_of(text);
     EXPECT_EQ(e.line(), line_of(text, "max_rate = " + value)) << value;
-    EXPECT_NE(std::string(e.what()).find("must be a finite number"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("must be a finite number"), std::string::npos) << e.what();
   }
 }
 
@@ -132,7 +130,8 @@ TEST(Profile, AScaleNearZeroOrHugeIsRefused) {
     const std::string text = edited(
         "target   = { table = \"holding\", address = 10, type = \"float32\", order = \"cdab\" }",
         "target   = { table = \"holding\", address = 10, type = \"float32\", order = \"cdab\", "
-        "scale = " + scale + " }");
+        "scale = " +
+            scale + " }");
     EXPECT_NE(std::string(error_of(text).what()).find("within 1e-9 .. 1e9"), std::string::npos)
         << scale;
   }
@@ -204,14 +203,16 @@ TEST(ProfileRanges, TimeoutsMustBePositiveAndBounded) {
             "connection.response_timeout_ms must be > 0 ms and at most 600000 ms (got 0)");
   EXPECT_EQ(problem_of("sample_timeout_ms = 2000", "sample_timeout_ms = 1000000000"),
             "magnetometer.sample_timeout_ms must be > 0 ms and at most 600000 ms (got 1000000000)");
-  EXPECT_EQ(problem_of("[turntable.registers]", "[turntable]\nconfirm_timeout_ms = 0\n"
-                                                "[turntable.registers]"),
+  EXPECT_EQ(problem_of("[turntable.registers]",
+                       "[turntable]\nconfirm_timeout_ms = 0\n"
+                       "[turntable.registers]"),
             "turntable.confirm_timeout_ms must be > 0 ms and at most 600000 ms (got 0)");
 }
 
 TEST(ProfileRanges, LatencyMayBeZeroButNotNegative) {
-  EXPECT_EQ(problem_of("[turntable.registers]", "[turntable]\nstatus_latency_ms = -1\n"
-                                                "[turntable.registers]"),
+  EXPECT_EQ(problem_of("[turntable.registers]",
+                       "[turntable]\nstatus_latency_ms = -1\n"
+                       "[turntable.registers]"),
             "turntable.status_latency_ms must be >= 0 ms and at most 60000 ms (got -1)");
   EXPECT_EQ(problem_of("retry_backoff_ms = 20", "retry_backoff_ms = -5"),
             "connection.retry_backoff_ms must be >= 0 ms and at most 60000 ms (got -5)");
@@ -223,11 +224,13 @@ TEST(ProfileRanges, StopTimeoutDefaultsToFiveSecondsAndIsBounded) {
       edited("[turntable.registers]", "[turntable]\nstop_timeout_ms = 750\n[turntable.registers]"),
       "lab.toml");
   EXPECT_EQ(p.turntable.stop_timeout, std::chrono::milliseconds(750));
-  EXPECT_EQ(problem_of("[turntable.registers]", "[turntable]\nstop_timeout_ms = 0\n"
-                                                "[turntable.registers]"),
+  EXPECT_EQ(problem_of("[turntable.registers]",
+                       "[turntable]\nstop_timeout_ms = 0\n"
+                       "[turntable.registers]"),
             "turntable.stop_timeout_ms must be > 0 ms and at most 600000 ms (got 0)");
-  EXPECT_EQ(problem_of("[turntable.registers]", "[turntable]\nstop_timeout_ms = 600001\n"
-                                                "[turntable.registers]"),
+  EXPECT_EQ(problem_of("[turntable.registers]",
+                       "[turntable]\nstop_timeout_ms = 600001\n"
+                       "[turntable.registers]"),
             "turntable.stop_timeout_ms must be > 0 ms and at most 600000 ms (got 600001)");
 }
 
@@ -280,8 +283,9 @@ TEST(ProfileWatchdog, RegisterIsARawHoldingCounter) {
   EXPECT_NE(problem_of(reg, "register = { table = \"holding\", address = 30, type = \"int16\" }")
                 .find("must be uint16, uint32 or int32"),
             std::string::npos);
-  EXPECT_NE(problem_of(reg, "register = { table = \"holding\", address = 30, type = \"uint16\", "
-                            "scale = 2.0 }")
+  EXPECT_NE(problem_of(reg,
+                       "register = { table = \"holding\", address = 30, type = \"uint16\", "
+                       "scale = 2.0 }")
                 .find("no scale or offset"),
             std::string::npos);
   EXPECT_NE(problem_of(reg, "register = { table = \"holding\", address = 0, type = \"uint16\" }")
@@ -305,8 +309,9 @@ std::string syntax_error_of(const std::string& text) {
 
 TEST(ProfileSyntax, AnUnclosedTableHeaderSaysWhatIsMissing) {
   const std::string text = edited("[turntable.commands]", "[turntable.commands");
-  EXPECT_EQ(syntax_error_of(text), "lab.toml:" + std::to_string(line_of(text, "[turntable.commands")) +
-                                       ":20: expected ']' to close the table header");
+  EXPECT_EQ(syntax_error_of(text),
+            "lab.toml:" + std::to_string(line_of(text, "[turntable.commands")) +
+                ":20: expected ']' to close the table header");
 }
 
 TEST(ProfileSyntax, ABareWordIsNotAValue) {
@@ -330,12 +335,14 @@ TEST(ProfileSyntax, ADuplicateKeyIsNamed) {
 
 TEST(ProfileSyntax, ADuplicateTableIsNamed) {
   const std::string text = edited("[fixture.outputs]", "[site]\n[fixture.outputs]");
-  EXPECT_EQ(syntax_error_of(text), "lab.toml:" + std::to_string(line_of(text, "[site]\nlab_field")) +
-                                       ":1: table [site] is defined twice");
+  EXPECT_EQ(syntax_error_of(text),
+            "lab.toml:" + std::to_string(line_of(text, "[site]\nlab_field")) +
+                ":1: table [site] is defined twice");
 }
 
 TEST(ProfileSyntax, AMalformedNumberAndAnUnclosedStringAreSaidPlainly) {
-  EXPECT_NE(syntax_error_of(edited("retries = 3", "retries = 3.0.1")).find("'3.0.1' is not a valid number"),
+  EXPECT_NE(syntax_error_of(edited("retries = 3", "retries = 3.0.1"))
+                .find("'3.0.1' is not a valid number"),
             std::string::npos);
   EXPECT_NE(syntax_error_of(edited("name = \"rig-sim\"", "name = \"rig-sim"))
                 .find("the string is not closed: its closing \" is missing on this line"),
@@ -352,11 +359,11 @@ TEST(ProfileSyntax, TextAfterATableHeaderIsNamed) {
 TEST(ProfileSyntax, AnUnknownKeySuggestsTheNearestOne) {
   const std::string text = edited("max_rate = 30.0", "max_rat = 30.0");
   const ProfileError e = error_of(text);
-  EXPECT_NE(std::string(e.what()).find(
-                "lab.toml:" + std::to_string(line_of(text, "max_rat = 30.0")) +
-                ": unknown key 'turntable.axes.phi.max_rat'; did you mean "
-                "'turntable.axes.phi.max_rate'?"),
-            std::string::npos)
+  EXPECT_NE(
+      std::string(e.what()).find("lab.toml:" + std::to_string(line_of(text, "max_rat = 30.0")) +
+                                 ": unknown key 'turntable.axes.phi.max_rat'; did you mean "
+                                 "'turntable.axes.phi.max_rate'?"),
+      std::string::npos)
       << e.what();
 }
 
@@ -406,14 +413,14 @@ TEST(Profile, SiteErrorsNameTheLine) {
   EXPECT_EQ(e.line(), line_of(negative, "lab_field_uncertainty = -1"));
   EXPECT_NE(std::string(e.what()).find("zero or positive"), std::string::npos) << e.what();
 
-  const std::string microtesla = edited("lab_field = [-17811.0, 24485.0, 35504.0]",
-                                        "lab_field = [-17.8, 24.5, 35.5]");
+  const std::string microtesla =
+      edited("lab_field = [-17811.0, 24485.0, 35504.0]", "lab_field = [-17.8, 24.5, 35.5]");
   e = error_of(microtesla);
   EXPECT_EQ(e.line(), line_of(microtesla, "lab_field = [-17.8"));
   EXPECT_NE(std::string(e.what()).find("nT"), std::string::npos) << e.what();
 
-  const std::string two = edited("lab_field = [-17811.0, 24485.0, 35504.0]",
-                                 "lab_field = [1.0, 2.0]");
+  const std::string two =
+      edited("lab_field = [-17811.0, 24485.0, 35504.0]", "lab_field = [1.0, 2.0]");
   EXPECT_EQ(error_of(two).line(), line_of(two, "lab_field = [1.0"));
 
   const std::string missing = edited("lab_field = [-17811.0, 24485.0, 35504.0]", "");
@@ -450,7 +457,7 @@ TEST(Profile, CommandWordTableReadsEveryAxisFromTheTableStatusWord) {
     EXPECT_EQ(t.axes[i].target.format.type, ValueType::kInt32);
     EXPECT_EQ(t.axes[i].target.format.order, WordOrder::kCdab);
   }
-  EXPECT_EQ(t.commands.move, 16);
+  EXPECT_EQ(t.command_of(TableCommand::kMove).code, 16);
   EXPECT_EQ(t.timing.latency, std::chrono::milliseconds(25));
   EXPECT_EQ(t.timing.confirm_timeout, std::chrono::milliseconds(1000));
   const auto& m = std::get<ModbusMagnetometerProfile>(p.magnetometer.kind);
@@ -473,7 +480,8 @@ TEST(Profile, PerAxisBitsInASharedWordAreReadFromThatWord) {
     ASSERT_NE(pos, std::string::npos) << from;
     text.replace(pos, from.size(),
                  "status   = { table = \"input\", address = 2, type = \"uint16\" }\n"
-                 "status_bits = { " + bits + " }");
+                 "status_bits = { " +
+                     bits + " }");
   }
   const RigProfile p = parse_profile(text, "lab.toml");
   ASSERT_EQ(p.turntable.status_words.size(), 2u);  // the table's, and the shared one
@@ -508,6 +516,153 @@ TEST(Profile, EveryProblemIsReportedAtOnceWithItsLine) {
             std::string::npos)
       << what;
   EXPECT_EQ(std::count(what.begin(), what.end(), '\n'), 2) << what;
+}
+
+}  // namespace
+}  // namespace rig::drivers
+
+// A PLC-driven table (issue 32): commands are coils, flags discrete inputs.
+namespace rig::drivers {
+namespace {
+
+const std::string kPlcFile = std::string(RIG_PROFILES_DIR) + "/plc-coils.toml";
+
+std::string plc_text() { return load_profile(kPlcFile).text; }
+
+// Replaces the unique `from` by `to` in plc-coils.toml.
+std::string plc_edited(const std::string& from, const std::string& to) {
+  std::string text = plc_text();
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  EXPECT_EQ(text.find(from, pos + 1), std::string::npos) << "not unique: " << from;
+  text.replace(pos, from.size(), to);
+  return text;
+}
+
+TEST(PlcProfile, CommandsAreCoilsAndFlagsDiscreteInputs) {
+  const RigProfile p = load_profile(kPlcFile);
+  const TurntableProfile& t = p.turntable;
+  EXPECT_FALSE(t.command);
+  EXPECT_FALSE(t.status);
+  const CommandWrite& enable = t.command_of(TableCommand::kEnable);
+  EXPECT_EQ(enable.kind, CommandWrite::Kind::kLevel);
+  EXPECT_EQ(enable.output.table, Table::kCoil);
+  EXPECT_TRUE(enable.on);
+  // Disable is the enable coil set to 0.
+  const CommandWrite& disable = t.command_of(TableCommand::kDisable);
+  EXPECT_EQ(disable.kind, CommandWrite::Kind::kLevel);
+  EXPECT_EQ(disable.output.address, enable.output.address);
+  EXPECT_FALSE(disable.on);
+  for (const auto& [c, coil] : {std::pair{TableCommand::kHome, 1},
+                                {TableCommand::kMove, 2},
+                                {TableCommand::kStop, 3},
+                                {TableCommand::kReset, 4}}) {
+    const CommandWrite& w = t.command_of(c);
+    EXPECT_EQ(w.kind, CommandWrite::Kind::kPulse);
+    EXPECT_EQ(w.output.address, coil);
+    EXPECT_FALSE(w.pulse);  // the PLC clears it
+  }
+  const auto sources = status_sources(t);
+  const auto source_of = [&](const std::string& flag) {
+    for (const auto& s : sources) {
+      if (s.flag == flag) return s.source;
+    }
+    return std::string("(none)");
+  };
+  EXPECT_EQ(source_of("enabled"), "discrete input 0");
+  EXPECT_EQ(source_of("estop"), "discrete input 5");
+  EXPECT_EQ(source_of("phi homed"), "discrete input 1");  // one input for every axis
+  EXPECT_EQ(source_of("theta homed"), "discrete input 1");
+  EXPECT_EQ(source_of("gamma moving"), "discrete input 12");
+  EXPECT_EQ(source_of("theta in_position"), "discrete input 15");
+  EXPECT_EQ(source_of("phi limit"), "(none)");  // no limit switch reported
+  const auto& m = std::get<ModbusMagnetometerProfile>(p.magnetometer.kind);
+  EXPECT_EQ(m.sample_counter->format.type, ValueType::kUInt32);
+  EXPECT_EQ(m.field[2].format.type, ValueType::kFloat64);
+  EXPECT_EQ(m.field[2].format.order, WordOrder::kDcba);
+}
+
+TEST(PlcProfile, TheCommandWordTablesSourcesAreBitsOfItsWord) {
+  const auto sources =
+      status_sources(load_profile(std::string(RIG_PROFILES_DIR) + "/command-word.toml").turntable);
+  ASSERT_FALSE(sources.empty());
+  EXPECT_EQ(sources[0].flag, "enabled");
+  EXPECT_EQ(sources[0].source, "bit 0 of input register 0");
+}
+
+TEST(PlcProfile, APulseClearedByRigAfterPulseMs) {
+  const RigProfile p = parse_profile(
+      plc_edited(
+          "reset  = { table = \"coil\", address = 4 }",
+          "reset  = { table = \"holding\", address = 30, type = \"uint16\", pulse_ms = 50 }"),
+      "lab.toml");
+  const CommandWrite& w = p.turntable.command_of(TableCommand::kReset);
+  EXPECT_EQ(w.kind, CommandWrite::Kind::kPulse);
+  EXPECT_EQ(w.output.table, Table::kHolding);
+  EXPECT_EQ(w.pulse, std::chrono::milliseconds(50));
+}
+
+TEST(PlcProfile, ACodeWithoutACommandRegisterIsRefusedAtItsLine) {
+  const std::string text = plc_edited("home   = { table = \"coil\", address = 1 }", "home   = 64");
+  const ProfileError e = error_of(text);
+  ASSERT_EQ(e.problems().size(), 1u) << e.what();
+  EXPECT_EQ(e.problems()[0].line(), line_of(text, "home   = 64"));
+  EXPECT_NE(e.message().find("turntable.commands.home: a command code needs "
+                             "turntable.registers.command"),
+            std::string::npos)
+      << e.what();
+}
+
+TEST(PlcProfile, ABitWithoutAStatusWordIsRefusedAtItsLine) {
+  const std::string text =
+      plc_edited("fault   = { table = \"discrete\", address = 4 }", "fault   = 4");
+  const ProfileError e = error_of(text);
+  EXPECT_EQ(e.line(), line_of(text, "fault   = 4"));
+  EXPECT_NE(e.message().find("turntable.status_bits.fault: bit 4 of a status word, but the "
+                             "profile has none"),
+            std::string::npos)
+      << e.what();
+}
+
+TEST(PlcProfile, OneInputForTwoFlagsIsRefused) {
+  const std::string text = plc_edited("in_position = { table = \"discrete\", address = 13 }",
+                                      "in_position = { table = \"discrete\", address = 12 }");
+  const ProfileError e = error_of(text);
+  EXPECT_NE(
+      e.message().find("turntable.axes.gamma: in_position is discrete input 12, which is already "
+                       "turntable.axes.gamma moving"),
+      std::string::npos)
+      << e.what();
+}
+
+TEST(PlcProfile, AStatusInputOnACommandCoilIsAnOverlap) {
+  const std::string text = plc_edited("estop   = { table = \"discrete\", address = 5 }",
+                                      "estop   = { table = \"coil\", address = 3 }");
+  const ProfileError e = error_of(text);
+  EXPECT_NE(e.message().find("overlaps"), std::string::npos) << e.what();
+}
+
+TEST(PlcProfile, EveryCommandMistakeIsReportedAtOnceWithItsLine) {
+  std::string text = plc_text();
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace("home   = { table = \"coil\", address = 1 }",
+          "home   = { table = \"coil\", address = 1, mode = \"level\" }");
+  replace("stop   = { table = \"coil\", address = 3 }",
+          "stop   = { table = \"input\", address = 3, type = \"uint16\" }\ndisable = 2");
+  replace("move   = { table = \"coil\", address = 2 }",
+          "move   = { table = \"coil\", address = 2, pulse_ms = 0 }");
+  const ProfileError e = error_of(text);
+  ASSERT_EQ(e.problems().size(), 4u) << e.what();
+  EXPECT_EQ(e.problems()[0].line(), line_of(text, "address = 1, mode"));
+  EXPECT_NE(e.problems()[0].message().find("\"level\" is for enable only"), std::string::npos);
+  EXPECT_EQ(e.problems()[1].line(), line_of(text, "pulse_ms = 0"));
+  EXPECT_EQ(e.problems()[2].line(), line_of(text, "stop   = { table = \"input\""));
+  EXPECT_NE(e.problems()[2].message().find("must be in the coil or holding table"),
+            std::string::npos);
+  EXPECT_EQ(e.problems()[3].line(), line_of(text, "disable = 2"));
+  EXPECT_NE(e.problems()[3].message().find("leave it out"), std::string::npos);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "rig/drivers/profile.h"
 #include "rig/drivers/simulator.h"
@@ -15,15 +16,23 @@ inline constexpr double kSpeed = 25.0;  // simulated seconds per real second
 
 class SimTest : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void SetUp() override { start(load_default_profile()); }
+
+  // The simulator serving `profile` (faults and status cycle as given), the client pointing at
+  // it with tight timeouts.
+  void start(const RigProfile& profile, std::vector<FaultSpec> faults = {},
+             std::chrono::milliseconds status_refresh = std::chrono::milliseconds(0)) {
+    sim_.reset();
     SimOptions options;
-    options.profile = load_default_profile();
+    options.profile = profile;
     options.port = 0;
     options.speed = kSpeed;
     options.seed = 42;
+    options.faults = std::move(faults);
+    options.status_refresh = status_refresh;
     sim_ = std::make_unique<Simulator>(options);
     sim_->start();
-    client_ = load_default_profile();
+    client_ = profile;
     apply_endpoint(client_, "127.0.0.1:" + std::to_string(sim_->port()));
     client_.connection.response_timeout = std::chrono::milliseconds(150);
     client_.connection.retries = 2;

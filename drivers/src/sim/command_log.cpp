@@ -9,8 +9,7 @@
 
 namespace rig::drivers::sim {
 
-CommandLog::CommandLog(const CommandCodes& codes, const std::filesystem::path& file)
-    : codes_(codes) {
+CommandLog::CommandLog(const std::filesystem::path& file) {
   if (file.empty()) return;
   out_.open(file, std::ios::app);
   if (!out_) {
@@ -19,20 +18,10 @@ CommandLog::CommandLog(const CommandCodes& codes, const std::filesystem::path& f
   }
 }
 
-std::string CommandLog::name_of(int code) const {
-  for (const auto& [name, value] : {std::pair{"enable", codes_.enable},
-                                    {"disable", codes_.disable},
-                                    {"home", codes_.home},
-                                    {"move", codes_.move},
-                                    {"stop", codes_.stop},
-                                    {"reset", codes_.reset}}) {
-    if (code == value) return name;
-  }
-  return std::to_string(code);
-}
-
-void CommandLog::record(int code, double seconds) {
-  last_ = SimCommand{seconds, code, name_of(code)};
+void CommandLog::record(std::optional<TableCommand> command, int code, double seconds) {
+  const std::string name = command ? std::string(kCommandNames[static_cast<std::size_t>(*command)])
+                                   : std::to_string(code);
+  last_ = SimCommand{seconds, code, name};
   if (!out_.is_open()) return;
   char stamp[32];
   std::snprintf(stamp, sizeof stamp, "%.3f", seconds);

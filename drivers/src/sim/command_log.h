@@ -14,15 +14,13 @@ namespace rig::drivers::sim {
 class CommandLog {
  public:
   // Throws DeviceError when `file` (not empty) cannot be opened for appending.
-  CommandLog(const CommandCodes& codes, const std::filesystem::path& file);
+  explicit CommandLog(const std::filesystem::path& file);
 
-  void record(int code, double seconds);
+  // `command`: what the write meant (none: an unknown code, logged as the number).
+  void record(std::optional<TableCommand> command, int code, double seconds);
   const std::optional<SimCommand>& last() const noexcept { return last_; }
 
  private:
-  std::string name_of(int code) const;
-
-  CommandCodes codes_;
   std::ofstream out_;
   std::optional<SimCommand> last_;
 };

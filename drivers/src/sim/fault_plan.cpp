@@ -13,7 +13,7 @@ namespace {
   throw ProfileError("--fault", 0,
                      "'" + std::string(spec) + "': " + why +
                          " (expected KIND[=VALUE][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
-                         "exception, close, fault, estop, stuck, short or noise)");
+                         "exception, close, fault, estop, stuck, short, noise or ignore)");
 }
 
 template <typename T>
@@ -31,7 +31,7 @@ T number(std::string_view spec, std::string_view text, const char* what) {
 bool fires_once(FaultSpec::Kind kind) {
   using Kind = FaultSpec::Kind;
   return kind == Kind::kFault || kind == Kind::kEstop || kind == Kind::kStuck ||
-         kind == Kind::kShort || kind == Kind::kNoise;
+         kind == Kind::kShort || kind == Kind::kNoise || kind == Kind::kIgnore;
 }
 
 FaultSpec parse_fault(std::string_view spec) {
@@ -70,6 +70,8 @@ FaultSpec parse_fault(std::string_view spec) {
     f.kind = Kind::kShort;
   else if (rest == "noise")
     f.kind = Kind::kNoise;
+  else if (rest == "ignore")
+    f.kind = Kind::kIgnore;
   else
     bad(spec, "unknown kind '" + std::string(rest) + "'");
   if (f.kind == Kind::kDelay) {
@@ -95,7 +97,8 @@ FaultSpec parse_fault(std::string_view spec) {
   }
   if (!at_text.empty()) {
     if (at_text.back() == 's') {
-      if (!fires_once(f.kind)) bad(spec, "only fault, estop, stuck, short and noise trigger after seconds");
+      if (!fires_once(f.kind))
+        bad(spec, "only fault, estop, stuck, short, noise and ignore trigger after seconds");
       at_text.remove_suffix(1);
       f.after_seconds = number<double>(spec, at_text, "seconds");
       f.after_requests = UINT64_MAX;
@@ -130,6 +133,7 @@ FaultPlan::Action FaultPlan::on_request(std::uint64_t request, double now_s) {
         if (kind == Kind::kStuck) act.stuck_axis = a.spec.axis;
         if (kind == Kind::kShort) act.short_axis = a.spec.axis;
         if (kind == Kind::kNoise) act.noise_nt = a.spec.noise_nt;
+        if (kind == Kind::kIgnore) act.ignore_pulses = true;
       }
       continue;
     }

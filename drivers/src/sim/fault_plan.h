@@ -27,6 +27,7 @@ class FaultPlan {
     std::optional<std::size_t> stuck_axis;
     std::optional<std::size_t> short_axis;
     std::optional<double> noise_nt;
+    bool ignore_pulses = false;
   };
 
   // Arms `fault` relative to `requests_so_far` and the simulated time `now_s`.

@@ -31,29 +31,31 @@ void SimRig::raise_estop(double now) {
   set_mode(Mode::kEstopped);
 }
 
-void SimRig::command(int code, const Attitude& target, const std::array<double, 3>& rates,
-                     double now) {
+void SimRig::command(std::optional<TableCommand> c, const Attitude& target,
+                     const std::array<double, 3>& rates, double now) {
   update(now);
-  const CommandCodes& c = table_.commands;
-  if (code == c.stop) {
+  using enum TableCommand;
+  if (!c) {
+    raise_fault(kFaultBadCommand, now);
+  } else if (*c == kStop) {
     halt_all(now);
-  } else if (code == c.reset) {
+  } else if (*c == kReset) {
     if (mode_ == Mode::kFaulted) set_mode(Mode::kEnabled);
     if (mode_ == Mode::kEstopped) set_mode(Mode::kDisabled);
     fault_code_ = kFaultNone;
     limit_ = {};
     stuck_ = {};
-  } else if (code == c.enable) {
+  } else if (*c == kEnable) {
     if (mode_ == Mode::kDisabled) set_mode(Mode::kEnabled);
-  } else if (code == c.disable) {
+  } else if (*c == kDisable) {
     halt_all(now);
     if (mode_ == Mode::kEnabled) set_mode(Mode::kDisabled);
-  } else if (code == c.home || code == c.move) {
+  } else {
     if (mode_ != Mode::kEnabled) {
       if (mode_ == Mode::kDisabled) raise_fault(kFaultNotEnabled, now);
       return;  // faulted or e-stopped: motion is ignored until reset
     }
-    const bool homing = code == c.home;
+    const bool homing = *c == kHome;
     if (!homing && !(homed_[0] && homed_[1] && homed_[2])) {
       raise_fault(kFaultNotHomed, now);
       return;
@@ -86,8 +88,6 @@ void SimRig::command(int code, const Attitude& target, const std::array<double, 
       if (homing) homed_[i] = false;
       has_target_[i] = true;
     }
-  } else {
-    raise_fault(kFaultBadCommand, now);
   }
 }
 

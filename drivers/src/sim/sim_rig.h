@@ -52,7 +52,9 @@ class SimRig {
 
   SimRig(const RigProfile& profile, const MagneticTruth& truth, std::uint64_t seed);
 
-  void command(int code, const Attitude& target, const std::array<double, 3>& rates, double now);
+  // `c`: none for a code the profile does not know (the table faults, kFaultBadCommand).
+  void command(std::optional<TableCommand> c, const Attitude& target,
+               const std::array<double, 3>& rates, double now);
   void set_carrier(bool present) { carrier_ = present; }
   bool carrier() const { return carrier_; }
   void raise_fault(std::uint16_t code, double now);

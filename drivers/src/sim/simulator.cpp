@@ -64,7 +64,7 @@ class Simulator::Impl {
   explicit Impl(SimOptions options)
       : options_(std::move(options)),
         rig_(options_.profile, options_.truth, options_.seed),
-        commands_(options_.profile.turntable.commands, options_.command_log),
+        commands_(options_.command_log),
         start_(SteadyClock::now()) {
     if (const auto& w = options_.profile.turntable.watchdog) watchdog_.emplace(w->period);
     const auto& outputs = options_.profile.fixture.outputs;
@@ -185,8 +185,8 @@ class Simulator::Impl {
   bool watchdog_wait(timeval& wait) {
     std::lock_guard lock(mutex_);
     if (!watchdog_ || !watchdog_->deadline()) return false;
-    const auto left = std::max(SteadyClock::duration::zero(),
-                               *watchdog_->deadline() - SteadyClock::now());
+    const auto left =
+        std::max(SteadyClock::duration::zero(), *watchdog_->deadline() - SteadyClock::now());
     const auto us = std::chrono::duration_cast<std::chrono::microseconds>(left).count() + 1;
     wait.tv_sec = static_cast<time_t>(us / 1'000'000);
     wait.tv_usec = static_cast<suseconds_t>(us % 1'000'000);
@@ -225,6 +225,7 @@ class Simulator::Impl {
       if (act.stuck_axis) rig_.arm_stuck(*act.stuck_axis);
       if (act.short_axis) rig_.arm_short(*act.short_axis);
       if (act.noise_nt) rig_.set_noise(*act.noise_nt);
+      if (act.ignore_pulses) ignore_pulses_ = true;
       refresh(now);
     }
     if (act.delay.count() > 0) std::this_thread::sleep_for(act.delay);
@@ -247,6 +248,11 @@ class Simulator::Impl {
   }
 
   void put(const Register& reg, double value) {
+    if (reg.table == Table::kCoil || reg.table == Table::kDiscrete) {
+      auto* bits = reg.table == Table::kCoil ? mapping_->tab_bits : mapping_->tab_input_bits;
+      bits[reg.address] = value != 0.0 ? 1 : 0;
+      return;
+    }
     try {
       const auto words = encode(value, reg.format);
       std::copy(words.begin(), words.end(), words_of(reg.table) + reg.address);
@@ -256,6 +262,7 @@ class Simulator::Impl {
   }
 
   double get(const Register& reg) {
+    if (reg.table == Table::kCoil) return mapping_->tab_bits[reg.address];
     const std::uint16_t* w = words_of(reg.table) + reg.address;
     return decode(std::span(w, static_cast<std::size_t>(reg.count())), reg.format);
   }
@@ -265,12 +272,17 @@ class Simulator::Impl {
   void refresh(double now) {
     const auto real_now = SteadyClock::now();
     if (!refreshed_ || real_now - last_refresh_ >= options_.status_refresh) {
+      // The controller's scan: pulses taken since the last one are cleared.
+      if (!ignore_pulses_) {
+        for (const Register* r : taken_) put(*r, 0.0);
+        taken_.clear();
+      }
       refresh_turntable(now);
       refreshed_ = true;
       // On a fixed cycle from the first refresh, as a controller's scan is.
       last_refresh_ = options_.status_refresh.count() > 0
-                          ? last_refresh_ + options_.status_refresh *
-                                ((real_now - last_refresh_) / options_.status_refresh)
+                          ? last_refresh_ + options_.status_refresh * ((real_now - last_refresh_) /
+                                                                       options_.status_refresh)
                           : real_now;
     }
     refresh_magnetometer(now);
@@ -286,9 +298,9 @@ class Simulator::Impl {
     const auto set = [&](const StatusBit& b, bool on) {
       if (on) words.at(b.word) |= 1u << b.bit;
     };
-    set({0, t.status_bits.enabled}, s.mode == Mode::kEnabled || s.mode == Mode::kFaulted);
-    set({0, t.status_bits.fault}, s.mode == Mode::kFaulted);
-    set({0, t.status_bits.estop}, s.mode == Mode::kEstopped);
+    set(t.table_status.enabled, s.mode == Mode::kEnabled || s.mode == Mode::kFaulted);
+    set(t.table_status.fault, s.mode == Mode::kFaulted);
+    set(t.table_status.estop, s.mode == Mode::kEstopped);
     if (t.fault_code) put(*t.fault_code, s.fault_code);
     // A flag in a word shared by every axis holds when it holds for every axis (in position,
     // homed), or for any (moving, limit).
@@ -297,7 +309,7 @@ class Simulator::Impl {
       const auto& a = s.axes[i];
       const AxisStatusSource& src = t.axis_status[i];
       set(src.moving, a.moving);
-      set(src.limit, a.limit);
+      if (src.limit) set(*src.limit, a.limit);
       if (!a.in_position) all_of.at(src.in_position.word) &= ~(1u << src.in_position.bit);
       if (!a.homed) all_of.at(src.homed.word) &= ~(1u << src.homed.bit);
       double reported = a.measured_deg;
@@ -332,7 +344,8 @@ class Simulator::Impl {
     }
   }
 
-  // Acts on what a client wrote: a command, or a fixture output.
+  // Acts on what a client wrote: a command (a code, a level, a pulse), the watchdog, or a
+  // fixture output.
   void apply_writes(const std::uint8_t* query) {
     const int h = modbus_get_header_length(ctx_.get());
     const int function = query[h];
@@ -342,36 +355,64 @@ class Simulator::Impl {
         function == MODBUS_FC_WRITE_MULTIPLE_COILS) {
       count = get_u16(query + h + 3);
     }
-    const auto covers = [&](int a) { return a >= address && a < address + count; };
+    const bool registers = function == MODBUS_FC_WRITE_SINGLE_REGISTER ||
+                           function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS;
+    const bool coils =
+        function == MODBUS_FC_WRITE_SINGLE_COIL || function == MODBUS_FC_WRITE_MULTIPLE_COILS;
+    // Whether this write reached `reg` (a coil, or a holding register).
+    const auto hits = [&](const Register& reg) {
+      const bool table =
+          reg.table == Table::kCoil ? coils : registers && reg.table == Table::kHolding;
+      return table && reg.address >= address && reg.address < address + count;
+    };
     const TurntableProfile& t = options_.profile.turntable;
-    if ((function == MODBUS_FC_WRITE_SINGLE_REGISTER ||
-         function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) &&
-        t.command.table == Table::kHolding && covers(t.command.address)) {
-      Attitude target;
-      std::array<double, 3> rates{};
-      for (std::size_t i = 0; i < 3; ++i) {
-        target[i] = get(t.axes[i].target);
-        // No rate register: the table moves at its own (the profile's maximum) speed.
-        rates[i] = t.axes[i].rate ? get(*t.axes[i].rate) : 0.0;
+    if (t.command && hits(*t.command)) {
+      const int code = static_cast<int>(std::lround(get(*t.command)));
+      std::optional<TableCommand> c;
+      for (std::size_t i = 0; i < t.commands.size(); ++i) {
+        const CommandWrite& w = t.commands[i];
+        if (w.kind == CommandWrite::Kind::kCode && w.code == code) c = static_cast<TableCommand>(i);
       }
-      const int code = static_cast<int>(std::lround(get(t.command)));
-      commands_.record(code, real_time());
-      rig_.command(code, target, rates, sim_time());
+      take(c, code);
     }
-    if ((function == MODBUS_FC_WRITE_SINGLE_REGISTER ||
-         function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) &&
-        watchdog_ && covers(t.watchdog->counter.address)) {
+    for (std::size_t i = 0; i < t.commands.size(); ++i) {
+      const CommandWrite& w = t.commands[i];
+      if (w.kind == CommandWrite::Kind::kCode || !hits(w.output)) continue;
+      const bool on = get(w.output) != 0.0;
+      if (w.kind == CommandWrite::Kind::kLevel && on == w.on)
+        take(static_cast<TableCommand>(i), on);
+      if (w.kind != CommandWrite::Kind::kPulse || !on || ignore_pulses_) continue;
+      take(static_cast<TableCommand>(i), 1);
+      // A pulse rig clears itself (pulse_ms) is left to rig; the others at the next scan.
+      if (!w.pulse) taken_.push_back(&w.output);
+    }
+    if (registers && watchdog_ && hits(t.watchdog->counter)) {
       watchdog_->written(get(t.watchdog->counter), SteadyClock::now());
     }
-    if ((function == MODBUS_FC_WRITE_SINGLE_COIL || function == MODBUS_FC_WRITE_MULTIPLE_COILS) &&
-        carrier_coil_ && covers(*carrier_coil_)) {
+    if (coils && carrier_coil_ && *carrier_coil_ >= address && *carrier_coil_ < address + count) {
       rig_.set_carrier(mapping_->tab_bits[*carrier_coil_] != 0);
     }
+  }
+
+  // A command taken: recorded, and given to the table with the targets and rates it has now.
+  void take(std::optional<TableCommand> c, int code) {
+    const TurntableProfile& t = options_.profile.turntable;
+    Attitude target;
+    std::array<double, 3> rates{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      target[i] = get(t.axes[i].target);
+      // No rate register: the table moves at its own (the profile's maximum) speed.
+      rates[i] = t.axes[i].rate ? get(*t.axes[i].rate) : 0.0;
+    }
+    commands_.record(c, code, real_time());
+    rig_.command(c, target, rates, sim_time());
   }
 
   SteadyClock::time_point start_;
   SteadyClock::time_point last_refresh_{};
   bool refreshed_ = false;
+  std::vector<const Register*> taken_;  // pulse outputs to clear at the next scan
+  bool ignore_pulses_ = false;          // FaultSpec::kIgnore
   std::optional<int> carrier_coil_;
   std::optional<sim::Watchdog> watchdog_;
   std::unique_ptr<modbus_t, ServerContextDeleter> ctx_;

@@ -36,7 +36,8 @@ class ModbusTurntable final : public Turntable {
 
  private:
   using Predicate = std::function<bool(const TurntableStatus&)>;
-  void command(int code, const char* function);
+  void command(TableCommand c, const char* function);
+  bool try_command(TableCommand c) noexcept;  // one attempt, for stop()
   // Polls the status after a command until it shows it (turntable.confirm_timeout_ms).
   TurntableStatus confirm(const char* function, const Predicate& shown, const Predicate& settled,
                           bool fault_expected);

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -52,7 +53,29 @@ struct Register {
   int count() const noexcept;
 };
 
-// Commanded values written to the turntable's command register.
+// The turntable's commands, and how each reaches the device (`[turntable.commands]`).
+enum class TableCommand { kEnable, kDisable, kHome, kMove, kStop, kReset };
+inline constexpr std::array<std::string_view, 6> kCommandNames{"enable", "disable", "home",
+                                                               "move",   "stop",    "reset"};
+
+// One command as the device takes it:
+//   kCode   a value written to TurntableProfile::command (a vendor's command-code register);
+//   kLevel  a coil (or holding register) set and left: `enable` held at 1 while the axes may
+//           move, 0 to disable (the profile's `disable` is then that output set to 0);
+//   kPulse  a coil (or holding register) set to 1, then either cleared by the device when it
+//           takes the command (no pulse_ms: rig waits for it, within confirm_timeout_ms), or
+//           cleared by rig after `pulse_ms`.
+struct CommandWrite {
+  enum class Kind { kCode, kLevel, kPulse };
+  Kind kind = Kind::kCode;
+  int code = 0;                                    // kCode
+  Register output;                                 // kLevel, kPulse: coil or holding register
+  bool on = true;                                  // kLevel: the value written (disable: false)
+  std::optional<std::chrono::milliseconds> pulse;  // kPulse: rig writes 0 after this
+};
+
+// Command codes, for a table that takes every command as a code (the defaults of a profile
+// without `[turntable.commands]`).
 struct CommandCodes {
   int enable = 1;
   int disable = 2;
@@ -62,17 +85,34 @@ struct CommandCodes {
   int reset = 6;
 };
 
-// Bit numbers (0 = least significant) in the turntable's status word and per-axis words.
-struct StatusBits {
-  int enabled = 0;
-  int fault = 1;
-  int estop = 2;
+// Where the profile says a status flag is: a bit of a status word (`enabled = 0`), or a
+// discrete input or coil holding that flag alone (`enabled = { table = "discrete", address = 0 }`).
+struct FlagSource {
+  int bit = 0;                    // bit of the word (0 = least significant), when no input
+  std::optional<Register> input;  // the discrete input or coil
+  int line = 0;                   // 0: not written in the profile (a default)
+
+  static FlagSource of_bit(int n) {
+    FlagSource f;
+    f.bit = n;
+    return f;
+  }
 };
+
+// Table-wide flags: in the table's status word, or discrete inputs / coils.
+struct StatusBits {
+  FlagSource enabled = FlagSource::of_bit(0);
+  FlagSource fault = FlagSource::of_bit(1);
+  FlagSource estop = FlagSource::of_bit(2);
+};
+// Per-axis flags. Written in `[turntable.axis_status_bits]` they are the table's, for every
+// axis (moving, limit: some axis; in_position, homed: every axis); an axis' own `status_bits`
+// wins. `limit` may have no source (a table without limit switches it reports).
 struct AxisStatusBits {
-  int moving = 0;
-  int in_position = 1;
-  int homed = 2;
-  int limit = 3;
+  FlagSource moving = FlagSource::of_bit(0);
+  FlagSource in_position = FlagSource::of_bit(1);
+  FlagSource homed = FlagSource::of_bit(2);
+  FlagSource limit = FlagSource::of_bit(3);
 };
 
 struct AxisLimits {
@@ -99,13 +139,18 @@ struct AxisRegisters {
   AxisStatusBits status_bits;  // where in that word
 };
 
-// One status flag as the driver reads it: bit `bit` of TurntableProfile::status_words[word].
+// One status flag as the driver reads it: bit `bit` of TurntableProfile::status_words[word]
+// (a discrete input or coil is a "word" of its own, read as 0 or 1: bit 0).
 struct StatusBit {
   std::size_t word = 0;
   int bit = 0;
 };
+struct TableStatusSource {
+  StatusBit enabled, fault, estop;
+};
 struct AxisStatusSource {
-  StatusBit moving, in_position, homed, limit;
+  StatusBit moving, in_position, homed;
+  std::optional<StatusBit> limit;  // none: the table reports no limit switch
 };
 
 // How the device answers a command in its status (a real table refreshes its status on its own
@@ -127,23 +172,42 @@ struct WatchdogProfile {
 };
 
 struct TurntableProfile {
-  Register command;                    // holding: CommandCodes written here
-  Register status;                     // input: StatusBits
+  std::optional<Register> command;     // holding: command codes written here (kCode commands)
+  std::optional<Register> status;      // input/holding: the table's status word, when it has one
   std::optional<Register> fault_code;  // input: vendor fault code, 0 = none
   std::array<AxisRegisters, 3> axes;   // outer, middle, inner
   std::array<AxisLimits, 3> limits;
-  CommandCodes commands;
+  std::array<CommandWrite, 6> commands;  // by TableCommand
   StatusBits status_bits;
   StatusTiming timing;
   // Turntable::stop() keeps commanding a stop and reading the status this long for every axis
   // to show at rest (`turntable.stop_timeout_ms`), reconnecting between attempts.
   std::chrono::milliseconds stop_timeout{5000};
   std::optional<WatchdogProfile> watchdog;
-  // Derived by the parser: the distinct status words (status_words[0] is `status`) and where
-  // each axis' flags are in them. The driver reads and the simulator writes exactly these.
+  // Derived by the parser: the distinct status words, discrete inputs and coils the flags are
+  // read from (the table's status word first, when there is one), and where each flag is in
+  // them. The driver reads and the simulator writes exactly these.
   std::vector<Register> status_words;
+  TableStatusSource table_status;
   std::array<AxisStatusSource, 3> axis_status;
+
+  const CommandWrite& command_of(TableCommand c) const noexcept {
+    return commands[static_cast<std::size_t>(c)];
+  }
 };
+
+// "discrete input 2", "coil 8", "bit 3 of input register 0": where a flag or command is, for
+// messages and `rig probe`.
+std::string describe_bit(const Register& word, int bit);
+std::string describe_output(const Register& reg);
+
+// Every status flag of the profile and where it is read, in a fixed order ("enabled",
+// "fault", "estop", then "phi moving", ...), for `rig probe`.
+struct FlagLocation {
+  std::string flag;
+  std::string source;
+};
+std::vector<FlagLocation> status_sources(const TurntableProfile& table);
 
 struct ModbusMagnetometerProfile {
   std::optional<int> unit_id;                      // default: the connection's

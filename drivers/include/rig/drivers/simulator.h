@@ -1,7 +1,8 @@
 // The simulated rig behind a real Modbus TCP server (libmodbus) on 127.0.0.1: what `rig sim`
 // runs, and what tests start in-process. It serves exactly the registers of a RigProfile:
-// turntable command/targets/rates (holding), status/positions/magnetometer (input), fixture
-// outputs (coils), encoded with the profile's types, orders, scales and offsets.
+// turntable commands (a command register, or coils and registers set and pulsed), targets and
+// rates (holding), status words, discrete inputs and coils, positions and the magnetometer
+// (input), fixture outputs (coils), encoded with the profile's types, orders, scales and offsets.
 //
 // Usage: Simulator sim(options);   // binds and listens: port() is known, clients may connect
 //        sim.start();              // serves on its own thread (or run() on this one)
@@ -39,6 +40,8 @@ struct FaultSpec {
     kStuck,      // the axis' next move ends but its "moving" bit stays set (until reset/home)
     kShort,      // the axis' next move stops 2 degrees short, reporting "in position" there
     kNoise,      // from then on the magnetometer's noise is `noise_nt` per axis (1 sigma)
+    kIgnore,     // from then on the controller takes no pulse command (a PLC stopped): the
+                 // pulse outputs it should clear stay set, and nothing happens
   };
   Kind kind = Kind::kDrop;
   std::size_t axis = 0;  // kStuck, kShort: 0 phi, 1 gamma, 2 theta
@@ -50,13 +53,12 @@ struct FaultSpec {
 };
 
 // "KIND[=VALUE][@N|@SECONDSs][xCOUNT]", KIND one of delay, drop, exception, close, fault, estop,
-// stuck, short, noise. VALUE: the delay of `delay`, the axis (phi, gamma, theta; default phi) of
-// stuck and short, which, like fault and estop, fire once (they arm the axis' next move), and
-// the magnetometer noise in nT of `noise` (fires once; a burst is a noise=2000 then a
-// noise=1.5, the truth's usual level).
-// Examples: "delay=300ms@5x2", "drop@10", "close@20", "fault@2.5s", "estop@40", "stuck=gamma@30",
-// "short@1.5s".
-// Throws ProfileError (file "--fault") when malformed.
+// stuck, short, noise, ignore (fires once). VALUE: the delay of `delay`, the axis (phi, gamma,
+// theta; default phi) of stuck and short, which, like fault and estop, fire once (they arm the
+// axis' next move), and the magnetometer noise in nT of `noise` (fires once; a burst is a
+// noise=2000 then a noise=1.5, the truth's usual level). Examples: "delay=300ms@5x2", "drop@10",
+// "close@20", "fault@2.5s", "estop@40", "stuck=gamma@30", "short@1.5s". Throws ProfileError (file
+// "--fault") when malformed.
 FaultSpec parse_fault(std::string_view spec);
 
 // The fault code the simulated turntable reports when its watchdog trips: armed by a non-zero
@@ -64,11 +66,12 @@ FaultSpec parse_fault(std::string_view spec);
 // period_ms. Every axis is stopped at once; `reset` clears it as any fault.
 inline constexpr std::uint16_t kWatchdogFaultCode = 0x57;
 
-// A write to the turntable's command register, as the simulator received it.
+// A command as the simulator received it: a write to the command register, or to a command's
+// coil or register (a level set or cleared, a pulse set).
 struct SimCommand {
   double seconds = 0.0;  // real (not simulated) seconds since the simulator started
-  int code = 0;
-  std::string name;  // "enable", "disable", "home", "move", "stop", "reset", else the code
+  int code = 0;          // the value written (a code; 1 or 0 to an output)
+  std::string name;      // "enable", "disable", "home", "move", "stop", "reset", else the code
 };
 
 struct SimOptions {
