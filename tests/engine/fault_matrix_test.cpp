@@ -7,7 +7,9 @@
 #include <chrono>
 #include <csignal>
 #include <set>
+#include <string>
 #include <thread>
+#include <tuple>
 
 #include "engine_fixture.h"
 
@@ -37,7 +39,8 @@ class FaultMatrix : public EngineOnSimulator {
   void start_slow(std::vector<drivers::FaultSpec> faults = {}) {
     sim_.reset();
     drivers::SimOptions options;
-    options.profile = drivers::load_default_profile();
+    options.profile = profile_file_.empty() ? drivers::load_default_profile()
+                                            : drivers::load_profile(profile_file_);
     options.port = 0;
     options.speed = kSlow;
     options.seed = 11;
@@ -51,12 +54,13 @@ class FaultMatrix : public EngineOnSimulator {
   std::vector<std::string> rig(std::vector<std::string> args) const {
     std::vector<std::string> argv{kRig, "--db", db_file_.string(), "--endpoint",
                                   "127.0.0.1:" + std::to_string(sim_->port())};
+    if (!profile_file_.empty()) argv.insert(argv.end(), {"--rig", profile_file_});
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   }
   std::vector<std::string> run_args(const std::string& procedure) const {
-    return rig({"run", std::string(RIG_PROCEDURES_DIR) + "/" + procedure, "--yes",
-                "--time-scale", std::to_string(kSlow)});
+    return rig({"run", std::string(RIG_PROCEDURES_DIR) + "/" + procedure, "--yes", "--time-scale",
+                std::to_string(kSlow)});
   }
 
   size_t completed_steps() const {
@@ -110,20 +114,33 @@ class FaultMatrix : public EngineOnSimulator {
 
   TempDir run_dir_;
   std::filesystem::path db_file_ = run_dir_ / "run.db";
+  std::string profile_file_;  // empty: the shipped default profile
 };
+
+// The profiles the signal cases run against: the default, and a PLC's coils (issue 32), whose
+// stop is a pulse coil and whose watchdog is its own.
+const char* const kMatrixProfiles[] = {"", "plc-coils.toml"};
+
+std::string profile_path(const char* file) {
+  return *file ? std::string(RIG_PROFILES_DIR) + "/" + file : std::string();
+}
+std::string profile_suffix(const char* file) { return *file ? "PlcCoils" : "Default"; }
 
 struct SignalCase {
   int signal;
   const char* reason;  // part of the stored reason
 };
 
-class SignalDuringRun : public FaultMatrix, public ::testing::WithParamInterface<SignalCase> {};
+class SignalDuringRun : public FaultMatrix,
+                        public ::testing::WithParamInterface<std::tuple<SignalCase, const char*>> {
+};
 
 // Each terminating signal mid-run: the table is told to stop, the session is interrupted with
 // the signal's reason, and the process exits 128 + the signal.
 TEST_P(SignalDuringRun, StopsTheTableAndInterruptsTheSession) {
+  profile_file_ = profile_path(std::get<1>(GetParam()));
   start_slow();
-  const SignalCase c = GetParam();
+  const SignalCase c = std::get<0>(GetParam());
   ChildProcess run(run_args("paper.toml"), run_dir_.path());
   ASSERT_TRUE(wait_for([&] { return completed_steps() >= 2 || !run.running(); }, 60s));
   ASSERT_TRUE(run.running()) << read_text(run_dir_ / "child.stderr");
@@ -136,16 +153,22 @@ TEST_P(SignalDuringRun, StopsTheTableAndInterruptsTheSession) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EverySignal, SignalDuringRun,
-                         ::testing::Values(SignalCase{SIGINT, "Ctrl-C"},
-                                           SignalCase{SIGTERM, "SIGTERM"},
-                                           SignalCase{SIGHUP, "SIGHUP"},
-                                           SignalCase{SIGQUIT, "SIGQUIT"}),
-                         [](const auto& test) {
-                           switch (test.param.signal) {
-                             case SIGINT: return std::string("Int");
-                             case SIGTERM: return std::string("Term");
-                             case SIGHUP: return std::string("Hup");
-                             default: return std::string("Quit");
+                         ::testing::Combine(::testing::Values(SignalCase{SIGINT, "Ctrl-C"},
+                                                              SignalCase{SIGTERM, "SIGTERM"},
+                                                              SignalCase{SIGHUP, "SIGHUP"},
+                                                              SignalCase{SIGQUIT, "SIGQUIT"}),
+                                            ::testing::ValuesIn(kMatrixProfiles)),
+                         [](const auto& p) {
+                           const std::string profile = profile_suffix(std::get<1>(p.param));
+                           switch (std::get<0>(p.param).signal) {
+                             case SIGINT:
+                               return "Int" + profile;
+                             case SIGTERM:
+                               return "Term" + profile;
+                             case SIGHUP:
+                               return "Hup" + profile;
+                             default:
+                               return "Quit" + profile;
                            }
                          });
 
@@ -183,11 +206,14 @@ TEST_F(FaultMatrix, HangupDuringAMoveStopsTheTable) {
             std::string::npos);
 }
 
+class SigkillDuringRun : public FaultMatrix, public ::testing::WithParamInterface<const char*> {};
+
 // SIGKILL leaves nothing in rig to stop the table: the controller's watchdog does, and the
 // next command marks the session interrupted.
-TEST_F(FaultMatrix, SigkillMidMoveIsStoppedByTheWatchdog) {
+TEST_P(SigkillDuringRun, MidMoveIsStoppedByTheWatchdog) {
+  profile_file_ = profile_path(GetParam());
   start_slow();
-  ASSERT_TRUE(profile_.turntable.watchdog) << "the shipped profile has a watchdog";
+  ASSERT_TRUE(profile_.turntable.watchdog) << "the profile has a watchdog";
   ChildProcess run(run_args("paper.toml"), run_dir_.path());
   ASSERT_TRUE(wait_for([&] { return completed_steps() >= 1 || !run.running(); }, 60s));
   ASSERT_TRUE(wait_for([&] { return sim_->any_axis_moving(); }, 20s));
@@ -205,6 +231,10 @@ TEST_F(FaultMatrix, SigkillMidMoveIsStoppedByTheWatchdog) {
   ASSERT_EQ(listed.status, 0) << listed.err;
   expect_session_interrupted("is gone");
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryProfileWithAWatchdog, SigkillDuringRun,
+                         ::testing::ValuesIn(kMatrixProfiles),
+                         [](const auto& p) { return profile_suffix(p.param); });
 
 // The link lost for good mid-move: the watchdog stops the table, and rig, unable to confirm a
 // stop, says loudly that the table may still be moving and exits 3.

@@ -1,7 +1,10 @@
-// A vendor-style table from its profile alone (issue 9): the simulator serves
-// drivers/profiles/command-word.toml over loopback (one table-wide status word, command codes,
-// int32 millidegrees, no rate registers, a float32 microtesla magnetometer), refreshes its status
-// on its own cycle and reports the heading in [0, 360); the engine and `rig` drive it.
+// Real tables from their profile alone, each test run for every shipped vendor-style profile: the
+// simulator serves it over loopback, refreshes its status on its own cycle and reports the
+// heading in [0, 360); the engine and `rig` drive it.
+// - command-word.toml (issue 9): one table-wide status word, command codes, int32
+//   millidegrees, no rate registers, a float32 microtesla magnetometer;
+// - plc-coils.toml (issue 32): a PLC's level enable coil and pulse coils it clears on its scan,
+//   one discrete input per flag, DCBA targets, a uint32 counter and float64 fields.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -14,17 +17,27 @@
 namespace rig::testing {
 namespace {
 
-const std::string kCommandWord = std::string(RIG_PROFILES_DIR) + "/command-word.toml";
 const std::string kRig = RIG_BINARY;
 
-class CommandWordTable : public EngineOnSimulator {
+struct ShippedProfile {
+  const char* name;  // the test's suffix
+  const char* file;  // in drivers/profiles
+  // What an axis stuck "moving" (gamma) looks like after the stop: a table-wide moving bit
+  // cannot say which axis moves, per-axis inputs can.
+  const char* stuck_moving;
+};
+
+class ShippedTable : public EngineOnSimulator,
+                     public ::testing::WithParamInterface<ShippedProfile> {
  protected:
   void SetUp() override { start({}); }
+
+  std::string file() const { return std::string(RIG_PROFILES_DIR) + "/" + GetParam().file; }
 
   void start(std::vector<drivers::FaultSpec> faults,
              std::chrono::milliseconds refresh = std::chrono::milliseconds(5)) {
     start_simulator(std::move(faults), drivers::default_truth(),
-                    {kCommandWord, refresh, /*wrap_continuous=*/true});
+                    {file(), refresh, /*wrap_continuous=*/true});
   }
 
   // Every stored step was sampled at rest where commanded: its measured attitude is on the
@@ -47,7 +60,7 @@ class CommandWordTable : public EngineOnSimulator {
   }
 };
 
-TEST_F(CommandWordTable, PairedRunReachesTheNoiseFloor) {
+TEST_P(ShippedTable, PairedRunReachesTheNoiseFloor) {
   const auto [proc, plan, session] = prepare("paper.toml");
   procedures::StopRequest stop;
   const auto outcome = run(session, plan, stop);
@@ -69,7 +82,7 @@ TEST_F(CommandWordTable, PairedRunReachesTheNoiseFloor) {
   EXPECT_TRUE(table_stopped());
 }
 
-TEST_F(CommandWordTable, StatusRefreshOf5To20MsGivesNoSpuriousFailuresOver200Cycles) {
+TEST_P(ShippedTable, StatusRefreshOf5To20MsGivesNoSpuriousFailuresOver200Cycles) {
   int cycles = 0;
   for (const int refresh_ms : {5, 10, 15, 20}) {
     start({}, std::chrono::milliseconds(refresh_ms));
@@ -95,7 +108,7 @@ TEST_F(CommandWordTable, StatusRefreshOf5To20MsGivesNoSpuriousFailuresOver200Cyc
   EXPECT_EQ(cycles, 200);
 }
 
-TEST_F(CommandWordTable, ResumeWhoseFirstMoveIsLongerThanAnyDwellStoresNoReadingTakenInMotion) {
+TEST_P(ShippedTable, ResumeWhoseFirstMoveIsLongerThanAnyDwellStoresNoReadingTakenInMotion) {
   const auto [proc, plan, session] = prepare("paper.toml");
   procedures::StopRequest stop;
   int stored = 0;
@@ -118,7 +131,7 @@ TEST_F(CommandWordTable, ResumeWhoseFirstMoveIsLongerThanAnyDwellStoresNoReading
   expect_taken_at_rest(session);
 }
 
-TEST_F(CommandWordTable, StuckMovingFailsLoudlyAndStoresNothingForTheStep) {
+TEST_P(ShippedTable, StuckMovingFailsLoudlyAndStoresNothingForTheStep) {
   start({drivers::parse_fault("stuck=gamma")});  // the first move's gamma never reports done
   const auto [proc, plan, session] = prepare("quick6.toml");
   procedures::StopRequest stop;
@@ -128,16 +141,14 @@ TEST_F(CommandWordTable, StuckMovingFailsLoudlyAndStoresNothingForTheStep) {
     run(session, plan, stop);
     FAIL() << "the run did not fail";
   } catch (const procedures::StopUnconfirmed& e) {
-    // The table-wide moving bit cannot say which axis: every axis reads as still moving.
-    EXPECT_NE(std::string(e.what()).find("gamma, theta still moving"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find(GetParam().stuck_moving), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("MAY STILL BE MOVING"), std::string::npos) << e.what();
   }
   EXPECT_EQ(store_.session(session).status, db::SessionStatus::kInterrupted);
   EXPECT_TRUE(store_.steps(session).empty());
 }
 
-TEST_F(CommandWordTable, StoppingTwoDegreesShortFailsClearlyAndStoresNothingForTheStep) {
+TEST_P(ShippedTable, StoppingTwoDegreesShortFailsClearlyAndStoresNothingForTheStep) {
   start({drivers::parse_fault("short=theta")});  // the first move's theta stops 2 deg short
   const auto [proc, plan, session] = prepare("quick6.toml");
   procedures::StopRequest stop;
@@ -158,14 +169,15 @@ TEST_F(CommandWordTable, StoppingTwoDegreesShortFailsClearlyAndStoresNothingForT
   EXPECT_TRUE(store_.steps(session).empty());
 }
 
-TEST_F(CommandWordTable, NoiseBurstGivesAnUnstableStepLeftOutOfTheFit) {
+TEST_P(ShippedTable, NoiseBurstGivesAnUnstableStepLeftOutOfTheFit) {
   const auto [proc, plan, session] = prepare("paper.toml");
   procedures::StopRequest stop;
   std::vector<std::string> warnings;
   constexpr int kNoisyStep = 16;  // a carrier step: its pair leaves the fit
   const auto outcome = run(session, plan, stop, [&](const procedures::Progress& p) {
     if (p.step != kNoisyStep) return;
-    if (p.state == procedures::RunState::kSettling) sim_->inject(drivers::parse_fault("noise=3000"));
+    if (p.state == procedures::RunState::kSettling)
+      sim_->inject(drivers::parse_fault("noise=3000"));
     if (p.state == procedures::RunState::kStoring && !p.warning)
       sim_->inject(drivers::parse_fault("noise=1.5"));
     if (p.warning) warnings.push_back(p.message);
@@ -188,7 +200,7 @@ TEST_F(CommandWordTable, NoiseBurstGivesAnUnstableStepLeftOutOfTheFit) {
   EXPECT_LT(result.fit_set.after.rms, 5.0);
 }
 
-TEST_F(CommandWordTable, ATableBumpedDuringSamplingIsSentBackAndTheBlockRetaken) {
+TEST_P(ShippedTable, ATableBumpedDuringSamplingIsSentBackAndTheBlockRetaken) {
   const auto [proc, plan, session] = prepare("quick6.toml");
   procedures::StopRequest stop;
   constexpr int kBumpedStep = 3;
@@ -218,7 +230,7 @@ TEST_F(CommandWordTable, ATableBumpedDuringSamplingIsSentBackAndTheBlockRetaken)
   EXPECT_EQ(noted, 1);
 }
 
-TEST_F(CommandWordTable, TheProfilesStdLimitHoldsWhereTheProcedureSetsNone) {
+TEST_P(ShippedTable, TheProfilesStdLimitHoldsWhereTheProcedureSetsNone) {
   const procedures::Procedure quick = procedure("quick6.toml");  // no max_stddev_nT
   ASSERT_FALSE(quick.sampling.max_stddev_nT);
   EXPECT_EQ(procedures::sampling_rule(quick, profile_).max_stddev_nT, 50.0);
@@ -226,14 +238,13 @@ TEST_F(CommandWordTable, TheProfilesStdLimitHoldsWhereTheProcedureSetsNone) {
   EXPECT_EQ(procedures::sampling_rule(paper, profile_).max_stddev_nT, 20.0);
 }
 
-TEST_F(CommandWordTable, AConnectionThatCannotBeMadeExits1NamingHostPortAndLeavesNoSession) {
+TEST_P(ShippedTable, AConnectionThatCannotBeMadeExits1NamingHostPortAndLeavesNoSession) {
   const int port = sim_->port();
   sim_.reset();  // nothing listens there any more
   TempDir dir;
-  const ProcessResult r = run_process(
-      {kRig, "--db", (dir / "rig.db").string(), "--rig", kCommandWord, "--endpoint",
-       "127.0.0.1:" + std::to_string(port), "run",
-       std::string(RIG_PROCEDURES_DIR) + "/quick6.toml", "--yes"});
+  const ProcessResult r = run_process({kRig, "--db", (dir / "rig.db").string(), "--rig", file(),
+                                       "--endpoint", "127.0.0.1:" + std::to_string(port), "run",
+                                       std::string(RIG_PROCEDURES_DIR) + "/quick6.toml", "--yes"});
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("cannot connect to 127.0.0.1:" + std::to_string(port)), std::string::npos)
       << r.err;
@@ -243,23 +254,30 @@ TEST_F(CommandWordTable, AConnectionThatCannotBeMadeExits1NamingHostPortAndLeave
   }
 }
 
-TEST_F(CommandWordTable, RigMoveReportsWhereTheTableIsAndExits1OffTarget) {
+TEST_P(ShippedTable, RigMoveReportsWhereTheTableIsAndExits1OffTarget) {
   const std::string endpoint = "127.0.0.1:" + std::to_string(sim_->port());
   const ProcessResult ok =
-      run_process({kRig, "--rig", kCommandWord, "--endpoint", endpoint, "move", "325.78", "5", "-5"});
+      run_process({kRig, "--rig", file(), "--endpoint", endpoint, "move", "325.78", "5", "-5"});
   ASSERT_EQ(ok.status, 0) << ok.err;
   const auto at = ok.out.find("in position: phi ");
   ASSERT_NE(at, std::string::npos) << ok.out;
   EXPECT_NEAR(std::stod(ok.out.substr(at + 17)), 325.78, 0.01) << ok.out;
 
   start({drivers::parse_fault("short=phi")});
-  const ProcessResult off = run_process({kRig, "--rig", kCommandWord, "--endpoint",
-                                         "127.0.0.1:" + std::to_string(sim_->port()), "move",
-                                         "40", "0", "0"});
+  const ProcessResult off =
+      run_process({kRig, "--rig", file(), "--endpoint", "127.0.0.1:" + std::to_string(sim_->port()),
+                   "move", "40", "0", "0"});
   EXPECT_EQ(off.status, 1) << off.err;
   EXPECT_NE(off.err.find("stopped off target: phi at"), std::string::npos) << off.err;
   EXPECT_NE(off.err.find("deg from 40.000"), std::string::npos) << off.err;
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryVendorProfile, ShippedTable,
+                         ::testing::Values(ShippedProfile{"CommandWord", "command-word.toml",
+                                                          "gamma, theta still moving"},
+                                           ShippedProfile{"PlcCoils", "plc-coils.toml",
+                                                          "gamma still moving"}),
+                         [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
 }  // namespace rig::testing
