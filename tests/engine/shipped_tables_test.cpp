@@ -10,6 +10,8 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "engine_fixture.h"
 #include "rig/solver/fit.h"
@@ -26,6 +28,10 @@ struct ShippedProfile {
   // cannot say which axis moves, per-axis inputs can.
   const char* stuck_moving;
 };
+
+const ShippedProfile kShippedProfiles[] = {
+    {"CommandWord", "command-word.toml", "gamma, theta still moving"},
+    {"PlcCoils", "plc-coils.toml", "gamma still moving"}};
 
 class ShippedTable : public EngineOnSimulator,
                      public ::testing::WithParamInterface<ShippedProfile> {
@@ -272,11 +278,82 @@ TEST_P(ShippedTable, RigMoveReportsWhereTheTableIsAndExits1OffTarget) {
   EXPECT_NE(off.err.find("deg from 40.000"), std::string::npos) << off.err;
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryVendorProfile, ShippedTable,
-                         ::testing::Values(ShippedProfile{"CommandWord", "command-word.toml",
-                                                          "gamma, theta still moving"},
-                                           ShippedProfile{"PlcCoils", "plc-coils.toml",
-                                                          "gamma still moving"}),
+// `rig run` as a lab runs it, against a table that fails: stuck and e-stop exit 3 (the table's
+// fault, or a stop it cannot confirm), short exits 1 (a device error), as DESIGN.md documents;
+// the step in progress stores no reading, every stored step is whole.
+class ShippedTableRun : public ShippedTable {
+ protected:
+  std::vector<std::string> rig_run(const std::filesystem::path& db) const {
+    return {kRig,
+            "--db",
+            db.string(),
+            "--rig",
+            file(),
+            "--endpoint",
+            "127.0.0.1:" + std::to_string(sim_->port()),
+            "run",
+            std::string(RIG_PROCEDURES_DIR) + "/quick6.toml",
+            "--yes",
+            "--time-scale",
+            std::to_string(kSpeed)};
+  }
+  // The stored steps of session 1: each whole (completed, with its mean).
+  static size_t whole_steps(const std::filesystem::path& db) {
+    try {
+      const db::Store reader(db, db::Database::Mode::kReadOnly);
+      size_t n = 0;
+      for (const auto& step : reader.steps(1)) {
+        EXPECT_EQ(step.status, db::StepStatus::kCompleted) << step.label;
+        EXPECT_TRUE(step.mean_nT) << step.label;
+        ++n;
+      }
+      return n;
+    } catch (const std::exception&) {
+      return 0;  // not created yet
+    }
+  }
+  TempDir dir_;
+};
+
+TEST_P(ShippedTableRun, StuckShortAndEstopExitWithTheDocumentedCodeAndStoreNoReadingForTheStep) {
+  struct Case {
+    const char* fault;  // at the first move
+    int exit_code;
+    const char* says;
+  };
+  for (const Case& c : {Case{"stuck=gamma", 3, "MAY STILL BE MOVING"},
+                        Case{"short=theta", 1, "stopped off target: theta at"}}) {
+    start({drivers::parse_fault(c.fault)});
+    const auto db = dir_ / (std::string(c.fault) + ".db");
+    const ProcessResult r = run_process(rig_run(db));
+    EXPECT_EQ(r.status, c.exit_code) << c.fault << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.fault << ": " << r.err;
+    EXPECT_EQ(whole_steps(db), 0u) << c.fault;
+  }
+  // The e-stop while the run is past its first step.
+  start({});
+  const auto db = dir_ / "estop.db";
+  ChildProcess run(rig_run(db), dir_.path());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (whole_steps(db) < 1 && run.running() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(run.running()) << read_text(dir_ / "child.stderr");
+  sim_->inject(drivers::parse_fault("estop"));
+  EXPECT_EQ(run.wait(), 3) << read_text(dir_ / "child.stderr");
+  EXPECT_NE(read_text(dir_ / "child.stderr").find("emergency stop"), std::string::npos)
+      << read_text(dir_ / "child.stderr");
+  const size_t stored = whole_steps(db);
+  EXPECT_GE(stored, 1u);
+  EXPECT_LT(stored, 12u);  // quick6: 6 attitudes in each of two phases
+  const db::Store reader(db, db::Database::Mode::kReadOnly);
+  EXPECT_EQ(reader.session(1).status, db::SessionStatus::kInterrupted);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryVendorProfile, ShippedTableRun, ::testing::ValuesIn(kShippedProfiles),
+                         [](const auto& test) { return std::string(test.param.name); });
+
+INSTANTIATE_TEST_SUITE_P(EveryVendorProfile, ShippedTable, ::testing::ValuesIn(kShippedProfiles),
                          [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace
