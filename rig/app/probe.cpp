@@ -31,6 +31,7 @@ ProbeResult probe_rig(const drivers::RigProfile& profile, int samples) {
   auto turntable = drivers::make_turntable(profile);
   turntable->connect();
   p.turntable = turntable->status();
+  p.status_sources = drivers::status_sources(profile.turntable);
 
   auto magnetometer = drivers::make_magnetometer(profile);
   magnetometer->connect();
@@ -51,6 +52,8 @@ nlohmann::json probe_json(const ProbeResult& p) {
   }
   nlohmann::json fixture = nlohmann::json::object();
   for (const auto& [name, on] : p.fixture) fixture[name] = on;
+  nlohmann::json sources = nlohmann::json::object();
+  for (const auto& f : p.status_sources) sources[f.flag] = f.source;
   return {{"rig", p.rig},
           {"turntable", turntable_status_json(p.turntable)},
           {"magnetometer",
@@ -58,7 +61,8 @@ nlohmann::json probe_json(const ProbeResult& p) {
             {"mean_nT", p.mean_nT},
             {"stddev_nT", p.stddev_nT},
             {"total_mean_nT", p.total_mean_nT}}},
-          {"fixture", fixture}};
+          {"fixture", fixture},
+          {"status_sources", sources}};
 }
 
 }  // namespace rig::app

@@ -26,6 +26,8 @@ int run_probe(const GlobalOptions& global, const ProbeArgs& args) {
   }
   std::cout << "rig " << p.rig << "\n";
   print_turntable(std::cout, p.turntable);
+  std::cout << "status read from:\n";
+  for (const auto& f : p.status_sources) std::cout << "  " << f.flag << ": " << f.source << '\n';
   std::cout << "magnetometer: " << p.readings.size() << " readings\n";
   const char* names[] = {"x", "y", "z"};
   for (std::size_t k = 0; k < 3; ++k) {

@@ -169,6 +169,36 @@ TEST_F(RigSimProcess, ServesTheCommandWordProfileAsAVendorTableWould) {
   EXPECT_EQ(sim_->wait(), 0);
 }
 
+// Issue 32: a PLC's map (coils, discrete inputs) served by `rig sim`, jogged and probed by rig
+// from the profile alone; probe says which input each flag came from.
+TEST_F(RigSimProcess, ServesThePlcCoilsProfileAndProbeShowsWhereEachFlagIsRead) {
+  const std::string file = std::string(RIG_PROFILES_DIR) + "/plc-coils.toml";
+  const int port = start({"--rig", file, "--status-refresh-ms", "10"});
+  ASSERT_GT(port, 0);
+  EXPECT_NE(sim_->line(seconds(5)).find("serving rig profile 'plc-coils-table'"),
+            std::string::npos);
+  const CommandResult move =
+      rig({"--rig", file, "--endpoint", endpoint(port), "move", "30", "-10", "5"});
+  EXPECT_EQ(move.status, 0) << move.out;
+  const auto at = move.out.find("in position: phi ");
+  ASSERT_NE(at, std::string::npos) << move.out;
+  EXPECT_NEAR(std::stod(move.out.substr(at + 17)), 30.0, 0.01) << move.out;
+  const CommandResult probe =
+      rig({"--rig", file, "--endpoint", endpoint(port), "probe", "--samples", "3"});
+  EXPECT_EQ(probe.status, 0) << probe.out;
+  for (const char* line : {"  enabled: discrete input 0\n", "  estop: discrete input 5\n",
+                           "  phi homed: discrete input 1\n", "  gamma moving: discrete input 12\n",
+                           "  theta in_position: discrete input 15\n"}) {
+    EXPECT_NE(probe.out.find(line), std::string::npos) << line << probe.out;
+  }
+  const CommandResult json =
+      rig({"--json", "--rig", file, "--endpoint", endpoint(port), "probe", "--samples", "3"});
+  EXPECT_TRUE(std::regex_search(json.out, std::regex(R"("fault":\s*"discrete input 4")")))
+      << json.out;
+  sim_->terminate();
+  EXPECT_EQ(sim_->wait(), 0);
+}
+
 TEST_F(RigSimProcess, ServesTheDefaultProfileAndStopsOnSigterm) {
   const int port = start();
   ASSERT_GT(port, 0);

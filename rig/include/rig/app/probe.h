@@ -21,6 +21,7 @@ struct ProbeResult {
   std::array<double, 3> stddev_nT{};  // sample standard deviation per axis
   double total_mean_nT = 0.0;
   std::vector<std::pair<std::string, bool>> fixture;  // output, on
+  std::vector<drivers::FlagLocation> status_sources;  // where each status flag was read
 };
 
 ProbeResult probe_rig(const drivers::RigProfile& profile, int samples);
