@@ -617,6 +617,13 @@ void parse_turntable_registers(const TomlSection& s, TurntableProfile& t, Proble
   problems.check([&] {
     if (!regs->has("command")) return;
     t.command = parse_register(*regs, "command");
+    // The first thing a lab with a PLC's coils tries (issue 32): say where coils go.
+    if (t.command->table == Table::kCoil) {
+      regs->fail(t.command->line, t.command->name +
+                                      ": must be in the holding table; a table whose commands "
+                                      "are coils gives each in [turntable.commands], as "
+                                      "home = { table = \"coil\", address = N }");
+    }
     require_table(*regs, *t.command, {Table::kHolding});
   });
   problems.check([&] {

@@ -18,9 +18,9 @@ int line_of(const std::string& text, const std::string& needle) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
 }
 
-// Replaces the unique `from` by `to` and returns the edited profile text.
-std::string edited(const std::string& from, const std::string& to) {
-  std::string text = default_text();
+// Replaces the unique `from` by `to` in `text` (default: the default profile) and returns it.
+std::string edited(const std::string& from, const std::string& to,
+                   std::string text = default_text()) {
   const auto pos = text.find(from);
   EXPECT_NE(pos, std::string::npos) << from;
   EXPECT_EQ(text.find(from, pos + 1), std::string::npos) << "not unique: " << from;
@@ -529,14 +529,8 @@ const std::string kPlcFile = std::string(RIG_PROFILES_DIR) + "/plc-coils.toml";
 
 std::string plc_text() { return load_profile(kPlcFile).text; }
 
-// Replaces the unique `from` by `to` in plc-coils.toml.
 std::string plc_edited(const std::string& from, const std::string& to) {
-  std::string text = plc_text();
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  EXPECT_EQ(text.find(from, pos + 1), std::string::npos) << "not unique: " << from;
-  text.replace(pos, from.size(), to);
-  return text;
+  return edited(from, to, plc_text());
 }
 
 TEST(PlcProfile, CommandsAreCoilsAndFlagsDiscreteInputs) {
@@ -580,6 +574,18 @@ TEST(PlcProfile, CommandsAreCoilsAndFlagsDiscreteInputs) {
   EXPECT_EQ(m.sample_counter->format.type, ValueType::kUInt32);
   EXPECT_EQ(m.field[2].format.type, ValueType::kFloat64);
   EXPECT_EQ(m.field[2].format.order, WordOrder::kDcba);
+}
+
+TEST(PlcProfile, ACommandRegisterOnACoilSaysWhereCoilsGo) {
+  const std::string text =
+      plc_edited("[turntable.registers]\n",
+                 "[turntable.registers]\ncommand = { table = \"coil\", address = 8 }\n");
+  const ProfileError e = error_of(text);
+  EXPECT_EQ(e.line(), line_of(text, "command = { table = \"coil\", address = 8 }"));
+  EXPECT_NE(e.message().find("turntable.registers.command: must be in the holding table; a "
+                             "table whose commands are coils gives each in [turntable.commands]"),
+            std::string::npos)
+      << e.what();
 }
 
 TEST(PlcProfile, TheCommandWordTablesSourcesAreBitsOfItsWord) {
