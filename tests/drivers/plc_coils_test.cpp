@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <modbus/modbus.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "rig/drivers/errors.h"
@@ -92,6 +95,30 @@ TEST_F(PlcCoils, APulseRigClearsAfterPulseMsResetsAFault) {
   EXPECT_FALSE(table.status().fault);
   EXPECT_EQ(sim_->last_command()->name, "reset");
   EXPECT_EQ(coil(4), 0);  // rig wrote the 0 itself
+}
+
+// The uint32 sample counter (DCBA) wraps at 2^32 as the instrument's does, and a wrapped value
+// is still a new sample: a magnetometer sampling at 100 MHz of simulated time passes 2^32 after
+// 43 simulated seconds, under 2 real seconds at the fixture's speed.
+TEST_F(PlcCoils, AUint32SampleCounterThatWrapsStillGivesNewSamples) {
+  MagneticTruth fast = default_truth();
+  fast.sample_rate_hz = 1e8;
+  start(load_profile(kPlcCoilsFile), {}, milliseconds(0), fast);
+  ModbusMagnetometer magnetometer(client_);
+  magnetometer.connect();
+  std::uint64_t previous = *magnetometer.read().sample;
+  bool wrapped = false;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(10);
+  while (!wrapped && std::chrono::steady_clock::now() < deadline) {
+    const MagnetometerReading r = magnetometer.read();
+    ASSERT_TRUE(r.sample);
+    EXPECT_LE(*r.sample, 0xFFFFFFFFu);
+    EXPECT_NE(*r.sample, previous);
+    EXPECT_NEAR(std::hypot(r.field_nt[0], r.field_nt[1], r.field_nt[2]), 46700.0, 600.0);
+    wrapped = *r.sample < previous;
+    previous = *r.sample;
+  }
+  EXPECT_TRUE(wrapped) << "the counter never wrapped; last " << previous;
 }
 
 }  // namespace

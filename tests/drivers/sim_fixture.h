@@ -21,10 +21,12 @@ class SimTest : public ::testing::Test {
   // The simulator serving `profile` (faults and status cycle as given), the client pointing at
   // it with tight timeouts.
   void start(const RigProfile& profile, std::vector<FaultSpec> faults = {},
-             std::chrono::milliseconds status_refresh = std::chrono::milliseconds(0)) {
+             std::chrono::milliseconds status_refresh = std::chrono::milliseconds(0),
+             MagneticTruth truth = default_truth()) {
     sim_.reset();
     SimOptions options;
     options.profile = profile;
+    options.truth = std::move(truth);
     options.port = 0;
     options.speed = kSpeed;
     options.seed = 42;
