@@ -97,6 +97,48 @@ TEST_F(PlcCoils, APulseRigClearsAfterPulseMsResetsAFault) {
   EXPECT_EQ(coil(4), 0);  // rig wrote the 0 itself
 }
 
+// A PLC with only table-wide inputs ("some axis moving", "every axis in position"): one input
+// shared by the three axes is the table's, composed so by the simulator and read so by rig.
+TEST_F(PlcCoils, TableWideMovingAndInPositionInputsServeEveryAxis) {
+  std::string text = load_profile(kPlcCoilsFile).text;
+  for (const char* axis_bits :
+       {"status_bits = { moving = { table = \"discrete\", address = 10 }, in_position = { "
+        "table = \"discrete\", address = 11 } }\n",
+        "status_bits = { moving = { table = \"discrete\", address = 12 }, in_position = { "
+        "table = \"discrete\", address = 13 } }\n",
+        "status_bits = { moving = { table = \"discrete\", address = 14 }, in_position = { "
+        "table = \"discrete\", address = 15 } }\n"}) {
+    const auto at = text.find(axis_bits);
+    ASSERT_NE(at, std::string::npos) << axis_bits;
+    text.erase(at, std::string(axis_bits).size());
+  }
+  const std::string homed = "homed = { table = \"discrete\", address = 1 }";
+  text.replace(text.find(homed), homed.size(),
+               homed + "\nmoving = { table = \"discrete\", address = 2 }" +
+                   "\nin_position = { table = \"discrete\", address = 3 }");
+  start(parse_profile(text, "plc-table-wide.toml"), {}, milliseconds(10));
+  ASSERT_EQ(client_.turntable.status_words.size(), 6u);  // enabled, homed, moving, in pos., ...
+  ModbusTurntable table(client_);
+  table.connect();
+  table.enable();
+  table.home();
+  wait_homed(table, seconds(10));
+  table.move_to({0.0, 0.0, 20.0});  // theta alone moves: every axis reads "moving"
+  // Until the move shows (a scan or two) or has ended without ever showing on every axis.
+  bool all_moving = false;
+  bool arrived = false;
+  const auto deadline = std::chrono::steady_clock::now() + seconds(5);
+  while (!all_moving && !arrived && std::chrono::steady_clock::now() < deadline) {
+    const TurntableStatus st = table.status();
+    all_moving = st.axes[0].moving && st.axes[1].moving && st.axes[2].moving;
+    arrived = st.all_in_position() && std::abs(st.axes[2].position_deg - 20.0) < 0.01;
+  }
+  EXPECT_TRUE(all_moving);
+  const TurntableStatus s = wait_in_position(table, {0.0, 0.0, 20.0}, seconds(10));
+  EXPECT_NEAR(s.axes[2].position_deg, 20.0, 0.01);
+  EXPECT_TRUE(s.axes[0].in_position && s.axes[1].in_position);
+}
+
 // The uint32 sample counter (DCBA) wraps at 2^32 as the instrument's does, and a wrapped value
 // is still a new sample: a magnetometer sampling at 100 MHz of simulated time passes 2^32 after
 // 43 simulated seconds, under 2 real seconds at the fixture's speed.
