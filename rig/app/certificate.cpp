@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "digest.h"
+#include "rig/app/fits.h"
 #include "rig/drivers/profile.h"
 #include "rig/procedures/procedure.h"
 
@@ -191,15 +192,9 @@ std::optional<CertificateResult> cert_set_result(
 }  // namespace
 
 Certificate make_certificate(const db::Store& store, int64_t session_id,
-                             const std::string& software_version) {
+                             const std::string& software_version, const CertificateChoice& choice) {
   const db::SessionRecord session = store.session(session_id);
-  const std::optional<db::FitRecord> accepted = store.accepted_fit(session_id);
-  if (!accepted)
-    throw std::invalid_argument("session " + std::to_string(session_id) +
-                                " has no accepted fit: a certificate is issued for the accepted "
-                                "fit only (rig accept " +
-                                std::to_string(session_id) + " --fit N)");
-  const db::FitRecord& fit = *accepted;
+  const db::FitRecord fit = choose_release_fit(store, session_id, choice.fit, choice.force);
   const solver::FitResult& r = fit.result;
   const std::string name =
       "fit " + std::to_string(fit.id) + " of session " + std::to_string(session_id);
@@ -223,6 +218,13 @@ Certificate make_certificate(const db::Store& store, int64_t session_id,
   c.session_created = session.created;
   c.session_source = session.source;
   c.fit_created = fit.created;
+  const FitStanding standing = fit_standing(fit);
+  c.standing = std::string(to_string(standing));
+  if (standing == FitStanding::kGatesOverridden)
+    c.gates_overridden = CertificateOverride{fit.reasons, c.accepted_by, c.accepted_at};
+  else if (standing == FitStanding::kRejected)
+    c.gates_overridden = CertificateOverride{fit.reasons, current_user(), c.issued};
+  if (fit.status != db::FitStatus::kAccepted) c.not_accepted_issued_by = current_user();
   c.model = std::string(solver::to_string(r.model));
   c.loss = std::string(solver::to_string(r.loss));
   c.composed = r.composition.has_value();

@@ -35,8 +35,31 @@ void section_item(Html& h, const Certificate& c) {
            std::to_string(c.fit_id) + ": model " + c.model + ", loss " + c.loss + ", " +
                c.fit_created + (c.composed ? ", composed with the sensor's own calibration" : ""));
   cert_row(h, "Accepted", c.accepted_by + ", " + c.accepted_at);
+  cert_row(h, "Standing", c.standing);
   cert_row(h, "Lab field", c.lab_field);
   h.close("dl").close("section");
+}
+
+// In the heading, before anything else is read: a fit that failed its quality gates, or one
+// that is not the session's accepted fit, says so (issue 23).
+void heading_stamps(Html& h, const Certificate& c) {
+  if (c.gates_overridden) {
+    const CertificateOverride& o = *c.gates_overridden;
+    // One paragraph, the reasons inline: the page stays one A4 sheet.
+    h.open("div", {{"class", "stamp"}, {"id", "gates-overridden"}}).open("p");
+    h.element("span", "quality gates overridden", {{"class", "stamp-title"}});
+    h.text(" Fit " + std::to_string(c.fit_id) + " failed its quality gates; overridden by " + o.by +
+           " at " + o.at + ". The gates' reasons:");
+    for (std::size_t i = 0; i < o.reasons.size(); ++i)
+      h.text(i ? "; " : " ").element("span", o.reasons[i], {{"class", "reason"}});
+    h.text(".").close("p").close("div");
+  }
+  if (c.not_accepted_issued_by)
+    h.element("div",
+              "Fit " + std::to_string(c.fit_id) +
+                  " is not the session's accepted fit: issued with --force by " +
+                  *c.not_accepted_issued_by + ".",
+              {{"class", "stamp"}, {"id", "not-accepted"}});
 }
 
 void section_method(Html& h, const Certificate& c) {
@@ -139,7 +162,7 @@ constexpr std::string_view kCertificateCss = R"css(
 @page { size: A4; margin: 15mm 15mm; }
 html { font: 9.5pt/1.35 "DejaVu Sans", Arial, sans-serif; color: #111; background: #fff; }
 body { margin: 0 auto; max-width: 180mm; }
-header { display: flex; justify-content: space-between; align-items: flex-end; border-bottom: 2px solid #222; padding-bottom: 3pt; margin-bottom: 6pt; }
+header { display: flex; flex-wrap: wrap; justify-content: space-between; align-items: flex-end; border-bottom: 2px solid #222; padding-bottom: 3pt; margin-bottom: 6pt; }
 h1 { font-size: 16pt; margin: 0; } header p { margin: 0; text-align: right; font-size: 9pt; }
 h2 { font-size: 10.5pt; margin: 7pt 0 3pt; border-bottom: 1px solid #aaa; }
 section { break-inside: avoid; } p { margin: 2pt 0; text-align: justify; }
@@ -154,6 +177,9 @@ table.results { width: 100%; } th, table.results td { padding: 1.5pt 4pt; border
 .note { color: #444; font-size: 8.5pt; }
 .signatures { display: flex; gap: 30mm; margin-top: 14mm; }
 .signature { flex: 1; } .signature .line { border-bottom: 1px solid #111; height: 12mm; }
+.stamp { flex-basis: 100%; margin-top: 3pt; padding: 2pt 5pt; border: 2px solid #c62828; color: #8e1b1b; background: #fbe0e0; font-size: 8.5pt; line-height: 1.25; }
+.stamp p { margin: 0; text-align: left; }
+.stamp-title { font-weight: 700; font-size: 10pt; text-transform: uppercase; letter-spacing: 0.5pt; }
 footer { margin-top: 6mm; font-size: 8pt; color: #555; border-top: 1px solid #aaa; padding-top: 2pt; }
 * { -webkit-print-color-adjust: exact; print-color-adjust: exact; }
 )css";
@@ -177,8 +203,9 @@ std::string render_certificate_html(const Certificate& c) {
       .text("Issued " + c.issued)
       .raw("<br>")
       .text("Page 1 of 1")
-      .close("p")
-      .close("header");
+      .close("p");
+  heading_stamps(h, c);
+  h.close("header");
   h.open("main");
   section_item(h, c);
   section_method(h, c);

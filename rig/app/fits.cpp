@@ -61,21 +61,46 @@ std::string standing_text(const db::FitRecord& fit) {
   return out;
 }
 
+db::FitRecord choose_release_fit(const db::Store& store, int64_t session_id,
+                                 std::optional<int64_t> fit_id, bool force) {
+  const std::string session = std::to_string(session_id);
+  const std::optional<db::FitRecord> accepted =
+      store.accepted_fit(session_id, db::FitReadings::kWithout);
+  if (!fit_id && !accepted)
+    throw std::invalid_argument(
+        "session " + session + " has no accepted fit: accept one (rig fits " + session +
+        " lists them; rig accept " + session + " --fit N), or name one with --fit N --force");
+  db::FitRecord fit = store.fit(session_id, fit_id ? *fit_id : accepted->id);
+  const FitStanding standing = fit_standing(fit);
+  if (!force && (standing == FitStanding::kRejected || standing == FitStanding::kGatesOverridden))
+    throw std::invalid_argument(
+        fit_name(fit) + " failed its quality gates (" + reasons_text(fit) +
+        (standing == FitStanding::kGatesOverridden
+             ? "; accepted with them overridden by " + fit.accepted_by.value_or("?")
+             : std::string()) +
+        "): fit the session again, or give --force to release it "
+        "anyway, marked \"quality gates overridden\"");
+  if (!force && (!accepted || accepted->id != fit.id))
+    throw std::invalid_argument(
+        fit_name(fit) + " is not the session's accepted fit (" +
+        (accepted ? "fit " + std::to_string(accepted->id) + " is" : std::string("it has none")) +
+        "): accept it (rig accept " + session + " --fit " + std::to_string(fit.id) +
+        "), or give --force to release it anyway");
+  return fit;
+}
+
 ExportChoice choose_export_fit(const db::Store& store, int64_t session_id,
-                               std::optional<int64_t> fit_id, bool force) {
+                               std::optional<int64_t> fit_id, bool force, ExportFormat format) {
+  if (format != ExportFormat::kJson)
+    return {Report{store.session(session_id), choose_release_fit(store, session_id, fit_id, force)},
+            std::nullopt};
   ExportChoice choice{load_report(store, session_id, fit_id), std::nullopt};
-  if (!fit_id) {
-    if (auto accepted = store.accepted_fit(session_id)) {
-      choice.report.fit = std::move(*accepted);
-    } else {
-      choice.warning = "session " + std::to_string(session_id) +
-                       " has no accepted fit: exporting its latest, fit " +
-                       std::to_string(choice.report.fit.id) + " (accept one with rig accept " +
-                       std::to_string(session_id) + " --fit N)";
-    }
-  }
   const db::FitRecord& fit = choice.report.fit;
-  if (fit.status == db::FitStatus::kRejected && !force)
+  if (!fit_id && fit.status != db::FitStatus::kAccepted)
+    choice.warning = "session " + std::to_string(session_id) +
+                     " has no accepted fit: exporting its latest, fit " + std::to_string(fit.id) +
+                     " (accept one with rig accept " + std::to_string(session_id) + " --fit N)";
+  if (fit_standing(fit) == FitStanding::kRejected && !force)
     throw std::invalid_argument(fit_name(fit) + " was rejected: " + reasons_text(fit) +
                                 "; export it anyway with --force");
   return choice;
@@ -120,6 +145,8 @@ nlohmann::json fits_json(const std::vector<db::FitRecord>& fits) {
                    {"after_rms_cv_nT", optional_number(r.cross_validation)},
                    {"condition_number", r.condition_number},
                    {"status", db::to_string(f.status)},
+                   {"standing", to_string(fit_standing(f))},
+                   {"standing_text", standing_text(f)},
                    {"reasons", f.reasons},
                    {"accepted_by", f.accepted_by ? nlohmann::json(*f.accepted_by) : nullptr},
                    {"accepted_at", f.accepted_at ? nlohmann::json(*f.accepted_at) : nullptr}});

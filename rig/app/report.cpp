@@ -1,14 +1,72 @@
 #include "rig/app/report.h"
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "rig/app/fits.h"
 #include "rig/db/fit_json.h"
 
 namespace rig::app {
 
+FitBrief fit_brief(const db::FitRecord& fit) {
+  const solver::FitResult& r = fit.result;
+  FitBrief b;
+  b.id = fit.id;
+  b.model = std::string(solver::to_string(r.model));
+  if (r.model != solver::Model::kOrthogonality && r.fit_set.after.n > 0)
+    b.after_rms_nT = r.fit_set.after.rms;
+  b.standing = fit_standing(fit);
+  b.standing_text = standing_text(fit);
+  b.reasons = fit.reasons;
+  return b;
+}
+
+std::string fit_brief_text(const FitBrief& fit) {
+  std::string out = "fit " + std::to_string(fit.id) + " " + fit.model;
+  if (fit.after_rms_nT) {
+    char rms[48];
+    std::snprintf(rms, sizeof rms, "%.1f", *fit.after_rms_nT);
+    out += std::string(", after RMS ") + rms + " nT";
+  }
+  return out + ", " + fit.standing_text;
+}
+
+SessionFits session_fits(const db::Store& store, const db::SessionRecord& session) {
+  SessionFits out;
+  if (!session.latest_fit) return out;
+  const std::optional<db::FitRecord> accepted =
+      store.accepted_fit(session.id, db::FitReadings::kWithout);
+  const auto latest = [&] {
+    return fit_brief(store.fit(session.id, session.latest_fit, db::FitReadings::kWithout));
+  };
+  if (!accepted) {
+    out.fit = latest();
+    return out;
+  }
+  out.fit = fit_brief(*accepted);
+  if (*session.latest_fit != accepted->id) out.newer_candidate = latest();
+  return out;
+}
+
 Report load_report(const db::Store& store, int64_t session_id, std::optional<int64_t> fit_id) {
-  db::FitRecord fit = store.fit(session_id, fit_id);
-  return {store.session(session_id), std::move(fit)};
+  db::SessionRecord session = store.session(session_id);
+  if (fit_id) {
+    db::FitRecord fit = store.fit(session_id, fit_id);
+    return {std::move(session), std::move(fit)};
+  }
+  SessionFits fits = session_fits(store, session);
+  db::FitRecord fit = store.fit(session_id, fits.fit ? std::optional(fits.fit->id) : std::nullopt);
+  return {std::move(session), std::move(fit), std::move(fits.newer_candidate)};
+}
+
+nlohmann::json fit_brief_json(const std::optional<FitBrief>& fit) {
+  if (!fit) return nullptr;
+  return {{"id", fit->id},
+          {"model", fit->model},
+          {"after_rms_nT", fit->after_rms_nT ? nlohmann::json(*fit->after_rms_nT) : nullptr},
+          {"standing", to_string(fit->standing)},
+          {"standing_text", fit->standing_text},
+          {"reasons", fit->reasons}};
 }
 
 nlohmann::json report_json(const Report& report) {
@@ -16,9 +74,12 @@ nlohmann::json report_json(const Report& report) {
   return {{"session", report.session.id},
           {"fit", fit.id == 0 ? nlohmann::json(nullptr) : nlohmann::json(fit.id)},  // 0: not stored
           {"status", db::to_string(fit.status)},
+          {"standing", to_string(fit_standing(fit))},
+          {"standing_text", standing_text(fit)},
           {"reasons", fit.reasons},
           {"accepted_by", fit.accepted_by ? nlohmann::json(*fit.accepted_by) : nullptr},
           {"accepted_at", fit.accepted_at ? nlohmann::json(*fit.accepted_at) : nullptr},
+          {"newer_candidate", fit_brief_json(report.newer_candidate)},
           {"created", report.fit.created},
           {"options", db::to_json(report.fit.options)},
           {"result", db::to_json(report.fit.result)}};

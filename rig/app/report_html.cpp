@@ -170,17 +170,23 @@ void section_verdict(Html& h, const Report& report, const std::optional<ReportVe
   const FitResult& r = report.fit.result;
   const db::FitRecord& fit = report.fit;
   // The stored standing of the fit unless the caller gives another (e.g. a preview's).
+  const FitStanding standing = fit_standing(fit);
   const ReportVerdict verdict =
-      given.value_or(ReportVerdict{std::string(db::to_string(fit.status)), fit.reasons});
+      given.value_or(ReportVerdict{std::string(to_string(standing)), fit.reasons});
   h.open("section", {{"id", "verdict"}}).element("h2", "Verdict");
   const std::string& status = verdict.status;
   const bool known = status == "accepted" || status == "rejected" || status == "candidate";
+  const std::string css = given ? (known ? "status-" + status : "") : standing_class(standing);
   h.open("p", {{"class", "verdict"}})
-      .element("span", status, {{"class", known ? "status status-" + status : "status"}})
+      .element("span", status, {{"class", css.empty() ? "status" : "status " + css}})
       .close("p");
-  if (!given && fit.status == db::FitStatus::kAccepted && fit.accepted_by)
-    h.element("p", "Accepted by " + *fit.accepted_by +
-                       (fit.accepted_at ? " at " + *fit.accepted_at : std::string()) + ".");
+  if (!given && fit.id != 0)
+    h.element("p", "Standing: " + standing_text(fit) + ".", {{"class", "standing"}});
+  if (!given && report.newer_candidate)
+    h.element("p",
+              "Newer candidate: " + fit_brief_text(*report.newer_candidate) +
+                  " (this report shows the session's accepted fit).",
+              {{"class", "newer-candidate " + standing_class(report.newer_candidate->standing)}});
   if (!given && fit.id == 0)
     h.element("p", "A preview: this fit is not stored.", {{"class", "note"}});
   if (!verdict.reasons.empty()) {
@@ -608,6 +614,7 @@ table.matrix td { border: none; padding: 0 4pt; }
 .status-accepted { background: #dff3df !important; border-color: #2e7d32 !important; color: #1b5e20; }
 .status-rejected { background: #fbe0e0 !important; border-color: #c62828 !important; color: #8e1b1b; }
 .status-candidate { background: #fff4d6 !important; border-color: #b7791f !important; color: #7a4f0e; }
+.status-overridden { background: #ffe0b2 !important; border-color: #e65100 !important; color: #8a3300; font-weight: 700; }
 .note { color: #555; font-style: italic; } .warning { color: #8e1b1b; }
 dl { display: grid; grid-template-columns: max-content 1fr; gap: 1pt 10pt; font-size: 9pt; }
 dt { font-weight: 600; } dd { margin: 0; word-break: break-all; }
@@ -670,6 +677,20 @@ std::string render_report_html(const Report& report, const db::Store& store,
   h.raw(render_report_sections(report, store, verdict, software_version));
   h.close("main").close("body").close("html").raw("\n");
   return std::move(h).str();
+}
+
+std::string standing_class(FitStanding standing) {
+  switch (standing) {
+    case FitStanding::kAccepted:
+      return "status-accepted";
+    case FitStanding::kGatesOverridden:
+      return "status-overridden";  // a warning colour: accepted, but not good
+    case FitStanding::kRejected:
+      return "status-rejected";
+    case FitStanding::kCandidate:
+      return "status-candidate";
+  }
+  return "status";
 }
 
 }  // namespace rig::app

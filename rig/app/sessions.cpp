@@ -25,6 +25,7 @@ SessionSummary summarize(const db::Store& store, db::SessionRecord record) {
     if (record.latest_fit_model != solver::Model::kOrthogonality)
       s.latest_fit_after_rms_nT = record.latest_fit_after_rms_nT;
   }
+  s.fits = session_fits(store, record);
   s.tags = store.tags(record.id);
   s.record = std::move(record);
   return s;
@@ -142,6 +143,8 @@ json session_json(const SessionSummary& summary) {
       {"pairs", summary.pairs},
       {"latest_fit", summary.latest_fit ? json(*summary.latest_fit) : json(nullptr)},
       {"latest_fit_model", optional_json(summary.latest_fit_model)},
+      {"fit", fit_brief_json(summary.fits.fit)},  // the accepted fit, else the latest
+      {"newer_candidate", fit_brief_json(summary.fits.newer_candidate)},
       {"tags", summary.tags},
       {"latest_fit_after_rms_nT",
        summary.latest_fit_after_rms_nT ? json(*summary.latest_fit_after_rms_nT) : json(nullptr)}};

@@ -1,4 +1,5 @@
-// rig certificate ID -o FILE.html: the calibration certificate of the session's accepted fit.
+// rig certificate ID [--fit N] [--force] -o FILE.html: the calibration certificate of the
+// session's accepted fit (another, or one that failed its quality gates, only with --force).
 #include <iostream>
 #include <memory>
 
@@ -15,12 +16,13 @@ namespace {
 struct CertificateArgs {
   SessionArg session;
   std::string output;
+  app::CertificateChoice choice;
 };
 
 int run_certificate(const GlobalOptions& global, const CertificateArgs& args) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const int64_t session = args.session.in(store);
-  const app::Certificate certificate = app::make_certificate(store, session, kVersion);
+  const app::Certificate certificate = app::make_certificate(store, session, kVersion, args.choice);
   const std::string html = app::render_certificate_html(certificate);
   const bool to_stdout = args.output.empty() || args.output == "-";
   if (!to_stdout)
@@ -52,6 +54,11 @@ void register_certificate(Commands& commands) {
                               "A one-page calibration certificate (HTML, prints on A4) of the "
                               "session's accepted fit");
   cmd->add_option("id", args->session.text, kSessionHelp)->required();
+  cmd->add_option("--fit", args->choice.fit,
+                  "Fit id (default: the session's accepted fit; another fit needs --force)");
+  cmd->add_flag("--force", args->choice.force,
+                "Issue it for a fit that is not the accepted one, or that failed its quality "
+                "gates: the heading then says so (\"quality gates overridden\", with the reasons)");
   cmd->add_option("-o,--output", args->output, "Output file (default: stdout)");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_certificate(commands.global, *args); };

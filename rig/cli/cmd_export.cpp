@@ -47,7 +47,8 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
   app::check_export_options(*format, options);  // before the store is opened: a usage error
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const int64_t session = args.session.in(store);
-  const app::ExportChoice choice = app::choose_export_fit(store, session, args.fit, args.force);
+  const app::ExportChoice choice =
+      app::choose_export_fit(store, session, args.fit, args.force, *format);
   if (choice.warning) std::cerr << "rig: warning: " << *choice.warning << '\n';
   const app::Report& report = choice.report;
   const app::ExportText rendered = app::render_export(report, *format, options);

@@ -161,7 +161,8 @@ void register_report(Commands& commands) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = add_command(commands, "report", "Print a stored fit again");
   cmd->add_option("id", args->session.text, kSessionHelp)->required();
-  cmd->add_option("--fit", args->fit, "Fit id (default: the session's latest)");
+  cmd->add_option("--fit", args->fit,
+                  "Fit id (default: the session's accepted fit, else its latest)");
   cmd->add_option("--format", args->format,
                   "text, json, or html (one self-contained page: inline CSS and SVG, prints on A4)")
       ->check(CLI::IsMember({"text", "json", "html"}))

@@ -32,7 +32,7 @@ int run_fits(const GlobalOptions& global, const SessionArg& named) {
   Table table({"fit", "model", "loss", "created", "n fit", "n test", "after fit", "after test",
                "after cv", "condition", "status"});
   for (const auto& f : fits) {
-    std::string status = f["status"].get<std::string>();
+    std::string status = f["standing"].get<std::string>();
     if (!f["accepted_by"].is_null()) status += " by " + f["accepted_by"].get<std::string>();
     table.add({std::to_string(f["id"].get<int64_t>()), f["model"], f["loss"], f["created"],
                std::to_string(f["n_fit"].get<int>()), std::to_string(f["n_test"].get<int>()),
@@ -44,8 +44,8 @@ int run_fits(const GlobalOptions& global, const SessionArg& named) {
   table.print(std::cout);
   for (const auto& f : fits) {
     for (const auto& reason : f["reasons"])
-      std::cout << "fit " << f["id"].get<int64_t>() << " rejected: " << reason.get<std::string>()
-                << '\n';
+      std::cout << "fit " << f["id"].get<int64_t>()
+                << " failed a quality gate: " << reason.get<std::string>() << '\n';
   }
   return 0;
 }
@@ -71,6 +71,10 @@ int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
   } else {
     std::cerr << "session " << session << ": fit " << fit.id << " accepted by "
               << fit.accepted_by.value_or("") << "; rig export takes it from now on\n";
+    if (app::fit_standing(fit) == app::FitStanding::kGatesOverridden)
+      std::cerr << "rig: warning: " << app::standing_text(fit)
+                << "; rig certificate and the firmware exports release it only with --force, "
+                   "marked so\n";
   }
   return 0;
 }

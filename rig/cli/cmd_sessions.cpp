@@ -5,6 +5,7 @@
 
 #include "command.h"
 #include "output.h"
+#include "rig/app/fits.h"
 #include "rig/app/session_admin.h"
 #include "rig/app/sessions.h"
 #include "table.h"
@@ -21,9 +22,23 @@ std::string steps_text(const app::SessionSummary& s) {
   return std::to_string(s.steps_completed) + "/" + std::to_string(s.steps);
 }
 
+// "the" fit: the accepted one, else the latest, with its standing.
 std::string fit_text(const app::SessionSummary& s) {
-  if (!s.latest_fit) return "-";
-  return std::to_string(*s.latest_fit) + " " + s.latest_fit_model.value_or("");
+  const auto& fit = s.fits.fit;
+  if (!fit) return "-";
+  return std::to_string(fit->id) + " " + fit->model + " " +
+         std::string(app::to_string(fit->standing));
+}
+
+std::string rms_text(const std::optional<app::FitBrief>& fit) {
+  return fit && fit->after_rms_nT ? fixed(*fit->after_rms_nT, 1) : "-";
+}
+
+std::string newer_text(const app::SessionSummary& s) {
+  const auto& newer = s.fits.newer_candidate;
+  if (!newer) return "-";
+  return std::to_string(newer->id) + " " + std::string(app::to_string(newer->standing)) + " " +
+         rms_text(newer) + " nT";
 }
 
 struct SessionsArgs {
@@ -34,16 +49,15 @@ struct SessionsArgs {
 
 void print_sessions_table(const std::vector<app::SessionSummary>& sessions) {
   Table table({"id", "created", "source", "sensor", "status", "steps", "readings", "fit",
-               "after RMS nT", "tags"});
+               "after RMS nT", "newer candidate", "tags"});
   for (const auto& summary : sessions) {
     const db::SessionRecord& s = summary.record;
     std::string tags;
     for (const auto& tag : summary.tags) tags += (tags.empty() ? "" : ",") + tag;
     table.add({std::to_string(s.id), s.created, s.source, s.sensor.value_or("-"),
                std::string(db::to_string(s.status)), steps_text(summary),
-               std::to_string(summary.readings), fit_text(summary),
-               summary.latest_fit_after_rms_nT ? fixed(*summary.latest_fit_after_rms_nT, 1) : "-",
-               tags.empty() ? "-" : tags});
+               std::to_string(summary.readings), fit_text(summary), rms_text(summary.fits.fit),
+               newer_text(summary), tags.empty() ? "-" : tags});
   }
   table.print(std::cout);
 }
@@ -94,12 +108,9 @@ void print_session_header(const app::SessionSummary& summary) {
   std::cout << "steps     " << steps_text(summary) << '\n';
   std::cout << "readings  " << summary.readings << " (" << summary.pairs
             << " reference/carrier pairs)\n";
-  if (summary.latest_fit) {
-    std::cout << "latest fit " << fit_text(summary);
-    if (summary.latest_fit_after_rms_nT)
-      std::cout << ", after RMS " << fixed(*summary.latest_fit_after_rms_nT, 1) << " nT";
-    std::cout << '\n';
-  }
+  if (summary.fits.fit) std::cout << "fit       " << app::fit_brief_text(*summary.fits.fit) << '\n';
+  if (summary.fits.newer_candidate)
+    std::cout << "newer candidate: " << app::fit_brief_text(*summary.fits.newer_candidate) << '\n';
 }
 
 // JSON text indented by `spaces` more, for a document printed piece by piece.

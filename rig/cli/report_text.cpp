@@ -5,6 +5,7 @@
 #include "output.h"
 #include "report.h"
 #include "report_sections.h"
+#include "rig/app/fits.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -79,7 +80,8 @@ void print_readings(std::ostream& out, const FitResult& r, const ReadingRows& ro
     std::vector<std::string> row{x.label, std::string(solver::to_string(x.set)),
                                  fixed(x.before_nT, 1), fixed(x.after_nT, 1),
                                  x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-"};
-    if (any_vector) row.push_back(x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-");
+    if (any_vector)
+      row.push_back(x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-");
     row.push_back(x.outlier ? "yes" : "");
     table.add(std::move(row));
   }
@@ -120,8 +122,7 @@ void print_diagnostics(std::ostream& out, const FitResult& r) {
   out << "Solver: " << s.algorithm << ", ";
   if (r.model != solver::Model::kOrthogonality)  // closed form: no iterations, no cost
     out << s.end_state << " (NLopt " << s.termination << "), " << s.iterations
-        << " evaluations, cost " << s.initial_cost
-        << " -> " << s.final_cost << ", ";
+        << " evaluations, cost " << s.initial_cost << " -> " << s.final_cost << ", ";
   out << fixed(1e3 * s.seconds, 1) << " ms\n";
 }
 
@@ -130,20 +131,32 @@ void print_diagnostics(std::ostream& out, const FitResult& r) {
 namespace {
 
 // The verdict comes first: whether this fit may go out, and why not.
-void print_verdict(std::ostream& out, const db::FitRecord& fit) {
-  switch (fit.status) {
-    case db::FitStatus::kAccepted:
+void print_verdict(std::ostream& out, const app::Report& report) {
+  const db::FitRecord& fit = report.fit;
+  switch (app::fit_standing(fit)) {
+    case app::FitStanding::kAccepted:
       out << "Verdict: ACCEPTED by " << fit.accepted_by.value_or("?") << " at "
           << fit.accepted_at.value_or("?") << "\n";
       break;
-    case db::FitStatus::kRejected:
+    case app::FitStanding::kGatesOverridden:
+      out << "Verdict: ACCEPTED WITH ITS QUALITY GATES OVERRIDDEN by "
+          << fit.accepted_by.value_or("?") << " at " << fit.accepted_at.value_or("?")
+          << "; it failed:\n";
+      for (const auto& reason : fit.reasons) out << "  - " << reason << '\n';
+      break;
+    case app::FitStanding::kRejected:
       out << "Verdict: REJECTED, export refuses it\n";
       for (const auto& reason : fit.reasons) out << "  - " << reason << '\n';
       break;
-    case db::FitStatus::kCandidate:
+    case app::FitStanding::kCandidate:
       out << "Verdict: candidate (passed the quality gates; not accepted yet)\n";
       break;
   }
+  if (fit.id != 0) out << "Standing: " << app::standing_text(fit) << '\n';
+  if (report.newer_candidate)
+    out << "Newer candidate: " << app::fit_brief_text(*report.newer_candidate)
+        << " (this report shows the session's accepted fit; rig report " << report.session.id
+        << " --fit " << report.newer_candidate->id << ")\n";
 }
 
 }  // namespace
@@ -152,10 +165,11 @@ void print_report_text(std::ostream& out, const app::Report& report, const Readi
   const db::SessionRecord& session = report.session;
   const db::FitRecord& fit = report.fit;
   const FitResult& r = fit.result;
-  print_verdict(out, fit);
+  print_verdict(out, report);
   out << "Session " << session.id << " (" << session.source;
   if (session.sensor) out << ", sensor " << *session.sensor;
-  out << "), " << (fit.id ? "fit " + std::to_string(fit.id) : std::string("fit not stored (--dry-run)"))
+  out << "), "
+      << (fit.id ? "fit " + std::to_string(fit.id) : std::string("fit not stored (--dry-run)"))
       << ", " << fit.created << "\n";
   out << "Model " << solver::to_string(r.model) << ", loss " << solver::to_string(r.loss);
   if (r.loss != solver::Loss::kL2)

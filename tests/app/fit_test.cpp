@@ -71,13 +71,15 @@ TEST_F(AppFit, AGoodFitIsACandidateAndExportWarnsUntilOneIsAccepted) {
   FitChoices huber;
   huber.loss = "huber";
   const Report second = fit_and_store(store_, session_, fit_request(huber, store_.session(session_)));
-  const ExportChoice latest = choose_export_fit(store_, session_, std::nullopt, false);
+  const ExportChoice latest =
+      choose_export_fit(store_, session_, std::nullopt, false, ExportFormat::kJson);
   EXPECT_EQ(latest.report.fit.id, second.fit.id);
   ASSERT_TRUE(latest.warning);
   EXPECT_NE(latest.warning->find("no accepted fit"), std::string::npos) << *latest.warning;
 
   accept_fit(store_, session_, first.fit.id, "ana", false);
-  const ExportChoice accepted = choose_export_fit(store_, session_, std::nullopt, false);
+  const ExportChoice accepted =
+      choose_export_fit(store_, session_, std::nullopt, false, ExportFormat::kJson);
   EXPECT_EQ(accepted.report.fit.id, first.fit.id);  // the accepted one, not the latest
   EXPECT_FALSE(accepted.warning);
   EXPECT_EQ(accepted.report.fit.accepted_by.value_or(""), "ana");
@@ -101,12 +103,12 @@ TEST_F(AppFit, AFitWorseAfterThanBeforeIsStoredRejectedAndExportRefusesIt) {
             std::string::npos)
       << rejected.fit.reasons[0];
   try {
-    choose_export_fit(store_, session_, std::nullopt, false);
+    choose_export_fit(store_, session_, std::nullopt, false, ExportFormat::kJson);
     FAIL() << "a rejected fit was chosen for export";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("was rejected"), std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW(choose_export_fit(store_, session_, std::nullopt, true));
+  EXPECT_NO_THROW(choose_export_fit(store_, session_, std::nullopt, true, ExportFormat::kJson));
   EXPECT_THROW(accept_fit(store_, session_, rejected.fit.id, "ana", false), std::invalid_argument);
 
   solver::FitResult worse;

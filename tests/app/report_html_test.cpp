@@ -148,13 +148,13 @@ TEST_F(ReportHtml, ShowsTheStoredVerdictUnlessGivenAnother) {
   const std::string shown =
       section(render_report_html(accepted, store_, std::nullopt, "1"), "verdict");
   EXPECT_NE(shown.find(">accepted<"), std::string::npos) << shown;
-  EXPECT_NE(shown.find("Accepted by &quot;&gt;&lt;img"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("Standing: accepted by &quot;&gt;&lt;img"), std::string::npos) << shown;
   const std::string given =
       section(render_report_html(accepted, store_, ReportVerdict{"rejected", {"a reason"}}, "1"),
               "verdict");
   EXPECT_NE(given.find("class=\"status status-rejected\">rejected<"), std::string::npos);
   EXPECT_NE(given.find("<li>a reason</li>"), std::string::npos);
-  EXPECT_EQ(given.find("Accepted by"), std::string::npos);
+  EXPECT_EQ(given.find("Standing:"), std::string::npos);
 }
 
 TEST_F(ReportHtml, HashesTheStoredProfileText) {

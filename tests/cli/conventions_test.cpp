@@ -69,6 +69,7 @@ TEST_F(RigCommand, OnlyImportRunAndDemoCreateADatabase) {
 TEST_F(RigCommand, ExportAsCsvWithJsonIsOneJsonObject) {
   import_paper();
   ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   const json out = rig_json({"export", "1", "--format", "csv"});
   EXPECT_EQ(out["format"], "csv");
   EXPECT_EQ(out["text"].get<std::string>().rfind("name,value\n", 0), 0u);

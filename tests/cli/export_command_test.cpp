@@ -51,6 +51,7 @@ TEST_F(RigCommand, JsonExportFollowsTheVersionedContract) {
 TEST_F(RigCommand, CsvExportListsTheCoefficients) {
   import_paper();
   ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   const ProcessResult r = rig({"export", "1", "--format", "csv"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out.rfind("name,value\nM11,", 0), 0u) << r.out;
@@ -69,6 +70,7 @@ TEST_F(RigCommand, ExportWithoutAFitExitsTwo) {
 TEST_F(RigCommand, CHeaderCompilesAndAppliesTheSameCorrection) {
   import_paper();
   ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   const auto header = dir_ / "rig_calibration.h";
   ASSERT_EQ(rig({"export", "1", "--format", "c-header", "-o", header.string()}).status, 0);
   const json e = rig_json({"export", "1", "--format", "json"});

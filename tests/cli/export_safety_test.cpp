@@ -25,6 +25,7 @@ class ExportSafety : public RigCommand {
   void SetUp() override {
     import_paper();
     ASSERT_EQ(rig({"fit", "1"}).status, 0);
+    ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   }
   ProcessResult export_to(const fs::path& target, const std::string& format = "json") const {
     return rig({"export", "1", "--format", format, "-o", target.string()});
@@ -98,6 +99,7 @@ TEST_F(RigCommand, ASensorSerialCannotBreakOutOfTheCHeadersComment) {
   const std::string serial = "X*/\n#include \"evil.h\"\n/*";
   ASSERT_EQ(rig({"import", kData + "/paper-table1.csv", "--sensor", serial}).status, 0);
   ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   const fs::path header = dir_ / "rig_calibration.h";
   ASSERT_EQ(rig({"export", "1", "--format", "c-header", "-o", header.string()}).status, 0);
   const std::string text = read_text(header);

@@ -120,6 +120,7 @@ TEST_F(RigCommand, ComposedCorrectionIsWhatTheExportDeploys) {
   EXPECT_EQ(e["composition"]["sensor_correction"]["M"], c["sensor_M"]);
   EXPECT_NE(e["correction"]["M"], r["M"]);  // the composition changed something
 
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   const ProcessResult csv = rig({"export", "1", "--format", "csv"});
   ASSERT_EQ(csv.status, 0) << csv.err;
   char expected[64];
@@ -318,6 +319,7 @@ TEST_F(PlaneScanCommand, OrthogonalityFitExportsCButNoCorrection) {
   for (const char* part : {"'", "Hysteresis", "Non-orthogonality angles"})
     EXPECT_TRUE(contains(fitted.out, part)) << "missing '" << part << "' in\n" << fitted.out;
 
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   for (const char* format : {"csv", "c-header"}) {
     const ProcessResult r = rig({"export", "1", "--format", format});
     EXPECT_EQ(r.status, 2) << format;

@@ -25,10 +25,13 @@ TEST_F(RigCommand, ABadFitIsStoredRejectedAndCannotBeExportedByAccident) {
   EXPECT_TRUE(contains(bad.out, "is worse than before")) << bad.out;
   EXPECT_TRUE(contains(bad.err, "stored REJECTED")) << bad.err;
 
-  const ProcessResult refused = rig({"export", "1", "--format", "c-header"});
+  const ProcessResult refused = rig({"export", "1", "--format", "c-header", "--fit", "1"});
   EXPECT_EQ(refused.status, 2);
-  EXPECT_TRUE(contains(refused.err, "fit 1 of session 1 was rejected")) << refused.err;
+  EXPECT_TRUE(contains(refused.err, "fit 1 of session 1 failed its quality gates")) << refused.err;
   EXPECT_TRUE(refused.out.empty()) << refused.out;
+  const ProcessResult review = rig({"export", "1", "--format", "json"});
+  EXPECT_EQ(review.status, 2);
+  EXPECT_TRUE(contains(review.err, "fit 1 of session 1 was rejected")) << review.err;
   EXPECT_EQ(rig({"export", "1", "--format", "json", "--force"}).status, 0);
   EXPECT_EQ(rig({"accept", "1", "--fit", "1"}).status, 2);
 
@@ -58,6 +61,90 @@ TEST_F(RigCommand, TheAcceptedFitIsWhatExportTakes) {
   ASSERT_EQ(listed.status, 0) << listed.err;
   EXPECT_TRUE(contains(listed.out, "accepted by ana")) << listed.out;
   EXPECT_TRUE(contains(listed.out, "candidate")) << listed.out;
+}
+
+// Issue 23, tried as a new user would: a fit REJECTED by its gates, force-accepted, then the
+// certificate and the firmware exports.
+TEST_F(RigCommand, AForceAcceptedRejectedFitLeavesOnlyWithForceAndMarked) {
+  import_paper();
+  ASSERT_EQ(rig({"fit", "1", "--model", "attitude", "--lab-field-from", "1", "--chain", "+z,+x,+y"})
+                .status,
+            0);
+  const ProcessResult no_accepted = rig({"certificate", "1"});
+  EXPECT_EQ(no_accepted.status, 2);
+  EXPECT_TRUE(contains(no_accepted.err, "session 1 has no accepted fit")) << no_accepted.err;
+  const ProcessResult accepted = rig({"accept", "1", "--fit", "1", "--force", "--by", "ana"});
+  ASSERT_EQ(accepted.status, 0) << accepted.err;
+  EXPECT_TRUE(contains(accepted.err, "quality gates overridden")) << accepted.err;
+
+  const ProcessResult refused = rig({"certificate", "1"});
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_TRUE(contains(refused.err, "fit 1 of session 1 failed its quality gates")) << refused.err;
+  EXPECT_TRUE(contains(refused.err, "is worse than before")) << refused.err;
+  EXPECT_TRUE(contains(refused.err, "give --force")) << refused.err;
+  EXPECT_TRUE(refused.out.empty());
+
+  const std::string page = (dir_ / "certificate.html").string();
+  const ProcessResult forced = rig({"certificate", "1", "--force", "-o", page});
+  ASSERT_EQ(forced.status, 0) << forced.err;
+  const std::string html = read_text(page);
+  const std::string heading = html.substr(0, html.find("</header>"));
+  EXPECT_TRUE(contains(heading, "quality gates overridden")) << heading;
+  EXPECT_TRUE(contains(heading, "overridden by ana at ")) << heading;
+  EXPECT_TRUE(contains(heading, "is worse than before")) << heading;
+
+  for (const char* format : {"ardupilot", "px4", "c-header", "csv"}) {
+    const ProcessResult out = rig({"export", "1", "--format", format});
+    EXPECT_EQ(out.status, 2) << format;
+    EXPECT_TRUE(contains(out.err, "failed its quality gates")) << format << ": " << out.err;
+    EXPECT_EQ(rig({"export", "1", "--format", format, "--force"}).status, 0) << format;
+  }
+  const ProcessResult report = rig({"report", "1"});
+  ASSERT_EQ(report.status, 0) << report.err;
+  EXPECT_TRUE(contains(report.out, "Verdict: ACCEPTED WITH ITS QUALITY GATES OVERRIDDEN by ana"))
+      << report.out;
+  EXPECT_EQ(rig_json({"report", "1"})["standing"], "accepted, quality gates overridden");
+}
+
+// Without an accepted fit the firmware formats refuse, saying what to do; --fit N --force
+// exports that fit. After rig accept of an older fit, report and sessions show it, with the
+// newer candidate beside it.
+TEST_F(RigCommand, TheAcceptedFitIsTheDefaultEverywhereAndANewerCandidateIsShownBesideIt) {
+  import_paper();
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);                     // fit 1
+  ASSERT_EQ(rig({"fit", "1", "--loss", "huber"}).status, 0);  // fit 2, the latest
+  for (const char* format : {"ardupilot", "px4", "c-header", "csv"}) {
+    const ProcessResult refused = rig({"export", "1", "--format", format});
+    EXPECT_EQ(refused.status, 2) << format;
+    EXPECT_TRUE(contains(refused.err, "session 1 has no accepted fit: accept one")) << refused.err;
+    EXPECT_TRUE(contains(refused.err, "--fit N --force")) << refused.err;
+    EXPECT_TRUE(refused.out.empty()) << refused.out;
+    const ProcessResult forced = rig({"export", "1", "--format", format, "--fit", "2", "--force"});
+    EXPECT_EQ(forced.status, 0) << format << ": " << forced.err;
+    EXPECT_FALSE(forced.out.empty());
+  }
+  EXPECT_EQ(rig({"export", "1", "--format", "px4", "--fit", "2"}).status, 2);  // not accepted
+  EXPECT_EQ(rig_json({"report", "1"})["fit"], 2);  // no accepted fit: the latest
+
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1", "--by", "ana"}).status, 0);
+  const json report = rig_json({"report", "1"});
+  EXPECT_EQ(report["fit"], 1);
+  EXPECT_EQ(report["standing"], "accepted");
+  EXPECT_EQ(report["newer_candidate"]["id"], 2);
+  const ProcessResult text = rig({"report", "1"});
+  EXPECT_TRUE(contains(text.out, "Verdict: ACCEPTED by ana")) << text.out;
+  EXPECT_TRUE(contains(text.out, "Newer candidate: fit 2 affine, after RMS ")) << text.out;
+
+  const json sessions = rig_json({"sessions"});
+  EXPECT_EQ(sessions["sessions"][0]["fit"]["id"], 1);
+  EXPECT_EQ(sessions["sessions"][0]["fit"]["standing"], "accepted");
+  EXPECT_EQ(sessions["sessions"][0]["newer_candidate"]["id"], 2);
+  const ProcessResult table = rig({"sessions"});
+  EXPECT_TRUE(contains(table.out, "1 affine accepted")) << table.out;
+  EXPECT_TRUE(contains(table.out, "2 candidate")) << table.out;
+  const ProcessResult shown = rig({"show", "1"});
+  EXPECT_TRUE(contains(shown.out, "fit       fit 1 affine")) << shown.out;
+  EXPECT_TRUE(contains(shown.out, "newer candidate: fit 2 affine")) << shown.out;
 }
 
 TEST_F(RigCommand, ADryRunPrintsTheFitAndStoresNothing) {

@@ -27,7 +27,9 @@ json as_v5_printed(json session) {
   EXPECT_TRUE(session["uuid"].is_string() && session["uuid"].get<std::string>().size() == 36)
       << session["uuid"];
   EXPECT_TRUE(session["origin"].is_null());
-  for (const char* added : {"tags", "uuid", "origin"}) session.erase(added);
+  // "fit" and "newer_candidate": the session's accepted fit, else its latest (issue 23).
+  for (const char* added : {"tags", "uuid", "origin", "fit", "newer_candidate"})
+    session.erase(added);
   return session;
 }
 
@@ -41,7 +43,9 @@ TEST_F(RigCommand, ADatabaseOfSchemaV5IsMigratedAndReadsAsItDid) {
   for (const std::string id : {"1", "2"}) {
     EXPECT_EQ(as_v5_printed(rig_json({"show", id})), fixture_json("show-" + id + ".json"))
         << "session " << id;
-    EXPECT_EQ(rig_json({"report", id}), fixture_json("report-" + id + ".json")) << "session " << id;
+    json report = rig_json({"report", id});
+    for (const char* added : {"standing", "standing_text", "newer_candidate"}) report.erase(added);
+    EXPECT_EQ(report, fixture_json("report-" + id + ".json")) << "session " << id;
   }
 
   // The old sessions keep their step rows; a new import has none of its own.

@@ -110,6 +110,7 @@ TEST_F(AutopilotExport, Px4FileGivesRigsTotalFieldErrorsWithPx4sFormula) {
 TEST_F(AutopilotExport, InstancesNameTheParametersOfThatCompass) {
   import_paper();
   ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   const ProcessResult ap2 = rig({"export", "1", "--format", "ardupilot", "--instance", "2"});
   ASSERT_EQ(ap2.status, 0) << ap2.err;
   const auto p2 = read_ardupilot_params(ap2.out);

@@ -8,6 +8,7 @@
 
 #include "export_test_util.h"
 #include "rig/app/fit_request.h"
+#include "rig/app/fits.h"
 #include "rig/app/store_access.h"
 #include "rig/db/csv_import.h"
 #include "rig/db/fit_json.h"
@@ -47,6 +48,53 @@ TEST_F(CertificateModel, IsRefusedWithoutAnAcceptedFit) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("has no accepted fit"), std::string::npos) << e.what();
   }
+}
+
+// The issue's case: a fit REJECTED by its gates, accepted with --force. The certificate is
+// refused until it is asked for with --force, and then its heading says so, with the reasons
+// and who overrode them (issue 23).
+TEST_F(CertificateModel, OfAFitThatFailedItsGatesIsRefusedAndWithForceStampedInTheHeading) {
+  const int64_t id = import_csv(rig::testing::read_text(rig::testing::kData + "/paper-table1.csv"));
+  FitRequest request = fit_request({}, store_.session(id));
+  request.acceptance.max_after_rms_nT = 10.0;  // the paper's fit has 155.9 nT
+  const db::FitRecord rejected = fit_and_store(store_, id, request).fit;
+  ASSERT_EQ(rejected.status, db::FitStatus::kRejected);
+  const auto refused = [&](const CertificateChoice& choice) {
+    try {
+      make_certificate(store_, id, "test", choice);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(issued)");
+  };
+  EXPECT_NE(refused({rejected.id, false}).find("failed its quality gates"), std::string::npos);
+  accept_fit(store_, id, rejected.id, "ana", true);
+  const std::string why = refused({});
+  EXPECT_NE(why.find("failed its quality gates (after RMS on the fit set 155.9 nT"),
+            std::string::npos)
+      << why;
+  EXPECT_NE(why.find("give --force"), std::string::npos) << why;
+
+  const Certificate c = make_certificate(store_, id, "test", {std::nullopt, true});
+  ASSERT_TRUE(c.gates_overridden);
+  EXPECT_EQ(c.gates_overridden->by, "ana");
+  EXPECT_EQ(c.gates_overridden->reasons, rejected.reasons);
+  EXPECT_FALSE(c.not_accepted_issued_by);  // it is the accepted fit
+  const std::string html = render_certificate_html(c);
+  const std::string heading = html.substr(0, html.find("</header>"));
+  EXPECT_NE(heading.find("quality gates overridden"), std::string::npos) << heading;
+  EXPECT_NE(heading.find("overridden by ana at " + c.accepted_at), std::string::npos) << heading;
+  EXPECT_NE(heading.find("<span class=\"reason\">after RMS on the fit set 155.9 nT is above the"),
+            std::string::npos)
+      << heading;
+  EXPECT_NE(html.find("<dd>accepted, quality gates overridden</dd>"), std::string::npos);
+
+  // A certificate of a fit that passed its gates has no stamp.
+  const int64_t good = fit(id);
+  accept_fit(store_, id, good, "bo", false);
+  const std::string plain = render_certificate_html(make_certificate(store_, id, "test"));
+  EXPECT_EQ(plain.find("quality gates overridden"), std::string::npos);
+  EXPECT_EQ(plain.find("class=\"stamp\""), std::string::npos);
 }
 
 TEST_F(CertificateModel, IsRefusedForAFitStoredWithoutTheCovariance) {

@@ -28,6 +28,7 @@ void read_csv_correction(const std::string& text, Matrix3d* M, Vector3d* b) {
 TEST_F(RigCommand, EveryUnitAppliedInItsUnitsGivesTheSameCorrectedField) {
   import_paper();
   ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
   const auto pairs = raw_pairs(rig_json({"show", "1"}));
   Matrix3d M_nT;
   Vector3d b_nT;
@@ -74,6 +75,8 @@ TEST_F(RigCommand, TwoHeadersWithDifferentPrefixesCompileTogetherAndGiveRigsNumb
              synthetic_csv(rotation_deg(3, Vector3d(0, 1, 1)) * 1.02, Vector3d(900, 50, -300)));
   ASSERT_EQ(rig({"import", csv.string(), "--sensor", "second"}).status, 0);
   ASSERT_EQ(rig({"fit", "2"}).status, 0);
+  ASSERT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // a firmware export takes it
+  ASSERT_EQ(rig({"accept", "2", "--fit", "2"}).status, 0);  // a firmware export takes it
   const auto a = dir_ / "mag_a.h", b = dir_ / "mag_b.h";
   ASSERT_EQ(
       rig({"export", "1", "--format", "c-header", "--symbol-prefix", "mag_a_", "-o", a.string()})

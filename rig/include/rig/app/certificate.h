@@ -32,6 +32,14 @@ struct CertificateResult {
   double field_U_max_nT = 0;  // largest U of a corrected total |F^| over the set's readings
 };
 
+// A fit that failed a quality gate, issued with --force: the heading's "quality gates
+// overridden" stamp. `by`, `at`: who accepted it with its gates overridden, and when; for a fit
+// issued without being accepted, whoever issued the certificate, at its issue.
+struct CertificateOverride {
+  std::vector<std::string> reasons;
+  std::string by, at;
+};
+
 struct Certificate {
   std::string number;  // "RIG-<session>-<fit>"
   std::string issued;  // UTC ISO-8601 of rendering
@@ -45,13 +53,26 @@ struct Certificate {
   bool composed = false;  // the sensor's own calibration is part of the correction
   std::vector<CertificateParameter> correction;
   std::vector<CertificateResult> results;
+  std::string standing;  // to_string(fit_standing(fit)) (fits.h); the stamp has the reasons
+  std::optional<CertificateOverride> gates_overridden;
+  // Set when the fit is not the session's accepted one (issued with --force): who issued it.
+  std::optional<std::string> not_accepted_issued_by;
 };
 
-// Throws std::invalid_argument when the session has no accepted fit, when the fit has no
-// correction (orthogonality) or no parameter covariance (stored before rig kept it: fit again
-// and accept the new fit), and db::NotFound for an unknown session.
+// Which fit, as `rig certificate --fit N --force` says (choose_release_fit's rule, fits.h).
+struct CertificateChoice {
+  std::optional<int64_t> fit;
+  bool force = false;
+};
+
+// The certificate of the fit choose_release_fit gives (the accepted one; another, or one that
+// failed a quality gate, only with `choice.force`, and then stamped so). Throws
+// std::invalid_argument for a fit refused by that rule, one without a correction
+// (orthogonality) or without a parameter covariance (stored before rig kept it: fit again and
+// accept the new fit), and db::NotFound for an unknown session or fit.
 Certificate make_certificate(const db::Store& store, int64_t session_id,
-                             const std::string& software_version);
+                             const std::string& software_version,
+                             const CertificateChoice& choice = {});
 
 // One self-contained A4 page: inline CSS, no script, no image.
 std::string render_certificate_html(const Certificate& certificate);

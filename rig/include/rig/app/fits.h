@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rig/app/export_formats.h"
 #include "rig/app/report.h"
 #include "rig/db/store.h"
 
@@ -29,11 +30,19 @@ std::string_view to_string(FitStanding standing);
 // One line for a person: the standing, who accepted and when, and the gates' reasons.
 std::string standing_text(const db::FitRecord& fit);
 
-// The fit to export: `fit_id` when given, else the session's accepted fit, else its latest
-// with a warning. A rejected fit is refused with std::invalid_argument naming its reasons
-// unless `force`. Throws db::NotFound for an unknown session or fit, or a session with none.
+// The fit that leaves the rig for a vehicle or a certificate's reader (every firmware format
+// and the certificate; one rule, issue 23): the session's accepted fit. Any other fit (given as
+// `fit_id`), and any fit that failed a quality gate (rejected, or accepted with its gates
+// overridden), goes out only with `force`, and then says so. Refusals are std::invalid_argument
+// saying what to do; db::NotFound for an unknown session or fit.
+db::FitRecord choose_release_fit(const db::Store& store, int64_t session_id,
+                                 std::optional<int64_t> fit_id, bool force);
+
+// The fit to export in `format`. A firmware format (csv, c-header, ardupilot, px4) takes
+// choose_release_fit's. JSON is a review format: `fit_id` when given, else the accepted fit,
+// else the latest with a warning; only a rejected fit needs `force` there.
 ExportChoice choose_export_fit(const db::Store& store, int64_t session_id,
-                               std::optional<int64_t> fit_id, bool force);
+                               std::optional<int64_t> fit_id, bool force, ExportFormat format);
 
 // Makes `fit_id` the session's accepted fit, by `by`. A rejected fit is refused with
 // std::invalid_argument (its reasons) unless `force`. Returns the fit as accepted.
@@ -44,7 +53,8 @@ db::FitRecord accept_fit(db::Store& store, int64_t session_id, int64_t fit_id,
 std::string current_user();
 
 // `rig fits --json`: one object per fit with id, model, loss, created, n fit/test, after RMS
-// (fit, test, cross-validated), condition number, status, reasons, accepted by and at.
+// (fit, test, cross-validated), condition number, status, standing and standing_text,
+// reasons, accepted by and at.
 nlohmann::json fits_json(const std::vector<db::FitRecord>& fits);
 
 }  // namespace rig::app

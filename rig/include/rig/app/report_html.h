@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rig/app/fits.h"
 #include "rig/app/report.h"
 #include "rig/db/store.h"
 
@@ -46,5 +47,9 @@ std::string render_report_sections(const Report& report, const db::Store& store,
                                    const std::optional<ReportVerdict>& verdict,
                                    const std::string& software_version);
 std::string report_html_css();
+
+// The class (in report_html_css) that colours a fit by its standing: green accepted, a
+// warning colour for accepted with its gates overridden, red rejected, amber candidate.
+std::string standing_class(FitStanding standing);
 
 }  // namespace rig::app

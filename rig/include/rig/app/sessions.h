@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "rig/app/report.h"
 #include "rig/db/store.h"
 
 namespace rig::app {
@@ -19,6 +20,8 @@ struct SessionSummary {
   int steps_completed = 0;
   int readings = 0;  // completed steps with a field (vector or total)
   int pairs = 0;     // reference/carrier pairs, what the paired models fit
+  // "The" fit (the accepted one, else the latest) and a newer one beside an accepted fit.
+  SessionFits fits;
   std::optional<int64_t> latest_fit;
   std::optional<std::string> latest_fit_model;
   // The latest fit's after-compensation RMS of its fit set; none for a fit that has no
