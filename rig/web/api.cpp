@@ -6,8 +6,8 @@
 //   GET /api/sessions/ID                          rig show --json, without the steps
 //   GET /api/sessions/ID/steps?offset=&limit=     its steps, a page at a time
 //   GET /api/sessions/ID/fits                     rig fits --json
-//   GET /api/sessions/ID/report                   rig report --json (the latest fit)
-//   GET /api/sessions/ID/fits/N/report            rig report --json --fit N
+//   GET /api/sessions/ID/report                   rig report --json (the accepted fit, else the
+//   latest) GET /api/sessions/ID/fits/N/report            rig report --json --fit N
 #include <nlohmann/json.hpp>
 
 #include "rig/app/fits.h"

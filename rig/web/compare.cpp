@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
+#include "rig/app/fits.h"
+#include "rig/app/report_html.h"
 
 namespace rig::web {
 
@@ -34,6 +36,10 @@ void compare_page(const Context& c, const httplib::Request& req, httplib::Respon
                   std::to_string(r->fit.id),
               {{"href", "/sessions/" + std::to_string(r->session.id) +
                             "?fit=" + std::to_string(r->fit.id) + "#report"}})
+        .raw(" ")
+        .element("span", app::standing_text(r->fit),
+                 {{"class", "status " + app::standing_class(app::fit_standing(r->fit))},
+                  {"data-fit", std::to_string(r->fit.id)}})
         .raw(" ");
   h.close("p");
   h.raw(app::render_comparison_html(comparison));
@@ -44,8 +50,7 @@ void compare_page(const Context& c, const httplib::Request& req, httplib::Respon
 
 void add_compare_routes(httplib::Server& server, const Context& context) {
   server.Get("/compare", page_route(context, compare_page));
-  server.Get("/api/compare",
-             json_route(context, [](const Context& c, const httplib::Request& req) {
+  server.Get("/api/compare", json_route(context, [](const Context& c, const httplib::Request& req) {
                const db::Store store = c.open(app::StoreAccess::kRead);
                const auto [a, b] = refs(req);
                return app::comparison_json(app::compare_fits(store, a, b));

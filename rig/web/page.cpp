@@ -22,6 +22,8 @@ input, select, textarea, button { font: inherit; font-size: 9pt; }
 .tag { display: inline-block; background: #e8eef7; border: 1px solid #9fb3d1; border-radius: 8pt; padding: 0 6pt; margin: 0 3pt 2pt 0; font-size: 8.5pt; }
 .unstable { color: #8e1b1b; font-weight: 700; }
 tr.accepted td { background: #eef8ee; }
+tr.overridden td { background: #fff0dc; }
+td.fit .reasons, td.newer { font-size: 8.5pt; }
 table.steps td.num { white-space: nowrap; }
 tr.selected td { outline: 1px solid #1f77b4; }
 .notes { white-space: pre-wrap; background: #f6f6f6; padding: 4pt; }

@@ -78,6 +78,24 @@ void filter_form(Html& h, const app::SessionFilter& f, int64_t limit) {
   h.close("form");
 }
 
+// "The" fit of a session (the accepted one, else the latest) in its standing's colour, with
+// the standing in full (who, when, the gates' reasons) as its tooltip and, when the gates
+// failed, in the cell.
+void fit_cells(Html& h, const std::optional<app::FitBrief>& fit) {
+  if (!fit) {
+    h.element("td", "-").element("td", "-", {{"class", "num"}});
+    return;
+  }
+  const bool failed = !fit->reasons.empty();
+  h.open("td",
+         {{"class", "fit " + app::standing_class(fit->standing)}, {"title", fit->standing_text}});
+  h.text(std::to_string(fit->id) + " " + fit->model + ", " +
+         std::string(app::to_string(fit->standing)));
+  if (failed) h.element("div", fit->standing_text, {{"class", "reasons"}});
+  h.close("td");
+  h.element("td", number(fit->after_rms_nT, 1), {{"class", "num"}});
+}
+
 void sessions_page(const Context& c, const httplib::Request& req, httplib::Response& res) {
   const db::Store store = c.open(app::StoreAccess::kRead);
   const app::SessionFilter filter = session_filter(req);
@@ -95,7 +113,7 @@ void sessions_page(const Context& c, const httplib::Request& req, httplib::Respo
   pager(h, "/", keep, page.offset, page.limit, list.total, "sessions");
   h.open("table", {{"class", "sessions"}, {"id", "sessions"}}).open("thead").open("tr");
   for (const char* title : {"id", "created", "source", "procedure", "sensor", "operator", "status",
-                            "steps", "readings", "latest fit", "after RMS nT", "tags"})
+                            "steps", "readings", "fit", "after RMS nT", "newer candidate", "tags"})
     h.element("th", title);
   h.close("tr").close("thead").open("tbody");
   for (const auto& s : list.sessions) {
@@ -114,10 +132,14 @@ void sessions_page(const Context& c, const httplib::Request& req, httplib::Respo
     h.element("td", db::to_string(r.status));
     h.element("td", steps_text(s), {{"class", "num"}});
     h.element("td", std::to_string(s.readings), {{"class", "num"}});
-    h.element("td", s.latest_fit
-                        ? std::to_string(*s.latest_fit) + " " + s.latest_fit_model.value_or("")
-                        : "-");
-    h.element("td", number(s.latest_fit_after_rms_nT, 1), {{"class", "num"}});
+    fit_cells(h, s.fits.fit);
+    if (const auto& newer = s.fits.newer_candidate)
+      h.element("td",
+                "fit " + std::to_string(newer->id) + ", after RMS " +
+                    number(newer->after_rms_nT, 1) + " nT, " + newer->standing_text,
+                {{"class", "newer " + app::standing_class(newer->standing)}});
+    else
+      h.element("td", "-");
     h.open("td");
     tags_inline(h, s.tags);
     h.close("td").close("tr");
@@ -157,6 +179,17 @@ void session_header(Html& h, const app::SessionSummary& summary) {
   definition(h, "readings",
              std::to_string(summary.readings) + " (" + std::to_string(summary.pairs) +
                  " reference/carrier pairs)");
+  if (const auto& fit = summary.fits.fit) {
+    h.element("dt", "fit")
+        .element("dd", app::fit_brief_text(*fit),
+                 {{"class", "fit " + app::standing_class(fit->standing)}, {"id", "the-fit"}});
+  }
+  if (const auto& newer = summary.fits.newer_candidate) {
+    h.element("dt", "newer candidate")
+        .element("dd", app::fit_brief_text(*newer),
+                 {{"class", "newer " + app::standing_class(newer->standing)},
+                  {"id", "newer-candidate"}});
+  }
   h.close("dl");
   h.open("section", {{"id", "tags"}}).element("h2", "Tags and notes").open("p");
   if (summary.tags.empty()) h.element("span", "no tags", {{"class", "note"}});
@@ -215,8 +248,9 @@ std::string rms_text(const nlohmann::json& value) {
   return value.is_null() ? "-" : number(value.get<double>(), 1);
 }
 
-void fits_section(Html& h, int64_t session, const nlohmann::json& fits,
+void fits_section(Html& h, int64_t session, const std::vector<db::FitRecord>& records,
                   std::optional<int64_t> shown) {
+  const nlohmann::json fits = app::fits_json(records);
   h.open("section", {{"id", "fits"}}).element("h2", "Fits");
   if (fits.empty()) {
     h.element("p", "no fits yet (rig fit " + std::to_string(session) + ")", {{"class", "note"}});
@@ -228,10 +262,14 @@ void fits_section(Html& h, int64_t session, const nlohmann::json& fits,
                             "after test nT", "after cv nT", "condition", "status", ""})
     h.element("th", title);
   h.close("tr").close("thead").open("tbody");
-  for (const auto& f : fits) {
-    const int64_t id = f["id"].get<int64_t>();
-    const std::string status = f["status"].get<std::string>();
-    std::string css = status == "accepted" ? "accepted" : "";
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const nlohmann::json& f = fits[i];
+    const int64_t id = records[i].id;
+    const app::FitStanding standing = app::fit_standing(records[i]);
+    // A row is green only for an accepted fit whose gates passed (issue 23).
+    std::string css = standing == app::FitStanding::kAccepted          ? "accepted"
+                      : standing == app::FitStanding::kGatesOverridden ? "overridden"
+                                                                       : "";
     if (shown && *shown == id) css += css.empty() ? "selected" : " selected";
     h.open("tr", {{"class", css}, {"data-fit", std::to_string(id)}});
     h.element("td", std::to_string(id), {{"class", "num"}});
@@ -244,10 +282,7 @@ void fits_section(Html& h, int64_t session, const nlohmann::json& fits,
     h.element("td", rms_text(f["after_rms_test_nT"]), {{"class", "num"}});
     h.element("td", rms_text(f["after_rms_cv_nT"]), {{"class", "num"}});
     h.element("td", number(f["condition_number"].get<double>(), 1), {{"class", "num"}});
-    std::string standing = status;
-    if (!f["accepted_by"].is_null()) standing += " by " + f["accepted_by"].get<std::string>();
-    for (const auto& reason : f["reasons"]) standing += "; " + reason.get<std::string>();
-    h.element("td", standing, {{"class", "status-" + status}});
+    h.element("td", app::standing_text(records[i]), {{"class", app::standing_class(standing)}});
     h.open("td").element("a", "report",
                          {{"href", "/sessions/" + std::to_string(session) +
                                        "?fit=" + std::to_string(id) + "#report"}});
@@ -323,7 +358,7 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
   const db::Store store = c.open(app::StoreAccess::kRead);
   const int64_t id = id_match(req);
   const app::SessionSummary summary = app::session_summary(store, id);
-  const nlohmann::json fits = app::fits_json(store.fits(id, db::FitReadings::kWithout));
+  const std::vector<db::FitRecord> fits = store.fits(id, db::FitReadings::kWithout);
   const std::optional<int64_t> shown = shown_fit(req, store, id);
 
   Html h;

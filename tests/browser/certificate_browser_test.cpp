@@ -14,6 +14,7 @@
 #include "rig/app/certificate.h"
 #include "rig/app/demo.h"
 #include "rig/app/fit_request.h"
+#include "rig/app/fits.h"
 #include "rig/app/store_access.h"
 #include "rig/db/csv_import.h"
 
@@ -122,6 +123,31 @@ TEST_F(CertificateInBrowser, ShowsAHostileSensorNameAsText) {
   EXPECT_EQ(dom.find("<img"), std::string::npos);
   EXPECT_EQ(dom.find("<b>"), std::string::npos);
   EXPECT_NE(dom.find("&lt;script&gt;alert(2)&lt;/script&gt;"), std::string::npos);
+  EXPECT_EQ(pdf_pages(print_to_pdf(page)), 1);
+}
+
+// A fit REJECTED by its gates, accepted with --force and certified with --force: the stamp is
+// in the heading the browser builds, with the reasons and who overrode them, and the page is
+// still one page (issue 23).
+TEST_F(CertificateInBrowser, OfAFitWhoseGatesWereOverriddenShowsTheStampInItsHeading) {
+  db::Store store = open_store(dir_.path() / "rig.db", StoreAccess::kCreate);
+  const std::string file = std::string(RIG_TEST_DATA_DIR) + "/paper-table1.csv";
+  const int64_t id = db::import_readings(store, file, db::parse_reading_csv(file), {}).session_id;
+  FitRequest request = fit_request({}, store.session(id));
+  request.acceptance.max_after_rms_nT = 10.0;  // the paper's fit has 155.9 nT: REJECTED
+  const Report rejected = fit_and_store(store, id, request);
+  accept_fit(store, id, rejected.fit.id, "ana", true);
+  const fs::path page =
+      write_page("overridden.html", make_certificate(store, id, "test", {std::nullopt, true}));
+  const std::string dom = chromium_->dump_dom("file://" + page.string());
+  const std::string heading = dom.substr(0, dom.find("</header>"));
+  EXPECT_NE(heading.find("<div class=\"stamp\" id=\"gates-overridden\">"), std::string::npos)
+      << heading;
+  EXPECT_NE(heading.find("quality gates overridden"), std::string::npos) << heading;
+  EXPECT_NE(heading.find("overridden by ana at "), std::string::npos) << heading;
+  EXPECT_NE(heading.find("<span class=\"reason\">after RMS on the fit set 155.9 nT is above the"),
+            std::string::npos)
+      << heading;
   EXPECT_EQ(pdf_pages(print_to_pdf(page)), 1);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "rig/app/fits.h"
 #include "web_test_util.h"
 
 namespace rig::web {
@@ -112,6 +113,31 @@ TEST_F(Compare, ThePageEscapesTheSerial) {
   ASSERT_EQ(res->status, 200) << res->body;
   EXPECT_EQ(res->body.find("<b>FLUX"), std::string::npos);
   EXPECT_NE(res->body.find("&lt;b&gt;FLUX-9&lt;/b&gt;"), std::string::npos);
+}
+
+// Each fit's standing beside its link, in its colour: one accepted over its failed gates is
+// not green (issue 23).
+TEST_F(Compare, ThePageShowsEachFitsStandingAndAnOverriddenOneInAWarningColour) {
+  int64_t overridden = 0;
+  {
+    db::Store s = store();
+    app::FitRequest request = app::fit_request({}, s.session(again_));
+    request.acceptance.max_after_rms_nT = 10.0;  // the paper's fit has 155.9 nT: REJECTED
+    overridden = app::fit_and_store(s, again_, request).fit.id;
+    app::accept_fit(s, again_, overridden, "ana", true);
+  }
+  RunningServer server(options());
+  const auto res = server.client()->Get("/compare?a=" + std::to_string(first_) +
+                                        ":1&b=" + std::to_string(again_));
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  EXPECT_NE(res->body.find("<span class=\"status status-candidate\" data-fit=\"1\">candidate"),
+            std::string::npos);
+  EXPECT_NE(res->body.find("<span class=\"status status-overridden\" data-fit=\"" +
+                           std::to_string(overridden) +
+                           "\">accepted, quality gates overridden by ana at "),
+            std::string::npos)
+      << res->body;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // The pages as HTML: the sessions list and a session, every text a user wrote escaped, and no
 // path that reaches outside the routes.
+#include "rig/app/fits.h"
+#include "rig/app/report_html.h"
 #include "web_test_util.h"
 
 namespace rig::web {
@@ -82,6 +84,65 @@ TEST_F(Pages, ASessionShowsItsStepsFitsNotesTagsAndTheAcceptedFitsReportInline) 
     EXPECT_NE(html.find("<section id=\"" + std::string(id) + "\""), std::string::npos) << id;
   EXPECT_GE(count(html, "<svg"), 3);
   EXPECT_EQ(html.find("method=\"post\""), std::string::npos);  // read-only: nothing to post
+}
+
+// The slice of the sessions list's row of `session`.
+std::string session_row(const std::string& html, int64_t session) {
+  const auto at = html.find("<tr data-session=\"" + std::to_string(session) + "\"");
+  if (at == std::string::npos) return {};
+  return html.substr(at, html.find("</tr>", at) - at);
+}
+
+// Issue 23: the accepted fit is the one the list and the session's summary show, a newer
+// candidate beside it; a fit accepted over its failed gates is not green, and says why.
+TEST_F(Pages, ShowTheAcceptedFitWithANewerCandidateAndAnOverriddenFitInAWarningColour) {
+  int64_t accepted = 0, newer = 0, overridden = 0, forced_session = 0;
+  {
+    db::Store s = store();
+    accepted = s.fit(plain_).id;
+    newer = app::fit_and_store(s, plain_, app::fit_request({}, s.session(plain_))).fit.id;
+    forced_session = testing::import_and_fit(s, "MAG-0002");
+    app::FitRequest request = app::fit_request({}, s.session(forced_session));
+    request.acceptance.max_after_rms_nT = 10.0;  // the paper's fit has 155.9 nT: REJECTED
+    overridden = app::fit_and_store(s, forced_session, request).fit.id;
+    app::accept_fit(s, forced_session, overridden, "ana", true);
+  }
+  RunningServer server(options());
+  const std::string list = page(server, "/");
+  const std::string plain_row = session_row(list, plain_);
+  EXPECT_NE(plain_row.find("<td class=\"fit status-accepted\""), std::string::npos) << plain_row;
+  EXPECT_NE(plain_row.find(">" + std::to_string(accepted) + " affine, accepted"), std::string::npos)
+      << plain_row;
+  EXPECT_NE(plain_row.find("<td class=\"newer status-candidate\">fit " + std::to_string(newer)),
+            std::string::npos)
+      << plain_row;
+  const std::string forced_row = session_row(list, forced_session);
+  EXPECT_NE(forced_row.find("<td class=\"fit status-overridden\""), std::string::npos)
+      << forced_row;
+  EXPECT_NE(forced_row.find("is above the procedure&#39;s max_after_rms_nT 10.0 nT"),
+            std::string::npos)
+      << forced_row;
+  EXPECT_EQ(forced_row.find("status-accepted"), std::string::npos) << forced_row;
+
+  const std::string plain_page = page(server, "/sessions/" + std::to_string(plain_));
+  EXPECT_NE(plain_page.find("<dd class=\"fit status-accepted\" id=\"the-fit\">fit " +
+                            std::to_string(accepted)),
+            std::string::npos);
+  EXPECT_NE(plain_page.find("<dd class=\"newer status-candidate\" id=\"newer-candidate\">fit " +
+                            std::to_string(newer)),
+            std::string::npos);
+  const std::string forced_page = page(server, "/sessions/" + std::to_string(forced_session));
+  EXPECT_EQ(count(forced_page, "<tr class=\"overridden selected\" data-fit="), 1);
+  EXPECT_EQ(count(forced_page, "<tr class=\"accepted"), 0);
+  EXPECT_NE(forced_page.find("<td class=\"status-overridden\">accepted, quality gates overridden "
+                             "by ana at "),
+            std::string::npos);
+  EXPECT_NE(forced_page.find("<span class=\"status status-overridden\">accepted, quality gates "
+                             "overridden</span>"),
+            std::string::npos);  // the report's verdict
+  // The warning colour is its own, not the accepted green.
+  const std::string css = app::report_html_css();
+  EXPECT_NE(css.find(".status-overridden { background: #ffe0b2"), std::string::npos);
 }
 
 TEST_F(Pages, ASessionPageEscapesTheSerialTheNoteAndTheTags) {
