@@ -24,13 +24,19 @@ int run_certificate(const GlobalOptions& global, const CertificateArgs& args) {
   const int64_t session = args.session.in(store);
   const app::Certificate certificate = app::make_certificate(store, session, kVersion, args.choice);
   const std::string html = app::render_certificate_html(certificate);
+  if (certificate.gates_overridden)
+    std::cerr << "rig: warning: fit " << certificate.fit_id
+              << " failed its quality gates: the certificate is stamped \"quality gates "
+                 "overridden\"\n";
   const bool to_stdout = args.output.empty() || args.output == "-";
   if (!to_stdout)
     app::write_file_atomically(args.output, html, app::database_files(global.db_path));
   if (global.json) {
     nlohmann::json out = {{"session", certificate.session_id},
                           {"fit", certificate.fit_id},
-                          {"number", certificate.number}};
+                          {"number", certificate.number},
+                          {"standing", certificate.standing},
+                          {"gates_overridden", certificate.gates_overridden.has_value()}};
     if (!to_stdout)
       out["output"] = args.output;
     else

@@ -21,6 +21,8 @@ class CentralReads : public CentralStore {
     import_paper(local_, "MAG-READ");
     ASSERT_EQ(rig(local_, {"fit", "2", "--loss", "cauchy"}).status, 0);
     ASSERT_EQ(rig(local_, {"accept", "1", "--fit", "1", "--by", "alice"}).status, 0);
+    // The firmware formats take the accepted fit only (issue 23): both sessions have one.
+    ASSERT_EQ(rig(local_, {"accept", "2", "--fit", "2", "--by", "bob"}).status, 0);
     ASSERT_EQ(rig(local_, {"tag", "2", "paper", "golden"}).status, 0);
     const json pushed = push(local_);
     ASSERT_EQ(pushed["pushed"].size(), 2u);

@@ -87,6 +87,7 @@ TEST_F(RigCommand, AForceAcceptedRejectedFitLeavesOnlyWithForceAndMarked) {
   const std::string page = (dir_ / "certificate.html").string();
   const ProcessResult forced = rig({"certificate", "1", "--force", "-o", page});
   ASSERT_EQ(forced.status, 0) << forced.err;
+  EXPECT_TRUE(contains(forced.err, "stamped \"quality gates overridden\"")) << forced.err;
   const std::string html = read_text(page);
   const std::string heading = html.substr(0, html.find("</header>"));
   EXPECT_TRUE(contains(heading, "quality gates overridden")) << heading;
