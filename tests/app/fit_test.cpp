@@ -70,7 +70,8 @@ TEST_F(AppFit, AGoodFitIsACandidateAndExportWarnsUntilOneIsAccepted) {
   EXPECT_TRUE(first.fit.reasons.empty());
   FitChoices huber;
   huber.loss = "huber";
-  const Report second = fit_and_store(store_, session_, fit_request(huber, store_.session(session_)));
+  const Report second =
+      fit_and_store(store_, session_, fit_request(huber, store_.session(session_)));
   const ExportChoice latest =
       choose_export_fit(store_, session_, std::nullopt, false, ExportFormat::kJson);
   EXPECT_EQ(latest.report.fit.id, second.fit.id);
