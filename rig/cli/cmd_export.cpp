@@ -51,7 +51,8 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
   app::check_export_options(*format, options);  // before the store is opened: a usage error
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const int64_t session = args.session.in(store);
-  const app::ExportChoice choice = app::choose_export_fit(store, session, args.fit, args.force);
+  const app::ExportChoice choice =
+      app::choose_export_fit(store, session, args.fit, args.force, *format);
   if (choice.warning) std::cerr << "rig: warning: " << *choice.warning << '\n';
   const app::Report& report = choice.report;
   const app::ExportText rendered =
@@ -91,8 +92,11 @@ void register_export(Commands& commands) {
       add_command(commands, "export", "Export a fit's correction for a deployed sensor");
   cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_option("--fit", args->fit,
-                  "Fit id (default: the session's accepted fit, else its latest, with a warning)");
-  cmd->add_flag("--force", args->force, "Export a fit that the quality gates rejected");
+                  "Fit id (default: the session's accepted fit; json: else its latest, with a "
+                  "warning). A fit other than the accepted one needs --force, except for json");
+  cmd->add_flag("--force", args->force,
+                "Export a fit that is not the accepted one, or that failed its quality gates "
+                "(the file says so)");
   cmd->add_option("--format", args->format,
                   "json, csv, c-header, ardupilot (Mission Planner / MAVProxy .param) or px4 "
                   "(QGroundControl .params)")
