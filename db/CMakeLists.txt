@@ -7,6 +7,7 @@ add_library(rig_db
   src/pg_connection.cpp
   src/push.cpp
   src/push_content.cpp
+  src/push_verify.cpp
   src/store.cpp
   src/store_leases.cpp
   src/store_readings.cpp

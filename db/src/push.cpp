@@ -507,6 +507,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
   ContentHash hash;
   hash_before_blocks(hash, content);
   Writer writer{db, local.database(), local_id, content, state, result};
+  std::string rig_steps;
   if (find.step()) {
     state = central_state(db, find.get_int(0), find.get_optional_text(1).value_or(""));
     result.central_id = state.id;
@@ -516,6 +517,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
       result.outcome = PushOutcome::kUnchanged;
       return result;  // the transaction rolls back: nothing was written
     }
+    rig_steps = steps_sha256(local, local_id);
     update_session(db, content, state, origin, local_id, result.content_sha256);
     result.outcome = PushOutcome::kUpdated;
     const auto step_ids = writer.add_steps();
@@ -526,6 +528,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
       writer.add_blocks(nullptr, add_fits);
     }
   } else {
+    rig_steps = steps_sha256(local, local_id);
     state.id = insert_session(db, content, origin, local_id, "");
     result.central_id = state.id;
     result.outcome = PushOutcome::kAdded;
@@ -549,6 +552,11 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
                     " from session " + std::to_string(local_id) + " of " + origin.path + " on " +
                     origin.host + " (content " + result.content_sha256.substr(0, 12) + ")");
   event.run();
+  // What readers of the central store will get, before it is theirs (push_verify.cpp).
+  if (steps_sha256(central, state.id) != rig_steps)
+    throw std::runtime_error("push of session " + std::to_string(local_id) + " (" + result.uuid +
+                             "): the central copy reads back differently from the rig's; "
+                             "nothing was committed");
   transaction.commit();
   return result;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rig/db/database.h"
+#include "rig/db/store.h"
 #include "sha256.h"
 
 namespace rig::db::pushing {
@@ -161,5 +162,11 @@ class ContentHash {
 void hash_before_blocks(ContentHash& hash, const SessionContent& c);
 std::string hash_after_blocks(ContentHash& hash, const SessionContent& c);
 std::string content_sha256(const Database& db, int64_t id, const SessionContent& c);
+
+// The session's steps (an import's readings as the steps they stand for) as Store::visit_steps
+// gives them, ids left out, hashed: the same on the rig and centrally when the copy is whole.
+// `each` sees every step first (it may throw).
+std::string steps_sha256(const Store& store, int64_t session_id,
+                         const std::function<void(const StepRecord&)>& each = {});
 
 }  // namespace rig::db::pushing

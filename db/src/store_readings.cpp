@@ -26,10 +26,6 @@ void check_labels(std::span<const solver::ReadingPair> readings) {
     throw std::invalid_argument("duplicate reading label '" + readings[repeat->at].label + "'");
 }
 
-std::string_view text_of(std::span<const std::byte> bytes) {
-  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
-}
-
 // The two steps an imported reading stood for before schema v6, as the importer stored them.
 void visit_as_steps(const solver::ReadingPair& reading, int64_t session_id, int index, int64_t skip,
                     int64_t* left, const std::function<void(const StepRecord&)>& visit) {
@@ -128,13 +124,12 @@ void Store::visit_reading_blocks(int64_t session_id, int64_t first, std::optiona
   const int64_t wanted = limit.value_or(-1);
   query.bind(1, session_id).bind(2, first).bind(3, wanted).bind(4, first).bind(5, wanted);
   while (query.step()) {
+    // labels and sets are TEXT: read as text, never as a blob, which PostgreSQL would take
+    // for bytea's escape format and unescape (`oct\101b` as `octAb`; issue 24).
     const std::string reference = query.get_text(2), encoding = query.get_text(6);
-    const blocks::BlockView block{encoding,
-                                  reference,
-                                  static_cast<std::size_t>(query.get_int(1)),
-                                  text_of(query.get_blob(3)),
-                                  text_of(query.get_blob(4)),
-                                  query.get_blob(5)};
+    const std::string labels = query.get_text(3), sets = query.get_text(4);
+    const blocks::BlockView block{encoding, reference, static_cast<std::size_t>(query.get_int(1)),
+                                  labels,   sets,      query.get_blob(5)};
     blocks::decode(block, readings);
     visit(query.get_int(0));
   }
