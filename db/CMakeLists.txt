@@ -14,6 +14,7 @@ add_library(rig_db
   src/reading_blocks.cpp
   src/packed_fields.cpp
   src/labels.cpp
+  src/label_rule.cpp
   src/store_admin.cpp
   src/fit_json.cpp
   src/csv_import.cpp

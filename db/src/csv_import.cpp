@@ -23,9 +23,9 @@
 #include <system_error>
 
 #include "labels.h"
+#include "rig/db/label_rule.h"
 #include "rig/solver/huge_pages.h"
 #include "sha256.h"
-#include "utf8.h"
 
 namespace rig::db {
 namespace {
@@ -271,8 +271,7 @@ class Parser {
   // Empty and invalid labels here; repeated ones by parse_reading_csv_bytes, over all of them.
   std::string check_label(const Line& line, int column, std::string_view text,
                           std::vector<std::string_view>& labels) const {
-    if (text.empty()) fail(line.number, column, "empty label");
-    if (!valid_utf8(text)) fail(line.number, column, "label is not valid UTF-8");
+    if (const auto problem = label_problem(text)) fail(line.number, column, "label " + *problem);
     labels.push_back(text);
     return std::string(text);
   }

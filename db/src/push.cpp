@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "push_content.h"
+#include "rig/db/label_rule.h"
 #include "write_scope.h"
 
 namespace rig::db {
@@ -425,6 +426,18 @@ void require_postgres(Store& central) {
                                 central.database().path().string());
 }
 
+// The rig's steps hashed (push_verify.cpp), each label held to the rule of every way in
+// (label_rule.h) before anything is written: one stored before the rule could not be copied
+// whole (PostgreSQL's TEXT holds no NUL).
+std::string checked_steps_sha256(const Store& local, int64_t local_id, const std::string& uuid) {
+  return steps_sha256(local, local_id, [&](const StepRecord& step) {
+    if (const auto problem = label_problem(step.label))
+      throw std::invalid_argument("session " + std::to_string(local_id) + " (" + uuid +
+                                  ") cannot be pushed: step " + std::to_string(step.index) +
+                                  " of phase " + step.phase + ": label " + *problem);
+  });
+}
+
 }  // namespace
 
 std::string_view to_string(PushOutcome outcome) {
@@ -517,7 +530,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
       result.outcome = PushOutcome::kUnchanged;
       return result;  // the transaction rolls back: nothing was written
     }
-    rig_steps = steps_sha256(local, local_id);
+    rig_steps = checked_steps_sha256(local, local_id, result.uuid);
     update_session(db, content, state, origin, local_id, result.content_sha256);
     result.outcome = PushOutcome::kUpdated;
     const auto step_ids = writer.add_steps();
@@ -528,7 +541,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
       writer.add_blocks(nullptr, add_fits);
     }
   } else {
-    rig_steps = steps_sha256(local, local_id);
+    rig_steps = checked_steps_sha256(local, local_id, result.uuid);
     state.id = insert_session(db, content, origin, local_id, "");
     result.central_id = state.id;
     result.outcome = PushOutcome::kAdded;

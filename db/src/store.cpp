@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "rig/db/fit_json.h"
+#include "rig/db/label_rule.h"
 #include "rig/solver/huge_pages.h"
 #include "utf8.h"
 #include "write_scope.h"
@@ -461,6 +462,9 @@ void Store::add_counts(int64_t session_id, const StepCounts& counts) {
 
 int64_t Store::insert_step(int64_t session_id, const Step& step, std::span<const Sample> samples,
                            StepCounts* counts) {
+  if (const auto problem = label_problem(step.label))
+    throw std::invalid_argument("step " + std::to_string(step.index) + " of phase " + step.phase +
+                                ": label " + *problem);
   count_step(session_id, step, counts);  // before the insert: a step is not its own partner
   auto insert_use = db_.cached(
       "INSERT INTO steps (session_id, phase, idx, label, reading_set, cmd_phi_deg, "

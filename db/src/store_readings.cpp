@@ -9,6 +9,7 @@
 
 #include "labels.h"
 #include "reading_blocks.h"
+#include "rig/db/label_rule.h"
 #include "rig/db/store.h"
 #include "write_scope.h"
 
@@ -19,7 +20,9 @@ void check_labels(std::span<const solver::ReadingPair> readings) {
   std::vector<std::string_view> labels;
   labels.reserve(readings.size());
   for (const auto& reading : readings) {
-    if (reading.label.empty()) throw std::invalid_argument("a reading has an empty label");
+    if (const auto problem = label_problem(reading.label))
+      throw std::invalid_argument("reading " + std::to_string(labels.size() + 1) + ": label " +
+                                  *problem);
     labels.push_back(reading.label);
   }
   if (const auto repeat = first_repeated_label(labels))

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "parse_parts.h"
+#include "rig/db/label_rule.h"
 #include "rig/procedures/generators.h"
 
 namespace rig::procedures::internal {
@@ -44,7 +45,7 @@ std::optional<solver::ReadingSet> read_set(Fields& fields) {
 std::string read_prefix(Fields& fields, const char* fallback) {
   const auto prefix = fields.string("prefix");
   if (!prefix) return fallback;
-  if (prefix->empty()) fields.error("prefix", "must not be empty");
+  if (const auto problem = db::label_problem(*prefix)) fields.error("prefix", *problem);
   return *prefix;
 }
 
@@ -52,7 +53,7 @@ void read_explicit(Fields& fields, Procedure& procedure) {
   PlannedAttitude attitude;
   attitude.line = fields.line();
   if (auto label = fields.string("label", true)) {
-    if (label->empty()) fields.error("label", "must not be empty");
+    if (const auto problem = db::label_problem(*label)) fields.error("label", *problem);
     attitude.label = *label;
   }
   bool ok = !attitude.label.empty();

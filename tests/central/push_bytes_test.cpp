@@ -2,6 +2,7 @@
 #include <fstream>
 
 #include "central_fixture.h"
+#include "rig/db/database.h"
 
 namespace rig::testing {
 namespace {
@@ -70,6 +71,26 @@ TEST_F(CentralStore, APushWhoseCentralCopyReadsBackDifferentlyFailsAndCommitsNot
   EXPECT_NE(r.err.find("session 1"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(uuid), std::string::npos) << r.err;
   EXPECT_EQ(cluster_.query(central_db, "SELECT count(*) FROM sessions"), "0");
+}
+
+// A label that breaks the rule of every way in (label_rule.h), stored by an older rig or
+// another program, is refused before anything is written centrally, exit 2, naming the
+// session and the step.
+TEST_F(CentralStore, APushOfALabelWithAControlCharacterIsRefusedBeforeAnythingIsWritten) {
+  const std::string local = rig_db("rig-a");
+  import_paper(local, "MAG-C");
+  {
+    db::Database file(local);
+    file.execute("UPDATE reading_blocks SET labels = replace(labels, 't2', 't' || char(1) || '2')");
+  }
+  const ProcessResult r = rig(local, {"push", "--to", central_});
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("session 1 ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot be pushed: step 1 of phase reference: label has control "
+                       "character U+0001 at byte 2"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(cluster_.query("central", "SELECT count(*) FROM sessions"), "0");
 }
 
 }  // namespace

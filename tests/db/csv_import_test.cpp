@@ -182,9 +182,10 @@ struct BadCase {
 
 TEST(CsvImport, ACompleteLastLineWithoutNewlineImports) {
   TempDir dir;
-  const auto file = dir.write("ok.csv", kHeader + "a,fit,0,0,0,1,2,3,4,5,36443\n"
-                                                  "b,fit,0,0,0,1,2,3,4,5,-42141.5\n"
-                                                  "c,fit,0,0,0,1,2,3,4,5,38534");
+  const auto file = dir.write("ok.csv", kHeader +
+                                            "a,fit,0,0,0,1,2,3,4,5,36443\n"
+                                            "b,fit,0,0,0,1,2,3,4,5,-42141.5\n"
+                                            "c,fit,0,0,0,1,2,3,4,5,38534");
   EXPECT_EQ(parse_reading_csv(file).pairs.size(), 3u);
 }
 
@@ -206,7 +207,8 @@ TEST(CsvImport, TheRangeCanBeWidened) {
 
 TEST(CsvImport, LabelsInUtf8Import) {
   TempDir dir;
-  const auto file = dir.write("utf8.csv", kHeader + "\xCE\xA9-\xE2\x82\xAC-\xF0\x9F\xA7\xAD,fit,0,0,0,1,2,3,4,5,6\n");
+  const auto file = dir.write(
+      "utf8.csv", kHeader + "\xCE\xA9-\xE2\x82\xAC-\xF0\x9F\xA7\xAD,fit,0,0,0,1,2,3,4,5,6\n");
   EXPECT_EQ(parse_reading_csv(file).pairs.at(0).label, "\xCE\xA9-\xE2\x82\xAC-\xF0\x9F\xA7\xAD");
 }
 
@@ -298,7 +300,7 @@ INSTANTIATE_TEST_SUITE_P(
                 5, 1, "duplicate label 'a' (first on line 3)"},
         BadCase{"UnknownSet", kHeader + "a,train,0,0,0,1,2,3,4,5,6\n", 2, 2,
                 "unknown set 'train' (expected fit or test)"},
-        BadCase{"EmptyLabel", kHeader + " ,fit,0,0,0,1,2,3,4,5,6\n", 2, 1, "empty label"},
+        BadCase{"EmptyLabel", kHeader + " ,fit,0,0,0,1,2,3,4,5,6\n", 2, 1, "label is empty"},
         BadCase{"NonPositiveTotal",
                 "label,set,phi_deg,gamma_deg,theta_deg,ref_total,meas_x,meas_y,meas_z\n"
                 "a,fit,0,0,0,-5,1,2,3\n",

@@ -124,5 +124,31 @@ TEST(ValidateCommand, MissingFilesExitTwo) {
   EXPECT_EQ(r.status, 2) << r.err;
 }
 
+// Issue 24: a label is held to the rule of every way in (rig/db/label_rule.h): a NUL, an
+// escape sequence or a label of 300 bytes is refused with the file and line, before any move.
+TEST(ValidateCommand, LabelsWithControlCharactersOrTooLongAreRefusedWithTheLine) {
+  rig::testing::TempDir dir;
+  const auto file = dir / "labels.toml";
+  rig::testing::write_text(file,
+                           "name = \"l\"\n[[phase]]\nname = \"reference\"\n"
+                           "[[generate]]\nkind = \"paper\"\n"
+                           "[[attitude]]\nlabel = \"q\\u0000x\"\nphi = 0\ngamma = 0\ntheta = 10\n"
+                           "[[attitude]]\nlabel = \"t\\u001b]0;x\\u0007\"\nphi = 0\ngamma = 0\n"
+                           "theta = 20\n"
+                           "[[attitude]]\nlabel = \"" +
+                               std::string(300, 'w') + "\"\nphi = 0\ngamma = 0\ntheta = 30\n");
+  const ProcessResult r = rig({"validate", file.string()});
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find(file.string() + ":7: 'attitude[1].label' has control character U+0000"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(file.string() + ":12: 'attitude[2].label' has control character U+001B"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(file.string() + ":17: 'attitude[3].label' is 300 bytes long"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace rig::procedures
