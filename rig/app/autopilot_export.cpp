@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "export_common.h"
-#include "text_escape.h"
+#include "rig/app/text_escape.h"
 
 namespace rig::app {
 

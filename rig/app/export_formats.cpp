@@ -9,7 +9,7 @@
 
 #include "export_common.h"
 #include "rig/app/autopilot_export.h"
-#include "text_escape.h"
+#include "rig/app/text_escape.h"
 
 namespace rig::app {
 

@@ -7,6 +7,7 @@
 #include "output.h"
 #include "rig/app/fits.h"
 #include "rig/app/store_access.h"
+#include "rig/app/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -44,8 +45,8 @@ int run_fits(const GlobalOptions& global, const SessionArg& named) {
   table.print(std::cout);
   for (const auto& f : fits) {
     for (const auto& reason : f["reasons"])
-      std::cout << "fit " << f["id"].get<int64_t>() << " rejected: " << reason.get<std::string>()
-                << '\n';
+      std::cout << "fit " << f["id"].get<int64_t>()
+                << " rejected: " << app::terminal_text(reason.get<std::string>()) << '\n';
   }
   return 0;
 }
@@ -70,7 +71,8 @@ int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
                 {"accepted_at", fit.accepted_at.value_or("")}});
   } else {
     std::cerr << "session " << session << ": fit " << fit.id << " accepted by "
-              << fit.accepted_by.value_or("") << "; rig export takes it from now on\n";
+              << app::terminal_text(fit.accepted_by.value_or(""))
+              << "; rig export takes it from now on\n";
   }
   return 0;
 }

@@ -7,6 +7,7 @@
 #include "output.h"
 #include "rig/app/fits.h"
 #include "rig/app/session_admin.h"
+#include "rig/app/text_escape.h"
 
 namespace rig::cli {
 
@@ -27,7 +28,7 @@ int run_tag(const GlobalOptions& global, const TagArgs& args) {
     print_json({{"session", session}, {"tags", tags}});
   } else {
     std::cout << "session " << session << " tags:";
-    for (const auto& t : tags) std::cout << ' ' << t;
+    for (const auto& t : tags) std::cout << ' ' << app::terminal_text(t);
     std::cout << (tags.empty() ? " none\n" : "\n");
   }
   return 0;
@@ -56,7 +57,8 @@ int run_sensor(const GlobalOptions& global, const TextArgs& args) {
   if (global.json)
     print_json({{"session", session}, {"sensor", args.text}});
   else
-    std::cerr << "session " << session << ": sensor serial is now '" << args.text << "'\n";
+    std::cerr << "session " << session << ": sensor serial is now '"
+              << app::terminal_text(args.text) << "'\n";
   return 0;
 }
 

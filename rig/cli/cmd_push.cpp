@@ -6,6 +6,7 @@
 #include "command.h"
 #include "output.h"
 #include "rig/app/push.h"
+#include "rig/app/text_escape.h"
 
 namespace rig::cli {
 
@@ -33,7 +34,7 @@ int run_push(const GlobalOptions& global, const PushArgs& args) {
               << ", central id " << r.central_id;
     if (r.outcome != db::PushOutcome::kUnchanged) std::cout << ", " << r.rows << " rows";
     std::cout << '\n';
-    for (const auto& note : r.notes) std::cout << "  note: " << note << '\n';
+    for (const auto& note : r.notes) std::cout << "  note: " << app::terminal_text(note) << '\n';
   }
   for (const auto& s : report.skipped)
     std::cout << "session " << s.id << ": not pushed, " << s.reason << " (push it when it ends)\n";

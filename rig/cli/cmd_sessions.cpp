@@ -7,6 +7,7 @@
 #include "output.h"
 #include "rig/app/session_admin.h"
 #include "rig/app/sessions.h"
+#include "rig/app/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -83,14 +84,16 @@ std::string vector_text(const std::optional<solver::Vec3>& v, const std::optiona
 
 void print_session_header(const app::SessionSummary& summary) {
   const db::SessionRecord& s = summary.record;
-  std::cout << "session " << s.id << "  " << s.created << "  " << s.source << "  "
-            << db::to_string(s.status) << (s.status_reason ? " (" + *s.status_reason + ")" : "")
-            << '\n';
-  if (s.sensor) std::cout << "sensor    " << *s.sensor << '\n';
-  if (s.operator_name) std::cout << "operator  " << *s.operator_name << '\n';
-  if (s.source_file) std::cout << "file      " << *s.source_file << '\n';
-  if (s.source_sha256) std::cout << "sha256    " << *s.source_sha256 << '\n';
-  if (s.notes) std::cout << "notes     " << *s.notes << '\n';
+  // Stored text through app::terminal_text: a serial or a note cannot drive the terminal.
+  const auto shown = [](const std::string& text) { return app::terminal_text(text); };
+  std::cout << "session " << s.id << "  " << shown(s.created) << "  " << shown(s.source) << "  "
+            << db::to_string(s.status)
+            << (s.status_reason ? " (" + shown(*s.status_reason) + ")" : "") << '\n';
+  if (s.sensor) std::cout << "sensor    " << shown(*s.sensor) << '\n';
+  if (s.operator_name) std::cout << "operator  " << shown(*s.operator_name) << '\n';
+  if (s.source_file) std::cout << "file      " << shown(*s.source_file) << '\n';
+  if (s.source_sha256) std::cout << "sha256    " << shown(*s.source_sha256) << '\n';
+  if (s.notes) std::cout << "notes     " << shown(*s.notes) << '\n';
   std::cout << "steps     " << steps_text(summary) << '\n';
   std::cout << "readings  " << summary.readings << " (" << summary.pairs
             << " reference/carrier pairs)\n";

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "output.h"
+#include "rig/app/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -32,8 +33,7 @@ void print_angles(std::ostream& out, const solver::OrthogonalityResult& o) {
                degrees_and_minutes(o.angle_std_error_deg(i), 4)});
   table.print(out);
   out << "Angles between the sensor's axes: x-y " << fixed(o.axis_angles_deg(0), 4) << ", x-z "
-      << fixed(o.axis_angles_deg(1), 4) << ", y-z " << fixed(o.axis_angles_deg(2), 4)
-      << " deg\n\n";
+      << fixed(o.axis_angles_deg(1), 4) << ", y-z " << fixed(o.axis_angles_deg(2), 4) << " deg\n\n";
 }
 
 void print_scans(std::ostream& out, const solver::OrthogonalityResult& o) {
@@ -56,8 +56,8 @@ void print_scans(std::ostream& out, const solver::OrthogonalityResult& o) {
   for (const auto& scan : o.scans) {
     const auto& h = scan.hysteresis;
     hysteresis.add({std::string("about ") + scan.rotation_axis, std::to_string(h.pairs),
-                    h.pairs ? fixed(h.max_abs_all_nT, 2) : "-", h.pairs ? fixed(h.rms_all_nT, 2) : "-",
-                    h.pairs ? vec_text(h.rms_nT, 2) : "-"});
+                    h.pairs ? fixed(h.max_abs_all_nT, 2) : "-",
+                    h.pairs ? fixed(h.rms_all_nT, 2) : "-", h.pairs ? vec_text(h.rms_nT, 2) : "-"});
   }
   hysteresis.print(out);
   out << '\n';
@@ -65,8 +65,7 @@ void print_scans(std::ostream& out, const solver::OrthogonalityResult& o) {
 
 }  // namespace
 
-void print_matrix(std::ostream& out, const std::string& name, const solver::Mat3& m,
-                  int decimals) {
+void print_matrix(std::ostream& out, const std::string& name, const solver::Mat3& m, int decimals) {
   for (int r = 0; r < 3; ++r) {
     out << (r == 1 ? "  " + name + " = " : std::string(name.size() + 5, ' ')) << "[";
     for (int c = 0; c < 3; ++c)
@@ -75,10 +74,9 @@ void print_matrix(std::ostream& out, const std::string& name, const solver::Mat3
   }
 }
 
-void print_vector(std::ostream& out, const std::string& name, const solver::Vec3& v,
-                  int decimals) {
-  out << "  " << name << " = [" << fixed(v.x(), decimals) << "  " << fixed(v.y(), decimals)
-      << "  " << fixed(v.z(), decimals) << "] nT\n";
+void print_vector(std::ostream& out, const std::string& name, const solver::Vec3& v, int decimals) {
+  out << "  " << name << " = [" << fixed(v.x(), decimals) << "  " << fixed(v.y(), decimals) << "  "
+      << fixed(v.z(), decimals) << "] nT\n";
 }
 
 void print_orthogonality(std::ostream& out, const solver::FitResult& r) {
@@ -97,7 +95,7 @@ void print_lab_field(std::ostream& out, const solver::FitResult& r) {
   if (!field) return;
   out << "Lab field (table frame) " << vec_text(field->field_nT, 1) << " nT, |B| "
       << fixed(field->field_nT.norm(), 1) << " nT, +- " << vec_text(field->std_error_nT, 1)
-      << " (1 sigma), from " << field->source << '\n';
+      << " (1 sigma), from " << app::terminal_text(field->source) << '\n';
   if (const auto& e = r.lab_field_estimate) {
     out << "  How well the attitudes explain the readings it came from: |R Fr - B| rms "
         << fixed(e->rms_residual_nT, 1) << " nT, max " << fixed(e->max_residual_nT, 1)
@@ -116,8 +114,8 @@ void print_lab_field(std::ostream& out, const solver::FitResult& r) {
 void print_composition(std::ostream& out, const solver::FitResult& r) {
   if (!r.composition) return;
   const auto& c = *r.composition;
-  out << "One correction for the deployed sensor: the sensor's own calibration (" << c.sensor_source
-      << ") after the carrier compensation\n"
+  out << "One correction for the deployed sensor: the sensor's own calibration ("
+      << app::terminal_text(c.sensor_source) << ") after the carrier compensation\n"
       << "  F^ = M (Fm - b), M = M_s M_c, b = b_c + M_c^-1 b_s\n";
   print_matrix(out, "M", c.M, 6);
   print_vector(out, "b", c.b, 2);

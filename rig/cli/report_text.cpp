@@ -5,6 +5,7 @@
 #include "output.h"
 #include "report.h"
 #include "report_sections.h"
+#include "rig/app/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -79,7 +80,8 @@ void print_readings(std::ostream& out, const FitResult& r, const ReadingRows& ro
     std::vector<std::string> row{x.label, std::string(solver::to_string(x.set)),
                                  fixed(x.before_nT, 1), fixed(x.after_nT, 1),
                                  x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-"};
-    if (any_vector) row.push_back(x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-");
+    if (any_vector)
+      row.push_back(x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-");
     row.push_back(x.outlier ? "yes" : "");
     table.add(std::move(row));
   }
@@ -113,15 +115,15 @@ void print_summaries(std::ostream& out, const FitResult& r) {
 void print_diagnostics(std::ostream& out, const FitResult& r) {
   out << "Outliers: ";
   if (r.outliers.empty()) out << "none";
-  for (size_t i = 0; i < r.outliers.size(); ++i) out << (i ? ", " : "") << r.outliers[i];
+  for (size_t i = 0; i < r.outliers.size(); ++i)
+    out << (i ? ", " : "") << app::terminal_text(r.outliers[i]);
   out << '\n';
-  for (const auto& w : r.warnings) out << "Warning: " << w << '\n';
+  for (const auto& w : r.warnings) out << "Warning: " << app::terminal_text(w) << '\n';
   const auto& s = r.summary;
   out << "Solver: " << s.algorithm << ", ";
   if (r.model != solver::Model::kOrthogonality)  // closed form: no iterations, no cost
     out << s.end_state << " (NLopt " << s.termination << "), " << s.iterations
-        << " evaluations, cost " << s.initial_cost
-        << " -> " << s.final_cost << ", ";
+        << " evaluations, cost " << s.initial_cost << " -> " << s.final_cost << ", ";
   out << fixed(1e3 * s.seconds, 1) << " ms\n";
 }
 
@@ -133,12 +135,12 @@ namespace {
 void print_verdict(std::ostream& out, const db::FitRecord& fit) {
   switch (fit.status) {
     case db::FitStatus::kAccepted:
-      out << "Verdict: ACCEPTED by " << fit.accepted_by.value_or("?") << " at "
-          << fit.accepted_at.value_or("?") << "\n";
+      out << "Verdict: ACCEPTED by " << app::terminal_text(fit.accepted_by.value_or("?")) << " at "
+          << app::terminal_text(fit.accepted_at.value_or("?")) << "\n";
       break;
     case db::FitStatus::kRejected:
       out << "Verdict: REJECTED, export refuses it\n";
-      for (const auto& reason : fit.reasons) out << "  - " << reason << '\n';
+      for (const auto& reason : fit.reasons) out << "  - " << app::terminal_text(reason) << '\n';
       break;
     case db::FitStatus::kCandidate:
       out << "Verdict: candidate (passed the quality gates; not accepted yet)\n";
@@ -153,10 +155,11 @@ void print_report_text(std::ostream& out, const app::Report& report, const Readi
   const db::FitRecord& fit = report.fit;
   const FitResult& r = fit.result;
   print_verdict(out, fit);
-  out << "Session " << session.id << " (" << session.source;
-  if (session.sensor) out << ", sensor " << *session.sensor;
-  out << "), " << (fit.id ? "fit " + std::to_string(fit.id) : std::string("fit not stored (--dry-run)"))
-      << ", " << fit.created << "\n";
+  out << "Session " << session.id << " (" << app::terminal_text(session.source);
+  if (session.sensor) out << ", sensor " << app::terminal_text(*session.sensor);
+  out << "), "
+      << (fit.id ? "fit " + std::to_string(fit.id) : std::string("fit not stored (--dry-run)"))
+      << ", " << app::terminal_text(fit.created) << "\n";
   out << "Model " << solver::to_string(r.model) << ", loss " << solver::to_string(r.loss);
   if (r.loss != solver::Loss::kL2)
     out << " (scale " << fixed(r.loss_scale_nT, 1) << " nT"

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "rig/app/text_escape.h"
+
 namespace rig::cli {
 
 namespace {
@@ -40,7 +42,17 @@ std::vector<size_t> header_widths(const std::vector<std::string>& header) {
   return width;
 }
 
+void escape_cells(std::vector<std::string>& row) {
+  for (std::string& cell : row)
+    if (!app::terminal_safe(cell)) cell = app::terminal_text(cell);
+}
+
 }  // namespace
+
+void Table::add(std::vector<std::string> row) {
+  escape_cells(row);
+  rows_.push_back(std::move(row));
+}
 
 void Table::print(std::ostream& out) const {
   std::vector<size_t> width = header_widths(header_);
@@ -57,6 +69,7 @@ StreamingTable::StreamingTable(std::vector<std::string> header, std::ostream& ou
       width_(header_widths(header_)) {}
 
 void StreamingTable::add(std::vector<std::string> row) {
+  escape_cells(row);
   rows_.push_back(std::move(row));
   if (rows_.size() >= batch_) flush();
 }

@@ -1,4 +1,6 @@
 // A plain text table for people: columns padded to their widest cell, numbers right-aligned.
+// Every cell is shown as app::terminal_text() makes it: a stored label or serial cannot send
+// a terminal an escape sequence (issue 24).
 #pragma once
 
 #include <cstddef>
@@ -11,7 +13,7 @@ namespace rig::cli {
 class Table {
  public:
   explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
-  void add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  void add(std::vector<std::string> row);  // each cell through app::terminal_text
   void print(std::ostream& out) const;
 
  private:

@@ -1,6 +1,8 @@
 // Issue 24: labels held to one rule at the CSV importer, stored text shown escaped on a
 // terminal (and exact in JSON), empty or truncated database files refused by the reading
 // commands, unbounded input files refused.
+#include <sqlite3.h>
+
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -16,6 +18,23 @@ const std::string kEdgeHeader =
     "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
 const std::string kEdgeRow = ",fit,0,0,0,-17811,24485,35504,-16214,25628,36443\n";
 const std::string kEdgeRow2 = ",fit,45,12,16,-7045,22012,40520,-5469,23690,42141\n";
+
+// SQL on the rig's file as another program would run it: text rig's own commands refuse.
+void sql_on_file(const std::string& db, const std::string& statement) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &raw), SQLITE_OK);
+  const std::unique_ptr<sqlite3, int (*)(sqlite3*)> handle(raw, sqlite3_close);
+  char* error = nullptr;
+  EXPECT_EQ(sqlite3_exec(raw, statement.c_str(), nullptr, nullptr, &error), SQLITE_OK)
+      << (error ? error : "");
+  sqlite3_free(error);
+}
+
+bool has_terminal_control(const std::string& text) {
+  for (const char c : text)
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\n') || c == 0x7F) return true;
+  return false;
+}
 
 TEST_F(RigCommand, CsvLabelsWithControlCharactersOrTooLongExitTwoWithLineAndColumn) {
   import_paper();
@@ -51,6 +70,41 @@ TEST_F(RigCommand, CsvLabelsWithControlCharactersOrTooLongExitTwoWithLineAndColu
              kEdgeHeader + std::string(256, 'w') + kEdgeRow + "t\xc3\xa9" + kEdgeRow2);
   EXPECT_EQ(rig({"import", (dir_ / "ok.csv").string()}).status, 0);  // 256 bytes, and UTF-8
   EXPECT_EQ(rig_json({"sessions"})["sessions"].size(), before["sessions"].size() + 1);
+}
+
+TEST_F(RigCommand, TextRenderersShowStoredControlCharactersEscapedAndJsonKeepsThem) {
+  const std::string sensor = "FVM\x1b]0;pwned\x07", notes = "line\rover\x1b[2J";
+  ASSERT_EQ(
+      rig({"import", kData + "/paper-table1.csv", "--sensor", sensor, "--notes", notes}).status, 0);
+  // A label and a tag stored by another program (or an older rig) with escape sequences.
+  sql_on_file(db_path(),
+              "INSERT INTO session_tags (session_id, tag, created) "
+              "VALUES (1, 'red' || char(27) || '[31m', '2026-01-01T00:00:00Z')");
+  sql_on_file(db_path(),
+              "UPDATE reading_blocks SET labels = replace(labels, 't1', 't1' || char(27) || "
+              "'[2J' || char(13))");
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  for (std::vector<std::string> command : {std::vector<std::string>{"show", "1"},
+                                           {"sessions"},
+                                           {"sessions", "--tag", "red"},
+                                           {"fit", "1", "--dry-run"},
+                                           {"report", "1"},
+                                           {"fits", "1"},
+                                           {"tag", "1", "x"}}) {
+    const ProcessResult r = rig(command);
+    ASSERT_EQ(r.status, 0) << command[0] << ": " << r.err;
+    EXPECT_FALSE(has_terminal_control(r.out)) << command[0] << ":\n" << r.out;
+  }
+  const std::string shown = rig({"show", "1"}).out;
+  EXPECT_NE(shown.find("FVM\\x1b]0;pwned\\x07"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("line\\rover\\x1b[2J"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("t1\\x1b[2J\\r"), std::string::npos) << shown;
+  EXPECT_NE(rig({"report", "1"}).out.find("t1\\x1b[2J\\r"), std::string::npos);
+  EXPECT_NE(rig({"sessions"}).out.find("red\\x1b[31m"), std::string::npos);
+  const json exact = rig_json({"show", "1"});
+  EXPECT_EQ(exact["sensor"], sensor);
+  EXPECT_EQ(exact["notes"], notes);
+  EXPECT_EQ(exact["steps"][0]["label"], "t1\x1b[2J\r");
 }
 
 }  // namespace
