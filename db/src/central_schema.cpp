@@ -189,8 +189,14 @@ ALTER TABLE reading_blocks ADD CONSTRAINT reading_blocks_f64_length CHECK (
 )sql";
 
 // (version reached, SQL from the version before; the first creates the store).
+// Version 10: the rig's sessions table gives no id twice (migrations.cpp, kSchema10). The
+// central one never did (an identity column's sequence goes only forward): nothing to change
+// but the version, which is the same number in both stores.
+constexpr const char* kCentral10 = "SELECT 1";
+
 const std::vector<std::pair<int, const char*>>& central_migrations() {
-  static const std::vector<std::pair<int, const char*>> list = {{8, kCentral8}, {9, kCentral9}};
+  static const std::vector<std::pair<int, const char*>> list = {
+      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}};
   return list;
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -322,9 +323,81 @@ ALTER TABLE reading_blocks ADD COLUMN encoding TEXT NOT NULL DEFAULT 'f64'
   CHECK (encoding = 'f64');
 )sql";
 
+// Version 10: session ids are never given again (issue 24). With INTEGER PRIMARY KEY alone,
+// SQLite gave the id of a deleted newest session to the next one: a page left open on it, a
+// script, or the central store's origin id then named another session. AUTOINCREMENT keeps the
+// highest id ever given (sqlite_sequence). SQLite cannot add it to a table, so the table is
+// made again, as its "other kinds of table schema changes" say (lang_altertable.html), with
+// foreign keys off and the rename leaving the triggers and views that name `sessions` as they
+// are (migrate() sees to both); its columns are those of v1, v5 and v8, in that order.
+constexpr const char* kSchema10 = R"sql(
+CREATE TABLE sessions_v10 (
+  id            INTEGER PRIMARY KEY AUTOINCREMENT,
+  created       TEXT NOT NULL,
+  updated       TEXT NOT NULL,
+  source        TEXT NOT NULL CHECK (source IN ('import', 'run')),
+  sensor        TEXT,
+  operator      TEXT,
+  notes         TEXT,
+  source_file   TEXT,
+  source_sha256 TEXT CHECK (source_sha256 IS NULL OR length(source_sha256) = 64),
+  rig_profile   TEXT,
+  procedure     TEXT,
+  host          TEXT,
+  tool_version  TEXT NOT NULL,
+  status        TEXT NOT NULL DEFAULT 'created'
+                CHECK (status IN ('created', 'running', 'completed', 'interrupted', 'failed')),
+  status_reason TEXT,
+  step_count      INTEGER NOT NULL DEFAULT 0 CHECK (step_count >= 0),
+  completed_count INTEGER NOT NULL DEFAULT 0 CHECK (completed_count >= 0),
+  field_count     INTEGER NOT NULL DEFAULT 0 CHECK (field_count >= 0),
+  pair_count      INTEGER NOT NULL DEFAULT 0 CHECK (pair_count >= 0),
+  uuid           TEXT CHECK (uuid IS NULL OR length(uuid) = 36),
+  origin_host    TEXT,
+  origin_path    TEXT,
+  origin_id      INTEGER,
+  content_sha256 TEXT CHECK (content_sha256 IS NULL OR length(content_sha256) = 64)
+) STRICT;
+INSERT INTO sessions_v10 (id, created, updated, source, sensor, operator, notes, source_file,
+  source_sha256, rig_profile, procedure, host, tool_version, status, status_reason, step_count,
+  completed_count, field_count, pair_count, uuid, origin_host, origin_path, origin_id,
+  content_sha256)
+SELECT id, created, updated, source, sensor, operator, notes, source_file, source_sha256,
+  rig_profile, procedure, host, tool_version, status, status_reason, step_count,
+  completed_count, field_count, pair_count, uuid, origin_host, origin_path, origin_id,
+  content_sha256 FROM sessions;
+DROP TABLE sessions;
+ALTER TABLE sessions_v10 RENAME TO sessions;
+CREATE UNIQUE INDEX sessions_uuid ON sessions(uuid);
+)sql";
+
 // Index i holds the migration from version i to i + 1.
 constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5,
-                                    kSchema6, kSchema7, kSchema8, kSchema9};
+                                    kSchema6, kSchema7, kSchema8, kSchema9, kSchema10};
+
+// The migrations that make a table again (from version i): foreign keys off around them, so
+// that dropping the old table deletes nothing and checks nothing, then checked before commit.
+constexpr bool rebuilds_a_table(int from) { return from == 9; }
+
+// Foreign keys off and the legacy rename (which leaves the triggers and views naming the table
+// as they are, for the new table to answer to) while alive; both pragmas work only outside a
+// transaction, so this is made before BEGIN.
+class TableRebuild {
+ public:
+  explicit TableRebuild(Database& db) : db_(db) {
+    db_.execute("PRAGMA foreign_keys = OFF");
+    db_.execute("PRAGMA legacy_alter_table = ON");
+  }
+  ~TableRebuild() {
+    db_.execute_noexcept("PRAGMA legacy_alter_table = OFF");
+    db_.execute_noexcept("PRAGMA foreign_keys = ON");
+  }
+  TableRebuild(const TableRebuild&) = delete;
+  TableRebuild& operator=(const TableRebuild&) = delete;
+
+ private:
+  Database& db_;
+};
 
 int read_version(const Database& db) { return db.schema_version(); }
 
@@ -397,11 +470,24 @@ void migrate(Database& db, Database::Mode mode) {
                                SQLITE_READONLY);
   }
   while (true) {
+    const int expected = read_version(db);
+    if (expected >= current) return;
+    std::optional<TableRebuild> rebuild;
+    if (rebuilds_a_table(expected)) rebuild.emplace(db);
     Transaction transaction(db);
     // Re-read under the write lock: another process may have migrated meanwhile.
     const int at = read_version(db);
     if (at >= current) return;
+    if (at != expected) continue;  // with the pragmas of the migration it is at
     db.execute(kMigrations[static_cast<size_t>(at)]);
+    if (rebuild) {
+      Statement check(db, "PRAGMA foreign_key_check");
+      if (check.step())
+        throw Error("database " + where + ": migrating to schema version " +
+                        std::to_string(at + 1) + " would leave a row of " + check.get_text(0) +
+                        " without its " + check.get_text(2) + "; nothing was changed",
+                    SQLITE_CONSTRAINT);
+    }
     db.execute("PRAGMA user_version = " + std::to_string(at + 1));
     transaction.commit();
   }

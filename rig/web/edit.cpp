@@ -2,7 +2,10 @@
 // before anything is opened for writing (issue 14, "Security"):
 //   - the form's csrf field is this server's token (a page of another site cannot read it);
 //   - the request's Origin is this server (the Host was checked before routing), so that a
-//     cross-origin form post is refused even by a browser that sent the token somehow.
+//     cross-origin form post is refused even by a browser that sent the token somehow;
+//   - the form's uuid field is the UUID of the session at the id (issue 24): a page left open
+//     while its session was deleted (and the id, before schema v10, given again) acts on
+//     nothing else, 409.
 // Then the same rig::app call as `rig tag`, `rig note`, `rig sensor` and `rig delete --yes`.
 #include <sstream>
 
@@ -16,6 +19,27 @@ class Forbidden : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+class Conflict : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+void check_same_session(const httplib::Request& req, const db::Store& store) {
+  const int64_t id = id_match(req);
+  const std::string given = req.get_param_value("uuid");
+  std::string there;
+  try {
+    there = store.session(id).uuid;
+  } catch (const db::NotFound&) {  // gone: the page's session is not there to act on
+  }
+  if (given.empty() || given != there)
+    throw Conflict("this page showed session " +
+                   (given.empty() ? std::string("(none named)") : given) + ", and session " +
+                   std::to_string(id) + " is " +
+                   (there.empty() ? std::string("gone") : "another one now (" + there + ")") +
+                   ": nothing was changed; reload the sessions list");
+}
 
 // Equal strings, in a time that does not depend on where they differ.
 bool same_secret(const std::string& a, const std::string& b) {
@@ -60,6 +84,15 @@ httplib::Server::Handler write_route(
         return;
       }
       db::Store store = context.open(app::StoreAccess::kWrite);
+      try {
+        check_same_session(req, store);
+      } catch (const Conflict& e) {
+        app::Html h;
+        h.element("h1", "Not done").element("p", e.what(), {{"class", "error"}});
+        h.open("p").element("a", "Back to the sessions", {{"href", "/"}}).close("p");
+        send_page(res, context, "not done", h, {}, 409);
+        return;
+      }
       res.set_redirect(fn(context, req, store), 303);
     } catch (...) {
       const Failure failure = current_failure();

@@ -175,6 +175,8 @@ void edit_forms(Html& h, const Context& c, const app::SessionSummary& summary) {
   const auto form = [&](std::string_view action) {
     h.open("form", {{"class", "edit"}, {"method", "post"}, {"action", base + std::string(action)}});
     csrf_field(h, c);
+    // Which session the page showed: a post from a stale page never acts on another (edit.cpp).
+    h.open("input", {{"type", "hidden"}, {"name", "uuid"}, {"value", summary.record.uuid}});
   };
   form("/tags");
   h.open("label").text("add tags (space-separated)");

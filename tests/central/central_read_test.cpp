@@ -197,9 +197,14 @@ TEST_F(CentralReads, AReviewerEditsAndDeletesThereAndAPushKeepsTheEdits) {
   std::smatch m;
   const std::regex field(R"re(<input type="hidden" name="csrf" value="([0-9a-f]+)">)re");
   ASSERT_TRUE(std::regex_search(page->body, m, field));
+  const std::string csrf = m[1].str();
+  // The form names the session it was made for (issue 24), as a browser posts it.
+  const std::regex of_session(R"re(<input type="hidden" name="uuid" value="([0-9a-f-]+)">)re");
+  ASSERT_TRUE(std::regex_search(page->body, m, of_session));
   const httplib::Headers same{{"Origin", "http://127.0.0.1:" + std::to_string(port)}};
-  const auto posted = client.Post("/sessions/" + id + "/sensor", same,
-                                  httplib::Params{{"csrf", m[1].str()}, {"sensor", "MAG-0099"}});
+  const auto posted =
+      client.Post("/sessions/" + id + "/sensor", same,
+                  httplib::Params{{"csrf", csrf}, {"uuid", m[1].str()}, {"sensor", "MAG-0099"}});
   ASSERT_TRUE(posted);
   EXPECT_EQ(posted->status, 303) << posted->body;
 

@@ -107,5 +107,17 @@ TEST_F(RigCommand, TextRenderersShowStoredControlCharactersEscapedAndJsonKeepsTh
   EXPECT_EQ(exact["steps"][0]["label"], "t1\x1b[2J\r");
 }
 
+// Issue 24, finding 6: a deleted session's id is never given again, so that a stale page, a
+// script or the central store's origin id never names another session.
+TEST_F(RigCommand, TheIdOfADeletedSessionIsNeverGivenAgain) {
+  EXPECT_EQ(import_paper(), "1");
+  EXPECT_EQ(import_paper(), "2");
+  ASSERT_EQ(rig({"delete", "2", "--yes"}).status, 0);
+  EXPECT_EQ(import_paper(), "3");
+  ASSERT_EQ(rig({"delete", "3", "--yes"}).status, 0);
+  ASSERT_EQ(rig({"delete", "1", "--yes"}).status, 0);
+  EXPECT_EQ(import_paper(), "4");
+}
+
 }  // namespace
 }  // namespace rig::testing

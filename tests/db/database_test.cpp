@@ -30,7 +30,7 @@ int64_t count(const Database& db, std::string_view table) {
 TEST(Database, FreshFileGetsCurrentSchemaWalAndForeignKeys) {
   TempDir dir;
   Database db(dir.db());
-  EXPECT_EQ(db.schema_version(), 9);
+  EXPECT_EQ(db.schema_version(), 10);
   EXPECT_EQ(pragma_text(db, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(pragma_text(db, "PRAGMA foreign_keys"), "1");
   EXPECT_GE(std::stoi(pragma_text(db, "PRAGMA busy_timeout")), 1000);
@@ -47,7 +47,7 @@ TEST(Database, ReopeningIsIdempotent) {
     id = store.create_session({.source = "run", .tool_version = "test"});
   }
   Database again(dir.db());
-  EXPECT_EQ(again.schema_version(), 9);
+  EXPECT_EQ(again.schema_version(), 10);
   EXPECT_EQ(count(again, "sessions"), 1);
   Store third(dir.db());
   EXPECT_EQ(third.session(id).source, "run");
@@ -206,7 +206,6 @@ TEST(Transaction, AnotherConnectionReadsWhileAWriterHoldsItsTransaction) {
   EXPECT_EQ(reader.steps(first).size(), 1u);
 }
 
-
 // The DatabaseRefused message of opening `path`, "" when it opened.
 std::string refusal(const std::filesystem::path& path,
                     Database::Mode mode = Database::Mode::kReadWrite) {
@@ -296,9 +295,9 @@ TEST(Database, AVersionWithoutRigsTablesIsRefused) {
   {
     sqlite3* raw = nullptr;
     ASSERT_EQ(sqlite3_open(dir.db().c_str(), &raw), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(raw, "CREATE TABLE t (x); PRAGMA user_version = 1", nullptr, nullptr,
-                           nullptr),
-              SQLITE_OK);
+    ASSERT_EQ(
+        sqlite3_exec(raw, "CREATE TABLE t (x); PRAGMA user_version = 1", nullptr, nullptr, nullptr),
+        SQLITE_OK);
     sqlite3_close(raw);
   }
   EXPECT_NE(refusal(dir.db()).find("not rig's tables"), std::string::npos);

@@ -212,7 +212,7 @@ TEST(SchemaV5Database, GetsSessionTagsThroughV6AndKeepsItsSessionsAndFits) {
     sqlite3_close(raw);
   }
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 9);
+  EXPECT_EQ(store.database().schema_version(), 10);
   const SessionSearch all = store.find_sessions({}, 0, 10);
   ASSERT_EQ(all.total, 2);
   const SessionRecord first = store.session(1);
@@ -237,7 +237,7 @@ TEST(SchemaV8Database, KeepsItsReadingBlocksAsDoublesAndReadsThemBitForBit) {
   const auto fixture = std::filesystem::path(RIG_TEST_DATA_DIR) / "schema-v8";
   std::filesystem::copy_file(fixture / "v8.db", dir.db());
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 9);
+  EXPECT_EQ(store.database().schema_version(), 10);
   EXPECT_EQ(
       count(store, "SELECT count(*) FROM reading_blocks WHERE encoding = 'f64' AND session_id <= ?",
             2),
@@ -266,6 +266,40 @@ TEST(SchemaV8Database, KeepsItsReadingBlocksAsDoublesAndReadsThemBitForBit) {
                   "AND encoding = 'f64'",
                   added.session_id),
             3);
+}
+
+// v10 makes the sessions table again with AUTOINCREMENT (issue 24): every session, its counts
+// and what points at it are kept, foreign keys hold, and a deleted session's id is not given
+// to the next one.
+TEST(SchemaV8Database, MigratesToSessionIdsThatAreNeverGivenAgain) {
+  TempDir dir;
+  const auto fixture = std::filesystem::path(RIG_TEST_DATA_DIR) / "schema-v8";
+  std::filesystem::copy_file(fixture / "v8.db", dir.db());
+  Store store(dir.db());
+  EXPECT_EQ(store.database().schema_version(), 10);
+  EXPECT_EQ(count(store,
+                  "SELECT count(*) FROM sqlite_schema WHERE name = 'sessions' AND ? "
+                  "AND sql LIKE '%id %INTEGER PRIMARY KEY AUTOINCREMENT%'",
+                  1),
+            1);
+  EXPECT_EQ(count(store, "SELECT count(*) FROM sqlite_schema WHERE name = 'sessions_v10' AND ?", 1),
+            0);
+  EXPECT_EQ(count(store, "SELECT seq FROM sqlite_sequence WHERE name = 'sessions' AND ?", 1), 2);
+  EXPECT_EQ(count(store, "SELECT count(*) FROM pragma_foreign_key_check WHERE ?", 1), 0);
+  EXPECT_EQ(count(store, "SELECT foreign_keys FROM pragma_foreign_keys WHERE ?", 1), 1);
+  EXPECT_EQ(store.session(1).notes, "schema v8 fixture");
+  EXPECT_EQ(store.session(1).readings, 8);
+  EXPECT_EQ(store.session(2).readings, 2500);
+  EXPECT_EQ(store.fit(2).result.readings.size(), 2500u);
+  // Foreign keys hold on the new table: a fit of no session is refused.
+  EXPECT_THROW(store.database().execute("UPDATE fits SET session_id = 99"), Error);
+  store.delete_session(2);
+  NewSession info;
+  info.source = "import";
+  info.tool_version = "t";
+  EXPECT_EQ(store.create_session(info), 3);
+  // The session counts' triggers and view answer to the new table.
+  EXPECT_EQ(count(store, "SELECT step_count FROM session_counts WHERE session_id = ?", 1), 16);
 }
 
 }  // namespace

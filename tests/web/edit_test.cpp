@@ -29,8 +29,11 @@ class Editing : public ServedDatabase {
     }
     return m[1];
   }
+  // A form post as the session page's form makes it: with the session's UUID, unless given.
   httplib::Result post(RunningServer& server, const std::string& action, httplib::Params form,
                        httplib::Headers headers) {
+    if (!form.contains("uuid"))
+      form.emplace("uuid", store(app::StoreAccess::kRead).session(id_).uuid);
     return server.client()->Post(path_ + action, headers, form);
   }
   std::vector<std::string> tags() const { return store(app::StoreAccess::kRead).tags(id_); }
@@ -142,6 +145,33 @@ TEST_F(Editing, ABadTagIsABadRequestAndWritesNothing) {
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 400);
   EXPECT_TRUE(tags().empty());
+}
+
+// Issue 24: a form carries the UUID of the session its page showed; a post whose UUID is not
+// that of the session at the id (a stale page, after the id's session was deleted, or none) is
+// refused, 409, and changes nothing.
+TEST_F(Editing, AFormForAnotherSessionThanTheOneAtItsIdIsRefusedAndChangesNothing) {
+  RunningServer server(options(true));
+  const auto page = server.client()->Get(path_);
+  ASSERT_TRUE(page);
+  const std::string uuid = store(app::StoreAccess::kRead).session(id_).uuid;
+  EXPECT_NE(page->body.find(R"(<input type="hidden" name="uuid" value=")" + uuid + "\">"),
+            std::string::npos);
+  const std::string csrf = token(server);
+  const httplib::Headers same{{"Origin", server.origin()}};
+  for (const std::string& other :
+       {std::string(), std::string("00000000-0000-4000-8000-000000000000")}) {
+    auto res = post(server, "/notes", {{"csrf", csrf}, {"uuid", other}, {"notes", "stale"}}, same);
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 409) << "uuid '" << other << "'";
+    EXPECT_NE(res->body.find("reload"), std::string::npos) << res->body;
+    res = post(server, "/delete", {{"csrf", csrf}, {"uuid", other}, {"confirm", "yes"}}, same);
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 409);
+  }
+  EXPECT_NE(store(app::StoreAccess::kRead).session(id_).notes, std::optional<std::string>("stale"));
+  EXPECT_NO_THROW(store(app::StoreAccess::kRead).session(id_));
+  EXPECT_EQ(post(server, "/notes", {{"csrf", csrf}, {"notes", "fresh"}}, same)->status, 303);
 }
 
 }  // namespace
