@@ -3,9 +3,12 @@
 
 #include <sqlite3.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <utility>
 
@@ -87,7 +90,49 @@ void refuse_unusable_path(const std::filesystem::path& path) {
   }
 }
 
+uint32_t big_endian(const unsigned char* p) {
+  return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | uint32_t{p[3]};
+}
+
 }  // namespace
+
+void refuse_empty_or_truncated(const std::filesystem::path& path, bool empty_ok) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || (size == 0 && empty_ok)) return;
+  const std::string refused =
+      "database " + path.string() + " is not a rig database: " + std::to_string(size) + " bytes";
+  if (size == 0)
+    throw DatabaseRefused(refused +
+                              " (only import, run and demo make a database of an empty "
+                              "file); it is left as it is",
+                          SQLITE_NOTADB);
+  // The file header (sqlite.org/fileformat.html, 1.3): the page size at offset 16, and the
+  // database's size in pages at 28, valid when the change counter (24) equals offset 92.
+  std::array<unsigned char, 100> header{};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(header.data()), header.size());
+  constexpr std::string_view kMagic("SQLite format 3\0", 16);
+  const std::string_view head(reinterpret_cast<const char*>(header.data()),
+                              static_cast<std::size_t>(in.gcount()));
+  if (head.size() < header.size()) {
+    if (kMagic.starts_with(head.substr(0, kMagic.size())))
+      throw DatabaseRefused(refused + ", cut short inside its SQLite header", SQLITE_CORRUPT);
+    return;
+  }
+  if (!head.starts_with(kMagic)) return;  // the open says it is no SQLite file
+  const uint32_t page_size =
+      header[16] == 0 && header[17] == 1 ? 65536 : (header[16] << 8 | header[17]);
+  const uint32_t pages = big_endian(&header[28]);
+  const bool counted = big_endian(&header[24]) == big_endian(&header[92]);
+  if (page_size < 512 || size % page_size != 0 ||
+      (counted && size < std::uintmax_t{pages} * page_size))
+    throw DatabaseRefused(refused + ", where its header says " + std::to_string(pages) +
+                              " pages of " + std::to_string(page_size) +
+                              ": a copy cut short; nothing was written to it",
+                          SQLITE_CORRUPT);
+}
 
 // The statements of Database::cached(), by their SQL text.
 struct StatementCache {

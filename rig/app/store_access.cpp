@@ -65,6 +65,7 @@ db::Store open_existing_or_new(const std::filesystem::path& path, StoreAccess ac
                                 " (import or run a session first, or pass --db)");
   }
   if (!exists) require_creatable(path);
+  if (exists) db::refuse_empty_or_truncated(path, access == StoreAccess::kCreate);
   if (access == StoreAccess::kRead) return open_read_only(path);
   if (exists && !writable(path))
     throw std::invalid_argument("cannot write database " + path.string() + ": " +

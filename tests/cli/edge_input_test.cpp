@@ -107,6 +107,47 @@ TEST_F(RigCommand, TextRenderersShowStoredControlCharactersEscapedAndJsonKeepsTh
   EXPECT_EQ(exact["steps"][0]["label"], "t1\x1b[2J\r");
 }
 
+// Issue 24, finding 9: a reading command refuses an empty or cut-off file, exit 2, and leaves
+// it as it was; only import, run and demo make a database of a missing or empty file.
+TEST_F(RigCommand, AnEmptyOrTruncatedDatabaseIsRefusedUnchangedByEveryReadingCommand) {
+  const std::string empty = (dir_ / "empty.db").string();
+  write_text(empty, "");
+  import_paper();
+  const auto whole = std::filesystem::file_size(db_path());
+  const std::string cut = (dir_ / "cut.db").string();
+  {
+    std::ifstream in(db_path(), std::ios::binary);
+    std::string bytes(static_cast<std::size_t>(whole / 2), '\0');
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    write_text(cut, bytes);
+  }
+  for (const std::string& db : {empty, cut}) {
+    const auto size = std::filesystem::file_size(db);
+    for (std::vector<std::string> command : {std::vector<std::string>{"sessions"},
+                                             {"show", "1"},
+                                             {"fits", "1"},
+                                             {"report", "1"},
+                                             {"fit", "1"},
+                                             {"export", "1", "--format", "json"},
+                                             {"tag", "1", "x"},
+                                             {"note", "1", "n"},
+                                             {"delete", "1", "--yes"}}) {
+      command.insert(command.begin(), {kRig, "--db", db});
+      const ProcessResult r = run_process(command);
+      EXPECT_EQ(r.status, 2) << command[3] << " on " << db << ": " << r.err;
+      EXPECT_NE(r.err.find("not a rig database: " + std::to_string(size) + " bytes"),
+                std::string::npos)
+          << command[3] << ": " << r.err;
+      EXPECT_EQ(std::filesystem::file_size(db), size) << command[3];
+      EXPECT_FALSE(std::filesystem::exists(db + "-wal")) << command[3];
+    }
+  }
+  const ProcessResult made =
+      run_process({kRig, "--db", empty, "import", kData + "/paper-table1.csv"});
+  EXPECT_EQ(made.status, 0) << made.err;
+  EXPECT_EQ(run_process({kRig, "--db", empty, "show", "1"}).status, 0);
+}
+
 // Issue 24, finding 6: a deleted session's id is never given again, so that a stale page, a
 // script or the central store's origin id never names another session.
 TEST_F(RigCommand, TheIdOfADeletedSessionIsNeverGivenAgain) {

@@ -40,6 +40,13 @@ class DatabaseRefused : public Error {
   using Error::Error;
 };
 
+// Issue 24: SQLite takes an empty file for an empty database (a reading command then made it
+// a 90 KB store) and a file cut short for one that reads until the page it lacks. Throws
+// DatabaseRefused ("not a rig database: 0 bytes") for a regular file at `path` that is empty,
+// unless `empty_ok` (import, run and demo make a database of it), or shorter than its SQLite
+// header says. Anything else (missing, no SQLite file at all) is left to the open to refuse.
+void refuse_empty_or_truncated(const std::filesystem::path& path, bool empty_ok);
+
 class Statement;
 class CachedStatement;
 struct StatementCache;
