@@ -145,6 +145,42 @@ struct StatementCache {
 
 // ---- Database ----
 
+struct Database::LockWait {
+  std::chrono::milliseconds limit{};
+  std::function<void(std::chrono::milliseconds)> waiting;
+  std::chrono::steady_clock::time_point since{};
+  std::chrono::milliseconds next_told{};
+};
+
+int Database::on_busy(void* state, int attempt) noexcept {
+  using std::chrono::milliseconds;
+  auto& wait = *static_cast<LockWait*>(state);
+  const auto now = std::chrono::steady_clock::now();
+  if (attempt == 0) {
+    wait.since = now;
+    wait.next_told = std::chrono::seconds(1);
+  }
+  const auto waited = std::chrono::duration_cast<milliseconds>(now - wait.since);
+  if (waited >= wait.limit) return 0;  // SQLITE_BUSY to the caller
+  if (wait.waiting && waited >= wait.next_told) {
+    wait.waiting(waited);
+    wait.next_told = waited + std::chrono::seconds(5);
+  }
+  // Soon at first (a short write is done in a millisecond or two), then every 20 ms.
+  std::this_thread::sleep_for(
+      std::min(milliseconds(attempt < 20 ? 1 + attempt : 20), wait.limit - waited));
+  return 1;
+}
+
+void Database::set_lock_wait(std::chrono::milliseconds limit,
+                             std::function<void(std::chrono::milliseconds)> waiting) {
+  if (pg_) return;
+  lock_wait_ = std::make_unique<LockWait>();
+  lock_wait_->limit = limit;
+  lock_wait_->waiting = std::move(waiting);
+  sqlite3_busy_handler(db_.get(), &Database::on_busy, lock_wait_.get());
+}
+
 void Database::Closer::operator()(sqlite3* db) const noexcept {
   // close_v2 never fails on unfinalized statements: it defers the close until they are gone.
   sqlite3_close_v2(db);

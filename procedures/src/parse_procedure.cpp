@@ -237,6 +237,13 @@ Procedure parse_procedure(const std::string& text, const std::string& source_nam
       top.error("ordering",
                 "must be \"as-written\" or \"shortest-time\", not \"" + *ordering + "\"");
   }
+  if (auto wait = top.number("database_wait_s")) {
+    procedure.lines["database_wait_s"] = top.key_line("database_wait_s");
+    if (!(*wait > 0 && *wait <= 86400))
+      top.error("database_wait_s", "must be above 0 and at most 86400");
+    else
+      procedure.database_wait = std::chrono::milliseconds(std::llround(*wait * 1000));
+  }
   internal::read_phases(top, procedure);
   internal::read_sampling(top, procedure);
   internal::read_attitudes(top, procedure);

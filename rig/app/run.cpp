@@ -1,5 +1,6 @@
 #include "rig/app/run.h"
 
+#include <chrono>
 #include <sstream>
 #include <stdexcept>
 
@@ -167,13 +168,23 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                       const procedures::StopRequest& stop, RunObserver& observer) {
   auto turntable = drivers::make_turntable(run.profile);
   auto magnetometer = drivers::make_magnetometer(run.profile);
-  auto fixture =
-      run.profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(run.profile);
+  auto fixture = run.profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(run.profile);
   procedures::UnattendedOperator unattended;
   procedures::Operator& answering =
       settings.unattended ? static_cast<procedures::Operator&>(unattended) : op;
 
   HeldLease lease(store, session_id, settings.take_over_stale_lease);
+  // A commit waits for another program's write lock as long as the procedure allows, the table
+  // at rest meanwhile (the heartbeat below feeds its watchdog), and says why it waits.
+  const long long allowed_s =
+      std::chrono::ceil<std::chrono::seconds>(run.procedure.database_wait).count();
+  store.database().set_lock_wait(
+      run.procedure.database_wait, [&observer, allowed_s](std::chrono::milliseconds waited) {
+        observer.note("waiting for the database: another program holds its write lock (" +
+                      std::to_string(waited.count() / 1000) + " s of at most " +
+                      std::to_string(allowed_s) +
+                      " s, the procedure's database_wait_s); the table is held still");
+      });
   procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store,
                                run_options(run, settings, observer, lease), answering, stop);
   // Who drove the session, for its history (the lease goes when the run ends).

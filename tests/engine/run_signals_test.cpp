@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <sstream>
 #include <thread>
 
@@ -68,6 +69,38 @@ TEST_F(RunSignals, SigtermExits143AndThePrintedResumeCommandFinishesTheRun) {
   argv[0] = kRig;
   const ProcessResult resumed = run_process(argv);
   ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(completed_steps(db_, 1), 26u);
+}
+
+// Issue 24, finding 5: another program holding the database's write lock longer than SQLite's
+// usual 5 s (a `rig import` suspended with Ctrl-Z) makes the run wait, the table at rest, as
+// long as the procedure's database_wait_s, saying so; then it goes on and completes.
+TEST_F(RunSignals, ARunWaitsForAnotherWritersLockAsLongAsItsProcedureAllows) {
+  const std::string endpoint = "127.0.0.1:" + std::to_string(sim_->port());
+  const auto procedure = dir_ / "paper-wait.toml";
+  write_text(procedure,
+             "database_wait_s = 30\n" + read_text(std::string(RIG_PROCEDURES_DIR) + "/paper.toml"));
+  ChildProcess run({kRig, "run", procedure.string(), "--db", db_.string(), "--endpoint", endpoint,
+                    "--yes", "--time-scale", "40"},
+                   dir_.path());
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (completed_steps(db_, 1) < 1 && run.running() &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(run.running()) << read_text(dir_ / "child.stderr");
+  {
+    db::Database other(db_);
+    other.execute("BEGIN IMMEDIATE");  // the write lock, held as a suspended import holds it
+    std::this_thread::sleep_for(std::chrono::seconds(8));
+    EXPECT_LT(completed_steps(db_, 1), 26u);  // it waited: nothing committed meanwhile
+    other.execute("COMMIT");
+  }
+  EXPECT_EQ(run.wait(), 0) << read_text(dir_ / "child.stderr");
+  const std::string err = read_text(dir_ / "child.stderr");
+  EXPECT_NE(err.find("waiting for the database: another program holds its write lock"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("of at most 30 s"), std::string::npos) << err;
   EXPECT_EQ(completed_steps(db_, 1), 26u);
 }
 

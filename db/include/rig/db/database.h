@@ -3,9 +3,11 @@
 // Destructors never throw. Every SQL string of the project lives inside db/.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -102,14 +104,25 @@ class Database {
   bool in_transaction() const;
   void execute_noexcept(const char* sql) noexcept;  // for rollbacks in destructors
   PgConnection* central() const { return pg_.get(); }
+  // How long a write waits for another connection's write lock (SQLite; the central store's
+  // server queues writers itself), and what it is told meanwhile: after a second, then every
+  // 5 s, on the waiting thread (`waiting` must not throw). Default: 5 s, told nothing. A run's
+  // commits wait as long as its procedure allows (issue 24: a `rig import` suspended with
+  // Ctrl-Z failed a run after 5 s).
+  void set_lock_wait(std::chrono::milliseconds limit,
+                     std::function<void(std::chrono::milliseconds waited)> waiting = {});
 
  private:
   struct Closer {
     void operator()(sqlite3* db) const noexcept;
   };
+  struct LockWait;
+  static int on_busy(void* wait, int attempt) noexcept;
   // Before db_: destroyed after it, which close_v2 allows (the close waits for the last
   // statement), and so that a moved-from Database drops its statements with its handle.
   std::unique_ptr<StatementCache> cache_;
+  // Where on_busy keeps its count: it stays put when the Database is moved; outlives db_.
+  std::unique_ptr<LockWait> lock_wait_;
   std::unique_ptr<sqlite3, Closer> db_;
   std::unique_ptr<PgConnection> pg_;
   std::filesystem::path path_;

@@ -3,6 +3,7 @@
 // handed to the planner and the run engine as plain data.
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -11,8 +12,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "rig/drivers/kinematics.h"
 #include "rig/solver/fit.h"
@@ -56,11 +55,11 @@ struct Phase {
 
 struct SamplingRule {
   int samples_per_attitude = 10;
-  double rate_hz = 10.0;                          // sampling rate the engine paces reads at
-  std::chrono::milliseconds settle_time{500};     // in-position held this long before sampling
-  std::chrono::milliseconds settle_timeout{60000};// in-position (and settle) within this
-  std::optional<double> max_stddev_nT;            // per axis; unstable samples are retaken
-  int retries = 2;                                // extra sampling attempts when unstable
+  double rate_hz = 10.0;                            // sampling rate the engine paces reads at
+  std::chrono::milliseconds settle_time{500};       // in-position held this long before sampling
+  std::chrono::milliseconds settle_timeout{60000};  // in-position (and settle) within this
+  std::optional<double> max_stddev_nT;              // per axis; unstable samples are retaken
+  int retries = 2;                                  // extra sampling attempts when unstable
 };
 
 enum class Ordering { kAsWritten, kShortestTime };
@@ -144,9 +143,13 @@ struct Procedure {
   SamplingRule sampling;
   std::vector<PlannedAttitude> attitudes;  // explicit + generated, holdout applied, unordered
   Ordering ordering = Ordering::kAsWritten;
-  solver::FitOptions fit;                  // the model to fit at the end and its options
+  solver::FitOptions fit;  // the model to fit at the end and its options
   FitSources fit_sources;
   Acceptance acceptance;
+  // `database_wait_s`: how long a step's commit waits for another program's write lock on the
+  // database (a `rig import` of many readings, one suspended with Ctrl-Z), the table at rest,
+  // before the run fails (issue 24).
+  std::chrono::milliseconds database_wait{60000};
 
   // Added by the planner's side (see plan.h): the engine should take its attitudes from
   // plan(), which resolves these and orders each phase.
