@@ -91,6 +91,9 @@ std::string read_bytes(const std::filesystem::path& file) {
   // and a file may grow while it is read.
   std::string bytes;
   const auto size = std::filesystem::file_size(file, ec);
+  const std::string too_long = "is more than " + std::to_string(kMaxCsvBytes >> 20) +
+                               " MiB, more than an import reads (10^6 readings are about 70 MB)";
+  if (!ec && size > kMaxCsvBytes) throw InputError(file.string(), 0, 0, too_long);
   if (!ec && size > 0) {
     bytes.reserve(static_cast<std::size_t>(size));
     solver::advise_huge_pages(bytes.data(), bytes.capacity());
@@ -99,8 +102,10 @@ std::string read_bytes(const std::filesystem::path& file) {
     bytes.resize(static_cast<std::size_t>(in.gcount()));
   }
   std::array<char, 1 << 16> piece;
-  while (in.read(piece.data(), piece.size()) || in.gcount() > 0)
+  while (in.read(piece.data(), piece.size()) || in.gcount() > 0) {
     bytes.append(piece.data(), static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > kMaxCsvBytes) throw InputError(file.string(), 0, 0, too_long);
+  }
   if (in.bad()) throw InputError(file.string(), 0, 0, "cannot read file");
   return bytes;
 }

@@ -116,9 +116,12 @@ void read_grid(Fields& fields, Procedure& procedure) {
   for (const AxisRange& r : ranges)
     count *= std::floor((r.to_deg - r.from_deg) / r.step_deg + 1e-9) + 1;
   if (count > static_cast<double>(kMaxAttitudes)) {
-    fields.problems().add(fields.line(),
-                          "grid of " + std::to_string(static_cast<long long>(count)) +
-                              " attitudes: at most " + std::to_string(kMaxAttitudes));
+    // A count beyond an integer's range is said as it is, not cast (issue 24: "grid of
+    // -9223372036854775808 attitudes").
+    char shown[32];
+    std::snprintf(shown, sizeof shown, count < 1e15 ? "%.0f" : "%.3g", count);
+    fields.problems().add(fields.line(), "grid of " + std::string(shown) + " attitudes: at most " +
+                                             std::to_string(kMaxAttitudes));
     return;
   }
   for (auto& a : grid_attitudes(ranges, prefix, *set, fields.line()))

@@ -22,12 +22,22 @@ struct RunArgs {
   double time_scale = 1.0;
 };
 
+// A signal that came while the run was being prepared (issue 24: SIGTERM in the first half
+// second killed rig by its default action): said, and 128 + the signal, with nothing made.
+bool stopped_before_start(const StopOnSignals& signals) {
+  if (!signals.request().stop_requested()) return false;
+  std::cerr << "rig: " << signals.request().reason() << " before the run started\n";
+  return true;
+}
+
 int run_run(const GlobalOptions& global, const RunArgs& args) {
+  StopOnSignals signals;  // from the start: a signal while planning ends rig as during the run
   // Everything is checked before the database or the rig is touched.
   app::require_rig_store(global.db_path, "rig run");
   const app::RunPlan run = app::plan_run(args.procedure, app::load_rig_profile(global.rig()));
   app::require_operator(run.plan, args.yes || operator_present());
   app::check_rig_reachable(run.profile);  // an unreachable rig leaves no session behind
+  if (stopped_before_start(signals)) return signals.exit_status();
 
   db::Store store = open_store(global, app::StoreAccess::kCreate);
   app::SessionInfo info;
@@ -41,7 +51,6 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
 
   ProgressPrinter printer(stderr);
   TerminalOperator terminal(printer);
-  StopOnSignals signals;
   const app::RunResult result = app::execute_run(store, id, run, {args.yes, args.time_scale, false},
                                                  terminal, signals.request(), printer);
   printer.finish();
@@ -57,6 +66,7 @@ struct ResumeArgs {
 };
 
 int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
+  StopOnSignals signals;
   app::require_rig_store(global.db_path, "rig resume");
   db::Store store = open_store(global, app::StoreAccess::kWrite);
   const int64_t session = args.session.in(store);
@@ -65,8 +75,8 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
       app::plan_resume(store, session, app::load_rig_profile(global.rig()), args.force, printer);
   app::require_operator(run.plan, args.yes || operator_present());
   app::check_rig_reachable(run.profile);
+  if (stopped_before_start(signals)) return signals.exit_status();
   TerminalOperator terminal(printer);
-  StopOnSignals signals;
   const app::RunResult result =
       app::execute_run(store, session, run, {args.yes, args.time_scale, args.force}, terminal,
                        signals.request(), printer);

@@ -160,5 +160,15 @@ TEST_F(RigCommand, TheIdOfADeletedSessionIsNeverGivenAgain) {
   EXPECT_EQ(import_paper(), "4");
 }
 
+// Issue 24, finding 10: an input that never ends is refused with a clear error, not read until
+// memory runs out.
+TEST_F(RigCommand, AnImportOfAnEndlessInputIsRefusedWithExitTwo) {
+  const ProcessResult r = rig({"import", "/dev/zero"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("/dev/zero"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("bad_alloc"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace rig::testing

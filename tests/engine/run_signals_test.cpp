@@ -72,6 +72,34 @@ TEST_F(RunSignals, SigtermExits143AndThePrintedResumeCommandFinishesTheRun) {
   EXPECT_EQ(completed_steps(db_, 1), 26u);
 }
 
+// Issue 24, finding 10: SIGTERM while `rig run` reads its procedure, connects to the rig and
+// makes the session (the first half second or so) ends it with 143, as later in the run, not
+// by the signal's default action.
+TEST_F(RunSignals, SigtermBeforeTheFirstMoveExits143) {
+  const std::string endpoint = "127.0.0.1:" + std::to_string(sim_->port());
+  const std::string procedure = std::string(RIG_PROCEDURES_DIR) + "/paper.toml";
+  for (const int delay_ms : {80, 200, 350}) {
+    TempDir dir;
+    ChildProcess run({kRig, "run", procedure, "--db", (dir / "run.db").string(), "--endpoint",
+                      endpoint, "--yes", "--time-scale", "40"},
+                     dir.path());
+    // From when it runs rig (not the test's fork still becoming it): /proc names the binary.
+    const std::string exe = "/proc/" + std::to_string(run.pid()) + "/exe";
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    std::error_code ec;
+    const auto rig = std::filesystem::canonical(kRig);
+    while (std::filesystem::read_symlink(exe, ec) != rig &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    run.kill(SIGTERM);
+    EXPECT_EQ(run.wait(), 143) << delay_ms << " ms: " << read_text(dir / "child.stderr");
+    EXPECT_FALSE(run.signaled()) << delay_ms << " ms: ended by the signal itself";
+    EXPECT_NE(read_text(dir / "child.stderr").find("SIGTERM"), std::string::npos)
+        << delay_ms << " ms: " << read_text(dir / "child.stderr");
+  }
+}
+
 // Issue 24, finding 5: another program holding the database's write lock longer than SQLite's
 // usual 5 s (a `rig import` suspended with Ctrl-Z) makes the run wait, the table at rest, as
 // long as the procedure's database_wait_s, saying so; then it goes on and completes.

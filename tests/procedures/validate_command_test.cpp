@@ -150,5 +150,23 @@ TEST(ValidateCommand, LabelsWithControlCharactersOrTooLongAreRefusedWithTheLine)
       << r.err;
 }
 
+// Issue 24, finding 10: a grid too large to count in an integer is said as it is.
+TEST(ValidateCommand, AHugeGridIsRefusedWithItsSizeNotAnOverflowedOne) {
+  rig::testing::TempDir dir;
+  const auto file = dir / "grid.toml";
+  rig::testing::write_text(file,
+                           "name = \"g\"\n[[phase]]\nname = \"reference\"\n"
+                           "[[generate]]\nkind = \"grid\"\n"
+                           "phi = { from = 0, to = 360, step = 1e-7 }\n"
+                           "gamma = { from = -90, to = 90, step = 1e-7 }\n"
+                           "theta = { from = 0, to = 360, step = 1e-7 }\n");
+  const ProcessResult r = rig({"validate", file.string()});
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.err.find(file.string() + ":4: grid of 2.33e+28 attitudes: at most"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("-9223372036854775808"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace rig::procedures

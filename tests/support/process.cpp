@@ -22,8 +22,10 @@ int spawn(const std::vector<std::string>& argv, const std::string& out_path,
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0600);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0600);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -67,6 +69,7 @@ int ChildProcess::wait() {
     int wstatus = 0;
     waitpid(pid_, &wstatus, 0);
     status_ = decode(wstatus);
+    signaled_ = WIFSIGNALED(wstatus);
     reaped_ = true;
   }
   return status_;
@@ -77,6 +80,7 @@ bool ChildProcess::running() {
   int wstatus = 0;
   if (waitpid(pid_, &wstatus, WNOHANG) == pid_) {
     status_ = decode(wstatus);
+    signaled_ = WIFSIGNALED(wstatus);
     reaped_ = true;
   }
   return !reaped_;

@@ -28,11 +28,15 @@ class ChildProcess {
   void kill(int signal);
   int wait();  // exit status, or 128 + signal
   bool running();
+  int pid() const { return pid_; }
+  // After wait(): whether a signal ended it (its status 128 + that signal) rather than exit().
+  bool signaled() const { return signaled_; }
 
  private:
   int pid_ = -1;
   bool reaped_ = false;
   int status_ = -1;
+  bool signaled_ = false;
 };
 
 // A fresh directory under the system temp dir, removed when the object goes away.

@@ -18,6 +18,10 @@ namespace rig::db {
 
 // A problem in an input file, reported as "file:line:column: what is wrong" (1-based; column
 // counts fields, 0 when the whole line is at fault).
+// The most an import reads of one file (issue 24: `rig import /dev/zero` read until memory
+// ran out): 10^6 readings are about 70 MB of CSV.
+inline constexpr std::size_t kMaxCsvBytes = std::size_t{256} << 20;
+
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, int column, const std::string& what);
@@ -34,8 +38,8 @@ class InputError : public std::runtime_error {
 // The physical range a reading must lie in: a value outside it is a unit or typing mistake
 // (a field in pT, an angle in millidegrees), refused at its line and column.
 struct CsvLimits {
-  double max_field_nT = 1e7;     // |component| and totals; the Earth's field is about 5e4 nT
-  double max_angle_deg = 3600;   // ten turns either way
+  double max_field_nT = 1e7;    // |component| and totals; the Earth's field is about 5e4 nT
+  double max_angle_deg = 3600;  // ten turns either way
 };
 
 struct ParsedCsv {
