@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 
 #include "procedure_test_util.h"
 #include "process.h"
@@ -124,46 +126,43 @@ TEST(ValidateCommand, MissingFilesExitTwo) {
   EXPECT_EQ(r.status, 2) << r.err;
 }
 
+// `rig validate` of `text`, written to a procedure file in `dir`: its result and the file.
+std::pair<ProcessResult, std::string> validate_text(const rig::testing::TempDir& dir,
+                                                    const std::string& text) {
+  const auto file = dir / "procedure.toml";
+  rig::testing::write_text(file, text);
+  return {rig({"validate", file.string()}), file.string()};
+}
+
 // Issue 24: a label is held to the rule of every way in (rig/db/label_rule.h): a NUL, an
 // escape sequence or a label of 300 bytes is refused with the file and line, before any move.
 TEST(ValidateCommand, LabelsWithControlCharactersOrTooLongAreRefusedWithTheLine) {
   rig::testing::TempDir dir;
-  const auto file = dir / "labels.toml";
-  rig::testing::write_text(file,
-                           "name = \"l\"\n[[phase]]\nname = \"reference\"\n"
-                           "[[generate]]\nkind = \"paper\"\n"
-                           "[[attitude]]\nlabel = \"q\\u0000x\"\nphi = 0\ngamma = 0\ntheta = 10\n"
-                           "[[attitude]]\nlabel = \"t\\u001b]0;x\\u0007\"\nphi = 0\ngamma = 0\n"
-                           "theta = 20\n"
-                           "[[attitude]]\nlabel = \"" +
-                               std::string(300, 'w') + "\"\nphi = 0\ngamma = 0\ntheta = 30\n");
-  const ProcessResult r = rig({"validate", file.string()});
+  const auto [r, file] = validate_text(
+      dir,
+      "name = \"l\"\n[[phase]]\nname = \"reference\"\n[[generate]]\nkind = \"paper\"\n"
+      "[[attitude]]\nlabel = \"q\\u0000x\"\nphi = 0\ngamma = 0\ntheta = 10\n"
+      "[[attitude]]\nlabel = \"t\\u001b]0;x\\u0007\"\nphi = 0\ngamma = 0\ntheta = 20\n"
+      "[[attitude]]\nlabel = \"" +
+          std::string(300, 'w') + "\"\nphi = 0\ngamma = 0\ntheta = 30\n");
   EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.err.find(file.string() + ":7: 'attitude[1].label' has control character U+0000"),
-            std::string::npos)
-      << r.err;
-  EXPECT_NE(r.err.find(file.string() + ":12: 'attitude[2].label' has control character U+001B"),
-            std::string::npos)
-      << r.err;
-  EXPECT_NE(r.err.find(file.string() + ":17: 'attitude[3].label' is 300 bytes long"),
-            std::string::npos)
-      << r.err;
+  for (const char* problem : {":7: 'attitude[1].label' has control character U+0000",
+                              ":12: 'attitude[2].label' has control character U+001B",
+                              ":17: 'attitude[3].label' is 300 bytes long"})
+    EXPECT_NE(r.err.find(file + problem), std::string::npos) << problem << "\n" << r.err;
 }
 
 // Issue 24, finding 10: a grid too large to count in an integer is said as it is.
 TEST(ValidateCommand, AHugeGridIsRefusedWithItsSizeNotAnOverflowedOne) {
   rig::testing::TempDir dir;
-  const auto file = dir / "grid.toml";
-  rig::testing::write_text(file,
-                           "name = \"g\"\n[[phase]]\nname = \"reference\"\n"
-                           "[[generate]]\nkind = \"grid\"\n"
-                           "phi = { from = 0, to = 360, step = 1e-7 }\n"
-                           "gamma = { from = -90, to = 90, step = 1e-7 }\n"
-                           "theta = { from = 0, to = 360, step = 1e-7 }\n");
-  const ProcessResult r = rig({"validate", file.string()});
+  const auto [r, file] =
+      validate_text(dir,
+                    "name = \"g\"\n[[phase]]\nname = \"reference\"\n[[generate]]\nkind = \"grid\"\n"
+                    "phi = { from = 0, to = 360, step = 1e-7 }\n"
+                    "gamma = { from = -90, to = 90, step = 1e-7 }\n"
+                    "theta = { from = 0, to = 360, step = 1e-7 }\n");
   EXPECT_EQ(r.status, 2) << r.out;
-  EXPECT_NE(r.err.find(file.string() + ":4: grid of 2.33e+28 attitudes: at most"),
-            std::string::npos)
+  EXPECT_NE(r.err.find(file + ":4: grid of 2.33e+28 attitudes: at most"), std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("-9223372036854775808"), std::string::npos) << r.err;
 }
