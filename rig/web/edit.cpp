@@ -68,6 +68,15 @@ std::vector<std::string> words(const std::string& text) {
 
 std::string who(const httplib::Request& req) { return "rig serve client " + req.remote_addr; }
 
+// The page of a write that was not made: why, and the way back.
+void send_not_done(httplib::Response& res, const Context& context, const std::string& why,
+                   int status) {
+  app::Html h;
+  h.element("h1", "Not done").element("p", why, {{"class", "error"}});
+  h.open("p").element("a", "Back to the sessions", {{"href", "/"}}).close("p");
+  send_page(res, context, "not done", h, {}, status);
+}
+
 // A write route: on success a redirect (303, so that a reload does not post again) to
 // `where`; a refused write 403, a bad value 400, an unknown session 404, with a page.
 httplib::Server::Handler write_route(
@@ -87,19 +96,13 @@ httplib::Server::Handler write_route(
       try {
         check_same_session(req, store);
       } catch (const Conflict& e) {
-        app::Html h;
-        h.element("h1", "Not done").element("p", e.what(), {{"class", "error"}});
-        h.open("p").element("a", "Back to the sessions", {{"href", "/"}}).close("p");
-        send_page(res, context, "not done", h, {}, 409);
+        send_not_done(res, context, e.what(), 409);
         return;
       }
       res.set_redirect(fn(context, req, store), 303);
     } catch (...) {
       const Failure failure = current_failure();
-      app::Html h;
-      h.element("h1", "Not done").element("p", failure.message, {{"class", "error"}});
-      h.open("p").element("a", "Back to the sessions", {{"href", "/"}}).close("p");
-      send_page(res, context, "not done", h, {}, failure.status);
+      send_not_done(res, context, failure.message, failure.status);
     }
   };
 }
