@@ -430,11 +430,10 @@ void require_postgres(Store& central) {
 // (label_rule.h) before anything is written: one stored before the rule could not be copied
 // whole (PostgreSQL's TEXT holds no NUL).
 std::string checked_steps_sha256(const Store& local, int64_t local_id, const std::string& uuid) {
-  return steps_sha256(local, local_id, [&](const StepRecord& step) {
-    if (const auto problem = label_problem(step.label))
+  return steps_sha256(local, local_id, [&](const std::string& label, const std::string& where) {
+    if (const auto problem = label_problem(label))
       throw std::invalid_argument("session " + std::to_string(local_id) + " (" + uuid +
-                                  ") cannot be pushed: step " + std::to_string(step.index) +
-                                  " of phase " + step.phase + ": label " + *problem);
+                                  ") cannot be pushed: " + where + ": label " + *problem);
   });
 }
 

@@ -163,10 +163,11 @@ void hash_before_blocks(ContentHash& hash, const SessionContent& c);
 std::string hash_after_blocks(ContentHash& hash, const SessionContent& c);
 std::string content_sha256(const Database& db, int64_t id, const SessionContent& c);
 
-// The session's steps (an import's readings as the steps they stand for) as Store::visit_steps
-// gives them, ids left out, hashed: the same on the rig and centrally when the copy is whole.
-// `each` sees every step first (it may throw).
-std::string steps_sha256(const Store& store, int64_t session_id,
-                         const std::function<void(const StepRecord&)>& each = {});
+// The session's steps as a reader of either store gets them (an import's readings as
+// Store::reading_pairs gives them, a run's steps as Store::visit_steps), ids left out, hashed:
+// the same on the rig and centrally when the copy is whole. `each` sees every label first,
+// with where it is ("step 3 of phase carrier"), and may throw.
+using LabelCheck = std::function<void(const std::string& label, const std::string& where)>;
+std::string steps_sha256(const Store& store, int64_t session_id, const LabelCheck& each = {});
 
 }  // namespace rig::db::pushing

@@ -30,12 +30,27 @@ void text(ContentHash& hash, const std::optional<std::string>& s) {
 
 }  // namespace
 
-std::string steps_sha256(const Store& store, int64_t session_id,
-                         const std::function<void(const StepRecord&)>& each) {
+std::string steps_sha256(const Store& store, int64_t session_id, const LabelCheck& each) {
   ContentHash hash;
-  hash.bytes("rig-session-steps-1");
+  hash.bytes("rig-session-steps-2");
+  if (store.session(session_id).source == "import") {
+    // An import's steps are its readings, two each: hashed as the pairs, which costs a tenth
+    // of making 2 x 10^5 step records (a push of 10^5 readings: 903 ms against 239 without).
+    const auto pairs = store.reading_pairs(session_id);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const solver::ReadingPair& pair = pairs[i];
+      if (each) each(pair.label, "step " + std::to_string(i) + " of phase reference");
+      hash.bytes(pair.label);
+      hash.bytes(solver::to_string(pair.set));
+      attitude(hash, pair.attitude);
+      vec(hash, pair.reference_nT);
+      real(hash, pair.reference_total_nT);
+      vec(hash, pair.measured_nT);
+    }
+    return hash.hex();
+  }
   store.visit_steps(session_id, 0, std::nullopt, [&](const StepRecord& step) {
-    if (each) each(step);
+    if (each) each(step.label, "step " + std::to_string(step.index) + " of phase " + step.phase);
     hash.bytes(step.phase);
     hash.u64(static_cast<uint64_t>(step.index));
     hash.bytes(step.label);
