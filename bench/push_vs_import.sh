@@ -38,6 +38,7 @@ csv="$work/readings-$size.csv"
 small="$work/small.db"
 rm -f "$small" "$small-wal" "$small-shm"
 "$rig" --db "$small" import "$here/../examples/paper-table1.csv" >/dev/null 2>&1
+"$here/../scripts/install-packages" python3-numpy  # gen_readings.py, as store_vs_numpy.sh
 [ -s "$csv" ] || /usr/bin/python3 "$here/store_vs_numpy/gen_readings.py" --n "$size" --seed "$seed" --out "$csv"
 
 rm -rf "$work/pg"
