@@ -1,15 +1,16 @@
 #include "rig/drivers/profile.h"
-#include "rig/drivers/spelling.h"
 
-#include <cmath>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "rig/drivers/serial_line_magnetometer.h"
+#include "rig/drivers/spelling.h"
+#include "rig/drivers/toml_guard.h"
 #include "toml_reader.h"
 
 namespace rig::drivers {
@@ -71,8 +72,9 @@ class Problems {
   bool empty() const { return list_.empty(); }
   void throw_if_any() {
     if (list_.empty()) return;
-    std::stable_sort(list_.begin(), list_.end(),
-                     [](const ProfileError& a, const ProfileError& b) { return a.line() < b.line(); });
+    std::stable_sort(list_.begin(), list_.end(), [](const ProfileError& a, const ProfileError& b) {
+      return a.line() < b.line();
+    });
     throw ProfileError(std::move(list_));
   }
 
@@ -106,7 +108,9 @@ std::chrono::milliseconds ms_in(const TomlSection& s, std::string_view key, long
   const auto v = s.integer(key, required);
   if (!v) return fallback;
   if (*v < lo || *v > hi) {
-    const std::string low = lo == 0 ? ">= 0 ms" : lo == 1 ? "> 0 ms" : ">= " + std::to_string(lo) + " ms";
+    const std::string low = lo == 0   ? ">= 0 ms"
+                            : lo == 1 ? "> 0 ms"
+                                      : ">= " + std::to_string(lo) + " ms";
     s.fail_value(key, "must be " + low + " and at most " + std::to_string(hi) + " ms (got " +
                           std::to_string(*v) + ")");
   }
@@ -130,7 +134,7 @@ constexpr double kMaxScale = 1e9;
 
 // Physical bounds: no turntable this software drives comes near them, so a value beyond is a
 // typo (a missing decimal point, a value in the wrong unit), refused before it reaches a device.
-constexpr double kMaxRateDegS = 3600.0;       // ten turns a second
+constexpr double kMaxRateDegS = 3600.0;  // ten turns a second
 constexpr double kMaxAccelerationDegS2 = 1e5;
 constexpr double kMaxInPositionDeg = 10.0;    // a window wider than this is not "in position"
 constexpr long long kMaxTimeoutMs = 600'000;  // ten minutes
@@ -243,8 +247,9 @@ void parse_bits(const TomlSection& s, std::initializer_list<std::pair<const char
   for (const auto& key : s.keys()) {
     if (std::find(names.begin(), names.end(), key) == names.end()) {
       const auto meant = closest_spelling(key, names);
-      s.fail(s.key_line(key), "unknown key '" + s.path() + "." + key + "'" +
-                                  (meant ? "; did you mean '" + s.path() + "." + *meant + "'?" : ""));
+      s.fail(s.key_line(key),
+             "unknown key '" + s.path() + "." + key + "'" +
+                 (meant ? "; did you mean '" + s.path() + "." + *meant + "'?" : ""));
     }
   }
   std::vector<int> seen;
@@ -286,16 +291,14 @@ void parse_axis_limits(const TomlSection& s, AxisLimits& limits, Problems& probl
   } else {
     problems.check([&] { parse_angle_range(s, limits); });
   }
-  problems.check([&] {
-    limits.max_rate_deg_s = positive_up_to(s, "max_rate", kMaxRateDegS, "deg/s");
-  });
+  problems.check(
+      [&] { limits.max_rate_deg_s = positive_up_to(s, "max_rate", kMaxRateDegS, "deg/s"); });
   problems.check([&] {
     limits.max_acceleration_deg_s2 =
         positive_up_to(s, "max_acceleration", kMaxAccelerationDegS2, "deg/s^2");
   });
-  problems.check([&] {
-    limits.in_position_deg = positive_up_to(s, "in_position", kMaxInPositionDeg, "deg");
-  });
+  problems.check(
+      [&] { limits.in_position_deg = positive_up_to(s, "in_position", kMaxInPositionDeg, "deg"); });
 }
 
 // `rate` and `status` are optional: without a rate register the device moves at its own speed;
@@ -333,13 +336,15 @@ void parse_axis(const TomlSection& s, AxisRegisters& regs, AxisLimits& limits,
 
 // Index of `reg` among the distinct status words, adding it when new. Two axes naming the same
 // word must describe it the same way.
-std::size_t status_word(std::vector<Register>& words, const Register& reg, const std::string& file) {
+std::size_t status_word(std::vector<Register>& words, const Register& reg,
+                        const std::string& file) {
   for (std::size_t i = 0; i < words.size(); ++i) {
     const Register& w = words[i];
     if (w.table != reg.table || w.address != reg.address) continue;
     if (w.format.type != reg.format.type || w.format.order != reg.format.order) {
-      throw ProfileError(file, reg.line, reg.name + ": the same word as " + w.name +
-                                             " must have the same type and order");
+      throw ProfileError(
+          file, reg.line,
+          reg.name + ": the same word as " + w.name + " must have the same type and order");
     }
     return i;
   }
@@ -364,14 +369,17 @@ void derive_status(TurntableProfile& t, const std::string& file, Problems& probl
   for (std::size_t i = 0; i < 3; ++i) {
     const AxisRegisters& axis = t.axes[i];
     std::size_t word = 0;
-    problems.check([&] { word = axis.status ? status_word(t.status_words, *axis.status, file) : 0; });
+    problems.check(
+        [&] { word = axis.status ? status_word(t.status_words, *axis.status, file) : 0; });
     const AxisStatusBits& b = axis.status_bits;
     AxisStatusSource& src = t.axis_status[i];
     src = {{word, b.moving}, {word, b.in_position}, {word, b.homed}, {word, b.limit}};
     const std::string owner = "turntable.axes." + std::string(kAxisNames[i]);
     const int line = axis.status ? axis.status->line : axis.target.line;
-    for (auto [flag, bit] : {std::pair{"moving", b.moving}, {"in_position", b.in_position},
-                             {"homed", b.homed}, {"limit", b.limit}}) {
+    for (auto [flag, bit] : {std::pair{"moving", b.moving},
+                             {"in_position", b.in_position},
+                             {"homed", b.homed},
+                             {"limit", b.limit}}) {
       uses.push_back({word, bit, flag, owner, line});
     }
   }
@@ -383,8 +391,8 @@ void derive_status(TurntableProfile& t, const std::string& file, Problems& probl
       problems.check([&] {
         throw ProfileError(file, x.line,
                            x.owner + ": " + x.flag + " is bit " + std::to_string(x.bit) + " of " +
-                               t.status_words[x.word].name + ", which is already " + y.owner +
-                               " " + y.flag);
+                               t.status_words[x.word].name + ", which is already " + y.owner + " " +
+                               y.flag);
       });
       break;
     }
@@ -421,8 +429,9 @@ WatchdogProfile parse_watchdog(const TomlSection& s) {
   require_table(s, w.counter, {Table::kHolding});
   const ValueType type = w.counter.format.type;
   if (type != ValueType::kUInt16 && type != ValueType::kUInt32 && type != ValueType::kInt32) {
-    s.fail(w.counter.line, w.counter.name + ": must be uint16, uint32 or int32 (the counter "
-                                            "runs to 65535)");
+    s.fail(w.counter.line, w.counter.name +
+                               ": must be uint16, uint32 or int32 (the counter "
+                               "runs to 65535)");
   }
   if (w.counter.format.scale != 1.0 || w.counter.format.offset != 0.0) {
     s.fail(w.counter.line, w.counter.name + ": the counter is written raw: no scale or offset");
@@ -676,9 +685,7 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
 RigProfile load_profile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ProfileError(path.string(), 0, "cannot open the rig profile");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_profile(text.str(), path.string());
+  return parse_profile(read_toml_text(in), path.string());
 }
 
 std::filesystem::path default_profile_path() {

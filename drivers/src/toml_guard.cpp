@@ -122,10 +122,18 @@ class ShapeScanner {
 
 }  // namespace
 
+std::string read_toml_text(std::istream& in) {
+  std::string text;
+  char piece[1 << 16];
+  while (text.size() <= kMaxTomlBytes && (in.read(piece, sizeof piece) || in.gcount() > 0))
+    text.append(piece, static_cast<std::size_t>(in.gcount()));
+  return text;
+}
+
 std::optional<TomlShapeProblem> check_toml_shape(std::string_view text) {
   if (text.size() > kMaxTomlBytes) {
-    return TomlShapeProblem{0, "larger than " + std::to_string(kMaxTomlBytes / (1024 * 1024)) +
-                                   " MiB: not a rig file"};
+    return TomlShapeProblem{
+        0, "larger than " + std::to_string(kMaxTomlBytes / (1024 * 1024)) + " MiB: not a rig file"};
   }
   return ShapeScanner(text).run();
 }

@@ -258,9 +258,7 @@ Procedure parse_procedure(const std::string& text, const std::string& source_nam
 Procedure load_procedure(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ProcedureError(path.string(), 0, "cannot read the procedure file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  Procedure procedure = parse_procedure(text.str(), path.string());
+  Procedure procedure = parse_procedure(drivers::read_toml_text(in), path.string());
   procedure.source = path;
   return procedure;
 }

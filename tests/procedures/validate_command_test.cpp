@@ -167,5 +167,18 @@ TEST(ValidateCommand, AHugeGridIsRefusedWithItsSizeNotAnOverflowedOne) {
   EXPECT_EQ(r.err.find("-9223372036854775808"), std::string::npos) << r.err;
 }
 
+// Issue 24, finding 10: a procedure or profile that never ends is read no further than the
+// size a rig file may have, and refused.
+TEST(ValidateCommand, AnEndlessProcedureOrProfileIsRefusedWithExitTwo) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"validate", "/dev/zero"},
+        {"validate", testing::kExamples + "/paper.toml", "--rig", "/dev/zero"}}) {
+    const ProcessResult r = rig(args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("/dev/zero"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("larger than 4 MiB"), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace rig::procedures

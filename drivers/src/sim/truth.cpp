@@ -5,6 +5,7 @@
 
 #include "rig/drivers/errors.h"
 #include "rig/drivers/magnetic_truth.h"
+#include "rig/drivers/toml_guard.h"
 #include "toml_reader.h"
 
 namespace rig::drivers {
@@ -133,9 +134,7 @@ MagneticTruth parse_truth(const std::string& text, const std::string& source_nam
 MagneticTruth load_truth(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ProfileError(path.string(), 0, "cannot open the truth file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_truth(text.str(), path.string());
+  return parse_truth(read_toml_text(in), path.string());
 }
 
 }  // namespace rig::drivers

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <istream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,5 +24,10 @@ struct TomlShapeProblem {
 // The first limit the text breaks, if any. Strings and comments are skipped as TOML defines
 // them; anything else malformed is left for the parser to report.
 std::optional<TomlShapeProblem> check_toml_shape(std::string_view text);
+
+// The text of a rig file, read no further than kMaxTomlBytes + 1 bytes: check_toml_shape then
+// refuses a larger one, and a device or pipe that never ends (`rig validate /dev/zero` read
+// until memory ran out, issue 24) is not read on.
+std::string read_toml_text(std::istream& in);
 
 }  // namespace rig::drivers
