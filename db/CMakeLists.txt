@@ -7,12 +7,14 @@ add_library(rig_db
   src/pg_connection.cpp
   src/push.cpp
   src/push_content.cpp
+  src/push_verify.cpp
   src/store.cpp
   src/store_leases.cpp
   src/store_readings.cpp
   src/reading_blocks.cpp
   src/packed_fields.cpp
   src/labels.cpp
+  src/label_rule.cpp
   src/store_admin.cpp
   src/fit_json.cpp
   src/csv_import.cpp

@@ -23,9 +23,9 @@
 #include <system_error>
 
 #include "labels.h"
+#include "rig/db/label_rule.h"
 #include "rig/solver/huge_pages.h"
 #include "sha256.h"
-#include "utf8.h"
 
 namespace rig::db {
 namespace {
@@ -91,6 +91,9 @@ std::string read_bytes(const std::filesystem::path& file) {
   // and a file may grow while it is read.
   std::string bytes;
   const auto size = std::filesystem::file_size(file, ec);
+  const std::string too_long = "is more than " + std::to_string(kMaxCsvBytes >> 20) +
+                               " MiB, more than an import reads (10^6 readings are about 70 MB)";
+  if (!ec && size > kMaxCsvBytes) throw InputError(file.string(), 0, 0, too_long);
   if (!ec && size > 0) {
     bytes.reserve(static_cast<std::size_t>(size));
     solver::advise_huge_pages(bytes.data(), bytes.capacity());
@@ -99,8 +102,10 @@ std::string read_bytes(const std::filesystem::path& file) {
     bytes.resize(static_cast<std::size_t>(in.gcount()));
   }
   std::array<char, 1 << 16> piece;
-  while (in.read(piece.data(), piece.size()) || in.gcount() > 0)
+  while (in.read(piece.data(), piece.size()) || in.gcount() > 0) {
     bytes.append(piece.data(), static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > kMaxCsvBytes) throw InputError(file.string(), 0, 0, too_long);
+  }
   if (in.bad()) throw InputError(file.string(), 0, 0, "cannot read file");
   return bytes;
 }
@@ -271,8 +276,7 @@ class Parser {
   // Empty and invalid labels here; repeated ones by parse_reading_csv_bytes, over all of them.
   std::string check_label(const Line& line, int column, std::string_view text,
                           std::vector<std::string_view>& labels) const {
-    if (text.empty()) fail(line.number, column, "empty label");
-    if (!valid_utf8(text)) fail(line.number, column, "label is not valid UTF-8");
+    if (const auto problem = label_problem(text)) fail(line.number, column, "label " + *problem);
     labels.push_back(text);
     return std::string(text);
   }

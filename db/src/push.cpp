@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "push_content.h"
+#include "rig/db/label_rule.h"
 #include "write_scope.h"
 
 namespace rig::db {
@@ -425,6 +426,17 @@ void require_postgres(Store& central) {
                                 central.database().path().string());
 }
 
+// The rig's steps hashed (push_verify.cpp), each label held to the rule of every way in
+// (label_rule.h) before anything is written: one stored before the rule could not be copied
+// whole (PostgreSQL's TEXT holds no NUL).
+std::string checked_steps_sha256(const Store& local, int64_t local_id, const std::string& uuid) {
+  return steps_sha256(local, local_id, [&](const std::string& label, const std::string& where) {
+    if (const auto problem = label_problem(label))
+      throw std::invalid_argument("session " + std::to_string(local_id) + " (" + uuid +
+                                  ") cannot be pushed: " + where + ": label " + *problem);
+  });
+}
+
 }  // namespace
 
 std::string_view to_string(PushOutcome outcome) {
@@ -507,6 +519,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
   ContentHash hash;
   hash_before_blocks(hash, content);
   Writer writer{db, local.database(), local_id, content, state, result};
+  std::string rig_steps;
   if (find.step()) {
     state = central_state(db, find.get_int(0), find.get_optional_text(1).value_or(""));
     result.central_id = state.id;
@@ -516,6 +529,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
       result.outcome = PushOutcome::kUnchanged;
       return result;  // the transaction rolls back: nothing was written
     }
+    rig_steps = checked_steps_sha256(local, local_id, result.uuid);
     update_session(db, content, state, origin, local_id, result.content_sha256);
     result.outcome = PushOutcome::kUpdated;
     const auto step_ids = writer.add_steps();
@@ -526,6 +540,7 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
       writer.add_blocks(nullptr, add_fits);
     }
   } else {
+    rig_steps = checked_steps_sha256(local, local_id, result.uuid);
     state.id = insert_session(db, content, origin, local_id, "");
     result.central_id = state.id;
     result.outcome = PushOutcome::kAdded;
@@ -549,6 +564,11 @@ PushResult push_session(PushSource& source, Store& central, const PushOrigin& or
                     " from session " + std::to_string(local_id) + " of " + origin.path + " on " +
                     origin.host + " (content " + result.content_sha256.substr(0, 12) + ")");
   event.run();
+  // What readers of the central store will get, before it is theirs (push_verify.cpp).
+  if (steps_sha256(central, state.id) != rig_steps)
+    throw std::runtime_error("push of session " + std::to_string(local_id) + " (" + result.uuid +
+                             "): the central copy reads back differently from the rig's; "
+                             "nothing was committed");
   transaction.commit();
   return result;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rig/db/database.h"
+#include "rig/db/store.h"
 #include "sha256.h"
 
 namespace rig::db::pushing {
@@ -161,5 +162,12 @@ class ContentHash {
 void hash_before_blocks(ContentHash& hash, const SessionContent& c);
 std::string hash_after_blocks(ContentHash& hash, const SessionContent& c);
 std::string content_sha256(const Database& db, int64_t id, const SessionContent& c);
+
+// The session's steps as a reader of either store gets them (an import's readings as
+// Store::reading_pairs gives them, a run's steps as Store::visit_steps), ids left out, hashed:
+// the same on the rig and centrally when the copy is whole. `each` sees every label first,
+// with where it is ("step 3 of phase carrier"), and may throw.
+using LabelCheck = std::function<void(const std::string& label, const std::string& where)>;
+std::string steps_sha256(const Store& store, int64_t session_id, const LabelCheck& each = {});
 
 }  // namespace rig::db::pushing

@@ -10,6 +10,7 @@
 
 #include "rig/drivers/serial_line_magnetometer.h"
 #include "rig/drivers/spelling.h"
+#include "rig/drivers/toml_guard.h"
 #include "toml_reader.h"
 
 namespace rig::drivers {
@@ -848,9 +849,7 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
 RigProfile load_profile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ProfileError(path.string(), 0, "cannot open the rig profile");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_profile(text.str(), path.string());
+  return parse_profile(read_toml_text(in), path.string());
 }
 
 std::filesystem::path default_profile_path() {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "parse_parts.h"
+#include "rig/db/label_rule.h"
 #include "rig/procedures/generators.h"
 
 namespace rig::procedures::internal {
@@ -44,7 +45,7 @@ std::optional<solver::ReadingSet> read_set(Fields& fields) {
 std::string read_prefix(Fields& fields, const char* fallback) {
   const auto prefix = fields.string("prefix");
   if (!prefix) return fallback;
-  if (prefix->empty()) fields.error("prefix", "must not be empty");
+  if (const auto problem = db::label_problem(*prefix)) fields.error("prefix", *problem);
   return *prefix;
 }
 
@@ -52,7 +53,7 @@ void read_explicit(Fields& fields, Procedure& procedure) {
   PlannedAttitude attitude;
   attitude.line = fields.line();
   if (auto label = fields.string("label", true)) {
-    if (label->empty()) fields.error("label", "must not be empty");
+    if (const auto problem = db::label_problem(*label)) fields.error("label", *problem);
     attitude.label = *label;
   }
   bool ok = !attitude.label.empty();
@@ -115,9 +116,12 @@ void read_grid(Fields& fields, Procedure& procedure) {
   for (const AxisRange& r : ranges)
     count *= std::floor((r.to_deg - r.from_deg) / r.step_deg + 1e-9) + 1;
   if (count > static_cast<double>(kMaxAttitudes)) {
-    fields.problems().add(fields.line(),
-                          "grid of " + std::to_string(static_cast<long long>(count)) +
-                              " attitudes: at most " + std::to_string(kMaxAttitudes));
+    // A count beyond an integer's range is said as it is, not cast (issue 24: "grid of
+    // -9223372036854775808 attitudes").
+    char shown[32];
+    std::snprintf(shown, sizeof shown, count < 1e15 ? "%.0f" : "%.3g", count);
+    fields.problems().add(fields.line(), "grid of " + std::string(shown) + " attitudes: at most " +
+                                             std::to_string(kMaxAttitudes));
     return;
   }
   for (auto& a : grid_attitudes(ranges, prefix, *set, fields.line()))

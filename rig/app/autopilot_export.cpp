@@ -12,7 +12,7 @@
 #include "ardupilot_rotations.h"
 #include "export_common.h"
 #include "px4_thresholds.h"
-#include "text_escape.h"
+#include "rig/app/text_escape.h"
 
 namespace rig::app {
 

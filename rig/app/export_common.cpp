@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "rig/app/fits.h"
-#include "text_escape.h"
+#include "rig/app/text_escape.h"
 
 namespace rig::app::internal {
 

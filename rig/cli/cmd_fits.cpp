@@ -7,6 +7,7 @@
 #include "output.h"
 #include "rig/app/fits.h"
 #include "rig/app/store_access.h"
+#include "rig/app/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -45,7 +46,8 @@ int run_fits(const GlobalOptions& global, const SessionArg& named) {
   for (const auto& f : fits) {
     for (const auto& reason : f["reasons"])
       std::cout << "fit " << f["id"].get<int64_t>()
-                << " failed a quality gate: " << reason.get<std::string>() << '\n';
+                << " failed a quality gate: " << app::terminal_text(reason.get<std::string>())
+                << '\n';
   }
   return 0;
 }
@@ -70,9 +72,10 @@ int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
                 {"accepted_at", fit.accepted_at.value_or("")}});
   } else {
     std::cerr << "session " << session << ": fit " << fit.id << " accepted by "
-              << fit.accepted_by.value_or("") << "; rig export takes it from now on\n";
+              << app::terminal_text(fit.accepted_by.value_or(""))
+              << "; rig export takes it from now on\n";
     if (app::fit_standing(fit) == app::FitStanding::kGatesOverridden)
-      std::cerr << "rig: warning: " << app::standing_text(fit)
+      std::cerr << "rig: warning: " << app::terminal_text(app::standing_text(fit))
                 << "; rig certificate and the firmware exports release it only with --force, "
                    "marked so\n";
   }

@@ -6,6 +6,7 @@
 #include "report.h"
 #include "report_sections.h"
 #include "rig/app/fits.h"
+#include "rig/app/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -115,9 +116,10 @@ void print_summaries(std::ostream& out, const FitResult& r) {
 void print_diagnostics(std::ostream& out, const FitResult& r) {
   out << "Outliers: ";
   if (r.outliers.empty()) out << "none";
-  for (size_t i = 0; i < r.outliers.size(); ++i) out << (i ? ", " : "") << r.outliers[i];
+  for (size_t i = 0; i < r.outliers.size(); ++i)
+    out << (i ? ", " : "") << app::terminal_text(r.outliers[i]);
   out << '\n';
-  for (const auto& w : r.warnings) out << "Warning: " << w << '\n';
+  for (const auto& w : r.warnings) out << "Warning: " << app::terminal_text(w) << '\n';
   const auto& s = r.summary;
   out << "Solver: " << s.algorithm << ", ";
   if (r.model != solver::Model::kOrthogonality)  // closed form: no iterations, no cost
@@ -135,24 +137,24 @@ void print_verdict(std::ostream& out, const app::Report& report) {
   const db::FitRecord& fit = report.fit;
   switch (app::fit_standing(fit)) {
     case app::FitStanding::kAccepted:
-      out << "Verdict: ACCEPTED by " << fit.accepted_by.value_or("?") << " at "
-          << fit.accepted_at.value_or("?") << "\n";
+      out << "Verdict: ACCEPTED by " << app::terminal_text(fit.accepted_by.value_or("?")) << " at "
+          << app::terminal_text(fit.accepted_at.value_or("?")) << "\n";
       break;
     case app::FitStanding::kGatesOverridden:
       out << "Verdict: ACCEPTED WITH ITS QUALITY GATES OVERRIDDEN by "
-          << fit.accepted_by.value_or("?") << " at " << fit.accepted_at.value_or("?")
-          << "; it failed:\n";
-      for (const auto& reason : fit.reasons) out << "  - " << reason << '\n';
+          << app::terminal_text(fit.accepted_by.value_or("?")) << " at "
+          << app::terminal_text(fit.accepted_at.value_or("?")) << "; it failed:\n";
+      for (const auto& reason : fit.reasons) out << "  - " << app::terminal_text(reason) << '\n';
       break;
     case app::FitStanding::kRejected:
       out << "Verdict: REJECTED, export refuses it\n";
-      for (const auto& reason : fit.reasons) out << "  - " << reason << '\n';
+      for (const auto& reason : fit.reasons) out << "  - " << app::terminal_text(reason) << '\n';
       break;
     case app::FitStanding::kCandidate:
       out << "Verdict: candidate (passed the quality gates; not accepted yet)\n";
       break;
   }
-  if (fit.id != 0) out << "Standing: " << app::standing_text(fit) << '\n';
+  if (fit.id != 0) out << "Standing: " << app::terminal_text(app::standing_text(fit)) << '\n';
   if (report.newer_candidate)
     out << "Newer candidate: " << app::fit_brief_text(*report.newer_candidate)
         << " (this report shows the session's accepted fit; rig report " << report.session.id
@@ -166,11 +168,11 @@ void print_report_text(std::ostream& out, const app::Report& report, const Readi
   const db::FitRecord& fit = report.fit;
   const FitResult& r = fit.result;
   print_verdict(out, report);
-  out << "Session " << session.id << " (" << session.source;
-  if (session.sensor) out << ", sensor " << *session.sensor;
+  out << "Session " << session.id << " (" << app::terminal_text(session.source);
+  if (session.sensor) out << ", sensor " << app::terminal_text(*session.sensor);
   out << "), "
       << (fit.id ? "fit " + std::to_string(fit.id) : std::string("fit not stored (--dry-run)"))
-      << ", " << fit.created << "\n";
+      << ", " << app::terminal_text(fit.created) << "\n";
   out << "Model " << solver::to_string(r.model) << ", loss " << solver::to_string(r.loss);
   if (r.loss != solver::Loss::kL2)
     out << " (scale " << fixed(r.loss_scale_nT, 1) << " nT"

@@ -2,7 +2,10 @@
 // before anything is opened for writing (issue 14, "Security"):
 //   - the form's csrf field is this server's token (a page of another site cannot read it);
 //   - the request's Origin is this server (the Host was checked before routing), so that a
-//     cross-origin form post is refused even by a browser that sent the token somehow.
+//     cross-origin form post is refused even by a browser that sent the token somehow;
+//   - the form's uuid field is the UUID of the session at the id (issue 24): a page left open
+//     while its session was deleted (and the id, before schema v10, given again) acts on
+//     nothing else, 409.
 // Then the same rig::app call as `rig tag`, `rig note`, `rig sensor` and `rig delete --yes`.
 #include <sstream>
 
@@ -13,6 +16,11 @@ namespace rig::web {
 namespace {
 
 class Forbidden : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Conflict : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -41,6 +49,22 @@ class Form {
   httplib::Params fields_;
 };
 
+void check_same_session(const httplib::Request& req, const Form& form, const db::Store& store) {
+  const int64_t id = id_match(req);
+  const std::string given = form.value("uuid");
+  std::string there;
+  try {
+    there = store.session(id).uuid;
+  } catch (const db::NotFound&) {  // gone: the page's session is not there to act on
+  }
+  if (given.empty() || given != there)
+    throw Conflict("this page showed session " +
+                   (given.empty() ? std::string("(none named)") : given) + ", and session " +
+                   std::to_string(id) + " is " +
+                   (there.empty() ? std::string("gone") : "another one now (" + there + ")") +
+                   ": nothing was changed; reload the sessions list");
+}
+
 void check_write(const Context& c, const httplib::Request& req, const Form& form) {
   const std::string origin = req.get_header_value("Origin");
   const std::string host = req.get_header_value("Host");
@@ -59,6 +83,15 @@ std::vector<std::string> words(const std::string& text) {
 }
 
 std::string who(const httplib::Request& req) { return "rig serve client " + req.remote_addr; }
+
+// The page of a write that was not made: why, and the way back.
+void send_not_done(httplib::Response& res, const Context& context, const std::string& why,
+                   int status) {
+  app::Html h;
+  h.element("h1", "Not done").element("p", why, {{"class", "error"}});
+  h.open("p").element("a", "Back to the sessions", {{"href", "/"}}).close("p");
+  send_page(res, context, "not done", h, {}, status);
+}
 
 // A write route: on success a redirect (303, so that a reload does not post again) to
 // `where`; a refused write 403, a bad value 400, an unknown session 404, with a page. The body
@@ -85,13 +118,16 @@ httplib::Server::HandlerWithContentReader write_route(const Context& context, Wr
         return;
       }
       db::Store store = context.open(app::StoreAccess::kWrite);
+      try {
+        check_same_session(req, form, store);
+      } catch (const Conflict& e) {
+        send_not_done(res, context, e.what(), 409);
+        return;
+      }
       res.set_redirect(fn(context, req, form, store), 303);
     } catch (...) {
       const Failure failure = current_failure();
-      app::Html h;
-      h.element("h1", "Not done").element("p", failure.message, {{"class", "error"}});
-      h.open("p").element("a", "Back to the sessions", {{"href", "/"}}).close("p");
-      send_page(res, context, "not done", h, {}, failure.status);
+      send_not_done(res, context, failure.message, failure.status);
     }
   };
 }

@@ -3,9 +3,11 @@
 // Destructors never throw. Every SQL string of the project lives inside db/.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -39,6 +41,13 @@ class DatabaseRefused : public Error {
  public:
   using Error::Error;
 };
+
+// Issue 24: SQLite takes an empty file for an empty database (a reading command then made it
+// a 90 KB store) and a file cut short for one that reads until the page it lacks. Throws
+// DatabaseRefused ("not a rig database: 0 bytes") for a regular file at `path` that is empty,
+// unless `empty_ok` (import, run and demo make a database of it), or shorter than its SQLite
+// header says. Anything else (missing, no SQLite file at all) is left to the open to refuse.
+void refuse_empty_or_truncated(const std::filesystem::path& path, bool empty_ok);
 
 class Statement;
 class CachedStatement;
@@ -95,14 +104,25 @@ class Database {
   bool in_transaction() const;
   void execute_noexcept(const char* sql) noexcept;  // for rollbacks in destructors
   PgConnection* central() const { return pg_.get(); }
+  // How long a write waits for another connection's write lock (SQLite; the central store's
+  // server queues writers itself), and what it is told meanwhile: after a second, then every
+  // 5 s, on the waiting thread (`waiting` must not throw). Default: 5 s, told nothing. A run's
+  // commits wait as long as its procedure allows (issue 24: a `rig import` suspended with
+  // Ctrl-Z failed a run after 5 s).
+  void set_lock_wait(std::chrono::milliseconds limit,
+                     std::function<void(std::chrono::milliseconds waited)> waiting = {});
 
  private:
   struct Closer {
     void operator()(sqlite3* db) const noexcept;
   };
+  struct LockWait;
+  static int on_busy(void* wait, int attempt) noexcept;
   // Before db_: destroyed after it, which close_v2 allows (the close waits for the last
   // statement), and so that a moved-from Database drops its statements with its handle.
   std::unique_ptr<StatementCache> cache_;
+  // Where on_busy keeps its count: it stays put when the Database is moved; outlives db_.
+  std::unique_ptr<LockWait> lock_wait_;
   std::unique_ptr<sqlite3, Closer> db_;
   std::unique_ptr<PgConnection> pg_;
   std::filesystem::path path_;
