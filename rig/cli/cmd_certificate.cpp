@@ -5,8 +5,8 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/certificate.h"
-#include "rig/app/files.h"
+#include "rig/app/export/certificate.h"
+#include "rig/app/common/files.h"
 #include "version.h"
 
 namespace rig::cli {

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "command.h"
-#include "rig/app/demo.h"
+#include "rig/app/run/demo.h"
 #include "run_output.h"
 #include "version.h"
 

@@ -6,9 +6,9 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/export_formats.h"
-#include "rig/app/files.h"
-#include "rig/app/fits.h"
+#include "rig/app/export/export_formats.h"
+#include "rig/app/common/files.h"
+#include "rig/app/fit/fits.h"
 
 namespace rig::cli {
 

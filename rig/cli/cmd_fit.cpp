@@ -7,9 +7,9 @@
 #include "command.h"
 #include "output.h"
 #include "report.h"
-#include "rig/app/files.h"
-#include "rig/app/fit_request.h"
-#include "rig/app/report_html.h"
+#include "rig/app/common/files.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/review/report_html.h"
 #include "version.h"
 
 namespace rig::cli {

@@ -5,9 +5,9 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/fits.h"
-#include "rig/app/store_access.h"
-#include "rig/app/text_escape.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/common/store_access.h"
+#include "rig/app/common/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {

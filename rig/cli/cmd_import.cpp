@@ -7,7 +7,7 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/import.h"
+#include "rig/app/run/import.h"
 #include "version.h"
 
 namespace rig::cli {

@@ -5,9 +5,9 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/fits.h"
-#include "rig/app/session_admin.h"
-#include "rig/app/text_escape.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/review/session_admin.h"
+#include "rig/app/common/text_escape.h"
 
 namespace rig::cli {
 

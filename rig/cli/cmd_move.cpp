@@ -6,8 +6,8 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/profiles.h"
-#include "rig/app/turntable_actions.h"
+#include "rig/app/common/profiles.h"
+#include "rig/app/run/turntable_actions.h"
 #include "run_output.h"
 
 namespace rig::cli {

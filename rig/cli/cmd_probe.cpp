@@ -6,9 +6,9 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/probe.h"
+#include "rig/app/run/probe.h"
 #include "turntable_text.h"
-#include "rig/app/profiles.h"
+#include "rig/app/common/profiles.h"
 
 namespace rig::cli {
 

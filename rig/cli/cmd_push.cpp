@@ -5,8 +5,8 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/push.h"
-#include "rig/app/text_escape.h"
+#include "rig/app/central/push.h"
+#include "rig/app/common/text_escape.h"
 
 namespace rig::cli {
 

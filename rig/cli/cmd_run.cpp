@@ -4,9 +4,9 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/profiles.h"
-#include "rig/app/run.h"
-#include "rig/app/store_access.h"
+#include "rig/app/common/profiles.h"
+#include "rig/app/run/run.h"
+#include "rig/app/common/store_access.h"
 #include "run_output.h"
 #include "version.h"
 

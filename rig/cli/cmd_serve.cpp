@@ -12,7 +12,7 @@
 
 #include "command.h"
 #include "exit_codes.h"
-#include "rig/app/store_access.h"
+#include "rig/app/common/store_access.h"
 #include "rig/web/server.h"
 #include "version.h"
 

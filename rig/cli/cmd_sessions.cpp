@@ -5,10 +5,10 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/fits.h"
-#include "rig/app/session_admin.h"
-#include "rig/app/sessions.h"
-#include "rig/app/text_escape.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/review/session_admin.h"
+#include "rig/app/review/sessions.h"
+#include "rig/app/common/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {

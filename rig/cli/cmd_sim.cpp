@@ -5,7 +5,7 @@
 
 #include "command.h"
 #include "rig/drivers/simulator.h"
-#include "rig/app/profiles.h"
+#include "rig/app/common/profiles.h"
 
 namespace rig::cli {
 

@@ -4,7 +4,7 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/turntable_actions.h"
+#include "rig/app/run/turntable_actions.h"
 #include "run_output.h"
 #include "turntable_text.h"
 

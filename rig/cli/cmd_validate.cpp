@@ -8,8 +8,8 @@
 #include "exit_codes.h"
 #include "output.h"
 #include "rig/procedures/plan.h"
-#include "rig/app/profiles.h"
-#include "rig/app/validate.h"
+#include "rig/app/common/profiles.h"
+#include "rig/app/run/validate.h"
 #include "table.h"
 
 namespace rig::cli {

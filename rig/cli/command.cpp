@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "rig/app/sessions.h"
+#include "rig/app/review/sessions.h"
 
 namespace rig::cli {
 

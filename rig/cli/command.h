@@ -9,7 +9,7 @@
 #include <functional>
 #include <string>
 
-#include "rig/app/profiles.h"
+#include "rig/app/common/profiles.h"
 #include "rig/db/store.h"
 
 namespace rig::cli {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "command.h"
-#include "rig/app/store_access.h"
+#include "rig/app/common/store_access.h"
 
 namespace rig::cli {
 

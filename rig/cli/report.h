@@ -5,7 +5,7 @@
 #include <optional>
 #include <ostream>
 
-#include "rig/app/report.h"
+#include "rig/app/review/report.h"
 
 namespace rig::cli {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "output.h"
-#include "rig/app/text_escape.h"
+#include "rig/app/common/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {

@@ -5,8 +5,8 @@
 #include "output.h"
 #include "report.h"
 #include "report_sections.h"
-#include "rig/app/fits.h"
-#include "rig/app/text_escape.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/common/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {

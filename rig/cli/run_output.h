@@ -15,7 +15,7 @@
 #include <string>
 
 #include "command.h"
-#include "rig/app/run.h"
+#include "rig/app/run/run.h"
 
 namespace rig::cli {
 

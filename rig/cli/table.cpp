@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "rig/app/text_escape.h"
+#include "rig/app/common/text_escape.h"
 
 namespace rig::cli {
 

@@ -10,10 +10,10 @@
 //   latest) GET /api/sessions/ID/fits/N/report            rig report --json --fit N
 #include <nlohmann/json.hpp>
 
-#include "rig/app/fits.h"
-#include "rig/app/report.h"
-#include "rig/app/session_admin.h"
-#include "rig/app/sessions.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/review/report.h"
+#include "rig/app/review/session_admin.h"
+#include "rig/app/review/sessions.h"
 #include "routes.h"
 
 namespace rig::web {

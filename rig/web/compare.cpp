@@ -1,13 +1,13 @@
 // Two fits side by side: /compare?a=SESSION[:FIT]&b=SESSION[:FIT] (the page) and /api/compare
 // (the same comparison model as JSON). A session without :FIT means its accepted fit, else
 // its latest; two sessions must be of the same sensor.
-#include "rig/app/compare.h"
+#include "rig/app/review/compare.h"
 
 #include <nlohmann/json.hpp>
 
 #include "page.h"
-#include "rig/app/fits.h"
-#include "rig/app/report_html.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/review/report_html.h"
 
 namespace rig::web {
 

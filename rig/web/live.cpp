@@ -5,7 +5,7 @@
 // ms: a page hears of each step when it is stored, without asking many times a second. The
 // script writes what it gets as text (textContent), never as markup; the coverage map is
 // rig::plot's SVG, parsed as an inert document.
-#include "rig/app/live.h"
+#include "rig/app/run/live.h"
 
 #include <atomic>
 #include <chrono>

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "rig/app/report_html.h"
+#include "rig/app/review/report_html.h"
 
 namespace rig::web {
 

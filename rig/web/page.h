@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "http.h"
-#include "rig/app/html.h"
+#include "rig/app/common/html.h"
 #include "rig/solver/reading.h"
 #include "routes.h"
 

@@ -4,11 +4,11 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
-#include "rig/app/compare.h"
-#include "rig/app/fits.h"
-#include "rig/app/report.h"
-#include "rig/app/report_html.h"
-#include "rig/app/sessions.h"
+#include "rig/app/review/compare.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/review/report.h"
+#include "rig/app/review/report_html.h"
+#include "rig/app/review/sessions.h"
 #include "rig/solver/fit.h"
 
 namespace rig::web {

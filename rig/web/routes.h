@@ -10,8 +10,8 @@
 #include <string>
 
 #include "http.h"
-#include "rig/app/session_admin.h"
-#include "rig/app/store_access.h"
+#include "rig/app/review/session_admin.h"
+#include "rig/app/common/store_access.h"
 #include "rig/db/store.h"
 #include "rig/web/server.h"
 

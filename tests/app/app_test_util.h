@@ -5,7 +5,7 @@
 #include <string>
 
 #include "process.h"
-#include "rig/app/store_access.h"
+#include "rig/app/common/store_access.h"
 #include "rig/db/csv_import.h"
 
 namespace rig::app::testing {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "process.h"
-#include "rig/app/files.h"
+#include "rig/app/common/files.h"
 
 namespace rig::app::testing {
 namespace {

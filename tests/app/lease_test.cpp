@@ -9,8 +9,8 @@
 #include <fstream>
 
 #include "app_test_util.h"
-#include "rig/app/profiles.h"
-#include "rig/app/run.h"
+#include "rig/app/common/profiles.h"
+#include "rig/app/run/run.h"
 #include "rig/drivers/simulator.h"
 
 namespace rig::app::testing {

@@ -1,4 +1,4 @@
-#include "rig/app/report_html.h"
+#include "rig/app/review/report_html.h"
 
 #include <gtest/gtest.h>
 
@@ -6,8 +6,8 @@
 #include <thread>
 
 #include "app_test_util.h"
-#include "rig/app/fit_request.h"
-#include "rig/app/profiles.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/common/profiles.h"
 
 namespace rig::app::testing {
 namespace {

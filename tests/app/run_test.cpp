@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "app_test_util.h"
-#include "rig/app/demo.h"
-#include "rig/app/profiles.h"
-#include "rig/app/run.h"
-#include "rig/app/turntable_actions.h"
+#include "rig/app/run/demo.h"
+#include "rig/app/common/profiles.h"
+#include "rig/app/run/run.h"
+#include "rig/app/run/turntable_actions.h"
 #include "rig/drivers/simulator.h"
 
 namespace rig::app::testing {

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app_test_util.h"
-#include "rig/app/sessions.h"
+#include "rig/app/review/sessions.h"
 
 namespace rig::app::testing {
 namespace {

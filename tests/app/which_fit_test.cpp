@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app_test_util.h"
-#include "rig/app/certificate.h"
-#include "rig/app/export_formats.h"
-#include "rig/app/fit_request.h"
-#include "rig/app/fits.h"
-#include "rig/app/sessions.h"
+#include "rig/app/export/certificate.h"
+#include "rig/app/export/export_formats.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/review/sessions.h"
 
 namespace rig::app::testing {
 namespace {

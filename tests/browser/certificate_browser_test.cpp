@@ -11,11 +11,11 @@
 
 #include "chromium.h"
 #include "process.h"
-#include "rig/app/certificate.h"
-#include "rig/app/demo.h"
-#include "rig/app/fit_request.h"
-#include "rig/app/fits.h"
-#include "rig/app/store_access.h"
+#include "rig/app/export/certificate.h"
+#include "rig/app/run/demo.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/common/store_access.h"
 #include "rig/db/csv_import.h"
 
 namespace rig::app {

@@ -16,10 +16,10 @@
 
 #include "chromium.h"
 #include "process.h"
-#include "rig/app/demo.h"
-#include "rig/app/fit_request.h"
-#include "rig/app/report_html.h"
-#include "rig/app/store_access.h"
+#include "rig/app/run/demo.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/review/report_html.h"
+#include "rig/app/common/store_access.h"
 #include "rig/db/csv_import.h"
 
 namespace rig::app {

@@ -5,7 +5,7 @@
 #include <thread>
 
 #include "central_fixture.h"
-#include "rig/app/store_access.h"
+#include "rig/app/common/store_access.h"
 #include "rig/db/push.h"
 
 namespace rig::testing {

@@ -1,15 +1,15 @@
 // The certificate's model: what it refuses, and that its uncertainties are the covariance
 // propagated correctly (against the analytic Jacobian of M = A^-1).
-#include "rig/app/certificate.h"
+#include "rig/app/export/certificate.h"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "export_test_util.h"
-#include "rig/app/fit_request.h"
-#include "rig/app/fits.h"
-#include "rig/app/store_access.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/common/store_access.h"
 #include "rig/db/csv_import.h"
 #include "rig/db/fit_json.h"
 

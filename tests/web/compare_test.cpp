@@ -3,7 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "rig/app/fits.h"
+#include "rig/app/fit/fits.h"
 #include "web_test_util.h"
 
 namespace rig::web {

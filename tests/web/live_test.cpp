@@ -3,7 +3,7 @@
 // while `rig run` drives `rig sim`: the step count shown advances without a reload.
 //
 // RIG_SERVE_SCREENSHOTS=DIR keeps the live page's screenshot there (docs/serve-live.png).
-#include "rig/app/live.h"
+#include "rig/app/run/live.h"
 
 #include <signal.h>
 
@@ -15,8 +15,8 @@
 
 #include "chromium.h"
 #include "png_pixels.h"
-#include "rig/app/profiles.h"
-#include "rig/app/run.h"
+#include "rig/app/common/profiles.h"
+#include "rig/app/run/run.h"
 #include "web_test_util.h"
 
 namespace rig::web {

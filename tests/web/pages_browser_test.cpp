@@ -8,8 +8,8 @@
 
 #include "chromium.h"
 #include "png_pixels.h"
-#include "rig/app/demo.h"
-#include "rig/app/report_html.h"
+#include "rig/app/run/demo.h"
+#include "rig/app/review/report_html.h"
 #include "web_test_util.h"
 
 namespace rig::web {

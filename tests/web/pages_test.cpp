@@ -1,7 +1,7 @@
 // The pages as HTML: the sessions list and a session, every text a user wrote escaped, and no
 // path that reaches outside the routes.
-#include "rig/app/fits.h"
-#include "rig/app/report_html.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/review/report_html.h"
 #include "web_test_util.h"
 
 namespace rig::web {

@@ -14,8 +14,8 @@
 #include <thread>
 
 #include "process.h"
-#include "rig/app/fit_request.h"
-#include "rig/app/store_access.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/common/store_access.h"
 #include "rig/db/csv_import.h"
 #include "rig/web/server.h"
 

@@ -1,12 +1,12 @@
-#include "rig/app/push.h"
+#include "rig/app/central/push.h"
 
 #include <future>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 
-#include "process.h"
-#include "rig/app/store_access.h"
+#include "common/process.h"
+#include "rig/app/common/store_access.h"
 
 namespace rig::app {
 

@@ -1,4 +1,4 @@
-#include "rig/app/files.h"
+#include "rig/app/common/files.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -1,4 +1,4 @@
-#include "rig/app/html.h"
+#include "rig/app/common/html.h"
 
 #include "rig/plot/svg.h"
 

@@ -1,4 +1,4 @@
-#include "iso_time.h"
+#include "common/iso_time.h"
 
 #include <chrono>
 #include <cstdio>

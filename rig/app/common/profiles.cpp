@@ -1,4 +1,4 @@
-#include "rig/app/profiles.h"
+#include "rig/app/common/profiles.h"
 
 namespace rig::app {
 

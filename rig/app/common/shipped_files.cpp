@@ -1,4 +1,4 @@
-#include "rig/app/shipped_files.h"
+#include "rig/app/common/shipped_files.h"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "rig/app/store_access.h"
+#include "rig/app/common/store_access.h"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "process.h"
+#include "common/process.h"
 
 namespace rig::app {
 

@@ -1,4 +1,4 @@
-#include "rig/app/text_escape.h"
+#include "rig/app/common/text_escape.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "ardupilot_rotations.h"
+#include "export/ardupilot_rotations.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -1,6 +1,6 @@
 // ArduPilot and PX4 parameter files (autopilot_export.h): the symmetric factor of the
 // correction, in each autopilot's units and sign convention, checked against its limits.
-#include "rig/app/autopilot_export.h"
+#include "rig/app/export/autopilot_export.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
@@ -9,10 +9,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "ardupilot_rotations.h"
-#include "export_common.h"
-#include "px4_thresholds.h"
-#include "rig/app/text_escape.h"
+#include "export/ardupilot_rotations.h"
+#include "export/export_common.h"
+#include "export/px4_thresholds.h"
+#include "rig/app/common/text_escape.h"
 
 namespace rig::app {
 

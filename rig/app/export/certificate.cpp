@@ -1,7 +1,7 @@
 // The certificate's model: the accepted fit's deployed correction with the expanded
 // uncertainty of each parameter, and the corrected total-field error with its uncertainty, both
 // propagated from the fit's parameter covariance by first-order (delta method) Jacobians.
-#include "rig/app/certificate.h"
+#include "rig/app/export/certificate.h"
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <map>
 #include <stdexcept>
 
-#include "digest.h"
-#include "rig/app/fits.h"
+#include "common/digest.h"
+#include "rig/app/fit/fits.h"
 #include "rig/drivers/profile.h"
 #include "rig/procedures/procedure.h"
 

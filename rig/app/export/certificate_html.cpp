@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "rig/app/certificate.h"
-#include "rig/app/html.h"
+#include "rig/app/export/certificate.h"
+#include "rig/app/common/html.h"
 
 namespace rig::app {
 

@@ -1,10 +1,10 @@
-#include "export_common.h"
+#include "export/export_common.h"
 
 #include <cstdio>
 #include <stdexcept>
 
-#include "rig/app/fits.h"
-#include "rig/app/text_escape.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/common/text_escape.h"
 
 namespace rig::app::internal {
 

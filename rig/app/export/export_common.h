@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "rig/app/export_formats.h"
-#include "rig/app/report.h"
+#include "rig/app/export/export_formats.h"
+#include "rig/app/review/report.h"
 #include "rig/solver/fit.h"
 
 namespace rig::app::internal {

@@ -1,4 +1,4 @@
-#include "rig/app/export_formats.h"
+#include "rig/app/export/export_formats.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,10 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "export_common.h"
-#include "rig/app/autopilot_export.h"
-#include "rig/app/fits.h"
-#include "rig/app/text_escape.h"
+#include "export/export_common.h"
+#include "rig/app/export/autopilot_export.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/common/text_escape.h"
 
 namespace rig::app {
 

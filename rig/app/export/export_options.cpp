@@ -1,4 +1,4 @@
-#include "rig/app/export_options.h"
+#include "rig/app/export/export_options.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,9 +1,9 @@
-#include "px4_thresholds.h"
+#include "export/px4_thresholds.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "export_common.h"
+#include "export/export_common.h"
 
 namespace rig::app::internal {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "rig/app/export_formats.h"
+#include "rig/app/export/export_formats.h"
 
 namespace rig::app::internal {
 

@@ -1,10 +1,10 @@
-#include "rig/app/fit_request.h"
+#include "rig/app/fit/fit_request.h"
 
 #include <sstream>
 #include <stdexcept>
 
-#include "rig/app/fit_verdict.h"
-#include "rig/app/orthogonality_file.h"
+#include "rig/app/fit/fit_verdict.h"
+#include "rig/app/fit/orthogonality_file.h"
 #include "rig/procedures/procedure.h"
 
 namespace rig::app {

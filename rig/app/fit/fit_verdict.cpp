@@ -1,4 +1,4 @@
-#include "rig/app/fit_verdict.h"
+#include "rig/app/fit/fit_verdict.h"
 
 #include <cmath>
 #include <cstdio>

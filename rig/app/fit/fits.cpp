@@ -1,4 +1,4 @@
-#include "rig/app/fits.h"
+#include "rig/app/fit/fits.h"
 
 #include <pwd.h>
 #include <unistd.h>

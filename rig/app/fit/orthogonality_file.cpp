@@ -1,4 +1,4 @@
-#include "rig/app/orthogonality_file.h"
+#include "rig/app/fit/orthogonality_file.h"
 
 #include <Eigen/LU>  // determinant(): Core alone declares it without a definition
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "rig/app/session_fit.h"
+#include "rig/app/fit/session_fit.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "rig/app/compare.h"
+#include "rig/app/review/compare.h"
 
 #include <algorithm>
 #include <charconv>
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "rig/app/html.h"
+#include "rig/app/common/html.h"
 #include "rig/plot/bar_chart.h"
 
 namespace rig::app {

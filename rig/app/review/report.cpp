@@ -1,9 +1,9 @@
-#include "rig/app/report.h"
+#include "rig/app/review/report.h"
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "rig/app/fits.h"
+#include "rig/app/fit/fits.h"
 #include "rig/db/fit_json.h"
 
 namespace rig::app {

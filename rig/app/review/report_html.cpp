@@ -3,7 +3,7 @@
 // of the stored texts), then the sections format what they are given (STYLE.md, 14). Markup
 // comes from literals here and from rig::plot; every other string goes through Html::text()
 // or an attribute value, both escaped (STYLE.md, 13).
-#include "rig/app/report_html.h"
+#include "rig/app/review/report_html.h"
 
 #include <algorithm>
 #include <array>
@@ -12,10 +12,10 @@
 #include <initializer_list>
 #include <map>
 
-#include "digest.h"
-#include "iso_time.h"
-#include "rig/app/html.h"
-#include "rig/app/sessions.h"
+#include "common/digest.h"
+#include "common/iso_time.h"
+#include "rig/app/common/html.h"
+#include "rig/app/review/sessions.h"
 #include "rig/drivers/profile.h"
 #include "rig/plot/bar_chart.h"
 #include "rig/plot/scatter.h"

@@ -1,4 +1,4 @@
-#include "rig/app/session_admin.h"
+#include "rig/app/review/session_admin.h"
 
 #include <chrono>
 #include <cstdio>

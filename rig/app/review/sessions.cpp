@@ -1,4 +1,4 @@
-#include "rig/app/sessions.h"
+#include "rig/app/review/sessions.h"
 
 #include <charconv>
 #include <nlohmann/json.hpp>

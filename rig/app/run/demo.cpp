@@ -1,4 +1,4 @@
-#include "rig/app/demo.h"
+#include "rig/app/run/demo.h"
 
 #include <stdlib.h>
 
@@ -6,8 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "rig/app/shipped_files.h"
-#include "rig/app/store_access.h"
+#include "rig/app/common/shipped_files.h"
+#include "rig/app/common/store_access.h"
 #include "rig/drivers/simulator.h"
 
 namespace rig::app {

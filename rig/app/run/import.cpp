@@ -1,6 +1,6 @@
-#include "rig/app/import.h"
+#include "rig/app/run/import.h"
 
-#include "rig/app/store_access.h"
+#include "rig/app/common/store_access.h"
 
 namespace rig::app {
 

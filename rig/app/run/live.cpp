@@ -1,11 +1,11 @@
-#include "rig/app/live.h"
+#include "rig/app/run/live.h"
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <utility>
 
-#include "iso_time.h"
+#include "common/iso_time.h"
 #include "rig/drivers/profile.h"
 #include "rig/plot/sphere_map.h"
 #include "rig/procedures/plan.h"

@@ -1,9 +1,9 @@
-#include "rig/app/probe.h"
+#include "rig/app/run/probe.h"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "rig/app/turntable_actions.h"
+#include "rig/app/run/turntable_actions.h"
 #include "rig/drivers/modbus_devices.h"
 
 namespace rig::app {

@@ -1,12 +1,12 @@
-#include "rig/app/run.h"
+#include "rig/app/run/run.h"
 
 #include <chrono>
 #include <sstream>
 #include <stdexcept>
 
-#include "process.h"
-#include "rig/app/fit_request.h"
-#include "rig/app/session_fit.h"
+#include "common/process.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/fit/session_fit.h"
 #include "rig/drivers/heartbeat.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/solver/fit.h"

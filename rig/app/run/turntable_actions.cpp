@@ -1,4 +1,4 @@
-#include "rig/app/turntable_actions.h"
+#include "rig/app/run/turntable_actions.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-#include "rig/app/validate.h"
+#include "rig/app/run/validate.h"
 
 #include <nlohmann/json.hpp>
 

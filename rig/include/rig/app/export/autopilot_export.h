@@ -15,7 +15,7 @@
 
 #include <string>
 
-#include "rig/app/export_formats.h"
+#include "rig/app/export/export_formats.h"
 #include "rig/solver/reading.h"
 
 namespace rig::app {

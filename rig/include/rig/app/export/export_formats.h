@@ -13,8 +13,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "rig/app/export_options.h"
-#include "rig/app/report.h"
+#include "rig/app/export/export_options.h"
+#include "rig/app/review/report.h"
 
 namespace rig::app {
 

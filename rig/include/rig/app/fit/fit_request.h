@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "rig/app/report.h"
-#include "rig/app/session_fit.h"
+#include "rig/app/review/report.h"
+#include "rig/app/fit/session_fit.h"
 
 namespace rig::app {
 

@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "rig/app/export_formats.h"
-#include "rig/app/report.h"
+#include "rig/app/export/export_formats.h"
+#include "rig/app/review/report.h"
 #include "rig/db/store.h"
 
 namespace rig::app {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "rig/app/report.h"
+#include "rig/app/review/report.h"
 #include "rig/db/store.h"
 #include "rig/solver/fit.h"
 

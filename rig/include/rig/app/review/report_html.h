@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "rig/app/fits.h"
-#include "rig/app/report.h"
+#include "rig/app/fit/fits.h"
+#include "rig/app/review/report.h"
 #include "rig/db/store.h"
 
 namespace rig::app {

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "rig/app/sessions.h"
+#include "rig/app/review/sessions.h"
 #include "rig/db/store.h"
 
 namespace rig::app {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "rig/app/report.h"
+#include "rig/app/review/report.h"
 #include "rig/db/store.h"
 
 namespace rig::app {

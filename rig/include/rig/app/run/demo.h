@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "rig/app/profiles.h"
-#include "rig/app/run.h"
+#include "rig/app/common/profiles.h"
+#include "rig/app/run/run.h"
 
 namespace rig::app {
 

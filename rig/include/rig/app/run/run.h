@@ -13,7 +13,7 @@
 #include <optional>
 #include <string>
 
-#include "rig/app/report.h"
+#include "rig/app/review/report.h"
 #include "rig/db/store.h"
 #include "rig/drivers/profile.h"
 #include "rig/procedures/plan.h"

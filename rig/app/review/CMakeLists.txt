@@ -1,0 +1,10 @@
+# rig::app review: reading stored sessions: the session list and summaries, tags, notes and
+# deletion, comparing two fits, the report model and its HTML rendering. May use common, fit,
+# db, solver and plot.
+target_sources(rig_app PRIVATE
+  compare.cpp
+  report.cpp
+  report_html.cpp
+  session_admin.cpp
+  sessions.cpp
+)
