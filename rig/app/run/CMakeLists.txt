@@ -1,7 +1,8 @@
 # rig::app run: making sessions, on the rig or from a file: validating and planning a
 # procedure, running and resuming it with its observer, the live view's state, the demo,
 # turntable actions (probe, move) and the CSV import. May use common, fit (a run fits at its
-# end), procedures, drivers and db.
+# end), review (the report a run ends with, the session summaries the live view shows),
+# procedures, drivers and db.
 target_sources(rig_app PRIVATE
   demo.cpp
   import.cpp
