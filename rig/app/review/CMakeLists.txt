@@ -5,6 +5,7 @@ target_sources(rig_app PRIVATE
   compare.cpp
   report.cpp
   report_html.cpp
+  report_page_data.cpp
   session_admin.cpp
   sessions.cpp
 )

@@ -1,0 +1,73 @@
+#include "review/report_page_data.h"
+
+#include <algorithm>
+
+#include "common/digest.h"
+#include "common/iso_time.h"
+#include "rig/app/review/sessions.h"
+#include "rig/drivers/profile.h"
+#include "rig/procedures/procedure.h"
+
+namespace rig::app::internal {
+
+PageData read_page_data(const Report& report, const db::Store& store) {
+  PageData data;
+  const int64_t id = report.session.id;
+  data.steps = store.steps(id);
+  data.events = store.events(id);
+
+  // Time 0 is the first step's start or the first event, whichever came first.
+  std::optional<double> origin;
+  const auto earliest = [&](const std::optional<std::string>& time) {
+    if (const auto t = time ? iso8601_seconds(*time) : std::nullopt)
+      origin = std::min(origin.value_or(*t), *t);
+  };
+  for (const auto& s : data.steps) earliest(s.started);
+  if (origin)  // events alone (an import) make no timeline
+    for (const auto& e : data.events) earliest(e.time);
+  for (std::size_t i = 0; i < data.steps.size(); ++i) {
+    const db::StepRecord& s = data.steps[i];
+    StepView v{i, {}, {}, 0};
+    if (origin && s.started && s.finished) {
+      const auto a = iso8601_seconds(*s.started), b = iso8601_seconds(*s.finished);
+      if (a && b) v.start_s = *a - *origin, v.end_s = *b - *origin;
+    }
+    data.step_views.push_back(v);
+  }
+  for (const auto& e : data.events) {
+    const auto t = iso8601_seconds(e.time);
+    data.event_s.push_back(origin && t ? std::optional<double>(*t - *origin) : std::nullopt);
+  }
+  const std::vector<int> attempts = unstable_attempts(data.steps, data.events);
+  for (std::size_t i = 0; i < data.step_views.size(); ++i)
+    data.step_views[i].failed_attempts = attempts[i];
+  // The field each reading measured: its carrier step's average, else any step of that label.
+  for (const auto& r : report.fit.result.readings) {
+    const db::StepRecord* best = nullptr;
+    for (const auto& s : data.steps) {
+      if (s.label != r.label || !s.mean_nT) continue;
+      if (!best || (s.phase == db::kCarrierPhase && best->phase != db::kCarrierPhase)) best = &s;
+    }
+    data.directions.push_back(best ? best->mean_nT : std::nullopt);
+  }
+  const auto& session = report.session;
+  if (session.rig_profile) {
+    data.profile_sha256 = sha256_hex(*session.rig_profile);
+    try {
+      data.profile_name = drivers::parse_profile(*session.rig_profile, "stored profile").name;
+    } catch (const std::exception&) {
+      data.profile_name = "(the stored text does not parse)";
+    }
+  }
+  if (session.procedure) {
+    try {
+      data.procedure_name =
+          procedures::parse_procedure(*session.procedure, "stored procedure").name;
+    } catch (const std::exception&) {
+      data.procedure_name = "(the stored text does not parse)";
+    }
+  }
+  return data;
+}
+
+}  // namespace rig::app::internal
