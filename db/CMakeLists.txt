@@ -9,6 +9,10 @@ add_library(rig_db
   src/push_content.cpp
   src/push_verify.cpp
   src/store.cpp
+  src/store_sessions.cpp
+  src/store_steps.cpp
+  src/store_fits.cpp
+  src/store_events.cpp
   src/store_leases.cpp
   src/store_readings.cpp
   src/reading_blocks.cpp

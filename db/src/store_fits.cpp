@@ -1,0 +1,279 @@
+// The store's fits (store.cpp): adding one (compactly when its readings can be made again),
+// reading, accepting, listing.
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <unordered_set>
+#include <utility>
+
+#include "rig/db/fit_json.h"
+#include "rig/db/label_rule.h"
+#include "rig/db/store.h"
+#include "rig/solver/huge_pages.h"
+#include "utf8.h"
+#include "write_scope.h"
+
+namespace rig::db {
+namespace {
+
+using solver::Vec3;
+
+constexpr const char* kFitColumns =
+    "id, session_id, created, options, result, status, reasons, accepted_by, accepted_at, "
+    "cv_after FROM fits ";
+
+// A fit the store can keep without its per-reading results: one of solver::fit() (affine or
+// scalar, F^ = M (Fm - b) on every pair) made from the pairs `source` names.
+bool compactable(const solver::FitResult& r, const std::optional<PairSource>& source) {
+  using solver::Model;
+  return source && source->count == r.readings.size() &&
+         (r.model == Model::kAffine || r.model == Model::kScalar) && !r.attitude &&
+         !r.orthogonality;
+}
+
+// The cross-validated errors as little-endian doubles, NaN where a reading has none; empty
+// when no reading has one.
+std::vector<std::byte> cv_after_bytes(const solver::FitResult& r) {
+  const bool any = std::any_of(r.readings.begin(), r.readings.end(),
+                               [](const auto& x) { return x.cv_after_nT.has_value(); });
+  std::vector<std::byte> bytes;
+  if (!any) return bytes;
+  bytes.reserve(8 * r.readings.size());
+  for (const auto& x : r.readings) {
+    const auto bits = std::bit_cast<uint64_t>(x.cv_after_nT.value_or(std::nan("")));
+    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<std::byte>((bits >> (8 * i)) & 0xff));
+  }
+  return bytes;
+}
+
+double cv_after_at(std::span<const std::byte> bytes, std::size_t i) {
+  uint64_t bits = 0;
+  for (int k = 0; k < 8; ++k)
+    bits |= static_cast<uint64_t>(std::to_integer<unsigned>(bytes[8 * i + k])) << (8 * k);
+  return std::bit_cast<double>(bits);
+}
+
+nlohmann::json source_json(const PairSource& source) {
+  return {{"include_unstable", source.include_unstable},
+          {"last_carrier_step", source.last_carrier_step},
+          {"count", source.count}};
+}
+
+PairSource source_from_json(const nlohmann::json& j) {
+  return {j.at("include_unstable").get<bool>(), j.at("last_carrier_step").get<int64_t>(),
+          j.at("count").get<std::size_t>()};
+}
+
+FitStatus fit_status_from_string(const std::string& text) {
+  if (text == "candidate") return FitStatus::kCandidate;
+  if (text == "accepted") return FitStatus::kAccepted;
+  if (text == "rejected") return FitStatus::kRejected;
+  throw Error("unknown fit status '" + text + "' in the database", SQLITE_CORRUPT);
+}
+
+}  // namespace
+
+std::string_view to_string(FitStatus status) {
+  switch (status) {
+    case FitStatus::kCandidate:
+      return "candidate";
+    case FitStatus::kAccepted:
+      return "accepted";
+    case FitStatus::kRejected:
+      return "rejected";
+  }
+  return "unknown";
+}
+
+FitRecord Store::read_fit(const Statement& s, FitReadings readings) const {
+  FitRecord r;
+  r.id = s.get_int(0);
+  r.session_id = s.get_int(1);
+  r.created = s.get_text(2);
+  std::optional<PairSource> source;
+  try {
+    r.options = fit_options_from_json(nlohmann::json::parse(s.get_text(3)));
+    const nlohmann::json result = nlohmann::json::parse(s.get_text(4));
+    r.result = fit_result_from_json(result);
+    if (result.contains("readings_from")) source = source_from_json(result.at("readings_from"));
+    r.reasons = nlohmann::json::parse(s.get_text(6)).get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("fit " + std::to_string(r.id) + ": stored JSON does not parse: " + e.what(),
+                SQLITE_MISMATCH);
+  } catch (const Error& e) {
+    throw Error("fit " + std::to_string(r.id) + ": " + e.what(), e.code());
+  }
+  r.status = fit_status_from_string(s.get_text(5));
+  if (!s.is_null(7)) r.accepted_by = s.get_text(7);
+  if (!s.is_null(8)) r.accepted_at = s.get_text(8);
+  if (source && readings == FitReadings::kWith) make_readings_again(*source, s.get_blob(9), &r);
+  return r;
+}
+
+// The per-reading results of a fit stored without them: evaluated again on the pairs it was
+// made from (solver::evaluate: the same numbers), with its outlier flags and its
+// cross-validated errors.
+void Store::make_readings_again(const PairSource& source, std::span<const std::byte> cv_after,
+                                FitRecord* fit) const {
+  const std::string which =
+      "fit " + std::to_string(fit->id) + " of session " + std::to_string(fit->session_id);
+  const auto pairs =
+      pairs_up_to(fit->session_id, source.include_unstable, source.last_carrier_step, nullptr);
+  if (pairs.size() != source.count) {
+    throw Error(which + " was made from " + std::to_string(source.count) +
+                    " reading pairs, and the session now has " + std::to_string(pairs.size()) +
+                    " up to the same step: its readings changed after the fit",
+                SQLITE_CORRUPT);
+  }
+  if (!cv_after.empty() && cv_after.size() != 8 * pairs.size()) {
+    throw Error(which + ": its cross-validated errors are " + std::to_string(cv_after.size()) +
+                    " bytes for " + std::to_string(pairs.size()) + " readings",
+                SQLITE_CORRUPT);
+  }
+  solver::FitResult& result = fit->result;
+  result.readings = solver::evaluate(pairs, result.M, result.b);
+  const std::unordered_set<std::string> outliers(result.outliers.begin(), result.outliers.end());
+  for (std::size_t i = 0; i < result.readings.size(); ++i) {
+    solver::ReadingResult& reading = result.readings[i];
+    reading.outlier = outliers.contains(reading.label);
+    if (cv_after.empty()) continue;
+    const double cv = cv_after_at(cv_after, i);
+    if (!std::isnan(cv)) reading.cv_after_nT = cv;
+  }
+}
+
+int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,
+                       const solver::FitResult& result, const FitVerdict& verdict,
+                       const std::optional<PairSource>& source) {
+  if (verdict.status == FitStatus::kAccepted)
+    throw std::invalid_argument("a fit is accepted with Store::accept_fit, not when it is added");
+  WriteScope scope(db_);
+  require_session(session_id);
+  const bool compact = compactable(result, source);
+  nlohmann::json whole = to_json(result, !compact);
+  if (compact) whole["readings_from"] = source_json(*source);
+  const nlohmann::json statistics = {
+      {"fit_set", whole.at("fit_set")},
+      {"test_set", whole.at("test_set")},
+      {"cross_validation", whole.at("cross_validation")},
+      {"cross_validation_method", whole.at("cross_validation_method")}};
+  auto insert_use = db_.cached(
+      "INSERT INTO fits (session_id, created, model, loss, options, parameters, "
+      "statistics, summary, result, after_rms_nt, status, reasons, cv_after) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id");
+  Statement& insert = *insert_use;
+  insert.bind(1, session_id)
+      .bind(2, utc_now_iso8601())
+      .bind(3, to_string(result.model))
+      .bind(4, to_string(result.loss))
+      .bind(5, to_json(options).dump())
+      .bind(6, whole.at("parameters").dump())
+      .bind(7, statistics.dump())
+      .bind(8, whole.at("summary").dump())
+      .bind(9, whole.dump())
+      .bind(10, result.fit_set.after.rms)
+      .bind(11, to_string(verdict.status))
+      .bind(12, nlohmann::json(verdict.reasons).dump());
+  const std::vector<std::byte> cv_after =
+      compact ? cv_after_bytes(result) : std::vector<std::byte>{};
+  if (cv_after.empty()) {
+    insert.bind_null(13);
+  } else {
+    insert.bind_blob(13, cv_after);
+  }
+  insert.step();
+  const int64_t id = insert.get_int(0);
+  insert.reset();
+  scope.commit();
+  return id;
+}
+
+FitRecord Store::fit(int64_t session_id, std::optional<int64_t> fit_id,
+                     FitReadings readings) const {
+  require_session(session_id);
+  auto query_use =
+      db_.cached(fit_id ? std::string("SELECT ") + kFitColumns + "WHERE session_id = ? AND id = ?"
+                        : std::string("SELECT ") + kFitColumns +
+                              "WHERE session_id = ? ORDER BY id DESC LIMIT 1");
+  Statement& query = *query_use;
+  query.bind(1, session_id);
+  if (fit_id) query.bind(2, *fit_id);
+  if (!query.step()) {
+    const std::string where = " in " + db_.path().string();
+    throw NotFound(fit_id ? "no fit " + std::to_string(*fit_id) + " of session " +
+                                std::to_string(session_id) + where
+                          : "session " + std::to_string(session_id) + " has no fits" + where);
+  }
+  return read_fit(query, readings);
+}
+
+void Store::accept_fit(int64_t session_id, int64_t fit_id, const std::string& by,
+                       std::optional<AcceptedBefore> seen) {
+  WriteScope scope(db_);
+  if (db_.backend() == Backend::kPostgres) {
+    // Two accepts of one session wait for each other here; the second then sees the first.
+    auto lock_use = db_.cached("SELECT id FROM sessions WHERE id = ? FOR UPDATE");
+    lock_use->bind(1, session_id);
+    lock_use->step();
+  }
+  fit(session_id, fit_id, FitReadings::kWithout);  // NotFound names the fit and the session
+  if (seen) {
+    const std::optional<FitRecord> now = accepted_fit(session_id, FitReadings::kWithout);
+    const std::optional<int64_t> now_id = now ? std::optional(now->id) : std::nullopt;
+    const std::optional<std::string> now_at = now ? now->accepted_at : std::nullopt;
+    if (now_id != seen->fit || now_at != seen->accepted_at) {
+      throw AcceptConflict(
+          now ? "fit " + std::to_string(now->id) + " of session " + std::to_string(session_id) +
+                    " was accepted by " + now->accepted_by.value_or("someone") + " at " +
+                    now->accepted_at.value_or("?") + " while fit " + std::to_string(fit_id) +
+                    " was being accepted; nothing was changed (look again, then accept)"
+              : "the accepted fit of session " + std::to_string(session_id) +
+                    " was withdrawn meanwhile; nothing was changed (look again, then accept)");
+    }
+  }
+  auto demote_use = db_.cached(
+      "UPDATE fits SET status = 'candidate', accepted_by = NULL, accepted_at = NULL "
+      "WHERE session_id = ? AND status = 'accepted'");
+  Statement& demote = *demote_use;
+  demote.bind(1, session_id);
+  demote.run();
+  auto accept_use = db_.cached(
+      "UPDATE fits SET status = 'accepted', accepted_by = ?, accepted_at = ? "
+      "WHERE session_id = ? AND id = ?");
+  Statement& accept = *accept_use;
+  accept.bind(1, by).bind(2, utc_now_iso8601()).bind(3, session_id).bind(4, fit_id);
+  accept.run();
+  scope.commit();
+}
+
+std::optional<FitRecord> Store::accepted_fit(int64_t session_id, FitReadings readings) const {
+  require_session(session_id);
+  auto query_use = db_.cached(std::string("SELECT ") + kFitColumns +
+                              "WHERE session_id = ? AND status = 'accepted'");
+  Statement& query = *query_use;
+  query.bind(1, session_id);
+  if (!query.step()) return std::nullopt;
+  return read_fit(query, readings);
+}
+
+std::vector<FitRecord> Store::fits(int64_t session_id, FitReadings readings) const {
+  require_session(session_id);
+  auto query_use =
+      db_.cached(std::string("SELECT ") + kFitColumns + "WHERE session_id = ? ORDER BY id");
+  Statement& query = *query_use;
+  query.bind(1, session_id);
+  std::vector<FitRecord> records;
+  while (query.step()) records.push_back(read_fit(query, readings));
+  return records;
+}
+
+}  // namespace rig::db
