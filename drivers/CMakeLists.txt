@@ -9,6 +9,11 @@ add_library(rig_drivers
   src/register_codec.cpp
   src/kinematics.cpp
   src/profile.cpp
+  src/profile_keys.cpp
+  src/profile_connection.cpp
+  src/profile_status.cpp
+  src/profile_turntable.cpp
+  src/profile_sensor.cpp
   src/devices.cpp
   src/modbus_connection.cpp
   src/modbus_turntable.cpp
