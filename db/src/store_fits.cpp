@@ -276,4 +276,35 @@ std::vector<FitRecord> Store::fits(int64_t session_id, FitReadings readings) con
   return records;
 }
 
+SessionFitHeads Store::fit_heads(int64_t session_id) const {
+  require_session(session_id);
+  // Two rows at most: the accepted fit and the newest (one row when they are the same).
+  auto query_use = db_.cached(
+      "SELECT id, session_id, model, after_rms_nt, status, reasons, accepted_by, accepted_at "
+      "FROM fits WHERE session_id = ? AND (status = 'accepted' OR id = "
+      "(SELECT MAX(id) FROM fits WHERE session_id = ?)) ORDER BY id");
+  Statement& query = *query_use;
+  query.bind(1, session_id).bind(2, session_id);
+  SessionFitHeads heads;
+  while (query.step()) {
+    FitHead head;
+    head.id = query.get_int(0);
+    head.session_id = query.get_int(1);
+    head.model = query.get_text(2);
+    if (!query.is_null(3)) head.after_rms_nT = query.get_double(3);
+    head.status = fit_status_from_string(query.get_text(4));
+    try {
+      head.reasons = nlohmann::json::parse(query.get_text(5)).get<std::vector<std::string>>();
+    } catch (const nlohmann::json::exception& e) {
+      throw Error("fit " + std::to_string(head.id) + ": stored reasons do not parse: " + e.what(),
+                  SQLITE_MISMATCH);
+    }
+    if (!query.is_null(6)) head.accepted_by = query.get_text(6);
+    if (!query.is_null(7)) head.accepted_at = query.get_text(7);
+    if (head.status == FitStatus::kAccepted) heads.accepted = head;
+    heads.latest = std::move(head);  // ordered by id: the last row is the newest
+  }
+  return heads;
+}
+
 }  // namespace rig::db

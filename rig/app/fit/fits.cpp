@@ -11,7 +11,9 @@ namespace rig::app {
 
 namespace {
 
-std::string reasons_text(const db::FitRecord& fit) {
+// For a whole fit record and for a fit's head alike (a list reads heads only).
+template <class Fit>
+std::string reasons_text(const Fit& fit) {
   std::string out;
   for (const auto& r : fit.reasons) out += (out.empty() ? "" : "; ") + r;
   return out.empty() ? "no reason recorded" : out;
@@ -26,9 +28,8 @@ nlohmann::json optional_number(const std::optional<solver::SetSummary>& set) {
   return set->after.rms;
 }
 
-}  // namespace
-
-FitStanding fit_standing(const db::FitRecord& fit) {
+template <class Fit>
+FitStanding standing_of(const Fit& fit) {
   const bool gates_failed = !fit.reasons.empty();
   if (fit.status == db::FitStatus::kAccepted)
     return gates_failed ? FitStanding::kGatesOverridden : FitStanding::kAccepted;
@@ -36,6 +37,24 @@ FitStanding fit_standing(const db::FitRecord& fit) {
   // back to candidate in the store; its failed gates still make it a rejected fit.
   return gates_failed ? FitStanding::kRejected : FitStanding::kCandidate;
 }
+
+template <class Fit>
+std::string standing_text_of(const Fit& fit) {
+  const FitStanding standing = standing_of(fit);
+  std::string out = std::string(to_string(standing));
+  if (fit.accepted_by) out += " by " + *fit.accepted_by;
+  if (fit.accepted_at) out += " at " + *fit.accepted_at;
+  if (standing == FitStanding::kRejected || standing == FitStanding::kGatesOverridden)
+    out += "; the gates' reasons: " + reasons_text(fit);
+  return out;
+}
+
+}  // namespace
+
+FitStanding fit_standing(const db::FitRecord& fit) { return standing_of(fit); }
+FitStanding fit_standing(const db::FitHead& fit) { return standing_of(fit); }
+std::string standing_text(const db::FitRecord& fit) { return standing_text_of(fit); }
+std::string standing_text(const db::FitHead& fit) { return standing_text_of(fit); }
 
 std::string_view to_string(FitStanding standing) {
   switch (standing) {
@@ -49,16 +68,6 @@ std::string_view to_string(FitStanding standing) {
       return "accepted, quality gates overridden";
   }
   return "?";
-}
-
-std::string standing_text(const db::FitRecord& fit) {
-  const FitStanding standing = fit_standing(fit);
-  std::string out = std::string(to_string(standing));
-  if (fit.accepted_by) out += " by " + *fit.accepted_by;
-  if (fit.accepted_at) out += " at " + *fit.accepted_at;
-  if (standing == FitStanding::kRejected || standing == FitStanding::kGatesOverridden)
-    out += "; the gates' reasons: " + reasons_text(fit);
-  return out;
 }
 
 db::FitRecord choose_release_fit(const db::Store& store, int64_t session_id,

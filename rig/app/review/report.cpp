@@ -8,13 +8,12 @@
 
 namespace rig::app {
 
-FitBrief fit_brief(const db::FitRecord& fit) {
-  const solver::FitResult& r = fit.result;
+FitBrief fit_brief(const db::FitHead& fit) {
   FitBrief b;
   b.id = fit.id;
-  b.model = std::string(solver::to_string(r.model));
-  if (r.model != solver::Model::kOrthogonality && r.fit_set.after.n > 0)
-    b.after_rms_nT = r.fit_set.after.rms;
+  b.model = fit.model;
+  if (fit.model != solver::to_string(solver::Model::kOrthogonality))  // it has no F^
+    b.after_rms_nT = fit.after_rms_nT;
   b.standing = fit_standing(fit);
   b.standing_text = standing_text(fit);
   b.reasons = fit.reasons;
@@ -34,17 +33,11 @@ std::string fit_brief_text(const FitBrief& fit) {
 SessionFits session_fits(const db::Store& store, const db::SessionRecord& session) {
   SessionFits out;
   if (!session.latest_fit) return out;
-  const std::optional<db::FitRecord> accepted =
-      store.accepted_fit(session.id, db::FitReadings::kWithout);
-  const auto latest = [&] {
-    return fit_brief(store.fit(session.id, session.latest_fit, db::FitReadings::kWithout));
-  };
-  if (!accepted) {
-    out.fit = latest();
-    return out;
-  }
-  out.fit = fit_brief(*accepted);
-  if (*session.latest_fit != accepted->id) out.newer_candidate = latest();
+  const db::SessionFitHeads heads = store.fit_heads(session.id);
+  if (!heads.latest) return out;  // the fits went since the session row was read
+  out.fit = fit_brief(heads.accepted ? *heads.accepted : *heads.latest);
+  if (heads.accepted && heads.latest->id != heads.accepted->id)
+    out.newer_candidate = fit_brief(*heads.latest);
   return out;
 }
 

@@ -195,6 +195,27 @@ struct PairSource {
 // fit of many readings are made again from the session's readings when asked for.
 enum class FitReadings { kWith, kWithout };
 
+// A fit as a list names it, from its row's own columns: the stored result (parameters,
+// covariance, statistics) is not parsed, so a page of sessions costs one query a session however
+// large its fits are (Store::fit_heads).
+struct FitHead {
+  int64_t id = 0;
+  int64_t session_id = 0;
+  std::string model{};                   // solver::to_string of the fit's model
+  std::optional<double> after_rms_nT{};  // the fit set's after RMS, none where it has none
+  FitStatus status = FitStatus::kCandidate;
+  std::vector<std::string> reasons{};
+  std::optional<std::string> accepted_by{};
+  std::optional<std::string> accepted_at{};
+};
+
+// A session's accepted fit and its latest fit, heads only; both are the same fit when the
+// latest is the accepted one, and both are empty for a session without fits.
+struct SessionFitHeads {
+  std::optional<FitHead> accepted{};
+  std::optional<FitHead> latest{};
+};
+
 // What Store::find_sessions selects; every field given must match.
 struct SessionQuery {
   std::optional<std::string> sensor{};  // a part of the serial
@@ -276,6 +297,8 @@ class Store {
   FitRecord fit(int64_t session_id, std::optional<int64_t> fit_id = std::nullopt,
                 FitReadings readings = FitReadings::kWith) const;
   std::vector<FitRecord> fits(int64_t session_id, FitReadings readings = FitReadings::kWith) const;
+  // The accepted and the latest fit's heads, in one query. Throws NotFound for no session.
+  SessionFitHeads fit_heads(int64_t session_id) const;
 
   void add_event(int64_t session_id, std::string_view kind, std::string_view message);
   std::vector<EventRecord> events(int64_t session_id) const;

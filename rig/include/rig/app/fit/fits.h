@@ -25,10 +25,12 @@ struct ExportChoice {
 // it is then accepted with its gates overridden, and says so wherever it goes.
 enum class FitStanding { kCandidate, kRejected, kAccepted, kGatesOverridden };
 FitStanding fit_standing(const db::FitRecord& fit);
+FitStanding fit_standing(const db::FitHead& fit);
 // "candidate", "rejected", "accepted", "accepted, quality gates overridden".
 std::string_view to_string(FitStanding standing);
 // One line for a person: the standing, who accepted and when, and the gates' reasons.
 std::string standing_text(const db::FitRecord& fit);
+std::string standing_text(const db::FitHead& fit);
 
 // The fit that leaves the rig for a vehicle or a certificate's reader (every firmware format
 // and the certificate; one rule, issue 23): the session's accepted fit. Any other fit (given as

@@ -23,7 +23,7 @@ struct FitBrief {
   std::string standing_text;           // standing_text(fit): with who, when and the reasons
   std::vector<std::string> reasons;    // the quality gates' (empty when they passed)
 };
-FitBrief fit_brief(const db::FitRecord& fit);
+FitBrief fit_brief(const db::FitHead& fit);  // from its row's columns (db::Store::fit_heads)
 // "fit 3, after RMS 12.3 nT, candidate" (the standing in full: who, when, the gates' reasons).
 std::string fit_brief_text(const FitBrief& fit);
 
@@ -34,8 +34,7 @@ struct SessionFits {
   std::optional<FitBrief> fit;              // none: the session has no fit
   std::optional<FitBrief> newer_candidate;  // a fit newer than the accepted one
 };
-// From the store's fit rows without their readings (one or two queries: a page of sessions
-// reads its fits' rows, never their readings).
+// From the store's fit heads (one query: a page of sessions never parses a stored result).
 SessionFits session_fits(const db::Store& store, const db::SessionRecord& session);
 
 struct Report {
