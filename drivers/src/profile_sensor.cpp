@@ -23,11 +23,31 @@ KinematicChain parse_kinematics(const TomlSection& s) {
   return chain;
 }
 
+namespace {
+
+// A per-axis value in nT: [x, y, z], or one number for all three.
+std::optional<Eigen::Vector3d> per_axis(const TomlSection& s, const std::string& key) {
+  const toml::node* node = s.table().get(key);
+  if (!node) return std::nullopt;
+  Eigen::Vector3d out;
+  if (node->is_array()) {
+    const auto each = *s.numbers<3>(key);
+    out = {each[0], each[1], each[2]};
+  } else {
+    out.setConstant(*s.number(key));
+  }
+  if (!out.allFinite()) s.fail_key(key, "must be finite (nT)");
+  return out;
+}
+
+}  // namespace
+
 MagnetometerProfile parse_magnetometer(const TomlSection& s) {
   MagnetometerProfile m;
   const std::string kind = *s.string("kind", true);
   if (kind == "modbus") {
-    s.allow_only({"kind", "unit_id", "sample_timeout_ms", "registers", "max_sample_std_nT"});
+    s.allow_only({"kind", "unit_id", "sample_timeout_ms", "registers", "max_sample_std_nT",
+                  "noise_nT", "averaging_floor_nT"});
     ModbusMagnetometerProfile p;
     if (s.has("unit_id")) p.unit_id = int_in(s, "unit_id", 0, 247, true, 1);
     p.sample_timeout = ms_in(s, "sample_timeout_ms", 1, kMaxTimeoutMs, p.sample_timeout);
@@ -53,7 +73,7 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
     m.kind = std::move(p);
   } else if (kind == "serial") {
     s.allow_only({"kind", "device", "baud", "parity", "data_bits", "stop_bits", "pattern", "scale",
-                  "read_timeout_ms", "max_sample_std_nT"});
+                  "read_timeout_ms", "max_sample_std_nT", "noise_nT", "averaging_floor_nT"});
     SerialLineMagnetometerProfile p;
     p.line = parse_line(s, "");
     p.pattern = *s.string("pattern", true);
@@ -73,6 +93,15 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
   m.max_sample_std_nT = s.number("max_sample_std_nT");
   if (m.max_sample_std_nT && !(*m.max_sample_std_nT > 0)) {
     s.fail_key("max_sample_std_nT", "must be above 0 (nT)");
+  }
+  m.noise_nT = per_axis(s, "noise_nT");
+  if (m.noise_nT && !(m.noise_nT->array() > 0).all())
+    s.fail_key("noise_nT", "must be above 0 on every axis (nT, 1 sigma of one sample)");
+  if (const auto floor = per_axis(s, "averaging_floor_nT")) {
+    if (!m.noise_nT) s.fail_key("averaging_floor_nT", "needs noise_nT, the white noise it floors");
+    if (!(floor->array() >= 0).all())
+      s.fail_key("averaging_floor_nT", "must be zero or positive on every axis (nT)");
+    m.averaging_floor_nT = *floor;
   }
   return m;
 }
@@ -105,13 +134,7 @@ SiteField parse_site(const TomlSection& s) {
   if (!site.lab_field_nT.allFinite() || site.lab_field_nT.norm() < 1000.0) {
     s.fail_key("lab_field", "must be the lab's field in nT (|B| of at least 1000 nT)");
   }
-  const toml::node* u = s.table().get("lab_field_uncertainty");
-  if (u && u->is_array()) {
-    const auto each = *s.numbers<3>("lab_field_uncertainty");
-    site.uncertainty_nT = {each[0], each[1], each[2]};
-  } else if (u) {
-    site.uncertainty_nT.setConstant(*s.number("lab_field_uncertainty"));
-  }
+  if (const auto u = per_axis(s, "lab_field_uncertainty")) site.uncertainty_nT = *u;
   if (!(site.uncertainty_nT.array() >= 0).all() || !site.uncertainty_nT.allFinite()) {
     s.fail_key("lab_field_uncertainty", "must be zero or positive (nT, 1 sigma)");
   }

@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "rig/solver/data_error.h"
+
 namespace rig::procedures::internal {
 
 namespace {
@@ -98,6 +100,45 @@ void warn_plane_scan_model(const Procedure& procedure, Problems& warnings) {
                "360, the return pass), which is not a calibration design");
 }
 
+// The field the prediction rotates into the sensor frame: the profile's surveyed [site] field
+// when it has one, else the procedure's direction at a typical 50 000 nT.
+Eigen::Vector3d prediction_field(const Procedure& procedure, const drivers::RigProfile& profile,
+                                 std::string& basis) {
+  if (profile.site) {
+    basis = "the lab field of the profile's [site]";
+    return profile.site->lab_field_nT;
+  }
+  basis = "the procedure's lab field direction at 50000 nT (no [site] in the profile)";
+  return 50000.0 * procedure.lab_field.direction();
+}
+
+// What the design predicts (solver prediction.h), when the profile has a noise model. The
+// paired affine model's references are readings of the same sensor: errors in variables.
+void predict(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
+             const drivers::RigProfile& profile, DesignCheck& check) {
+  const drivers::MagnetometerProfile& sensor = profile.magnetometer;
+  if (!sensor.noise_nT) return;
+  std::string basis;
+  const Eigen::Vector3d lab = prediction_field(procedure, profile, basis);
+  std::vector<solver::DesignPoint> points;
+  for (const PlannedAttitude& a : attitudes) {
+    const Eigen::Matrix3d r = drivers::attitude_rotation(profile.kinematics, a.attitude);
+    points.push_back({r.transpose() * lab, a.set, procedure.sampling.samples_per_attitude});
+  }
+  const bool paired = procedure.fit.model == solver::Model::kAffine;
+  const solver::DesignNoise noise{{*sensor.noise_nT, sensor.averaging_floor_nT}, paired};
+  try {
+    check.prediction = solver::predict_uncertainty(procedure.fit.model, points, noise);
+  } catch (const solver::DataError&) {
+    return;  // the condition check above has said why the design cannot determine the model
+  }
+  check.prediction_basis =
+      std::string(paired ? "paired readings (the reference phase's noise included), "
+                         : "one phase against a stated field, ") +
+      std::to_string(procedure.sampling.samples_per_attitude) +
+      " samples an attitude, the profile's noise model, " + basis;
+}
+
 }  // namespace
 
 DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
@@ -142,6 +183,7 @@ DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAt
                            format_g(check.condition_number) + " (above " +
                            format_g(procedure.fit.condition_warning) + ")");
   }
+  if (check.condition_number <= kDegenerateCondition) predict(procedure, attitudes, profile, check);
   return check;
 }
 

@@ -7,9 +7,9 @@
 #include "command.h"
 #include "exit_codes.h"
 #include "output.h"
-#include "rig/procedures/plan.h"
 #include "rig/app/common/profiles.h"
 #include "rig/app/run/validate.h"
+#include "rig/procedures/plan.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -40,6 +40,28 @@ void print_phase(std::ostream& out, const procedures::PhasePlan& p) {
   out << "  phase " << p.phase.name << ": " << times(p.total) << '\n';
 }
 
+// The standard errors the design predicts, a line per unit, and the figures of merit.
+void print_prediction(std::ostream& out, const procedures::Plan& plan) {
+  const std::optional<app::PredictedUncertainty> p = app::predicted_uncertainty(plan);
+  if (!p) {
+    out << "predicted uncertainty: none (the profile's [magnetometer] has no noise_nT)\n";
+    return;
+  }
+  out << "\npredicted standard errors (" << p->basis << "):\n";
+  for (const char* unit : {"nT", "ppm", "arcsec"}) {
+    std::string line;
+    for (const app::PredictedFigure& f : p->figures)
+      if (f.unit == unit) line += (line.empty() ? "" : ", ") + f.name + " " + fixed(f.std_error, 3);
+    if (!line.empty()) out << "  " << unit << ": " << line << '\n';
+  }
+  if (p->test_after_rms_nT)
+    out << "  test after RMS " << fixed(*p->test_after_rms_nT, 2) << " nT\n";
+  out << "  figure of merit over " << fixed(p->rig_minutes, 1)
+      << " rig minutes: " << fixed(p->offset_merit, 3) << " nT sqrt(min) (worst b "
+      << fixed(p->worst_offset_nT, 3) << " nT), " << fixed(p->matrix_merit, 1)
+      << " ppm sqrt(min) (worst entry " << fixed(p->worst_matrix_ppm, 1) << " ppm)\n";
+}
+
 void print_plan(std::ostream& out, const procedures::Procedure& procedure,
                 const procedures::Plan& plan) {
   out << "procedure " << plan.procedure_name << " (" << plan.procedure_file << ") on rig "
@@ -52,6 +74,7 @@ void print_plan(std::ostream& out, const procedures::Procedure& procedure,
       << " test; condition number " << fixed(plan.design.condition_number, 1) << '\n';
   for (const auto& phase : plan.phases) print_phase(out, phase);
   out << "\ntotal: " << times(plan.total) << '\n';
+  print_prediction(out, plan);
 }
 
 int run_validate(const GlobalOptions& global, const std::string& path) {
@@ -81,8 +104,9 @@ int run_validate(const GlobalOptions& global, const std::string& path) {
 
 void register_validate(Commands& commands) {
   auto path = std::make_shared<std::string>();
-  CLI::App* cmd = add_command(commands,
-      "validate", "Check a procedure against a rig profile and print its plan and estimated time");
+  CLI::App* cmd =
+      add_command(commands, "validate",
+                  "Check a procedure against a rig profile and print its plan and estimated time");
   cmd->add_option("procedure", *path, "Procedure file (TOML)")->required();
   cmd->callback([&commands, path] {
     commands.selected = [&commands, path] { return run_validate(commands.global, *path); };

@@ -673,3 +673,33 @@ TEST(PlcProfile, EveryCommandMistakeIsReportedAtOnceWithItsLine) {
 
 }  // namespace
 }  // namespace rig::drivers
+
+namespace rig::drivers {
+namespace {
+
+// Issue 27: the sensor's noise model, per axis or one number for all three.
+TEST(Profile, TheMagnetometersNoiseModelIsPerAxisOrOneNumber) {
+  const RigProfile shipped = load_default_profile();
+  ASSERT_TRUE(shipped.magnetometer.noise_nT);
+  EXPECT_EQ(*shipped.magnetometer.noise_nT, Eigen::Vector3d(1.5, 1.5, 1.5));
+  EXPECT_EQ(shipped.magnetometer.averaging_floor_nT, Eigen::Vector3d::Zero());
+  const RigProfile axes = parse_profile(
+      edited("noise_nT = 1.5", "noise_nT = [1.0, 2.0, 3.0]\naveraging_floor_nT = 0.2"), "lab.toml");
+  EXPECT_EQ(*axes.magnetometer.noise_nT, Eigen::Vector3d(1.0, 2.0, 3.0));
+  EXPECT_EQ(axes.magnetometer.averaging_floor_nT, Eigen::Vector3d(0.2, 0.2, 0.2));
+  EXPECT_FALSE(parse_profile(edited("noise_nT = 1.5\n", ""), "lab.toml").magnetometer.noise_nT);
+
+  const std::string zero = edited("noise_nT = 1.5", "noise_nT = [1.0, 0.0, 1.0]");
+  const ProfileError e = error_of(zero);
+  EXPECT_EQ(e.line(), line_of(zero, "noise_nT = [1.0"));
+  EXPECT_NE(e.message().find("noise_nT: must be above 0 on every axis"), std::string::npos)
+      << e.what();
+  const ProfileError lone = error_of(edited("noise_nT = 1.5", "averaging_floor_nT = 0.1"));
+  EXPECT_NE(lone.message().find("needs noise_nT"), std::string::npos) << lone.what();
+  const ProfileError negative =
+      error_of(edited("noise_nT = 1.5", "noise_nT = 1.5\naveraging_floor_nT = -0.1"));
+  EXPECT_NE(negative.message().find("zero or positive"), std::string::npos) << negative.what();
+}
+
+}  // namespace
+}  // namespace rig::drivers

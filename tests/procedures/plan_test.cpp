@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "procedure_test_util.h"
+#include "rig/drivers/kinematics.h"
 
 namespace rig::procedures {
 namespace {
@@ -35,6 +36,41 @@ TEST(Plan, ExamplesValidateAgainstTheDefaultProfile) {
     ASSERT_TRUE(outcome.plan.has_value()) << name;
     EXPECT_GT(outcome.plan->total.total_s(), 0) << name;
   }
+}
+
+// Issue 27: the design's prediction is the solver's for the fields its attitudes show through
+// the profile's chain and [site], its samples and the profile's noise; paired for the affine
+// model (the reference phase is a reading too), one-sided for the attitude model.
+TEST(Plan, TheDesignPredictsItsStandardErrorsFromTheProfilesNoise) {
+  const drivers::RigProfile& profile = default_profile();
+  for (const auto& [name, paired] :
+       {std::pair{"sphere24.toml", true}, {"attitude24.toml", false}}) {
+    const Procedure procedure = testing::example(name);
+    const Plan p = plan(procedure, profile);
+    ASSERT_TRUE(p.design.prediction) << name;
+    std::vector<solver::DesignPoint> points;
+    for (const PlannedAttitude& a : p.attitudes)
+      points.push_back({drivers::attitude_rotation(profile.kinematics, a.attitude).transpose() *
+                            profile.site->lab_field_nT,
+                        a.set, procedure.sampling.samples_per_attitude});
+    const solver::Prediction expected = solver::predict_uncertainty(
+        procedure.fit.model, points,
+        {{*profile.magnetometer.noise_nT, profile.magnetometer.averaging_floor_nT}, paired});
+    ASSERT_EQ(p.design.prediction->parameters.size(), expected.parameters.size()) << name;
+    for (std::size_t k = 0; k < expected.parameters.size(); ++k)
+      EXPECT_DOUBLE_EQ(p.design.prediction->parameters[k].std_error,
+                       expected.parameters[k].std_error)
+          << name << " " << expected.parameters[k].name;
+    EXPECT_NE(p.design.prediction_basis.find(paired ? "paired" : "one phase"), std::string::npos)
+        << p.design.prediction_basis;
+  }
+}
+
+TEST(Plan, NoNoiseModelNoPrediction) {
+  drivers::RigProfile profile = default_profile();
+  profile.magnetometer.noise_nT.reset();
+  EXPECT_FALSE(plan(testing::example("sphere24.toml"), profile).design.prediction);
+  EXPECT_FALSE(plan(testing::example("plane-scan.toml"), default_profile()).design.prediction);
 }
 
 TEST(Plan, PaperPlanVisitsTheAttitudesAsWrittenWithEstimates) {

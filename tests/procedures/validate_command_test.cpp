@@ -1,6 +1,8 @@
 // `rig validate` run as a user runs it: the real executable, its output and exit status.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -42,6 +44,35 @@ TEST(ValidateCommand, JsonHasPhasesStepsAndEstimates) {
   EXPECT_LT(json["phases"][0]["estimate"]["move_s"].get<double>(),
             json["phases"][0]["as_written_move_s"].get<double>());
   EXPECT_GT(json["estimate"]["total_s"].get<double>(), 0);
+}
+
+// Issue 27: the predicted standard errors in the lab's units, and the figure of merit.
+TEST(ValidateCommand, PrintsThePredictedStandardErrorsInTheLabsUnits) {
+  const ProcessResult text =
+      rig({"validate", testing::kExamples + "/attitude24.toml", "--rig", RIG_DEFAULT_PROFILE});
+  ASSERT_EQ(text.status, 0) << text.err;
+  for (const char* part :
+       {"predicted standard errors (one phase against a stated field", "  nT: b1 ", "  ppm: A11 ",
+        "  arcsec: angle about x ", "test after RMS ", "figure of merit over "})
+    EXPECT_NE(text.out.find(part), std::string::npos) << part << "\n" << text.out;
+
+  const ProcessResult r = rig(
+      {"--json", "validate", testing::kExamples + "/sphere24.toml", "--rig", RIG_DEFAULT_PROFILE});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json p = nlohmann::json::parse(r.out).at("prediction");
+  ASSERT_EQ(p.at("standard_errors").size(), 12u);  // A11..A33 in ppm, b1..b3 in nT
+  double worst_b = 0;
+  for (const auto& f : p.at("standard_errors")) {
+    const std::string name = f.at("name");
+    EXPECT_EQ(f.at("unit"), name[0] == 'b' ? "nT" : "ppm") << name;
+    EXPECT_GT(f.at("std_error").get<double>(), 0) << name;
+    if (name[0] == 'b') worst_b = std::max(worst_b, f.at("std_error").get<double>());
+  }
+  const double minutes =
+      nlohmann::json::parse(r.out).at("estimate").at("total_s").get<double>() / 60;
+  EXPECT_DOUBLE_EQ(p.at("rig_minutes").get<double>(), minutes);
+  EXPECT_DOUBLE_EQ(p.at("offset_merit_nT_sqrt_min").get<double>(), worst_b * std::sqrt(minutes));
+  EXPECT_NE(p.at("basis").get<std::string>().find("paired"), std::string::npos);
 }
 
 TEST(ValidateCommand, EveryExampleValidatesAgainstTheDefaultProfile) {

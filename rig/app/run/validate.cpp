@@ -1,5 +1,7 @@
 #include "rig/app/run/validate.h"
 
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace rig::app {
@@ -48,6 +50,21 @@ nlohmann::json phase_json(const procedures::PhasePlan& p) {
           {"as_written_move_s", p.as_written_move_s}};
 }
 
+nlohmann::json prediction_json(const PredictedUncertainty& p) {
+  nlohmann::json figures = nlohmann::json::array();
+  for (const PredictedFigure& f : p.figures)
+    figures.push_back({{"name", f.name}, {"std_error", f.std_error}, {"unit", f.unit}});
+  return {{"standard_errors", figures},
+          {"test_after_rms_nT",
+           p.test_after_rms_nT ? nlohmann::json(*p.test_after_rms_nT) : nlohmann::json(nullptr)},
+          {"rig_minutes", p.rig_minutes},
+          {"worst_offset_nT", p.worst_offset_nT},
+          {"worst_matrix_ppm", p.worst_matrix_ppm},
+          {"offset_merit_nT_sqrt_min", p.offset_merit},
+          {"matrix_merit_ppm_sqrt_min", p.matrix_merit},
+          {"basis", p.basis}};
+}
+
 nlohmann::json plan_json(const procedures::Procedure& procedure, const procedures::PlanOutcome& o,
                          const std::string& profile_name) {
   nlohmann::json out{{"ok", o.errors.empty()},
@@ -65,6 +82,8 @@ nlohmann::json plan_json(const procedures::Procedure& procedure, const procedure
                    {"distinct_fit_attitudes", plan.design.distinct_fit},
                    {"required_fit_attitudes", plan.design.required_fit},
                    {"condition_number", plan.design.condition_number}};
+  const std::optional<PredictedUncertainty> predicted = predicted_uncertainty(plan);
+  out["prediction"] = predicted ? prediction_json(*predicted) : nlohmann::json(nullptr);
   out["phases"] = nlohmann::json::array();
   for (const auto& phase : plan.phases) out["phases"].push_back(phase_json(phase));
   out["estimate"] = to_json(plan.total);
@@ -72,6 +91,32 @@ nlohmann::json plan_json(const procedures::Procedure& procedure, const procedure
 }
 
 }  // namespace
+
+std::optional<PredictedUncertainty> predicted_uncertainty(const procedures::Plan& plan) {
+  constexpr double kPpm = 1e6;
+  if (!plan.design.prediction) return std::nullopt;
+  const solver::Prediction& p = *plan.design.prediction;
+  PredictedUncertainty out;
+  for (const solver::Parameter& q : p.parameters) {
+    const bool offset = q.name.front() == 'b';
+    out.figures.push_back(
+        {q.name, offset ? q.std_error : q.std_error * kPpm, offset ? "nT" : "ppm"});
+    double& worst = offset ? out.worst_offset_nT : out.worst_matrix_ppm;
+    worst = std::max(worst, out.figures.back().std_error);
+  }
+  if (p.installation_angle_std_error_arcsec) {
+    const char* axes[] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      out.figures.push_back({std::string("angle about ") + axes[k],
+                             (*p.installation_angle_std_error_arcsec)(k), "arcsec"});
+  }
+  out.test_after_rms_nT = p.test_after_rms_nT;
+  out.rig_minutes = plan.total.total_s() / 60.0;
+  out.offset_merit = out.worst_offset_nT * std::sqrt(out.rig_minutes);
+  out.matrix_merit = out.worst_matrix_ppm * std::sqrt(out.rig_minutes);
+  out.basis = plan.design.prediction_basis;
+  return out;
+}
 
 Validation validate_procedure(const std::filesystem::path& file,
                               const drivers::RigProfile& profile) {

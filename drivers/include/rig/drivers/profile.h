@@ -229,6 +229,11 @@ struct MagnetometerProfile {
   // Per axis, nT: a block of samples spread wider is unstable (retaken, at worst stored marked
   // unstable). A procedure's own limit wins over this one.
   std::optional<double> max_sample_std_nT;
+  // The sensor's noise model, per axis, nT (issue 27): the white sigma of one sample, and the
+  // floor that averaging does not go below (the Allan-deviation minimum; 0 when averaging always
+  // helps). What `rig validate` predicts a procedure's uncertainty from; none: no prediction.
+  std::optional<Eigen::Vector3d> noise_nT;
+  Eigen::Vector3d averaging_floor_nT = Eigen::Vector3d::Zero();
 };
 
 struct FixtureProfile {

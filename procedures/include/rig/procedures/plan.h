@@ -8,12 +8,14 @@
 // phases). Retries of unstable samples are not counted.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "rig/drivers/profile.h"
 #include "rig/procedures/motion.h"
 #include "rig/procedures/procedure.h"
+#include "rig/solver/prediction.h"
 
 namespace rig::procedures {
 
@@ -49,6 +51,12 @@ struct DesignCheck {
   int distinct_fit = 0;         // fit attitudes with distinct rotations
   int required_fit = 0;         // the model's minimum: affine 4, scalar 9
   double condition_number = 0;  // of the model's design with unit-norm columns (as the solver)
+  // The parameters' standard errors and the test after-RMS this design predicts (solver
+  // prediction.h), from the profile's [magnetometer] noise_nT and averaging_floor_nT, the
+  // samples per attitude and the lab field: none without a noise model, for a plane scan, or
+  // when the design cannot determine the model. `prediction_basis` says what it assumed.
+  std::optional<solver::Prediction> prediction;
+  std::string prediction_basis;
 };
 
 struct Plan {
