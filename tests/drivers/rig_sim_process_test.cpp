@@ -3,6 +3,7 @@
 // SIGTERM by pid (never by name).
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <modbus/modbus.h>
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
@@ -15,8 +16,6 @@
 #include <regex>
 #include <string>
 #include <vector>
-
-#include <modbus/modbus.h>
 
 #include "rig/drivers/errors.h"
 #include "rig/drivers/modbus_devices.h"
@@ -222,6 +221,34 @@ TEST_F(RigSimProcess, ServesTheDefaultProfileAndStopsOnSigterm) {
   EXPECT_EQ(sim_->wait(), 0);
 }
 
+// Issue 27: rig probe --noise measures the noise model a profile states, here the truth's
+// 2 nT a sample, sampled fast so that a few hundred samples take a moment.
+TEST_F(RigSimProcess, ProbeNoiseMeasuresTheSensorsWhiteNoise) {
+  const std::filesystem::path truth = std::filesystem::temp_directory_path() /
+                                      ("probe-noise-" + std::to_string(getpid()) + ".toml");
+  std::ofstream(truth) << "[sensor]\nnoise = 2.0\nsample_rate = 2000\n";
+  const int port = start({"--truth", truth.string()});
+  ASSERT_GT(port, 0);
+  const CommandResult probe =
+      rig({"--json", "--endpoint", endpoint(port), "probe", "--noise", "--samples", "600"});
+  std::filesystem::remove(truth);
+  ASSERT_EQ(probe.status, 0) << probe.out;
+  std::smatch m;
+  std::string rest = probe.out;
+  int axes = 0;
+  while (std::regex_search(rest, m, std::regex(R"("white_nT":\s*([0-9.eE+-]+))"))) {
+    EXPECT_NEAR(std::stod(m[1]) / 2.0, 1.0, 0.15) << probe.out;
+    ++axes;
+    rest = m.suffix();
+  }
+  EXPECT_EQ(axes, 3) << probe.out;
+  const CommandResult text =
+      rig({"--endpoint", endpoint(port), "probe", "--noise", "--samples", "60"});
+  EXPECT_NE(text.out.find("noise_nT = ["), std::string::npos) << text.out;
+  sim_->terminate();
+  EXPECT_EQ(sim_->wait(), 0);
+}
+
 TEST_F(RigSimProcess, ProbeAndMoveCommandsTalkToIt) {
   const int port = start();
   ASSERT_GT(port, 0);
@@ -283,7 +310,8 @@ TEST_F(RigSimProcess, WatchdogTripsWithOneLineAndCommandsAreLogged) {
 
   std::ifstream in(log);
   std::vector<std::string> names;
-  for (std::string entry; std::getline(in, entry);) names.push_back(entry.substr(entry.find(' ') + 1));
+  for (std::string entry; std::getline(in, entry);)
+    names.push_back(entry.substr(entry.find(' ') + 1));
   EXPECT_EQ(names, (std::vector<std::string>{"enable", "home", "move", "stop"}));
   sim_->terminate();
   EXPECT_EQ(sim_->wait(), 0);

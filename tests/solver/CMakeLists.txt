@@ -17,6 +17,7 @@ rig_test(solver_tests SOURCES
   quality_test.cpp
   cross_validation_test.cpp
   prediction_test.cpp
+  allan_test.cpp
   LIBS rig::solver
   UNITY_ALONE end_state_test.cpp)  # its contains() is attitude_test.cpp's name too
 # The solver's internals (the NLopt driver) are tested through their own headers too.

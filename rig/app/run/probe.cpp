@@ -21,6 +21,26 @@ void add_statistics(ProbeResult& p) {
     for (std::size_t k = 0; k < 3; ++k)
       p.stddev_nT[k] += (r.field_nt[k] - p.mean_nT[k]) * (r.field_nt[k] - p.mean_nT[k]);
   for (auto& v : p.stddev_nT) v = readings.size() > 1 ? std::sqrt(v / (n - 1.0)) : 0.0;
+  std::vector<double> axis(readings.size());
+  for (std::size_t k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < readings.size(); ++i) axis[i] = readings[i].field_nt[k];
+    p.allan[k] = solver::allan_deviation(axis);
+    p.noise[k] = solver::axis_noise(p.allan[k]);
+  }
+}
+
+nlohmann::json noise_json(const ProbeResult& p) {
+  nlohmann::json axes = nlohmann::json::array();
+  for (std::size_t k = 0; k < 3; ++k) {
+    nlohmann::json curve = nlohmann::json::array();
+    for (const auto& point : p.allan[k])
+      curve.push_back({{"samples", point.samples}, {"deviation_nT", point.deviation}});
+    axes.push_back({{"white_nT", p.noise[k].white},
+                    {"averaging_floor_nT", p.noise[k].floor},
+                    {"floor_samples", p.noise[k].floor_samples},
+                    {"allan_deviation", curve}});
+  }
+  return axes;
 }
 
 }  // namespace
@@ -60,7 +80,8 @@ nlohmann::json probe_json(const ProbeResult& p) {
            {{"samples", samples},
             {"mean_nT", p.mean_nT},
             {"stddev_nT", p.stddev_nT},
-            {"total_mean_nT", p.total_mean_nT}}},
+            {"total_mean_nT", p.total_mean_nT},
+            {"noise", noise_json(p)}}},
           {"fixture", fixture},
           {"status_sources", sources}};
 }

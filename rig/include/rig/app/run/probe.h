@@ -10,6 +10,7 @@
 
 #include "rig/drivers/devices.h"
 #include "rig/drivers/profile.h"
+#include "rig/solver/allan.h"
 
 namespace rig::app {
 
@@ -20,6 +21,11 @@ struct ProbeResult {
   std::array<double, 3> mean_nT{};
   std::array<double, 3> stddev_nT{};  // sample standard deviation per axis
   double total_mean_nT = 0.0;
+  // The noise model at rest per axis (issue 27): the Allan deviation of the samples, the white
+  // sigma and the averaging floor the profile's [magnetometer] noise_nT and
+  // averaging_floor_nT take (rig probe --noise prints them to paste).
+  std::array<std::vector<solver::AllanPoint>, 3> allan{};
+  std::array<solver::AxisNoise, 3> noise{};
   std::vector<std::pair<std::string, bool>> fixture;  // output, on
   std::vector<drivers::FlagLocation> status_sources;  // where each status flag was read
 };
