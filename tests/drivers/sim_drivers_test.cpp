@@ -73,6 +73,25 @@ TEST_F(Drivers, HomesMovesWaitsInPositionAndReadsTheTruth) {
   EXPECT_THROW(fixture.set("slide", true), LimitError);
 }
 
+// Issue 26, finding 4: after a run has wound the heading up to 1368 degrees, homing goes the
+// short way, to the nearest whole turn (72 degrees, about 5 s), not back through 1368 (91 s),
+// and the heading counts from 0 again.
+TEST_F(Drivers, AContinuousAxisHomesTheShortWayAndCountsFromZeroAgain) {
+  ready();
+  const Attitude wound{1368.0, 0.0, 0.0};
+  turntable_->move_to(wound);
+  wait_in_position(*turntable_, wound, seconds(10));
+  const auto start = std::chrono::steady_clock::now();
+  turntable_->home();
+  const TurntableStatus s = wait_homed(*turntable_, seconds(10));
+  const double simulated_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() *
+      testing::kSpeed;
+  EXPECT_LT(simulated_s, 20.0);  // 72 degrees at the homing rate (15 deg/s) and back
+  EXPECT_NEAR(s.axes[0].position_deg, 0.0, 0.05);
+  EXPECT_NEAR(sim_->true_attitude().phi_deg, 0.0, 1e-9);
+}
+
 TEST_F(Drivers, MagnetometerNeverReadsASampleTwice) {
   ModbusMagnetometer magnetometer(client_);
   std::set<std::uint64_t> seen;
@@ -214,7 +233,7 @@ TEST_F(Drivers, FaultAfterSimulatedSecondsFires) {
 TEST_F(Drivers, StopIsSafeWhenTheServerIsGone) {
   ready();
   turntable_->move_to({30.0, 0.0, 0.0});
-  sim_.reset();                       // the server disappears
+  sim_.reset();                      // the server disappears
   EXPECT_FALSE(turntable_->stop());  // noexcept: it says it could not confirm the stop
   EXPECT_THROW(turntable_->status(), DeviceError);
 }

@@ -73,11 +73,14 @@ void SimRig::command(std::optional<TableCommand> c, const Attitude& target,
       const double rate =
           homing ? 0.5 * l.max_rate_deg_s
                  : (rates[i] > 0.0 ? std::min(rates[i], l.max_rate_deg_s) : l.max_rate_deg_s);
-      double goal = homing ? 0.0 : target[i];
+      // A continuous axis homes the short way, to the nearest whole turn (issue 26: from
+      // 1368 degrees, 72 back, not 1368), as a controller with an index mark does.
+      const double here = axes_[i].position(now);
+      double goal = homing ? (l.continuous ? here - std::remainder(here, 360.0) : 0.0) : target[i];
       if (homing) stuck_[i] = false;
       if (!homing && short_armed_[i]) {
         short_armed_[i] = false;
-        goal -= std::copysign(kShortByDeg, goal - axes_[i].position(now));
+        goal -= std::copysign(kShortByDeg, goal - here);
       }
       if (!homing && stuck_armed_[i]) {
         stuck_armed_[i] = false;
@@ -96,6 +99,9 @@ void SimRig::update(double now) {
     if (homing_[i] && !axes_[i].moving(now)) {
       homing_[i] = false;
       homed_[i] = true;
+      // Home is the reference: the heading counts from 0 again (a whole turn away is the same
+      // attitude), so turns do not pile up from run to run.
+      if (table_.limits[i].continuous) axes_[i] = AxisMotion(0.0);
     }
   }
 }
