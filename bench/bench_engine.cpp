@@ -154,8 +154,8 @@ constexpr int kStepsPerRun = 100;
 void BM_EngineStep(benchmark::State& state) {
   const int samples = static_cast<int>(state.range(0));
   const bool normal = state.range(1) != 0;
-  db::Store store(temp_db().file("engine-" + std::to_string(samples) + (normal ? "-n" : "-f") +
-                                 ".db"));
+  db::Store store(
+      temp_db().file("engine-" + std::to_string(samples) + (normal ? "-n" : "-f") + ".db"));
   if (normal) store.database().execute("PRAGMA synchronous = NORMAL");
 
   procedures::RunPhase phase;
@@ -167,7 +167,6 @@ void BM_EngineStep(benchmark::State& state) {
     a.attitude = {3.6 * i, 10.0 * (i % 7), 15.0 * (i % 5)};
     phase.attitudes.push_back(a);
   }
-  phase.estimated_step_seconds = 1.0;
   const std::vector<procedures::RunPhase> phases{phase};
 
   procedures::RunOptions options;
@@ -222,8 +221,8 @@ BENCHMARK(BM_EngineStep)
 void BM_StoreStep(benchmark::State& state) {
   const int samples = static_cast<int>(state.range(0));
   const bool normal = state.range(1) != 0;
-  db::Store store(temp_db().file("store-" + std::to_string(samples) + (normal ? "-n" : "-f") +
-                                 ".db"));
+  db::Store store(
+      temp_db().file("store-" + std::to_string(samples) + (normal ? "-n" : "-f") + ".db"));
   if (normal) store.database().execute("PRAGMA synchronous = NORMAL");
   const int64_t session = new_session(store, "bench");
 
@@ -348,7 +347,7 @@ void BM_SimulatedRun(benchmark::State& state) {
   state.counters["est_move_s"] = plan.total.move_s;
   state.counters["est_settle_s"] = plan.total.settle_s;
   state.counters["est_sample_s"] = plan.total.sample_s;
-  state.counters["sim_prepare_s"] = in_state[R::kPreparing] * speed;
+  state.counters["sim_prepare_s"] = (in_state[R::kPreparing] + in_state[R::kHoming]) * speed;
   state.counters["sim_moving_s"] = in_state[R::kMoving] * speed;
   state.counters["sim_settling_s"] = in_state[R::kSettling] * speed;
   state.counters["sim_sampling_s"] = in_state[R::kSampling] * speed;

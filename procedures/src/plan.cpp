@@ -191,6 +191,12 @@ TimeEstimate& TimeEstimate::operator+=(const TimeEstimate& other) noexcept {
   return *this;
 }
 
+double scaled_estimate_s(double estimate_s, double done_measured_s, double done_estimate_s) {
+  const double pace =
+      done_estimate_s > 0 ? std::clamp(done_measured_s / done_estimate_s, 0.25, 4.0) : 1.0;
+  return estimate_s * pace;
+}
+
 std::vector<PlanStep> estimate_steps(const std::vector<PlannedAttitude>& attitudes,
                                      const drivers::Attitude& start, const SamplingRule& sampling,
                                      const AxisLimitsSet& limits) {
@@ -232,7 +238,9 @@ void check_phases_for_model(const Procedure& procedure, internal::Problems& warn
   const int line = procedure.fit_model_line();
   warnings.add(line, "model " + std::string(solver::to_string(model)) +
                          " pairs a 'reference' phase with a 'carrier' phase, and this procedure "
-                         "has " + names + ": the run will have nothing to fit; name the phases "
+                         "has " +
+                         names +
+                         ": the run will have nothing to fit; name the phases "
                          "so, or fit one phase against the lab field with model = \"attitude\"");
 }
 

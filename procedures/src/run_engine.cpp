@@ -18,6 +18,16 @@ using drivers::Clock;
 
 // The second Ctrl-C: leave the current step unfinished and stop now.
 struct Abandoned {};
+// Any stop while homing: nothing has been taken yet, so nothing waits for the end of a step.
+struct HomingStopped {};
+
+constexpr std::chrono::milliseconds kHomingProgress{250};  // how often homing tells where it is
+
+constexpr const char* kStoppingAfterStep = "stopping after this step (Ctrl-C again to stop now)";
+constexpr const char* kStoppingNow = "stopping now";
+constexpr const char* kStoppingHoming = "stopping now (homing, no step under way)";
+
+constexpr drivers::Attitude kHome{0.0, 0.0, 0.0};  // where homing leaves the table
 
 solver::Attitude to_solver(const drivers::Attitude& a) {
   return {a.phi_deg, a.gamma_deg, a.theta_deg};
@@ -37,10 +47,10 @@ solver::Attitude written_turn(const std::array<drivers::AxisLimits, 3>& limits,
 }
 
 drivers::DeviceFault fault_of(const drivers::TurntableStatus& s, const char* function) {
-  return drivers::DeviceFault("turntable", function,
-                              s.estop ? drivers::DeviceFault::Kind::kEmergencyStop
-                                      : drivers::DeviceFault::Kind::kFault,
-                              s.fault_code);
+  return drivers::DeviceFault(
+      "turntable", function,
+      s.estop ? drivers::DeviceFault::Kind::kEmergencyStop : drivers::DeviceFault::Kind::kFault,
+      s.fault_code);
 }
 
 std::set<std::pair<std::string, std::string>> completed_steps(const db::Store& store,
@@ -59,15 +69,26 @@ StopUnconfirmed::StopUnconfirmed(const std::string& why)
 
 std::string_view to_string(RunState state) {
   switch (state) {
-    case RunState::kIdle: return "idle";
-    case RunState::kPreparing: return "preparing";
-    case RunState::kMoving: return "moving";
-    case RunState::kSettling: return "settling";
-    case RunState::kSampling: return "sampling";
-    case RunState::kStoring: return "storing";
-    case RunState::kCompleted: return "completed";
-    case RunState::kInterrupted: return "interrupted";
-    case RunState::kFailed: return "failed";
+    case RunState::kIdle:
+      return "idle";
+    case RunState::kPreparing:
+      return "preparing";
+    case RunState::kHoming:
+      return "homing";
+    case RunState::kMoving:
+      return "moving";
+    case RunState::kSettling:
+      return "settling";
+    case RunState::kSampling:
+      return "sampling";
+    case RunState::kStoring:
+      return "storing";
+    case RunState::kCompleted:
+      return "completed";
+    case RunState::kInterrupted:
+      return "interrupted";
+    case RunState::kFailed:
+      return "failed";
   }
   return "unknown";
 }
@@ -76,6 +97,7 @@ RunEngine::RunEngine(RunDevices devices, db::Store& store, RunOptions options, O
                      const StopRequest& stop)
     : devices_(devices), store_(store), options_(std::move(options)), operator_(op), stop_(stop) {
   if (!(options_.time_scale > 0)) throw std::invalid_argument("run: time scale must be positive");
+  progress_.limits = &devices_.turntable.limits();
 }
 
 void RunEngine::enter(RunState state, const std::string& message) {
@@ -86,8 +108,24 @@ void RunEngine::enter(RunState state, const std::string& message) {
   if (options_.on_progress) options_.on_progress(progress_);
 }
 
-void RunEngine::check_abandon() const {
-  if (stop_.abandon_requested()) throw Abandoned{};
+void RunEngine::check_abandon(bool homing) {
+  const int heard = stop_.abandon_requested() ? 2 : stop_.stop_requested() ? 1 : 0;
+  if (heard > stops_heard_) {
+    stops_heard_ = heard;
+    if (options_.on_notice)
+      options_.on_notice(homing ? kStoppingHoming : heard == 2 ? kStoppingNow : kStoppingAfterStep);
+  }
+  if (homing && heard > 0) throw HomingStopped{};
+  if (heard == 2) throw Abandoned{};
+}
+
+void RunEngine::plan_pending(const std::vector<PlannedAttitude>& pending,
+                             const drivers::Attitude& from) {
+  pending_ = estimate_steps(pending, from, options_.sampling, devices_.turntable.limits());
+  next_ = 0;
+  remaining_estimate_ = 0;
+  for (const PlanStep& step : pending_)
+    remaining_estimate_ += step.estimate.total_s() / options_.time_scale;
 }
 
 RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phases) {
@@ -96,12 +134,17 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
   int index = 0;
   for (const auto& phase : phases) outcome.steps_total += static_cast<int>(phase.attitudes.size());
   progress_.steps = outcome.steps_total;
+  std::vector<PlannedAttitude> pending;
   for (const auto& phase : phases) {
     for (const auto& a : phase.attitudes) {
-      if (done.count({phase.phase.name, a.label})) ++outcome.steps_already_done;
-      else remaining_estimate_ += phase.estimated_step_seconds / options_.time_scale;
+      if (done.count({phase.phase.name, a.label}))
+        ++outcome.steps_already_done;
+      else
+        pending.push_back(a);
     }
   }
+  // From home, as the plan: before the first move the ETA is `rig validate`'s estimate.
+  plan_pending(pending, kHome);
 
   // The stop first, then the bookkeeping. A stop the table did not confirm is said in the
   // session and thrown (exit 3): nobody may believe a table at rest that may not be.
@@ -124,11 +167,15 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
   try {
     store_.set_session_status(session_id, db::SessionStatus::kRunning);
     prepare(session_id);
+    // Not homed: the steps go from wherever the table stands.
+    if (!options_.home_first) plan_pending(pending, devices_.turntable.status().measured());
     bool homed = !options_.home_first;
     for (const auto& phase : phases) {
-      const bool pending = std::any_of(phase.attitudes.begin(), phase.attitudes.end(),
-                                       [&](const auto& a) { return !done.count({phase.phase.name, a.label}); });
-      if (!pending) {
+      const bool to_run =
+          std::any_of(phase.attitudes.begin(), phase.attitudes.end(), [&](const auto& a) {
+            return !done.count({phase.phase.name, a.label});
+          });
+      if (!to_run) {
         index += static_cast<int>(phase.attitudes.size());
         continue;
       }
@@ -149,8 +196,7 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
           return outcome;
         }
         progress_.step = outcome.steps_already_done + outcome.steps_completed + 1;
-        run_step(session_id, phase, attitude,
-                 phase.commands.empty() ? attitude.attitude : phase.commands.at(i), step_index);
+        run_step(session_id, phase, attitude, step_index);
         ++outcome.steps_completed;
       }
     }
@@ -158,6 +204,10 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     return outcome;
   } catch (const StopUnconfirmed&) {
     throw;  // finish() has done the bookkeeping
+  } catch (const HomingStopped&) {
+    finish(db::SessionStatus::kInterrupted, stop_.reason() + ", while homing",
+           RunState::kInterrupted);
+    return outcome;
   } catch (const Abandoned&) {
     finish(db::SessionStatus::kInterrupted, stop_.reason() + ", the current step abandoned",
            RunState::kInterrupted);
@@ -202,13 +252,37 @@ void RunEngine::prepare(int64_t session_id) {
 }
 
 void RunEngine::home(int64_t session_id) {
-  enter(RunState::kPreparing, "homing");
-  devices_.turntable.home();
-  // The second Ctrl-C acts within a poll period here too, not when homing is over.
-  drivers::wait_homed(devices_.turntable,
-                      std::chrono::duration_cast<Clock::duration>(options_.home_timeout /
-                                                                  options_.time_scale),
-                      std::chrono::milliseconds(5), [this] { check_abandon(); });
+  progress_.measured.reset();
+  enter(RunState::kHoming);
+  drivers::Turntable& table = devices_.turntable;
+  table.home();
+  // Our wait, not drivers::wait_homed, so that the observer sees the axes on their way home
+  // (kHomingProgress) and a stop acts within a poll period, not when homing is over.
+  const auto timeout =
+      std::chrono::duration_cast<Clock::duration>(options_.home_timeout / options_.time_scale);
+  const auto deadline = Clock::now() + timeout;
+  auto told = Clock::now();
+  for (;;) {
+    check_abandon(true);
+    const drivers::TurntableStatus status = table.status();
+    if (status.fault || status.estop) throw fault_of(status, "home");
+    if (status.all_homed() && !status.any_moving()) break;
+    const auto now = Clock::now();
+    if (now > deadline)
+      throw drivers::DeviceError(
+          "turntable", "home", std::nullopt,
+          "timed out after " +
+              std::to_string(
+                  std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()) +
+              " ms: " + (status.any_moving() ? "still moving" : "not homed"));
+    if (now - told >= kHomingProgress) {
+      told = now;
+      progress_.measured = status.measured();
+      enter(RunState::kHoming);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  progress_.measured.reset();
   store_.add_event(session_id, "homed", "turntable homed");
 }
 
@@ -234,8 +308,8 @@ bool RunEngine::start_phase(int64_t session_id, const RunPhase& run_phase) {
 void RunEngine::settle(const drivers::Attitude& command) {
   const auto& rule = options_.sampling;
   const auto scaled = [&](auto d) {
-    return std::chrono::duration_cast<Clock::duration>(
-        std::chrono::duration<double>(d) / options_.time_scale);
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(d) /
+                                                       options_.time_scale);
   };
   const auto deadline = Clock::now() + scaled(rule.settle_timeout);
   const auto dwell = scaled(rule.settle_time);
@@ -305,7 +379,7 @@ RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
     }
     enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
     out.block = take_samples(devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
-                             options_.time_scale, step_start, at_rest);
+                             options_.time_scale, step_start, at_rest, [this] { check_abandon(); });
     auto problem = out.block.not_at_rest;
     if (!problem) problem = instability(out.block, rule.max_stddev_nT);
     if (!problem) return out;
@@ -320,14 +394,15 @@ RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
   }
 }
 
-void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
-                         const PlannedAttitude& attitude, const drivers::Attitude& command,
+void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                          int index) {
   const auto step_start = Clock::now();
+  const PlanStep& planned = pending_.at(next_++);
+  const drivers::Attitude& command = planned.commanded;
   progress_.attitude = &attitude;
   progress_.measured.reset();
   progress_.field_nT.reset();
-  current_estimate_ = phase.estimated_step_seconds / options_.time_scale;
+  current_estimate_ = planned.estimate.total_s() / options_.time_scale;
   remaining_estimate_ = std::max(0.0, remaining_estimate_ - current_estimate_);
   current_start_ = step_start;
   db::Step step;
@@ -343,8 +418,7 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
   settle(command);
   const drivers::Attitude measured = devices_.turntable.status().measured();
   progress_.measured = measured;
-  step.measured =
-      written_turn(devices_.turntable.limits(), attitude.attitude, command, measured);
+  step.measured = written_turn(devices_.turntable.limits(), attitude.attitude, command, measured);
 
   const Sampled sampled = sample_at_rest(attitude, command, step_start);
   step.mean_nT = sampled.block.mean_nT;
@@ -374,15 +448,15 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase,
 }
 
 double RunEngine::eta_seconds() const {
-  // How the rig keeps to the plan so far; bounded so that one odd step cannot swing it wildly.
-  const double pace =
-      done_estimate_ > 0 ? std::clamp(done_measured_ / done_estimate_, 0.25, 4.0) : 1.0;
+  const auto scaled = [this](double estimate_s) {
+    return scaled_estimate_s(estimate_s, done_measured_, done_estimate_);
+  };
   double current = 0;
   if (current_estimate_ > 0) {
     const double elapsed = std::chrono::duration<double>(Clock::now() - current_start_).count();
-    current = std::max(0.0, current_estimate_ * pace - elapsed);
+    current = std::max(0.0, scaled(current_estimate_) - elapsed);
   }
-  return remaining_estimate_ * pace + current;
+  return scaled(remaining_estimate_) + current;
 }
 
 }  // namespace rig::procedures

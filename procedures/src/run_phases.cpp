@@ -7,12 +7,7 @@ std::vector<RunPhase> run_phases(const Plan& plan) {
   for (const auto& p : plan.phases) {
     RunPhase run;
     run.phase = p.phase;
-    for (const auto& step : p.steps) {
-      run.attitudes.push_back(step.target);
-      run.commands.push_back(step.commanded);
-    }
-    if (!p.steps.empty())
-      run.estimated_step_seconds = p.total.total_s() / static_cast<double>(p.steps.size());
+    for (const auto& step : p.steps) run.attitudes.push_back(step.target);
     phases.push_back(std::move(run));
   }
   return phases;

@@ -1,5 +1,6 @@
 #include "sampling.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -31,7 +32,7 @@ void summarize(SampleBlock& block) {
 
 SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
                          double time_scale, drivers::Clock::time_point step_start,
-                         const RestCheck& at_rest) {
+                         const RestCheck& at_rest, const WhileWaiting& while_waiting) {
   using Clock = drivers::Clock;
   SampleBlock block;
   block.samples.reserve(static_cast<size_t>(count));
@@ -39,7 +40,11 @@ SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double 
       std::chrono::duration<double>(1.0 / (rate_hz * time_scale)));
   const auto start = Clock::now();
   for (int i = 0; i < count; ++i) {
-    std::this_thread::sleep_until(start + i * period);
+    const auto due = start + i * period;
+    for (auto now = Clock::now(); now < due; now = Clock::now()) {
+      if (while_waiting) while_waiting();
+      std::this_thread::sleep_until(std::min<Clock::time_point>(due, now + kWaitSlice));
+    }
     if (auto problem = at_rest(); problem && !block.not_at_rest) block.not_at_rest = problem;
     const drivers::MagnetometerReading reading = magnetometer.read();
     db::Sample sample;

@@ -1,6 +1,7 @@
 // Taking the samples of one attitude and judging whether they are stable.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <optional>
 #include <string>
@@ -24,14 +25,20 @@ struct SampleBlock {
 // Returns a problem when the rig is not at rest where commanded; may throw to abandon the block.
 using RestCheck = std::function<std::optional<std::string>()>;
 
+// Called at least every kWaitSlice while take_samples waits for the next sample: a stop heard
+// is answered within that (issue 26), not after a slow rate's period. May throw to abandon.
+using WhileWaiting = std::function<void()>;
+inline constexpr std::chrono::milliseconds kWaitSlice{10};
+
 // Reads `count` samples, paced at `rate_hz` (scaled by `time_scale`); each sample's t_s counts
 // from `step_start` (db::Sample). `at_rest` runs before every read; the block is taken whole
 // either way, so that an unstable one is stored with its figures.
 SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
                          double time_scale, drivers::Clock::time_point step_start,
-                         const RestCheck& at_rest);
+                         const RestCheck& at_rest, const WhileWaiting& while_waiting = {});
 
 // Empty when every axis is within the limit; else what is wrong, e.g. "std z 3.2 nT > 2.0 nT".
-std::optional<std::string> instability(const SampleBlock& block, std::optional<double> max_stddev_nT);
+std::optional<std::string> instability(const SampleBlock& block,
+                                       std::optional<double> max_stddev_nT);
 
 }  // namespace rig::procedures

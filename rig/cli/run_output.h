@@ -4,23 +4,33 @@
 #pragma once
 
 #include <array>
-
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
-#include <mutex>
-#include <thread>
 #include <cstdint>
 #include <cstdio>
+#include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "command.h"
 #include "rig/app/run/run.h"
 
 namespace rig::cli {
 
+// A step's status line, by field, and how it fits a terminal of `columns`: the step, the state
+// and the ETA always show; the phase, the label, the target, the measured attitude and the
+// field go (in the reverse order) when the line would not fit; what is left is cut at the
+// width, so that the line never wraps (issue 26). Without a width, every field.
+struct StatusLine {
+  std::string phase, step, label, target, state, at, field;
+};
+std::string fit_status_line(const StatusLine& line, const std::string& eta, int columns);
+
 // On a terminal a ticker thread redraws the step's line every second, so that the ETA counts
-// down during moves and settling too, between the engine's events.
+// down during moves and settling too, between the engine's events; the line is fitted to the
+// terminal's width, measured again after each SIGWINCH.
 class ProgressPrinter final : public app::RunObserver {
  public:
   explicit ProgressPrinter(std::FILE* stream);
@@ -36,13 +46,16 @@ class ProgressPrinter final : public app::RunObserver {
   void close_line();
   void redraw();  // with the mutex held
   void tick(std::stop_token stop);
+  int columns();  // the terminal's width, measured again after a SIGWINCH; 0 unknown
 
   std::FILE* stream_;
   bool terminal_;
   bool line_open_ = false;
+  int columns_ = 0;
+  struct sigaction old_winch_ {};
   std::mutex mutex_;
   std::condition_variable_any wake_;
-  std::string step_line_;  // the open line without its ETA
+  std::optional<StatusLine> step_line_;  // the open line
   double eta_seconds_ = 0;
   std::chrono::steady_clock::time_point eta_at_{};
   std::jthread ticker_;  // last: stopped and joined first

@@ -25,6 +25,7 @@ struct SimDevice {
   std::string profile_file;  // empty: the shipped default profile
   std::chrono::milliseconds status_refresh{0};
   bool wrap_continuous = false;
+  double speed = kSpeed;  // 1: the rig's own time, for what a person waits for (issue 26)
 };
 
 class EngineOnSimulator : public ::testing::Test {
@@ -42,7 +43,7 @@ class EngineOnSimulator : public ::testing::Test {
     options.status_refresh = device.status_refresh;
     options.wrap_continuous = device.wrap_continuous;
     options.port = 0;
-    options.speed = kSpeed;
+    options.speed = device.speed;
     options.seed = 7;
     options.faults = std::move(faults);
     sim_ = std::make_unique<drivers::Simulator>(options);

@@ -2,7 +2,9 @@
 // from the plan on the rig's clock and counts down, the measured attitude and field.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine_fixture.h"
@@ -27,9 +29,7 @@ TEST_F(EngineOnSimulator, ThePromptComesBeforeHomingAndTheEtaCountsDownFromThePl
   Prepared p = prepare("quick6.toml");
   p.plan.phases[0].phase.prompt = "Take the carrier away from the sensor.";
   const auto phases = procedures::run_phases(p.plan);
-  double planned_s = 0;
-  for (const auto& phase : phases)
-    planned_s += phase.estimated_step_seconds * static_cast<double>(phase.attitudes.size());
+  const double planned_s = p.plan.total.total_s();  // what `rig validate` prints
 
   std::vector<std::string> log;
   std::vector<procedures::Progress> stored;
@@ -42,7 +42,8 @@ TEST_F(EngineOnSimulator, ThePromptComesBeforeHomingAndTheEtaCountsDownFromThePl
   options.time_scale = kSpeed;
   options.on_progress = [&](const procedures::Progress& progress) {
     if (first_eta < 0) first_eta = progress.eta_seconds;
-    if (progress.message == "homing") log.push_back("homing");
+    if (progress.state == procedures::RunState::kHoming && !progress.measured)
+      log.push_back("homing");  // once: its later reports say where the axes are
     if (progress.state == procedures::RunState::kStoring) stored.push_back(progress);
   };
   RecordingOperator op(log);
@@ -65,6 +66,57 @@ TEST_F(EngineOnSimulator, ThePromptComesBeforeHomingAndTheEtaCountsDownFromThePl
     EXPECT_GT(s.field_nT->norm(), 1000.0);
   }
 }
+
+// Issue 26, finding 3: the ETA at each step's start, from the second step on, is within 15 %
+// of the time the run really has left (before: -61 % at step 2 of the paper's procedure, the
+// plan's mean step standing in for each step's own estimate). At a tenth of the rig's time,
+// so that the Modbus round trips weigh about as much against a step as they would on a rig.
+class EtaOnSimulator : public EngineOnSimulator, public ::testing::WithParamInterface<const char*> {
+ protected:
+  static constexpr double kEtaSpeed = 10;
+  void SetUp() override {
+    SimDevice device;
+    device.speed = kEtaSpeed;
+    start_simulator({}, drivers::default_truth(), device);
+  }
+};
+
+TEST_P(EtaOnSimulator, IsWithin15PercentOfTheTimeLeftFromTheSecondStepOn) {
+  Prepared p = prepare(GetParam());
+  using Clock = std::chrono::steady_clock;
+  std::vector<std::pair<Clock::time_point, double>> at_step;  // each step's start and ETA
+  int step = 0;
+  procedures::RunOptions options;
+  options.sampling = plan_sampling_;
+  options.time_scale = kEtaSpeed;
+  options.on_progress = [&](const procedures::Progress& progress) {
+    if (progress.state != procedures::RunState::kMoving || progress.step == step) return;
+    step = progress.step;
+    at_step.emplace_back(Clock::now(), progress.eta_seconds);
+  };
+  auto turntable = drivers::make_turntable(profile_);
+  auto magnetometer = drivers::make_magnetometer(profile_);
+  auto fixture = drivers::make_fixture(profile_);
+  procedures::UnattendedOperator op;
+  procedures::StopRequest stop;
+  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store_, options, op,
+                               stop);
+  ASSERT_EQ(engine.run(p.session, procedures::run_phases(p.plan)).status,
+            db::SessionStatus::kCompleted);
+  const auto end = Clock::now();
+  ASSERT_GE(at_step.size(), 6u);
+  for (std::size_t k = 1; k < at_step.size(); ++k) {
+    const double left = std::chrono::duration<double>(end - at_step[k].first).count();
+    EXPECT_NEAR(at_step[k].second, left, 0.15 * left)
+        << GetParam() << " step " << k + 1 << " of " << at_step.size();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, EtaOnSimulator, ::testing::Values("paper.toml", "quick6.toml"),
+                         [](const auto& param) {
+                           const std::string file = param.param;
+                           return file.substr(0, file.find('.'));
+                         });
 
 }  // namespace
 }  // namespace rig::testing

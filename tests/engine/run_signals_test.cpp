@@ -4,6 +4,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -130,6 +131,114 @@ TEST_F(RunSignals, ARunWaitsForAnotherWritersLockAsLongAsItsProcedureAllows) {
       << err;
   EXPECT_NE(err.find("of at most 30 s"), std::string::npos) << err;
   EXPECT_EQ(completed_steps(db_, 1), 26u);
+}
+
+// Polls `file` until it holds `text`; how long that took, or nullopt after `limit`.
+std::optional<std::chrono::milliseconds> time_until_written(const std::filesystem::path& file,
+                                                            const std::string& text,
+                                                            std::chrono::milliseconds limit) {
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < limit) {
+    if (read_text(file).find(text) != std::string::npos)
+      return std::chrono::duration_cast<std::chrono::milliseconds>(
+          std::chrono::steady_clock::now() - start);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return std::nullopt;
+}
+
+bool has_event(const std::filesystem::path& db, const std::string& kind) {
+  try {
+    const db::Store reader(db, db::Database::Mode::kReadOnly);
+    for (const auto& e : reader.events(1))
+      if (e.kind == kind) return true;
+  } catch (const std::exception&) {
+  }
+  return false;
+}
+
+// Issue 26, finding 2: Ctrl-C is answered at once from whatever the run waits on, not after
+// the move (up to 34 s before). A generous bound: the point is not waiting for the move.
+constexpr std::chrono::milliseconds kAnswerBound{500};
+
+// On the rig's own clock (speed 1): a 170-degree move takes about 7 s.
+class CtrlC : public RunSignals {
+ protected:
+  void SetUp() override {
+    drivers::MagneticTruth truth = drivers::default_truth();
+    truth.start_attitude_deg = start_;
+    SimDevice device;
+    device.speed = 1;
+    start_simulator({}, truth, device);
+    // The first step 170 degrees away; the model's other three near it.
+    std::string text =
+        "name = \"far\"\n[[phase]]\nname = \"reference\"\n"
+        "[sampling]\nsamples = 3\nrate_hz = 10.0\nsettle_s = 0.2\n"
+        "[fit]\nmodel = \"attitude\"\n";
+    int n = 0;
+    for (const char* tilts : {"gamma = 0.0\ntheta = 0.0", "gamma = 30.0\ntheta = 0.0",
+                              "gamma = 0.0\ntheta = 30.0", "gamma = -30.0\ntheta = 0.0"})
+      text +=
+          "[[attitude]]\nlabel = \"a" + std::to_string(++n) + "\"\nphi = 170.0\n" + tilts + "\n";
+    write_text(procedure_, text);
+  }
+  ChildProcess start_run() {
+    return ChildProcess({kRig, "run", procedure_.string(), "--db", db_.string(), "--endpoint",
+                         "127.0.0.1:" + std::to_string(sim_->port()), "--yes"},
+                        dir_.path());
+  }
+  std::array<double, 3> start_{0.0, 0.0, 0.0};
+  std::filesystem::path procedure_ = dir_ / "far.toml";
+  std::filesystem::path err_ = dir_ / "child.stderr";
+};
+
+TEST_F(CtrlC, DuringAMoveIsAnsweredAtOnceAndTheSecondStopsTheTableNow) {
+  ChildProcess run = start_run();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!has_event(db_, "homed") && run.running() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(run.running()) << read_text(err_);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the 7 s move
+  ASSERT_TRUE(sim_->any_axis_moving());
+  run.kill(SIGINT);
+  const auto first = time_until_written(err_, "stopping after this step (Ctrl-C again to stop now)",
+                                        std::chrono::seconds(10));
+  ASSERT_TRUE(first) << read_text(err_);
+  EXPECT_LT(*first, kAnswerBound) << read_text(err_);
+  EXPECT_TRUE(sim_->any_axis_moving());  // the step goes on
+
+  run.kill(SIGINT);
+  const auto second = time_until_written(err_, "stopping now", std::chrono::seconds(10));
+  ASSERT_TRUE(second) << read_text(err_);
+  EXPECT_LT(*second, kAnswerBound) << read_text(err_);
+  EXPECT_EQ(run.wait(), 130) << read_text(err_);
+  EXPECT_FALSE(sim_->any_axis_moving());  // stopped, not left to finish the move
+  EXPECT_EQ(completed_steps(db_, 1), 0u);
+}
+
+class CtrlCWhileHoming : public CtrlC {
+ protected:
+  void SetUp() override {
+    start_ = {170.0, 0.0, 0.0};  // homing the short way still takes about 12 s
+    CtrlC::SetUp();
+  }
+};
+
+TEST_F(CtrlCWhileHoming, StopsHomingAtOnce) {
+  ChildProcess run = start_run();
+  ASSERT_TRUE(time_until_written(err_, "homing", std::chrono::seconds(20))) << read_text(err_);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(sim_->any_axis_moving());
+  const auto sent = std::chrono::steady_clock::now();
+  run.kill(SIGINT);
+  const auto answer = time_until_written(err_, "stopping now (homing, no step under way)",
+                                         std::chrono::seconds(20));
+  ASSERT_TRUE(answer) << read_text(err_);
+  EXPECT_LT(*answer, kAnswerBound) << read_text(err_);
+  EXPECT_EQ(run.wait(), 130) << read_text(err_);
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, std::chrono::seconds(5));
+  EXPECT_FALSE(sim_->any_axis_moving());
+  EXPECT_NE(read_text(err_).find("while homing"), std::string::npos) << read_text(err_);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 # the standard library; uses no other folder of rig/app.
 target_sources(rig_app PRIVATE
   digest.cpp
+  display_text.cpp
   files.cpp
   html.cpp
   iso_time.cpp

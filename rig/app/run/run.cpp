@@ -76,6 +76,7 @@ procedures::RunOptions run_options(const RunPlan& run, const RunSettings& settin
     lease.beat();
     observer.progress(p);
   };
+  options.on_notice = [&observer](const std::string& message) { observer.note(message); };
   return options;
 }
 

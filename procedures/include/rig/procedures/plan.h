@@ -90,4 +90,10 @@ std::vector<PlanStep> estimate_steps(const std::vector<PlannedAttitude>& attitud
 // "1 h 02 min 05 s", "3 min 20 s", "12.5 s".
 std::string format_duration(double seconds);
 
+// A run's time left (issue 26), for the console and the live page alike: the plan's estimate
+// of the steps to come scaled by how the steps done kept to theirs (measured time over their
+// estimate; 1 before any), bounded to [0.25, 4] so that one odd step cannot swing it wildly.
+// Homing and operator prompts belong in none of the three.
+double scaled_estimate_s(double estimate_s, double done_measured_s, double done_estimate_s);
+
 }  // namespace rig::procedures

@@ -4,7 +4,8 @@
 //
 // Lifecycle, after ros2_control's: one enum class state, changed only by RunEngine::enter().
 //
-//   kIdle -> kPreparing -> (kMoving -> kSettling -> kSampling -> kStoring)* -> kCompleted
+//   kIdle -> kPreparing -> kHoming -> (kMoving -> kSettling -> kSampling -> kStoring)*
+//         -> kCompleted
 //                   any state -> kInterrupted (Ctrl-C, operator declined, device failure)
 //                   any state -> kFailed      (anything else: database, programming error)
 //
@@ -73,7 +74,8 @@ class StopRequest {
   std::atomic<int> count_{0};
   std::atomic<const char*> reason_{nullptr};
 };
-static_assert(std::atomic<const char*>::is_always_lock_free, "StopRequest is used by signal handlers");
+static_assert(std::atomic<const char*>::is_always_lock_free,
+              "StopRequest is used by signal handlers");
 
 // The turntable's fault or emergency stop stopped the run. The session is marked interrupted
 // with this message; the command exits 3. Any other device failure (link lost after its
@@ -96,18 +98,15 @@ class StopUnconfirmed : public DeviceStop {
       "press its emergency stop) before anyone goes near it";
 };
 
-// One phase with its attitudes in run order.
+// One phase with its attitudes in run order. The engine plans the steps it has still to run
+// (estimate_steps, from where the table starts): their commanded angles (continuous axes the
+// short way from the step before, so a resume after homing does not unwind the turns of the
+// first run) and each step's own estimate for the ETA.
 struct RunPhase {
   Phase phase;
   std::vector<PlannedAttitude> attitudes;  // as written: what the steps record
-  // Per attitude, the angles to send: continuous axes unwrapped the way the plan's motion
-  // estimate assumed (they can pass 360). Empty: send the attitudes as written.
-  std::vector<drivers::Attitude> commands;
-  double estimated_step_seconds = 0;  // for the ETA until real steps have been timed
 };
 
-// The engine's phases for a plan: each step's commanded angles (continuous axes unwrapped the
-// way the estimate assumed) and the plan's mean step time for the first ETA.
 std::vector<RunPhase> run_phases(const Plan& plan);
 
 // The procedure's sampling rule; without a max_stddev_nT of its own, the profile's
@@ -115,7 +114,16 @@ std::vector<RunPhase> run_phases(const Plan& plan);
 SamplingRule sampling_rule(const Procedure& procedure, const drivers::RigProfile& profile);
 
 enum class RunState {
-  kIdle, kPreparing, kMoving, kSettling, kSampling, kStoring, kCompleted, kInterrupted, kFailed
+  kIdle,
+  kPreparing,
+  kHoming,
+  kMoving,
+  kSettling,
+  kSampling,
+  kStoring,
+  kCompleted,
+  kInterrupted,
+  kFailed
 };
 std::string_view to_string(RunState state);
 
@@ -125,13 +133,18 @@ struct Progress {
   int step = 0;   // 1-based over the whole run
   int steps = 0;  // in the whole run
   const PlannedAttitude* attitude = nullptr;
-  // Until the run completes, in real seconds: the plan's per-step estimates (divided by the
-  // time scale) for the steps to come, corrected by how the steps so far compared with theirs,
-  // minus the time spent in the current step. Refreshed at every state change.
+  // Until the run completes, in real seconds: the plan's estimates of the steps to come
+  // (divided by the time scale; before the first move, `rig validate`'s figure), scaled by the
+  // measured time of the steps done over their estimates, less the time spent in the current
+  // step. Homing and operator prompts are in neither. Refreshed at every state change.
   double eta_seconds = 0;
-  std::string message;     // e.g. "retry 1: std z 3.2 nT > 2.0 nT"
-  std::optional<drivers::Attitude> measured;  // the encoders once the step settled
-  std::optional<solver::Vec3> field_nT;       // the step's mean field once sampled
+  std::string message;  // e.g. "retry 1: std z 3.2 nT > 2.0 nT"
+  // The encoders once the step settled (while homing: where the axes are on their way), as
+  // the table reports them (a continuous axis may
+  // read 1368 or -90 for 288 or 270): shown through `limits` (app::angle_text).
+  std::optional<drivers::Attitude> measured;
+  const AxisLimitsSet* limits = nullptr;  // the turntable's
+  std::optional<solver::Vec3> field_nT;   // the step's mean field once sampled
   // The message is one the operator must see now, not a status line to overwrite (a step
   // stored unstable).
   bool warning = false;
@@ -156,6 +169,9 @@ struct RunOptions {
   std::chrono::milliseconds home_timeout{120000};
   bool home_first = true;
   std::function<void(const Progress&)> on_progress;  // called on the engine's thread
+  // Told at once, on the engine's thread, from whatever wait it is in (a move, settling,
+  // sampling, homing), when a stop is heard: "stopping after this step (...)", "stopping now".
+  std::function<void(const std::string&)> on_notice;
 };
 
 struct RunOutcome {
@@ -185,14 +201,18 @@ class RunEngine {
   void home(int64_t session_id);
   bool start_phase(int64_t session_id, const RunPhase& phase);
   void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
-                const drivers::Attitude& command, int index);
+                int index);
   void settle(const drivers::Attitude& command);
   // Samples the attitude, retrying a block that is unstable or not taken at rest.
   struct Sampled;
   Sampled sample_at_rest(const PlannedAttitude& attitude, const drivers::Attitude& command,
                          drivers::Clock::time_point step_start);
   double eta_seconds() const;
-  void check_abandon() const;
+  // Announces a stop newly heard; throws to abandon the step (second stop). While homing,
+  // `homing`: the first stop ends it too (no reading is at stake).
+  void check_abandon(bool homing = false);
+  // The steps still to run, from `from`: commands and estimates (remaining_estimate_).
+  void plan_pending(const std::vector<PlannedAttitude>& pending, const drivers::Attitude& from);
 
   RunDevices devices_;
   db::Store& store_;
@@ -203,6 +223,9 @@ class RunEngine {
   Progress progress_;
   // For the ETA (real seconds): the plan's estimate of the steps not yet run, and of the
   // steps run so far against what they took.
+  std::vector<PlanStep> pending_;  // the steps still to run, in order (plan_pending)
+  std::size_t next_ = 0;           // into pending_
+  int stops_heard_ = 0;            // 0, 1 (after this step) or 2 (now): announced so far
   double remaining_estimate_ = 0;
   double done_estimate_ = 0;
   double done_measured_ = 0;
