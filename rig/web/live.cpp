@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "page.h"
+#include "rig/app/common/display_text.h"
 
 namespace rig::web {
 
@@ -69,8 +70,8 @@ constexpr std::string_view kLiveScript = R"js(// rig serve: the live run page (r
     const bar = document.getElementById('bar');
     bar.max = Math.max(1, live.planned_steps);
     bar.value = live.completed_steps;
-    text('eta', live.eta_s === null ? '-' : fmt(live.eta_s, 0) + ' s');
-    text('elapsed', live.elapsed_s === null ? '-' : fmt(live.elapsed_s, 0) + ' s');
+    text('eta', live.eta_text === null ? '-' : live.eta_text);
+    text('elapsed', live.elapsed_text === null ? '-' : live.elapsed_text);
     text('next', live.next ? live.next.phase + ' ' + live.next.label + ' at ' +
                                  vec(live.next.commanded_deg, 2) + ' deg' : '-');
     const last = live.last_step;
@@ -136,10 +137,10 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
                                {"max", std::to_string(std::max(1, live.planned_steps))},
                                {"value", std::to_string(live.summary.steps_completed)}});
   h.close("progress").close("p");
-  h.open("p").text("ETA ").element("strong", live.eta_s ? number(*live.eta_s, 0) + " s" : "-",
+  h.open("p").text("ETA ").element("strong", live.eta_s ? app::duration_text(*live.eta_s) : "-",
                                    {{"id", "eta"}});
   h.text(", elapsed ")
-      .element("span", live.elapsed_s ? number(*live.elapsed_s, 0) + " s" : "-",
+      .element("span", live.elapsed_s ? app::duration_text(*live.elapsed_s) : "-",
                {{"id", "elapsed"}});
   h.close("p").close("section");
 

@@ -15,6 +15,7 @@
 
 #include "chromium.h"
 #include "png_pixels.h"
+#include "rig/app/common/display_text.h"
 #include "rig/app/common/profiles.h"
 #include "rig/app/run/run.h"
 #include "web_test_util.h"
@@ -91,12 +92,32 @@ TEST_F(LiveApi, SaysTheProgressTheNextAttitudeTheLastSamplesAndTheEta) {
   EXPECT_EQ(l["last_step"]["stddev_nT"], json::array({1.0, 2.0, 3.0}));
   ASSERT_EQ(l["last_samples"].size(), app::kLiveSamples);  // the last 20 of 30
   EXPECT_DOUBLE_EQ(l["last_samples"][0]["t_s"].get<double>(), 1.0);
-  EXPECT_DOUBLE_EQ(l["elapsed_s"].get<double>(), 3.0);  // 10:00:10 to 10:00:13
   EXPECT_TRUE(l["eta_s"].is_number());
   EXPECT_GE(l["eta_s"].get<double>(), 0.0);
+  EXPECT_EQ(l["eta_text"], app::duration_text(l["eta_s"].get<double>()));  // as the console
   EXPECT_EQ(l["events"].back()["message"],
             "reference " + run_.plan.phases[0].steps[1].target.label + " stored");
   EXPECT_NE(l["coverage_svg"].get<std::string>().find("<circle"), std::string::npos);
+}
+
+// Issue 26, finding 7: "elapsed 13 s" 1 min 49 s into a run. Elapsed is the wall time since
+// the run started (homing and prompts in it), not from the first step's start to the last
+// one's end (2 s here).
+TEST_F(LiveApi, ElapsedIsTheWallTimeSinceTheRunStarted) {
+  {
+    db::Store s = store(app::StoreAccess::kWrite);
+    // Made 100 s ago, as if homing and a prompt had taken that before the first step.
+    s.database().execute(
+        "UPDATE sessions SET created = strftime('%Y-%m-%dT%H:%M:%fZ', 'now', '-100 seconds') "
+        "WHERE id = " +
+        std::to_string(id_));
+  }
+  store_step(0);
+  store_step(1);
+  RunningServer server(options());
+  const json l = live(server);
+  EXPECT_NEAR(l["elapsed_s"].get<double>(), 100.0, 5.0);
+  EXPECT_EQ(l["elapsed_text"], app::duration_text(l["elapsed_s"].get<double>()));
 }
 
 TEST_F(LiveApi, AnswersAWaitingRequestWhenTheNextStepIsStored) {

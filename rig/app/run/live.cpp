@@ -1,11 +1,12 @@
 #include "rig/app/run/live.h"
 
 #include <algorithm>
+#include <map>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <utility>
 
 #include "common/iso_time.h"
+#include "rig/app/common/display_text.h"
 #include "rig/drivers/profile.h"
 #include "rig/plot/sphere_map.h"
 #include "rig/procedures/plan.h"
@@ -18,6 +19,9 @@ namespace {
 using nlohmann::json;
 
 json number_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json text_or_null(const std::optional<double>& seconds) {
+  return seconds ? json(duration_text(*seconds)) : json(nullptr);
+}
 
 // The plan the run walks, made again from the texts stored with the session; none for an
 // import, or texts that no longer plan (the run itself would have refused them).
@@ -29,6 +33,14 @@ std::optional<procedures::Plan> stored_plan(const db::SessionRecord& s) {
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+// When the run being shown started: its latest resume, else the session's creation.
+std::optional<double> run_start(const db::SessionRecord& s,
+                                const std::vector<db::EventRecord>& events) {
+  for (auto e = events.rbegin(); e != events.rend(); ++e)
+    if (e->kind == "resumed") return iso8601_seconds(e->time);
+  return iso8601_seconds(s.created);
 }
 
 std::string coverage_svg(const std::vector<db::StepRecord>& steps) {
@@ -53,37 +65,52 @@ LiveRun live_run(const db::Store& store, int64_t session_id) {
   live.running = s.status == db::SessionStatus::kRunning;
   const std::vector<db::StepRecord> steps = store.steps(session_id);
 
-  std::set<std::pair<std::string, std::string>> stored;
-  std::optional<double> first_start, last_end;
+  // Each stored step's own time (start to end: no homing, no prompt between steps in it).
+  std::map<std::pair<std::string, std::string>, std::optional<double>> stored;
+  std::optional<double> last_end;
   for (const auto& step : steps) {
-    stored.emplace(step.phase, step.label);
-    if (const auto t = step.started ? iso8601_seconds(*step.started) : std::nullopt)
-      first_start = std::min(first_start.value_or(*t), *t);
-    if (const auto t = step.finished ? iso8601_seconds(*step.finished) : std::nullopt)
-      last_end = std::max(last_end.value_or(*t), *t);
+    const auto started = step.started ? iso8601_seconds(*step.started) : std::nullopt;
+    const auto finished = step.finished ? iso8601_seconds(*step.finished) : std::nullopt;
+    stored[{step.phase, step.label}] =
+        started && finished ? std::optional(*finished - *started) : std::nullopt;
+    if (finished && (!last_end || *finished > *last_end)) last_end = finished;
   }
-  if (first_start && last_end) live.elapsed_s = *last_end - *first_start;
+  const std::vector<db::EventRecord> all_events = store.events(session_id);
+  // Wall time since this run (or its latest resume) started, homing and prompts included.
+  if (const auto start = run_start(s, all_events)) {
+    const std::optional<double> end =
+        live.running ? std::optional(now_seconds())
+                     : (all_events.empty() ? last_end : iso8601_seconds(all_events.back().time));
+    if (end) live.elapsed_s = std::max(0.0, *end - *start);
+  }
 
   if (const auto plan = stored_plan(s)) {
-    double done_estimate_s = 0, left_estimate_s = 0;
+    double done_estimate_s = 0, done_measured_s = 0, left_estimate_s = 0;
     for (const auto& phase : plan->phases) {
       for (const auto& step : phase.steps) {
         ++live.planned_steps;
-        const bool done = stored.contains({phase.phase.name, step.target.label});
-        (done ? done_estimate_s : left_estimate_s) += step.estimate.total_s();
-        if (!done && !live.next)
-          live.next = LiveStep{
-              phase.phase.name,
-              step.target.label,
-              {step.commanded.phi_deg, step.commanded.gamma_deg, step.commanded.theta_deg}};
+        const auto found = stored.find({phase.phase.name, step.target.label});
+        if (found == stored.end()) {
+          left_estimate_s += step.estimate.total_s();
+          if (!live.next)
+            live.next = LiveStep{
+                phase.phase.name,
+                step.target.label,
+                {step.commanded.phi_deg, step.commanded.gamma_deg, step.commanded.theta_deg}};
+        } else if (found->second) {
+          done_estimate_s += step.estimate.total_s();
+          done_measured_s += *found->second;
+        }
       }
     }
-    if (live.elapsed_s && done_estimate_s > 0) {
+    if (done_estimate_s > 0) {
       // The plan's estimate does not know the simulator's time scale or the retries: the
-      // steps so far say how the run compares with it.
-      const double scale = *live.elapsed_s / done_estimate_s;
-      const double since_last = live.running ? std::max(0.0, now_seconds() - *last_end) : 0.0;
-      live.eta_s = std::max(0.0, left_estimate_s * scale - since_last);
+      // steps so far say how the run keeps to it, as on the console (scaled_estimate_s).
+      const double since_last =
+          live.running && last_end ? std::max(0.0, now_seconds() - *last_end) : 0.0;
+      live.eta_s = std::max(
+          0.0, procedures::scaled_estimate_s(left_estimate_s, done_measured_s, done_estimate_s) -
+                   since_last);
     }
   }
 
@@ -97,7 +124,7 @@ LiveRun live_run(const db::Store& store, int64_t session_id) {
       samples.erase(samples.begin(), samples.end() - static_cast<std::ptrdiff_t>(kLiveSamples));
     live.last_samples = std::move(samples);
   }
-  std::vector<db::EventRecord> events = store.events(session_id);
+  std::vector<db::EventRecord> events = all_events;
   if (events.size() > kLiveEvents)
     events.erase(events.begin(), events.end() - static_cast<std::ptrdiff_t>(kLiveEvents));
   live.events = std::move(events);
@@ -127,6 +154,9 @@ json live_run_json(const LiveRun& live) {
           {"completed_steps", live.summary.steps_completed},
           {"elapsed_s", number_or_null(live.elapsed_s)},
           {"eta_s", number_or_null(live.eta_s)},
+          // As the console prints them (duration_text): the page shows these.
+          {"elapsed_text", text_or_null(live.elapsed_s)},
+          {"eta_text", text_or_null(live.eta_s)},
           {"next", next},
           {"last_step", live.last_step ? step_json(*live.last_step) : json(nullptr)},
           {"last_samples", samples},

@@ -23,12 +23,14 @@ struct LiveStep {  // a planned step not stored yet: where the table goes next
 
 struct LiveRun {
   SessionSummary summary;
-  bool running = false;             // status running: more steps may come
-  int planned_steps = 0;            // the plan's steps (0 when the session has no plan: an import)
-  std::optional<double> elapsed_s;  // from the first step's start to the last one's end
+  bool running = false;   // status running: more steps may come
+  int planned_steps = 0;  // the plan's steps (0 when the session has no plan: an import)
+  // Wall time since the run (its latest resume) started, homing and prompts included: to now
+  // while it runs, else to its last event.
+  std::optional<double> elapsed_s;
   // What the plan estimates for the steps to come, scaled by how long the stored steps took
-  // against their estimates, less the time since the last step ended; none without a plan or
-  // before the first step.
+  // against their estimates (procedures::scaled_estimate_s, as the console), less the time
+  // since the last step ended; none without a plan or before the first step.
   std::optional<double> eta_s;
   std::optional<LiveStep> next;
   std::optional<db::StepRecord> last_step;
@@ -44,8 +46,8 @@ inline constexpr std::size_t kLiveEvents = 20;
 LiveRun live_run(const db::Store& store, int64_t session_id);
 
 // {"session": session_json, "running", "planned_steps", "stored_steps", "completed_steps",
-//  "elapsed_s", "eta_s", "next", "last_step": step_json, "last_samples", "events",
-//  "coverage_svg"}
+//  "elapsed_s", "eta_s", "elapsed_text", "eta_text" (duration_text: "2m12s"), "next", "last_step":
+//  step_json, "last_samples", "events", "coverage_svg"}
 nlohmann::json live_run_json(const LiveRun& live);
 
 }  // namespace rig::app
