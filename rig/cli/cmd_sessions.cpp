@@ -5,10 +5,11 @@
 
 #include "command.h"
 #include "output.h"
+#include "rig/app/common/display_text.h"
+#include "rig/app/common/text_escape.h"
 #include "rig/app/fit/fits.h"
 #include "rig/app/review/session_admin.h"
 #include "rig/app/review/sessions.h"
-#include "rig/app/common/text_escape.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -159,11 +160,13 @@ int run_show(const GlobalOptions& global, const SessionArg& named, const app::St
       std::cout);
   int shown = 0;
   int unstable = 0;
+  const auto axes = app::session_axes(summary.record);  // headings in [0, 360) (issue 26)
   app::visit_session_steps(store, id, page, [&](const db::StepRecord& step) {
     table.add({step.phase, step.label, std::string(solver::to_string(step.set)),
-               fixed(step.commanded.phi_deg, 2), fixed(step.commanded.gamma_deg, 2),
-               fixed(step.commanded.theta_deg, 2), vector_text(step.mean_nT, step.total_nT),
-               std::to_string(step.sample_count),
+               app::angle_text(step.commanded.phi_deg, axes[0]),
+               app::angle_text(step.commanded.gamma_deg, axes[1]),
+               app::angle_text(step.commanded.theta_deg, axes[2]),
+               vector_text(step.mean_nT, step.total_nT), std::to_string(step.sample_count),
                std::string(db::to_string(step.status)) + (step.unstable ? " UNSTABLE" : "")});
     ++shown;
     unstable += step.unstable ? 1 : 0;

@@ -73,9 +73,9 @@ constexpr std::string_view kLiveScript = R"js(// rig serve: the live run page (r
     text('eta', live.eta_text === null ? '-' : live.eta_text);
     text('elapsed', live.elapsed_text === null ? '-' : live.elapsed_text);
     text('next', live.next ? live.next.phase + ' ' + live.next.label + ' at ' +
-                                 vec(live.next.commanded_deg, 2) + ' deg' : '-');
+                                 live.next.commanded_text + ' deg' : '-');
     const last = live.last_step;
-    text('last', last ? last.phase + ' ' + last.label + ' at ' + vec(last.commanded_deg, 2) +
+    text('last', last ? last.phase + ' ' + last.label + ' at ' + live.last_commanded_text +
                             ' deg' + (last.unstable ? ' UNSTABLE' : '') : '-');
     text('field', last ? vec(last.mean_nT, 1) : '-');
     text('noise', last ? vec(last.stddev_nT, 2) : '-');
@@ -149,14 +149,15 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
   h.element("dt", "next")
       .element("dd",
                live.next ? live.next->phase + " " + live.next->label + " at " +
-                               attitude_text(live.next->commanded) + " deg"
+                               app::angles_text(live.next->commanded, live.axes) + " deg"
                          : "-",
                {{"id", "next"}});
   const auto& last = live.last_step;
   h.element("dt", "last stored")
       .element("dd",
-               last ? last->phase + " " + last->label + " at " + attitude_text(last->commanded) +
-                          " deg" + (last->unstable ? " UNSTABLE" : "")
+               last ? last->phase + " " + last->label + " at " +
+                          app::angles_text(last->commanded, live.axes) + " deg" +
+                          (last->unstable ? " UNSTABLE" : "")
                     : "-",
                {{"id", "last"}});
   h.element("dt", "its field nT")

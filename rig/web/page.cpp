@@ -41,10 +41,6 @@ std::string number(std::optional<double> value, int decimals) {
   return text;
 }
 
-std::string attitude_text(const solver::Attitude& a) {
-  return number(a.phi_deg, 2) + " " + number(a.gamma_deg, 2) + " " + number(a.theta_deg, 2);
-}
-
 std::string vector_text(const std::optional<solver::Vec3>& v, int decimals) {
   if (!v) return "-";
   return number(v->x(), decimals) + " " + number(v->y(), decimals) + " " + number(v->z(), decimals);

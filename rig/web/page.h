@@ -19,8 +19,7 @@ namespace rig::web {
 // Fixed-point with `decimals`; "-" for none or a value that is not finite.
 std::string number(std::optional<double> value, int decimals);
 
-// "phi gamma theta" with 2 decimals; "x y z" with `decimals` ("-" for none).
-std::string attitude_text(const solver::Attitude& a);
+// "x y z" with `decimals` ("-" for none). Angles: app::angles_text, by the session's axes.
 std::string vector_text(const std::optional<solver::Vec3>& v, int decimals);
 
 // Percent-encoding of a query value (RFC 3986 unreserved characters kept).

@@ -4,8 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
-#include "rig/app/review/compare.h"
+#include "rig/app/common/display_text.h"
 #include "rig/app/fit/fits.h"
+#include "rig/app/review/compare.h"
 #include "rig/app/review/report.h"
 #include "rig/app/review/report_html.h"
 #include "rig/app/review/sessions.h"
@@ -332,6 +333,7 @@ void steps_section(Html& h, const db::Store& store, const app::SessionSummary& s
                             "sample std nT (x y z)", "samples", "retries", "status"})
     h.element("th", title);
   h.close("tr").close("thead").open("tbody");
+  const auto axes = app::session_axes(summary.record);  // headings in [0, 360) (issue 26)
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const db::StepRecord& s = steps[i];
     const int retries = std::max(0, attempts[i] - (s.unstable ? 1 : 0));
@@ -341,8 +343,8 @@ void steps_section(Html& h, const db::Store& store, const app::SessionSummary& s
     h.element("td", s.phase);
     h.element("td", s.label);
     h.element("td", solver::to_string(s.set));
-    h.element("td", attitude_text(s.commanded), {{"class", "num"}});
-    h.element("td", s.measured ? attitude_text(*s.measured) : "-", {{"class", "num"}});
+    h.element("td", app::angles_text(s.commanded, axes), {{"class", "num"}});
+    h.element("td", s.measured ? app::angles_text(*s.measured, axes) : "-", {{"class", "num"}});
     h.element("td", vector_text(s.mean_nT, 1), {{"class", "num"}});
     h.element("td", number(s.mean_nT ? std::optional<double>(s.mean_nT->norm()) : s.total_nT, 1),
               {{"class", "num"}});

@@ -120,6 +120,32 @@ TEST_F(LiveApi, ElapsedIsTheWallTimeSinceTheRunStarted) {
   EXPECT_EQ(l["elapsed_text"], app::duration_text(l["elapsed_s"].get<double>()));
 }
 
+// Issue 26, finding 5: a heading commanded as -90 (270 the short way) and read back wound up
+// (1368), and a tilt of -0.001: the pages show 270.00, 288.00 and 0.00, as the console does.
+TEST_F(LiveApi, HeadingsReadInZeroTo360AndNeverAsMinusZero) {
+  {
+    db::Store s = store(app::StoreAccess::kWrite);
+    db::Step step{.phase = "reference", .index = 0, .label = "h"};
+    step.commanded = {-90.0, 0.0, 0.0};
+    step.measured = solver::Attitude{1368.0, -0.001, 0.0};
+    step.status = db::StepStatus::kCompleted;
+    step.mean_nT = solver::Vec3(20000, 5000, 40000);
+    step.stddev_nT = solver::Vec3(1, 2, 3);
+    step.started = "2026-12-16T10:00:10.000Z";
+    step.finished = "2026-12-16T10:00:11.000Z";
+    const std::vector<db::Sample> samples{{0.0, solver::Vec3(20000, 5000, 40000), {}}};
+    s.add_step(id_, step, samples);
+  }
+  RunningServer server(options());
+  EXPECT_EQ(live(server)["last_commanded_text"], "270.00 0.00 0.00");
+  const auto page = server.client()->Get("/sessions/" + std::to_string(id_));
+  ASSERT_TRUE(page);
+  EXPECT_NE(page->body.find(">270.00 0.00 0.00<"), std::string::npos) << page->body;
+  EXPECT_NE(page->body.find(">288.00 0.00 0.00<"), std::string::npos) << page->body;
+  EXPECT_EQ(page->body.find("-0.00"), std::string::npos);
+  EXPECT_EQ(page->body.find("-90.00"), std::string::npos);
+}
+
 TEST_F(LiveApi, AnswersAWaitingRequestWhenTheNextStepIsStored) {
   RunningServer server(options());
   store_step(0);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rig/drivers/errors.h"
+
 namespace rig::app {
 
 std::string duration_text(double seconds) {
@@ -37,6 +39,28 @@ std::string attitude_text(const drivers::Attitude& attitude,
   return "(" + angle_text(attitude.phi_deg, limits[0], decimals) + ", " +
          angle_text(attitude.gamma_deg, limits[1], decimals) + ", " +
          angle_text(attitude.theta_deg, limits[2], decimals) + ")";
+}
+
+std::string attitude_text(const solver::Attitude& attitude,
+                          const std::array<drivers::AxisLimits, 3>& limits, int decimals) {
+  return attitude_text(drivers::Attitude{attitude.phi_deg, attitude.gamma_deg, attitude.theta_deg},
+                       limits, decimals);
+}
+
+std::string angles_text(const solver::Attitude& attitude,
+                        const std::array<drivers::AxisLimits, 3>& limits, int decimals) {
+  return angle_text(attitude.phi_deg, limits[0], decimals) + " " +
+         angle_text(attitude.gamma_deg, limits[1], decimals) + " " +
+         angle_text(attitude.theta_deg, limits[2], decimals);
+}
+
+std::array<drivers::AxisLimits, 3> session_axes(const db::SessionRecord& session) {
+  if (!session.rig_profile) return {};
+  try {
+    return drivers::parse_profile(*session.rig_profile, "stored profile").turntable.limits;
+  } catch (const drivers::ProfileError&) {
+    return {};  // a profile of an older rig that no longer parses: shown as stored
+  }
 }
 
 }  // namespace rig::app

@@ -63,6 +63,7 @@ LiveRun live_run(const db::Store& store, int64_t session_id) {
   live.summary = session_summary(store, session_id);
   const db::SessionRecord& s = live.summary.record;
   live.running = s.status == db::SessionStatus::kRunning;
+  live.axes = session_axes(s);
   const std::vector<db::StepRecord> steps = store.steps(session_id);
 
   // Each stored step's own time (start to end: no homing, no prompt between steps in it).
@@ -146,22 +147,26 @@ json live_run_json(const LiveRun& live) {
             {"label", live.next->label},
             {"commanded_deg",
              {live.next->commanded.phi_deg, live.next->commanded.gamma_deg,
-              live.next->commanded.theta_deg}}};
-  return {{"session", session_json(live.summary)},
-          {"running", live.running},
-          {"planned_steps", live.planned_steps},
-          {"stored_steps", live.summary.steps},
-          {"completed_steps", live.summary.steps_completed},
-          {"elapsed_s", number_or_null(live.elapsed_s)},
-          {"eta_s", number_or_null(live.eta_s)},
-          // As the console prints them (duration_text): the page shows these.
-          {"elapsed_text", text_or_null(live.elapsed_s)},
-          {"eta_text", text_or_null(live.eta_s)},
-          {"next", next},
-          {"last_step", live.last_step ? step_json(*live.last_step) : json(nullptr)},
-          {"last_samples", samples},
-          {"events", events},
-          {"coverage_svg", live.coverage_svg}};
+              live.next->commanded.theta_deg}},
+            {"commanded_text", angles_text(live.next->commanded, live.axes)}};
+  return {
+      {"session", session_json(live.summary)},
+      {"running", live.running},
+      {"planned_steps", live.planned_steps},
+      {"stored_steps", live.summary.steps},
+      {"completed_steps", live.summary.steps_completed},
+      {"elapsed_s", number_or_null(live.elapsed_s)},
+      {"eta_s", number_or_null(live.eta_s)},
+      // As the console prints them (duration_text): the page shows these.
+      {"elapsed_text", text_or_null(live.elapsed_s)},
+      {"eta_text", text_or_null(live.eta_s)},
+      {"next", next},
+      {"last_step", live.last_step ? step_json(*live.last_step) : json(nullptr)},
+      {"last_commanded_text",
+       live.last_step ? json(angles_text(live.last_step->commanded, live.axes)) : json(nullptr)},
+      {"last_samples", samples},
+      {"events", events},
+      {"coverage_svg", live.coverage_svg}};
 }
 
 }  // namespace rig::app

@@ -4,6 +4,7 @@
 // needs no line to the running process.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -12,6 +13,7 @@
 
 #include "rig/app/review/sessions.h"
 #include "rig/db/store.h"
+#include "rig/drivers/profile.h"
 
 namespace rig::app {
 
@@ -33,6 +35,7 @@ struct LiveRun {
   // since the last step ended; none without a plan or before the first step.
   std::optional<double> eta_s;
   std::optional<LiveStep> next;
+  std::array<drivers::AxisLimits, 3> axes{};  // the session's (session_axes), to show angles by
   std::optional<db::StepRecord> last_step;
   std::vector<db::Sample> last_samples;  // of the last step, at most kLiveSamples
   std::vector<db::EventRecord> events;   // the latest, at most kLiveEvents, oldest first
@@ -47,7 +50,9 @@ LiveRun live_run(const db::Store& store, int64_t session_id);
 
 // {"session": session_json, "running", "planned_steps", "stored_steps", "completed_steps",
 //  "elapsed_s", "eta_s", "elapsed_text", "eta_text" (duration_text: "2m12s"), "next", "last_step":
-//  step_json, "last_samples", "events", "coverage_svg"}
+//  step_json, "last_commanded_text", "last_samples", "events", "coverage_svg"}; next's
+//  "commanded_text" and "last_commanded_text" are the angles as the page shows them
+//  (angles_text).
 nlohmann::json live_run_json(const LiveRun& live);
 
 }  // namespace rig::app
