@@ -44,6 +44,7 @@ class EngineOnSimulator : public ::testing::Test {
     options.wrap_continuous = device.wrap_continuous;
     options.port = 0;
     options.speed = device.speed;
+    speed_ = device.speed;
     options.seed = 7;
     options.faults = std::move(faults);
     sim_ = std::make_unique<drivers::Simulator>(options);
@@ -87,7 +88,7 @@ class EngineOnSimulator : public ::testing::Test {
     auto fixture = drivers::make_fixture(profile_);
     procedures::RunOptions options;
     options.sampling = plan_sampling_;
-    options.time_scale = kSpeed;
+    options.time_scale = speed_;  // the engine keeps the simulator's time
     options.on_progress = std::move(on_progress);
     procedures::UnattendedOperator op;
     procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store_, options, op,
@@ -107,6 +108,7 @@ class EngineOnSimulator : public ::testing::Test {
   std::unique_ptr<drivers::Simulator> sim_;
   drivers::RigProfile profile_;
   procedures::SamplingRule plan_sampling_;
+  double speed_ = kSpeed;
 };
 
 }  // namespace rig::testing

@@ -86,22 +86,15 @@ TEST_P(EtaOnSimulator, IsWithin15PercentOfTheTimeLeftFromTheSecondStepOn) {
   using Clock = std::chrono::steady_clock;
   std::vector<std::pair<Clock::time_point, double>> at_step;  // each step's start and ETA
   int step = 0;
-  procedures::RunOptions options;
-  options.sampling = plan_sampling_;
-  options.time_scale = kEtaSpeed;
-  options.on_progress = [&](const procedures::Progress& progress) {
-    if (progress.state != procedures::RunState::kMoving || progress.step == step) return;
-    step = progress.step;
-    at_step.emplace_back(Clock::now(), progress.eta_seconds);
-  };
-  auto turntable = drivers::make_turntable(profile_);
-  auto magnetometer = drivers::make_magnetometer(profile_);
-  auto fixture = drivers::make_fixture(profile_);
-  procedures::UnattendedOperator op;
   procedures::StopRequest stop;
-  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store_, options, op,
-                               stop);
-  ASSERT_EQ(engine.run(p.session, procedures::run_phases(p.plan)).status,
+  ASSERT_EQ(run(p.session, p.plan, stop,
+                [&](const procedures::Progress& progress) {
+                  if (progress.state != procedures::RunState::kMoving || progress.step == step)
+                    return;
+                  step = progress.step;
+                  at_step.emplace_back(Clock::now(), progress.eta_seconds);
+                })
+                .status,
             db::SessionStatus::kCompleted);
   const auto end = Clock::now();
   ASSERT_GE(at_step.size(), 6u);
