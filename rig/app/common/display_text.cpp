@@ -41,12 +41,6 @@ std::string attitude_text(const drivers::Attitude& attitude,
          angle_text(attitude.theta_deg, limits[2], decimals) + ")";
 }
 
-std::string attitude_text(const solver::Attitude& attitude,
-                          const std::array<drivers::AxisLimits, 3>& limits, int decimals) {
-  return attitude_text(drivers::Attitude{attitude.phi_deg, attitude.gamma_deg, attitude.theta_deg},
-                       limits, decimals);
-}
-
 std::string angles_text(const solver::Attitude& attitude,
                         const std::array<drivers::AxisLimits, 3>& limits, int decimals) {
   return angle_text(attitude.phi_deg, limits[0], decimals) + " " +

@@ -26,8 +26,6 @@ std::array<drivers::AxisLimits, 3> session_axes(const db::SessionRecord& session
 // "(288.00, 0.00, 45.00)": the three axes, outer to inner, each by angle_text.
 std::string attitude_text(const drivers::Attitude& attitude,
                           const std::array<drivers::AxisLimits, 3>& limits, int decimals = 2);
-std::string attitude_text(const solver::Attitude& attitude,
-                          const std::array<drivers::AxisLimits, 3>& limits, int decimals = 2);
 // "288.00 0.00 45.00": the same, as the web pages' tables show them.
 std::string angles_text(const solver::Attitude& attitude,
                         const std::array<drivers::AxisLimits, 3>& limits, int decimals = 2);
