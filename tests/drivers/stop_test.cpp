@@ -87,9 +87,10 @@ TEST_F(Stop, GivesUpWithinTheStopTimeoutWhenTheServerIsGone) {
 
 // A wait that the caller interrupts (Ctrl-C, an operator's abort) stops the table first.
 TEST_F(Stop, AnExceptionFromOnPollStopsHomingAndPropagatesWithinAPollPeriod) {
-  turntable_->move_to({300.0, 0.0, 0.0});
-  wait_in_position(*turntable_, {300.0, 0.0, 0.0}, seconds(5));
-  turntable_->home();  // 300 deg back at 15 deg/s: 20 simulated seconds, 0.8 real ones
+  turntable_->move_to({170.0, 0.0, 0.0});
+  wait_in_position(*turntable_, {170.0, 0.0, 0.0}, seconds(5));
+  // 170 deg back (the short way home) at 15 deg/s: 11 simulated seconds, 0.45 real ones.
+  turntable_->home();
   struct Abort {};
   const auto poll = milliseconds(100);
   int polls = 0;
