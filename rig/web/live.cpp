@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "page.h"
+#include "rig/app/common/display_text.h"
 
 namespace rig::web {
 
@@ -69,12 +70,12 @@ constexpr std::string_view kLiveScript = R"js(// rig serve: the live run page (r
     const bar = document.getElementById('bar');
     bar.max = Math.max(1, live.planned_steps);
     bar.value = live.completed_steps;
-    text('eta', live.eta_s === null ? '-' : fmt(live.eta_s, 0) + ' s');
-    text('elapsed', live.elapsed_s === null ? '-' : fmt(live.elapsed_s, 0) + ' s');
+    text('eta', live.eta_text === null ? '-' : live.eta_text);
+    text('elapsed', live.elapsed_text === null ? '-' : live.elapsed_text);
     text('next', live.next ? live.next.phase + ' ' + live.next.label + ' at ' +
-                                 vec(live.next.commanded_deg, 2) + ' deg' : '-');
+                                 live.next.commanded_text + ' deg' : '-');
     const last = live.last_step;
-    text('last', last ? last.phase + ' ' + last.label + ' at ' + vec(last.commanded_deg, 2) +
+    text('last', last ? last.phase + ' ' + last.label + ' at ' + live.last_commanded_text +
                             ' deg' + (last.unstable ? ' UNSTABLE' : '') : '-');
     text('field', last ? vec(last.mean_nT, 1) : '-');
     text('noise', last ? vec(last.stddev_nT, 2) : '-');
@@ -136,10 +137,10 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
                                {"max", std::to_string(std::max(1, live.planned_steps))},
                                {"value", std::to_string(live.summary.steps_completed)}});
   h.close("progress").close("p");
-  h.open("p").text("ETA ").element("strong", live.eta_s ? number(*live.eta_s, 0) + " s" : "-",
+  h.open("p").text("ETA ").element("strong", live.eta_s ? app::duration_text(*live.eta_s) : "-",
                                    {{"id", "eta"}});
   h.text(", elapsed ")
-      .element("span", live.elapsed_s ? number(*live.elapsed_s, 0) + " s" : "-",
+      .element("span", live.elapsed_s ? app::duration_text(*live.elapsed_s) : "-",
                {{"id", "elapsed"}});
   h.close("p").close("section");
 
@@ -148,14 +149,15 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
   h.element("dt", "next")
       .element("dd",
                live.next ? live.next->phase + " " + live.next->label + " at " +
-                               attitude_text(live.next->commanded) + " deg"
+                               app::angles_text(live.next->commanded, live.axes) + " deg"
                          : "-",
                {{"id", "next"}});
   const auto& last = live.last_step;
   h.element("dt", "last stored")
       .element("dd",
-               last ? last->phase + " " + last->label + " at " + attitude_text(last->commanded) +
-                          " deg" + (last->unstable ? " UNSTABLE" : "")
+               last ? last->phase + " " + last->label + " at " +
+                          app::angles_text(last->commanded, live.axes) + " deg" +
+                          (last->unstable ? " UNSTABLE" : "")
                     : "-",
                {{"id", "last"}});
   h.element("dt", "its field nT")
