@@ -16,6 +16,13 @@ namespace rig::cli {
 
 namespace {
 bool g_json_errors = false;
+
+// A new user's first `rig probe` finds no rig: say where to point it.
+std::string connection_hint(const std::string& endpoint) {
+  if (!endpoint.empty() && endpoint.front() == '/')
+    return " (is the serial line plugged in and readable? --rig PROFILE names another)";
+  return " (is `rig sim` running? pass --endpoint HOST:PORT, or --rig PROFILE, for another rig)";
+}
 }  // namespace
 
 void set_json_errors(bool json) noexcept { g_json_errors = json; }
@@ -58,6 +65,8 @@ int report_current_exception() noexcept {
     return fail(kExitBadInput, e.what());
   } catch (const drivers::DeviceFault& e) {
     return fail(kExitDeviceFault, e.what());
+  } catch (const drivers::ConnectionError& e) {  // nothing answered where the profile points
+    return fail(kExitFailure, e.what() + connection_hint(e.endpoint()));
   } catch (const drivers::DeviceError& e) {
     return fail(kExitFailure, e.what());
   } catch (const procedures::ProcedureError& e) {  // "file:line: what", one line each

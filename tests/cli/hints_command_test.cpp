@@ -1,0 +1,43 @@
+// The hints a new user needs (issue 26, item 11): each error names what was tried and the next
+// step, seen as the real command prints it.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "cli_test_util.h"
+
+namespace rig::testing {
+namespace {
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// A loopback port nothing listens on: bound by the kernel's choice, then closed.
+int closed_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t size = sizeof address;
+  EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&address), size), 0);
+  EXPECT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &size), 0);
+  ::close(fd);
+  return ntohs(address.sin_port);
+}
+
+TEST_F(RigCommand, ProbeWithNoRigNamesTheEndpointAndTheSimulator) {
+  const std::string endpoint = "127.0.0.1:" + std::to_string(closed_port());
+  const ProcessResult r = rig({"probe", "--endpoint", endpoint});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(
+      has(r.err, "cannot connect to " + endpoint +
+                     ": Connection refused (is `rig sim` "
+                     "running? pass --endpoint HOST:PORT, or --rig PROFILE, for another rig)"))
+      << r.err;
+}
+
+}  // namespace
+}  // namespace rig::testing
