@@ -313,7 +313,8 @@ RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
                         *problem);
     if (attempt >= rule.retries) {
       // Keep the reading (never lose what was taken), marked so that no fit uses it.
-      out.notes.back() += " (stored unstable after " + std::to_string(rule.retries) + " retries)";
+      out.notes.back() += " (stored unstable after " + std::to_string(rule.retries) +
+                          (rule.retries == 1 ? " retry)" : " retries)");
       out.unstable = true;
       return out;
     }

@@ -1,12 +1,13 @@
 // rig import FILE.csv [--sensor SERIAL] [--notes TEXT] [--max-field-nT X] [--max-angle-deg Y]
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 #include <utility>
-#include <memory>
 
 #include "command.h"
 #include "output.h"
+#include "rig/app/common/text_escape.h"
 #include "rig/app/run/import.h"
 #include "version.h"
 
@@ -38,7 +39,7 @@ int run_import(const GlobalOptions& global, const ImportArgs& args) {
   if (global.json) {
     print_json({{"session", result.session_id}, {"readings", result.readings}});
   } else {
-    std::cerr << "imported " << result.readings << " readings from " << args.file
+    std::cerr << "imported " << app::counted(result.readings, "reading") << " from " << args.file
               << " as session " << result.session_id << '\n';
     std::cout << result.session_id << '\n';
   }
@@ -50,7 +51,8 @@ int run_import(const GlobalOptions& global, const ImportArgs& args) {
 void register_import(Commands& commands) {
   auto args = std::make_shared<ImportArgs>();
   CLI::App* cmd = add_command(commands, "import", "Import a CSV of paired readings as a session");
-  cmd->add_option("file", args->file, "CSV: label,set,phi_deg,gamma_deg,theta_deg,ref_x|ref_total,...")
+  cmd->add_option("file", args->file,
+                  "CSV: label,set,phi_deg,gamma_deg,theta_deg,ref_x|ref_total,...")
       ->required();
   cmd->add_option("--sensor", args->sensor, "Serial number of the sensor");
   cmd->add_option("--notes", args->notes, "Free text stored with the session");

@@ -5,9 +5,9 @@
 
 #include "command.h"
 #include "output.h"
+#include "rig/app/common/text_escape.h"
 #include "rig/app/fit/fits.h"
 #include "rig/app/review/session_admin.h"
-#include "rig/app/common/text_escape.h"
 
 namespace rig::cli {
 
@@ -74,7 +74,7 @@ int run_delete(const GlobalOptions& global, const DeleteArgs& args) {
   if (global.json)
     print_json({{"session", gone.id}, {"deleted", true}, {"steps", gone.steps}});
   else
-    std::cerr << "session " << gone.id << " deleted (" << gone.steps << " steps)\n";
+    std::cerr << "session " << gone.id << " deleted (" << app::counted(gone.steps, "step") << ")\n";
   return 0;
 }
 

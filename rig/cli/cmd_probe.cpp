@@ -6,9 +6,10 @@
 
 #include "command.h"
 #include "output.h"
+#include "rig/app/common/profiles.h"
+#include "rig/app/common/text_escape.h"
 #include "rig/app/run/probe.h"
 #include "turntable_text.h"
-#include "rig/app/common/profiles.h"
 
 namespace rig::cli {
 
@@ -28,7 +29,8 @@ int run_probe(const GlobalOptions& global, const ProbeArgs& args) {
   print_turntable(std::cout, p.turntable);
   std::cout << "status read from:\n";
   for (const auto& f : p.status_sources) std::cout << "  " << f.flag << ": " << f.source << '\n';
-  std::cout << "magnetometer: " << p.readings.size() << " readings\n";
+  std::cout << "magnetometer: "
+            << app::counted(static_cast<long long>(p.readings.size()), "reading") << '\n';
   const char* names[] = {"x", "y", "z"};
   for (std::size_t k = 0; k < 3; ++k) {
     std::cout << "  " << names[k] << std::setw(12) << fixed(p.mean_nT[k], 1) << " nT  +- "
@@ -48,8 +50,9 @@ int run_probe(const GlobalOptions& global, const ProbeArgs& args) {
 
 void register_probe(Commands& commands) {
   auto args = std::make_shared<ProbeArgs>();
-  CLI::App* cmd = add_command(commands,
-      "probe", "Connect to the rig: turntable status, a few magnetometer readings and their noise");
+  CLI::App* cmd = add_command(
+      commands, "probe",
+      "Connect to the rig: turntable status, a few magnetometer readings and their noise");
   cmd->add_option("--samples", args->samples, "Magnetometer readings to take")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));

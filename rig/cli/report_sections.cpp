@@ -99,8 +99,8 @@ void print_lab_field(std::ostream& out, const solver::FitResult& r) {
   if (const auto& e = r.lab_field_estimate) {
     out << "  How well the attitudes explain the readings it came from: |R Fr - B| rms "
         << fixed(e->rms_residual_nT, 1) << " nT, max " << fixed(e->max_residual_nT, 1)
-        << " nT, rms direction error " << fixed(e->rms_angle_deg, 3) << " deg over " << e->n
-        << " readings\n";
+        << " nT, rms direction error " << fixed(e->rms_angle_deg, 3) << " deg over "
+        << app::counted(e->n, "reading") << '\n';
   }
   if (r.attitude) {
     const auto& f = r.attitude->frame;

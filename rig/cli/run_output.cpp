@@ -10,6 +10,7 @@
 #include "exit_codes.h"
 #include "output.h"
 #include "report.h"
+#include "rig/app/common/text_escape.h"
 
 namespace rig::cli {
 
@@ -197,9 +198,9 @@ int finish_run(const GlobalOptions& global, int64_t session_id, const app::RunRe
   if (outcome.status != db::SessionStatus::kCompleted) {
     const int status = signals.exit_status();
     const std::string& why = outcome.reason;
-    std::cerr << "rig: session " << session_id << " interrupted after " << outcome.steps_completed
-              << " new steps (" << why << ")" << (hint.empty() ? "" : "; continue with: " + hint)
-              << '\n';
+    std::cerr << "rig: session " << session_id << " interrupted after "
+              << app::counted(outcome.steps_completed, "new step") << " (" << why << ")"
+              << (hint.empty() ? "" : "; continue with: " + hint) << '\n';
     if (global.json)
       print_json({{"session", session_id},
                   {"status", db::to_string(outcome.status)},
@@ -209,7 +210,8 @@ int finish_run(const GlobalOptions& global, int64_t session_id, const app::RunRe
                   {"exit", status}});
     return status;
   }
-  std::cerr << "session " << session_id << " completed: " << outcome.steps_total << " steps ("
+  std::cerr << "session " << session_id
+            << " completed: " << app::counted(outcome.steps_total, "step") << " ("
             << outcome.steps_already_done << " from before)\n";
   if (!result.report) {
     if (global.json) print_json({{"session", session_id}, {"status", "completed"}, {"fit", nullptr}});

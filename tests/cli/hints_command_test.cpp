@@ -39,5 +39,14 @@ TEST_F(RigCommand, ProbeWithNoRigNamesTheEndpointAndTheSimulator) {
       << r.err;
 }
 
+TEST_F(RigCommand, OneOfAThingIsSaidInTheSingular) {
+  write_text(dir_ / "one.csv",
+             "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
+             "a,fit,0,0,0,1,2,3,4,5,6\n");
+  const ProcessResult r = rig({"import", (dir_ / "one.csv").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "imported 1 reading from ")) << r.err;
+}
+
 }  // namespace
 }  // namespace rig::testing

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rig/app/common/text_escape.h"
 #include "rig/drivers/kinematics.h"
 #include "rig/procedures/plane_scan.h"
 #include "rig/solver/coverage.h"
@@ -106,8 +107,9 @@ solver::LabField estimated_lab_field(const db::Store& store, const FitRequest& r
   const auto chain = chain_for(request, session);
   const auto readings = oriented_readings(steps, phase, chain);
   *estimate = solver::estimate_lab_field(
-      readings, name_of(id) + " " + phase + " phase (" + std::to_string(readings.size()) +
-                    " readings, chain " + chain_text(chain) + ")");
+      readings, name_of(id) + " " + phase + " phase (" +
+                    counted(static_cast<long long>(readings.size()), "reading") + ", chain " +
+                    chain_text(chain) + ")");
   return (*estimate)->lab_field;
 }
 

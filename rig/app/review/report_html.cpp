@@ -15,6 +15,7 @@
 
 #include "review/report_page_data.h"
 #include "rig/app/common/html.h"
+#include "rig/app/common/text_escape.h"
 #include "rig/app/review/sessions.h"
 #include "rig/drivers/profile.h"
 #include "rig/plot/bar_chart.h"
@@ -427,7 +428,7 @@ void section_timeline(Html& h, const PageData& data) {
            : step_retries ? "span-retried"
                           : "span-ok",
            s.phase + " " + s.label + ": " + fixed(*v.end_s - *v.start_s, 1) + " s" +
-               (step_retries ? ", " + std::to_string(step_retries) + " retries" : "") +
+               (step_retries ? ", " + counted(step_retries, "retry", "retries") : "") +
                (s.unstable ? ", stored unstable" : "")});
     }
     table_rows.push_back({std::to_string(s.index), s.phase, s.label, set_name(s.set),
@@ -441,10 +442,10 @@ void section_timeline(Html& h, const PageData& data) {
       chart.marks.push_back({*data.event_s[i],
                              data.events[i].kind == "unstable" ? "event-unstable" : "event",
                              data.events[i].kind + ": " + data.events[i].message});
-  h.element("p", std::to_string(data.steps.size()) + " steps, " + std::to_string(retries) +
-                     " retries, " + std::to_string(unstable) +
-                     " stored unstable (left out of fits), " + std::to_string(data.events.size()) +
-                     " events.");
+  h.element("p", counted(static_cast<long long>(data.steps.size()), "step") + ", " +
+                     counted(retries, "retry", "retries") + ", " + std::to_string(unstable) +
+                     " stored unstable (left out of fits), " +
+                     counted(static_cast<long long>(data.events.size()), "event") + ".");
   if (chart.spans.empty())
     h.element("p", "No step times recorded (an imported session has none): no timeline.",
               {{"class", "note"}});

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "rig/app/common/text_escape.h"
+
 namespace rig::app {
 
 namespace {
@@ -102,7 +104,7 @@ db::SessionRecord delete_session(db::Store& store, int64_t session_id, bool conf
   db::SessionRecord record = store.session(session_id);  // NotFound first: a typo says so
   if (!confirmed)
     throw std::invalid_argument(
-        "session " + std::to_string(session_id) + " (" + std::to_string(record.steps) + " steps" +
+        "session " + std::to_string(session_id) + " (" + counted(record.steps, "step") +
         (record.latest_fit ? ", fits" : "") +
         ") is not deleted without a confirmation (rig delete --yes; on the page, the "
         "confirmation box)");

@@ -21,4 +21,8 @@ std::string terminal_text(std::string_view text);
 // Whether terminal_text(text) == text, without making the copy (a table of 10^6 rows).
 bool terminal_safe(std::string_view text);
 
+// A count and its noun, singular for exactly one: "1 step", "2 steps", "0 steps"; `plural`
+// where adding "s" is wrong ("1 retry", "3 retries"). Every message that counts says it so.
+std::string counted(long long n, std::string_view noun, std::string_view plural = {});
+
 }  // namespace rig::app
