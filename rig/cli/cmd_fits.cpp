@@ -2,12 +2,14 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/fit/fits.h"
 #include "rig/app/common/store_access.h"
 #include "rig/app/common/text_escape.h"
+#include "rig/app/fit/fits.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -54,16 +56,41 @@ int run_fits(const GlobalOptions& global, const SessionArg& named) {
 
 struct AcceptArgs {
   SessionArg session;
-  int64_t fit = 0;
+  std::optional<int64_t> fit;
   std::string by;
   bool force = false;
 };
 
+// Accepting is a reviewer's decision about one fit, so accept never picks one by itself, not
+// even the only one: without --fit it names the session's fits, the next command one paste away.
+[[noreturn]] void fit_required(const db::Store& store, int64_t session) {
+  const std::vector<db::FitRecord> fits = store.fits(session, db::FitReadings::kWithout);
+  const std::string id = std::to_string(session);
+  if (fits.empty())
+    throw std::invalid_argument("--fit is required, and session " + id +
+                                " has no fits yet (rig fit " + id + ")");
+  const std::string again = "rig accept " + id + " --fit ";
+  if (fits.size() == 1) {
+    const std::string fit = std::to_string(fits.front().id);
+    throw std::invalid_argument("--fit is required: the session has one fit, " + fit + ": " +
+                                again + fit);
+  }
+  std::string list;
+  for (const auto& f : fits)
+    list += (list.empty() ? "" : ", ") + std::to_string(f.id) + " (" +
+            std::string(solver::to_string(f.result.model)) + ", " +
+            std::string(app::to_string(app::fit_standing(f))) + ")";
+  throw std::invalid_argument("--fit is required: session " + id + " has " +
+                              app::counted(static_cast<long long>(fits.size()), "fit") + ", " +
+                              list + ": " + again + "N (rig fits " + id + " compares them)");
+}
+
 int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
   db::Store store = open_store(global, app::StoreAccess::kWrite);
   const int64_t session = args.session.in(store);
+  if (!args.fit) fit_required(store, session);
   const db::FitRecord fit = app::accept_fit(
-      store, session, args.fit, args.by.empty() ? app::current_user() : args.by, args.force);
+      store, session, *args.fit, args.by.empty() ? app::current_user() : args.by, args.force);
   if (global.json) {
     print_json({{"session", session},
                 {"fit", fit.id},
@@ -98,7 +125,7 @@ void register_accept(Commands& commands) {
   CLI::App* cmd =
       add_command(commands, "accept", "Accept a fit of a session: the one rig export takes");
   cmd->add_option("id", args->session.text, kSessionHelp)->required();
-  cmd->add_option("--fit", args->fit, "Fit id (rig fits ID lists them)")->required();
+  cmd->add_option("--fit", args->fit, "Fit id (required; rig fits ID lists them)");
   cmd->add_option("--by", args->by, "Who accepts (default: the login name)");
   cmd->add_flag("--force", args->force, "Accept a fit that the quality gates rejected");
   cmd->callback([&commands, args] {

@@ -39,6 +39,32 @@ TEST_F(RigCommand, ProbeWithNoRigNamesTheEndpointAndTheSimulator) {
       << r.err;
 }
 
+TEST_F(RigCommand, AcceptWithoutFitNamesTheSessionsFits) {
+  import_paper();
+  const ProcessResult none = rig({"accept", "1"});
+  EXPECT_EQ(none.status, 2);
+  EXPECT_TRUE(has(none.err, "rig: --fit is required, and session 1 has no fits yet (rig fit 1)"))
+      << none.err;
+
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  const ProcessResult one = rig({"accept", "1"});
+  EXPECT_EQ(one.status, 2);
+  EXPECT_TRUE(has(one.err,
+                  "rig: --fit is required: the session has one fit, 1: rig accept 1 "
+                  "--fit 1\n"))
+      << one.err;
+
+  ASSERT_EQ(rig({"fit", "1", "--loss", "huber"}).status, 0);
+  const ProcessResult two = rig({"accept", "1"});
+  EXPECT_EQ(two.status, 2);
+  EXPECT_TRUE(has(two.err,
+                  "rig: --fit is required: session 1 has 2 fits, 1 (affine, candidate), "
+                  "2 (affine, "))
+      << two.err;
+  EXPECT_TRUE(has(two.err, "): rig accept 1 --fit N (rig fits 1 compares them)")) << two.err;
+  EXPECT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // named, it is accepted
+}
+
 TEST_F(RigCommand, OneOfAThingIsSaidInTheSingular) {
   write_text(dir_ / "one.csv",
              "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
