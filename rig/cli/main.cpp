@@ -3,6 +3,9 @@
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "command.h"
 #include "exit_codes.h"
@@ -92,11 +95,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // CLI11 says only that an argument was not expected; a mistyped option gets its name.
+    std::string hints;
+    if (dynamic_cast<const CLI::ExtrasError*>(&e))
+      hints =
+          unknown_option_hints(app, look.command, std::vector<std::string>(argv + 1, argv + argc));
     if (!look.json) {
       app.exit(e);  // the usage error, with a pointer to --help
+      std::istringstream lines(hints);
+      for (std::string line; std::getline(lines, line);) std::cerr << "rig: " << line << '\n';
       return kExitBadInput;
     }
-    return fail(kExitBadInput, e.what());
+    if (!hints.empty()) hints.pop_back();  // the last newline
+    return fail(kExitBadInput, e.what() + (hints.empty() ? "" : "; " + hints));
   }
   try {
     const char* env_db = std::getenv("RIG_DB");

@@ -65,6 +65,19 @@ TEST_F(RigCommand, AcceptWithoutFitNamesTheSessionsFits) {
   EXPECT_EQ(rig({"accept", "1", "--fit", "1"}).status, 0);  // named, it is accepted
 }
 
+TEST_F(RigCommand, AMistypedOptionGetsTheOptionItWasMeantToBe) {
+  import_paper();
+  const ProcessResult r = rig({"fit", "1", "--modle", "affine"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(has(r.err, "rig: unknown option '--modle'; did you mean '--model'?")) << r.err;
+  const ProcessResult far = rig({"fit", "1", "--zzzzzzzz"});  // nothing close: CLI11's words
+  EXPECT_EQ(far.status, 2);
+  EXPECT_FALSE(has(far.err, "did you mean")) << far.err;
+  const ProcessResult as_json = rig({"--json", "sessions", "--limt", "3"});
+  EXPECT_EQ(as_json.status, 2);
+  EXPECT_TRUE(has(as_json.out, "unknown option '--limt'; did you mean '--limit'?")) << as_json.out;
+}
+
 TEST_F(RigCommand, OneOfAThingIsSaidInTheSingular) {
   write_text(dir_ / "one.csv",
              "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
