@@ -202,7 +202,11 @@ class Parser {
       if (name.empty()) fail(line.number, column, "empty column name");
       const auto known = std::find(kColumnNames.begin(), kColumnNames.end(), name);
       if (known == kColumnNames.end()) {
-        fail(line.number, column, "unknown column '" + std::string(names[i]) + "'");
+        std::string accepted;  // what the header may name, so that a typo is fixed at once
+        for (std::string_view known_name : kColumnNames)
+          accepted += (accepted.empty() ? "" : ", ") + std::string(known_name);
+        fail(line.number, column,
+             "unknown column '" + std::string(names[i]) + "' (the columns: " + accepted + ")");
       }
       int& slot = h.field[static_cast<size_t>(known - kColumnNames.begin())];
       if (slot >= 0) {

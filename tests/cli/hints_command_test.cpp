@@ -78,6 +78,17 @@ TEST_F(RigCommand, AMistypedOptionGetsTheOptionItWasMeantToBe) {
   EXPECT_TRUE(has(as_json.out, "unknown option '--limt'; did you mean '--limit'?")) << as_json.out;
 }
 
+TEST_F(RigCommand, AnUnknownImportColumnListsTheColumns) {
+  write_text(dir_ / "table2.csv", "label,set,meas_total\nt1,test,48000\n");
+  const ProcessResult r = rig({"import", (dir_ / "table2.csv").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(has(r.err,
+                  "table2.csv:1:3: unknown column 'meas_total' (the columns: label, set, "
+                  "phi_deg, gamma_deg, theta_deg, ref_x, ref_y, ref_z, ref_total, meas_x, "
+                  "meas_y, meas_z)"))
+      << r.err;
+}
+
 TEST_F(RigCommand, OneOfAThingIsSaidInTheSingular) {
   write_text(dir_ / "one.csv",
              "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n"
