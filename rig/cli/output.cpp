@@ -7,7 +7,12 @@
 namespace rig::cli {
 
 db::Store open_store(const GlobalOptions& global, app::StoreAccess access) {
-  return app::open_store(global.db_path, access);
+  try {
+    return app::open_store(global.db_path, access);
+  } catch (const app::NoDatabase& e) {
+    if (global.db_explicit) throw;  // the path it names is the one given
+    throw app::NoDatabase(e.path(), ", or pass --db FILE");
+  }
 }
 
 void print_json(const nlohmann::json& json) { std::cout << json.dump(2) << '\n'; }

@@ -98,5 +98,20 @@ TEST_F(RigCommand, OneOfAThingIsSaidInTheSingular) {
   EXPECT_TRUE(has(r.err, "imported 1 reading from ")) << r.err;
 }
 
+TEST_F(RigCommand, AMissingDatabaseIsNamedAndPassDbOnlyWhenItWasNotPassed) {
+  const ProcessResult given = rig({"sessions"});
+  EXPECT_EQ(given.status, 2);
+  EXPECT_TRUE(
+      has(given.err, "rig: no database at " + db_path() + " (import or run a session first)\n"))
+      << given.err;
+  const std::string folder = dir_.path().string();
+  const ProcessResult by_default =
+      run_process({"/bin/sh", "-c", "cd '" + folder + "' && exec '" + kRig + "' sessions"});
+  EXPECT_EQ(by_default.status, 2);
+  EXPECT_TRUE(has(by_default.err, "rig: no database at " + folder +
+                                      "/rig.db (import or run a session first, or pass --db FILE)"))
+      << by_default.err;
+}
+
 }  // namespace
 }  // namespace rig::testing

@@ -13,6 +13,21 @@ namespace rig::app {
 
 namespace {
 
+std::string absolute_text(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+  return ec ? path.string() : absolute.string();
+}
+
+}  // namespace
+
+NoDatabase::NoDatabase(const std::filesystem::path& path, std::string_view also)
+    : std::invalid_argument("no database at " + absolute_text(path) +
+                            " (import or run a session first" + std::string(also) + ")"),
+      path_(path) {}
+
+namespace {
+
 bool writable(const std::filesystem::path& path) { return ::access(path.c_str(), W_OK) == 0; }
 
 std::filesystem::path folder_of(const std::filesystem::path& path) {
@@ -61,8 +76,7 @@ db::Store open_existing_or_new(const std::filesystem::path& path, StoreAccess ac
   std::error_code ec;
   const bool exists = std::filesystem::exists(path, ec);
   if (access != StoreAccess::kCreate && !exists) {
-    throw std::invalid_argument("no database at " + path.string() +
-                                " (import or run a session first, or pass --db)");
+    throw NoDatabase(path);
   }
   if (!exists) require_creatable(path);
   if (exists) db::refuse_empty_or_truncated(path, access == StoreAccess::kCreate);
