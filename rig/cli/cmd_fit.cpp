@@ -9,6 +9,7 @@
 #include "report.h"
 #include "rig/app/common/files.h"
 #include "rig/app/fit/fit_request.h"
+#include "rig/app/fit/fit_verdict.h"
 #include "rig/app/review/report_html.h"
 #include "version.h"
 
@@ -60,6 +61,8 @@ int run_fit(const GlobalOptions& global, const FitArgs& args) {
                                           : app::fit_and_store(store, session, request);
   if (!args.dry_run && report.fit.status == db::FitStatus::kRejected)
     std::cerr << "rig: fit " << report.fit.id << " stored REJECTED: export refuses it\n";
+  for (const auto& w : app::verdict_warnings(report.fit.result))
+    std::cerr << "rig: warning: " << w << '\n';
   if (global.json)
     print_json(app::report_json(report));
   else

@@ -5,8 +5,9 @@
 #include "output.h"
 #include "report.h"
 #include "report_sections.h"
-#include "rig/app/fit/fits.h"
 #include "rig/app/common/text_escape.h"
+#include "rig/app/fit/fit_verdict.h"
+#include "rig/app/fit/fits.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -154,6 +155,7 @@ void print_verdict(std::ostream& out, const app::Report& report) {
       out << "Verdict: candidate (passed the quality gates; not accepted yet)\n";
       break;
   }
+  for (const auto& w : app::verdict_warnings(fit.result)) out << "  Warning: " << w << '\n';
   if (fit.id != 0) out << "Standing: " << app::terminal_text(app::standing_text(fit)) << '\n';
   if (report.newer_candidate)
     out << "Newer candidate: " << app::fit_brief_text(*report.newer_candidate)

@@ -113,5 +113,30 @@ TEST_F(RigCommand, AMissingDatabaseIsNamedAndPassDbOnlyWhenItWasNotPassed) {
       << by_default.err;
 }
 
+// Issue 26, item 12: on the paper's 8 attitudes b1 = 17.89 +- 402.50 nT. It is said, as a
+// warning (the fit still passes its gates), wherever the fit is read.
+TEST_F(RigCommand, AParameterTheReadingsDoNotDetermineIsSaidWhereverTheFitIsRead) {
+  import_paper();
+  const std::string warning = "b1: not determined by these readings (17.89 +- 402.50 nT)";
+  const ProcessResult fit = rig({"fit", "1"});
+  ASSERT_EQ(fit.status, 0) << fit.err;
+  EXPECT_TRUE(has(fit.err, "rig: warning: " + warning + "\n")) << fit.err;
+  EXPECT_TRUE(has(fit.out,
+                  "Verdict: candidate (passed the quality gates; not accepted yet)\n"
+                  "  Warning: " +
+                      warning + "\n"))
+      << fit.out;
+  EXPECT_FALSE(has(fit.out, "b2: not determined")) << fit.out;  // 725.59 +- 402.50
+
+  const nlohmann::json report = rig_json({"report", "1"});
+  EXPECT_EQ(report["status"], "candidate");
+  EXPECT_EQ(report["warnings"], nlohmann::json::array({warning}));
+  EXPECT_TRUE(report["reasons"].empty());
+
+  const std::string page = (dir_ / "report.html").string();
+  ASSERT_EQ(rig({"report", "1", "--format", "html", "-o", page}).status, 0);
+  EXPECT_TRUE(has(read_text(page), "<p class=\"warning\">Warning: " + warning + "</p>"));
+}
+
 }  // namespace
 }  // namespace rig::testing

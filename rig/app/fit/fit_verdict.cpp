@@ -52,7 +52,8 @@ void judge_errors(const solver::FitResult& r, const procedures::Acceptance& a,
 
 }  // namespace
 
-db::FitVerdict judge_fit(const solver::FitResult& result, const procedures::Acceptance& acceptance) {
+db::FitVerdict judge_fit(const solver::FitResult& result,
+                         const procedures::Acceptance& acceptance) {
   db::FitVerdict verdict;
   std::vector<std::string>& reasons = verdict.reasons;
   if (result.model != solver::Model::kOrthogonality) judge_errors(result, acceptance, reasons);
@@ -74,6 +75,25 @@ db::FitVerdict judge_fit(const solver::FitResult& result, const procedures::Acce
   }
   if (!reasons.empty()) verdict.status = db::FitStatus::kRejected;
   return verdict;
+}
+
+std::vector<std::string> verdict_warnings(const solver::FitResult& result) {
+  std::vector<std::string> out;
+  const bool angles = result.model == solver::Model::kOrthogonality;
+  for (const solver::Parameter& p : result.parameters) {
+    if (!(p.std_error > std::abs(p.value))) continue;  // 0 (no degrees of freedom) or NaN: unknown
+    // b1..b3 are fields in nT; the orthogonality fit's parameters are angles (as in the report).
+    const bool field = !angles && !p.name.empty() && p.name[0] == 'b';
+    const int decimals = field || angles ? 2 : 6;
+    char text[160];
+    std::snprintf(text, sizeof text, "%s: not determined by these readings (%.*f +- %.*f%s)",
+                  p.name.c_str(), decimals, p.value, decimals, p.std_error,
+                  angles  ? " deg"
+                  : field ? " nT"
+                          : "");
+    out.push_back(text);
+  }
+  return out;
 }
 
 }  // namespace rig::app

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "rig/app/fit/fit_verdict.h"
 #include "rig/app/fit/fits.h"
 #include "rig/db/fit_json.h"
 
@@ -77,6 +78,7 @@ nlohmann::json report_json(const Report& report) {
           {"standing", to_string(fit_standing(fit))},
           {"standing_text", standing_text(fit)},
           {"reasons", fit.reasons},
+          {"warnings", verdict_warnings(fit.result)},
           {"accepted_by", fit.accepted_by ? nlohmann::json(*fit.accepted_by) : nullptr},
           {"accepted_at", fit.accepted_at ? nlohmann::json(*fit.accepted_at) : nullptr},
           {"newer_candidate", fit_brief_json(report.newer_candidate)},

@@ -16,6 +16,7 @@
 #include "review/report_page_data.h"
 #include "rig/app/common/html.h"
 #include "rig/app/common/text_escape.h"
+#include "rig/app/fit/fit_verdict.h"
 #include "rig/app/review/sessions.h"
 #include "rig/drivers/profile.h"
 #include "rig/plot/bar_chart.h"
@@ -118,6 +119,7 @@ void section_verdict(Html& h, const Report& report, const std::optional<ReportVe
     for (const auto& reason : verdict.reasons) h.element("li", reason);
     h.close("ul");
   }
+  for (const auto& w : verdict_warnings(r)) h.element("p", "Warning: " + w, {{"class", "warning"}});
   std::vector<std::vector<std::string>> rows;
   const auto row = [&](const std::string& set, const solver::SetSummary& s) {
     rows.push_back({set, std::to_string(s.after.n), fixed(s.before.rms, 1), fixed(s.after.rms, 1),
