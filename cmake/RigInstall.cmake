@@ -1,12 +1,17 @@
 # `cmake --install` and CPack: the command, what it finds relative to itself
 # (<prefix>/share/rig: the default profile and the example procedures; see
-# drivers/src/profile.cpp and rig/app/shipped_files.cpp), the man page and bash completion.
+# drivers/src/profile.cpp and rig/app/common/shipped_files.cpp), the man page and bash completion.
 include(GNUInstallDirs)
 
 install(TARGETS rig RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/drivers/profiles/default.toml DESTINATION share/rig)
+# Every shipped profile and example procedure, found by name (`--rig command-word`,
+# `rig validate quick6`; rig/app/common/shipped_files.h), and the example CSVs.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/drivers/profiles/ DESTINATION share/rig
+        FILES_MATCHING PATTERN "*.toml")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/procedures/examples/ DESTINATION share/rig/procedures
         FILES_MATCHING PATTERN "*.toml")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION share/rig/examples
+        FILES_MATCHING PATTERN "*.csv")
 configure_file(${PROJECT_SOURCE_DIR}/rig/share/rig.1 ${CMAKE_BINARY_DIR}/share/man/rig.1 @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/share/man/rig.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${PROJECT_SOURCE_DIR}/rig/share/rig.bash-completion

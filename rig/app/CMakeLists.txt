@@ -16,5 +16,6 @@ target_link_libraries(rig_app
   PUBLIC rig::db rig::solver rig::drivers rig::procedures nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus rig::plot OpenSSL::Crypto)
 target_compile_definitions(rig_app PRIVATE
-  RIG_SOURCE_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples")
+  RIG_SOURCE_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples"
+  RIG_SOURCE_PROFILES_DIR="${PROJECT_SOURCE_DIR}/drivers/profiles")
 rig_target_warnings(rig_app)

@@ -44,8 +44,11 @@ if(NOT status EQUAL 0)
 endif()
 file(RENAME ${WORK_DIR}/installed ${WORK_DIR}/moved)
 set(prefix ${WORK_DIR}/moved)
-foreach(file bin/rig share/rig/default.toml share/rig/procedures/paper.toml share/man/man1/rig.1
-             share/bash-completion/completions/rig)
+foreach(file bin/rig share/rig/default.toml share/rig/command-word.toml share/rig/plc-coils.toml
+             share/rig/procedures/paper.toml share/rig/procedures/quick6.toml
+             share/rig/procedures/sphere24.toml share/rig/procedures/attitude24.toml
+             share/rig/procedures/plane-scan.toml share/rig/examples/paper-table1.csv
+             share/man/man1/rig.1 share/bash-completion/completions/rig)
   if(NOT EXISTS ${prefix}/${file})
     fail("not installed: ${file}")
   endif()
@@ -113,16 +116,20 @@ execute_process(COMMAND ${isolation} ${prefix}/bin/rig demo --speed 50
 if(NOT status EQUAL 0)
   fail("rig demo from the prefix (${how}) exited ${status}:\n${err}")
 endif()
-if(EXISTS ${trace})
-  # The trees as regular expressions: a path may hold + . ( and the like.
-  string(REGEX REPLACE "([][+.*?()^$|\\])" "\\\\\\1" source_re "${SOURCE_DIR}")
-  string(REGEX REPLACE "([][+.*?()^$|\\])" "\\\\\\1" build_re "${BUILD_DIR}")
-  file(STRINGS ${trace} reaching REGEX "\"(${source_re}|${build_re})(/|\")")
-  if(reaching)
-    string(REPLACE ";" "\n" reaching "${reaching}")
-    fail("the installed rig reached into the source or build tree:\n${reaching}")
+# With strace: no file call of the last command named a path inside either tree.
+macro(check_trace)
+  if(EXISTS ${trace})
+    # The trees as regular expressions: a path may hold + . ( and the like.
+    string(REGEX REPLACE "([][+.*?()^$|\\])" "\\\\\\1" source_re "${SOURCE_DIR}")
+    string(REGEX REPLACE "([][+.*?()^$|\\])" "\\\\\\1" build_re "${BUILD_DIR}")
+    file(STRINGS ${trace} reaching REGEX "\"(${source_re}|${build_re})(/|\")")
+    if(reaching)
+      string(REPLACE ";" "\n" reaching "${reaching}")
+      fail("the installed rig reached into the source or build tree:\n${reaching}")
+    endif()
   endif()
-endif()
+endmacro()
+check_trace()
 string(FIND "${err}" "procedure ${prefix}/share/rig/procedures/paper.toml" procedure_at)
 string(FIND "${err}" "profile ${prefix}/share/rig/default.toml" profile_at)
 # The binary's compiled-in fallbacks are the source tree's files: none may show.
@@ -139,6 +146,28 @@ endif()
 if(EXISTS ${WORK_DIR}/rig.db)
   fail("rig demo without --db left ./rig.db")
 endif()
+# The shipped files by name, from the prefix alone: a procedure and a profile, and a name that
+# matches nothing listing what is shipped.
+execute_process(COMMAND ${isolation} ${prefix}/bin/rig --rig command-word validate quick6
+                WORKING_DIRECTORY ${WORK_DIR}
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check_trace()
+string(FIND "${out}" "procedure quick6 (${prefix}/share/rig/procedures/quick6.toml)" named_at)
+if(NOT status EQUAL 0 OR named_at EQUAL -1)
+  fail("rig --rig command-word validate quick6 from the prefix exited ${status}:\n${out}${err}")
+endif()
+execute_process(COMMAND ${isolation} ${prefix}/bin/rig validate quick7
+                WORKING_DIRECTORY ${WORK_DIR}
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+check_trace()
+string(CONCAT listed "rig: procedure 'quick7': no such file here, and rig ships none of that "
+       "name (shipped: attitude24, paper, plane-scan, quick6, sphere24 in "
+       "${prefix}/share/rig/procedures)")
+string(FIND "${err}" "${listed}" listed_at)
+if(NOT status EQUAL 2 OR listed_at EQUAL -1)
+  fail("rig validate quick7 from the prefix exited ${status}:\n${err}")
+endif()
+
 message(STATUS "rig demo ran from the moved prefix, source and build trees out of reach "
                "(${how})")
 file(REMOVE_RECURSE ${WORK_DIR})

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/process.h"
+#include "rig/app/common/shipped_files.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/fit/session_fit.h"
 #include "rig/drivers/heartbeat.h"
@@ -113,7 +114,10 @@ void require_operator(const procedures::Plan& plan, bool someone_can_answer) {
 }
 
 RunPlan plan_run(const std::filesystem::path& procedure_file, const drivers::RigProfile& profile) {
-  RunPlan run{procedures::load_procedure(procedure_file), {}, profile};
+  RunPlan run{
+      procedures::load_procedure(find_named_file(ShippedKind::kProcedure, procedure_file.string())),
+      {},
+      profile};
   run.plan = procedures::plan(run.procedure, run.profile);
   return run;
 }

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rig/app/common/shipped_files.h"
+
 namespace rig::app {
 
 nlohmann::json diagnostics_json(const std::vector<procedures::Diagnostic>& list) {
@@ -75,7 +77,9 @@ nlohmann::json plan_json(const procedures::Procedure& procedure, const procedure
 
 Validation validate_procedure(const std::filesystem::path& file,
                               const drivers::RigProfile& profile) {
-  Validation v{procedures::load_procedure(file), {}, profile.name};
+  Validation v{procedures::load_procedure(find_named_file(ShippedKind::kProcedure, file.string())),
+               {},
+               profile.name};
   v.outcome = procedures::check_plan(v.procedure, profile);
   return v;
 }
