@@ -12,10 +12,10 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/procedures/examples/ DESTINATION share/r
         FILES_MATCHING PATTERN "*.toml")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION share/rig/examples
         FILES_MATCHING PATTERN "*.csv")
-configure_file(${PROJECT_SOURCE_DIR}/rig/share/rig.1 ${CMAKE_BINARY_DIR}/share/man/rig.1 @ONLY)
-install(FILES ${CMAKE_BINARY_DIR}/share/man/rig.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
-install(FILES ${PROJECT_SOURCE_DIR}/rig/share/rig.bash-completion
-        DESTINATION share/bash-completion/completions RENAME rig)
+# Generated at build time by rig itself (rig/cli/CMakeLists.txt, target rig_help_pages).
+install(FILES ${CMAKE_BINARY_DIR}/share/man/man1/rig.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${CMAKE_BINARY_DIR}/share/bash-completion/completions/rig
+        DESTINATION share/bash-completion/completions)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME rig)

@@ -48,7 +48,7 @@ foreach(file bin/rig share/rig/default.toml share/rig/command-word.toml share/ri
              share/rig/procedures/paper.toml share/rig/procedures/quick6.toml
              share/rig/procedures/sphere24.toml share/rig/procedures/attitude24.toml
              share/rig/procedures/plane-scan.toml share/rig/examples/paper-table1.csv
-             share/man/man1/rig.1 share/bash-completion/completions/rig)
+             share/man/man1/rig.1.gz share/bash-completion/completions/rig)
   if(NOT EXISTS ${prefix}/${file})
     fail("not installed: ${file}")
   endif()
