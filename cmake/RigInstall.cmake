@@ -17,11 +17,31 @@ install(FILES ${CMAKE_BINARY_DIR}/share/man/man1/rig.1.gz DESTINATION ${CMAKE_IN
 install(FILES ${CMAKE_BINARY_DIR}/share/bash-completion/completions/rig
         DESTINATION share/bash-completion/completions)
 
+# What Debian policy asks of a package (lintian, tests/install/deb_test.cmake): the copyright
+# file in the machine-readable format, a changelog, both under /usr/share/doc/rig, the
+# changelog and the man page gzipped with -9n (no timestamp), and a stripped binary.
+set(RIG_DEB_DOC ${CMAKE_BINARY_DIR}/share/doc/rig)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/deb/changelog.in ${RIG_DEB_DOC}/changelog @ONLY)
+add_custom_command(OUTPUT ${RIG_DEB_DOC}/changelog.gz
+                   COMMAND gzip -9nkf ${RIG_DEB_DOC}/changelog
+                   DEPENDS ${RIG_DEB_DOC}/changelog VERBATIM)
+add_custom_target(rig_deb_doc ALL DEPENDS ${RIG_DEB_DOC}/changelog.gz)
+install(FILES ${PROJECT_SOURCE_DIR}/cmake/deb/copyright ${RIG_DEB_DOC}/changelog.gz
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME rig)
-set(CPACK_PACKAGE_CONTACT "rig maintainers <rig@localhost>")
+set(CPACK_PACKAGE_CONTACT "rig maintainers <rig-maintainers@example.org>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-    "Calibrates three-axis magnetometers on a Modbus three-axis turntable")
+    "calibrates magnetometers on a Modbus three-axis turntable")
+# The extended description, below the summary; lines under 80 columns (lintian).
+string(CONCAT CPACK_DEBIAN_PACKAGE_DESCRIPTION
+    "rig drives a non-magnetic three-axis turntable over Modbus through a\n"
+    "scripted sequence of attitudes, samples the magnetometer at each one,\n"
+    "keeps every reading in SQLite, fits a compensation model and reports\n"
+    "the total-field error before and after compensation.")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)

@@ -7,3 +7,8 @@ add_test(NAME Install.DemoRunsFromAMovedPrefix
                  -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(Install.DemoRunsFromAMovedPrefix PROPERTIES TIMEOUT 300)
+# The .deb, made by cpack from the built tree, passes lintian without errors (issue 26).
+add_test(NAME Install.DebPassesLintian
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.cmake)
+set_tests_properties(Install.DebPassesLintian PROPERTIES TIMEOUT 600)
