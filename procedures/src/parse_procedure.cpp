@@ -2,10 +2,13 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "parse_parts.h"
 #include "rig/drivers/toml_guard.h"
 #include "rig/drivers/toml_messages.h"
+#include "rig/procedures/procedure_draft.h"
 
 namespace rig::procedures {
 
@@ -203,7 +206,9 @@ void read_lab_field(Fields& top, Procedure& procedure) {
 
 }  // namespace internal
 
-Procedure parse_procedure(const std::string& text, const std::string& source_name) {
+namespace {
+
+ProcedureDraft parse_draft(const std::string& text, const std::string& source_name) {
   toml::table root;
   if (const auto problem = drivers::check_toml_shape(text))
     throw ProcedureError(source_name, problem->line, problem->message);
@@ -251,16 +256,33 @@ Procedure parse_procedure(const std::string& text, const std::string& source_nam
   internal::read_lab_field(top, procedure);
   internal::read_acceptance(top, procedure);
   top.finish();
-  problems.throw_if_any();
-  return procedure;
+  return {std::move(procedure), problems.list()};
+}
+
+std::string read_procedure_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ProcedureError(path.string(), 0, "cannot read the procedure file");
+  return drivers::read_toml_text(in);
+}
+
+}  // namespace
+
+Procedure parse_procedure(const std::string& text, const std::string& source_name) {
+  ProcedureDraft draft = parse_draft(text, source_name);
+  if (!draft.problems.empty()) throw ProcedureError(std::move(draft.problems));
+  return std::move(draft.procedure);
 }
 
 Procedure load_procedure(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ProcedureError(path.string(), 0, "cannot read the procedure file");
-  Procedure procedure = parse_procedure(drivers::read_toml_text(in), path.string());
+  Procedure procedure = parse_procedure(read_procedure_file(path), path.string());
   procedure.source = path;
   return procedure;
+}
+
+ProcedureDraft load_procedure_draft(const std::filesystem::path& path) {
+  ProcedureDraft draft = parse_draft(read_procedure_file(path), path.string());
+  draft.procedure.source = path;
+  return draft;
 }
 
 }  // namespace rig::procedures

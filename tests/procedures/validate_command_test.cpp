@@ -119,6 +119,28 @@ TEST(ValidateCommand, LimitErrorsExitTwoAndListEveryProblem) {
   EXPECT_EQ(json["errors"][0]["line"], 5);
 }
 
+// Issue 26: the file's own problems and the limits' in one pass, where the docs say "all at
+// once" (before, the gamma limit showed only once the ordering was fixed).
+TEST(ValidateCommand, ParseAndLimitErrorsComeInOnePass) {
+  rig::testing::TempDir dir;
+  const auto file = dir / "both.toml";
+  rig::testing::write_text(file,
+                           "name = \"b\"\nordering = \"random\"\n[[phase]]\nname = \"r\"\n"
+                           "[[attitude]]\nlabel = \"up\"\nphi = 0\ngamma = 120\ntheta = 0\n"
+                           "[[generate]]\nkind = \"paper\"\n");
+  const ProcessResult r = rig({"--json", "validate", file.string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(file.string() + ":2: 'ordering' must be"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file.string() + ":5: attitude 'up': gamma = 120 is outside the limits"),
+            std::string::npos)
+      << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(json["ok"].get<bool>());
+  ASSERT_EQ(json["errors"].size(), 2u) << r.out;
+  EXPECT_EQ(json["errors"][0]["line"], 2);
+  EXPECT_EQ(json["errors"][1]["line"], 5);
+}
+
 TEST(ValidateCommand, MissingFilesExitTwo) {
   EXPECT_EQ(rig({"validate", "/nonexistent/p.toml"}).status, 2);
   const ProcessResult r =

@@ -1,8 +1,12 @@
 #include "rig/app/run/validate.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
 
 #include "rig/app/common/shipped_files.h"
+#include "rig/procedures/procedure_draft.h"
 
 namespace rig::app {
 
@@ -77,11 +81,27 @@ nlohmann::json plan_json(const procedures::Procedure& procedure, const procedure
 
 Validation validate_procedure(const std::filesystem::path& file,
                               const drivers::RigProfile& profile) {
-  Validation v{procedures::load_procedure(find_named_file(ShippedKind::kProcedure, file.string())),
-               {},
-               profile.name};
-  v.outcome = procedures::check_plan(v.procedure, profile);
-  return v;
+  procedures::ProcedureDraft draft =
+      procedures::load_procedure_draft(find_named_file(ShippedKind::kProcedure, file.string()));
+  Validation v{std::move(draft.procedure), {}, profile.name};
+  if (draft.problems.empty()) {
+    v.outcome = procedures::check_plan(v.procedure, profile);
+    return v;
+  }
+  // Every problem in one pass (docs/procedures.md, "all of them at once"): where the file has
+  // phases and attitudes to plan, the limits are checked on what did parse, and their errors
+  // follow the file's own. check_plan reports, it does not throw, for a procedure's problems.
+  std::vector<procedures::Diagnostic> problems = std::move(draft.problems);
+  const procedures::Procedure& p = v.procedure;
+  if (!p.phases.empty() && (!p.attitudes.empty() || p.needs_profile())) {
+    for (const auto& error : procedures::check_plan(p, profile).errors) {
+      const bool said = std::any_of(problems.begin(), problems.end(), [&](const auto& d) {
+        return d.line == error.line && d.message == error.message;
+      });
+      if (!said) problems.push_back(error);
+    }
+  }
+  throw procedures::ProcedureError(std::move(problems));
 }
 
 nlohmann::json validation_json(const Validation& v) {

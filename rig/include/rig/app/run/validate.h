@@ -18,7 +18,9 @@ struct Validation {
   std::string profile_name;
 };
 
-// Throws procedures::ProcedureError when the file cannot be read as a procedure.
+// Throws procedures::ProcedureError when the file cannot be read as a procedure, with every
+// problem at once: the file's own and, where it parsed far enough (phases and attitudes), the
+// plan's against the rig (limits, rates, design), checked on what did parse.
 Validation validate_procedure(const std::filesystem::path& file, const drivers::RigProfile& profile);
 
 nlohmann::json validation_json(const Validation& validation);
