@@ -44,7 +44,9 @@ TEST_F(RigCommand, ADatabaseOfSchemaV5IsMigratedAndReadsAsItDid) {
     EXPECT_EQ(as_v5_printed(rig_json({"show", id})), fixture_json("show-" + id + ".json"))
         << "session " << id;
     json report = rig_json({"report", id});
-    for (const char* added : {"standing", "standing_text", "newer_candidate"}) report.erase(added);
+    // Added since: the standing (issue 23), the verdict's warnings (issue 26).
+    for (const char* added : {"standing", "standing_text", "newer_candidate", "warnings"})
+      report.erase(added);
     EXPECT_EQ(report, fixture_json("report-" + id + ".json")) << "session " << id;
   }
 
