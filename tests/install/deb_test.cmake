@@ -2,20 +2,8 @@
 # Makes the .deb from the built tree (cpack installs what the build made; it compiles nothing)
 # and runs lintian on it: no E: line may come back. Also checks what issue 26 found missing:
 # the copyright file, the man page gzipped, section science, a stripped binary.
-if(DEFINED ENV{TMPDIR} AND IS_DIRECTORY "$ENV{TMPDIR}")
-  set(tmp "$ENV{TMPDIR}")
-else()
-  set(tmp /tmp)
-endif()
-execute_process(COMMAND mktemp -d "${tmp}/rig-deb-test.XXXXXX"
-                OUTPUT_VARIABLE WORK_DIR OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE status)
-if(NOT status EQUAL 0)
-  message(FATAL_ERROR "mktemp -d in ${tmp} failed")
-endif()
-macro(fail text)
-  file(REMOVE_RECURSE ${WORK_DIR})
-  message(FATAL_ERROR "${text}")
-endmacro()
+set(WORK_DIR_NAME rig-deb-test)
+include(${CMAKE_CURRENT_LIST_DIR}/work_dir.cmake)
 
 find_program(LINTIAN lintian)  # scripts/test installs it
 if(NOT LINTIAN)

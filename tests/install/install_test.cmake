@@ -11,24 +11,10 @@
 # Either way the demo must also say that it used the prefix's profile and procedure.
 
 # A work directory outside both trees (else hiding the trees would hide the prefix too).
-if(DEFINED ENV{TMPDIR} AND IS_DIRECTORY "$ENV{TMPDIR}")
-  set(tmp "$ENV{TMPDIR}")
-else()
-  set(tmp /tmp)
-endif()
-execute_process(COMMAND mktemp -d "${tmp}/rig-install-test.XXXXXX"
-                OUTPUT_VARIABLE WORK_DIR OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE status)
-if(NOT status EQUAL 0)
-  message(FATAL_ERROR "mktemp -d in ${tmp} failed")
-endif()
-file(REAL_PATH "${WORK_DIR}" WORK_DIR)
+set(WORK_DIR_NAME rig-install-test)
+include(${CMAKE_CURRENT_LIST_DIR}/work_dir.cmake)
 file(REAL_PATH "${SOURCE_DIR}" SOURCE_DIR)
 file(REAL_PATH "${BUILD_DIR}" BUILD_DIR)
-
-macro(fail text)
-  file(REMOVE_RECURSE ${WORK_DIR})
-  message(FATAL_ERROR "${text}")
-endmacro()
 
 foreach(tree ${SOURCE_DIR} ${BUILD_DIR})
   cmake_path(IS_PREFIX tree "${WORK_DIR}" NORMALIZE inside)
