@@ -106,8 +106,11 @@ int main(int argc, char** argv) {
       for (std::string line; std::getline(lines, line);) std::cerr << "rig: " << line << '\n';
       return kExitBadInput;
     }
-    if (!hints.empty()) hints.pop_back();  // the last newline
-    return fail(kExitBadInput, e.what() + (hints.empty() ? "" : "; " + hints));
+    std::string message = e.what();  // in JSON, one line: the hints after it, "; " between
+    for (std::size_t from = 0, to; (to = hints.find('\n', from)) != std::string::npos;
+         from = to + 1)
+      message += "; " + hints.substr(from, to - from);
+    return fail(kExitBadInput, message);
   }
   try {
     const char* env_db = std::getenv("RIG_DB");

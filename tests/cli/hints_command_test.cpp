@@ -75,7 +75,17 @@ TEST_F(RigCommand, AMistypedOptionGetsTheOptionItWasMeantToBe) {
   EXPECT_FALSE(has(far.err, "did you mean")) << far.err;
   const ProcessResult as_json = rig({"--json", "sessions", "--limt", "3"});
   EXPECT_EQ(as_json.status, 2);
-  EXPECT_TRUE(has(as_json.out, "unknown option '--limt'; did you mean '--limit'?")) << as_json.out;
+  const std::string error = nlohmann::json::parse(as_json.out)["error"];
+  EXPECT_TRUE(
+      has(error, "not expected: 3 --limt; unknown option '--limt'; did you mean '--limit'?"))
+      << error;
+  const ProcessResult two = rig({"--json", "sessions", "--limt", "3", "--ofset", "1"});
+  const std::string both = nlohmann::json::parse(two.out)["error"];
+  EXPECT_TRUE(has(both,
+                  "; unknown option '--limt'; did you mean '--limit'?; unknown option "
+                  "'--ofset'; did you mean '--offset'?"))
+      << both;
+  EXPECT_FALSE(has(both, "\n")) << both;
 }
 
 TEST_F(RigCommand, AnUnknownImportColumnListsTheColumns) {
