@@ -41,9 +41,10 @@ struct PredictedUncertainty {
 // None when the plan has no prediction (no noise model in the profile, a plane scan).
 std::optional<PredictedUncertainty> predicted_uncertainty(const procedures::Plan& plan);
 
-// Throws procedures::ProcedureError when the file cannot be read as a procedure.
-Validation validate_procedure(const std::filesystem::path& file,
-                              const drivers::RigProfile& profile);
+// Throws procedures::ProcedureError when the file cannot be read as a procedure, with every
+// problem at once: the file's own and, where it parsed far enough (phases and attitudes), the
+// plan's against the rig (limits, rates, design), checked on what did parse.
+Validation validate_procedure(const std::filesystem::path& file, const drivers::RigProfile& profile);
 
 nlohmann::json validation_json(const Validation& validation);
 nlohmann::json diagnostics_json(const std::vector<procedures::Diagnostic>& list);
