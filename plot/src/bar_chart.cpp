@@ -65,7 +65,7 @@ std::string render_bar_chart(const BarChart& chart) {
   detail::draw_categories(svg, layout.area, chart.categories, layout.x, chart.x_label);
   std::vector<detail::LegendEntry> legend;
   for (std::size_t s = 0; s < chart.series.size(); ++s)
-    legend.push_back({chart.series[s].name, series_class(chart, s), false});
+    legend.push_back({chart.series[s].name, series_class(chart, s), std::nullopt});
   detail::draw_legend(svg, layout.area, legend);
   svg.begin_group("bars");
   for (const auto& bar : layout.bars) {

@@ -18,6 +18,31 @@ constexpr double kCharWidth = 6.5;
 constexpr double kTickLength = 4;
 }  // namespace
 
+void draw_marker(Svg& svg, Marker marker, Point at, double r, const std::string& css_class,
+                 const std::string& tooltip) {
+  switch (marker) {
+    case Marker::kCircle:
+      svg.circle(at, r, css_class, tooltip);
+      return;
+    case Marker::kSquare: {
+      const double half = r * 0.886;  // same area as the circle: (2h)^2 = pi r^2
+      svg.rect({at.x - half, at.y - half, 2 * half, 2 * half}, css_class, tooltip);
+      return;
+    }
+    case Marker::kTriangle: {
+      // Equilateral, centred on its centroid, a little larger than the circle to match.
+      const double s = r * 1.35;
+      PathData d;
+      d.move_to({at.x, at.y - s})
+          .line_to({at.x + s * 0.866, at.y + s * 0.5})
+          .line_to({at.x - s * 0.866, at.y + s * 0.5})
+          .close();
+      svg.path(d.str(), css_class, tooltip);
+      return;
+    }
+  }
+}
+
 Rect plot_area(double width, double height, const ChartMargins& m) {
   return {m.left, m.top, std::max(1.0, width - m.left - m.right),
           std::max(1.0, height - m.top - m.bottom)};
@@ -82,8 +107,8 @@ void draw_legend(Svg& svg, const Rect& area, const std::vector<LegendEntry>& ent
   double x = std::max(area.x, area.right() - width + kGap);
   const double y = std::max(2.0, area.y - 20);
   for (const auto& e : entries) {
-    if (e.round)
-      svg.circle({x + kSwatch / 2, y + kSwatch / 2}, kSwatch / 2 - 1, e.css_class);
+    if (e.marker)
+      draw_marker(svg, *e.marker, {x + kSwatch / 2, y + kSwatch / 2}, kSwatch / 2 - 1, e.css_class);
     else
       svg.rect({x, y, kSwatch, kSwatch}, e.css_class);
     svg.text({x + kSwatch + 4, y + kSwatch - 1}, e.name, Anchor::kStart, "legend-label");

@@ -2,6 +2,7 @@
 // category labels, legend.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -26,10 +27,17 @@ void draw_categories(Svg& svg, const Rect& area, const std::vector<std::string>&
 // A dashed line at y = 0 when 0 lies inside the axis' domain.
 void draw_zero_line(Svg& svg, const Rect& area, const LinearScale& y);
 
+// A scatter point of `marker`'s shape, centred on `at`, of about the area of a circle of
+// radius `r` (the squares and triangles do not look larger or smaller than the circles).
+void draw_marker(Svg& svg, Marker marker, Point at, double r, const std::string& css_class,
+                 const std::string& tooltip = {});
+
 struct LegendEntry {
   std::string name;
   std::string css_class;
-  bool round = false;  // a dot (scatter) instead of a square (bars)
+  // A scatter series' swatch has its points' shape (issue 26: the legend showed circles for
+  // squares and triangles); none is a bar chart's square.
+  std::optional<Marker> marker{};
 };
 // In one row above the area, right-aligned.
 void draw_legend(Svg& svg, const Rect& area, const std::vector<LegendEntry>& entries);

@@ -17,31 +17,6 @@ std::string series_class(const ScatterChart& chart, std::size_t s) {
   return given.empty() ? default_series_class(s) : given;
 }
 
-void draw_marker(Svg& svg, Marker marker, Point at, double r, const std::string& css_class,
-                 const std::string& tooltip) {
-  switch (marker) {
-    case Marker::kCircle:
-      svg.circle(at, r, css_class, tooltip);
-      return;
-    case Marker::kSquare: {
-      const double half = r * 0.886;  // same area as the circle: (2h)^2 = pi r^2
-      svg.rect({at.x - half, at.y - half, 2 * half, 2 * half}, css_class, tooltip);
-      return;
-    }
-    case Marker::kTriangle: {
-      // Equilateral, centred on its centroid, a little larger than the circle to match.
-      const double s = r * 1.35;
-      PathData d;
-      d.move_to({at.x, at.y - s})
-          .line_to({at.x + s * 0.866, at.y + s * 0.5})
-          .line_to({at.x - s * 0.866, at.y + s * 0.5})
-          .close();
-      svg.path(d.str(), css_class, tooltip);
-      return;
-    }
-  }
-}
-
 }  // namespace
 
 ScatterLayout layout_scatter(const ScatterChart& chart) {
@@ -90,14 +65,14 @@ std::string render_scatter(const ScatterChart& chart) {
   if (chart.y_includes_zero) detail::draw_zero_line(svg, layout.area, layout.y);
   std::vector<detail::LegendEntry> legend;
   for (std::size_t s = 0; s < chart.series.size(); ++s)
-    legend.push_back({chart.series[s].name, series_class(chart, s), true});
+    legend.push_back({chart.series[s].name, series_class(chart, s), chart.series[s].marker});
   detail::draw_legend(svg, layout.area, legend);
   svg.begin_group("marks");
   for (const auto& m : layout.marks) {
     const auto& series = chart.series[m.series];
     const std::string tip = m.index < series.tooltips.size() ? series.tooltips[m.index] : "";
-    draw_marker(svg, series.marker, m.at, chart.marker_radius,
-                series_class(chart, m.series) + " mark", tip);
+    detail::draw_marker(svg, series.marker, m.at, chart.marker_radius,
+                        series_class(chart, m.series) + " mark", tip);
   }
   svg.end_group();
   if (layout.marks.empty())

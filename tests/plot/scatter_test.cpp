@@ -56,5 +56,16 @@ TEST(Scatter, DrawsCirclesSquaresAndTrianglesWithTheirTooltips) {
   EXPECT_NE(svg.find("<path class=\"series-2 mark\" d=\"M400 "), std::string::npos);
 }
 
+// The legend's swatch of each series has its points' shape (issue 26: three circles for
+// circles, squares and triangles). The swatches carry the series' class without "mark".
+TEST(Scatter, LegendShowsEachSeriesWithItsMarkersShape) {
+  const std::string svg = render_scatter(chart());
+  EXPECT_NE(svg.find("<circle class=\"series-0\""), std::string::npos) << svg;
+  EXPECT_NE(svg.find("<rect class=\"series-1\""), std::string::npos) << svg;
+  EXPECT_NE(svg.find("<path class=\"series-2\""), std::string::npos) << svg;
+  EXPECT_EQ(svg.find("<circle class=\"series-1\""), std::string::npos) << svg;
+  EXPECT_EQ(svg.find("<circle class=\"series-2\""), std::string::npos) << svg;
+}
+
 }  // namespace
 }  // namespace rig::plot

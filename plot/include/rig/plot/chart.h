@@ -15,6 +15,9 @@ struct ChartMargins {
   double bottom = 46;
 };
 
+// The shape of a scatter series' points, and of its swatch in the legend.
+enum class Marker { kCircle, kSquare, kTriangle };
+
 // A series' class when the caller gives none: "series-<index % 6>" (plot_css() colours them).
 std::string default_series_class(std::size_t index);
 

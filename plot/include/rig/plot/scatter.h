@@ -11,8 +11,6 @@
 
 namespace rig::plot {
 
-enum class Marker { kCircle, kSquare, kTriangle };
-
 struct ScatterSeries {
   std::string name;
   std::string css_class;  // empty: default_series_class(index)
