@@ -101,6 +101,47 @@ TEST_F(Compare, ThePageShowsBothFitsParametersAndTheOverlaidAfterErrors) {
             std::string::npos);
 }
 
+// An affine fit beside an attitude fit (issue 26: "937 sigmas" without a word): the page says
+// at its top that the models differ and what each one describes, and neither it nor the JSON
+// gives a difference or a sigma count for parameters that only share a name.
+TEST_F(Compare, FitsOfTwoModelsSaySoAtTheTopAndGiveNoSigmas) {
+  int64_t attitude_fit = 0;
+  {
+    db::Store s = store();
+    app::FitChoices attitude;
+    attitude.model = "attitude";
+    attitude.lab_field = "30000,0,40000";
+    attitude.chain = "+z,+x,+y";
+    attitude_fit =
+        app::fit_and_store(s, first_, app::fit_request(attitude, s.session(first_))).fit.id;
+  }
+  RunningServer server(options());
+  const std::string query = "a=" + std::to_string(first_) + ":1&b=" + std::to_string(first_) + ":" +
+                            std::to_string(attitude_fit);
+  const json c = api(server, query);
+  ASSERT_TRUE(c["models_differ"].is_string()) << c["models_differ"];
+  const std::string notice = c["models_differ"];
+  EXPECT_NE(notice.find("A is affine"), std::string::npos) << notice;
+  EXPECT_NE(notice.find("B is attitude"), std::string::npos) << notice;
+  ASSERT_FALSE(c["parameters"].empty());
+  for (const auto& p : c["parameters"]) {
+    EXPECT_TRUE(p["sigmas"].is_null()) << p;
+    EXPECT_TRUE(p["difference"].is_null()) << p;
+  }
+  const auto res = server.client()->Get("/compare?" + query);
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  const std::string& html = res->body;
+  const auto at = html.find("<p id=\"models-differ\" class=\"warning\">These fits are of two");
+  ASSERT_NE(at, std::string::npos) << html;
+  EXPECT_LT(at, html.find("<section id=\"compare-summary\""));  // at the top
+  EXPECT_EQ(html.find("<th>sigmas</th>"), std::string::npos);
+  EXPECT_EQ(html.find("<th>B - A</th>"), std::string::npos);
+  // Two fits of one model keep their sigmas, and no such notice.
+  const json same = api(server, "a=" + std::to_string(first_) + ":1&b=" + std::to_string(again_));
+  EXPECT_TRUE(same["models_differ"].is_null());
+}
+
 TEST_F(Compare, ThePageEscapesTheSerial) {
   {
     db::Store s = store();

@@ -62,13 +62,31 @@ std::optional<int64_t> preferred_fit(const db::Store& store, int64_t session) {
   return fits.back().id;
 }
 
+std::string model_meaning(solver::Model model) {
+  switch (model) {
+    case solver::Model::kAffine:
+      return "the carrier's effect alone: the reading with the carrier against the same "
+             "sensor's reading without it, attitude by attitude";
+    case solver::Model::kScalar:
+      return "the sensor's and the carrier's errors against the total field only, with no "
+             "direction";
+    case solver::Model::kAttitude:
+      return "the sensor's own errors, the carrier's and the sensor's mounting on the table, "
+             "against the lab field turned by the table";
+    case solver::Model::kOrthogonality:
+      return "the angles between the sensor's axes (the matrix C), from plane scans, with no "
+             "correction of the field";
+  }
+  return "?";
+}
+
 FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef& b) {
   const auto load = [&store](const FitRef& ref) {
     const auto fit = ref.fit ? ref.fit : preferred_fit(store, ref.session);
     if (!fit) throw db::NotFound("session " + std::to_string(ref.session) + " has no fit");
     return load_report(store, ref.session, fit);
   };
-  FitComparison c{load(a), load(b), {}, {}};
+  FitComparison c{load(a), load(b), {}, {}, {}};
   if (c.a.session.id != c.b.session.id &&
       (!c.a.session.sensor || !c.b.session.sensor || *c.a.session.sensor != *c.b.session.sensor))
     throw std::invalid_argument(
@@ -85,8 +103,18 @@ FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef
       row = c.parameters.insert(c.parameters.end(), {p.name, {}, {}, {}, {}});
     row->b = p;
   }
+  const solver::Model model_a = c.a.fit.result.model, model_b = c.b.fit.result.model;
+  if (model_a != model_b)
+    c.models_differ = "These fits are of two models: A is " +
+                      std::string(solver::to_string(model_a)) + ", which describes " +
+                      model_meaning(model_a) + "; B is " + std::string(solver::to_string(model_b)) +
+                      ", which describes " + model_meaning(model_b) +
+                      ". A parameter of one is not the same quantity as the parameter of the "
+                      "same name in the other, so their differences are not shown. The after "
+                      "errors of the readings are each fit's against its own reference, in nT: "
+                      "compare those.";
   for (auto& row : c.parameters) {
-    if (!row.a || !row.b) continue;
+    if (!row.a || !row.b || c.models_differ) continue;
     row.difference = row.b->value - row.a->value;
     const double se = std::hypot(row.a->std_error, row.b->std_error);
     if (se > 0) row.sigmas = std::abs(*row.difference) / se;
@@ -119,12 +147,15 @@ json comparison_json(const FitComparison& c) {
                         {"b_after_nT", optional_number(r.b_after_nT)}});
   return {{"a", report_json(c.a)},
           {"b", report_json(c.b)},
+          {"models_differ", c.models_differ ? json(*c.models_differ) : json(nullptr)},
           {"parameters", parameters},
           {"readings", readings}};
 }
 
 std::string render_comparison_html(const FitComparison& c) {
   Html h;
+  if (c.models_differ)
+    h.element("p", *c.models_differ, {{"id", "models-differ"}, {"class", "warning"}});
   h.open("section", {{"id", "compare-summary"}}).element("h2", "The two fits");
   h.open("table").open("thead").open("tr");
   for (const char* title : {"", "fit", "sensor", "model", "loss", "n fit", "after RMS fit nT",
@@ -155,12 +186,15 @@ std::string render_comparison_html(const FitComparison& c) {
 
   h.open("section", {{"id", "compare-parameters"}}).element("h2", "Parameters");
   h.element("p",
-            "Each parameter with its standard error; the difference B - A, and how many "
-            "combined standard errors sqrt(se_A^2 + se_B^2) it is.",
+            c.models_differ ? "Each fit's parameters with their standard errors, side by side "
+                              "only: the two models' parameters are not the same quantities."
+                            : "Each parameter with its standard error; the difference B - A, and "
+                              "how many combined standard errors sqrt(se_A^2 + se_B^2) it is.",
             {{"class", "note"}});
   h.open("table", {{"class", "parameters"}}).open("thead").open("tr");
-  for (const char* title : {"parameter", "A", "+- se A", "B", "+- se B", "B - A", "sigmas"})
-    h.element("th", title);
+  std::vector<std::string> titles = {"parameter", "A", "+- se A", "B", "+- se B"};
+  if (!c.models_differ) titles.insert(titles.end(), {"B - A", "sigmas"});
+  for (const auto& title : titles) h.element("th", title);
   h.close("tr").close("thead").open("tbody");
   for (const auto& p : c.parameters) {
     const auto value = [](const std::optional<solver::Parameter>& x) {
@@ -170,10 +204,11 @@ std::string render_comparison_html(const FitComparison& c) {
       return x ? std::optional(x->std_error) : std::nullopt;
     };
     h.open("tr", {{"data-parameter", p.name}}).element("td", p.name);
-    for (const auto& text :
-         {decimals_text(value(p.a), 5), decimals_text(se(p.a), 5), decimals_text(value(p.b), 5),
-          decimals_text(se(p.b), 5), decimals_text(p.difference, 5), decimals_text(p.sigmas, 1)})
-      h.element("td", text, {{"class", "num"}});
+    std::vector<std::string> cells = {decimals_text(value(p.a), 5), decimals_text(se(p.a), 5),
+                                      decimals_text(value(p.b), 5), decimals_text(se(p.b), 5)};
+    if (!c.models_differ)
+      cells.insert(cells.end(), {decimals_text(p.difference, 5), decimals_text(p.sigmas, 1)});
+    for (const auto& text : cells) h.element("td", text, {{"class", "num"}});
     h.close("tr");
   }
   h.close("tbody").close("table").close("section");

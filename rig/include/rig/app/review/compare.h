@@ -30,8 +30,11 @@ std::optional<int64_t> preferred_fit(const db::Store& store, int64_t session);
 struct ParameterRow {
   std::string name;
   std::optional<solver::Parameter> a, b;  // none: that fit's model has no such parameter
-  std::optional<double> difference;       // b - a
-  std::optional<double> sigmas;           // |b - a| / sqrt(se_a^2 + se_b^2), when both have one
+  // Only for two fits of one model: a parameter of another model means something else under
+  // the same name (an affine fit's b is the carrier's offset, an attitude fit's the sensor's
+  // own and the carrier's together), and its difference in sigmas has no meaning (issue 26).
+  std::optional<double> difference;  // b - a
+  std::optional<double> sigmas;      // |b - a| / sqrt(se_a^2 + se_b^2), when both have one
 };
 
 struct ReadingRow {
@@ -42,6 +45,9 @@ struct ReadingRow {
 
 struct FitComparison {
   Report a, b;
+  // For fits of two models, what each fit's parameters describe and why they are not compared,
+  // for the top of the page; none for fits of one model.
+  std::optional<std::string> models_differ;
   std::vector<ParameterRow> parameters;  // a's order, then those only b has
   std::vector<ReadingRow> readings;      // a's order, then those only b has
 };
@@ -50,10 +56,15 @@ struct FitComparison {
 // std::invalid_argument for fits of two sessions whose sensors are not the same known serial.
 FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef& b);
 
-// {"a": report_json, "b": report_json, "parameters": [...], "readings": [...]}
+// What a fit of `model` corrects, against which reference, for a reviewer.
+std::string model_meaning(solver::Model model);
+
+// {"a": report_json, "b": report_json, "models_differ": text or null, "parameters": [...],
+//  "readings": [...]}
 nlohmann::json comparison_json(const FitComparison& comparison);
 
-// The comparison's sections (<section id="compare-summary">, "compare-parameters",
+// The comparison's sections (<section id="compare-summary">, headed by
+// <p id="models-differ"> for fits of two models, "compare-parameters",
 // "compare-readings" with the overlaid after errors as an <svg>), every text escaped.
 std::string render_comparison_html(const FitComparison& comparison);
 
