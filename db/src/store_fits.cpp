@@ -217,7 +217,8 @@ FitRecord Store::fit(int64_t session_id, std::optional<int64_t> fit_id,
 }
 
 void Store::accept_fit(int64_t session_id, int64_t fit_id, const std::string& by,
-                       std::optional<AcceptedBefore> seen) {
+                       std::optional<AcceptedBefore> seen,
+                       const std::optional<std::string>& event) {
   WriteScope scope(db_);
   if (db_.backend() == Backend::kPostgres) {
     // Two accepts of one session wait for each other here; the second then sees the first.
@@ -252,6 +253,7 @@ void Store::accept_fit(int64_t session_id, int64_t fit_id, const std::string& by
   Statement& accept = *accept_use;
   accept.bind(1, by).bind(2, utc_now_iso8601()).bind(3, session_id).bind(4, fit_id);
   accept.run();
+  if (event) add_event(session_id, "fit-accepted", *event);  // a savepoint inside this scope
   scope.commit();
 }
 

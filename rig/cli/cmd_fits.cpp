@@ -1,13 +1,14 @@
-// rig fits ID: a session's fits with their standing; rig accept ID --fit N [--by NAME] [--force]
+// rig fits ID: a session's fits with their standing;
+// rig accept ID --fit N [--by NAME] [--force --reason TEXT]
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/fit/fits.h"
 #include "rig/app/common/store_access.h"
 #include "rig/app/common/text_escape.h"
+#include "rig/app/fit/fits.h"
 #include "table.h"
 
 namespace rig::cli {
@@ -57,13 +58,15 @@ struct AcceptArgs {
   int64_t fit = 0;
   std::string by;
   bool force = false;
+  std::string reason;
 };
 
 int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
   db::Store store = open_store(global, app::StoreAccess::kWrite);
   const int64_t session = args.session.in(store);
-  const db::FitRecord fit = app::accept_fit(
-      store, session, args.fit, args.by.empty() ? app::current_user() : args.by, args.force);
+  const db::FitRecord fit =
+      app::accept_fit(store, session, args.fit, args.by.empty() ? app::current_user() : args.by,
+                      args.force, args.reason);
   if (global.json) {
     print_json({{"session", session},
                 {"fit", fit.id},
@@ -100,7 +103,11 @@ void register_accept(Commands& commands) {
   cmd->add_option("id", args->session.text, kSessionHelp)->required();
   cmd->add_option("--fit", args->fit, "Fit id (rig fits ID lists them)")->required();
   cmd->add_option("--by", args->by, "Who accepts (default: the login name)");
-  cmd->add_flag("--force", args->force, "Accept a fit that the quality gates rejected");
+  cmd->add_flag("--force", args->force,
+                "Accept a fit that the quality gates rejected (with --reason)");
+  cmd->add_option("--reason", args->reason,
+                  "With --force: why the rejected fit is accepted anyway (kept in the session's "
+                  "events with who accepted it and the gates' reasons)");
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_accept(commands.global, *args); };
   });

@@ -116,9 +116,38 @@ TEST_F(WhichFit, FirmwareFormatsRefuseASessionWithoutAnAcceptedFitAndTakeFitNWit
   EXPECT_FALSE(forced.gates_overridden);
 }
 
+// A fit the gates rejected is accepted only with force and a reason (issue 26, rig accept
+// --force --reason and the review page alike); the reason is kept in an event with who and the
+// gates' reasons. A blank reason is no reason. Once another fit is accepted over it, it is
+// still rejected: accepting it again takes force and a reason again.
+TEST_F(WhichFit, ARejectedFitIsAcceptedOnlyWithForceAndAReasonThatIsKept) {
+  const int64_t id = rejected_fit();
+  EXPECT_NE(refusal([&] { accept_fit(store_, session_, id, "ana", false); }).find("--force"),
+            std::string::npos);
+  for (const char* blank : {"", "  \n"})
+    EXPECT_NE(refusal([&] {
+                accept_fit(store_, session_, id, "ana", true, blank);
+              }).find("--reason: say why fit " + std::to_string(id)),
+              std::string::npos);
+  EXPECT_FALSE(store_.accepted_fit(session_, db::FitReadings::kWithout));
+  accept_fit(store_, session_, id, "ana", true, "the gate is too tight for this carrier");
+  EXPECT_EQ(store_.accepted_fit(session_, db::FitReadings::kWithout)->id, id);
+  const auto events = store_.events(session_);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().kind, "fit-accepted");
+  EXPECT_NE(events.back().message.find("accepted by ana over its failed quality gates"),
+            std::string::npos)
+      << events.back().message;
+  EXPECT_NE(events.back().message.find("because: the gate is too tight for this carrier"),
+            std::string::npos);
+  accept_fit(store_, session_, fit(), "bo", false);  // a good fit: no reason needed
+  EXPECT_NE(refusal([&] { accept_fit(store_, session_, id, "ana", true); }).find("--reason"),
+            std::string::npos);
+}
+
 TEST_F(WhichFit, AFitThatFailedItsGatesGoesOutOnlyWithForceEvenWhenAccepted) {
   const int64_t id = rejected_fit();
-  accept_fit(store_, session_, id, "ana", true);
+  accept_fit(store_, session_, id, "ana", true, "released for a test");
   for (const ExportFormat format : kFirmware) {
     const std::string why =
         refusal([&] { choose_export_fit(store_, session_, std::nullopt, false, format); });

@@ -11,11 +11,11 @@
 
 #include "chromium.h"
 #include "process.h"
+#include "rig/app/common/store_access.h"
 #include "rig/app/export/certificate.h"
-#include "rig/app/run/demo.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/fit/fits.h"
-#include "rig/app/common/store_access.h"
+#include "rig/app/run/demo.h"
 #include "rig/db/csv_import.h"
 
 namespace rig::app {
@@ -136,7 +136,7 @@ TEST_F(CertificateInBrowser, OfAFitWhoseGatesWereOverriddenShowsTheStampInItsHea
   FitRequest request = fit_request({}, store.session(id));
   request.acceptance.max_after_rms_nT = 10.0;  // the paper's fit has 155.9 nT: REJECTED
   const Report rejected = fit_and_store(store, id, request);
-  accept_fit(store, id, rejected.fit.id, "ana", true);
+  accept_fit(store, id, rejected.fit.id, "ana", true, "released for a test");
   const fs::path page =
       write_page("overridden.html", make_certificate(store, id, "test", {std::nullopt, true}));
   const std::string dom = chromium_->dump_dom("file://" + page.string());

@@ -18,8 +18,8 @@ bool contains(const std::string& text, const std::string& part) {
 TEST_F(RigCommand, ABadFitIsStoredRejectedAndCannotBeExportedByAccident) {
   import_paper();
   // The issue's case: the attitude model through the wrong chain, worse after than before.
-  const ProcessResult bad = rig({"fit", "1", "--model", "attitude", "--lab-field-from", "1",
-                                 "--chain", "+z,+x,+y"});
+  const ProcessResult bad =
+      rig({"fit", "1", "--model", "attitude", "--lab-field-from", "1", "--chain", "+z,+x,+y"});
   ASSERT_EQ(bad.status, 0) << bad.err;
   EXPECT_TRUE(contains(bad.out, "Verdict: REJECTED")) << bad.out;
   EXPECT_TRUE(contains(bad.out, "is worse than before")) << bad.out;
@@ -43,8 +43,8 @@ TEST_F(RigCommand, ABadFitIsStoredRejectedAndCannotBeExportedByAccident) {
 
 TEST_F(RigCommand, TheAcceptedFitIsWhatExportTakes) {
   import_paper();
-  ASSERT_EQ(rig({"fit", "1"}).status, 0);                      // fit 1: affine, l2
-  ASSERT_EQ(rig({"fit", "1", "--loss", "huber"}).status, 0);   // fit 2: the latest
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);                     // fit 1: affine, l2
+  ASSERT_EQ(rig({"fit", "1", "--loss", "huber"}).status, 0);  // fit 2: the latest
   const ProcessResult latest = rig({"export", "1", "--format", "json"});
   ASSERT_EQ(latest.status, 0) << latest.err;
   EXPECT_TRUE(contains(latest.err, "warning: session 1 has no accepted fit")) << latest.err;
@@ -73,8 +73,15 @@ TEST_F(RigCommand, AForceAcceptedRejectedFitLeavesOnlyWithForceAndMarked) {
   const ProcessResult no_accepted = rig({"certificate", "1"});
   EXPECT_EQ(no_accepted.status, 2);
   EXPECT_TRUE(contains(no_accepted.err, "session 1 has no accepted fit")) << no_accepted.err;
-  const ProcessResult accepted = rig({"accept", "1", "--fit", "1", "--force", "--by", "ana"});
+  // Forced only with a reason (issue 26).
+  const ProcessResult no_reason = rig({"accept", "1", "--fit", "1", "--force", "--by", "ana"});
+  EXPECT_EQ(no_reason.status, 2);
+  EXPECT_TRUE(contains(no_reason.err, "--reason: say why fit 1 of session 1 is accepted"))
+      << no_reason.err;
+  const ProcessResult accepted = rig({"accept", "1", "--fit", "1", "--force", "--by", "ana",
+                                      "--reason", "the lab field was off; see note 7"});
   ASSERT_EQ(accepted.status, 0) << accepted.err;
+
   EXPECT_TRUE(contains(accepted.err, "quality gates overridden")) << accepted.err;
 
   const ProcessResult refused = rig({"certificate", "1"});

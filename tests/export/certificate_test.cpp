@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "export_test_util.h"
+#include "rig/app/common/store_access.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/fit/fits.h"
-#include "rig/app/common/store_access.h"
 #include "rig/db/csv_import.h"
 #include "rig/db/fit_json.h"
 
@@ -68,7 +68,7 @@ TEST_F(CertificateModel, OfAFitThatFailedItsGatesIsRefusedAndWithForceStampedInT
     return std::string("(issued)");
   };
   EXPECT_NE(refused({rejected.id, false}).find("failed its quality gates"), std::string::npos);
-  accept_fit(store_, id, rejected.id, "ana", true);
+  accept_fit(store_, id, rejected.id, "ana", true, "released for a test");
   const std::string why = refused({});
   EXPECT_NE(why.find("failed its quality gates (after RMS on the fit set 155.9 nT"),
             std::string::npos)

@@ -165,7 +165,7 @@ TEST_F(Compare, ThePageShowsEachFitsStandingAndAnOverriddenOneInAWarningColour) 
     app::FitRequest request = app::fit_request({}, s.session(again_));
     request.acceptance.max_after_rms_nT = 10.0;  // the paper's fit has 155.9 nT: REJECTED
     overridden = app::fit_and_store(s, again_, request).fit.id;
-    app::accept_fit(s, again_, overridden, "ana", true);
+    app::accept_fit(s, again_, overridden, "ana", true, "a test of the colours");
   }
   RunningServer server(options());
   const auto res = server.client()->Get("/compare?a=" + std::to_string(first_) +

@@ -105,7 +105,7 @@ TEST_F(Pages, ShowTheAcceptedFitWithANewerCandidateAndAnOverriddenFitInAWarningC
     app::FitRequest request = app::fit_request({}, s.session(forced_session));
     request.acceptance.max_after_rms_nT = 10.0;  // the paper's fit has 155.9 nT: REJECTED
     overridden = app::fit_and_store(s, forced_session, request).fit.id;
-    app::accept_fit(s, forced_session, overridden, "ana", true);
+    app::accept_fit(s, forced_session, overridden, "ana", true, "a test of the colours");
   }
   RunningServer server(options());
   const std::string list = page(server, "/");

@@ -107,19 +107,29 @@ ExportChoice choose_export_fit(const db::Store& store, int64_t session_id,
 }
 
 db::FitRecord accept_fit(db::Store& store, int64_t session_id, int64_t fit_id,
-                         const std::string& by, bool force) {
-  const db::FitRecord fit = store.fit(session_id, fit_id);
-  if (fit.status == db::FitStatus::kRejected && !force)
+                         const std::string& by, bool force, const std::string& reason) {
+  const db::FitRecord fit = store.fit(session_id, fit_id, db::FitReadings::kWithout);
+  const bool rejected = fit_standing(fit) == FitStanding::kRejected;
+  if (rejected && !force)
     throw std::invalid_argument(fit_name(fit) + " was rejected: " + reasons_text(fit) +
-                                "; accept it anyway with --force");
+                                "; accept it anyway with --force --reason TEXT");
+  const bool blank = reason.find_first_not_of(" \t\r\n") == std::string::npos;
+  if (rejected && blank)
+    throw std::invalid_argument("--reason: say why " + fit_name(fit) +
+                                " is accepted over its failed quality gates (" + reasons_text(fit) +
+                                "); it is kept with who accepted it");
   if (by.empty()) throw std::invalid_argument("--by: who accepts must not be empty");
   // What this person saw: should someone else accept meanwhile (two reviewers on the central
   // store), theirs stands and this one is refused with db::AcceptConflict.
   const std::optional<db::FitRecord> before =
       store.accepted_fit(session_id, db::FitReadings::kWithout);
+  std::optional<std::string> event;
+  if (rejected)
+    event = fit_name(fit) + " accepted by " + by + " over its failed quality gates (" +
+            reasons_text(fit) + "), because: " + reason;
   store.accept_fit(
       session_id, fit_id, by,
-      before ? db::AcceptedBefore{before->id, before->accepted_at} : db::AcceptedBefore{});
+      before ? db::AcceptedBefore{before->id, before->accepted_at} : db::AcceptedBefore{}, event);
   return store.fit(session_id, fit_id);
 }
 

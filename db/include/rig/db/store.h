@@ -267,9 +267,11 @@ class Store {
   // again), recorded with `by` and the time, in one transaction. Throws NotFound. With `seen`,
   // throws AcceptConflict, changing nothing, when the session's accepted fit is no longer the
   // one seen: two people accepting at once, one wins and the other is told (the session row
-  // is locked for the check on PostgreSQL; SQLite's writers are serialized anyway).
+  // is locked for the check on PostgreSQL; SQLite's writers are serialized anyway). `event`,
+  // when given, is recorded as a "fit-accepted" event in the same transaction.
   void accept_fit(int64_t session_id, int64_t fit_id, const std::string& by,
-                  std::optional<AcceptedBefore> seen = std::nullopt);
+                  std::optional<AcceptedBefore> seen = std::nullopt,
+                  const std::optional<std::string>& event = std::nullopt);
   std::optional<FitRecord> accepted_fit(int64_t session_id,
                                         FitReadings readings = FitReadings::kWith) const;
   // The given fit of the session, or its latest when fit_id is empty. Throws NotFound.

@@ -44,10 +44,13 @@ db::FitRecord choose_release_fit(const db::Store& store, int64_t session_id,
 ExportChoice choose_export_fit(const db::Store& store, int64_t session_id,
                                std::optional<int64_t> fit_id, bool force, ExportFormat format);
 
-// Makes `fit_id` the session's accepted fit, by `by`. A rejected fit is refused with
-// std::invalid_argument (its reasons) unless `force`. Returns the fit as accepted.
+// Makes `fit_id` the session's accepted fit, by `by` (`rig accept`, and the review page's
+// accept). A rejected fit is refused with std::invalid_argument (its reasons) unless `force`,
+// and forced only with a `reason`: why it is released despite its gates, kept in the session's
+// events with who accepted it and the gates' reasons, in the acceptance's transaction (issue
+// 26). Returns the fit as accepted.
 db::FitRecord accept_fit(db::Store& store, int64_t session_id, int64_t fit_id,
-                         const std::string& by, bool force);
+                         const std::string& by, bool force, const std::string& reason = {});
 
 // Who accepts when nobody says: the login name ($USER, else the password entry, else "uid N").
 std::string current_user();
