@@ -6,9 +6,8 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/export/export_formats.h"
 #include "rig/app/common/files.h"
-#include "rig/app/fit/fits.h"
+#include "rig/app/export/export_request.h"
 
 namespace rig::cli {
 
@@ -16,60 +15,31 @@ namespace {
 
 struct ExportArgs {
   SessionArg session;
-  std::optional<int64_t> fit;
-  std::string format;
+  app::ExportRequest request;
   std::string output;
-  bool force = false;
-  std::optional<int> instance;
-  std::optional<std::string> units;
-  std::optional<double> lsb_per_gauss;
-  std::optional<std::string> symbol_prefix;
-  std::optional<std::string> c_type;
-  std::optional<std::string> orientation;
-  std::optional<int> vehicle_id;
 };
 
-app::ExportOptions export_options(const ExportArgs& args) {
-  app::ExportOptions options;
-  options.instance = args.instance;
-  if (args.units || args.lsb_per_gauss)
-    options.units = app::output_units(args.units, args.lsb_per_gauss);
-  options.symbol_prefix = args.symbol_prefix;
-  if (args.symbol_prefix) app::check_symbol_prefix(*args.symbol_prefix);
-  if (args.c_type)
-    options.c_type = *args.c_type == "float" ? app::CType::kFloat : app::CType::kDouble;
-  options.orientation = args.orientation;
-  options.vehicle_id = args.vehicle_id;
-  return options;
-}
-
 int run_export(const GlobalOptions& global, const ExportArgs& args) {
-  const std::optional<app::ExportFormat> format = app::export_format_from_string(args.format);
-  if (!format)
-    throw std::invalid_argument("--format: expected json, csv, c-header, ardupilot or px4");
-  const app::ExportOptions options = export_options(args);
-  app::check_export_options(*format, options);  // before the store is opened: a usage error
+  const app::ExportPlan plan = app::plan_export(args.request);  // before the store: usage
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const int64_t session = args.session.in(store);
-  const app::ExportChoice choice =
-      app::choose_export_fit(store, session, args.fit, args.force, *format);
-  if (choice.warning) std::cerr << "rig: warning: " << *choice.warning << '\n';
-  const app::Report& report = choice.report;
-  const app::ExportText rendered =
-      app::render_export(report, *format, options, app::raw_readings(store, report));
-  for (const auto& w : rendered.warnings) std::cerr << "rig: warning: " << w << '\n';
-  const std::string& text = rendered.text;
+  const app::ExportFile file = app::make_export(store, session, args.request, plan);
+  for (const auto& w : file.warnings) std::cerr << "rig: warning: " << w << '\n';
+  const std::string& format = args.request.format;
+  const std::string& text = file.text;
   const bool to_stdout = args.output.empty() || args.output == "-";
   if (!to_stdout)
     app::write_file_atomically(args.output, text, app::database_files(global.db_path));
-  if (global.json && to_stdout && *format == app::ExportFormat::kJson) {
+  if (global.json && to_stdout && plan.format == app::ExportFormat::kJson) {
     std::cout << text;  // the contract is already one JSON object
   } else if (global.json) {
-    // One JSON object on stdout: where the file went, or its text.
-    nlohmann::json out = {{"session", report.session.id},
-                          {"fit", report.fit.id},
-                          {"format", args.format},
-                          {"warnings", rendered.warnings}};
+    // One JSON object on stdout: where the file went, or its text, and the name rig serve's
+    // download gives it.
+    nlohmann::json out = {{"session", file.session},
+                          {"fit", file.fit},
+                          {"format", format},
+                          {"file_name", file.file_name},
+                          {"warnings", file.warnings}};
     if (!to_stdout)
       out["output"] = args.output;
     else
@@ -79,8 +49,8 @@ int run_export(const GlobalOptions& global, const ExportArgs& args) {
     std::cout << text;
   }
   if (!to_stdout)
-    std::cerr << "wrote " << args.format << " of session " << report.session.id << " fit "
-              << report.fit.id << " to " << args.output << '\n';
+    std::cerr << "wrote " << format << " of session " << file.session << " fit " << file.fit
+              << " to " << args.output << '\n';
   return 0;
 }
 
@@ -91,39 +61,39 @@ void register_export(Commands& commands) {
   CLI::App* cmd =
       add_command(commands, "export", "Export a fit's correction for a deployed sensor");
   cmd->add_option("id", args->session.text, kSessionHelp)->required();
-  cmd->add_option("--fit", args->fit,
+  cmd->add_option("--fit", args->request.fit,
                   "Fit id (default: the session's accepted fit; json: else its latest, with a "
                   "warning). A fit other than the accepted one needs --force, except for json");
-  cmd->add_flag("--force", args->force,
+  cmd->add_flag("--force", args->request.force,
                 "Export a fit that is not the accepted one, or that failed its quality gates "
                 "(the file says so)");
-  cmd->add_option("--format", args->format,
+  cmd->add_option("--format", args->request.format,
                   "json, csv, c-header, ardupilot (Mission Planner / MAVProxy .param) or px4 "
                   "(QGroundControl .params)")
       ->required()
       ->check(CLI::IsMember({"json", "csv", "c-header", "ardupilot", "px4"}));
   cmd->add_option("-o,--output", args->output, "Output file (default: stdout)");
-  cmd->add_option("--instance", args->instance,
+  cmd->add_option("--instance", args->request.instance,
                   "ardupilot: compass 1..3 (default 1: COMPASS_OFS_X; 2: COMPASS_OFS2_X); "
                   "px4: CAL_MAGn, n = 0..3 (default 0)");
-  cmd->add_option("--units", args->units,
+  cmd->add_option("--units", args->request.units,
                   "c-header, csv: the units the firmware's raw readings are in, and the "
                   "correction's output (nT, uT, mG, G, or LSB with --lsb-per-unit; default nT)")
       ->check(CLI::IsMember({"nT", "uT", "mG", "G", "LSB"}));
-  cmd->add_option("--lsb-per-unit", args->lsb_per_gauss,
+  cmd->add_option("--lsb-per-unit", args->request.lsb_per_gauss,
                   "With --units LSB: the sensor's counts per gauss (LSB/G, its datasheet's "
                   "sensitivity, e.g. 1090)");
-  cmd->add_option("--symbol-prefix", args->symbol_prefix,
+  cmd->add_option("--symbol-prefix", args->request.symbol_prefix,
                   "c-header: prefix of every symbol and of the include guard (default "
                   "rig_calibration_), so that two sensors' headers do not collide");
-  cmd->add_option("--orientation", args->orientation,
+  cmd->add_option("--orientation", args->request.orientation,
                   "ardupilot: the rotation the vehicle applies before the calibration, an "
                   "ArduPilot Rotation name or number (NONE, YAW_90, ROLL_180, PITCH_270, ...; "
                   "default NONE), written as COMPASS_ORIENTn; the values are for that frame");
-  cmd->add_option("--vehicle-id", args->vehicle_id,
+  cmd->add_option("--vehicle-id", args->request.vehicle_id,
                   "px4: the vehicle's MAVLink system id (default 1); QGroundControl refuses a "
                   "file saved for another id");
-  cmd->add_option("--type", args->c_type, "c-header: float or double (default double)")
+  cmd->add_option("--type", args->request.c_type, "c-header: float or double (default double)")
       ->check(CLI::IsMember({"float", "double"}));
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_export(commands.global, *args); };

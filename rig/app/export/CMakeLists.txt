@@ -10,5 +10,6 @@ target_sources(rig_app PRIVATE
   export_common.cpp
   export_formats.cpp
   export_options.cpp
+  export_request.cpp
   px4_thresholds.cpp
 )
