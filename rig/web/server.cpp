@@ -139,9 +139,14 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   http.set_write_timeout(o.write_timeout);
   http.set_keep_alive_timeout(o.keep_alive_timeout.count());
   http.set_keep_alive_max_count(o.keep_alive_requests);
+  // Referrer-Policy same-origin, not no-referrer: under no-referrer a browser sends
+  // "Origin: null" with every form post (Fetch, "serializing a request origin"), and the
+  // writes, which must come from this server's origin (edit.cpp), were refused from a real
+  // browser (issue 26, found by clicking the accept form in chromium). Other sites still get
+  // no referrer.
   http.set_default_headers({{"X-Content-Type-Options", "nosniff"},
                             {"X-Frame-Options", "DENY"},
-                            {"Referrer-Policy", "no-referrer"},
+                            {"Referrer-Policy", "same-origin"},
                             {"Cache-Control", "no-store"}});
 
   if (o.port == 0) {
