@@ -9,6 +9,7 @@ add_library(rig_web STATIC
   api.cpp
   pages.cpp
   edit.cpp
+  review_actions.cpp
   compare.cpp
   live.cpp
 )

@@ -7,9 +7,9 @@
 //     while its session was deleted (and the id, before schema v10, given again) acts on
 //     nothing else, 409.
 // Then the same rig::app call as `rig tag`, `rig note`, `rig sensor` and `rig delete --yes`.
-#include <sstream>
+#include "edit.h"
 
-#include "page.h"
+#include <sstream>
 
 namespace rig::web {
 
@@ -32,22 +32,6 @@ bool same_secret(const std::string& a, const std::string& b) {
   for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
   return diff == 0;
 }
-
-// A form's fields, read from its body by write_route (not by httplib, which caps a form's body
-// at 8 KiB, below the documented 64 KiB of max_body_bytes: issue 24).
-class Form {
- public:
-  explicit Form(const std::string& body) { httplib::detail::parse_query_text(body, fields_); }
-  bool has(const std::string& name) const { return fields_.count(name) > 0; }
-  // The first value of `name`, "" when absent.
-  std::string value(const std::string& name) const {
-    const auto it = fields_.find(name);
-    return it == fields_.end() ? std::string() : it->second;
-  }
-
- private:
-  httplib::Params fields_;
-};
 
 void check_same_session(const httplib::Request& req, const Form& form, const db::Store& store) {
   const int64_t id = id_match(req);
@@ -82,9 +66,12 @@ std::vector<std::string> words(const std::string& text) {
   return out;
 }
 
+std::string session_path(int64_t id) { return "/sessions/" + std::to_string(id); }
+
+}  // namespace
+
 std::string who(const httplib::Request& req) { return "rig serve client " + req.remote_addr; }
 
-// The page of a write that was not made: why, and the way back.
 void send_not_done(httplib::Response& res, const Context& context, const std::string& why,
                    int status) {
   app::Html h;
@@ -93,11 +80,6 @@ void send_not_done(httplib::Response& res, const Context& context, const std::st
   send_page(res, context, "not done", h, {}, status);
 }
 
-// A write route: on success a redirect (303, so that a reload does not post again) to
-// `where`; a refused write 403, a bad value 400, an unknown session 404, with a page. The body
-// is read here, up to max_body_bytes (beyond it httplib answers 413).
-using WriteFn =
-    std::function<std::string(const Context&, const httplib::Request&, const Form&, db::Store&)>;
 httplib::Server::HandlerWithContentReader write_route(const Context& context, WriteFn fn) {
   return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res,
                                         const httplib::ContentReader& read_body) {
@@ -131,10 +113,6 @@ httplib::Server::HandlerWithContentReader write_route(const Context& context, Wr
     }
   };
 }
-
-std::string session_path(int64_t id) { return "/sessions/" + std::to_string(id); }
-
-}  // namespace
 
 void add_edit_routes(httplib::Server& server, const Context& context) {
   server.Post(R"(/sessions/(\d+)/tags)",

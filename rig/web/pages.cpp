@@ -4,8 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
-#include "rig/app/review/compare.h"
+#include "review_actions.h"
 #include "rig/app/fit/fits.h"
+#include "rig/app/review/compare.h"
 #include "rig/app/review/report.h"
 #include "rig/app/review/report_html.h"
 #include "rig/app/review/sessions.h"
@@ -367,6 +368,7 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
   session_header(h, summary);
   if (c.options.allow_edit) edit_forms(h, c, summary);
   fits_section(h, id, fits, shown);
+  review_section(h, c, summary, fits, shown);
   steps_section(h, store, summary, req);
   if (shown) {
     const app::Report report = app::load_report(store, id, *shown);

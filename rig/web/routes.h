@@ -10,8 +10,8 @@
 #include <string>
 
 #include "http.h"
-#include "rig/app/review/session_admin.h"
 #include "rig/app/common/store_access.h"
+#include "rig/app/review/session_admin.h"
 #include "rig/db/store.h"
 #include "rig/web/server.h"
 
@@ -27,8 +27,8 @@ struct Context {
 };
 
 // The HTTP status for the exception in flight, and its message: db::NotFound 404; a bad value
-// (std::invalid_argument, solver::DataError, db::InputError) 400; db::LeaseHeld 409; anything
-// else 500.
+// (std::invalid_argument, solver::DataError, db::InputError) 400; db::LeaseHeld and
+// db::AcceptConflict 409; anything else 500.
 struct Failure {
   int status = 500;
   std::string message;
@@ -63,5 +63,8 @@ void add_page_routes(httplib::Server& server, const Context& context);
 void add_edit_routes(httplib::Server& server, const Context& context);
 void add_compare_routes(httplib::Server& server, const Context& context);
 void add_live_routes(httplib::Server& server, const Context& context);
+// What a reviewer does with a fit (review_actions.cpp): download its exports, open its report
+// and certificate, on every server; accept it, only on an editing one.
+void add_review_routes(httplib::Server& server, const Context& context);
 
 }  // namespace rig::web

@@ -66,6 +66,8 @@ Failure current_failure() noexcept {
     return {404, e.what()};
   } catch (const db::LeaseHeld& e) {
     return {409, e.what()};
+  } catch (const db::AcceptConflict& e) {
+    return {409, e.what()};
   } catch (const db::InputError& e) {
     return {400, e.what()};
   } catch (const solver::DataError& e) {
@@ -202,6 +204,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   add_live_routes(http, impl_->context);
   add_api_routes(http, impl_->context);
   add_page_routes(http, impl_->context);
+  add_review_routes(http, impl_->context);
   if (o.allow_edit) add_edit_routes(http, impl_->context);
 }
 
