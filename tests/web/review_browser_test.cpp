@@ -55,7 +55,7 @@ TEST_F(ReviewInBrowser, AcceptsARejectedFitOnlyWithTheForceAndAReasonThenAGoodOn
   WebDriver& b = *browser_;
   b.go(server.origin() + path_ + "?fit=" + std::to_string(rejected_));
   b.click("#accept-fit");
-  EXPECT_NE(b.url().find(path_ + "/accept?fit=" + std::to_string(rejected_)), std::string::npos);
+  ASSERT_TRUE(b.wait_for_url(path_ + "/accept?fit=" + std::to_string(rejected_))) << b.url();
   const std::string confirm = b.source();
   EXPECT_NE(confirm.find("id=\"accept-reasons\""), std::string::npos) << confirm;
   const db::FitRecord fit = store(app::StoreAccess::kRead).fit(id_, rejected_);
@@ -69,8 +69,7 @@ TEST_F(ReviewInBrowser, AcceptsARejectedFitOnlyWithTheForceAndAReasonThenAGoodOn
   b.type("textarea[name=reason]", "the carrier was swapped; see the notes");
   b.type("input[name=by]", "ana");
   b.click("#accept-confirm");
-  ASSERT_NE(b.url().find(path_ + "?fit=" + std::to_string(rejected_) + "#review"),
-            std::string::npos)
+  ASSERT_TRUE(b.wait_for_url(path_ + "?fit=" + std::to_string(rejected_) + "#review"))
       << b.url() << "\n"
       << b.source();
   EXPECT_EQ(accepted(), rejected_);
@@ -84,8 +83,10 @@ TEST_F(ReviewInBrowser, AcceptsARejectedFitOnlyWithTheForceAndAReasonThenAGoodOn
 
   b.go(server.origin() + path_ + "?fit=1");
   b.click("#accept-fit");
+  ASSERT_TRUE(b.wait_for_url(path_ + "/accept?fit=1")) << b.url();
   EXPECT_FALSE(b.find("textarea[name=reason]").has_value());  // it passed its gates
   b.click("#accept-confirm");
+  ASSERT_TRUE(b.wait_for_url(path_ + "?fit=1#review")) << b.url();
   EXPECT_EQ(accepted(), 1);
 }
 
@@ -97,6 +98,7 @@ TEST_F(ReviewInBrowser, TheTagFormSavesFromTheBrowser) {
   b.go(server.origin() + path_);
   b.type("input[name=add]", "golden");
   b.click("form[action$=\"/tags\"] button");
+  EXPECT_TRUE(b.wait_for_text("<span class=\"tag\">golden</span>"));
   EXPECT_EQ(store(app::StoreAccess::kRead).tags(id_), std::vector<std::string>{"golden"})
       << b.source().substr(0, 3000);
 }
@@ -125,20 +127,19 @@ TEST_F(ReviewInBrowser, OpensTheReportAndTheCertificateOfTheAcceptedFitOnly) {
   WebDriver& b = *browser_;
   b.go(server.origin() + path_ + "?fit=1");
   b.click("#open-report");
-  EXPECT_NE(b.url().find(path_ + "/report.html?fit=1"), std::string::npos) << b.url();
+  ASSERT_TRUE(b.wait_for_url(path_ + "/report.html?fit=1")) << b.url();
   const std::string report = b.source();
   for (const char* section : {"verdict", "errors", "residuals", "parameters", "provenance"})
     EXPECT_NE(report.find("<section id=\"" + std::string(section) + "\""), std::string::npos)
         << section;
   b.go(server.origin() + path_ + "?fit=1");
   b.click("#open-certificate");
-  EXPECT_NE(b.source().find("RIG-" + std::to_string(id_) + "-1"), std::string::npos);
+  EXPECT_TRUE(b.wait_for_text("RIG-" + std::to_string(id_) + "-1"));
   // A fit the gates rejected, not the accepted one: the command's refusal.
   b.go(server.origin() + path_ + "?fit=" + std::to_string(rejected_));
   b.click("#open-certificate");
-  EXPECT_NE(b.source().find("fit " + std::to_string(rejected_) + " of session " +
-                            std::to_string(id_) + " failed its quality gates"),
-            std::string::npos)
+  EXPECT_TRUE(b.wait_for_text("fit " + std::to_string(rejected_) + " of session " +
+                              std::to_string(id_) + " failed its quality gates"))
       << b.source();
 }
 

@@ -118,6 +118,14 @@ class WebDriver {
   void type(const std::string& css, const std::string& text) {
     call("POST", session_ + "/element/" + element(css) + "/value", {{"text", text}});
   }
+  // Whether the current URL contains `part`, or the page's source `text`, within 30 s: a click
+  // returns before the navigation it starts (a form's POST and its redirect) has ended.
+  bool wait_for_url(const std::string& part) {
+    return wait([&] { return url().find(part) != std::string::npos; });
+  }
+  bool wait_for_text(const std::string& text) {
+    return wait([&] { return source().find(text) != std::string::npos; });
+  }
   std::string screenshot_png() {
     return base64_decode(call("GET", session_ + "/screenshot").get<std::string>());
   }
@@ -137,6 +145,15 @@ class WebDriver {
   const std::filesystem::path& downloads() const { return downloads_; }
 
  private:
+  template <class Done>
+  bool wait(Done done) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (!done()) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));  // waiting, not asserting
+    }
+    return true;
+  }
   nlohmann::json call(const std::string& method, const std::string& path,
                       const nlohmann::json& body = nullptr) {
     const auto res =
