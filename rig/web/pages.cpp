@@ -5,6 +5,7 @@
 
 #include "page.h"
 #include "rig/app/common/display_text.h"
+#include "review_actions.h"
 #include "rig/app/fit/fits.h"
 #include "rig/app/review/compare.h"
 #include "rig/app/review/report.h"
@@ -369,6 +370,7 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
   session_header(h, summary);
   if (c.options.allow_edit) edit_forms(h, c, summary);
   fits_section(h, id, fits, shown);
+  review_section(h, c, summary, fits, shown);
   steps_section(h, store, summary, req);
   if (shown) {
     const app::Report report = app::load_report(store, id, *shown);
