@@ -22,6 +22,7 @@ add_library(rig_db
   src/store_admin.cpp
   src/fit_json.cpp
   src/csv_import.cpp
+  src/csv_lines.cpp
   src/sha256.cpp
   src/utf8.cpp
 )

@@ -18,13 +18,15 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <functional>
 #include <limits>
-#include <system_error>
+#include <optional>
+#include <unordered_map>
 
+#include "csv_lines.h"
 #include "labels.h"
+#include "reading_blocks.h"
 #include "rig/db/label_rule.h"
-#include "rig/solver/huge_pages.h"
 #include "sha256.h"
 
 namespace rig::db {
@@ -55,6 +57,16 @@ struct Line {
   std::string_view text;
 };
 
+// One parsed reading: its label (a view into its line), its set, and its doubles in the order
+// of the block layout (reading_blocks.h): phi, gamma, theta, the reference, the measured field.
+struct ParsedRow {
+  std::string_view label;
+  solver::ReadingSet set = solver::ReadingSet::kFit;
+  std::array<double, 9> values{};
+  std::size_t stride = 0;  // 9 (a reference vector) or 7 (ref_total)
+};
+using RowSink = std::function<void(const ParsedRow&)>;
+
 // Field index (0-based) of each column in the file, -1 when absent.
 struct Header {
   std::array<int, kColumnCount> field{};
@@ -79,58 +91,6 @@ std::string lower(std::string_view s) {
   return out;
 }
 
-std::string read_bytes(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) {
-    throw InputError(file.string(), 0, 0, "is a directory, not a CSV file");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, 0, "cannot open file");
-  // One read into a buffer of the file's size: a stringstream of the whole file copied it
-  // twice (a quarter of an import of 10^6 readings). Then whatever is left: a pipe has no size,
-  // and a file may grow while it is read.
-  std::string bytes;
-  const auto size = std::filesystem::file_size(file, ec);
-  const std::string too_long = "is more than " + std::to_string(kMaxCsvBytes >> 20) +
-                               " MiB, more than an import reads (10^6 readings are about 70 MB)";
-  if (!ec && size > kMaxCsvBytes) throw InputError(file.string(), 0, 0, too_long);
-  if (!ec && size > 0) {
-    bytes.reserve(static_cast<std::size_t>(size));
-    solver::advise_huge_pages(bytes.data(), bytes.capacity());
-    bytes.resize(static_cast<std::size_t>(size));
-    in.read(bytes.data(), static_cast<std::streamsize>(size));
-    bytes.resize(static_cast<std::size_t>(in.gcount()));
-  }
-  std::array<char, 1 << 16> piece;
-  while (in.read(piece.data(), piece.size()) || in.gcount() > 0) {
-    bytes.append(piece.data(), static_cast<std::size_t>(in.gcount()));
-    if (bytes.size() > kMaxCsvBytes) throw InputError(file.string(), 0, 0, too_long);
-  }
-  if (in.bad()) throw InputError(file.string(), 0, 0, "cannot read file");
-  return bytes;
-}
-
-// The lines that carry data: without the BOM, line endings, blank lines and comments.
-std::vector<Line> content_lines(std::string_view bytes) {
-  constexpr std::string_view kBom = "\xEF\xBB\xBF";
-  if (bytes.substr(0, kBom.size()) == kBom) bytes.remove_prefix(kBom.size());
-  std::vector<Line> lines;
-  // At most a line a newline; the bytes were read, so this reserves for the real count only.
-  lines.reserve(static_cast<std::size_t>(std::count(bytes.begin(), bytes.end(), '\n')) + 1);
-  solver::advise_huge_pages(lines.data(), lines.capacity() * sizeof(Line));
-  int number = 0;
-  while (!bytes.empty()) {
-    const size_t end = bytes.find('\n');
-    const std::string_view text = bytes.substr(0, end);
-    bytes.remove_prefix(end == std::string_view::npos ? bytes.size() : end + 1);
-    ++number;
-    const std::string_view content = trim(text);  // also drops the '\r' of CRLF
-    if (content.empty() || content.front() == '#') continue;
-    lines.push_back({number, content});
-  }
-  return lines;
-}
-
 // Into `fields`, whose capacity is kept from row to row: a million rows, no allocation each.
 void split_fields(std::string_view line, std::vector<std::string_view>& fields) {
   fields.clear();
@@ -142,12 +102,6 @@ void split_fields(std::string_view line, std::vector<std::string_view>& fields) 
   }
 }
 
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  split_fields(line, fields);
-  return fields;
-}
-
 bool equal_ignoring_case(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
            return std::tolower(static_cast<unsigned char>(x)) ==
@@ -155,8 +109,26 @@ bool equal_ignoring_case(std::string_view a, std::string_view b) {
          });
 }
 
-// The labels in row order, as views into the file's bytes (which outlive the parse).
-using Labels = std::vector<std::string_view>;
+// The labels in row order, by hash and line: all a stream of a file keeps of them (labels.h).
+// A source that cannot be read again (a pipe, a device) keeps their texts too.
+struct Labels {
+  std::vector<LabelKey> keys;
+  bool keep_texts = false;
+  std::string texts;              // when kept: every label, one after the other
+  std::vector<std::size_t> ends;  // where each ends in `texts`
+
+  void add(std::string_view text, int line) {
+    keys.push_back(
+        {label_hash(text), static_cast<uint32_t>(keys.size()), static_cast<uint32_t>(line)});
+    if (!keep_texts) return;
+    texts += text;
+    ends.push_back(texts.size());
+  }
+  std::string text(uint32_t at) const {
+    const std::size_t begin = at ? ends[at - 1] : 0;
+    return texts.substr(begin, ends[at] - begin);
+  }
+};
 
 // Digits of a number's mantissa: what a file cut mid-number loses.
 int mantissa_digits(std::string_view text) {
@@ -219,9 +191,9 @@ class Parser {
     return h;
   }
 
-  // One reading; its label is added to `labels` when its field is reached. Fields are checked
-  // left to right, so that the first problem reported is the leftmost one.
-  solver::ReadingPair row(const Line& line, const Header& h, Labels& labels) const {
+  // One reading into `out`; its label is added to `labels` when its field is reached. Fields
+  // are checked left to right, so that the first problem reported is the leftmost one.
+  void row(const Line& line, const Header& h, Labels& labels, ParsedRow* out) const {
     const auto& values = fields(line);
     if (values.size() != h.count) {
       const int column = static_cast<int>(std::min(values.size(), h.count)) + 1;
@@ -229,31 +201,36 @@ class Parser {
            "expected " + std::to_string(h.count) + " fields as in the header, found " +
                std::to_string(values.size()));
     }
-    std::string label;
-    solver::ReadingSet set = solver::ReadingSet::kFit;
+    out->set = solver::ReadingSet::kFit;
     std::array<double, kColumnCount> number{};
     for (size_t i = 0; i < values.size(); ++i) {
       const int column = static_cast<int>(i) + 1;
       const Column c = h.column_at[i];
       if (c == kLabel) {
-        label = check_label(line, column, values[i], labels);
+        out->label = check_label(line, column, values[i], labels);
       } else if (c == kSet) {
-        set = check_set(line, column, values[i]);
+        out->set = check_set(line, column, values[i]);
       } else {
         number[c] = parse_number(line, column, c, values[i]);
       }
     }
-    const solver::Attitude attitude{number[kPhi], number[kGamma], number[kTheta]};
-    const solver::Vec3 measured(number[kMeasX], number[kMeasY], number[kMeasZ]);
+    if (h.scalar && number[kRefTotal] <= 0)
+      fail(line.number, h.field[kRefTotal] + 1, "ref_total must be positive");
+    // The block layout's order (reading_blocks.h): attitude, reference, measured.
+    std::size_t n = 0;
+    const auto put = [&](Column c) { out->values[n++] = number[c]; };
+    for (const Column c : {kPhi, kGamma, kTheta}) put(c);
     if (h.scalar) {
-      if (number[kRefTotal] <= 0) {
-        fail(line.number, h.field[kRefTotal] + 1, "ref_total must be positive");
-      }
-      return solver::make_scalar_pair(label, set, attitude, number[kRefTotal], measured);
+      put(kRefTotal);
+    } else {
+      for (const Column c : {kRefX, kRefY, kRefZ}) put(c);
     }
-    const solver::Vec3 reference(number[kRefX], number[kRefY], number[kRefZ]);
-    return solver::make_vector_pair(label, set, attitude, reference, measured);
+    for (const Column c : {kMeasX, kMeasY, kMeasZ}) put(c);
+    out->stride = n;
   }
+
+  // The last field of the line last given to row() (valid until the next line).
+  std::string_view last_field() const { return fields_.back(); }
 
  private:
   void check_columns(const Line& line, const Header& h) const {
@@ -273,12 +250,12 @@ class Parser {
     }
   }
 
-  // Empty and invalid labels here; repeated ones by parse_reading_csv_bytes, over all of them.
-  std::string check_label(const Line& line, int column, std::string_view text,
-                          std::vector<std::string_view>& labels) const {
+  // Empty and invalid labels here; repeated ones by stream_reading_csv, over all of them.
+  std::string_view check_label(const Line& line, int column, std::string_view text,
+                               Labels& labels) const {
     if (const auto problem = label_problem(text)) fail(line.number, column, "label " + *problem);
-    labels.push_back(text);
-    return std::string(text);
+    labels.add(text, line.number);
+    return text;
   }
 
   solver::ReadingSet check_set(const Line& line, int column, std::string_view text) const {
@@ -335,32 +312,161 @@ class Parser {
 // A file that ends without a newline may have been cut mid-number (a copy or download that
 // stopped): the last row then still parses, with a shorter last value. Refused when that value
 // has fewer digits than every other value of its column; a complete one only needs the newline.
-void check_not_cut_off(const std::string& name, std::string_view bytes,
-                       const std::vector<Line>& lines, const Header& header) {
-  if (bytes.empty() || bytes.back() == '\n' || lines.size() < 3) return;
-  const Line& last = lines.back();
-  const std::size_t after =
-      static_cast<std::size_t>(last.text.data() - bytes.data()) + last.text.size();
-  if (bytes.substr(after).find('\n') != std::string_view::npos) return;  // a comment came last
-  const std::size_t field = header.count - 1;
-  const Column column = header.column_at[field];
-  if (column == kLabel || column == kSet) return;
-  int fewest = std::numeric_limits<int>::max();
-  std::vector<std::string_view> fields;
-  for (std::size_t i = 1; i + 1 < lines.size(); ++i) {
-    split_fields(lines[i].text, fields);
-    fewest = std::min(fewest, mantissa_digits(fields[field]));
+// Fed row by row, so that nothing but the fewest digits so far is kept.
+class CutOffCheck {
+ public:
+  explicit CutOffCheck(const Header& header)
+      : field_(header.count - 1), column_(header.column_at[field_]) {}
+
+  // After each well-formed row; `last` when the file ends on it without a newline.
+  void row(const Line& line, std::string_view value, bool last) {
+    if (column_ == kLabel || column_ == kSet) return;
+    const int digits = mantissa_digits(value);
+    if (last && rows_ >= 1 && digits < fewest_) {
+      problem_.emplace(line.number, static_cast<int>(field_) + 1,
+                       "the file ends without a newline, and its last value '" +
+                           std::string(value) + "' has " + std::to_string(digits) +
+                           " digits where every other " + std::string(kColumnNames[column_]) +
+                           " has at least " + std::to_string(fewest_) +
+                           ": the file looks cut off; if the value is complete, end the file "
+                           "with a newline");
+    }
+    fewest_ = std::min(fewest_, digits);
+    ++rows_;
   }
-  const std::string_view value = split_fields(last.text)[field];
-  const int digits = mantissa_digits(value);
-  if (digits >= fewest) return;
-  throw InputError(name, last.number, static_cast<int>(field) + 1,
-                   "the file ends without a newline, and its last value '" + std::string(value) +
-                       "' has " + std::to_string(digits) + " digits where every other " +
-                       std::string(kColumnNames[column]) + " has at least " +
-                       std::to_string(fewest) +
-                       ": the file looks cut off; if the value is complete, end the file with a "
-                       "newline");
+  // What the last row showed, once every other check has passed.
+  void refuse(const std::string& name) const {
+    if (problem_) throw InputError(name, problem_->line, problem_->column, problem_->what);
+  }
+
+ private:
+  struct Problem {
+    Problem(int l, int c, std::string w) : line(l), column(c), what(std::move(w)) {}
+    int line, column;
+    std::string what;
+  };
+  std::size_t field_;
+  Column column_;
+  int fewest_ = std::numeric_limits<int>::max();
+  int rows_ = 0;
+  std::optional<Problem> problem_;
+};
+
+// The next line that carries data (not blank, not a comment), trimmed; false at the end.
+bool next_content(LineReader& reader, Line* line) {
+  std::string_view text;
+  while (reader.next(&text)) {
+    const std::string_view content = trim(text);  // also drops the '\r' of CRLF
+    if (content.empty() || content.front() == '#') continue;
+    *line = {reader.number(), content};
+    return true;
+  }
+  return false;
+}
+
+// The texts of the labels `keys` name (in line order): kept, or read back from the source (a
+// label the stream of a file saw is known afterwards by its hash and line only).
+std::unordered_map<uint32_t, std::string> label_texts(const OpenSource& open,
+                                                      const std::string& name, const Header& header,
+                                                      const Labels& labels,
+                                                      const std::vector<LabelKey>& keys) {
+  std::unordered_map<uint32_t, std::string> texts;
+  if (labels.keep_texts) {
+    for (const LabelKey& key : keys) texts.emplace(key.at, labels.text(key.at));
+    return texts;
+  }
+  LineReader reader(open(), name);
+  std::vector<std::string_view> fields;
+  std::string_view text;
+  std::size_t next = 0;
+  while (next < keys.size() && reader.next(&text)) {
+    if (static_cast<uint32_t>(reader.number()) != keys[next].line) continue;
+    split_fields(trim(text), fields);
+    texts.emplace(keys[next++].at,
+                  std::string(fields.at(static_cast<std::size_t>(header.field[kLabel]))));
+  }
+  if (next < keys.size())
+    throw InputError(name, 0, 0, "changed while it was read (its labels are no longer there)");
+  return texts;
+}
+
+// A repeated label is reported where it is reached, as any other problem: before a later
+// problem, and before one further right on its own row.
+void refuse_repeated_label(const OpenSource& open, const std::string& name, const Header& header,
+                           Labels& labels) {
+  const std::vector<LabelKey> shared = keys_sharing_a_hash(labels.keys);
+  if (shared.empty()) return;
+  const auto texts = label_texts(open, name, header, labels, shared);
+  const auto repeat = first_repeated_label(
+      labels.keys, [&](uint32_t a, uint32_t b) { return texts.at(a) == texts.at(b); });
+  if (!repeat) return;
+  const auto line_of = [&](std::size_t at) {
+    return std::find_if(shared.begin(), shared.end(), [&](const LabelKey& k) { return k.at == at; })
+        ->line;
+  };
+  throw InputError(name, static_cast<int>(line_of(repeat->at)), header.field[kLabel] + 1,
+                   "duplicate label '" + texts.at(static_cast<uint32_t>(repeat->at)) +
+                       "' (first on line " + std::to_string(line_of(repeat->first)) + ")");
+}
+
+struct StreamedCsv {
+  std::string sha256;  // hex, of the file's bytes
+  std::size_t readings = 0;
+};
+
+// Parses and checks the whole file, one line at a time through a fixed buffer, giving each
+// reading to `sink` as it is parsed; throws InputError on the first problem (a sink that
+// writes must be inside a transaction its caller rolls back). Keeps 16 bytes a reading (the
+// labels' hashes and lines), not the file nor its readings.
+StreamedCsv stream_reading_csv(const OpenSource& open, const std::string& name,
+                               const CsvLimits& limits, const RowSink& sink) {
+  Sha256 digest;
+  std::unique_ptr<ByteSource> source = open();
+  Labels labels;
+  labels.keep_texts = !source->reopens();
+  LineReader reader(std::move(source), name, &digest);
+  Line line;
+  if (!next_content(reader, &line)) throw InputError(name, 0, 0, "no readings (the file is empty)");
+  const Parser parser(name, limits);
+  const Header header = parser.header(line);
+  CutOffCheck cut_off(header);
+  ParsedRow row;
+  StreamedCsv streamed;
+  try {
+    while (next_content(reader, &line)) {
+      parser.row(line, header, labels, &row);
+      // A content line that did not end with its newline is the file's last.
+      cut_off.row(line, parser.last_field(), !reader.terminated());
+      sink(row);
+      ++streamed.readings;
+    }
+  } catch (const InputError&) {
+    refuse_repeated_label(open, name, header, labels);  // those reached before
+    throw;
+  }
+  if (streamed.readings == 0) throw InputError(name, 0, 0, "no readings (only a header)");
+  refuse_repeated_label(open, name, header, labels);
+  cut_off.refuse(name);  // after the rows: they are well-formed
+  streamed.sha256 = digest.hex();
+  return streamed;
+}
+
+ParsedCsv parse_all(const OpenSource& open, const std::string& name, const CsvLimits& limits) {
+  ParsedCsv parsed;
+  parsed.sha256 =
+      stream_reading_csv(open, name, limits, [&](const ParsedRow& row) {
+        const auto& v = row.values;
+        const solver::Attitude attitude{v[0], v[1], v[2]};
+        if (row.stride == 7) {
+          parsed.pairs.push_back(solver::make_scalar_pair(std::string(row.label), row.set, attitude,
+                                                          v[3], solver::Vec3(v[4], v[5], v[6])));
+        } else {
+          parsed.pairs.push_back(solver::make_vector_pair(std::string(row.label), row.set, attitude,
+                                                          solver::Vec3(v[3], v[4], v[5]),
+                                                          solver::Vec3(v[6], v[7], v[8])));
+        }
+      }).sha256;
+  return parsed;
 }
 
 }  // namespace
@@ -374,61 +480,62 @@ InputError::InputError(std::string file, int line, int column, const std::string
       column_(column) {}
 
 ParsedCsv parse_reading_csv(const std::filesystem::path& file, const CsvLimits& limits) {
-  return parse_reading_csv_bytes(read_bytes(file), file.string(), limits);
+  return parse_all(file_source(file), file.string(), limits);
 }
 
 ParsedCsv parse_reading_csv_bytes(std::string_view bytes, const std::string& name,
                                   const CsvLimits& limits) {
-  const std::vector<Line> lines = content_lines(bytes);
-  if (lines.empty()) throw InputError(name, 0, 0, "no readings (the file is empty)");
-  const Parser parser(name, limits);
-  const Header header = parser.header(lines.front());
-  if (lines.size() == 1) throw InputError(name, 0, 0, "no readings (only a header)");
-  ParsedCsv parsed;
-  Labels labels;
-  labels.reserve(lines.size() - 1);
-  parsed.pairs.reserve(lines.size() - 1);
-  solver::advise_huge_pages(parsed.pairs.data(),
-                            parsed.pairs.capacity() * sizeof(solver::ReadingPair));
-  // A repeated label is reported where it is reached, as any other problem: before a later
-  // problem, and before one further right on its own row.
-  const auto refuse_repeated_label = [&] {
-    const auto repeat = first_repeated_label(labels);
-    if (!repeat) return;
-    throw InputError(name, lines[repeat->at + 1].number, header.field[kLabel] + 1,
-                     "duplicate label '" + std::string(labels[repeat->at]) + "' (first on line " +
-                         std::to_string(lines[repeat->first + 1].number) + ")");
-  };
-  try {
-    for (size_t i = 1; i < lines.size(); ++i)
-      parsed.pairs.push_back(parser.row(lines[i], header, labels));
-  } catch (const InputError&) {
-    refuse_repeated_label();  // the labels reached before the problem
-    throw;
-  }
-  refuse_repeated_label();
-  check_not_cut_off(name, bytes, lines, header);  // after the rows: they are well-formed
-  parsed.sha256 = sha256_hex(bytes);
-  return parsed;
+  return parse_all(memory_source(bytes), name, limits);
 }
 
-ImportResult import_csv(Store& store, const std::filesystem::path& file,
-                        const ImportOptions& options) {
-  const ParsedCsv parsed =
-      parse_reading_csv(file, options.limits);  // throws before anything is written
-  return import_readings(store, file, parsed, options);
-}
+namespace {
 
-ImportResult import_readings(Store& store, const std::filesystem::path& file,
-                             const ParsedCsv& parsed, const ImportOptions& options) {
-  Transaction transaction(store.database());  // the whole file or nothing
+NewSession imported_session(const std::filesystem::path& file, const ImportOptions& options) {
   NewSession session;
   session.source = "import";
   session.sensor = options.sensor;
   session.notes = options.notes;
   session.source_file = file.string();
-  session.source_sha256 = parsed.sha256;
   session.tool_version = options.tool_version;
+  return session;
+}
+
+}  // namespace
+
+ImportResult import_csv(Store& store, const std::filesystem::path& file,
+                        const ImportOptions& options) {
+  const OpenSource open = file_source(file);  // a missing file: before anything is written
+  Transaction transaction(store.database());  // the whole file or nothing
+  const int64_t id = store.create_session(imported_session(file, options));
+  store.begin_readings(id);
+  // One block's buffers, written and reused a block at a time: the import holds no reading
+  // beyond the block it is filling (schema v6's layout, reading_blocks.h).
+  blocks::EncodedBlock block;
+  int64_t first = 0;
+  const auto write = [&] {
+    store.add_reading_block(id, first, block);
+    first += static_cast<int64_t>(block.count);
+    blocks::clear(&block);
+  };
+  const StreamedCsv streamed =
+      stream_reading_csv(open, file.string(), options.limits, [&](const ParsedRow& row) {
+        block.reference = row.stride == 7 ? blocks::Reference::kTotal : blocks::Reference::kVector;
+        blocks::append(&block, row.label, row.set, std::span(row.values.data(), row.stride));
+        if (block.count == blocks::kReadingsPerBlock) write();
+      });
+  if (block.count > 0) write();
+  store.finish_readings(id, first);
+  store.set_source_sha256(id, streamed.sha256);
+  store.set_session_status(id, SessionStatus::kCompleted);
+  transaction.commit();
+  return {id, static_cast<int>(first)};
+}
+
+ImportResult import_readings(Store& store, const std::filesystem::path& file,
+                             const ParsedCsv& parsed, const ImportOptions& options) {
+  Transaction transaction(store.database());  // the whole file or nothing
+  NewSession session = imported_session(file, options);
+  session.source_sha256 = parsed.sha256;
   const int64_t id = store.create_session(session);
   store.add_readings(id, parsed.pairs);  // compactly (schema v6): rig shows them as steps
   store.set_session_status(id, SessionStatus::kCompleted);

@@ -1,30 +1,47 @@
 #include "labels.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <functional>
 #include <utility>
-#include <vector>
 
 namespace rig::db {
+namespace {
 
-std::optional<RepeatedLabel> first_repeated_label(std::span<const std::string_view> labels) {
-  std::vector<std::pair<uint64_t, std::size_t>> keys(labels.size());  // (hash, position)
-  for (std::size_t i = 0; i < labels.size(); ++i)
-    keys[i] = {std::hash<std::string_view>{}(labels[i]), i};
-  std::sort(keys.begin(), keys.end());
+bool hash_then_position(const LabelKey& a, const LabelKey& b) {
+  return a.hash != b.hash ? a.hash < b.hash : a.at < b.at;
+}
+
+}  // namespace
+
+uint64_t label_hash(std::string_view label) { return std::hash<std::string_view>{}(label); }
+
+std::vector<LabelKey> keys_sharing_a_hash(std::vector<LabelKey>& keys) {
+  std::sort(keys.begin(), keys.end(), hash_then_position);
+  std::vector<LabelKey> shared;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const bool before = i > 0 && keys[i - 1].hash == keys[i].hash;
+    const bool after = i + 1 < keys.size() && keys[i + 1].hash == keys[i].hash;
+    if (before || after) shared.push_back(keys[i]);
+  }
+  std::sort(shared.begin(), shared.end(),
+            [](const LabelKey& a, const LabelKey& b) { return a.at < b.at; });
+  return shared;
+}
+
+std::optional<RepeatedLabel> first_repeated_label(
+    std::span<const LabelKey> keys, const std::function<bool(uint32_t, uint32_t)>& same_text) {
   std::optional<RepeatedLabel> found;
   // Within a run of equal hashes (a repeat, or rarely a collision), positions ascend: the
   // first earlier position with the same text is where the label came first.
   for (std::size_t run = 0; run < keys.size();) {
     std::size_t end = run + 1;
-    while (end < keys.size() && keys[end].first == keys[run].first) ++end;
+    while (end < keys.size() && keys[end].hash == keys[run].hash) ++end;
     for (std::size_t j = run + 1; j < end; ++j) {
-      const std::size_t at = keys[j].second;
+      const std::size_t at = keys[j].at;
       if (found && at >= found->at) break;  // a later repeat than the one found
       for (std::size_t k = run; k < j; ++k) {
-        if (labels[keys[k].second] == labels[at]) {
-          found = RepeatedLabel{at, keys[k].second};
+        if (same_text(keys[k].at, keys[j].at)) {
+          found = RepeatedLabel{at, keys[k].at};
           break;
         }
       }
@@ -33,6 +50,14 @@ std::optional<RepeatedLabel> first_repeated_label(std::span<const std::string_vi
     run = end;
   }
   return found;
+}
+
+std::optional<RepeatedLabel> first_repeated_label(std::span<const std::string_view> labels) {
+  std::vector<LabelKey> keys(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    keys[i] = {label_hash(labels[i]), static_cast<uint32_t>(i), 0};
+  keys_sharing_a_hash(keys);
+  return first_repeated_label(keys, [&](uint32_t a, uint32_t b) { return labels[a] == labels[b]; });
 }
 
 }  // namespace rig::db

@@ -51,40 +51,50 @@ Reference reference_of(std::span<const solver::ReadingPair> pairs) {
                                                                : Reference::kTotal;
 }
 
+void append(EncodedBlock* block, std::string_view label, solver::ReadingSet set,
+            std::span<const double> values) {
+  if (block->count) block->labels += '\n';
+  block->labels += label;
+  block->sets += set == solver::ReadingSet::kFit ? 'f' : 't';
+  const std::size_t at = block->fields.size();
+  block->fields.resize(at + 8 * values.size());
+  for (std::size_t k = 0; k < values.size(); ++k) put_double(values[k], &block->fields[at + 8 * k]);
+  ++block->count;
+}
+
+void clear(EncodedBlock* block) {
+  block->count = 0;
+  block->labels.clear();
+  block->sets.clear();
+  block->fields.clear();
+}
+
 EncodedBlock encode(std::span<const solver::ReadingPair> pairs, Reference reference) {
   EncodedBlock block;
   block.reference = reference;
-  block.count = pairs.size();
-  const std::size_t stride = doubles_per_reading(reference);
-  block.fields.resize(8 * stride * pairs.size());
+  block.fields.reserve(8 * doubles_per_reading(reference) * pairs.size());
   block.sets.reserve(pairs.size());
   std::size_t label_bytes = 0;
   for (const auto& pair : pairs) label_bytes += pair.label.size() + 1;
   block.labels.reserve(label_bytes);
-  std::byte* out = block.fields.data();
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const solver::ReadingPair& pair = pairs[i];
+  for (const solver::ReadingPair& pair : pairs) {
     if (pair.label.find('\n') != std::string::npos)
       throw std::invalid_argument("reading label '" + pair.label + "' holds a newline");
     if (pair.has_reference_vector() != (reference == Reference::kVector))
       throw std::invalid_argument("reading '" + pair.label +
                                   "' has another reference form than the readings before it");
-    if (i) block.labels += '\n';
-    block.labels += pair.label;
-    block.sets += pair.set == solver::ReadingSet::kFit ? 'f' : 't';
-    const auto put = [&out](double value) {
-      put_double(value, out);
-      out += 8;
-    };
-    put(pair.attitude.phi_deg);
-    put(pair.attitude.gamma_deg);
-    put(pair.attitude.theta_deg);
+    const solver::Attitude& a = pair.attitude;
+    const solver::Vec3& m = pair.measured_nT;
     if (reference == Reference::kVector) {
-      for (int k = 0; k < 3; ++k) put((*pair.reference_nT)(k));
+      const solver::Vec3& r = *pair.reference_nT;
+      const double values[] = {a.phi_deg, a.gamma_deg, a.theta_deg, r(0), r(1),
+                               r(2),      m(0),        m(1),        m(2)};
+      append(&block, pair.label, pair.set, values);
     } else {
-      put(pair.reference_total_nT);
+      const double values[] = {a.phi_deg, a.gamma_deg, a.theta_deg, pair.reference_total_nT,
+                               m(0),      m(1),        m(2)};
+      append(&block, pair.label, pair.set, values);
     }
-    for (int k = 0; k < 3; ++k) put(pair.measured_nT(k));
   }
   return block;
 }

@@ -39,6 +39,14 @@ struct EncodedBlock {
   std::vector<std::byte> fields;
 };
 
+// Adds one reading to `block` (of its reference form): `values` are its doubles in the layout's
+// order, doubles_per_reading() of them. The label is not checked here (encode() checks it; the
+// CSV import's labels passed the label rule, which refuses a newline).
+void append(EncodedBlock* block, std::string_view label, solver::ReadingSet set,
+            std::span<const double> values);
+// Empties `block` for the next readings, keeping its buffers' capacity.
+void clear(EncodedBlock* block);
+
 // The readings' reference form: all vectors or all totals (a file has one header).
 Reference reference_of(std::span<const solver::ReadingPair> pairs);
 

@@ -60,38 +60,49 @@ void visit_as_steps(const solver::ReadingPair& reading, int64_t session_id, int 
 
 }  // namespace
 
+void Store::begin_readings(int64_t session_id) const {
+  require_session(session_id);
+  auto used = db_.cached(
+      "SELECT (SELECT step_count FROM sessions WHERE id = ?1) > 0 "
+      "OR EXISTS (SELECT 1 FROM steps WHERE session_id = ?1)");
+  used->bind(1, session_id);
+  if (used->step() && used->get_int(0) != 0)
+    throw std::logic_error("session " + std::to_string(session_id) +
+                           " has steps or readings already; imported readings are stored "
+                           "in one call, into a session of their own");
+  used->reset();
+}
+
+void Store::add_reading_block(int64_t session_id, int64_t first,
+                              const blocks::EncodedBlock& block) {
+  auto insert = db_.cached(
+      "INSERT INTO reading_blocks (session_id, first_idx, count, reference, labels, sets, "
+      "fields) VALUES (?, ?, ?, ?, ?, ?, ?)");
+  insert->bind(1, session_id)
+      .bind(2, first)
+      .bind(3, static_cast<int64_t>(block.count))
+      .bind(4, blocks::to_string(block.reference))
+      .bind(5, block.labels)
+      .bind(6, block.sets)
+      .bind_blob(7, block.fields);
+  insert->run();
+}
+
+void Store::finish_readings(int64_t session_id, int64_t count) {
+  add_counts(session_id, {2 * count, 2 * count, 2 * count, count});  // two steps a reading
+}
+
 void Store::add_readings(int64_t session_id, std::span<const solver::ReadingPair> readings) {
   const auto insert_all = [&] {
-    require_session(session_id);
-    auto used = db_.cached(
-        "SELECT (SELECT step_count FROM sessions WHERE id = ?1) > 0 "
-        "OR EXISTS (SELECT 1 FROM steps WHERE session_id = ?1)");
-    used->bind(1, session_id);
-    if (used->step() && used->get_int(0) != 0)
-      throw std::logic_error("session " + std::to_string(session_id) +
-                             " has steps or readings already; imported readings are stored "
-                             "in one call, into a session of their own");
-    used->reset();
+    begin_readings(session_id);
     check_labels(readings);
     const blocks::Reference reference = blocks::reference_of(readings);
-    auto insert_use = db_.cached(
-        "INSERT INTO reading_blocks (session_id, first_idx, count, reference, labels, sets, "
-        "fields) VALUES (?, ?, ?, ?, ?, ?, ?)");
-    Statement& insert = *insert_use;
     for (std::size_t first = 0; first < readings.size(); first += blocks::kReadingsPerBlock) {
       const std::size_t count = std::min(blocks::kReadingsPerBlock, readings.size() - first);
-      const blocks::EncodedBlock block = blocks::encode(readings.subspan(first, count), reference);
-      insert.bind(1, session_id)
-          .bind(2, static_cast<int64_t>(first))
-          .bind(3, static_cast<int64_t>(count))
-          .bind(4, blocks::to_string(reference))
-          .bind(5, block.labels)
-          .bind(6, block.sets)
-          .bind_blob(7, block.fields);
-      insert.run();
+      add_reading_block(session_id, static_cast<int64_t>(first),
+                        blocks::encode(readings.subspan(first, count), reference));
     }
-    const auto n = static_cast<int64_t>(readings.size());
-    add_counts(session_id, {2 * n, 2 * n, 2 * n, n});  // a reference and a carrier step each
+    finish_readings(session_id, static_cast<int64_t>(readings.size()));
   };
   if (in_transaction()) {  // the importer's: it rolls back the whole file
     insert_all();

@@ -107,6 +107,12 @@ int64_t Store::create_session(const NewSession& session) {
   return id;
 }
 
+void Store::set_source_sha256(int64_t session_id, const std::string& sha256) {
+  auto update = db_.cached("UPDATE sessions SET source_sha256 = ? WHERE id = ?");
+  update->bind(1, sha256).bind(2, session_id);
+  update->run();
+}
+
 std::vector<SessionRecord> Store::sessions() const {
   auto query_use = db_.cached(std::string("SELECT ") + kSessionColumns + "ORDER BY s.id");
   Statement& query = *query_use;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -10,6 +11,44 @@ namespace rig::testing {
 namespace {
 
 using nlohmann::json;
+
+// The peak resident memory (KiB) of one run of `argv`, as /usr/bin/time measures it (in a
+// process of its own: this one's peak would count for a child it spawned itself).
+long peak_rss_kib(std::vector<std::string> argv, ProcessResult* result) {
+  argv.insert(argv.begin(), {"/usr/bin/time", "-f", "peak %M"});
+  *result = run_process(argv);
+  const std::size_t at = result->err.rfind("peak ");
+  return at == std::string::npos ? -1 : std::stol(result->err.substr(at + 5));
+}
+
+// Issue 25: the import streams its file into blocks. It held the whole file and every parsed
+// pair (128 bytes a reading besides the file's 94): about three times the file at its peak.
+TEST_F(RigCommand, ImportHoldsNeitherTheFileNorItsReadings) {
+  constexpr int kReadings = 400000;
+  const auto file = dir_ / "large.csv";
+  {
+    std::ofstream out(file, std::ios::binary);
+    out << "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
+    char row[160];
+    for (int i = 0; i < kReadings; ++i) {
+      const double a = 0.001 * i;
+      std::snprintf(row, sizeof row, "r%07d,%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", i,
+                    i % 10 ? "fit" : "test", std::fmod(a * 7, 360.0), std::fmod(a * 3, 90.0),
+                    std::fmod(a, 360.0), 20000 * std::cos(a), 20000 * std::sin(a),
+                    40000 + 100 * std::sin(3 * a), 20100 * std::cos(a) + 500,
+                    19900 * std::sin(a) - 200, 40100 + 100 * std::sin(3 * a));
+      out << row;
+    }
+  }
+  const long file_kib = static_cast<long>(std::filesystem::file_size(file) / 1024);
+  ProcessResult r;
+  const long peak_kib = peak_rss_kib({kRig, "--db", db_path(), "import", file.string()}, &r);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_LT(peak_kib, file_kib) << "peak " << peak_kib << " KiB for a file of " << file_kib
+                                << " KiB";
+  const json sessions = rig_json({"sessions"});
+  EXPECT_EQ(sessions["sessions"][0]["pairs"], kReadings);
+}
 
 TEST_F(RigCommand, ImportPrintsTheNewSessionId) {
   const ProcessResult r = rig({"import", kData + "/paper-table1.csv"});

@@ -152,6 +152,54 @@ TEST(CsvImport, ParseThenImportReadingsLeavesNoDatabaseForABadFile) {
   EXPECT_EQ(store.session(imported.session_id).source_sha256, kPaperTable1Sha256);
 }
 
+// The import streams its file through a 1 MiB buffer, a block of 1024 readings at a time: a
+// repeat blocks and buffers apart is still found, with both lines, and nothing is written.
+TEST(CsvImport, ARepeatFarApartInALargeFileIsFoundAndNothingIsWritten) {
+  TempDir dir;
+  std::string text = "# many readings\n" + kHeader;
+  for (int i = 0; i < 30000; ++i)
+    text += "r" + std::to_string(i) + ",fit,0,0,0,1,2,3,4,5," + std::to_string(36000 + i) + "\n";
+  text += "r17,test,0,0,0,1,2,3,4,5,6\n";
+  const auto file = dir.write("large.csv", text);
+  Store store(dir.db());
+  try {
+    import_csv(store, file, {.tool_version = "t"});
+    FAIL() << "imported a repeated label";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 30003) << e.what();
+    EXPECT_EQ(e.column(), 1) << e.what();
+    EXPECT_NE(std::string(e.what()).find("duplicate label 'r17' (first on line 20)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_TRUE(store.sessions().empty());
+  EXPECT_EQ(count_rows(store, "reading_blocks"), 0);
+}
+
+TEST(CsvImport, AStreamedImportStoresWhatTheParserReads) {
+  TempDir dir;
+  std::string text = kHeader;
+  for (int i = 0; i < 2500; ++i)
+    text += "r" + std::to_string(i) + (i % 7 ? ",fit," : ",test,") + std::to_string(i % 360) +
+            ",1.5,-2.25,1e4," + std::to_string(20000 + i) + ".125,-3e4,4,5,6\n";
+  const auto file = dir.write("blocks.csv", text);
+  const ParsedCsv parsed = parse_reading_csv(file);
+  Store store(dir.db());
+  const ImportResult imported = import_csv(store, file, {.tool_version = "t"});
+  EXPECT_EQ(imported.readings, 2500);
+  EXPECT_EQ(count_rows(store, "reading_blocks"), 3);  // 1024 + 1024 + 452
+  EXPECT_EQ(store.session(imported.session_id).source_sha256, parsed.sha256);
+  const auto pairs = store.reading_pairs(imported.session_id);
+  ASSERT_EQ(pairs.size(), parsed.pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    EXPECT_EQ(pairs[i].label, parsed.pairs[i].label);
+    EXPECT_EQ(pairs[i].set, parsed.pairs[i].set);
+    EXPECT_EQ(pairs[i].attitude, parsed.pairs[i].attitude);
+    EXPECT_EQ(pairs[i].reference_nT, parsed.pairs[i].reference_nT);
+    EXPECT_EQ(pairs[i].measured_nT, parsed.pairs[i].measured_nT);
+  }
+}
+
 TEST(CsvImport, MissingFileIsAnInputError) {
   TempDir dir;
   EXPECT_THROW(parse_reading_csv(dir.path() / "nope.csv"), InputError);

@@ -16,12 +16,15 @@
 
 namespace rig::db {
 
+// The most an import reads of one file (issue 24: `rig import /dev/zero` read until memory
+// ran out). The import streams its file (issue 25), so this bounds the time an endless input
+// takes, not the memory: 10^6 readings are about 100 MB of CSV.
+inline constexpr std::size_t kMaxCsvBytes = std::size_t{1} << 30;
+// The longest line: a row of readings is a few hundred bytes (a label is at most 256).
+inline constexpr std::size_t kMaxCsvLineBytes = std::size_t{1} << 20;
+
 // A problem in an input file, reported as "file:line:column: what is wrong" (1-based; column
 // counts fields, 0 when the whole line is at fault).
-// The most an import reads of one file (issue 24: `rig import /dev/zero` read until memory
-// ran out): 10^6 readings are about 70 MB of CSV.
-inline constexpr std::size_t kMaxCsvBytes = std::size_t{256} << 20;
-
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, int column, const std::string& what);
@@ -48,9 +51,10 @@ struct ParsedCsv {
 };
 
 // Parses and checks the whole file; throws InputError on the first problem. Besides the
-// format: values within `limits`, labels valid UTF-8, and a last line without its newline
-// must not look cut off (its last value may not have fewer digits than every other value of
-// that column).
+// format: values within `limits`, labels valid UTF-8 and not repeated, and a last line
+// without its newline must not look cut off (its last value may not have fewer digits than
+// every other value of that column). Holds every pair (128 bytes each): for tests and small
+// files; import_csv streams.
 ParsedCsv parse_reading_csv(const std::filesystem::path& file, const CsvLimits& limits = {});
 
 // The same for a file's bytes already in memory; `name` is what messages call the file.
@@ -69,8 +73,12 @@ struct ImportResult {
   int readings = 0;
 };
 
-// Parses the file first (nothing is written on a bad file), then stores one session with the
-// file's readings (Store::add_readings) in a single transaction.
+// Stores one session with the file's readings in a single transaction, streaming the file: each
+// block of 1024 readings is parsed, written and its buffers reused, so that the import holds
+// 16 bytes a reading (the labels' hashes and lines, for the repeated-label check) and one
+// block, not the file nor its readings (issue 25). Every check of parse_reading_csv holds, with
+// the same messages; a bad file throws InputError and the transaction rolls back (nothing is
+// written), and the session's sha256 is set once the whole file is read.
 ImportResult import_csv(Store& store, const std::filesystem::path& file,
                         const ImportOptions& options);
 

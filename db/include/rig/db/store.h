@@ -19,6 +19,10 @@
 
 namespace rig::db {
 
+namespace blocks {
+struct EncodedBlock;  // db's own layout of imported readings (db/src/reading_blocks.h)
+}
+
 // Phase names the paired method uses.
 inline constexpr std::string_view kReferencePhase = "reference";
 inline constexpr std::string_view kCarrierPhase = "carrier";
@@ -240,6 +244,15 @@ class Store {
   // visit_steps() (with id 0: they have no row of their own), a pair in reading_pairs(), and
   // in the session's counts. On its own, one transaction; inside a caller's, part of it.
   void add_readings(int64_t session_id, std::span<const solver::ReadingPair> readings);
+  // The same a block at a time, for db's CSV import, which streams its file (csv_import.cpp)
+  // and has checked the labels: inside the caller's transaction, begin_readings (the
+  // std::logic_error above), then each block of up to 1024 readings in order from index 0,
+  // then finish_readings with their count.
+  void begin_readings(int64_t session_id) const;
+  void add_reading_block(int64_t session_id, int64_t first, const blocks::EncodedBlock& block);
+  void finish_readings(int64_t session_id, int64_t count);
+  // Records the sha256 (hex) of the file an imported session came from, once it is read.
+  void set_source_sha256(int64_t session_id, const std::string& sha256);
   std::vector<StepRecord> steps(int64_t session_id) const;
   // The steps in plan order from `offset`, at most `limit` of them (all when empty), one at a
   // time: a listing of 10^6 steps in the memory of one.

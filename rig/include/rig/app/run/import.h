@@ -19,8 +19,9 @@ struct ImportRequest {
   std::string tool_version;
 };
 
-// Parses and checks the whole file before the database is even opened, so that a bad file
-// leaves no trace at all (throws db::InputError); then stores one session in one transaction.
+// Streams the file into one session in one transaction (db::import_csv), which a bad file
+// rolls back (throws db::InputError); a database the import created is then removed again, so
+// that a bad file leaves no trace at all.
 db::ImportResult import_session(const ImportRequest& request);
 
 }  // namespace rig::app
