@@ -8,16 +8,14 @@
 namespace rig::solver::internal {
 namespace {
 
-constexpr int kFaces = 20;
-
 // The centres of the 20 faces of a regular icosahedron are the vertices of a dodecahedron:
 // (+-1, +-1, +-1), (0, +-1/phi, +-phi), (+-1/phi, +-phi, 0), (+-phi, 0, +-1/phi).
 // A direction lies in the face whose centre it is closest to (largest dot product), since all
 // faces are equidistant from the centre; the cells have equal area (4 pi / 20).
-std::array<Vec3, kFaces> face_centres() {
+std::array<Vec3, kCoverageCells> face_centres() {
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
   const double inv = 1.0 / phi;
-  std::array<Vec3, kFaces> centres;
+  std::array<Vec3, kCoverageCells> centres;
   int k = 0;
   for (const double sx : {-1.0, 1.0}) {
     for (const double sy : {-1.0, 1.0}) {
@@ -37,25 +35,26 @@ std::array<Vec3, kFaces> face_centres() {
 
 }  // namespace
 
-double sphere_coverage(const Eigen::Matrix3Xd& measured, const Vec3& b) {
-  static const std::array<Vec3, kFaces> kCentres = face_centres();
-  std::array<bool, kFaces> hit{};
-  for (Eigen::Index i = 0; i < measured.cols(); ++i) {
-    const Vec3 d = measured.col(i) - b;
-    int best = 0;
-    double best_dot = -2;
-    for (int f = 0; f < kFaces; ++f) {
-      const double dot = kCentres[f].dot(d);
-      if (dot > best_dot) {
-        best_dot = dot;
-        best = f;
-      }
+void CoverageCells::add(const Vec3& direction) {
+  static const std::array<Vec3, kCoverageCells> kCentres = face_centres();
+  int best = 0;
+  double best_dot = -2;
+  for (int f = 0; f < kCoverageCells; ++f) {
+    const double dot = kCentres[f].dot(direction);
+    if (dot > best_dot) {
+      best_dot = dot;
+      best = f;
     }
-    hit[best] = true;
   }
-  int count = 0;
-  for (const bool h : hit) count += h ? 1 : 0;
-  return static_cast<double>(count) / kFaces;
+  if (!hit_[best]) ++count_;
+  hit_[best] = true;
+}
+
+double sphere_coverage(const Eigen::Matrix3Xd& measured, const Vec3& b) {
+  CoverageCells cells;
+  for (Eigen::Index i = 0; i < measured.cols() && !cells.full(); ++i)
+    cells.add(measured.col(i) - b);
+  return cells.share();
 }
 
 }  // namespace rig::solver::internal

@@ -31,14 +31,13 @@ EstimateRequest refit_request(const Estimate& full, const FitOptions& options) {
 
 void record(const FitData& data, const std::vector<double>& cv_after, const std::string& method,
             FitResult* result) {
-  std::vector<double> before;
-  before.reserve(cv_after.size());
+  ErrorAccumulator before;
   for (Eigen::Index i = 0; i < data.size(); ++i) {
     ReadingResult& out = result->readings[data.index[static_cast<std::size_t>(i)]];
     out.cv_after_nT = cv_after[static_cast<std::size_t>(i)];
-    before.push_back(out.before_nT);
+    before.add(out.before_nT);
   }
-  result->cross_validation = SetSummary{summarize(before), summarize(cv_after)};
+  result->cross_validation = SetSummary{before.stats(), summarize(cv_after)};
   result->cross_validation_method = method;
 }
 

@@ -9,13 +9,7 @@ namespace rig::solver::internal {
 
 void evaluate_readings(const std::vector<ReadingPair>& readings, const Mat3& M, const Vec3& b,
                        FitResult* result) {
-  std::size_t n_fit = 0;
-  for (const ReadingPair& reading : readings) n_fit += reading.set == ReadingSet::kFit ? 1 : 0;
-  std::vector<double> fit_before, fit_after, test_before, test_after;
-  fit_before.reserve(n_fit);
-  fit_after.reserve(n_fit);
-  test_before.reserve(readings.size() - n_fit);
-  test_after.reserve(readings.size() - n_fit);
+  ErrorAccumulator fit_before, fit_after, test_before, test_after;
   result->readings.clear();
   result->readings.reserve(readings.size());
   advise_huge_pages(result->readings.data(), result->readings.capacity() * sizeof(ReadingResult));
@@ -28,13 +22,13 @@ void evaluate_readings(const std::vector<ReadingPair>& readings, const Mat3& M, 
     out.after_nT = corrected.norm() - reading.reference_total_nT;
     if (reading.reference_nT) out.vector_residual_nT = corrected - *reading.reference_nT;
     const bool fit_set = reading.set == ReadingSet::kFit;
-    (fit_set ? fit_before : test_before).push_back(out.before_nT);
-    (fit_set ? fit_after : test_after).push_back(out.after_nT);
+    (fit_set ? fit_before : test_before).add(out.before_nT);
+    (fit_set ? fit_after : test_after).add(out.after_nT);
     result->readings.push_back(std::move(out));
   }
-  result->fit_set = {summarize(fit_before), summarize(fit_after)};
-  if (!test_before.empty()) {
-    result->test_set = SetSummary{summarize(test_before), summarize(test_after)};
+  result->fit_set = {fit_before.stats(), fit_after.stats()};
+  if (test_before.stats().n > 0) {
+    result->test_set = SetSummary{test_before.stats(), test_after.stats()};
   } else {
     result->test_set.reset();
   }

@@ -43,6 +43,20 @@ double scalar_cost(const ScalarParams& x, double scale_nT, const Eigen::Matrix3X
 // directions of Fm - b fall into.
 double sphere_coverage(const Eigen::Matrix3Xd& measured, const Vec3& b);
 
+// The cells of sphere_coverage, filled one direction at a time; once every cell is hit, more
+// directions change nothing (a spread set of 10^6 readings fills them within the first hundred).
+inline constexpr int kCoverageCells = 20;
+class CoverageCells {
+ public:
+  void add(const Vec3& direction);
+  bool full() const { return count_ == kCoverageCells; }
+  double share() const { return static_cast<double>(count_) / kCoverageCells; }
+
+ private:
+  std::array<bool, kCoverageCells> hit_{};
+  int count_ = 0;
+};
+
 // Algebraic start (or request.warm_start) and NLopt LD_LBFGS refinement.
 Estimate fit_scalar(const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& total,
                     const EstimateRequest& request);

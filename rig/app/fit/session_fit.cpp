@@ -310,7 +310,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     options.lab_field = lab_field_for(store, request, session, &estimate);
   }
 
-  std::vector<solver::Vec3> measured;  // the fit set's readings, for the sphere coverage
+  std::vector<solver::Vec3> measured;  // attitude: the fit set's readings, for the coverage
   if (options.model == Model::kAttitude) {
     const std::string phase = choose_phase(steps, session_id, request.phase, db::kCarrierPhase);
     const auto readings = oriented_readings(steps, phase, chain);
@@ -321,9 +321,9 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     db::PairSource source;
     const auto pairs = pairs_of(store, session_id, request.include_unstable, &source);
     out.pairs = source;
-    for (const auto& p : pairs)
-      if (p.set == solver::ReadingSet::kFit) measured.push_back(p.measured_nT);
     out.result = solver::fit(pairs, options);
+    if (!out.result.sphere_coverage)  // of the fit set, without a copy of its fields
+      out.result.sphere_coverage = solver::direction_coverage(pairs, out.result.b);
     if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);
     if (request.compose) {
       compose_sensor(steps, session_id, pairs, *request.compose, chain, options, &out.result);

@@ -11,5 +11,7 @@
 namespace rig::solver {
 
 double direction_coverage(const std::vector<Vec3>& measured_nT, const Vec3& b_nT);
+// The same of the fit set's readings, without a copy of their fields.
+double direction_coverage(const std::vector<ReadingPair>& readings, const Vec3& b_nT);
 
 }  // namespace rig::solver

@@ -1,0 +1,104 @@
+// Issue 25 reworked the import (streamed into blocks) and the fit's bookkeeping (the errors'
+// summaries gathered without keeping them, the sphere coverage without a copy of the fields).
+// Whatever a fit reports must stay the same to the last bit: the digests below are of the
+// stored fit's report (`rig fit ID --json`, without the solver's time) as main made it before
+// (7cf11ad: rig import, then rig fit with the options named). Made with
+//   RIG_GOLDEN_BINARY=/path/to/old/rig build/tests/cli/cli_tests --gtest_filter='FitIdentity*'
+// which prints each digest.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include "cli_test_util.h"
+
+namespace rig::testing {
+namespace {
+
+using nlohmann::json;
+
+std::string binary() {
+  const char* golden = std::getenv("RIG_GOLDEN_BINARY");
+  return golden ? golden : kRig;
+}
+
+// FNV-1a, 64 bits, as hex: enough to tell one document from another.
+std::string digest(std::string_view text) {
+  uint64_t h = 14695981039346656037ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// A sphere of 50 000 nT references (a golden-angle spiral), a carrier's A and b, and a
+// deterministic pseudo-noise of about 10 nT; every 10th reading in the test set.
+void write_spiral_csv(const std::filesystem::path& file, int n) {
+  std::string text =
+      "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
+  char row[200];
+  uint64_t state = 25;
+  const auto noise = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return 20.0 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
+  };
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z), phi = 2.399963 * i;
+    const double fx = 50000 * r * std::cos(phi), fy = 50000 * r * std::sin(phi), fz = 50000 * z;
+    const double mx = 1.03 * fx - 0.06 * fy + 0.02 * fz + 580 + noise();
+    const double my = 0.001 * fx + 1.02 * fy + 0.008 * fz - 250 + noise();
+    const double mz = 0.04 * fx + 0.0006 * fy + 0.99 * fz + 375 + noise();
+    std::snprintf(row, sizeof row, "s%06d,%s,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", i,
+                  i % 10 == 9 ? "test" : "fit", std::fmod(phi * 57.29577951, 360.0),
+                  std::asin(z) * 57.29577951, std::fmod(0.37 * i, 360.0), fx, fy, fz, mx, my, mz);
+    text += row;
+  }
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+class FitIdentity : public RigCommand {
+ protected:
+  // The digest of the stored fit's report of a fresh import of `csv`.
+  std::string fit_digest(const std::string& csv, const std::vector<std::string>& options = {}) {
+    const std::string db = (dir_ / ("fit" + std::to_string(++fits_) + ".db")).string();
+    const ProcessResult imported = run_process({binary(), "--db", db, "import", csv});
+    EXPECT_EQ(imported.status, 0) << imported.err;
+    std::vector<std::string> fit = {binary(), "--db", db, "--json", "fit", "1"};
+    fit.insert(fit.end(), options.begin(), options.end());
+    const ProcessResult fitted = run_process(fit);
+    EXPECT_EQ(fitted.status, 0) << fitted.err;
+    json report = json::parse(fitted.out);
+    json result = report.at("result");
+    result.at("summary").erase("seconds");
+    const std::string d = digest(result.dump());
+    std::printf("%s %s: %s (after rms %.17g)\n", csv.c_str(), fitted.err.c_str(), d.c_str(),
+                result.at("fit_set").at("after").at("rms").get<double>());
+    return d;
+  }
+  int fits_ = 0;
+};
+
+TEST_F(FitIdentity, ThePaperTableFitsAsBefore) {
+  const std::string paper = kData + "/paper-table1.csv";
+  EXPECT_EQ(fit_digest(paper), "b94e91deb01f062d");                       // leave-one-out
+  EXPECT_EQ(fit_digest(paper, {"--loss", "huber"}), "6de6e76b84527937");  // robust refits
+}
+
+TEST_F(FitIdentity, ASeededImportOf100000ReadingsFitsAsBefore) {
+  const auto file = dir_ / "spiral.csv";
+  write_spiral_csv(file, 100000);
+  EXPECT_EQ(fit_digest(file.string()), "f2a2f53e98002e9b");  // 10 folds from their R factors
+  const auto small = dir_ / "spiral-5000.csv";
+  write_spiral_csv(small, 5000);
+  EXPECT_EQ(fit_digest(small.string(), {"--loss", "huber"}), "b0a5529e30f2b2ef");  // 10 refits
+  EXPECT_EQ(fit_digest(small.string(), {"--model", "scalar"}), "6d3e008ec5699182");
+}
+
+}  // namespace
+}  // namespace rig::testing
