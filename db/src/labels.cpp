@@ -7,16 +7,18 @@
 namespace rig::db {
 namespace {
 
-bool hash_then_position(const LabelKey& a, const LabelKey& b) {
+// A lambda, not a function: std::sort inlines it (a function pointer was a tenth of an import
+// of 10^6 readings).
+constexpr auto kHashThenPosition = [](const LabelKey& a, const LabelKey& b) {
   return a.hash != b.hash ? a.hash < b.hash : a.at < b.at;
-}
+};
 
 }  // namespace
 
 uint64_t label_hash(std::string_view label) { return std::hash<std::string_view>{}(label); }
 
 std::vector<LabelKey> keys_sharing_a_hash(std::vector<LabelKey>& keys) {
-  std::sort(keys.begin(), keys.end(), hash_then_position);
+  std::sort(keys.begin(), keys.end(), kHashThenPosition);
   std::vector<LabelKey> shared;
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const bool before = i > 0 && keys[i - 1].hash == keys[i].hash;
