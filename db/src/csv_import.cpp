@@ -1,4 +1,5 @@
-// `rig import`: the reading CSV of DESIGN.md, checked whole before anything is written.
+// `rig import`: the reading CSV of DESIGN.md, streamed (csv_lines.h) and checked whole, in the
+// import's one transaction: a bad file rolls back, so that nothing is written.
 //
 // Practicalities accepted: a UTF-8 byte-order mark, CRLF line endings, whitespace around
 // fields, blank lines, '#' comment lines, header names in any order and any case, a leading
