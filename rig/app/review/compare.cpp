@@ -6,12 +6,16 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "rig/app/common/cancel.h"
 #include "rig/app/common/html.h"
 #include "rig/plot/bar_chart.h"
 
 namespace rig::app {
 
 namespace {
+
+// Readings between two looks at the stop token.
+constexpr std::size_t kReadingsPerCheck = 256;
 
 using nlohmann::json;
 
@@ -62,7 +66,8 @@ std::optional<int64_t> preferred_fit(const db::Store& store, int64_t session) {
   return fits.back().id;
 }
 
-FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef& b) {
+FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef& b,
+                           const std::stop_token& stop) {
   const auto load = [&store](const FitRef& ref) {
     const auto fit = ref.fit ? ref.fit : preferred_fit(store, ref.session);
     if (!fit) throw db::NotFound("session " + std::to_string(ref.session) + " has no fit");
@@ -93,7 +98,10 @@ FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef
   }
   for (const auto& r : c.a.fit.result.readings)
     c.readings.push_back({r.label, r.set, r.after_nT, {}});
-  for (const auto& r : c.b.fit.result.readings) {
+  const auto& b_readings = c.b.fit.result.readings;
+  for (std::size_t i = 0; i < b_readings.size(); ++i) {
+    const auto& r = b_readings[i];
+    if (i % kReadingsPerCheck == 0) throw_if_cancelled(stop);  // each scans a's readings
     auto row = std::find_if(c.readings.begin(), c.readings.end(),
                             [&r](const ReadingRow& x) { return x.label == r.label; });
     if (row == c.readings.end())

@@ -14,6 +14,7 @@
 #include <map>
 
 #include "review/report_page_data.h"
+#include "rig/app/common/cancel.h"
 #include "rig/app/common/html.h"
 #include "rig/app/review/sessions.h"
 #include "rig/drivers/profile.h"
@@ -560,15 +561,20 @@ std::string report_html_css() { return std::string(plot::plot_css()) + std::stri
 
 std::string render_report_sections(const Report& report, const db::Store& store,
                                    const std::optional<ReportVerdict>& verdict,
-                                   const std::string& software_version) {
-  const PageData data = read_page_data(report, store);
+                                   const std::string& software_version,
+                                   const std::stop_token& stop) {
+  const PageData data = read_page_data(report, store, stop);
   Html h;
   section_verdict(h, report, verdict);
   section_errors(h, report);
+  throw_if_cancelled(stop);
   section_residuals(h, report);
+  throw_if_cancelled(stop);
   section_coverage(h, report, data);
+  throw_if_cancelled(stop);
   section_parameters(h, report);
   section_timeline(h, data);
+  throw_if_cancelled(stop);
   section_provenance(h, report, data, software_version);
   return std::move(h).str();
 }

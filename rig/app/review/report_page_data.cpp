@@ -4,13 +4,21 @@
 
 #include "common/digest.h"
 #include "common/iso_time.h"
+#include "rig/app/common/cancel.h"
 #include "rig/app/review/sessions.h"
 #include "rig/drivers/profile.h"
 #include "rig/procedures/procedure.h"
 
 namespace rig::app::internal {
 
-PageData read_page_data(const Report& report, const db::Store& store) {
+namespace {
+
+// Readings between two looks at the stop token: each costs a scan of the steps.
+constexpr std::size_t kReadingsPerCheck = 256;
+
+}  // namespace
+
+PageData read_page_data(const Report& report, const db::Store& store, const std::stop_token& stop) {
   PageData data;
   const int64_t id = report.session.id;
   data.steps = store.steps(id);
@@ -42,7 +50,10 @@ PageData read_page_data(const Report& report, const db::Store& store) {
   for (std::size_t i = 0; i < data.step_views.size(); ++i)
     data.step_views[i].failed_attempts = attempts[i];
   // The field each reading measured: its carrier step's average, else any step of that label.
-  for (const auto& r : report.fit.result.readings) {
+  const auto& readings = report.fit.result.readings;
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    const auto& r = readings[i];
+    if (i % kReadingsPerCheck == 0) throw_if_cancelled(stop);
     const db::StepRecord* best = nullptr;
     for (const auto& s : data.steps) {
       if (s.label != r.label || !s.mean_nT) continue;

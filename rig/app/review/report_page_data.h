@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ struct PageData {
   std::string profile_name, profile_sha256, procedure_name;
 };
 
-PageData read_page_data(const Report& report, const db::Store& store);
+// Throws Cancelled (common/cancel.h) once `stop` is requested, between blocks of readings.
+PageData read_page_data(const Report& report, const db::Store& store,
+                        const std::stop_token& stop = {});
 
 }  // namespace rig::app::internal

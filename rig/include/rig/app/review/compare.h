@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -47,8 +48,10 @@ struct FitComparison {
 };
 
 // Throws db::NotFound for an unknown session or fit (or a session with none), and
-// std::invalid_argument for fits of two sessions whose sensors are not the same known serial.
-FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef& b);
+// std::invalid_argument for fits of two sessions whose sensors are not the same known serial,
+// and Cancelled (common/cancel.h) once `stop` is requested.
+FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef& b,
+                           const std::stop_token& stop = {});
 
 // {"a": report_json, "b": report_json, "parameters": [...], "readings": [...]}
 nlohmann::json comparison_json(const FitComparison& comparison);

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,10 +43,12 @@ std::string render_report_html(const Report& report, const db::Store& store,
                                const std::string& software_version);
 
 // The same report for a page of another front end (rig serve's session page): the sections
-// alone, in kReportHtmlSections order, and the stylesheet they are drawn with.
+// alone, in kReportHtmlSections order, and the stylesheet they are drawn with. Throws
+// Cancelled (common/cancel.h) once `stop` is requested (a client gone, a server stopping).
 std::string render_report_sections(const Report& report, const db::Store& store,
                                    const std::optional<ReportVerdict>& verdict,
-                                   const std::string& software_version);
+                                   const std::string& software_version,
+                                   const std::stop_token& stop = {});
 std::string report_html_css();
 
 // The class (in report_html_css) that colours a fit by its standing: green accepted, a
