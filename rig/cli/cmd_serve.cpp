@@ -120,6 +120,11 @@ void register_serve(Commands& commands) {
                   "Connections open at once from one client address; beyond them 503")
       ->capture_default_str()
       ->check(CLI::Range(1, 900));
+  cmd->add_option("--max-heavy-requests", limits.max_heavy_requests,
+                  "Reports, session pages and comparisons computed at once (default: the cores); "
+                  "beyond them 503 with Retry-After")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cmd->callback([&commands, args] {
     commands.selected = [&commands, args] { return run_serve(commands.global, *args); };
   });

@@ -5,6 +5,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 add_library(rig_web STATIC
   server.cpp
   connections.cpp
+  heavy.cpp
   page.cpp
   api.cpp
   pages.cpp

@@ -10,6 +10,7 @@
 //   latest) GET /api/sessions/ID/fits/N/report            rig report --json --fit N
 #include <nlohmann/json.hpp>
 
+#include "rig/app/common/cancel.h"
 #include "rig/app/fit/fits.h"
 #include "rig/app/review/report.h"
 #include "rig/app/review/session_admin.h"
@@ -41,6 +42,18 @@ httplib::Server::Handler json_route(
       send_json(res, {{"error", failure.message}, {"status", failure.status}}, failure.status);
     }
   };
+}
+
+httplib::Server::Handler heavy_json_route(
+    const Context& context,
+    std::function<json(const Context&, const httplib::Request&, std::stop_token)> fn) {
+  return heavy_route(
+      context, [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res,
+                                              std::stop_token stop) {
+        json_route(context, [&](const Context& c, const httplib::Request& r) {
+          return fn(c, r, stop);
+        })(req, res);
+      });
 }
 
 app::SessionFilter session_filter(const httplib::Request& req) {
@@ -86,15 +99,26 @@ void add_api_routes(httplib::Server& server, const Context& context) {
                return json{{"session", id},
                            {"fits", app::fits_json(store.fits(id, db::FitReadings::kWithout))}};
              }));
+  // The report's readings: reading them and building their JSON are a stop's chances.
+  const auto report = [](const db::Store& store, int64_t session, std::optional<int64_t> fit,
+                         const std::stop_token& stop) {
+    const app::Report loaded = app::load_report(store, session, fit);
+    app::throw_if_cancelled(stop);
+    json body = app::report_json(loaded);
+    app::throw_if_cancelled(stop);
+    return body;
+  };
   server.Get(R"(/api/sessions/(\d+)/report)",
-             json_route(context, [](const Context& c, const httplib::Request& req) {
+             heavy_json_route(context, [report](const Context& c, const httplib::Request& req,
+                                                std::stop_token stop) {
                const db::Store store = c.open(app::StoreAccess::kRead);
-               return app::report_json(app::load_report(store, id_match(req)));
+               return report(store, id_match(req), std::nullopt, stop);
              }));
   server.Get(R"(/api/sessions/(\d+)/fits/(\d+)/report)",
-             json_route(context, [](const Context& c, const httplib::Request& req) {
+             heavy_json_route(context, [report](const Context& c, const httplib::Request& req,
+                                                std::stop_token stop) {
                const db::Store store = c.open(app::StoreAccess::kRead);
-               return app::report_json(app::load_report(store, id_match(req), id_match(req, 2)));
+               return report(store, id_match(req), id_match(req, 2), stop);
              }));
   // Anything else under /api/ is a JSON 404, not a page.
   server.Get(R"(/api/.*)",

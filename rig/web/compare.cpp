@@ -20,10 +20,11 @@ std::pair<app::FitRef, app::FitRef> refs(const httplib::Request& req) {
   return {app::parse_fit_ref("a", *a), app::parse_fit_ref("b", *b)};
 }
 
-void compare_page(const Context& c, const httplib::Request& req, httplib::Response& res) {
+void compare_page(const Context& c, const httplib::Request& req, httplib::Response& res,
+                  std::stop_token stop) {
   const db::Store store = c.open(app::StoreAccess::kRead);
   const auto [a, b] = refs(req);
-  const app::FitComparison comparison = app::compare_fits(store, a, b);
+  const app::FitComparison comparison = app::compare_fits(store, a, b, stop);
   app::Html h;
   h.element("h1", "Fit " + std::to_string(comparison.a.fit.id) + " of session " +
                       std::to_string(comparison.a.session.id) + " beside fit " +
@@ -49,12 +50,14 @@ void compare_page(const Context& c, const httplib::Request& req, httplib::Respon
 }  // namespace
 
 void add_compare_routes(httplib::Server& server, const Context& context) {
-  server.Get("/compare", page_route(context, compare_page));
-  server.Get("/api/compare", json_route(context, [](const Context& c, const httplib::Request& req) {
-               const db::Store store = c.open(app::StoreAccess::kRead);
-               const auto [a, b] = refs(req);
-               return app::comparison_json(app::compare_fits(store, a, b));
-             }));
+  server.Get("/compare", heavy_page_route(context, compare_page));
+  server.Get("/api/compare",
+             heavy_json_route(
+                 context, [](const Context& c, const httplib::Request& req, std::stop_token stop) {
+                   const db::Store store = c.open(app::StoreAccess::kRead);
+                   const auto [a, b] = refs(req);
+                   return app::comparison_json(app::compare_fits(store, a, b, stop));
+                 }));
 }
 
 }  // namespace rig::web

@@ -29,6 +29,8 @@ constexpr std::chrono::milliseconds kStopCheck{100};
 // client sent is removed first).
 constexpr const char* kOverCapacity = "X-Rig-Over-Capacity";
 
+thread_local socket_t t_client_socket = INVALID_SOCKET;
+
 // poll() for `events` for at most `timeout`, retried after a signal.
 bool poll_for(socket_t sock, short events, std::chrono::milliseconds timeout) {
   pollfd p{sock, events, 0};
@@ -123,11 +125,13 @@ class DeadlineStream final : public httplib::Stream {
   std::size_t offset_ = 0, size_ = 0;
 };
 
-// Shuts the connection down and closes it when the connection's work ends, however it ends.
+// Shuts the connection down and closes it when the connection's work ends, however it ends,
+// and is the thread's client_socket() until then.
 class SocketCloser {
  public:
-  explicit SocketCloser(socket_t sock) : sock_(sock) {}
+  explicit SocketCloser(socket_t sock) : sock_(sock) { t_client_socket = sock; }
   ~SocketCloser() {
+    t_client_socket = INVALID_SOCKET;
     shutdown(sock_, SHUT_RDWR);
     close(sock_);
   }
@@ -224,6 +228,8 @@ void HttpServer::widen_backlog() {
 bool HttpServer::over_capacity(const httplib::Request& req) {
   return req.has_header(kOverCapacity);
 }
+
+socket_t HttpServer::client_socket() { return t_client_socket; }
 
 bool HttpServer::wait_for_request(socket_t sock, bool buffered,
                                   std::chrono::milliseconds idle) const {

@@ -106,6 +106,10 @@ class HttpServer : public httplib::Server {
 
   // True for a request of a connection beyond a cap: it is to be answered 503.
   static bool over_capacity(const httplib::Request& req);
+  // The socket of the connection whose request this thread is serving (httplib runs a route's
+  // handler on its connection's thread), INVALID_SOCKET outside one: what a heavy request
+  // watches for its client hanging up (heavy.h).
+  static socket_t client_socket();
 
  private:
   bool process_and_close_socket(socket_t sock) override;

@@ -134,6 +134,19 @@ httplib::Server::Handler page_route(
   };
 }
 
+httplib::Server::Handler heavy_page_route(
+    const Context& context, std::function<void(const Context&, const httplib::Request&,
+                                               httplib::Response&, std::stop_token)>
+                                fn) {
+  return heavy_route(
+      context, [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res,
+                                              std::stop_token stop) {
+        page_route(context, [&](const Context& c, const httplib::Request& r, httplib::Response& s) {
+          fn(c, r, s, stop);
+        })(req, res);
+      });
+}
+
 void csrf_field(app::Html& h, const Context& context) {
   h.open("input", {{"type", "hidden"}, {"name", "csrf"}, {"value", context.csrf_token}});
 }

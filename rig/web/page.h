@@ -40,6 +40,12 @@ httplib::Server::Handler page_route(
     const Context& context,
     std::function<void(const Context&, const httplib::Request&, httplib::Response&)> fn);
 
+// page_route as a heavy route (routes.h): `fn` gets its request's stop token.
+httplib::Server::Handler heavy_page_route(
+    const Context& context, std::function<void(const Context&, const httplib::Request&,
+                                               httplib::Response&, std::stop_token)>
+                                fn);
+
 // <input type="hidden" name="csrf" value="..."> for a form of an editing server.
 void csrf_field(app::Html& h, const Context& context);
 

@@ -4,8 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
-#include "rig/app/review/compare.h"
+#include "rig/app/common/cancel.h"
 #include "rig/app/fit/fits.h"
+#include "rig/app/review/compare.h"
 #include "rig/app/review/report.h"
 #include "rig/app/review/report_html.h"
 #include "rig/app/review/sessions.h"
@@ -356,7 +357,8 @@ void steps_section(Html& h, const db::Store& store, const app::SessionSummary& s
   h.close("tbody").close("table").close("section");
 }
 
-void session_page(const Context& c, const httplib::Request& req, httplib::Response& res) {
+void session_page(const Context& c, const httplib::Request& req, httplib::Response& res,
+                  std::stop_token stop) {
   const db::Store store = c.open(app::StoreAccess::kRead);
   const int64_t id = id_match(req);
   const app::SessionSummary summary = app::session_summary(store, id);
@@ -370,9 +372,11 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
   steps_section(h, store, summary, req);
   if (shown) {
     const app::Report report = app::load_report(store, id, *shown);
+    app::throw_if_cancelled(stop);
     h.open("div", {{"class", "report"}, {"id", "report"}});
     h.element("h2", "Report of fit " + std::to_string(*shown));
-    h.raw(app::render_report_sections(report, store, std::nullopt, c.options.software_version));
+    h.raw(
+        app::render_report_sections(report, store, std::nullopt, c.options.software_version, stop));
     h.close("div");
   }
   send_page(res, c, "Session " + std::to_string(id), h);
@@ -382,7 +386,7 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
 
 void add_page_routes(httplib::Server& server, const Context& context) {
   server.Get("/", page_route(context, sessions_page));
-  server.Get(R"(/sessions/(\d+))", page_route(context, session_page));
+  server.Get(R"(/sessions/(\d+))", heavy_page_route(context, session_page));
 }
 
 }  // namespace rig::web

@@ -5,13 +5,16 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stop_token>
 #include <string>
 
+#include "heavy.h"
 #include "http.h"
-#include "rig/app/review/session_admin.h"
 #include "rig/app/common/store_access.h"
+#include "rig/app/review/session_admin.h"
 #include "rig/db/store.h"
 #include "rig/web/server.h"
 
@@ -19,7 +22,8 @@ namespace rig::web {
 
 struct Context {
   ServeOptions options;
-  std::string csrf_token;  // random per server process; every form carries it
+  std::string csrf_token;                // random per server process; every form carries it
+  std::shared_ptr<HeavyRequests> heavy;  // the heavy requests in flight (heavy.h)
 
   // A connection of its own per request: SQLite connections are not shared between the
   // server's threads, and a reader in WAL mode sees every step a run has committed.
@@ -27,8 +31,8 @@ struct Context {
 };
 
 // The HTTP status for the exception in flight, and its message: db::NotFound 404; a bad value
-// (std::invalid_argument, solver::DataError, db::InputError) 400; db::LeaseHeld 409; anything
-// else 500.
+// (std::invalid_argument, solver::DataError, db::InputError) 400; db::LeaseHeld 409;
+// app::Cancelled 503 (the client went away or the server stops: no fault); anything else 500.
 struct Failure {
   int status = 500;
   std::string message;
@@ -46,6 +50,17 @@ void send_error(const httplib::Request& req, httplib::Response& res, int status,
 httplib::Server::Handler json_route(
     const Context& context,
     std::function<nlohmann::json(const Context&, const httplib::Request&)> fn);
+
+// A route that reads per-reading data (heavy.h): `fn` runs under the cap with its request's
+// stop token (for rig::app's long calls), else the answer is 503 with Retry-After; a request
+// stopped (app::Cancelled) is answered 503 by current_failure(), without more work.
+using HeavyHandler =
+    std::function<void(const httplib::Request&, httplib::Response&, std::stop_token)>;
+httplib::Server::Handler heavy_route(const Context& context, HeavyHandler fn);
+// json_route and page_route (page.h) as heavy routes.
+httplib::Server::Handler heavy_json_route(
+    const Context& context,
+    std::function<nlohmann::json(const Context&, const httplib::Request&, std::stop_token)> fn);
 
 // A query or form value: nullopt when absent or empty.
 std::optional<std::string> param(const httplib::Request& req, const std::string& name);

@@ -3,6 +3,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <charconv>
@@ -12,6 +13,7 @@
 
 #include "connections.h"
 #include "http.h"
+#include "rig/app/common/cancel.h"
 #include "rig/db/csv_import.h"
 #include "rig/db/utf8.h"
 #include "rig/solver/fit.h"
@@ -62,6 +64,8 @@ std::optional<std::string> not_utf8(const httplib::Request& req) {
 Failure current_failure() noexcept {
   try {
     throw;
+  } catch (const app::Cancelled& e) {
+    return {503, e.what()};
   } catch (const db::NotFound& e) {
     return {404, e.what()};
   } catch (const db::LeaseHeld& e) {
@@ -109,9 +113,15 @@ int64_t id_match(const httplib::Request& req, std::size_t group) {
   return value;
 }
 
+std::size_t default_max_heavy_requests() {
+  return std::max(1U, std::thread::hardware_concurrency());
+}
+
 struct Server::Impl {
   explicit Impl(ServeOptions options)
-      : context{std::move(options), random_token()}, http(context.options) {}
+      : context{std::move(options), random_token(), nullptr}, http(context.options) {
+    context.heavy = std::make_shared<HeavyRequests>(context.options.max_heavy_requests);
+  }
 
   Context context;
   HttpServer http;  // reads context.options for as long as it runs
@@ -220,6 +230,9 @@ void Server::run() {
 
 void Server::stop() {
   impl_->stop_requested = true;
+  // Heavy work in flight ends at its next check (app::Cancelled), so that the threads httplib
+  // joins once its loop ends are free within a second, not after every report is done.
+  impl_->context.heavy->stop_all();
   while (impl_->run_active && !impl_->http.is_running()) std::this_thread::yield();
   impl_->http.stop();
 }

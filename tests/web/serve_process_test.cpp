@@ -3,17 +3,14 @@
 #include <signal.h>
 
 #include <chrono>
-#include <regex>
-#include <thread>
 
 #include "raw_connection.h"
-#include "web_test_util.h"
+#include "serve_child.h"
 
 namespace rig::web {
 namespace {
 
 using testing::ServedDatabase;
-namespace fs = std::filesystem;
 
 class ServeProcess : public ServedDatabase {
  protected:
@@ -23,27 +20,15 @@ class ServeProcess : public ServedDatabase {
   }
   // Starts rig serve with `extra`; the port of its ready line (0 when none came in 20 s).
   int start(std::vector<std::string> extra) {
-    std::vector<std::string> args{RIG_BINARY, "serve", "--port", "0", "--db", db_path().string()};
-    args.insert(args.end(), extra.begin(), extra.end());
-    fs::create_directories(dir_ / "serve");
-    child_ = std::make_unique<rig::testing::ChildProcess>(args, dir_ / "serve");
-    const std::regex ready(R"(listening http://([0-9.]+):(\d+)\n)");
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (std::chrono::steady_clock::now() < deadline && child_->running()) {
-      std::smatch m;
-      const std::string out = rig::testing::read_text(dir_ / "serve" / "child.stdout");
-      if (std::regex_search(out, m, ready)) {
-        host_ = m[1];
-        return std::stoi(m[2]);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // waiting, not asserting
-    }
-    ADD_FAILURE() << "no ready line: " << rig::testing::read_text(dir_ / "serve" / "child.stderr");
-    return 0;
+    serve_ = std::make_unique<testing::ServeChild>(db_path(), dir_ / "serve", extra);
+    child_ = &serve_->process();
+    host_ = serve_->host();
+    return serve_->port();
   }
-  std::string err() const { return rig::testing::read_text(dir_ / "serve" / "child.stderr"); }
+  std::string err() const { return serve_->err(); }
 
-  std::unique_ptr<rig::testing::ChildProcess> child_;
+  std::unique_ptr<testing::ServeChild> serve_;
+  rig::testing::ChildProcess* child_ = nullptr;
   std::string host_;
 };
 

@@ -20,6 +20,10 @@
 
 namespace rig::web {
 
+// One heavy request per core (at least 1): each keeps a core busy, and more at once would only
+// share the cores and add their memory.
+std::size_t default_max_heavy_requests();
+
 struct ServeOptions {
   std::filesystem::path db_path;  // opened per request: read-only, or for writing
   std::string bind_address = "127.0.0.1";
@@ -38,6 +42,9 @@ struct ServeOptions {
   // Connections open at once, in all and per client address; beyond them 503.
   std::size_t max_connections = 128;
   std::size_t max_connections_per_client = 32;
+  // Requests that read per-reading data (reports, a session page with its report, comparisons)
+  // at once; beyond them 503 with Retry-After. Light requests are not counted (issue 25).
+  std::size_t max_heavy_requests = default_max_heavy_requests();
 };
 
 // Thrown when the address cannot be bound (in use, not ours): a runtime failure.

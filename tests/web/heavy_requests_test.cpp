@@ -1,0 +1,154 @@
+// rig serve under heavy requests (issue 25), as a process over a session large enough that its
+// page takes seconds of a core: a request whose client hangs up stops computing, requests
+// beyond --max-heavy-requests are refused at once while light ones are answered, and SIGTERM
+// ends the process quickly with requests in flight.
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "raw_connection.h"
+#include "serve_child.h"
+
+namespace rig::web {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+using testing::RawConnection;
+
+// Readings of one session: 2x10^4 is where today's page (its reading-by-step lookup) takes
+// several seconds, enough to see work go on, or not, after a client left.
+constexpr int kReadings = 20000;
+
+// The readings on a golden-angle spiral of directions (well spread for the affine fit), the
+// carrier's field a fixed affine map of the reference with a deterministic ripple.
+void write_large_csv(const std::filesystem::path& file) {
+  std::ofstream out(file);
+  out << "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
+  for (int i = 0; i < kReadings; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / kReadings, r = std::sqrt(1.0 - z * z);
+    const double a = i * 2.399963229728653;
+    const double x = 48000 * r * std::cos(a), y = 48000 * r * std::sin(a), f = 48000 * z;
+    const double ripple = 5.0 * std::sin(i * 0.7);
+    out << "r" << i << "," << (i % 5 == 0 ? "test" : "fit") << "," << std::fmod(a * 57.3, 360.0)
+        << "," << 0 << "," << 0 << "," << x << "," << y << "," << f << ","
+        << 1.01 * x + 0.002 * y + 120 + ripple << "," << 0.99 * y - 0.003 * f - 340 + ripple << ","
+        << 1.02 * f + 0.001 * x + 75 - ripple << "\n";
+  }
+}
+
+// The CPU time (user + system) the process `pid` has used so far.
+std::chrono::duration<double> cpu_time(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream fields(text.substr(text.rfind(')') + 2));  // after "pid (comm) "
+  std::string field;
+  long long utime = 0, stime = 0;
+  for (int n = 3; n <= 15 && fields >> field; ++n) {  // fields 14 and 15 of proc(5)
+    if (n == 14) utime = std::stoll(field);
+    if (n == 15) stime = std::stoll(field);
+  }
+  return std::chrono::duration<double>(static_cast<double>(utime + stime) /
+                                       static_cast<double>(sysconf(_SC_CLK_TCK)));
+}
+
+class HeavyRequests : public testing::ServedDatabase {
+ protected:
+  void SetUp() override {
+    const auto csv = dir_ / "large.csv";
+    write_large_csv(csv);
+    db::Store s = store();
+    const int64_t id =
+        db::import_readings(s, csv.string(), db::parse_reading_csv(csv.string()), {}).session_id;
+    app::fit_and_store(s, id, app::fit_request({}, s.session(id)));
+  }
+  void start(const std::vector<std::string>& extra) {
+    serve_ = std::make_unique<testing::ServeChild>(db_path(), dir_ / "serve", extra);
+    ASSERT_GT(serve_->port(), 0);
+  }
+  int port() const { return serve_->port(); }
+  int pid() { return serve_->process().pid(); }
+  // The session page with its report: seconds of a core on today's page at kReadings.
+  std::unique_ptr<RawConnection> open_heavy() {
+    auto c = std::make_unique<RawConnection>(port());
+    EXPECT_TRUE(c->connected() && c->send_get("/sessions/1", port()));
+    return c;
+  }
+  // Until the server has used `busy` of CPU since `from` (its heavy work started), at most 10 s.
+  void wait_until_busy(std::chrono::duration<double> from, std::chrono::duration<double> busy) {
+    const auto until = Clock::now() + std::chrono::seconds(10);
+    while (cpu_time(pid()) - from < busy && Clock::now() < until)
+      std::this_thread::sleep_for(milliseconds(20));  // waiting, not asserting
+  }
+
+  std::unique_ptr<testing::ServeChild> serve_;
+};
+
+TEST_F(HeavyRequests, AClientThatHangsUpStopsTheServersWork) {
+  start({});
+  const auto idle = cpu_time(pid());
+  auto client = open_heavy();
+  wait_until_busy(idle, std::chrono::milliseconds(300));
+  client.reset();                                  // the reviewer closed the tab
+  std::this_thread::sleep_for(milliseconds(200));  // the work's next check of its token
+  const auto before = cpu_time(pid());
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const auto used = cpu_time(pid()) - before;
+  // A full core before the fix (the page went on for seconds); a generous bound after.
+  EXPECT_LT(used.count(), 0.2) << "CPU seconds used in the second after the client left";
+  // And the server still answers.
+  httplib::Client after("127.0.0.1", port());
+  after.set_read_timeout(10);
+  const auto res = after.Get("/api/sessions");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+}
+
+TEST_F(HeavyRequests, BeyondTheCapAHeavyRequestIsRefusedAndALightOneIsAnswered) {
+  start({"--max-heavy-requests", "1"});
+  const auto idle = cpu_time(pid());
+  auto first = open_heavy();
+  wait_until_busy(idle, std::chrono::milliseconds(200));
+  RawConnection second(port());
+  ASSERT_TRUE(second.send_get("/api/sessions/1/report", port()));
+  const auto refused = second.response(std::chrono::seconds(30));
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->rfind("HTTP/1.1 503", 0), 0u) << refused->substr(0, 300);
+  EXPECT_NE(refused->find("Retry-After: "), std::string::npos) << refused->substr(0, 300);
+  EXPECT_NE(refused->find("--max-heavy-requests"), std::string::npos) << refused->substr(0, 300);
+  for (const char* light : {"/api/sessions", "/", "/assets/live.js"}) {
+    RawConnection c(port());
+    ASSERT_TRUE(c.send_get(light, port()));
+    const auto answer = c.response(std::chrono::seconds(10));
+    ASSERT_TRUE(answer) << light;
+    EXPECT_EQ(answer->rfind("HTTP/1.1 200", 0), 0u) << light << ": " << answer->substr(0, 200);
+  }
+}
+
+TEST_F(HeavyRequests, SigtermEndsTheServerWithinASecondOrTwoWithHeavyRequestsInFlight) {
+  start({"--max-heavy-requests", "2"});
+  const auto idle = cpu_time(pid());
+  auto a = open_heavy();
+  auto b = open_heavy();
+  wait_until_busy(idle, std::chrono::milliseconds(400));
+  const auto sent = Clock::now();
+  serve_->process().kill(SIGTERM);
+  while (serve_->process().running() && Clock::now() - sent < std::chrono::seconds(30))
+    std::this_thread::sleep_for(milliseconds(10));  // waiting; the bound is asserted below
+  const auto took = std::chrono::duration<double>(Clock::now() - sent);
+  EXPECT_LT(took.count(), 2.0) << "seconds from SIGTERM to the process's end";
+  EXPECT_EQ(serve_->process().wait(), 0) << serve_->err();
+  // Each client was told, rather than left with a connection closed mid-way.
+  for (auto* c : {a.get(), b.get()}) {
+    const auto answer = c->response(std::chrono::seconds(1));
+    ASSERT_TRUE(answer);
+    EXPECT_EQ(answer->rfind("HTTP/1.1 503", 0), 0u) << answer->substr(0, 200);
+  }
+}
+
+}  // namespace
+}  // namespace rig::web
