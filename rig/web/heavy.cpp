@@ -15,8 +15,8 @@ namespace rig::web {
 
 namespace {
 
-// What a refused heavy request is told to wait: about what one takes at 10^6 readings.
-constexpr const char* kRetryAfterSeconds = "5";
+// What a refused heavy request is told to wait: about what one takes at 10^5 readings.
+constexpr const char* kRetryAfterSeconds = "2";
 
 }  // namespace
 
@@ -54,13 +54,13 @@ std::unique_ptr<HeavyRequests::Slot> HeavyRequests::enter(int client) {
   if (running_.size() >= cap_) return nullptr;
   auto slot = std::make_unique<Slot>(*this, client);
   running_.insert(slot.get());
-  if (stopping_) slot->source_.request_stop();
+  if (stopping_.stop_requested()) slot->source_.request_stop();
   return slot;
 }
 
 void HeavyRequests::stop_all() {
   std::lock_guard lock(mutex_);
-  stopping_ = true;
+  stopping_.request_stop();
   for (Slot* slot : running_) slot->source_.request_stop();
 }
 

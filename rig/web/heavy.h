@@ -52,6 +52,8 @@ class HeavyRequests {
   std::unique_ptr<Slot> enter(int client);
   // Asks every heavy request in flight to stop, and every later one at once: the server stops.
   void stop_all();
+  // Requested by stop_all(): for other waits that must not hold the server's end (live.cpp).
+  std::stop_token server_stopping() const { return stopping_.get_token(); }
 
  private:
   void leave(Slot* slot);
@@ -59,7 +61,7 @@ class HeavyRequests {
   const std::size_t cap_;
   std::mutex mutex_;
   std::set<Slot*> running_;
-  bool stopping_ = false;
+  std::stop_source stopping_;
 };
 
 }  // namespace rig::web

@@ -204,7 +204,8 @@ nlohmann::json live_json(const Context& c, const httplib::Request& req) {
       if (held) g_waiting.fetch_sub(1);
     }
   } release{after >= 0 && wait_ms > 0};
-  while (may_wait && std::chrono::steady_clock::now() < deadline) {
+  const std::stop_token stopping = c.heavy->server_stopping();  // SIGTERM ends the wait
+  while (may_wait && std::chrono::steady_clock::now() < deadline && !stopping.stop_requested()) {
     // A new read of the WAL each time: the run's commits show as they are made.
     const db::SessionRecord s = store.session(id);
     if (s.steps != after || !may_change(s.status)) break;

@@ -112,6 +112,21 @@ TEST_F(LiveApi, AnswersAWaitingRequestWhenTheNextStepIsStored) {
   EXPECT_EQ(waiting.get()["completed_steps"], 2);
 }
 
+// A page watching a run must not hold a stopping server for its 10 s wait (issue 25).
+TEST_F(LiveApi, AWaitingRequestIsAnsweredWhenTheServerStops) {
+  auto server = std::make_unique<RunningServer>(options());
+  store_step(0);
+  auto waiting =
+      std::async(std::launch::async, [&] { return live(*server, "?after=1&wait_ms=10000"); });
+  EXPECT_EQ(waiting.wait_for(std::chrono::milliseconds(400)), std::future_status::timeout);
+  const auto start = std::chrono::steady_clock::now();
+  server->server().stop();
+  ASSERT_EQ(waiting.wait_for(std::chrono::seconds(5)), std::future_status::ready);
+  EXPECT_EQ(waiting.get()["completed_steps"], 1);
+  server.reset();  // joins the server's threads
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
+}
+
 TEST_F(LiveApi, DoesNotWaitForARunThatEndedOrWithoutAKnownCount) {
   RunningServer server(options());
   const auto start = std::chrono::steady_clock::now();
