@@ -1,13 +1,17 @@
 // rig serve [--port N] [--bind ADDR] [--allow-edit] [connection limits]: the web front end
 // (rig::web) on 127.0.0.1. Prints `listening http://HOST:PORT` when it accepts connections; SIGINT
-// or SIGTERM stops it after the requests in flight (exit 0, as `rig sim`: a server's end).
+// or SIGTERM stops it after the requests in flight, within a second (exit 0, as `rig sim`: a
+// server's end).
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include "command.h"
@@ -26,6 +30,9 @@ struct ServeArgs {
   bool allow_edit = false;
   web::ServeOptions limits;  // the connection limits; defaults from rig::web
 };
+
+// How long a stop waits for the requests in flight: SIGTERM is answered within a second.
+constexpr std::chrono::milliseconds kStopGrace{900};
 
 int g_stop_pipe[2] = {-1, -1};  // the signal handler's one write goes here
 
@@ -61,16 +68,33 @@ int run_serve(const GlobalOptions& global, const ServeArgs& args) {
   sigaction(SIGTERM, &action, nullptr);
   // The stop is asked of the server from a thread, not from the handler: httplib's stop()
   // is not async-signal-safe. The same pipe wakes the thread when the server ends otherwise.
-  std::thread watcher([&server] {
+  // A request whose work checks no stop token (a report's JSON at 10^6 readings is built in
+  // one piece, seconds long) must not hold the stop: after kStopGrace the process ends without
+  // it. Nothing is lost: such work only reads, and SQLite's WAL is safe at any instant.
+  std::mutex mutex;
+  std::condition_variable ended_changed;
+  bool ended = false;
+  std::thread watcher([&] {
     unsigned char byte = 0;
     while (read(g_stop_pipe[0], &byte, 1) < 0 && errno == EINTR) {
     }
     server.stop();
+    std::unique_lock lock(mutex);
+    if (!ended_changed.wait_for(lock, kStopGrace, [&ended] { return ended; })) {
+      std::cerr << "rig serve: stopped, without the requests still running after "
+                << kStopGrace.count() << " ms\n";
+      std::_Exit(kExitOk);
+    }
   });
 
   // The ready line tests wait for: one line, flushed.
   std::cout << "listening " << server.url() << std::endl;
   server.run();
+  {
+    const std::lock_guard lock(mutex);
+    ended = true;
+  }
+  ended_changed.notify_all();
   on_stop_signal(0);  // wakes the watcher if no signal did
   watcher.join();
   signal(SIGINT, SIG_DFL);

@@ -142,6 +142,8 @@ TEST_F(HeavyRequests, SigtermEndsTheServerWithinASecondOrTwoWithHeavyRequestsInF
   const auto took = std::chrono::duration<double>(Clock::now() - sent);
   EXPECT_LT(took.count(), 2.0) << "seconds from SIGTERM to the process's end";
   EXPECT_EQ(serve_->process().wait(), 0) << serve_->err();
+  // Ended by its work stopping, not by the grace after which the process leaves it behind.
+  EXPECT_NE(serve_->err().find("rig serve: stopped\n"), std::string::npos) << serve_->err();
   // Each client was told, rather than left with a connection closed mid-way.
   for (auto* c : {a.get(), b.get()}) {
     const auto answer = c->response(std::chrono::seconds(1));
