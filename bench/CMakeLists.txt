@@ -1,5 +1,6 @@
 # Benchmarks: built in CI so that they keep compiling, never run there (no add_test).
-# (bench/serve_load.py, rig serve under load, is a script: Python 3, standard library.)
+# (bench/serve_load.py, rig serve under load, and bench/serve_heavy.py, under heavy reports, are
+# scripts: Python 3, standard library.)
 # Figures and the command that made them: docs/benchmarks.md.
 add_executable(bench_fit bench_fit.cpp)
 target_link_libraries(bench_fit PRIVATE rig::solver benchmark::benchmark)
