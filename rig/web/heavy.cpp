@@ -15,7 +15,9 @@ namespace rig::web {
 
 namespace {
 
-// What a refused heavy request is told to wait: about what one takes at 10^5 readings.
+// How long a heavy request waits for a place before it is refused, and what it is then told
+// to wait: about what one takes at 10^5 readings.
+constexpr std::chrono::milliseconds kQueueWait{1000};
 constexpr const char* kRetryAfterSeconds = "2";
 
 }  // namespace
@@ -49,9 +51,12 @@ void HeavyRequests::Slot::watch(int client) {
   }
 }
 
-std::unique_ptr<HeavyRequests::Slot> HeavyRequests::enter(int client) {
-  std::lock_guard lock(mutex_);
-  if (running_.size() >= cap_) return nullptr;
+std::unique_ptr<HeavyRequests::Slot> HeavyRequests::enter(int client,
+                                                          std::chrono::milliseconds wait) {
+  std::unique_lock lock(mutex_);
+  if (!left_.wait_for(lock, wait,
+                      [this] { return running_.size() < cap_ || stopping_.stop_requested(); }))
+    return nullptr;
   auto slot = std::make_unique<Slot>(*this, client);
   running_.insert(slot.get());
   if (stopping_.stop_requested()) slot->source_.request_stop();
@@ -62,16 +67,18 @@ void HeavyRequests::stop_all() {
   std::lock_guard lock(mutex_);
   stopping_.request_stop();
   for (Slot* slot : running_) slot->source_.request_stop();
+  left_.notify_all();
 }
 
 void HeavyRequests::leave(Slot* slot) {
   std::lock_guard lock(mutex_);
   running_.erase(slot);
+  left_.notify_one();
 }
 
 httplib::Server::Handler heavy_route(const Context& context, HeavyHandler fn) {
   return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res) {
-    const auto slot = context.heavy->enter(HttpServer::client_socket());
+    const auto slot = context.heavy->enter(HttpServer::client_socket(), kQueueWait);
     if (!slot) {
       res.set_header("Retry-After", kRetryAfterSeconds);
       send_error(req, res, 503,

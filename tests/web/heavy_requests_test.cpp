@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <sstream>
 
 #include "raw_connection.h"
@@ -19,6 +20,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using testing::RawConnection;
+using testing::ServedDatabase;
 
 // Readings of one session: 2x10^4 is where today's page (its reading-by-step lookup) takes
 // several seconds, enough to see work go on, or not, after a client left.
@@ -150,6 +152,23 @@ TEST_F(HeavyRequests, SigtermEndsTheServerWithinASecondOrTwoWithHeavyRequestsInF
     ASSERT_TRUE(answer);
     EXPECT_EQ(answer->rfind("HTTP/1.1 503", 0), 0u) << answer->substr(0, 200);
   }
+}
+
+// A small session's report takes milliseconds: reviewers beyond the cap wait their turn for
+// a moment rather than being refused.
+TEST_F(ServedDatabase, HeavyRequestsBeyondTheCapWaitAMomentForAPlace) {
+  db::Store s = store();
+  const int64_t id = testing::import_and_fit(s, "MAG-0001");
+  ServeOptions o = options();
+  o.max_heavy_requests = 1;
+  testing::RunningServer server(o);
+  std::vector<std::future<int>> statuses;
+  for (int i = 0; i < 8; ++i)
+    statuses.push_back(std::async(std::launch::async, [&server, id] {
+      const auto res = server.client()->Get("/api/sessions/" + std::to_string(id) + "/report");
+      return res ? res->status : 0;
+    }));
+  for (auto& status : statuses) EXPECT_EQ(status.get(), 200);
 }
 
 }  // namespace
