@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -53,8 +54,10 @@ struct FitComparison {
 };
 
 // Throws db::NotFound for an unknown session or fit (or a session with none), and
-// std::invalid_argument for fits of two sessions whose sensors are not the same known serial.
-FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef& b);
+// std::invalid_argument for fits of two sessions whose sensors are not the same known serial,
+// and Cancelled (common/cancel.h) once `stop` is requested.
+FitComparison compare_fits(const db::Store& store, const FitRef& a, const FitRef& b,
+                           const std::stop_token& stop = {});
 
 // What a fit of `model` corrects, against which reference, for a reviewer.
 std::string model_meaning(solver::Model model);
