@@ -9,6 +9,7 @@ add_library(rig_plot
   src/scatter.cpp
   src/timeline.cpp
   src/sphere_map.cpp
+  src/density.cpp
 )
 add_library(rig::plot ALIAS rig_plot)
 target_include_directories(rig_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -8,6 +8,7 @@
 
 #include "rig/plot/axis.h"
 #include "rig/plot/chart.h"
+#include "rig/plot/sphere_map.h"
 #include "rig/plot/svg.h"
 
 namespace rig::plot::detail {
@@ -42,5 +43,9 @@ struct ValueAxis {
 };
 ValueAxis value_axis(double lo, double hi, bool with_zero, double range_from, double range_to,
                      int target_count);
+
+// The sphere map's two discs with their titles, graticule and rim labels (sphere_map.cpp), for
+// the map of points and the map of densities alike.
+void draw_sphere_discs(Svg& svg, const SphereMapLayout& layout);
 
 }  // namespace rig::plot::detail

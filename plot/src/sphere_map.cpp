@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "chart_frame.h"
 #include "rig/plot/chart.h"
 
 namespace rig::plot {
@@ -69,15 +70,19 @@ void draw_disc(Svg& svg, Point c, double radius, bool upper) {
 
 }  // namespace
 
-std::string render_sphere_map(const SphereMap& map) {
-  const SphereMapLayout layout = layout_sphere_map(map);
-  Svg svg(map.width, map.height, map.label, "chart sphere-map");
+void detail::draw_sphere_discs(Svg& svg, const SphereMapLayout& layout) {
   svg.text({layout.upper_centre.x, 16}, "z \xE2\x89\xA5 0, seen from +z", Anchor::kMiddle,
            "axis-label");
   svg.text({layout.lower_centre.x, 16}, "z < 0, seen from \xE2\x88\x92z", Anchor::kMiddle,
            "axis-label");
   draw_disc(svg, layout.upper_centre, layout.radius, true);
   draw_disc(svg, layout.lower_centre, layout.radius, false);
+}
+
+std::string render_sphere_map(const SphereMap& map) {
+  const SphereMapLayout layout = layout_sphere_map(map);
+  Svg svg(map.width, map.height, map.label, "chart sphere-map");
+  detail::draw_sphere_discs(svg, layout);
   svg.begin_group("marks");
   for (const auto& m : layout.marks) {
     const auto& series = map.series[m.series];

@@ -181,6 +181,9 @@ svg rect[class^="series-"], svg rect.bar { stroke-width: 0.5; }
 svg .disc { fill: #fafafa; stroke: #333; stroke-width: 1; }
 svg .graticule { fill: none; stroke: #ccc; stroke-width: 0.6; }
 svg .mark { stroke-width: 0.8; }
+svg .density-1 { fill: #deebf7; } svg .density-2 { fill: #9ecae1; } svg .density-3 { fill: #6baed6; }
+svg .density-4 { fill: #3182bd; } svg .density-5 { fill: #08519c; }
+svg .highlight { fill: #d62728; stroke: #5a0f10; }
 )css";
 }
 
