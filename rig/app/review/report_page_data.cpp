@@ -1,6 +1,8 @@
 #include "review/report_page_data.h"
 
 #include <algorithm>
+#include <string_view>
+#include <unordered_map>
 
 #include "common/digest.h"
 #include "common/iso_time.h"
@@ -41,14 +43,21 @@ PageData read_page_data(const Report& report, const db::Store& store) {
   const std::vector<int> attempts = unstable_attempts(data.steps, data.events);
   for (std::size_t i = 0; i < data.step_views.size(); ++i)
     data.step_views[i].failed_attempts = attempts[i];
-  // The field each reading measured: its carrier step's average, else any step of that label.
+  // The field each reading measured: its carrier step's average, else any step of that label
+  // (the first in plan order of either). One index of the steps by label, built once: a scan
+  // of the steps per reading made a report of 10^5 readings take minutes (issue 25).
+  std::unordered_map<std::string_view, const db::StepRecord*> by_label;
+  by_label.reserve(data.steps.size());
+  for (const auto& s : data.steps) {
+    if (!s.mean_nT) continue;
+    const auto [it, added] = by_label.try_emplace(s.label, &s);
+    if (!added && s.phase == db::kCarrierPhase && it->second->phase != db::kCarrierPhase)
+      it->second = &s;
+  }
+  data.directions.reserve(report.fit.result.readings.size());
   for (const auto& r : report.fit.result.readings) {
-    const db::StepRecord* best = nullptr;
-    for (const auto& s : data.steps) {
-      if (s.label != r.label || !s.mean_nT) continue;
-      if (!best || (s.phase == db::kCarrierPhase && best->phase != db::kCarrierPhase)) best = &s;
-    }
-    data.directions.push_back(best ? best->mean_nT : std::nullopt);
+    const auto it = by_label.find(r.label);
+    data.directions.push_back(it == by_label.end() ? std::nullopt : it->second->mean_nT);
   }
   const auto& session = report.session;
   if (session.rig_profile) {
