@@ -22,7 +22,7 @@ constexpr int64_t kDefaultReadingRows = 1000;
 
 struct ReadingRowArgs {
   ReadingRows rows;
-  int64_t limit = kDefaultReadingRows;
+  std::optional<int64_t> limit;  // default: kDefaultReadingRows (text), 50 (html)
   bool all = false;
 };
 
@@ -34,20 +34,31 @@ struct FitArgs : app::FitChoices {
 
 // --offset, --limit and --all-readings of the per-reading table of the text report.
 void add_reading_rows(CLI::App* cmd, ReadingRowArgs* rows) {
-  cmd->add_option("--offset", rows->rows.offset, "Per-reading rows to skip (text report)")
+  cmd->add_option("--offset", rows->rows.offset, "Per-reading rows to skip (text and HTML report)")
       ->check(CLI::NonNegativeNumber);
   auto* limit = cmd->add_option("--limit", rows->limit,
-                                "Per-reading rows to print at most (text report; default " +
-                                    std::to_string(kDefaultReadingRows) + ")")
+                                "Per-reading rows to print at most (default " +
+                                    std::to_string(kDefaultReadingRows) +
+                                    " in the text report, 50 in the HTML one)")
                     ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--all-readings", rows->all, "Print every reading's row (text report)")
+  cmd->add_flag("--all-readings", rows->all, "Print every reading's row (text and HTML report)")
       ->excludes(limit);
 }
 
 ReadingRows rows_of(const ReadingRowArgs& args) {
   ReadingRows rows = args.rows;
-  if (!args.all) rows.limit = args.limit;
+  if (!args.all) rows.limit = args.limit.value_or(kDefaultReadingRows);
   return rows;
+}
+
+// The HTML report lists the worst readings and one page of them (its figures and summaries
+// are of every reading): --offset and --limit choose the page, as for the text report.
+app::ReadingPage html_page_of(const ReadingRowArgs& args) {
+  app::ReadingPage page;
+  page.offset = args.rows.offset;
+  if (args.all) page.limit = INT64_MAX;
+  if (args.limit) page.limit = *args.limit;
+  return page;
 }
 
 int run_fit(const GlobalOptions& global, const FitArgs& args) {
@@ -80,7 +91,8 @@ int run_report(const GlobalOptions& global, const ReportArgs& args) {
   const int64_t session = args.session.in(store);
   const app::Report report = app::load_report(store, session, args.fit);
   if (args.format == "html") {
-    const std::string page = app::render_report_html(report, store, std::nullopt, kVersion);
+    const std::string page =
+        app::render_report_html(report, store, std::nullopt, kVersion, html_page_of(args.rows));
     if (args.output.empty() || args.output == "-") {
       std::cout << page;
     } else {

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
-#include "rig/app/review/compare.h"
 #include "rig/app/fit/fits.h"
+#include "rig/app/review/compare.h"
 #include "rig/app/review/report.h"
 #include "rig/app/review/report_html.h"
 #include "rig/app/review/sessions.h"
@@ -18,6 +18,7 @@ namespace {
 using app::Html;
 
 constexpr int64_t kStepsPerPage = 200;
+constexpr int64_t kMaxReadingPage = 1000;  // rows of the report's reading table a page
 
 std::string steps_text(const app::SessionSummary& s) {
   if (s.steps_completed == s.steps) return std::to_string(s.steps);
@@ -372,7 +373,14 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
     const app::Report report = app::load_report(store, id, *shown);
     h.open("div", {{"class", "report"}, {"id", "report"}});
     h.element("h2", "Report of fit " + std::to_string(*shown));
-    h.raw(app::render_report_sections(report, store, std::nullopt, c.options.software_version));
+    // The reading table a page at a time (the steps section's own pager has offset= and
+    // limit=); the figures and summaries are of every reading.
+    app::ReadingPage page;
+    page.offset = int_param(req, "reading_offset", 0, 0, INT64_MAX);
+    page.limit = int_param(req, "reading_limit", page.limit, 1, kMaxReadingPage);
+    page.link = "/sessions/" + std::to_string(id) + "?fit=" + std::to_string(*shown) + "&";
+    h.raw(
+        app::render_report_sections(report, store, std::nullopt, c.options.software_version, page));
     h.close("div");
   }
   send_page(res, c, "Session " + std::to_string(id), h);

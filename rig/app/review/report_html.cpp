@@ -13,6 +13,7 @@
 #include <initializer_list>
 #include <map>
 
+#include "review/report_density.h"
 #include "review/report_page_data.h"
 #include "rig/app/common/html.h"
 #include "rig/app/review/sessions.h"
@@ -27,6 +28,8 @@
 namespace rig::app {
 namespace {
 
+using internal::kMaxMarks;
+using internal::kTableRows;
 using internal::PageData;
 using internal::read_page_data;
 
@@ -135,7 +138,11 @@ void section_verdict(Html& h, const Report& report, const std::optional<ReportVe
           rows, "key-figures");
   if (!r.outliers.empty()) {
     std::string list;
-    for (const auto& o : r.outliers) list += (list.empty() ? "" : ", ") + o;
+    for (std::size_t i = 0; i < std::min(r.outliers.size(), kTableRows); ++i)
+      list += (list.empty() ? "" : ", ") + r.outliers[i];
+    if (r.outliers.size() > kTableRows)
+      list += " and " + std::to_string(r.outliers.size() - kTableRows) + " more (" +
+              std::to_string(r.outliers.size()) + " in all; the per-reading table flags them)";
     h.element("p", "Outliers: " + list, {{"class", "warning"}});
   }
   for (const auto& w : r.warnings) h.element("p", "Warning: " + w, {{"class", "warning"}});
@@ -179,23 +186,119 @@ plot::BarChart after_chart(const FitResult& r, bool with_cv) {
   return chart;
 }
 
-void section_errors(Html& h, const Report& report) {
-  const FitResult& r = report.fit.result;
-  h.open("section", {{"id", "errors"}}).element("h2", "Total-field error, before and after");
-  if (r.readings.empty()) {
-    h.element("p", "This fit has no per-reading errors.", {{"class", "note"}}).close("section");
+// Past kMaxMarks readings: the before and after errors of each set as densities.
+void error_densities(Html& h, const FitResult& r, bool test) {
+  const std::string how = " per reading, as a density (" + std::to_string(r.readings.size()) +
+                          " readings: a cell's shade says how many fall in it); the " +
+                          std::to_string(internal::kWorstDrawn) +
+                          " worst by |after| drawn as points and named.";
+  h.figure(internal::error_density_svg(r, ReadingSet::kFit, false),
+           "Fit set: before compensation, |Fm| \xE2\x88\x92 |F|" + how);
+  h.figure(internal::error_density_svg(r, ReadingSet::kFit, true),
+           "Fit set: after compensation, |F^| \xE2\x88\x92 |F|" + how);
+  if (test)
+    h.figure(internal::error_density_svg(r, ReadingSet::kTest, true),
+             "Test set (readings not used by the fit): after compensation" + how);
+  else
+    h.element("p", "No test readings: the session holds none out.", {{"class", "note"}});
+}
+
+std::vector<std::string> reading_row(const solver::ReadingResult& x) {
+  return {x.label,
+          set_name(x.set),
+          fixed(x.before_nT, 1),
+          fixed(x.after_nT, 1),
+          x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-",
+          x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-",
+          x.outlier ? "outlier" : ""};
+}
+
+const std::vector<Column>& reading_columns() {
+  static const std::vector<Column> columns = {{"#", true},
+                                              {"label"},
+                                              {"set"},
+                                              {"before", true},
+                                              {"after", true},
+                                              {"left out", true},
+                                              {"|F^ \xE2\x88\x92 F|", true},
+                                              {""}};
+  return columns;
+}
+
+void reading_table(Html& h, const std::vector<solver::ReadingResult>& readings,
+                   const std::vector<std::size_t>& which, std::string_view css_class) {
+  std::vector<std::vector<std::string>> rows;
+  rows.reserve(which.size());
+  for (const std::size_t i : which) {
+    rows.push_back(reading_row(readings[i]));
+    rows.back().insert(rows.back().begin(), std::to_string(i + 1));
+  }
+  table(h, reading_columns(), rows, css_class);
+}
+
+// The way to the other readings: links on a page that has them, else the command line.
+void reading_pager(Html& h, const Report& report, const ReadingPage& page, std::size_t first,
+                   std::size_t end, std::size_t n) {
+  const auto limit = static_cast<std::size_t>(std::max<int64_t>(1, page.limit));
+  if (page.link.empty()) {
+    const std::string fit = report.fit.id ? " --fit " + std::to_string(report.fit.id) : "";
+    h.element("p",
+              "The other " + std::to_string(n - (end - first)) + " readings: rig report " +
+                  std::to_string(report.session.id) + fit + " --format html --offset " +
+                  std::to_string(end < n ? end : 0) + " --limit " + std::to_string(limit) +
+                  " (or as text, rig report " + std::to_string(report.session.id) + fit +
+                  " --offset N --limit M).",
+              {{"class", "note pager"}});
     return;
   }
-  const bool cv = std::any_of(r.readings.begin(), r.readings.end(),
-                              [](const auto& x) { return x.cv_after_nT.has_value(); });
+  const auto href = [&](std::size_t offset) {
+    return page.link + "reading_offset=" + std::to_string(offset) +
+           "&reading_limit=" + std::to_string(limit) + "#errors";
+  };
+  h.open("p", {{"class", "pager readings-pager"}});
+  if (first > 0) h.element("a", "previous", {{"href", href(first > limit ? first - limit : 0)}});
+  if (first > 0 && end < n) h.raw(" ");
+  if (end < n) h.element("a", "next", {{"href", href(end)}});
+  h.close("p");
+}
+
+// Every reading's row for a few of them; for more, the worst and one page, with the way on.
+void reading_tables(Html& h, const Report& report, const ReadingPage& page) {
+  const auto& readings = report.fit.result.readings;
+  const std::size_t n = readings.size();
+  const std::size_t first =
+      std::min(n, static_cast<std::size_t>(std::max<int64_t>(0, page.offset)));
+  const std::size_t end =
+      std::min(n, first + static_cast<std::size_t>(std::max<int64_t>(0, page.limit)));
+  std::vector<std::size_t> shown(end - first);
+  for (std::size_t i = 0; i < shown.size(); ++i) shown[i] = first + i;
+  if (first == 0 && end == n) {
+    h.open("details").element("summary", "Per reading, nT");
+    reading_table(h, readings, shown, "readings");
+    h.close("details");
+    return;
+  }
+  // Opened when a page was asked for: the reader followed a link to it.
+  h.open("details", {{"open", page.offset > 0 || !page.link.empty() ? "open" : ""}});
+  h.element("summary", "Per reading, nT: the " + std::to_string(std::min(n, kTableRows)) +
+                           " worst and readings " + std::to_string(first + 1) + " to " +
+                           std::to_string(end) + " of " + std::to_string(n));
+  h.element("h3", "The worst by |after|");
+  reading_table(h, readings, internal::worst_readings(readings, kTableRows), "worst-readings");
+  h.element("h3", "Readings " + std::to_string(first + 1) + " to " + std::to_string(end) + " of " +
+                      std::to_string(n) + ", in the fit's order");
+  reading_table(h, readings, shown, "readings");
+  reading_pager(h, report, page, first, end, n);
+  h.close("details");
+}
+
+void error_charts(Html& h, const FitResult& r, bool cv, bool test) {
   h.figure(plot::render_bar_chart(error_chart(r, ReadingSet::kFit, cv)),
            "Fit set: before |Fm| \xE2\x88\x92 |F|, after |F^| \xE2\x88\x92 |F|" +
                std::string(cv ? ", and after with the reading left out of the fit (" +
                                     r.cross_validation_method + ")"
                               : "") +
                ".");
-  const bool test = std::any_of(r.readings.begin(), r.readings.end(),
-                                [](const auto& x) { return x.set == ReadingSet::kTest; });
   if (test)
     h.figure(plot::render_bar_chart(error_chart(r, ReadingSet::kTest, false)),
              "Test set: readings not used by the fit.");
@@ -204,7 +307,9 @@ void section_errors(Html& h, const Report& report) {
   h.figure(plot::render_bar_chart(after_chart(r, cv)),
            std::string("After compensation only, on its own scale: the fit readings") +
                (test ? ", then the test readings." : "."));
+}
 
+void summary_table(Html& h, const FitResult& r) {
   std::vector<std::vector<std::string>> rows;
   const auto add = [&](const std::string& set, const solver::SetSummary& s) {
     for (const auto* e : {&s.before, &s.after})
@@ -225,23 +330,27 @@ void section_errors(Html& h, const Report& report) {
          {"rms", true},
          {"max |e|", true}},
         rows);
-  rows.clear();
-  for (const auto& x : r.readings)
-    rows.push_back({x.label, set_name(x.set), fixed(x.before_nT, 1), fixed(x.after_nT, 1),
-                    x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-",
-                    x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-",
-                    x.outlier ? "outlier" : ""});
-  h.open("details").element("summary", "Per reading, nT");
-  table(h,
-        {{"label"},
-         {"set"},
-         {"before", true},
-         {"after", true},
-         {"left out", true},
-         {"|F^ \xE2\x88\x92 F|", true},
-         {""}},
-        rows);
-  h.close("details").close("section");
+}
+
+void section_errors(Html& h, const Report& report, const ReadingPage& page) {
+  const FitResult& r = report.fit.result;
+  h.open("section", {{"id", "errors"}}).element("h2", "Total-field error, before and after");
+  if (r.readings.empty()) {
+    h.element("p", "This fit has no per-reading errors.", {{"class", "note"}}).close("section");
+    return;
+  }
+  const bool cv = std::any_of(r.readings.begin(), r.readings.end(),
+                              [](const auto& x) { return x.cv_after_nT.has_value(); });
+  const bool test = std::any_of(r.readings.begin(), r.readings.end(),
+                                [](const auto& x) { return x.set == ReadingSet::kTest; });
+  if (r.readings.size() > kMaxMarks) {
+    error_densities(h, r, test);
+  } else {
+    error_charts(h, r, cv, test);
+  }
+  summary_table(h, r);
+  reading_tables(h, report, page);
+  h.close("section");
 }
 
 void section_residuals(Html& h, const Report& report) {
@@ -255,8 +364,15 @@ void section_residuals(Html& h, const Report& report) {
                                   plot::Marker::kTriangle};
   for (int a = 0; a < 3; ++a)
     chart.series.push_back({axes[a], std::string("axis-") + axes[a], markers[a], {}, {}});
+  // Past kMaxMarks readings a density (which needs only to know there are residuals).
+  const bool dense = r.readings.size() > kMaxMarks;
   for (std::size_t i = 0; i < r.readings.size(); ++i) {
     const auto& x = r.readings[i];
+    if (dense) {
+      if (!x.vector_residual_nT) continue;
+      chart.series[0].points.push_back({0, 0});
+      break;
+    }
     chart.x_categories.push_back(x.label);
     if (!x.vector_residual_nT) continue;
     for (int a = 0; a < 3; ++a) {
@@ -271,6 +387,13 @@ void section_residuals(Html& h, const Report& report) {
     h.element("p",
               "No vector residuals: the references are totals only (or the fit has no readings).",
               {{"class", "note"}});
+  else if (dense)
+    h.figure(internal::residual_density_svg(r),
+             "Residual of the corrected field against the reference, F^ \xE2\x88\x92 F, the "
+             "sensor axes x, y and z pooled, as a density against the reading's number in the "
+             "fit's order; the " +
+                 std::to_string(internal::kWorstDrawn) +
+                 " worst by |after| drawn as points at their largest component.");
   else
     h.figure(plot::render_scatter(chart),
              "Residual of the corrected field against the reference, F^ \xE2\x88\x92 F, sensor "
@@ -281,6 +404,25 @@ void section_residuals(Html& h, const Report& report) {
 void section_coverage(Html& h, const Report& report, const PageData& data) {
   const FitResult& r = report.fit.result;
   h.open("section", {{"id", "coverage"}}).element("h2", "Coverage of the sphere");
+  if (r.readings.size() > kMaxMarks) {
+    const bool any = std::any_of(data.directions.begin(), data.directions.end(),
+                                 [](const auto& d) { return d.has_value(); });
+    if (any)
+      h.figure(internal::coverage_density_svg(r, data.directions),
+               "Direction of the measured field Fm in the sensor frame at each of the " +
+                   std::to_string(r.readings.size()) +
+                   " readings, as a density (a cell's shade says how many fall in it), "
+                   "Lambert azimuthal equal-area, one disc per hemisphere seen from outside; the " +
+                   std::to_string(internal::kWorstDrawn) + " worst by |after| drawn as points." +
+                   (r.sphere_coverage ? " The fit's sphere coverage (share of the 20 icosahedron "
+                                        "faces hit): " +
+                                            fixed(100 * *r.sphere_coverage, 0) + "%."
+                                      : std::string()));
+    else
+      h.element("p", "No measured field directions for this fit's readings.", {{"class", "note"}});
+    h.close("section");
+    return;
+  }
   plot::SphereMap map;
   map.label = "Field directions in the sensor frame, Lambert azimuthal equal-area";
   map.series = {{"fit", "set-fit", {}, {}}, {"test", "set-test", {}, {}}};
@@ -413,6 +555,9 @@ void section_timeline(Html& h, const PageData& data) {
   chart.marks_row = "events";
   std::map<std::string, std::size_t> rows;
   std::vector<std::vector<std::string>> table_rows;
+  // A long session's steps and events: the first kTableRows of each listed, the rest named.
+  const std::size_t listed_steps =
+      data.steps.size() > 2 * kTableRows ? kTableRows : data.steps.size();
   for (const auto& v : data.step_views) {
     const db::StepRecord& s = data.steps[v.step];
     const int step_retries = std::max(0, v.failed_attempts - (s.unstable ? 1 : 0));
@@ -430,11 +575,12 @@ void section_timeline(Html& h, const PageData& data) {
                (step_retries ? ", " + std::to_string(step_retries) + " retries" : "") +
                (s.unstable ? ", stored unstable" : "")});
     }
-    table_rows.push_back({std::to_string(s.index), s.phase, s.label, set_name(s.set),
-                          s.started.value_or("-"), s.finished.value_or("-"),
-                          v.start_s && v.end_s ? fixed(*v.end_s - *v.start_s, 2) : "-",
-                          std::to_string(s.sample_count), std::to_string(step_retries),
-                          std::string(db::to_string(s.status)) + (s.unstable ? ", unstable" : "")});
+    if (table_rows.size() < listed_steps)
+      table_rows.push_back(
+          {std::to_string(s.index), s.phase, s.label, set_name(s.set), s.started.value_or("-"),
+           s.finished.value_or("-"), v.start_s && v.end_s ? fixed(*v.end_s - *v.start_s, 2) : "-",
+           std::to_string(s.sample_count), std::to_string(step_retries),
+           std::string(db::to_string(s.status)) + (s.unstable ? ", unstable" : "")});
   }
   for (std::size_t i = 0; i < data.events.size(); ++i)
     if (data.event_s[i] && !chart.spans.empty())
@@ -466,13 +612,28 @@ void section_timeline(Html& h, const PageData& data) {
            {"retries", true},
            {"status"}},
           table_rows, "steps");
+    if (listed_steps < data.steps.size())
+      h.element("p",
+                "The first " + std::to_string(listed_steps) + " of " +
+                    std::to_string(data.steps.size()) + " steps; the others with rig show " +
+                    std::to_string(data.steps.empty() ? 0 : data.steps.front().session_id) +
+                    " --offset N --limit M, or the session page's steps.",
+                {{"class", "note"}});
     h.close("details");
   }
   table_rows.clear();
-  for (const auto& e : data.events) table_rows.push_back({e.time, e.kind, e.message});
+  const std::size_t listed_events =
+      data.events.size() > 2 * kTableRows ? kTableRows : data.events.size();
+  for (std::size_t i = 0; i < listed_events; ++i)
+    table_rows.push_back({data.events[i].time, data.events[i].kind, data.events[i].message});
   if (!table_rows.empty()) {
     h.element("h3", "Events");
     table(h, {{"time"}, {"kind"}, {"message"}}, table_rows, "events");
+    if (listed_events < data.events.size())
+      h.element("p",
+                "The first " + std::to_string(listed_events) + " of " +
+                    std::to_string(data.events.size()) + " events.",
+                {{"class", "note"}});
   }
   h.close("section");
 }
@@ -560,11 +721,11 @@ std::string report_html_css() { return std::string(plot::plot_css()) + std::stri
 
 std::string render_report_sections(const Report& report, const db::Store& store,
                                    const std::optional<ReportVerdict>& verdict,
-                                   const std::string& software_version) {
+                                   const std::string& software_version, const ReadingPage& page) {
   const PageData data = read_page_data(report, store);
   Html h;
   section_verdict(h, report, verdict);
-  section_errors(h, report);
+  section_errors(h, report, page);
   section_residuals(h, report);
   section_coverage(h, report, data);
   section_parameters(h, report);
@@ -575,7 +736,7 @@ std::string render_report_sections(const Report& report, const db::Store& store,
 
 std::string render_report_html(const Report& report, const db::Store& store,
                                const std::optional<ReportVerdict>& verdict,
-                               const std::string& software_version) {
+                               const std::string& software_version, const ReadingPage& page) {
   const db::SessionRecord& s = report.session;
   const std::string title =
       "rig report: session " + std::to_string(s.id) + ", fit " + std::to_string(report.fit.id);
@@ -597,7 +758,7 @@ std::string render_report_html(const Report& report, const db::Store& store,
                 std::string(solver::to_string(report.fit.result.model)) + ", " + report.fit.created,
             {{"class", "subtitle"}});
   h.close("header").open("main");
-  h.raw(render_report_sections(report, store, verdict, software_version));
+  h.raw(render_report_sections(report, store, verdict, software_version, page));
   h.close("main").close("body").close("html").raw("\n");
   return std::move(h).str();
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -32,6 +33,17 @@ inline constexpr std::array<std::string_view, 7> kReportHtmlSections = {
 inline constexpr std::array<std::string_view, 4> kReportHtmlFigureSections = {
     "errors", "residuals", "coverage", "timeline"};
 
+// Which rows of the per-reading table a page lists beside the worst readings (the figures
+// and summaries are of every reading whatever the page): from `offset` in the fit's order, at
+// most `limit`. `link` is the way to another page for a front end with links (rig serve:
+// "/sessions/1?fit=2&", to which reading_offset= and reading_limit= are added); without one,
+// the page names the command line's --offset and --limit.
+struct ReadingPage {
+  int64_t offset = 0;
+  int64_t limit = 50;
+  std::string link{};
+};
+
 // The page for `report`. Its verdict is `verdict` when given, else the fit's stored status,
 // reasons and acceptance. Reads the session's steps and events from `store` (the timeline, the
 // retries, and the measured field directions the coverage map shows). `software_version` is
@@ -39,13 +51,14 @@ inline constexpr std::array<std::string_view, 4> kReportHtmlFigureSections = {
 // db::NotFound when the session is no longer in the store.
 std::string render_report_html(const Report& report, const db::Store& store,
                                const std::optional<ReportVerdict>& verdict,
-                               const std::string& software_version);
+                               const std::string& software_version, const ReadingPage& page = {});
 
 // The same report for a page of another front end (rig serve's session page): the sections
 // alone, in kReportHtmlSections order, and the stylesheet they are drawn with.
 std::string render_report_sections(const Report& report, const db::Store& store,
                                    const std::optional<ReportVerdict>& verdict,
-                                   const std::string& software_version);
+                                   const std::string& software_version,
+                                   const ReadingPage& page = {});
 std::string report_html_css();
 
 // The class (in report_html_css) that colours a fit by its standing: green accepted, a
