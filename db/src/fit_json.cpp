@@ -77,7 +77,9 @@ json decomposition_json(const solver::Decomposition& d) {
           {"orthogonality_given", d.orthogonality_given}};
 }
 
-json reading_json(const solver::ReadingResult& r) {
+}  // namespace
+
+json to_json(const solver::ReadingResult& r) {
   return {{"label", r.label},
           {"set", std::string(to_string(r.set))},
           {"before_nT", number(r.before_nT)},
@@ -86,6 +88,8 @@ json reading_json(const solver::ReadingResult& r) {
           {"vector_residual_nT", optional(r.vector_residual_nT, vec_json)},
           {"outlier", r.outlier}};
 }
+
+namespace {
 
 json numbers_json(const std::vector<double>& values) {
   json out = json::array();
@@ -484,7 +488,7 @@ json to_json(const solver::FitResult& result, bool with_readings) {
   }
   json readings = json::array();
   if (with_readings)
-    for (const auto& r : result.readings) readings.push_back(reading_json(r));
+    for (const auto& r : result.readings) readings.push_back(to_json(r));
   json out = {{"model", std::string(to_string(result.model))},
               {"loss", std::string(to_string(result.loss))},
               {"loss_scale_nT", number(result.loss_scale_nT)},

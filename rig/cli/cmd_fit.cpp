@@ -72,7 +72,7 @@ int run_fit(const GlobalOptions& global, const FitArgs& args) {
   if (!args.dry_run && report.fit.status == db::FitStatus::kRejected)
     std::cerr << "rig: fit " << report.fit.id << " stored REJECTED: export refuses it\n";
   if (global.json)
-    print_json(app::report_json(report));
+    app::write_report_json(report, std::cout);
   else
     print_report_text(std::cout, report, rows_of(args.rows));
   return 0;
@@ -110,7 +110,7 @@ int run_report(const GlobalOptions& global, const ReportArgs& args) {
   }
   if (!args.output.empty()) throw std::invalid_argument("-o is for --format html");
   if (global.json || args.format == "json")
-    print_json(app::report_json(report));
+    app::write_report_json(report, std::cout);
   else
     print_report_text(std::cout, report, rows_of(args.rows));
   return 0;

@@ -18,8 +18,10 @@ namespace {
 std::string duration_text(double seconds) {
   const int s = static_cast<int>(seconds + 0.5);
   char text[32];
-  if (s >= 3600) std::snprintf(text, sizeof text, "%dh%02dm", s / 3600, (s / 60) % 60);
-  else std::snprintf(text, sizeof text, "%dm%02ds", s / 60, s % 60);
+  if (s >= 3600)
+    std::snprintf(text, sizeof text, "%dh%02dm", s / 3600, (s / 60) % 60);
+  else
+    std::snprintf(text, sizeof text, "%dm%02ds", s / 60, s % 60);
   return text;
 }
 
@@ -35,10 +37,18 @@ void on_stop_signal(int signal) {
   if (g_last_signal == 0) g_last_signal = signal;
   if (!g_stop) return;
   switch (signal) {  // atomics only: async-signal-safe
-    case SIGTERM: g_stop->request("terminated (SIGTERM)"); break;
-    case SIGHUP: g_stop->request("hangup (SIGHUP: the terminal or SSH session went away)"); break;
-    case SIGQUIT: g_stop->abandon("quit (SIGQUIT)"); break;
-    default: g_stop->request(procedures::StopRequest::kOperatorStop); break;
+    case SIGTERM:
+      g_stop->request("terminated (SIGTERM)");
+      break;
+    case SIGHUP:
+      g_stop->request("hangup (SIGHUP: the terminal or SSH session went away)");
+      break;
+    case SIGQUIT:
+      g_stop->abandon("quit (SIGQUIT)");
+      break;
+    default:
+      g_stop->request(procedures::StopRequest::kOperatorStop);
+      break;
   }
 }
 
@@ -103,10 +113,9 @@ void ProgressPrinter::note(const std::string& message) {
 
 void ProgressPrinter::progress(const procedures::Progress& p) {
   using procedures::RunState;
-  const bool step_state = p.attitude && (p.state == RunState::kMoving ||
-                                         p.state == RunState::kSettling ||
-                                         p.state == RunState::kSampling ||
-                                         p.state == RunState::kStoring);
+  const bool step_state =
+      p.attitude && (p.state == RunState::kMoving || p.state == RunState::kSettling ||
+                     p.state == RunState::kSampling || p.state == RunState::kStoring);
   std::lock_guard lock(mutex_);
   if (!step_state) {
     close_line();
@@ -117,8 +126,8 @@ void ProgressPrinter::progress(const procedures::Progress& p) {
   }
   const auto& a = p.attitude->attitude;
   char text[320];
-  std::snprintf(text, sizeof text, "%s %d/%d %s (%.1f, %.1f, %.1f) %s%s%s", p.phase.c_str(),
-                p.step, p.steps, p.attitude->label.c_str(), a.phi_deg, a.gamma_deg, a.theta_deg,
+  std::snprintf(text, sizeof text, "%s %d/%d %s (%.1f, %.1f, %.1f) %s%s%s", p.phase.c_str(), p.step,
+                p.steps, p.attitude->label.c_str(), a.phi_deg, a.gamma_deg, a.theta_deg,
                 std::string(procedures::to_string(p.state)).c_str(), p.message.empty() ? "" : ": ",
                 p.message.c_str());
   std::string line = text;
@@ -168,7 +177,8 @@ StopOnSignals::StopOnSignals() {
 }
 
 StopOnSignals::~StopOnSignals() {
-  for (std::size_t i = 0; i < kStopSignals.size(); ++i) sigaction(kStopSignals[i], &old_[i], nullptr);
+  for (std::size_t i = 0; i < kStopSignals.size(); ++i)
+    sigaction(kStopSignals[i], &old_[i], nullptr);
   g_stop = nullptr;
 }
 
@@ -212,11 +222,14 @@ int finish_run(const GlobalOptions& global, int64_t session_id, const app::RunRe
   std::cerr << "session " << session_id << " completed: " << outcome.steps_total << " steps ("
             << outcome.steps_already_done << " from before)\n";
   if (!result.report) {
-    if (global.json) print_json({{"session", session_id}, {"status", "completed"}, {"fit", nullptr}});
+    if (global.json)
+      print_json({{"session", session_id}, {"status", "completed"}, {"fit", nullptr}});
     return kExitOk;
   }
-  if (global.json) print_json(app::report_json(*result.report));
-  else print_report_text(std::cout, *result.report);
+  if (global.json)
+    app::write_report_json(*result.report, std::cout);
+  else
+    print_report_text(std::cout, *result.report);
   return kExitOk;
 }
 

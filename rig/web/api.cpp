@@ -8,6 +8,7 @@
 //   GET /api/sessions/ID/fits                     rig fits --json
 //   GET /api/sessions/ID/report                   rig report --json (the accepted fit, else the
 //   latest) GET /api/sessions/ID/fits/N/report            rig report --json --fit N
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "rig/app/fit/fits.h"
@@ -23,6 +24,35 @@ namespace {
 using nlohmann::json;
 
 constexpr int64_t kMaxStepPage = 10000;
+
+// GET .../report: the fit found (or the JSON error) before the first byte, then the report
+// written chunk by chunk as the client reads it (app::write_report_json), not a DOM of every
+// reading; a client that goes away ends the writing.
+httplib::Server::Handler report_route(const Context& context, bool fit_in_path) {
+  return [&context, fit_in_path](const httplib::Request& req, httplib::Response& res) {
+    std::shared_ptr<const app::Report> report;
+    try {
+      const db::Store store = context.open(app::StoreAccess::kRead);
+      const std::optional<int64_t> fit =
+          fit_in_path ? std::optional<int64_t>(id_match(req, 2)) : std::nullopt;
+      report = std::make_shared<const app::Report>(app::load_report(store, id_match(req), fit));
+    } catch (...) {
+      const Failure failure = current_failure();
+      send_json(res, {{"error", failure.message}, {"status", failure.status}}, failure.status);
+      return;
+    }
+    res.status = 200;
+    res.set_chunked_content_provider(
+        "application/json", [report](std::size_t, httplib::DataSink& sink) {
+          if (!app::write_report_json(*report, [&sink](std::string_view piece) {
+                return sink.write(piece.data(), piece.size());
+              }))
+            return false;  // the client went away
+          sink.done();
+          return true;
+        });
+  };
+}
 
 }  // namespace
 
@@ -86,16 +116,8 @@ void add_api_routes(httplib::Server& server, const Context& context) {
                return json{{"session", id},
                            {"fits", app::fits_json(store.fits(id, db::FitReadings::kWithout))}};
              }));
-  server.Get(R"(/api/sessions/(\d+)/report)",
-             json_route(context, [](const Context& c, const httplib::Request& req) {
-               const db::Store store = c.open(app::StoreAccess::kRead);
-               return app::report_json(app::load_report(store, id_match(req)));
-             }));
-  server.Get(R"(/api/sessions/(\d+)/fits/(\d+)/report)",
-             json_route(context, [](const Context& c, const httplib::Request& req) {
-               const db::Store store = c.open(app::StoreAccess::kRead);
-               return app::report_json(app::load_report(store, id_match(req), id_match(req, 2)));
-             }));
+  server.Get(R"(/api/sessions/(\d+)/report)", report_route(context, false));
+  server.Get(R"(/api/sessions/(\d+)/fits/(\d+)/report)", report_route(context, true));
   // Anything else under /api/ is a JSON 404, not a page.
   server.Get(R"(/api/.*)",
              json_route(context, [](const Context&, const httplib::Request& req) -> json {

@@ -6,6 +6,7 @@ target_sources(rig_app PRIVATE
   report.cpp
   report_html.cpp
   report_page_data.cpp
+  report_stream.cpp
   report_density.cpp
   session_admin.cpp
   sessions.cpp

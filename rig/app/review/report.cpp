@@ -69,7 +69,9 @@ nlohmann::json fit_brief_json(const std::optional<FitBrief>& fit) {
           {"reasons", fit->reasons}};
 }
 
-nlohmann::json report_json(const Report& report) {
+nlohmann::json report_json(const Report& report) { return report_json(report, true); }
+
+nlohmann::json report_json(const Report& report, bool with_readings) {
   const db::FitRecord& fit = report.fit;
   return {{"session", report.session.id},
           {"fit", fit.id == 0 ? nlohmann::json(nullptr) : nlohmann::json(fit.id)},  // 0: not stored
@@ -82,7 +84,7 @@ nlohmann::json report_json(const Report& report) {
           {"newer_candidate", fit_brief_json(report.newer_candidate)},
           {"created", report.fit.created},
           {"options", db::to_json(report.fit.options)},
-          {"result", db::to_json(report.fit.result)}};
+          {"result", db::to_json(report.fit.result, with_readings)}};
 }
 
 }  // namespace rig::app

@@ -3,9 +3,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
+#include <ostream>
+#include <stop_token>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rig/db/store.h"
@@ -55,6 +59,20 @@ Report load_report(const db::Store& store, int64_t session_id,
 // {"id", "model", "after_rms_nT", "standing", "standing_text"}), "created", "options",
 // "result"}.
 nlohmann::json report_json(const Report& report);
+// The same without the result's "readings" (the head a streamed report is written around).
+nlohmann::json report_json(const Report& report, bool with_readings);
 nlohmann::json fit_brief_json(const std::optional<FitBrief>& fit);
+
+// Where streamed text goes, piece by piece: false when its reader went away (a web client
+// gone), and the writer stops.
+using TextSink = std::function<bool(std::string_view)>;
+
+// report_json(report) as text, as the command line prints a document (dump(2) and a newline),
+// the head through nlohmann and the result's "readings" element by element (issue 25): the
+// memory of a block of readings, not of a DOM of the session, and the same document when
+// parsed. Returns false when the sink refused a piece (nothing more is written). Between blocks
+// of readings, throws Cancelled when `stop` was asked for (common/cancel.h).
+bool write_report_json(const Report& report, const TextSink& sink, std::stop_token stop = {});
+void write_report_json(const Report& report, std::ostream& out, std::stop_token stop = {});
 
 }  // namespace rig::app

@@ -1,0 +1,92 @@
+// The JSON report streamed (issue 25): the same document as report_json, byte for byte as the
+// command line printed it, on the databases rig wrote at schemas v4, v5 and v8 and on 10^5
+// readings; a sink that refuses a piece and a stop asked for end the writing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "app_test_util.h"
+#include "generated_readings.h"
+#include "rig/app/common/cancel.h"
+#include "rig/app/fit/fit_request.h"
+#include "rig/app/review/report.h"
+
+namespace rig::app::testing {
+namespace {
+
+using rig::testing::TempDir;
+
+std::string streamed(const Report& report) {
+  std::string text;
+  EXPECT_TRUE(write_report_json(report, [&text](std::string_view piece) {
+    text += piece;
+    return true;
+  }));
+  return text;
+}
+
+// Every fit of every session of `store`, streamed and as a DOM.
+int expect_every_fit_streams_as_its_document(const db::Store& store) {
+  int compared = 0;
+  for (const auto& session : store.sessions())
+    for (const auto& fit : store.fits(session.id)) {
+      const Report report{session, fit};
+      const std::string text = streamed(report);
+      const nlohmann::json document = report_json(report);
+      EXPECT_EQ(nlohmann::json::parse(text), document) << "session " << session.id;
+      EXPECT_EQ(text, document.dump(2) + "\n") << "session " << session.id;
+      ++compared;
+    }
+  return compared;
+}
+
+class ReportStream : public ::testing::Test {
+ protected:
+  TempDir dir_;
+
+  db::Store fixture(const std::string& name) {
+    const std::filesystem::path copy = dir_ / std::filesystem::path(name).filename();
+    std::filesystem::copy_file(kData + "/" + name, copy);
+    return open_store(copy, StoreAccess::kWrite);  // migrated to today's schema
+  }
+};
+
+TEST_F(ReportStream, IsTheDocumentOfEveryFitOfTheV4V5AndV8Databases) {
+  for (const std::string name : {"schema-v4/v4.db", "schema-v5/v5.db", "schema-v8/v8.db"}) {
+    const db::Store store = fixture(name);
+    EXPECT_GT(expect_every_fit_streams_as_its_document(store), 0) << name << " has no fit";
+  }
+}
+
+TEST_F(ReportStream, IsTheDocumentOfAFitOfAHundredThousandReadings) {
+  db::Store store = open_store(dir_ / "rig.db", StoreAccess::kCreate);
+  db::NewSession s;
+  s.source = "import";
+  const int64_t id = store.create_session(s);
+  store.add_readings(id, rig::testing::generated_pairs(100000));
+  fit_and_store(store, id, fit_request({}, store.session(id)));
+  ASSERT_EQ(store.fit(id).result.readings.size(), 100000u);
+  EXPECT_EQ(expect_every_fit_streams_as_its_document(store), 1);
+}
+
+TEST_F(ReportStream, StopsWhenTheSinkRefusesAndWhenAStopIsAsked) {
+  db::Store store = open_store(dir_ / "rig.db", StoreAccess::kCreate);
+  db::NewSession s;
+  s.source = "import";
+  const int64_t id = store.create_session(s);
+  store.add_readings(id, rig::testing::generated_pairs(20000));
+  fit_and_store(store, id, fit_request({}, store.session(id)));
+  const Report report = load_report(store, id);
+  int pieces = 0;
+  EXPECT_FALSE(write_report_json(report, [&pieces](std::string_view) { return ++pieces < 2; }));
+  EXPECT_EQ(pieces, 2) << "nothing more written after a refusal";
+  std::stop_source stop;
+  stop.request_stop();
+  EXPECT_THROW(write_report_json(
+                   report, [](std::string_view) { return true; }, stop.get_token()),
+               Cancelled);
+}
+
+}  // namespace
+}  // namespace rig::app::testing
