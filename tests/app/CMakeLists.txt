@@ -4,7 +4,6 @@ rig_test(app_tests
           lease_test.cpp report_html_test.cpp report_scale_test.cpp report_stream_test.cpp
           which_fit_test.cpp
   LIBS rig::app rig::test_support
-  UNITY_ALONE lease_test.cpp  # its kQuick6 and kSpeed are run_test.cpp's names too
-              report_scale_test.cpp)  # its count() and section() are report_html_test.cpp's
+  UNITY_ALONE lease_test.cpp)  # its kQuick6 and kSpeed are run_test.cpp's names too
 target_compile_definitions(app_tests PRIVATE
   RIG_PROCEDURES_DIR="${PROJECT_SOURCE_DIR}/procedures/examples")

@@ -3,9 +3,12 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
+#include "generated_readings.h"
 #include "process.h"
 #include "rig/app/common/store_access.h"
+#include "rig/app/fit/fit_request.h"
 #include "rig/db/csv_import.h"
 
 namespace rig::app::testing {
@@ -16,6 +19,30 @@ inline const std::string kData = RIG_TEST_DATA_DIR;
 inline int64_t import_paper(db::Store& store) {
   const std::string file = kData + "/paper-table1.csv";
   return db::import_readings(store, file, db::parse_reading_csv(file), {}).session_id;
+}
+
+// An imported session of n generated readings (generated_readings.h), fitted with the
+// defaults and stored; returns the id.
+inline int64_t import_generated(db::Store& store, std::size_t n) {
+  db::NewSession session;
+  session.source = "import";
+  const int64_t id = store.create_session(session);
+  store.add_readings(id, rig::testing::generated_pairs(n));
+  fit_and_store(store, id, fit_request({}, store.session(id)));
+  return id;
+}
+
+inline int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The text between <section id="id" and its </section>.
+inline std::string section(const std::string& html, std::string_view id) {
+  const auto at = html.find("<section id=\"" + std::string(id) + "\"");
+  if (at == std::string::npos) return {};
+  return html.substr(at, html.find("</section>", at) - at);
 }
 
 }  // namespace rig::app::testing

@@ -6,8 +6,8 @@
 #include <thread>
 
 #include "app_test_util.h"
-#include "rig/app/fit/fit_request.h"
 #include "rig/app/common/profiles.h"
+#include "rig/app/fit/fit_request.h"
 
 namespace rig::app::testing {
 namespace {
@@ -16,19 +16,6 @@ using rig::testing::TempDir;
 
 const std::string kScript = "<script>alert(1)</script>";
 const std::string kImg = "\"><img src=x onerror=alert(1)>";
-
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
-// The text between <section id="id" and its </section>.
-std::string section(const std::string& html, std::string_view id) {
-  const auto at = html.find("<section id=\"" + std::string(id) + "\"");
-  if (at == std::string::npos) return {};
-  return html.substr(at, html.find("</section>", at) - at);
-}
 
 class ReportHtml : public ::testing::Test {
  protected:

@@ -5,26 +5,12 @@
 #include <chrono>
 
 #include "app_test_util.h"
-#include "generated_readings.h"
-#include "rig/app/fit/fit_request.h"
 #include "rig/app/review/report_html.h"
 
 namespace rig::app::testing {
 namespace {
 
 using rig::testing::TempDir;
-
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
-std::string section(const std::string& html, std::string_view id) {
-  const auto at = html.find("<section id=\"" + std::string(id) + "\"");
-  if (at == std::string::npos) return {};
-  return html.substr(at, html.find("</section>", at) - at);
-}
 
 std::string one_decimal(double v) {
   char text[64];
@@ -38,14 +24,7 @@ class LargeReport : public ::testing::Test {
   TempDir dir_;
   db::Store store_ = open_store(dir_ / "rig.db", StoreAccess::kCreate);
 
-  Report fitted() {
-    db::NewSession s;
-    s.source = "import";
-    const int64_t id = store_.create_session(s);
-    store_.add_readings(id, rig::testing::generated_pairs(kReadings));
-    fit_and_store(store_, id, fit_request({}, store_.session(id)));
-    return load_report(store_, id);
-  }
+  Report fitted() { return load_report(store_, import_generated(store_, kReadings)); }
 };
 
 TEST_F(LargeReport, OfAHundredThousandReadingsIsBoundedAndStatesTheSolversFigures) {

@@ -7,9 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app_test_util.h"
-#include "generated_readings.h"
 #include "rig/app/common/cancel.h"
-#include "rig/app/fit/fit_request.h"
 #include "rig/app/review/report.h"
 
 namespace rig::app::testing {
@@ -61,23 +59,14 @@ TEST_F(ReportStream, IsTheDocumentOfEveryFitOfTheV4V5AndV8Databases) {
 
 TEST_F(ReportStream, IsTheDocumentOfAFitOfAHundredThousandReadings) {
   db::Store store = open_store(dir_ / "rig.db", StoreAccess::kCreate);
-  db::NewSession s;
-  s.source = "import";
-  const int64_t id = store.create_session(s);
-  store.add_readings(id, rig::testing::generated_pairs(100000));
-  fit_and_store(store, id, fit_request({}, store.session(id)));
+  const int64_t id = import_generated(store, 100000);
   ASSERT_EQ(store.fit(id).result.readings.size(), 100000u);
   EXPECT_EQ(expect_every_fit_streams_as_its_document(store), 1);
 }
 
 TEST_F(ReportStream, StopsWhenTheSinkRefusesAndWhenAStopIsAsked) {
   db::Store store = open_store(dir_ / "rig.db", StoreAccess::kCreate);
-  db::NewSession s;
-  s.source = "import";
-  const int64_t id = store.create_session(s);
-  store.add_readings(id, rig::testing::generated_pairs(20000));
-  fit_and_store(store, id, fit_request({}, store.session(id)));
-  const Report report = load_report(store, id);
+  const Report report = load_report(store, import_generated(store, 20000));
   int pieces = 0;
   EXPECT_FALSE(write_report_json(report, [&pieces](std::string_view) { return ++pieces < 2; }));
   EXPECT_EQ(pieces, 2) << "nothing more written after a refusal";

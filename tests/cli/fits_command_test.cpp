@@ -18,8 +18,8 @@ bool contains(const std::string& text, const std::string& part) {
 TEST_F(RigCommand, ABadFitIsStoredRejectedAndCannotBeExportedByAccident) {
   import_paper();
   // The case: the attitude model through the wrong chain, worse after than before.
-  const ProcessResult bad = rig({"fit", "1", "--model", "attitude", "--lab-field-from", "1",
-                                 "--chain", "+z,+x,+y"});
+  const ProcessResult bad =
+      rig({"fit", "1", "--model", "attitude", "--lab-field-from", "1", "--chain", "+z,+x,+y"});
   ASSERT_EQ(bad.status, 0) << bad.err;
   EXPECT_TRUE(contains(bad.out, "Verdict: REJECTED")) << bad.out;
   EXPECT_TRUE(contains(bad.out, "is worse than before")) << bad.out;
@@ -43,8 +43,8 @@ TEST_F(RigCommand, ABadFitIsStoredRejectedAndCannotBeExportedByAccident) {
 
 TEST_F(RigCommand, TheAcceptedFitIsWhatExportTakes) {
   import_paper();
-  ASSERT_EQ(rig({"fit", "1"}).status, 0);                      // fit 1: affine, l2
-  ASSERT_EQ(rig({"fit", "1", "--loss", "huber"}).status, 0);   // fit 2: the latest
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);                     // fit 1: affine, l2
+  ASSERT_EQ(rig({"fit", "1", "--loss", "huber"}).status, 0);  // fit 2: the latest
   const ProcessResult latest = rig({"export", "1", "--format", "json"});
   ASSERT_EQ(latest.status, 0) << latest.err;
   EXPECT_TRUE(contains(latest.err, "warning: session 1 has no accepted fit")) << latest.err;
@@ -169,6 +169,21 @@ TEST_F(RigCommand, ReportWritesOneSelfContainedHtmlPage) {
   EXPECT_FALSE(contains(html, "<script")) << "the page runs nothing";
   EXPECT_FALSE(contains(html, "http://")) << "the page loads nothing";
   EXPECT_EQ(rig({"report", "1", "-o", page}).status, 2);  // -o is for the html page
+}
+
+// --offset and --limit page the HTML report's reading table as they page the text one.
+TEST_F(RigCommand, ReportPagesTheHtmlReadingTable) {
+  import_paper();
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  const std::string page = (dir_ / "report.html").string();
+  const ProcessResult r =
+      rig({"report", "1", "--format", "html", "-o", page, "--offset", "2", "--limit", "3"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = read_text(page);
+  EXPECT_TRUE(contains(html, "Readings 3 to 5 of 8")) << html;
+  EXPECT_TRUE(contains(html, "--offset 5 --limit 3"));
+  ASSERT_EQ(rig({"report", "1", "--format", "html", "-o", page}).status, 0);
+  EXPECT_FALSE(contains(read_text(page), "Readings 1 to")) << "8 readings: one table of all";
 }
 
 }  // namespace

@@ -279,7 +279,7 @@ void reading_tables(Html& h, const Report& report, const ReadingPage& page) {
     return;
   }
   // Opened when a page was asked for: the reader followed a link to it.
-  h.open("details", {{"open", page.offset > 0 || !page.link.empty() ? "open" : ""}});
+  h.open("details", {{"open", page.offset > 0 ? "open" : ""}});
   h.element("summary", "Per reading, nT: the " + std::to_string(std::min(n, kTableRows)) +
                            " worst and readings " + std::to_string(first + 1) + " to " +
                            std::to_string(end) + " of " + std::to_string(n));
