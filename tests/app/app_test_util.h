@@ -8,7 +8,6 @@
 #include "generated_readings.h"
 #include "process.h"
 #include "rig/app/common/store_access.h"
-#include "rig/app/fit/fit_request.h"
 #include "rig/db/csv_import.h"
 
 namespace rig::app::testing {
@@ -21,16 +20,7 @@ inline int64_t import_paper(db::Store& store) {
   return db::import_readings(store, file, db::parse_reading_csv(file), {}).session_id;
 }
 
-// An imported session of n generated readings (generated_readings.h), fitted with the
-// defaults and stored; returns the id.
-inline int64_t import_generated(db::Store& store, std::size_t n) {
-  db::NewSession session;
-  session.source = "import";
-  const int64_t id = store.create_session(session);
-  store.add_readings(id, rig::testing::generated_pairs(n));
-  fit_and_store(store, id, fit_request({}, store.session(id)));
-  return id;
-}
+using rig::testing::import_generated;
 
 inline int count(const std::string& text, const std::string& what) {
   int n = 0;

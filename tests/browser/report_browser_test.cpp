@@ -15,11 +15,12 @@
 #include <sstream>
 
 #include "chromium.h"
+#include "generated_readings.h"
 #include "process.h"
-#include "rig/app/run/demo.h"
+#include "rig/app/common/store_access.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/review/report_html.h"
-#include "rig/app/common/store_access.h"
+#include "rig/app/run/demo.h"
 #include "rig/db/csv_import.h"
 
 namespace rig::app {
@@ -102,7 +103,8 @@ class ReportInBrowser : public ::testing::Test {
     EXPECT_EQ(dom.find("<img"), std::string::npos);
     for (const auto id : {"errors", "residuals", "coverage"}) expect_figures_with_marks(dom, id);
 
-    const std::string png = chromium_->screenshot("file://" + page.string(), dir_ / (name + ".png"));
+    const std::string png =
+        chromium_->screenshot("file://" + page.string(), dir_ / (name + ".png"));
     expect_png_of_size(png, 1200, 3000);
     // A PNG of a blank page is mostly one repeated scanline and compresses to almost nothing.
     // Measured (chromium 156, Debian 12): the blank page 16.7 kB, the imported report 262 kB,
@@ -134,6 +136,19 @@ TEST_F(ReportInBrowser, ShowsEveryFigureOfAnImportedFitAndRunsNoInjectedMarkup) 
   const std::string dom = expect_rendered_report(page, "import");
   EXPECT_EQ(dom.find("<b>"), std::string::npos);
   EXPECT_NE(dom.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
+}
+
+// A fit of 10^5 readings (issue 25): the bounded page, its figures density plots, renders
+// with every section and figure, and stays small.
+TEST_F(ReportInBrowser, ShowsEveryFigureOfAHundredThousandReadings) {
+  db::Store store = open_store(dir_ / "rig.db", StoreAccess::kCreate);
+  const int64_t id = rig::testing::import_generated(store, 100000);
+  const std::string html = render_report_html(load_report(store, id), store, std::nullopt, "test");
+  EXPECT_LT(html.size(), 2'000'000u);
+  const std::string dom = expect_rendered_report(write_page("large.html", html), "large");
+  EXPECT_EQ(count(dom_section(dom, "errors"), "class=\"chart density\""), 3);
+  EXPECT_EQ(count(dom_section(dom, "coverage"), "sphere-map density"), 1);
+  EXPECT_NE(dom_section(dom, "errors").find("Readings 1 to 50 of 100000"), std::string::npos);
 }
 
 class NoProgress final : public RunObserver {

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "rig/app/fit/fit_request.h"
+#include "rig/db/store.h"
 #include "rig/solver/reading.h"
 
 namespace rig::testing {
@@ -38,6 +40,17 @@ inline std::vector<solver::ReadingPair> generated_pairs(std::size_t n) {
         {static_cast<double>(i % 360), static_cast<double>(i / 360 % 90), 0}, reference, measured));
   }
   return pairs;
+}
+
+// An imported session of n generated readings, fitted with the defaults and stored; its id.
+// (For the tests that link rig::app.)
+inline int64_t import_generated(db::Store& store, std::size_t n) {
+  db::NewSession session;
+  session.source = "import";
+  const int64_t id = store.create_session(session);
+  store.add_readings(id, generated_pairs(n));
+  app::fit_and_store(store, id, app::fit_request({}, store.session(id)));
+  return id;
 }
 
 }  // namespace rig::testing
