@@ -86,6 +86,22 @@ TEST_F(Pages, ASessionShowsItsStepsFitsNotesTagsAndTheAcceptedFitsReportInline) 
   EXPECT_EQ(html.find("method=\"post\""), std::string::npos);  // read-only: nothing to post
 }
 
+// Issue 25: the report's reading table a page at a time (reading_offset, reading_limit), the
+// worst beside it, and links to the pages before and after; offset and limit page the steps.
+TEST_F(Pages, ASessionPagesItsReportsReadingTable) {
+  RunningServer server(options());
+  const std::string id = std::to_string(plain_);
+  const std::string html = page(server, "/sessions/" + id + "?reading_offset=2&reading_limit=3");
+  EXPECT_NE(html.find("Readings 3 to 5 of 8"), std::string::npos);
+  EXPECT_NE(html.find("class=\"worst-readings\""), std::string::npos);
+  const std::string fit = std::to_string(store().fit(plain_).id);
+  const std::string link = "/sessions/" + id + "?fit=" + fit + "&amp;reading_offset=";
+  EXPECT_NE(html.find(link + "0&amp;reading_limit=3#errors\">previous<"), std::string::npos);
+  EXPECT_NE(html.find(link + "5&amp;reading_limit=3#errors\">next<"), std::string::npos);
+  EXPECT_EQ(count(html, "<tr data-step="), 16) << "the steps are not paged by it";
+  page(server, "/sessions/" + id + "?reading_limit=0", 400);
+}
+
 // The slice of the sessions list's row of `session`.
 std::string session_row(const std::string& html, int64_t session) {
   const auto at = html.find("<tr data-session=\"" + std::to_string(session) + "\"");
