@@ -9,6 +9,7 @@
 
 #include "rig/plot/axis.h"
 #include "rig/plot/chart.h"
+#include "rig/plot/sphere_map.h"
 #include "rig/plot/svg.h"
 
 namespace rig::plot::detail {
@@ -50,5 +51,9 @@ struct ValueAxis {
 };
 ValueAxis value_axis(double lo, double hi, bool with_zero, double range_from, double range_to,
                      int target_count);
+
+// The sphere map's two discs with their titles, graticule and rim labels (sphere_map.cpp), for
+// the map of points and the map of densities alike.
+void draw_sphere_discs(Svg& svg, const SphereMapLayout& layout);
 
 }  // namespace rig::plot::detail

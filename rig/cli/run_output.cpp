@@ -295,7 +295,7 @@ int finish_run(const GlobalOptions& global, int64_t session_id, const app::RunRe
     return kExitOk;
   }
   if (global.json)
-    print_json(app::report_json(*result.report));
+    app::write_report_json(*result.report, std::cout);
   else
     print_report_text(std::cout, *result.report);
   return kExitOk;

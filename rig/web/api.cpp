@@ -8,6 +8,7 @@
 //   GET /api/sessions/ID/fits                     rig fits --json
 //   GET /api/sessions/ID/report                   rig report --json (the accepted fit, else the
 //   latest) GET /api/sessions/ID/fits/N/report            rig report --json --fit N
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "rig/app/common/cancel.h"
@@ -24,6 +25,46 @@ namespace {
 using nlohmann::json;
 
 constexpr int64_t kMaxStepPage = 10000;
+
+// GET .../report: the fit found (or the JSON error) before the first byte, then the report
+// written chunk by chunk as the client reads it (app::write_report_json), not a DOM of every
+// reading; a client that goes away ends the writing.
+// The report streamed (app::write_report_json): under the cap of heavy requests for as long as
+// it is written, its place kept by the chunked provider; the stream ends at a stop (the client
+// gone, the server stopping) between blocks of readings, or when the client reads no more.
+httplib::Server::Handler report_route(const Context& context, bool fit_in_path) {
+  return [&context, fit_in_path](const httplib::Request& req, httplib::Response& res) {
+    const std::shared_ptr<HeavyRequests::Slot> slot = enter_heavy(context, req, res);
+    if (!slot) return;
+    std::shared_ptr<const app::Report> report;
+    try {
+      const db::Store store = context.open(app::StoreAccess::kRead);
+      const std::optional<int64_t> fit =
+          fit_in_path ? std::optional<int64_t>(id_match(req, 2)) : std::nullopt;
+      report = std::make_shared<const app::Report>(app::load_report(store, id_match(req), fit));
+      app::throw_if_cancelled(slot->token());
+    } catch (...) {
+      const Failure failure = current_failure();
+      send_json(res, {{"error", failure.message}, {"status", failure.status}}, failure.status);
+      return;
+    }
+    res.status = 200;
+    res.set_chunked_content_provider("application/json", [report, slot](std::size_t,
+                                                                        httplib::DataSink& sink) {
+      try {
+        if (!app::write_report_json(
+                *report,
+                [&sink](std::string_view piece) { return sink.write(piece.data(), piece.size()); },
+                slot->token()))
+          return false;  // the client went away
+      } catch (const app::Cancelled&) {
+        return false;  // stopped: the client hung up or the server stops
+      }
+      sink.done();
+      return true;
+    });
+  };
+}
 
 }  // namespace
 
@@ -99,27 +140,8 @@ void add_api_routes(httplib::Server& server, const Context& context) {
                return json{{"session", id},
                            {"fits", app::fits_json(store.fits(id, db::FitReadings::kWithout))}};
              }));
-  // The report's readings: reading them and building their JSON are a stop's chances.
-  const auto report = [](const db::Store& store, int64_t session, std::optional<int64_t> fit,
-                         const std::stop_token& stop) {
-    const app::Report loaded = app::load_report(store, session, fit);
-    app::throw_if_cancelled(stop);
-    json body = app::report_json(loaded);
-    app::throw_if_cancelled(stop);
-    return body;
-  };
-  server.Get(R"(/api/sessions/(\d+)/report)",
-             heavy_json_route(context, [report](const Context& c, const httplib::Request& req,
-                                                std::stop_token stop) {
-               const db::Store store = c.open(app::StoreAccess::kRead);
-               return report(store, id_match(req), std::nullopt, stop);
-             }));
-  server.Get(R"(/api/sessions/(\d+)/fits/(\d+)/report)",
-             heavy_json_route(context, [report](const Context& c, const httplib::Request& req,
-                                                std::stop_token stop) {
-               const db::Store store = c.open(app::StoreAccess::kRead);
-               return report(store, id_match(req), id_match(req, 2), stop);
-             }));
+  server.Get(R"(/api/sessions/(\d+)/report)", report_route(context, false));
+  server.Get(R"(/api/sessions/(\d+)/fits/(\d+)/report)", report_route(context, true));
   // Anything else under /api/ is a JSON 404, not a page.
   server.Get(R"(/api/.*)",
              json_route(context, [](const Context&, const httplib::Request& req) -> json {

@@ -76,18 +76,25 @@ void HeavyRequests::leave(Slot* slot) {
   left_.notify_one();
 }
 
+std::shared_ptr<HeavyRequests::Slot> enter_heavy(const Context& context,
+                                                 const httplib::Request& req,
+                                                 httplib::Response& res) {
+  std::shared_ptr<HeavyRequests::Slot> slot =
+      context.heavy->enter(HttpServer::client_socket(), kQueueWait);
+  if (!slot) {
+    res.set_header("Retry-After", kRetryAfterSeconds);
+    send_error(req, res, 503,
+               "the server is busy with " + std::to_string(context.options.max_heavy_requests) +
+                   " reports or comparisons already (rig serve --max-heavy-requests): try "
+                   "again in a few seconds");
+  }
+  return slot;
+}
+
 httplib::Server::Handler heavy_route(const Context& context, HeavyHandler fn) {
   return [&context, fn = std::move(fn)](const httplib::Request& req, httplib::Response& res) {
-    const auto slot = context.heavy->enter(HttpServer::client_socket(), kQueueWait);
-    if (!slot) {
-      res.set_header("Retry-After", kRetryAfterSeconds);
-      send_error(req, res, 503,
-                 "the server is busy with " + std::to_string(context.options.max_heavy_requests) +
-                     " reports or comparisons already (rig serve --max-heavy-requests): try "
-                     "again in a few seconds");
-      return;
-    }
-    fn(req, res, slot->token());
+    const auto slot = enter_heavy(context, req, res);
+    if (slot) fn(req, res, slot->token());
   };
 }
 

@@ -4,9 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
-#include "rig/app/common/display_text.h"
 #include "review_actions.h"
 #include "rig/app/common/cancel.h"
+#include "rig/app/common/display_text.h"
 #include "rig/app/fit/fits.h"
 #include "rig/app/review/compare.h"
 #include "rig/app/review/report.h"
@@ -21,6 +21,7 @@ namespace {
 using app::Html;
 
 constexpr int64_t kStepsPerPage = 200;
+constexpr int64_t kMaxReadingPage = 1000;  // rows of the report's reading table a page
 
 std::string steps_text(const app::SessionSummary& s) {
   if (s.steps_completed == s.steps) return std::to_string(s.steps);
@@ -379,8 +380,14 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
     app::throw_if_cancelled(stop);
     h.open("div", {{"class", "report"}, {"id", "report"}});
     h.element("h2", "Report of fit " + std::to_string(*shown));
-    h.raw(
-        app::render_report_sections(report, store, std::nullopt, c.options.software_version, stop));
+    // The reading table a page at a time (the steps section's own pager has offset= and
+    // limit=); the figures and summaries are of every reading.
+    app::ReadingPage page;
+    page.offset = int_param(req, "reading_offset", 0, 0, INT64_MAX);
+    page.limit = int_param(req, "reading_limit", page.limit, 1, kMaxReadingPage);
+    page.link = "/sessions/" + std::to_string(id) + "?fit=" + std::to_string(*shown) + "&";
+    h.raw(app::render_report_sections(report, store, std::nullopt, c.options.software_version, page,
+                                      stop));
     h.close("div");
   }
   send_page(res, c, "Session " + std::to_string(id), h);

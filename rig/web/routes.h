@@ -58,6 +58,11 @@ httplib::Server::Handler json_route(
 using HeavyHandler =
     std::function<void(const httplib::Request&, httplib::Response&, std::stop_token)>;
 httplib::Server::Handler heavy_route(const Context& context, HeavyHandler fn);
+// A place under the cap for a heavy answer that outlives its handler (a chunked stream keeps
+// it in its provider); nullptr, with the 503 sent, when there is none.
+std::shared_ptr<HeavyRequests::Slot> enter_heavy(const Context& context,
+                                                 const httplib::Request& req,
+                                                 httplib::Response& res);
 // json_route and page_route (page.h) as heavy routes.
 httplib::Server::Handler heavy_json_route(
     const Context& context,

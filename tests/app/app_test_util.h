@@ -3,7 +3,9 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
+#include "generated_readings.h"
 #include "process.h"
 #include "rig/app/common/store_access.h"
 #include "rig/db/csv_import.h"
@@ -16,6 +18,21 @@ inline const std::string kData = RIG_TEST_DATA_DIR;
 inline int64_t import_paper(db::Store& store) {
   const std::string file = kData + "/paper-table1.csv";
   return db::import_readings(store, file, db::parse_reading_csv(file), {}).session_id;
+}
+
+using rig::testing::import_generated;
+
+inline int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The text between <section id="id" and its </section>.
+inline std::string section(const std::string& html, std::string_view id) {
+  const auto at = html.find("<section id=\"" + std::string(id) + "\"");
+  if (at == std::string::npos) return {};
+  return html.substr(at, html.find("</section>", at) - at);
 }
 
 }  // namespace rig::app::testing

@@ -178,5 +178,20 @@ TEST_F(RigCommand, ReportWritesOneSelfContainedHtmlPage) {
   EXPECT_EQ(rig({"report", "1", "-o", page}).status, 2);  // -o is for the html page
 }
 
+// --offset and --limit page the HTML report's reading table as they page the text one.
+TEST_F(RigCommand, ReportPagesTheHtmlReadingTable) {
+  import_paper();
+  ASSERT_EQ(rig({"fit", "1"}).status, 0);
+  const std::string page = (dir_ / "report.html").string();
+  const ProcessResult r =
+      rig({"report", "1", "--format", "html", "-o", page, "--offset", "2", "--limit", "3"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = read_text(page);
+  EXPECT_TRUE(contains(html, "Readings 3 to 5 of 8")) << html;
+  EXPECT_TRUE(contains(html, "--offset 5 --limit 3"));
+  ASSERT_EQ(rig({"report", "1", "--format", "html", "-o", page}).status, 0);
+  EXPECT_FALSE(contains(read_text(page), "Readings 1 to")) << "8 readings: one table of all";
+}
+
 }  // namespace
 }  // namespace rig::testing
