@@ -44,8 +44,9 @@ void register_table(Commands& commands) {
       const GlobalOptions& g = commands.global;
       const auto timeout = std::chrono::milliseconds(static_cast<long long>(*timeout_s * 1e3));
       StopOnSignals signals;
-      const auto homed =
-          app::home_turntable(app::load_rig_profile(g.rig()), timeout, signals.request());
+      const auto homed = app::home_turntable(
+          app::load_rig_profile(g.rig()), timeout, signals.request(),
+          [](const std::string& note) { std::cerr << "rig home: " << note << '\n'; });
       if (!homed) {
         std::cerr << "rig home: " << signals.request().reason() << "; the turntable was stopped\n";
         return signals.exit_status();

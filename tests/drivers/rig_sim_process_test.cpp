@@ -117,8 +117,10 @@ class RigSimProcess : public ::testing::Test {
     if (!std::filesystem::exists(RIG_BINARY)) GTEST_SKIP() << RIG_BINARY << " is not built";
   }
   // Starts `rig sim` with extra arguments; returns the port from its ready line.
-  int start(std::vector<std::string> extra = {}, bool merge_stderr = false) {
-    std::vector<std::string> args{RIG_BINARY, "sim", "--port", "0", "--speed", "25", "--seed", "3"};
+  int start(std::vector<std::string> extra = {}, bool merge_stderr = false,
+            const std::string& speed = "25") {
+    std::vector<std::string> args{RIG_BINARY, "sim", "--port", "0",
+                                  "--speed",  speed, "--seed", "3"};
     args.insert(args.end(), extra.begin(), extra.end());
     sim_ = std::make_unique<Child>(args, merge_stderr);
     EXPECT_TRUE(sim_->started());
@@ -271,6 +273,23 @@ TEST_F(RigSimProcess, EmergencyStopExitsThree) {
   ASSERT_GT(port, 0);
   const CommandResult move = rig({"--endpoint", endpoint(port), "move", "300", "0", "0"});
   EXPECT_EQ(move.status, 3) << move.out;
+}
+
+// Issue 26: homing says where the axes are once a second, so that a long homing never looks
+// hung; a continuous axis at 170 degrees homes the short way (back through 0).
+TEST_F(RigSimProcess, HomingReportsTheAxesAsItGoes) {
+  const std::filesystem::path truth =
+      std::filesystem::temp_directory_path() / ("homing-" + std::to_string(getpid()) + ".toml");
+  std::ofstream(truth) << "[turntable]\nstart = [170.0, 40.0, 0.0]\n";
+  // Speed 1: 170 degrees at the default profile's 30 deg/s take about 6 s.
+  const int port = start({"--truth", truth.string()}, false, "1");
+  std::filesystem::remove(truth);
+  ASSERT_GT(port, 0);
+  const CommandResult home = rig({"--endpoint", endpoint(port), "home"});
+  EXPECT_EQ(home.status, 0) << home.out;
+  EXPECT_NE(home.out.find("rig home: homing: at ("), std::string::npos) << home.out;
+  sim_->terminate();
+  EXPECT_EQ(sim_->wait(), 0);
 }
 
 // Issue 10: the shipped profile's watchdog (1000 ms) trips in `rig sim` with one stderr line,

@@ -1,11 +1,13 @@
 #include "rig/app/run/turntable_actions.h"
 
-#include <nlohmann/json.hpp>
-
+#include <functional>
 #include <iomanip>
+#include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
+#include "rig/app/common/display_text.h"
 #include "rig/drivers/errors.h"
 #include "rig/drivers/heartbeat.h"
 #include "rig/drivers/modbus_devices.h"
@@ -41,9 +43,9 @@ namespace {
 // Polls until done(status); stops the turntable on fault, timeout, a stop request, or a move
 // that ended off target (done() throws).
 template <typename Done>
-std::optional<drivers::TurntableStatus> wait(drivers::Turntable& t, std::chrono::milliseconds timeout,
-                                             const char* what, const procedures::StopRequest& stop,
-                                             Done done) {
+std::optional<drivers::TurntableStatus> wait(drivers::Turntable& t,
+                                             std::chrono::milliseconds timeout, const char* what,
+                                             const procedures::StopRequest& stop, Done done) {
   const auto deadline = drivers::Clock::now() + timeout;
   for (;;) {
     if (stop.stop_requested()) {
@@ -80,17 +82,31 @@ void tell(const ActionNote& note, const std::string& message) {
   if (note) note(message);
 }
 
+// Homing can take a while (a continuous axis unwinding): the axes' angles once a second,
+// so that it never looks hung (issue 26).
+std::function<bool(const drivers::TurntableStatus&)> homed(const drivers::RigProfile& profile,
+                                                           const ActionNote& note) {
+  auto last = std::make_shared<drivers::Clock::time_point>(drivers::Clock::now());
+  return [&profile, note, last](const drivers::TurntableStatus& st) {
+    if (st.all_homed() && !st.any_moving()) return true;
+    if (note && drivers::Clock::now() - *last >= std::chrono::seconds(1)) {
+      *last = drivers::Clock::now();
+      note("homing: at " + attitude_text(st.measured(), profile.turntable.limits, 1));
+    }
+    return false;
+  };
+}
+
 // Enabled and homed, ready to move; false when stopped on the way.
-bool ready(drivers::Turntable& turntable, std::chrono::milliseconds timeout,
-           const procedures::StopRequest& stop, const ActionNote& note) {
+bool ready(drivers::Turntable& turntable, const drivers::RigProfile& profile,
+           std::chrono::milliseconds timeout, const procedures::StopRequest& stop,
+           const ActionNote& note) {
   const drivers::TurntableStatus s = turntable.status();
   if (!s.enabled && !s.fault && !s.estop) turntable.enable();
   if (s.all_homed()) return true;
   tell(note, "homing");
   turntable.home();
-  return wait(turntable, timeout, "home", stop, [](const drivers::TurntableStatus& st) {
-           return st.all_homed() && !st.any_moving();
-         }).has_value();
+  return wait(turntable, timeout, "home", stop, homed(profile, note)).has_value();
 }
 
 }  // namespace
@@ -107,9 +123,7 @@ std::optional<drivers::TurntableStatus> home_turntable(const drivers::RigProfile
   if (!before.enabled && !before.fault && !before.estop) turntable->enable();
   tell(note, "homing");
   turntable->home();
-  return wait(*turntable, timeout, "home", stop, [](const drivers::TurntableStatus& st) {
-    return st.all_homed() && !st.any_moving();
-  });
+  return wait(*turntable, timeout, "home", stop, homed(profile, note));
 }
 
 std::optional<drivers::TurntableStatus> move_turntable(const drivers::RigProfile& profile,
@@ -124,7 +138,7 @@ std::optional<drivers::TurntableStatus> move_turntable(const drivers::RigProfile
   turntable->connect();
   drivers::Heartbeat heartbeat(profile);
   heartbeat.start();
-  if (!ready(*turntable, timeout, stop, note)) return std::nullopt;
+  if (!ready(*turntable, profile, timeout, stop, note)) return std::nullopt;
   std::ostringstream where;
   where << "moving to " << target.phi_deg << ", " << target.gamma_deg << ", " << target.theta_deg
         << " deg";
