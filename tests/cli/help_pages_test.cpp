@@ -107,10 +107,11 @@ TEST(HelpPages, TheCompletionOffersTheAllowedValuesOfAnOption) {
             (std::set<std::string>{"affine", "attitude"}));
   EXPECT_EQ(complete({"rig", "ce"}), (std::set<std::string>{"certificate"}));
   const std::set<std::string> accept = complete({"rig", "accept", "1", "--"});
-  for (const char* option : {"--fit", "--by", "--force", "--db", "--json"})
+  for (const char* option : {"--fit", "--by", "--force", "--reason", "--db", "--json"})
     EXPECT_TRUE(accept.count(option)) << option;
   const std::set<std::string> serve = complete({"rig", "serve", "--max"});
-  EXPECT_EQ(serve, (std::set<std::string>{"--max-connections", "--max-connections-per-client"}));
+  EXPECT_EQ(serve, (std::set<std::string>{"--max-connections", "--max-connections-per-client",
+                                          "--max-heavy-requests"}));
 }
 
 TEST(HelpPages, TheManPageKeepsItsProseAndSaysTheVersion) {

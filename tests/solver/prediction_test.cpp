@@ -65,11 +65,11 @@ const Mat3 kTrueA =
 const Vec3 kTrueB(180.0, -95.0, 40.0);
 
 // Replicas of an affine design: Fm = A F + b + e_m, and the reference the true F, plus e_r
-// when it is a reading of its own. Returns each fit's parameters (A11..A33, b1..b3).
-std::vector<std::vector<double>> affine_fits(const std::vector<DesignPoint>& design,
-                                             bool noisy_reference, unsigned seed) {
+// when it is a reading of its own. Returns each replica's fit.
+std::vector<FitResult> affine_replicas(const std::vector<DesignPoint>& design, bool noisy_reference,
+                                       unsigned seed) {
   std::mt19937 rng(seed);
-  std::vector<std::vector<double>> out;
+  std::vector<FitResult> out;
   for (int r = 0; r < kReplicas; ++r) {
     std::vector<ReadingPair> pairs;
     for (std::size_t i = 0; i < design.size(); ++i) {
@@ -82,7 +82,16 @@ std::vector<std::vector<double>> affine_fits(const std::vector<DesignPoint>& des
       pairs.push_back(
           make_vector_pair("p" + std::to_string(i), p.set, distinct(i), reference, measured));
     }
-    const FitResult fit = solver::fit(pairs, options_for(Model::kAffine));
+    out.push_back(solver::fit(pairs, options_for(Model::kAffine)));
+  }
+  return out;
+}
+
+// Each replica's parameters (A11..A33, b1..b3).
+std::vector<std::vector<double>> affine_fits(const std::vector<DesignPoint>& design,
+                                             bool noisy_reference, unsigned seed) {
+  std::vector<std::vector<double>> out;
+  for (const FitResult& fit : affine_replicas(design, noisy_reference, seed)) {
     std::vector<double> values;
     for (const Parameter& q : fit.parameters) values.push_back(q.value);
     out.push_back(values);
@@ -177,20 +186,10 @@ TEST(Prediction, TestAfterRmsIsTheTestReadingsSpreadAfterCorrection) {
   const std::vector<DesignPoint> design = sphere_design(24, 10);
   const Prediction predicted = predict_uncertainty(Model::kAffine, design, {the_noise(), true});
   ASSERT_TRUE(predicted.test_after_rms_nT);
-  std::mt19937 rng(31);
   double squares = 0;
   int n = 0;
-  for (int r = 0; r < kReplicas; ++r) {
-    std::vector<ReadingPair> pairs;
-    for (std::size_t i = 0; i < design.size(); ++i) {
-      const DesignPoint& p = design[i];
-      const Vec3 measured =
-          kTrueA * p.field_nT + kTrueB + noise_of_mean(rng, the_noise(), p.samples);
-      const Vec3 reference = p.field_nT + noise_of_mean(rng, the_noise(), p.samples);
-      pairs.push_back(
-          make_vector_pair("p" + std::to_string(i), p.set, distinct(i), reference, measured));
-    }
-    for (const ReadingResult& x : solver::fit(pairs, options_for(Model::kAffine)).readings) {
+  for (const FitResult& fit : affine_replicas(design, true, 31)) {
+    for (const ReadingResult& x : fit.readings) {
       if (x.set != ReadingSet::kTest) continue;
       squares += x.after_nT * x.after_nT;
       ++n;

@@ -22,9 +22,12 @@ using std::chrono::milliseconds;
 using testing::RawConnection;
 using testing::ServedDatabase;
 
-// Readings of one session: 2x10^4 is where today's page (its reading-by-step lookup) takes
-// several seconds, enough to see work go on, or not, after a client left.
-constexpr int kReadings = 20000;
+// Readings of one session: at 2x10^5 the session page (linear since issue 25) still takes a
+// second or more of a core, enough to see work go on, or not, after a client left; and its
+// streamed JSON report (about 70 MB) is far more than the sockets' buffers hold, so that a
+// client that reads none of it keeps the stream, and its place under the cap, as long as it is
+// connected.
+constexpr int kReadings = 200000;
 
 // The readings on a golden-angle spiral of directions (well spread for the affine fit), the
 // carrier's field a fixed affine map of the reference with a deterministic ripple.
@@ -112,9 +115,12 @@ TEST_F(HeavyRequests, AClientThatHangsUpStopsTheServersWork) {
 
 TEST_F(HeavyRequests, BeyondTheCapAHeavyRequestIsRefusedAndALightOneIsAnswered) {
   start({"--max-heavy-requests", "1"});
-  const auto idle = cpu_time(pid());
-  auto first = open_heavy();
-  wait_until_busy(idle, std::chrono::milliseconds(200));
+  // The report streamed to a client that reads none of it: its place is held while the server
+  // reads the session and then while its writes wait (up to the server's write timeout, 5 s).
+  // A place is taken as the request arrives; a moment lets it arrive first.
+  RawConnection first(port());
+  ASSERT_TRUE(first.send_get("/api/sessions/1/report", port()));
+  std::this_thread::sleep_for(milliseconds(300));  // waiting, not asserting
   RawConnection second(port());
   ASSERT_TRUE(second.send_get("/api/sessions/1/report", port()));
   const auto refused = second.response(std::chrono::seconds(30));
