@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "edit.h"
+#include "rig/app/common/cancel.h"
 #include "rig/app/export/certificate.h"
 #include "rig/app/export/export_request.h"
 #include "rig/app/fit/fits.h"
@@ -259,9 +260,19 @@ void review_section(Html& h, const Context& c, const app::SessionSummary& summar
 }
 
 void add_review_routes(httplib::Server& server, const Context& context) {
-  server.Get(R"(/sessions/(\d+)/export)", page_route(context, export_download));
-  server.Get(R"(/sessions/(\d+)/report\.html)", page_route(context, report_document));
-  server.Get(R"(/sessions/(\d+)/certificate\.html)", page_route(context, certificate_document));
+  // Each reads every reading of a fit: under the cap of heavy requests (heavy.h). Their work
+  // is not yet cut into blocks that check the stop token; a stop is seen before it starts.
+  const auto heavy =
+      [&context](void (*fn)(const Context&, const httplib::Request&, httplib::Response&)) {
+        return heavy_page_route(context, [fn](const Context& c, const httplib::Request& req,
+                                              httplib::Response& res, std::stop_token stop) {
+          app::throw_if_cancelled(stop);
+          fn(c, req, res);
+        });
+      };
+  server.Get(R"(/sessions/(\d+)/export)", heavy(export_download));
+  server.Get(R"(/sessions/(\d+)/report\.html)", heavy(report_document));
+  server.Get(R"(/sessions/(\d+)/certificate\.html)", heavy(certificate_document));
   if (!context.options.allow_edit) return;
   server.Get(R"(/sessions/(\d+)/accept)", page_route(context, accept_page));
   server.Post(R"(/sessions/(\d+)/accept)", write_route(context, accept_posted));
