@@ -95,20 +95,41 @@ class HeavyRequests : public testing::ServedDatabase {
 
 TEST_F(HeavyRequests, AClientThatHangsUpStopsTheServersWork) {
   start({});
+  // What the whole page costs the server, read to its end by a client that stays.
+  const auto before_full = cpu_time(pid());
+  {
+    RawConnection full(port());
+    ASSERT_TRUE(full.send_get("/sessions/1", port()));
+    ASSERT_TRUE(full.response(std::chrono::seconds(60)));
+  }
+  const auto full = cpu_time(pid()) - before_full;
+  // The same page, its client gone once the server has spent three quarters of that on it:
+  // past the reads from the store that come before the first check of the stop token (about
+  // two thirds of the page's CPU at this size), into the sections, which check it.
   const auto idle = cpu_time(pid());
   auto client = open_heavy();
-  wait_until_busy(idle, std::chrono::milliseconds(300));
-  client.reset();                                  // the reviewer closed the tab
-  std::this_thread::sleep_for(milliseconds(200));  // the work's next check of its token
-  const auto before = cpu_time(pid());
-  std::this_thread::sleep_for(std::chrono::seconds(1));
-  const auto used = cpu_time(pid()) - before;
-  // A full core before the fix (the page went on for seconds); a generous bound after.
-  EXPECT_LT(used.count(), 0.2) << "CPU seconds used in the second after the client left";
+  wait_until_busy(idle, 0.75 * full);
+  const auto at_hang_up = cpu_time(pid());
+  client.reset();  // the reviewer closed the tab
+  // Until the server is idle again (its work stopped or finished), at most 20 s.
+  auto last = cpu_time(pid());
+  for (const auto until = Clock::now() + std::chrono::seconds(20); Clock::now() < until;) {
+    std::this_thread::sleep_for(milliseconds(250));  // waiting, not asserting
+    const auto now = cpu_time(pid());
+    if (now - last < std::chrono::milliseconds(10)) break;
+    last = now;
+  }
+  const auto after = cpu_time(pid()) - at_hang_up;
+  const auto left = full - (at_hang_up - idle);
+  // Without the stop, the rest of the page: all of `left` (a ratio of 1.0, seen with the
+  // watcher's stop taken out); with it, the work to the next check.
+  EXPECT_LT(after.count(), 0.5 * left.count())
+      << "CPU seconds after the client left: " << after.count() << ", the page's rest "
+      << left.count() << " (whole page " << full.count() << ")";
   // And the server still answers.
-  httplib::Client after("127.0.0.1", port());
-  after.set_read_timeout(10);
-  const auto res = after.Get("/api/sessions");
+  httplib::Client answer("127.0.0.1", port());
+  answer.set_read_timeout(10);
+  const auto res = answer.Get("/api/sessions");
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 200);
 }
