@@ -23,7 +23,22 @@ long peak_rss_kib(std::vector<std::string> argv, ProcessResult* result) {
 
 // Issue 25: the import streams its file into blocks. It held the whole file and every parsed
 // pair (128 bytes a reading besides the file's 94): about three times the file at its peak.
+// -fsanitize=address (scripts/sanitize): GCC says so with a macro, clang with a feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define RIG_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RIG_UNDER_ASAN 1
+#endif
+#endif
+#ifndef RIG_UNDER_ASAN
+#define RIG_UNDER_ASAN 0
+#endif
+
 TEST_F(RigCommand, ImportHoldsNeitherTheFileNorItsReadings) {
+#if RIG_UNDER_ASAN
+  GTEST_SKIP() << "under AddressSanitizer the peak RSS is its shadow memory and quarantine";
+#endif
   constexpr int kReadings = 400000;
   const auto file = dir_ / "large.csv";
   {
