@@ -31,6 +31,9 @@ constexpr const char* kFitColumns =
     "id, session_id, created, options, result, status, reasons, accepted_by, accepted_at, "
     "cv_after FROM fits ";
 
+// Readings a visit of a fit's results gives at once: a stored block of an import.
+constexpr std::size_t kReadingsPerVisit = 1024;
+
 // A fit the store can keep without its per-reading results: one of solver::fit() (affine or
 // scalar, F^ = M (Fm - b) on every pair) made from the pairs `source` names.
 bool compactable(const solver::FitResult& r, const std::optional<PairSource>& source) {
@@ -94,7 +97,8 @@ std::string_view to_string(FitStatus status) {
   return "unknown";
 }
 
-FitRecord Store::read_fit(const Statement& s, FitReadings readings) const {
+FitRecord Store::read_fit(const Statement& s, FitReadings readings,
+                          std::optional<PairSource>* pair_source) const {
   FitRecord r;
   r.id = s.get_int(0);
   r.session_id = s.get_int(1);
@@ -116,39 +120,106 @@ FitRecord Store::read_fit(const Statement& s, FitReadings readings) const {
   if (!s.is_null(7)) r.accepted_by = s.get_text(7);
   if (!s.is_null(8)) r.accepted_at = s.get_text(8);
   if (source && readings == FitReadings::kWith) make_readings_again(*source, s.get_blob(9), &r);
+  if (pair_source) *pair_source = source;
   return r;
 }
+
+namespace {
+
+std::string fit_name(int64_t fit_id, int64_t session_id) {
+  return "fit " + std::to_string(fit_id) + " of session " + std::to_string(session_id);
+}
+
+void check_pair_count(const std::string& which, std::size_t made_from, std::size_t now) {
+  if (now != made_from) {
+    throw Error(which + " was made from " + std::to_string(made_from) +
+                    " reading pairs, and the session now has " + std::to_string(now) +
+                    " up to the same step: its readings changed after the fit",
+                SQLITE_CORRUPT);
+  }
+}
+
+void check_cv_after(const std::string& which, std::span<const std::byte> cv_after,
+                    std::size_t count) {
+  if (!cv_after.empty() && cv_after.size() != 8 * count) {
+    throw Error(which + ": its cross-validated errors are " + std::to_string(cv_after.size()) +
+                    " bytes for " + std::to_string(count) + " readings",
+                SQLITE_CORRUPT);
+  }
+}
+
+// What solver::evaluate cannot know of readings `first` ..: their outlier flags (by label) and
+// their cross-validated errors.
+void mark_readings(std::span<solver::ReadingResult> readings, std::size_t first,
+                   const std::unordered_set<std::string>& outliers,
+                   std::span<const std::byte> cv_after) {
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    solver::ReadingResult& reading = readings[i];
+    reading.outlier = outliers.contains(reading.label);
+    if (cv_after.empty()) continue;
+    const double cv = cv_after_at(cv_after, first + i);
+    if (!std::isnan(cv)) reading.cv_after_nT = cv;
+  }
+}
+
+}  // namespace
 
 // The per-reading results of a fit stored without them: evaluated again on the pairs it was
 // made from (solver::evaluate: the same numbers), with its outlier flags and its
 // cross-validated errors.
 void Store::make_readings_again(const PairSource& source, std::span<const std::byte> cv_after,
                                 FitRecord* fit) const {
-  const std::string which =
-      "fit " + std::to_string(fit->id) + " of session " + std::to_string(fit->session_id);
+  const std::string which = fit_name(fit->id, fit->session_id);
   const auto pairs =
       pairs_up_to(fit->session_id, source.include_unstable, source.last_carrier_step, nullptr);
-  if (pairs.size() != source.count) {
-    throw Error(which + " was made from " + std::to_string(source.count) +
-                    " reading pairs, and the session now has " + std::to_string(pairs.size()) +
-                    " up to the same step: its readings changed after the fit",
-                SQLITE_CORRUPT);
-  }
-  if (!cv_after.empty() && cv_after.size() != 8 * pairs.size()) {
-    throw Error(which + ": its cross-validated errors are " + std::to_string(cv_after.size()) +
-                    " bytes for " + std::to_string(pairs.size()) + " readings",
-                SQLITE_CORRUPT);
-  }
+  check_pair_count(which, source.count, pairs.size());
+  check_cv_after(which, cv_after, pairs.size());
   solver::FitResult& result = fit->result;
   result.readings = solver::evaluate(pairs, result.M, result.b);
   const std::unordered_set<std::string> outliers(result.outliers.begin(), result.outliers.end());
-  for (std::size_t i = 0; i < result.readings.size(); ++i) {
-    solver::ReadingResult& reading = result.readings[i];
-    reading.outlier = outliers.contains(reading.label);
-    if (cv_after.empty()) continue;
-    const double cv = cv_after_at(cv_after, i);
-    if (!std::isnan(cv)) reading.cv_after_nT = cv;
+  mark_readings(result.readings, 0, outliers, cv_after);
+}
+
+void Store::visit_fit_readings(int64_t session_id, int64_t fit_id,
+                               const FitReadingsVisit& visit) const {
+  require_session(session_id);
+  auto query_use =
+      db_.cached(std::string("SELECT ") + kFitColumns + "WHERE session_id = ? AND id = ?");
+  Statement& query = *query_use;
+  query.bind(1, session_id).bind(2, fit_id);
+  if (!query.step())
+    throw NotFound("no fit " + std::to_string(fit_id) + " of session " +
+                   std::to_string(session_id) + " in " + db_.path().string());
+  std::optional<PairSource> source;
+  const FitRecord fit = read_fit(query, FitReadings::kWithout, &source);
+  const auto& stored = fit.result.readings;
+  if (!source) {  // stored with its results
+    for (std::size_t first = 0; first < stored.size(); first += kReadingsPerVisit) {
+      const std::size_t n = std::min(kReadingsPerVisit, stored.size() - first);
+      if (!visit(first, std::span(stored).subspan(first, n), {})) return;
+    }
+    return;
   }
+  const std::string which = fit_name(fit_id, session_id);
+  const std::span<const std::byte> cv_after = query.get_blob(9);  // the row stays current
+  check_cv_after(which, cv_after, source->count);
+  const std::unordered_set<std::string> outliers(fit.result.outliers.begin(),
+                                                 fit.result.outliers.end());
+  std::vector<solver::ReadingPair> pairs;
+  std::size_t seen = 0;
+  bool stopped = false;
+  visit_pairs_up_to(session_id, source->include_unstable, source->last_carrier_step,
+                    kReadingsPerVisit, &pairs, [&](std::size_t first) {
+                      seen = first + pairs.size();
+                      if (seen > source->count) check_pair_count(which, source->count, seen);
+                      std::vector<solver::ReadingResult> readings =
+                          solver::evaluate(pairs, fit.result.M, fit.result.b);
+                      mark_readings(readings, first, outliers, cv_after);
+                      stopped = !visit(first, readings, pairs);
+                      pairs.clear();
+                      return !stopped;
+                    });
+  if (!stopped) check_pair_count(which, source->count, seen);
 }
 
 int64_t Store::add_fit(int64_t session_id, const solver::FitOptions& options,

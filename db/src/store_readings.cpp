@@ -127,7 +127,7 @@ void Store::refuse_steps_for_imported(int64_t session_id) const {
 
 void Store::visit_reading_blocks(int64_t session_id, int64_t first, std::optional<int64_t> limit,
                                  std::vector<solver::ReadingPair>* readings,
-                                 const std::function<void(int64_t)>& visit) const {
+                                 const std::function<bool(int64_t)>& visit) const {
   // The blocks that hold readings first .. first + limit - 1.
   auto query_use = db_.cached(
       "SELECT first_idx, count, reference, labels, sets, fields, encoding FROM reading_blocks "
@@ -145,7 +145,7 @@ void Store::visit_reading_blocks(int64_t session_id, int64_t first, std::optiona
     const blocks::BlockView block{encoding, reference, static_cast<std::size_t>(query.get_int(1)),
                                   labels,   sets,      query.get_blob(5)};
     blocks::decode(block, readings);
-    visit(query.get_int(0));
+    if (!visit(query.get_int(0))) return;
   }
 }
 
@@ -166,6 +166,7 @@ void Store::visit_imported_steps(int64_t session_id, int64_t offset, std::option
                                           &left, visit);
                          }
                          readings.clear();
+                         return true;
                        });
 }
 

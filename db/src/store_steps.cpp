@@ -249,10 +249,21 @@ std::vector<solver::ReadingPair> Store::pairs_up_to(int64_t session_id, bool inc
   std::vector<solver::ReadingPair> pairs;
   pairs.reserve(static_cast<std::size_t>(session(session_id).readings));  // the kept count
   solver::advise_huge_pages(pairs.data(), pairs.capacity() * sizeof(solver::ReadingPair));
+  const int64_t last = visit_pairs_up_to(session_id, include_unstable, last_carrier_step,
+                                         std::numeric_limits<std::size_t>::max(), &pairs,
+                                         [](std::size_t) { return true; });
+  if (source) *source = {include_unstable, last, pairs.size()};
+  return pairs;
+}
+
+int64_t Store::visit_pairs_up_to(int64_t session_id, bool include_unstable,
+                                 int64_t last_carrier_step, std::size_t block,
+                                 std::vector<solver::ReadingPair>* pairs,
+                                 const std::function<bool(std::size_t first)>& visit) const {
   if (has_reading_blocks(session_id)) {  // imported: no unstable steps, no steps added later
-    visit_reading_blocks(session_id, 0, std::nullopt, &pairs, [](int64_t) {});
-    if (source) *source = {include_unstable, 0, pairs.size()};
-    return pairs;
+    visit_reading_blocks(session_id, 0, std::nullopt, pairs,
+                         [&](int64_t first) { return visit(static_cast<std::size_t>(first)); });
+    return 0;
   }
   // The pairing rule is the reading_pairs view of the schema (migrations.cpp).
   auto query_use = db_.cached(
@@ -265,21 +276,24 @@ std::vector<solver::ReadingPair> Store::pairs_up_to(int64_t session_id, bool inc
       .bind(2, static_cast<int64_t>(include_unstable ? 1 : 0))
       .bind(3, last_carrier_step);
   int64_t last = 0;
+  std::size_t count = 0;  // pairs read: the last of them is pairs->back()
   while (query.step()) {
     const solver::Attitude attitude{query.get_double(2), query.get_double(3), query.get_double(4)};
     const Vec3 measured = *get_vec(query, 9);
     // A reference vector wins over a stored total: the total is derived from it.
     if (const auto reference = get_vec(query, 5)) {
-      pairs.push_back(solver::make_vector_pair(query.get_text(0), set_from_column(query, 1),
-                                               attitude, *reference, measured));
+      pairs->push_back(solver::make_vector_pair(query.get_text(0), set_from_column(query, 1),
+                                                attitude, *reference, measured));
     } else {
-      pairs.push_back(solver::make_scalar_pair(query.get_text(0), set_from_column(query, 1),
-                                               attitude, query.get_double(8), measured));
+      pairs->push_back(solver::make_scalar_pair(query.get_text(0), set_from_column(query, 1),
+                                                attitude, query.get_double(8), measured));
     }
     last = std::max(last, query.get_int(12));
+    ++count;
+    if (pairs->size() == block && !visit(count - block)) return last;
   }
-  if (source) *source = {include_unstable, last, pairs.size()};
-  return pairs;
+  if (!pairs->empty()) visit(count - pairs->size());
+  return last;
 }
 
 }  // namespace rig::db

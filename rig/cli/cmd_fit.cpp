@@ -92,7 +92,10 @@ struct ReportArgs {
 int run_report(const GlobalOptions& global, const ReportArgs& args) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const int64_t session = args.session.in(store);
-  const app::Report report = app::load_report(store, session, args.fit);
+  // The HTML and the JSON read the fit's readings from the store a block at a time.
+  const bool streamed = args.format != "text" || global.json;
+  const app::Report report = app::load_report(
+      store, session, args.fit, streamed ? db::FitReadings::kWithout : db::FitReadings::kWith);
   if (args.format == "html") {
     const std::string page =
         app::render_report_html(report, store, std::nullopt, kVersion, html_page_of(args.rows));
@@ -113,7 +116,7 @@ int run_report(const GlobalOptions& global, const ReportArgs& args) {
   }
   if (!args.output.empty()) throw std::invalid_argument("-o is for --format html");
   if (global.json || args.format == "json")
-    app::write_report_json(report, std::cout);
+    app::write_report_json(report, store, std::cout);
   else
     print_report_text(std::cout, report, rows_of(args.rows));
   return 0;

@@ -8,6 +8,7 @@
 //   GET /api/sessions/ID/fits                     rig fits --json
 //   GET /api/sessions/ID/report                   rig report --json (the accepted fit, else the
 //   latest) GET /api/sessions/ID/fits/N/report            rig report --json --fit N
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -41,7 +42,8 @@ httplib::Server::Handler report_route(const Context& context, bool fit_in_path) 
       const db::Store store = context.open(app::StoreAccess::kRead);
       const std::optional<int64_t> fit =
           fit_in_path ? std::optional<int64_t>(id_match(req, 2)) : std::nullopt;
-      report = std::make_shared<const app::Report>(app::load_report(store, id_match(req), fit));
+      report = std::make_shared<const app::Report>(
+          app::load_report(store, id_match(req), fit, db::FitReadings::kWithout));
       app::throw_if_cancelled(slot->token());
     } catch (...) {
       const Failure failure = current_failure();
@@ -49,16 +51,24 @@ httplib::Server::Handler report_route(const Context& context, bool fit_in_path) 
       return;
     }
     res.status = 200;
-    res.set_chunked_content_provider("application/json", [report, slot](std::size_t,
-                                                                        httplib::DataSink& sink) {
+    res.set_chunked_content_provider("application/json", [&context, report, slot, path = req.path](
+                                                             std::size_t, httplib::DataSink& sink) {
       try {
+        // The readings from the store a block at a time, on a connection of this thread's.
+        const db::Store store = context.open(app::StoreAccess::kRead);
         if (!app::write_report_json(
-                *report,
+                *report, store,
                 [&sink](std::string_view piece) { return sink.write(piece.data(), piece.size()); },
                 slot->token()))
           return false;  // the client went away
       } catch (const app::Cancelled&) {
         return false;  // stopped: the client hung up or the server stops
+      } catch (...) {
+        // The status went with the first byte: the stream ends short, and the cause is told
+        // where the server's operator sees it (the store changed under the fit, a disk error).
+        std::cerr << "rig serve: the report of " << path
+                  << " ended before its end: " << current_failure().message << '\n';
+        return false;
       }
       sink.done();
       return true;

@@ -376,7 +376,8 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
   review_section(h, c, summary, fits, shown);
   steps_section(h, store, summary, req);
   if (shown) {
-    const app::Report report = app::load_report(store, id, *shown);
+    // The readings from the store a block at a time as the sections are drawn (issue 25).
+    const app::Report report = app::load_report(store, id, *shown, db::FitReadings::kWithout);
     app::throw_if_cancelled(stop);
     h.open("div", {{"class", "report"}, {"id", "report"}});
     h.element("h2", "Report of fit " + std::to_string(*shown));

@@ -97,7 +97,8 @@ void send_document(httplib::Response& res, std::string html) {
 
 void report_document(const Context& c, const httplib::Request& req, httplib::Response& res) {
   const db::Store store = c.open(app::StoreAccess::kRead);
-  const app::Report report = app::load_report(store, id_match(req), fit_param(req));
+  const app::Report report =
+      app::load_report(store, id_match(req), fit_param(req), db::FitReadings::kWithout);
   send_document(res,
                 app::render_report_html(report, store, std::nullopt, c.options.software_version));
 }

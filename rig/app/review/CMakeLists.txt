@@ -8,6 +8,7 @@ target_sources(rig_app PRIVATE
   report_page_data.cpp
   report_stream.cpp
   report_density.cpp
+  report_readings.cpp
   session_admin.cpp
   sessions.cpp
 )

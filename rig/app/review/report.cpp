@@ -1,8 +1,11 @@
 #include "rig/app/review/report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
+#include "rig/app/common/cancel.h"
 #include "rig/app/fit/fit_verdict.h"
 #include "rig/app/fit/fits.h"
 #include "rig/db/fit_json.h"
@@ -42,15 +45,40 @@ SessionFits session_fits(const db::Store& store, const db::SessionRecord& sessio
   return out;
 }
 
-Report load_report(const db::Store& store, int64_t session_id, std::optional<int64_t> fit_id) {
+Report load_report(const db::Store& store, int64_t session_id, std::optional<int64_t> fit_id,
+                   db::FitReadings readings) {
   db::SessionRecord session = store.session(session_id);
+  const bool in_store = readings == db::FitReadings::kWithout;
   if (fit_id) {
-    db::FitRecord fit = store.fit(session_id, fit_id);
-    return {std::move(session), std::move(fit)};
+    db::FitRecord fit = store.fit(session_id, fit_id, readings);
+    return {std::move(session), std::move(fit), std::nullopt, in_store};
   }
   SessionFits fits = session_fits(store, session);
-  db::FitRecord fit = store.fit(session_id, fits.fit ? std::optional(fits.fit->id) : std::nullopt);
-  return {std::move(session), std::move(fit), std::move(fits.newer_candidate)};
+  db::FitRecord fit =
+      store.fit(session_id, fits.fit ? std::optional(fits.fit->id) : std::nullopt, readings);
+  return {std::move(session), std::move(fit), std::move(fits.newer_candidate), in_store};
+}
+
+void visit_report_readings(const Report& report, const db::Store* store,
+                           const std::stop_token& stop, const ReadingsVisit& visit) {
+  throw_if_cancelled(stop);
+  if (!report.readings_in_store) {
+    const auto& readings = report.fit.result.readings;
+    constexpr std::size_t kBlock = 1024;  // as the store's visit
+    for (std::size_t first = 0; first < readings.size(); first += kBlock) {
+      if (!visit(first,
+                 std::span(readings).subspan(first, std::min(kBlock, readings.size() - first)), {}))
+        return;
+      throw_if_cancelled(stop);
+    }
+    return;
+  }
+  if (!store) throw std::logic_error("visit_report_readings: the readings are in the store");
+  store->visit_fit_readings(report.session.id, report.fit.id,
+                            [&](std::size_t first, auto readings, auto pairs) {
+                              return visit(first, readings, pairs) && !stop.stop_requested();
+                            });
+  throw_if_cancelled(stop);
 }
 
 nlohmann::json fit_brief_json(const std::optional<FitBrief>& fit) {

@@ -3,15 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
-#include <queue>
-
-#include "rig/plot/density.h"
 
 namespace rig::app::internal {
 namespace {
 
-using solver::FitResult;
 using solver::ReadingResult;
 using solver::ReadingSet;
 
@@ -30,17 +25,9 @@ std::string worst_name(const ReadingResult& x) {
 
 std::string set_title(ReadingSet set) { return std::string(solver::to_string(set)) + " set"; }
 
-// The range of `value` over the readings it gives a value for.
-template <typename Value>
-std::pair<double, double> range_of(const std::vector<ReadingResult>& readings, const Value& value) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (std::size_t i = 0; i < readings.size(); ++i)
-    for (const double v : value(i)) {
-      if (!std::isfinite(v)) continue;
-      lo = std::min(lo, v), hi = std::max(hi, v);
-    }
-  if (lo > hi) lo = hi = 0;
-  return {lo, hi};
+plot::DensityGrid reading_grid(std::size_t n, const ValueRange& values) {
+  const auto [lo, hi] = values.get();
+  return plot::DensityGrid(0, static_cast<double>(n - 1), lo, hi, kColumns, kRows);
 }
 
 }  // namespace
@@ -52,100 +39,103 @@ std::string shortened(const std::string& text, std::size_t bytes) {
   return text.substr(0, end) + "\xE2\x80\xA6";
 }
 
-std::vector<std::size_t> worst_readings(const std::vector<ReadingResult>& readings, std::size_t n,
-                                        std::optional<ReadingSet> set) {
-  // A min-heap of the n worst so far: its top is the least bad, replaced by a worse one.
-  const auto better = [&](std::size_t a, std::size_t b) {
-    const double ea = std::abs(readings[a].after_nT), eb = std::abs(readings[b].after_nT);
-    return ea != eb ? ea > eb : a < b;  // a is worse than b, or as bad and earlier
+bool worse(std::size_t a, const ReadingResult& x, std::size_t b, const ReadingResult& y) {
+  const double ea = std::abs(x.after_nT), eb = std::abs(y.after_nT);
+  return ea != eb ? ea > eb : a < b;
+}
+
+void WorstReadings::offer(std::size_t index, const ReadingResult& x,
+                          const std::optional<solver::Vec3>& direction) {
+  if (n_ == 0 || (set_ && x.set != *set_) || !std::isfinite(x.after_nT)) return;
+  // A min-heap of the n worst so far: its front is the least bad, replaced by a worse one.
+  const auto order = [](const NumberedReading& a, const NumberedReading& b) {
+    return worse(a.index, a.reading, b.index, b.reading);
   };
-  std::priority_queue<std::size_t, std::vector<std::size_t>, decltype(better)> heap(better);
-  for (std::size_t i = 0; i < readings.size() && n > 0; ++i) {
-    if (set && readings[i].set != *set) continue;
-    if (!std::isfinite(readings[i].after_nT)) continue;
-    if (heap.size() < n) {
-      heap.push(i);
-    } else if (better(i, heap.top())) {
-      heap.pop();
-      heap.push(i);
-    }
+  if (heap_.size() == n_) {
+    if (!worse(index, x, heap_.front().index, heap_.front().reading)) return;
+    std::pop_heap(heap_.begin(), heap_.end(), order);
+    heap_.pop_back();
   }
-  std::vector<std::size_t> worst;
-  for (; !heap.empty(); heap.pop()) worst.push_back(heap.top());
-  std::reverse(worst.begin(), worst.end());
+  heap_.push_back({index, x, direction});
+  std::push_heap(heap_.begin(), heap_.end(), order);
+}
+
+std::vector<NumberedReading> WorstReadings::worst_first() const {
+  std::vector<NumberedReading> worst = heap_;
+  std::sort(worst.begin(), worst.end(), [](const NumberedReading& a, const NumberedReading& b) {
+    return worse(a.index, a.reading, b.index, b.reading);
+  });
   return worst;
 }
 
-std::string error_density_svg(const FitResult& r, ReadingSet set, bool after) {
-  const auto& readings = r.readings;
+std::vector<std::size_t> worst_readings(const std::vector<ReadingResult>& readings, std::size_t n,
+                                        std::optional<ReadingSet> set) {
+  WorstReadings heap(n, set);
+  for (std::size_t i = 0; i < readings.size(); ++i) heap.offer(i, readings[i], std::nullopt);
+  std::vector<std::size_t> worst;
+  for (const auto& x : heap.worst_first()) worst.push_back(x.index);
+  return worst;
+}
+
+void ValueRange::add(double v) {
+  if (!std::isfinite(v)) return;
+  lo = std::min(lo, v), hi = std::max(hi, v);
+}
+
+std::pair<double, double> ValueRange::get() const {
+  return lo > hi ? std::pair(0.0, 0.0) : std::pair(lo, hi);
+}
+
+plot::DensityChart error_density(ReadingSet set, bool after, std::size_t n,
+                                 const ValueRange& errors,
+                                 const std::vector<NumberedReading>& worst) {
   const auto error = [&](const ReadingResult& x) { return after ? x.after_nT : x.before_nT; };
-  const auto in_set = [&](std::size_t i) {
-    return readings[i].set == set ? std::vector<double>{error(readings[i])} : std::vector<double>{};
-  };
-  const auto [lo, hi] = range_of(readings, in_set);
   plot::DensityChart chart;
   chart.label = std::string("Total-field error ") + (after ? "after" : "before") +
                 " compensation per reading, " + set_title(set) + ", density";
   chart.x_label = "reading (fit order)";
   chart.y_label = std::string("error ") + (after ? "after" : "before") + ", nT";
-  chart.grid =
-      plot::DensityGrid(0, static_cast<double>(readings.size() - 1), lo, hi, kColumns, kRows);
-  for (std::size_t i = 0; i < readings.size(); ++i)
-    if (readings[i].set == set) chart.grid.add({static_cast<double>(i), error(readings[i])});
+  chart.grid = reading_grid(n, errors);
   chart.highlights_title = "worst by |after|:";
-  for (const std::size_t i : worst_readings(readings, kWorstDrawn, set))
-    chart.highlights.push_back({worst_name(readings[i]),
-                                {static_cast<double>(i), error(readings[i])},
-                                readings[i].label + ": before " + nT(readings[i].before_nT) +
-                                    ", after " + nT(readings[i].after_nT)});
-  return plot::render_density(chart);
+  for (const auto& [i, x, direction] : worst)
+    chart.highlights.push_back(
+        {worst_name(x),
+         {static_cast<double>(i), error(x)},
+         x.label + ": before " + nT(x.before_nT) + ", after " + nT(x.after_nT)});
+  return chart;
 }
 
-std::string residual_density_svg(const FitResult& r) {
-  const auto& readings = r.readings;
-  const auto axes = [&](std::size_t i) {
-    const auto& v = readings[i].vector_residual_nT;
-    return v ? std::vector<double>{v->x(), v->y(), v->z()} : std::vector<double>{};
-  };
-  const auto [lo, hi] = range_of(readings, axes);
+plot::DensityChart residual_density(std::size_t n, const ValueRange& residuals,
+                                    const std::vector<NumberedReading>& worst) {
   plot::DensityChart chart;
   chart.label = "Vector residual F^ \xE2\x88\x92 F per axis and reading, density";
   chart.x_label = "reading (fit order)";
   chart.y_label = "residual x, y, z, nT";
-  chart.grid =
-      plot::DensityGrid(0, static_cast<double>(readings.size() - 1), lo, hi, kColumns, kRows);
-  for (std::size_t i = 0; i < readings.size(); ++i)
-    for (const double v : axes(i)) chart.grid.add({static_cast<double>(i), v});
+  chart.grid = reading_grid(n, residuals);
   chart.highlights_title = "worst by |after|:";
-  for (const std::size_t i : worst_readings(readings, kWorstDrawn)) {
-    const auto& v = readings[i].vector_residual_nT;
+  for (const auto& [i, x, direction] : worst) {
+    const auto& v = x.vector_residual_nT;
     if (!v) continue;
     int axis = 0;  // the residual's largest component is the one drawn
     v->cwiseAbs().maxCoeff(&axis);
     chart.highlights.push_back(
-        {worst_name(readings[i]),
+        {worst_name(x),
          {static_cast<double>(i), (*v)(axis)},
-         readings[i].label + ": [" + nT(v->x()) + ", " + nT(v->y()) + ", " + nT(v->z()) + "]"});
+         x.label + ": [" + nT(v->x()) + ", " + nT(v->y()) + ", " + nT(v->z()) + "]"});
   }
-  return plot::render_density(chart);
+  return chart;
 }
 
-std::string coverage_density_svg(const FitResult& r,
-                                 const std::vector<std::optional<solver::Vec3>>& directions) {
-  plot::SphereDensity map;
-  map.label = "Field directions in the sensor frame, Lambert azimuthal equal-area, density";
-  for (const auto& d : directions)
-    if (d) map.add({d->x(), d->y(), d->z()});
-  map.highlights_title = "worst by |after|:";
-  for (const std::size_t i : worst_readings(r.readings, kWorstDrawn)) {
-    if (!directions[i]) continue;
-    const solver::Vec3& f = *directions[i];
-    map.highlights.push_back({worst_name(r.readings[i]),
-                              {f.x(), f.y(), f.z()},
-                              r.readings[i].label + ": " + nT(r.readings[i].after_nT)});
+void name_worst(plot::SphereDensity* map, const std::vector<NumberedReading>& worst) {
+  map->label = "Field directions in the sensor frame, Lambert azimuthal equal-area, density";
+  map->highlights_title = "worst by |after|:";
+  for (const auto& [i, x, direction] : worst) {
+    if (!direction) continue;
+    const solver::Vec3& f = *direction;
+    map->highlights.push_back(
+        {worst_name(x), {f.x(), f.y(), f.z()}, x.label + ": " + nT(x.after_nT)});
   }
-  map.width = 900;
-  return plot::render_sphere_density(map);
+  map->width = 900;
 }
 
 }  // namespace rig::app::internal

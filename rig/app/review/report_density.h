@@ -2,14 +2,18 @@
 // a density plot (plot/density.h) with the worst readings by |after error| drawn as points and
 // named in its legend, and a table lists the worst and one page of rows with the way to the
 // rest. The figures of the model (summaries, parameters) are the solver's, over every reading;
-// only what is drawn and listed is bounded. Private to rig/app.
+// only what is drawn and listed is bounded. The grids are filled by report_readings.cpp, a
+// block of readings at a time. Private to rig/app.
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "rig/plot/density.h"
 #include "rig/solver/fit.h"
 
 namespace rig::app::internal {
@@ -21,20 +25,55 @@ inline constexpr std::size_t kWorstDrawn = 10;
 // Rows of a long table: the worst, and one page.
 inline constexpr std::size_t kTableRows = 50;
 
-// The indices of the `n` readings of `set` (of any set when empty) with the largest
-// |after error|, worst first (the earlier of equal ones first): one pass, a heap of n.
+// A reading with its number in the fit's order (from 0) and the field it measured.
+struct NumberedReading {
+  std::size_t index = 0;
+  solver::ReadingResult reading;
+  std::optional<solver::Vec3> direction;
+};
+
+// Whether reading a is worse than b by |after error| (the earlier of equal ones first).
+bool worse(std::size_t a, const solver::ReadingResult& x, std::size_t b,
+           const solver::ReadingResult& y);
+
+// The `n` readings of `set` (of any set when empty) with the largest finite |after error|,
+// worst first, offered one at a time: a heap of n.
+class WorstReadings {
+ public:
+  WorstReadings(std::size_t n, std::optional<solver::ReadingSet> set) : n_(n), set_(set) {}
+  void offer(std::size_t index, const solver::ReadingResult& x,
+             const std::optional<solver::Vec3>& direction);
+  std::vector<NumberedReading> worst_first() const;
+
+ private:
+  std::size_t n_;
+  std::optional<solver::ReadingSet> set_;
+  std::vector<NumberedReading> heap_;  // its front the least bad
+};
+
+// The indices of the `n` worst readings of `set` among `readings` (WorstReadings).
 std::vector<std::size_t> worst_readings(const std::vector<solver::ReadingResult>& readings,
                                         std::size_t n,
                                         std::optional<solver::ReadingSet> set = std::nullopt);
 
+// The range of finite values seen, [0, 0] when none was.
+struct ValueRange {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  void add(double v);
+  std::pair<double, double> get() const;
+};
+
 // The errors of the readings of `set` (before or after compensation) against their number in
-// the fit's order, as a density plot: its <svg>.
-std::string error_density_svg(const solver::FitResult& r, solver::ReadingSet set, bool after);
+// the fit's order, `n` readings in `errors` (the range of those drawn), as a density plot with
+// its `worst` (of the set) drawn: its grid still empty.
+plot::DensityChart error_density(solver::ReadingSet set, bool after, std::size_t n,
+                                 const ValueRange& errors,
+                                 const std::vector<NumberedReading>& worst);
 // The vector residuals F^ - F of every axis against the reading's number, pooled.
-std::string residual_density_svg(const solver::FitResult& r);
-// The measured directions (one per reading, as PageData::directions) on the sphere map.
-std::string coverage_density_svg(const solver::FitResult& r,
-                                 const std::vector<std::optional<solver::Vec3>>& directions);
+plot::DensityChart residual_density(std::size_t n, const ValueRange& residuals,
+                                    const std::vector<NumberedReading>& worst);
+// The worst readings' names on the coverage density of the measured directions.
+void name_worst(plot::SphereDensity* map, const std::vector<NumberedReading>& worst);
 
 // `text` cut to at most `bytes` bytes at a character boundary, with an ellipsis when cut.
 std::string shortened(const std::string& text, std::size_t bytes);

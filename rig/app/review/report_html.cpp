@@ -15,6 +15,7 @@
 
 #include "review/report_density.h"
 #include "review/report_page_data.h"
+#include "review/report_readings.h"
 #include "rig/app/common/cancel.h"
 #include "rig/app/common/html.h"
 #include "rig/app/common/text_escape.h"
@@ -33,8 +34,10 @@ namespace {
 
 using internal::kMaxMarks;
 using internal::kTableRows;
+using internal::NumberedReading;
 using internal::PageData;
 using internal::read_page_data;
+using internal::ReportReadings;
 
 using solver::FitResult;
 using solver::Mat3;
@@ -191,17 +194,17 @@ plot::BarChart after_chart(const FitResult& r, bool with_cv) {
 }
 
 // Past kMaxMarks readings: the before and after errors of each set as densities.
-void error_densities(Html& h, const FitResult& r, bool test) {
-  const std::string how = " per reading, as a density (" + std::to_string(r.readings.size()) +
+void error_densities(Html& h, const ReportReadings& rr, bool test) {
+  const std::string how = " per reading, as a density (" + std::to_string(rr.n) +
                           " readings: a cell's shade says how many fall in it); the " +
                           std::to_string(internal::kWorstDrawn) +
                           " worst by |after| drawn as points and named.";
-  h.figure(internal::error_density_svg(r, ReadingSet::kFit, false),
+  h.figure(plot::render_density(rr.fit_before),
            "Fit set: before compensation, |Fm| \xE2\x88\x92 |F|" + how);
-  h.figure(internal::error_density_svg(r, ReadingSet::kFit, true),
+  h.figure(plot::render_density(rr.fit_after),
            "Fit set: after compensation, |F^| \xE2\x88\x92 |F|" + how);
   if (test)
-    h.figure(internal::error_density_svg(r, ReadingSet::kTest, true),
+    h.figure(plot::render_density(rr.test_after),
              "Test set (readings not used by the fit): after compensation" + how);
   else
     h.element("p", "No test readings: the session holds none out.", {{"class", "note"}});
@@ -229,13 +232,12 @@ const std::vector<Column>& reading_columns() {
   return columns;
 }
 
-void reading_table(Html& h, const std::vector<solver::ReadingResult>& readings,
-                   const std::vector<std::size_t>& which, std::string_view css_class) {
+void reading_table(Html& h, const std::vector<NumberedReading>& which, std::string_view css_class) {
   std::vector<std::vector<std::string>> rows;
   rows.reserve(which.size());
-  for (const std::size_t i : which) {
-    rows.push_back(reading_row(readings[i]));
-    rows.back().insert(rows.back().begin(), std::to_string(i + 1));
+  for (const auto& x : which) {
+    rows.push_back(reading_row(x.reading));
+    rows.back().insert(rows.back().begin(), std::to_string(x.index + 1));
   }
   table(h, reading_columns(), rows, css_class);
 }
@@ -267,18 +269,15 @@ void reading_pager(Html& h, const Report& report, const ReadingPage& page, std::
 }
 
 // Every reading's row for a few of them; for more, the worst and one page, with the way on.
-void reading_tables(Html& h, const Report& report, const ReadingPage& page) {
-  const auto& readings = report.fit.result.readings;
-  const std::size_t n = readings.size();
+void reading_tables(Html& h, const Report& report, const ReadingPage& page,
+                    const ReportReadings& rr) {
+  const std::size_t n = rr.n;
   const std::size_t first =
       std::min(n, static_cast<std::size_t>(std::max<int64_t>(0, page.offset)));
-  const std::size_t end =
-      std::min(n, first + static_cast<std::size_t>(std::max<int64_t>(0, page.limit)));
-  std::vector<std::size_t> shown(end - first);
-  for (std::size_t i = 0; i < shown.size(); ++i) shown[i] = first + i;
+  const std::size_t end = first + rr.page.size();
   if (first == 0 && end == n) {
     h.open("details").element("summary", "Per reading, nT");
-    reading_table(h, readings, shown, "readings");
+    reading_table(h, rr.page, "readings");
     h.close("details");
     return;
   }
@@ -288,10 +287,10 @@ void reading_tables(Html& h, const Report& report, const ReadingPage& page) {
                            " worst and readings " + std::to_string(first + 1) + " to " +
                            std::to_string(end) + " of " + std::to_string(n));
   h.element("h3", "The worst by |after|");
-  reading_table(h, readings, internal::worst_readings(readings, kTableRows), "worst-readings");
+  reading_table(h, rr.worst, "worst-readings");
   h.element("h3", "Readings " + std::to_string(first + 1) + " to " + std::to_string(end) + " of " +
                       std::to_string(n) + ", in the fit's order");
-  reading_table(h, readings, shown, "readings");
+  reading_table(h, rr.page, "readings");
   reading_pager(h, report, page, first, end, n);
   h.close("details");
 }
@@ -336,29 +335,25 @@ void summary_table(Html& h, const FitResult& r) {
         rows);
 }
 
-void section_errors(Html& h, const Report& report, const ReadingPage& page) {
-  const FitResult& r = report.fit.result;
+// `r` holds every reading when they are few enough to draw one by one (rr.all).
+void section_errors(Html& h, const Report& report, const FitResult& r, const ReportReadings& rr,
+                    const ReadingPage& page) {
   h.open("section", {{"id", "errors"}}).element("h2", "Total-field error, before and after");
-  if (r.readings.empty()) {
+  if (rr.n == 0) {
     h.element("p", "This fit has no per-reading errors.", {{"class", "note"}}).close("section");
     return;
   }
-  const bool cv = std::any_of(r.readings.begin(), r.readings.end(),
-                              [](const auto& x) { return x.cv_after_nT.has_value(); });
-  const bool test = std::any_of(r.readings.begin(), r.readings.end(),
-                                [](const auto& x) { return x.set == ReadingSet::kTest; });
-  if (r.readings.size() > kMaxMarks) {
-    error_densities(h, r, test);
+  if (rr.n > kMaxMarks) {
+    error_densities(h, rr, rr.test);
   } else {
-    error_charts(h, r, cv, test);
+    error_charts(h, r, rr.cv, rr.test);
   }
   summary_table(h, r);
-  reading_tables(h, report, page);
+  reading_tables(h, report, page, rr);
   h.close("section");
 }
 
-void section_residuals(Html& h, const Report& report) {
-  const FitResult& r = report.fit.result;
+void section_residuals(Html& h, const FitResult& r, const ReportReadings& rr) {
   h.open("section", {{"id", "residuals"}}).element("h2", "Residuals per axis");
   plot::ScatterChart chart;
   chart.label = "Vector residual F^ \xE2\x88\x92 F per axis and reading";
@@ -369,14 +364,10 @@ void section_residuals(Html& h, const Report& report) {
   for (int a = 0; a < 3; ++a)
     chart.series.push_back({axes[a], std::string("axis-") + axes[a], markers[a], {}, {}});
   // Past kMaxMarks readings a density (which needs only to know there are residuals).
-  const bool dense = r.readings.size() > kMaxMarks;
-  for (std::size_t i = 0; i < r.readings.size(); ++i) {
+  const bool dense = rr.n > kMaxMarks;
+  if (dense && rr.residuals) chart.series[0].points.push_back({0, 0});
+  for (std::size_t i = 0; i < (dense ? 0 : r.readings.size()); ++i) {
     const auto& x = r.readings[i];
-    if (dense) {
-      if (!x.vector_residual_nT) continue;
-      chart.series[0].points.push_back({0, 0});
-      break;
-    }
     chart.x_categories.push_back(x.label);
     if (!x.vector_residual_nT) continue;
     for (int a = 0; a < 3; ++a) {
@@ -392,7 +383,7 @@ void section_residuals(Html& h, const Report& report) {
               "No vector residuals: the references are totals only (or the fit has no readings).",
               {{"class", "note"}});
   else if (dense)
-    h.figure(internal::residual_density_svg(r),
+    h.figure(plot::render_density(rr.residual),
              "Residual of the corrected field against the reference, F^ \xE2\x88\x92 F, the "
              "sensor axes x, y and z pooled, as a density against the reading's number in the "
              "fit's order; the " +
@@ -405,16 +396,13 @@ void section_residuals(Html& h, const Report& report) {
   h.close("section");
 }
 
-void section_coverage(Html& h, const Report& report, const PageData& data) {
-  const FitResult& r = report.fit.result;
+void section_coverage(Html& h, const FitResult& r, const ReportReadings& rr) {
   h.open("section", {{"id", "coverage"}}).element("h2", "Coverage of the sphere");
-  if (r.readings.size() > kMaxMarks) {
-    const bool any = std::any_of(data.directions.begin(), data.directions.end(),
-                                 [](const auto& d) { return d.has_value(); });
-    if (any)
-      h.figure(internal::coverage_density_svg(r, data.directions),
+  if (rr.n > kMaxMarks) {
+    if (rr.directions)
+      h.figure(plot::render_sphere_density(rr.coverage),
                "Direction of the measured field Fm in the sensor frame at each of the " +
-                   std::to_string(r.readings.size()) +
+                   std::to_string(rr.n) +
                    " readings, as a density (a cell's shade says how many fall in it), "
                    "Lambert azimuthal equal-area, one disc per hemisphere seen from outside; the " +
                    std::to_string(internal::kWorstDrawn) + " worst by |after| drawn as points." +
@@ -431,8 +419,8 @@ void section_coverage(Html& h, const Report& report, const PageData& data) {
   map.label = "Field directions in the sensor frame, Lambert azimuthal equal-area";
   map.series = {{"fit", "set-fit", {}, {}}, {"test", "set-test", {}, {}}};
   for (std::size_t i = 0; i < r.readings.size(); ++i) {
-    if (!data.directions[i]) continue;
-    const Vec3& f = *data.directions[i];
+    if (!rr.all_directions[i]) continue;
+    const Vec3& f = *rr.all_directions[i];
     auto& series = map.series[r.readings[i].set == ReadingSet::kFit ? 0 : 1];
     series.directions.push_back({f.x(), f.y(), f.z()});
     series.tooltips.push_back(r.readings[i].label + ": [" + fixed(f.x(), 0) + ", " +
@@ -560,8 +548,7 @@ void section_timeline(Html& h, const PageData& data) {
   std::map<std::string, std::size_t> rows;
   std::vector<std::vector<std::string>> table_rows;
   // A long session's steps and events: the first kTableRows of each listed, the rest named.
-  const std::size_t listed_steps =
-      data.steps.size() > 2 * kTableRows ? kTableRows : data.steps.size();
+  const std::size_t listed_steps = data.step_count > 2 * kTableRows ? kTableRows : data.step_count;
   for (const auto& v : data.step_views) {
     const db::StepRecord& s = data.steps[v.step];
     const int step_retries = std::max(0, v.failed_attempts - (s.unstable ? 1 : 0));
@@ -579,7 +566,7 @@ void section_timeline(Html& h, const PageData& data) {
                (step_retries ? ", " + counted(step_retries, "retry", "retries") : "") +
                (s.unstable ? ", stored unstable" : "")});
     }
-    if (table_rows.size() < listed_steps)
+    if (data.positions[v.step] < listed_steps)
       table_rows.push_back(
           {std::to_string(s.index), s.phase, s.label, set_name(s.set), s.started.value_or("-"),
            s.finished.value_or("-"), v.start_s && v.end_s ? fixed(*v.end_s - *v.start_s, 2) : "-",
@@ -591,7 +578,7 @@ void section_timeline(Html& h, const PageData& data) {
       chart.marks.push_back({*data.event_s[i],
                              data.events[i].kind == "unstable" ? "event-unstable" : "event",
                              data.events[i].kind + ": " + data.events[i].message});
-  h.element("p", counted(static_cast<long long>(data.steps.size()), "step") + ", " +
+  h.element("p", counted(static_cast<long long>(data.step_count), "step") + ", " +
                      counted(retries, "retry", "retries") + ", " + std::to_string(unstable) +
                      " stored unstable (left out of fits), " +
                      counted(static_cast<long long>(data.events.size()), "event") + ".");
@@ -616,11 +603,11 @@ void section_timeline(Html& h, const PageData& data) {
            {"retries", true},
            {"status"}},
           table_rows, "steps");
-    if (listed_steps < data.steps.size())
+    if (listed_steps < data.step_count)
       h.element("p",
                 "The first " + std::to_string(listed_steps) + " of " +
-                    std::to_string(data.steps.size()) + " steps; the others with rig show " +
-                    std::to_string(data.steps.empty() ? 0 : data.steps.front().session_id) +
+                    std::to_string(data.step_count) + " steps; the others with rig show " +
+                    std::to_string(data.session_id) +
                     " --offset N --limit M, or the session page's steps.",
                 {{"class", "note"}});
     h.close("details");
@@ -728,13 +715,25 @@ std::string render_report_sections(const Report& report, const db::Store& store,
                                    const std::string& software_version, const ReadingPage& page,
                                    const std::stop_token& stop) {
   const PageData data = read_page_data(report, store, stop);
+  const ReportReadings rr = internal::read_report_readings(
+      report, store, page,
+      [&data](const auto& reading, const auto* pair) { return data.direction_of(reading, pair); },
+      stop);
+  // The fit's model, with every reading when they are few enough to draw one by one (read
+  // from the store when the report left them there).
+  std::optional<FitResult> drawn;
+  if (report.readings_in_store) {
+    drawn = report.fit.result;
+    drawn->readings = rr.all;
+  }
+  const FitResult& r = drawn ? *drawn : report.fit.result;
   Html h;
   section_verdict(h, report, verdict);
-  section_errors(h, report, page);
+  section_errors(h, report, r, rr, page);
   throw_if_cancelled(stop);
-  section_residuals(h, report);
+  section_residuals(h, r, rr);
   throw_if_cancelled(stop);
-  section_coverage(h, report, data);
+  section_coverage(h, r, rr);
   throw_if_cancelled(stop);
   section_parameters(h, report);
   section_timeline(h, data);

@@ -1,11 +1,11 @@
 #include "review/report_page_data.h"
 
 #include <algorithm>
-#include <string_view>
 #include <unordered_map>
 
 #include "common/digest.h"
 #include "common/iso_time.h"
+#include "review/report_density.h"
 #include "rig/app/common/cancel.h"
 #include "rig/app/review/sessions.h"
 #include "rig/drivers/profile.h"
@@ -15,16 +15,46 @@ namespace rig::app::internal {
 
 namespace {
 
-// Readings between two looks at the stop token: each costs a scan of the steps.
-constexpr std::size_t kReadingsPerCheck = 256;
+// Steps between two looks at the stop token.
+constexpr std::size_t kStepsPerCheck = 1024;
+
+bool session_is_import(const Report& report) { return report.session.source == "import"; }
 
 }  // namespace
 
 PageData read_page_data(const Report& report, const db::Store& store, const std::stop_token& stop) {
   PageData data;
   const int64_t id = report.session.id;
-  data.steps = store.steps(id);
+  data.session_id = id;
   data.events = store.events(id);
+  // The field each reading measured: its carrier step's average, else any step of that label
+  // (the first in plan order of either), from one index of the steps by label: a scan of the
+  // steps per reading made a report of 10^5 readings take minutes (issue 25). An import's
+  // labels are unique and its carrier step's average is its pair's measured field: a fit that
+  // gives its pairs (stored compactly) needs no index.
+  data.fields_from_pairs =
+      session_is_import(report) && report.readings_in_store && report.fit.result.readings.empty();
+  std::unordered_map<std::string, bool> from_carrier;  // whether the label's field is a carrier's
+  // The steps a block at a time (an import of 10^6 readings has 2 x 10^6), keeping those the
+  // timeline needs: each with a time or stored unstable (every step of a run), and the first
+  // it lists.
+  store.visit_steps(id, 0, std::nullopt, [&](const db::StepRecord& s) {
+    if (data.step_count % kStepsPerCheck == 0) throw_if_cancelled(stop);
+    if (!data.fields_from_pairs && s.mean_nT) {
+      const bool carrier = s.phase == db::kCarrierPhase;
+      const auto [it, added] = from_carrier.try_emplace(s.label, carrier);
+      if (added || (carrier && !it->second)) {
+        data.field_by_label.insert_or_assign(s.label, *s.mean_nT);
+        it->second = carrier;
+      }
+    }
+    if (s.started || s.finished || s.unstable || data.step_count < 2 * kTableRows) {
+      data.steps.push_back(s);
+      data.positions.push_back(data.step_count);
+    }
+    ++data.step_count;
+  });
+  throw_if_cancelled(stop);
 
   // Time 0 is the first step's start or the first event, whichever came first.
   std::optional<double> origin;
@@ -48,28 +78,11 @@ PageData read_page_data(const Report& report, const db::Store& store, const std:
     const auto t = iso8601_seconds(e.time);
     data.event_s.push_back(origin && t ? std::optional<double>(*t - *origin) : std::nullopt);
   }
+  // Every step that can own an unstable event (one with a finish time) is among data.steps.
   const std::vector<int> attempts = unstable_attempts(data.steps, data.events);
   for (std::size_t i = 0; i < data.step_views.size(); ++i)
     data.step_views[i].failed_attempts = attempts[i];
-  // The field each reading measured: its carrier step's average, else any step of that label
-  // (the first in plan order of either). One index of the steps by label, built once: a scan
-  // of the steps per reading made a report of 10^5 readings take minutes (issue 25).
-  std::unordered_map<std::string_view, const db::StepRecord*> by_label;
-  by_label.reserve(data.steps.size());
-  for (const auto& s : data.steps) {
-    if (!s.mean_nT) continue;
-    const auto [it, added] = by_label.try_emplace(s.label, &s);
-    if (!added && s.phase == db::kCarrierPhase && it->second->phase != db::kCarrierPhase)
-      it->second = &s;
-  }
   throw_if_cancelled(stop);
-  const auto& readings = report.fit.result.readings;
-  data.directions.reserve(readings.size());
-  for (std::size_t i = 0; i < readings.size(); ++i) {
-    if (i % kReadingsPerCheck == 0) throw_if_cancelled(stop);
-    const auto it = by_label.find(readings[i].label);
-    data.directions.push_back(it == by_label.end() ? std::nullopt : it->second->mean_nT);
-  }
   const auto& session = report.session;
   if (session.rig_profile) {
     data.profile_sha256 = sha256_hex(*session.rig_profile);
@@ -88,6 +101,13 @@ PageData read_page_data(const Report& report, const db::Store& store, const std:
     }
   }
   return data;
+}
+
+std::optional<solver::Vec3> PageData::direction_of(const solver::ReadingResult& reading,
+                                                   const solver::ReadingPair* pair) const {
+  if (fields_from_pairs && pair) return pair->measured_nT;
+  const auto it = field_by_label.find(reading.label);
+  return it == field_by_label.end() ? std::nullopt : std::optional(it->second);
 }
 
 }  // namespace rig::app::internal

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stop_token>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "rig/app/review/report.h"
@@ -22,13 +23,25 @@ struct StepView {
 };
 
 struct PageData {
+  int64_t session_id = 0;
+  // Of the session's step_count steps, those the timeline needs: each with a time or stored
+  // unstable (a run's: all), and the first 2 x kTableRows; positions[i] is steps[i]'s among all.
   std::vector<db::StepRecord> steps;
+  std::vector<std::size_t> positions;
+  std::size_t step_count = 0;
   std::vector<db::EventRecord> events;
   std::vector<StepView> step_views;
   std::vector<std::optional<double>> event_s;  // per event, since the same origin
-  // Per reading of the fit (same order): the measured field, sensor frame.
-  std::vector<std::optional<solver::Vec3>> directions;
+  // The measured field of each label with one (the carrier step's average, else any step's;
+  // the first in plan order of either), sensor frame: none for an import whose fit gives its
+  // pairs, whose measured fields are the directions.
+  std::unordered_map<std::string, solver::Vec3> field_by_label;
+  bool fields_from_pairs = false;
   std::string profile_name, profile_sha256, procedure_name;
+
+  // The field a reading of the fit measured (a DirectionOf of report_readings.h).
+  std::optional<solver::Vec3> direction_of(const solver::ReadingResult& reading,
+                                           const solver::ReadingPair* pair) const;
 };
 
 // Throws Cancelled (common/cancel.h) once `stop` is requested, between blocks of readings.

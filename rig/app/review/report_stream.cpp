@@ -8,8 +8,8 @@
 namespace rig::app {
 namespace {
 
-// Readings between two looks at the stop token and two pieces for the sink.
-constexpr std::size_t kBlock = 4096;
+// Text gathered before it goes to the sink: a few blocks of readings.
+constexpr std::size_t kPieceBytes = 1 << 20;
 
 // JSON text as a member of a document dumped with indent 2, `spaces` deep.
 void append_indented(std::string& out, const std::string& text, int spaces) {
@@ -21,9 +21,8 @@ void append_indented(std::string& out, const std::string& text, int spaces) {
   }
 }
 
-}  // namespace
-
-bool write_report_json(const Report& report, const TextSink& sink, std::stop_token stop) {
+bool write_json(const Report& report, const db::Store* store, const TextSink& sink,
+                const std::stop_token& stop) {
   nlohmann::json head = report_json(report, false);
   // A string no member can dump to: in dumped text every quote inside a string is escaped, so
   // `"readings": "` is the key and nothing else.
@@ -35,30 +34,52 @@ bool write_report_json(const Report& report, const TextSink& sink, std::stop_tok
   // "readings" is a member of "result", itself a member of the document: its elements are
   // three levels deep (6 spaces), its closing bracket two (4).
   std::string piece = text.substr(0, at) + "\"readings\": [";
-  const auto& readings = report.fit.result.readings;
-  for (std::size_t i = 0; i < readings.size(); ++i) {
-    piece += i == 0 ? "\n" : ",\n";
-    append_indented(piece, db::to_json(readings[i]).dump(2), 6);
-    if ((i + 1) % kBlock == 0) {
-      throw_if_cancelled(stop);
-      if (!sink(piece)) return false;
+  bool any = false, refused = false;
+  // A block of readings a piece: the visit looks at the stop token between blocks.
+  visit_report_readings(report, store, stop, [&](std::size_t, auto readings, auto) {
+    for (const auto& reading : readings) {
+      piece += any ? ",\n" : "\n";
+      any = true;
+      append_indented(piece, db::to_json(reading).dump(2), 6);
+    }
+    if (piece.size() >= kPieceBytes) {
+      refused = !sink(piece);  // the reader went away: nothing more is written
       piece.clear();
     }
-  }
-  piece += readings.empty() ? "]" : "\n    ]";
+    return !refused;
+  });
+  if (refused) return false;
+  piece += any ? "\n    ]" : "]";
   piece += text.substr(at + marker.size());
   piece += '\n';
   return sink(piece);
 }
 
+TextSink stream_sink(std::ostream& out) {
+  return [&out](std::string_view piece) {
+    out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    return static_cast<bool>(out);
+  };
+}
+
+}  // namespace
+
+bool write_report_json(const Report& report, const TextSink& sink, std::stop_token stop) {
+  return write_json(report, nullptr, sink, stop);
+}
+
 void write_report_json(const Report& report, std::ostream& out, std::stop_token stop) {
-  write_report_json(
-      report,
-      [&out](std::string_view piece) {
-        out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
-        return static_cast<bool>(out);
-      },
-      std::move(stop));
+  write_json(report, nullptr, stream_sink(out), stop);
+}
+
+bool write_report_json(const Report& report, const db::Store& store, const TextSink& sink,
+                       std::stop_token stop) {
+  return write_json(report, &store, sink, stop);
+}
+
+void write_report_json(const Report& report, const db::Store& store, std::ostream& out,
+                       std::stop_token stop) {
+  write_json(report, &store, stream_sink(out), stop);
 }
 
 }  // namespace rig::app

@@ -308,6 +308,16 @@ class Store {
                   const std::optional<std::string>& event = std::nullopt);
   std::optional<FitRecord> accepted_fit(int64_t session_id,
                                         FitReadings readings = FitReadings::kWith) const;
+  // A fit's per-reading results a block at a time, in the fit's order (issue 25): the numbers
+  // of fit(session_id, fit_id).result.readings in the memory of one block. A fit stored
+  // compactly is evaluated again block by block on the pairs it was made from, which come with
+  // its results; a fit stored with its results gives them a block at a time, without pairs.
+  // `visit` returns false to stop the visit (a page whose client went away). Throws NotFound,
+  // and Error when the fit's pairs changed since it was made (as fit() does).
+  using FitReadingsVisit =
+      std::function<bool(std::size_t first, std::span<const solver::ReadingResult> readings,
+                         std::span<const solver::ReadingPair> pairs)>;
+  void visit_fit_readings(int64_t session_id, int64_t fit_id, const FitReadingsVisit& visit) const;
   // The given fit of the session, or its latest when fit_id is empty. Throws NotFound.
   FitRecord fit(int64_t session_id, std::optional<int64_t> fit_id = std::nullopt,
                 FitReadings readings = FitReadings::kWith) const;
@@ -366,18 +376,28 @@ class Store {
   void count_step(int64_t session_id, const Step& step, StepCounts* counts) const;
   void add_counts(int64_t session_id, const StepCounts& counts);
   bool in_transaction() const;
-  FitRecord read_fit(const Statement& row, FitReadings readings) const;
+  // `source`, when given, is set to the pairs a fit stored compactly was made from.
+  FitRecord read_fit(const Statement& row, FitReadings readings,
+                     std::optional<PairSource>* source = nullptr) const;
   void make_readings_again(const PairSource& source, std::span<const std::byte> cv_after,
                            FitRecord* fit) const;
   std::vector<solver::ReadingPair> pairs_up_to(int64_t session_id, bool include_unstable,
                                                int64_t last_carrier_step, PairSource* source) const;
+  // The same pairs appended to `*pairs` a block at a time (at most `block` of them, or one
+  // stored block of an import), `visit` told the index of the first of those in *pairs after
+  // each (it clears *pairs to go on block by block, returns false to stop); returns the
+  // highest carrier step id.
+  int64_t visit_pairs_up_to(int64_t session_id, bool include_unstable, int64_t last_carrier_step,
+                            std::size_t block, std::vector<solver::ReadingPair>* pairs,
+                            const std::function<bool(std::size_t first)>& visit) const;
   bool has_reading_blocks(int64_t session_id) const;
   void refuse_steps_for_imported(int64_t session_id) const;
   // The blocks that hold imported readings `first` .. first + limit - 1 (to the last when
-  // empty), in order: each is appended to `*readings`, then `visit` is told where it started.
+  // empty), in order: each is appended to `*readings`, then `visit` is told where it started
+  // (and returns false to stop there).
   void visit_reading_blocks(int64_t session_id, int64_t first, std::optional<int64_t> limit,
                             std::vector<solver::ReadingPair>* readings,
-                            const std::function<void(int64_t first_index)>& visit) const;
+                            const std::function<bool(int64_t first_index)>& visit) const;
   void visit_imported_steps(int64_t session_id, int64_t offset, std::optional<int64_t> limit,
                             const std::function<void(const StepRecord&)>& visit) const;
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <ostream>
+#include <span>
 #include <stop_token>
 #include <string>
 #include <string_view>
@@ -46,12 +47,17 @@ struct Report {
   db::FitRecord fit;
   // When the fit shown is the accepted one by default: a newer fit, not accepted.
   std::optional<FitBrief> newer_candidate{};
+  // fit.result.readings was not read: the renderers visit the store's a block at a time
+  // (db::Store::visit_fit_readings; issue 25), the memory of a block, not of the fit.
+  bool readings_in_store = false;
 };
 
 // The session's given fit, else its accepted fit, else its latest (with the newer fit beside
-// an accepted one). Throws db::NotFound.
+// an accepted one). With db::FitReadings::kWithout, the fit's per-reading results are left in
+// the store (Report::readings_in_store), for a renderer given the store. Throws db::NotFound.
 Report load_report(const db::Store& store, int64_t session_id,
-                   std::optional<int64_t> fit_id = std::nullopt);
+                   std::optional<int64_t> fit_id = std::nullopt,
+                   db::FitReadings readings = db::FitReadings::kWith);
 
 // The JSON renderer: {"session", "fit" (null when not stored), "status", "standing",
 // "standing_text", "reasons", "accepted_by", "accepted_at", "newer_candidate" (null, or
@@ -73,5 +79,22 @@ using TextSink = std::function<bool(std::string_view)>;
 // of readings, throws Cancelled when `stop` was asked for (common/cancel.h).
 bool write_report_json(const Report& report, const TextSink& sink, std::stop_token stop = {});
 void write_report_json(const Report& report, std::ostream& out, std::stop_token stop = {});
+// The same for a report whose readings are in the store (Report::readings_in_store): visited
+// there a block at a time, each evaluated again as when a fit is read (issue 25).
+bool write_report_json(const Report& report, const db::Store& store, const TextSink& sink,
+                       std::stop_token stop = {});
+void write_report_json(const Report& report, const db::Store& store, std::ostream& out,
+                       std::stop_token stop = {});
+
+// The report's per-reading results a block at a time, in the fit's order, with the pairs
+// they were evaluated on when the store gives them (empty otherwise): from memory, or from
+// `store` when the report left them there (it must be given then: std::logic_error). `visit`
+// returns false to end the visit there. Throws Cancelled between blocks once `stop` is
+// requested.
+using ReadingsVisit =
+    std::function<bool(std::size_t first, std::span<const solver::ReadingResult> readings,
+                       std::span<const solver::ReadingPair> pairs)>;
+void visit_report_readings(const Report& report, const db::Store* store,
+                           const std::stop_token& stop, const ReadingsVisit& visit);
 
 }  // namespace rig::app

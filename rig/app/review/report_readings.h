@@ -1,0 +1,47 @@
+// A fit's per-reading results as the HTML report draws and lists them (issue 25), read block
+// by block (visit_report_readings) into bounded state: every reading while there are few
+// enough to draw one by one, else density grids, a heap of the worst and the page's rows.
+// Private to rig/app.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <stop_token>
+#include <vector>
+
+#include "review/report_density.h"
+#include "rig/app/review/report.h"
+#include "rig/app/review/report_html.h"
+#include "rig/plot/density.h"
+
+namespace rig::app::internal {
+
+// The field a reading measured (PageData::direction_of): from its pair when the store gives
+// it, else looked up by label.
+using DirectionOf = std::function<std::optional<solver::Vec3>(const solver::ReadingResult&,
+                                                              const solver::ReadingPair* pair)>;
+
+struct ReportReadings {
+  std::size_t n = 0;
+  bool cv = false;         // some reading has a cross-validated error
+  bool test = false;       // some reading is of the test set
+  bool residuals = false;  // some reading has a vector residual
+  bool directions = false;
+  // Every reading and its direction, when there are at most kMaxMarks (else empty).
+  std::vector<solver::ReadingResult> all;
+  std::vector<std::optional<solver::Vec3>> all_directions;
+  std::vector<NumberedReading> worst;  // the kTableRows worst by |after|, worst first
+  std::vector<NumberedReading> page;   // the rows of the page asked for, in order
+  // Past kMaxMarks readings, the figures as densities with their worst drawn.
+  plot::DensityChart fit_before, fit_after, test_after, residual;
+  plot::SphereDensity coverage;
+};
+
+// Reads the report's readings once, and a second time past kMaxMarks to bin them in the
+// ranges the first found. Throws Cancelled between blocks once `stop` is requested.
+ReportReadings read_report_readings(const Report& report, const db::Store& store,
+                                    const ReadingPage& page, const DirectionOf& direction_of,
+                                    const std::stop_token& stop);
+
+}  // namespace rig::app::internal
