@@ -155,7 +155,8 @@ void mark_readings(std::span<solver::ReadingResult> readings, std::size_t first,
                    std::span<const std::byte> cv_after) {
   for (std::size_t i = 0; i < readings.size(); ++i) {
     solver::ReadingResult& reading = readings[i];
-    reading.outlier = outliers.contains(reading.label);
+    // Not hashed when there are none: a fit of 10^6 readings read for a page (issue 25).
+    reading.outlier = !outliers.empty() && outliers.contains(reading.label);
     if (cv_after.empty()) continue;
     const double cv = cv_after_at(cv_after, first + i);
     if (!std::isnan(cv)) reading.cv_after_nT = cv;

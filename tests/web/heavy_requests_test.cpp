@@ -83,6 +83,14 @@ class HeavyRequests : public testing::ServedDatabase {
     EXPECT_TRUE(c->connected() && c->send_get("/sessions/1", port()));
     return c;
   }
+  // What the whole page costs the server, read to its end by a client that stays.
+  std::chrono::duration<double> page_cost() {
+    const auto before = cpu_time(pid());
+    RawConnection c(port());
+    EXPECT_TRUE(c.send_get("/sessions/1", port()));
+    EXPECT_TRUE(c.response(std::chrono::seconds(60)));
+    return cpu_time(pid()) - before;
+  }
   // Until the server has used `busy` of CPU since `from` (its heavy work started), at most 10 s.
   void wait_until_busy(std::chrono::duration<double> from, std::chrono::duration<double> busy) {
     const auto until = Clock::now() + std::chrono::seconds(10);
@@ -95,20 +103,13 @@ class HeavyRequests : public testing::ServedDatabase {
 
 TEST_F(HeavyRequests, AClientThatHangsUpStopsTheServersWork) {
   start({});
-  // What the whole page costs the server, read to its end by a client that stays.
-  const auto before_full = cpu_time(pid());
-  {
-    RawConnection full(port());
-    ASSERT_TRUE(full.send_get("/sessions/1", port()));
-    ASSERT_TRUE(full.response(std::chrono::seconds(60)));
-  }
-  const auto full = cpu_time(pid()) - before_full;
-  // The same page, its client gone once the server has spent three quarters of that on it:
-  // past the reads from the store that come before the first check of the stop token (about
-  // two thirds of the page's CPU at this size), into the sections, which check it.
+  const auto full = page_cost();
+  // The same page, its client gone once the server has spent a third of that on it: in the
+  // reads from the store (the steps, then the fit's readings), which look at the stop token
+  // between blocks of them, as the sections do.
   const auto idle = cpu_time(pid());
   auto client = open_heavy();
-  wait_until_busy(idle, 0.75 * full);
+  wait_until_busy(idle, full / 3);
   const auto at_hang_up = cpu_time(pid());
   client.reset();  // the reviewer closed the tab
   // Until the server is idle again (its work stopped or finished), at most 20 s.
@@ -120,12 +121,12 @@ TEST_F(HeavyRequests, AClientThatHangsUpStopsTheServersWork) {
     last = now;
   }
   const auto after = cpu_time(pid()) - at_hang_up;
-  const auto left = full - (at_hang_up - idle);
-  // Without the stop, the rest of the page: all of `left` (a ratio of 1.0, seen with the
-  // watcher's stop taken out); with it, the work to the next check.
-  EXPECT_LT(after.count(), 0.5 * left.count())
-      << "CPU seconds after the client left: " << after.count() << ", the page's rest "
-      << left.count() << " (whole page " << full.count() << ")";
+  // Without the stop, the rest of the page: two thirds of it; with it, the work to the next
+  // check, a block of readings or steps wherever it falls, and the watcher's look at the
+  // connection (a quarter of the page is generous for both, under AddressSanitizer too).
+  EXPECT_LT(after.count(), 0.25 * full.count())
+      << "CPU seconds after the client left: " << after.count() << " (whole page " << full.count()
+      << ", hung up at " << (at_hang_up - idle).count() << ")";
   // And the server still answers.
   httplib::Client answer("127.0.0.1", port());
   answer.set_read_timeout(10);
@@ -160,10 +161,13 @@ TEST_F(HeavyRequests, BeyondTheCapAHeavyRequestIsRefusedAndALightOneIsAnswered) 
 
 TEST_F(HeavyRequests, SigtermEndsTheServerWithinASecondOrTwoWithHeavyRequestsInFlight) {
   start({"--max-heavy-requests", "2"});
+  // Both pages a quarter through: three quarters of each still to do when the signal comes
+  // (the page takes a fraction of a second of a core since its reads were made block-wise).
+  const auto full = page_cost();
   const auto idle = cpu_time(pid());
   auto a = open_heavy();
   auto b = open_heavy();
-  wait_until_busy(idle, std::chrono::milliseconds(400));
+  wait_until_busy(idle, full / 2);
   const auto sent = Clock::now();
   serve_->process().kill(SIGTERM);
   while (serve_->process().running() && Clock::now() - sent < std::chrono::seconds(30))
