@@ -14,6 +14,7 @@ add_library(rig_drivers
   src/profile_status.cpp
   src/profile_turntable.cpp
   src/profile_sensor.cpp
+  src/profile_magnetometers.cpp
   src/devices.cpp
   src/modbus_connection.cpp
   src/modbus_turntable.cpp
@@ -24,6 +25,7 @@ add_library(rig_drivers
   src/sim/truth.cpp
   src/sim/axis_motion.cpp
   src/sim/sim_rig.cpp
+  src/sim/sensor_slots.cpp
   src/sim/fault_plan.cpp
   src/sim/command_log.cpp
   src/sim/simulator.cpp

@@ -22,7 +22,6 @@ using detail::TomlSection;
 using detail::parse_connection;
 using detail::parse_fixture;
 using detail::parse_kinematics;
-using detail::parse_magnetometer;
 using detail::parse_site;
 using detail::parse_turntable;
 
@@ -109,10 +108,7 @@ std::vector<FlagLocation> status_sources(const TurntableProfile& t) {
   return out;
 }
 
-namespace {
-
-void check_overlaps(const RigProfile& p, const std::string& file) {
-  auto regs = p.all_registers();
+void detail::check_register_overlaps(std::vector<const Register*> regs, const std::string& file) {
   std::sort(regs.begin(), regs.end(), [](const Register* a, const Register* b) {
     return std::pair(a->table, a->address) < std::pair(b->table, b->address);
   });
@@ -129,8 +125,6 @@ void check_overlaps(const RigProfile& p, const std::string& file) {
     }
   }
 }
-
-}  // namespace
 
 RigProfile parse_profile(const std::string& text, const std::string& source_name) {
   const toml::table root = detail::parse_toml(text, source_name);
@@ -150,7 +144,10 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
   problems.check([&] {
     if (const auto k = s.section("kinematics")) p.kinematics = parse_kinematics(*k);
   });
-  problems.check([&] { p.magnetometer = parse_magnetometer(*s.section("magnetometer", true)); });
+  problems.check([&] {
+    p.magnetometers = detail::parse_magnetometers(s);
+    p.magnetometer = p.magnetometers.front().magnetometer;
+  });
   problems.check([&] {
     if (const auto f = s.section("fixture")) p.fixture = parse_fixture(*f);
   });
@@ -158,7 +155,9 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
     if (const auto site = s.section("site")) p.site = parse_site(*site);
   });
   // Overlaps only between registers that parsed: a failed one holds defaults.
-  if (problems.empty()) problems.check([&] { check_overlaps(p, source_name); });
+  if (problems.empty())
+    problems.check([&] { detail::check_register_overlaps(p.all_registers(), source_name); });
+  if (problems.empty()) problems.check([&] { detail::check_slot_overlaps(p, source_name); });
   problems.throw_if_any();
   return p;
 }

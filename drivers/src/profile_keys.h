@@ -73,6 +73,17 @@ TurntableProfile parse_turntable(const TomlSection& s, const std::string& file, 
 KinematicChain parse_kinematics(const TomlSection& s);
 MagnetometerProfile parse_magnetometer(const TomlSection& s);
 FixtureProfile parse_fixture(const TomlSection& s);
+// Two entries of one table sharing an address would make the map ambiguous (profile.cpp).
+void check_register_overlaps(std::vector<const Register*> regs, const std::string& file);
+// Keys a `[[magnetometer]]` entry has beside parse_magnetometer's (profile_magnetometers.cpp).
+inline constexpr std::string_view kSlotName = "name";
+inline constexpr std::string_view kSlotMounting = "mounting_deg";
+// `[magnetometer]` (one slot) or `[[magnetometer]]` (several), refusing duplicate names
+// (profile_magnetometers.cpp).
+std::vector<MagnetometerSlot> parse_magnetometers(const TomlSection& root);
+// Registers of the slots after the first one that share a unit id with each other or with
+// the turntable must not overlap (the first slot is checked with the turntable's).
+void check_slot_overlaps(const RigProfile& p, const std::string& file);
 SiteField parse_site(const TomlSection& s);
 
 }  // namespace rig::drivers::detail

@@ -47,7 +47,7 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
   const std::string kind = *s.string("kind", true);
   if (kind == "modbus") {
     s.allow_only({"kind", "unit_id", "sample_timeout_ms", "registers", "max_sample_std_nT",
-                  "noise_nT", "averaging_floor_nT"});
+                  "noise_nT", "averaging_floor_nT", kSlotName, kSlotMounting});
     ModbusMagnetometerProfile p;
     if (s.has("unit_id")) p.unit_id = int_in(s, "unit_id", 0, 247, true, 1);
     p.sample_timeout = ms_in(s, "sample_timeout_ms", 1, kMaxTimeoutMs, p.sample_timeout);
@@ -73,7 +73,8 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
     m.kind = std::move(p);
   } else if (kind == "serial") {
     s.allow_only({"kind", "device", "baud", "parity", "data_bits", "stop_bits", "pattern", "scale",
-                  "read_timeout_ms", "max_sample_std_nT", "noise_nT", "averaging_floor_nT"});
+                  "read_timeout_ms", "max_sample_std_nT", "noise_nT", "averaging_floor_nT",
+                  kSlotName, kSlotMounting});
     SerialLineMagnetometerProfile p;
     p.line = parse_line(s, "");
     p.pattern = *s.string("pattern", true);

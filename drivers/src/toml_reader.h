@@ -3,8 +3,6 @@
 // the simulator's truth file.
 #pragma once
 
-#include "rig/drivers/spelling.h"
-
 #include <toml++/toml.h>
 
 #include <array>
@@ -16,6 +14,7 @@
 #include <vector>
 
 #include "rig/drivers/errors.h"
+#include "rig/drivers/spelling.h"
 #include "rig/drivers/toml_guard.h"
 #include "rig/drivers/toml_messages.h"
 
@@ -27,6 +26,7 @@ class TomlSection {
       : table_(&table), path_(std::move(path)), file_(&file) {}
 
   const std::string& path() const noexcept { return path_; }
+  const std::string& file() const noexcept { return *file_; }
   int line() const noexcept { return static_cast<int>(table_->source().begin.line); }
   const toml::table& table() const noexcept { return *table_; }
   bool has(std::string_view key) const { return table_->contains(key); }

@@ -13,7 +13,8 @@ namespace {
   throw ProfileError("--fault", 0,
                      "'" + std::string(spec) + "': " + why +
                          " (expected KIND[=VALUE][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
-                         "exception, close, fault, estop, stuck, short, noise or ignore)");
+                         "exception, close, fault, estop, stuck, short, noise, ignore or silence; "
+                         "/SLOT after noise or silence)");
 }
 
 template <typename T>
@@ -31,13 +32,19 @@ T number(std::string_view spec, std::string_view text, const char* what) {
 bool fires_once(FaultSpec::Kind kind) {
   using Kind = FaultSpec::Kind;
   return kind == Kind::kFault || kind == Kind::kEstop || kind == Kind::kStuck ||
-         kind == Kind::kShort || kind == Kind::kNoise || kind == Kind::kIgnore;
+         kind == Kind::kShort || kind == Kind::kNoise || kind == Kind::kIgnore ||
+         kind == Kind::kSilence;
 }
 
 FaultSpec parse_fault(std::string_view spec) {
   FaultSpec f;
   std::string_view rest = spec;
   std::string_view count_text, at_text, value_text;
+  if (const auto slash = rest.rfind('/'); slash != std::string_view::npos) {
+    f.slot = std::string(rest.substr(slash + 1));
+    rest = rest.substr(0, slash);
+    if (f.slot.empty()) bad(spec, "no magnetometer named after '/'");
+  }
   if (const auto x = rest.rfind('x'); x != std::string_view::npos && x > rest.find('@') &&
                                       rest.find('@') != std::string_view::npos) {
     count_text = rest.substr(x + 1);
@@ -72,8 +79,12 @@ FaultSpec parse_fault(std::string_view spec) {
     f.kind = Kind::kNoise;
   else if (rest == "ignore")
     f.kind = Kind::kIgnore;
+  else if (rest == "silence")
+    f.kind = Kind::kSilence;
   else
     bad(spec, "unknown kind '" + std::string(rest) + "'");
+  if (!f.slot.empty() && f.kind != Kind::kNoise && f.kind != Kind::kSilence)
+    bad(spec, "only noise and silence take a /SLOT");
   if (f.kind == Kind::kDelay) {
     if (value_text.size() > 2 && value_text.substr(value_text.size() - 2) == "ms") {
       value_text.remove_suffix(2);
@@ -98,7 +109,8 @@ FaultSpec parse_fault(std::string_view spec) {
   if (!at_text.empty()) {
     if (at_text.back() == 's') {
       if (!fires_once(f.kind))
-        bad(spec, "only fault, estop, stuck, short, noise and ignore trigger after seconds");
+        bad(spec,
+            "only fault, estop, stuck, short, noise, ignore and silence trigger after seconds");
       at_text.remove_suffix(1);
       f.after_seconds = number<double>(spec, at_text, "seconds");
       f.after_requests = UINT64_MAX;
@@ -132,7 +144,8 @@ FaultPlan::Action FaultPlan::on_request(std::uint64_t request, double now_s) {
         if (kind == Kind::kEstop) act.raise_estop = true;
         if (kind == Kind::kStuck) act.stuck_axis = a.spec.axis;
         if (kind == Kind::kShort) act.short_axis = a.spec.axis;
-        if (kind == Kind::kNoise) act.noise_nt = a.spec.noise_nt;
+        if (kind == Kind::kNoise) act.slot_noise.emplace_back(a.spec.slot, a.spec.noise_nt);
+        if (kind == Kind::kSilence) act.silenced.push_back(a.spec.slot);
         if (kind == Kind::kIgnore) act.ignore_pulses = true;
       }
       continue;

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "rig/drivers/simulator.h"
@@ -26,7 +28,9 @@ class FaultPlan {
     bool raise_estop = false;
     std::optional<std::size_t> stuck_axis;
     std::optional<std::size_t> short_axis;
-    std::optional<double> noise_nt;
+    // kNoise and kSilence, by the magnetometer's name (empty: the first).
+    std::vector<std::pair<std::string, double>> slot_noise;
+    std::vector<std::string> silenced;
     bool ignore_pulses = false;
   };
 

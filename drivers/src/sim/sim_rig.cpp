@@ -8,7 +8,12 @@
 namespace rig::drivers::sim {
 
 SimRig::SimRig(const RigProfile& profile, const MagneticTruth& truth, std::uint64_t seed)
-    : table_(profile.turntable), chain_(profile.kinematics), truth_(truth), rng_(seed) {
+    : table_(profile.turntable),
+      chain_(profile.kinematics),
+      truth_(truth),
+      rng_(seed),
+      slots_(profile, truth, seed) {
+  if (!profile.magnetometers.empty()) mounting_ = profile.magnetometers.front().mounting;
   for (std::size_t i = 0; i < 3; ++i) axes_[i] = AxisMotion(truth.start_attitude_deg[i]);
 }
 
@@ -136,7 +141,7 @@ bool SimRig::any_moving(double now) const {
 }
 
 Eigen::Vector3d SimRig::expected_field(const Attitude& attitude, bool carrier) const {
-  return truth_.expected_field(attitude_rotation(chain_, attitude), carrier);
+  return truth_.expected_field(attitude_rotation(chain_, attitude) * mounting_, carrier);
 }
 
 const SimRig::Sample& SimRig::sample(double now) {
@@ -151,6 +156,24 @@ const SimRig::Sample& SimRig::sample(double now) {
     sampled_ = true;
   }
   return sample_;
+}
+
+void SimRig::set_noise(std::size_t slot, double noise_nt) {
+  if (slot == 0)
+    set_noise(noise_nt);
+  else
+    slots_.set_noise(slot, noise_nt);
+}
+
+const SimRig::Sample& SimRig::sample(std::size_t slot, double now) {
+  if (slot == 0) return sample(now);
+  return slots_.sample(slot, attitude_rotation(chain_, true_attitude(now)), carrier_, now);
+}
+
+Eigen::Vector3d SimRig::expected_field(std::size_t slot, const Attitude& attitude,
+                                       bool carrier) const {
+  if (slot == 0) return expected_field(attitude, carrier);
+  return slots_.expected_field(slot, attitude_rotation(chain_, attitude), carrier);
 }
 
 }  // namespace rig::drivers::sim

@@ -16,6 +16,7 @@
 #include "rig/drivers/magnetic_truth.h"
 #include "rig/drivers/profile.h"
 #include "rig/drivers/simulator.h"
+#include "sensor_slots.h"
 
 namespace rig::drivers::sim {
 
@@ -44,11 +45,7 @@ class SimRig {
     std::uint16_t fault_code = kFaultNone;
     std::array<AxisState, 3> axes;
   };
-  struct Sample {
-    std::uint64_t counter = 0;
-    Eigen::Vector3d field_nt = Eigen::Vector3d::Zero();
-    double temperature_c = 0.0;
-  };
+  using Sample = SensorSample;
 
   SimRig(const RigProfile& profile, const MagneticTruth& truth, std::uint64_t seed);
 
@@ -66,6 +63,11 @@ class SimRig {
   void arm_short(std::size_t axis) { short_armed_.at(axis) = true; }
   static constexpr double kShortByDeg = 2.0;
   void set_noise(double noise_nt) { truth_.noise_nt = noise_nt; }
+  // The profile's further magnetometers (sensor_slots.h); slot 0 is the one above.
+  std::size_t slots() const noexcept { return slots_.size(); }
+  void set_noise(std::size_t slot, double noise_nt);
+  const Sample& sample(std::size_t slot, double now);
+  Eigen::Vector3d expected_field(std::size_t slot, const Attitude& attitude, bool carrier) const;
 
   State state(double now);           // measured angles carry encoder noise
   const Sample& sample(double now);  // a new sample each 1/rate seconds
@@ -97,6 +99,8 @@ class SimRig {
   bool carrier_ = false;
   Sample sample_;
   bool sampled_ = false;
+  SensorSlots slots_;
+  Eigen::Matrix3d mounting_ = Eigen::Matrix3d::Identity();  // the first slot's
 };
 
 }  // namespace rig::drivers::sim

@@ -13,12 +13,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "command_log.h"
 #include "fault_plan.h"
 #include "rig/drivers/errors.h"
+#include "rig/drivers/magnetometer_slots.h"
 #include "rig/drivers/unique_fd.h"
 #include "sim_rig.h"
 #include "watchdog.h"
@@ -49,6 +52,15 @@ int table_size(const RigProfile& p, Table table) {
   }
   if (table == Table::kCoil) {
     for (const auto& [name, coil] : p.fixture.outputs) size = std::max(size, coil + 1);
+  }
+  for (const auto& slot : p.magnetometers) {
+    const auto* m = std::get_if<ModbusMagnetometerProfile>(&slot.magnetometer.kind);
+    if (!m) continue;
+    for (const auto& r : m->field)
+      size = std::max(size, r.table == table ? r.address + r.count() : 0);
+    for (const auto& r : {m->temperature, m->sample_counter}) {
+      if (r && r->table == table) size = std::max(size, r->address + r->count());
+    }
   }
   return size;
 }
@@ -98,10 +110,21 @@ class Simulator::Impl {
     wake_read_.reset(pipe_fds[0]);
     wake_write_.reset(pipe_fds[1]);
     const RigProfile& p = options_.profile;
-    mapping_.reset(modbus_mapping_new(table_size(p, Table::kCoil), table_size(p, Table::kDiscrete),
-                                      table_size(p, Table::kHolding),
-                                      table_size(p, Table::kInput)));
-    if (!mapping_) throw DeviceError("sim", "listen", std::nullopt, "out of memory");
+    const auto new_mapping = [&p] {
+      std::unique_ptr<modbus_mapping_t, MappingDeleter> m(
+          modbus_mapping_new(table_size(p, Table::kCoil), table_size(p, Table::kDiscrete),
+                             table_size(p, Table::kHolding), table_size(p, Table::kInput)));
+      if (!m) throw DeviceError("sim", "listen", std::nullopt, "out of memory");
+      return m;
+    };
+    mapping_ = new_mapping();
+    // A magnetometer on a unit id of its own is a device of its own on the bus (issue 29).
+    for (std::size_t i = 0; i < p.magnetometers.size(); ++i) {
+      const int unit = slot_unit_id(p, i);
+      if (unit >= 0 && unit != p.connection.unit_id && !unit_maps_.count(unit))
+        unit_maps_.emplace(unit, new_mapping());
+    }
+    for (const auto& fault : options_.faults) check_fault(fault);
     for (const auto& fault : options_.faults) faults_.add(fault, 0, 0.0);
   }
 
@@ -159,7 +182,22 @@ class Simulator::Impl {
     }
   }
 
+  // A fault aimed at a magnetometer must name one of the profile's; silence, one on a unit id
+  // of its own (silencing a shared unit id would silence the turntable too).
+  void check_fault(const FaultSpec& fault) const {
+    if (fault.slot.empty() && fault.kind != FaultSpec::Kind::kSilence) return;
+    const RigProfile& p = options_.profile;
+    const auto slot = fault.slot.empty() ? std::optional<std::size_t>(0) : find_slot(p, fault.slot);
+    if (!slot) throw ProfileError("--fault", 0, "no magnetometer named '" + fault.slot + "'");
+    if (fault.kind == FaultSpec::Kind::kSilence && !unit_maps_.count(slot_unit_id(p, *slot)))
+      throw ProfileError("--fault", 0,
+                         "silence: magnetometer '" + p.magnetometers[*slot].name +
+                             "' shares its unit id with the turntable; only one on a unit id "
+                             "of its own can be silenced");
+  }
+
   void inject(const FaultSpec& fault) {
+    check_fault(fault);
     std::lock_guard lock(mutex_);
     faults_.add(fault, requests_, sim_time());
   }
@@ -215,6 +253,7 @@ class Simulator::Impl {
     const int length = modbus_receive(ctx_.get(), query);
     if (length < 0) return false;
     if (length == 0) return true;
+    const int unit = query[modbus_get_header_length(ctx_.get()) - 1];
     sim::FaultPlan::Action act;
     {
       std::lock_guard lock(mutex_);
@@ -224,13 +263,14 @@ class Simulator::Impl {
       if (act.raise_estop) rig_.raise_estop(now);
       if (act.stuck_axis) rig_.arm_stuck(*act.stuck_axis);
       if (act.short_axis) rig_.arm_short(*act.short_axis);
-      if (act.noise_nt) rig_.set_noise(*act.noise_nt);
+      for (const auto& [slot, noise] : act.slot_noise) rig_.set_noise(slot_of(slot), noise);
+      for (const auto& slot : act.silenced) silence(slot);
       if (act.ignore_pulses) ignore_pulses_ = true;
       refresh(now);
     }
     if (act.delay.count() > 0) std::this_thread::sleep_for(act.delay);
     if (act.close) return false;
-    if (act.drop) return true;
+    if (act.drop || silent_units_.count(unit)) return true;
     if (act.exception) {
       modbus_reply_exception(ctx_.get(), query, MODBUS_EXCEPTION_SLAVE_OR_SERVER_FAILURE);
       return true;
@@ -238,7 +278,9 @@ class Simulator::Impl {
     // The lock spans the reply and its effect, so that whoever saw the reply (a test asking
     // for the truth) also sees the effect.
     std::lock_guard lock(mutex_);
-    if (modbus_reply(ctx_.get(), query, length, mapping_.get()) < 0) return false;
+    const auto own = unit_maps_.find(unit);
+    modbus_mapping_t* mapping = own == unit_maps_.end() ? mapping_.get() : own->second.get();
+    if (modbus_reply(ctx_.get(), query, length, mapping) < 0) return false;
     apply_writes(query);
     return true;
   }
@@ -247,15 +289,18 @@ class Simulator::Impl {
     return table == Table::kInput ? mapping_->tab_input_registers : mapping_->tab_registers;
   }
 
-  void put(const Register& reg, double value) {
+  void put(const Register& reg, double value) { put(*mapping_, reg, value); }
+  void put(modbus_mapping_t& mapping, const Register& reg, double value) {
     if (reg.table == Table::kCoil || reg.table == Table::kDiscrete) {
-      auto* bits = reg.table == Table::kCoil ? mapping_->tab_bits : mapping_->tab_input_bits;
+      auto* bits = reg.table == Table::kCoil ? mapping.tab_bits : mapping.tab_input_bits;
       bits[reg.address] = value != 0.0 ? 1 : 0;
       return;
     }
     try {
       const auto words = encode(value, reg.format);
-      std::copy(words.begin(), words.end(), words_of(reg.table) + reg.address);
+      std::uint16_t* base =
+          reg.table == Table::kInput ? mapping.tab_input_registers : mapping.tab_registers;
+      std::copy(words.begin(), words.end(), base + reg.address);
     } catch (const std::out_of_range&) {
       // A value the register cannot hold: leave the previous one, as a saturating device would.
     }
@@ -327,21 +372,43 @@ class Simulator::Impl {
     for (std::size_t w = 0; w < words.size(); ++w) put(t.status_words[w], words[w]);
   }
 
+  // Every magnetometer of the profile, each into the registers of its unit id (the first one
+  // into the turntable's as well, where a one-sensor profile has always had it).
   void refresh_magnetometer(double now) {
-    if (const auto* m =
-            std::get_if<ModbusMagnetometerProfile>(&options_.profile.magnetometer.kind)) {
-      const auto& sample = rig_.sample(now);
-      for (std::size_t k = 0; k < 3; ++k) {
-        put(m->field[k], sample.field_nt(static_cast<Eigen::Index>(k)));
-      }
-      if (m->temperature) put(*m->temperature, sample.temperature_c);
-      if (m->sample_counter) {
-        const double modulus =
-            m->sample_counter->format.type == ValueType::kUInt16 ? 65536.0 : 4294967296.0;
-        put(*m->sample_counter,
-            static_cast<double>(sample.counter % static_cast<std::uint64_t>(modulus)));
-      }
+    const RigProfile& p = options_.profile;
+    for (std::size_t i = 0; i < p.magnetometers.size(); ++i) {
+      const auto* m = std::get_if<ModbusMagnetometerProfile>(&p.magnetometers[i].magnetometer.kind);
+      if (!m) continue;
+      const auto& sample = rig_.sample(i, now);
+      const auto own = unit_maps_.find(slot_unit_id(p, i));
+      if (i == 0 || own == unit_maps_.end()) put_sample(*mapping_, *m, sample);
+      if (own != unit_maps_.end()) put_sample(*own->second, *m, sample);
     }
+  }
+
+  void put_sample(modbus_mapping_t& mapping, const ModbusMagnetometerProfile& m,
+                  const sim::SimRig::Sample& sample) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      put(mapping, m.field[k], sample.field_nt(static_cast<Eigen::Index>(k)));
+    }
+    if (m.temperature) put(mapping, *m.temperature, sample.temperature_c);
+    if (m.sample_counter) {
+      const double modulus =
+          m.sample_counter->format.type == ValueType::kUInt16 ? 65536.0 : 4294967296.0;
+      put(mapping, *m.sample_counter,
+          static_cast<double>(sample.counter % static_cast<std::uint64_t>(modulus)));
+    }
+  }
+
+  // A fault's magnetometer by name (empty: the first). Checked when the fault is added.
+  std::size_t slot_of(const std::string& name) const {
+    if (name.empty()) return 0;
+    return *find_slot(options_.profile, name);
+  }
+
+  void silence(const std::string& name) {
+    const int unit = slot_unit_id(options_.profile, slot_of(name));
+    silent_units_.insert(unit);
   }
 
   // Acts on what a client wrote: a command (a code, a level, a pulse), the watchdog, or a
@@ -417,6 +484,8 @@ class Simulator::Impl {
   std::optional<sim::Watchdog> watchdog_;
   std::unique_ptr<modbus_t, ServerContextDeleter> ctx_;
   std::unique_ptr<modbus_mapping_t, MappingDeleter> mapping_;
+  std::map<int, std::unique_ptr<modbus_mapping_t, MappingDeleter>> unit_maps_;
+  std::set<int> silent_units_;  // FaultSpec::kSilence
   UniqueFd listen_;
   UniqueFd wake_read_;
   UniqueFd wake_write_;
@@ -448,6 +517,12 @@ bool Simulator::carrier_present() const {
 Eigen::Vector3d Simulator::expected_field(const Attitude& attitude, bool carrier) const {
   std::lock_guard lock(impl_->mutex_);
   return impl_->rig_.expected_field(attitude, carrier);
+}
+
+Eigen::Vector3d Simulator::expected_field(std::size_t slot, const Attitude& attitude,
+                                          bool carrier) const {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->rig_.expected_field(slot, attitude, carrier);
 }
 
 std::uint64_t Simulator::requests_served() const {

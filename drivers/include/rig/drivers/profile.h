@@ -236,6 +236,18 @@ struct MagnetometerProfile {
   Eigen::Vector3d averaging_floor_nT = Eigen::Vector3d::Zero();
 };
 
+// One magnetometer of a rig that carries several (issue 29, `[[magnetometer]]`): its name, its
+// own driver and register map (and unit id), and its mounting. A profile with one
+// `[magnetometer]` has one slot, named "sensor". magnetometer_slots.h works with them.
+struct MagnetometerSlot {
+  std::string name;
+  MagnetometerProfile magnetometer;
+  // The sensor's nominal orientation on the table: sensor frame -> table frame at the zero
+  // attitude (`mounting_deg = [yaw, pitch, roll]`, R = Rz Ry Rx); identity when not written.
+  Eigen::Matrix3d mounting = Eigen::Matrix3d::Identity();
+  int line = 0;
+};
+
 struct FixtureProfile {
   std::map<std::string, int> outputs;  // name -> coil address
 };
@@ -256,7 +268,8 @@ struct RigProfile {
   Connection connection;
   TurntableProfile turntable;
   KinematicChain kinematics;
-  MagnetometerProfile magnetometer;
+  MagnetometerProfile magnetometer;             // the first slot's: what a one-sensor run uses
+  std::vector<MagnetometerSlot> magnetometers;  // every slot, the first one first
   FixtureProfile fixture;
   std::optional<SiteField> site;
 

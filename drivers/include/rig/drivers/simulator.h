@@ -42,10 +42,13 @@ struct FaultSpec {
     kNoise,      // from then on the magnetometer's noise is `noise_nt` per axis (1 sigma)
     kIgnore,     // from then on the controller takes no pulse command (a PLC stopped): the
                  // pulse outputs it should clear stay set, and nothing happens
+    kSilence,    // from then on the magnetometer `slot` (on a unit id of its own) answers no
+                 // request: a sensor of a batch that stopped answering (issue 29)
   };
   Kind kind = Kind::kDrop;
   std::size_t axis = 0;  // kStuck, kShort: 0 phi, 1 gamma, 2 theta
   double noise_nt = 0;   // kNoise
+  std::string slot;      // kNoise, kSilence: the profile's magnetometer by name; empty: the first
   std::uint64_t after_requests = 0;
   std::optional<double> after_seconds;
   std::chrono::milliseconds delay{0};
@@ -57,8 +60,9 @@ struct FaultSpec {
 // theta; default phi) of stuck and short, which, like fault and estop, fire once (they arm the
 // axis' next move), and the magnetometer noise in nT of `noise` (fires once; a burst is a
 // noise=2000 then a noise=1.5, the truth's usual level). Examples: "delay=300ms@5x2", "drop@10",
-// "close@20", "fault@2.5s", "estop@40", "stuck=gamma@30", "short@1.5s". Throws ProfileError (file
-// "--fault") when malformed.
+// "close@20", "fault@2.5s", "estop@40", "stuck=gamma@30", "short@1.5s". A trailing "/SLOT"
+// aims noise and silence (fires once) at one magnetometer of a batch: "noise=2000@40/slot3",
+// "silence@3s/slot2". Throws ProfileError (file "--fault") when malformed.
 FaultSpec parse_fault(std::string_view spec);
 
 // The fault code the simulated turntable reports when its watchdog trips: armed by a non-zero
@@ -122,6 +126,8 @@ class Simulator {
   Attitude true_attitude() const;
   bool carrier_present() const;
   Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
+  // The noise-free reading of the profile's magnetometer `slot` (0: the first, as above).
+  Eigen::Vector3d expected_field(std::size_t slot, const Attitude& attitude, bool carrier) const;
   std::uint64_t requests_served() const;
   double sim_time() const;  // simulated seconds since construction
   bool any_axis_moving() const;
