@@ -18,6 +18,7 @@ add_library(rig_procedures
   src/scan_design_check.cpp
   src/plan.cpp
   src/sampling.cpp
+  src/batch_sampling.cpp
   src/run_engine.cpp
   src/run_phases.cpp
 )

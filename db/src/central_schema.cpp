@@ -194,9 +194,13 @@ ALTER TABLE reading_blocks ADD CONSTRAINT reading_blocks_f64_length CHECK (
 // but the version, which is the same number in both stores.
 constexpr const char* kCentral10 = "SELECT 1";
 
+// Version 11: batches (migrations.cpp, kSchema11) are not carried centrally yet: a pushed
+// session arrives as the session it is, without its batch. Only the version moves.
+constexpr const char* kCentral11 = "SELECT 1";
+
 const std::vector<std::pair<int, const char*>>& central_migrations() {
   static const std::vector<std::pair<int, const char*>> list = {
-      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}};
+      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}, {11, kCentral11}};
   return list;
 }
 

@@ -371,9 +371,28 @@ ALTER TABLE sessions_v10 RENAME TO sessions;
 CREATE UNIQUE INDEX sessions_uuid ON sessions(uuid);
 )sql";
 
+// Version 11: batches (issue 29). One run of several sensors makes one session per sensor,
+// grouped as a batch: which sessions, under which slot of the rig profile, in what order.
+// The first member's session holds the run's lease (one run drives the table).
+constexpr const char* kSchema11 = R"sql(
+CREATE TABLE batches (
+  id      INTEGER PRIMARY KEY AUTOINCREMENT,
+  created TEXT NOT NULL,
+  host    TEXT
+) STRICT;
+CREATE TABLE batch_sensors (
+  batch_id   INTEGER NOT NULL REFERENCES batches(id),
+  position   INTEGER NOT NULL CHECK (position >= 0),
+  slot       TEXT NOT NULL CHECK (length(slot) BETWEEN 1 AND 32),
+  session_id INTEGER NOT NULL UNIQUE REFERENCES sessions(id) ON DELETE CASCADE,
+  PRIMARY KEY (batch_id, position),
+  UNIQUE (batch_id, slot)
+) STRICT;
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5,
-                                    kSchema6, kSchema7, kSchema8, kSchema9, kSchema10};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4,  kSchema5, kSchema6,
+                                    kSchema7, kSchema8, kSchema9, kSchema10, kSchema11};
 
 // The migrations that make a table again (from version i): foreign keys off around them, so
 // that dropping the old table deletes nothing and checks nothing, then checked before commit.

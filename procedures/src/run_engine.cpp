@@ -130,7 +130,13 @@ void RunEngine::plan_pending(const std::vector<PlannedAttitude>& pending,
 
 RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phases) {
   RunOutcome outcome;
-  const auto done = completed_steps(store_, session_id);
+  // A batch's step is stored in every answering sensor's session at once: one that has it
+  // (whichever sensors dropped out) says the table has been there.
+  auto done = completed_steps(store_, session_id);
+  if (devices_.batch) {
+    for (const BatchSensor& sensor : *devices_.batch)
+      done.merge(completed_steps(store_, sensor.session_id));
+  }
   int index = 0;
   for (const auto& phase : phases) outcome.steps_total += static_cast<int>(phase.attitudes.size());
   progress_.steps = outcome.steps_total;
@@ -158,14 +164,21 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     }
     outcome.status = status;
     outcome.reason = why;
-    store_.set_session_status(session_id, status, why.empty() ? std::nullopt : std::optional(why));
+    if (devices_.batch)
+      set_batch_status(status, why);
+    else
+      store_.set_session_status(session_id, status,
+                                why.empty() ? std::nullopt : std::optional(why));
     store_.add_event(session_id, to_string(state), why.empty() ? "run ended" : why);
     enter(state, why);
     if (!stopped) throw StopUnconfirmed(reason);
   };
 
   try {
-    store_.set_session_status(session_id, db::SessionStatus::kRunning);
+    if (devices_.batch)
+      set_batch_status(db::SessionStatus::kRunning, "");
+    else
+      store_.set_session_status(session_id, db::SessionStatus::kRunning);
     prepare(session_id);
     // Not homed: the steps go from wherever the table stands.
     if (!options_.home_first) plan_pending(pending, devices_.turntable.status().measured());
@@ -232,7 +245,10 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     const bool stopped = devices_.turntable.stop();
     const std::string why = stopped ? std::string(e.what()) : StopUnconfirmed(e.what()).what();
     try {
-      store_.set_session_status(session_id, db::SessionStatus::kFailed, why);
+      if (devices_.batch)
+        set_batch_status(db::SessionStatus::kFailed, why);
+      else
+        store_.set_session_status(session_id, db::SessionStatus::kFailed, why);
     } catch (const std::exception&) {
       // The original error is the one to report; the status could not be stored with it.
     }
@@ -245,7 +261,10 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
 void RunEngine::prepare(int64_t session_id) {
   enter(RunState::kPreparing, "connecting");
   devices_.turntable.connect();
-  devices_.magnetometer.connect();
+  if (devices_.batch)
+    connect_batch();
+  else
+    devices_.magnetometer.connect();
   if (devices_.fixture) devices_.fixture->connect();
   devices_.turntable.enable();
   store_.add_event(session_id, "prepared", "devices connected, turntable enabled");
@@ -345,6 +364,27 @@ void RunEngine::settle(const drivers::Attitude& command) {
   }
 }
 
+std::optional<std::string> RunEngine::rest_problem(const drivers::Attitude& command) {
+  check_abandon();
+  drivers::Turntable& table = devices_.turntable;
+  const drivers::TurntableStatus status = table.status();
+  if (status.fault || status.estop) throw fault_of(status, "sample");
+  drivers::MoveCheck check(table.limits(), table.timing(), command);
+  if (status.any_moving()) return "not at rest: " + check.pending(status);
+  if (const std::string off = check.miss(status); !off.empty()) return "off attitude: " + off;
+  return std::nullopt;
+}
+
+void RunEngine::settle_again(const drivers::Attitude& command, bool moved) {
+  // A table found away from the command (bumped, or a move it had not finished) is sent back;
+  // either way it must hold in position again before the retry.
+  if (moved) {
+    enter(RunState::kMoving, "back to the commanded attitude");
+    devices_.turntable.move_to(command);
+  }
+  settle(command);
+}
+
 struct RunEngine::Sampled {
   SampleBlock block;
   std::vector<std::string> notes;
@@ -355,28 +395,10 @@ RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
                                              const drivers::Attitude& command,
                                              Clock::time_point step_start) {
   const auto& rule = options_.sampling;
-  drivers::Turntable& table = devices_.turntable;
-  // Before every sample: no axis moving, the attitude inside the window of the command.
-  const auto at_rest = [&]() -> std::optional<std::string> {
-    check_abandon();
-    const drivers::TurntableStatus status = table.status();
-    if (status.fault || status.estop) throw fault_of(status, "sample");
-    drivers::MoveCheck check(table.limits(), table.timing(), command);
-    if (status.any_moving()) return "not at rest: " + check.pending(status);
-    if (const std::string off = check.miss(status); !off.empty()) return "off attitude: " + off;
-    return std::nullopt;
-  };
+  const auto at_rest = [&] { return rest_problem(command); };
   Sampled out;
   for (int attempt = 0;; ++attempt) {
-    if (attempt > 0) {
-      // A table found away from the command (bumped, or a move it had not finished) is sent
-      // back; either way it must hold in position again before the retry.
-      if (out.block.not_at_rest) {
-        enter(RunState::kMoving, "back to the commanded attitude");
-        table.move_to(command);
-      }
-      settle(command);
-    }
+    if (attempt > 0) settle_again(command, out.block.not_at_rest.has_value());
     enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
     out.block = take_samples(devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
                              options_.time_scale, step_start, at_rest, [this] { check_abandon(); });
@@ -420,7 +442,19 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const Planne
   const drivers::Attitude measured = devices_.turntable.status().measured();
   progress_.measured = measured;
   step.measured = written_turn(devices_.turntable.limits(), attitude.attitude, command, measured);
+  if (devices_.batch)
+    run_batch_step(phase, attitude, command, step, step_start);
+  else
+    store_step(session_id, phase, attitude, command, step, step_start);
 
+  done_measured_ += std::chrono::duration<double>(Clock::now() - step_start).count();
+  done_estimate_ += current_estimate_;
+  current_estimate_ = 0;
+}
+
+void RunEngine::store_step(int64_t session_id, const RunPhase& phase,
+                           const PlannedAttitude& attitude, const drivers::Attitude& command,
+                           db::Step step, Clock::time_point step_start) {
   const Sampled sampled = sample_at_rest(attitude, command, step_start);
   step.mean_nT = sampled.block.mean_nT;
   step.stddev_nT = sampled.block.stddev_nT;
@@ -442,10 +476,6 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const Planne
     enter(RunState::kStoring, "stored UNSTABLE, left out of fits: " + sampled.notes.back());
     progress_.warning = false;
   }
-
-  done_measured_ += std::chrono::duration<double>(Clock::now() - step_start).count();
-  done_estimate_ += current_estimate_;
-  current_estimate_ = 0;
 }
 
 double RunEngine::eta_seconds() const {

@@ -7,8 +7,6 @@
 
 namespace rig::procedures {
 
-namespace {
-
 void summarize(SampleBlock& block) {
   const auto n = static_cast<double>(block.samples.size());
   solver::Vec3 sum = solver::Vec3::Zero();
@@ -28,14 +26,18 @@ void summarize(SampleBlock& block) {
   if (temperatures) block.mean_temperature_C = temperature_sum / temperatures;
 }
 
-}  // namespace
+db::Sample to_sample(const drivers::MagnetometerReading& reading,
+                     drivers::Clock::time_point step_start) {
+  db::Sample sample;
+  sample.t_s = std::chrono::duration<double>(reading.time - step_start).count();
+  sample.field_nT = solver::Vec3(reading.field_nt[0], reading.field_nt[1], reading.field_nt[2]);
+  sample.temperature_C = reading.temperature_c;
+  return sample;
+}
 
-SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
-                         double time_scale, drivers::Clock::time_point step_start,
-                         const RestCheck& at_rest, const WhileWaiting& while_waiting) {
+void paced_ticks(int count, double rate_hz, double time_scale, const WhileWaiting& while_waiting,
+                 const std::function<void()>& tick) {
   using Clock = drivers::Clock;
-  SampleBlock block;
-  block.samples.reserve(static_cast<size_t>(count));
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / (rate_hz * time_scale)));
   const auto start = Clock::now();
@@ -45,14 +47,19 @@ SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double 
       if (while_waiting) while_waiting();
       std::this_thread::sleep_until(std::min<Clock::time_point>(due, now + kWaitSlice));
     }
-    if (auto problem = at_rest(); problem && !block.not_at_rest) block.not_at_rest = problem;
-    const drivers::MagnetometerReading reading = magnetometer.read();
-    db::Sample sample;
-    sample.t_s = std::chrono::duration<double>(reading.time - step_start).count();
-    sample.field_nT = solver::Vec3(reading.field_nt[0], reading.field_nt[1], reading.field_nt[2]);
-    sample.temperature_C = reading.temperature_c;
-    block.samples.push_back(sample);
+    tick();
   }
+}
+
+SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
+                         double time_scale, drivers::Clock::time_point step_start,
+                         const RestCheck& at_rest, const WhileWaiting& while_waiting) {
+  SampleBlock block;
+  block.samples.reserve(static_cast<size_t>(count));
+  paced_ticks(count, rate_hz, time_scale, while_waiting, [&] {
+    if (auto problem = at_rest(); problem && !block.not_at_rest) block.not_at_rest = problem;
+    block.samples.push_back(to_sample(magnetometer.read(), step_start));
+  });
   summarize(block);
   return block;
 }

@@ -37,6 +37,15 @@ SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double 
                          double time_scale, drivers::Clock::time_point step_start,
                          const RestCheck& at_rest, const WhileWaiting& while_waiting = {});
 
+// What take_samples is made of, for a batch's (batch_sampling.cpp): `tick` called `count`
+// times paced at `rate_hz` (scaled by `time_scale`), `while_waiting` between; a reading as a
+// sample of a step begun at `step_start`; a block's mean, spread and temperature.
+void paced_ticks(int count, double rate_hz, double time_scale, const WhileWaiting& while_waiting,
+                 const std::function<void()>& tick);
+db::Sample to_sample(const drivers::MagnetometerReading& reading,
+                     drivers::Clock::time_point step_start);
+void summarize(SampleBlock& block);
+
 // Empty when every axis is within the limit; else what is wrong, e.g. "std z 3.2 nT > 2.0 nT".
 std::optional<std::string> instability(const SampleBlock& block,
                                        std::optional<double> max_stddev_nT);

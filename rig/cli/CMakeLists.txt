@@ -10,6 +10,7 @@ add_executable(rig
   report_text.cpp
   report_sections.cpp
   run_output.cpp
+  batch_run_output.cpp
   turntable_text.cpp
   cmd_help.cpp
   help_pages.cpp

@@ -1,12 +1,14 @@
-// rig run PROC [--sensor SERIAL] [--operator NAME] [--yes]; rig resume ID [--force]
+// rig run PROC [--sensor SERIAL | --sensors SLOT=SERIAL,... | --sensors-file FILE]
+//         [--operator NAME] [--yes]; rig resume ID [--force]
 #include <iostream>
 #include <memory>
 
+#include "batch_run_output.h"
 #include "command.h"
 #include "output.h"
 #include "rig/app/common/profiles.h"
-#include "rig/app/run/run.h"
 #include "rig/app/common/store_access.h"
+#include "rig/app/run/run.h"
 #include "run_output.h"
 #include "version.h"
 
@@ -17,6 +19,8 @@ namespace {
 struct RunArgs {
   std::string procedure;
   std::string sensor;
+  std::string sensors;       // a batch: slot=SERIAL,...
+  std::string sensors_file;  // a batch: one slot=SERIAL a line
   std::string operator_name;
   bool yes = false;
   double time_scale = 1.0;
@@ -36,6 +40,9 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
   app::require_rig_store(global.db_path, "rig run");
   const app::RunPlan run = app::plan_run(args.procedure, app::load_rig_profile(global.rig()));
   app::require_operator(run.plan, args.yes || operator_present());
+  std::vector<app::SensorAssignment> batch;
+  if (!args.sensors.empty()) batch = app::parse_sensors(args.sensors, run.profile);
+  if (!args.sensors_file.empty()) batch = app::load_sensors_file(args.sensors_file, run.profile);
   app::check_rig_reachable(run.profile);  // an unreachable rig leaves no session behind
   if (stopped_before_start(signals)) return signals.exit_status();
 
@@ -45,6 +52,8 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
   info.operator_name = args.operator_name;
   info.source_file = args.procedure;
   info.tool_version = kVersion;
+  if (!batch.empty())
+    return run_batch(global, store, run, info, batch, args.yes, args.time_scale, signals);
   const int64_t id = app::create_run_session(store, run, info);
   std::cerr << "session " << id << ": " << run.plan.procedure_name << " on " << run.profile.name
             << ", " << procedures::format_duration(run.plan.total.total_s()) << " estimated\n";
@@ -69,13 +78,19 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
   StopOnSignals signals;
   app::require_rig_store(global.db_path, "rig resume");
   db::Store store = open_store(global, app::StoreAccess::kWrite);
-  const int64_t session = args.session.in(store);
+  const int64_t given = args.session.in(store);
+  // A batch's session resumes the whole batch, from the session that holds its lease.
+  const std::optional<int64_t> batch = store.batch_of(given);
+  const int64_t session = batch ? store.batch(*batch).members.front().session_id : given;
   ProgressPrinter printer(stderr);
   const app::RunPlan run =
       app::plan_resume(store, session, app::load_rig_profile(global.rig()), args.force, printer);
   app::require_operator(run.plan, args.yes || operator_present());
   app::check_rig_reachable(run.profile);
   if (stopped_before_start(signals)) return signals.exit_status();
+  if (batch)
+    return resume_batch(global, store, *batch, run, {args.yes, args.time_scale, args.force},
+                        signals);
   TerminalOperator terminal(printer);
   const app::RunResult result =
       app::execute_run(store, session, run, {args.yes, args.time_scale, args.force}, terminal,
@@ -98,7 +113,15 @@ void register_run(Commands& commands) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* cmd = add_command(commands, "run", "Run a calibration procedure on the rig");
   cmd->add_option("procedure", args->procedure, "Procedure file (TOML)")->required();
-  cmd->add_option("--sensor", args->sensor, "Serial number of the sensor");
+  CLI::Option* one = cmd->add_option("--sensor", args->sensor, "Serial number of the sensor");
+  CLI::Option* many = cmd->add_option(
+      "--sensors", args->sensors,
+      "A batch: SLOT=SERIAL,... for the rig profile's [[magnetometer]] slots, a session each");
+  cmd->add_option("--sensors-file", args->sensors_file,
+                  "A batch from a file: one SLOT=SERIAL a line ('#' comments)")
+      ->excludes(one)
+      ->excludes(many);
+  many->excludes(one);
   cmd->add_option("--operator", args->operator_name, "Who runs it");
   cmd->add_flag("--yes", args->yes, "Unattended: confirm every operator prompt");
   add_time_scale(cmd, args->time_scale);

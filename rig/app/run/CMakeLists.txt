@@ -9,6 +9,7 @@ target_sources(rig_app PRIVATE
   live.cpp
   probe.cpp
   run.cpp
+  batch_run.cpp
   turntable_actions.cpp
   validate.cpp
 )

@@ -168,11 +168,14 @@ void check_rig_reachable(const drivers::RigProfile& profile) {
   procedures::check_rig({*turntable, *magnetometer, fixture.get()});
 }
 
-RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
-                      const RunSettings& settings, procedures::Operator& op,
-                      const procedures::StopRequest& stop, RunObserver& observer) {
+procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const RunPlan& run,
+                                 const RunSettings& settings, procedures::Operator& op,
+                                 const procedures::StopRequest& stop, RunObserver& observer,
+                                 procedures::BatchSensors* batch) {
   auto turntable = drivers::make_turntable(run.profile);
-  auto magnetometer = drivers::make_magnetometer(run.profile);
+  // A batch's sensors come with their own drivers; the engine reads those.
+  auto own = batch ? nullptr : drivers::make_magnetometer(run.profile);
+  drivers::Magnetometer& magnetometer = batch ? *batch->front().magnetometer : *own;
   auto fixture = run.profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(run.profile);
   procedures::UnattendedOperator unattended;
   procedures::Operator& answering =
@@ -190,29 +193,37 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                       std::to_string(allowed_s) +
                       " s, the procedure's database_wait_s); the table is held still");
       });
-  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store,
+  procedures::RunEngine engine({*turntable, magnetometer, fixture.get(), batch}, store,
                                run_options(run, settings, observer, lease), answering, stop);
   // Who drove the session, for its history (the lease goes when the run ends).
   store.add_event(session_id, kProcessEvent, process_identity());
-  RunResult result;
-  {
-    // Fed from its own thread while the engine drives the table: if this process dies or the
-    // link goes, the controller's watchdog stops the table (a profile without one: a no-op).
-    drivers::Heartbeat heartbeat(run.profile);
-    heartbeat.start();
-    result.outcome = engine.run(session_id, procedures::run_phases(run.plan));
-  }
-  if (result.outcome.status != db::SessionStatus::kCompleted) return result;
+  // Fed from its own thread while the engine drives the table: if this process dies or the
+  // link goes, the controller's watchdog stops the table (a profile without one: a no-op).
+  drivers::Heartbeat heartbeat(run.profile);
+  heartbeat.start();
+  return engine.run(session_id, procedures::run_phases(run.plan));
+}
 
+std::optional<Report> fit_after_run(db::Store& store, int64_t session_id, const RunPlan& run,
+                                    RunObserver& observer) {
   const solver::Model model = run.procedure.fit.model;
   if (paired(model) && store.reading_pairs(session_id).empty()) {
     // validate warned: the steps are stored, to fit later.
     observer.note(session_name(session_id) + " has no reference/carrier pairs for model " +
                   std::string(solver::to_string(model)) + ": nothing to fit now; try rig fit " +
                   std::to_string(session_id) + " --model attitude");
-    return result;
+    return std::nullopt;
   }
-  result.report = fit_and_store(store, session_id, procedure_request(run.procedure));
+  return fit_and_store(store, session_id, procedure_request(run.procedure));
+}
+
+RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
+                      const RunSettings& settings, procedures::Operator& op,
+                      const procedures::StopRequest& stop, RunObserver& observer) {
+  RunResult result;
+  result.outcome = drive_run(store, session_id, run, settings, op, stop, observer, nullptr);
+  if (result.outcome.status == db::SessionStatus::kCompleted)
+    result.report = fit_after_run(store, session_id, run, observer);
   return result;
 }
 

@@ -235,6 +235,19 @@ struct SessionSearch {
   std::vector<SessionRecord> sessions{};
 };
 
+// A batch (schema v11, issue 29): one run of several sensors, a session per sensor, each under
+// the rig profile's slot it was mounted in. The first member's session holds the run's lease.
+struct BatchMember {
+  std::string slot{};
+  int64_t session_id = 0;
+};
+struct BatchRecord {
+  int64_t id = 0;
+  std::string created{};  // UTC ISO-8601
+  std::optional<std::string> host{};
+  std::vector<BatchMember> members{};  // in slot order
+};
+
 // The `name = "..."` of a procedure's TOML text, read from its top-level keys without a TOML
 // parser (db/ has none): empty when there is none.
 std::string procedure_name(std::string_view procedure_toml);
@@ -316,6 +329,12 @@ class Store {
   SessionFitHeads fit_heads(int64_t session_id) const;
 
   void add_event(int64_t session_id, std::string_view kind, std::string_view message);
+
+  // Batches (store_batches.cpp). create_batch groups existing sessions, none in a batch yet.
+  int64_t create_batch(std::span<const BatchMember> members,
+                       const std::optional<std::string>& host);
+  BatchRecord batch(int64_t id) const;  // throws NotFound
+  std::optional<int64_t> batch_of(int64_t session_id) const;
   std::vector<EventRecord> events(int64_t session_id) const;
 
   // Takes the session's run lease for `lease` (session_id, host, pid, process_start; the times

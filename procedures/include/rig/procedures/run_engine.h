@@ -24,6 +24,7 @@
 
 #include "rig/db/store.h"
 #include "rig/drivers/devices.h"
+#include "rig/procedures/batch.h"
 #include "rig/procedures/plan.h"
 #include "rig/procedures/procedure.h"
 
@@ -154,6 +155,9 @@ struct RunDevices {
   drivers::Turntable& turntable;
   drivers::Magnetometer& magnetometer;
   drivers::Fixture* fixture = nullptr;  // none: phases may not set outputs
+  // A batch (batch.h): every sensor's magnetometer and session, the first one's session the
+  // run's (run()'s session_id, its events and lease); `magnetometer` is then not read.
+  BatchSensors* batch = nullptr;
 };
 
 // A run connects to every device and reads the turntable's status before anything is stored:
@@ -203,10 +207,29 @@ class RunEngine {
   void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                 int index);
   void settle(const drivers::Attitude& command);
+  // Before every sample: no axis moving, the attitude inside the window of the command (else
+  // what is wrong); throws on a fault, e-stop or a stop that abandons the step.
+  std::optional<std::string> rest_problem(const drivers::Attitude& command);
+  // Before a retry: back to `command` if the table `moved`, and settled there again.
+  void settle_again(const drivers::Attitude& command, bool moved);
   // Samples the attitude, retrying a block that is unstable or not taken at rest.
   struct Sampled;
   Sampled sample_at_rest(const PlannedAttitude& attitude, const drivers::Attitude& command,
                          drivers::Clock::time_point step_start);
+  // One sensor's step: samples it at rest and stores the step with its samples and events.
+  void store_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
+                  const drivers::Attitude& command, db::Step step,
+                  drivers::Clock::time_point step_start);
+  // A batch's step (batch_sampling.cpp): samples every sensor still answering, retaking only
+  // the blocks that are unstable, and stores the step in each one's session in one
+  // transaction. `step` holds what the sensors share (the attitudes and times).
+  void run_batch_step(const RunPhase& phase, const PlannedAttitude& attitude,
+                      const drivers::Attitude& command, db::Step step,
+                      drivers::Clock::time_point step_start);
+  void connect_batch();  // each sensor; one that does not answer drops out (said at once)
+  void drop_sensor(BatchSensor& sensor, const std::string& why);
+  // The session statuses of a batch's other sensors follow the run's (their own if failed).
+  void set_batch_status(db::SessionStatus status, const std::string& why);
   double eta_seconds() const;
   // Announces a stop newly heard; throws to abandon the step (second stop). While homing,
   // `homing`: the first stop ends it too (no reading is at stake).

@@ -54,7 +54,7 @@ struct SessionInfo {
   std::string sensor;         // empty: unspecified
   std::string operator_name;  // empty: unspecified
   std::string notes;
-  std::string source_file;    // the procedure file as named
+  std::string source_file;  // the procedure file as named
   std::string tool_version;
 };
 int64_t create_run_session(db::Store& store, const RunPlan& run, const SessionInfo& info);
@@ -82,5 +82,15 @@ struct RunResult {
 RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                       const RunSettings& settings, procedures::Operator& op,
                       const procedures::StopRequest& stop, RunObserver& observer);
+
+// What execute_run is made of, and a batch's run too (batch_run.h): drive the remaining steps
+// under the session's lease (a batch: the first sensor's session, so one run drives the table),
+// the controller's watchdog fed; then fit a completed session (none when it has nothing to fit).
+procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const RunPlan& run,
+                                 const RunSettings& settings, procedures::Operator& op,
+                                 const procedures::StopRequest& stop, RunObserver& observer,
+                                 procedures::BatchSensors* batch);
+std::optional<Report> fit_after_run(db::Store& store, int64_t session_id, const RunPlan& run,
+                                    RunObserver& observer);
 
 }  // namespace rig::app

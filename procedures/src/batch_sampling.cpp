@@ -1,0 +1,136 @@
+// A batch's steps (batch.h, issue 29): every sensor still answering sampled in the one at-rest
+// window of the step, each block judged on its own, and the step stored in every sensor's
+// session in one transaction.
+#include <algorithm>
+
+#include "rig/drivers/errors.h"
+#include "rig/procedures/run_engine.h"
+#include "sampling.h"
+
+namespace rig::procedures {
+
+namespace {
+
+std::string batch_sensor_name(const BatchSensor& s) {
+  return s.slot + (s.serial.empty() ? "" : " (" + s.serial + ")");
+}
+
+}  // namespace
+
+void RunEngine::drop_sensor(BatchSensor& sensor, const std::string& why) {
+  sensor.failed = why;
+  const std::string message = "sensor " + batch_sensor_name(sensor) + " stopped answering: " + why +
+                              "; the run goes on without it";
+  // Said at once, and kept with its own session, which no later step of this run will have.
+  if (options_.on_notice) options_.on_notice(message);
+  store_.add_event(sensor.session_id, "sensor failed", message);
+  store_.set_session_status(sensor.session_id, db::SessionStatus::kFailed, message);
+  const bool any_left = std::any_of(devices_.batch->begin(), devices_.batch->end(),
+                                    [](const BatchSensor& s) { return !s.failed; });
+  if (!any_left)
+    throw drivers::DeviceError("magnetometer", "read", std::nullopt,
+                               "every sensor of the batch stopped answering");
+}
+
+void RunEngine::connect_batch() {
+  for (BatchSensor& sensor : *devices_.batch) {
+    try {
+      sensor.magnetometer->connect();
+    } catch (const drivers::DeviceError& e) {
+      drop_sensor(sensor, e.what());
+    }
+  }
+}
+
+void RunEngine::set_batch_status(db::SessionStatus status, const std::string& why) {
+  for (const BatchSensor& sensor : *devices_.batch) {
+    if (sensor.failed) continue;  // its own status says why it dropped out
+    store_.set_session_status(sensor.session_id, status,
+                              why.empty() ? std::nullopt : std::optional(why));
+  }
+}
+
+void RunEngine::run_batch_step(const RunPhase& phase, const PlannedAttitude& attitude,
+                               const drivers::Attitude& command, db::Step step,
+                               drivers::Clock::time_point step_start) {
+  BatchSensors& sensors = *devices_.batch;
+  const auto& rule = options_.sampling;
+  const std::size_t n = sensors.size();
+  std::vector<SampleBlock> blocks(n);
+  std::vector<std::vector<std::string>> notes(n);
+  std::vector<bool> unstable(n, false);
+  // The sensors whose block is still to take: every one answering, then the unstable ones.
+  std::vector<std::size_t> pending;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!sensors[i].failed) pending.push_back(i);
+  }
+  for (int attempt = 0; !pending.empty(); ++attempt) {
+    if (attempt > 0) settle_again(command, blocks[pending.front()].not_at_rest.has_value());
+    enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
+    for (const std::size_t i : pending) blocks[i] = SampleBlock();
+    std::optional<std::string> not_at_rest;
+    // One window for all: the table checked once per tick, then each sensor read in turn.
+    paced_ticks(
+        rule.samples_per_attitude, rule.rate_hz, options_.time_scale, [this] { check_abandon(); },
+        [&] {
+          if (auto problem = rest_problem(command); problem && !not_at_rest) not_at_rest = problem;
+          for (const std::size_t i : pending) {
+            if (sensors[i].failed) continue;
+            try {
+              blocks[i].samples.push_back(to_sample(sensors[i].magnetometer->read(), step_start));
+            } catch (const drivers::DeviceError& e) {
+              drop_sensor(sensors[i], e.what());
+            }
+          }
+        });
+    std::vector<std::size_t> again;
+    for (const std::size_t i : pending) {
+      if (sensors[i].failed) continue;
+      SampleBlock& block = blocks[i];
+      block.not_at_rest = not_at_rest;
+      summarize(block);
+      auto problem = block.not_at_rest;
+      if (!problem) problem = instability(block, rule.max_stddev_nT);
+      if (!problem) continue;
+      notes[i].push_back(attitude.label + " attempt " + std::to_string(attempt + 1) + ": " +
+                         *problem);
+      if (attempt >= rule.retries) {
+        // Kept (never lose what was taken), marked so that no fit uses it.
+        notes[i].back() += " (stored unstable after " + std::to_string(rule.retries) +
+                           (rule.retries == 1 ? " retry)" : " retries)");
+        unstable[i] = true;
+      } else {
+        again.push_back(i);
+      }
+    }
+    pending = std::move(again);
+  }
+
+  enter(RunState::kStoring);
+  step.finished = db::utc_now_iso8601();
+  step.status = db::StepStatus::kCompleted;
+  std::vector<std::string> warnings;
+  db::Transaction transaction(store_.database());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (sensors[i].failed) continue;
+    db::Step own = step;
+    own.mean_nT = blocks[i].mean_nT;
+    own.stddev_nT = blocks[i].stddev_nT;
+    own.unstable = unstable[i];
+    store_.add_step(sensors[i].session_id, own, blocks[i].samples);
+    for (const auto& note : notes[i]) store_.add_event(sensors[i].session_id, "unstable", note);
+    store_.add_event(sensors[i].session_id, "step",
+                     phase.phase.name + " " + attitude.label +
+                         (unstable[i] ? " stored unstable (left out of fits)" : " stored"));
+    if (unstable[i]) warnings.push_back(batch_sensor_name(sensors[i]) + ": " + notes[i].back());
+    if (!progress_.field_nT) progress_.field_nT = blocks[i].mean_nT;
+  }
+  transaction.commit();
+  for (const auto& warning : warnings) {
+    progress_.warning = true;
+    enter(RunState::kStoring, "stored UNSTABLE, left out of fits: " + warning);
+    progress_.warning = false;
+  }
+}
+
+}  // namespace rig::procedures

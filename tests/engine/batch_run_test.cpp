@@ -1,0 +1,159 @@
+// A batch run (issue 29) through the engine: four sensors on one simulator over Modbus TCP on
+// loopback, one unit id each, a session each, sampled in the same window of every step.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+
+#include "batch_profile.h"
+#include "engine_fixture.h"
+#include "rig/drivers/magnetometer_slots.h"
+#include "rig/solver/fit.h"
+
+namespace rig::testing {
+namespace {
+
+class BatchEngine : public EngineOnSimulator {
+ protected:
+  void SetUp() override {}
+
+  // The simulator serving a profile of `n` sensors, with `faults`.
+  void start_batch(int n, std::vector<drivers::FaultSpec> faults = {}) {
+    const auto file = dir_ / "batch.toml";
+    std::ofstream(file) << batch_profile_text(drivers::load_default_profile().text, n);
+    SimDevice device;
+    device.profile_file = file.string();
+    start_simulator(std::move(faults), drivers::default_truth(), device);
+  }
+
+  // A session per slot, grouped as a batch; the first one's is the run's.
+  struct Batch {
+    procedures::Procedure procedure;
+    procedures::Plan plan;
+    std::vector<int64_t> sessions;
+  };
+  Batch prepare_batch(const std::string& name) {
+    const Prepared p = prepare(name);
+    Batch b{p.procedure, p.plan, {p.session}};
+    for (std::size_t i = 1; i < profile_.magnetometers.size(); ++i)
+      b.sessions.push_back(new_session(p.procedure));
+    return b;
+  }
+
+  procedures::RunOutcome run_batch(const Batch& b, const procedures::StopRequest& stop,
+                                   std::function<void(const procedures::Progress&)> progress = {},
+                                   std::vector<std::string>* notices = nullptr) {
+    auto turntable = drivers::make_turntable(profile_);
+    auto fixture = drivers::make_fixture(profile_);
+    std::vector<std::unique_ptr<drivers::Magnetometer>> magnetometers;
+    procedures::BatchSensors sensors;
+    for (std::size_t i = 0; i < b.sessions.size(); ++i) {
+      magnetometers.push_back(drivers::make_magnetometer(drivers::slot_profile(profile_, i)));
+      sensors.push_back({profile_.magnetometers[i].name, "SN-" + std::to_string(i + 1),
+                         magnetometers.back().get(), b.sessions[i], std::nullopt});
+    }
+    procedures::RunOptions options;
+    options.sampling = plan_sampling_;
+    options.time_scale = speed_;
+    options.on_progress = std::move(progress);
+    if (notices) options.on_notice = [notices](const std::string& m) { notices->push_back(m); };
+    procedures::UnattendedOperator op;
+    procedures::RunEngine engine({*turntable, *magnetometers.front(), fixture.get(), &sensors},
+                                 store_, options, op, stop);
+    return engine.run(b.sessions.front(), procedures::run_phases(b.plan));
+  }
+
+  int unstable_steps(int64_t session) {
+    int n = 0;
+    for (const auto& s : store_.steps(session)) n += s.unstable ? 1 : 0;
+    return n;
+  }
+};
+
+TEST_F(BatchEngine, ANoisySensorHasItsStepsMarkedUnstableAndTheOthersAreUntouched) {
+  start_batch(4, {drivers::parse_fault("noise=400/slot3")});
+  const Batch b = prepare_batch("paper.toml");
+  procedures::StopRequest stop;
+  const auto outcome = run_batch(b, stop);
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const int64_t s = b.sessions[i];
+    EXPECT_EQ(store_.session(s).status, db::SessionStatus::kCompleted) << i;
+    ASSERT_EQ(store_.steps(s).size(), 26u) << i;
+    if (i == 2) {
+      EXPECT_EQ(unstable_steps(s), 26) << "the noisy sensor";
+      continue;
+    }
+    EXPECT_EQ(unstable_steps(s), 0) << i;
+    // Untouched: never retaken, and fitted to its own noise.
+    for (const auto& e : store_.events(s)) EXPECT_NE(e.kind, "unstable") << i << e.message;
+    const auto result = solver::fit(store_.reading_pairs(s), b.procedure.fit);
+    EXPECT_LT(result.fit_set.after.rms, 5.0) << i;
+  }
+  // The same window: every sensor's step has the same commanded and measured attitude, and
+  // each its own field.
+  const auto first = store_.steps(b.sessions[0]);
+  const auto second = store_.steps(b.sessions[1]);
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    EXPECT_EQ(first[k].measured->phi_deg, second[k].measured->phi_deg);
+    EXPECT_NE(first[k].mean_nT->x(), second[k].mean_nT->x());
+  }
+  EXPECT_TRUE(table_stopped());
+}
+
+TEST_F(BatchEngine, ASensorThatStopsAnsweringIsSaidAtOnceAndTheOthersComplete) {
+  start_batch(3);
+  const Batch b = prepare_batch("quick6.toml");
+  procedures::StopRequest stop;
+  std::vector<std::string> notices;
+  int stored = 0;
+  const auto outcome = run_batch(
+      b, stop,
+      [&](const procedures::Progress& p) {
+        if (p.state == procedures::RunState::kStoring && p.message.empty() && ++stored == 2)
+          sim_->inject(drivers::parse_fault("silence/slot2"));
+      },
+      &notices);
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  ASSERT_EQ(notices.size(), 1u);
+  EXPECT_NE(notices[0].find("sensor slot2 (SN-2) stopped answering"), std::string::npos)
+      << notices[0];
+  const auto failed = store_.session(b.sessions[1]);
+  EXPECT_EQ(failed.status, db::SessionStatus::kFailed);
+  EXPECT_NE(failed.status_reason->find("stopped answering"), std::string::npos);
+  EXPECT_EQ(store_.steps(b.sessions[1]).size(), 2u);  // those taken before
+  for (const int64_t s : {b.sessions[0], b.sessions[2]}) {
+    EXPECT_EQ(store_.session(s).status, db::SessionStatus::kCompleted);
+    EXPECT_EQ(store_.steps(s).size(), 6u);
+  }
+}
+
+TEST_F(BatchEngine, ResumeContinuesTheWholeBatchWithNothingDuplicated) {
+  start_batch(3);
+  const Batch b = prepare_batch("quick6.toml");
+  procedures::StopRequest stop;
+  int stored = 0;
+  auto outcome = run_batch(b, stop, [&](const procedures::Progress& p) {
+    if (p.state == procedures::RunState::kStoring && ++stored == 3) stop.request();
+  });
+  EXPECT_EQ(outcome.status, db::SessionStatus::kInterrupted);
+  for (const int64_t s : b.sessions) {
+    EXPECT_EQ(store_.steps(s).size(), 3u);
+    EXPECT_EQ(store_.session(s).status, db::SessionStatus::kInterrupted);
+  }
+  procedures::StopRequest no_stop;
+  outcome = run_batch(b, no_stop);
+  EXPECT_EQ(outcome.status, db::SessionStatus::kCompleted);
+  EXPECT_EQ(outcome.steps_already_done, 3);
+  for (const int64_t s : b.sessions) {
+    const auto steps = store_.steps(s);
+    std::set<std::string> labels;
+    for (const auto& step : steps) labels.insert(step.label);
+    EXPECT_EQ(labels.size(), 6u);
+    EXPECT_EQ(steps.size(), 6u) << "a step stored twice";
+    EXPECT_EQ(store_.session(s).status, db::SessionStatus::kCompleted);
+  }
+}
+
+}  // namespace
+}  // namespace rig::testing
