@@ -26,6 +26,7 @@ add_executable(rig
   cmd_move.cpp
   cmd_table.cpp
   cmd_run.cpp
+  cmd_batch.cpp
   cmd_demo.cpp
   cmd_serve.cpp
   cmd_manage.cpp

@@ -1,12 +1,14 @@
 // rig export ID [--fit N] --format json|csv|c-header|ardupilot|px4 [-o FILE]
 //   [--instance N] [--units nT|uT|mG|G|LSB [--lsb-per-unit X]] [--symbol-prefix P]
 //   [--type float|double] [--orientation NAME] [--vehicle-id N]
+// rig export --batch ID --format ... -o DIR/: one file per sensor of the batch
 #include <iostream>
 #include <memory>
 
 #include "command.h"
 #include "output.h"
 #include "rig/app/common/files.h"
+#include "rig/app/export/batch_export.h"
 #include "rig/app/export/export_request.h"
 
 namespace rig::cli {
@@ -17,10 +19,39 @@ struct ExportArgs {
   SessionArg session;
   app::ExportRequest request;
   std::string output;
+  std::optional<int64_t> batch;
 };
+
+int run_batch_export(const GlobalOptions& global, const ExportArgs& args,
+                     const app::ExportPlan& plan) {
+  if (args.output.empty() || args.output == "-")
+    throw std::invalid_argument("--batch writes one file per sensor: give -o DIR");
+  if (args.request.fit) throw std::invalid_argument("--fit names one session's fit, not a batch's");
+  const db::Store store = open_store(global, app::StoreAccess::kRead);
+  const auto files = app::make_batch_export(store, *args.batch, args.request, plan);
+  for (const auto& f : files) {
+    for (const auto& w : f.warnings)
+      std::cerr << "rig: warning: session " << f.session << ": " << w << '\n';
+  }
+  const auto written =
+      app::write_batch_export(args.output, files, app::database_files(global.db_path));
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    list.push_back({{"session", files[i].session},
+                    {"fit", files[i].fit},
+                    {"file", written[i].string()},
+                    {"warnings", files[i].warnings}});
+    if (!global.json) std::cerr << "wrote " << written[i].string() << '\n';
+  }
+  if (global.json)
+    print_json({{"batch", *args.batch}, {"format", args.request.format}, {"files", list}});
+  return 0;
+}
 
 int run_export(const GlobalOptions& global, const ExportArgs& args) {
   const app::ExportPlan plan = app::plan_export(args.request);  // before the store: usage
+  if (args.batch) return run_batch_export(global, args, plan);
+  if (args.session.text.empty()) throw std::invalid_argument("give a session ID, or --batch ID");
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const int64_t session = args.session.in(store);
   const app::ExportFile file = app::make_export(store, session, args.request, plan);
@@ -60,7 +91,11 @@ void register_export(Commands& commands) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd =
       add_command(commands, "export", "Export a fit's correction for a deployed sensor");
-  cmd->add_option("id", args->session.text, kSessionHelp)->required();
+  CLI::Option* id = cmd->add_option("id", args->session.text, kSessionHelp);
+  cmd->add_option("--batch", args->batch,
+                  "Every sensor of this batch, one file each in the -o directory, named by "
+                  "serial (all or none: a sensor whose fit cannot go out stops the export)")
+      ->excludes(id);
   cmd->add_option("--fit", args->request.fit,
                   "Fit id (default: the session's accepted fit; json: else its latest, with a "
                   "warning). A fit other than the accepted one needs --force, except for json");

@@ -1,11 +1,12 @@
 // rig fits ID: a session's fits with their standing;
-// rig accept ID --fit N [--by NAME] [--force --reason TEXT]
+// rig accept ID --fit N [--by NAME] [--force --reason TEXT]; rig accept --batch ID [--by NAME]
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 
+#include "batch_commands.h"
 #include "command.h"
 #include "output.h"
 #include "rig/app/common/store_access.h"
@@ -61,6 +62,7 @@ struct AcceptArgs {
   std::string by;
   bool force = false;
   std::string reason;
+  std::optional<int64_t> batch;
 };
 
 // Accepting is a reviewer's decision about one fit, so accept never picks one by itself, not
@@ -88,6 +90,10 @@ struct AcceptArgs {
 }
 
 int run_accept(const GlobalOptions& global, const AcceptArgs& args) {
+  if (args.batch)
+    return run_accept_batch(global, *args.batch, args.by.empty() ? app::current_user() : args.by);
+  if (args.session.text.empty())
+    throw std::invalid_argument("give a session ID (with --fit N), or --batch ID");
   db::Store store = open_store(global, app::StoreAccess::kWrite);
   const int64_t session = args.session.in(store);
   if (!args.fit) fit_required(store, session);
@@ -127,8 +133,14 @@ void register_accept(Commands& commands) {
   auto args = std::make_shared<AcceptArgs>();
   CLI::App* cmd =
       add_command(commands, "accept", "Accept a fit of a session: the one rig export takes");
-  cmd->add_option("id", args->session.text, kSessionHelp)->required();
-  cmd->add_option("--fit", args->fit, "Fit id (required; rig fits ID lists them)");
+  CLI::Option* id = cmd->add_option("id", args->session.text, kSessionHelp);
+  CLI::Option* fit =
+      cmd->add_option("--fit", args->fit, "Fit id (required; rig fits ID lists them)");
+  cmd->add_option("--batch", args->batch,
+                  "Accept every sensor's candidate fit that passed its gates in this batch, and "
+                  "list the rest")
+      ->excludes(id)
+      ->excludes(fit);
   cmd->add_option("--by", args->by, "Who accepts (default: the login name)");
   cmd->add_flag("--force", args->force,
                 "Accept a fit that the quality gates rejected (with --reason)");

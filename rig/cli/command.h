@@ -54,6 +54,7 @@ void register_show(Commands& commands);
 void register_fit(Commands& commands);
 void register_fits(Commands& commands);
 void register_accept(Commands& commands);
+void register_batch(Commands& commands);
 void register_report(Commands& commands);
 void register_export(Commands& commands);
 void register_certificate(Commands& commands);

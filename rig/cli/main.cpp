@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   register_fit(commands);
   register_fits(commands);
   register_accept(commands);
+  register_batch(commands);
   register_report(commands);
   register_export(commands);
   register_certificate(commands);

@@ -12,6 +12,7 @@ add_library(rig_web STATIC
   edit.cpp
   review_actions.cpp
   compare.cpp
+  batch_page.cpp
   live.cpp
 )
 add_library(rig::web ALIAS rig_web)

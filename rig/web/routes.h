@@ -83,6 +83,7 @@ void add_api_routes(httplib::Server& server, const Context& context);
 void add_page_routes(httplib::Server& server, const Context& context);
 void add_edit_routes(httplib::Server& server, const Context& context);
 void add_compare_routes(httplib::Server& server, const Context& context);
+void add_batch_routes(httplib::Server& server, const Context& context);  // batch_page.cpp
 void add_live_routes(httplib::Server& server, const Context& context);
 // What a reviewer does with a fit (review_actions.cpp): download its exports, open its report
 // and certificate, on every server; accept it, only on an editing one.

@@ -211,6 +211,7 @@ Server::Server(ServeOptions options) : impl_(std::make_unique<Impl>(std::move(op
   });
 
   add_compare_routes(http, impl_->context);  // before /api/.* takes every other API path
+  add_batch_routes(http, impl_->context);
   add_live_routes(http, impl_->context);
   add_api_routes(http, impl_->context);
   add_page_routes(http, impl_->context);

@@ -6,6 +6,7 @@ rig_test(web_tests
   SOURCES server_test.cpp api_test.cpp pages_test.cpp edit_test.cpp pages_browser_test.cpp
           serve_process_test.cpp compare_test.cpp live_test.cpp connections_test.cpp
           review_actions_test.cpp review_browser_test.cpp heavy_requests_test.cpp
+          batch_page_test.cpp
   LIBS rig::web rig::app rig::test_support PkgConfig::HTTPLIB ZLIB::ZLIB)
 target_include_directories(web_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(web_tests PRIVATE

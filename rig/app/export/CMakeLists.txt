@@ -11,5 +11,6 @@ target_sources(rig_app PRIVATE
   export_formats.cpp
   export_options.cpp
   export_request.cpp
+  batch_export.cpp
   px4_thresholds.cpp
 )

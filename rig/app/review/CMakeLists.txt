@@ -3,6 +3,7 @@
 # db, solver and plot.
 target_sources(rig_app PRIVATE
   compare.cpp
+  batch.cpp
   report.cpp
   report_html.cpp
   report_page_data.cpp
