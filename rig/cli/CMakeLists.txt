@@ -10,6 +10,7 @@ add_executable(rig
   report_text.cpp
   report_sections.cpp
   run_output.cpp
+  batch_run_output.cpp
   turntable_text.cpp
   cmd_help.cpp
   help_pages.cpp
@@ -25,6 +26,7 @@ add_executable(rig
   cmd_move.cpp
   cmd_table.cpp
   cmd_run.cpp
+  cmd_batch.cpp
   cmd_demo.cpp
   cmd_serve.cpp
   cmd_manage.cpp
