@@ -80,16 +80,25 @@ std::vector<RunLease> Store::leases() const {
 
 bool Store::interrupt_abandoned(int64_t session_id, int64_t pid, const std::string& reason) {
   WriteScope scope(db_);
-  Statement running(db_, "SELECT status FROM sessions WHERE id = ?");
-  running.bind(1, session_id);
-  if (!running.step() || running.get_text(0) != "running") return false;
+  // The leased session and, when it leads a batch (schema v11), the other sessions of that run:
+  // one lease covers the table, so the run's death leaves every one of them interrupted.
+  Statement running(db_,
+                    "SELECT id FROM sessions WHERE status = 'running' AND (id = ? OR id IN "
+                    "(SELECT m.session_id FROM batch_sensors AS m JOIN batch_sensors AS lead "
+                    "ON lead.batch_id = m.batch_id WHERE lead.session_id = ?)) ORDER BY id");
+  running.bind(1, session_id).bind(2, session_id);
+  std::vector<int64_t> sessions;
+  while (running.step()) sessions.push_back(running.get_int(0));
+  if (sessions.empty()) return false;
   const auto holder = lease_of(db_, session_id);
   if ((holder ? holder->pid : 0) != pid) return false;  // taken over meanwhile
   Statement remove(db_, "DELETE FROM run_leases WHERE session_id = ?");
   remove.bind(1, session_id);
   remove.run();
-  set_session_status(session_id, SessionStatus::kInterrupted, reason);
-  add_event(session_id, "interrupted", reason);
+  for (const int64_t id : sessions) {
+    set_session_status(id, SessionStatus::kInterrupted, reason);
+    add_event(id, "interrupted", reason);
+  }
   scope.commit();
   return true;
 }

@@ -70,9 +70,17 @@ TEST_F(BatchCommand, KilledMidBatchThenResumedLeavesEverySessionWholeAndNothingT
               std::string::npos)
         << read_text(run_dir_ / "child.stderr");
   }
+  // The next command finds the dead run: every session of the batch is interrupted, not only
+  // the one holding the lease.
+  const ProcessResult listed = run_process(rig({"--json", "sessions"}));
+  ASSERT_EQ(listed.status, 0) << listed.err;
   {
     // Every sensor's step of a window is committed together: all have as many.
     const db::Store reader(db_file_, db::Database::Mode::kReadOnly);
+    for (int64_t s = 1; s <= 4; ++s) {
+      EXPECT_EQ(reader.session(s).status, db::SessionStatus::kInterrupted) << s;
+      EXPECT_NE(reader.session(s).status_reason.value_or("").find("is gone"), std::string::npos);
+    }
     const size_t n = reader.steps(1).size();
     EXPECT_GE(n, 5u);
     EXPECT_LT(n, 26u);
