@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "generated_readings.h"
 #include "process.h"
@@ -21,6 +22,16 @@ inline int64_t import_paper(db::Store& store) {
 }
 
 using rig::testing::import_generated;
+
+// The databases rig wrote at schemas v4, v5 and v8 (tests/data).
+inline const std::vector<std::string> kSchemaFixtures = {"schema-v4/v4.db", "schema-v5/v5.db",
+                                                         "schema-v8/v8.db"};
+// A copy of one of them in `dir`, opened for writing: migrated to today's schema.
+inline db::Store copied_fixture(const std::filesystem::path& dir, const std::string& name) {
+  const std::filesystem::path copy = dir / std::filesystem::path(name).filename();
+  std::filesystem::copy_file(kData + "/" + name, copy);
+  return open_store(copy, StoreAccess::kWrite);
+}
 
 inline int count(const std::string& text, const std::string& what) {
   int n = 0;

@@ -1,7 +1,8 @@
+#include "rig/app/common/files.h"
+
 #include <gtest/gtest.h>
 
 #include "process.h"
-#include "rig/app/common/files.h"
 
 namespace rig::app::testing {
 namespace {
@@ -24,7 +25,8 @@ TEST(WriteFileAtomically, ACannotNamesTheUsersPathAndTheSystemsReason) {
     write_file_atomically(path, "{}");
     FAIL() << "wrote into a missing folder";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "cannot write " + path.string() + ": No such file or directory");
+    EXPECT_EQ(std::string(e.what()),
+              "cannot write " + path.string() + ": No such file or directory");
   }
 }
 

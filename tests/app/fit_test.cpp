@@ -3,11 +3,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app_test_util.h"
+#include "rig/app/common/profiles.h"
 #include "rig/app/export/export_formats.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/fit/fit_verdict.h"
 #include "rig/app/fit/fits.h"
-#include "rig/app/common/profiles.h"
 
 namespace rig::app::testing {
 namespace {

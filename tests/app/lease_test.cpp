@@ -78,9 +78,9 @@ TEST_F(Leases, ASessionLeftRunningByADeadProcessIsInterruptedByTheNextCommand) {
   const db::SessionRecord s = store.session(id);
   EXPECT_EQ(s.status, db::SessionStatus::kInterrupted);
   ASSERT_TRUE(s.status_reason);
-  EXPECT_NE(s.status_reason->find("process " + std::to_string(pid) + " on " + host_name() +
-                                  " is gone"),
-            std::string::npos)
+  EXPECT_NE(
+      s.status_reason->find("process " + std::to_string(pid) + " on " + host_name() + " is gone"),
+      std::string::npos)
       << *s.status_reason;
   EXPECT_TRUE(store.leases().empty());
 }

@@ -42,17 +42,11 @@ int expect_every_fit_streams_as_its_document(const db::Store& store) {
 class ReportStream : public ::testing::Test {
  protected:
   TempDir dir_;
-
-  db::Store fixture(const std::string& name) {
-    const std::filesystem::path copy = dir_ / std::filesystem::path(name).filename();
-    std::filesystem::copy_file(kData + "/" + name, copy);
-    return open_store(copy, StoreAccess::kWrite);  // migrated to today's schema
-  }
 };
 
 TEST_F(ReportStream, IsTheDocumentOfEveryFitOfTheV4V5AndV8Databases) {
-  for (const std::string name : {"schema-v4/v4.db", "schema-v5/v5.db", "schema-v8/v8.db"}) {
-    const db::Store store = fixture(name);
+  for (const std::string& name : kSchemaFixtures) {
+    const db::Store store = copied_fixture(dir_.path(), name);
     EXPECT_GT(expect_every_fit_streams_as_its_document(store), 0) << name << " has no fit";
   }
 }

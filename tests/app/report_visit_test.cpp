@@ -78,17 +78,11 @@ int expect_every_fit_visits_as_read_whole(const db::Store& store) {
 class FitReadingsVisit : public ::testing::Test {
  protected:
   TempDir dir_;
-
-  db::Store fixture(const std::string& name) {
-    const std::filesystem::path copy = dir_ / std::filesystem::path(name).filename();
-    std::filesystem::copy_file(kData + "/" + name, copy);
-    return open_store(copy, StoreAccess::kWrite);  // migrated to today's schema
-  }
 };
 
 TEST_F(FitReadingsVisit, IsEveryFitOfTheV4V5AndV8DatabasesAsReadWhole) {
-  for (const std::string name : {"schema-v4/v4.db", "schema-v5/v5.db", "schema-v8/v8.db"}) {
-    const db::Store store = fixture(name);
+  for (const std::string& name : kSchemaFixtures) {
+    const db::Store store = copied_fixture(dir_.path(), name);
     EXPECT_GT(expect_every_fit_visits_as_read_whole(store), 0) << name << " has no fit";
   }
 }

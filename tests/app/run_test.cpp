@@ -1,3 +1,5 @@
+#include "rig/app/run/run.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -6,9 +8,8 @@
 #include <vector>
 
 #include "app_test_util.h"
-#include "rig/app/run/demo.h"
 #include "rig/app/common/profiles.h"
-#include "rig/app/run/run.h"
+#include "rig/app/run/demo.h"
 #include "rig/app/run/turntable_actions.h"
 #include "rig/drivers/simulator.h"
 
@@ -26,7 +27,8 @@ class Recorder final : public RunObserver {
   Recorder(procedures::StopRequest* stop, int stop_after) : stop_(stop), stop_after_(stop_after) {}
   void progress(const procedures::Progress& p) override {
     states.push_back(p.state);
-    if (p.state == procedures::RunState::kStoring && ++stored == stop_after_ && stop_) stop_->request();
+    if (p.state == procedures::RunState::kStoring && ++stored == stop_after_ && stop_)
+      stop_->request();
   }
   void note(const std::string& message) override { notes.push_back(message); }
 
@@ -121,8 +123,10 @@ TEST(AppDemo, RunsToTheReportAndLeavesNothingInTheTemporaryFolder) {
   procedures::StopRequest stop;
   Recorder recorder(nullptr, 0);
   const DemoResult result = run_demo(request, stop, recorder);
-  if (old) setenv("TMPDIR", saved.c_str(), 1);
-  else unsetenv("TMPDIR");
+  if (old)
+    setenv("TMPDIR", saved.c_str(), 1);
+  else
+    unsetenv("TMPDIR");
 
   EXPECT_EQ(result.run.outcome.status, db::SessionStatus::kCompleted);
   EXPECT_TRUE(result.run.report);

@@ -1,9 +1,10 @@
+#include "rig/app/review/sessions.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "app_test_util.h"
-#include "rig/app/review/sessions.h"
 
 namespace rig::app::testing {
 namespace {
