@@ -68,15 +68,6 @@ std::vector<NumberedReading> WorstReadings::worst_first() const {
   return worst;
 }
 
-std::vector<std::size_t> worst_readings(const std::vector<ReadingResult>& readings, std::size_t n,
-                                        std::optional<ReadingSet> set) {
-  WorstReadings heap(n, set);
-  for (std::size_t i = 0; i < readings.size(); ++i) heap.offer(i, readings[i], std::nullopt);
-  std::vector<std::size_t> worst;
-  for (const auto& x : heap.worst_first()) worst.push_back(x.index);
-  return worst;
-}
-
 void ValueRange::add(double v) {
   if (!std::isfinite(v)) return;
   lo = std::min(lo, v), hi = std::max(hi, v);

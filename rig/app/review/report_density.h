@@ -51,11 +51,6 @@ class WorstReadings {
   std::vector<NumberedReading> heap_;  // its front the least bad
 };
 
-// The indices of the `n` worst readings of `set` among `readings` (WorstReadings).
-std::vector<std::size_t> worst_readings(const std::vector<solver::ReadingResult>& readings,
-                                        std::size_t n,
-                                        std::optional<solver::ReadingSet> set = std::nullopt);
-
 // The range of finite values seen, [0, 0] when none was.
 struct ValueRange {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
