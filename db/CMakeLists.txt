@@ -15,6 +15,7 @@ add_library(rig_db
   src/store_events.cpp
   src/store_leases.cpp
   src/store_readings.cpp
+  src/store_columns.cpp
   src/reading_blocks.cpp
   src/packed_fields.cpp
   src/labels.cpp

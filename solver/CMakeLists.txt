@@ -1,6 +1,7 @@
 # rig::solver: models, fitting and evaluation statistics. Pure maths: no I/O.
 add_library(rig_solver
   src/reading.cpp
+  src/reading_columns.cpp
   src/statistics.cpp
   src/options.cpp
   src/fit.cpp

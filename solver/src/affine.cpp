@@ -30,8 +30,8 @@ struct Preconditioner {
   }
 };
 
-void add_statistics(const AffineFrame& frame, const Eigen::Matrix3Xd& reference,
-                    const Eigen::Matrix3Xd& measured, const LossFunction& loss, const Theta& theta,
+void add_statistics(const AffineFrame& frame, const Columns3& reference, const Columns3& measured,
+                    const LossFunction& loss, const Theta& theta,
                     const Eigen::Matrix4d& T_unweighted, Estimate* estimate) {
   const Eigen::Index n = reference.cols();
   Eigen::VectorXd weights(n);
@@ -79,7 +79,7 @@ void add_statistics(const AffineFrame& frame, const Eigen::Matrix3Xd& reference,
 
 }  // namespace
 
-Estimate fit_affine(const Eigen::Matrix3Xd& reference, const Eigen::Matrix3Xd& measured,
+Estimate fit_affine(const Columns3& reference, const Columns3& measured,
                     const EstimateRequest& request) {
   const auto started = std::chrono::steady_clock::now();
   const AffineFrame frame(reference);

@@ -39,14 +39,14 @@ struct ReferenceSpread {
   bool all_equal() const { return !(rms_nT > kSameReferenceRelative * centre.norm()); }
   bool coplanar() const { return ratio < kCoplanarRatio; }
 };
-ReferenceSpread reference_spread(const Eigen::Matrix3Xd& reference);
+ReferenceSpread reference_spread(const Columns3& reference);
 
 class AffineFrame {
  public:
   // Throws DataError when the references are all equal or nearly coplanar (the design [F 1]
   // is then rank-deficient: every fit of A and b along the plane's normal is as good as any
   // other).
-  explicit AffineFrame(const Eigen::Matrix3Xd& reference);
+  explicit AffineFrame(const Columns3& reference);
 
   Vec3 normalised(const Eigen::Ref<const Vec3>& reference) const {
     return (reference - centre_) * inverse_scale_;
@@ -67,18 +67,18 @@ class AffineFrame {
 // Weighted linear least squares of Fm on [f 1] by Householder QR, streamed (never the
 // normal equations). weights may be null (all 1). *T receives R, sqrt(W) [f 1] = Q R, so
 // that T^T T is the Gauss-Newton Hessian / 2 used as the preconditioner.
-Theta solve_affine_linear(const AffineFrame& frame, const Eigen::Matrix3Xd& reference,
-                          const Eigen::Matrix3Xd& measured, const Eigen::VectorXd* weights,
+Theta solve_affine_linear(const AffineFrame& frame, const Columns3& reference,
+                          const Columns3& measured, const Eigen::VectorXd* weights,
                           Eigen::Matrix4d* T);
 
 // Sum over readings of rho(|A_c f + c - Fm|^2), nT^2. Optionally its gradient in Theta,
 // the IRLS weights rho'(s) and the residual norms. O(n), no allocation.
-double affine_cost(const AffineFrame& frame, const Theta& theta, const Eigen::Matrix3Xd& reference,
-                   const Eigen::Matrix3Xd& measured, const LossFunction& loss, Theta* gradient,
+double affine_cost(const AffineFrame& frame, const Theta& theta, const Columns3& reference,
+                   const Columns3& measured, const LossFunction& loss, Theta* gradient,
                    Eigen::VectorXd* weights, Eigen::VectorXd* residual_norms);
 
 // Closed form, IRLS for robust losses, NLopt LD_LBFGS refinement; statistics on request.
-Estimate fit_affine(const Eigen::Matrix3Xd& reference, const Eigen::Matrix3Xd& measured,
+Estimate fit_affine(const Columns3& reference, const Columns3& measured,
                     const EstimateRequest& request);
 
 }  // namespace rig::solver::internal

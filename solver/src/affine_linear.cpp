@@ -9,7 +9,7 @@
 
 namespace rig::solver::internal {
 
-ReferenceSpread reference_spread(const Eigen::Matrix3Xd& reference) {
+ReferenceSpread reference_spread(const Columns3& reference) {
   ReferenceSpread spread;
   const double n = static_cast<double>(reference.cols());
   if (reference.cols() == 0) return spread;
@@ -29,7 +29,7 @@ ReferenceSpread reference_spread(const Eigen::Matrix3Xd& reference) {
   return spread;
 }
 
-AffineFrame::AffineFrame(const Eigen::Matrix3Xd& reference) {
+AffineFrame::AffineFrame(const Columns3& reference) {
   const ReferenceSpread spread = reference_spread(reference);
   if (spread.all_equal()) {
     throw DataError("affine: all reference vectors are equal; the model needs distinct attitudes");
@@ -78,8 +78,8 @@ Eigen::Matrix4d AffineFrame::uncentring() const {
   return G;
 }
 
-Theta solve_affine_linear(const AffineFrame& frame, const Eigen::Matrix3Xd& reference,
-                          const Eigen::Matrix3Xd& measured, const Eigen::VectorXd* weights,
+Theta solve_affine_linear(const AffineFrame& frame, const Columns3& reference,
+                          const Columns3& measured, const Eigen::VectorXd* weights,
                           Eigen::Matrix4d* T) {
   // QR of the augmented [sqrt(W) [f 1] | sqrt(W) Fm^T] = Q [[R, z], [0, *]]: the least-squares
   // Theta solves R Theta = z (R 4x4, z 4x3).
@@ -98,8 +98,8 @@ Theta solve_affine_linear(const AffineFrame& frame, const Eigen::Matrix3Xd& refe
   return Eigen::ColPivHouseholderQR<Eigen::Matrix4d>(R).solve(augmented.topRightCorner<4, 3>());
 }
 
-double affine_cost(const AffineFrame& frame, const Theta& theta, const Eigen::Matrix3Xd& reference,
-                   const Eigen::Matrix3Xd& measured, const LossFunction& loss, Theta* gradient,
+double affine_cost(const AffineFrame& frame, const Theta& theta, const Columns3& reference,
+                   const Columns3& measured, const LossFunction& loss, Theta* gradient,
                    Eigen::VectorXd* weights, Eigen::VectorXd* residual_norms) {
   const Mat3 Ac = theta.topRows<3>().transpose();
   const Vec3 c = theta.row(3).transpose();

@@ -39,9 +39,9 @@ std::string format_vec(const Vec3& v) {
   return text;
 }
 
-std::vector<ReadingPair> attitude_pairs(const std::vector<OrientedReading>& readings,
-                                        const Vec3& lab_field_nT) {
-  std::vector<ReadingPair> pairs;
+ReadingColumns attitude_pairs(const std::vector<OrientedReading>& readings,
+                              const Vec3& lab_field_nT) {
+  ReadingColumns pairs;
   pairs.reserve(readings.size());
   for (const OrientedReading& r : readings) {
     if (!r.rotation.allFinite()) {
@@ -53,9 +53,9 @@ std::vector<ReadingPair> attitude_pairs(const std::vector<OrientedReading>& read
   return pairs;
 }
 
-int count_fit_readings(const std::vector<ReadingPair>& pairs) {
+int count_fit_readings(const ReadingColumns& pairs) {
   int n = 0;
-  for (const ReadingPair& p : pairs) n += p.set == ReadingSet::kFit ? 1 : 0;
+  for (std::size_t i = 0; i < pairs.size(); ++i) n += pairs.set(i) == ReadingSet::kFit ? 1 : 0;
   return n;
 }
 
@@ -128,7 +128,7 @@ FitResult fit_attitude(const std::vector<OrientedReading>& readings, const FitOp
   if (!options.is_valid(&error)) throw std::invalid_argument("invalid fit options: " + error);
 
   const LabField& lab = *options.lab_field;
-  const std::vector<ReadingPair> pairs = attitude_pairs(readings, lab.field_nT);
+  const ReadingColumns pairs = attitude_pairs(readings, lab.field_nT);
   if (count_fit_readings(pairs) == 0) refuse_too_few(0);
   const internal::FitData data = internal::gather_fit_data(pairs, Model::kAttitude);
   refuse_undetermined(data);

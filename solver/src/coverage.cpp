@@ -50,7 +50,7 @@ void CoverageCells::add(const Vec3& direction) {
   hit_[best] = true;
 }
 
-double sphere_coverage(const Eigen::Matrix3Xd& measured, const Vec3& b) {
+double sphere_coverage(const Columns3& measured, const Vec3& b) {
   CoverageCells cells;
   for (Eigen::Index i = 0; i < measured.cols() && !cells.full(); ++i)
     cells.add(measured.col(i) - b);

@@ -17,4 +17,13 @@ double direction_coverage(const std::vector<ReadingPair>& readings, const Vec3& 
   return cells.share();
 }
 
+double direction_coverage(const ReadingColumns& readings, const Vec3& b_nT) {
+  internal::CoverageCells cells;
+  const auto measured = readings.measured();
+  for (std::size_t i = 0; i < readings.size() && !cells.full(); ++i)
+    if (readings.set(i) == ReadingSet::kFit)
+      cells.add(measured.col(static_cast<Eigen::Index>(i)) - b_nT);
+  return cells.share();
+}
+
 }  // namespace rig::solver

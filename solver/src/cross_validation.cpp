@@ -64,7 +64,7 @@ std::optional<Estimate> affine_refit_without(const FitData& data, std::vector<Af
   std::vector<Attitude> seen;
   for (std::size_t i = 0; i < data.index.size() && seen.size() < 4; ++i) {
     if (static_cast<Eigen::Index>(i) % k == left_out) continue;
-    const Attitude& a = (*data.readings)[data.index[i]].attitude;
+    const Attitude a = data.readings->attitude(data.index[i]);
     if (std::find(seen.begin(), seen.end(), a) == seen.end()) seen.push_back(a);
   }
   if (seen.size() < 4) return std::nullopt;
@@ -146,8 +146,8 @@ std::string method_of(const FitData& data, const FitOptions& options) {
 
 }  // namespace
 
-void cross_validate(const std::vector<ReadingPair>& readings, const FitData& data,
-                    const Estimate& full, const FitOptions& options, FitResult* result) {
+void cross_validate(const ReadingColumns& readings, const FitData& data, const Estimate& full,
+                    const FitOptions& options, FitResult* result) {
   const Eigen::Index n = data.size();
   const bool k_fold =
       n > options.leave_one_out_max && std::min<Eigen::Index>(options.k_folds, n) > 1;
@@ -159,7 +159,7 @@ void cross_validate(const std::vector<ReadingPair>& readings, const FitData& dat
   cross_validate_by_refits(readings, data, full, options, result);
 }
 
-void cross_validate_by_refits(const std::vector<ReadingPair>& readings, const FitData& data,
+void cross_validate_by_refits(const ReadingColumns& readings, const FitData& data,
                               const Estimate& full, const FitOptions& options, FitResult* result) {
   const Eigen::Index n = data.size();
   const bool leave_one_out = n <= options.leave_one_out_max;
@@ -179,7 +179,8 @@ void cross_validate_by_refits(const std::vector<ReadingPair>& readings, const Fi
     } catch (const DataError& error) {
       const std::string left_out =
           leave_one_out
-              ? "reading '" + readings[data.index[static_cast<std::size_t>(fold)]].label + "'"
+              ? "reading '" +
+                    std::string(readings.label(data.index[static_cast<std::size_t>(fold)])) + "'"
               : "fold " + std::to_string(fold + 1);
       result->warnings.push_back("cross-validation (" + method + ") skipped: without " + left_out +
                                  " the model cannot be fit: " + error.what());

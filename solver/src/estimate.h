@@ -9,6 +9,12 @@
 
 namespace rig::solver::internal {
 
+// What the models read their data through: a view of 3 x n (F, Fm) or n (|F|) columns without
+// a copy, whether they are the readings' own (ReadingColumns) or a fold's. A const Matrix3Xd&
+// here would copy a Map silently.
+using Columns3 = Eigen::Ref<const Eigen::Matrix3Xd>;
+using Column = Eigen::Ref<const Eigen::VectorXd>;
+
 struct Estimate {
   Mat3 A = Mat3::Identity();  // affine only: Fm = A F + b
   Mat3 M = Mat3::Identity();  // F^ = M (Fm - b)

@@ -120,7 +120,7 @@ Vec3 correct(const Mat3& M, const Vec3& b, const Vec3& measured_nT) {
   return M * (measured_nT - b);
 }
 
-FitResult internal::fit_gathered(const std::vector<ReadingPair>& readings, const FitData& data,
+FitResult internal::fit_gathered(const ReadingColumns& readings, const FitData& data,
                                  const FitOptions& options) {
   internal::EstimateRequest request;
   request.loss = options.loss;
@@ -156,6 +156,10 @@ FitResult internal::fit_gathered(const std::vector<ReadingPair>& readings, const
 }
 
 FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& options) {
+  return fit(ReadingColumns(readings), options);
+}
+
+FitResult fit(const ReadingColumns& readings, const FitOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   refuse_own_entry_point(options.model);
   std::string error;

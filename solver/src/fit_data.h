@@ -1,4 +1,6 @@
-// The fit set gathered into contiguous columns, once, for the O(n) loops of the models.
+// The fit set as contiguous columns for the O(n) loops of the models: views of the
+// readings' columns when every reading is in the fit set (no copy: at 10^6 readings a copy was 64
+// MB of fresh pages), else a copy of the fit set's.
 #pragma once
 
 #include <Eigen/Core>
@@ -7,6 +9,7 @@
 
 #include "estimate.h"
 #include "rig/solver/fit.h"
+#include "rig/solver/reading_columns.h"
 
 namespace rig::solver::internal {
 
@@ -18,18 +21,32 @@ inline bool on_affine_path(Model model) {
 }
 
 struct FitData {
-  const std::vector<ReadingPair>* readings = nullptr;  // the caller's, for the attitudes
-  std::vector<std::size_t> index;                      // position of each column in *readings
-  Eigen::Matrix3Xd reference;                          // F, nT (affine only; empty for scalar)
-  Eigen::Matrix3Xd measured;                           // Fm, nT
-  Eigen::VectorXd total;                               // |F|, nT
+  FitData() = default;
+  // Moving keeps the views valid (Eigen moves the owned buffers); a copy would not.
+  FitData(FitData&&) = default;
+  FitData& operator=(FitData&&) = default;
+  FitData(const FitData&) = delete;
+  FitData& operator=(const FitData&) = delete;
+
+  const ReadingColumns* readings = nullptr;  // the caller's, for the labels and attitudes
+  std::vector<std::size_t> index;            // position of each column in *readings
+  // F (affine path only; no columns for scalar), Fm and |F|, nT.
+  Eigen::Map<const Eigen::Matrix3Xd> reference{nullptr, 3, 0};
+  Eigen::Map<const Eigen::Matrix3Xd> measured{nullptr, 3, 0};
+  Eigen::Map<const Eigen::VectorXd> total{nullptr, 0};
 
   Eigen::Index size() const { return measured.cols(); }
+  // The views above onto the owned copies below.
+  void view_own();
+
+  Eigen::Matrix3Xd own_reference;
+  Eigen::Matrix3Xd own_measured;
+  Eigen::VectorXd own_total;
 };
 
 // The readings of set `fit`. Throws DataError for non-finite values, an empty fit set, and
 // (affine path) fit readings without a reference vector.
-FitData gather_fit_data(const std::vector<ReadingPair>& readings, Model model);
+FitData gather_fit_data(const ReadingColumns& readings, Model model);
 
 // The columns whose keep[i] is true.
 FitData subset(const FitData& data, const std::vector<char>& keep);
@@ -48,7 +65,7 @@ Estimate estimate_model(Model model, const FitData& data, const EstimateRequest&
 // fit() after its checks, shared with fit_attitude(): fits options.model (affine path or
 // scalar) to `data`, gathered from `readings`, evaluates every reading, flags outliers and
 // cross-validates. summary.seconds is left to the caller, which times its whole call.
-FitResult fit_gathered(const std::vector<ReadingPair>& readings, const FitData& data,
+FitResult fit_gathered(const ReadingColumns& readings, const FitData& data,
                        const FitOptions& options);
 
 }  // namespace rig::solver::internal

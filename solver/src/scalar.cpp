@@ -22,7 +22,7 @@ using Square = Eigen::Matrix<double, kParameters, kParameters>;
 // (J = Q R, streamed: J itself is never stored):
 //   de/dM_jk = u_j v_k / |u|,  de/d(b/s) = -s M^T u / |u|,  v = Fm - b, u = M v.
 // Throws DataError when J is rank-deficient.
-Square jacobian_factor(const ScalarParams& x, double scale_nT, const Eigen::Matrix3Xd& measured,
+Square jacobian_factor(const ScalarParams& x, double scale_nT, const Columns3& measured,
                        const Eigen::VectorXd* weights) {
   Mat3 M;
   Vec3 b;
@@ -51,8 +51,8 @@ Square jacobian_factor(const ScalarParams& x, double scale_nT, const Eigen::Matr
   return R;
 }
 
-void add_statistics(const ScalarParams& x, double scale_nT, const Eigen::Matrix3Xd& measured,
-                    const Eigen::VectorXd& total, const LossFunction& loss, Estimate* estimate) {
+void add_statistics(const ScalarParams& x, double scale_nT, const Columns3& measured,
+                    const Column& total, const LossFunction& loss, Estimate* estimate) {
   const Eigen::Index n = measured.cols();
   Eigen::VectorXd weights(n);
   Eigen::VectorXd residuals(n);
@@ -101,9 +101,8 @@ struct Preconditioned {
   }
 };
 
-Preconditioned precondition(const ScalarParams& x_start, double scale_nT,
-                            const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& total,
-                            const LossFunction& loss) {
+Preconditioned precondition(const ScalarParams& x_start, double scale_nT, const Columns3& measured,
+                            const Column& total, const LossFunction& loss) {
   Eigen::VectorXd weights(measured.cols());
   scalar_cost(x_start, scale_nT, measured, total, loss, nullptr, &weights, nullptr);
   return {x_start, jacobian_factor(x_start, scale_nT, measured, &weights).inverse(),
@@ -115,8 +114,8 @@ struct Refined {
   ScalarParams x;  // lbfgs.u in the model's unknowns
 };
 
-Refined refine(const ScalarParams& x_start, double scale_nT, const Eigen::Matrix3Xd& measured,
-               const Eigen::VectorXd& total, const LossFunction& loss, int budget) {
+Refined refine(const ScalarParams& x_start, double scale_nT, const Columns3& measured,
+               const Column& total, const LossFunction& loss, int budget) {
   const Preconditioned pre = precondition(x_start, scale_nT, measured, total, loss);
   const double inverse_n = 1.0 / static_cast<double>(measured.cols());
   const Objective objective = [&](const double* u, double* gradient) {
@@ -149,8 +148,8 @@ void unpack_scalar(const ScalarParams& x, double scale_nT, Mat3* M, Vec3* b) {
   *b = x.tail<3>() * scale_nT;
 }
 
-double scalar_cost(const ScalarParams& x, double scale_nT, const Eigen::Matrix3Xd& measured,
-                   const Eigen::VectorXd& total, const LossFunction& loss, ScalarParams* gradient,
+double scalar_cost(const ScalarParams& x, double scale_nT, const Columns3& measured,
+                   const Column& total, const LossFunction& loss, ScalarParams* gradient,
                    Eigen::VectorXd* weights, Eigen::VectorXd* residuals) {
   Mat3 M;
   Vec3 b;
@@ -181,8 +180,7 @@ double scalar_cost(const ScalarParams& x, double scale_nT, const Eigen::Matrix3X
   return cost;
 }
 
-Estimate fit_scalar(const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& total,
-                    const EstimateRequest& request) {
+Estimate fit_scalar(const Columns3& measured, const Column& total, const EstimateRequest& request) {
   const auto started = std::chrono::steady_clock::now();
   const Eigen::Index n = measured.cols();
   if (n < kParameters) {

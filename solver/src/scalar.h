@@ -24,24 +24,23 @@ void unpack_scalar(const ScalarParams& x, double scale_nT, Mat3* M, Vec3* b);
 
 // Throws DataError when the centred measured vectors lie in a plane (rotations about one
 // axis only): an ellipsoid is not determined by a planar ellipse.
-void check_not_planar(const Eigen::Matrix3Xd& measured);
+void check_not_planar(const Columns3& measured);
 
 // The algebraic ellipsoid start: fits the quadric Fm^T Q Fm + p^T Fm + c = 0 by least squares
 // (QR, then SVD of R), then b = -Q^-1 p / 2 and M^T M = kappa Q with kappa the least-squares
 // scale to |F|^2, M the (upper) Cholesky factor. Throws DataError when the quadric is not an
 // ellipsoid (Q not positive definite).
-void algebraic_ellipsoid_start(const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& total,
-                               Mat3* M, Vec3* b);
+void algebraic_ellipsoid_start(const Columns3& measured, const Column& total, Mat3* M, Vec3* b);
 
 // Sum over readings of rho((|M (Fm - b)| - |F|)^2), nT^2, with optional gradient in x,
 // IRLS weights and signed residuals. O(n), no allocation.
-double scalar_cost(const ScalarParams& x, double scale_nT, const Eigen::Matrix3Xd& measured,
-                   const Eigen::VectorXd& total, const LossFunction& loss, ScalarParams* gradient,
+double scalar_cost(const ScalarParams& x, double scale_nT, const Columns3& measured,
+                   const Column& total, const LossFunction& loss, ScalarParams* gradient,
                    Eigen::VectorXd* weights, Eigen::VectorXd* residuals);
 
 // Fraction of the 20 faces of an icosahedron (equal-area cells of the sphere) that the
 // directions of Fm - b fall into.
-double sphere_coverage(const Eigen::Matrix3Xd& measured, const Vec3& b);
+double sphere_coverage(const Columns3& measured, const Vec3& b);
 
 // The cells of sphere_coverage, filled one direction at a time; once every cell is hit, more
 // directions change nothing (a spread set of 10^6 readings fills them within the first hundred).
@@ -58,7 +57,6 @@ class CoverageCells {
 };
 
 // Algebraic start (or request.warm_start) and NLopt LD_LBFGS refinement.
-Estimate fit_scalar(const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& total,
-                    const EstimateRequest& request);
+Estimate fit_scalar(const Columns3& measured, const Column& total, const EstimateRequest& request);
 
 }  // namespace rig::solver::internal

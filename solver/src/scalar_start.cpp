@@ -23,7 +23,7 @@ std::string format_g(double value) {
 
 }  // namespace
 
-void check_not_planar(const Eigen::Matrix3Xd& measured) {
+void check_not_planar(const Columns3& measured) {
   const Vec3 centre = measured.rowwise().mean();
   Mat3 scatter = Mat3::Zero();
   for (Eigen::Index i = 0; i < measured.cols(); ++i) {
@@ -42,8 +42,7 @@ void check_not_planar(const Eigen::Matrix3Xd& measured) {
   }
 }
 
-void algebraic_ellipsoid_start(const Eigen::Matrix3Xd& measured, const Eigen::VectorXd& total,
-                               Mat3* M, Vec3* b) {
+void algebraic_ellipsoid_start(const Columns3& measured, const Column& total, Mat3* M, Vec3* b) {
   // Work on y = (Fm - m) / s (m the mean, s the RMS spread) so that the quadric's monomials
   // are all of order 1 and the 10-column design is well conditioned.
   const Eigen::Index n = measured.cols();

@@ -15,6 +15,27 @@ namespace rig::testing {
 inline const std::string kRig = RIG_BINARY;
 inline const std::string kData = RIG_TEST_DATA_DIR;
 
+// The peak resident memory (KiB) of one run of `argv`, as /usr/bin/time measures it (in a
+// process of its own: this one's peak would count for a child it spawned itself).
+inline long peak_rss_kib(std::vector<std::string> argv, ProcessResult* result) {
+  argv.insert(argv.begin(), {"/usr/bin/time", "-f", "peak %M"});
+  *result = run_process(argv);
+  const std::size_t at = result->err.rfind("peak ");
+  return at == std::string::npos ? -1 : std::stol(result->err.substr(at + 5));
+}
+
+// -fsanitize=address (scripts/sanitize): GCC says so with a macro, clang with a feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define RIG_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RIG_UNDER_ASAN 1
+#endif
+#endif
+#ifndef RIG_UNDER_ASAN
+#define RIG_UNDER_ASAN 0
+#endif
+
 class RigCommand : public ::testing::Test {
  protected:
   ProcessResult rig(std::vector<std::string> args) const {

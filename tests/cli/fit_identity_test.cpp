@@ -2,7 +2,8 @@
 // summaries gathered without keeping them, the sphere coverage without a copy of the fields).
 // Whatever a fit reports must stay the same to the last bit: the digests below are of the
 // stored fit's report (`rig fit ID --json`, without the solver's time) as main made it before
-// (7cf11ad: rig import, then rig fit with the options named). Made with
+// (7cf11ad: rig import, then rig fit with the options named; those of a fit set of every
+// reading by main at c723bc9, before the fit read the readings as columns). Made with
 //   RIG_GOLDEN_BINARY=/path/to/old/rig build/tests/cli/cli_tests --gtest_filter='FitIdentity*'
 // which prints each digest.
 #include <gtest/gtest.h>
@@ -38,8 +39,9 @@ std::string digest(std::string_view text) {
 }
 
 // A sphere of 50 000 nT references (a golden-angle spiral), a carrier's A and b, and a
-// deterministic pseudo-noise of about 10 nT; every 10th reading in the test set.
-void write_spiral_csv(const std::filesystem::path& file, int n) {
+// deterministic pseudo-noise of about 10 nT; every `test_every`th reading in the test set (none
+// when 0).
+void write_spiral_csv(const std::filesystem::path& file, int n, int test_every = 10) {
   std::string text =
       "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
   char row[200];
@@ -55,8 +57,9 @@ void write_spiral_csv(const std::filesystem::path& file, int n) {
     const double my = 0.001 * fx + 1.02 * fy + 0.008 * fz - 250 + noise();
     const double mz = 0.04 * fx + 0.0006 * fy + 0.99 * fz + 375 + noise();
     std::snprintf(row, sizeof row, "s%06d,%s,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", i,
-                  i % 10 == 9 ? "test" : "fit", std::fmod(phi * 57.29577951, 360.0),
-                  std::asin(z) * 57.29577951, std::fmod(0.37 * i, 360.0), fx, fy, fz, mx, my, mz);
+                  test_every > 0 && i % test_every == test_every - 1 ? "test" : "fit",
+                  std::fmod(phi * 57.29577951, 360.0), std::asin(z) * 57.29577951,
+                  std::fmod(0.37 * i, 360.0), fx, fy, fz, mx, my, mz);
     text += row;
   }
   std::ofstream(file, std::ios::binary) << text;
@@ -98,6 +101,19 @@ TEST_F(FitIdentity, ASeededImportOf100000ReadingsFitsAsBefore) {
   write_spiral_csv(small, 5000);
   EXPECT_EQ(fit_digest(small.string(), {"--loss", "huber"}), "b0a5529e30f2b2ef");  // 10 refits
   EXPECT_EQ(fit_digest(small.string(), {"--model", "scalar"}), "6d3e008ec5699182");
+}
+
+// Every reading in the fit set: the fit reads the store's columns themselves, without a copy of
+// the fit set (solver::ReadingColumns, fit_data.h), and must report what main did.
+TEST_F(FitIdentity, AFitSetOfEveryReadingFitsAsBefore) {
+  const auto file = dir_ / "spiral-all.csv";
+  write_spiral_csv(file, 100000, 0);
+  EXPECT_EQ(fit_digest(file.string()), "50690a0b2f9cc795");  // 10 folds from their R factors
+  const auto small = dir_ / "spiral-all-5000.csv";
+  write_spiral_csv(small, 5000, 0);
+  EXPECT_EQ(fit_digest(small.string(), {"--loss", "huber"}), "7b43e15929eb9ca6");  // 10 refits
+  EXPECT_EQ(fit_digest(small.string(), {"--model", "scalar", "--loss", "cauchy"}),
+            "0a1b10cfea0f9bff");
 }
 
 }  // namespace

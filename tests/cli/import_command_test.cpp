@@ -12,29 +12,8 @@ namespace {
 
 using nlohmann::json;
 
-// The peak resident memory (KiB) of one run of `argv`, as /usr/bin/time measures it (in a
-// process of its own: this one's peak would count for a child it spawned itself).
-long peak_rss_kib(std::vector<std::string> argv, ProcessResult* result) {
-  argv.insert(argv.begin(), {"/usr/bin/time", "-f", "peak %M"});
-  *result = run_process(argv);
-  const std::size_t at = result->err.rfind("peak ");
-  return at == std::string::npos ? -1 : std::stol(result->err.substr(at + 5));
-}
-
 // Issue 25: the import streams its file into blocks. It held the whole file and every parsed
 // pair (128 bytes a reading besides the file's 94): about three times the file at its peak.
-// -fsanitize=address (scripts/sanitize): GCC says so with a macro, clang with a feature.
-#if defined(__SANITIZE_ADDRESS__)
-#define RIG_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RIG_UNDER_ASAN 1
-#endif
-#endif
-#ifndef RIG_UNDER_ASAN
-#define RIG_UNDER_ASAN 0
-#endif
-
 TEST_F(RigCommand, ImportHoldsNeitherTheFileNorItsReadings) {
 #if RIG_UNDER_ASAN
   GTEST_SKIP() << "under AddressSanitizer the peak RSS is its shadow memory and quarantine";

@@ -77,6 +77,12 @@ TEST(ImportedReadings, ReadBackBitForBitAcrossBlocks) {
     const auto pairs = store.reading_pairs(id);
     ASSERT_EQ(pairs.size(), given.size());
     for (std::size_t i = 0; i < given.size(); ++i) expect_same(pairs[i], given[i]);
+    // The columns a fit reads (issue 25), decoded a block at a time: the same readings.
+    PairSource source;
+    const solver::ReadingColumns columns = store.reading_columns(id, false, &source);
+    ASSERT_EQ(columns.size(), given.size());
+    EXPECT_EQ(source.count, given.size());
+    for (std::size_t i = 0; i < given.size(); ++i) expect_same(columns.pair(i), given[i]);
   }
 }
 

@@ -190,6 +190,19 @@ TEST(Store, ReadingPairsJoinCompletedCarrierStepsWithReferencesByLabel) {
   EXPECT_EQ(pairs[1].reference_total_nT, 50000.0);
   EXPECT_EQ(pairs[1].measured_nT, Vec3(7, 8, 9));
   EXPECT_EQ(store.session(id).readings, 2);
+  // The columns a fit reads: the same pairs, a scalar reference's vector absent as in a pair.
+  const solver::ReadingColumns columns = store.reading_columns(id);
+  ASSERT_EQ(columns.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const solver::ReadingPair pair = columns.pair(i);
+    EXPECT_EQ(pair.label, pairs[i].label);
+    EXPECT_EQ(pair.set, pairs[i].set);
+    EXPECT_EQ(pair.attitude, pairs[i].attitude);
+    EXPECT_EQ(pair.reference_nT, pairs[i].reference_nT);
+    EXPECT_EQ(pair.reference_total_nT, pairs[i].reference_total_nT);
+    EXPECT_EQ(pair.measured_nT, pairs[i].measured_nT);
+  }
+  EXPECT_THROW(store.reading_columns(42), NotFound);
 }
 
 TEST(Store, FitsAreStoredLosslesslyAndTheLatestShowsInSessions) {

@@ -44,10 +44,11 @@ FitResult by_refits(const std::vector<ReadingPair>& readings, FitOptions options
   options.cross_validate = false;
   FitResult result = fit(readings, options);
   options.cross_validate = true;
-  const internal::FitData data = internal::gather_fit_data(readings, options.model);
+  const ReadingColumns columns(readings);
+  const internal::FitData data = internal::gather_fit_data(columns, options.model);
   const internal::Estimate full =
       internal::estimate_model(options.model, data, internal::EstimateRequest{});
-  internal::cross_validate_by_refits(readings, data, full, options, &result);
+  internal::cross_validate_by_refits(columns, data, full, options, &result);
   return result;
 }
 

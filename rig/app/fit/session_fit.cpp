@@ -180,9 +180,10 @@ solver::FitResult fit_plane_scans(const std::vector<db::StepRecord>& steps, int6
   return solver::orthogonality_fit_result(result, seconds);
 }
 
-std::vector<solver::ReadingPair> pairs_of(const db::Store& store, int64_t session_id,
-                                          bool include_unstable, db::PairSource* source) {
-  auto pairs = store.reading_pairs(session_id, include_unstable, source);
+// As columns, held once: a fit of 10^6 pairs (issue 25).
+solver::ReadingColumns pairs_of(const db::Store& store, int64_t session_id, bool include_unstable,
+                                db::PairSource* source) {
+  auto pairs = store.reading_columns(session_id, include_unstable, source);
   if (pairs.empty())
     throw std::invalid_argument(name_of(session_id) +
                                 " has no reference/carrier pairs to fit: a single-phase session "
@@ -328,7 +329,8 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
       out.result.sphere_coverage = solver::direction_coverage(pairs, out.result.b);
     if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);
     if (request.compose) {
-      compose_sensor(steps, session_id, pairs, *request.compose, chain, options, &out.result);
+      compose_sensor(steps, session_id, pairs.pairs(), *request.compose, chain, options,
+                     &out.result);
     }
   }
   out.result.lab_field_estimate = estimate;

@@ -16,6 +16,7 @@
 #include "rig/db/database.h"
 #include "rig/solver/fit.h"
 #include "rig/solver/reading.h"
+#include "rig/solver/reading_columns.h"
 
 namespace rig::db {
 
@@ -290,6 +291,10 @@ class Store {
   // `source`, when given, is set to what add_fit needs to store a fit of these pairs compactly.
   std::vector<solver::ReadingPair> reading_pairs(int64_t session_id, bool include_unstable = false,
                                                  PairSource* source = nullptr) const;
+  // The same pairs as columns (solver::ReadingColumns), what a fit of a large session reads:
+  // an import's blocks are decoded one at a time into them, never all as pairs.
+  solver::ReadingColumns reading_columns(int64_t session_id, bool include_unstable = false,
+                                         PairSource* source = nullptr) const;
 
   // With `source` (from reading_pairs), a paired fit (affine or scalar) of those pairs is
   // stored without its per-reading results: its flags and cross-validated errors only; they

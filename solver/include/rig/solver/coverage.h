@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "rig/solver/reading.h"
+#include "rig/solver/reading_columns.h"
 
 namespace rig::solver {
 
 double direction_coverage(const std::vector<Vec3>& measured_nT, const Vec3& b_nT);
 // The same of the fit set's readings, without a copy of their fields.
 double direction_coverage(const std::vector<ReadingPair>& readings, const Vec3& b_nT);
+double direction_coverage(const ReadingColumns& readings, const Vec3& b_nT);
 
 }  // namespace rig::solver

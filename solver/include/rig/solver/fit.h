@@ -26,6 +26,7 @@
 #include "rig/solver/data_error.h"
 #include "rig/solver/orthogonality.h"
 #include "rig/solver/reading.h"
+#include "rig/solver/reading_columns.h"
 #include "rig/solver/statistics.h"
 
 namespace rig::solver {
@@ -235,6 +236,9 @@ struct FitResult {
 // invalid options or on the models that have their own entry point (attitude: fit_attitude();
 // orthogonality: fit_orthogonality()).
 FitResult fit(const std::vector<ReadingPair>& readings, const FitOptions& options);
+// The same from the readings as columns, held once: the fit set is a view of them when every
+// reading is in it. The same numbers to the bit as fit() of the same pairs.
+FitResult fit(const ReadingColumns& readings, const FitOptions& options);
 
 // The per-reading results of fit() for its correction F^ = M (Fm - b): label, set, before,
 // after and the vector residual, the same numbers to the bit (not cv_after_nT nor outlier,
