@@ -46,24 +46,19 @@ Eigen::MatrixXd invert_information(const Eigen::MatrixXd& information, const cha
 }
 
 // Affine and attitude: each output axis j is a linear model in [F 1] with its own noise, so
-// the 12 x 12 covariance is three independent 4 x 4 blocks (A_j1..A_j3, b_j).
-Eigen::MatrixXd affine_covariance(const std::vector<DesignPoint>& points, const DesignNoise& noise,
-                                  const char* model) {
-  Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(12, 12);
+// the 12 x 12 information is three independent 4 x 4 blocks (A_j1..A_j3, b_j).
+Eigen::MatrixXd affine_information(const DesignPoint& p, const DesignNoise& noise) {
+  Eigen::MatrixXd information = Eigen::MatrixXd::Zero(12, 12);
+  Eigen::Vector4d row;
+  row << p.field_nT, 1.0;
+  const Eigen::Matrix4d block = row * row.transpose();
+  const Vec3 variance = residual_variance(noise, p.samples);
   for (int j = 0; j < 3; ++j) {
-    Eigen::Matrix4d information = Eigen::Matrix4d::Zero();
-    for (const DesignPoint& p : points) {
-      if (p.set != ReadingSet::kFit) continue;
-      Eigen::Vector4d row;
-      row << p.field_nT, 1.0;
-      information += row * row.transpose() / residual_variance(noise, p.samples)(j);
-    }
-    const Eigen::MatrixXd block = invert_information(information, model);
     const int index[4] = {3 * j, 3 * j + 1, 3 * j + 2, 9 + j};
     for (int k = 0; k < 4; ++k)
-      for (int l = 0; l < 4; ++l) covariance(index[k], index[l]) = block(k, l);
+      for (int l = 0; l < 4; ++l) information(index[k], index[l]) = block(k, l) / variance(j);
   }
-  return covariance;
+  return information;
 }
 
 // The after error's gradient in the affine parameters at A = I, b = 0: F^ = A^-1 (Fm - b),
@@ -84,7 +79,8 @@ Eigen::VectorXd scalar_gradient(const Vec3& field) {
   const Vec3 u = field.normalized();
   const double total = field.norm();
   Eigen::VectorXd g(9);
-  for (int e = 0; e < 6; ++e) g(e) = total * u(internal::kUpperEntries[e][0]) * u(internal::kUpperEntries[e][1]);
+  for (int e = 0; e < 6; ++e)
+    g(e) = total * u(internal::kUpperEntries[e][0]) * u(internal::kUpperEntries[e][1]);
   g.tail<3>() = -u;
   return g;
 }
@@ -94,15 +90,18 @@ double along_field_variance(const Vec3& field, const DesignNoise& noise, int sam
   return u.cwiseProduct(u).dot(residual_variance(noise, samples));
 }
 
-Eigen::MatrixXd scalar_covariance(const std::vector<DesignPoint>& points,
+Eigen::MatrixXd scalar_information(const DesignPoint& p, const DesignNoise& noise) {
+  const Eigen::VectorXd g = scalar_gradient(p.field_nT);
+  return g * g.transpose() / along_field_variance(p.field_nT, noise, p.samples);
+}
+
+Eigen::MatrixXd design_covariance(Model model, const std::vector<DesignPoint>& points,
                                   const DesignNoise& noise) {
-  Eigen::MatrixXd information = Eigen::MatrixXd::Zero(9, 9);
-  for (const DesignPoint& p : points) {
-    if (p.set != ReadingSet::kFit) continue;
-    const Eigen::VectorXd g = scalar_gradient(p.field_nT);
-    information += g * g.transpose() / along_field_variance(p.field_nT, noise, p.samples);
-  }
-  return invert_information(information, "scalar");
+  const Eigen::Index size = model == Model::kScalar ? 9 : 12;
+  Eigen::MatrixXd information = Eigen::MatrixXd::Zero(size, size);
+  for (const DesignPoint& p : points)
+    if (p.set == ReadingSet::kFit) information += point_information(model, p, noise);
+  return information_covariance(model, information);
 }
 
 std::vector<Parameter> nominal_parameters(Model model, const Eigen::MatrixXd& covariance) {
@@ -154,6 +153,15 @@ Vec3 SampleNoise::of_mean(int samples) const {
   return (white_nT.cwiseProduct(white_nT) / n + floor_nT.cwiseProduct(floor_nT)).cwiseSqrt();
 }
 
+Eigen::MatrixXd point_information(Model model, const DesignPoint& point, const DesignNoise& noise) {
+  return model == Model::kScalar ? scalar_information(point, noise)
+                                 : affine_information(point, noise);
+}
+
+Eigen::MatrixXd information_covariance(Model model, const Eigen::MatrixXd& information) {
+  return invert_information(information, std::string(to_string(model)).c_str());
+}
+
 Prediction predict_uncertainty(Model model, const std::vector<DesignPoint>& points,
                                const DesignNoise& noise) {
   if (model == Model::kOrthogonality)
@@ -168,9 +176,7 @@ Prediction predict_uncertainty(Model model, const std::vector<DesignPoint>& poin
       throw std::invalid_argument("a design point's field must be finite and not zero");
   Prediction out;
   out.model = model;
-  out.covariance = model == Model::kScalar
-                       ? scalar_covariance(points, noise)
-                       : affine_covariance(points, noise, std::string(to_string(model)).c_str());
+  out.covariance = design_covariance(model, points, noise);
   out.parameters = nominal_parameters(model, out.covariance);
   if (model == Model::kAttitude)
     out.installation_angle_std_error_arcsec = installation_angle_std_error_arcsec(out.covariance);

@@ -64,4 +64,13 @@ struct Prediction {
 Prediction predict_uncertainty(Model model, const std::vector<DesignPoint>& points,
                                const DesignNoise& noise);
 
+// The information one fit point adds, J_i^T W_i J_i (12 x 12 for affine and attitude, 9 x 9 for
+// scalar, in the order of Prediction::parameters): a design's information is the sum over its
+// fit points and its covariance the inverse, so an exchange algorithm (procedures' design.h)
+// adds and removes points without rebuilding the design. Same preconditions as
+// predict_uncertainty; the point's set is not looked at.
+Eigen::MatrixXd point_information(Model model, const DesignPoint& point, const DesignNoise& noise);
+// The covariance of a design's summed information; throws DataError when it is singular.
+Eigen::MatrixXd information_covariance(Model model, const Eigen::MatrixXd& information);
+
 }  // namespace rig::solver
