@@ -14,7 +14,9 @@ add_library(rig_procedures
   src/ordering.cpp
   src/ordering_exact.cpp
   src/ordering_local_search.cpp
+  src/design.cpp
   src/design_check.cpp
+  src/design_search.cpp
   src/scan_design_check.cpp
   src/plan.cpp
   src/sampling.cpp

@@ -100,18 +100,6 @@ void warn_plane_scan_model(const Procedure& procedure, Problems& warnings) {
                "360, the return pass), which is not a calibration design");
 }
 
-// The field the prediction rotates into the sensor frame: the profile's surveyed [site] field
-// when it has one, else the procedure's direction at a typical 50 000 nT.
-Eigen::Vector3d prediction_field(const Procedure& procedure, const drivers::RigProfile& profile,
-                                 std::string& basis) {
-  if (profile.site) {
-    basis = "the lab field of the profile's [site]";
-    return profile.site->lab_field_nT;
-  }
-  basis = "the procedure's lab field direction at 50000 nT (no [site] in the profile)";
-  return 50000.0 * procedure.lab_field.direction();
-}
-
 // What the design predicts (solver prediction.h), when the profile has a noise model. The
 // paired affine model's references are readings of the same sensor: errors in variables.
 void predict(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
@@ -125,8 +113,8 @@ void predict(const Procedure& procedure, const std::vector<PlannedAttitude>& att
     const Eigen::Matrix3d r = drivers::attitude_rotation(profile.kinematics, a.attitude);
     points.push_back({r.transpose() * lab, a.set, procedure.sampling.samples_per_attitude});
   }
-  const bool paired = procedure.fit.model == solver::Model::kAffine;
-  const solver::DesignNoise noise{{*sensor.noise_nT, sensor.averaging_floor_nT}, paired};
+  const solver::DesignNoise noise = prediction_noise(procedure.fit.model, profile);
+  const bool paired = noise.noisy_reference;
   try {
     check.prediction = solver::predict_uncertainty(procedure.fit.model, points, noise);
   } catch (const solver::DataError&) {
@@ -140,6 +128,21 @@ void predict(const Procedure& procedure, const std::vector<PlannedAttitude>& att
 }
 
 }  // namespace
+
+Eigen::Vector3d prediction_field(const Procedure& procedure, const drivers::RigProfile& profile,
+                                 std::string& basis) {
+  if (profile.site) {
+    basis = "the lab field of the profile's [site]";
+    return profile.site->lab_field_nT;
+  }
+  basis = "the procedure's lab field direction at 50000 nT (no [site] in the profile)";
+  return 50000.0 * procedure.lab_field.direction();
+}
+
+solver::DesignNoise prediction_noise(solver::Model model, const drivers::RigProfile& profile) {
+  const drivers::MagnetometerProfile& sensor = profile.magnetometer;
+  return {{sensor.noise_nT.value(), sensor.averaging_floor_nT}, model == solver::Model::kAffine};
+}
 
 DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
                          const drivers::RigProfile& profile, Problems& errors, Problems& warnings) {

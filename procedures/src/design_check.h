@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "rig/drivers/profile.h"
@@ -28,6 +29,14 @@ DesignCheck check_scan_design(const Procedure& procedure,
 // the fit and test attitudes into `check`.
 std::vector<Eigen::Matrix3d> fit_rotations(const std::vector<PlannedAttitude>& attitudes,
                                            const drivers::RigProfile& profile, DesignCheck& check);
+
+// The field the prediction rotates into the sensor frame: the profile's surveyed [site] field
+// when it has one, else the procedure's direction at a typical 50 000 nT; `basis` says which.
+Eigen::Vector3d prediction_field(const Procedure& procedure, const drivers::RigProfile& profile,
+                                 std::string& basis);
+// The noise the prediction assumes: the profile's [magnetometer] model (which must have
+// noise_nT), and for the paired affine model the reference phase's too (errors in variables).
+solver::DesignNoise prediction_noise(solver::Model model, const drivers::RigProfile& profile);
 
 // Condition number of `design` with each column scaled to unit norm, as the solver reports it.
 double normalised_condition(Eigen::MatrixXd design);

@@ -8,6 +8,7 @@ add_subdirectory(run)
 add_subdirectory(review)
 add_subdirectory(export)
 add_subdirectory(central)
+add_subdirectory(design)
 
 add_library(rig::app ALIAS rig_app)
 target_include_directories(rig_app PUBLIC ${PROJECT_SOURCE_DIR}/rig/include

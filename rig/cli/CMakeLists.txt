@@ -19,6 +19,7 @@ add_executable(rig
   cmd_fits.cpp
   cmd_export.cpp
   cmd_certificate.cpp
+  cmd_design.cpp
   cmd_validate.cpp
   cmd_sim.cpp
   cmd_probe.cpp

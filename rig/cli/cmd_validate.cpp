@@ -7,6 +7,7 @@
 #include "command.h"
 #include "exit_codes.h"
 #include "output.h"
+#include "plan_text.h"
 #include "rig/app/common/profiles.h"
 #include "rig/app/run/validate.h"
 #include "rig/procedures/plan.h"
@@ -14,13 +15,13 @@
 
 namespace rig::cli {
 
-namespace {
-
 std::string times(const procedures::TimeEstimate& t) {
   return "moves " + procedures::format_duration(t.move_s) + ", settling " +
          procedures::format_duration(t.settle_s) + ", sampling " +
          procedures::format_duration(t.sample_s) + ": " + procedures::format_duration(t.total_s());
 }
+
+namespace {
 
 void print_phase(std::ostream& out, const procedures::PhasePlan& p) {
   out << "\nphase " << p.phase.name;
@@ -40,7 +41,8 @@ void print_phase(std::ostream& out, const procedures::PhasePlan& p) {
   out << "  phase " << p.phase.name << ": " << times(p.total) << '\n';
 }
 
-// The standard errors the design predicts, a line per unit, and the figures of merit.
+}  // namespace
+
 void print_prediction(std::ostream& out, const procedures::Plan& plan) {
   const std::optional<app::PredictedUncertainty> p = app::predicted_uncertainty(plan);
   if (!p) {
@@ -61,6 +63,8 @@ void print_prediction(std::ostream& out, const procedures::Plan& plan) {
       << fixed(p->worst_offset_nT, 3) << " nT), " << fixed(p->matrix_merit, 1)
       << " ppm sqrt(min) (worst entry " << fixed(p->worst_matrix_ppm, 1) << " ppm)\n";
 }
+
+namespace {
 
 void print_plan(std::ostream& out, const procedures::Procedure& procedure,
                 const procedures::Plan& plan) {

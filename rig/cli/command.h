@@ -58,6 +58,7 @@ void register_report(Commands& commands);
 void register_export(Commands& commands);
 void register_certificate(Commands& commands);
 void register_validate(Commands& commands);
+void register_design(Commands& commands);
 void register_sim(Commands& commands);
 void register_probe(Commands& commands);
 void register_move(Commands& commands);

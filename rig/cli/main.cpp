@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   register_export(commands);
   register_certificate(commands);
   register_validate(commands);
+  register_design(commands);
   register_sim(commands);
   register_probe(commands);
   register_move(commands);

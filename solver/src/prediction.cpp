@@ -28,8 +28,10 @@ Vec3 residual_variance(const DesignNoise& noise, int samples) {
 }
 
 // (J^T W J)^-1, refused when singular: the attitudes cannot separate the parameters. Scaled
-// to a unit diagonal first, so that nT^2 of A's columns and 1 of b's do not count.
+// to a unit diagonal first, so that nT^2 of A's columns and 1 of b's do not count. At most
+// 12 x 12, so on the stack: rig design's exchange inverts one for every swap it considers.
 Eigen::MatrixXd invert_information(const Eigen::MatrixXd& information, const char* model) {
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 12, 12>;
   const Eigen::VectorXd diagonal = information.diagonal();
   const auto singular = [&] {
     return DataError(std::string("the fit attitudes cannot determine the ") + model +
@@ -37,11 +39,10 @@ Eigen::MatrixXd invert_information(const Eigen::MatrixXd& information, const cha
   };
   if (!(diagonal.minCoeff() > 0)) throw singular();
   const Eigen::VectorXd scale = diagonal.cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd scaled = scale.asDiagonal() * information * scale.asDiagonal();
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(scaled);
+  const Small scaled = scale.asDiagonal() * information * scale.asDiagonal();
+  const Eigen::LDLT<Small> ldlt(scaled);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12)) throw singular();
-  const Eigen::MatrixXd inverse =
-      ldlt.solve(Eigen::MatrixXd::Identity(scaled.rows(), scaled.cols()));
+  const Small inverse = ldlt.solve(Small::Identity(scaled.rows(), scaled.cols()));
   return scale.asDiagonal() * inverse * scale.asDiagonal();
 }
 

@@ -2,7 +2,8 @@
 # and `rig validate` run as a user runs it (a separate executable: it needs the rig binary).
 set(RIG_PROCEDURE_TEST_DEFINITIONS
   RIG_PROCEDURE_EXAMPLES="${PROJECT_SOURCE_DIR}/procedures/examples"
-  RIG_DEFAULT_PROFILE="${PROJECT_SOURCE_DIR}/drivers/profiles/default.toml")
+  RIG_DEFAULT_PROFILE="${PROJECT_SOURCE_DIR}/drivers/profiles/default.toml"
+  RIG_PLC_PROFILE="${PROJECT_SOURCE_DIR}/drivers/profiles/plc-coils.toml")
 
 rig_test(procedures_tests
   SOURCES
@@ -12,11 +13,12 @@ rig_test(procedures_tests
     generators_test.cpp
     plan_test.cpp
     plane_scan_test.cpp
+    design_test.cpp
   LIBS rig::procedures)
 target_compile_definitions(procedures_tests PRIVATE ${RIG_PROCEDURE_TEST_DEFINITIONS})
 
 rig_test(procedures_cli_tests
-  SOURCES validate_command_test.cpp
+  SOURCES validate_command_test.cpp design_command_test.cpp
   LIBS rig::procedures rig::test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(procedures_cli_tests PRIVATE ${RIG_PROCEDURE_TEST_DEFINITIONS})
 add_dependencies(procedures_cli_tests rig)
