@@ -20,6 +20,7 @@ add_executable(rig
   cmd_fits.cpp
   cmd_export.cpp
   cmd_certificate.cpp
+  cmd_design.cpp
   cmd_validate.cpp
   cmd_sim.cpp
   cmd_probe.cpp
