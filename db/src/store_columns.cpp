@@ -20,6 +20,7 @@ solver::ReadingColumns Store::reading_columns(int64_t session_id, bool include_u
   visit_reading_blocks(session_id, 0, std::nullopt, &block, [&](int64_t) {
     for (const solver::ReadingPair& pair : block) columns.push_back(pair);
     block.clear();
+    return true;  // every block: the fit reads the whole session
   });
   if (source) *source = {include_unstable, 0, columns.size()};
   return columns;
