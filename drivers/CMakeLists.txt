@@ -14,10 +14,12 @@ add_library(rig_drivers
   src/profile_status.cpp
   src/profile_turntable.cpp
   src/profile_sensor.cpp
+  src/profile_reference.cpp
   src/devices.cpp
   src/modbus_connection.cpp
   src/modbus_turntable.cpp
   src/modbus_magnetometer.cpp
+  src/reference_magnetometer.cpp
   src/modbus_fixture.cpp
   src/heartbeat.cpp
   src/serial_line_magnetometer.cpp
@@ -27,6 +29,7 @@ add_library(rig_drivers
   src/sim/fault_plan.cpp
   src/sim/command_log.cpp
   src/sim/simulator.cpp
+  src/sim/lab_drift.cpp
 )
 add_library(rig::drivers ALIAS rig_drivers)
 target_include_directories(rig_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -16,9 +16,14 @@ constexpr auto kPollInterval = std::chrono::milliseconds(1);
 }  // namespace
 
 ModbusMagnetometer::ModbusMagnetometer(const RigProfile& profile)
-    : profile_(std::get<ModbusMagnetometerProfile>(profile.magnetometer.kind)),
-      link_(std::make_unique<detail::ModbusConnection>(kDevice, profile.connection,
-                                                       profile_.unit_id)) {}
+    : ModbusMagnetometer(profile.connection,
+                         std::get<ModbusMagnetometerProfile>(profile.magnetometer.kind), kDevice) {}
+
+ModbusMagnetometer::ModbusMagnetometer(const Connection& connection,
+                                       const ModbusMagnetometerProfile& sensor, const char* device)
+    : profile_(sensor),
+      device_(device),
+      link_(std::make_unique<detail::ModbusConnection>(device, connection, profile_.unit_id)) {}
 
 ModbusMagnetometer::~ModbusMagnetometer() = default;
 
@@ -55,7 +60,7 @@ MagnetometerReading ModbusMagnetometer::read() {
     }
     if (Clock::now() >= deadline) {
       throw DeviceError(
-          kDevice, "read", profile_.sample_counter->address,
+          device_, "read", profile_.sample_counter->address,
           "no new sample within " + std::to_string(profile_.sample_timeout.count()) + " ms");
     }
     std::this_thread::sleep_for(kPollInterval);

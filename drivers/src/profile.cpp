@@ -23,6 +23,7 @@ using detail::parse_connection;
 using detail::parse_fixture;
 using detail::parse_kinematics;
 using detail::parse_magnetometer;
+using detail::parse_reference;
 using detail::parse_site;
 using detail::parse_turntable;
 
@@ -63,11 +64,15 @@ std::vector<const Register*> RigProfile::all_registers() const {
     out.insert(out.end(), {&axis.target, &axis.position});
     if (axis.rate) out.push_back(&*axis.rate);
   }
-  if (const auto* m = std::get_if<ModbusMagnetometerProfile>(&magnetometer.kind)) {
-    for (const auto& r : m->field) out.push_back(&r);
-    if (m->temperature) out.push_back(&*m->temperature);
-    if (m->sample_counter) out.push_back(&*m->sample_counter);
-  }
+  const auto add_sensor = [&out](const MagnetometerProfile& sensor) {
+    if (const auto* m = std::get_if<ModbusMagnetometerProfile>(&sensor.kind)) {
+      for (const auto& r : m->field) out.push_back(&r);
+      if (m->temperature) out.push_back(&*m->temperature);
+      if (m->sample_counter) out.push_back(&*m->sample_counter);
+    }
+  };
+  add_sensor(magnetometer);
+  if (reference) add_sensor(reference->sensor);
   return out;
 }
 
@@ -141,7 +146,8 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
   Problems problems;
   problems.check([&] {
     s.allow_only(
-        {"name", "connection", "turntable", "kinematics", "magnetometer", "fixture", "site"});
+        {"name", "connection", "turntable", "kinematics", "magnetometer", "fixture", "site",
+         "reference_magnetometer"});
   });
   problems.check([&] { p.name = s.string("name").value_or("rig"); });
   problems.check([&] { p.connection = parse_connection(*s.section("connection", true)); });
@@ -156,6 +162,9 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
   });
   problems.check([&] {
     if (const auto site = s.section("site")) p.site = parse_site(*site);
+  });
+  problems.check([&] {
+    if (const auto r = s.section("reference_magnetometer")) p.reference = parse_reference(*r);
   });
   // Overlaps only between registers that parsed: a failed one holds defaults.
   if (problems.empty()) problems.check([&] { check_overlaps(p, source_name); });

@@ -75,4 +75,7 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s);
 FixtureProfile parse_fixture(const TomlSection& s);
 SiteField parse_site(const TomlSection& s);
 
+// [reference_magnetometer] (profile_reference.cpp).
+ReferenceMagnetometerProfile parse_reference(const TomlSection& s);
+
 }  // namespace rig::drivers::detail

@@ -27,6 +27,7 @@ class TomlSection {
       : table_(&table), path_(std::move(path)), file_(&file) {}
 
   const std::string& path() const noexcept { return path_; }
+  const std::string& file() const noexcept { return *file_; }
   int line() const noexcept { return static_cast<int>(table_->source().begin.line); }
   const toml::table& table() const noexcept { return *table_; }
   bool has(std::string_view key) const { return table_->contains(key); }

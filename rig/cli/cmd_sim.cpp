@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "command.h"
-#include "rig/drivers/simulator.h"
 #include "rig/app/common/profiles.h"
+#include "rig/drivers/simulator.h"
 
 namespace rig::cli {
 
@@ -20,6 +20,9 @@ struct SimArgs {
   int status_refresh_ms = 0;
   bool wrap_continuous = false;
   std::string command_log;
+  drivers::LabDriftOptions drift;
+  std::vector<std::string> disturbances;
+  drivers::ReferenceTruth reference;
 };
 
 drivers::Simulator* g_running = nullptr;  // for the signal handler only
@@ -56,8 +59,14 @@ int run_sim(const GlobalOptions& global, const SimArgs& args) {
   options.status_refresh = std::chrono::milliseconds(args.status_refresh_ms);
   options.wrap_continuous = args.wrap_continuous;
   options.command_log = args.command_log;
+  options.drift = args.drift;
+  for (const auto& d : args.disturbances)
+    options.drift.disturbances.push_back(drivers::parse_disturbance(d));
+  options.reference = args.reference;
   // The device's own doings (its watchdog tripping) are log lines: stderr, one each.
-  options.on_event = [](const std::string& event) { std::cerr << "rig sim: " << event << std::endl; };
+  options.on_event = [](const std::string& event) {
+    std::cerr << "rig sim: " << event << std::endl;
+  };
 
   drivers::Simulator sim(std::move(options));
   g_running = &sim;
@@ -81,8 +90,9 @@ int run_sim(const GlobalOptions& global, const SimArgs& args) {
 
 void register_sim(Commands& commands) {
   auto args = std::make_shared<SimArgs>();
-  CLI::App* cmd = add_command(commands,
-      "sim", "Simulated turntable and magnetometer behind a Modbus TCP server on 127.0.0.1");
+  CLI::App* cmd =
+      add_command(commands, "sim",
+                  "Simulated turntable and magnetometer behind a Modbus TCP server on 127.0.0.1");
   cmd->add_option("--truth", args->truth,
                   "Magnetic truth (TOML): lab field, sensor errors, carrier");
   cmd->add_option("--port", args->port, "TCP port; 0 picks a free one")
@@ -94,6 +104,24 @@ void register_sim(Commands& commands) {
   cmd->add_option("--fault", args->faults,
                   "Inject a fault: KIND[=VALUE][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
                   "exception, close, fault, estop, stuck[=AXIS], short[=AXIS] (repeatable)");
+  cmd->add_option("--drift-walk", args->drift.walk_nt_per_sqrt_min,
+                  "The lab field drifts: a seeded random walk, NT_PER_SQRT_MIN per axis")
+      ->check(CLI::Range(0.0, 1e4));
+  cmd->add_option("--drift-diurnal", args->drift.diurnal_nt,
+                  "The lab field drifts: a daily sinusoid of amplitude NT (seeded phase)")
+      ->check(CLI::Range(0.0, 1e5));
+  cmd->add_option("--disturbance", args->disturbances,
+                  "A step in the lab field, T0:DURATION:DX,DY,DZ (simulated seconds, nT; "
+                  "repeatable)");
+  cmd->add_option("--reference-noise", args->reference.noise_nt,
+                  "Noise of the reference magnetometer served on the profile's "
+                  "[reference_magnetometer] registers, nT per axis")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e4));
+  cmd->add_option("--reference-gradient", args->reference.gradient,
+                  "The drift at the reference over the drift at the table")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--status-refresh-ms", args->status_refresh_ms,
                   "Refresh the turntable's status registers only every N real ms, as a "
                   "controller's cycle does (0: at every request)")

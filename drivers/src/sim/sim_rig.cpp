@@ -144,6 +144,12 @@ const SimRig::Sample& SimRig::sample(double now) {
   if (!sampled_ || counter != sample_.counter) {
     // The sensor sees the attitude the table is physically at, through the profile's chain.
     Eigen::Vector3d field = expected_field(true_attitude(now), carrier_);
+    if (drift_.any()) {
+      // The lab field of the moment, through the same model (magnetic_truth.h).
+      MagneticTruth moved = truth_;
+      moved.lab_field_nt += drift_.at(now);
+      field = moved.expected_field(attitude_rotation(chain_, true_attitude(now)), carrier_);
+    }
     for (Eigen::Index k = 0; k < 3; ++k) field(k) += truth_.noise_nt * unit_noise_(rng_);
     sample_.counter = counter;
     sample_.field_nt = field;

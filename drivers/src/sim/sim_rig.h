@@ -13,6 +13,7 @@
 #include <random>
 
 #include "axis_motion.h"
+#include "rig/drivers/lab_drift.h"
 #include "rig/drivers/magnetic_truth.h"
 #include "rig/drivers/profile.h"
 #include "rig/drivers/simulator.h"
@@ -66,6 +67,9 @@ class SimRig {
   void arm_short(std::size_t axis) { short_armed_.at(axis) = true; }
   static constexpr double kShortByDeg = 2.0;
   void set_noise(double noise_nt) { truth_.noise_nt = noise_nt; }
+  // The lab field's drift (lab_drift.h), added to the field the sensor sees; none by default.
+  void set_drift(LabDrift drift) { drift_ = std::move(drift); }
+  LabDrift& drift() { return drift_; }
 
   State state(double now);           // measured angles carry encoder noise
   const Sample& sample(double now);  // a new sample each 1/rate seconds
@@ -97,6 +101,7 @@ class SimRig {
   bool carrier_ = false;
   Sample sample_;
   bool sampled_ = false;
+  LabDrift drift_;
 };
 
 }  // namespace rig::drivers::sim

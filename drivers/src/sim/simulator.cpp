@@ -18,6 +18,7 @@
 
 #include "command_log.h"
 #include "fault_plan.h"
+#include "lab_reference.h"
 #include "rig/drivers/errors.h"
 #include "rig/drivers/unique_fd.h"
 #include "sim_rig.h"
@@ -64,9 +65,11 @@ class Simulator::Impl {
   explicit Impl(SimOptions options)
       : options_(std::move(options)),
         rig_(options_.profile, options_.truth, options_.seed),
+        reference_(options_.reference, options_.truth.lab_field_nt, options_.seed),
         commands_(options_.command_log),
         start_(SteadyClock::now()) {
     if (const auto& w = options_.profile.turntable.watchdog) watchdog_.emplace(w->period);
+    rig_.set_drift(LabDrift(options_.drift, options_.seed));
     const auto& outputs = options_.profile.fixture.outputs;
     if (!outputs.empty()) {
       const auto it = outputs.find(options_.truth.carrier_output);
@@ -175,6 +178,7 @@ class Simulator::Impl {
   mutable std::mutex mutex_;  // guards rig_, faults_, requests_, commands_ (tests read them)
   SimOptions options_;
   sim::SimRig rig_;
+  sim::LabReference reference_;
   sim::FaultPlan faults_;
   sim::CommandLog commands_;
   std::uint64_t requests_ = 0;
@@ -331,16 +335,25 @@ class Simulator::Impl {
     if (const auto* m =
             std::get_if<ModbusMagnetometerProfile>(&options_.profile.magnetometer.kind)) {
       const auto& sample = rig_.sample(now);
-      for (std::size_t k = 0; k < 3; ++k) {
-        put(m->field[k], sample.field_nt(static_cast<Eigen::Index>(k)));
-      }
+      put_sensor(*m, sample.field_nt, sample.counter);
       if (m->temperature) put(*m->temperature, sample.temperature_c);
-      if (m->sample_counter) {
-        const double modulus =
-            m->sample_counter->format.type == ValueType::kUInt16 ? 65536.0 : 4294967296.0;
-        put(*m->sample_counter,
-            static_cast<double>(sample.counter % static_cast<std::uint64_t>(modulus)));
-      }
+    }
+    const auto& reference = options_.profile.reference;
+    if (!reference) return;
+    if (const auto* m = std::get_if<ModbusMagnetometerProfile>(&reference->sensor.kind)) {
+      const auto& sample = reference_.sample(now, rig_.drift());
+      put_sensor(*m, sample.field_nt, sample.counter);
+      if (m->temperature) put(*m->temperature, options_.truth.temperature_c);
+    }
+  }
+
+  void put_sensor(const ModbusMagnetometerProfile& m, const Eigen::Vector3d& field_nt,
+                  std::uint64_t counter) {
+    for (std::size_t k = 0; k < 3; ++k) put(m.field[k], field_nt(static_cast<Eigen::Index>(k)));
+    if (m.sample_counter) {
+      const double modulus =
+          m.sample_counter->format.type == ValueType::kUInt16 ? 65536.0 : 4294967296.0;
+      put(*m.sample_counter, static_cast<double>(counter % static_cast<std::uint64_t>(modulus)));
     }
   }
 
@@ -448,6 +461,11 @@ bool Simulator::carrier_present() const {
 Eigen::Vector3d Simulator::expected_field(const Attitude& attitude, bool carrier) const {
   std::lock_guard lock(impl_->mutex_);
   return impl_->rig_.expected_field(attitude, carrier);
+}
+
+Eigen::Vector3d Simulator::drift_at(double sim_seconds) {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->rig_.drift().at(sim_seconds);
 }
 
 std::uint64_t Simulator::requests_served() const {

@@ -59,12 +59,16 @@ class ModbusTurntable final : public Turntable {
 class ModbusMagnetometer final : public Magnetometer {
  public:
   explicit ModbusMagnetometer(const RigProfile& profile);
+  // `device` names it in errors ("reference magnetometer"); it must outlive the driver.
+  ModbusMagnetometer(const Connection& connection, const ModbusMagnetometerProfile& sensor,
+                     const char* device);
   ~ModbusMagnetometer() override;
   void connect() override;
   MagnetometerReading read() override;
 
  private:
   ModbusMagnetometerProfile profile_;
+  const char* device_;
   std::unique_ptr<detail::ModbusConnection> link_;
   std::optional<std::uint64_t> last_sample_;
 };
@@ -89,5 +93,7 @@ class ModbusFixture final : public Fixture {
 std::unique_ptr<Turntable> make_turntable(const RigProfile& profile);
 std::unique_ptr<Magnetometer> make_magnetometer(const RigProfile& profile);
 std::unique_ptr<Fixture> make_fixture(const RigProfile& profile);
+// The profile's [reference_magnetometer] (reference_magnetometer.cpp); none without one.
+std::unique_ptr<Magnetometer> make_reference_magnetometer(const RigProfile& profile);
 
 }  // namespace rig::drivers

@@ -236,6 +236,19 @@ struct MagnetometerProfile {
   Eigen::Vector3d averaging_floor_nT = Eigen::Vector3d::Zero();
 };
 
+// [reference_magnetometer] (issue 28): a fixed magnetometer beside the rig (a variometer),
+// logged through every run so that the fit can remove the lab field's drift. Any driver a
+// magnetometer can use, with the same keys as [magnetometer], and two of its own.
+struct ReferenceMagnetometerProfile {
+  MagnetometerProfile sensor;
+  // One sample at least this often (period_ms); faster instruments are read no faster.
+  std::chrono::milliseconds period{500};
+  // The reference is interpolated onto a reading's time only between samples at most this far
+  // apart (max_gap_s); a reading in a longer gap has no reference.
+  double max_gap_s = 10.0;
+  int line = 0;
+};
+
 struct FixtureProfile {
   std::map<std::string, int> outputs;  // name -> coil address
 };
@@ -259,6 +272,7 @@ struct RigProfile {
   MagnetometerProfile magnetometer;
   FixtureProfile fixture;
   std::optional<SiteField> site;
+  std::optional<ReferenceMagnetometerProfile> reference;
 
   // Every register of the profile, for the simulator and the overlap check.
   std::vector<const Register*> all_registers() const;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "rig/drivers/kinematics.h"
+#include "rig/drivers/lab_drift.h"
 #include "rig/drivers/magnetic_truth.h"
 #include "rig/drivers/profile.h"
 
@@ -82,6 +83,10 @@ struct SimOptions {
   double speed = 1.0;  // simulated seconds per real second
   std::uint64_t seed = 1;
   std::vector<FaultSpec> faults;
+  // The lab field's drift, seen by the table's sensor and by the reference magnetometer, which
+  // is served on the profile's [reference_magnetometer] registers when it has some (issue 28).
+  LabDriftOptions drift;
+  ReferenceTruth reference;
   int max_clients = 16;
   // The turntable's status (status words, positions, fault code) is refreshed every this many
   // real milliseconds, as a controller's own cycle does; reads in between see the last refresh.
@@ -122,6 +127,7 @@ class Simulator {
   Attitude true_attitude() const;
   bool carrier_present() const;
   Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
+  Eigen::Vector3d drift_at(double sim_seconds);  // the lab field's drift then (lab_drift.h)
   std::uint64_t requests_served() const;
   double sim_time() const;  // simulated seconds since construction
   bool any_axis_moving() const;
