@@ -13,6 +13,7 @@ add_library(rig_db
   src/store_steps.cpp
   src/store_fits.cpp
   src/store_events.cpp
+  src/store_reference.cpp
   src/store_leases.cpp
   src/store_readings.cpp
   src/reading_blocks.cpp

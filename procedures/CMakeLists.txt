@@ -20,6 +20,7 @@ add_library(rig_procedures
   src/sampling.cpp
   src/run_engine.cpp
   src/run_phases.cpp
+  src/reference_logging.cpp
 )
 add_library(rig::procedures ALIAS rig_procedures)
 target_include_directories(rig_procedures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

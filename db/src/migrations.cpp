@@ -371,9 +371,25 @@ ALTER TABLE sessions_v10 RENAME TO sessions;
 CREATE UNIQUE INDEX sessions_uuid ON sessions(uuid);
 )sql";
 
+// Version 11: the reference magnetometer's samples (issue 28), logged through a run beside the
+// rig: one row each, without a rowid (the key is the session and the time, UTC microseconds
+// since 1970). A row whose x, y and z are NULL says the reference did not answer then: a gap is
+// stored as a gap, never filled. Deleted with their session.
+constexpr const char* kSchema11 = R"sql(
+CREATE TABLE reference_samples (
+  session_id INTEGER NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  time_us    INTEGER NOT NULL,
+  x REAL,
+  y REAL,
+  z REAL,
+  CHECK ((x IS NULL) = (y IS NULL) AND (y IS NULL) = (z IS NULL)),
+  PRIMARY KEY (session_id, time_us)
+) STRICT, WITHOUT ROWID;
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4, kSchema5,
-                                    kSchema6, kSchema7, kSchema8, kSchema9, kSchema10};
+constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4,  kSchema5, kSchema6,
+                                    kSchema7, kSchema8, kSchema9, kSchema10, kSchema11};
 
 // The migrations that make a table again (from version i): foreign keys off around them, so
 // that dropping the old table deletes nothing and checks nothing, then checked before commit.

@@ -156,6 +156,7 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
       status = db::SessionStatus::kInterrupted;
       state = RunState::kInterrupted;
     }
+    store_reference_at_end(reference_.get(), store_, session_id);
     outcome.status = status;
     outcome.reason = why;
     store_.set_session_status(session_id, status, why.empty() ? std::nullopt : std::optional(why));
@@ -247,6 +248,10 @@ void RunEngine::prepare(int64_t session_id) {
   devices_.turntable.connect();
   devices_.magnetometer.connect();
   if (devices_.fixture) devices_.fixture->connect();
+  if (devices_.reference) {
+    reference_ = std::make_unique<ReferenceLogger>(*devices_.reference, options_.reference_logging);
+    reference_->start();
+  }
   devices_.turntable.enable();
   store_.add_event(session_id, "prepared", "devices connected, turntable enabled");
 }
@@ -398,6 +403,7 @@ RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
 void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                          int index) {
   const auto step_start = Clock::now();
+  const int64_t step_start_us = utc_now_us();
   const PlanStep& planned = pending_.at(next_++);
   const drivers::Attitude& command = planned.commanded;
   progress_.attitude = &attitude;
@@ -436,6 +442,8 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const Planne
   store_.add_event(session_id, "step",
                    phase.phase.name + " " + attitude.label +
                        (sampled.unstable ? " stored unstable (left out of fits)" : " stored"));
+  store_reference_with_step(reference_.get(), store_, session_id,
+                            phase.phase.name + " " + attitude.label, step_start_us);
   transaction.commit();
   if (sampled.unstable) {
     progress_.warning = true;

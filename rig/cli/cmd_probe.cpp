@@ -69,6 +69,16 @@ int run_probe(const GlobalOptions& global, const ProbeArgs& args) {
   if (!p.readings.empty() && p.readings.back().temperature_c) {
     std::cout << "  temperature " << fixed(*p.readings.back().temperature_c, 2) << " C\n";
   }
+  if (p.reference) {
+    std::cout << "reference magnetometer: "
+              << app::counted(static_cast<long long>(p.reference->readings.size()), "reading")
+              << '\n';
+    for (std::size_t k = 0; k < 3; ++k) {
+      std::cout << "  " << names[k] << std::setw(12) << fixed(p.reference->mean_nT[k], 1)
+                << " nT  +- " << fixed(p.reference->stddev_nT[k], 2) << " nT\n";
+    }
+    std::cout << "  |F|" << std::setw(10) << fixed(p.reference->total_mean_nT, 1) << " nT\n";
+  }
   for (const auto& [name, on] : p.fixture) {
     std::cout << "fixture " << name << ": " << (on ? "on" : "off") << '\n';
   }

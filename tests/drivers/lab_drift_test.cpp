@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "rig/drivers/errors.h"
 #include "rig/drivers/kinematics.h"
@@ -14,23 +16,17 @@
 namespace rig::drivers {
 namespace {
 
-// The default profile with a reference magnetometer on input registers 200.. of the same
-// server (what tests/data/reference-rig.toml adds to it).
-constexpr const char* kReferenceSection = R"(
-[reference_magnetometer]
-kind = "modbus"
-period_ms = 100
-max_gap_s = 5
-
-[reference_magnetometer.registers]
-sample_counter = { table = "input", address = 200, type = "uint32" }
-x = { table = "input", address = 202, type = "int32", scale = 0.01 }
-y = { table = "input", address = 204, type = "int32", scale = 0.01 }
-z = { table = "input", address = 206, type = "int32", scale = 0.01 }
-)";
+// The default profile with tests/data/reference-magnetometer.toml appended: a reference
+// magnetometer on input registers 200.. of the same server.
+std::string reference_section() {
+  std::ifstream in(std::string(RIG_TEST_DATA_DIR) + "/reference-magnetometer.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  return "\n" + text.str();
+}
 
 RigProfile reference_profile() {
-  return parse_profile(load_default_profile().text + kReferenceSection, "reference.toml");
+  return parse_profile(load_default_profile().text + reference_section(), "reference.toml");
 }
 
 LabDriftOptions walk_and_step() {
@@ -152,14 +148,14 @@ TEST_F(DriftingSimulator, TheReferenceSeesTheDriftTimesItsGradient) {
 TEST(ReferenceProfile, IsParsedWithItsOwnKeysAndRegistersMustNotOverlap) {
   const RigProfile p = reference_profile();
   ASSERT_TRUE(p.reference);
-  EXPECT_EQ(p.reference->period, std::chrono::milliseconds(100));
-  EXPECT_EQ(p.reference->max_gap_s, 5.0);
+  EXPECT_EQ(p.reference->period, std::chrono::milliseconds(20));
+  EXPECT_EQ(p.reference->max_gap_s, 1.0);
   EXPECT_TRUE(std::holds_alternative<ModbusMagnetometerProfile>(p.reference->sensor.kind));
   EXPECT_FALSE(load_default_profile().reference);
-  std::string clash = load_default_profile().text + kReferenceSection;
+  std::string clash = load_default_profile().text + reference_section();
   clash.replace(clash.find("address = 202"), 13, "address = 102");
   EXPECT_THROW(parse_profile(clash, "clash.toml"), ProfileError);
-  std::string typo = load_default_profile().text + kReferenceSection;
+  std::string typo = load_default_profile().text + reference_section();
   typo.replace(typo.find("max_gap_s"), 9, "max_gap_z");
   EXPECT_THROW(parse_profile(typo, "typo.toml"), ProfileError);
 }

@@ -10,7 +10,9 @@ namespace rig::app {
 
 namespace {
 
-void add_statistics(ProbeResult& p) {
+// Mean, sample standard deviation and mean total of readings (the sensor's or the reference's).
+template <typename Probed>
+void add_mean_and_spread(Probed& p) {
   const auto& readings = p.readings;
   const double n = static_cast<double>(readings.size());
   for (const auto& r : readings) {
@@ -21,6 +23,11 @@ void add_statistics(ProbeResult& p) {
     for (std::size_t k = 0; k < 3; ++k)
       p.stddev_nT[k] += (r.field_nt[k] - p.mean_nT[k]) * (r.field_nt[k] - p.mean_nT[k]);
   for (auto& v : p.stddev_nT) v = readings.size() > 1 ? std::sqrt(v / (n - 1.0)) : 0.0;
+}
+
+void add_statistics(ProbeResult& p) {
+  add_mean_and_spread(p);
+  const auto& readings = p.readings;
   std::vector<double> axis(readings.size());
   for (std::size_t k = 0; k < 3; ++k) {
     for (std::size_t i = 0; i < readings.size(); ++i) axis[i] = readings[i].field_nt[k];
@@ -58,6 +65,14 @@ ProbeResult probe_rig(const drivers::RigProfile& profile, int samples) {
   for (int i = 0; i < samples; ++i) p.readings.push_back(magnetometer->read());
   add_statistics(p);
 
+  if (auto reference = drivers::make_reference_magnetometer(profile)) {
+    reference->connect();
+    ReferenceProbe r;
+    for (int i = 0; i < samples; ++i) r.readings.push_back(reference->read());
+    add_mean_and_spread(r);
+    p.reference = std::move(r);
+  }
+
   auto fixture = drivers::make_fixture(profile);
   for (const auto& name : fixture->outputs()) p.fixture.emplace_back(name, fixture->get(name));
   return p;
@@ -74,6 +89,13 @@ nlohmann::json probe_json(const ProbeResult& p) {
   for (const auto& [name, on] : p.fixture) fixture[name] = on;
   nlohmann::json sources = nlohmann::json::object();
   for (const auto& f : p.status_sources) sources[f.flag] = f.source;
+  nlohmann::json reference = nullptr;
+  if (p.reference) {
+    reference = {{"samples", p.reference->readings.size()},
+                 {"mean_nT", p.reference->mean_nT},
+                 {"stddev_nT", p.reference->stddev_nT},
+                 {"total_mean_nT", p.reference->total_mean_nT}};
+  }
   return {{"rig", p.rig},
           {"turntable", turntable_status_json(p.turntable)},
           {"magnetometer",
@@ -82,6 +104,7 @@ nlohmann::json probe_json(const ProbeResult& p) {
             {"stddev_nT", p.stddev_nT},
             {"total_mean_nT", p.total_mean_nT},
             {"noise", noise_json(p)}}},
+          {"reference_magnetometer", reference},
           {"fixture", fixture},
           {"status_sources", sources}};
 }

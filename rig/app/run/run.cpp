@@ -78,6 +78,7 @@ procedures::RunOptions run_options(const RunPlan& run, const RunSettings& settin
     observer.progress(p);
   };
   options.on_notice = [&observer](const std::string& message) { observer.note(message); };
+  if (const auto& r = run.profile.reference) options.reference_logging = {r->period, r->max_gap_s};
   return options;
 }
 
@@ -174,6 +175,7 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
   auto turntable = drivers::make_turntable(run.profile);
   auto magnetometer = drivers::make_magnetometer(run.profile);
   auto fixture = run.profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(run.profile);
+  auto reference = drivers::make_reference_magnetometer(run.profile);
   procedures::UnattendedOperator unattended;
   procedures::Operator& answering =
       settings.unattended ? static_cast<procedures::Operator&>(unattended) : op;
@@ -190,7 +192,7 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                       std::to_string(allowed_s) +
                       " s, the procedure's database_wait_s); the table is held still");
       });
-  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store,
+  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get(), reference.get()}, store,
                                run_options(run, settings, observer, lease), answering, stop);
   // Who drove the session, for its history (the lease goes when the run ends).
   store.add_event(session_id, kProcessEvent, process_identity());

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,7 @@
 #include "rig/drivers/devices.h"
 #include "rig/procedures/plan.h"
 #include "rig/procedures/procedure.h"
+#include "rig/procedures/reference_logging.h"
 
 namespace rig::procedures {
 
@@ -154,6 +156,8 @@ struct RunDevices {
   drivers::Turntable& turntable;
   drivers::Magnetometer& magnetometer;
   drivers::Fixture* fixture = nullptr;  // none: phases may not set outputs
+  // The profile's [reference_magnetometer], logged through the run (reference_logging.h).
+  drivers::Magnetometer* reference = nullptr;
 };
 
 // A run connects to every device and reads the turntable's status before anything is stored:
@@ -172,6 +176,7 @@ struct RunOptions {
   // Told at once, on the engine's thread, from whatever wait it is in (a move, settling,
   // sampling, homing), when a stop is heard: "stopping after this step (...)", "stopping now".
   std::function<void(const std::string&)> on_notice;
+  ReferenceLogging reference_logging;  // with RunDevices::reference
 };
 
 struct RunOutcome {
@@ -231,6 +236,7 @@ class RunEngine {
   double done_measured_ = 0;
   double current_estimate_ = 0;
   drivers::Clock::time_point current_start_{};
+  std::unique_ptr<ReferenceLogger> reference_;  // from prepare() to the run's end
 };
 
 }  // namespace rig::procedures

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,14 @@
 #include "rig/solver/allan.h"
 
 namespace rig::app {
+
+// The profile's [reference_magnetometer] (issue 28): a few readings, their mean and spread.
+struct ReferenceProbe {
+  std::vector<drivers::MagnetometerReading> readings;
+  std::array<double, 3> mean_nT{};
+  std::array<double, 3> stddev_nT{};
+  double total_mean_nT = 0.0;
+};
 
 struct ProbeResult {
   std::string rig;
@@ -28,6 +37,7 @@ struct ProbeResult {
   std::array<solver::AxisNoise, 3> noise{};
   std::vector<std::pair<std::string, bool>> fixture;  // output, on
   std::vector<drivers::FlagLocation> status_sources;  // where each status flag was read
+  std::optional<ReferenceProbe> reference;            // when the profile has one
 };
 
 ProbeResult probe_rig(const drivers::RigProfile& profile, int samples);

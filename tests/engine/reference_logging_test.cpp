@@ -1,0 +1,159 @@
+// The reference magnetometer logged through a run (issue 28, item 2): sampled before, during
+// and after every step with its times, stored with the steps, kept logging on resume, and a
+// reference that drops out leaves its gap stored as a gap and the steps in it marked.
+#include "rig/procedures/reference_logging.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "engine_fixture.h"
+#include "rig/db/reference_samples.h"
+
+namespace rig::testing {
+namespace {
+
+// The default profile with tests/data/reference-magnetometer.toml appended, as a file.
+std::string reference_rig_file(const TempDir& dir) {
+  std::ifstream section(std::string(RIG_TEST_DATA_DIR) + "/reference-magnetometer.toml");
+  std::stringstream text;
+  text << drivers::load_default_profile().text << '\n' << section.rdbuf();
+  const auto path = dir / "reference-rig.toml";
+  std::ofstream(path) << text.str();
+  return path.string();
+}
+
+class ReferenceOnSimulator : public EngineOnSimulator {
+ protected:
+  void SetUp() override {
+    SimDevice device;
+    device.profile_file = reference_rig_file(dir_);
+    start_simulator({}, drivers::default_truth(), device);
+    ASSERT_TRUE(profile_.reference);
+  }
+
+  // run() with the reference: the simulator's own, or another magnetometer.
+  procedures::RunOutcome run_with_reference(
+      int64_t session, const procedures::Plan& plan, const procedures::StopRequest& stop,
+      drivers::Magnetometer& reference,
+      std::function<void(const procedures::Progress&)> on_progress = {}) {
+    auto turntable = drivers::make_turntable(profile_);
+    auto magnetometer = drivers::make_magnetometer(profile_);
+    auto fixture = drivers::make_fixture(profile_);
+    procedures::RunOptions options;
+    options.sampling = plan_sampling_;
+    options.time_scale = speed_;
+    options.on_progress = std::move(on_progress);
+    options.reference_logging = {profile_.reference->period, profile_.reference->max_gap_s};
+    procedures::UnattendedOperator op;
+    procedures::RunEngine engine({*turntable, *magnetometer, fixture.get(), &reference}, store_,
+                                 options, op, stop);
+    return engine.run(session, procedures::run_phases(plan));
+  }
+
+  int64_t utc_us(const std::string& iso) {
+    // "2026-12-20T02:05:01.123Z"
+    std::tm tm{};
+    std::istringstream in(iso);
+    in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+    const int ms = std::stoi(iso.substr(20, 3));
+    return static_cast<int64_t>(timegm(&tm)) * 1'000'000 + ms * 1000;
+  }
+
+  int reference_gap_events(int64_t session) {
+    int n = 0;
+    for (const auto& e : store_.events(session)) n += e.kind == procedures::kReferenceGapEvent;
+    return n;
+  }
+};
+
+TEST_F(ReferenceOnSimulator, IsSampledBeforeDuringAndAfterEveryStep) {
+  const auto [proc, plan, session] = prepare("quick6.toml");
+  auto reference = drivers::make_reference_magnetometer(profile_);
+  procedures::StopRequest stop;
+  const auto outcome = run_with_reference(session, plan, stop, *reference);
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  const auto samples = db::reference_samples(store_, session);
+  const auto steps = store_.steps(session);
+  ASSERT_FALSE(steps.empty());
+  ASSERT_GT(samples.size(), 3 * steps.size());
+  for (std::size_t i = 1; i < samples.size(); ++i)
+    EXPECT_GT(samples[i].time_us, samples[i - 1].time_us);
+  for (const auto& s : samples) {
+    ASSERT_TRUE(s.field_nT);
+    // The lab field where the reference stands (nothing drifts here), with its 0.2 nT noise.
+    EXPECT_LT((*s.field_nT - drivers::default_truth().lab_field_nt).cwiseAbs().maxCoeff(), 2.0);
+  }
+  EXPECT_LT(samples.front().time_us, utc_us(*steps.front().started));
+  EXPECT_GT(samples.back().time_us, utc_us(*steps.back().finished));
+  for (const auto& step : steps) {
+    const int64_t from = utc_us(*step.started), to = utc_us(*step.finished);
+    int during = 0;
+    for (const auto& s : samples) during += s.time_us >= from && s.time_us <= to;
+    EXPECT_GE(during, 1) << step.phase << ' ' << step.label;
+  }
+  EXPECT_EQ(reference_gap_events(session), 0);
+}
+
+TEST_F(ReferenceOnSimulator, ResumeKeepsLogging) {
+  const auto [proc, plan, session] = prepare("quick6.toml");
+  auto reference = drivers::make_reference_magnetometer(profile_);
+  procedures::StopRequest stop;
+  int stored = 0;
+  auto outcome = run_with_reference(session, plan, stop, *reference, [&](const auto& p) {
+    if (p.state == procedures::RunState::kStoring && ++stored == 2) stop.request();
+  });
+  ASSERT_EQ(outcome.status, db::SessionStatus::kInterrupted);
+  const auto before = db::reference_samples(store_, session);
+  ASSERT_FALSE(before.empty());
+  const int64_t resumed_at = procedures::utc_now_us();
+  auto again = drivers::make_reference_magnetometer(profile_);
+  procedures::StopRequest no_stop;
+  outcome = run_with_reference(session, plan, no_stop, *again);
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted);
+  const auto after = db::reference_samples(store_, session);
+  int later = 0;
+  for (const auto& s : after) later += s.time_us > resumed_at;
+  EXPECT_EQ(after.size(), before.size() + static_cast<std::size_t>(later));
+  EXPECT_GT(later, 3 * (outcome.steps_total - outcome.steps_already_done));
+}
+
+TEST_F(ReferenceOnSimulator, AReferenceThatDropsOutLeavesAGapAndMarksTheStepsInIt) {
+  // The reference on a server of its own, stopped after the second step.
+  drivers::SimOptions options;
+  options.profile = profile_;
+  options.port = 0;
+  options.speed = speed_;
+  auto reference_server = std::make_unique<drivers::Simulator>(options);
+  reference_server->start();
+  drivers::Connection link = profile_.connection;
+  link.transport = drivers::TcpEndpoint{"127.0.0.1", reference_server->port()};
+  link.response_timeout = std::chrono::milliseconds(50);
+  link.retries = 0;
+  drivers::ModbusMagnetometer reference(
+      link, std::get<drivers::ModbusMagnetometerProfile>(profile_.reference->sensor.kind),
+      "reference magnetometer");
+
+  const auto [proc, plan, session] = prepare("quick6.toml");
+  procedures::StopRequest stop;
+  int stored = 0;
+  const auto outcome = run_with_reference(session, plan, stop, reference, [&](const auto& p) {
+    if (p.state == procedures::RunState::kStoring && ++stored == 2) reference_server.reset();
+  });
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  const auto samples = db::reference_samples(store_, session);
+  ASSERT_FALSE(samples.empty());
+  // One row says where the outage began; nothing after it is made up.
+  EXPECT_FALSE(samples.back().field_nT);
+  int failures = 0;
+  for (const auto& s : samples) failures += !s.field_nT;
+  EXPECT_EQ(failures, 1);
+  // Every step from the third on was taken without the reference, and is marked so.
+  const int steps = static_cast<int>(store_.steps(session).size());
+  EXPECT_GE(reference_gap_events(session), steps - 3);
+  EXPECT_LE(reference_gap_events(session), steps - 1);
+}
+
+}  // namespace
+}  // namespace rig::testing
