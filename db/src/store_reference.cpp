@@ -27,7 +27,7 @@ void add_reference_samples(Store& store, int64_t session_id,
   scope.commit();
 }
 
-std::vector<ReferenceSample> reference_samples(Store& store, int64_t session_id) {
+std::vector<ReferenceSample> reference_samples(const Store& store, int64_t session_id) {
   store.session(session_id);  // NotFound
   auto query_use = store.database().cached(
       "SELECT time_us, x, y, z FROM reference_samples WHERE session_id = ? ORDER BY time_us");
@@ -44,7 +44,7 @@ std::vector<ReferenceSample> reference_samples(Store& store, int64_t session_id)
   return out;
 }
 
-ReferenceSummary reference_summary(Store& store, int64_t session_id) {
+ReferenceSummary reference_summary(const Store& store, int64_t session_id) {
   store.session(session_id);  // NotFound
   auto query_use = store.database().cached(
       "SELECT count(x), count(*) - count(x), min(time_us), max(time_us) FROM reference_samples "

@@ -35,7 +35,7 @@ void ReferenceLogger::run() {
   bool connected = false;
   auto next = std::chrono::steady_clock::now();
   // Until stopped, then once more: the run's last step has a sample after it too.
-  for (bool last = false; !last;) {
+  for (bool last = false;;) {
     db::ReferenceSample sample;
     std::string failure;
     try {
@@ -49,6 +49,7 @@ void ReferenceLogger::run() {
     }
     sample.time_us = utc_now_us();
     record(sample, failure);
+    if (last) return;
     next += logging_.period;
     std::unique_lock lock(mutex_);
     last = wake_.wait_until(lock, next, [this] { return stopping_; });

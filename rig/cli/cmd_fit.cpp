@@ -151,6 +151,11 @@ void register_fit(Commands& commands) {
   cmd->add_option("--lab-field-from", args->lab_field_from,
                   "Estimate the lab field from this session's reference (or only) phase")
       ->excludes(field);
+  cmd->add_option("--drift", args->drift,
+                  "The lab field's drift: reference (take out what the reference magnetometer "
+                  "logged through the run; the default when it logged) or none (fit as if the "
+                  "field stood still)")
+      ->check(CLI::IsMember({"reference", "none"}));
   cmd->add_flag("--include-unstable", args->include_unstable,
                 "Also fit steps stored unstable (left out by default)");
   cmd->add_option("--phase", args->phase,

@@ -9,4 +9,5 @@ target_sources(rig_app PRIVATE
   fits.cpp
   orthogonality_file.cpp
   session_fit.cpp
+  drift_reference.cpp
 )

@@ -59,6 +59,8 @@ FitRequest request_from(const FitChoices& args, const db::SessionRecord& session
   }
   request.phase = args.phase;
   request.include_unstable = args.include_unstable;
+  if (args.drift)
+    request.drift = *args.drift == "none" ? DriftChoice::kNone : DriftChoice::kReference;
   if (!args.chain.empty()) {
     request.chain = parse_chain(args.chain);
     if (!request.chain)

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fit/drift_reference.h"
 #include "rig/app/common/text_escape.h"
 #include "rig/drivers/kinematics.h"
 #include "rig/procedures/plane_scan.h"
@@ -56,8 +57,8 @@ std::string choose_phase(const std::vector<db::StepRecord>& steps, int64_t sessi
   };
   if (requested) {
     if (!has(*requested))
-      throw std::invalid_argument(name_of(session_id) + " has no readings in phase '" +
-                                  *requested + "' (its phases: " + joined(names) + ")");
+      throw std::invalid_argument(name_of(session_id) + " has no readings in phase '" + *requested +
+                                  "' (its phases: " + joined(names) + ")");
     return *requested;
   }
   if (has(preferred)) return std::string(preferred);
@@ -90,9 +91,21 @@ std::optional<drivers::RigProfile> stored_profile(const db::SessionRecord& sessi
   return drivers::parse_profile(*session.rig_profile, name_of(session.id) + " rig profile");
 }
 
-drivers::KinematicChain chain_for(const FitRequest& request, const db::SessionRecord& session) {
+std::optional<drivers::KinematicChain> known_chain(const FitRequest& request,
+                                                   const db::SessionRecord& session) {
   if (request.chain) return *request.chain;
   if (const auto profile = stored_profile(session)) return profile->kinematics;
+  return std::nullopt;
+}
+
+// The drift correction rotates the lab-frame variation into the sensor frame: a session that
+// ran has the chain; an import has no reference samples, and needs none.
+drivers::KinematicChain drift_chain(const FitRequest& request, const db::SessionRecord& session) {
+  return known_chain(request, session).value_or(drivers::KinematicChain{});
+}
+
+drivers::KinematicChain chain_for(const FitRequest& request, const db::SessionRecord& session) {
+  if (const auto chain = known_chain(request, session)) return *chain;
   throw std::invalid_argument(name_of(session.id) +
                               " was imported: it has no rig profile, so its kinematic chain is "
                               "unknown; give --chain outer,middle,inner (e.g. +z,+x,+y)");
@@ -141,7 +154,8 @@ void use_orthogonality_from(const db::Store& store, int64_t session_id,
     options->orthogonality_source = name_of(session_id) + " fit " + std::to_string(it->id);
     return;
   }
-  throw std::invalid_argument(name_of(session_id) + " has no orthogonality fit: make one with `rig fit " +
+  throw std::invalid_argument(name_of(session_id) +
+                              " has no orthogonality fit: make one with `rig fit " +
                               std::to_string(session_id) + " --model orthogonality`");
 }
 
@@ -198,8 +212,7 @@ void compose_sensor(const std::vector<db::StepRecord>& steps, int64_t session_id
   solver::FitOptions sensor_options = options;
   sensor_options.model = sensor_model;
   sensor_options.orthogonality.reset();
-  const auto readings =
-      oriented_readings(steps, std::string(db::kReferencePhase), chain);
+  const auto readings = oriented_readings(steps, std::string(db::kReferencePhase), chain);
   const double total_nT = options.lab_field->field_nT.norm();
   solver::FitResult sensor;
   if (sensor_model == Model::kAttitude) {
@@ -207,16 +220,17 @@ void compose_sensor(const std::vector<db::StepRecord>& steps, int64_t session_id
   } else {
     std::vector<solver::ReadingPair> totals;
     for (const auto& r : readings)
-      totals.push_back(solver::make_scalar_pair(r.label, r.set, r.attitude, total_nT, r.measured_nT));
+      totals.push_back(
+          solver::make_scalar_pair(r.label, r.set, r.attitude, total_nT, r.measured_nT));
     sensor = solver::fit(totals, sensor_options);
   }
-  carrier->composition = solver::compose_corrections(
-      sensor, *carrier, pairs, total_nT,
-      name_of(session_id) + " reference phase, model " + std::string(solver::to_string(sensor_model)));
+  carrier->composition =
+      solver::compose_corrections(sensor, *carrier, pairs, total_nT,
+                                  name_of(session_id) + " reference phase, model " +
+                                      std::string(solver::to_string(sensor_model)));
 }
 
 }  // namespace
-
 
 // Two neighbouring links about the same axis would make a two-axis table: not a chain.
 std::optional<drivers::KinematicChain> parse_chain(const std::string& text) {
@@ -296,14 +310,17 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   };
   solver::FitOptions& options = out.options;
   if (request.compose && options.model != Model::kAffine)
-    throw std::invalid_argument("--compose applies to the paired affine fit (--model affine), not "
-                                "to model " + std::string(solver::to_string(options.model)));
+    throw std::invalid_argument(
+        "--compose applies to the paired affine fit (--model affine), not "
+        "to model " +
+        std::string(solver::to_string(options.model)));
   if (options.model == Model::kOrthogonality) {
     out.result = fit_plane_scans(steps, session_id, request.phase);
     note_unstable();
     return out;
   }
-  if (request.orthogonality_from) use_orthogonality_from(store, *request.orthogonality_from, &options);
+  if (request.orthogonality_from)
+    use_orthogonality_from(store, *request.orthogonality_from, &options);
   std::optional<solver::LabFieldEstimate> estimate;
   const bool needs_field = options.model == Model::kAttitude || request.compose;
   drivers::KinematicChain chain;
@@ -321,9 +338,13 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     out.result = solver::fit_attitude(readings, options, chain_text(chain));
   } else {
     db::PairSource source;
-    const auto pairs = pairs_of(store, session_id, request.include_unstable, &source);
-    out.pairs = source;
+    auto pairs = pairs_of(store, session_id, request.include_unstable, &source);
+    const DriftOutcome drift =
+        correct_pairs_for_drift(store, session, request, drift_chain(request, session), pairs);
+    // Corrected pairs are not the stored ones: the fit keeps its readings of its own.
+    if (!drift.applied) out.pairs = source;
     out.result = solver::fit(pairs, options);
+    add_drift_notes(drift, out.result);
     if (!out.result.sphere_coverage)  // of the fit set, without a copy of its fields
       out.result.sphere_coverage = solver::direction_coverage(pairs, out.result.b);
     if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);

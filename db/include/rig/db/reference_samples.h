@@ -23,13 +23,13 @@ struct ReferenceSample {
 void add_reference_samples(Store& store, int64_t session_id,
                            std::span<const ReferenceSample> samples);
 // In time order. NotFound for an unknown session.
-std::vector<ReferenceSample> reference_samples(Store& store, int64_t session_id);
+std::vector<ReferenceSample> reference_samples(const Store& store, int64_t session_id);
 
 struct ReferenceSummary {
   int64_t samples = 0;   // with a field
   int64_t failures = 0;  // reads that failed
   std::optional<int64_t> first_us, last_us;
 };
-ReferenceSummary reference_summary(Store& store, int64_t session_id);
+ReferenceSummary reference_summary(const Store& store, int64_t session_id);
 
 }  // namespace rig::db

@@ -244,6 +244,7 @@ class Store {
   explicit Store(const std::filesystem::path& path,
                  Database::Mode mode = Database::Mode::kReadWrite);
   Database& database() { return db_; }
+  const Database& database() const { return db_; }
   const std::filesystem::path& database_path() const { return db_.path(); }
 
   int64_t create_session(const NewSession& session);

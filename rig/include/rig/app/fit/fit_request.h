@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "rig/app/review/report.h"
 #include "rig/app/fit/session_fit.h"
+#include "rig/app/review/report.h"
 
 namespace rig::app {
 
@@ -23,10 +23,11 @@ struct FitChoices {
   std::string lab_field;  // "X,Y,Z" nT, table frame
   std::optional<int64_t> lab_field_from;
   std::optional<std::string> phase;
-  std::string chain;  // "+z,+x,+y"
+  std::string chain;                   // "+z,+x,+y"
   std::optional<std::string> compose;  // attitude | scalar
   bool no_cross_validation = false;
-  bool include_unstable = false;  // also fit steps stored unstable
+  bool include_unstable = false;     // also fit steps stored unstable
+  std::optional<std::string> drift;  // reference | none (issue 28)
 };
 
 // Throws std::invalid_argument for a malformed value or an option the model would ignore.

@@ -25,21 +25,26 @@ namespace rig::app {
 
 // Where the attitude model's lab field comes from.
 struct LabFieldChoice {
-  std::optional<solver::Vec3> given_nT;   // --lab-field X,Y,Z
-  std::optional<int64_t> from_session;    // --lab-field-from SESSION: estimated from its readings
+  std::optional<solver::Vec3> given_nT;  // --lab-field X,Y,Z
+  std::optional<int64_t> from_session;   // --lab-field-from SESSION: estimated from its readings
 };
 
+// `rig fit --drift` (issue 28): the lab field's drift taken out by the reference magnetometer
+// logged through the run (the default when the session has its samples), or not.
+enum class DriftChoice { kDefault, kReference, kNone };
+
 struct FitRequest {
-  solver::FitOptions options;               // model, loss, ...; C when given as a file
+  solver::FitOptions options;                 // model, loss, ...; C when given as a file
   std::optional<int64_t> orthogonality_from;  // C from that session's latest orthogonality fit
   LabFieldChoice lab_field;
-  std::optional<std::string> phase;           // attitude: which phase (default: carrier, else the only)
+  std::optional<std::string> phase;  // attitude: which phase (default: carrier, else the only)
   std::optional<drivers::KinematicChain> chain;  // default: the session's profile's
   // Also fit the sensor's own calibration (attitude or scalar) on the reference phase and
   // compose it with the carrier compensation (affine fits only).
   std::optional<solver::Model> compose;
   // Also fit steps stored unstable (left out by default: issue 9).
   bool include_unstable = false;
+  DriftChoice drift = DriftChoice::kDefault;
   // The quality gates beyond "not worse than before" (the procedure's [acceptance]).
   procedures::Acceptance acceptance;
 };

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Issue 28's goals, side by side: sphere24 (paired, affine) on `rig sim` with a reference
+# magnetometer (tests/data/reference-magnetometer.toml appended to the shipped profile), on a
+# still day and on a drifting one (a 3 nT/sqrt(min) walk and a 20 nT, 60 s disturbance), each
+# fitted with --drift reference and --drift none; and a still day without a reference at all.
+# Prints the test set's after-RMS of each, for docs/benchmarks.md.
+#
+#   bench/drift_goals.sh --rig BUILD/bin/rig [--seed 1] [--speed 20] [--work DIR]
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+rig="" seed=1 speed=20 work=""
+while (($#)); do
+  case "$1" in
+    --rig) rig="$(realpath "$2")"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
+    --speed) speed="$2"; shift 2 ;;
+    --work) work="$2"; shift 2 ;;
+    *) echo "drift_goals.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+[[ -n "$rig" ]] || { echo "drift_goals.sh: --rig PATH to a built rig" >&2; exit 2; }
+work="${work:-$(mktemp -d)}"
+mkdir -p "$work"
+with_reference="$work/reference-rig.toml"
+cat "$here/../drivers/profiles/default.toml" "$here/../tests/data/reference-magnetometer.toml" \
+  >"$with_reference"
+procedure="$here/../procedures/examples/sphere24.toml"
+
+# run NAME PROFILE [rig sim options...]: one run on its own simulator and database.
+run() {
+  local name="$1" profile="$2"
+  shift 2
+  local db="$work/$name.db"
+  rm -f "$db" "$db-wal" "$db-shm"
+  coproc SIM { exec "$rig" --rig "$profile" sim --port 0 --speed "$speed" --seed "$seed" "$@"; }
+  local line
+  read -r line <&"${SIM[0]}"
+  local endpoint="${line#listening }"
+  "$rig" --db "$db" --rig "$profile" --endpoint "$endpoint" run "$procedure" --yes \
+    --time-scale "$speed" >/dev/null 2>&1
+  kill "$SIM_PID"
+  wait "$SIM_PID" 2>/dev/null || true
+}
+
+# rms NAME [rig fit options...]: the test set's after-RMS of a dry-run fit of session 1.
+rms() {
+  local name="$1"
+  shift
+  "$rig" --db "$work/$name.db" --json fit 1 --dry-run "$@" 2>/dev/null |
+    python3 -c 'import json, sys; print("%.3f" % json.load(sys.stdin)["result"]["test_set"]["after"]["rms"])'
+}
+
+run still "$with_reference"
+run drifting "$with_reference" --drift-walk 3 --disturbance 100:60:20,0,0
+run bare "$here/../drivers/profiles/default.toml"
+
+printf '%-46s %s\n' "run, fit" "test after-RMS (nT)"
+printf '%-46s %s\n' "still, no reference logged" "$(rms bare)"
+printf '%-46s %s\n' "still, reference logged, --drift reference" "$(rms still --drift reference)"
+printf '%-46s %s\n' "still, reference logged, --drift none" "$(rms still --drift none)"
+printf '%-46s %s\n' "drifting, --drift reference" "$(rms drifting --drift reference)"
+printf '%-46s %s\n' "drifting, --drift none" "$(rms drifting --drift none)"

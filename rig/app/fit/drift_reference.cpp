@@ -1,0 +1,121 @@
+// `rig fit --drift` (drift_reference.h).
+#include "fit/drift_reference.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+
+#include "common/iso_time.h"
+#include "rig/db/reference_samples.h"
+#include "rig/drivers/kinematics.h"
+
+namespace rig::app {
+
+namespace {
+
+std::string nt(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", value);
+  return text;
+}
+
+// The reference's samples, in seconds since 1970 (the steps' clock), with the profile's limit.
+solver::ReferenceTrack track_of(const std::vector<db::ReferenceSample>& samples,
+                                const db::SessionRecord& session) {
+  solver::ReferenceTrack track;
+  if (session.rig_profile) {
+    const auto profile = drivers::parse_profile(*session.rig_profile, "session rig profile");
+    if (profile.reference) track.max_gap_s = profile.reference->max_gap_s;
+  }
+  for (const auto& s : samples) {
+    track.t_s.push_back(static_cast<double>(s.time_us) * 1e-6);
+    track.field_nT.push_back(s.field_nT);
+  }
+  return track;
+}
+
+// When each step's samples were taken, on average: its start plus their mean offset.
+std::map<std::pair<std::string, std::string>, double> step_times(const db::Store& store,
+                                                                 int64_t session_id) {
+  std::map<std::pair<std::string, std::string>, double> out;
+  for (const auto& step : store.steps(session_id)) {
+    if (!step.started) continue;
+    const auto start = iso8601_seconds(*step.started);
+    if (!start) continue;
+    const auto samples = store.samples(step.id);
+    double offset = 0.0;
+    for (const auto& s : samples) offset += s.t_s / static_cast<double>(samples.size());
+    out[{step.phase, step.label}] = *start + offset;
+  }
+  return out;
+}
+
+}  // namespace
+
+DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRecord& session,
+                                     const FitRequest& request,
+                                     const drivers::KinematicChain& chain,
+                                     std::vector<solver::ReadingPair>& pairs) {
+  DriftOutcome out;
+  const auto samples = db::reference_samples(store, session.id);
+  out.logged = std::any_of(samples.begin(), samples.end(),
+                           [](const db::ReferenceSample& s) { return s.field_nT.has_value(); });
+  if (request.drift == DriftChoice::kReference && !out.logged) {
+    throw std::invalid_argument("--drift reference: session " + std::to_string(session.id) +
+                                " has no reference magnetometer samples (its rig profile "
+                                "needs a [reference_magnetometer] when it runs)");
+  }
+  if (!out.logged) return out;
+  const solver::ReferenceTrack track = track_of(samples, session);
+  out.moved_nT = solver::track_range_nT(track);
+  if (request.drift == DriftChoice::kNone) return out;
+  const auto times = step_times(store, session.id);
+  std::vector<solver::PairTiming> timings;
+  timings.reserve(pairs.size());
+  for (const auto& p : pairs) {
+    solver::PairTiming t;
+    // A pair without both times is off the track: counted as without a reference.
+    const auto r = times.find({std::string(db::kReferencePhase), p.label});
+    const auto c = times.find({std::string(db::kCarrierPhase), p.label});
+    t.reference_t_s = r == times.end() ? -1.0 : r->second;
+    t.carrier_t_s = c == times.end() ? -1.0 : c->second;
+    t.rotation = drivers::attitude_rotation(
+        chain, {p.attitude.phi_deg, p.attitude.gamma_deg, p.attitude.theta_deg});
+    timings.push_back(t);
+  }
+  auto corrected = solver::correct_paired_drift(pairs, timings, track);
+  pairs = std::move(corrected.pairs);
+  out.applied = true;
+  out.without_reference = corrected.without_reference;
+  out.scalar_only = corrected.scalar_only;
+  return out;
+}
+
+void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result) {
+  if (!drift.logged) return;
+  if (drift.applied) {
+    std::string note = "drift: corrected by the reference magnetometer (the field moved " +
+                       nt(drift.moved_nT) + " nT over the run)";
+    if (drift.without_reference > 0)
+      note += "; " + std::to_string(drift.without_reference) +
+              " readings had no reference (a gap longer than max_gap_s) and are uncorrected";
+    if (drift.scalar_only > 0)
+      note += "; " + std::to_string(drift.scalar_only) +
+              " readings have a reference total only and are uncorrected";
+    result.warnings.push_back(note);
+    return;
+  }
+  // The residual after the fit is what the noise allows; a field that moved more than that is
+  // in the fit.
+  const double noise = result.fit_set.after.rms;
+  if (drift.moved_nT > noise) {
+    result.warnings.push_back("the field moved " + nt(drift.moved_nT) +
+                              " nT over the run, more than the noise (" + nt(noise) +
+                              " nT RMS after the fit), and no correction was applied "
+                              "(--drift none)");
+  }
+}
+
+}  // namespace rig::app

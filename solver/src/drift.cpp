@@ -1,0 +1,59 @@
+// The lab field's drift from a reference magnetometer (drift.h).
+#include "rig/solver/drift.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace rig::solver {
+
+std::optional<Vec3> reference_at(const ReferenceTrack& track, double t_s) {
+  const auto& t = track.t_s;
+  if (t.empty() || t_s < t.front() || t_s > t.back()) return std::nullopt;
+  // The first sample after t (or at it), and the one before.
+  auto after = std::lower_bound(t.begin(), t.end(), t_s);
+  const auto j = static_cast<std::size_t>(after - t.begin());
+  if (t[j] == t_s) return track.field_nT[j];
+  const std::size_t i = j - 1;
+  const auto& a = track.field_nT[i];
+  const auto& b = track.field_nT[j];
+  if (!a || !b || t[j] - t[i] > track.max_gap_s) return std::nullopt;
+  const double f = (t_s - t[i]) / (t[j] - t[i]);
+  return Vec3((1.0 - f) * *a + f * *b);
+}
+
+double track_range_nT(const ReferenceTrack& track) {
+  std::optional<Vec3> lo, hi;
+  for (const auto& f : track.field_nT) {
+    if (!f) continue;
+    lo = lo ? Vec3(lo->cwiseMin(*f)) : *f;
+    hi = hi ? Vec3(hi->cwiseMax(*f)) : *f;
+  }
+  return lo ? (*hi - *lo).norm() : 0.0;
+}
+
+PairedDriftCorrection correct_paired_drift(const std::vector<ReadingPair>& pairs,
+                                           const std::vector<PairTiming>& timings,
+                                           const ReferenceTrack& track) {
+  if (pairs.size() != timings.size())
+    throw std::invalid_argument("correct_paired_drift: one timing per pair");
+  PairedDriftCorrection out;
+  out.pairs = pairs;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    ReadingPair& p = out.pairs[i];
+    if (!p.reference_nT) {
+      ++out.scalar_only;
+      continue;
+    }
+    const auto then = reference_at(track, timings[i].reference_t_s);
+    const auto now = reference_at(track, timings[i].carrier_t_s);
+    if (!then || !now) {
+      ++out.without_reference;
+      continue;
+    }
+    *p.reference_nT += timings[i].rotation.transpose() * (*now - *then);
+    p.reference_total_nT = p.reference_nT->norm();
+  }
+  return out;
+}
+
+}  // namespace rig::solver
