@@ -194,9 +194,13 @@ ALTER TABLE reading_blocks ADD CONSTRAINT reading_blocks_f64_length CHECK (
 // but the version, which is the same number in both stores.
 constexpr const char* kCentral10 = "SELECT 1";
 
+// Version 11: the reference magnetometer's samples (migrations.cpp, kSchema11). The central
+// store does not carry them yet (a push leaves them on the rig): only the version.
+constexpr const char* kCentral11 = "SELECT 1";
+
 const std::vector<std::pair<int, const char*>>& central_migrations() {
   static const std::vector<std::pair<int, const char*>> list = {
-      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}};
+      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}, {11, kCentral11}};
   return list;
 }
 

@@ -29,6 +29,8 @@ void add_reference_samples(Store& store, int64_t session_id,
 
 std::vector<ReferenceSample> reference_samples(const Store& store, int64_t session_id) {
   store.session(session_id);  // NotFound
+  // The central store does not carry reference samples yet (central_schema.cpp, v11).
+  if (store.database().backend() == Backend::kPostgres) return {};
   auto query_use = store.database().cached(
       "SELECT time_us, x, y, z FROM reference_samples WHERE session_id = ? ORDER BY time_us");
   Statement& query = *query_use;
