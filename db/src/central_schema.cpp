@@ -198,9 +198,13 @@ constexpr const char* kCentral10 = "SELECT 1";
 // session arrives as the session it is, without its batch. Only the version moves.
 constexpr const char* kCentral11 = "SELECT 1";
 
+// Version 12: the reference magnetometer's samples (migrations.cpp, kSchema12). The central
+// store does not carry them yet (a push leaves them on the rig): only the version.
+constexpr const char* kCentral12 = "SELECT 1";
+
 const std::vector<std::pair<int, const char*>>& central_migrations() {
   static const std::vector<std::pair<int, const char*>> list = {
-      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}, {11, kCentral11}};
+      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}, {11, kCentral11}, {12, kCentral12}};
   return list;
 }
 

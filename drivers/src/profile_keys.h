@@ -86,4 +86,7 @@ std::vector<MagnetometerSlot> parse_magnetometers(const TomlSection& root);
 void check_slot_overlaps(const RigProfile& p, const std::string& file);
 SiteField parse_site(const TomlSection& s);
 
+// [reference_magnetometer] (profile_reference.cpp).
+ReferenceMagnetometerProfile parse_reference(const TomlSection& s);
+
 }  // namespace rig::drivers::detail

@@ -39,7 +39,8 @@ TEST(StoreBatches, GroupsSessionsInSlotOrderAndFindsTheBatchOfEach) {
   EXPECT_EQ(store.batch(id).members.size(), 1u);
 }
 
-// A version-10 file (this build's schema before migration 11: its batch tables dropped)
+// A version-10 file (this build's schema before migrations 11 and 12: its batch tables and its
+// reference samples dropped)
 // migrates on open, with its sessions as they were.
 TEST(StoreBatches, AVersion10DatabaseMigrates) {
   TempDir dir;
@@ -48,11 +49,11 @@ TEST(StoreBatches, AVersion10DatabaseMigrates) {
     Store store(dir.db());
     id = new_session(store, "SN-OLD");
     store.database().execute(
-        "DROP TABLE batch_sensors; DROP TABLE batches; "
+        "DROP TABLE batch_sensors; DROP TABLE batches; DROP TABLE reference_samples; "
         "PRAGMA user_version = 10");
   }
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 11);
+  EXPECT_EQ(store.database().schema_version(), 12);
   EXPECT_EQ(store.session(id).sensor, "SN-OLD");
   const std::vector<BatchMember> members{{"slot1", id}};
   EXPECT_EQ(store.batch(store.create_batch(members, std::nullopt)).members.at(0).session_id, id);

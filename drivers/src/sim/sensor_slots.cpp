@@ -37,11 +37,13 @@ Eigen::Vector3d SensorSlots::expected_field(std::size_t slot, const Eigen::Matri
 }
 
 const SensorSample& SensorSlots::sample(std::size_t slot, const Eigen::Matrix3d& rotation,
-                                        bool carrier, double now) {
+                                        bool carrier, double now, const Eigen::Vector3d& drift_nt) {
   Sensor& s = at(slot);
   const auto counter = static_cast<std::uint64_t>(std::floor(now * s.truth.sample_rate_hz));
   if (!s.sampled || counter != s.sample.counter) {
-    Eigen::Vector3d field = expected_field(slot, rotation, carrier);
+    MagneticTruth moved = s.truth;
+    moved.lab_field_nt += drift_nt;
+    Eigen::Vector3d field = moved.expected_field(rotation * s.mounting, carrier);
     for (Eigen::Index k = 0; k < 3; ++k) field(k) += s.truth.noise_nt * unit_noise_(s.rng);
     s.sample.counter = counter;
     s.sample.field_nt = field;

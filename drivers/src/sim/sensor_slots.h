@@ -34,9 +34,10 @@ class SensorSlots {
   SensorSlots(const RigProfile& profile, const MagneticTruth& base, std::uint64_t seed);
 
   std::size_t size() const noexcept { return sensors_.size() + 1; }  // with the first
-  // `slot` >= 1; `rotation`: the table's sensor-mount rotation at its true attitude.
+  // `slot` >= 1; `rotation`: the table's sensor-mount rotation at its true attitude; `drift_nt`:
+  // the lab field's drift at `now`, added to the slot's lab field.
   const SensorSample& sample(std::size_t slot, const Eigen::Matrix3d& rotation, bool carrier,
-                             double now);
+                             double now, const Eigen::Vector3d& drift_nt = Eigen::Vector3d::Zero());
   Eigen::Vector3d expected_field(std::size_t slot, const Eigen::Matrix3d& rotation,
                                  bool carrier) const;
   void set_noise(std::size_t slot, double noise_nt) { at(slot).truth.noise_nt = noise_nt; }

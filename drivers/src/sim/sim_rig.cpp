@@ -149,6 +149,13 @@ const SimRig::Sample& SimRig::sample(double now) {
   if (!sampled_ || counter != sample_.counter) {
     // The sensor sees the attitude the table is physically at, through the profile's chain.
     Eigen::Vector3d field = expected_field(true_attitude(now), carrier_);
+    if (drift_.any()) {
+      // The lab field of the moment, through the same model (magnetic_truth.h).
+      MagneticTruth moved = truth_;
+      moved.lab_field_nt += drift_.at(now);
+      field =
+          moved.expected_field(attitude_rotation(chain_, true_attitude(now)) * mounting_, carrier_);
+    }
     for (Eigen::Index k = 0; k < 3; ++k) field(k) += truth_.noise_nt * unit_noise_(rng_);
     sample_.counter = counter;
     sample_.field_nt = field;
@@ -167,7 +174,9 @@ void SimRig::set_noise(std::size_t slot, double noise_nt) {
 
 const SimRig::Sample& SimRig::sample(std::size_t slot, double now) {
   if (slot == 0) return sample(now);
-  return slots_.sample(slot, attitude_rotation(chain_, true_attitude(now)), carrier_, now);
+  // Every slot sees the one drift of the lab field (a batch on a drifting day, issues 28, 29).
+  const Eigen::Vector3d drift = drift_.any() ? drift_.at(now) : Eigen::Vector3d::Zero();
+  return slots_.sample(slot, attitude_rotation(chain_, true_attitude(now)), carrier_, now, drift);
 }
 
 Eigen::Vector3d SimRig::expected_field(std::size_t slot, const Attitude& attitude,

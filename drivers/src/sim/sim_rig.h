@@ -13,6 +13,7 @@
 #include <random>
 
 #include "axis_motion.h"
+#include "rig/drivers/lab_drift.h"
 #include "rig/drivers/magnetic_truth.h"
 #include "rig/drivers/profile.h"
 #include "rig/drivers/simulator.h"
@@ -68,6 +69,9 @@ class SimRig {
   void set_noise(std::size_t slot, double noise_nt);
   const Sample& sample(std::size_t slot, double now);
   Eigen::Vector3d expected_field(std::size_t slot, const Attitude& attitude, bool carrier) const;
+  // The lab field's drift (lab_drift.h), added to the field the sensor sees; none by default.
+  void set_drift(LabDrift drift) { drift_ = std::move(drift); }
+  LabDrift& drift() { return drift_; }
 
   State state(double now);           // measured angles carry encoder noise
   const Sample& sample(double now);  // a new sample each 1/rate seconds
@@ -101,6 +105,7 @@ class SimRig {
   bool sampled_ = false;
   SensorSlots slots_;
   Eigen::Matrix3d mounting_ = Eigen::Matrix3d::Identity();  // the first slot's
+  LabDrift drift_;
 };
 
 }  // namespace rig::drivers::sim

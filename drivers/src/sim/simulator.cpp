@@ -20,6 +20,7 @@
 
 #include "command_log.h"
 #include "fault_plan.h"
+#include "lab_reference.h"
 #include "rig/drivers/errors.h"
 #include "rig/drivers/magnetometer_slots.h"
 #include "rig/drivers/unique_fd.h"
@@ -76,9 +77,11 @@ class Simulator::Impl {
   explicit Impl(SimOptions options)
       : options_(std::move(options)),
         rig_(options_.profile, options_.truth, options_.seed),
+        reference_(options_.reference, options_.truth.lab_field_nt, options_.seed),
         commands_(options_.command_log),
         start_(SteadyClock::now()) {
     if (const auto& w = options_.profile.turntable.watchdog) watchdog_.emplace(w->period);
+    rig_.set_drift(LabDrift(options_.drift, options_.seed));
     const auto& outputs = options_.profile.fixture.outputs;
     if (!outputs.empty()) {
       const auto it = outputs.find(options_.truth.carrier_output);
@@ -213,6 +216,7 @@ class Simulator::Impl {
   mutable std::mutex mutex_;  // guards rig_, faults_, requests_, commands_ (tests read them)
   SimOptions options_;
   sim::SimRig rig_;
+  sim::LabReference reference_;
   sim::FaultPlan faults_;
   sim::CommandLog commands_;
   std::uint64_t requests_ = 0;
@@ -384,6 +388,12 @@ class Simulator::Impl {
       if (i == 0 || own == unit_maps_.end()) put_sample(*mapping_, *m, sample);
       if (own != unit_maps_.end()) put_sample(*own->second, *m, sample);
     }
+    // The reference magnetometer beside the rig (issue 28), in the turntable's registers.
+    if (!p.reference) return;
+    if (const auto* m = std::get_if<ModbusMagnetometerProfile>(&p.reference->sensor.kind)) {
+      const auto& sample = reference_.sample(now, rig_.drift());
+      put_sample(*mapping_, *m, {sample.counter, sample.field_nt, options_.truth.temperature_c});
+    }
   }
 
   void put_sample(modbus_mapping_t& mapping, const ModbusMagnetometerProfile& m,
@@ -523,6 +533,11 @@ Eigen::Vector3d Simulator::expected_field(std::size_t slot, const Attitude& atti
                                           bool carrier) const {
   std::lock_guard lock(impl_->mutex_);
   return impl_->rig_.expected_field(slot, attitude, carrier);
+}
+
+Eigen::Vector3d Simulator::drift_at(double sim_seconds) {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->rig_.drift().at(sim_seconds);
 }
 
 std::uint64_t Simulator::requests_served() const {

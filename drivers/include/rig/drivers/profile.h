@@ -248,6 +248,19 @@ struct MagnetometerSlot {
   int line = 0;
 };
 
+// [reference_magnetometer] (issue 28): a fixed magnetometer beside the rig (a variometer),
+// logged through every run so that the fit can remove the lab field's drift. Any driver a
+// magnetometer can use, with the same keys as [magnetometer], and two of its own.
+struct ReferenceMagnetometerProfile {
+  MagnetometerProfile sensor;
+  // One sample at least this often (period_ms); faster instruments are read no faster.
+  std::chrono::milliseconds period{500};
+  // The reference is interpolated onto a reading's time only between samples at most this far
+  // apart (max_gap_s); a reading in a longer gap has no reference.
+  double max_gap_s = 10.0;
+  int line = 0;
+};
+
 struct FixtureProfile {
   std::map<std::string, int> outputs;  // name -> coil address
 };
@@ -272,6 +285,7 @@ struct RigProfile {
   std::vector<MagnetometerSlot> magnetometers;  // every slot, the first one first
   FixtureProfile fixture;
   std::optional<SiteField> site;
+  std::optional<ReferenceMagnetometerProfile> reference;
 
   // Every register of the profile, for the simulator and the overlap check.
   std::vector<const Register*> all_registers() const;

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,7 @@
 #include "rig/procedures/batch.h"
 #include "rig/procedures/plan.h"
 #include "rig/procedures/procedure.h"
+#include "rig/procedures/reference_logging.h"
 
 namespace rig::procedures {
 
@@ -158,6 +160,8 @@ struct RunDevices {
   // A batch (batch.h): every sensor's magnetometer and session, the first one's session the
   // run's (run()'s session_id, its events and lease); `magnetometer` is then not read.
   BatchSensors* batch = nullptr;
+  // The profile's [reference_magnetometer], logged through the run (reference_logging.h).
+  drivers::Magnetometer* reference = nullptr;
 };
 
 // A run connects to every device and reads the turntable's status before anything is stored:
@@ -176,6 +180,7 @@ struct RunOptions {
   // Told at once, on the engine's thread, from whatever wait it is in (a move, settling,
   // sampling, homing), when a stop is heard: "stopping after this step (...)", "stopping now".
   std::function<void(const std::string&)> on_notice;
+  ReferenceLogging reference_logging;  // with RunDevices::reference
 };
 
 struct RunOutcome {
@@ -254,6 +259,7 @@ class RunEngine {
   double done_measured_ = 0;
   double current_estimate_ = 0;
   drivers::Clock::time_point current_start_{};
+  std::unique_ptr<ReferenceLogger> reference_;  // from prepare() to the run's end
 };
 
 }  // namespace rig::procedures
