@@ -125,6 +125,8 @@ void RunEngine::run_batch_step(const RunPhase& phase, const PlannedAttitude& att
     if (unstable[i]) warnings.push_back(batch_sensor_name(sensors[i]) + ": " + notes[i].back());
     if (!progress_.field_nT) progress_.field_nT = blocks[i].mean_nT;
   }
+  store_reference_with_step(reference_.get(), store_, run_sessions(sensors.front().session_id),
+                            phase.phase.name + " " + attitude.label, step_start_us_);
   transaction.commit();
   for (const auto& warning : warnings) {
     progress_.warning = true;

@@ -102,22 +102,28 @@ std::string ReferenceLogger::last_failure() const {
   return last_failure_;
 }
 
-void store_reference_with_step(ReferenceLogger* logger, db::Store& store, int64_t session_id,
-                               const std::string& step_name, int64_t from_us) {
+void store_reference_with_step(ReferenceLogger* logger, db::Store& store,
+                               const std::vector<int64_t>& sessions, const std::string& step_name,
+                               int64_t from_us) {
   if (!logger) return;
-  db::add_reference_samples(store, session_id, logger->take());
-  if (logger->gap_between(from_us, utc_now_us())) {
-    const std::string why = logger->last_failure();
+  const auto samples = logger->take();
+  const bool gap = logger->gap_between(from_us, utc_now_us());
+  const std::string why = logger->last_failure();
+  for (const int64_t session_id : sessions) {
+    db::add_reference_samples(store, session_id, samples);
+    if (!gap) continue;
     store.add_event(session_id, kReferenceGapEvent,
                     step_name + ": the reference magnetometer had a gap during this step" +
                         (why.empty() ? std::string() : " (" + why + ")"));
   }
 }
 
-void store_reference_at_end(ReferenceLogger* logger, db::Store& store, int64_t session_id) {
+void store_reference_at_end(ReferenceLogger* logger, db::Store& store,
+                            const std::vector<int64_t>& sessions) {
   if (!logger) return;
   logger->stop();
-  db::add_reference_samples(store, session_id, logger->take());
+  const auto samples = logger->take();
+  for (const int64_t session_id : sessions) db::add_reference_samples(store, session_id, samples);
 }
 
 }  // namespace rig::procedures

@@ -162,7 +162,7 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
       status = db::SessionStatus::kInterrupted;
       state = RunState::kInterrupted;
     }
-    store_reference_at_end(reference_.get(), store_, session_id);
+    store_reference_at_end(reference_.get(), store_, run_sessions(session_id));
     outcome.status = status;
     outcome.reason = why;
     if (devices_.batch)
@@ -425,7 +425,7 @@ RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
 void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                          int index) {
   const auto step_start = Clock::now();
-  const int64_t step_start_us = utc_now_us();
+  step_start_us_ = utc_now_us();  // the reference's samples from here are the step's
   const PlanStep& planned = pending_.at(next_++);
   const drivers::Attitude& command = planned.commanded;
   progress_.attitude = &attitude;
@@ -476,14 +476,21 @@ void RunEngine::store_step(int64_t session_id, const RunPhase& phase,
   store_.add_event(session_id, "step",
                    phase.phase.name + " " + attitude.label +
                        (sampled.unstable ? " stored unstable (left out of fits)" : " stored"));
-  store_reference_with_step(reference_.get(), store_, session_id,
-                            phase.phase.name + " " + attitude.label, step_start_us);
+  store_reference_with_step(reference_.get(), store_, {session_id},
+                            phase.phase.name + " " + attitude.label, step_start_us_);
   transaction.commit();
   if (sampled.unstable) {
     progress_.warning = true;
     enter(RunState::kStoring, "stored UNSTABLE, left out of fits: " + sampled.notes.back());
     progress_.warning = false;
   }
+}
+
+std::vector<int64_t> RunEngine::run_sessions(int64_t session_id) const {
+  if (!devices_.batch) return {session_id};
+  std::vector<int64_t> sessions;
+  for (const BatchSensor& sensor : *devices_.batch) sessions.push_back(sensor.session_id);
+  return sessions;
 }
 
 double RunEngine::eta_seconds() const {

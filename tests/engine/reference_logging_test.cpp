@@ -47,8 +47,8 @@ class ReferenceOnSimulator : public EngineOnSimulator {
     options.on_progress = std::move(on_progress);
     options.reference_logging = {profile_.reference->period, profile_.reference->max_gap_s};
     procedures::UnattendedOperator op;
-    procedures::RunEngine engine({*turntable, *magnetometer, fixture.get(), &reference}, store_,
-                                 options, op, stop);
+    procedures::RunEngine engine({*turntable, *magnetometer, fixture.get(), nullptr, &reference},
+                                 store_, options, op, stop);
     return engine.run(session, procedures::run_phases(plan));
   }
 

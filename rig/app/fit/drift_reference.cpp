@@ -57,7 +57,7 @@ std::map<std::pair<std::string, std::string>, double> step_times(const db::Store
 DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRecord& session,
                                      const FitRequest& request,
                                      const drivers::KinematicChain& chain,
-                                     std::vector<solver::ReadingPair>& pairs) {
+                                     solver::ReadingColumns& pairs) {
   DriftOutcome out;
   const auto samples = db::reference_samples(store, session.id);
   out.logged = std::any_of(samples.begin(), samples.end(),
@@ -74,19 +74,22 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
   const auto times = step_times(store, session.id);
   std::vector<solver::PairTiming> timings;
   timings.reserve(pairs.size());
-  for (const auto& p : pairs) {
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
     solver::PairTiming t;
+    const std::string label(pairs.label(i));
     // A pair without both times is off the track: counted as without a reference.
-    const auto r = times.find({std::string(db::kReferencePhase), p.label});
-    const auto c = times.find({std::string(db::kCarrierPhase), p.label});
+    const auto r = times.find({std::string(db::kReferencePhase), label});
+    const auto c = times.find({std::string(db::kCarrierPhase), label});
     t.reference_t_s = r == times.end() ? -1.0 : r->second;
     t.carrier_t_s = c == times.end() ? -1.0 : c->second;
-    t.rotation = drivers::attitude_rotation(
-        chain, {p.attitude.phi_deg, p.attitude.gamma_deg, p.attitude.theta_deg});
+    const solver::Attitude a = pairs.attitude(i);
+    t.rotation = drivers::attitude_rotation(chain, {a.phi_deg, a.gamma_deg, a.theta_deg});
     timings.push_back(t);
   }
-  auto corrected = solver::correct_paired_drift(pairs, timings, track);
-  pairs = std::move(corrected.pairs);
+  // A run's pairs (a reference is logged by runs only, never by an import): few enough for a
+  // copy as pairs and back.
+  auto corrected = solver::correct_paired_drift(pairs.pairs(), timings, track);
+  pairs = solver::ReadingColumns(corrected.pairs);
   out.applied = true;
   out.without_reference = corrected.without_reference;
   out.scalar_only = corrected.scalar_only;

@@ -10,6 +10,7 @@
 
 #include "rig/app/fit/session_fit.h"
 #include "rig/solver/drift.h"
+#include "rig/solver/reading_columns.h"
 
 namespace rig::app {
 
@@ -27,7 +28,7 @@ struct DriftOutcome {
 DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRecord& session,
                                      const FitRequest& request,
                                      const drivers::KinematicChain& chain,
-                                     std::vector<solver::ReadingPair>& pairs);
+                                     solver::ReadingColumns& pairs);
 
 // What the fit says about it: the correction applied and the readings it could not correct,
 // or, without a correction, a warning when the field moved more than the fit's residual noise.

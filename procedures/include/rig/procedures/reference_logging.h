@@ -73,10 +73,13 @@ class ReferenceLogger {
 
 // The engine's hooks (run_engine.cpp); each does nothing without a logger.
 // In the step's transaction: the samples read so far, and an event "reference-gap" marking the
-// step when the reference had a gap between `from_us` and now.
-void store_reference_with_step(ReferenceLogger* logger, db::Store& store, int64_t session_id,
-                               const std::string& step_name, int64_t from_us);
+// step when the reference had a gap between `from_us` and now. Into every session of the run (a
+// batch: each sensor's, that each fit finds the one reference of the lab beside its readings).
+void store_reference_with_step(ReferenceLogger* logger, db::Store& store,
+                               const std::vector<int64_t>& sessions, const std::string& step_name,
+                               int64_t from_us);
 // When the run ends, however it ends: the logger stopped, and what it read last stored.
-void store_reference_at_end(ReferenceLogger* logger, db::Store& store, int64_t session_id);
+void store_reference_at_end(ReferenceLogger* logger, db::Store& store,
+                            const std::vector<int64_t>& sessions);
 
 }  // namespace rig::procedures

@@ -260,6 +260,9 @@ class RunEngine {
   double current_estimate_ = 0;
   drivers::Clock::time_point current_start_{};
   std::unique_ptr<ReferenceLogger> reference_;  // from prepare() to the run's end
+  int64_t step_start_us_ = 0;                   // the current step's start, UTC microseconds
+  // The sessions the run writes: `session_id`, or every sensor's of a batch.
+  std::vector<int64_t> run_sessions(int64_t session_id) const;
 };
 
 }  // namespace rig::procedures
