@@ -14,16 +14,19 @@ add_library(rig_drivers
   src/profile_status.cpp
   src/profile_turntable.cpp
   src/profile_sensor.cpp
+  src/profile_chamber.cpp
   src/devices.cpp
   src/modbus_connection.cpp
   src/modbus_turntable.cpp
   src/modbus_magnetometer.cpp
   src/modbus_fixture.cpp
+  src/modbus_chamber.cpp
   src/heartbeat.cpp
   src/serial_line_magnetometer.cpp
   src/sim/truth.cpp
   src/sim/axis_motion.cpp
   src/sim/sim_rig.cpp
+  src/sim/thermal_chamber.cpp
   src/sim/fault_plan.cpp
   src/sim/command_log.cpp
   src/sim/simulator.cpp

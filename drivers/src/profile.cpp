@@ -19,6 +19,7 @@ namespace rig::drivers {
 using detail::Problems;
 using detail::TomlSection;
 // Each section's parser (profile_keys.h).
+using detail::parse_chamber;
 using detail::parse_connection;
 using detail::parse_fixture;
 using detail::parse_kinematics;
@@ -68,6 +69,7 @@ std::vector<const Register*> RigProfile::all_registers() const {
     if (m->temperature) out.push_back(&*m->temperature);
     if (m->sample_counter) out.push_back(&*m->sample_counter);
   }
+  if (chamber) out.insert(out.end(), {&chamber->setpoint, &chamber->measured});
   return out;
 }
 
@@ -140,8 +142,8 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
   p.text = text;
   Problems problems;
   problems.check([&] {
-    s.allow_only(
-        {"name", "connection", "turntable", "kinematics", "magnetometer", "fixture", "site"});
+    s.allow_only({"name", "connection", "turntable", "kinematics", "magnetometer", "fixture",
+                  "site", "chamber"});
   });
   problems.check([&] { p.name = s.string("name").value_or("rig"); });
   problems.check([&] { p.connection = parse_connection(*s.section("connection", true)); });
@@ -156,6 +158,9 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
   });
   problems.check([&] {
     if (const auto site = s.section("site")) p.site = parse_site(*site);
+  });
+  problems.check([&] {
+    if (const auto c = s.section("chamber")) p.chamber = parse_chamber(*c);
   });
   // Overlaps only between registers that parsed: a failed one holds defaults.
   if (problems.empty()) problems.check([&] { check_overlaps(p, source_name); });

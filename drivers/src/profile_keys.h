@@ -75,4 +75,8 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s);
 FixtureProfile parse_fixture(const TomlSection& s);
 SiteField parse_site(const TomlSection& s);
 
+// [chamber] (profile_chamber.cpp).
+ChamberProfile parse_chamber(const TomlSection& s);
+SoakRule parse_soak(const TomlSection& s);
+
 }  // namespace rig::drivers::detail

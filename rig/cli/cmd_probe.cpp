@@ -69,6 +69,10 @@ int run_probe(const GlobalOptions& global, const ProbeArgs& args) {
   if (!p.readings.empty() && p.readings.back().temperature_c) {
     std::cout << "  temperature " << fixed(*p.readings.back().temperature_c, 2) << " C\n";
   }
+  if (p.chamber) {
+    std::cout << "chamber " << fixed(p.chamber->measured_c, 2) << " C (setpoint "
+              << fixed(p.chamber->setpoint_c, 2) << " C)\n";
+  }
   for (const auto& [name, on] : p.fixture) {
     std::cout << "fixture " << name << ": " << (on ? "on" : "off") << '\n';
   }

@@ -15,6 +15,7 @@ rig_test(drivers_tests
     watchdog_test.cpp
     command_log_test.cpp
     plc_coils_test.cpp
+    thermal_test.cpp
   LIBS rig::drivers PkgConfig::MODBUS
   # Their Pty and kFarAway are serial_line_test.cpp's and stop_test.cpp's names too.
   UNITY_ALONE modbus_rtu_test.cpp watchdog_test.cpp)

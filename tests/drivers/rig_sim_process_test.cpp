@@ -223,6 +223,27 @@ TEST_F(RigSimProcess, ServesTheDefaultProfileAndStopsOnSigterm) {
   EXPECT_EQ(sim_->wait(), 0);
 }
 
+// Issue 31: rig probe shows the sensor's temperature and the chamber's, with its setpoint
+// (the default profile has a chamber; the simulator's starts at the truth's temperature).
+TEST_F(RigSimProcess, ProbeShowsTheSensorAndChamberTemperatures) {
+  const std::filesystem::path truth = std::filesystem::temp_directory_path() /
+                                      ("probe-chamber-" + std::to_string(getpid()) + ".toml");
+  std::ofstream(truth) << "[sensor]\ntemperature = 31.5\n";
+  const int port = start({"--truth", truth.string()});
+  ASSERT_GT(port, 0);
+  const CommandResult text = rig({"--endpoint", endpoint(port), "probe", "--samples", "2"});
+  const CommandResult json =
+      rig({"--json", "--endpoint", endpoint(port), "probe", "--samples", "2"});
+  std::filesystem::remove(truth);
+  ASSERT_EQ(text.status, 0) << text.out;
+  EXPECT_NE(text.out.find("chamber 31.50 C (setpoint 31.50 C)\n"), std::string::npos) << text.out;
+  EXPECT_TRUE(std::regex_search(text.out, std::regex(R"(  temperature 31\.[45]\d C\n)")))
+      << text.out;
+  EXPECT_TRUE(std::regex_search(json.out, std::regex(R"("measured_C":\s*31\.5)"))) << json.out;
+  sim_->terminate();
+  EXPECT_EQ(sim_->wait(), 0);
+}
+
 // Issue 27: rig probe --noise measures the noise model a profile states, here the truth's
 // 2 nT a sample, sampled fast so that a few hundred samples take a moment.
 TEST_F(RigSimProcess, ProbeNoiseMeasuresTheSensorsWhiteNoise) {

@@ -10,6 +10,11 @@ namespace rig::drivers::sim {
 SimRig::SimRig(const RigProfile& profile, const MagneticTruth& truth, std::uint64_t seed)
     : table_(profile.turntable), chain_(profile.kinematics), truth_(truth), rng_(seed) {
   for (std::size_t i = 0; i < 3; ++i) axes_[i] = AxisMotion(truth.start_attitude_deg[i]);
+  if (profile.chamber) chamber_.emplace(*profile.chamber, truth);
+}
+
+double SimRig::sensor_temperature(double now) {
+  return chamber_ ? chamber_->sensor(now) : truth_.temperature_c;
 }
 
 void SimRig::halt_all(double now) {
@@ -143,11 +148,14 @@ const SimRig::Sample& SimRig::sample(double now) {
   const auto counter = static_cast<std::uint64_t>(std::floor(now * truth_.sample_rate_hz));
   if (!sampled_ || counter != sample_.counter) {
     // The sensor sees the attitude the table is physically at, through the profile's chain.
-    Eigen::Vector3d field = expected_field(true_attitude(now), carrier_);
+    // At the sensor's own temperature (the truth's o(T), S(T)).
+    const double temperature = sensor_temperature(now);
+    Eigen::Vector3d field =
+        truth_.expected_field(attitude_rotation(chain_, true_attitude(now)), carrier_, temperature);
     for (Eigen::Index k = 0; k < 3; ++k) field(k) += truth_.noise_nt * unit_noise_(rng_);
     sample_.counter = counter;
     sample_.field_nt = field;
-    sample_.temperature_c = truth_.temperature_c + truth_.temperature_noise_c * unit_noise_(rng_);
+    sample_.temperature_c = temperature + truth_.temperature_noise_c * unit_noise_(rng_);
     sampled_ = true;
   }
   return sample_;

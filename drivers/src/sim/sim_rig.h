@@ -10,12 +10,14 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <random>
 
 #include "axis_motion.h"
 #include "rig/drivers/magnetic_truth.h"
 #include "rig/drivers/profile.h"
 #include "rig/drivers/simulator.h"
+#include "thermal_chamber.h"
 
 namespace rig::drivers::sim {
 
@@ -73,6 +75,10 @@ class SimRig {
   bool any_moving(double now) const;  // without the encoder noise state() draws
   Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
   Mode mode() const { return mode_; }
+  // The thermal chamber, when the profile has one; without it the sensor stays at the truth's
+  // temperature_c.
+  std::optional<ThermalChamber>& chamber() { return chamber_; }
+  double sensor_temperature(double now);
 
  private:
   void set_mode(Mode next) { mode_ = next; }
@@ -97,6 +103,7 @@ class SimRig {
   bool carrier_ = false;
   Sample sample_;
   bool sampled_ = false;
+  std::optional<ThermalChamber> chamber_;
 };
 
 }  // namespace rig::drivers::sim

@@ -102,6 +102,8 @@ class Simulator::Impl {
                                       table_size(p, Table::kHolding),
                                       table_size(p, Table::kInput)));
     if (!mapping_) throw DeviceError("sim", "listen", std::nullopt, "out of memory");
+    // The chamber holds the temperature it started at until told otherwise.
+    if (p.chamber) put(p.chamber->setpoint, options_.truth.temperature_c);
     for (const auto& fault : options_.faults) faults_.add(fault, 0, 0.0);
   }
 
@@ -286,6 +288,7 @@ class Simulator::Impl {
                           : real_now;
     }
     refresh_magnetometer(now);
+    if (const auto& c = options_.profile.chamber) put(c->measured, rig_.chamber()->air(now));
   }
 
   // Every status word of the profile, composed from the flags it holds (TurntableProfile::
@@ -389,6 +392,9 @@ class Simulator::Impl {
     if (registers && watchdog_ && hits(t.watchdog->counter)) {
       watchdog_->written(get(t.watchdog->counter), SteadyClock::now());
     }
+    if (const auto& c = options_.profile.chamber; c && hits(c->setpoint)) {
+      rig_.chamber()->set_setpoint(get(c->setpoint), sim_time());
+    }
     if (coils && carrier_coil_ && *carrier_coil_ >= address && *carrier_coil_ < address + count) {
       rig_.set_carrier(mapping_->tab_bits[*carrier_coil_] != 0);
     }
@@ -456,6 +462,11 @@ std::uint64_t Simulator::requests_served() const {
 }
 
 double Simulator::sim_time() const { return impl_->sim_time(); }
+
+double Simulator::sensor_temperature() const {
+  std::lock_guard lock(impl_->mutex_);
+  return impl_->rig_.sensor_temperature(impl_->sim_time());
+}
 
 bool Simulator::any_axis_moving() const {
   std::lock_guard lock(impl_->mutex_);

@@ -12,12 +12,27 @@ namespace rig::drivers {
 
 using detail::TomlSection;
 
+Eigen::Vector3d MagneticTruth::offset_at(double t) const {
+  const double dt = t - reference_temperature_c;
+  return offset_nt + dt * offset_tempco_nt_c + dt * dt * offset_tempco2_nt_c2;
+}
+
+Eigen::Vector3d MagneticTruth::scale_at(double t) const {
+  const double dt = t - reference_temperature_c;
+  return scale.cwiseProduct(Eigen::Vector3d::Ones() + dt * scale_tempco_per_c);
+}
+
 Eigen::Vector3d MagneticTruth::expected_field(const Eigen::Matrix3d& rotation, bool carrier) const {
+  return expected_field(rotation, carrier, temperature_c);
+}
+
+Eigen::Vector3d MagneticTruth::expected_field(const Eigen::Matrix3d& rotation, bool carrier,
+                                              double t) const {
   const Eigen::Vector3d f = rotation.transpose() * lab_field_nt;
   const Eigen::Vector3d cf = non_orthogonality * f;
   const Eigen::Vector3d inner =
       carrier ? Eigen::Vector3d(soft_iron * (cf + hard_iron_nt) + hard_iron_nt) : cf;
-  return scale.asDiagonal() * inner + offset_nt;
+  return scale_at(t).asDiagonal() * inner + offset_at(t);
 }
 
 Eigen::Matrix3d non_orthogonality_from_angles(double a_deg, double b_deg, double c_deg) {
@@ -82,15 +97,16 @@ double positive(const TomlSection& s, std::string_view key, double fallback, boo
 MagneticTruth parse_truth(const std::string& text, const std::string& source_name) {
   const toml::table root = detail::parse_toml(text, source_name);
   const TomlSection s(root, "", source_name);
-  s.allow_only({"field", "sensor", "carrier", "turntable"});
+  s.allow_only({"field", "sensor", "carrier", "turntable", "chamber"});
   MagneticTruth t = default_truth();
   if (const auto f = s.section("field")) {
     f->allow_only({"lab"});
     if (const auto lab = f->numbers<3>("lab")) t.lab_field_nt = vec(*lab);
   }
   if (const auto sensor = s.section("sensor")) {
-    sensor->allow_only(
-        {"offset", "scale", "non_orthogonality_deg", "c", "noise", "sample_rate", "temperature"});
+    sensor->allow_only({"offset", "scale", "non_orthogonality_deg", "c", "noise", "sample_rate",
+                        "temperature", "reference_temperature", "offset_tempco", "offset_tempco2",
+                        "scale_tempco_ppm"});
     if (const auto v = sensor->numbers<3>("offset")) t.offset_nt = vec(*v);
     if (const auto v = sensor->numbers<3>("scale")) t.scale = vec(*v);
     if (sensor->has("c") && sensor->has("non_orthogonality_deg")) {
@@ -103,6 +119,19 @@ MagneticTruth parse_truth(const std::string& text, const std::string& source_nam
     t.noise_nt = positive(*sensor, "noise", t.noise_nt, true);
     t.sample_rate_hz = positive(*sensor, "sample_rate", t.sample_rate_hz, false);
     t.temperature_c = sensor->number("temperature").value_or(t.temperature_c);
+    t.reference_temperature_c =
+        sensor->number("reference_temperature").value_or(t.reference_temperature_c);
+    if (const auto v = sensor->numbers<3>("offset_tempco")) t.offset_tempco_nt_c = vec(*v);
+    if (const auto v = sensor->numbers<3>("offset_tempco2")) t.offset_tempco2_nt_c2 = vec(*v);
+    if (const auto v = sensor->numbers<3>("scale_tempco_ppm"))
+      t.scale_tempco_per_c = 1e-6 * vec(*v);
+  }
+  if (const auto c = s.section("chamber")) {
+    c->allow_only({"lag_s", "sensor_lag_s", "hunt", "hunt_period_s"});
+    t.chamber_lag_s = positive(*c, "lag_s", t.chamber_lag_s, false);
+    t.sensor_lag_s = positive(*c, "sensor_lag_s", t.sensor_lag_s, false);
+    t.chamber_hunt_c = positive(*c, "hunt", t.chamber_hunt_c, true);
+    t.chamber_hunt_period_s = positive(*c, "hunt_period_s", t.chamber_hunt_period_s, false);
   }
   if (const auto c = s.section("carrier")) {
     c->allow_only({"output", "hard_iron", "soft_iron", "dipole"});

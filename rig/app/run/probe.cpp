@@ -58,6 +58,11 @@ ProbeResult probe_rig(const drivers::RigProfile& profile, int samples) {
   for (int i = 0; i < samples; ++i) p.readings.push_back(magnetometer->read());
   add_statistics(p);
 
+  if (auto chamber = drivers::make_chamber(profile)) {
+    chamber->connect();
+    p.chamber = chamber->read();
+  }
+
   auto fixture = drivers::make_fixture(profile);
   for (const auto& name : fixture->outputs()) p.fixture.emplace_back(name, fixture->get(name));
   return p;
@@ -82,6 +87,9 @@ nlohmann::json probe_json(const ProbeResult& p) {
             {"stddev_nT", p.stddev_nT},
             {"total_mean_nT", p.total_mean_nT},
             {"noise", noise_json(p)}}},
+          {"chamber", p.chamber ? nlohmann::json{{"measured_C", p.chamber->measured_c},
+                                                 {"setpoint_C", p.chamber->setpoint_c}}
+                                : nlohmann::json(nullptr)},
           {"fixture", fixture},
           {"status_sources", sources}};
 }

@@ -249,6 +249,32 @@ struct SiteField {
   int line = 0;
 };
 
+// A thermal chamber around the sensor on the table (`[chamber]`, issue 31): where its setpoint is
+// written and its measured air temperature read, the setpoints it accepts, how fast it may
+// ramp, how its air and the sensor lag behind the setpoint (first-order time constants, for
+// `rig validate`'s ETA), and the default soak rule a temperature point must meet before sampling.
+struct SoakRule {
+  double within_c = 0.2;           // |T - point| at most this, chamber and sensor ...
+  std::chrono::seconds hold{300};  // ... for this long without a break
+  int line = 0;
+};
+struct ChamberProfile {
+  std::optional<int> unit_id;  // default: the connection's
+  Register setpoint;           // holding, degrees Celsius
+  Register measured;           // input or holding, degrees Celsius
+  double min_c = -40.0;
+  double max_c = 85.0;
+  double ramp_c_per_min = 2.0;  // the chamber's ramp limit
+  double lag_s = 120.0;         // air behind the ramped setpoint
+  double sensor_lag_s = 300.0;  // sensor behind the air
+  SoakRule soak;
+  int line = 0;
+
+  bool allows(double setpoint_c) const noexcept {
+    return setpoint_c >= min_c && setpoint_c <= max_c;
+  }
+};
+
 struct RigProfile {
   std::string name;
   std::filesystem::path source;  // the file it was read from
@@ -259,6 +285,7 @@ struct RigProfile {
   MagnetometerProfile magnetometer;
   FixtureProfile fixture;
   std::optional<SiteField> site;
+  std::optional<ChamberProfile> chamber;
 
   // Every register of the profile, for the simulator and the overlap check.
   std::vector<const Register*> all_registers() const;

@@ -123,7 +123,8 @@ class Simulator {
   bool carrier_present() const;
   Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
   std::uint64_t requests_served() const;
-  double sim_time() const;  // simulated seconds since construction
+  double sim_time() const;            // simulated seconds since construction
+  double sensor_temperature() const;  // degrees C, noise-free (the chamber's lag, or the truth's)
   bool any_axis_moving() const;
   std::optional<SimCommand> last_command() const;  // none before the first
 

@@ -1,13 +1,16 @@
 // `rig probe`: first contact with a rig. Turntable status and position, a few magnetometer
-// readings and their noise, the fixture outputs. Moves nothing.
+// readings and their noise (with the sensor's temperature), the thermal chamber's temperature
+// and setpoint, the fixture outputs. Moves nothing, sets nothing.
 #pragma once
 
 #include <array>
 #include <nlohmann/json_fwd.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "rig/drivers/chamber.h"
 #include "rig/drivers/devices.h"
 #include "rig/drivers/profile.h"
 #include "rig/solver/allan.h"
@@ -26,6 +29,7 @@ struct ProbeResult {
   // averaging_floor_nT take (rig probe --noise prints them to paste).
   std::array<std::vector<solver::AllanPoint>, 3> allan{};
   std::array<solver::AxisNoise, 3> noise{};
+  std::optional<drivers::ChamberReading> chamber;     // when the profile has a [chamber]
   std::vector<std::pair<std::string, bool>> fixture;  // output, on
   std::vector<drivers::FlagLocation> status_sources;  // where each status flag was read
 };
