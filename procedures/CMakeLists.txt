@@ -7,6 +7,7 @@ add_library(rig_procedures
   src/parse_procedure.cpp
   src/parse_attitudes.cpp
   src/parse_acceptance.cpp
+  src/parse_temperature.cpp
   src/generators.cpp
   src/direction_solver.cpp
   src/plane_scan.cpp
@@ -20,6 +21,8 @@ add_library(rig_procedures
   src/sampling.cpp
   src/run_engine.cpp
   src/run_phases.cpp
+  src/soak.cpp
+  src/temperature_points.cpp
 )
 add_library(rig::procedures ALIAS rig_procedures)
 target_include_directories(rig_procedures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -11,6 +11,7 @@ void read_sampling(Fields& top, Procedure& procedure);
 void read_fit(Fields& top, Procedure& procedure);
 void read_lab_field(Fields& top, Procedure& procedure);
 void read_acceptance(Fields& top, Procedure& procedure);
+void read_temperature(Fields& top, Procedure& procedure);  // parse_temperature.cpp
 // [[attitude]] and [[generate]] in the order written, then [holdout].
 void read_attitudes(Fields& top, Procedure& procedure);
 // Duplicate labels among `attitudes`, each reported once, at the later one's line.

@@ -255,6 +255,7 @@ ProcedureDraft parse_draft(const std::string& text, const std::string& source_na
   internal::read_fit(top, procedure);
   internal::read_lab_field(top, procedure);
   internal::read_acceptance(top, procedure);
+  internal::read_temperature(top, procedure);
   top.finish();
   return {std::move(procedure), problems.list()};
 }

@@ -12,6 +12,7 @@
 #include "rig/procedures/generators.h"
 #include "rig/procedures/ordering.h"
 #include "rig/procedures/plane_scan.h"
+#include "temperature_plan.h"
 
 namespace rig::procedures {
 
@@ -188,6 +189,7 @@ TimeEstimate& TimeEstimate::operator+=(const TimeEstimate& other) noexcept {
   move_s += other.move_s;
   settle_s += other.settle_s;
   sample_s += other.sample_s;
+  soak_s += other.soak_s;
   return *this;
 }
 
@@ -284,6 +286,7 @@ PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& pr
       plan.total += plan.phases.back().total;
     }
     check_timeouts(plan, procedure, warnings);
+    internal::plan_temperature(procedure, profile, plan, errors, warnings);
   }
   PlanOutcome outcome;
   outcome.errors = errors.list();

@@ -4,6 +4,7 @@
 #include <numeric>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <thread>
 #include <utility>
 
@@ -81,6 +82,8 @@ std::string_view to_string(RunState state) {
       return "settling";
     case RunState::kSampling:
       return "sampling";
+    case RunState::kSoaking:
+      return "soaking";
     case RunState::kStoring:
       return "storing";
     case RunState::kCompleted:
@@ -204,6 +207,11 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
     return outcome;
   } catch (const StopUnconfirmed&) {
     throw;  // finish() has done the bookkeeping
+  } catch (const SoakStopped& s) {
+    std::ostringstream why;
+    why << stop_.reason() << ", while soaking at " << s.point_c << " C";
+    finish(db::SessionStatus::kInterrupted, why.str(), RunState::kInterrupted);
+    return outcome;
   } catch (const HomingStopped&) {
     finish(db::SessionStatus::kInterrupted, stop_.reason() + ", while homing",
            RunState::kInterrupted);
@@ -300,6 +308,11 @@ bool RunEngine::start_phase(int64_t session_id, const RunPhase& run_phase) {
     devices_.turntable.stop();  // nothing moves while a person may be at the table
     if (!operator_.confirm(phase)) return false;
     store_.add_event(session_id, "confirmed", phase.name + ": " + *phase.prompt);
+  }
+  // The point's soak, once per point however many phases run there.
+  if (run_phase.temperature_c && soaked_at_ != run_phase.temperature_c) {
+    soak(session_id, *run_phase.temperature_c);
+    soaked_at_ = run_phase.temperature_c;
   }
   store_.add_event(session_id, "phase", "phase " + phase.name + " started");
   return true;

@@ -1,4 +1,5 @@
 #include "rig/procedures/run_engine.h"
+#include "rig/procedures/temperature_points.h"
 
 namespace rig::procedures {
 
@@ -10,7 +11,16 @@ std::vector<RunPhase> run_phases(const Plan& plan) {
     for (const auto& step : p.steps) run.attitudes.push_back(step.target);
     phases.push_back(std::move(run));
   }
-  return phases;
+  if (!plan.temperature) return phases;
+  std::vector<RunPhase> at_points;
+  for (double point : plan.temperature->points_c) {
+    for (RunPhase run : phases) {
+      run.temperature_c = point;
+      for (auto& a : run.attitudes) a.label = point_label(a.label, point);
+      at_points.push_back(std::move(run));
+    }
+  }
+  return at_points;
 }
 
 SamplingRule sampling_rule(const Procedure& procedure, const drivers::RigProfile& profile) {
@@ -23,6 +33,10 @@ void check_rig(const RunDevices& devices) {
   devices.turntable.connect();
   devices.magnetometer.connect();
   if (devices.fixture) devices.fixture->connect();
+  if (devices.chamber) {
+    devices.chamber->connect();
+    static_cast<void>(devices.chamber->read());
+  }
   // One read of each: the unit answers, the registers exist.
   static_cast<void>(devices.turntable.status());
   static_cast<void>(devices.magnetometer.read());

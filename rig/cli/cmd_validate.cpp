@@ -19,7 +19,9 @@ namespace {
 std::string times(const procedures::TimeEstimate& t) {
   return "moves " + procedures::format_duration(t.move_s) + ", settling " +
          procedures::format_duration(t.settle_s) + ", sampling " +
-         procedures::format_duration(t.sample_s) + ": " + procedures::format_duration(t.total_s());
+         procedures::format_duration(t.sample_s) +
+         (t.soak_s > 0 ? ", soaking " + procedures::format_duration(t.soak_s) : "") + ": " +
+         procedures::format_duration(t.total_s());
 }
 
 void print_phase(std::ostream& out, const procedures::PhasePlan& p) {
@@ -73,6 +75,14 @@ void print_plan(std::ostream& out, const procedures::Procedure& procedure,
       << plan.design.required_fit << " needed), " << plan.design.test_attitudes
       << " test; condition number " << fixed(plan.design.condition_number, 1) << '\n';
   for (const auto& phase : plan.phases) print_phase(out, phase);
+  if (plan.temperature) {
+    std::string points;
+    for (double t : plan.temperature->points_c)
+      points += (points.empty() ? "" : ", ") + fixed(t, 1);
+    out << "\ntemperature points " << points << " C: every phase at each, after a soak within "
+        << fixed(plan.soak.within_c, 2) << " C for " << fixed(plan.soak.hold.count() / 60.0, 1)
+        << " min (chamber and sensor; ramp and lags from the rig profile's [chamber])\n";
+  }
   out << "\ntotal: " << times(plan.total) << '\n';
   print_prediction(out, plan);
 }

@@ -8,6 +8,7 @@
 #include "rig/app/common/shipped_files.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/fit/session_fit.h"
+#include "rig/drivers/chamber.h"
 #include "rig/drivers/heartbeat.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/solver/fit.h"
@@ -73,6 +74,8 @@ procedures::RunOptions run_options(const RunPlan& run, const RunSettings& settin
   procedures::RunOptions options;
   options.sampling = procedures::sampling_rule(run.procedure, run.profile);
   options.time_scale = settings.time_scale;
+  options.soak = run.plan.soak;
+  if (run.plan.temperature) options.soak_timeout = run.plan.temperature->timeout;
   options.on_progress = [&observer, &lease](const procedures::Progress& p) {
     lease.beat();
     observer.progress(p);
@@ -165,7 +168,8 @@ void check_rig_reachable(const drivers::RigProfile& profile) {
   auto turntable = drivers::make_turntable(profile);
   auto magnetometer = drivers::make_magnetometer(profile);
   auto fixture = profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(profile);
-  procedures::check_rig({*turntable, *magnetometer, fixture.get()});
+  auto chamber = drivers::make_chamber(profile);
+  procedures::check_rig({*turntable, *magnetometer, fixture.get(), chamber.get()});
 }
 
 RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
@@ -174,6 +178,10 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
   auto turntable = drivers::make_turntable(run.profile);
   auto magnetometer = drivers::make_magnetometer(run.profile);
   auto fixture = run.profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(run.profile);
+  // The chamber only when the procedure has temperature points: a run at one temperature
+  // leaves the chamber as it is.
+  auto chamber = run.plan.temperature ? drivers::make_chamber(run.profile) : nullptr;
+  if (chamber) chamber->connect();
   procedures::UnattendedOperator unattended;
   procedures::Operator& answering =
       settings.unattended ? static_cast<procedures::Operator&>(unattended) : op;
@@ -190,7 +198,7 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                       std::to_string(allowed_s) +
                       " s, the procedure's database_wait_s); the table is held still");
       });
-  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store,
+  procedures::RunEngine engine({*turntable, *magnetometer, fixture.get(), chamber.get()}, store,
                                run_options(run, settings, observer, lease), answering, stop);
   // Who drove the session, for its history (the lease goes when the run ends).
   store.add_event(session_id, kProcessEvent, process_identity());

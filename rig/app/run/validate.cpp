@@ -28,6 +28,7 @@ nlohmann::json to_json(const procedures::TimeEstimate& t) {
   return {{"move_s", t.move_s},
           {"settle_s", t.settle_s},
           {"sample_s", t.sample_s},
+          {"soak_s", t.soak_s},
           {"total_s", t.total_s()}};
 }
 

@@ -23,8 +23,9 @@ struct TimeEstimate {
   double move_s = 0.0;
   double settle_s = 0.0;
   double sample_s = 0.0;
+  double soak_s = 0.0;  // reaching and soaking at each temperature point (issue 31)
 
-  double total_s() const noexcept { return move_s + settle_s + sample_s; }
+  double total_s() const noexcept { return move_s + settle_s + sample_s + soak_s; }
   TimeEstimate& operator+=(const TimeEstimate& other) noexcept;
 };
 
@@ -69,6 +70,11 @@ struct Plan {
   TimeEstimate total;
   DesignCheck design;
   std::vector<Diagnostic> warnings;
+  // The procedure's temperature points, with the soak rule resolved against the profile's
+  // [chamber]: the phases run once per point (run_phases), and `total` counts them all and
+  // the soaks (temperature_points.h).
+  std::optional<TemperaturePlan> temperature;
+  drivers::SoakRule soak;
 };
 
 // Everything plan() finds: the plan when there is no error, and every error and warning.

@@ -135,6 +135,18 @@ struct Acceptance {
   std::optional<double> min_coverage;      // 0..1: share of the sphere the field directions cover
 };
 
+// `[temperature]` (issue 31): the attitude sequence is run at each point in turn, once the
+// chamber's air and the sensor have met the soak rule there. A point that does not soak within
+// `timeout` stops the run with that said; nothing is sampled out of soak.
+//   points = [-20, 20, 60]; soak = { within_C = 0.2, for_min = 5 }; timeout_min = 120
+struct TemperaturePlan {
+  std::vector<double> points_c;
+  std::optional<double> within_c;            // none: the profile's [chamber] soak
+  std::optional<std::chrono::seconds> hold;  // none: the profile's
+  std::chrono::seconds timeout{7200};        // per point, from its setpoint to soaked
+  int line = 0;
+};
+
 struct Procedure {
   std::string name;
   std::filesystem::path source;
@@ -146,6 +158,7 @@ struct Procedure {
   solver::FitOptions fit;  // the model to fit at the end and its options
   FitSources fit_sources;
   Acceptance acceptance;
+  std::optional<TemperaturePlan> temperature;
   // `database_wait_s`: how long a step's commit waits for another program's write lock on the
   // database (a `rig import` of many readings, one suspended with Ctrl-Z), the table at rest,
   // before the run fails (issue 24).

@@ -4,8 +4,9 @@
 //
 // Lifecycle, after ros2_control's: one enum class state, changed only by RunEngine::enter().
 //
-//   kIdle -> kPreparing -> kHoming -> (kMoving -> kSettling -> kSampling -> kStoring)*
-//         -> kCompleted
+//   kIdle -> kPreparing -> kHoming -> ([kSoaking] (kMoving -> kSettling -> kSampling ->
+//         kStoring)*)* -> kCompleted
+// (kSoaking: before the first step at each temperature point, soak.cpp.)
 //                   any state -> kInterrupted (Ctrl-C, operator declined, device failure)
 //                   any state -> kFailed      (anything else: database, programming error)
 //
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "rig/db/store.h"
+#include "rig/drivers/chamber.h"
 #include "rig/drivers/devices.h"
 #include "rig/procedures/plan.h"
 #include "rig/procedures/procedure.h"
@@ -105,8 +107,11 @@ class StopUnconfirmed : public DeviceStop {
 struct RunPhase {
   Phase phase;
   std::vector<PlannedAttitude> attitudes;  // as written: what the steps record
+  std::optional<double> temperature_c;     // the point its steps are taken at (issue 31)
 };
 
+// Every phase of the plan; with temperature points, every phase at each point in turn, its
+// labels point_label()'s.
 std::vector<RunPhase> run_phases(const Plan& plan);
 
 // The procedure's sampling rule; without a max_stddev_nT of its own, the profile's
@@ -121,6 +126,7 @@ enum class RunState {
   kSettling,
   kSampling,
   kStoring,
+  kSoaking,
   kCompleted,
   kInterrupted,
   kFailed
@@ -154,6 +160,7 @@ struct RunDevices {
   drivers::Turntable& turntable;
   drivers::Magnetometer& magnetometer;
   drivers::Fixture* fixture = nullptr;  // none: phases may not set outputs
+  drivers::Chamber* chamber = nullptr;  // none: phases may not have a temperature
 };
 
 // A run connects to every device and reads the turntable's status before anything is stored:
@@ -172,6 +179,11 @@ struct RunOptions {
   // Told at once, on the engine's thread, from whatever wait it is in (a move, settling,
   // sampling, homing), when a stop is heard: "stopping after this step (...)", "stopping now".
   std::function<void(const std::string&)> on_notice;
+  // At each temperature point: the rule both the chamber's air and the sensor meet before the
+  // first step there, within `soak_timeout` (real seconds, divided by time_scale too).
+  drivers::SoakRule soak;
+  std::chrono::seconds soak_timeout{7200};
+  std::chrono::milliseconds soak_poll{1000};
 };
 
 struct RunOutcome {
@@ -200,6 +212,9 @@ class RunEngine {
   void prepare(int64_t session_id);
   void home(int64_t session_id);
   bool start_phase(int64_t session_id, const RunPhase& phase);
+  // Sets the point and waits for the soak rule (soak.cpp); throws drivers::DeviceError when it
+  // is not met in time, SoakStopped on a stop request.
+  void soak(int64_t session_id, double point_c);
   void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                 int index);
   void settle(const drivers::Attitude& command);
@@ -231,6 +246,12 @@ class RunEngine {
   double done_measured_ = 0;
   double current_estimate_ = 0;
   drivers::Clock::time_point current_start_{};
+  std::optional<double> soaked_at_;  // the point the chamber was last soaked at by this run
+};
+
+// A stop request heard while soaking: the soak ends at once (no reading is at stake).
+struct SoakStopped {
+  double point_c = 0.0;
 };
 
 }  // namespace rig::procedures
