@@ -23,6 +23,7 @@ add_library(rig_solver
   src/quality.cpp
   src/prediction.cpp
   src/allan.cpp
+  src/thermal.cpp
 )
 add_library(rig::solver ALIAS rig_solver)
 target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,6 +1,7 @@
 # Unit tests of rig::solver: deterministic (fixed seeds), each well under a second.
 rig_test(solver_tests SOURCES
   paper_table1_test.cpp
+  thermal_test.cpp
   affine_simulated_test.cpp
   robust_test.cpp
   scalar_test.cpp
