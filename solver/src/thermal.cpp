@@ -35,7 +35,8 @@ AxisFit fit_axis(const std::vector<ThermalReading>& readings, Eigen::Index axis,
   Eigen::MatrixXd j(n, k);
   Eigen::VectorXd r(n);
   AxisFit out;
-  for (int it = 0; it < kMaxIterations; ++it) {
+  // The residuals and the Jacobian at p.
+  const auto linearise = [&] {
     for (Eigen::Index m = 0; m < n; ++m) {
       const ThermalReading& x = readings[static_cast<std::size_t>(m)];
       const double dt = x.temperature_c - t0;
@@ -50,23 +51,15 @@ AxisFit fit_axis(const std::vector<ThermalReading>& readings, Eigen::Index axis,
       if (order == 2) model += p(6) * dt * dt;
       r(m) = x.measured_nT(axis) - model;
     }
+  };
+  for (int it = 0; it < kMaxIterations; ++it) {
+    linearise();
     const Eigen::VectorXd step = j.colPivHouseholderQr().solve(r);
     p += step;
     out.iterations = it + 1;
     if (step.cwiseAbs().maxCoeff() < 1e-13 * (1.0 + p.cwiseAbs().maxCoeff())) break;
   }
-  // Residuals and Jacobian at the solution.
-  for (Eigen::Index m = 0; m < n; ++m) {
-    const ThermalReading& x = readings[static_cast<std::size_t>(m)];
-    const double dt = x.temperature_c - t0;
-    const double af = p.head<3>().dot(x.reference_nT);
-    const double g = 1.0 + p(3) * dt;
-    j.row(m).head<3>() = g * x.reference_nT.transpose();
-    j(m, 3) = dt * af;
-    double model = g * af + p(4) + p(5) * dt;
-    if (order == 2) model += p(6) * dt * dt;
-    r(m) = x.measured_nT(axis) - model;
-  }
+  linearise();  // at the solution
   out.rss = r.squaredNorm();
   const double variance = out.rss / static_cast<double>(n - k);
   const Eigen::MatrixXd cov = (j.transpose() * j).inverse() * variance;
