@@ -25,6 +25,7 @@ add_library(rig_solver
   src/prediction.cpp
   src/allan.cpp
   src/drift.cpp
+  src/thermal.cpp
 )
 add_library(rig::solver ALIAS rig_solver)
 target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -19,6 +19,7 @@ namespace rig::drivers {
 using detail::Problems;
 using detail::TomlSection;
 // Each section's parser (profile_keys.h).
+using detail::parse_chamber;
 using detail::parse_connection;
 using detail::parse_fixture;
 using detail::parse_kinematics;
@@ -72,6 +73,7 @@ std::vector<const Register*> RigProfile::all_registers() const {
   };
   add_sensor(magnetometer);
   if (reference) add_sensor(reference->sensor);
+  if (chamber) out.insert(out.end(), {&chamber->setpoint, &chamber->measured});
   return out;
 }
 
@@ -140,7 +142,7 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
   Problems problems;
   problems.check([&] {
     s.allow_only({"name", "connection", "turntable", "kinematics", "magnetometer", "fixture",
-                  "site", "reference_magnetometer"});
+                  "site", "reference_magnetometer", "chamber"});
   });
   problems.check([&] { p.name = s.string("name").value_or("rig"); });
   problems.check([&] { p.connection = parse_connection(*s.section("connection", true)); });
@@ -161,6 +163,7 @@ RigProfile parse_profile(const std::string& text, const std::string& source_name
   });
   problems.check([&] {
     if (const auto r = s.section("reference_magnetometer")) p.reference = parse_reference(*r);
+    if (const auto c = s.section("chamber")) p.chamber = parse_chamber(*c);
   });
   // Overlaps only between registers that parsed: a failed one holds defaults.
   if (problems.empty())

@@ -88,5 +88,8 @@ SiteField parse_site(const TomlSection& s);
 
 // [reference_magnetometer] (profile_reference.cpp).
 ReferenceMagnetometerProfile parse_reference(const TomlSection& s);
+// [chamber] (profile_chamber.cpp).
+ChamberProfile parse_chamber(const TomlSection& s);
+SoakRule parse_soak(const TomlSection& s);
 
 }  // namespace rig::drivers::detail

@@ -79,6 +79,10 @@ int run_probe(const GlobalOptions& global, const ProbeArgs& args) {
     }
     std::cout << "  |F|" << std::setw(10) << fixed(p.reference->total_mean_nT, 1) << " nT\n";
   }
+  if (p.chamber) {
+    std::cout << "chamber " << fixed(p.chamber->measured_c, 2) << " C (setpoint "
+              << fixed(p.chamber->setpoint_c, 2) << " C)\n";
+  }
   for (const auto& [name, on] : p.fixture) {
     std::cout << "fixture " << name << ": " << (on ? "on" : "off") << '\n';
   }

@@ -17,6 +17,7 @@ rig_test(drivers_tests
     plc_coils_test.cpp
     batch_sim_test.cpp
     lab_drift_test.cpp
+    thermal_test.cpp
   LIBS rig::drivers rig::test_support PkgConfig::MODBUS
   # Their Pty and kFarAway are serial_line_test.cpp's and stop_test.cpp's names too.
   UNITY_ALONE modbus_rtu_test.cpp watchdog_test.cpp)

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <random>
 
 #include "axis_motion.h"
@@ -18,6 +19,7 @@
 #include "rig/drivers/profile.h"
 #include "rig/drivers/simulator.h"
 #include "sensor_slots.h"
+#include "thermal_chamber.h"
 
 namespace rig::drivers::sim {
 
@@ -79,6 +81,10 @@ class SimRig {
   bool any_moving(double now) const;  // without the encoder noise state() draws
   Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
   Mode mode() const { return mode_; }
+  // The thermal chamber, when the profile has one; without it the sensor stays at the truth's
+  // temperature_c.
+  std::optional<ThermalChamber>& chamber() { return chamber_; }
+  double sensor_temperature(double now);
 
  private:
   void set_mode(Mode next) { mode_ = next; }
@@ -106,6 +112,7 @@ class SimRig {
   SensorSlots slots_;
   Eigen::Matrix3d mounting_ = Eigen::Matrix3d::Identity();  // the first slot's
   LabDrift drift_;
+  std::optional<ThermalChamber> chamber_;
 };
 
 }  // namespace rig::drivers::sim

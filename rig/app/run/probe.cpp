@@ -72,6 +72,10 @@ ProbeResult probe_rig(const drivers::RigProfile& profile, int samples) {
     add_mean_and_spread(r);
     p.reference = std::move(r);
   }
+  if (auto chamber = drivers::make_chamber(profile)) {
+    chamber->connect();
+    p.chamber = chamber->read();
+  }
 
   auto fixture = drivers::make_fixture(profile);
   for (const auto& name : fixture->outputs()) p.fixture.emplace_back(name, fixture->get(name));
@@ -105,6 +109,9 @@ nlohmann::json probe_json(const ProbeResult& p) {
             {"total_mean_nT", p.total_mean_nT},
             {"noise", noise_json(p)}}},
           {"reference_magnetometer", reference},
+          {"chamber", p.chamber ? nlohmann::json{{"measured_C", p.chamber->measured_c},
+                                                 {"setpoint_C", p.chamber->setpoint_c}}
+                                : nlohmann::json(nullptr)},
           {"fixture", fixture},
           {"status_sources", sources}};
 }

@@ -135,7 +135,8 @@ class Simulator {
   Eigen::Vector3d expected_field(std::size_t slot, const Attitude& attitude, bool carrier) const;
   Eigen::Vector3d drift_at(double sim_seconds);  // the lab field's drift then (lab_drift.h)
   std::uint64_t requests_served() const;
-  double sim_time() const;  // simulated seconds since construction
+  double sim_time() const;            // simulated seconds since construction
+  double sensor_temperature() const;  // degrees C, noise-free (the chamber's lag, or the truth's)
   bool any_axis_moving() const;
   std::optional<SimCommand> last_command() const;  // none before the first
 
