@@ -47,7 +47,10 @@ class ReferenceOnSimulator : public EngineOnSimulator {
     options.on_progress = std::move(on_progress);
     options.reference_logging = {profile_.reference->period, profile_.reference->max_gap_s};
     procedures::UnattendedOperator op;
-    procedures::RunEngine engine({*turntable, *magnetometer, fixture.get(), nullptr, &reference},
+    procedures::RunEngine engine({.turntable = *turntable,
+                                  .magnetometer = *magnetometer,
+                                  .fixture = fixture.get(),
+                                  .reference = &reference},
                                  store_, options, op, stop);
     return engine.run(session, procedures::run_phases(plan));
   }

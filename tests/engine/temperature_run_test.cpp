@@ -96,8 +96,11 @@ class TemperatureRun : public EngineOnSimulator {
     options.soak_poll = std::chrono::milliseconds(500);  // simulated: 12.5 ms real
     options.on_progress = std::move(on);
     procedures::UnattendedOperator op;
-    procedures::RunEngine engine({*turntable, *magnetometer, fixture.get(), chamber.get()}, store_,
-                                 options, op, stop);
+    procedures::RunEngine engine({.turntable = *turntable,
+                                  .magnetometer = *magnetometer,
+                                  .fixture = fixture.get(),
+                                  .chamber = chamber.get()},
+                                 store_, options, op, stop);
     return engine.run(session_, procedures::run_phases(plan_));
   }
 

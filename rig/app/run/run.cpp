@@ -170,7 +170,10 @@ void check_rig_reachable(const drivers::RigProfile& profile) {
   auto magnetometer = drivers::make_magnetometer(profile);
   auto fixture = profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(profile);
   auto chamber = drivers::make_chamber(profile);
-  procedures::check_rig({*turntable, *magnetometer, fixture.get(), chamber.get()});
+  procedures::check_rig({.turntable = *turntable,
+                         .magnetometer = *magnetometer,
+                         .fixture = fixture.get(),
+                         .chamber = chamber.get()});
 }
 
 procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const RunPlan& run,
@@ -203,9 +206,13 @@ procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const Run
                       std::to_string(allowed_s) +
                       " s, the procedure's database_wait_s); the table is held still");
       });
-  procedures::RunEngine engine(
-      {*turntable, magnetometer, fixture.get(), batch, reference.get(), chamber.get()}, store,
-      run_options(run, settings, observer, lease), answering, stop);
+  procedures::RunEngine engine({.turntable = *turntable,
+                                .magnetometer = magnetometer,
+                                .fixture = fixture.get(),
+                                .batch = batch,
+                                .reference = reference.get(),
+                                .chamber = chamber.get()},
+                               store, run_options(run, settings, observer, lease), answering, stop);
   // Who drove the session, for its history (the lease goes when the run ends).
   store.add_event(session_id, kProcessEvent, process_identity());
   // Fed from its own thread while the engine drives the table: if this process dies or the
