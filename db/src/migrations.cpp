@@ -406,9 +406,36 @@ CREATE TABLE reference_samples (
 ) STRICT, WITHOUT ROWID;
 )sql";
 
+// Version 13: blocks of samples taken at a step but not its reading (set_aside_blocks.h): a
+// block taken again because it was unstable or not at rest, or one that a "stop now" or a
+// fault cut short. Kept beside the steps, never read by a fit; deleted with their session.
+constexpr const char* kSchema13 = R"sql(
+CREATE TABLE set_aside_blocks (
+  id         INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  phase      TEXT NOT NULL CHECK (phase <> ''),
+  label      TEXT NOT NULL CHECK (label <> ''),
+  attempt    INTEGER NOT NULL CHECK (attempt >= 1),
+  reason     TEXT NOT NULL CHECK (reason <> ''),
+  taken      TEXT NOT NULL
+) STRICT;
+CREATE INDEX set_aside_blocks_session ON set_aside_blocks(session_id);
+CREATE TABLE set_aside_samples (
+  id            INTEGER PRIMARY KEY,
+  block_id      INTEGER NOT NULL REFERENCES set_aside_blocks(id) ON DELETE CASCADE,
+  t_s           REAL NOT NULL,
+  x_nt          REAL NOT NULL,
+  y_nt          REAL NOT NULL,
+  z_nt          REAL NOT NULL,
+  temperature_c REAL
+) STRICT;
+CREATE INDEX set_aside_samples_block ON set_aside_samples(block_id);
+)sql";
+
 // Index i holds the migration from version i to i + 1.
 constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4,  kSchema5,  kSchema6,
-                                    kSchema7, kSchema8, kSchema9, kSchema10, kSchema11, kSchema12};
+                                    kSchema7, kSchema8, kSchema9, kSchema10, kSchema11, kSchema12,
+                                    kSchema13};
 
 // The migrations that make a table again (from version i): foreign keys off around them, so
 // that dropping the old table deletes nothing and checks nothing, then checked before commit.

@@ -2,6 +2,7 @@
 // window of the step, each block judged on its own, and the step stored in every sensor's
 // session in one transaction.
 #include <algorithm>
+#include <utility>
 
 #include "rig/drivers/errors.h"
 #include "rig/procedures/run_engine.h"
@@ -61,28 +62,49 @@ void RunEngine::run_batch_step(const RunPhase& phase, const PlannedAttitude& att
   std::vector<bool> unstable(n, false);
   // The sensors whose block is still to take: every one answering, then the unstable ones.
   std::vector<std::size_t> pending;
+  bool not_at_rest_before = false;  // the last window's: the table is sent back before a retry
   for (std::size_t i = 0; i < n; ++i) {
     if (!sensors[i].failed) pending.push_back(i);
   }
+  std::vector<SetAside> retried;  // every sensor's blocks taken again, kept beside the step
   for (int attempt = 0; !pending.empty(); ++attempt) {
-    if (attempt > 0) settle_again(command, blocks[pending.front()].not_at_rest.has_value());
-    enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
+    // What a stop or a fault cut short is kept once the table is stopped (keep_cut_short).
+    const auto cut_short = [&](const std::string& why) {
+      for (SetAside& s : retried) cut_short_.push_back(std::move(s));
+      for (const std::size_t i : pending) {
+        if (blocks[i].samples.empty()) continue;
+        cut_short_.push_back(set_aside(sensors[i].session_id, phase, attitude, attempt + 1,
+                                       "cut short: " + why, std::move(blocks[i].samples)));
+      }
+    };
     for (const std::size_t i : pending) blocks[i] = SampleBlock();
     std::optional<std::string> not_at_rest;
-    // One window for all: the table checked once per tick, then each sensor read in turn.
-    paced_ticks(
-        rule.samples_per_attitude, rule.rate_hz, options_.time_scale, [this] { check_abandon(); },
-        [&] {
-          if (auto problem = rest_problem(command); problem && !not_at_rest) not_at_rest = problem;
-          for (const std::size_t i : pending) {
-            if (sensors[i].failed) continue;
-            try {
-              blocks[i].samples.push_back(to_sample(sensors[i].magnetometer->read(), step_start));
-            } catch (const drivers::DeviceError& e) {
-              drop_sensor(sensors[i], e.what());
+    try {
+      if (attempt > 0) settle_again(command, not_at_rest_before);
+      enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
+      // One window for all: the table checked once per tick, then each sensor read in turn.
+      paced_ticks(
+          rule.samples_per_attitude, rule.rate_hz, options_.time_scale, [this] { check_abandon(); },
+          [&] {
+            if (auto problem = rest_problem(command); problem && !not_at_rest)
+              not_at_rest = problem;
+            for (const std::size_t i : pending) {
+              if (sensors[i].failed) continue;
+              try {
+                blocks[i].samples.push_back(to_sample(sensors[i].magnetometer->read(), step_start));
+              } catch (const drivers::DeviceError& e) {
+                drop_sensor(sensors[i], e.what());
+              }
             }
-          }
-        });
+          });
+    } catch (const Abandoned&) {
+      cut_short("stop now");
+      throw;
+    } catch (const std::exception& e) {
+      cut_short(e.what());
+      throw;
+    }
+    not_at_rest_before = not_at_rest.has_value();
     std::vector<std::size_t> again;
     for (const std::size_t i : pending) {
       if (sensors[i].failed) continue;
@@ -100,6 +122,8 @@ void RunEngine::run_batch_step(const RunPhase& phase, const PlannedAttitude& att
                            (rule.retries == 1 ? " retry)" : " retries)");
         unstable[i] = true;
       } else {
+        retried.push_back(set_aside(sensors[i].session_id, phase, attitude, attempt + 1, *problem,
+                                    std::exchange(block.samples, {})));
         again.push_back(i);
       }
     }
@@ -111,6 +135,8 @@ void RunEngine::run_batch_step(const RunPhase& phase, const PlannedAttitude& att
   step.status = db::StepStatus::kCompleted;
   std::vector<std::string> warnings;
   db::Transaction transaction(store_.database());
+  for (const SetAside& s : retried)
+    db::add_set_aside_block(store_, s.session_id, s.block, s.samples);
   for (std::size_t i = 0; i < n; ++i) {
     if (sensors[i].failed) continue;
     db::Step own = step;

@@ -17,8 +17,6 @@ namespace {
 
 using drivers::Clock;
 
-// The second Ctrl-C: leave the current step unfinished and stop now.
-struct Abandoned {};
 // Any stop while homing: nothing has been taken yet, so nothing waits for the end of a step.
 struct HomingStopped {};
 
@@ -165,6 +163,7 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
       status = db::SessionStatus::kInterrupted;
       state = RunState::kInterrupted;
     }
+    keep_cut_short();
     store_reference_at_end(reference_.get(), store_, run_sessions(session_id));
     outcome.status = status;
     outcome.reason = why;
@@ -405,24 +404,51 @@ void RunEngine::settle_again(const drivers::Attitude& command, bool moved) {
 
 struct RunEngine::Sampled {
   SampleBlock block;
+  int attempt = 1;  // of the block in `block`
   std::vector<std::string> notes;
+  std::vector<SetAside> retried;  // the blocks taken again, kept beside the step
   bool unstable = false;
 };
 
-RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
-                                             const drivers::Attitude& command,
-                                             Clock::time_point step_start) {
+RunEngine::SetAside RunEngine::set_aside(int64_t session_id, const RunPhase& phase,
+                                         const PlannedAttitude& attitude, int attempt,
+                                         std::string reason, std::vector<db::Sample> samples) {
+  return {session_id,
+          {phase.phase.name, attitude.label, attempt, std::move(reason), db::utc_now_iso8601()},
+          std::move(samples)};
+}
+
+void RunEngine::keep_cut_short() {
+  if (cut_short_.empty()) return;
+  std::size_t samples = 0;
+  for (const SetAside& s : cut_short_) samples += s.samples.size();
+  try {
+    db::Transaction transaction(store_.database());
+    for (const SetAside& s : cut_short_)
+      db::add_set_aside_block(store_, s.session_id, s.block, s.samples);
+    transaction.commit();
+  } catch (const std::exception& e) {
+    if (options_.on_notice)
+      options_.on_notice("could not keep the " + std::to_string(samples) +
+                         " samples of the step cut short: " + e.what());
+  }
+  cut_short_.clear();
+}
+
+void RunEngine::sample_at_rest(Sampled& out, int64_t session_id, const RunPhase& phase,
+                               const PlannedAttitude& attitude, const drivers::Attitude& command,
+                               Clock::time_point step_start) {
   const auto& rule = options_.sampling;
   const auto at_rest = [&] { return rest_problem(command); };
-  Sampled out;
   for (int attempt = 0;; ++attempt) {
+    out.attempt = attempt + 1;
     if (attempt > 0) settle_again(command, out.block.not_at_rest.has_value());
     enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
-    out.block = take_samples(devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
-                             options_.time_scale, step_start, at_rest, [this] { check_abandon(); });
+    take_samples(out.block, devices_.magnetometer, rule.samples_per_attitude, rule.rate_hz,
+                 options_.time_scale, step_start, at_rest, [this] { check_abandon(); });
     auto problem = out.block.not_at_rest;
     if (!problem) problem = instability(out.block, rule.max_stddev_nT);
-    if (!problem) return out;
+    if (!problem) return;
     out.notes.push_back(attitude.label + " attempt " + std::to_string(attempt + 1) + ": " +
                         *problem);
     if (attempt >= rule.retries) {
@@ -430,8 +456,11 @@ RunEngine::Sampled RunEngine::sample_at_rest(const PlannedAttitude& attitude,
       out.notes.back() += " (stored unstable after " + std::to_string(rule.retries) +
                           (rule.retries == 1 ? " retry)" : " retries)");
       out.unstable = true;
-      return out;
+      return;
     }
+    // Taken again, and this one kept beside the step.
+    out.retried.push_back(set_aside(session_id, phase, attitude, attempt + 1, *problem,
+                                    std::exchange(out.block.samples, {})));
   }
 }
 
@@ -474,7 +503,22 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const Planne
 void RunEngine::store_step(int64_t session_id, const RunPhase& phase,
                            const PlannedAttitude& attitude, const drivers::Attitude& command,
                            db::Step step, Clock::time_point step_start) {
-  const Sampled sampled = sample_at_rest(attitude, command, step_start);
+  Sampled sampled;
+  const auto cut_short = [&](const std::string& why) {
+    for (SetAside& s : sampled.retried) cut_short_.push_back(std::move(s));
+    if (sampled.block.samples.empty()) return;  // stopped before it took one
+    cut_short_.push_back(set_aside(session_id, phase, attitude, sampled.attempt,
+                                   "cut short: " + why, std::move(sampled.block.samples)));
+  };
+  try {
+    sample_at_rest(sampled, session_id, phase, attitude, command, step_start);
+  } catch (const Abandoned&) {
+    cut_short("stop now");
+    throw;
+  } catch (const std::exception& e) {
+    cut_short(e.what());
+    throw;
+  }
   step.mean_nT = sampled.block.mean_nT;
   step.stddev_nT = sampled.block.stddev_nT;
   progress_.field_nT = sampled.block.mean_nT;
@@ -485,6 +529,8 @@ void RunEngine::store_step(int64_t session_id, const RunPhase& phase,
   enter(RunState::kStoring);
   db::Transaction transaction(store_.database());
   store_.add_step(session_id, step, sampled.block.samples);
+  for (const SetAside& s : sampled.retried)
+    db::add_set_aside_block(store_, s.session_id, s.block, s.samples);
   for (const auto& note : sampled.notes) store_.add_event(session_id, "unstable", note);
   store_.add_event(session_id, "step",
                    phase.phase.name + " " + attitude.label +

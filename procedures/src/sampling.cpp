@@ -51,17 +51,16 @@ void paced_ticks(int count, double rate_hz, double time_scale, const WhileWaitin
   }
 }
 
-SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
-                         double time_scale, drivers::Clock::time_point step_start,
-                         const RestCheck& at_rest, const WhileWaiting& while_waiting) {
-  SampleBlock block;
+void take_samples(SampleBlock& block, drivers::Magnetometer& magnetometer, int count,
+                  double rate_hz, double time_scale, drivers::Clock::time_point step_start,
+                  const RestCheck& at_rest, const WhileWaiting& while_waiting) {
+  block = SampleBlock();
   block.samples.reserve(static_cast<size_t>(count));
   paced_ticks(count, rate_hz, time_scale, while_waiting, [&] {
     if (auto problem = at_rest(); problem && !block.not_at_rest) block.not_at_rest = problem;
     block.samples.push_back(to_sample(magnetometer.read(), step_start));
   });
   summarize(block);
-  return block;
 }
 
 std::optional<std::string> instability(const SampleBlock& block,

@@ -30,12 +30,18 @@ using RestCheck = std::function<std::optional<std::string>()>;
 using WhileWaiting = std::function<void()>;
 inline constexpr std::chrono::milliseconds kWaitSlice{10};
 
-// Reads `count` samples, paced at `rate_hz` (scaled by `time_scale`); each sample's t_s counts
-// from `step_start` (db::Sample). `at_rest` runs before every read; the block is taken whole
-// either way, so that an unstable one is stored with its figures.
-SampleBlock take_samples(drivers::Magnetometer& magnetometer, int count, double rate_hz,
-                         double time_scale, drivers::Clock::time_point step_start,
-                         const RestCheck& at_rest, const WhileWaiting& while_waiting = {});
+// The second Ctrl-C, thrown from a RestCheck or a WhileWaiting: leave the current step
+// unfinished and stop now (run_engine.cpp).
+struct Abandoned {};
+
+// Reads `count` samples into `block` (emptied first), paced at `rate_hz` (scaled by
+// `time_scale`); each sample's t_s counts from `step_start` (db::Sample). `at_rest` runs before
+// every read; the block is taken whole either way, so that an unstable one is stored with its
+// figures. When a read or a check throws, the samples read so far stay in `block`: they were
+// taken, and the engine keeps them (set_aside_blocks.h).
+void take_samples(SampleBlock& block, drivers::Magnetometer& magnetometer, int count,
+                  double rate_hz, double time_scale, drivers::Clock::time_point step_start,
+                  const RestCheck& at_rest, const WhileWaiting& while_waiting = {});
 
 // What take_samples is made of, for a batch's (batch_sampling.cpp): `tick` called `count`
 // times paced at `rate_hz` (scaled by `time_scale`), `while_waiting` between; a reading as a

@@ -180,6 +180,8 @@ int run_show(const GlobalOptions& global, const SessionArg& named, const app::St
     std::cout << unstable << " step(s) UNSTABLE after their sampling retries: left out of fits "
               << "unless rig fit --include-unstable (rig show --json: stddev_nT)\n";
   }
+  if (const std::string kept = app::set_aside_text(app::set_aside_count(store, id)); !kept.empty())
+    std::cout << kept << '\n';
   return 0;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine_fixture.h"
+#include "rig/db/set_aside_blocks.h"
 #include "rig/solver/fit.h"
 
 namespace rig::testing {
@@ -204,6 +205,15 @@ TEST_P(ShippedTable, NoiseBurstGivesAnUnstableStepLeftOutOfTheFit) {
   EXPECT_EQ(store_.reading_pairs(session, /*include_unstable=*/true).size(), 13u);
   const auto result = solver::fit(store_.reading_pairs(session), proc.fit);
   EXPECT_LT(result.fit_set.after.rms, 5.0);
+  // The blocks taken again are kept beside the step, each with why it was taken again.
+  const auto retried = db::set_aside_blocks(store_, session);
+  ASSERT_EQ(static_cast<int>(retried.size()), plan_sampling_.retries);
+  for (std::size_t i = 0; i < retried.size(); ++i) {
+    EXPECT_EQ(retried[i].block.phase, db::kCarrierPhase);
+    EXPECT_EQ(retried[i].block.attempt, static_cast<int>(i) + 1);
+    EXPECT_EQ(retried[i].block.reason.rfind("std ", 0), 0u) << retried[i].block.reason;
+    EXPECT_EQ(retried[i].samples, plan_sampling_.samples_per_attitude);
+  }
 }
 
 TEST_P(ShippedTable, ATableBumpedDuringSamplingIsSentBackAndTheBlockRetaken) {

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "rig/app/common/text_escape.h"
+#include "rig/db/set_aside_blocks.h"
 #include "rig/solver/fit.h"
 
 namespace rig::app {
@@ -113,6 +115,22 @@ SessionDetail show_session(const db::Store& store, int64_t session_id, const Ste
   visit_session_steps(store, session_id, page,
                       [&detail](const db::StepRecord& step) { detail.steps.push_back(step); });
   return detail;
+}
+
+SetAsideCount set_aside_count(const db::Store& store, int64_t session_id) {
+  SetAsideCount count;
+  for (const db::SetAsideRecord& r : db::set_aside_blocks(store, session_id)) {
+    ++count.blocks;
+    count.samples += r.samples;
+  }
+  return count;
+}
+
+std::string set_aside_text(const SetAsideCount& count) {
+  if (count.blocks == 0) return {};
+  return counted(count.samples, "sample") + " in " + counted(count.blocks, "block") +
+         " set aside (taken again as unstable or not at rest, or cut short by a stop or a "
+         "fault): kept in the session, used by no fit";
 }
 
 json session_json(const SessionSummary& summary) {

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "rig/db/set_aside_blocks.h"
 #include "rig/db/store.h"
 #include "rig/drivers/chamber.h"
 #include "rig/drivers/devices.h"
@@ -232,10 +233,25 @@ class RunEngine {
   std::optional<std::string> rest_problem(const drivers::Attitude& command);
   // Before a retry: back to `command` if the table `moved`, and settled there again.
   void settle_again(const drivers::Attitude& command, bool moved);
-  // Samples the attitude, retrying a block that is unstable or not taken at rest.
+  // Samples the attitude into `out`, retrying a block that is unstable or not taken at rest
+  // (the block retried is kept in `out`, set aside). When it throws, `out` holds what was taken.
   struct Sampled;
-  Sampled sample_at_rest(const PlannedAttitude& attitude, const drivers::Attitude& command,
-                         drivers::Clock::time_point step_start);
+  void sample_at_rest(Sampled& out, int64_t session_id, const RunPhase& phase,
+                      const PlannedAttitude& attitude, const drivers::Attitude& command,
+                      drivers::Clock::time_point step_start);
+  // Samples taken at a step that are not its reading (set_aside_blocks.h).
+  struct SetAside {
+    int64_t session_id = 0;
+    db::SetAsideBlock block;
+    std::vector<db::Sample> samples;
+  };
+  static SetAside set_aside(int64_t session_id, const RunPhase& phase,
+                            const PlannedAttitude& attitude, int attempt, std::string reason,
+                            std::vector<db::Sample> samples);
+  // The blocks a stop or a fault cut short wait in cut_short_ until the table has been told to
+  // stop (finish); then they are stored. A store that fails then is said, not thrown: the
+  // run's own end is what to report.
+  void keep_cut_short();
   // One sensor's step: samples it at rest and stores the step with its samples and events.
   void store_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                   const drivers::Attitude& command, db::Step step,
@@ -264,6 +280,7 @@ class RunEngine {
   const StopRequest& stop_;
   RunState state_ = RunState::kIdle;
   Progress progress_;
+  std::vector<SetAside> cut_short_;
   // For the ETA (real seconds): the plan's estimate of the steps not yet run, and of the
   // steps run so far against what they took.
   std::vector<PlanStep> pending_;  // the steps still to run, in order (plan_pending)

@@ -60,6 +60,16 @@ nlohmann::json session_json(const SessionSummary& summary);
 nlohmann::json session_detail_json(const SessionDetail& detail);
 nlohmann::json step_json(const db::StepRecord& step);
 
+// The samples taken at the session's steps that are not a step's reading (a block taken again,
+// one cut short by a stop or a fault; db/set_aside_blocks.h), counted, and said in a line for
+// `rig show` (empty when there are none).
+struct SetAsideCount {
+  int64_t blocks = 0;
+  int64_t samples = 0;
+};
+SetAsideCount set_aside_count(const db::Store& store, int64_t session_id);
+std::string set_aside_text(const SetAsideCount& count);
+
 // Per step, how many of its sampling attempts were unstable (its retries, and one more when it
 // was stored unstable all the same): the engine
 // records each as an "unstable" event right after the step is stored and before the next one
