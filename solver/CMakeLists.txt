@@ -23,6 +23,7 @@ add_library(rig_solver
   src/composition.cpp
   src/quality.cpp
   src/prediction.cpp
+  src/prediction_achieved.cpp
   src/allan.cpp
   src/drift.cpp
   src/thermal.cpp

@@ -171,7 +171,7 @@ Design design_procedure(const DesignRequest& request, const drivers::RigProfile&
   Procedure probe = make_procedure(request, profile, {}, 1);
   std::string basis;
   const Eigen::Vector3d field = internal::prediction_field(probe, profile, basis);
-  const solver::DesignNoise noise = internal::prediction_noise(request.model, profile);
+  const solver::DesignNoise noise = prediction_noise(request.model, profile);
   const internal::DesignSearch search(request, profile, field, noise,
                                       max_samples(profile.magnetometer));
   const int minimum = (request.model == solver::Model::kScalar ? 9 : 4) + 4;

@@ -139,11 +139,6 @@ Eigen::Vector3d prediction_field(const Procedure& procedure, const drivers::RigP
   return 50000.0 * procedure.lab_field.direction();
 }
 
-solver::DesignNoise prediction_noise(solver::Model model, const drivers::RigProfile& profile) {
-  const drivers::MagnetometerProfile& sensor = profile.magnetometer;
-  return {{sensor.noise_nT.value(), sensor.averaging_floor_nT}, model == solver::Model::kAffine};
-}
-
 DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
                          const drivers::RigProfile& profile, Problems& errors, Problems& warnings) {
   warn_plane_scan_model(procedure, warnings);
@@ -191,3 +186,12 @@ DesignCheck check_design(const Procedure& procedure, const std::vector<PlannedAt
 }
 
 }  // namespace rig::procedures::internal
+
+namespace rig::procedures {
+
+solver::DesignNoise prediction_noise(solver::Model model, const drivers::RigProfile& profile) {
+  const drivers::MagnetometerProfile& sensor = profile.magnetometer;
+  return {{sensor.noise_nT.value(), sensor.averaging_floor_nT}, model == solver::Model::kAffine};
+}
+
+}  // namespace rig::procedures

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rig/drivers/profile.h"
+#include "rig/procedures/design.h"
 #include "rig/procedures/plan.h"
 #include "toml_fields.h"
 
@@ -34,9 +35,6 @@ std::vector<Eigen::Matrix3d> fit_rotations(const std::vector<PlannedAttitude>& a
 // when it has one, else the procedure's direction at a typical 50 000 nT; `basis` says which.
 Eigen::Vector3d prediction_field(const Procedure& procedure, const drivers::RigProfile& profile,
                                  std::string& basis);
-// The noise the prediction assumes: the profile's [magnetometer] model (which must have
-// noise_nT), and for the paired affine model the reference phase's too (errors in variables).
-solver::DesignNoise prediction_noise(solver::Model model, const drivers::RigProfile& profile);
 
 // Condition number of `design` with each column scaled to unit norm, as the solver reports it.
 double normalised_condition(Eigen::MatrixXd design);

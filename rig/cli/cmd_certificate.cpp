@@ -5,8 +5,8 @@
 
 #include "command.h"
 #include "output.h"
-#include "rig/app/export/certificate.h"
 #include "rig/app/common/files.h"
+#include "rig/app/export/certificate.h"
 #include "version.h"
 
 namespace rig::cli {
@@ -32,11 +32,14 @@ int run_certificate(const GlobalOptions& global, const CertificateArgs& args) {
   if (!to_stdout)
     app::write_file_atomically(args.output, html, app::database_files(global.db_path));
   if (global.json) {
-    nlohmann::json out = {{"session", certificate.session_id},
-                          {"fit", certificate.fit_id},
-                          {"number", certificate.number},
-                          {"standing", certificate.standing},
-                          {"gates_overridden", certificate.gates_overridden.has_value()}};
+    nlohmann::json out = {
+        {"session", certificate.session_id},
+        {"fit", certificate.fit_id},
+        {"number", certificate.number},
+        {"standing", certificate.standing},
+        {"gates_overridden", certificate.gates_overridden.has_value()},
+        {"uncertainty",
+         certificate.uncertainty ? app::uncertainty_json(*certificate.uncertainty) : nullptr}};
     if (!to_stdout)
       out["output"] = args.output;
     else

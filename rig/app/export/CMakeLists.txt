@@ -7,6 +7,7 @@ target_sources(rig_app PRIVATE
   autopilot_export.cpp
   certificate.cpp
   certificate_html.cpp
+  certificate_uncertainty.cpp
   export_common.cpp
   export_formats.cpp
   export_options.cpp

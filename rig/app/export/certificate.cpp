@@ -282,6 +282,7 @@ Certificate make_certificate(const db::Store& store, int64_t session_id,
     if (auto result = cert_set_result(r, fit.options, set, chosen, afters, map, theta, sigma))
       c.results.push_back(*result);
   }
+  c.uncertainty = check_uncertainty(store, session, fit);
   return c;
 }
 

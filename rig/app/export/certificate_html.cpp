@@ -3,8 +3,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "rig/app/export/certificate.h"
+#include "export/certificate_uncertainty.h"
 #include "rig/app/common/html.h"
+#include "rig/app/export/certificate.h"
 
 namespace rig::app {
 
@@ -140,6 +141,7 @@ void section_results(Html& h, const Certificate& c) {
             "uncertainty of a corrected total field from the parameters alone, the largest over "
             "the set's attitudes; it does not include the sensor's noise.",
             {{"class", "note"}});
+  internal::certificate_uncertainty(h, c);
   h.close("section");
 }
 

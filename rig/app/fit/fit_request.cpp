@@ -121,6 +121,7 @@ Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& req
                 store.fit(session_id, fit_id, db::FitReadings::kWithout)};
   if (report.fit.result.readings.empty())
     report.fit.result.readings = std::move(made.result.readings);
+  report.uncertainty = check_uncertainty(store, report.session, report.fit);
   return report;
 }
 
@@ -134,7 +135,9 @@ Report fit_preview(const db::Store& store, int64_t session_id, const FitRequest&
   fit.result = std::move(made.result);
   fit.status = verdict.status;
   fit.reasons = verdict.reasons;
-  return {store.session(session_id), std::move(fit)};
+  Report report{store.session(session_id), std::move(fit)};
+  report.uncertainty = check_uncertainty(store, report.session, report.fit);
+  return report;
 }
 
 }  // namespace rig::app

@@ -12,4 +12,6 @@ target_sources(rig_app PRIVATE
   report_readings.cpp
   session_admin.cpp
   sessions.cpp
+  uncertainty.cpp
+  uncertainty_html.cpp
 )

@@ -49,14 +49,18 @@ Report load_report(const db::Store& store, int64_t session_id, std::optional<int
                    db::FitReadings readings) {
   db::SessionRecord session = store.session(session_id);
   const bool in_store = readings == db::FitReadings::kWithout;
+  Report report;
   if (fit_id) {
     db::FitRecord fit = store.fit(session_id, fit_id, readings);
-    return {std::move(session), std::move(fit), std::nullopt, in_store};
+    report = {std::move(session), std::move(fit), std::nullopt, in_store};
+  } else {
+    SessionFits fits = session_fits(store, session);
+    db::FitRecord fit =
+        store.fit(session_id, fits.fit ? std::optional(fits.fit->id) : std::nullopt, readings);
+    report = {std::move(session), std::move(fit), std::move(fits.newer_candidate), in_store};
   }
-  SessionFits fits = session_fits(store, session);
-  db::FitRecord fit =
-      store.fit(session_id, fits.fit ? std::optional(fits.fit->id) : std::nullopt, readings);
-  return {std::move(session), std::move(fit), std::move(fits.newer_candidate), in_store};
+  report.uncertainty = check_uncertainty(store, report.session, report.fit);
+  return report;
 }
 
 void visit_report_readings(const Report& report, const db::Store* store,
@@ -107,7 +111,8 @@ nlohmann::json report_json(const Report& report, bool with_readings) {
           {"newer_candidate", fit_brief_json(report.newer_candidate)},
           {"created", report.fit.created},
           {"options", db::to_json(report.fit.options)},
-          {"result", db::to_json(report.fit.result, with_readings)}};
+          {"result", db::to_json(report.fit.result, with_readings)},
+          {"uncertainty", report.uncertainty ? uncertainty_json(*report.uncertainty) : nullptr}};
 }
 
 }  // namespace rig::app

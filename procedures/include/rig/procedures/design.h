@@ -78,4 +78,9 @@ struct Design {
 // and the samples allowed meets the target or fits the minutes: the message says the best one.
 Design design_procedure(const DesignRequest& request, const drivers::RigProfile& profile);
 
+// The noise a prediction assumes (`rig validate`, `rig design`, and a report's predicted beside
+// achieved): the profile's [magnetometer] model, which must have noise_nT (std::bad_optional_access
+// otherwise), and for the paired affine model the reference phase's too (errors in variables).
+solver::DesignNoise prediction_noise(solver::Model model, const drivers::RigProfile& profile);
+
 }  // namespace rig::procedures

@@ -73,4 +73,20 @@ Eigen::MatrixXd point_information(Model model, const DesignPoint& point, const D
 // The covariance of a design's summed information; throws DataError when it is singular.
 Eigen::MatrixXd information_covariance(Model model, const Eigen::MatrixXd& information);
 
+// Predicted beside achieved (issue 27, prediction_achieved.cpp): a fit's standard errors (s^2
+// from its residuals) against the ones the noise model predicts for the same design. With only
+// the modelled noise their ratio is 1 within s's own scatter (about 1 / sqrt(2 dof): 9 % for
+// sphere24's affine fit, 18 % for a 24-attitude scalar fit); above kUnexplainedErrorRatio the
+// residuals hold an error the noise model does not have (drift, attitude error, motion).
+inline constexpr double kUnexplainedErrorRatio = 2.0;
+struct StdErrorComparison {
+  std::string name;  // the fit's and the prediction's (A11, M12, b3, ...)
+  double predicted = 0;
+  double achieved = 0;
+  double ratio() const { return predicted > 0 ? achieved / predicted : 0.0; }
+};
+// The parameters both have, in the fit's order; std::invalid_argument when the models differ.
+std::vector<StdErrorComparison> compare_std_errors(const Prediction& prediction, Model fitted,
+                                                   const std::vector<Parameter>& achieved);
+
 }  // namespace rig::solver

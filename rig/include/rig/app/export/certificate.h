@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "rig/app/review/uncertainty.h"
 #include "rig/db/store.h"
 
 namespace rig::app {
@@ -57,6 +58,8 @@ struct Certificate {
   std::optional<CertificateOverride> gates_overridden;
   // Set when the fit is not the session's accepted one (issued with --force): who issued it.
   std::optional<std::string> not_accepted_issued_by;
+  // Each parameter's predicted beside its achieved standard error, and the 2x flag (issue 27).
+  std::optional<UncertaintyCheck> uncertainty;
 };
 
 // Which fit, as `rig certificate --fit N --force` says (choose_release_fit's rule, fits.h).

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rig/app/review/uncertainty.h"
 #include "rig/db/store.h"
 
 namespace rig::app {
@@ -50,6 +51,9 @@ struct Report {
   // fit.result.readings was not read: the renderers visit the store's a block at a time
   // (db::Store::visit_fit_readings; issue 25), the memory of a block, not of the fit.
   bool readings_in_store = false;
+  // Each parameter's predicted beside its achieved standard error (issue 27): set wherever a
+  // report is made for a person (load_report, fit_and_store, fit_preview, a run's fit).
+  std::optional<UncertaintyCheck> uncertainty{};
 };
 
 // The session's given fit, else its accepted fit, else its latest (with the newer fit beside
