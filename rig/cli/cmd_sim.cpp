@@ -1,7 +1,9 @@
 // rig sim: the simulated rig behind a Modbus TCP server on 127.0.0.1.
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "command.h"
 #include "rig/app/common/profiles.h"
@@ -16,6 +18,7 @@ struct SimArgs {
   int port = 1502;
   double speed = 1.0;
   std::uint64_t seed = 1;
+  std::vector<double> attitude_offset_deg;  // empty: the truth's
   std::vector<std::string> faults;
   int status_refresh_ms = 0;
   bool wrap_continuous = false;
@@ -63,6 +66,9 @@ int run_sim(const GlobalOptions& global, const SimArgs& args) {
   for (const auto& d : args.disturbances)
     options.drift.disturbances.push_back(drivers::parse_disturbance(d));
   options.reference = args.reference;
+  if (!args.attitude_offset_deg.empty())
+    std::copy(args.attitude_offset_deg.begin(), args.attitude_offset_deg.end(),
+              options.truth.attitude_offset_deg.begin());
   // The device's own doings (its watchdog tripping) are log lines: stderr, one each.
   options.on_event = [](const std::string& event) {
     std::cerr << "rig sim: " << event << std::endl;
@@ -104,6 +110,11 @@ void register_sim(Commands& commands) {
   cmd->add_option("--fault", args->faults,
                   "Inject a fault: KIND[=VALUE][@N|@SECONDSs][xCOUNT], KIND = delay, drop, "
                   "exception, close, fault, estop, stuck[=AXIS], short[=AXIS] (repeatable)");
+  cmd->add_option("--attitude-offset", args->attitude_offset_deg,
+                  "The sensor sits at the reported angles plus PHI,GAMMA,THETA degrees (an "
+                  "attitude error the noise model does not have; default: the truth's, 0,0,0)")
+      ->delimiter(',')
+      ->expected(3);
   cmd->add_option("--drift-walk", args->drift.walk_nt_per_sqrt_min,
                   "The lab field drifts: a seeded random walk, NT_PER_SQRT_MIN per axis")
       ->check(CLI::Range(0.0, 1e4));

@@ -104,6 +104,25 @@ TEST_F(PredictedBesideAchieved, ACleanPairedRunAchievesThePredictionAndIsNotFlag
   EXPECT_NE(page.find("fit attitudes of the session, 10 samples a step"), std::string::npos);
 }
 
+TEST_F(PredictedBesideAchieved, AFixedAttitudeOffsetIsFlaggedInTheAttitudeModel) {
+  const UncertaintyCheck clean = check_of(run("attitude24", drivers::default_truth()));
+  ASSERT_EQ(clean.missing, "");
+  EXPECT_FALSE(clean.unexplained) << clean.worst_ratio;
+
+  drivers::MagneticTruth offset = drivers::default_truth();
+  offset.attitude_offset_deg = {0.2, -0.3, 0.25};  // the table reports the commanded angles
+  const Report report = run("attitude24", offset);
+  const UncertaintyCheck& check = check_of(report);
+  ASSERT_EQ(check.missing, "");
+  EXPECT_TRUE(check.unexplained);
+  EXPECT_GT(check.worst_ratio, 2.0);
+  const nlohmann::json json = report_json(report);
+  EXPECT_EQ(json["uncertainty"]["flag"], std::string(kUnexplainedErrorText));
+  const std::string html = render_report_html(report, store_, std::nullopt, "test");
+  EXPECT_NE(testing::section(html, "uncertainty").find(std::string(kUnexplainedErrorText)),
+            std::string::npos);
+}
+
 TEST_F(PredictedBesideAchieved, AWalkingLabFieldIsFlaggedInThePairedModel) {
   drivers::LabDriftOptions drift;
   drift.walk_nt_per_sqrt_min = 20.0;  // no reference magnetometer on the default profile

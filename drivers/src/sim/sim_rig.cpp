@@ -138,6 +138,11 @@ Attitude SimRig::true_attitude(double now) const {
   return {axes_[0].position(now), axes_[1].position(now), axes_[2].position(now)};
 }
 
+Attitude SimRig::sensed_attitude(const Attitude& table) const {
+  const auto& d = truth_.attitude_offset_deg;
+  return {table.phi_deg + d[0], table.gamma_deg + d[1], table.theta_deg + d[2]};
+}
+
 bool SimRig::any_moving(double now) const {
   for (std::size_t i = 0; i < 3; ++i) {
     if (axes_[i].moving(now) || stuck_[i]) return true;
@@ -146,7 +151,8 @@ bool SimRig::any_moving(double now) const {
 }
 
 Eigen::Vector3d SimRig::expected_field(const Attitude& attitude, bool carrier) const {
-  return truth_.expected_field(attitude_rotation(chain_, attitude) * mounting_, carrier);
+  return truth_.expected_field(attitude_rotation(chain_, sensed_attitude(attitude)) * mounting_,
+                               carrier);
 }
 
 const SimRig::Sample& SimRig::sample(double now) {
@@ -156,7 +162,8 @@ const SimRig::Sample& SimRig::sample(double now) {
     // At the sensor's own temperature (the truth's o(T), S(T)), in the lab field of the moment
     // (its drift added, through the same model: magnetic_truth.h).
     const double temperature = sensor_temperature(now);
-    const Eigen::Matrix3d rotation = attitude_rotation(chain_, true_attitude(now)) * mounting_;
+    const Eigen::Matrix3d rotation =
+        attitude_rotation(chain_, sensed_attitude(true_attitude(now))) * mounting_;
     Eigen::Vector3d field = truth_.expected_field(rotation, carrier_, temperature);
     if (drift_.any()) {
       MagneticTruth moved = truth_;
@@ -183,13 +190,14 @@ const SimRig::Sample& SimRig::sample(std::size_t slot, double now) {
   if (slot == 0) return sample(now);
   // Every slot sees the one drift of the lab field (a batch on a drifting day, issues 28, 29).
   const Eigen::Vector3d drift = drift_.any() ? drift_.at(now) : Eigen::Vector3d::Zero();
-  return slots_.sample(slot, attitude_rotation(chain_, true_attitude(now)), carrier_, now, drift);
+  return slots_.sample(slot, attitude_rotation(chain_, sensed_attitude(true_attitude(now))),
+                       carrier_, now, drift);
 }
 
 Eigen::Vector3d SimRig::expected_field(std::size_t slot, const Attitude& attitude,
                                        bool carrier) const {
   if (slot == 0) return expected_field(attitude, carrier);
-  return slots_.expected_field(slot, attitude_rotation(chain_, attitude), carrier);
+  return slots_.expected_field(slot, attitude_rotation(chain_, sensed_attitude(attitude)), carrier);
 }
 
 }  // namespace rig::drivers::sim

@@ -78,6 +78,8 @@ class SimRig {
   State state(double now);           // measured angles carry encoder noise
   const Sample& sample(double now);  // a new sample each 1/rate seconds
   Attitude true_attitude(double now) const;
+  // Where the sensor is at the table's `table` angles: with the truth's attitude_offset_deg.
+  Attitude sensed_attitude(const Attitude& table) const;
   bool any_moving(double now) const;  // without the encoder noise state() draws
   Eigen::Vector3d expected_field(const Attitude& attitude, bool carrier) const;
   Mode mode() const { return mode_; }

@@ -153,9 +153,10 @@ MagneticTruth parse_truth(const std::string& text, const std::string& source_nam
     }
   }
   if (const auto tt = s.section("turntable")) {
-    tt->allow_only({"angle_noise", "start"});
+    tt->allow_only({"angle_noise", "start", "attitude_offset"});
     t.angle_noise_deg = positive(*tt, "angle_noise", t.angle_noise_deg, true);
     if (const auto v = tt->numbers<3>("start")) t.start_attitude_deg = *v;
+    if (const auto v = tt->numbers<3>("attitude_offset")) t.attitude_offset_deg = *v;
   }
   return t;
 }

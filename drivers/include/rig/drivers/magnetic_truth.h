@@ -44,6 +44,10 @@ struct MagneticTruth {
   double temperature_c = 23.0;  // the sensor's, when the rig has no chamber; the chamber's start
   double temperature_noise_c = 0.02;
   double angle_noise_deg = 0.0005;  // measured-angle noise of the turntable encoders
+  // A fixed error of the turntable's angles (issue 27): the sensor is at the reported angles plus
+  // this (outer, middle, inner, degrees), an encoder zero or a chain the profile misstates. The
+  // table reports the angle it was commanded to, so nothing but the fit's residuals can show it.
+  std::array<double, 3> attitude_offset_deg{0.0, 0.0, 0.0};
   std::array<double, 3> start_attitude_deg{10.0, 2.0, -3.0};  // where the table is at power-on
   // The temperature model above; all zero by default (a sensor without a tempco).
   double reference_temperature_c = 20.0;                           // T0
