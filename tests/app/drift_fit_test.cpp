@@ -12,6 +12,7 @@
 #include "rig/app/run/run.h"
 #include "rig/db/reference_samples.h"
 #include "rig/drivers/simulator.h"
+#include "sim_run.h"
 
 namespace rig::app::testing {
 namespace {
@@ -34,22 +35,14 @@ class DriftingRun : public ::testing::Test {
   int64_t run_paper(const drivers::LabDriftOptions& drift) {
     drivers::SimOptions options;
     options.profile = reference_rig();
-    options.port = 0;
     options.speed = kDriftSpeed;
     options.seed = 3;
     options.drift = drift;
-    drivers::Simulator sim(options);
-    sim.start();
-    drivers::RigProfile profile = options.profile;
-    drivers::apply_endpoint(profile, "127.0.0.1:" + std::to_string(sim.port()));
-    const RunPlan run = plan_run(std::string(RIG_PROCEDURES_DIR) + "/paper.toml", profile);
-    const int64_t id = create_run_session(store_, run, {});
-    procedures::UnattendedOperator op;
-    procedures::StopRequest stop;
-    Quiet quiet;
-    const RunResult result = execute_run(store_, id, run, {true, kDriftSpeed}, op, stop, quiet);
-    EXPECT_EQ(result.outcome.status, db::SessionStatus::kCompleted) << result.outcome.reason;
-    return id;
+    const SimulatedRun run =
+        run_on_simulator(store_, options, std::string(RIG_PROCEDURES_DIR) + "/paper.toml");
+    EXPECT_EQ(run.result.outcome.status, db::SessionStatus::kCompleted)
+        << run.result.outcome.reason;
+    return run.session;
   }
 
   SessionFit fit(int64_t id, DriftChoice drift) {
@@ -64,11 +57,6 @@ class DriftingRun : public ::testing::Test {
       if (w.find(words) != std::string::npos) return true;
     return false;
   }
-
-  struct Quiet final : RunObserver {
-    void progress(const procedures::Progress&) override {}
-    void note(const std::string&) override {}
-  };
 
   TempDir dir_;
   db::Store store_ = open_store(dir_ / "rig.db", StoreAccess::kCreate);

@@ -16,18 +16,14 @@
 #include "rig/app/review/report_html.h"
 #include "rig/app/run/run.h"
 #include "rig/drivers/simulator.h"
+#include "sim_run.h"
 
 namespace rig::app::testing {
 namespace {
 
 using rig::testing::TempDir;
 
-constexpr double kSpeed = 50.0;
-
-struct Quiet final : RunObserver {
-  void progress(const procedures::Progress&) override {}
-  void note(const std::string&) override {}
-};
+constexpr double kUncertaintySpeed = 50.0;
 
 class PredictedBesideAchieved : public ::testing::Test {
  protected:
@@ -38,23 +34,15 @@ class PredictedBesideAchieved : public ::testing::Test {
     drivers::SimOptions options;
     options.profile = load_rig_profile({});
     options.truth = truth;
-    options.port = 0;
-    options.speed = kSpeed;
+    options.speed = kUncertaintySpeed;
     options.seed = 27;
     options.drift = drift;
-    drivers::Simulator sim(options);
-    sim.start();
-    drivers::RigProfile profile = options.profile;
-    drivers::apply_endpoint(profile, "127.0.0.1:" + std::to_string(sim.port()));
-    const RunPlan plan = plan_run(std::string(RIG_PROCEDURES_DIR) + "/" + name + ".toml", profile);
-    const int64_t id = create_run_session(store_, plan, {});
-    procedures::UnattendedOperator op;
-    procedures::StopRequest stop;
-    Quiet quiet;
-    const RunResult result = execute_run(store_, id, plan, {true, kSpeed}, op, stop, quiet);
-    EXPECT_EQ(result.outcome.status, db::SessionStatus::kCompleted) << result.outcome.reason;
-    EXPECT_TRUE(result.report && result.report->uncertainty);  // the run's own report has it
-    return load_report(store_, id);
+    const SimulatedRun run =
+        run_on_simulator(store_, options, std::string(RIG_PROCEDURES_DIR) + "/" + name + ".toml");
+    EXPECT_EQ(run.result.outcome.status, db::SessionStatus::kCompleted)
+        << run.result.outcome.reason;
+    EXPECT_TRUE(run.result.report && run.result.report->uncertainty);  // the run's own report
+    return load_report(store_, run.session);
   }
 
   static const UncertaintyCheck& check_of(const Report& report) {
@@ -79,7 +67,8 @@ TEST_F(PredictedBesideAchieved, ACleanPairedRunAchievesThePredictionAndIsNotFlag
     EXPECT_EQ(row.unit, row.name.front() == 'b' ? "nT" : "ppm");
   }
   EXPECT_FALSE(check.unexplained);
-  EXPECT_NE(check.basis.find("fit attitudes of the session, 10 samples a step"), std::string::npos) << check.basis;
+  EXPECT_NE(check.basis.find("fit attitudes of the session, 10 samples a step"), std::string::npos)
+      << check.basis;
   EXPECT_NE(check.basis.find("10 samples"), std::string::npos) << check.basis;
   ASSERT_TRUE(check.predicted_test_after_rms_nT && check.achieved_test_after_rms_nT);
 
