@@ -191,7 +191,11 @@ namespace rig::procedures {
 
 solver::DesignNoise prediction_noise(solver::Model model, const drivers::RigProfile& profile) {
   const drivers::MagnetometerProfile& sensor = profile.magnetometer;
-  return {{sensor.noise_nT.value(), sensor.averaging_floor_nT}, model == solver::Model::kAffine};
+  // Both paired models fit against the reference phase's readings (the scalar one against
+  // their totals), so those carry the sensor's noise too; the attitude model's reference is
+  // R^T B, stated.
+  const bool paired = model == solver::Model::kAffine || model == solver::Model::kScalar;
+  return {{sensor.noise_nT.value(), sensor.averaging_floor_nT}, paired};
 }
 
 }  // namespace rig::procedures

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "procedure_test_util.h"
 #include "rig/drivers/kinematics.h"
 
@@ -40,12 +42,17 @@ TEST(Plan, ExamplesValidateAgainstTheDefaultProfile) {
 
 // Issue 27: the design's prediction is the solver's for the fields its attitudes show through
 // the profile's chain and [site], its samples and the profile's noise; paired for the affine
-// model (the reference phase is a reading too), one-sided for the attitude model.
+// and the scalar model (the reference phase is a reading too: a run's scalar fit takes |Fr| of
+// it, and bench/design_monte_carlo.py's 50 runs found the one-sided prediction 1.4-1.7x short),
+// one-sided for the attitude model.
 TEST(Plan, TheDesignPredictsItsStandardErrorsFromTheProfilesNoise) {
   const drivers::RigProfile& profile = default_profile();
-  for (const auto& [name, paired] :
-       {std::pair{"sphere24.toml", true}, {"attitude24.toml", false}}) {
-    const Procedure procedure = testing::example(name);
+  for (const auto& [name, model, paired] :
+       {std::tuple{"sphere24.toml", solver::Model::kAffine, true},
+        {"sphere24.toml", solver::Model::kScalar, true},
+        {"attitude24.toml", solver::Model::kAttitude, false}}) {
+    Procedure procedure = testing::example(name);
+    procedure.fit.model = model;
     const Plan p = plan(procedure, profile);
     ASSERT_TRUE(p.design.prediction) << name;
     std::vector<solver::DesignPoint> points;

@@ -85,7 +85,7 @@ std::string missing_profile_part(const db::SessionRecord& session, const db::Fit
   return "";
 }
 
-std::string basis_text(const SessionDesign& design, solver::Model model) {
+std::string basis_text(const SessionDesign& design, bool noisy_reference) {
   int fit_points = 0, least = 0, most = 0;
   for (const solver::DesignPoint& p : design.points) {
     if (p.set != solver::ReadingSet::kFit) continue;
@@ -97,7 +97,7 @@ std::string basis_text(const SessionDesign& design, solver::Model model) {
       least == most ? std::to_string(least) : std::to_string(least) + ".." + std::to_string(most);
   return std::to_string(fit_points) + " fit attitudes of the session, " + samples +
          " samples a step, the stored profile's noise model" +
-         (model == solver::Model::kAffine ? " (the reference phase's noise included)" : "") + ", " +
+         (noisy_reference ? " (the reference phase's noise included)" : "") + ", " +
          design.field_basis;
 }
 
@@ -111,15 +111,15 @@ UncertaintyCheck check_uncertainty(const db::Store& store, const db::SessionReco
   if (!out.missing.empty()) return out;
   const solver::Model model = fit.result.model;
   const SessionDesign design = session_design(store.steps(session.id), fit, *profile);
+  const solver::DesignNoise noise = procedures::prediction_noise(model, *profile);
   solver::Prediction prediction;
   try {
-    prediction = solver::predict_uncertainty(model, design.points,
-                                             procedures::prediction_noise(model, *profile));
+    prediction = solver::predict_uncertainty(model, design.points, noise);
   } catch (const solver::DataError& e) {
     out.missing = std::string("the session's stored steps give no prediction: ") + e.what();
     return out;
   }
-  out.basis = basis_text(design, model);
+  out.basis = basis_text(design, noise.noisy_reference);
   for (const auto& c : solver::compare_std_errors(prediction, model, fit.result.parameters)) {
     const bool field = !c.name.empty() && c.name.front() == 'b';
     const double scale = field ? 1.0 : kPpm;

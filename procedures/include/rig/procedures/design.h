@@ -80,7 +80,8 @@ Design design_procedure(const DesignRequest& request, const drivers::RigProfile&
 
 // The noise a prediction assumes (`rig validate`, `rig design`, and a report's predicted beside
 // achieved): the profile's [magnetometer] model, which must have noise_nT (std::bad_optional_access
-// otherwise), and for the paired affine model the reference phase's too (errors in variables).
+// otherwise), and for the paired models (affine, scalar) the reference phase's too (errors in
+// variables).
 solver::DesignNoise prediction_noise(solver::Model model, const drivers::RigProfile& profile);
 
 }  // namespace rig::procedures
