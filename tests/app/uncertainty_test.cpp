@@ -90,7 +90,7 @@ TEST_F(PredictedBesideAchieved, ACleanPairedRunAchievesThePredictionAndIsNotFlag
   EXPECT_EQ(certificate.uncertainty->parameters.size(), 12u);
   const std::string page = render_certificate_html(certificate);
   EXPECT_NE(page.find("id=\"uncertainty\""), std::string::npos);
-  EXPECT_NE(page.find("fit attitudes of the session, 10 samples a step"), std::string::npos);
+  EXPECT_NE(page.find("predicted / achieved"), std::string::npos);
 }
 
 TEST_F(PredictedBesideAchieved, AFixedAttitudeOffsetIsFlaggedInTheAttitudeModel) {

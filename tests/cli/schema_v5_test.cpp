@@ -44,8 +44,12 @@ TEST_F(RigCommand, ADatabaseOfSchemaV5IsMigratedAndReadsAsItDid) {
     EXPECT_EQ(as_v5_printed(rig_json({"show", id})), fixture_json("show-" + id + ".json"))
         << "session " << id;
     json report = rig_json({"report", id});
-    // Added since: the standing (issue 23), the verdict's warnings (issue 26).
-    for (const char* added : {"standing", "standing_text", "newer_candidate", "warnings"})
+    // Added since: the standing (issue 23), the verdict's warnings (issue 26), the predicted
+    // beside achieved standard errors (issue 27: a v5 session has no noise model to predict
+    // from, and says so).
+    EXPECT_TRUE(report["uncertainty"]["missing"].is_string()) << "session " << id;
+    for (const char* added :
+         {"standing", "standing_text", "newer_candidate", "warnings", "uncertainty"})
       report.erase(added);
     EXPECT_EQ(report, fixture_json("report-" + id + ".json")) << "session " << id;
   }
