@@ -15,6 +15,7 @@ add_library(rig_db
   src/store_events.cpp
   src/store_batches.cpp
   src/store_reference.cpp
+  src/store_fit_summaries.cpp
   src/store_leases.cpp
   src/store_readings.cpp
   src/store_columns.cpp

@@ -202,9 +202,14 @@ constexpr const char* kCentral11 = "SELECT 1";
 // store does not carry them yet (a push leaves them on the rig): only the version.
 constexpr const char* kCentral12 = "SELECT 1";
 
+// Version 13: the fits' summaries (migrations.cpp, kSchema13) are not carried centrally yet: a
+// page of a central fit reads its readings (rig/app's fallback). Only the version moves.
+constexpr const char* kCentral13 = "SELECT 1";
+
 const std::vector<std::pair<int, const char*>>& central_migrations() {
   static const std::vector<std::pair<int, const char*>> list = {
-      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}, {11, kCentral11}, {12, kCentral12}};
+      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}, {11, kCentral11}, {12, kCentral12},
+      {13, kCentral13}};
   return list;
 }
 

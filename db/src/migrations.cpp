@@ -406,9 +406,23 @@ CREATE TABLE reference_samples (
 ) STRICT, WITHOUT ROWID;
 )sql";
 
+// Version 13: a summary of each fit (issue 25): what the session page and the HTML report draw
+// from the fit's readings (the density grids' bins, the worst readings, the first page of rows),
+// computed once when the fit is stored, so that a page of 10^6 readings does not read them
+// again. One versioned blob a fit (rig/app's encoding: the store keeps it opaque), deleted with
+// its fit. A fit stored before this version has none: the page reads its readings.
+constexpr const char* kSchema13 = R"sql(
+CREATE TABLE fit_summaries (
+  fit_id  INTEGER PRIMARY KEY REFERENCES fits(id) ON DELETE CASCADE,
+  version INTEGER NOT NULL CHECK (version > 0),
+  summary BLOB NOT NULL
+) STRICT;
+)sql";
+
 // Index i holds the migration from version i to i + 1.
 constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4,  kSchema5,  kSchema6,
-                                    kSchema7, kSchema8, kSchema9, kSchema10, kSchema11, kSchema12};
+                                    kSchema7, kSchema8, kSchema9, kSchema10, kSchema11, kSchema12,
+                                    kSchema13};
 
 // The migrations that make a table again (from version i): foreign keys off around them, so
 // that dropping the old table deletes nothing and checks nothing, then checked before commit.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "chart_frame.h"
 
@@ -41,6 +42,14 @@ void DensityGrid::add(Point p) {
   ++counts_[static_cast<std::size_t>(r) * static_cast<std::size_t>(columns_) +
             static_cast<std::size_t>(c)];
   ++total_;
+}
+
+bool DensityGrid::restore_counts(std::vector<std::uint32_t> counts) {
+  if (counts.size() != counts_.size()) return false;
+  counts_ = std::move(counts);
+  total_ = 0;
+  for (const std::uint32_t c : counts_) total_ += c;
+  return true;
 }
 
 std::uint32_t DensityGrid::count(int column, int row) const {

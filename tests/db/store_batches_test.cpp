@@ -53,7 +53,7 @@ TEST(StoreBatches, AVersion10DatabaseMigrates) {
         "PRAGMA user_version = 10");
   }
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 12);
+  EXPECT_EQ(store.database().schema_version(), 13);
   EXPECT_EQ(store.session(id).sensor, "SN-OLD");
   const std::vector<BatchMember> members{{"slot1", id}};
   EXPECT_EQ(store.batch(store.create_batch(members, std::nullopt)).members.at(0).session_id, id);

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "review/report_summary.h"
 #include "rig/app/fit/fit_verdict.h"
 #include "rig/app/fit/orthogonality_file.h"
 #include "rig/procedures/procedure.h"
@@ -111,8 +112,13 @@ FitRequest fit_request(const FitChoices& choices, const db::SessionRecord& sessi
 
 Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& request) {
   SessionFit made = fit_session(store, session_id, request);
+  // The fit and its summary (what the session page and the HTML report draw from its readings,
+  // issue 25) in one transaction: a fit is never stored without the summary of this build.
+  db::Transaction transaction(store.database());
   const int64_t fit_id = store.add_fit(session_id, made.options, made.result,
                                        judge_fit(made.result, request.acceptance), made.pairs);
+  internal::store_fit_summary(store, session_id, fit_id, made.result.readings);
+  transaction.commit();
   // The report is of the fit as stored, read back (what a later `rig report` shows), but for
   // the per-reading results of a fit stored without them: those are the ones just made, which
   // reading them back would evaluate again to the same bits (tests/db/store_scale_test.cpp) at

@@ -10,6 +10,7 @@ target_sources(rig_app PRIVATE
   report_stream.cpp
   report_density.cpp
   report_readings.cpp
+  report_summary.cpp
   session_admin.cpp
   sessions.cpp
 )

@@ -16,6 +16,7 @@
 #include "review/report_density.h"
 #include "review/report_page_data.h"
 #include "review/report_readings.h"
+#include "review/report_summary.h"
 #include "rig/app/common/cancel.h"
 #include "rig/app/common/html.h"
 #include "rig/app/common/text_escape.h"
@@ -714,11 +715,18 @@ std::string render_report_sections(const Report& report, const db::Store& store,
                                    const std::optional<ReportVerdict>& verdict,
                                    const std::string& software_version, const ReadingPage& page,
                                    const std::stop_token& stop) {
-  const PageData data = read_page_data(report, store, stop);
-  const ReportReadings rr = internal::read_report_readings(
-      report, store, page,
-      [&data](const auto& reading, const auto* pair) { return data.direction_of(reading, pair); },
-      stop);
+  // From the fit's summary when it has one (a fit stored since schema v13), else from its
+  // readings: the same page.
+  std::optional<ReportReadings> summarized =
+      internal::summarized_readings(report, store, page, stop);
+  const PageData data = read_page_data(report, store, stop, !summarized);
+  const ReportReadings rr = summarized ? std::move(*summarized)
+                                       : internal::read_report_readings(
+                                             report, store, page,
+                                             [&data](const auto& reading, const auto* pair) {
+                                               return data.direction_of(reading, pair);
+                                             },
+                                             stop);
   // The fit's model, with every reading when they are few enough to draw one by one (read
   // from the store when the report left them there).
   std::optional<FitResult> drawn;

@@ -22,7 +22,8 @@ bool session_is_import(const Report& report) { return report.session.source == "
 
 }  // namespace
 
-PageData read_page_data(const Report& report, const db::Store& store, const std::stop_token& stop) {
+PageData read_page_data(const Report& report, const db::Store& store, const std::stop_token& stop,
+                        bool with_fields) {
   PageData data;
   const int64_t id = report.session.id;
   data.session_id = id;
@@ -35,25 +36,31 @@ PageData read_page_data(const Report& report, const db::Store& store, const std:
   data.fields_from_pairs =
       session_is_import(report) && report.readings_in_store && report.fit.result.readings.empty();
   std::unordered_map<std::string, bool> from_carrier;  // whether the label's field is a carrier's
+  const bool fields = with_fields && !data.fields_from_pairs;
   // The steps a block at a time (an import of 10^6 readings has 2 x 10^6), keeping those the
   // timeline needs: each with a time or stored unstable (every step of a run), and the first
-  // it lists.
-  store.visit_steps(id, 0, std::nullopt, [&](const db::StepRecord& s) {
-    if (data.step_count % kStepsPerCheck == 0) throw_if_cancelled(stop);
-    if (!data.fields_from_pairs && s.mean_nT) {
-      const bool carrier = s.phase == db::kCarrierPhase;
-      const auto [it, added] = from_carrier.try_emplace(s.label, carrier);
-      if (added || (carrier && !it->second)) {
-        data.field_by_label.insert_or_assign(s.label, *s.mean_nT);
-        it->second = carrier;
-      }
-    }
-    if (s.started || s.finished || s.unstable || data.step_count < 2 * kTableRows) {
-      data.steps.push_back(s);
-      data.positions.push_back(data.step_count);
-    }
-    ++data.step_count;
-  });
+  // it lists. An import's steps have no times and none is unstable: without the fields, the
+  // first it lists are all it needs, and the session's count says how many there are.
+  const bool listed_only = !fields && store.has_reading_blocks(id);
+  const auto listed = static_cast<int64_t>(2 * kTableRows);
+  store.visit_steps(
+      id, 0, listed_only ? std::optional(listed) : std::nullopt, [&](const db::StepRecord& s) {
+        if (data.step_count % kStepsPerCheck == 0) throw_if_cancelled(stop);
+        if (fields && s.mean_nT) {
+          const bool carrier = s.phase == db::kCarrierPhase;
+          const auto [it, added] = from_carrier.try_emplace(s.label, carrier);
+          if (added || (carrier && !it->second)) {
+            data.field_by_label.insert_or_assign(s.label, *s.mean_nT);
+            it->second = carrier;
+          }
+        }
+        if (s.started || s.finished || s.unstable || data.step_count < 2 * kTableRows) {
+          data.steps.push_back(s);
+          data.positions.push_back(data.step_count);
+        }
+        ++data.step_count;
+      });
+  if (listed_only) data.step_count = static_cast<std::size_t>(report.session.steps);
   throw_if_cancelled(stop);
 
   // Time 0 is the first step's start or the first event, whichever came first.

@@ -45,7 +45,9 @@ struct PageData {
 };
 
 // Throws Cancelled (common/cancel.h) once `stop` is requested, between blocks of readings.
+// Without `with_fields` (the readings' fields come with the fit's summary) field_by_label
+// stays empty, and of an import's steps only those the timeline lists are read.
 PageData read_page_data(const Report& report, const db::Store& store,
-                        const std::stop_token& stop = {});
+                        const std::stop_token& stop = {}, bool with_fields = true);
 
 }  // namespace rig::app::internal

@@ -63,9 +63,23 @@ void second_pass(std::size_t index, const ReadingResult& x, ReportReadings* out)
 
 }  // namespace
 
+void draw_densities(ReportReadings* out) {
+  const std::vector<NumberedReading> drawn(
+      out->worst.begin(), out->worst.begin() + std::min(kWorstDrawn, out->worst.size()));
+  out->fit_before =
+      error_density(ReadingSet::kFit, false, out->n, out->fit_before_range, out->worst_fit);
+  out->fit_after =
+      error_density(ReadingSet::kFit, true, out->n, out->fit_after_range, out->worst_fit);
+  out->test_after =
+      error_density(ReadingSet::kTest, true, out->n, out->test_after_range, out->worst_test);
+  out->residual = residual_density(out->n, out->residual_range, drawn);
+  name_worst(&out->coverage, drawn);
+}
+
 ReportReadings read_report_readings(const Report& report, const db::Store& store,
                                     const ReadingPage& page, const DirectionOf& direction_of,
-                                    const std::stop_token& stop) {
+                                    const std::stop_token& stop,
+                                    std::span<const ReadingResult> again) {
   ReportReadings out;
   FirstPass pass;
   visit_report_readings(report, &store, stop, [&](std::size_t first, auto readings, auto pairs) {
@@ -76,16 +90,14 @@ ReportReadings read_report_readings(const Report& report, const db::Store& store
   });
   out.worst = pass.worst.worst_first();
   if (out.n <= kMaxMarks) return out;
-  const std::vector<NumberedReading> drawn(
-      out.worst.begin(), out.worst.begin() + std::min(kWorstDrawn, out.worst.size()));
-  out.fit_before =
-      error_density(ReadingSet::kFit, false, out.n, pass.fit_before, pass.worst_fit.worst_first());
-  out.fit_after =
-      error_density(ReadingSet::kFit, true, out.n, pass.fit_after, pass.worst_fit.worst_first());
-  out.test_after =
-      error_density(ReadingSet::kTest, true, out.n, pass.test_after, pass.worst_test.worst_first());
-  out.residual = residual_density(out.n, pass.residual, drawn);
-  name_worst(&out.coverage, drawn);
+  out.fit_before_range = pass.fit_before, out.fit_after_range = pass.fit_after;
+  out.test_after_range = pass.test_after, out.residual_range = pass.residual;
+  out.worst_fit = pass.worst_fit.worst_first(), out.worst_test = pass.worst_test.worst_first();
+  draw_densities(&out);
+  if (again.size() == out.n) {
+    for (std::size_t i = 0; i < again.size(); ++i) second_pass(i, again[i], &out);
+    return out;
+  }
   visit_report_readings(report, &store, stop, [&](std::size_t first, auto readings, auto) {
     for (std::size_t k = 0; k < readings.size(); ++k) second_pass(first + k, readings[k], &out);
     return true;

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <functional>
 #include <optional>
+#include <span>
 #include <stop_token>
 #include <vector>
 
@@ -36,12 +37,22 @@ struct ReportReadings {
   // Past kMaxMarks readings, the figures as densities with their worst drawn.
   plot::DensityChart fit_before, fit_after, test_after, residual;
   plot::SphereDensity coverage;
+  // What the first pass found that the densities are drawn from (their ranges, each set's
+  // kWorstDrawn worst), kept for the fit's summary (report_summary.h).
+  ValueRange fit_before_range, fit_after_range, test_after_range, residual_range;
+  std::vector<NumberedReading> worst_fit, worst_test;
 };
 
+// Past kMaxMarks readings, the density charts drawn from the first pass's ranges and worst
+// readings, their grids still empty (the coverage's holds the first pass's directions).
+void draw_densities(ReportReadings* out);
+
 // Reads the report's readings once, and a second time past kMaxMarks to bin them in the
-// ranges the first found. Throws Cancelled between blocks once `stop` is requested.
+// ranges the first found: from `again` when given (the same readings in memory, as a fit just
+// made has them), else from the store. Throws Cancelled between blocks once `stop` is requested.
 ReportReadings read_report_readings(const Report& report, const db::Store& store,
                                     const ReadingPage& page, const DirectionOf& direction_of,
-                                    const std::stop_token& stop);
+                                    const std::stop_token& stop,
+                                    std::span<const solver::ReadingResult> again = {});
 
 }  // namespace rig::app::internal

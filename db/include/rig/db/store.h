@@ -294,6 +294,9 @@ class Store {
   // time: a listing of 10^6 steps in the memory of one.
   void visit_steps(int64_t session_id, int64_t offset, std::optional<int64_t> limit,
                    const std::function<void(const StepRecord&)>& visit) const;
+  // Whether the session holds imported readings (schema v6): its steps are those readings', with
+  // no times and none unstable.
+  bool has_reading_blocks(int64_t session_id) const;
   std::vector<Sample> samples(int64_t step_id) const;
   // "phase label" of each step stored unstable, in plan order (without reading the others).
   std::vector<std::string> unstable_steps(int64_t session_id) const;
@@ -415,7 +418,6 @@ class Store {
   int64_t visit_pairs_up_to(int64_t session_id, bool include_unstable, int64_t last_carrier_step,
                             std::size_t block, std::vector<solver::ReadingPair>* pairs,
                             const std::function<bool(std::size_t first)>& visit) const;
-  bool has_reading_blocks(int64_t session_id) const;
   void refuse_steps_for_imported(int64_t session_id) const;
   // The blocks that hold imported readings `first` .. first + limit - 1 (to the last when
   // empty), in order: each is appended to `*readings`, then `visit` is told where it started

@@ -33,6 +33,10 @@ class DensityGrid {
   std::uint32_t count(int column, int row) const;  // row 0 at y_lo
   std::uint32_t max_count() const;
   std::uint64_t total() const { return total_; }
+  // Every cell's count, row by row from row 0; and the counts a grid of this size was given
+  // before (a summary stored with them): false, changing nothing, when they do not fit it.
+  const std::vector<std::uint32_t>& counts() const { return counts_; }
+  bool restore_counts(std::vector<std::uint32_t> counts);
 
  private:
   double x_lo_ = 0, x_hi_ = 1, y_lo_ = 0, y_hi_ = 1;
@@ -88,6 +92,7 @@ class SphereDensity {
   double width = 720;
   double height = 380;
   const DensityGrid& grid(Hemisphere h) const { return h == Hemisphere::kUpper ? upper_ : lower_; }
+  DensityGrid& grid(Hemisphere h) { return h == Hemisphere::kUpper ? upper_ : lower_; }
 
  private:
   DensityGrid upper_, lower_;
