@@ -39,8 +39,8 @@ TEST(StoreBatches, GroupsSessionsInSlotOrderAndFindsTheBatchOfEach) {
   EXPECT_EQ(store.batch(id).members.size(), 1u);
 }
 
-// A version-10 file (this build's schema before migrations 11 and 12: its batch tables and its
-// reference samples dropped)
+// A version-10 file (this build's schema before migrations 11 to 13: its batch tables, its
+// reference samples and its fits' summaries dropped)
 // migrates on open, with its sessions as they were.
 TEST(StoreBatches, AVersion10DatabaseMigrates) {
   TempDir dir;
@@ -50,6 +50,7 @@ TEST(StoreBatches, AVersion10DatabaseMigrates) {
     id = new_session(store, "SN-OLD");
     store.database().execute(
         "DROP TABLE batch_sensors; DROP TABLE batches; DROP TABLE reference_samples; "
+        "DROP TABLE fit_summaries; "
         "PRAGMA user_version = 10");
   }
   Store store(dir.db());
