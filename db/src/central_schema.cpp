@@ -207,9 +207,9 @@ constexpr const char* kCentral12 = "SELECT 1";
 constexpr const char* kCentral13 = "SELECT 1";
 
 const std::vector<std::pair<int, const char*>>& central_migrations() {
-  static const std::vector<std::pair<int, const char*>> list = {
-      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}, {11, kCentral11}, {12, kCentral12},
-      {13, kCentral13}};
+  static const std::vector<std::pair<int, const char*>> list = {{8, kCentral8},   {9, kCentral9},
+                                                                {10, kCentral10}, {11, kCentral11},
+                                                                {12, kCentral12}, {13, kCentral13}};
   return list;
 }
 

@@ -420,9 +420,9 @@ CREATE TABLE fit_summaries (
 )sql";
 
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1, kSchema2, kSchema3, kSchema4,  kSchema5,  kSchema6,
-                                    kSchema7, kSchema8, kSchema9, kSchema10, kSchema11, kSchema12,
-                                    kSchema13};
+constexpr std::array kMigrations = {kSchema1,  kSchema2,  kSchema3, kSchema4, kSchema5,
+                                    kSchema6,  kSchema7,  kSchema8, kSchema9, kSchema10,
+                                    kSchema11, kSchema12, kSchema13};
 
 // The migrations that make a table again (from version i): foreign keys off around them, so
 // that dropping the old table deletes nothing and checks nothing, then checked before commit.

@@ -69,7 +69,11 @@ class HeavyRequests : public testing::ServedDatabase {
     db::Store s = store();
     const int64_t id =
         db::import_readings(s, csv.string(), db::parse_reading_csv(csv.string()), {}).session_id;
-    app::fit_and_store(s, id, app::fit_request({}, s.session(id)));
+    // Stored as a fit of before schema v13 was, without its summary (fit_and_store makes one,
+    // and the page then reads no readings): the page visits the readings, the heavy work whose
+    // stop these tests measure.
+    const app::SessionFit made = app::fit_session(s, id, app::fit_request({}, s.session(id)));
+    s.add_fit(id, made.options, made.result, {}, made.pairs);
   }
   void start(const std::vector<std::string>& extra) {
     serve_ = std::make_unique<testing::ServeChild>(db_path(), dir_ / "serve", extra);
