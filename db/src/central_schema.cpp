@@ -204,11 +204,14 @@ constexpr const char* kCentral12 = "SELECT 1";
 // Version 13: the set-aside blocks (migrations.cpp, kSchema13). Not carried yet either: a push
 // leaves them on the rig.
 constexpr const char* kCentral13 = "SELECT 1";
+// Version 14: the fits' summaries (migrations.cpp, kSchema14) are not carried centrally yet: a
+// page of a central fit reads its readings (rig/app's fallback). Only the version moves.
+constexpr const char* kCentral14 = "SELECT 1";
 
 const std::vector<std::pair<int, const char*>>& central_migrations() {
   static const std::vector<std::pair<int, const char*>> list = {
-      {8, kCentral8}, {9, kCentral9}, {10, kCentral10}, {11, kCentral11}, {12, kCentral12},
-      {13, kCentral13}};
+      {8, kCentral8},   {9, kCentral9},   {10, kCentral10}, {11, kCentral11},
+      {12, kCentral12}, {13, kCentral13}, {14, kCentral14}};
   return list;
 }
 
