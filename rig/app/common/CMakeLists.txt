@@ -6,6 +6,7 @@
 target_sources(rig_app PRIVATE
   digest.cpp
   display_text.cpp
+  json_text.cpp
   files.cpp
   html.cpp
   iso_time.cpp

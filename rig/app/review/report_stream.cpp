@@ -1,9 +1,10 @@
-// The JSON report streamed (issue 25): a report of 10^6 readings as a DOM was 2.3 GiB.
+// The JSON report streamed (issue 25): a report of 10^6 readings as a DOM was 2.3 GiB, and a DOM
+// per reading most of its time.
 #include <nlohmann/json.hpp>
 
+#include "common/json_text.h"
 #include "rig/app/common/cancel.h"
 #include "rig/app/review/report.h"
-#include "rig/db/fit_json.h"
 
 namespace rig::app {
 namespace {
@@ -11,14 +12,35 @@ namespace {
 // Text gathered before it goes to the sink: a few blocks of readings.
 constexpr std::size_t kPieceBytes = 1 << 20;
 
-// JSON text as a member of a document dumped with indent 2, `spaces` deep.
-void append_indented(std::string& out, const std::string& text, int spaces) {
-  const std::string pad(static_cast<std::size_t>(spaces), ' ');
-  out += pad;
-  for (const char c : text) {
-    out += c;
-    if (c == '\n') out += pad;
+// One element of the result's "readings" as db::to_json(reading).dump(2) writes it, indented
+// as an element of an array three levels deep (6 spaces): its keys in nlohmann's (sorted)
+// order, written directly (a DOM an element was most of the time at 10^6 readings).
+void append_reading(std::string& out, const solver::ReadingResult& r) {
+  out += "      {\n        \"after_nT\": ";
+  internal::append_json_number(out, r.after_nT);
+  out += ",\n        \"before_nT\": ";
+  internal::append_json_number(out, r.before_nT);
+  out += ",\n        \"cv_after_nT\": ";
+  if (r.cv_after_nT)
+    internal::append_json_number(out, *r.cv_after_nT);
+  else
+    out += "null";
+  out += ",\n        \"label\": ";
+  internal::append_json_string(out, r.label);
+  out += r.outlier ? ",\n        \"outlier\": true" : ",\n        \"outlier\": false";
+  out += ",\n        \"set\": ";
+  internal::append_json_string(out, solver::to_string(r.set));
+  out += ",\n        \"vector_residual_nT\": ";
+  if (const auto& v = r.vector_residual_nT) {
+    for (int a = 0; a < 3; ++a) {
+      out += a == 0 ? "[\n          " : ",\n          ";
+      internal::append_json_number(out, (*v)(a));
+    }
+    out += "\n        ]";
+  } else {
+    out += "null";
   }
+  out += "\n      }";
 }
 
 bool write_json(const Report& report, const db::Store* store, const TextSink& sink,
@@ -40,7 +62,7 @@ bool write_json(const Report& report, const db::Store* store, const TextSink& si
     for (const auto& reading : readings) {
       piece += any ? ",\n" : "\n";
       any = true;
-      append_indented(piece, db::to_json(reading).dump(2), 6);
+      append_reading(piece, reading);
     }
     if (piece.size() >= kPieceBytes) {
       refused = !sink(piece);  // the reader went away: nothing more is written
