@@ -92,10 +92,8 @@ struct ReportArgs {
 int run_report(const GlobalOptions& global, const ReportArgs& args) {
   const db::Store store = open_store(global, app::StoreAccess::kRead);
   const int64_t session = args.session.in(store);
-  // The HTML and the JSON read the fit's readings from the store a block at a time.
-  const bool streamed = args.format != "text" || global.json;
-  const app::Report report = app::load_report(
-      store, session, args.fit, streamed ? db::FitReadings::kWithout : db::FitReadings::kWith);
+  // Every format reads the fit's readings from the store a block at a time.
+  const app::Report report = app::load_report(store, session, args.fit, db::FitReadings::kWithout);
   if (args.format == "html") {
     const std::string page =
         app::render_report_html(report, store, std::nullopt, kVersion, html_page_of(args.rows));
@@ -118,7 +116,7 @@ int run_report(const GlobalOptions& global, const ReportArgs& args) {
   if (global.json || args.format == "json")
     app::write_report_json(report, store, std::cout);
   else
-    print_report_text(std::cout, report, rows_of(args.rows));
+    print_report_text(std::cout, report, rows_of(args.rows), &store);
   return 0;
 }
 

@@ -16,6 +16,9 @@ struct ReadingRows {
   std::optional<int64_t> limit{};
 };
 
-void print_report_text(std::ostream& out, const app::Report& report, const ReadingRows& rows = {});
+// `store`: where the readings are when the report left them there (Report::readings_in_store),
+// visited a block at a time.
+void print_report_text(std::ostream& out, const app::Report& report, const ReadingRows& rows = {},
+                       const db::Store* store = nullptr);
 
 }  // namespace rig::cli

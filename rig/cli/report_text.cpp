@@ -65,29 +65,46 @@ void print_model(std::ostream& out, const FitResult& r, const std::string& c_sou
   out << "\n\n";
 }
 
-// Streamed: the rows of 10^6 readings are never all in memory as text.
-void print_readings(std::ostream& out, const FitResult& r, const ReadingRows& rows) {
+std::vector<std::string> reading_row(const solver::ReadingResult& x, bool any_vector) {
+  std::vector<std::string> row{x.label, std::string(solver::to_string(x.set)),
+                               fixed(x.before_nT, 1), fixed(x.after_nT, 1),
+                               x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-"};
+  if (any_vector)
+    row.push_back(x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-");
+  row.push_back(x.outlier ? "yes" : "");
+  return row;
+}
+
+// Streamed: the rows of 10^6 readings are never all in memory, as text or as results: the
+// readings are visited a block at a time (from the store when the report left them there,
+// issue 25), once to the first with a vector residual (whether the table has its column: the
+// first block but for scalar references) and once for the rows and the count.
+void print_readings(std::ostream& out, const app::Report& report, const db::Store* store,
+                    const ReadingRows& rows) {
   out << "Total-field error per reading, nT (before |Fm|-|F|, after |F^|-|F|)\n";
-  const bool any_vector = std::any_of(r.readings.begin(), r.readings.end(),
-                                      [](const auto& x) { return x.vector_residual_nT; });
+  bool any_vector = false;
+  app::visit_report_readings(report, store, {}, [&](std::size_t, auto readings, auto) {
+    any_vector = std::any_of(readings.begin(), readings.end(),
+                             [](const auto& x) { return x.vector_residual_nT.has_value(); });
+    return !any_vector;
+  });
   std::vector<std::string> header{"label", "set", "before", "after", "cv after"};
   if (any_vector) header.push_back("|F^-F|");
   header.push_back("outlier");
   StreamingTable table(header, out);
-  const auto total = static_cast<int64_t>(r.readings.size());
+  int64_t total = 0;
+  app::visit_report_readings(report, store, {}, [&](std::size_t at, auto readings, auto) {
+    for (std::size_t k = 0; k < readings.size(); ++k) {
+      const auto i = static_cast<int64_t>(at + k);
+      if (i >= rows.offset && (!rows.limit || i - rows.offset < *rows.limit))
+        table.add(reading_row(readings[k], any_vector));
+    }
+    total = static_cast<int64_t>(at + readings.size());
+    return true;
+  });
+  table.finish();
   const int64_t first = std::min(rows.offset, total);
   const int64_t last = rows.limit ? std::min(total, first + *rows.limit) : total;
-  for (int64_t i = first; i < last; ++i) {
-    const auto& x = r.readings[static_cast<std::size_t>(i)];
-    std::vector<std::string> row{x.label, std::string(solver::to_string(x.set)),
-                                 fixed(x.before_nT, 1), fixed(x.after_nT, 1),
-                                 x.cv_after_nT ? fixed(*x.cv_after_nT, 1) : "-"};
-    if (any_vector)
-      row.push_back(x.vector_residual_nT ? fixed(x.vector_residual_nT->norm(), 1) : "-");
-    row.push_back(x.outlier ? "yes" : "");
-    table.add(std::move(row));
-  }
-  table.finish();
   if (last - first < total) {
     out << "readings " << first + 1 << " to " << last << " of " << total
         << " shown (--offset, --limit, --all-readings); the summary below is of all\n";
@@ -165,7 +182,8 @@ void print_verdict(std::ostream& out, const app::Report& report) {
 
 }  // namespace
 
-void print_report_text(std::ostream& out, const app::Report& report, const ReadingRows& rows) {
+void print_report_text(std::ostream& out, const app::Report& report, const ReadingRows& rows,
+                       const db::Store* store) {
   const db::SessionRecord& session = report.session;
   const db::FitRecord& fit = report.fit;
   const FitResult& r = fit.result;
@@ -189,7 +207,7 @@ void print_report_text(std::ostream& out, const app::Report& report, const Readi
   print_lab_field(out, r);
   print_model(out, r, fit.options.orthogonality_source);
   print_parameters(out, r);
-  print_readings(out, r, rows);
+  print_readings(out, report, store, rows);
   print_summaries(out, r);
   print_composition(out, r);
   print_diagnostics(out, r);

@@ -4,7 +4,7 @@ rig_test(cli_tests
           fit_models_command_test.cpp conventions_test.cpp export_safety_test.cpp
           fits_command_test.cpp schema_v5_test.cpp manage_command_test.cpp
           edge_input_test.cpp hints_command_test.cpp help_pages_test.cpp fit_identity_test.cpp
-          fit_memory_test.cpp
+          fit_memory_test.cpp report_memory_test.cpp
   LIBS rig::test_support nlohmann_json::nlohmann_json Eigen3::Eigen SQLite::SQLite3
   # alone: the first has the contains() of fit_models_command_test.cpp, the second the has() of
   # hints_command_test.cpp

@@ -38,33 +38,6 @@ std::string digest(std::string_view text) {
   return hex;
 }
 
-// A sphere of 50 000 nT references (a golden-angle spiral), a carrier's A and b, and a
-// deterministic pseudo-noise of about 10 nT; every `test_every`th reading in the test set (none
-// when 0).
-void write_spiral_csv(const std::filesystem::path& file, int n, int test_every = 10) {
-  std::string text =
-      "label,set,phi_deg,gamma_deg,theta_deg,ref_x,ref_y,ref_z,meas_x,meas_y,meas_z\n";
-  char row[200];
-  uint64_t state = 25;
-  const auto noise = [&state] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return 20.0 * (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5);
-  };
-  for (int i = 0; i < n; ++i) {
-    const double z = 1 - 2 * (i + 0.5) / n, r = std::sqrt(1 - z * z), phi = 2.399963 * i;
-    const double fx = 50000 * r * std::cos(phi), fy = 50000 * r * std::sin(phi), fz = 50000 * z;
-    const double mx = 1.03 * fx - 0.06 * fy + 0.02 * fz + 580 + noise();
-    const double my = 0.001 * fx + 1.02 * fy + 0.008 * fz - 250 + noise();
-    const double mz = 0.04 * fx + 0.0006 * fy + 0.99 * fz + 375 + noise();
-    std::snprintf(row, sizeof row, "s%06d,%s,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", i,
-                  test_every > 0 && i % test_every == test_every - 1 ? "test" : "fit",
-                  std::fmod(phi * 57.29577951, 360.0), std::asin(z) * 57.29577951,
-                  std::fmod(0.37 * i, 360.0), fx, fy, fz, mx, my, mz);
-    text += row;
-  }
-  std::ofstream(file, std::ios::binary) << text;
-}
-
 class FitIdentity : public RigCommand {
  protected:
   // The digest of the stored fit's report of a fresh import of `csv`.
