@@ -16,31 +16,32 @@ constexpr std::size_t kPieceBytes = 1 << 20;
 // as an element of an array three levels deep (6 spaces): its keys in nlohmann's (sorted)
 // order, written directly (a DOM an element was most of the time at 10^6 readings).
 void append_reading(std::string& out, const solver::ReadingResult& r) {
-  out += "      {\n        \"after_nT\": ";
+  using namespace std::string_view_literals;  // the literals appended with their length
+  out += "      {\n        \"after_nT\": "sv;
   internal::append_json_number(out, r.after_nT);
-  out += ",\n        \"before_nT\": ";
+  out += ",\n        \"before_nT\": "sv;
   internal::append_json_number(out, r.before_nT);
-  out += ",\n        \"cv_after_nT\": ";
+  out += ",\n        \"cv_after_nT\": "sv;
   if (r.cv_after_nT)
     internal::append_json_number(out, *r.cv_after_nT);
   else
-    out += "null";
-  out += ",\n        \"label\": ";
+    out += "null"sv;
+  out += ",\n        \"label\": "sv;
   internal::append_json_string(out, r.label);
-  out += r.outlier ? ",\n        \"outlier\": true" : ",\n        \"outlier\": false";
-  out += ",\n        \"set\": ";
+  out += r.outlier ? ",\n        \"outlier\": true"sv : ",\n        \"outlier\": false"sv;
+  out += ",\n        \"set\": "sv;
   internal::append_json_string(out, solver::to_string(r.set));
-  out += ",\n        \"vector_residual_nT\": ";
+  out += ",\n        \"vector_residual_nT\": "sv;
   if (const auto& v = r.vector_residual_nT) {
     for (int a = 0; a < 3; ++a) {
-      out += a == 0 ? "[\n          " : ",\n          ";
+      out += a == 0 ? "[\n          "sv : ",\n          "sv;
       internal::append_json_number(out, (*v)(a));
     }
-    out += "\n        ]";
+    out += "\n        ]"sv;
   } else {
-    out += "null";
+    out += "null"sv;
   }
-  out += "\n      }";
+  out += "\n      }"sv;
 }
 
 bool write_json(const Report& report, const db::Store* store, const TextSink& sink,
