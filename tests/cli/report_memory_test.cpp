@@ -12,12 +12,6 @@
 namespace rig::testing {
 namespace {
 
-int occurrences_in_report(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
 TEST_F(RigCommand, TextReportHoldsNoReadingOfTheFitWhole) {
 #if RIG_UNDER_ASAN
   GTEST_SKIP() << "under AddressSanitizer the peak RSS is its shadow memory and quarantine";
@@ -73,7 +67,10 @@ TEST_F(RigCommand, TextReportRowsAreTheReadingsOfTheJsonReport) {
     EXPECT_NE(row.find(std::string(" ") + before + " "), std::string::npos) << row;
     EXPECT_NE(row.find(std::string(" ") + after + " "), std::string::npos) << row;
   }
-  EXPECT_EQ(occurrences_in_report(r.out, "\ns00"), 4) << r.out;
+  for (const std::size_t i : {std::size_t{2045}, std::size_t{2050}})  // either side of the page
+    EXPECT_EQ(r.out.find("\n" + readings[i].at("label").get<std::string>() + " "),
+              std::string::npos)
+        << r.out;
   EXPECT_NE(r.out.find("readings 2047 to 2050 of 5000 shown"), std::string::npos) << r.out;
 }
 

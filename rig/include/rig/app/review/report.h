@@ -75,8 +75,9 @@ using TextSink = std::function<bool(std::string_view)>;
 // report_json(report) as text, as the command line prints a document (dump(2) and a newline),
 // the head through nlohmann and the result's "readings" written directly, element by element,
 // in the bytes nlohmann would dump (issue 25): the memory of a block of readings, not of a DOM
-// of the session, and the same bytes. Returns false when the sink refused a piece (nothing more is written). Between blocks
-// of readings, throws Cancelled when `stop` was asked for (common/cancel.h).
+// of the session, and the same bytes. Returns false when the sink refused a piece (nothing more is
+// written). Between blocks of readings, throws Cancelled when `stop` was asked for
+// (common/cancel.h).
 bool write_report_json(const Report& report, const TextSink& sink, std::stop_token stop = {});
 void write_report_json(const Report& report, std::ostream& out, std::stop_token stop = {});
 // The same for a report whose readings are in the store (Report::readings_in_store): visited
