@@ -1,6 +1,7 @@
 // `rig push` (issue 16): a rig's finished sessions into the lab's central PostgreSQL store.
 #pragma once
 
+#include <nlohmann/json_fwd.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>
