@@ -25,6 +25,7 @@ add_library(rig_solver
   src/prediction.cpp
   src/allan.cpp
   src/drift.cpp
+  src/reference_smoothing.cpp
   src/thermal.cpp
 )
 add_library(rig::solver ALIAS rig_solver)

@@ -2,6 +2,7 @@
 #include "rig/solver/drift.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace rig::solver {
@@ -33,26 +34,34 @@ double track_range_nT(const ReferenceTrack& track) {
 
 PairedDriftCorrection correct_paired_drift(const std::vector<ReadingPair>& pairs,
                                            const std::vector<PairTiming>& timings,
-                                           const ReferenceTrack& track) {
+                                           const SmoothedTrack& smoothed) {
   if (pairs.size() != timings.size())
     throw std::invalid_argument("correct_paired_drift: one timing per pair");
   PairedDriftCorrection out;
   out.pairs = pairs;
+  out.reference_noise_nT = smoothed.noise_nT;
+  double variance_sum = 0.0;
+  int corrected = 0;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     ReadingPair& p = out.pairs[i];
     if (!p.reference_nT) {
       ++out.scalar_only;
       continue;
     }
-    const auto then = reference_at(track, timings[i].reference_t_s);
-    const auto now = reference_at(track, timings[i].carrier_t_s);
+    const auto then = reference_mean(smoothed, timings[i].reference_times_s);
+    const auto now = reference_mean(smoothed, timings[i].carrier_times_s);
     if (!then || !now) {
       ++out.without_reference;
       continue;
     }
-    *p.reference_nT += timings[i].rotation.transpose() * (*now - *then);
+    *p.reference_nT += timings[i].rotation.transpose() * (now->field_nT - then->field_nT);
     p.reference_total_nT = p.reference_nT->norm();
+    // The two means' errors are independent when the phases are minutes apart (and a rotation
+    // keeps a variance that is the same on every axis).
+    variance_sum += then->variance_nT2 + now->variance_nT2;
+    ++corrected;
   }
+  if (corrected > 0) out.correction_sigma_nT = std::sqrt(variance_sum / corrected);
   return out;
 }
 

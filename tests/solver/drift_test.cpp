@@ -17,6 +17,11 @@ using testing::random_attitude;
 using testing::realistic_truth;
 using testing::rotation;
 
+// One step of a random walk of `nT_per_sqrt_min` over dt seconds, 1 sigma per axis.
+double walk_nt_step(double nT_per_sqrt_min, double dt_s) {
+  return nT_per_sqrt_min * std::sqrt(dt_s / 60.0);
+}
+
 TEST(ReferenceTrack, IsInterpolatedBetweenSamplesButNeverAcrossAGap) {
   ReferenceTrack track;
   track.max_gap_s = 2.0;
@@ -80,7 +85,7 @@ DriftingRun drifting_run(unsigned seed) {
     run.pairs.push_back(make_vector_pair("a" + std::to_string(i),
                                          i % 4 == 3 ? ReadingSet::kTest : ReadingSet::kFit, a,
                                          f_ref + n1, truth.A * f_car + truth.b + n2));
-    run.timings.push_back({t_ref, t_car, r});
+    run.timings.push_back({{t_ref}, {t_car}, r});
   }
   return run;
 }
@@ -89,7 +94,8 @@ TEST(PairedDrift, TheReferenceTakesTheDriftOutOfTheFit) {
   const DriftingRun run = drifting_run(5);
   FitOptions options;
   const FitResult uncorrected = fit(run.pairs, options);
-  const PairedDriftCorrection corrected = correct_paired_drift(run.pairs, run.timings, run.track);
+  const PairedDriftCorrection corrected =
+      correct_paired_drift(run.pairs, run.timings, smooth_track(run.track));
   EXPECT_EQ(corrected.without_reference, 0);
   const FitResult with_reference = fit(corrected.pairs, options);
   const auto truth = realistic_truth();
@@ -110,11 +116,68 @@ TEST(PairedDrift, PairsInAGapAreCountedAndLeftAsTheyWere) {
   for (std::size_t i = 0; i < run.track.t_s.size(); ++i) {
     if (run.track.t_s[i] > 900.0 && run.track.t_s[i] < 1020.0) run.track.field_nT[i].reset();
   }
-  const auto corrected = correct_paired_drift(run.pairs, run.timings, run.track);
+  const auto corrected = correct_paired_drift(run.pairs, run.timings, smooth_track(run.track));
   EXPECT_EQ(corrected.without_reference, 4);  // carrier phases at 900.7, 930.7, 960.7, 990.7 s
   EXPECT_EQ(*corrected.pairs[0].reference_nT, *run.pairs[0].reference_nT);
   EXPECT_NE(*corrected.pairs[5].reference_nT, *run.pairs[5].reference_nT);
-  EXPECT_THROW(correct_paired_drift(run.pairs, {}, run.track), std::invalid_argument);
+  EXPECT_THROW(correct_paired_drift(run.pairs, {}, smooth_track(run.track)), std::invalid_argument);
+}
+
+// A still day (the field does not move) with a reference read every 0.4 s, 0.2 nT of its own
+// noise: the correction must not add that noise to every reading. Taken at single points of the
+// raw track it added about 0.25 nT per axis to each reference reading (two noisy points); the
+// smoothed track averages it out.
+ReferenceTrack noisy_track(unsigned seed, double walk_nT_per_sqrt_min) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  ReferenceTrack track;
+  track.max_gap_s = 1.0;
+  Vec3 drift = Vec3::Zero();
+  const double step = walk_nt_step(walk_nT_per_sqrt_min, 0.4);
+  for (int k = 0; k <= 2000; ++k) {
+    if (k > 0) drift += step * Vec3(unit(rng), unit(rng), unit(rng));
+    track.t_s.push_back(0.4 * k);
+    track.field_nT.push_back(kSiteField_nT + drift + 0.2 * Vec3(unit(rng), unit(rng), unit(rng)));
+  }
+  return track;
+}
+
+TEST(ReferenceSmoothing, EstimatesTheReferencesNoiseAndTheWalkFromTheTrack) {
+  const SmoothedTrack still = smooth_track(noisy_track(1, 0.0));
+  EXPECT_NEAR(still.noise_nT, 0.2, 0.02);
+  EXPECT_LT(still.walk_nT_per_sqrt_s, 0.05);
+  const SmoothedTrack walking = smooth_track(noisy_track(2, 3.0));
+  EXPECT_NEAR(walking.noise_nT, 0.2, 0.05);
+  EXPECT_NEAR(walking.walk_nT_per_sqrt_s, 3.0 / std::sqrt(60.0), 0.08);
+}
+
+TEST(PairedDrift, AStillFieldIsNotMovedByTheReferencesOwnNoise) {
+  const ReferenceTrack track = noisy_track(3, 0.0);
+  std::mt19937 rng(4);
+  std::vector<ReadingPair> pairs;
+  std::vector<PairTiming> timings;
+  for (int i = 0; i < 24; ++i) {
+    const Attitude a = random_attitude(rng);
+    const Vec3 f = rotation(a).transpose() * kSiteField_nT;
+    pairs.push_back(make_vector_pair("a" + std::to_string(i), ReadingSet::kFit, a, f, f));
+    // Ten samples at 10 Hz in each phase, the carrier phase 400 s after the reference phase.
+    PairTiming t{{}, {}, rotation(a)};
+    for (int s = 0; s < 10; ++s) {
+      t.reference_times_s.push_back(10.0 + 15.0 * i + 0.1 * s);
+      t.carrier_times_s.push_back(410.0 + 15.0 * i + 0.1 * s);
+    }
+    timings.push_back(t);
+  }
+  const PairedDriftCorrection corrected = correct_paired_drift(pairs, timings, smooth_track(track));
+  double squares = 0.0;
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    squares += (*corrected.pairs[i].reference_nT - *pairs[i].reference_nT).squaredNorm();
+  const double moved = std::sqrt(squares / (3.0 * static_cast<double>(pairs.size())));
+  EXPECT_LT(moved, 0.05) << "per axis, RMS";
+  // What the fit is told the correction adds (an upper bound: the two means' errors are
+  // correlated on a still day and cancel in their difference).
+  EXPECT_LT(corrected.correction_sigma_nT, 0.05);
+  EXPECT_NEAR(corrected.reference_noise_nT, 0.2, 0.02);
 }
 
 }  // namespace

@@ -15,9 +15,9 @@ namespace rig::app {
 
 namespace {
 
-std::string nt(double value) {
+std::string nt(double value, int decimals = 1) {
   char text[32];
-  std::snprintf(text, sizeof text, "%.1f", value);
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
   return text;
 }
 
@@ -36,28 +36,24 @@ solver::ReferenceTrack track_of(const std::vector<db::ReferenceSample>& samples,
   return track;
 }
 
-// When each step's samples were taken, on average: its start plus their mean offset.
-std::map<std::pair<std::string, std::string>, double> step_times(const db::Store& store,
-                                                                 int64_t session_id) {
-  std::map<std::pair<std::string, std::string>, double> out;
+}  // namespace
+
+// When each step's samples were taken: its start plus each one's offset (seconds since 1970).
+StepSampleTimes step_times(const db::Store& store, int64_t session_id) {
+  StepSampleTimes out;
   for (const auto& step : store.steps(session_id)) {
     if (!step.started) continue;
     const auto start = iso8601_seconds(*step.started);
     if (!start) continue;
-    const auto samples = store.samples(step.id);
-    double offset = 0.0;
-    for (const auto& s : samples) offset += s.t_s / static_cast<double>(samples.size());
-    out[{step.phase, step.label}] = *start + offset;
+    auto& times = out[{step.phase, step.label}];
+    for (const auto& s : store.samples(step.id)) times.push_back(*start + s.t_s);
   }
   return out;
 }
 
-}  // namespace
-
-DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRecord& session,
-                                     const FitRequest& request,
-                                     const drivers::KinematicChain& chain,
-                                     solver::ReadingColumns& pairs) {
+DriftOutcome logged_reference(const db::Store& store, const db::SessionRecord& session,
+                              const FitRequest& request,
+                              std::optional<solver::SmoothedTrack>* track) {
   DriftOutcome out;
   const auto samples = db::reference_samples(store, session.id);
   out.logged = std::any_of(samples.begin(), samples.end(),
@@ -68,9 +64,19 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
                                 "needs a [reference_magnetometer] when it runs)");
   }
   if (!out.logged) return out;
-  const solver::ReferenceTrack track = track_of(samples, session);
-  out.moved_nT = solver::track_range_nT(track);
-  if (request.drift == DriftChoice::kNone) return out;
+  *track = solver::smooth_track(track_of(samples, session));
+  out.moved_nT = solver::track_range_nT((*track)->track);
+  out.reference_noise_nT = (*track)->noise_nT;
+  return out;
+}
+
+DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRecord& session,
+                                     const FitRequest& request,
+                                     const drivers::KinematicChain& chain,
+                                     solver::ReadingColumns& pairs) {
+  std::optional<solver::SmoothedTrack> track;
+  DriftOutcome out = logged_reference(store, session, request, &track);
+  if (!out.logged || request.drift == DriftChoice::kNone) return out;
   const auto times = step_times(store, session.id);
   std::vector<solver::PairTiming> timings;
   timings.reserve(pairs.size());
@@ -80,19 +86,20 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
     // A pair without both times is off the track: counted as without a reference.
     const auto r = times.find({std::string(db::kReferencePhase), label});
     const auto c = times.find({std::string(db::kCarrierPhase), label});
-    t.reference_t_s = r == times.end() ? -1.0 : r->second;
-    t.carrier_t_s = c == times.end() ? -1.0 : c->second;
+    if (r != times.end()) t.reference_times_s = r->second;
+    if (c != times.end()) t.carrier_times_s = c->second;
     const solver::Attitude a = pairs.attitude(i);
     t.rotation = drivers::attitude_rotation(chain, {a.phi_deg, a.gamma_deg, a.theta_deg});
     timings.push_back(t);
   }
   // A run's pairs (a reference is logged by runs only, never by an import): few enough for a
   // copy as pairs and back.
-  auto corrected = solver::correct_paired_drift(pairs.pairs(), timings, track);
+  auto corrected = solver::correct_paired_drift(pairs.pairs(), timings, *track);
   pairs = solver::ReadingColumns(corrected.pairs);
   out.applied = true;
   out.without_reference = corrected.without_reference;
   out.scalar_only = corrected.scalar_only;
+  out.correction_sigma_nT = corrected.correction_sigma_nT;
   return out;
 }
 
@@ -100,7 +107,9 @@ void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result) {
   if (!drift.logged) return;
   if (drift.applied) {
     std::string note = "drift: corrected by the reference magnetometer (the field moved " +
-                       nt(drift.moved_nT) + " nT over the run)";
+                       nt(drift.moved_nT) + " nT over the run; the reference's own noise " +
+                       nt(drift.reference_noise_nT, 2) + " nT, smoothed to " +
+                       nt(drift.correction_sigma_nT, 2) + " nT per axis in a corrected reading)";
     if (drift.without_reference > 0)
       note += "; " + std::to_string(drift.without_reference) +
               " readings had no reference (a gap longer than max_gap_s) and are uncorrected";

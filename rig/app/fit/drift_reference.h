@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,8 +20,21 @@ struct DriftOutcome {
   bool applied = false;  // the pairs were corrected
   int without_reference = 0;
   int scalar_only = 0;
-  double moved_nT = 0.0;  // how far the field moved over the run (solver::track_range_nT)
+  double moved_nT = 0.0;            // how far the field moved over the run (solver::track_range_nT)
+  double reference_noise_nT = 0.0;  // solver::PairedDriftCorrection's, when applied
+  double correction_sigma_nT = 0.0;  // idem
 };
+
+// The session's reference track, smoothed (into *track), and what it says of the run: logged
+// or not, how far the field moved, the reference's own noise. Throws std::invalid_argument for
+// --drift reference on a session without reference samples.
+DriftOutcome logged_reference(const db::Store& store, const db::SessionRecord& session,
+                              const FitRequest& request,
+                              std::optional<solver::SmoothedTrack>* track);
+
+// When each step's samples were taken, by (phase, label): seconds since 1970, the track's clock.
+using StepSampleTimes = std::map<std::pair<std::string, std::string>, std::vector<double>>;
+StepSampleTimes step_times(const db::Store& store, int64_t session_id);
 
 // Corrects `pairs` (the session's, in reading_pairs order) when the request and the session
 // allow: --drift reference, or by default when a reference was logged. Throws
