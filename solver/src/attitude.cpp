@@ -48,7 +48,8 @@ ReadingColumns attitude_pairs(const std::vector<OrientedReading>& readings,
       throw DataError("reading '" + r.label + "' has a non-finite attitude rotation");
     }
     pairs.push_back(make_vector_pair(r.label, r.set, r.attitude,
-                                     r.rotation.transpose() * lab_field_nT, r.measured_nT));
+                                     r.rotation.transpose() * (lab_field_nT + r.lab_variation_nT),
+                                     r.measured_nT));
   }
   return pairs;
 }

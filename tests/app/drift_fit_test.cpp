@@ -31,7 +31,10 @@ drivers::RigProfile reference_rig() {
 class DriftingRun : public ::testing::Test {
  protected:
   // A paired run (the paper's procedure) on a simulator whose lab field walks and steps.
-  int64_t run_paper(const drivers::LabDriftOptions& drift) {
+  int64_t run_paper(const drivers::LabDriftOptions& drift) { return run_procedure("paper", drift); }
+
+  // A run of procedures/examples/NAME.toml on such a simulator.
+  int64_t run_procedure(const std::string& name, const drivers::LabDriftOptions& drift) {
     drivers::SimOptions options;
     options.profile = reference_rig();
     options.port = 0;
@@ -42,7 +45,7 @@ class DriftingRun : public ::testing::Test {
     sim.start();
     drivers::RigProfile profile = options.profile;
     drivers::apply_endpoint(profile, "127.0.0.1:" + std::to_string(sim.port()));
-    const RunPlan run = plan_run(std::string(RIG_PROCEDURES_DIR) + "/paper.toml", profile);
+    const RunPlan run = plan_run(std::string(RIG_PROCEDURES_DIR) + "/" + name + ".toml", profile);
     const int64_t id = create_run_session(store_, run, {});
     procedures::UnattendedOperator op;
     procedures::StopRequest stop;
@@ -52,10 +55,12 @@ class DriftingRun : public ::testing::Test {
     return id;
   }
 
-  SessionFit fit(int64_t id, DriftChoice drift) {
+  SessionFit fit(int64_t id, DriftChoice drift, solver::Model model = solver::Model::kAffine,
+                 std::optional<solver::Model> compose = std::nullopt) {
     FitRequest request;
-    request.options.model = solver::Model::kAffine;
+    request.options.model = model;
     request.drift = drift;
+    request.compose = compose;
     return fit_session(store_, id, request);
   }
 
@@ -100,6 +105,55 @@ TEST_F(DriftingRun, TheReferenceTakesTheDriftOutOfThePairedFit) {
   EXPECT_GT(without, 2.0 * with) << without << " vs corrected " << with;
   EXPECT_LT((corrected.result.b - quiet.result.b).norm(),
             0.5 * (uncorrected.result.b - quiet.result.b).norm());
+}
+
+// The attitude model through the lab field (the site's field plus the reference's variation at
+// each reading's time): on a drifting day it recovers what the still day gives, within the
+// noise; without the variation it is measurably off.
+TEST_F(DriftingRun, TheAttitudeModelSeesTheLabFieldThroughTheReference) {
+  drivers::LabDriftOptions drift;
+  drift.walk_nt_per_sqrt_min = 20.0;
+  drift.disturbances.push_back({30.0, 60.0, Eigen::Vector3d(40.0, -20.0, 10.0)});
+  const int64_t drifting = run_procedure("attitude24", drift);
+  const SessionFit corrected = fit(drifting, DriftChoice::kDefault, solver::Model::kAttitude);
+  const SessionFit uncorrected = fit(drifting, DriftChoice::kNone, solver::Model::kAttitude);
+  EXPECT_TRUE(says(corrected.result, "drift: corrected by the reference magnetometer"));
+  EXPECT_TRUE(says(uncorrected.result, "no correction was applied"));
+  const int64_t still = run_procedure("attitude24", {});
+  const SessionFit quiet = fit(still, DriftChoice::kDefault, solver::Model::kAttitude);
+  ASSERT_TRUE(corrected.result.test_set && uncorrected.result.test_set && quiet.result.test_set);
+  const double with = corrected.result.test_set->after.rms;
+  const double without = uncorrected.result.test_set->after.rms;
+  const double clean = quiet.result.test_set->after.rms;
+  EXPECT_LT(with, 2.0 * clean + 1.0) << with << " vs still " << clean;
+  EXPECT_GT(without, 2.0 * with) << without << " vs corrected " << with;
+  EXPECT_LT((corrected.result.b - quiet.result.b).norm(),
+            0.5 * (uncorrected.result.b - quiet.result.b).norm());
+}
+
+// The scalar model (the site's total only) as the sensor's fit of a composition: each reading's
+// total is |B + d(t)|.
+TEST_F(DriftingRun, TheScalarModelSeesTheLabFieldsTotalThroughTheReference) {
+  drivers::LabDriftOptions drift;
+  drift.walk_nt_per_sqrt_min = 20.0;
+  drift.disturbances.push_back({30.0, 60.0, Eigen::Vector3d(40.0, -20.0, 10.0)});
+  // sphere24: 18 fit attitudes, for the scalar model's 9 unknowns.
+  const int64_t drifting = run_procedure("sphere24", drift);
+  const int64_t still = run_procedure("sphere24", {});
+  // The sensor's correction (M_s, b_s), in nT at the lab field's total: how far from the still
+  // day's.
+  const auto sensor = [&](int64_t id, DriftChoice choice) {
+    const SessionFit f = fit(id, choice, solver::Model::kAffine, solver::Model::kScalar);
+    EXPECT_TRUE(f.result.composition);
+    return f.result.composition ? *f.result.composition : solver::Composition{};
+  };
+  const solver::Composition quiet = sensor(still, DriftChoice::kDefault);
+  const auto off_nT = [&](const solver::Composition& c) {
+    return (c.sensor_M - quiet.sensor_M).norm() * 48000.0 + (c.sensor_b - quiet.sensor_b).norm();
+  };
+  const double with = off_nT(sensor(drifting, DriftChoice::kDefault));
+  const double without = off_nT(sensor(drifting, DriftChoice::kNone));
+  EXPECT_GT(without, 2.0 * with) << without << " vs corrected " << with;
 }
 
 TEST_F(DriftingRun, DriftReferenceWithoutReferenceSamplesIsRefused) {

@@ -46,6 +46,14 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
 
 // What the fit says about it: the correction applied and the readings it could not correct,
 // or, without a correction, a warning when the field moved more than the fit's residual noise.
+// The attitude model's readings of `phase` (and the scalar model's, which take their totals
+// from them) through the lab field: each one's lab_variation_nT is the smoothed reference's
+// mean over the step's sample times less its value when the run began (the site's field is the
+// field then). When the request and the session allow, as correct_pairs_for_drift.
+DriftOutcome vary_lab_field_for_drift(const db::Store& store, const db::SessionRecord& session,
+                                      const FitRequest& request, const std::string& phase,
+                                      std::vector<solver::OrientedReading>& readings);
+
 void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result);
 
 }  // namespace rig::app

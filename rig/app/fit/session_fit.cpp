@@ -206,25 +206,35 @@ solver::ReadingColumns pairs_of(const db::Store& store, int64_t session_id, bool
 }
 
 // The sensor's own calibration on the reference phase, composed after the carrier fit.
-void compose_sensor(const std::vector<db::StepRecord>& steps, int64_t session_id,
-                    const std::vector<solver::ReadingPair>& pairs, Model sensor_model,
+// The sensor's fit sees the lab field through the reference's variation (issue 28), as the
+// attitude model does.
+void compose_sensor(const db::Store& store, const db::SessionRecord& session,
+                    const FitRequest& request, const std::vector<db::StepRecord>& steps,
+                    const std::vector<solver::ReadingPair>& pairs,
                     const drivers::KinematicChain& chain, const solver::FitOptions& options,
                     solver::FitResult* carrier) {
+  const int64_t session_id = session.id;
+  const Model sensor_model = *request.compose;
   solver::FitOptions sensor_options = options;
   sensor_options.model = sensor_model;
   sensor_options.orthogonality.reset();
-  const auto readings = oriented_readings(steps, std::string(db::kReferencePhase), chain);
+  const std::string phase(db::kReferencePhase);
+  auto readings = oriented_readings(steps, phase, chain);
+  const DriftOutcome drift = vary_lab_field_for_drift(store, session, request, phase, readings);
   const double total_nT = options.lab_field->field_nT.norm();
   solver::FitResult sensor;
   if (sensor_model == Model::kAttitude) {
     sensor = solver::fit_attitude(readings, sensor_options, chain_text(chain));
   } else {
+    // Total only: each reading's total is that of the site's field plus the variation.
     std::vector<solver::ReadingPair> totals;
     for (const auto& r : readings)
-      totals.push_back(
-          solver::make_scalar_pair(r.label, r.set, r.attitude, total_nT, r.measured_nT));
+      totals.push_back(solver::make_scalar_pair(
+          r.label, r.set, r.attitude, (options.lab_field->field_nT + r.lab_variation_nT).norm(),
+          r.measured_nT));
     sensor = solver::fit(totals, sensor_options);
   }
+  add_drift_notes(drift, sensor);
   carrier->composition =
       solver::compose_corrections(sensor, *carrier, pairs, total_nT,
                                   name_of(session_id) + " reference phase, model " +
@@ -333,10 +343,12 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   std::vector<solver::Vec3> measured;  // attitude: the fit set's readings, for the coverage
   if (options.model == Model::kAttitude) {
     const std::string phase = choose_phase(steps, session_id, request.phase, db::kCarrierPhase);
-    const auto readings = oriented_readings(steps, phase, chain);
+    auto readings = oriented_readings(steps, phase, chain);
+    const DriftOutcome drift = vary_lab_field_for_drift(store, session, request, phase, readings);
     for (const auto& r : readings)
       if (r.set == solver::ReadingSet::kFit) measured.push_back(r.measured_nT);
     out.result = solver::fit_attitude(readings, options, chain_text(chain));
+    add_drift_notes(drift, out.result);
   } else {
     db::PairSource source;
     auto pairs = pairs_of(store, session_id, request.include_unstable, &source);
@@ -350,8 +362,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
       out.result.sphere_coverage = solver::direction_coverage(pairs, out.result.b);
     if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);
     if (request.compose) {
-      compose_sensor(steps, session_id, pairs.pairs(), *request.compose, chain, options,
-                     &out.result);
+      compose_sensor(store, session, request, steps, pairs.pairs(), chain, options, &out.result);
     }
   }
   out.result.lab_field_estimate = estimate;

@@ -254,6 +254,9 @@ struct OrientedReading {
   Attitude attitude;
   Mat3 rotation = Mat3::Identity();
   Vec3 measured_nT = Vec3::Zero();
+  // The lab field's variation at the reading's time, table frame (a reference magnetometer's,
+  // issue 28): the reading saw the lab field plus this.
+  Vec3 lab_variation_nT = Vec3::Zero();
 };
 
 // Model attitude: the affine fit of Fm = A F + b with F = R^T B_lab (options.lab_field, which

@@ -1,0 +1,43 @@
+// The attitude and scalar models through the lab field (drift_reference.h, issue 28 item 3):
+// F_i = R_i^T (B + d(t_i)), B the site's field, d the reference's variation since the run began.
+#include <cmath>
+
+#include "fit/drift_reference.h"
+
+namespace rig::app {
+
+DriftOutcome vary_lab_field_for_drift(const db::Store& store, const db::SessionRecord& session,
+                                      const FitRequest& request, const std::string& phase,
+                                      std::vector<solver::OrientedReading>& readings) {
+  std::optional<solver::SmoothedTrack> track;
+  DriftOutcome out = logged_reference(store, session, request, &track);
+  if (!out.logged || request.drift == DriftChoice::kNone) return out;
+  // The field when the run began: the smoothed track's first field (a gap at the start moves
+  // the baseline to the first sample the reference gave).
+  std::optional<solver::Vec3> baseline;
+  for (const auto& f : track->track.field_nT) {
+    if (f) {
+      baseline = *f;
+      break;
+    }
+  }
+  const StepSampleTimes times = step_times(store, session.id);
+  double variance_sum = 0.0;
+  int varied = 0;
+  for (auto& r : readings) {
+    const auto at = times.find({phase, r.label});
+    const auto mean = at == times.end() ? std::nullopt : solver::reference_mean(*track, at->second);
+    if (!mean) {
+      ++out.without_reference;
+      continue;
+    }
+    r.lab_variation_nT = mean->field_nT - *baseline;
+    variance_sum += mean->variance_nT2;
+    ++varied;
+  }
+  out.applied = true;
+  if (varied > 0) out.correction_sigma_nT = std::sqrt(variance_sum / varied);
+  return out;
+}
+
+}  // namespace rig::app
