@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <thread>
 
 #include "engine_fixture.h"
+#include "process.h"
 #include "rig/db/reference_samples.h"
 
 namespace rig::testing {
@@ -156,6 +160,78 @@ TEST_F(ReferenceOnSimulator, AReferenceThatDropsOutLeavesAGapAndMarksTheStepsInI
   const int steps = static_cast<int>(store_.steps(session).size());
   EXPECT_GE(reference_gap_events(session), steps - 3);
   EXPECT_LE(reference_gap_events(session), steps - 1);
+}
+
+// `rig run` killed with SIGKILL mid-run: every reference sample another process saw committed is
+// still there after the next command finds the dead run and after `rig resume`, and every step
+// committed has the reference's samples of its own sampling time (they commit in its
+// transaction, not at the end of the run).
+TEST_F(ReferenceOnSimulator, AKillNineLosesNoCommittedReferenceSample) {
+  const std::string rig_binary = RIG_BINARY;
+  const auto db_file = dir_ / "killed.db";
+  const auto rig = [&](std::vector<std::string> args) {
+    std::vector<std::string> argv{rig_binary,
+                                  "--db",
+                                  db_file.string(),
+                                  "--rig",
+                                  reference_rig_file(dir_),
+                                  "--endpoint",
+                                  "127.0.0.1:" + std::to_string(sim_->port())};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  };
+  const std::string speed = std::to_string(speed_);
+  // What a reader sees committed: the reference's sample times and the steps.
+  const auto committed = [&](std::set<int64_t>* times, std::size_t* steps) {
+    try {
+      const db::Store reader(db_file, db::Database::Mode::kReadOnly);
+      for (const auto& r : db::reference_samples(reader, 1)) times->insert(r.time_us);
+      *steps = reader.steps(1).size();
+    } catch (const std::exception&) {  // not created yet, or no session 1 yet
+    }
+  };
+  std::set<int64_t> seen;
+  {
+    ChildProcess run(rig({"run", std::string(RIG_PROCEDURES_DIR) + "/sphere24.toml", "--yes",
+                          "--time-scale", speed}),
+                     dir_.path());
+    std::size_t steps = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (steps < 6 && run.running() && std::chrono::steady_clock::now() < deadline) {
+      committed(&seen, &steps);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_TRUE(run.running()) << read_text(dir_ / "child.stderr");
+    run.kill(SIGKILL);
+    EXPECT_EQ(run.wait(), 128 + SIGKILL);
+  }
+  ASSERT_FALSE(seen.empty());
+  const auto still_there = [&](const char* when) {
+    std::set<int64_t> now;
+    std::size_t steps = 0;
+    committed(&now, &steps);
+    for (const int64_t t : seen) EXPECT_TRUE(now.count(t)) << when << ": sample at " << t;
+  };
+  // The next command finds the dead run and marks it interrupted.
+  const ProcessResult listed = run_process(rig({"sessions"}));
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  still_there("after the dead run was found");
+  {
+    const db::Store reader(db_file, db::Database::Mode::kReadOnly);
+    ASSERT_EQ(reader.session(1).status, db::SessionStatus::kInterrupted);
+    const auto samples = db::reference_samples(reader, 1);
+    for (const auto& step : reader.steps(1)) {
+      const int64_t from = utc_us(*step.started);
+      const int64_t to = utc_us(step.finished.value_or(*step.started)) + 1000;  // ms text
+      const auto in_step = std::count_if(samples.begin(), samples.end(), [&](const auto& r) {
+        return r.field_nT && r.time_us >= from && r.time_us <= to;
+      });
+      EXPECT_GT(in_step, 0) << step.phase << " " << step.label;
+    }
+  }
+  const ProcessResult resumed = run_process(rig({"resume", "1", "--yes", "--time-scale", speed}));
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  still_there("after resume");
 }
 
 }  // namespace
