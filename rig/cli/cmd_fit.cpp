@@ -74,6 +74,8 @@ int run_fit(const GlobalOptions& global, const FitArgs& args) {
     std::cerr << "rig: fit " << report.fit.id << " stored REJECTED: export refuses it\n";
   for (const auto& w : app::verdict_warnings(report.fit.result))
     std::cerr << "rig: warning: " << w << '\n';
+  if (const auto w = app::uncorrected_drift_warning(report.fit.result))
+    std::cerr << "rig: warning: " << *w << '\n';
   if (global.json)
     app::write_report_json(report, std::cout);
   else

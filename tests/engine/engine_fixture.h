@@ -25,7 +25,8 @@ struct SimDevice {
   std::string profile_file;  // empty: the shipped default profile
   std::chrono::milliseconds status_refresh{0};
   bool wrap_continuous = false;
-  double speed = kSpeed;  // 1: the rig's own time, for what a person waits for (issue 26)
+  double speed = kSpeed;           // 1: the rig's own time, for what a person waits for (issue 26)
+  drivers::LabDriftOptions drift{};  // the lab field's drift (issue 28)
 };
 
 class EngineOnSimulator : public ::testing::Test {
@@ -42,6 +43,7 @@ class EngineOnSimulator : public ::testing::Test {
                                                   : drivers::load_profile(device.profile_file);
     options.status_refresh = device.status_refresh;
     options.wrap_continuous = device.wrap_continuous;
+    options.drift = device.drift;
     options.port = 0;
     options.speed = device.speed;
     speed_ = device.speed;

@@ -234,5 +234,39 @@ TEST_F(ReferenceOnSimulator, AKillNineLosesNoCommittedReferenceSample) {
   still_there("after resume");
 }
 
+// On a drifting day `rig fit --drift none` says on stderr that the field moved more than the
+// noise and no correction was applied; the corrected fit does not.
+TEST_F(ReferenceOnSimulator, AFitWithoutTheCorrectionWarnsOnStderrThatTheFieldMoved) {
+  SimDevice device;
+  device.profile_file = reference_rig_file(dir_);
+  device.drift.walk_nt_per_sqrt_min = 20.0;
+  start_simulator({}, drivers::default_truth(), device);
+  const auto db_file = dir_ / "drifting.db";
+  const auto rig = [&](std::vector<std::string> args) {
+    std::vector<std::string> argv{RIG_BINARY,
+                                  "--db",
+                                  db_file.string(),
+                                  "--rig",
+                                  device.profile_file,
+                                  "--endpoint",
+                                  "127.0.0.1:" + std::to_string(sim_->port())};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return run_process(argv);
+  };
+  const ProcessResult run = rig({"run", std::string(RIG_PROCEDURES_DIR) + "/paper.toml", "--yes",
+                                 "--time-scale", std::to_string(speed_)});
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string warning = "no correction was applied";
+  const ProcessResult uncorrected = rig({"fit", "1", "--dry-run", "--drift", "none"});
+  ASSERT_EQ(uncorrected.status, 0) << uncorrected.err;
+  EXPECT_NE(uncorrected.err.find("rig: warning: the field moved"), std::string::npos)
+      << uncorrected.err;
+  EXPECT_NE(uncorrected.err.find(warning), std::string::npos) << uncorrected.err;
+  EXPECT_NE(uncorrected.out.find(warning), std::string::npos);  // and in the report
+  const ProcessResult corrected = rig({"fit", "1", "--dry-run"});
+  ASSERT_EQ(corrected.status, 0) << corrected.err;
+  EXPECT_EQ(corrected.err.find(warning), std::string::npos) << corrected.err;
+}
+
 }  // namespace
 }  // namespace rig::testing

@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <string_view>
 
 #include "common/iso_time.h"
 #include "rig/db/reference_samples.h"
@@ -14,6 +15,8 @@
 namespace rig::app {
 
 namespace {
+
+constexpr std::string_view kMovedUncorrected = "the field moved ";
 
 std::string nt(double value, int decimals = 1) {
   char text[32];
@@ -123,11 +126,17 @@ void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result) {
   // in the fit.
   const double noise = result.fit_set.after.rms;
   if (drift.moved_nT > noise) {
-    result.warnings.push_back("the field moved " + nt(drift.moved_nT) +
+    result.warnings.push_back(std::string(kMovedUncorrected) + nt(drift.moved_nT) +
                               " nT over the run, more than the noise (" + nt(noise) +
                               " nT RMS after the fit), and no correction was applied "
                               "(--drift none)");
   }
+}
+
+std::optional<std::string> uncorrected_drift_warning(const solver::FitResult& result) {
+  for (const auto& w : result.warnings)
+    if (w.starts_with(kMovedUncorrected)) return w;
+  return std::nullopt;
 }
 
 }  // namespace rig::app

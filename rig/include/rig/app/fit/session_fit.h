@@ -69,6 +69,10 @@ void check_fit_sources(const db::Store& store, const procedures::Procedure& proc
 // the data cannot determine the model, db::NotFound for unknown sessions.
 SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequest& request);
 
+// The fit's warning that the lab field moved more than the noise over the run and no drift
+// correction was applied (issue 28), for the front ends to say on their own (rig fit's stderr).
+std::optional<std::string> uncorrected_drift_warning(const solver::FitResult& result);
+
 // "+z,+x,+y" <-> chain; nullopt when malformed.
 std::optional<drivers::KinematicChain> parse_chain(const std::string& text);
 std::string chain_text(const drivers::KinematicChain& chain);
