@@ -64,6 +64,28 @@ class DriftingRun : public ::testing::Test {
     return fit_session(store_, id, request);
   }
 
+  // A strong walk and a 40 nT lift of a minute, early in the run.
+  static drivers::LabDriftOptions walk_and_lift() {
+    drivers::LabDriftOptions drift;
+    drift.walk_nt_per_sqrt_min = 20.0;
+    drift.disturbances.push_back({30.0, 60.0, Eigen::Vector3d(40.0, -20.0, 10.0)});
+    return drift;
+  }
+
+  // The drifting day's fit with the correction within the noise of the still day's (a few nT of
+  // test RMS from 1.5 nT samples); without it, measurably off (it carries the drift).
+  static void expect_recovered(const SessionFit& corrected, const SessionFit& uncorrected,
+                               const SessionFit& quiet) {
+    ASSERT_TRUE(corrected.result.test_set && uncorrected.result.test_set && quiet.result.test_set);
+    const double with = corrected.result.test_set->after.rms;
+    const double without = uncorrected.result.test_set->after.rms;
+    const double clean = quiet.result.test_set->after.rms;
+    EXPECT_LT(with, 2.0 * clean + 1.0) << with << " vs still " << clean;
+    EXPECT_GT(without, 2.0 * with) << without << " vs corrected " << with;
+    EXPECT_LT((corrected.result.b - quiet.result.b).norm(),
+              0.5 * (uncorrected.result.b - quiet.result.b).norm());
+  }
+
   static bool says(const solver::FitResult& r, const std::string& words) {
     for (const auto& w : r.warnings)
       if (w.find(words) != std::string::npos) return true;
@@ -95,25 +117,14 @@ TEST_F(DriftingRun, TheReferenceTakesTheDriftOutOfThePairedFit) {
 
   const int64_t still = run_paper({});
   const SessionFit quiet = fit(still, DriftChoice::kDefault);
-  ASSERT_TRUE(corrected.result.test_set && uncorrected.result.test_set && quiet.result.test_set);
-  const double with = corrected.result.test_set->after.rms;
-  const double without = uncorrected.result.test_set->after.rms;
-  const double clean = quiet.result.test_set->after.rms;
-  // Within the noise of the still day's fit (a few nT of test RMS from 1.5 nT samples); the
-  // uncorrected one carries the walk between the two phases.
-  EXPECT_LT(with, 2.0 * clean + 1.0) << with << " vs still " << clean;
-  EXPECT_GT(without, 2.0 * with) << without << " vs corrected " << with;
-  EXPECT_LT((corrected.result.b - quiet.result.b).norm(),
-            0.5 * (uncorrected.result.b - quiet.result.b).norm());
+  expect_recovered(corrected, uncorrected, quiet);
 }
 
 // The attitude model through the lab field (the site's field plus the reference's variation at
 // each reading's time): on a drifting day it recovers what the still day gives, within the
 // noise; without the variation it is measurably off.
 TEST_F(DriftingRun, TheAttitudeModelSeesTheLabFieldThroughTheReference) {
-  drivers::LabDriftOptions drift;
-  drift.walk_nt_per_sqrt_min = 20.0;
-  drift.disturbances.push_back({30.0, 60.0, Eigen::Vector3d(40.0, -20.0, 10.0)});
+  const drivers::LabDriftOptions drift = walk_and_lift();
   const int64_t drifting = run_procedure("attitude24", drift);
   const SessionFit corrected = fit(drifting, DriftChoice::kDefault, solver::Model::kAttitude);
   const SessionFit uncorrected = fit(drifting, DriftChoice::kNone, solver::Model::kAttitude);
@@ -121,22 +132,13 @@ TEST_F(DriftingRun, TheAttitudeModelSeesTheLabFieldThroughTheReference) {
   EXPECT_TRUE(says(uncorrected.result, "no correction was applied"));
   const int64_t still = run_procedure("attitude24", {});
   const SessionFit quiet = fit(still, DriftChoice::kDefault, solver::Model::kAttitude);
-  ASSERT_TRUE(corrected.result.test_set && uncorrected.result.test_set && quiet.result.test_set);
-  const double with = corrected.result.test_set->after.rms;
-  const double without = uncorrected.result.test_set->after.rms;
-  const double clean = quiet.result.test_set->after.rms;
-  EXPECT_LT(with, 2.0 * clean + 1.0) << with << " vs still " << clean;
-  EXPECT_GT(without, 2.0 * with) << without << " vs corrected " << with;
-  EXPECT_LT((corrected.result.b - quiet.result.b).norm(),
-            0.5 * (uncorrected.result.b - quiet.result.b).norm());
+  expect_recovered(corrected, uncorrected, quiet);
 }
 
 // The scalar model (the site's total only) as the sensor's fit of a composition: each reading's
 // total is |B + d(t)|.
 TEST_F(DriftingRun, TheScalarModelSeesTheLabFieldsTotalThroughTheReference) {
-  drivers::LabDriftOptions drift;
-  drift.walk_nt_per_sqrt_min = 20.0;
-  drift.disturbances.push_back({30.0, 60.0, Eigen::Vector3d(40.0, -20.0, 10.0)});
+  const drivers::LabDriftOptions drift = walk_and_lift();
   // sphere24: 18 fit attitudes, for the scalar model's 9 unknowns.
   const int64_t drifting = run_procedure("sphere24", drift);
   const int64_t still = run_procedure("sphere24", {});

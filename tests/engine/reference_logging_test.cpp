@@ -68,6 +68,20 @@ class ReferenceOnSimulator : public EngineOnSimulator {
     return static_cast<int64_t>(timegm(&tm)) * 1'000'000 + ms * 1000;
   }
 
+  // `rig` as a process on `db` against the simulator, with the reference rig's profile.
+  std::vector<std::string> rig_argv(const std::filesystem::path& db,
+                                    const std::vector<std::string>& args) const {
+    std::vector<std::string> argv{RIG_BINARY,
+                                  "--db",
+                                  db.string(),
+                                  "--rig",
+                                  reference_rig_file(dir_),
+                                  "--endpoint",
+                                  "127.0.0.1:" + std::to_string(sim_->port())};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
+
   int reference_gap_events(int64_t session) {
     int n = 0;
     for (const auto& e : store_.events(session)) n += e.kind == procedures::kReferenceGapEvent;
@@ -167,19 +181,8 @@ TEST_F(ReferenceOnSimulator, AReferenceThatDropsOutLeavesAGapAndMarksTheStepsInI
 // committed has the reference's samples of its own sampling time (they commit in its
 // transaction, not at the end of the run).
 TEST_F(ReferenceOnSimulator, AKillNineLosesNoCommittedReferenceSample) {
-  const std::string rig_binary = RIG_BINARY;
   const auto db_file = dir_ / "killed.db";
-  const auto rig = [&](std::vector<std::string> args) {
-    std::vector<std::string> argv{rig_binary,
-                                  "--db",
-                                  db_file.string(),
-                                  "--rig",
-                                  reference_rig_file(dir_),
-                                  "--endpoint",
-                                  "127.0.0.1:" + std::to_string(sim_->port())};
-    argv.insert(argv.end(), args.begin(), args.end());
-    return argv;
-  };
+  const auto rig = [&](std::vector<std::string> args) { return rig_argv(db_file, args); };
   const std::string speed = std::to_string(speed_);
   // What a reader sees committed: the reference's sample times and the steps.
   const auto committed = [&](std::set<int64_t>* times, std::size_t* steps) {
@@ -243,15 +246,7 @@ TEST_F(ReferenceOnSimulator, AFitWithoutTheCorrectionWarnsOnStderrThatTheFieldMo
   start_simulator({}, drivers::default_truth(), device);
   const auto db_file = dir_ / "drifting.db";
   const auto rig = [&](std::vector<std::string> args) {
-    std::vector<std::string> argv{RIG_BINARY,
-                                  "--db",
-                                  db_file.string(),
-                                  "--rig",
-                                  device.profile_file,
-                                  "--endpoint",
-                                  "127.0.0.1:" + std::to_string(sim_->port())};
-    argv.insert(argv.end(), args.begin(), args.end());
-    return run_process(argv);
+    return run_process(rig_argv(db_file, args));
   };
   const ProcessResult run = rig({"run", std::string(RIG_PROCEDURES_DIR) + "/paper.toml", "--yes",
                                  "--time-scale", std::to_string(speed_)});
