@@ -74,14 +74,18 @@ class DriftingRun : public ::testing::Test {
 
   // The drifting day's fit with the correction within the noise of the still day's (a few nT of
   // test RMS from 1.5 nT samples); without it, measurably off (it carries the drift).
+  // b only for the paired model: the attitude model takes the site's field as the field when
+  // the run began, and the simulator's walk between its power-on and the run's first step
+  // (seconds, timing-dependent) moves that baseline by some nT.
   static void expect_recovered(const SessionFit& corrected, const SessionFit& uncorrected,
-                               const SessionFit& quiet) {
+                               const SessionFit& quiet, bool compare_b = true) {
     ASSERT_TRUE(corrected.result.test_set && uncorrected.result.test_set && quiet.result.test_set);
     const double with = corrected.result.test_set->after.rms;
     const double without = uncorrected.result.test_set->after.rms;
     const double clean = quiet.result.test_set->after.rms;
     EXPECT_LT(with, 2.0 * clean + 1.0) << with << " vs still " << clean;
     EXPECT_GT(without, 2.0 * with) << without << " vs corrected " << with;
+    if (!compare_b) return;
     EXPECT_LT((corrected.result.b - quiet.result.b).norm(),
               0.5 * (uncorrected.result.b - quiet.result.b).norm());
   }
@@ -132,7 +136,7 @@ TEST_F(DriftingRun, TheAttitudeModelSeesTheLabFieldThroughTheReference) {
   EXPECT_TRUE(says(uncorrected.result, "no correction was applied"));
   const int64_t still = run_procedure("attitude24", {});
   const SessionFit quiet = fit(still, DriftChoice::kDefault, solver::Model::kAttitude);
-  expect_recovered(corrected, uncorrected, quiet);
+  expect_recovered(corrected, uncorrected, quiet, /*compare_b=*/false);
 }
 
 // The scalar model (the site's total only) as the sensor's fit of a composition: each reading's
