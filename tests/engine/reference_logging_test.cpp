@@ -5,10 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <fstream>
+#include <set>
 #include <sstream>
+#include <thread>
 
 #include "engine_fixture.h"
+#include "process.h"
 #include "rig/db/reference_samples.h"
 
 namespace rig::testing {
@@ -62,6 +66,20 @@ class ReferenceOnSimulator : public EngineOnSimulator {
     in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
     const int ms = std::stoi(iso.substr(20, 3));
     return static_cast<int64_t>(timegm(&tm)) * 1'000'000 + ms * 1000;
+  }
+
+  // `rig` as a process on `db` against the simulator, with the reference rig's profile.
+  std::vector<std::string> rig_argv(const std::filesystem::path& db,
+                                    const std::vector<std::string>& args) const {
+    std::vector<std::string> argv{RIG_BINARY,
+                                  "--db",
+                                  db.string(),
+                                  "--rig",
+                                  reference_rig_file(dir_),
+                                  "--endpoint",
+                                  "127.0.0.1:" + std::to_string(sim_->port())};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
   }
 
   int reference_gap_events(int64_t session) {
@@ -156,6 +174,93 @@ TEST_F(ReferenceOnSimulator, AReferenceThatDropsOutLeavesAGapAndMarksTheStepsInI
   const int steps = static_cast<int>(store_.steps(session).size());
   EXPECT_GE(reference_gap_events(session), steps - 3);
   EXPECT_LE(reference_gap_events(session), steps - 1);
+}
+
+// `rig run` killed with SIGKILL mid-run: every reference sample another process saw committed is
+// still there after the next command finds the dead run and after `rig resume`, and every step
+// committed has the reference's samples of its own sampling time (they commit in its
+// transaction, not at the end of the run).
+TEST_F(ReferenceOnSimulator, AKillNineLosesNoCommittedReferenceSample) {
+  const auto db_file = dir_ / "killed.db";
+  const auto rig = [&](std::vector<std::string> args) { return rig_argv(db_file, args); };
+  const std::string speed = std::to_string(speed_);
+  // What a reader sees committed: the reference's sample times and the steps.
+  const auto committed = [&](std::set<int64_t>* times, std::size_t* steps) {
+    try {
+      const db::Store reader(db_file, db::Database::Mode::kReadOnly);
+      for (const auto& r : db::reference_samples(reader, 1)) times->insert(r.time_us);
+      *steps = reader.steps(1).size();
+    } catch (const std::exception&) {  // not created yet, or no session 1 yet
+    }
+  };
+  std::set<int64_t> seen;
+  {
+    ChildProcess run(rig({"run", std::string(RIG_PROCEDURES_DIR) + "/sphere24.toml", "--yes",
+                          "--time-scale", speed}),
+                     dir_.path());
+    std::size_t steps = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (steps < 6 && run.running() && std::chrono::steady_clock::now() < deadline) {
+      committed(&seen, &steps);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_TRUE(run.running()) << read_text(dir_ / "child.stderr");
+    run.kill(SIGKILL);
+    EXPECT_EQ(run.wait(), 128 + SIGKILL);
+  }
+  ASSERT_FALSE(seen.empty());
+  const auto still_there = [&](const char* when) {
+    std::set<int64_t> now;
+    std::size_t steps = 0;
+    committed(&now, &steps);
+    for (const int64_t t : seen) EXPECT_TRUE(now.count(t)) << when << ": sample at " << t;
+  };
+  // The next command finds the dead run and marks it interrupted.
+  const ProcessResult listed = run_process(rig({"sessions"}));
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  still_there("after the dead run was found");
+  {
+    const db::Store reader(db_file, db::Database::Mode::kReadOnly);
+    ASSERT_EQ(reader.session(1).status, db::SessionStatus::kInterrupted);
+    const auto samples = db::reference_samples(reader, 1);
+    for (const auto& step : reader.steps(1)) {
+      const int64_t from = utc_us(*step.started);
+      const int64_t to = utc_us(step.finished.value_or(*step.started)) + 1000;  // ms text
+      const auto in_step = std::count_if(samples.begin(), samples.end(), [&](const auto& r) {
+        return r.field_nT && r.time_us >= from && r.time_us <= to;
+      });
+      EXPECT_GT(in_step, 0) << step.phase << " " << step.label;
+    }
+  }
+  const ProcessResult resumed = run_process(rig({"resume", "1", "--yes", "--time-scale", speed}));
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  still_there("after resume");
+}
+
+// On a drifting day `rig fit --drift none` says on stderr that the field moved more than the
+// noise and no correction was applied; the corrected fit does not.
+TEST_F(ReferenceOnSimulator, AFitWithoutTheCorrectionWarnsOnStderrThatTheFieldMoved) {
+  SimDevice device;
+  device.profile_file = reference_rig_file(dir_);
+  device.drift.walk_nt_per_sqrt_min = 20.0;
+  start_simulator({}, drivers::default_truth(), device);
+  const auto db_file = dir_ / "drifting.db";
+  const auto rig = [&](std::vector<std::string> args) {
+    return run_process(rig_argv(db_file, args));
+  };
+  const ProcessResult run = rig({"run", std::string(RIG_PROCEDURES_DIR) + "/paper.toml", "--yes",
+                                 "--time-scale", std::to_string(speed_)});
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string warning = "no correction was applied";
+  const ProcessResult uncorrected = rig({"fit", "1", "--dry-run", "--drift", "none"});
+  ASSERT_EQ(uncorrected.status, 0) << uncorrected.err;
+  EXPECT_NE(uncorrected.err.find("rig: warning: the field moved"), std::string::npos)
+      << uncorrected.err;
+  EXPECT_NE(uncorrected.err.find(warning), std::string::npos) << uncorrected.err;
+  EXPECT_NE(uncorrected.out.find(warning), std::string::npos);  // and in the report
+  const ProcessResult corrected = rig({"fit", "1", "--dry-run"});
+  ASSERT_EQ(corrected.status, 0) << corrected.err;
+  EXPECT_EQ(corrected.err.find(warning), std::string::npos) << corrected.err;
 }
 
 }  // namespace
