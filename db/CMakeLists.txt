@@ -11,6 +11,7 @@ add_library(rig_db
   src/store.cpp
   src/store_sessions.cpp
   src/store_steps.cpp
+  src/store_temperatures.cpp
   src/store_fits.cpp
   src/store_events.cpp
   src/store_batches.cpp

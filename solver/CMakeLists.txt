@@ -26,6 +26,7 @@ add_library(rig_solver
   src/allan.cpp
   src/drift.cpp
   src/thermal.cpp
+  src/thermal_fit.cpp
 )
 add_library(rig::solver ALIAS rig_solver)
 target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

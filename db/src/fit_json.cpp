@@ -174,6 +174,43 @@ json composition_json(const solver::Composition& c) {
           {"stages", stages}};
 }
 
+json cross_validation_json(const solver::ThermalCrossValidation& cv) {
+  json points = json::array();
+  for (const auto& p : cv.points)
+    points.push_back({{"point_C", number(p.point_c)}, {"after_rms_nT", number(p.after_rms_nT)}});
+  return {{"order", std::string(solver::to_string(cv.order))},
+          {"points", points},
+          {"rms_nT", number(cv.rms_nT)},
+          {"after_nT", numbers_json(cv.after_nT)}};
+}
+
+json thermal_json(const solver::ThermalResult& t) {
+  const solver::ThermalFit& f = t.fit;
+  return {{"order", std::string(solver::to_string(f.order))},
+          {"T0_C", number(f.t0_c)},
+          {"a", mat_json(f.a)},
+          {"b0", vec_json(f.b0)},
+          {"b1", vec_json(f.b1)},
+          {"b2", vec_json(f.b2)},
+          {"s1", vec_json(f.s1)},
+          {"a_se", mat_json(f.a_se)},
+          {"b0_se", vec_json(f.b0_se)},
+          {"b1_se", vec_json(f.b1_se)},
+          {"b2_se", vec_json(f.b2_se)},
+          {"s1_se", vec_json(f.s1_se)},
+          {"rms_nT", number(f.rms_nT)},
+          {"iterations", f.iterations},
+          {"condition_number", number(f.condition_number)},
+          {"points_C", numbers_json(t.points_c)},
+          {"min_C", number(t.min_c)},
+          {"max_C", number(t.max_c)},
+          {"choice",
+           {{"order", std::string(solver::to_string(t.choice.order))},
+            {"reason", t.choice.reason},
+            {"linear", optional(t.choice.linear, cross_validation_json)},
+            {"quadratic", optional(t.choice.quadratic, cross_validation_json)}}}};
+}
+
 json summary_json(const solver::SolverSummary& s) {
   return {{"algorithm", s.algorithm},           {"termination", s.termination},
           {"iterations", s.iterations},         {"initial_cost", number(s.initial_cost)},
@@ -406,6 +443,51 @@ Eigen::MatrixXd get_square(const json& j, std::size_t size) {
   return m;
 }
 
+solver::ThermalOrder get_thermal_order(const json& j) {
+  const auto order = solver::thermal_order_from_string(j.get<std::string>());
+  if (!order) fail("unknown thermal order " + j.dump());
+  return *order;
+}
+
+solver::ThermalCrossValidation get_cross_validation(const json& j) {
+  solver::ThermalCrossValidation cv;
+  cv.order = get_thermal_order(j.at("order"));
+  for (const auto& p : j.at("points"))
+    cv.points.push_back({number_at(p, "point_C"), number_at(p, "after_rms_nT")});
+  cv.rms_nT = number_at(j, "rms_nT");
+  cv.after_nT = get_numbers(j.at("after_nT"));
+  return cv;
+}
+
+solver::ThermalResult get_thermal(const json& j) {
+  solver::ThermalResult t;
+  solver::ThermalFit& f = t.fit;
+  f.order = get_thermal_order(j.at("order"));
+  f.t0_c = number_at(j, "T0_C");
+  f.a = get_mat(j.at("a"));
+  f.b0 = get_vec(j.at("b0"));
+  f.b1 = get_vec(j.at("b1"));
+  f.b2 = get_vec(j.at("b2"));
+  f.s1 = get_vec(j.at("s1"));
+  f.a_se = get_mat(j.at("a_se"));
+  f.b0_se = get_vec(j.at("b0_se"));
+  f.b1_se = get_vec(j.at("b1_se"));
+  f.b2_se = get_vec(j.at("b2_se"));
+  f.s1_se = get_vec(j.at("s1_se"));
+  f.rms_nT = number_at(j, "rms_nT");
+  f.iterations = j.at("iterations").get<int>();
+  f.condition_number = number_at(j, "condition_number");
+  t.points_c = get_numbers(j.at("points_C"));
+  t.min_c = number_at(j, "min_C");
+  t.max_c = number_at(j, "max_C");
+  const json& c = j.at("choice");
+  t.choice.order = get_thermal_order(c.at("order"));
+  t.choice.reason = c.at("reason").get<std::string>();
+  if (present(c, "linear")) t.choice.linear = get_cross_validation(c.at("linear"));
+  if (present(c, "quadratic")) t.choice.quadratic = get_cross_validation(c.at("quadratic"));
+  return t;
+}
+
 solver::FitResult get_result(const json& j) {
   if (!j.is_object()) fail("a fit result must be an object, found " + j.dump());
   solver::FitResult r;
@@ -442,6 +524,7 @@ solver::FitResult get_result(const json& j) {
   if (present(j, "lab_field_estimate")) {
     r.lab_field_estimate = get_lab_field_estimate(j.at("lab_field_estimate"));
   }
+  if (present(j, "thermal")) r.thermal = get_thermal(j.at("thermal"));  // issue 31
   return r;
 }
 
@@ -460,24 +543,28 @@ solver::FitOptions get_options(const json& j) {
   o.k_folds = j.at("k_folds").get<int>();
   o.condition_warning = number_at(j, "condition_warning");
   o.max_iterations = j.at("max_iterations").get<int>();
+  if (present(j, "thermal")) o.thermal = get_thermal_order(j.at("thermal"));
   return o;
 }
 
 }  // namespace
 
 json to_json(const solver::FitOptions& options) {
-  return {{"model", std::string(to_string(options.model))},
-          {"loss", std::string(to_string(options.loss))},
-          {"loss_scale_nT", number(options.loss_scale_nT)},
-          {"outlier_threshold", number(options.outlier_threshold)},
-          {"orthogonality", optional(options.orthogonality, mat_json)},
-          {"orthogonality_source", options.orthogonality_source},
-          {"lab_field", optional(options.lab_field, lab_field_json)},
-          {"cross_validate", options.cross_validate},
-          {"leave_one_out_max", options.leave_one_out_max},
-          {"k_folds", options.k_folds},
-          {"condition_warning", number(options.condition_warning)},
-          {"max_iterations", options.max_iterations}};
+  json out = {{"model", std::string(to_string(options.model))},
+              {"loss", std::string(to_string(options.loss))},
+              {"loss_scale_nT", number(options.loss_scale_nT)},
+              {"outlier_threshold", number(options.outlier_threshold)},
+              {"orthogonality", optional(options.orthogonality, mat_json)},
+              {"orthogonality_source", options.orthogonality_source},
+              {"lab_field", optional(options.lab_field, lab_field_json)},
+              {"cross_validate", options.cross_validate},
+              {"leave_one_out_max", options.leave_one_out_max},
+              {"k_folds", options.k_folds},
+              {"condition_warning", number(options.condition_warning)},
+              {"max_iterations", options.max_iterations}};
+  // Only when asked for: a fit at one temperature writes as it did before issue 31.
+  if (options.thermal) out["thermal"] = std::string(solver::to_string(*options.thermal));
+  return out;
 }
 
 json to_json(const solver::FitResult& result, bool with_readings) {
@@ -515,6 +602,7 @@ json to_json(const solver::FitResult& result, bool with_readings) {
   if (!with_readings) out.erase("readings");
   // Only when there is one: a fit stored before the covariance was kept writes as it did.
   if (result.covariance) out["covariance"] = square_json(*result.covariance);
+  if (result.thermal) out["thermal"] = thermal_json(*result.thermal);
   return out;
 }
 

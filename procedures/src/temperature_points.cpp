@@ -14,6 +14,16 @@ std::string point_label(const std::string& label, double point_c) {
   return out.str();
 }
 
+std::optional<double> label_point(const std::string& label) {
+  const auto at = label.rfind('@');
+  if (at == std::string::npos || label.size() < at + 3 || label.back() != 'C') return std::nullopt;
+  const std::string number = label.substr(at + 1, label.size() - at - 2);
+  std::istringstream in(number);
+  double point = 0.0;
+  if (!(in >> point) || !in.eof()) return std::nullopt;
+  return point;
+}
+
 double soak_estimate_s(const drivers::ChamberProfile& chamber, double from_c, double to_c,
                        const drivers::SoakRule& rule) {
   // The same model as the simulator's chamber (a ramp-limited target, the air lagging it, the

@@ -1,5 +1,6 @@
 // rig fit ID [--model] [--loss] [--loss-scale NT] [--orthogonality FILE | --orthogonality-from S]
 //            [--lab-field X,Y,Z | --lab-field-from S] [--phase P] [--chain L,L,L] [--compose M]
+//            [--thermal linear|quadratic] [--test-session S]
 // rig report ID [--fit N]
 #include <iostream>
 #include <memory>
@@ -159,6 +160,14 @@ void register_fit(Commands& commands) {
                   "logged through the run; the default when it logged) or none (fit as if the "
                   "field stood still)")
       ->check(CLI::IsMember({"reference", "none"}));
+  cmd->add_option("--thermal", args->thermal,
+                  "Fit across temperature (issue 31): the offsets (linear or quadratic) and the "
+                  "scale (linear) as polynomials in T - T0 over every temperature point, "
+                  "cross-validated leaving one point out (affine and attitude models)")
+      ->check(CLI::IsMember({"linear", "quadratic"}));
+  cmd->add_option("--test-session", args->test_session,
+                  "Also evaluate the fit on this session's readings (at their temperatures): "
+                  "they become the test set");
   cmd->add_flag("--include-unstable", args->include_unstable,
                 "Also fit steps stored unstable (left out by default)");
   cmd->add_option("--phase", args->phase,

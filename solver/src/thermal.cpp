@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "rig/solver/data_error.h"
+#include "rig/solver/thermal_fit.h"
 
 namespace rig::solver {
 
@@ -25,46 +26,59 @@ struct AxisFit {
   Eigen::VectorXd se;
   double rss = 0.0;
   int iterations = 0;
+  double condition_number = 0.0;
 };
+
+// The residuals r and the Jacobian j of one axis' model at parameters p.
+void linearise(const std::vector<ThermalReading>& readings, Eigen::Index axis, int order, double t0,
+               const Eigen::VectorXd& p, Eigen::MatrixXd& j, Eigen::VectorXd& r) {
+  const Eigen::Index n = static_cast<Eigen::Index>(readings.size());
+  j.resize(n, 5 + order);
+  r.resize(n);
+  for (Eigen::Index m = 0; m < n; ++m) {
+    const ThermalReading& x = readings[static_cast<std::size_t>(m)];
+    const double dt = x.temperature_c - t0;
+    const double af = p.head<3>().dot(x.reference_nT);
+    const double g = 1.0 + p(3) * dt;
+    j.row(m).head<3>() = g * x.reference_nT.transpose();
+    j(m, 3) = dt * af;
+    j(m, 4) = 1.0;
+    j(m, 5) = dt;
+    if (order == 2) j(m, 6) = dt * dt;
+    double model = g * af + p(4) + p(5) * dt;
+    if (order == 2) model += p(6) * dt * dt;
+    r(m) = x.measured_nT(axis) - model;
+  }
+}
+
+// s^2 (J^T J)^-1 at the solution.
+Eigen::MatrixXd axis_covariance(const Eigen::MatrixXd& j, const Eigen::VectorXd& r) {
+  const double variance = r.squaredNorm() / static_cast<double>(j.rows() - j.cols());
+  return (j.transpose() * j).inverse() * variance;
+}
 
 AxisFit fit_axis(const std::vector<ThermalReading>& readings, Eigen::Index axis, int order,
                  double t0) {
-  const Eigen::Index n = static_cast<Eigen::Index>(readings.size());
   const Eigen::Index k = 5 + order;
   Eigen::VectorXd p = Eigen::VectorXd::Zero(k);
-  Eigen::MatrixXd j(n, k);
-  Eigen::VectorXd r(n);
+  Eigen::MatrixXd j;
+  Eigen::VectorXd r;
   AxisFit out;
-  // The residuals and the Jacobian at p.
-  const auto linearise = [&] {
-    for (Eigen::Index m = 0; m < n; ++m) {
-      const ThermalReading& x = readings[static_cast<std::size_t>(m)];
-      const double dt = x.temperature_c - t0;
-      const double af = p.head<3>().dot(x.reference_nT);
-      const double g = 1.0 + p(3) * dt;
-      j.row(m).head<3>() = g * x.reference_nT.transpose();
-      j(m, 3) = dt * af;
-      j(m, 4) = 1.0;
-      j(m, 5) = dt;
-      if (order == 2) j(m, 6) = dt * dt;
-      double model = g * af + p(4) + p(5) * dt;
-      if (order == 2) model += p(6) * dt * dt;
-      r(m) = x.measured_nT(axis) - model;
-    }
-  };
   for (int it = 0; it < kMaxIterations; ++it) {
-    linearise();
+    linearise(readings, axis, order, t0, p, j, r);
     const Eigen::VectorXd step = j.colPivHouseholderQr().solve(r);
     p += step;
     out.iterations = it + 1;
     if (step.cwiseAbs().maxCoeff() < 1e-13 * (1.0 + p.cwiseAbs().maxCoeff())) break;
   }
-  linearise();  // at the solution
+  linearise(readings, axis, order, t0, p, j, r);  // at the solution
   out.rss = r.squaredNorm();
-  const double variance = out.rss / static_cast<double>(n - k);
-  const Eigen::MatrixXd cov = (j.transpose() * j).inverse() * variance;
-  out.se = cov.diagonal().cwiseSqrt();
+  out.se = axis_covariance(j, r).diagonal().cwiseSqrt();
   out.p = p;
+  const Eigen::VectorXd norms = j.colwise().norm();
+  const Eigen::VectorXd sv =
+      Eigen::JacobiSVD<Eigen::MatrixXd>(j * norms.cwiseInverse().asDiagonal()).singularValues();
+  out.condition_number = sv(0) / sv(sv.size() - 1);
   return out;
 }
 
@@ -105,6 +119,8 @@ ThermalFit fit_thermal(const std::vector<ThermalReading>& readings, ThermalOrder
     fit.b0(i) = f.p(4);
     fit.b1(i) = f.p(5);
     fit.s1_se(i) = f.se(3);
+    fit.a_se.row(i) = f.se.head<3>().transpose();
+    fit.b0_se(i) = f.se(4);
     fit.b1_se(i) = f.se(5);
     if (q == 2) {
       fit.b2(i) = f.p(6);
@@ -112,6 +128,7 @@ ThermalFit fit_thermal(const std::vector<ThermalReading>& readings, ThermalOrder
     }
     rss += f.rss;
     fit.iterations = std::max(fit.iterations, f.iterations);
+    fit.condition_number = std::max(fit.condition_number, f.condition_number);
   }
   fit.rms_nT = std::sqrt(rss / (3.0 * static_cast<double>(readings.size())));
   return fit;
@@ -123,13 +140,22 @@ ThermalCrossValidation cross_validate_thermal(const std::vector<ThermalReading>&
   cv.order = order;
   double sum = 0.0;
   std::size_t count = 0;
+  cv.after_nT.assign(readings.size(), 0.0);
   for (double point : points_of(readings)) {
-    std::vector<ThermalReading> rest, out;
-    for (const auto& r : readings) (r.point_c == point ? out : rest).push_back(r);
+    std::vector<ThermalReading> rest;
+    std::vector<std::size_t> out;
+    for (std::size_t m = 0; m < readings.size(); ++m) {
+      if (readings[m].point_c == point)
+        out.push_back(m);
+      else
+        rest.push_back(readings[m]);
+    }
     const ThermalFit fit = fit_thermal(rest, order, t0_c);
     double point_sum = 0.0;
-    for (const auto& r : out) {
+    for (std::size_t m : out) {
+      const ThermalReading& r = readings[m];
       const double e = fit.correct(r.measured_nT, r.temperature_c).norm() - r.reference_nT.norm();
+      cv.after_nT[m] = e;
       point_sum += e * e;
     }
     cv.points.push_back({point, std::sqrt(point_sum / static_cast<double>(out.size()))});
@@ -174,6 +200,39 @@ ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, 
   }
   choice.reason = why.str();
   return choice;
+}
+
+Eigen::MatrixXd thermal_covariance(const std::vector<ThermalReading>& readings,
+                                   const ThermalFit& fit) {
+  const int q = static_cast<int>(fit.order);
+  const Eigen::Index k = 5 + q;
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(3 * k, 3 * k);
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    Eigen::VectorXd p(k);
+    p.head<6>() << fit.a.row(i).transpose(), fit.s1(i), fit.b0(i), fit.b1(i);
+    if (q == 2) p(6) = fit.b2(i);
+    Eigen::MatrixXd j;
+    Eigen::VectorXd r;
+    linearise(readings, i, q, fit.t0_c, p, j, r);
+    const Eigen::MatrixXd c = axis_covariance(j, r);
+    // Where the axis' [a0 a1 a2 s1 b0 b1 (b2)] sit in fit_thermal_model's parameters: A
+    // row-major, then b0, b1, (b2) and s1, each three (one per axis).
+    const Eigen::Index s1_at = 12 + 3 * q + i;
+    const Eigen::Index at[7] = {3 * i, 3 * i + 1, 3 * i + 2, s1_at, 9 + i, 12 + i, 15 + i};
+    for (Eigen::Index a = 0; a < k; ++a)
+      for (Eigen::Index b = 0; b < k; ++b) cov(at[a], at[b]) = c(a, b);
+  }
+  return cov;
+}
+
+std::string_view to_string(ThermalOrder order) {
+  return order == ThermalOrder::kQuadratic ? "quadratic" : "linear";
+}
+
+std::optional<ThermalOrder> thermal_order_from_string(std::string_view text) {
+  if (text == "linear") return ThermalOrder::kLinear;
+  if (text == "quadratic") return ThermalOrder::kQuadratic;
+  return std::nullopt;
 }
 
 }  // namespace rig::solver

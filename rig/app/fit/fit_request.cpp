@@ -61,6 +61,10 @@ FitRequest request_from(const FitChoices& args, const db::SessionRecord& session
   request.include_unstable = args.include_unstable;
   if (args.drift)
     request.drift = *args.drift == "none" ? DriftChoice::kNone : DriftChoice::kReference;
+  if (args.thermal)
+    options.thermal =
+        named(solver::thermal_order_from_string(*args.thermal), "--thermal", *args.thermal);
+  request.test_session = args.test_session;
   if (!args.chain.empty()) {
     request.chain = parse_chain(args.chain);
     if (!request.chain)
@@ -99,6 +103,13 @@ void refuse_unused_options(const FitChoices& args, const FitRequest& request) {
       model != solver::Model::kAffine && !attitude)
     refuse(args.orthogonality_from ? "--orthogonality-from" : "--orthogonality",
            "by --model affine and --model attitude (the decomposition K = A C^-1)");
+  // The scalar model's thermal form is not built yet: refused rather than fitted at one T.
+  if (request.options.thermal && model != solver::Model::kAffine && !attitude)
+    refuse("--thermal", "by --model affine and --model attitude");
+  if (request.options.thermal && request.compose)
+    refuse("--thermal", "without --compose (the composed correction has no thermal form)");
+  if (args.test_session && model != solver::Model::kAffine && !attitude)
+    refuse("--test-session", "by --model affine and --model attitude");
 }
 
 }  // namespace

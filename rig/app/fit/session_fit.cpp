@@ -7,11 +7,13 @@
 #include <stdexcept>
 
 #include "fit/drift_reference.h"
+#include "fit/thermal_session.h"
 #include "rig/app/common/text_escape.h"
 #include "rig/drivers/kinematics.h"
 #include "rig/procedures/plane_scan.h"
 #include "rig/solver/coverage.h"
 #include "rig/solver/orthogonality.h"
+#include "rig/solver/thermal_fit.h"
 
 namespace rig::app {
 namespace {
@@ -231,6 +233,22 @@ void compose_sensor(const std::vector<db::StepRecord>& steps, int64_t session_id
                                       std::string(solver::to_string(sensor_model)));
 }
 
+// --test-session: the other session's readings as this fit's model takes them.
+std::vector<solver::ThermalReading> test_session_readings(const db::Store& store,
+                                                          const FitRequest& request,
+                                                          const solver::FitOptions& options) {
+  const int64_t id = *request.test_session;
+  const bool thermal = options.thermal.has_value();
+  if (options.model != Model::kAttitude)
+    return thermal_pairs(store, id, pairs_of(store, id, request.include_unstable, nullptr).pairs(),
+                         thermal);
+  const auto steps = store.steps(id);
+  const std::string phase = choose_phase(steps, id, request.phase, db::kCarrierPhase);
+  const auto chain = chain_for(request, store.session(id));
+  return thermal_oriented(store, id, phase, oriented_readings(steps, phase, chain),
+                          options.lab_field->field_nT, thermal);
+}
+
 }  // namespace
 
 // Two neighbouring links about the same axis would make a two-axis table: not a chain.
@@ -336,15 +354,27 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     const auto readings = oriented_readings(steps, phase, chain);
     for (const auto& r : readings)
       if (r.set == solver::ReadingSet::kFit) measured.push_back(r.measured_nT);
-    out.result = solver::fit_attitude(readings, options, chain_text(chain));
+    if (options.thermal) {
+      out.result = solver::fit_thermal_model(
+          thermal_oriented(store, session_id, phase, readings, options.lab_field->field_nT, true),
+          options);
+      out.result.attitude = solver::AttitudeModel{
+          *options.lab_field, solver::frame_alignment(out.result.A), chain_text(chain)};
+    } else {
+      out.result = solver::fit_attitude(readings, options, chain_text(chain));
+    }
   } else {
     db::PairSource source;
     auto pairs = pairs_of(store, session_id, request.include_unstable, &source);
     const DriftOutcome drift =
         correct_pairs_for_drift(store, session, request, drift_chain(request, session), pairs);
-    // Corrected pairs are not the stored ones: the fit keeps its readings of its own.
-    if (!drift.applied) out.pairs = source;
-    out.result = solver::fit(pairs, options);
+    // Corrected pairs are not the stored ones, nor is a thermal fit's correction M (Fm - b):
+    // the fit keeps its readings of its own.
+    if (!drift.applied && !options.thermal) out.pairs = source;
+    out.result = options.thermal
+                     ? solver::fit_thermal_model(
+                           thermal_pairs(store, session_id, pairs.pairs(), true), options)
+                     : solver::fit(pairs, options);
     add_drift_notes(drift, out.result);
     if (!out.result.sphere_coverage)  // of the fit set, without a copy of its fields
       out.result.sphere_coverage = solver::direction_coverage(pairs, out.result.b);
@@ -355,6 +385,11 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     }
   }
   out.result.lab_field_estimate = estimate;
+  if (request.test_session) {
+    add_test_session(*request.test_session, test_session_readings(store, request, options),
+                     out.result);
+    out.pairs.reset();  // its readings are not all this session's pairs
+  }
   if (!out.result.sphere_coverage && !measured.empty())
     out.result.sphere_coverage = solver::direction_coverage(measured, out.result.b);
   note_unstable();

@@ -117,6 +117,12 @@ struct StepRecord : Step {
   int sample_count = 0;
 };
 
+struct StepTemperature {
+  std::string phase{};
+  std::string label{};
+  double mean_C = 0;
+};
+
 struct Sample {
   double t_s = 0;  // seconds since the step started (steady clock)
   solver::Vec3 field_nT = solver::Vec3::Zero();
@@ -297,6 +303,9 @@ class Store {
   std::vector<Sample> samples(int64_t step_id) const;
   // "phase label" of each step stored unstable, in plan order (without reading the others).
   std::vector<std::string> unstable_steps(int64_t session_id) const;
+  // The mean of each step's sample temperatures (the sensor's), for the steps that have any
+  // (issue 31: the thermal fit's T per reading).
+  std::vector<StepTemperature> step_temperatures(int64_t session_id) const;
 
   // The session's completed carrier steps paired with its reference steps by label.
   // A carrier step without a completed reference is skipped (no pair, no error), and so is a

@@ -2,6 +2,7 @@
 // soaking at a point takes, from the profile's chamber (its ramp limit and lags).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "rig/drivers/profile.h"
@@ -12,6 +13,8 @@ namespace rig::procedures {
 // that a reference and a carrier step at one point pair by label as at a single temperature,
 // and a resume finds each point's own steps.
 std::string point_label(const std::string& label, double point_c);
+// The point of a label point_label() made ("A1@-20C" -> -20); nullopt for a label without one.
+std::optional<double> label_point(const std::string& label);
 
 // Seconds from the setpoint written (the chamber's air and the sensor at `from_c`, settled) to
 // the soak rule met at `to_c`: the ramp at the chamber's limit, the air's and the sensor's

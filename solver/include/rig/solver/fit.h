@@ -28,6 +28,7 @@
 #include "rig/solver/reading.h"
 #include "rig/solver/reading_columns.h"
 #include "rig/solver/statistics.h"
+#include "rig/solver/thermal.h"
 
 namespace rig::solver {
 
@@ -86,6 +87,9 @@ struct FitOptions {
   // Objective evaluations each NLopt refinement run may use (NLopt's maxeval). The scalar
   // model with the automatic loss scale makes one run per pass of the scale.
   int max_iterations = 500;
+  // --thermal (issue 31): b and the scale as polynomials in T - T0 over every temperature point
+  // (thermal.h); affine and attitude models. Unset: one temperature, as before.
+  std::optional<ThermalOrder> thermal{};
 
   bool auto_loss_scale() const { return loss_scale_nT == kAutoLossScale; }
   // ceres-style: false with a reason when the options are unusable.
@@ -229,6 +233,8 @@ struct FitResult {
   // A with their b are independent and share the 4x4 block of the design (equal noise per
   // axis). Absent for fits stored before it was kept, and for orthogonality fits.
   std::optional<Eigen::MatrixXd> covariance;
+  // A fit with a thermal model (FitOptions::thermal): A and b above are its values at T0.
+  std::optional<ThermalResult> thermal{};
 };
 
 // Fits `options.model` (affine or scalar) to the readings of set `fit`; evaluates every

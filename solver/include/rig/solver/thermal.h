@@ -11,6 +11,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rig/solver/reading.h"
@@ -24,6 +25,8 @@ struct ThermalReading {
   Vec3 measured_nT = Vec3::Zero();   // Fm
   double temperature_c = 0.0;        // the sensor's, as stored with the step
   double point_c = 0.0;              // the temperature point it was taken at (for grouping)
+  std::string label{};               // the step's, for the per-reading results
+  ReadingSet set = ReadingSet::kFit;
 };
 
 struct ThermalFit {
@@ -34,8 +37,13 @@ struct ThermalFit {
   Vec3 s1 = Vec3::Zero();                                        // 1/C
   // Standard errors (the residual's variance per axis times (J^T J)^-1).
   Vec3 b1_se = Vec3::Zero(), b2_se = Vec3::Zero(), s1_se = Vec3::Zero();
+  Mat3 a_se = Mat3::Zero();
+  Vec3 b0_se = Vec3::Zero();
   double rms_nT = 0.0;  // of the axis residuals
   int iterations = 0;
+  // Of each axis' Jacobian at the solution with unit-norm columns, sigma_max / sigma_min: the
+  // worst of the three.
+  double condition_number = 0.0;
 
   Mat3 a_at(double temperature_c) const;
   Vec3 b_at(double temperature_c) const;
@@ -56,6 +64,8 @@ struct ThermalCrossValidation {
   ThermalOrder order = ThermalOrder::kLinear;
   std::vector<ThermalHoldout> points;
   double rms_nT = 0.0;  // over every held-out reading
+  // Each reading's total-field error when its point was left out, in the readings' order.
+  std::vector<double> after_nT;
 };
 ThermalCrossValidation cross_validate_thermal(const std::vector<ThermalReading>& readings,
                                               ThermalOrder order, double t0_c);
@@ -69,5 +79,18 @@ struct ThermalChoice {
   std::string reason;
 };
 ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, double t0_c);
+
+std::string_view to_string(ThermalOrder order);  // "linear", "quadratic"
+std::optional<ThermalOrder> thermal_order_from_string(std::string_view text);
+
+// What a fit with a thermal model (FitOptions::thermal) keeps beside the FitResult's A, b (its
+// values at T0): the model, the temperature points it was fitted over (the range the
+// calibration holds in) and which order leave-one-temperature-out prefers, and why.
+struct ThermalResult {
+  ThermalFit fit;
+  std::vector<double> points_c;     // the fit set's temperature points, ascending
+  double min_c = 0.0, max_c = 0.0;  // the fit set's lowest and highest sensor temperature
+  ThermalChoice choice;
+};
 
 }  // namespace rig::solver

@@ -26,8 +26,10 @@ struct FitChoices {
   std::string chain;                   // "+z,+x,+y"
   std::optional<std::string> compose;  // attitude | scalar
   bool no_cross_validation = false;
-  bool include_unstable = false;     // also fit steps stored unstable
-  std::optional<std::string> drift;  // reference | none (issue 28)
+  bool include_unstable = false;        // also fit steps stored unstable
+  std::optional<std::string> drift;     // reference | none (issue 28)
+  std::optional<std::string> thermal;   // linear | quadratic (issue 31)
+  std::optional<int64_t> test_session;  // evaluate on that session's readings too
 };
 
 // Throws std::invalid_argument for a malformed value or an option the model would ignore.

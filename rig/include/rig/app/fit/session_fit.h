@@ -47,6 +47,9 @@ struct FitRequest {
   DriftChoice drift = DriftChoice::kDefault;
   // The quality gates beyond "not worse than before" (the procedure's [acceptance]).
   procedures::Acceptance acceptance;
+  // `rig fit --test-session` (issue 31): the fit's test set is that session's readings (the same
+  // model's inputs), each corrected at its own temperature when the fit is thermal.
+  std::optional<int64_t> test_session;
 };
 
 struct SessionFit {
