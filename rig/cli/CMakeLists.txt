@@ -9,6 +9,7 @@ add_executable(rig
   table.cpp
   report_text.cpp
   report_sections.cpp
+  report_thermal.cpp
   run_output.cpp
   batch_run_output.cpp
   turntable_text.cpp

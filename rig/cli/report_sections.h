@@ -10,13 +10,12 @@
 namespace rig::cli {
 
 // "  M = [ 1.000  -0.002 ...]" over three rows, signs aligned; "  b = [..] nT".
-void print_matrix(std::ostream& out, const std::string& name, const solver::Mat3& m,
-                  int decimals);
-void print_vector(std::ostream& out, const std::string& name, const solver::Vec3& v,
-                  int decimals);
+void print_matrix(std::ostream& out, const std::string& name, const solver::Mat3& m, int decimals);
+void print_vector(std::ostream& out, const std::string& name, const solver::Vec3& v, int decimals);
 
 void print_orthogonality(std::ostream& out, const solver::FitResult& r);
 void print_lab_field(std::ostream& out, const solver::FitResult& r);
 void print_composition(std::ostream& out, const solver::FitResult& r);
+void print_thermal(std::ostream& out, const solver::FitResult& r);  // report_thermal.cpp
 
 }  // namespace rig::cli

@@ -188,6 +188,7 @@ void print_report_text(std::ostream& out, const app::Report& report, const Readi
   }
   print_lab_field(out, r);
   print_model(out, r, fit.options.orthogonality_source);
+  print_thermal(out, r);
   print_parameters(out, r);
   print_readings(out, r, rows);
   print_summaries(out, r);

@@ -9,6 +9,7 @@ target_sources(rig_app PRIVATE
   certificate_html.cpp
   export_common.cpp
   export_formats.cpp
+  thermal_export.cpp
   export_options.cpp
   export_request.cpp
   batch_export.cpp

@@ -12,6 +12,7 @@
 #include "export/ardupilot_rotations.h"
 #include "export/export_common.h"
 #include "export/px4_thresholds.h"
+#include "export/thermal_export.h"
 #include "rig/app/common/text_escape.h"
 
 namespace rig::app {
@@ -270,6 +271,12 @@ ExportText export_px4(const Report& report, const ExportOptions& options, const 
   for (int k = 0; k < 3; ++k) row(p + axes[k] + "OFF", offsets_G(k));
   for (int k = 0; k < 3; ++k) row(p + axes[k] + "SCALE", scale(k));
   for (int k = 0; k < 3; ++k) row(p + axes[k] + "ODIAG", off_diagonal(k));
+  if (const auto& thermal = report.fit.result.thermal) {  // issue 31: export/thermal_export.h
+    const auto typed = [&](const std::string& name, double value, int type) {
+      out << vehicle << "\t1\t" << name << '\t' << ap_value(value) << '\t' << type << '\n';
+    };
+    internal::px4_thermal_rows(*thermal, instance, typed, checked.warnings);
+  }
   return {out.str(), checked.warnings};
 }
 

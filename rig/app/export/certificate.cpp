@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "common/digest.h"
+#include "export/thermal_export.h"
 #include "rig/app/fit/fits.h"
 #include "rig/drivers/profile.h"
 #include "rig/procedures/procedure.h"
@@ -51,10 +52,13 @@ std::function<CertCorrection(const Eigen::VectorXd&)> cert_correction_map(
       slots.push_back({kind, {p.name[1] - '1', p.name[2] - '1'}});
     else if (kind == 'b' && p.name.size() == 2)
       slots.push_back({kind, {p.name[1] - '1', 0}});
+    else if (r.thermal && (kind == 's' || kind == 'b'))  // a tempco: M and b at T0 do not move
+      slots.push_back({'-', {0, 0}});
     else
       throw std::invalid_argument("certificate: parameter '" + p.name + "' is not of a correction");
   }
   const bool affine = !slots.empty() && slots.front().first == 'A';
+  // (A thermal fit's M and b are at T0; certificate_temperature_text states its tempcos.)
   return [r, slots, affine](const Eigen::VectorXd& theta) {
     Mat3 A = r.A;
     Mat3 M = affine ? Mat3(r.A.inverse()) : r.M;
@@ -268,6 +272,7 @@ Certificate make_certificate(const db::Store& store, int64_t session_id,
   // The readings the fit was made from, by label, with the set the fit gave them.
   const std::vector<solver::ReadingPair> pairs = store.reading_pairs(session_id);
   c.lab_field = cert_lab_field_text(fit.options, r, pairs);
+  if (r.thermal) c.temperature = internal::certificate_temperature_text(*r.thermal);
   std::map<std::string, const solver::ReadingPair*> by_label;
   for (const auto& p : pairs) by_label[p.label] = &p;
   for (const solver::ReadingSet set : {solver::ReadingSet::kFit, solver::ReadingSet::kTest}) {

@@ -37,6 +37,7 @@ void section_item(Html& h, const Certificate& c) {
   cert_row(h, "Accepted", c.accepted_by + ", " + c.accepted_at);
   cert_row(h, "Standing", c.standing);
   cert_row(h, "Lab field", c.lab_field);
+  if (c.temperature) cert_row(h, "Temperature", *c.temperature);
   h.close("dl").close("section");
 }
 

@@ -8,9 +8,10 @@
 #include <stdexcept>
 
 #include "export/export_common.h"
+#include "export/thermal_export.h"
+#include "rig/app/common/text_escape.h"
 #include "rig/app/export/autopilot_export.h"
 #include "rig/app/fit/fits.h"
-#include "rig/app/common/text_escape.h"
 
 namespace rig::app {
 
@@ -196,6 +197,7 @@ json export_json(const Report& report, const RawReadings& raw) {
                 {"accepted_at", optional_text(fit.accepted_at)},
                 {"gate_reasons", fit.reasons}};
   add_model_parts(fit, out);
+  if (r.thermal) out["thermal"] = internal::thermal_json(*r.thermal);
   out["covariance"] = covariance_json(r);
   json stats = {{"fit", set_json(r.fit_set)}};
   if (r.test_set) stats["test"] = set_json(*r.test_set);
@@ -334,7 +336,9 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
       << " * " << c_comment_text(standing_comment(fit)) << ".\n"
       << " * Sensor: " << c_comment_text(session.sensor.value_or("unspecified")) << ".\n"
       << " * Apply to a raw reading Fm in " << c_comment_text(units.label())
-      << ": F^ = M (Fm - b), F^ in the same unit. Valid C89, C99, C11, C17 and C++98 on. */\n"
+      << (r.thermal ? " at the sensor's temperature T: F^ = M diag(1 / (1 + s_T dT)) (Fm - b(T))"
+                    : ": F^ = M (Fm - b)")
+      << ", F^ in the same unit. Valid C89, C99, C11, C17 and C++98 on. */\n"
       // The guard and the macro keep the prefix's case: prefixes that differ only in case
       // are two sensors' headers, and must not skip one another.
       << "#ifndef " << p << "H\n#define " << p << "H\n\n"
@@ -351,8 +355,14 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
   }
   out << "};\n\n/* " << c_comment_text(units.label()) << " */\nstatic const " << t << " " << p
       << "b[3] = {" << c_header_literal(b(0), type) << ", " << c_header_literal(b(1), type) << ", "
-      << c_header_literal(b(2), type) << "};\n\n"
-      << p << "INLINE void " << p << "apply(const " << t << " measured_" << u << "[3], " << t
+      << c_header_literal(b(2), type) << "};\n\n";
+  if (r.thermal) {  // apply(measured, temperature, corrected): export/thermal_export.h
+    internal::write_thermal_c_apply(out, *r.thermal, p, t, u, units.nT_per_unit(),
+                                    [type](double v) { return c_header_literal(v, type); });
+    out << "\n#endif /* " << p << "H */\n";
+    return out.str();
+  }
+  out << p << "INLINE void " << p << "apply(const " << t << " measured_" << u << "[3], " << t
       << " corrected_" << u << "[3]) {\n"
       << "  int i;\n"
       << "  " << t << " d[3];\n"
@@ -430,6 +440,10 @@ ExportText render_export(const Report& report, ExportFormat format, const Export
       out = export_px4(report, options, raw);
       break;
   }
+  const auto& thermal = report.fit.result.thermal;
+  if (thermal && format != ExportFormat::kCHeader && format != ExportFormat::kJson &&
+      format != ExportFormat::kPx4)  // px4 carries the offsets' polynomial: autopilot_export.cpp
+    out.warnings.push_back(internal::thermal_left_out(*thermal, to_string(format).data()));
   const FitStanding standing = fit_standing(report.fit);
   if (standing == FitStanding::kRejected || standing == FitStanding::kGatesOverridden)
     out.warnings.insert(out.warnings.begin(), "fit " + std::to_string(report.fit.id) + " is " +

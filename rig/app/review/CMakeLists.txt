@@ -10,6 +10,8 @@ target_sources(rig_app PRIVATE
   report_stream.cpp
   report_density.cpp
   report_readings.cpp
+  thermal_report.cpp
+  thermal_html.cpp
   session_admin.cpp
   sessions.cpp
 )

@@ -16,6 +16,7 @@
 #include "review/report_density.h"
 #include "review/report_page_data.h"
 #include "review/report_readings.h"
+#include "review/thermal_html.h"
 #include "rig/app/common/cancel.h"
 #include "rig/app/common/html.h"
 #include "rig/app/common/text_escape.h"
@@ -736,6 +737,7 @@ std::string render_report_sections(const Report& report, const db::Store& store,
   section_coverage(h, r, rr);
   throw_if_cancelled(stop);
   section_parameters(h, report);
+  internal::section_thermal(h, r);
   section_timeline(h, data);
   throw_if_cancelled(stop);
   section_provenance(h, report, data, software_version);

@@ -50,6 +50,9 @@ struct Certificate {
   std::string session_created, session_source, fit_created, model, loss;
   std::string rig_profile, profile_sha256, procedure;  // "not recorded" (an import) when absent
   std::string lab_field;  // e.g. "|B| = 49 873.2 nT, U = 12.4 nT (k = 2), from ..."
+  // A fit across temperature (issue 31): the range over which the calibration holds (the points
+  // fitted), the model's order, T0 (the correction above is at T0) and the tempcos with their U.
+  std::optional<std::string> temperature;
   bool composed = false;  // the sensor's own calibration is part of the correction
   std::vector<CertificateParameter> correction;
   std::vector<CertificateResult> results;
