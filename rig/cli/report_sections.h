@@ -20,5 +20,6 @@ void print_lab_field(std::ostream& out, const solver::FitResult& r);
 void print_composition(std::ostream& out, const solver::FitResult& r);
 // Each parameter's predicted and achieved standard error, and the 2x flag (report_uncertainty.cpp).
 void print_uncertainty(std::ostream& out, const std::optional<app::UncertaintyCheck>& check);
+void print_thermal(std::ostream& out, const solver::FitResult& r);  // report_thermal.cpp
 
 }  // namespace rig::cli

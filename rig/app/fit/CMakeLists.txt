@@ -11,4 +11,5 @@ target_sources(rig_app PRIVATE
   session_fit.cpp
   drift_reference.cpp
   drift_lab_field.cpp
+  thermal_session.cpp
 )

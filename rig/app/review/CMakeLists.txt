@@ -11,6 +11,8 @@ target_sources(rig_app PRIVATE
   report_density.cpp
   report_readings.cpp
   report_summary.cpp
+  thermal_report.cpp
+  thermal_html.cpp
   session_admin.cpp
   sessions.cpp
   uncertainty.cpp

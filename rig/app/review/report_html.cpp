@@ -18,6 +18,7 @@
 #include "review/report_readings.h"
 #include "review/uncertainty_html.h"
 #include "review/report_summary.h"
+#include "review/thermal_html.h"
 #include "rig/app/common/cancel.h"
 #include "rig/app/common/html.h"
 #include "rig/app/common/text_escape.h"
@@ -746,6 +747,7 @@ std::string render_report_sections(const Report& report, const db::Store& store,
   throw_if_cancelled(stop);
   section_parameters(h, report);
   if (report.uncertainty) internal::section_uncertainty(h, *report.uncertainty);
+  internal::section_thermal(h, r);
   section_timeline(h, data);
   throw_if_cancelled(stop);
   section_provenance(h, report, data, software_version);

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
