@@ -21,6 +21,8 @@ add_library(rig_drivers
   src/modbus_connection.cpp
   src/modbus_turntable.cpp
   src/modbus_magnetometer.cpp
+  src/magnetometer_read.cpp
+  src/magnetometer_bus.cpp
   src/reference_magnetometer.cpp
   src/modbus_fixture.cpp
   src/modbus_chamber.cpp

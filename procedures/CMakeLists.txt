@@ -20,6 +20,7 @@ add_library(rig_procedures
   src/design_search.cpp
   src/scan_design_check.cpp
   src/plan.cpp
+  src/batch_timing.cpp
   src/sampling.cpp
   src/batch_sampling.cpp
   src/run_engine.cpp

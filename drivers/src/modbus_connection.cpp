@@ -42,6 +42,8 @@ ModbusConnection::ModbusConnection(std::string device, Connection config,
 
 ModbusConnection::~ModbusConnection() = default;
 
+std::string ModbusConnection::endpoint() const { return endpoint_of(config_); }
+
 void ModbusConnection::open() {
   modbus_t* raw = nullptr;
   if (const auto* tcp = std::get_if<TcpEndpoint>(&config_.transport)) {
@@ -240,6 +242,12 @@ std::vector<Span> plan(std::span<const Register* const> regs) {
 
 bool ModbusConnection::single_request(std::span<const Register* const> regs) {
   return plan(regs).size() <= 1;
+}
+
+std::vector<int> ModbusConnection::request_sizes(std::span<const Register* const> regs) {
+  std::vector<int> out;
+  for (const Span& span : plan(regs)) out.push_back(span.last - span.first);
+  return out;
 }
 
 std::vector<std::vector<std::uint16_t>> ModbusConnection::read_many(

@@ -36,6 +36,9 @@ class ModbusConnection {
   void close() noexcept;
   State state() const noexcept { return state_; }
   const std::string& device() const noexcept { return device_; }
+  // "host:port" or the serial device, and the unit id: what tells two links apart.
+  std::string endpoint() const;
+  int unit_id() const noexcept { return unit_id_; }
 
   // Raw transactions. `table` selects holding/input registers or coil/discrete bits.
   std::vector<std::uint16_t> read_registers(Table table, int address, int count);
@@ -54,6 +57,8 @@ class ModbusConnection {
   std::vector<std::vector<std::uint16_t>> read_many(std::span<const Register* const> regs);
   // True when read_many() needs a single request for these registers.
   static bool single_request(std::span<const Register* const> regs);
+  // The requests read_many() makes for these registers: the registers (or bits) each reads.
+  static std::vector<int> request_sizes(std::span<const Register* const> regs);
 
   // Best effort, never throws: one attempt, reconnecting first when the link is broken. For
   // callers with a deadline of their own (Turntable::stop()), which do their own retrying.

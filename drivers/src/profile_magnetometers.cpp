@@ -26,6 +26,11 @@ int slot_unit_id(const RigProfile& profile, std::size_t slot) {
   return m->unit_id.value_or(profile.connection.unit_id);
 }
 
+Connection slot_connection(const RigProfile& profile, std::size_t slot) {
+  (void)profile.magnetometers.at(slot);
+  return profile.connection;
+}
+
 RigProfile slot_profile(const RigProfile& profile, std::size_t slot) {
   RigProfile out = profile;
   out.magnetometer = profile.magnetometers.at(slot).magnetometer;

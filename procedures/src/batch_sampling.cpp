@@ -33,11 +33,11 @@ void RunEngine::drop_sensor(BatchSensor& sensor, const std::string& why) {
 }
 
 void RunEngine::connect_batch() {
-  for (BatchSensor& sensor : *devices_.batch) {
+  for (std::size_t i = 0; i < devices_.batch->size(); ++i) {
     try {
-      sensor.magnetometer->connect();
+      devices_.batch_bus->connect(i);
     } catch (const drivers::DeviceError& e) {
-      drop_sensor(sensor, e.what());
+      drop_sensor((*devices_.batch)[i], e.what());
     }
   }
 }
@@ -69,18 +69,23 @@ void RunEngine::run_batch_step(const RunPhase& phase, const PlannedAttitude& att
     enter(RunState::kSampling, attempt ? "retry " + std::to_string(attempt) : "");
     for (const std::size_t i : pending) blocks[i] = SampleBlock();
     std::optional<std::string> not_at_rest;
-    // One window for all: the table checked once per tick, then each sensor read in turn.
+    // One window for all: the table checked once per tick, then the sensors read together
+    // (those sharing a link in one request where their registers are contiguous).
     paced_ticks(
         rule.samples_per_attitude, rule.rate_hz, options_.time_scale, [this] { check_abandon(); },
         [&] {
           if (auto problem = rest_problem(command); problem && !not_at_rest) not_at_rest = problem;
+          std::vector<std::size_t> answering;
           for (const std::size_t i : pending) {
-            if (sensors[i].failed) continue;
-            try {
-              blocks[i].samples.push_back(to_sample(sensors[i].magnetometer->read(), step_start));
-            } catch (const drivers::DeviceError& e) {
-              drop_sensor(sensors[i], e.what());
-            }
+            if (!sensors[i].failed) answering.push_back(i);
+          }
+          const auto results = devices_.batch_bus->read(answering);
+          for (std::size_t k = 0; k < answering.size(); ++k) {
+            const std::size_t i = answering[k];
+            if (results[k].error)
+              drop_sensor(sensors[i], results[k].error->what());
+            else
+              blocks[i].samples.push_back(to_sample(*results[k].reading, step_start));
           }
         });
     std::vector<std::size_t> again;

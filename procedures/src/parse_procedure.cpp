@@ -79,6 +79,7 @@ void read_sampling(Fields& top, Procedure& procedure) {
       rule.samples_per_attitude = static_cast<int>(*samples);
   }
   if (auto rate = fields.number("rate_hz")) {
+    procedure.lines["sampling.rate_hz"] = fields.key_line("rate_hz");
     if (*rate <= 0 || *rate > 10000)
       fields.error("rate_hz", "must be above 0 and at most 10000");
     else

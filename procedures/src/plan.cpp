@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "batch_timing.h"
 #include "design_check.h"
 #include "parse_parts.h"
 #include "rig/procedures/generators.h"
@@ -287,6 +288,7 @@ PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& pr
     }
     check_timeouts(plan, procedure, warnings);
     internal::plan_temperature(procedure, profile, plan, errors, warnings);
+    internal::plan_batch_sampling(procedure, profile, plan, warnings);
   }
   PlanOutcome outcome;
   outcome.errors = errors.list();

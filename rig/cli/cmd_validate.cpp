@@ -87,6 +87,14 @@ void print_plan(std::ostream& out, const procedures::Procedure& procedure,
         << fixed(plan.soak.within_c, 2) << " C for " << fixed(plan.soak.hold.count() / 60.0, 1)
         << " min (chamber and sensor; ramp and lags from the rig profile's [chamber])\n";
   }
+  if (const auto& b = plan.batch_sampling) {
+    out << "\nbatch: " << b->sensors << " magnetometers read each sample in " << b->modbus_requests
+        << (b->modbus_requests == 1 ? " request" : " requests");
+    if (b->serial_line_sensors) out << " (and " << b->serial_line_sensors << " serial-line)";
+    out << ", about " << fixed(b->read_s * 1000.0, 1) << " ms of " << fixed(b->tick_s * 1000.0, 1)
+        << " ms between samples; a step's sampling " << fixed(b->sampling_s, 2) << " s (window "
+        << fixed(b->window_s, 2) << " s)\n";
+  }
   out << "\ntotal: " << times(plan.total) << '\n';
   print_prediction(out, plan);
 }

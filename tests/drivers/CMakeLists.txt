@@ -16,6 +16,7 @@ rig_test(drivers_tests
     command_log_test.cpp
     plc_coils_test.cpp
     batch_sim_test.cpp
+    magnetometer_bus_test.cpp
     lab_drift_test.cpp
     thermal_test.cpp
   LIBS rig::drivers rig::test_support PkgConfig::MODBUS

@@ -19,8 +19,11 @@ class BatchEngine : public EngineOnSimulator {
 
   // The simulator serving a profile of `n` sensors, with `faults`.
   void start_batch(int n, std::vector<drivers::FaultSpec> faults = {}) {
+    start_profile(batch_profile_text(drivers::load_default_profile().text, n), std::move(faults));
+  }
+  void start_profile(const std::string& text, std::vector<drivers::FaultSpec> faults = {}) {
     const auto file = dir_ / "batch.toml";
-    std::ofstream(file) << batch_profile_text(drivers::load_default_profile().text, n);
+    std::ofstream(file) << text;
     SimDevice device;
     device.profile_file = file.string();
     start_simulator(std::move(faults), drivers::default_truth(), device);
@@ -45,20 +48,25 @@ class BatchEngine : public EngineOnSimulator {
                                    std::vector<std::string>* notices = nullptr) {
     auto turntable = drivers::make_turntable(profile_);
     auto fixture = drivers::make_fixture(profile_);
-    std::vector<std::unique_ptr<drivers::Magnetometer>> magnetometers;
+    std::vector<std::size_t> slots;
     procedures::BatchSensors sensors;
     for (std::size_t i = 0; i < b.sessions.size(); ++i) {
-      magnetometers.push_back(drivers::make_magnetometer(drivers::slot_profile(profile_, i)));
+      slots.push_back(i);
       sensors.push_back({profile_.magnetometers[i].name, "SN-" + std::to_string(i + 1),
-                         magnetometers.back().get(), b.sessions[i], std::nullopt});
+                         b.sessions[i], std::nullopt});
     }
+    drivers::MagnetometerBus bus(profile_, slots);
     procedures::RunOptions options;
     options.sampling = plan_sampling_;
     options.time_scale = speed_;
     options.on_progress = std::move(progress);
     if (notices) options.on_notice = [notices](const std::string& m) { notices->push_back(m); };
     procedures::UnattendedOperator op;
-    procedures::RunEngine engine({*turntable, *magnetometers.front(), fixture.get(), &sensors},
+    procedures::RunEngine engine({.turntable = *turntable,
+                                  .magnetometer = bus.member(0),
+                                  .fixture = fixture.get(),
+                                  .batch = &sensors,
+                                  .batch_bus = &bus},
                                  store_, options, op, stop);
     return engine.run(b.sessions.front(), procedures::run_phases(b.plan));
   }
@@ -125,6 +133,26 @@ TEST_F(BatchEngine, ASensorThatStopsAnsweringIsSaidAtOnceAndTheOthersComplete) {
   for (const int64_t s : {b.sessions[0], b.sessions[2]}) {
     EXPECT_EQ(store_.session(s).status, db::SessionStatus::kCompleted);
     EXPECT_EQ(store_.steps(s).size(), 6u);
+  }
+}
+
+TEST_F(BatchEngine, SensorsBehindOneMultiplexerAreSampledTogetherEachIntoItsOwnSession) {
+  // One unit id, contiguous register maps: each tick reads the three in one request.
+  start_profile(with_magnetometers(drivers::load_default_profile().text,
+                                   multiplexer_magnetometers_toml(3, 9)));
+  const Batch b = prepare_batch("quick6.toml");
+  procedures::StopRequest stop;
+  const auto outcome = run_batch(b, stop);
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  std::vector<std::vector<db::StepRecord>> steps;
+  for (const int64_t s : b.sessions) {
+    EXPECT_EQ(store_.session(s).status, db::SessionStatus::kCompleted);
+    steps.push_back(store_.steps(s));
+    ASSERT_EQ(steps.back().size(), 6u);
+  }
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NE(steps[0][k].mean_nT->x(), steps[1][k].mean_nT->x()) << k;
+    EXPECT_NE(steps[1][k].mean_nT->x(), steps[2][k].mean_nT->x()) << k;
   }
 }
 

@@ -18,7 +18,7 @@ rig_test(procedures_tests
 target_compile_definitions(procedures_tests PRIVATE ${RIG_PROCEDURE_TEST_DEFINITIONS})
 
 rig_test(procedures_cli_tests
-  SOURCES validate_command_test.cpp design_command_test.cpp
+  SOURCES validate_command_test.cpp design_command_test.cpp batch_validate_test.cpp
   LIBS rig::procedures rig::test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(procedures_cli_tests PRIVATE ${RIG_PROCEDURE_TEST_DEFINITIONS})
 add_dependencies(procedures_cli_tests rig)

@@ -109,21 +109,22 @@ BatchRunResult execute_batch_run(db::Store& store, int64_t batch_id, const RunPl
                                  const RunSettings& settings, procedures::Operator& op,
                                  const procedures::StopRequest& stop, RunObserver& observer) {
   const db::BatchRecord batch = store.batch(batch_id);
-  std::vector<std::unique_ptr<drivers::Magnetometer>> magnetometers;
+  std::vector<std::size_t> slots;
   procedures::BatchSensors sensors;
   for (const auto& m : batch.members) {
     const auto slot = drivers::find_slot(run.profile, m.slot);
     if (!slot)
       throw std::invalid_argument("batch " + std::to_string(batch_id) + ": the rig profile has " +
                                   "no magnetometer '" + m.slot + "' any more");
-    magnetometers.push_back(drivers::make_magnetometer(drivers::slot_profile(run.profile, *slot)));
-    sensors.push_back({m.slot, store.session(m.session_id).sensor.value_or(""),
-                       magnetometers.back().get(), m.session_id, std::nullopt});
+    slots.push_back(*slot);
+    sensors.push_back(
+        {m.slot, store.session(m.session_id).sensor.value_or(""), m.session_id, std::nullopt});
   }
+  drivers::MagnetometerBus bus(run.profile, slots);
   BatchRunResult result;
   result.batch_id = batch_id;
   result.outcome = drive_run(store, batch.members.front().session_id, run, settings, op, stop,
-                             observer, &sensors);
+                             observer, BatchDevices{sensors, bus});
   for (const auto& sensor : sensors) {
     const db::SessionRecord session = store.session(sensor.session_id);
     BatchSensorResult r{sensor.slot,    sensor.serial,         sensor.session_id,

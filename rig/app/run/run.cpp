@@ -179,11 +179,11 @@ void check_rig_reachable(const drivers::RigProfile& profile) {
 procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const RunPlan& run,
                                  const RunSettings& settings, procedures::Operator& op,
                                  const procedures::StopRequest& stop, RunObserver& observer,
-                                 procedures::BatchSensors* batch) {
+                                 std::optional<BatchDevices> batch) {
   auto turntable = drivers::make_turntable(run.profile);
   // A batch's sensors come with their own drivers; the engine reads those.
   auto own = batch ? nullptr : drivers::make_magnetometer(run.profile);
-  drivers::Magnetometer& magnetometer = batch ? *batch->front().magnetometer : *own;
+  drivers::Magnetometer& magnetometer = batch ? batch->bus.member(0) : *own;
   auto fixture = run.profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(run.profile);
   auto reference = drivers::make_reference_magnetometer(run.profile);
   // The chamber only when the procedure has temperature points: a run at one temperature
@@ -209,7 +209,8 @@ procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const Run
   procedures::RunEngine engine({.turntable = *turntable,
                                 .magnetometer = magnetometer,
                                 .fixture = fixture.get(),
-                                .batch = batch,
+                                .batch = batch ? &batch->sensors : nullptr,
+                                .batch_bus = batch ? &batch->bus : nullptr,
                                 .reference = reference.get(),
                                 .chamber = chamber.get()},
                                store, run_options(run, settings, observer, lease), answering, stop);
@@ -239,7 +240,7 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                       const RunSettings& settings, procedures::Operator& op,
                       const procedures::StopRequest& stop, RunObserver& observer) {
   RunResult result;
-  result.outcome = drive_run(store, session_id, run, settings, op, stop, observer, nullptr);
+  result.outcome = drive_run(store, session_id, run, settings, op, stop, observer, std::nullopt);
   if (result.outcome.status == db::SessionStatus::kCompleted)
     result.report = fit_after_run(store, session_id, run, observer);
   return result;

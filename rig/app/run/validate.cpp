@@ -93,6 +93,15 @@ nlohmann::json plan_json(const procedures::Procedure& procedure, const procedure
   out["phases"] = nlohmann::json::array();
   for (const auto& phase : plan.phases) out["phases"].push_back(phase_json(phase));
   out["estimate"] = to_json(plan.total);
+  if (const auto& b = plan.batch_sampling) {
+    out["batch_sampling"] = {{"sensors", b->sensors},
+                             {"modbus_requests", b->modbus_requests},
+                             {"serial_line_sensors", b->serial_line_sensors},
+                             {"read_s", b->read_s},
+                             {"tick_s", b->tick_s},
+                             {"window_s", b->window_s},
+                             {"sampling_s", b->sampling_s}};
+  }
   return out;
 }
 

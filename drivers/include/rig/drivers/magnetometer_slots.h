@@ -24,6 +24,9 @@ std::string slot_name_problem(std::string_view name);
 // line instrument has none (-1).
 int slot_unit_id(const RigProfile& profile, std::size_t slot);
 
+// The connection the slot's magnetometer is reached over.
+Connection slot_connection(const RigProfile& profile, std::size_t slot);
+
 // The profile as one sensor's run sees it: `magnetometer` is that slot's.
 RigProfile slot_profile(const RigProfile& profile, std::size_t slot);
 

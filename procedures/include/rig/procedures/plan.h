@@ -60,6 +60,18 @@ struct DesignCheck {
   std::string prediction_basis;
 };
 
+// A step's sampling with every magnetometer of a profile of several (issue 29): each tick
+// reads them all (magnetometer_bus.h), in `modbus_requests` requests taking about `read_s`.
+struct BatchSampling {
+  std::size_t sensors = 0;
+  std::size_t modbus_requests = 0;
+  std::size_t serial_line_sensors = 0;  // they stream; read without a request
+  double read_s = 0.0;                  // one tick's requests
+  double tick_s = 0.0;                  // 1 / the sampling rate
+  double window_s = 0.0;                // samples_per_attitude ticks
+  double sampling_s = 0.0;              // what a step's sampling takes: the window, or longer
+};
+
 struct Plan {
   std::string procedure_name;
   std::string procedure_file;
@@ -75,6 +87,7 @@ struct Plan {
   // the soaks (temperature_points.h).
   std::optional<TemperaturePlan> temperature;
   drivers::SoakRule soak;
+  std::optional<BatchSampling> batch_sampling;  // a profile of several magnetometers
 };
 
 // Everything plan() finds: the plan when there is no error, and every error and warning.

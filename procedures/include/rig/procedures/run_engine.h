@@ -166,6 +166,9 @@ struct RunDevices {
   // A batch (batch.h): every sensor's magnetometer and session, the first one's session the
   // run's (run()'s session_id, its events and lease); `magnetometer` is then not read.
   BatchSensors* batch = nullptr;
+  // With `batch`: its sensors' magnetometers, member i being (*batch)[i]'s, read together at
+  // each tick (magnetometer_bus.h: one request for sensors with contiguous registers).
+  drivers::MagnetometerBus* batch_bus = nullptr;
   // The profile's [reference_magnetometer], logged through the run (reference_logging.h).
   drivers::Magnetometer* reference = nullptr;
   drivers::Chamber* chamber = nullptr;  // none: phases may not have a temperature

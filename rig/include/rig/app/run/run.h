@@ -86,10 +86,15 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
 // What execute_run is made of, and a batch's run too (batch_run.h): drive the remaining steps
 // under the session's lease (a batch: the first sensor's session, so one run drives the table),
 // the controller's watchdog fed; then fit a completed session (none when it has nothing to fit).
+// A batch's sensors are read through `bus` (member i: (*batch)[i]).
+struct BatchDevices {
+  procedures::BatchSensors& sensors;
+  drivers::MagnetometerBus& bus;
+};
 procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const RunPlan& run,
                                  const RunSettings& settings, procedures::Operator& op,
                                  const procedures::StopRequest& stop, RunObserver& observer,
-                                 procedures::BatchSensors* batch);
+                                 std::optional<BatchDevices> batch);
 std::optional<Report> fit_after_run(db::Store& store, int64_t session_id, const RunPlan& run,
                                     RunObserver& observer);
 
