@@ -32,6 +32,7 @@ add_library(rig_drivers
   src/sim/axis_motion.cpp
   src/sim/sim_rig.cpp
   src/sim/sensor_slots.cpp
+  src/sim/slot_ports.cpp
   src/sim/thermal_chamber.cpp
   src/sim/fault_plan.cpp
   src/sim/command_log.cpp

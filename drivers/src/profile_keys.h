@@ -78,6 +78,7 @@ void check_register_overlaps(std::vector<const Register*> regs, const std::strin
 // Keys a `[[magnetometer]]` entry has beside parse_magnetometer's (profile_magnetometers.cpp).
 inline constexpr std::string_view kSlotName = "name";
 inline constexpr std::string_view kSlotMounting = "mounting_deg";
+inline constexpr std::string_view kSlotConnection = "connection";
 // `[magnetometer]` (one slot) or `[[magnetometer]]` (several), refusing duplicate names
 // (profile_magnetometers.cpp).
 std::vector<MagnetometerSlot> parse_magnetometers(const TomlSection& root);

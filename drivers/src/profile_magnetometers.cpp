@@ -23,17 +23,22 @@ int slot_unit_id(const RigProfile& profile, std::size_t slot) {
   const auto* m =
       std::get_if<ModbusMagnetometerProfile>(&profile.magnetometers.at(slot).magnetometer.kind);
   if (!m) return -1;
-  return m->unit_id.value_or(profile.connection.unit_id);
+  return m->unit_id.value_or(slot_connection(profile, slot).unit_id);
 }
 
 Connection slot_connection(const RigProfile& profile, std::size_t slot) {
-  (void)profile.magnetometers.at(slot);
-  return profile.connection;
+  return profile.magnetometers.at(slot).connection.value_or(profile.connection);
+}
+
+bool slot_has_own_connection(const RigProfile& profile, std::size_t slot) {
+  return profile.magnetometers.at(slot).connection.has_value();
 }
 
 RigProfile slot_profile(const RigProfile& profile, std::size_t slot) {
   RigProfile out = profile;
   out.magnetometer = profile.magnetometers.at(slot).magnetometer;
+  // One sensor's drivers reach it where it is (ModbusMagnetometer takes `connection`).
+  if (const auto& own = profile.magnetometers[slot].connection) out.connection = *own;
   return out;
 }
 
@@ -65,6 +70,7 @@ MagnetometerSlot parse_slot(const TomlSection& s, bool named) {
   if (const auto m = s.numbers<3>(kSlotMounting))
     slot.mounting = mounting_rotation((*m)[0], (*m)[1], (*m)[2]);
   slot.magnetometer = parse_magnetometer(s);
+  if (const auto c = s.section(kSlotConnection)) slot.connection = parse_connection(*c);
   return slot;
 }
 
@@ -98,16 +104,19 @@ std::vector<MagnetometerSlot> parse_magnetometers(const TomlSection& root) {
 }
 
 void check_slot_overlaps(const RigProfile& p, const std::string& file) {
-  // By unit id: the turntable's registers (and the first slot's, in all_registers) under the
-  // connection's, each further slot's under its own.
-  std::map<int, std::vector<const Register*>> by_unit;
-  std::vector<const Register*>& shared = by_unit[p.connection.unit_id];
+  // By device (the profile's connection, or a slot's own, and a unit id): the turntable's
+  // registers (and the first slot's, in all_registers) under the connection's unit id, each
+  // further slot's under its own.
+  std::map<std::pair<bool, int>, std::vector<const Register*>> by_unit;
+  std::vector<const Register*>& shared = by_unit[{false, p.connection.unit_id}];
   for (std::size_t i = 0; i < p.magnetometers.size(); ++i) {
     const auto* m = std::get_if<ModbusMagnetometerProfile>(&p.magnetometers[i].magnetometer.kind);
     const int unit = slot_unit_id(p, i);
+    const bool own = slot_has_own_connection(p, i);
     // The first slot under the connection's unit id is in all_registers() already.
-    if (!m || (i == 0 && unit == p.connection.unit_id)) continue;
-    auto& regs = by_unit[unit];
+    if (!m || (i == 0 && !own && unit == p.connection.unit_id)) continue;
+    // A slot on a connection of its own is a device of its own.
+    auto& regs = own ? by_unit[{true, static_cast<int>(i)}] : by_unit[{false, unit}];
     for (const auto& r : m->field) regs.push_back(&r);
     if (m->temperature) regs.push_back(&*m->temperature);
     if (m->sample_counter) regs.push_back(&*m->sample_counter);

@@ -47,7 +47,7 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
   const std::string kind = *s.string("kind", true);
   if (kind == "modbus") {
     s.allow_only({"kind", "unit_id", "sample_timeout_ms", "registers", "max_sample_std_nT",
-                  "noise_nT", "averaging_floor_nT", kSlotName, kSlotMounting});
+                  "noise_nT", "averaging_floor_nT", kSlotName, kSlotMounting, kSlotConnection});
     ModbusMagnetometerProfile p;
     if (s.has("unit_id")) p.unit_id = int_in(s, "unit_id", 0, 247, true, 1);
     p.sample_timeout = ms_in(s, "sample_timeout_ms", 1, kMaxTimeoutMs, p.sample_timeout);

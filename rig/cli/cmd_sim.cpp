@@ -79,6 +79,12 @@ int run_sim(const GlobalOptions& global, const SimArgs& args) {
   // The ready line tests wait for: one line, flushed before anything else.
   std::cout << "listening " << sim.host() << ':' << sim.port() << std::endl;
   print_served(sim.profile(), std::cout);
+  // Magnetometers on a port of their own (issue 29).
+  for (std::size_t i = 0; i < sim.profile().magnetometers.size(); ++i) {
+    if (const auto port = sim.slot_port(i))
+      std::cout << "  magnetometer " << sim.profile().magnetometers[i].name << " listening "
+                << sim.host() << ':' << *port << '\n';
+  }
   std::cout.flush();
   sim.run();
   g_running = nullptr;

@@ -17,6 +17,7 @@ rig_test(drivers_tests
     plc_coils_test.cpp
     batch_sim_test.cpp
     magnetometer_bus_test.cpp
+    slot_ports_test.cpp
     lab_drift_test.cpp
     thermal_test.cpp
   LIBS rig::drivers rig::test_support PkgConfig::MODBUS

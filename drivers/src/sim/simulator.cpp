@@ -25,6 +25,7 @@
 #include "rig/drivers/magnetometer_slots.h"
 #include "rig/drivers/unique_fd.h"
 #include "sim_rig.h"
+#include "slot_ports.h"
 #include "watchdog.h"
 
 namespace rig::drivers {
@@ -121,12 +122,18 @@ class Simulator::Impl {
       return m;
     };
     mapping_ = new_mapping();
-    // A magnetometer on a unit id of its own is a device of its own on the bus (issue 29).
+    // A magnetometer on a unit id of its own is a device of its own on the bus (issue 29), and
+    // one on a connection of its own a device on a port of its own.
     for (std::size_t i = 0; i < p.magnetometers.size(); ++i) {
       const int unit = slot_unit_id(p, i);
+      if (slot_has_own_connection(p, i)) continue;
       if (unit >= 0 && unit != p.connection.unit_id && !unit_maps_.count(unit))
         unit_maps_.emplace(unit, new_mapping());
     }
+    slot_ports_ = sim::listen_slot_ports(p, options_.host, options_.max_clients, [&] {
+      auto m = new_mapping();
+      return sim::Mapping(m.release());
+    });
     for (const auto& fault : options_.faults) check_fault(fault);
     // The chamber holds the temperature it started at until told otherwise.
     if (p.chamber) put(p.chamber->setpoint, options_.truth.temperature_c);
@@ -150,7 +157,12 @@ class Simulator::Impl {
   }
 
   void run() {
-    std::vector<UniqueFd> clients;
+    // A client of the simulator's port, or of a slot's own (slot_ports.h).
+    struct Client {
+      UniqueFd fd;
+      sim::SlotPort* port = nullptr;
+    };
+    std::vector<Client> clients;
     std::uint8_t query[MODBUS_TCP_MAX_ADU_LENGTH];
     for (;;) {
       fd_set set;
@@ -158,9 +170,13 @@ class Simulator::Impl {
       FD_SET(listen_.get(), &set);
       FD_SET(wake_read_.get(), &set);
       int max_fd = std::max(listen_.get(), wake_read_.get());
+      for (const auto& port : slot_ports_) {
+        FD_SET(port.listen.get(), &set);
+        max_fd = std::max(max_fd, port.listen.get());
+      }
       for (const auto& c : clients) {
-        FD_SET(c.get(), &set);
-        max_fd = std::max(max_fd, c.get());
+        FD_SET(c.fd.get(), &set);
+        max_fd = std::max(max_fd, c.fd.get());
       }
       timeval wait{};
       const bool timed = watchdog_wait(wait);
@@ -171,14 +187,17 @@ class Simulator::Impl {
       if (FD_ISSET(wake_read_.get(), &set)) return;
       // Before any request is served: one that arrives after the deadline is too late.
       check_watchdog();
-      if (FD_ISSET(listen_.get(), &set)) {
-        UniqueFd client(::accept4(listen_.get(), nullptr, nullptr, SOCK_CLOEXEC));
+      const auto accept = [&](int listen_fd, sim::SlotPort* port) {
+        if (!FD_ISSET(listen_fd, &set)) return;
+        UniqueFd client(::accept4(listen_fd, nullptr, nullptr, SOCK_CLOEXEC));
         if (client && static_cast<int>(clients.size()) < options_.max_clients) {
-          clients.push_back(std::move(client));
+          clients.push_back({std::move(client), port});
         }
-      }
+      };
+      accept(listen_.get(), nullptr);
+      for (auto& port : slot_ports_) accept(port.listen.get(), &port);
       for (auto it = clients.begin(); it != clients.end();) {
-        if (FD_ISSET(it->get(), &set) && !serve(it->get(), query)) {
+        if (FD_ISSET(it->fd.get(), &set) && !serve(it->fd.get(), query, it->port)) {
           it = clients.erase(it);
         } else {
           ++it;
@@ -194,7 +213,8 @@ class Simulator::Impl {
     const RigProfile& p = options_.profile;
     const auto slot = fault.slot.empty() ? std::optional<std::size_t>(0) : find_slot(p, fault.slot);
     if (!slot) throw ProfileError("--fault", 0, "no magnetometer named '" + fault.slot + "'");
-    if (fault.kind == FaultSpec::Kind::kSilence && !unit_maps_.count(slot_unit_id(p, *slot)))
+    if (fault.kind == FaultSpec::Kind::kSilence && !unit_maps_.count(slot_unit_id(p, *slot)) &&
+        !slot_has_own_connection(p, *slot))
       throw ProfileError("--fault", 0,
                          "silence: magnetometer '" + p.magnetometers[*slot].name +
                              "' shares its unit id with the turntable; only one on a unit id "
@@ -223,6 +243,7 @@ class Simulator::Impl {
   sim::CommandLog commands_;
   std::uint64_t requests_ = 0;
   int port_ = 0;
+  std::vector<sim::SlotPort> slot_ports_;  // magnetometers on a port of their own
 
  private:
   // How long select() may sleep before the armed watchdog's deadline; false when not armed.
@@ -253,8 +274,9 @@ class Simulator::Impl {
     if (options_.on_event) options_.on_event(event);
   }
 
-  // One request from one client; false when that client's connection is finished.
-  bool serve(int fd, std::uint8_t* query) {
+  // One request from one client (of `port`: a slot's own); false when that client's connection
+  // is finished.
+  bool serve(int fd, std::uint8_t* query, const sim::SlotPort* port) {
     modbus_set_socket(ctx_.get(), fd);
     const int length = modbus_receive(ctx_.get(), query);
     if (length < 0) return false;
@@ -276,7 +298,7 @@ class Simulator::Impl {
     }
     if (act.delay.count() > 0) std::this_thread::sleep_for(act.delay);
     if (act.close) return false;
-    if (act.drop || silent_units_.count(unit)) return true;
+    if (act.drop || (port ? port->silent : silent_units_.count(unit) > 0)) return true;
     if (act.exception) {
       modbus_reply_exception(ctx_.get(), query, MODBUS_EXCEPTION_SLAVE_OR_SERVER_FAILURE);
       return true;
@@ -286,8 +308,9 @@ class Simulator::Impl {
     std::lock_guard lock(mutex_);
     const auto own = unit_maps_.find(unit);
     modbus_mapping_t* mapping = own == unit_maps_.end() ? mapping_.get() : own->second.get();
+    if (port) mapping = port->mapping.get();
     if (modbus_reply(ctx_.get(), query, length, mapping) < 0) return false;
-    apply_writes(query);
+    if (!port) apply_writes(query);
     return true;
   }
 
@@ -387,6 +410,10 @@ class Simulator::Impl {
       const auto* m = std::get_if<ModbusMagnetometerProfile>(&p.magnetometers[i].magnetometer.kind);
       if (!m) continue;
       const auto& sample = rig_.sample(i, now);
+      if (sim::SlotPort* port = sim::find_slot_port(slot_ports_, i)) {
+        put_sample(*port->mapping, *m, sample);
+        continue;
+      }
       const auto own = unit_maps_.find(slot_unit_id(p, i));
       if (i == 0 || own == unit_maps_.end()) put_sample(*mapping_, *m, sample);
       if (own != unit_maps_.end()) put_sample(*own->second, *m, sample);
@@ -420,8 +447,12 @@ class Simulator::Impl {
   }
 
   void silence(const std::string& name) {
-    const int unit = slot_unit_id(options_.profile, slot_of(name));
-    silent_units_.insert(unit);
+    const std::size_t slot = slot_of(name);
+    if (sim::SlotPort* port = sim::find_slot_port(slot_ports_, slot)) {
+      port->silent = true;
+      return;
+    }
+    silent_units_.insert(slot_unit_id(options_.profile, slot));
   }
 
   // Acts on what a client wrote: a command (a code, a level, a pulse), the watchdog, or a
@@ -512,6 +543,10 @@ Simulator::Simulator(SimOptions options) : impl_(std::make_unique<Impl>(std::mov
 Simulator::~Simulator() = default;
 
 int Simulator::port() const noexcept { return impl_->port_; }
+std::optional<int> Simulator::slot_port(std::size_t slot) const {
+  const sim::SlotPort* port = sim::find_slot_port(impl_->slot_ports_, slot);
+  return port ? std::optional(port->port) : std::nullopt;
+}
 const std::string& Simulator::host() const noexcept { return impl_->options_.host; }
 const RigProfile& Simulator::profile() const noexcept { return impl_->options_.profile; }
 void Simulator::start() { impl_->start(); }

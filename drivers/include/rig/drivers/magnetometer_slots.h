@@ -20,12 +20,13 @@ inline constexpr std::string_view kSingleSlotName = "sensor";
 // '_' and '-', 1 to 32 of them. Empty when `name` is one; else why not.
 std::string slot_name_problem(std::string_view name);
 
-// The unit id the slot's registers are read under: its own, else the connection's. A serial
+// The unit id the slot's registers are read under: its own, else its connection's. A serial
 // line instrument has none (-1).
 int slot_unit_id(const RigProfile& profile, std::size_t slot);
 
-// The connection the slot's magnetometer is reached over.
+// The connection the slot's magnetometer is reached over: its own, else the profile's.
 Connection slot_connection(const RigProfile& profile, std::size_t slot);
+bool slot_has_own_connection(const RigProfile& profile, std::size_t slot);
 
 // The profile as one sensor's run sees it: `magnetometer` is that slot's.
 RigProfile slot_profile(const RigProfile& profile, std::size_t slot);

@@ -245,6 +245,9 @@ struct MagnetometerSlot {
   // The sensor's nominal orientation on the table: sensor frame -> table frame at the zero
   // attitude (`mounting_deg = [yaw, pitch, roll]`, R = Rz Ry Rx); identity when not written.
   Eigen::Matrix3d mounting = Eigen::Matrix3d::Identity();
+  // A Modbus slot's own `[magnetometer.connection]` (the keys of [connection]): a sensor on a
+  // port or serial line of its own. None: the profile's [connection].
+  std::optional<Connection> connection;
   int line = 0;
 };
 

@@ -117,6 +117,9 @@ class Simulator {
   Simulator& operator=(const Simulator&) = delete;
 
   int port() const noexcept;
+  // The port magnetometer `slot` is served on when its profile entry has a connection of its
+  // own (a free one when that connection's port is 0); none: on port().
+  std::optional<int> slot_port(std::size_t slot) const;
   const std::string& host() const noexcept;
   const RigProfile& profile() const noexcept;
 
