@@ -4,6 +4,7 @@ rig_test(engine_tests
   SOURCES run_engine_test.cpp run_command_test.cpp calibration_models_test.cpp
           run_signals_test.cpp run_progress_test.cpp
           shipped_tables_test.cpp fault_matrix_test.cpp console_test.cpp batch_run_test.cpp batch_fit_test.cpp
+          batch_mounting_test.cpp
           batch_command_test.cpp reference_logging_test.cpp
           temperature_run_test.cpp
   LIBS rig::procedures rig::db rig::drivers rig::test_support nlohmann_json::nlohmann_json

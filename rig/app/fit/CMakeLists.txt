@@ -10,4 +10,5 @@ target_sources(rig_app PRIVATE
   orthogonality_file.cpp
   session_fit.cpp
   drift_reference.cpp
+  sensor_frame.cpp
 )

@@ -55,8 +55,7 @@ std::map<std::pair<std::string, std::string>, double> step_times(const db::Store
 }  // namespace
 
 DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRecord& session,
-                                     const FitRequest& request,
-                                     const drivers::KinematicChain& chain,
+                                     const FitRequest& request, const SensorFrame& frame,
                                      solver::ReadingColumns& pairs) {
   DriftOutcome out;
   const auto samples = db::reference_samples(store, session.id);
@@ -83,7 +82,7 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
     t.reference_t_s = r == times.end() ? -1.0 : r->second;
     t.carrier_t_s = c == times.end() ? -1.0 : c->second;
     const solver::Attitude a = pairs.attitude(i);
-    t.rotation = drivers::attitude_rotation(chain, {a.phi_deg, a.gamma_deg, a.theta_deg});
+    t.rotation = frame.rotation(a);
     timings.push_back(t);
   }
   // A run's pairs (a reference is logged by runs only, never by an import): few enough for a

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fit/sensor_frame.h"
 #include "rig/app/fit/session_fit.h"
 #include "rig/solver/drift.h"
 #include "rig/solver/reading_columns.h"
@@ -26,8 +27,7 @@ struct DriftOutcome {
 // allow: --drift reference, or by default when a reference was logged. Throws
 // std::invalid_argument for --drift reference on a session without reference samples.
 DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRecord& session,
-                                     const FitRequest& request,
-                                     const drivers::KinematicChain& chain,
+                                     const FitRequest& request, const SensorFrame& frame,
                                      solver::ReadingColumns& pairs);
 
 // What the fit says about it: the correction applied and the readings it could not correct,

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fit/drift_reference.h"
+#include "fit/sensor_frame.h"
 #include "rig/app/common/text_escape.h"
 #include "rig/drivers/kinematics.h"
 #include "rig/procedures/plane_scan.h"
@@ -68,18 +69,17 @@ std::string choose_phase(const std::vector<db::StepRecord>& steps, int64_t sessi
 }
 
 // The encoders' angles when the rig reported them: they are where the sensor really was.
-solver::Mat3 rotation_of(const db::StepRecord& step, const drivers::KinematicChain& chain) {
-  const solver::Attitude a = step.measured.value_or(step.commanded);
-  return drivers::attitude_rotation(chain, {a.phi_deg, a.gamma_deg, a.theta_deg});
+solver::Mat3 rotation_of(const db::StepRecord& step, const SensorFrame& frame) {
+  return frame.rotation(step.measured.value_or(step.commanded));
 }
 
 std::vector<solver::OrientedReading> oriented_readings(const std::vector<db::StepRecord>& steps,
                                                        const std::string& phase,
-                                                       const drivers::KinematicChain& chain) {
+                                                       const SensorFrame& frame) {
   std::vector<solver::OrientedReading> out;
   for (const auto& step : steps) {
     if (step.phase != phase || !usable(step)) continue;
-    out.push_back({step.label, step.set, step.commanded, rotation_of(step, chain), *step.mean_nT});
+    out.push_back({step.label, step.set, step.commanded, rotation_of(step, frame), *step.mean_nT});
   }
   return out;
 }
@@ -117,12 +117,12 @@ solver::LabField estimated_lab_field(const db::Store& store, const FitRequest& r
   const db::SessionRecord session = store.session(id);
   const auto steps = store.steps(id);
   const std::string phase = choose_phase(steps, id, std::nullopt, db::kReferencePhase);
-  const auto chain = chain_for(request, session);
-  const auto readings = oriented_readings(steps, phase, chain);
+  const SensorFrame frame = sensor_frame(store, session, chain_for(request, session));
+  const auto readings = oriented_readings(steps, phase, frame);
   *estimate = solver::estimate_lab_field(
       readings, name_of(id) + " " + phase + " phase (" +
                     counted(static_cast<long long>(readings.size()), "reading") + ", chain " +
-                    chain_text(chain) + ")");
+                    frame.text() + ")");
   return (*estimate)->lab_field;
 }
 
@@ -208,16 +208,16 @@ solver::ReadingColumns pairs_of(const db::Store& store, int64_t session_id, bool
 // The sensor's own calibration on the reference phase, composed after the carrier fit.
 void compose_sensor(const std::vector<db::StepRecord>& steps, int64_t session_id,
                     const std::vector<solver::ReadingPair>& pairs, Model sensor_model,
-                    const drivers::KinematicChain& chain, const solver::FitOptions& options,
+                    const SensorFrame& frame, const solver::FitOptions& options,
                     solver::FitResult* carrier) {
   solver::FitOptions sensor_options = options;
   sensor_options.model = sensor_model;
   sensor_options.orthogonality.reset();
-  const auto readings = oriented_readings(steps, std::string(db::kReferencePhase), chain);
+  const auto readings = oriented_readings(steps, std::string(db::kReferencePhase), frame);
   const double total_nT = options.lab_field->field_nT.norm();
   solver::FitResult sensor;
   if (sensor_model == Model::kAttitude) {
-    sensor = solver::fit_attitude(readings, sensor_options, chain_text(chain));
+    sensor = solver::fit_attitude(readings, sensor_options, frame.text());
   } else {
     std::vector<solver::ReadingPair> totals;
     for (const auto& r : readings)
@@ -324,24 +324,25 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     use_orthogonality_from(store, *request.orthogonality_from, &options);
   std::optional<solver::LabFieldEstimate> estimate;
   const bool needs_field = options.model == Model::kAttitude || request.compose;
-  drivers::KinematicChain chain;
+  SensorFrame frame;
   if (needs_field) {
-    chain = chain_for(request, session);
+    frame = sensor_frame(store, session, chain_for(request, session));
     options.lab_field = lab_field_for(store, request, session, &estimate);
   }
 
   std::vector<solver::Vec3> measured;  // attitude: the fit set's readings, for the coverage
   if (options.model == Model::kAttitude) {
     const std::string phase = choose_phase(steps, session_id, request.phase, db::kCarrierPhase);
-    const auto readings = oriented_readings(steps, phase, chain);
+    const auto readings = oriented_readings(steps, phase, frame);
     for (const auto& r : readings)
       if (r.set == solver::ReadingSet::kFit) measured.push_back(r.measured_nT);
-    out.result = solver::fit_attitude(readings, options, chain_text(chain));
+    out.result = solver::fit_attitude(readings, options, frame.text());
   } else {
     db::PairSource source;
     auto pairs = pairs_of(store, session_id, request.include_unstable, &source);
     const DriftOutcome drift =
-        correct_pairs_for_drift(store, session, request, drift_chain(request, session), pairs);
+        correct_pairs_for_drift(store, session, request,
+                                sensor_frame(store, session, drift_chain(request, session)), pairs);
     // Corrected pairs are not the stored ones: the fit keeps its readings of its own.
     if (!drift.applied) out.pairs = source;
     out.result = solver::fit(pairs, options);
@@ -350,7 +351,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
       out.result.sphere_coverage = solver::direction_coverage(pairs, out.result.b);
     if (options.orthogonality) out.result.warnings.push_back(kPairedDecompositionNote);
     if (request.compose) {
-      compose_sensor(steps, session_id, pairs.pairs(), *request.compose, chain, options,
+      compose_sensor(steps, session_id, pairs.pairs(), *request.compose, frame, options,
                      &out.result);
     }
   }
