@@ -52,7 +52,8 @@ class MagnetometerBus::View final : public Magnetometer {
 };
 
 struct MagnetometerBus::Link {
-  Link(const Connection& c, std::optional<int> unit_id) : connection(kBusDevice, c, unit_id) {}
+  Link(const std::string& device, const Connection& c, std::optional<int> unit_id)
+      : connection(device, c, unit_id) {}
   detail::ModbusConnection connection;
   bool connected = false;
 };
@@ -62,25 +63,40 @@ struct MagnetometerBus::Member {
   ModbusMagnetometerProfile modbus;
   std::unique_ptr<Magnetometer> own;
   std::optional<std::uint64_t> last_sample;
+  std::string device;  // "magnetometer slot2": what its own errors name
   std::unique_ptr<View> view;
 };
 
 MagnetometerBus::MagnetometerBus(const RigProfile& profile, std::span<const std::size_t> slots) {
+  // The Modbus slots of each link first, so that a link's errors name the sensors on it.
+  std::map<std::pair<std::string, int>, std::string> names;
+  const auto key_of = [&](std::size_t slot, const ModbusMagnetometerProfile& m) {
+    return link_key(
+        detail::ModbusConnection(kBusDevice, slot_connection(profile, slot), m.unit_id));
+  };
+  for (const std::size_t slot : slots) {
+    const MagnetometerSlot& s = profile.magnetometers.at(slot);
+    if (const auto* m = std::get_if<ModbusMagnetometerProfile>(&s.magnetometer.kind)) {
+      std::string& name = names[key_of(slot, *m)];
+      name += (name.empty() ? std::string(kBusDevice) + " " : "+") + s.name;
+    }
+  }
   std::map<std::pair<std::string, int>, Link*> by_key;
   for (const std::size_t slot : slots) {
     auto member = std::make_unique<Member>();
     const MagnetometerProfile& m = profile.magnetometers.at(slot).magnetometer;
     if (const auto* modbus = std::get_if<ModbusMagnetometerProfile>(&m.kind)) {
       member->modbus = *modbus;
-      auto link = std::make_unique<Link>(slot_connection(profile, slot), modbus->unit_id);
-      const auto key = link_key(link->connection);
+      const auto key = key_of(slot, *modbus);
       if (const auto it = by_key.find(key); it != by_key.end()) {
         member->link = it->second;
       } else {
-        member->link = link.get();
-        by_key.emplace(key, link.get());
-        links_.push_back(std::move(link));
+        links_.push_back(
+            std::make_unique<Link>(names[key], slot_connection(profile, slot), modbus->unit_id));
+        member->link = links_.back().get();
+        by_key.emplace(key, member->link);
       }
+      member->device = "magnetometer " + profile.magnetometers[slot].name;
     } else {
       member->own = make_magnetometer(slot_profile(profile, slot));
     }
@@ -124,7 +140,7 @@ std::vector<MagnetometerBus::Result> MagnetometerBus::read(std::span<const std::
     std::vector<detail::SensorOnLink> sensors;
     for (const std::size_t i : indices) {
       Member& m = *members_[members[i]];
-      sensors.push_back({&m.modbus, &m.last_sample, kBusDevice});
+      sensors.push_back({&m.modbus, &m.last_sample, m.device.c_str()});
     }
     try {
       const auto readings = detail::read_on_link(link->connection, sensors);

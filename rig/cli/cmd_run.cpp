@@ -43,7 +43,9 @@ int run_run(const GlobalOptions& global, const RunArgs& args) {
   std::vector<app::SensorAssignment> batch;
   if (!args.sensors.empty()) batch = app::parse_sensors(args.sensors, run.profile);
   if (!args.sensors_file.empty()) batch = app::load_sensors_file(args.sensors_file, run.profile);
-  app::check_rig_reachable(run.profile);  // an unreachable rig leaves no session behind
+  std::vector<std::string> slots;
+  for (const auto& sensor : batch) slots.push_back(sensor.slot);
+  app::check_rig_reachable(run.profile, slots);  // an unreachable rig leaves no session behind
   if (stopped_before_start(signals)) return signals.exit_status();
 
   db::Store store = open_store(global, app::StoreAccess::kCreate);
@@ -86,7 +88,15 @@ int run_resume(const GlobalOptions& global, const ResumeArgs& args) {
   const app::RunPlan run =
       app::plan_resume(store, session, app::load_rig_profile(global.rig()), args.force, printer);
   app::require_operator(run.plan, args.yes || operator_present());
-  app::check_rig_reachable(run.profile);
+  // A batch's sensors still in it: one that dropped out is tried again by the run, and may drop
+  // out again without holding up the others.
+  std::vector<std::string> slots;
+  if (batch) {
+    for (const db::BatchMember& m : store.batch(*batch).members) {
+      if (store.session(m.session_id).status != db::SessionStatus::kFailed) slots.push_back(m.slot);
+    }
+  }
+  app::check_rig_reachable(run.profile, slots);
   if (stopped_before_start(signals)) return signals.exit_status();
   if (batch)
     return resume_batch(global, store, *batch, run, {args.yes, args.time_scale, args.force},

@@ -124,5 +124,16 @@ TEST_F(BatchCommand, BadSensorListsAreRefusedBeforeAnythingIsWritten) {
   EXPECT_FALSE(std::filesystem::exists(db_file_));
 }
 
+TEST_F(BatchCommand, ASensorThatDoesNotAnswerBeforeTheRunIsSaidAndNothingIsWritten) {
+  // slot3 (on a unit id of its own) answers nothing from the start; slot1 does.
+  SimDevice device;
+  device.profile_file = profile_file_.string();
+  start_simulator({drivers::parse_fault("silence/slot3")}, drivers::default_truth(), device);
+  const ProcessResult r = run_process(run_args("slot1=SN-A,slot3=SN-C"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("magnetometer slot3"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(db_file_));
+}
+
 }  // namespace
 }  // namespace rig::testing

@@ -10,6 +10,8 @@
 #include "rig/app/fit/session_fit.h"
 #include "rig/drivers/chamber.h"
 #include "rig/drivers/heartbeat.h"
+#include "rig/drivers/magnetometer_bus.h"
+#include "rig/drivers/magnetometer_slots.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/solver/fit.h"
 
@@ -165,15 +167,30 @@ RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProf
   return run;
 }
 
-void check_rig_reachable(const drivers::RigProfile& profile) {
+void check_rig_reachable(const drivers::RigProfile& profile,
+                         const std::vector<std::string>& slots) {
   auto turntable = drivers::make_turntable(profile);
-  auto magnetometer = drivers::make_magnetometer(profile);
+  std::vector<std::size_t> batch;
+  for (const std::string& name : slots) {
+    const auto slot = drivers::find_slot(profile, name);
+    if (!slot) throw std::invalid_argument("the rig profile has no magnetometer '" + name + "'");
+    batch.push_back(*slot);
+  }
+  // A batch's sensors through the bus its run reads them by, each one's errors naming it.
+  std::optional<drivers::MagnetometerBus> bus;
+  if (!batch.empty()) bus.emplace(profile, batch);
+  auto own = bus ? nullptr : drivers::make_magnetometer(profile);
   auto fixture = profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(profile);
   auto chamber = drivers::make_chamber(profile);
   procedures::check_rig({.turntable = *turntable,
-                         .magnetometer = *magnetometer,
+                         .magnetometer = bus ? bus->member(0) : *own,
                          .fixture = fixture.get(),
                          .chamber = chamber.get()});
+  // Every further sensor answers too: one that does not is said before a session is made.
+  for (std::size_t i = 1; bus && i < bus->size(); ++i) {
+    bus->member(i).connect();
+    static_cast<void>(bus->member(i).read());
+  }
 }
 
 procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const RunPlan& run,

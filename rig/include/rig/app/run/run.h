@@ -67,8 +67,10 @@ RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProf
 
 // Connects to the rig of `profile` and reads it once (procedures::check_rig), so that a rig
 // that cannot be reached fails (drivers::ConnectionError, naming host:port) before a session
-// is created or resumed.
-void check_rig_reachable(const drivers::RigProfile& profile);
+// is created or resumed. A batch's: every one of `slots` (the profile's [[magnetometer]]
+// names) connected and read once, an error naming the slot ("magnetometer slot3: ...").
+void check_rig_reachable(const drivers::RigProfile& profile,
+                         const std::vector<std::string>& slots = {});
 
 struct RunResult {
   procedures::RunOutcome outcome;
