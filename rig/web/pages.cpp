@@ -8,6 +8,7 @@
 #include "rig/app/common/cancel.h"
 #include "rig/app/common/display_text.h"
 #include "rig/app/fit/fits.h"
+#include "rig/app/review/batch.h"
 #include "rig/app/review/compare.h"
 #include "rig/app/review/report.h"
 #include "rig/app/review/report_html.h"
@@ -157,7 +158,8 @@ void definition(Html& h, std::string_view term, const std::optional<std::string>
   h.element("dt", term).element("dd", *value);
 }
 
-void session_header(Html& h, const app::SessionSummary& summary) {
+void session_header(Html& h, const app::SessionSummary& summary,
+                    const std::optional<app::BatchPlace>& batch) {
   const db::SessionRecord& s = summary.record;
   h.element("h1", "Session " + std::to_string(s.id) + (s.sensor ? ", sensor " + *s.sensor : ""));
   if (s.source == "run")
@@ -174,6 +176,15 @@ void session_header(Html& h, const app::SessionSummary& summary) {
              std::string(db::to_string(s.status)) +
                  (s.status_reason ? " (" + *s.status_reason + ")" : ""));
   definition(h, "sensor", s.sensor);
+  if (batch) {
+    // A batch member: the batch's page, its siblings side by side (issue 29).
+    const std::string id = std::to_string(batch->batch_id);
+    h.element("dt", "batch")
+        .open("dd", {{"id", "batch"}})
+        .element("a", "batch " + id, {{"href", "/batches/" + id}})
+        .text(", slot " + batch->slot)
+        .close("dd");
+  }
   definition(h, "operator", s.operator_name);
   definition(h, "file", s.source_file);
   definition(h, "sha256", s.source_sha256);
@@ -370,7 +381,7 @@ void session_page(const Context& c, const httplib::Request& req, httplib::Respon
   const std::optional<int64_t> shown = shown_fit(req, store, id);
 
   Html h;
-  session_header(h, summary);
+  session_header(h, summary, app::batch_place(store, id));
   if (c.options.allow_edit) edit_forms(h, c, summary);
   fits_section(h, id, fits, shown);
   review_section(h, c, summary, fits, shown);

@@ -46,5 +46,23 @@ TEST_F(BatchPage, OneRowPerSensorLinkedToItsSessionAndTheSameModelAsJson) {
   EXPECT_EQ(missing->status, 404);
 }
 
+TEST_F(BatchPage, AMembersSessionPageLinksToItsBatchAndASessionAloneHasNoLink) {
+  RunningServer server(options());
+  const std::string id = std::to_string(batch_);
+  const auto member = server.client()->Get("/sessions/2");
+  ASSERT_TRUE(member);
+  ASSERT_EQ(member->status, 200) << member->body;
+  EXPECT_NE(member->body.find("<dd id=\"batch\"><a href=\"/batches/" + id + "\">batch " + id +
+                              "</a>, slot slot2</dd>"),
+            std::string::npos)
+      << member->body;
+  db::Store s = store();
+  const int64_t alone = testing::import_and_fit(s, "MAG-0003");
+  const auto page = server.client()->Get("/sessions/" + std::to_string(alone));
+  ASSERT_TRUE(page);
+  ASSERT_EQ(page->status, 200);
+  EXPECT_EQ(page->body.find("/batches/"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace rig::web

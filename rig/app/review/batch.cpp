@@ -69,6 +69,15 @@ std::string member_name(const BatchRow& row) {
 
 }  // namespace
 
+std::optional<BatchPlace> batch_place(const db::Store& store, int64_t session_id) {
+  const auto batch = store.batch_of(session_id);
+  if (!batch) return std::nullopt;
+  for (const db::BatchMember& m : store.batch(*batch).members) {
+    if (m.session_id == session_id) return BatchPlace{*batch, m.slot};
+  }
+  return std::nullopt;
+}
+
 BatchView batch_view(const db::Store& store, int64_t batch_id) {
   BatchView view{store.batch(batch_id), {}};
   for (const auto& m : view.batch.members) {

@@ -42,6 +42,14 @@ struct BatchView {
 BatchView batch_view(const db::Store& store, int64_t batch_id);
 nlohmann::json batch_json(const BatchView& view);
 
+// Where a session sits in a batch: the batch, and the slot its sensor was in. None for a
+// session not in one.
+struct BatchPlace {
+  int64_t batch_id = 0;
+  std::string slot;
+};
+std::optional<BatchPlace> batch_place(const db::Store& store, int64_t session_id);
+
 struct BatchAcceptance {
   std::vector<db::FitRecord> accepted;  // candidates that passed their gates, now accepted
   // The others, one line each: "slot3 (SN-C) session 7: rejected: after RMS 12 nT > 5 nT".
