@@ -91,25 +91,13 @@ class BatchSim : public testing::SimTest {
     table->home();
     wait_homed(*table, seconds(5));
   }
-  // Mean of n readings of slot `slot`, less that slot's truth where the table is.
-  Eigen::Vector3d mean_error(std::size_t slot, int n) {
-    auto m = make_magnetometer(slot_profile(client_, slot));
-    m->connect();
-    const Eigen::Vector3d truth = sim_->expected_field(slot, sim_->true_attitude(), false);
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n; ++i) {
-      const auto r = m->read();
-      sum += Eigen::Vector3d(r.field_nt[0], r.field_nt[1], r.field_nt[2]);
-    }
-    return sum / n - truth;
-  }
 };
 
 TEST_F(BatchSim, EachSlotAnswersOnItsUnitIdWithItsOwnTruth) {
   ready();
   for (std::size_t slot = 0; slot < 4; ++slot) {
     // 1.5 nT a sample: 20 samples average within 2 nT at 6 sigma.
-    EXPECT_LT(mean_error(slot, 20).cwiseAbs().maxCoeff(), 2.1) << "slot " << slot;
+    EXPECT_LT(slot_mean_error(slot, 20).cwiseAbs().maxCoeff(), 2.1) << "slot " << slot;
   }
   // Their truths differ by far more than the noise: each its own sensor.
   const Attitude at = sim_->true_attitude();
@@ -132,8 +120,8 @@ TEST_F(BatchSim, NoiseAndSilenceHitOnlyTheirSlot) {
     spread = std::max(spread, std::abs(r.field_nt[0] - first.field_nt[0]));
   }
   EXPECT_GT(spread, 50.0);
-  EXPECT_LT(mean_error(0, 10).cwiseAbs().maxCoeff(), 3.0);
-  EXPECT_LT(mean_error(3, 10).cwiseAbs().maxCoeff(), 3.0);
+  EXPECT_LT(slot_mean_error(0, 10).cwiseAbs().maxCoeff(), 3.0);
+  EXPECT_LT(slot_mean_error(3, 10).cwiseAbs().maxCoeff(), 3.0);
   auto silent = make_magnetometer(slot_profile(client_, 2));
   EXPECT_THROW(
       {

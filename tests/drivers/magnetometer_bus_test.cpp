@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "batch_profile.h"
 #include "rig/drivers/magnetometer_slots.h"
 #include "rig/drivers/modbus_devices.h"
@@ -36,6 +38,15 @@ class SharedBus : public testing::SimTest {
     for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = i;
     return slots;
   }
+  // The simulator serving `n` multiplexed slots `stride` registers apart (slow_truth), and a
+  // bus over every slot, connected.
+  std::unique_ptr<MagnetometerBus> serve_multiplexer(int n, int stride) {
+    start(multiplexer_profile(n, stride), {}, std::chrono::milliseconds(0), slow_truth());
+    const auto slots = all_slots();
+    auto bus = std::make_unique<MagnetometerBus>(client_, slots);
+    for (std::size_t i = 0; i < slots.size(); ++i) bus->connect(i);
+    return bus;
+  }
   // The requests one read of every slot through the bus makes, and the readings.
   std::pair<std::uint64_t, std::vector<MagnetometerBus::Result>> read_all(MagnetometerBus& bus) {
     const auto slots = all_slots();
@@ -51,11 +62,9 @@ TEST_F(SharedBus, AdjacentRegisterMapsOnOneUnitIdAreAllowedAndOverlapsRefused) {
 }
 
 TEST_F(SharedBus, SlotsWithContiguousRegistersAreReadInOneRequest) {
-  start(multiplexer_profile(3, 9), {}, std::chrono::milliseconds(0), slow_truth());
+  const auto bus = serve_multiplexer(3, 9);
   const auto slots = all_slots();
-  MagnetometerBus bus(client_, slots);
-  for (std::size_t i = 0; i < slots.size(); ++i) bus.connect(i);
-  const auto [requests, results] = read_all(bus);
+  const auto [requests, results] = read_all(*bus);
   EXPECT_EQ(requests, 1u);
   const BusRequests timed = bus_requests(client_, slots);
   EXPECT_EQ(timed.modbus, 1u);
@@ -67,11 +76,9 @@ TEST_F(SharedBus, SlotsApartAreReadInTurn) {
   // 100 registers apart: too far to read across. In turn, each slot's registers, then each
   // one's sample counter again (not read with the others, a counter is checked to be still
   // that of the field read).
-  start(multiplexer_profile(3, 100), {}, std::chrono::milliseconds(0), slow_truth());
+  const auto bus = serve_multiplexer(3, 100);
   const auto slots = all_slots();
-  MagnetometerBus bus(client_, slots);
-  for (std::size_t i = 0; i < slots.size(); ++i) bus.connect(i);
-  const auto [requests, results] = read_all(bus);
+  const auto [requests, results] = read_all(*bus);
   EXPECT_EQ(requests, 6u);
   EXPECT_EQ(bus_requests(client_, slots).modbus, 6u);
   for (const auto& r : results) ASSERT_TRUE(r.reading) << r.error->what();
@@ -88,11 +95,9 @@ TEST(BusTiming, AnRtuRequestTakesItsFramesAtTheLinesBaud) {
 }
 
 TEST_F(SharedBus, TheGroupedReadGivesWhatReadsInTurnGive) {
-  start(multiplexer_profile(3, 9), {}, std::chrono::milliseconds(0), slow_truth());
+  const auto bus = serve_multiplexer(3, 9);
   const auto slots = all_slots();
-  MagnetometerBus bus(client_, slots);
-  for (std::size_t i = 0; i < slots.size(); ++i) bus.connect(i);
-  const auto [requests, grouped] = read_all(bus);
+  const auto [requests, grouped] = read_all(*bus);
   for (std::size_t i = 0; i < slots.size(); ++i) {
     auto alone = make_magnetometer(slot_profile(client_, i));
     alone->connect();

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "rig/drivers/magnetometer_slots.h"
+#include "rig/drivers/modbus_devices.h"
 #include "rig/drivers/profile.h"
 #include "rig/drivers/simulator.h"
 
@@ -44,6 +46,20 @@ class SimTest : public ::testing::Test {
     client_.turntable.stop_timeout = std::chrono::milliseconds(500);
   }
   void TearDown() override { sim_.reset(); }
+
+  // Mean of n readings of magnetometer `slot` (its own driver, as the client reaches it), less
+  // that slot's truth where the table is.
+  Eigen::Vector3d slot_mean_error(std::size_t slot, int n) {
+    auto m = make_magnetometer(slot_profile(client_, slot));
+    m->connect();
+    const Eigen::Vector3d truth = sim_->expected_field(slot, sim_->true_attitude(), false);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      const auto r = m->read();
+      sum += Eigen::Vector3d(r.field_nt[0], r.field_nt[1], r.field_nt[2]);
+    }
+    return sum / n - truth;
+  }
 
   std::unique_ptr<Simulator> sim_;
   RigProfile client_;

@@ -34,17 +34,6 @@ class SlotPorts : public testing::SimTest {
     own.transport = TcpEndpoint{"127.0.0.1", *sim_->slot_port(1)};
     client_.magnetometers[1].connection = own;
   }
-  Eigen::Vector3d mean_error(std::size_t slot, int n) {
-    auto m = make_magnetometer(slot_profile(client_, slot));
-    m->connect();
-    const Eigen::Vector3d truth = sim_->expected_field(slot, sim_->true_attitude(), false);
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int i = 0; i < n; ++i) {
-      const auto r = m->read();
-      sum += Eigen::Vector3d(r.field_nt[0], r.field_nt[1], r.field_nt[2]);
-    }
-    return sum / n - truth;
-  }
 };
 
 TEST(SlotConnection, ASlotMayNameItsOwnConnection) {
@@ -67,8 +56,8 @@ TEST_F(SlotPorts, TheSimulatorServesASlotOnAPortOfItsOwn) {
   EXPECT_NE(*sim_->slot_port(1), sim_->port());
   EXPECT_FALSE(sim_->slot_port(0));
   // 1.5 nT a sample: 20 samples average within 2 nT at 6 sigma.
-  EXPECT_LT(mean_error(0, 20).cwiseAbs().maxCoeff(), 2.1);
-  EXPECT_LT(mean_error(1, 20).cwiseAbs().maxCoeff(), 2.1);
+  EXPECT_LT(slot_mean_error(0, 20).cwiseAbs().maxCoeff(), 2.1);
+  EXPECT_LT(slot_mean_error(1, 20).cwiseAbs().maxCoeff(), 2.1);
 }
 
 TEST_F(SlotPorts, ABusReadsBothAndSilenceOnTheOwnPortHitsOnlyThatSlot) {
