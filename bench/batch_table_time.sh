@@ -5,19 +5,25 @@
 # silenced halfway through.
 #
 #   bench/batch_table_time.sh --rig build/bin/rig [--sensors 8] [--speed 20] [--work DIR]
+#                             [--layout units|multiplexer]
+#
+# --layout multiplexer puts every slot on unit id 2 with contiguous register maps (a
+# multiplexer board: one Modbus request a sample for all of them); the silenced-slot figure is
+# then left out (silencing the one unit id silences every sensor).
 #
 # Table time: the first step's start to the last step's end of the run (its sessions' steps),
 # homing not counted (the same for both). Prints one line per figure.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-rig="" n=8 speed=20 work=""
+rig="" n=8 speed=20 work="" layout=units
 while (($#)); do
   case "$1" in
     --rig) rig="$(realpath "$2")"; shift 2 ;;
     --sensors) n="$2"; shift 2 ;;
     --speed) speed="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
+    --layout) layout="$2"; shift 2 ;;
     *) echo "batch_table_time.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -27,23 +33,25 @@ mkdir -p "$work"
 profile="$work/batch.toml"
 
 # The default profile with its [magnetometer] replaced by N slots (as tests/support/batch_profile.h).
-python3 - "$here/../drivers/profiles/default.toml" "$n" > "$profile" <<'PY'
+python3 - "$here/../drivers/profiles/default.toml" "$n" "$layout" > "$profile" <<'PY'
 import sys
 text = open(sys.argv[1]).read()
 n = int(sys.argv[2])
+mux = sys.argv[3] == "multiplexer"
 a, b = text.index("[magnetometer]\n"), text.index("[fixture.outputs]")
 slots = ""
 for i in range(1, n + 1):
+    unit, base = (2, 200 + 8 * (i - 1)) if mux else (i + 1, 100)
     slots += f'''[[magnetometer]]
 name = "slot{i}"
 kind = "modbus"
-unit_id = {i + 1}
+unit_id = {unit}
 noise_nT = 1.5
 [magnetometer.registers]
-sample_counter = {{ table = "input", address = 100, type = "uint32" }}
-x = {{ table = "input", address = 102, type = "int32", scale = 0.01 }}
-y = {{ table = "input", address = 104, type = "int32", scale = 0.01 }}
-z = {{ table = "input", address = 106, type = "int32", scale = 0.01 }}
+sample_counter = {{ table = "input", address = {base}, type = "uint32" }}
+x = {{ table = "input", address = {base + 2}, type = "int32", scale = 0.01 }}
+y = {{ table = "input", address = {base + 4}, type = "int32", scale = 0.01 }}
+z = {{ table = "input", address = {base + 6}, type = "int32", scale = 0.01 }}
 
 '''
 print(text[:a] + slots + text[b:], end="")
@@ -101,6 +109,7 @@ PY
 done
 
 # One sensor silenced halfway (the run takes about $many simulated seconds after homing).
+[[ "$layout" == units ]] || exit 0
 half=$(python3 -c "print(round($many / 2 + 30))")
 start_sim --fault "silence@${half}s/slot3"
 run_batch "$all" "$work/fault.db" > /dev/null
