@@ -46,6 +46,9 @@ BatchRecord Store::batch(int64_t id) const {
 }
 
 std::optional<int64_t> Store::batch_of(int64_t session_id) const {
+  // The central store does not carry batches yet (docs/batches.md): a pushed session arrives
+  // as the session it is, in no batch.
+  if (db_.backend() == Backend::kPostgres) return std::nullopt;
   Statement query(db_, "SELECT batch_id FROM batch_sensors WHERE session_id = ?");
   query.bind(1, session_id);
   if (!query.step()) return std::nullopt;
