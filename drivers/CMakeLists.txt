@@ -21,6 +21,8 @@ add_library(rig_drivers
   src/modbus_connection.cpp
   src/modbus_turntable.cpp
   src/modbus_magnetometer.cpp
+  src/magnetometer_read.cpp
+  src/magnetometer_bus.cpp
   src/reference_magnetometer.cpp
   src/modbus_fixture.cpp
   src/modbus_chamber.cpp
@@ -30,6 +32,7 @@ add_library(rig_drivers
   src/sim/axis_motion.cpp
   src/sim/sim_rig.cpp
   src/sim/sensor_slots.cpp
+  src/sim/slot_ports.cpp
   src/sim/thermal_chamber.cpp
   src/sim/fault_plan.cpp
   src/sim/command_log.cpp

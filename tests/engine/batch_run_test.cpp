@@ -5,70 +5,12 @@
 #include <fstream>
 #include <set>
 
-#include "batch_profile.h"
-#include "engine_fixture.h"
+#include "batch_engine_fixture.h"
 #include "rig/drivers/magnetometer_slots.h"
 #include "rig/solver/fit.h"
 
 namespace rig::testing {
 namespace {
-
-class BatchEngine : public EngineOnSimulator {
- protected:
-  void SetUp() override {}
-
-  // The simulator serving a profile of `n` sensors, with `faults`.
-  void start_batch(int n, std::vector<drivers::FaultSpec> faults = {}) {
-    const auto file = dir_ / "batch.toml";
-    std::ofstream(file) << batch_profile_text(drivers::load_default_profile().text, n);
-    SimDevice device;
-    device.profile_file = file.string();
-    start_simulator(std::move(faults), drivers::default_truth(), device);
-  }
-
-  // A session per slot, grouped as a batch; the first one's is the run's.
-  struct Batch {
-    procedures::Procedure procedure;
-    procedures::Plan plan;
-    std::vector<int64_t> sessions;
-  };
-  Batch prepare_batch(const std::string& name) {
-    const Prepared p = prepare(name);
-    Batch b{p.procedure, p.plan, {p.session}};
-    for (std::size_t i = 1; i < profile_.magnetometers.size(); ++i)
-      b.sessions.push_back(new_session(p.procedure));
-    return b;
-  }
-
-  procedures::RunOutcome run_batch(const Batch& b, const procedures::StopRequest& stop,
-                                   std::function<void(const procedures::Progress&)> progress = {},
-                                   std::vector<std::string>* notices = nullptr) {
-    auto turntable = drivers::make_turntable(profile_);
-    auto fixture = drivers::make_fixture(profile_);
-    std::vector<std::unique_ptr<drivers::Magnetometer>> magnetometers;
-    procedures::BatchSensors sensors;
-    for (std::size_t i = 0; i < b.sessions.size(); ++i) {
-      magnetometers.push_back(drivers::make_magnetometer(drivers::slot_profile(profile_, i)));
-      sensors.push_back({profile_.magnetometers[i].name, "SN-" + std::to_string(i + 1),
-                         magnetometers.back().get(), b.sessions[i], std::nullopt});
-    }
-    procedures::RunOptions options;
-    options.sampling = plan_sampling_;
-    options.time_scale = speed_;
-    options.on_progress = std::move(progress);
-    if (notices) options.on_notice = [notices](const std::string& m) { notices->push_back(m); };
-    procedures::UnattendedOperator op;
-    procedures::RunEngine engine({*turntable, *magnetometers.front(), fixture.get(), &sensors},
-                                 store_, options, op, stop);
-    return engine.run(b.sessions.front(), procedures::run_phases(b.plan));
-  }
-
-  int unstable_steps(int64_t session) {
-    int n = 0;
-    for (const auto& s : store_.steps(session)) n += s.unstable ? 1 : 0;
-    return n;
-  }
-};
 
 TEST_F(BatchEngine, ANoisySensorHasItsStepsMarkedUnstableAndTheOthersAreUntouched) {
   start_batch(4, {drivers::parse_fault("noise=400/slot3")});
@@ -125,6 +67,26 @@ TEST_F(BatchEngine, ASensorThatStopsAnsweringIsSaidAtOnceAndTheOthersComplete) {
   for (const int64_t s : {b.sessions[0], b.sessions[2]}) {
     EXPECT_EQ(store_.session(s).status, db::SessionStatus::kCompleted);
     EXPECT_EQ(store_.steps(s).size(), 6u);
+  }
+}
+
+TEST_F(BatchEngine, SensorsBehindOneMultiplexerAreSampledTogetherEachIntoItsOwnSession) {
+  // One unit id, contiguous register maps: each tick reads the three in one request.
+  start_profile(with_magnetometers(drivers::load_default_profile().text,
+                                   multiplexer_magnetometers_toml(3, 9)));
+  const Batch b = prepare_batch("quick6.toml");
+  procedures::StopRequest stop;
+  const auto outcome = run_batch(b, stop);
+  ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  std::vector<std::vector<db::StepRecord>> steps;
+  for (const int64_t s : b.sessions) {
+    EXPECT_EQ(store_.session(s).status, db::SessionStatus::kCompleted);
+    steps.push_back(store_.steps(s));
+    ASSERT_EQ(steps.back().size(), 6u);
+  }
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NE(steps[0][k].mean_nT->x(), steps[1][k].mean_nT->x()) << k;
+    EXPECT_NE(steps[1][k].mean_nT->x(), steps[2][k].mean_nT->x()) << k;
   }
 }
 

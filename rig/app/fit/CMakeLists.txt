@@ -12,4 +12,5 @@ target_sources(rig_app PRIVATE
   drift_reference.cpp
   drift_lab_field.cpp
   thermal_session.cpp
+  sensor_frame.cpp
 )

@@ -74,8 +74,7 @@ DriftOutcome logged_reference(const db::Store& store, const db::SessionRecord& s
 }
 
 DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRecord& session,
-                                     const FitRequest& request,
-                                     const drivers::KinematicChain& chain,
+                                     const FitRequest& request, const SensorFrame& frame,
                                      solver::ReadingColumns& pairs) {
   std::optional<solver::SmoothedTrack> track;
   DriftOutcome out = logged_reference(store, session, request, &track);
@@ -92,7 +91,7 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
     if (r != times.end()) t.reference_times_s = r->second;
     if (c != times.end()) t.carrier_times_s = c->second;
     const solver::Attitude a = pairs.attitude(i);
-    t.rotation = drivers::attitude_rotation(chain, {a.phi_deg, a.gamma_deg, a.theta_deg});
+    t.rotation = frame.rotation(a);
     timings.push_back(t);
   }
   // A run's pairs (a reference is logged by runs only, never by an import): few enough for a

@@ -10,6 +10,8 @@
 #include "rig/app/fit/session_fit.h"
 #include "rig/drivers/chamber.h"
 #include "rig/drivers/heartbeat.h"
+#include "rig/drivers/magnetometer_bus.h"
+#include "rig/drivers/magnetometer_slots.h"
 #include "rig/drivers/modbus_devices.h"
 #include "rig/solver/fit.h"
 
@@ -165,25 +167,40 @@ RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProf
   return run;
 }
 
-void check_rig_reachable(const drivers::RigProfile& profile) {
+void check_rig_reachable(const drivers::RigProfile& profile,
+                         const std::vector<std::string>& slots) {
   auto turntable = drivers::make_turntable(profile);
-  auto magnetometer = drivers::make_magnetometer(profile);
+  std::vector<std::size_t> batch;
+  for (const std::string& name : slots) {
+    const auto slot = drivers::find_slot(profile, name);
+    if (!slot) throw std::invalid_argument("the rig profile has no magnetometer '" + name + "'");
+    batch.push_back(*slot);
+  }
+  // A batch's sensors through the bus its run reads them by, each one's errors naming it.
+  std::optional<drivers::MagnetometerBus> bus;
+  if (!batch.empty()) bus.emplace(profile, batch);
+  auto own = bus ? nullptr : drivers::make_magnetometer(profile);
   auto fixture = profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(profile);
   auto chamber = drivers::make_chamber(profile);
   procedures::check_rig({.turntable = *turntable,
-                         .magnetometer = *magnetometer,
+                         .magnetometer = bus ? bus->member(0) : *own,
                          .fixture = fixture.get(),
                          .chamber = chamber.get()});
+  // Every further sensor answers too: one that does not is said before a session is made.
+  for (std::size_t i = 1; bus && i < bus->size(); ++i) {
+    bus->member(i).connect();
+    static_cast<void>(bus->member(i).read());
+  }
 }
 
 procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const RunPlan& run,
                                  const RunSettings& settings, procedures::Operator& op,
                                  const procedures::StopRequest& stop, RunObserver& observer,
-                                 procedures::BatchSensors* batch) {
+                                 std::optional<BatchDevices> batch) {
   auto turntable = drivers::make_turntable(run.profile);
   // A batch's sensors come with their own drivers; the engine reads those.
   auto own = batch ? nullptr : drivers::make_magnetometer(run.profile);
-  drivers::Magnetometer& magnetometer = batch ? *batch->front().magnetometer : *own;
+  drivers::Magnetometer& magnetometer = batch ? batch->bus.member(0) : *own;
   auto fixture = run.profile.fixture.outputs.empty() ? nullptr : drivers::make_fixture(run.profile);
   auto reference = drivers::make_reference_magnetometer(run.profile);
   // The chamber only when the procedure has temperature points: a run at one temperature
@@ -209,7 +226,8 @@ procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const Run
   procedures::RunEngine engine({.turntable = *turntable,
                                 .magnetometer = magnetometer,
                                 .fixture = fixture.get(),
-                                .batch = batch,
+                                .batch = batch ? &batch->sensors : nullptr,
+                                .batch_bus = batch ? &batch->bus : nullptr,
                                 .reference = reference.get(),
                                 .chamber = chamber.get()},
                                store, run_options(run, settings, observer, lease), answering, stop);
@@ -239,7 +257,7 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
                       const RunSettings& settings, procedures::Operator& op,
                       const procedures::StopRequest& stop, RunObserver& observer) {
   RunResult result;
-  result.outcome = drive_run(store, session_id, run, settings, op, stop, observer, nullptr);
+  result.outcome = drive_run(store, session_id, run, settings, op, stop, observer, std::nullopt);
   if (result.outcome.status == db::SessionStatus::kCompleted)
     result.report = fit_after_run(store, session_id, run, observer);
   return result;

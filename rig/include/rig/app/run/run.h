@@ -67,8 +67,10 @@ RunPlan plan_resume(db::Store& store, int64_t session_id, const drivers::RigProf
 
 // Connects to the rig of `profile` and reads it once (procedures::check_rig), so that a rig
 // that cannot be reached fails (drivers::ConnectionError, naming host:port) before a session
-// is created or resumed.
-void check_rig_reachable(const drivers::RigProfile& profile);
+// is created or resumed. A batch's: every one of `slots` (the profile's [[magnetometer]]
+// names) connected and read once, an error naming the slot ("magnetometer slot3: ...").
+void check_rig_reachable(const drivers::RigProfile& profile,
+                         const std::vector<std::string>& slots = {});
 
 struct RunResult {
   procedures::RunOutcome outcome;
@@ -86,10 +88,15 @@ RunResult execute_run(db::Store& store, int64_t session_id, const RunPlan& run,
 // What execute_run is made of, and a batch's run too (batch_run.h): drive the remaining steps
 // under the session's lease (a batch: the first sensor's session, so one run drives the table),
 // the controller's watchdog fed; then fit a completed session (none when it has nothing to fit).
+// A batch's sensors are read through `bus` (member i: (*batch)[i]).
+struct BatchDevices {
+  procedures::BatchSensors& sensors;
+  drivers::MagnetometerBus& bus;
+};
 procedures::RunOutcome drive_run(db::Store& store, int64_t session_id, const RunPlan& run,
                                  const RunSettings& settings, procedures::Operator& op,
                                  const procedures::StopRequest& stop, RunObserver& observer,
-                                 procedures::BatchSensors* batch);
+                                 std::optional<BatchDevices> batch);
 std::optional<Report> fit_after_run(db::Store& store, int64_t session_id, const RunPlan& run,
                                     RunObserver& observer);
 
