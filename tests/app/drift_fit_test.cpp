@@ -12,6 +12,7 @@
 #include "rig/app/run/run.h"
 #include "rig/db/reference_samples.h"
 #include "rig/drivers/simulator.h"
+#include "sanitizers.h"
 #include "sim_run.h"
 
 namespace rig::app::testing {
@@ -41,8 +42,8 @@ class DriftingRun : public ::testing::Test {
     options.speed = kDriftSpeed;
     options.seed = 3;
     options.drift = drift;
-    const SimulatedRun run = run_on_simulator(
-        store_, options, std::string(RIG_PROCEDURES_DIR) + "/" + name + ".toml");
+    const SimulatedRun run =
+        run_on_simulator(store_, options, std::string(RIG_PROCEDURES_DIR) + "/" + name + ".toml");
     EXPECT_EQ(run.result.outcome.status, db::SessionStatus::kCompleted)
         << run.result.outcome.reason;
     return run.session;
@@ -116,6 +117,13 @@ TEST_F(DriftingRun, TheReferenceTakesTheDriftOutOfThePairedFit) {
 // each reading's time): on a drifting day it recovers what the still day gives, within the
 // noise; without the variation it is measurably off.
 TEST_F(DriftingRun, TheAttitudeModelSeesTheLabFieldThroughTheReference) {
+#if RIG_UNDER_ASAN
+  // The attitude model's baseline is the field at the run's first reference sample: the walk
+  // (20 nT/sqrt(min) at speed 50) between the simulator's start and that sample stays in the
+  // fit (docs/calibration-models.md). Under ASan that start takes seconds, minutes simulated,
+  // and the baseline moves by 10 nT and more: a limit of the method, not of this build.
+  GTEST_SKIP() << "the walk before the first reference sample grows with ASan's slowdown";
+#endif
   const drivers::LabDriftOptions drift = walk_and_lift();
   const int64_t drifting = run_procedure("attitude24", drift);
   const SessionFit corrected = fit(drifting, DriftChoice::kDefault, solver::Model::kAttitude);

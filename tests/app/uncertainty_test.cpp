@@ -115,7 +115,8 @@ TEST_F(PredictedBesideAchieved, AFixedAttitudeOffsetIsFlaggedInTheAttitudeModel)
 TEST_F(PredictedBesideAchieved, AWalkingLabFieldIsFlaggedInThePairedModel) {
   drivers::LabDriftOptions drift;
   drift.walk_nt_per_sqrt_min = 20.0;  // no reference magnetometer on the default profile
-  const UncertaintyCheck& check = check_of(run("sphere24", drivers::default_truth(), drift));
+  const Report report = run("sphere24", drivers::default_truth(), drift);
+  const UncertaintyCheck& check = check_of(report);
   ASSERT_EQ(check.missing, "");
   EXPECT_TRUE(check.unexplained) << check.worst_ratio;
 }

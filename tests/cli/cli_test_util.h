@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "process.h"
+#include "sanitizers.h"
 
 namespace rig::testing {
 
@@ -55,18 +56,6 @@ inline void write_spiral_csv(const std::filesystem::path& file, int n, int test_
   }
   std::ofstream(file, std::ios::binary) << text;
 }
-
-// -fsanitize=address (scripts/sanitize): GCC says so with a macro, clang with a feature.
-#if defined(__SANITIZE_ADDRESS__)
-#define RIG_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RIG_UNDER_ASAN 1
-#endif
-#endif
-#ifndef RIG_UNDER_ASAN
-#define RIG_UNDER_ASAN 0
-#endif
 
 class RigCommand : public ::testing::Test {
  protected:

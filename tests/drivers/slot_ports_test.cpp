@@ -40,7 +40,7 @@ TEST(SlotConnection, ASlotMayNameItsOwnConnection) {
   const RigProfile p = own_port_profile("transport = \"tcp\"\nhost = \"10.0.0.7\"\nport = 1503");
   EXPECT_FALSE(slot_has_own_connection(p, 0));
   ASSERT_TRUE(slot_has_own_connection(p, 1));
-  const auto& tcp = std::get<TcpEndpoint>(slot_connection(p, 1).transport);
+  const auto tcp = std::get<TcpEndpoint>(slot_connection(p, 1).transport);  // a copy: by value
   EXPECT_EQ(tcp.host, "10.0.0.7");
   EXPECT_EQ(tcp.port, 1503);
   EXPECT_EQ(slot_unit_id(p, 1), 1);

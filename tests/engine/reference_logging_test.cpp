@@ -232,6 +232,10 @@ TEST_F(ReferenceOnSimulator, AKillNineLosesNoCommittedReferenceSample) {
       EXPECT_GT(in_step, 0) << step.phase << " " << step.label;
     }
   }
+  // The controller's watchdog stopped and faulted the table a second after the kill (whether
+  // that second has passed depends on how slow this build is): the operator clears it first.
+  const ProcessResult reset = run_process(rig({"reset"}));
+  ASSERT_EQ(reset.status, 0) << reset.err;
   const ProcessResult resumed = run_process(rig({"resume", "1", "--yes", "--time-scale", speed}));
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   still_there("after resume");
