@@ -232,8 +232,17 @@ TEST_F(ReferenceOnSimulator, AKillNineLosesNoCommittedReferenceSample) {
       EXPECT_GT(in_step, 0) << step.phase << " " << step.label;
     }
   }
-  // The controller's watchdog stopped and faulted the table a second after the kill (whether
-  // that second has passed depends on how slow this build is): the operator clears it first.
+  // The controller's watchdog stops and faults the table within its period after the kill
+  // (whether that has passed yet depends on how slow this build is); the operator clears the
+  // fault once it is there, as after any watchdog stop.
+  {
+    drivers::ModbusTurntable table(profile_);
+    table.connect();
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!table.status().fault && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(table.status().fault) << "the watchdog did not stop the table";
+  }
   const ProcessResult reset = run_process(rig({"reset"}));
   ASSERT_EQ(reset.status, 0) << reset.err;
   const ProcessResult resumed = run_process(rig({"resume", "1", "--yes", "--time-scale", speed}));
