@@ -138,6 +138,11 @@ TEST_F(DriftingRun, TheAttitudeModelSeesTheLabFieldThroughTheReference) {
 // The scalar model (the site's total only) as the sensor's fit of a composition: each reading's
 // total is |B + d(t)|.
 TEST_F(DriftingRun, TheScalarModelSeesTheLabFieldsTotalThroughTheReference) {
+#if RIG_UNDER_ASAN
+  // The same baseline as the attitude model's, above: the walk before the first reference
+  // sample grows with ASan's slowdown (it failed one ASan run in two, 56 against 94 nT).
+  GTEST_SKIP() << "the walk before the first reference sample grows with ASan's slowdown";
+#endif
   const drivers::LabDriftOptions drift = walk_and_lift();
   // sphere24: 18 fit attitudes, for the scalar model's 9 unknowns.
   const int64_t drifting = run_procedure("sphere24", drift);
