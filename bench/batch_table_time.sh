@@ -63,7 +63,7 @@ trap stop_sim EXIT
 # A fresh simulator (the same seed every time: the same truths), its port in $port.
 start_sim() {
   stop_sim
-  coproc SIM { "$rig" --rig "$profile" sim --port 0 --speed "$speed" --seed 29 "$@" 2>/dev/null; }
+  coproc SIM { exec "$rig" --rig "$profile" sim --port 0 --speed "$speed" --seed 29 "$@" 2>/dev/null; }
   sim_pid=$SIM_PID
   read -r line <&"${SIM[0]}"
   port="${line##*:}"
