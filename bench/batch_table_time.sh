@@ -111,7 +111,8 @@ done
 # One sensor silenced halfway (the run takes about $many simulated seconds after homing).
 [[ "$layout" == units ]] || exit 0
 half=$(python3 -c "print(round($many / 2 + 30))")
-start_sim --fault "silence@${half}s/slot3"
+victim=slot$((n < 3 ? n : 3))
+start_sim --fault "silence@${half}s/$victim"
 run_batch "$all" "$work/fault.db" > /dev/null
 jq -r '.sensors[] | "\(.slot): \(.status)\(if .fit then ", fitted, after RMS \(.fit.after_rms_nT * 100 | round / 100) nT" else "" end)"' \
   "$work/fault.db.json"
