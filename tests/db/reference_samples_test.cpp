@@ -13,17 +13,10 @@ namespace {
 
 using testing::TempDir;
 
-int64_t new_session(Store& store) {
-  NewSession info;
-  info.source = "run";
-  info.tool_version = "t";
-  return store.create_session(info);
-}
-
 TEST(ReferenceSamples, ReadBackInTimeOrderWithTheirGapsAndOnceEach) {
   TempDir dir;
   Store store(dir.db());
-  const int64_t id = new_session(store);
+  const int64_t id = store.create_session({.source = "run", .tool_version = "t"});
   const std::vector<ReferenceSample> written{
       {2'000'000, solver::Vec3(1.5, -2.25, 3.0)},
       {1'000'000, solver::Vec3(-17811.0, 24485.0, 35504.0)},
@@ -44,7 +37,7 @@ TEST(ReferenceSamples, ReadBackInTimeOrderWithTheirGapsAndOnceEach) {
   EXPECT_EQ(summary.last_us, 2'500'000);
   EXPECT_THROW(reference_samples(store, id + 1), NotFound);
   store.delete_session(id);
-  const int64_t other = new_session(store);
+  const int64_t other = store.create_session({.source = "run", .tool_version = "t"});
   EXPECT_TRUE(reference_samples(store, other).empty());
   Statement left(store.database(), "SELECT count(*) FROM reference_samples");
   left.step();
@@ -54,7 +47,7 @@ TEST(ReferenceSamples, ReadBackInTimeOrderWithTheirGapsAndOnceEach) {
 TEST(ReferenceSamples, AreKeptOrNotWithTheCallersTransaction) {
   TempDir dir;
   Store store(dir.db());
-  const int64_t id = new_session(store);
+  const int64_t id = store.create_session({.source = "run", .tool_version = "t"});
   {
     Transaction transaction(store.database());
     add_reference_samples(store, id, std::vector<ReferenceSample>{{1, solver::Vec3(1, 2, 3)}});

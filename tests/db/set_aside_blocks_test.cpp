@@ -13,13 +13,6 @@ namespace {
 
 using testing::TempDir;
 
-int64_t set_aside_session(Store& store) {
-  NewSession info;
-  info.source = "run";
-  info.tool_version = "t";
-  return store.create_session(info);
-}
-
 int64_t rows(Store& store, const char* sql) {
   Statement query(store.database(), sql);
   query.step();
@@ -29,7 +22,7 @@ int64_t rows(Store& store, const char* sql) {
 TEST(SetAsideBlocks, ReadBackAsWrittenInTheOrderTheyWereSetAside) {
   TempDir dir;
   Store store(dir.db());
-  const int64_t id = set_aside_session(store);
+  const int64_t id = store.create_session({.source = "run", .tool_version = "t"});
   const std::vector<Sample> retried{{0.1, solver::Vec3(1.5, -2.25, 3.0), 21.5},
                                     {0.2, solver::Vec3(-17811.0, 24485.0, 35504.0), std::nullopt}};
   add_set_aside_block(store, id, {"b", "a07", 1, "std z 3.20 nT > 2.00 nT", "2026-12-20T05:00:00Z"},
@@ -61,7 +54,7 @@ TEST(SetAsideBlocks, ReadBackAsWrittenInTheOrderTheyWereSetAside) {
 TEST(SetAsideBlocks, AnEmptyReasonIsRefused) {
   TempDir dir;
   Store store(dir.db());
-  const int64_t id = set_aside_session(store);
+  const int64_t id = store.create_session({.source = "run", .tool_version = "t"});
   EXPECT_THROW(add_set_aside_block(store, id, {"b", "a", 1, "", "t"}, {}), Error);
   EXPECT_TRUE(set_aside_blocks(store, id).empty());
 }
