@@ -102,6 +102,17 @@ class HeavyRequests : public testing::ServedDatabase {
       std::this_thread::sleep_for(milliseconds(20));  // waiting, not asserting
   }
 
+  // Until the server is idle again (its work stopped or finished), at most 20 s.
+  void wait_until_idle() {
+    auto last = cpu_time(pid());
+    for (const auto until = Clock::now() + std::chrono::seconds(20); Clock::now() < until;) {
+      std::this_thread::sleep_for(milliseconds(250));  // waiting, not asserting
+      const auto now = cpu_time(pid());
+      if (now - last < std::chrono::milliseconds(10)) break;
+      last = now;
+    }
+  }
+
   std::unique_ptr<testing::ServeChild> serve_;
 };
 
@@ -116,14 +127,7 @@ TEST_F(HeavyRequests, AClientThatHangsUpStopsTheServersWork) {
   wait_until_busy(idle, full / 3);
   const auto at_hang_up = cpu_time(pid());
   client.reset();  // the reviewer closed the tab
-  // Until the server is idle again (its work stopped or finished), at most 20 s.
-  auto last = cpu_time(pid());
-  for (const auto until = Clock::now() + std::chrono::seconds(20); Clock::now() < until;) {
-    std::this_thread::sleep_for(milliseconds(250));  // waiting, not asserting
-    const auto now = cpu_time(pid());
-    if (now - last < std::chrono::milliseconds(10)) break;
-    last = now;
-  }
+  wait_until_idle();
   const auto after = cpu_time(pid()) - at_hang_up;
   // Without the stop, the rest of the page: two thirds of it; with it, the work to the next
   // check, a block of readings or steps wherever it falls, and the watcher's look at the
@@ -137,6 +141,36 @@ TEST_F(HeavyRequests, AClientThatHangsUpStopsTheServersWork) {
   const auto res = answer.Get("/api/sessions");
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 200);
+}
+
+// The API's report is streamed: a client that hangs up part-way makes the server's next write
+// fail, and its connection watcher cancels the request; either must stop the report's writer
+// rather than let it compute the rest into a closed socket (with both ignored, about half of the
+// whole report's CPU was spent after the hang-up: 0.13 s of 0.39).
+TEST_F(HeavyRequests, AClientThatHangsUpStopsTheStreamedReport) {
+  start({});
+  const char* path = "/api/sessions/1/report";
+  const auto before_whole = cpu_time(pid());
+  httplib::Client whole("127.0.0.1", port());
+  whole.set_read_timeout(60);
+  const auto res = whole.Get(path);
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200);
+  const auto full = cpu_time(pid()) - before_whole;
+  // The same report read for a third of its cost, then the client gone.
+  const auto idle = cpu_time(pid());
+  auto client = std::make_unique<RawConnection>(port());
+  ASSERT_TRUE(client->connected() && client->send_get(path, port()));
+  for (const auto until = Clock::now() + std::chrono::seconds(20);
+       cpu_time(pid()) - idle < full / 3 && Clock::now() < until;)
+    ASSERT_FALSE(client->closed_within(milliseconds(20))) << "the report ended before a third";
+  const auto at_hang_up = cpu_time(pid());
+  client.reset();
+  wait_until_idle();
+  const auto after = cpu_time(pid()) - at_hang_up;
+  EXPECT_LT(after.count(), 0.25 * full.count())
+      << "CPU seconds after the client left: " << after.count() << " (whole report " << full.count()
+      << ", hung up at " << (at_hang_up - idle).count() << ")";
 }
 
 TEST_F(HeavyRequests, BeyondTheCapAHeavyRequestIsRefusedAndALightOneIsAnswered) {
