@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "app_test_util.h"
+#include "review/report_summary.h"  // rig/app's private header: the summary from the store
 #include "rig/app/common/profiles.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/review/report.h"
@@ -84,6 +85,29 @@ TEST(FitSummary, DrawsAHundredThousandReadingsAsTheReadingsDoAndIgnoresWhatItCan
   db::put_fit_summary(store, fit, summary->version,
                       std::span(summary->bytes).first(summary->bytes.size() - 1));
   EXPECT_EQ(render_report_html(left, store, std::nullopt, "test", {}), page);
+}
+
+// A fit just made summarizes its readings and its pairs' fields from memory (issue 25): the
+// bytes are those of the summary read back through the store, as it was made before, below and
+// above kMaxMarks readings (one pass and two), l2 and huber (outliers flagged).
+TEST(FitSummary, FromMemoryIsTheSummaryTheStoreWouldGive) {
+  TempDir dir;
+  db::Store store = open_store(dir / "rig.db", StoreAccess::kCreate);
+  for (const std::size_t n : {std::size_t{1500}, std::size_t{6000}}) {
+    for (const char* loss : {"l2", "huber"}) {
+      const int64_t session = import_generated(store, n);
+      FitChoices choices;
+      choices.loss = loss;
+      const int64_t fit =
+          fit_and_store(store, session, fit_request(choices, store.session(session))).fit.id;
+      const auto made = db::fit_summary(store, fit);
+      ASSERT_TRUE(made);
+      internal::store_fit_summary(store, session, fit);  // the readings and fields from the store
+      const auto read = db::fit_summary(store, fit);
+      ASSERT_TRUE(read);
+      EXPECT_TRUE(made->bytes == read->bytes) << n << " readings, " << loss;
+    }
+  }
 }
 
 TEST(FitSummary, DrawsARunsSessionAsItsReadingsDo) {

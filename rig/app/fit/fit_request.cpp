@@ -128,7 +128,8 @@ Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& req
   db::Transaction transaction(store.database());
   const int64_t fit_id = store.add_fit(session_id, made.options, made.result,
                                        judge_fit(made.result, request.acceptance), made.pairs);
-  internal::store_fit_summary(store, session_id, fit_id, made.result.readings);
+  internal::store_fit_summary(store, session_id, fit_id, made.result.readings,
+                              made.pairs ? &made.fitted : nullptr);
   transaction.commit();
   // The report is of the fit as stored, read back (what a later `rig report` shows), but for
   // the per-reading results of a fit stored without them: those are the ones just made, which

@@ -329,7 +329,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   if (reads_steps) steps = store.steps(session_id);
   if (!request.include_unstable)
     std::erase_if(steps, [](const db::StepRecord& s) { return s.unstable; });
-  SessionFit out{request.options, {}, {}};
+  SessionFit out{request.options, {}, {}, {}};
   const auto note_unstable = [&] {
     if (left_out.empty()) return;
     out.result.warnings.push_back(
@@ -395,12 +395,14 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
     if (request.compose) {
       compose_sensor(store, session, request, steps, pairs.pairs(), frame, options, &out.result);
     }
+    if (out.pairs) out.fitted = std::move(pairs);
   }
   out.result.lab_field_estimate = estimate;
   if (request.test_session) {
     add_test_session(*request.test_session, test_session_readings(store, request, options),
                      out.result);
     out.pairs.reset();  // its readings are not all this session's pairs
+    out.fitted = {};
   }
   if (!out.result.sphere_coverage && !measured.empty())
     out.result.sphere_coverage = solver::direction_coverage(measured, out.result.b);

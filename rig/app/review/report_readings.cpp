@@ -1,6 +1,7 @@
 #include "review/report_readings.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace rig::app::internal {
 namespace {
@@ -76,6 +77,21 @@ void draw_densities(ReportReadings* out) {
   name_worst(&out->coverage, drawn);
 }
 
+namespace {
+
+// The first pass's findings kept, and the densities drawn, before the second pass bins.
+bool end_first_pass(FirstPass& pass, ReportReadings* out) {
+  out->worst = pass.worst.worst_first();
+  if (out->n <= kMaxMarks) return false;
+  out->fit_before_range = pass.fit_before, out->fit_after_range = pass.fit_after;
+  out->test_after_range = pass.test_after, out->residual_range = pass.residual;
+  out->worst_fit = pass.worst_fit.worst_first(), out->worst_test = pass.worst_test.worst_first();
+  draw_densities(out);
+  return true;
+}
+
+}  // namespace
+
 ReportReadings read_report_readings(const Report& report, const db::Store& store,
                                     const ReadingPage& page, const DirectionOf& direction_of,
                                     const std::stop_token& stop,
@@ -88,12 +104,7 @@ ReportReadings read_report_readings(const Report& report, const db::Store& store
                  direction_of(readings[k], pairs.empty() ? nullptr : &pairs[k]), page, &pass, &out);
     return true;
   });
-  out.worst = pass.worst.worst_first();
-  if (out.n <= kMaxMarks) return out;
-  out.fit_before_range = pass.fit_before, out.fit_after_range = pass.fit_after;
-  out.test_after_range = pass.test_after, out.residual_range = pass.residual;
-  out.worst_fit = pass.worst_fit.worst_first(), out.worst_test = pass.worst_test.worst_first();
-  draw_densities(&out);
+  if (!end_first_pass(pass, &out)) return out;
   if (again.size() == out.n) {
     for (std::size_t i = 0; i < again.size(); ++i) second_pass(i, again[i], &out);
     return out;
@@ -102,6 +113,21 @@ ReportReadings read_report_readings(const Report& report, const db::Store& store
     for (std::size_t k = 0; k < readings.size(); ++k) second_pass(first + k, readings[k], &out);
     return true;
   });
+  return out;
+}
+
+ReportReadings read_report_readings(std::span<const ReadingResult> readings,
+                                    const Eigen::Map<const Eigen::Matrix3Xd>& measured_nT,
+                                    const ReadingPage& page) {
+  if (static_cast<std::size_t>(measured_nT.cols()) != readings.size())
+    throw std::logic_error("read_report_readings: a measured field for each reading");
+  ReportReadings out;
+  FirstPass pass;
+  for (std::size_t i = 0; i < readings.size(); ++i)
+    first_pass(i, readings[i], solver::Vec3(measured_nT.col(static_cast<Eigen::Index>(i))), page,
+               &pass, &out);
+  if (!end_first_pass(pass, &out)) return out;
+  for (std::size_t i = 0; i < readings.size(); ++i) second_pass(i, readings[i], &out);
   return out;
 }
 

@@ -4,6 +4,7 @@
 // Private to rig/app.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -54,5 +55,12 @@ ReportReadings read_report_readings(const Report& report, const db::Store& store
                                     const ReadingPage& page, const DirectionOf& direction_of,
                                     const std::stop_token& stop,
                                     std::span<const solver::ReadingResult> again = {});
+
+// The same from a fit's readings in memory and the field each measured (column i, reading i:
+// the pairs a fit just made was made from), as the store would give them for an import whose
+// fit keeps its pairs (PageData::fields_from_pairs): neither pass reads the store.
+ReportReadings read_report_readings(std::span<const solver::ReadingResult> readings,
+                                    const Eigen::Map<const Eigen::Matrix3Xd>& measured_nT,
+                                    const ReadingPage& page);
 
 }  // namespace rig::app::internal

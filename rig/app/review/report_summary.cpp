@@ -213,15 +213,23 @@ std::optional<ReportReadings> decode_fit_summary(std::span<const std::byte> byte
 }
 
 void store_fit_summary(db::Store& store, int64_t session_id, int64_t fit_id,
-                       std::span<const ReadingResult> made) {
-  // Read as the page reads it (render_report_sections), but for the second pass's readings,
-  // which a fit just made has in memory: the same bits (tests/db/store_scale_test.cpp).
+                       std::span<const ReadingResult> made, const solver::ReadingColumns* fitted) {
+  // Read as the page reads it (render_report_sections), but for what a fit just made has in
+  // memory: the same bits (tests/db/store_scale_test.cpp, tests/app/fit_summary_test.cpp). Its
+  // readings, and when the page would take each one's field from its stored pair, the pairs
+  // too: then the store is not read again (at 10^6 readings, 0.35 s of CPU, issue 25).
   const Report report = load_report(store, session_id, fit_id, db::FitReadings::kWithout);
   const PageData data = read_page_data(report, store);
-  const ReportReadings rr = read_report_readings(
-      report, store, ReadingPage{0, static_cast<int64_t>(kTableRows)},
-      [&data](const auto& reading, const auto* pair) { return data.direction_of(reading, pair); },
-      {}, made);
+  const ReadingPage first{0, static_cast<int64_t>(kTableRows)};
+  const bool in_memory =
+      data.fields_from_pairs && fitted && !made.empty() && fitted->size() == made.size();
+  const ReportReadings rr = in_memory ? read_report_readings(made, fitted->measured(), first)
+                                      : read_report_readings(
+                                            report, store, first,
+                                            [&data](const auto& reading, const auto* pair) {
+                                              return data.direction_of(reading, pair);
+                                            },
+                                            {}, made);
   db::put_fit_summary(store, fit_id, kFitSummaryVersion, encode_fit_summary(rr));
 }
 

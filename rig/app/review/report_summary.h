@@ -17,6 +17,7 @@
 #include "rig/app/review/report.h"
 #include "rig/app/review/report_html.h"
 #include "rig/db/store.h"
+#include "rig/solver/reading_columns.h"
 
 namespace rig::app::internal {
 
@@ -30,9 +31,11 @@ std::vector<std::byte> encode_fit_summary(const ReportReadings& readings);
 std::optional<ReportReadings> decode_fit_summary(std::span<const std::byte> bytes);
 
 // Computes the summary of fit `fit_id` of the session, as the page would read it, and stores it.
-// `made`: the fit's per-reading results in memory, when the caller has them (the fit just made).
+// `made`: the fit's per-reading results in memory, when the caller has them (the fit just made);
+// `fitted`: the stored pairs they were made from, in their order (SessionFit::fitted).
 void store_fit_summary(db::Store& store, int64_t session_id, int64_t fit_id,
-                       std::span<const solver::ReadingResult> made = {});
+                       std::span<const solver::ReadingResult> made = {},
+                       const solver::ReadingColumns* fitted = nullptr);
 
 // The report's readings for `page` from its fit's stored summary: none when the report's fit
 // is not stored, holds its readings in memory, or has no summary this build understands. A page

@@ -20,6 +20,7 @@
 #include "rig/drivers/profile.h"
 #include "rig/procedures/procedure.h"
 #include "rig/solver/fit.h"
+#include "rig/solver/reading_columns.h"
 
 namespace rig::app {
 
@@ -57,6 +58,9 @@ struct SessionFit {
   solver::FitResult result;
   // The stored pairs a paired fit was made from: the store then keeps it compactly.
   std::optional<db::PairSource> pairs;
+  // When `pairs` is set, those pairs as the fit read them, in the order of result.readings: what
+  // the fit's summary draws each reading's field from (review/report_summary.h).
+  solver::ReadingColumns fitted;
 };
 
 // What the procedure's [fit] asks for (its options and FitSources).
