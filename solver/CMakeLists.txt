@@ -29,6 +29,7 @@ add_library(rig_solver
   src/reference_smoothing.cpp
   src/thermal.cpp
   src/thermal_fit.cpp
+  src/thermal_total.cpp
 )
 add_library(rig::solver ALIAS rig_solver)
 target_include_directories(rig_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

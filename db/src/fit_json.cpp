@@ -186,29 +186,31 @@ json cross_validation_json(const solver::ThermalCrossValidation& cv) {
 
 json thermal_json(const solver::ThermalResult& t) {
   const solver::ThermalFit& f = t.fit;
-  return {{"order", std::string(solver::to_string(f.order))},
-          {"T0_C", number(f.t0_c)},
-          {"a", mat_json(f.a)},
-          {"b0", vec_json(f.b0)},
-          {"b1", vec_json(f.b1)},
-          {"b2", vec_json(f.b2)},
-          {"s1", vec_json(f.s1)},
-          {"a_se", mat_json(f.a_se)},
-          {"b0_se", vec_json(f.b0_se)},
-          {"b1_se", vec_json(f.b1_se)},
-          {"b2_se", vec_json(f.b2_se)},
-          {"s1_se", vec_json(f.s1_se)},
-          {"rms_nT", number(f.rms_nT)},
-          {"iterations", f.iterations},
-          {"condition_number", number(f.condition_number)},
-          {"points_C", numbers_json(t.points_c)},
-          {"min_C", number(t.min_c)},
-          {"max_C", number(t.max_c)},
-          {"choice",
-           {{"order", std::string(solver::to_string(t.choice.order))},
-            {"reason", t.choice.reason},
-            {"linear", optional(t.choice.linear, cross_validation_json)},
-            {"quadratic", optional(t.choice.quadratic, cross_validation_json)}}}};
+  json out = {{"order", std::string(solver::to_string(f.order))},
+              {"T0_C", number(f.t0_c)},
+              {"a", mat_json(f.a)},
+              {"b0", vec_json(f.b0)},
+              {"b1", vec_json(f.b1)},
+              {"b2", vec_json(f.b2)},
+              {"s1", vec_json(f.s1)},
+              {"a_se", mat_json(f.a_se)},
+              {"b0_se", vec_json(f.b0_se)},
+              {"b1_se", vec_json(f.b1_se)},
+              {"b2_se", vec_json(f.b2_se)},
+              {"s1_se", vec_json(f.s1_se)},
+              {"rms_nT", number(f.rms_nT)},
+              {"iterations", f.iterations},
+              {"condition_number", number(f.condition_number)},
+              {"points_C", numbers_json(t.points_c)},
+              {"min_C", number(t.min_c)},
+              {"max_C", number(t.max_c)},
+              {"choice",
+               {{"order", std::string(solver::to_string(t.choice.order))},
+                {"reason", t.choice.reason},
+                {"linear", optional(t.choice.linear, cross_validation_json)},
+                {"quadratic", optional(t.choice.quadratic, cross_validation_json)}}}};
+  if (f.form == solver::ThermalForm::kTotal) out["form"] = "total";  // the scalar model's
+  return out;
 }
 
 json summary_json(const solver::SolverSummary& s) {
@@ -463,6 +465,10 @@ solver::ThermalResult get_thermal(const json& j) {
   solver::ThermalResult t;
   solver::ThermalFit& f = t.fit;
   f.order = get_thermal_order(j.at("order"));
+  if (present(j, "form")) {
+    if (j.at("form") != "total") fail("unknown thermal form " + j.at("form").dump());
+    f.form = solver::ThermalForm::kTotal;
+  }
   f.t0_c = number_at(j, "T0_C");
   f.a = get_mat(j.at("a"));
   f.b0 = get_vec(j.at("b0"));

@@ -160,10 +160,12 @@ void register_fit(Commands& commands) {
                   "logged through the run; the default when it logged) or none (fit as if the "
                   "field stood still)")
       ->check(CLI::IsMember({"reference", "none"}));
-  cmd->add_option("--thermal", args->thermal,
-                  "Fit across temperature (issue 31): the offsets (linear or quadratic) and the "
-                  "scale (linear) as polynomials in T - T0 over every temperature point, "
-                  "cross-validated leaving one point out (affine and attitude models)")
+  cmd->add_option(
+         "--thermal", args->thermal,
+         "Fit across temperature (issue 31): the offsets (linear or quadratic) and the "
+         "scale (linear) as polynomials in T - T0 over every temperature point, "
+         "cross-validated leaving one point out (affine, attitude and scalar models; scalar "
+         "against the lab field's total)")
       ->check(CLI::IsMember({"linear", "quadratic"}));
   cmd->add_option("--test-session", args->test_session,
                   "Also evaluate the fit on this session's readings (at their temperatures): "

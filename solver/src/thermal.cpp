@@ -7,6 +7,7 @@
 
 #include "rig/solver/data_error.h"
 #include "rig/solver/thermal_fit.h"
+#include "thermal_total.h"
 
 namespace rig::solver {
 
@@ -95,8 +96,8 @@ Vec3 ThermalFit::correct(const Vec3& measured, double t) const {
   return a_at(t).inverse() * (measured - b_at(t));
 }
 
-ThermalFit fit_thermal(const std::vector<ThermalReading>& readings, ThermalOrder order,
-                       double t0_c) {
+ThermalFit fit_thermal(const std::vector<ThermalReading>& readings, ThermalOrder order, double t0_c,
+                       ThermalForm form) {
   const int q = static_cast<int>(order);
   const std::size_t points = points_of(readings).size();
   if (points < static_cast<std::size_t>(q + 1)) {
@@ -104,6 +105,7 @@ ThermalFit fit_thermal(const std::vector<ThermalReading>& readings, ThermalOrder
                     " thermal model needs readings at " + std::to_string(q + 1) +
                     " temperature points or more, and these have " + std::to_string(points));
   }
+  if (form == ThermalForm::kTotal) return internal::fit_thermal_total(readings, order, t0_c);
   if (readings.size() < static_cast<std::size_t>(5 + q + 4)) {
     throw DataError("a thermal model needs at least " + std::to_string(5 + q + 4) +
                     " readings, and there are " + std::to_string(readings.size()));
@@ -135,7 +137,7 @@ ThermalFit fit_thermal(const std::vector<ThermalReading>& readings, ThermalOrder
 }
 
 ThermalCrossValidation cross_validate_thermal(const std::vector<ThermalReading>& readings,
-                                              ThermalOrder order, double t0_c) {
+                                              ThermalOrder order, double t0_c, ThermalForm form) {
   ThermalCrossValidation cv;
   cv.order = order;
   double sum = 0.0;
@@ -150,7 +152,7 @@ ThermalCrossValidation cross_validate_thermal(const std::vector<ThermalReading>&
       else
         rest.push_back(readings[m]);
     }
-    const ThermalFit fit = fit_thermal(rest, order, t0_c);
+    const ThermalFit fit = fit_thermal(rest, order, t0_c, form);
     double point_sum = 0.0;
     for (std::size_t m : out) {
       const ThermalReading& r = readings[m];
@@ -166,7 +168,8 @@ ThermalCrossValidation cross_validate_thermal(const std::vector<ThermalReading>&
   return cv;
 }
 
-ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, double t0_c) {
+ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, double t0_c,
+                                   ThermalForm form) {
   ThermalChoice choice;
   const std::size_t points = points_of(readings).size();
   std::ostringstream why;
@@ -177,7 +180,7 @@ ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, 
     choice.reason = why.str();
     return choice;
   }
-  choice.linear = cross_validate_thermal(readings, ThermalOrder::kLinear, t0_c);
+  choice.linear = cross_validate_thermal(readings, ThermalOrder::kLinear, t0_c, form);
   if (points < 4) {
     why << "linear (unseen points predicted within " << choice.linear->rms_nT
         << " nT RMS); quadratic is not cross-validated: it needs 4 temperature points, 3 left "
@@ -186,7 +189,7 @@ ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, 
     choice.reason = why.str();
     return choice;
   }
-  choice.quadratic = cross_validate_thermal(readings, ThermalOrder::kQuadratic, t0_c);
+  choice.quadratic = cross_validate_thermal(readings, ThermalOrder::kQuadratic, t0_c, form);
   const double lin = choice.linear->rms_nT, quad = choice.quadratic->rms_nT;
   if (quad < 0.9 * lin) {
     choice.order = ThermalOrder::kQuadratic;
@@ -204,6 +207,7 @@ ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, 
 
 Eigen::MatrixXd thermal_covariance(const std::vector<ThermalReading>& readings,
                                    const ThermalFit& fit) {
+  if (fit.form == ThermalForm::kTotal) return internal::thermal_total_covariance(readings, fit);
   const int q = static_cast<int>(fit.order);
   const Eigen::Index k = 5 + q;
   Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(3 * k, 3 * k);

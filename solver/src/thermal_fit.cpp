@@ -1,6 +1,7 @@
 #include "rig/solver/thermal_fit.h"
 
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -9,10 +10,23 @@
 namespace rig::solver {
 namespace {
 
-void add_parameters(const ThermalFit& t, std::vector<Parameter>& out) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      out.push_back({"A" + std::to_string(r + 1) + std::to_string(c + 1), t.a(r, c), t.a_se(r, c)});
+// The vector form's A at T0, or the total form's M0 = A0^-1 (upper triangular, as the scalar
+// model's M), then b0, the tempcos: thermal_covariance's order, whose diagonal gives M0's errors.
+void add_parameters(const ThermalFit& t, const Eigen::MatrixXd& covariance,
+                    std::vector<Parameter>& out) {
+  if (t.form == ThermalForm::kTotal) {
+    const Mat3 m0 = t.a.inverse();
+    for (int r = 0; r < 3; ++r)
+      for (int c = r; c < 3; ++c)
+        out.push_back({"M" + std::to_string(r + 1) + std::to_string(c + 1), m0(r, c),
+                       std::sqrt(covariance(static_cast<Eigen::Index>(out.size()),
+                                            static_cast<Eigen::Index>(out.size())))});
+  } else {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        out.push_back(
+            {"A" + std::to_string(r + 1) + std::to_string(c + 1), t.a(r, c), t.a_se(r, c)});
+  }
   for (int i = 0; i < 3; ++i) out.push_back({"b" + std::to_string(i + 1), t.b0(i), t.b0_se(i)});
   for (int i = 0; i < 3; ++i)
     out.push_back({"b" + std::to_string(i + 1) + "_T", t.b1(i), t.b1_se(i)});
@@ -71,10 +85,12 @@ FitResult fit_thermal_model(const std::vector<ThermalReading>& readings,
   for (const auto& r : readings)
     if (r.set == ReadingSet::kFit) fit_set.push_back(r);
   const double t0 = thermal_reference_point(readings);
+  const ThermalForm form =
+      options.model == Model::kScalar ? ThermalForm::kTotal : ThermalForm::kVector;
   FitResult result;
   result.model = options.model;
   ThermalResult thermal;
-  thermal.fit = fit_thermal(fit_set, *options.thermal, t0);
+  thermal.fit = fit_thermal(fit_set, *options.thermal, t0, form);
   for (const auto& r : fit_set) thermal.points_c.push_back(r.point_c);
   std::sort(thermal.points_c.begin(), thermal.points_c.end());
   thermal.points_c.erase(std::unique(thermal.points_c.begin(), thermal.points_c.end()),
@@ -84,13 +100,13 @@ FitResult fit_thermal_model(const std::vector<ThermalReading>& readings,
     thermal.min_c = std::min(thermal.min_c, r.temperature_c);
     thermal.max_c = std::max(thermal.max_c, r.temperature_c);
   }
-  thermal.choice = choose_thermal_order(fit_set, t0);
+  thermal.choice = choose_thermal_order(fit_set, t0, form);
   const ThermalFit& t = thermal.fit;
   result.A = t.a;
   result.M = t.a.inverse();
   result.b = t.b0;
-  add_parameters(t, result.parameters);
   result.covariance = thermal_covariance(fit_set, t);
+  add_parameters(t, *result.covariance, result.parameters);
   result.condition_number = t.condition_number;
   if (result.condition_number > options.condition_warning) {
     std::ostringstream w;
@@ -119,7 +135,7 @@ FitResult fit_thermal_model(const std::vector<ThermalReading>& readings,
         *options.thermal == ThermalOrder::kLinear && choice.linear ? *choice.linear
         : *options.thermal == ThermalOrder::kQuadratic && choice.quadratic
             ? *choice.quadratic
-            : cross_validate_thermal(fit_set, *options.thermal, t0);
+            : cross_validate_thermal(fit_set, *options.thermal, t0, form);
     std::size_t m = 0;
     for (auto& r : result.readings)
       if (r.set == ReadingSet::kFit) r.cv_after_nT = cv.after_nT[m++];
@@ -140,7 +156,9 @@ FitResult fit_thermal_model(const std::vector<ThermalReading>& readings,
                               std::string(to_string(choice.order)) + ": refit with --thermal " +
                               std::string(to_string(choice.order)));
 
-  result.summary.algorithm = "Gauss-Newton per axis (thermal, QR)";
+  result.summary.algorithm = form == ThermalForm::kTotal
+                                 ? "Gauss-Newton with step halving (scalar thermal, QR)"
+                                 : "Gauss-Newton per axis (thermal, QR)";
   result.summary.termination = "converged";
   result.summary.iterations = t.iterations;
   result.summary.end_state = "converged (Gauss-Newton step below 1e-13 of the parameters)";

@@ -1,7 +1,8 @@
 // What leaves the rig of a fit across temperature (issue 31, item 5): the C header's
 // apply(raw, temperature) compiles in every standard the header claims and matches rig within
 // 0.05 nT across the range; the JSON carries the coefficients with T0; the certificate states
-// the range and the model; a format that carries M and b alone says what it leaves out.
+// the range and the model; a format that carries M and b alone says what it leaves out. For
+// the affine (attitude) and the scalar model's thermal forms alike.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,15 +23,18 @@ namespace rig::app::testing {
 namespace {
 
 using rig::testing::run_process;
-using rig::testing::write_text;
 using rig::testing::TempDir;
+using rig::testing::write_text;
 
-class ThermalExport : public ::testing::Test {
+// Each for the vector form (the attitude model) and the total form (the scalar model): the
+// exports take a ThermalFit whichever model made it.
+class ThermalExport : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
     id_ = run_thermal_points(store_, dir_.path(), "-20, 20, 60", false, 21);
     FitChoices choices;
     choices.thermal = "linear";
+    choices.model = GetParam();
     report_ = fit_and_store(store_, id_, fit_request(choices, store_.session(id_)));
     ASSERT_TRUE(report_.fit.result.thermal);
   }
@@ -45,7 +49,7 @@ class ThermalExport : public ::testing::Test {
   Report report_;
 };
 
-TEST_F(ThermalExport, TheCHeaderAppliesTheTemperatureAndMatchesRigAcrossTheRange) {
+TEST_P(ThermalExport, TheCHeaderAppliesTheTemperatureAndMatchesRigAcrossTheRange) {
   const solver::ThermalFit& fit = report_.fit.result.thermal->fit;
   // Raw readings across -20..60 C: the fitted model's own inverse of three fields, so that the
   // header's output is compared with rig's correction at every temperature, not only the steps'.
@@ -115,7 +119,7 @@ TEST_F(ThermalExport, TheCHeaderAppliesTheTemperatureAndMatchesRigAcrossTheRange
   }
 }
 
-TEST_F(ThermalExport, TheJsonCarriesTheCoefficientsWithT0AndTheCsvSaysWhatItLeavesOut) {
+TEST_P(ThermalExport, TheJsonCarriesTheCoefficientsWithT0AndTheCsvSaysWhatItLeavesOut) {
   const auto j = nlohmann::json::parse(exported(ExportFormat::kJson).text);
   const solver::ThermalFit& fit = report_.fit.result.thermal->fit;
   ASSERT_TRUE(j.contains("thermal")) << j.dump(2);
@@ -131,7 +135,7 @@ TEST_F(ThermalExport, TheJsonCarriesTheCoefficientsWithT0AndTheCsvSaysWhatItLeav
   EXPECT_TRUE(exported(ExportFormat::kCHeader).warnings.empty());
 }
 
-TEST_F(ThermalExport, TheCertificateStatesTheRangeAndTheModel) {
+TEST_P(ThermalExport, TheCertificateStatesTheRangeAndTheModel) {
   const Certificate c = make_certificate(store_, id_, "test", {report_.fit.id, true});
   ASSERT_TRUE(c.temperature);
   EXPECT_NE(c.temperature->find("calibrated from -2"), std::string::npos) << *c.temperature;
@@ -150,7 +154,7 @@ TEST_F(ThermalExport, TheCertificateStatesTheRangeAndTheModel) {
 // src/lib/sensor_calibration/Magnetometer.cpp Correct() (scale * (raw - thermal_offset -
 // offset), raw in gauss, rotation after): the offsets' polynomial exactly as rig's (float
 // parameters), the scale's tempco left out and said so.
-TEST_F(ThermalExport, Px4sThermalParametersGiveRigsOffsetsThroughPx4sFormula) {
+TEST_P(ThermalExport, Px4sThermalParametersGiveRigsOffsetsThroughPx4sFormula) {
   const ExportText px4 = exported(ExportFormat::kPx4);
   std::map<std::string, double> p;
   std::istringstream lines(px4.text);
@@ -212,7 +216,7 @@ TEST_F(ThermalExport, Px4sThermalParametersGiveRigsOffsetsThroughPx4sFormula) {
 
 // The report's coefficients against temperature (issue 31, item 4): the offsets' change from
 // T0 is the truth's o1 dT within its U at the range's ends, and the HTML plots them.
-TEST_F(ThermalExport, TheReportGivesEachCoefficientAgainstTemperatureWithItsUncertainty) {
+TEST_P(ThermalExport, TheReportGivesEachCoefficientAgainstTemperatureWithItsUncertainty) {
   const auto rows = thermal_rows(report_.fit.result);
   ASSERT_GE(rows.size(), 9u);  // -20 .. 60 every 10 C, and the range's ends
   const drivers::MagneticTruth truth = thermal_truth(false);
@@ -240,6 +244,8 @@ TEST_F(ThermalExport, TheReportGivesEachCoefficientAgainstTemperatureWithItsUnce
   EXPECT_NE(html.find("Offsets against temperature"), std::string::npos);
   EXPECT_NE(html.find("x at 60.0 C: "), std::string::npos);
 }
+
+INSTANTIATE_TEST_SUITE_P(Models, ThermalExport, ::testing::Values("attitude", "scalar"));
 
 }  // namespace
 }  // namespace rig::app::testing

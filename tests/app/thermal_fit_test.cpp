@@ -112,11 +112,43 @@ TEST_F(ThermalFit, ATestSessionIsCorrectedAtItsOwnTemperature) {
   EXPECT_GT(one.result.test_set->after.rms, 3.0 * across.result.test_set->after.rms);
 }
 
-TEST_F(ThermalFit, TheScalarModelAcrossTemperatureIsRefusedNotFittedAtOneTemperature) {
-  run_points("20", false, 1);
+// The scalar model's thermal form: the same run's one phase against the site's total field
+// only, o1 and s1 recovered within their standard errors, stored and read back as scalar.
+TEST_F(ThermalFit, TheScalarModelRecoversTheTempcosFromTheTotalFieldAlone) {
+  const drivers::MagneticTruth truth = thermal_truth(false);
+  const int64_t id = run_points("-20, 20, 60", false, 7);
   FitChoices choices;
   choices.thermal = "linear";
   choices.model = "scalar";
+  const Report report = fit_and_store(store_, id, fit_request(choices, store_.session(id)));
+  const solver::FitResult& r = report.fit.result;
+  EXPECT_EQ(r.model, solver::Model::kScalar);
+  ASSERT_TRUE(r.thermal);
+  const solver::ThermalFit& t = r.thermal->fit;
+  EXPECT_EQ(t.form, solver::ThermalForm::kTotal);
+  EXPECT_EQ(t.t0_c, 20.0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(std::abs(t.b1(i) - truth.offset_tempco_nt_c(i)), 4.0 * t.b1_se(i)) << "axis " << i;
+    EXPECT_LT(std::abs(t.s1(i) - truth.scale_tempco_per_c(i)), 4.0 * t.s1_se(i)) << "axis " << i;
+    EXPECT_LT(t.b1_se(i), 0.2);
+  }
+  EXPECT_EQ(r.parameters.front().name, "M11");  // the scalar model's M, upper triangular
+  EXPECT_LT(r.fit_set.after.rms, 2.0);
+  EXPECT_GT(r.fit_set.before.rms, 10.0 * r.fit_set.after.rms);
+  EXPECT_EQ(r.cross_validation_method, "leave-one-temperature-out");
+  ASSERT_TRUE(r.cross_validation);
+  EXPECT_LT(r.cross_validation->after.rms, 3.0);
+  const auto stored = store_.fits(id).back().result;
+  ASSERT_TRUE(stored.thermal);
+  EXPECT_EQ(stored.thermal->fit.form, solver::ThermalForm::kTotal);
+  EXPECT_EQ(stored.thermal->fit.s1, t.s1);
+}
+
+TEST_F(ThermalFit, TheOrthogonalityModelAcrossTemperatureIsRefused) {
+  run_points("20", false, 1);
+  FitChoices choices;
+  choices.thermal = "linear";
+  choices.model = "orthogonality";
   EXPECT_THROW(fit_request(choices, store_.session(1)), std::invalid_argument);
 }
 

@@ -136,5 +136,56 @@ TEST(ThermalModel, RefusesTooFewTemperaturePoints) {
   EXPECT_NE(three.reason.find("needs 4 temperature points"), std::string::npos) << three.reason;
 }
 
+// The scalar model's thermal form (total field only): on noise-free readings it is exactly the
+// truth, M0^T M0 = (S0 C)^-T (S0 C)^-1 (M0 is fixed only up to a rotation), b and s1 as given.
+TEST(ThermalScalarModel, IsExactOnNoiseFreeReadings) {
+  Truth truth;
+  truth.o2 = {0.02, -0.015, 0.01};
+  auto data = readings(truth, {-20.0, 0.0, 20.0, 40.0, 60.0}, 11);
+  for (auto& r : data) r.measured_nT = truth.measure(r.reference_nT, r.temperature_c);
+  const ThermalFit fit = fit_thermal(data, ThermalOrder::kQuadratic, 20.0, ThermalForm::kTotal);
+  EXPECT_EQ(fit.form, ThermalForm::kTotal);
+  const Mat3 m0 = fit.a.inverse(), truth_m = truth.a.inverse();
+  EXPECT_LT((m0.transpose() * m0 - truth_m.transpose() * truth_m).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((fit.b0 - truth.o0).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT((fit.b1 - truth.o1).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((fit.b2 - truth.o2).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((fit.s1 - truth.s1).cwiseAbs().maxCoeff(), 1e-11);
+  EXPECT_LT(fit.rms_nT, 1e-6);
+}
+
+TEST(ThermalScalarModel, RecoversOffsetAndScaleTempcosWithinTheirStandardErrors) {
+  const Truth truth;
+  double z2 = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const ThermalFit fit = fit_thermal(readings(truth, {-20.0, 20.0, 60.0}, seed),
+                                       ThermalOrder::kLinear, 20.0, ThermalForm::kTotal);
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      const double zo = (fit.b1(i) - truth.o1(i)) / fit.b1_se(i);
+      const double zs = (fit.s1(i) - truth.s1(i)) / fit.s1_se(i);
+      EXPECT_LT(std::abs(zo), 4.0) << "seed " << seed << " axis " << i;
+      EXPECT_LT(std::abs(zs), 4.0) << "seed " << seed << " axis " << i;
+      z2 += zo * zo + zs * zs;
+      n += 2;
+    }
+    // One residual a reading, |F^| - |F|: the noise of 0.5 nT an axis projected on F.
+    EXPECT_NEAR(fit.rms_nT, 0.5, 0.2);
+  }
+  EXPECT_GT(z2 / n, 0.5);
+  EXPECT_LT(z2 / n, 1.6);
+}
+
+TEST(ThermalScalarModel, CrossValidationLeavesOneTemperatureOutAndPrefersQuadraticWhenBent) {
+  Truth truth;
+  truth.o2 = {0.02, -0.015, 0.01};
+  const ThermalChoice choice = choose_thermal_order(
+      readings(truth, {-20.0, 0.0, 20.0, 40.0, 60.0}, 5), 20.0, ThermalForm::kTotal);
+  EXPECT_EQ(choice.order, ThermalOrder::kQuadratic) << choice.reason;
+  ASSERT_TRUE(choice.linear && choice.quadratic);
+  ASSERT_EQ(choice.quadratic->points.size(), 5u);
+  EXPECT_LT(choice.quadratic->rms_nT, 1.0);
+}
+
 }  // namespace
 }  // namespace rig::solver

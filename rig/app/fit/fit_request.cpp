@@ -90,27 +90,27 @@ FitRequest request_from(const FitChoices& args, const db::SessionRecord& session
 void refuse_unused_options(const FitChoices& args, const FitRequest& request) {
   const solver::Model model = request.options.model;
   const bool attitude = model == solver::Model::kAttitude;
-  const bool uses_field = attitude || request.compose;
+  const bool uses_field = reads_lab_field(request.options) || request.compose;
   auto refuse = [](const std::string& option, const std::string& when) {
     throw std::invalid_argument(option + " is used only " + when);
   };
   if ((!args.lab_field.empty() || args.lab_field_from) && !uses_field)
     refuse(args.lab_field.empty() ? "--lab-field-from" : "--lab-field",
-           "by --model attitude and --compose");
-  if (!args.chain.empty() && !uses_field) refuse("--chain", "by --model attitude and --compose");
-  if (args.phase && !attitude && model != solver::Model::kOrthogonality)
-    refuse("--phase", "by --model attitude and --model orthogonality");
+           "by --model attitude, --model scalar --thermal and --compose");
+  if (!args.chain.empty() && !uses_field)
+    refuse("--chain", "by --model attitude, --model scalar --thermal and --compose");
+  if (args.phase && !reads_lab_field(request.options) && model != solver::Model::kOrthogonality)
+    refuse("--phase", "by --model attitude, --model scalar --thermal and --model orthogonality");
   if ((args.orthogonality_from || !args.orthogonality_file.empty()) &&
       model != solver::Model::kAffine && !attitude)
     refuse(args.orthogonality_from ? "--orthogonality-from" : "--orthogonality",
            "by --model affine and --model attitude (the decomposition K = A C^-1)");
-  // The scalar model's thermal form is not built yet: refused rather than fitted at one T.
-  if (request.options.thermal && model != solver::Model::kAffine && !attitude)
-    refuse("--thermal", "by --model affine and --model attitude");
+  if (request.options.thermal && model == solver::Model::kOrthogonality)
+    refuse("--thermal", "by --model affine, attitude and scalar");
   if (request.options.thermal && request.compose)
     refuse("--thermal", "without --compose (the composed correction has no thermal form)");
-  if (args.test_session && model != solver::Model::kAffine && !attitude)
-    refuse("--test-session", "by --model affine and --model attitude");
+  if (args.test_session && model == solver::Model::kOrthogonality)
+    refuse("--test-session", "by --model affine, attitude and scalar");
 }
 
 }  // namespace

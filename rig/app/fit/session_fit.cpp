@@ -248,7 +248,7 @@ std::vector<solver::ThermalReading> test_session_readings(const db::Store& store
                                                           const solver::FitOptions& options) {
   const int64_t id = *request.test_session;
   const bool thermal = options.thermal.has_value();
-  if (options.model != Model::kAttitude)
+  if (!reads_lab_field(options))
     return thermal_pairs(store, id, pairs_of(store, id, request.include_unstable, nullptr).pairs(),
                          thermal);
   const auto steps = store.steps(id);
@@ -324,7 +324,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   // The steps themselves only for the models that read them (plane scans, attitude, the
   // sensor's fit of a composition): a paired fit of 10^6 readings needs its pairs alone.
   const bool reads_steps = request.options.model == Model::kOrthogonality ||
-                           request.options.model == Model::kAttitude || request.compose;
+                           reads_lab_field(request.options) || request.compose;
   std::vector<db::StepRecord> steps;
   if (reads_steps) steps = store.steps(session_id);
   if (!request.include_unstable)
@@ -351,7 +351,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   if (request.orthogonality_from)
     use_orthogonality_from(store, *request.orthogonality_from, &options);
   std::optional<solver::LabFieldEstimate> estimate;
-  const bool needs_field = options.model == Model::kAttitude || request.compose;
+  const bool needs_field = reads_lab_field(options) || request.compose;
   SensorFrame frame;
   if (needs_field) {
     frame = sensor_frame(store, session, chain_for(request, session));
@@ -359,7 +359,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
   }
 
   std::vector<solver::Vec3> measured;  // attitude: the fit set's readings, for the coverage
-  if (options.model == Model::kAttitude) {
+  if (reads_lab_field(options)) {
     const std::string phase = choose_phase(steps, session_id, request.phase, db::kCarrierPhase);
     auto readings = oriented_readings(steps, phase, frame);
     const DriftOutcome drift = vary_lab_field_for_drift(store, session, request, phase, readings);
@@ -369,8 +369,9 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
       out.result = solver::fit_thermal_model(
           thermal_oriented(store, session_id, phase, readings, options.lab_field->field_nT, true),
           options);
-      out.result.attitude = solver::AttitudeModel{
-          *options.lab_field, solver::frame_alignment(out.result.A), frame.text()};
+      if (options.model == Model::kAttitude)
+        out.result.attitude = solver::AttitudeModel{
+            *options.lab_field, solver::frame_alignment(out.result.A), frame.text()};
     } else {
       out.result = solver::fit_attitude(readings, options, frame.text());
     }

@@ -20,6 +20,11 @@ namespace rig::solver {
 
 enum class ThermalOrder { kLinear = 1, kQuadratic = 2 };
 
+// What the reference gives: the vector F (the affine and attitude models, above) or its total
+// |F| alone (the scalar model: |A(T)^-1 (Fm - b(T))| = |F| with A0 = M0^-1, M0 upper
+// triangular; solver/src/thermal_total.h). The correction F^ is the same function of a, b, s1.
+enum class ThermalForm { kVector, kTotal };
+
 struct ThermalReading {
   Vec3 reference_nT = Vec3::Zero();  // F
   Vec3 measured_nT = Vec3::Zero();   // Fm
@@ -31,13 +36,14 @@ struct ThermalReading {
 
 struct ThermalFit {
   ThermalOrder order = ThermalOrder::kLinear;
+  ThermalForm form = ThermalForm::kVector;
   double t0_c = 0.0;
   Mat3 a = Mat3::Identity();                                     // at T0
   Vec3 b0 = Vec3::Zero(), b1 = Vec3::Zero(), b2 = Vec3::Zero();  // nT, nT/C, nT/C^2
   Vec3 s1 = Vec3::Zero();                                        // 1/C
   // Standard errors (the residual's variance per axis times (J^T J)^-1).
   Vec3 b1_se = Vec3::Zero(), b2_se = Vec3::Zero(), s1_se = Vec3::Zero();
-  Mat3 a_se = Mat3::Zero();
+  Mat3 a_se = Mat3::Zero();  // zero in the total form, whose unknowns are M0's, not A's
   Vec3 b0_se = Vec3::Zero();
   double rms_nT = 0.0;  // of the axis residuals
   int iterations = 0;
@@ -52,8 +58,8 @@ struct ThermalFit {
 
 // T0: the caller's (a point, or the mean temperature); every reading used. Throws DataError
 // with fewer distinct points than the order needs (order + 1) or too few readings.
-ThermalFit fit_thermal(const std::vector<ThermalReading>& readings, ThermalOrder order,
-                       double t0_c);
+ThermalFit fit_thermal(const std::vector<ThermalReading>& readings, ThermalOrder order, double t0_c,
+                       ThermalForm form = ThermalForm::kVector);
 
 // Leave-one-temperature-out: each point in turn fitted from the others and predicted.
 struct ThermalHoldout {
@@ -68,7 +74,8 @@ struct ThermalCrossValidation {
   std::vector<double> after_nT;
 };
 ThermalCrossValidation cross_validate_thermal(const std::vector<ThermalReading>& readings,
-                                              ThermalOrder order, double t0_c);
+                                              ThermalOrder order, double t0_c,
+                                              ThermalForm form = ThermalForm::kVector);
 
 // Linear against quadratic by their leave-one-temperature-out RMS (quadratic needs four
 // points: three left when one is out). Quadratic is preferred when it predicts the unseen
@@ -78,7 +85,8 @@ struct ThermalChoice {
   std::optional<ThermalCrossValidation> linear, quadratic;
   std::string reason;
 };
-ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, double t0_c);
+ThermalChoice choose_thermal_order(const std::vector<ThermalReading>& readings, double t0_c,
+                                   ThermalForm form = ThermalForm::kVector);
 
 std::string_view to_string(ThermalOrder order);  // "linear", "quadratic"
 std::optional<ThermalOrder> thermal_order_from_string(std::string_view text);

@@ -14,8 +14,9 @@ namespace rig::solver {
 // that b and A at T0 are those of a point that was measured.
 double thermal_reference_point(const std::vector<ThermalReading>& readings);
 
-// options.thermal is the order; options.model (affine or attitude) names the fit. Its A and b
-// are the model's at T0 (M = A^-1), its parameters A, b at T0 then the tempcos (b1_T.. nT/C,
+// options.thermal is the order; options.model (affine or attitude: the vector form; scalar: the
+// total form, |F| alone) names the fit. Its A and b are the model's at T0 (M = A^-1), its
+// parameters A (the scalar model's M, upper triangular), b at T0 then the tempcos (b1_T.. nT/C,
 // b1_T2.. nT/C^2 when quadratic, s1_T.. 1/C), each reading's after error |F^(T)| - |F| at the
 // reading's temperature. Cross-validation (options.cross_validate, with a point more than the
 // order needs) leaves each temperature point out in turn. Throws DataError as fit_thermal();

@@ -5,6 +5,9 @@
 //   attitude        one phase's readings against the lab field rotated into the sensor frame
 //                   through the kinematic chain: F = R^T B_lab
 //   orthogonality   the plane-scan steps (labels scan-<axis>-f|b<angle>, procedures/plane_scan.h)
+//   scalar --thermal one phase's readings against the lab field's total |B_lab|, as the attitude
+//                   model reads them (issue 31): a paired reference is this sensor's own reading
+//                   at the same temperature, so its total carries the tempcos the fit is after
 //
 // The rig profile behind a session is the one stored with it (a run): it gives the kinematic
 // chain and the site's field. An import has none and borrows none: the attitude model and
@@ -51,6 +54,12 @@ struct FitRequest {
   // model's inputs), each corrected at its own temperature when the fit is thermal.
   std::optional<int64_t> test_session;
 };
+
+// The attitude model and the scalar model across temperature: one phase against the lab field.
+inline bool reads_lab_field(const solver::FitOptions& options) {
+  return options.model == solver::Model::kAttitude ||
+         (options.model == solver::Model::kScalar && options.thermal);
+}
 
 struct SessionFit {
   solver::FitOptions options;  // as used: with C and the lab field filled in
