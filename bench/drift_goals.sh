@@ -9,19 +9,9 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-rig="" seed=1 speed=20 work=""
-while (($#)); do
-  case "$1" in
-    --rig) rig="$(realpath "$2")"; shift 2 ;;
-    --seed) seed="$2"; shift 2 ;;
-    --speed) speed="$2"; shift 2 ;;
-    --work) work="$2"; shift 2 ;;
-    *) echo "drift_goals.sh: unknown argument '$1'" >&2; exit 2 ;;
-  esac
-done
-[[ -n "$rig" ]] || { echo "drift_goals.sh: --rig PATH to a built rig" >&2; exit 2; }
-work="${work:-$(mktemp -d)}"
-mkdir -p "$work"
+# shellcheck source=bench/lib.sh
+source "$here/lib.sh"
+bench_args drift_goals.sh 20 "$@"
 with_reference="$work/reference-rig.toml"
 cat "$here/../drivers/profiles/default.toml" "$here/../tests/data/reference-magnetometer.toml" \
   >"$with_reference"
@@ -33,14 +23,7 @@ run() {
   shift 2
   local db="$work/$name.db"
   rm -f "$db" "$db-wal" "$db-shm"
-  coproc SIM { exec "$rig" --rig "$profile" sim --port 0 --speed "$speed" --seed "$seed" "$@"; }
-  local line
-  read -r line <&"${SIM[0]}"
-  local endpoint="${line#listening }"
-  "$rig" --db "$db" --rig "$profile" --endpoint "$endpoint" run "$procedure" --yes \
-    --time-scale "$speed" >/dev/null 2>&1
-  kill "$SIM_PID"
-  wait "$SIM_PID" 2>/dev/null || true
+  bench_run "$db" "$procedure" --rig "$profile" -- "$@"
 }
 
 # rms NAME [rig fit options...]: the test set's after-RMS of a dry-run fit of session 1.

@@ -12,19 +12,9 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-rig="" seed=1 speed=200 work=""
-while (($#)); do
-  case "$1" in
-    --rig) rig="$(realpath "$2")"; shift 2 ;;
-    --seed) seed="$2"; shift 2 ;;
-    --speed) speed="$2"; shift 2 ;;
-    --work) work="$2"; shift 2 ;;
-    *) echo "thermal_goal.sh: unknown argument '$1'" >&2; exit 2 ;;
-  esac
-done
-[[ -n "$rig" ]] || { echo "thermal_goal.sh: --rig PATH to a built rig" >&2; exit 2; }
-work="${work:-$(mktemp -d)}"
-mkdir -p "$work"
+# shellcheck source=bench/lib.sh
+source "$here/lib.sh"
+bench_args thermal_goal.sh 200 "$@"
 db="$work/thermal.db"
 rm -f "$db" "$db-wal" "$db-shm"
 
@@ -33,14 +23,7 @@ rm -f "$db" "$db-wal" "$db-shm"
 run() {
   local procedure="$work/points-${1//[^0-9-]/_}.toml"
   sed "s/\[POINTS\]/[$1]/" "$here/thermal_goal.toml" >"$procedure"
-  coproc SIM { exec "$rig" sim --port 0 --speed "$speed" --seed "$seed" \
-    --truth "$here/thermal_goal_truth.toml"; }
-  local line
-  read -r line <&"${SIM[0]}"
-  "$rig" --db "$db" --endpoint "${line#listening }" run "$procedure" --yes \
-    --time-scale "$speed" >/dev/null 2>&1
-  kill "$SIM_PID"
-  wait "$SIM_PID" 2>/dev/null || true
+  bench_run "$db" "$procedure" -- --truth "$here/thermal_goal_truth.toml"
   seed=$((seed + 1))
 }
 

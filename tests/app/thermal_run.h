@@ -10,9 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "rig/app/run/run.h"
 #include "rig/db/store.h"
-#include "rig/drivers/simulator.h"
+#include "sim_run.h"
 
 namespace rig::app::testing {
 
@@ -45,33 +44,19 @@ inline drivers::MagneticTruth thermal_truth(bool bent) {
 // One run of the procedure above at `points` (e.g. "-20, 20, 60"); returns its session.
 inline int64_t run_thermal_points(db::Store& store, const std::filesystem::path& dir,
                                   const std::string& points, bool bent, std::uint64_t seed) {
-  struct Quiet final : RunObserver {
-    void progress(const procedures::Progress&) override {}
-    void note(const std::string&) override {}
-  };
   drivers::SimOptions options;
   std::string text = drivers::load_default_profile().text;
   const std::string ramp = "ramp_C_per_min = 2.0";
   text.replace(text.find(ramp), ramp.size(), "ramp_C_per_min = 30.0");
   options.profile = drivers::parse_profile(text, "quick-chamber.toml");
   options.truth = thermal_truth(bent);
-  options.port = 0;
   options.speed = kThermalSpeed;
   options.seed = seed;
-  drivers::Simulator sim(options);
-  sim.start();
-  drivers::RigProfile profile = options.profile;
-  drivers::apply_endpoint(profile, "127.0.0.1:" + std::to_string(sim.port()));
   const auto file = dir / ("thermal-" + std::to_string(seed) + ".toml");
   std::ofstream(file) << thermal_procedure_text(points);
-  const RunPlan run = plan_run(file.string(), profile);
-  const int64_t id = create_run_session(store, run, {});
-  procedures::UnattendedOperator op;
-  procedures::StopRequest stop;
-  Quiet quiet;
-  const RunResult result = execute_run(store, id, run, {true, kThermalSpeed}, op, stop, quiet);
-  EXPECT_EQ(result.outcome.status, db::SessionStatus::kCompleted) << result.outcome.reason;
-  return id;
+  const SimulatedRun run = run_on_simulator(store, options, file.string());
+  EXPECT_EQ(run.result.outcome.status, db::SessionStatus::kCompleted) << run.result.outcome.reason;
+  return run.session;
 }
 
 }  // namespace rig::app::testing
