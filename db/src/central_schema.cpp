@@ -208,10 +208,19 @@ constexpr const char* kCentral13 = "SELECT 1";
 // page of a central fit reads its readings (rig/app's fallback). Only the version moves.
 constexpr const char* kCentral14 = "SELECT 1";
 
+// Version 15: the chamber's temperature per step (migrations.cpp, kSchema15). The table is here so
+// that the store's step queries run on both; a push does not fill it yet (the rig keeps it).
+constexpr const char* kCentral15 = R"sql(
+CREATE TABLE step_chamber (
+  step_id BIGINT PRIMARY KEY REFERENCES steps(id) ON DELETE CASCADE DEFERRABLE,
+  air_c   DOUBLE PRECISION NOT NULL
+);
+)sql";
+
 const std::vector<std::pair<int, const char*>>& central_migrations() {
   static const std::vector<std::pair<int, const char*>> list = {
       {8, kCentral8},   {9, kCentral9},   {10, kCentral10}, {11, kCentral11},
-      {12, kCentral12}, {13, kCentral13}, {14, kCentral14}};
+      {12, kCentral12}, {13, kCentral13}, {14, kCentral14}, {15, kCentral15}};
   return list;
 }
 

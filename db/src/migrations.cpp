@@ -445,10 +445,21 @@ CREATE TABLE fit_summaries (
 ) STRICT;
 )sql";
 
+// Version 15: the chamber's measured air temperature at each step of a run at temperature points
+// (issue 31), read as its samples were taken, beside the sensor's own (samples.temperature_c):
+// the soak rule held at sampling is checked from what is stored. A row only where a chamber was
+// in use; deleted with its step.
+constexpr const char* kSchema15 = R"sql(
+CREATE TABLE step_chamber (
+  step_id INTEGER PRIMARY KEY REFERENCES steps(id) ON DELETE CASCADE,
+  air_c   REAL NOT NULL
+) STRICT;
+)sql";
+
 // Index i holds the migration from version i to i + 1.
-constexpr std::array kMigrations = {kSchema1,  kSchema2,  kSchema3,  kSchema4, kSchema5,
-                                    kSchema6,  kSchema7,  kSchema8,  kSchema9, kSchema10,
-                                    kSchema11, kSchema12, kSchema13, kSchema14};
+constexpr std::array kMigrations = {kSchema1,  kSchema2,  kSchema3,  kSchema4,  kSchema5,
+                                    kSchema6,  kSchema7,  kSchema8,  kSchema9,  kSchema10,
+                                    kSchema11, kSchema12, kSchema13, kSchema14, kSchema15};
 
 // The migrations that make a table again (from version i): foreign keys off around them, so
 // that dropping the old table deletes nothing and checks nothing, then checked before commit.

@@ -61,7 +61,8 @@ constexpr const char* kStepColumns =
     "id, session_id, phase, idx, label, reading_set, cmd_phi_deg, cmd_gamma_deg, "
     "cmd_theta_deg, meas_phi_deg, meas_gamma_deg, meas_theta_deg, mean_x_nt, mean_y_nt, "
     "mean_z_nt, std_x_nt, std_y_nt, std_z_nt, total_nt, started, finished, status, "
-    "(SELECT count(*) FROM samples WHERE step_id = steps.id), unstable ";
+    "(SELECT count(*) FROM samples WHERE step_id = steps.id), unstable, "
+    "(SELECT air_c FROM step_chamber WHERE step_id = steps.id) ";
 
 StepRecord read_step(const Statement& s) {
   StepRecord r;
@@ -82,6 +83,7 @@ StepRecord read_step(const Statement& s) {
   r.status = step_status_from_string(s.get_text(21));
   r.sample_count = static_cast<int>(s.get_int(22));
   r.unstable = s.get_int(23) != 0;
+  r.chamber_C = s.get_optional_double(24);
   return r;
 }
 
@@ -172,6 +174,11 @@ int64_t Store::insert_step(int64_t session_id, const Step& step, std::span<const
   insert.step();
   const int64_t step_id = insert.get_int(0);
   insert.reset();
+  if (step.chamber_C) {
+    auto chamber_use = db_.cached("INSERT INTO step_chamber (step_id, air_c) VALUES (?, ?)");
+    Statement& chamber = *chamber_use;
+    chamber.bind(1, step_id).bind(2, *step.chamber_C).run();
+  }
 
   if (!samples.empty()) {  // an imported step has none
     auto sample_use = db_.cached(

@@ -135,6 +135,7 @@ void RunEngine::run_batch_step(const RunPhase& phase, const PlannedAttitude& att
     pending = std::move(again);
   }
 
+  step.chamber_C = chamber_air(phase);  // one chamber for every slot
   enter(RunState::kStoring);
   step.finished = db::utc_now_iso8601();
   step.status = db::StepStatus::kCompleted;

@@ -521,6 +521,7 @@ void RunEngine::store_step(int64_t session_id, const RunPhase& phase,
   }
   step.mean_nT = sampled.block.mean_nT;
   step.stddev_nT = sampled.block.stddev_nT;
+  step.chamber_C = chamber_air(phase);  // as the samples were taken, before the next move
   progress_.field_nT = sampled.block.mean_nT;
   step.finished = db::utc_now_iso8601();
   step.status = db::StepStatus::kCompleted;

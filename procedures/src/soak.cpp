@@ -112,4 +112,9 @@ void RunEngine::soak(int64_t session_id, double point_c) {
   }
 }
 
+std::optional<double> RunEngine::chamber_air(const RunPhase& phase) {
+  if (!phase.temperature_c || !devices_.chamber) return std::nullopt;
+  return devices_.chamber->read().measured_c;
+}
+
 }  // namespace rig::procedures

@@ -155,19 +155,28 @@ int run_show(const GlobalOptions& global, const SessionArg& named, const app::St
   }
   print_session_header(summary);
   std::cout << '\n';
-  StreamingTable table(
-      {"phase", "label", "set", "phi", "gamma", "theta", "field nT (x y z)", "samples", "status"},
-      std::cout);
+  // A run at temperature points: the chamber's air as each step was sampled (issue 31).
+  const bool chamber = store.has_chamber_temperatures(id);
+  std::vector<std::string> columns{
+      "phase", "label", "set", "phi", "gamma", "theta", "field nT (x y z)", "samples", "status"};
+  if (chamber) columns.insert(columns.end() - 1, "chamber C");
+  StreamingTable table(columns, std::cout);
   int shown = 0;
   int unstable = 0;
   const auto axes = app::session_axes(summary.record);  // headings in [0, 360) (issue 26)
   app::visit_session_steps(store, id, page, [&](const db::StepRecord& step) {
-    table.add({step.phase, step.label, std::string(solver::to_string(step.set)),
-               app::angle_text(step.commanded.phi_deg, axes[0]),
-               app::angle_text(step.commanded.gamma_deg, axes[1]),
-               app::angle_text(step.commanded.theta_deg, axes[2]),
-               vector_text(step.mean_nT, step.total_nT), std::to_string(step.sample_count),
-               std::string(db::to_string(step.status)) + (step.unstable ? " UNSTABLE" : "")});
+    std::vector<std::string> row{
+        step.phase,
+        step.label,
+        std::string(solver::to_string(step.set)),
+        app::angle_text(step.commanded.phi_deg, axes[0]),
+        app::angle_text(step.commanded.gamma_deg, axes[1]),
+        app::angle_text(step.commanded.theta_deg, axes[2]),
+        vector_text(step.mean_nT, step.total_nT),
+        std::to_string(step.sample_count),
+        std::string(db::to_string(step.status)) + (step.unstable ? " UNSTABLE" : "")};
+    if (chamber) row.insert(row.end() - 1, step.chamber_C ? fixed(*step.chamber_C, 2) : "-");
+    table.add(row);
     ++shown;
     unstable += step.unstable ? 1 : 0;
   });

@@ -116,7 +116,7 @@ TEST(FitSummary, DrawsARunsSessionAsItsReadingsDo) {
 TEST(FitSummary, AVersion12DatabaseMigratesAndADeletedSessionTakesItsSummariesAlong) {
   TempDir dir;
   db::Store store = copied_fixture(dir.path(), "schema-v12/v12.db");
-  EXPECT_EQ(store.database().schema_version(), 14);
+  EXPECT_EQ(store.database().schema_version(), 15);
   EXPECT_EQ(store.session(1).notes, "schema v12 fixture");
   EXPECT_FALSE(db::fit_summary(store, 1));
   const int64_t fit = fit_again(store, 1);

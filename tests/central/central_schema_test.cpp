@@ -61,7 +61,7 @@ TEST_F(CentralStore, AStoreMadeByRigAtV8IsMigratedAndItsDoublesReadAsBefore) {
 
   // The first reading command migrates it, as it does a rig's file.
   EXPECT_EQ(rig_json(old, {"sessions"})["sessions"].size(), 1u);
-  EXPECT_EQ(cluster_.query("v8", "SELECT max(version) FROM rig_schema"), "14");
+  EXPECT_EQ(cluster_.query("v8", "SELECT max(version) FROM rig_schema"), "15");
 
   // The rig at v8 pushed session 1 of v8.db; the same file's session 2 arrives now, packed.
   const std::string rig_file = rig_db("v8");

@@ -30,7 +30,7 @@ int64_t count(const Database& db, std::string_view table) {
 TEST(Database, FreshFileGetsCurrentSchemaWalAndForeignKeys) {
   TempDir dir;
   Database db(dir.db());
-  EXPECT_EQ(db.schema_version(), 14);
+  EXPECT_EQ(db.schema_version(), 15);
   EXPECT_EQ(pragma_text(db, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(pragma_text(db, "PRAGMA foreign_keys"), "1");
   EXPECT_GE(std::stoi(pragma_text(db, "PRAGMA busy_timeout")), 1000);
@@ -47,7 +47,7 @@ TEST(Database, ReopeningIsIdempotent) {
     id = store.create_session({.source = "run", .tool_version = "test"});
   }
   Database again(dir.db());
-  EXPECT_EQ(again.schema_version(), 14);
+  EXPECT_EQ(again.schema_version(), 15);
   EXPECT_EQ(count(again, "sessions"), 1);
   Store third(dir.db());
   EXPECT_EQ(third.session(id).source, "run");

@@ -69,7 +69,7 @@ TEST(SchemaV10Database, MigratesToHoldReferenceSamples) {
   std::filesystem::copy_file(std::filesystem::path(RIG_TEST_DATA_DIR) / "schema-v10" / "v10.db",
                              dir.db());
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 14);
+  EXPECT_EQ(store.database().schema_version(), 15);
   EXPECT_EQ(store.session(1).notes, "schema v10 fixture");
   EXPECT_EQ(store.fit(1).result.readings.size(), 8u);
   EXPECT_TRUE(reference_samples(store, 1).empty());

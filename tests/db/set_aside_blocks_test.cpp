@@ -71,7 +71,7 @@ TEST(SchemaV10Database, MigratesToHoldSetAsideBlocks) {
   std::filesystem::copy_file(std::filesystem::path(RIG_TEST_DATA_DIR) / "schema-v10" / "v10.db",
                              dir.db());
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 14);
+  EXPECT_EQ(store.database().schema_version(), 15);
   EXPECT_TRUE(set_aside_blocks(store, 1).empty());
   add_set_aside_block(store, 1, {"b", "a01", 2, "not at rest: phi still moving", "t"},
                       std::vector<Sample>{{0.5, solver::Vec3(1, 2, 3), std::nullopt}});

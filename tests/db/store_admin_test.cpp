@@ -212,7 +212,7 @@ TEST(SchemaV5Database, GetsSessionTagsThroughV6AndKeepsItsSessionsAndFits) {
     sqlite3_close(raw);
   }
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 14);
+  EXPECT_EQ(store.database().schema_version(), 15);
   const SessionSearch all = store.find_sessions({}, 0, 10);
   ASSERT_EQ(all.total, 2);
   const SessionRecord first = store.session(1);
@@ -237,7 +237,7 @@ TEST(SchemaV8Database, KeepsItsReadingBlocksAsDoublesAndReadsThemBitForBit) {
   const auto fixture = std::filesystem::path(RIG_TEST_DATA_DIR) / "schema-v8";
   std::filesystem::copy_file(fixture / "v8.db", dir.db());
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 14);
+  EXPECT_EQ(store.database().schema_version(), 15);
   EXPECT_EQ(
       count(store, "SELECT count(*) FROM reading_blocks WHERE encoding = 'f64' AND session_id <= ?",
             2),
@@ -276,7 +276,7 @@ TEST(SchemaV8Database, MigratesToSessionIdsThatAreNeverGivenAgain) {
   const auto fixture = std::filesystem::path(RIG_TEST_DATA_DIR) / "schema-v8";
   std::filesystem::copy_file(fixture / "v8.db", dir.db());
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 14);
+  EXPECT_EQ(store.database().schema_version(), 15);
   EXPECT_EQ(count(store,
                   "SELECT count(*) FROM sqlite_schema WHERE name = 'sessions' AND ? "
                   "AND sql LIKE '%id %INTEGER PRIMARY KEY AUTOINCREMENT%'",

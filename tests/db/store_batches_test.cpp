@@ -39,8 +39,9 @@ TEST(StoreBatches, GroupsSessionsInSlotOrderAndFindsTheBatchOfEach) {
   EXPECT_EQ(store.batch(id).members.size(), 1u);
 }
 
-// A version-10 file (this build's schema before migrations 11 to 14: its batch tables, its
-// reference samples, its set-aside blocks and its fits' summaries dropped)
+// A version-10 file (this build's schema before migrations 11 to 15: its batch tables, its
+// reference samples, its set-aside blocks, its fits' summaries and its steps' chamber
+// temperatures dropped)
 // migrates on open, with its sessions as they were.
 TEST(StoreBatches, AVersion10DatabaseMigrates) {
   TempDir dir;
@@ -51,10 +52,10 @@ TEST(StoreBatches, AVersion10DatabaseMigrates) {
     store.database().execute(
         "DROP TABLE batch_sensors; DROP TABLE batches; DROP TABLE reference_samples; "
         "DROP TABLE set_aside_samples; DROP TABLE set_aside_blocks; DROP TABLE fit_summaries; "
-        "PRAGMA user_version = 10");
+        "DROP TABLE step_chamber; PRAGMA user_version = 10");
   }
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 14);
+  EXPECT_EQ(store.database().schema_version(), 15);
   EXPECT_EQ(store.session(id).sensor, "SN-OLD");
   const std::vector<BatchMember> members{{"slot1", id}};
   EXPECT_EQ(store.batch(store.create_batch(members, std::nullopt)).members.at(0).session_id, id);

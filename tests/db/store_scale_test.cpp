@@ -181,7 +181,7 @@ TEST(SchemaV4Database, IsMigratedWithTheCountsV4MadeByJoiningAndItsFitsReadAsBef
   TempDir dir;
   std::filesystem::copy_file(kFixture / "v4.db", dir.db());
   Store store(dir.db());
-  EXPECT_EQ(store.database().schema_version(), 14);
+  EXPECT_EQ(store.database().schema_version(), 15);
   const nlohmann::json sessions = read_json(kFixture / "sessions.json").at("sessions");
   ASSERT_EQ(sessions.size(), 3u);
   for (const auto& s : sessions) {

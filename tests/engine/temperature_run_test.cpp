@@ -122,8 +122,11 @@ TEST_F(TemperatureRun, EachPointIsSoakedBeforeItsStepsAndEverySampleIsInsideTheB
   EXPECT_EQ(steps[7].label, "d@30C");
   // The soak rule held before sampling, checked from the stored temperatures: every sample of a
   // point's steps within 0.3 C of it (and the register's 0.01 C, the simulator's 0.02 C noise).
+  // The chamber's air too, stored with each step as it was sampled.
   for (const auto& step : steps) {
     const double point = step.label.find("@25C") != std::string::npos ? 25.0 : 30.0;
+    ASSERT_TRUE(step.chamber_C) << step.label;
+    EXPECT_NEAR(*step.chamber_C, point, 0.3 + 0.1) << step.label;
     for (const auto& s : store_.samples(step.id)) {
       ASSERT_TRUE(s.temperature_C);
       EXPECT_NEAR(*s.temperature_C, point, 0.3 + 0.1) << step.label;

@@ -44,19 +44,21 @@ json step_json(const db::StepRecord& step) {
     return v ? json::array({v->x(), v->y(), v->z()}) : json(nullptr);
   };
   // An imported reading's steps have no row of their own (schema v6): their id is null.
-  return {{"id", step.id != 0 ? json(step.id) : json(nullptr)},
-          {"phase", step.phase},
-          {"index", step.index},
-          {"label", step.label},
-          {"set", solver::to_string(step.set)},
-          {"commanded_deg",
-           {step.commanded.phi_deg, step.commanded.gamma_deg, step.commanded.theta_deg}},
-          {"mean_nT", vec(step.mean_nT)},
-          {"stddev_nT", vec(step.stddev_nT)},
-          {"total_nT", step.total_nT ? json(*step.total_nT) : json(nullptr)},
-          {"samples", step.sample_count},
-          {"status", db::to_string(step.status)},
-          {"unstable", step.unstable}};
+  json out = {{"id", step.id != 0 ? json(step.id) : json(nullptr)},
+              {"phase", step.phase},
+              {"index", step.index},
+              {"label", step.label},
+              {"set", solver::to_string(step.set)},
+              {"commanded_deg",
+               {step.commanded.phi_deg, step.commanded.gamma_deg, step.commanded.theta_deg}},
+              {"mean_nT", vec(step.mean_nT)},
+              {"stddev_nT", vec(step.stddev_nT)},
+              {"total_nT", step.total_nT ? json(*step.total_nT) : json(nullptr)},
+              {"samples", step.sample_count},
+              {"status", db::to_string(step.status)},
+              {"unstable", step.unstable}};
+  if (step.chamber_C) out["chamber_C"] = *step.chamber_C;  // issue 31: at a temperature point
+  return out;
 }
 
 std::vector<SessionSummary> list_sessions(const db::Store& store) {

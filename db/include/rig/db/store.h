@@ -109,6 +109,9 @@ struct Step {
   // Still unstable (or not at rest) after the sampling retries: stored with its figures, and
   // left out of reading_pairs() (so of every fit) unless asked for.
   bool unstable = false;
+  // The chamber's measured air temperature as the samples were taken (issue 31), at a
+  // temperature point; none without a chamber in use.
+  std::optional<double> chamber_C{};
 };
 
 struct StepRecord : Step {
@@ -120,7 +123,8 @@ struct StepRecord : Step {
 struct StepTemperature {
   std::string phase{};
   std::string label{};
-  double mean_C = 0;
+  double mean_C = 0;                  // the sensor's, over the step's samples
+  std::optional<double> chamber_C{};  // the chamber's air (Step::chamber_C)
 };
 
 struct Sample {
@@ -307,8 +311,10 @@ class Store {
   // "phase label" of each step stored unstable, in plan order (without reading the others).
   std::vector<std::string> unstable_steps(int64_t session_id) const;
   // The mean of each step's sample temperatures (the sensor's), for the steps that have any
-  // (issue 31: the thermal fit's T per reading).
+  // (issue 31: the thermal fit's T per reading), with the chamber's air where stored.
   std::vector<StepTemperature> step_temperatures(int64_t session_id) const;
+  // Whether any step of the session stored the chamber's temperature (rig show's column).
+  bool has_chamber_temperatures(int64_t session_id) const;
 
   // The session's completed carrier steps paired with its reference steps by label.
   // A carrier step without a completed reference is skipped (no pair, no error), and so is a

@@ -228,6 +228,9 @@ class RunEngine {
   // Sets the point and waits for the soak rule (soak.cpp); throws drivers::DeviceError when it
   // is not met in time, SoakStopped on a stop request.
   void soak(int64_t session_id, double point_c);
+  // The chamber's measured air temperature for the step being sampled at a temperature point
+  // (issue 31, stored with it); none elsewhere.
+  std::optional<double> chamber_air(const RunPhase& phase);
   void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                 int index);
   void settle(const drivers::Attitude& command);
