@@ -7,6 +7,7 @@
 #   thermal (-20, 20, 60 C)      the goal: within 1.1x of the oracle
 #   oracle (a fit at 40 C)       the 40 C session's own fit: in-sample and leave-one-out
 #   20 C only                    a calibration at one temperature, off by what it is
+#   thermal scalar               the same points, the scalar model's thermal form (|B_lab| only)
 #
 #   bench/thermal_goal.sh --rig BUILD/bin/rig [--seed 1] [--speed 200] [--work DIR]
 set -euo pipefail
@@ -46,6 +47,9 @@ printf '%-44s %s\n' "calibration, evaluated on" "after RMS / max|e| (nT)"
 printf '%-44s %s / %s\n' "thermal linear (-20, 20, 60 C), 40 C session" \
   "$(figure 1 test_set.rms --thermal linear --test-session 2)" \
   "$(figure 1 test_set.max_abs --thermal linear --test-session 2)"
+printf '%-44s %s / %s\n' "thermal scalar (total field only), 40 C" \
+  "$(figure 1 test_set.rms --model scalar --thermal linear --test-session 2)" \
+  "$(figure 1 test_set.max_abs --model scalar --thermal linear --test-session 2)"
 printf '%-44s %s / %s\n' "oracle: fit at 40 C, in-sample" \
   "$(figure 2 fit_set.rms)" "$(figure 2 fit_set.max_abs)"
 printf '%-44s %s / %s\n' "oracle: fit at 40 C, leave-one-out" \
