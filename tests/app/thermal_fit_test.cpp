@@ -8,6 +8,7 @@
 #include "app_test_util.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/fit/session_fit.h"
+#include "sanitizers.h"
 #include "thermal_run.h"
 
 namespace rig::app::testing {
@@ -19,6 +20,9 @@ class ThermalFit : public ::testing::Test {
  protected:
   int64_t run_points(const std::string& points, bool bent, std::uint64_t seed) {
     return run_thermal_points(store_, dir_.path(), points, bent, seed);
+  }
+  int64_t run_points_drifting(const std::string& points, const drivers::LabDriftOptions& drift) {
+    return run_thermal_points(store_, dir_.path(), points, false, 3, drift);
   }
 
   FitRequest request(const std::string& order) {
@@ -142,6 +146,30 @@ TEST_F(ThermalFit, TheScalarModelRecoversTheTempcosFromTheTotalFieldAlone) {
   ASSERT_TRUE(stored.thermal);
   EXPECT_EQ(stored.thermal->fit.form, solver::ThermalForm::kTotal);
   EXPECT_EQ(stored.thermal->fit.s1, t.s1);
+}
+
+// The attitude model across temperature on a day whose lab field walked, with the reference
+// magnetometer logged: the fit sees the field through the reference's variation (as the
+// non-thermal attitude fit does) and is better than without it.
+TEST_F(ThermalFit, TheAttitudeModelAcrossTemperatureTakesTheLabFieldsDrift) {
+#if RIG_UNDER_ASAN
+  GTEST_SKIP() << "the walk before the first reference sample grows with ASan's slowdown";
+#endif
+  drivers::LabDriftOptions drift;
+  drift.walk_nt_per_sqrt_min = 20.0;
+  const int64_t id = run_points_drifting("-20, 20, 60", drift);
+  FitRequest corrected = request("linear");
+  FitRequest uncorrected = corrected;
+  uncorrected.drift = DriftChoice::kNone;
+  const SessionFit with = fit_session(store_, id, corrected);
+  const SessionFit without = fit_session(store_, id, uncorrected);
+  EXPECT_TRUE(says(with.result, "drift: corrected by the reference magnetometer"));
+  EXPECT_TRUE(says(without.result, "no correction was applied"));
+  // Better, not by a set factor: the walk between the simulator's start and the run's first
+  // reference sample stays in both fits (the site's field is the field then), and it grows with
+  // the machine's load (3 nT RMS corrected alone, 17 nT beside a build); the walk during the
+  // run's soaks is what the reference takes out. Without the variation the two are equal.
+  EXPECT_LT(with.result.fit_set.after.rms, without.result.fit_set.after.rms);
 }
 
 TEST_F(ThermalFit, TheOrthogonalityModelAcrossTemperatureIsRefused) {

@@ -7,6 +7,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -41,13 +43,20 @@ inline drivers::MagneticTruth thermal_truth(bool bent) {
   return truth;
 }
 
-// One run of the procedure above at `points` (e.g. "-20, 20, 60"); returns its session.
+// One run of the procedure above at `points` (e.g. "-20, 20, 60"); returns its session. With
+// `drift`, the lab field drifts so, and the rig logs tests/data/reference-magnetometer.toml.
 inline int64_t run_thermal_points(db::Store& store, const std::filesystem::path& dir,
-                                  const std::string& points, bool bent, std::uint64_t seed) {
+                                  const std::string& points, bool bent, std::uint64_t seed,
+                                  const std::optional<drivers::LabDriftOptions>& drift = {}) {
   drivers::SimOptions options;
   std::string text = drivers::load_default_profile().text;
   const std::string ramp = "ramp_C_per_min = 2.0";
   text.replace(text.find(ramp), ramp.size(), "ramp_C_per_min = 30.0");
+  if (drift) {
+    std::ifstream section(std::string(RIG_TEST_DATA_DIR) + "/reference-magnetometer.toml");
+    text += "\n" + std::string(std::istreambuf_iterator<char>(section), {});
+    options.drift = *drift;
+  }
   options.profile = drivers::parse_profile(text, "quick-chamber.toml");
   options.truth = thermal_truth(bent);
   options.speed = kThermalSpeed;

@@ -66,7 +66,9 @@ std::vector<solver::ThermalReading> thermal_oriented(
   std::vector<solver::ThermalReading> out;
   for (const auto& o : readings) {
     solver::ThermalReading r;
-    r.reference_nT = o.rotation.transpose() * lab_field_nT;
+    // The lab field as it was at the step: the site's plus the variation the reference
+    // magnetometer logged (drift_reference.h), zero when no drift correction applies.
+    r.reference_nT = o.rotation.transpose() * (lab_field_nT + o.lab_variation_nT);
     r.measured_nT = o.measured_nT;
     r.label = o.label;
     r.set = o.set;

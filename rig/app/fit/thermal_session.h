@@ -21,8 +21,8 @@ std::vector<solver::ThermalReading> thermal_pairs(const db::Store& store, int64_
                                                   const std::vector<solver::ReadingPair>& pairs,
                                                   bool need_temperature);
 
-// One phase's readings against the lab field: F = R^T B_lab (as the attitude model), T the
-// step's mean sample temperature.
+// One phase's readings against the lab field: F = R^T (B_lab + the reading's lab_variation_nT,
+// the drift the reference logged) as the attitude model, T the step's mean sample temperature.
 std::vector<solver::ThermalReading> thermal_oriented(
     const db::Store& store, int64_t session_id, const std::string& phase,
     const std::vector<solver::OrientedReading>& readings, const solver::Vec3& lab_field_nT,
