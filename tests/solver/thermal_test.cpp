@@ -54,13 +54,16 @@ std::vector<ThermalReading> readings(const Truth& truth, const std::vector<doubl
   return out;
 }
 
-TEST(ThermalModel, RecoversOffsetAndScaleTempcosWithinTheirStandardErrors) {
+// o1 and s1 over 20 seeds at -20, 20, 60 C, each within 4 of its standard errors, and the
+// standard errors the spread: the mean z^2 is 1 for honest ones. `rms_tolerance` about the
+// 0.5 nT noise: an axis residual (vector form) or one |F^| - |F| a reading (total form).
+void expect_tempcos_recovered(ThermalForm form, double rms_tolerance) {
   const Truth truth;
   double z2 = 0.0;
   int n = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const ThermalFit fit =
-        fit_thermal(readings(truth, {-20.0, 20.0, 60.0}, seed), ThermalOrder::kLinear, 20.0);
+        fit_thermal(readings(truth, {-20.0, 20.0, 60.0}, seed), ThermalOrder::kLinear, 20.0, form);
     for (Eigen::Index i = 0; i < 3; ++i) {
       const double zo = (fit.b1(i) - truth.o1(i)) / fit.b1_se(i);
       const double zs = (fit.s1(i) - truth.s1(i)) / fit.s1_se(i);
@@ -69,11 +72,14 @@ TEST(ThermalModel, RecoversOffsetAndScaleTempcosWithinTheirStandardErrors) {
       z2 += zo * zo + zs * zs;
       n += 2;
     }
-    EXPECT_NEAR(fit.rms_nT, 0.5, 0.15);
+    EXPECT_NEAR(fit.rms_nT, 0.5, rms_tolerance);
   }
-  // The standard errors are the spread: the mean z^2 is 1 for honest ones.
   EXPECT_GT(z2 / n, 0.5);
   EXPECT_LT(z2 / n, 1.6);
+}
+
+TEST(ThermalModel, RecoversOffsetAndScaleTempcosWithinTheirStandardErrors) {
+  expect_tempcos_recovered(ThermalForm::kVector, 0.15);
 }
 
 TEST(ThermalModel, RecoversTheOffsetsCurvatureWithinItsStandardError) {
@@ -155,25 +161,7 @@ TEST(ThermalScalarModel, IsExactOnNoiseFreeReadings) {
 }
 
 TEST(ThermalScalarModel, RecoversOffsetAndScaleTempcosWithinTheirStandardErrors) {
-  const Truth truth;
-  double z2 = 0.0;
-  int n = 0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const ThermalFit fit = fit_thermal(readings(truth, {-20.0, 20.0, 60.0}, seed),
-                                       ThermalOrder::kLinear, 20.0, ThermalForm::kTotal);
-    for (Eigen::Index i = 0; i < 3; ++i) {
-      const double zo = (fit.b1(i) - truth.o1(i)) / fit.b1_se(i);
-      const double zs = (fit.s1(i) - truth.s1(i)) / fit.s1_se(i);
-      EXPECT_LT(std::abs(zo), 4.0) << "seed " << seed << " axis " << i;
-      EXPECT_LT(std::abs(zs), 4.0) << "seed " << seed << " axis " << i;
-      z2 += zo * zo + zs * zs;
-      n += 2;
-    }
-    // One residual a reading, |F^| - |F|: the noise of 0.5 nT an axis projected on F.
-    EXPECT_NEAR(fit.rms_nT, 0.5, 0.2);
-  }
-  EXPECT_GT(z2 / n, 0.5);
-  EXPECT_LT(z2 / n, 1.6);
+  expect_tempcos_recovered(ThermalForm::kTotal, 0.2);
 }
 
 TEST(ThermalScalarModel, CrossValidationLeavesOneTemperatureOutAndPrefersQuadraticWhenBent) {
