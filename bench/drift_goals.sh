@@ -5,17 +5,24 @@
 # fitted with --drift reference and --drift none; and a still day without a reference at all.
 # Prints the test set's after-RMS of each, for docs/benchmarks.md.
 #
+# With --revisit-every N, the revisits' goal instead (no reference magnetometer anywhere):
+# sphere24 with `[drift] revisit_every = N` on a still day and on the drifting one, fitted with
+# --drift revisits and --drift none, against sphere24 without revisits on a still day; and the
+# time the revisits add by `rig validate`'s estimate.
+#
 #   bench/drift_goals.sh --rig BUILD/bin/rig [--seed 1] [--speed 20] [--work DIR]
+#                        [--revisit-every N]
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-rig="" seed=1 speed=20 work=""
+rig="" seed=1 speed=20 work="" revisit_every=""
 while (($#)); do
   case "$1" in
     --rig) rig="$(realpath "$2")"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
     --speed) speed="$2"; shift 2 ;;
     --work) work="$2"; shift 2 ;;
+    --revisit-every) revisit_every="$2"; shift 2 ;;
     *) echo "drift_goals.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -27,7 +34,7 @@ cat "$here/../drivers/profiles/default.toml" "$here/../tests/data/reference-magn
   >"$with_reference"
 procedure="$here/../procedures/examples/sphere24.toml"
 
-# run NAME PROFILE [rig sim options...]: one run on its own simulator and database.
+# run NAME PROFILE [rig sim options...]: one run of $procedure on its own simulator and database.
 run() {
   local name="$1" profile="$2"
   shift 2
@@ -50,6 +57,30 @@ rms() {
   "$rig" --db "$work/$name.db" --json fit 1 --dry-run "$@" 2>/dev/null |
     python3 -c 'import json, sys; print("%.3f" % json.load(sys.stdin)["result"]["test_set"]["after"]["rms"])'
 }
+
+if [[ -n "$revisit_every" ]]; then
+  bare="$here/../drivers/profiles/default.toml"
+  plain="$procedure"
+  procedure="$work/sphere24-revisits.toml"
+  { cat "$plain"; printf '\n[drift]\nrevisit_every = %s\n' "$revisit_every"; } >"$procedure"
+  estimate() {
+    "$rig" --rig "$bare" --json validate "$1" |
+      python3 -c 'import json, sys; print("%.0f" % json.load(sys.stdin)["estimate"]["total_s"])'
+  }
+  run revisits-still "$bare"
+  run revisits-drifting "$bare" --drift-walk 3 --disturbance 100:60:20,0,0
+  procedure="$plain"
+  run bare "$bare"
+  printf '%-46s %s\n' "run, fit (revisit_every = $revisit_every)" "test after-RMS (nT)"
+  printf '%-46s %s\n' "still, no revisits" "$(rms bare)"
+  printf '%-46s %s\n' "still, revisits, --drift revisits" "$(rms revisits-still --drift revisits)"
+  printf '%-46s %s\n' "still, revisits, --drift none" "$(rms revisits-still --drift none)"
+  printf '%-46s %s\n' "drifting, --drift revisits" "$(rms revisits-drifting --drift revisits)"
+  printf '%-46s %s\n' "drifting, --drift none" "$(rms revisits-drifting --drift none)"
+  printf '%-46s %s\n' "estimated run time (s), without / with" \
+    "$(estimate "$plain") / $(estimate "$work/sphere24-revisits.toml")"
+  exit 0
+fi
 
 run still "$with_reference"
 run drifting "$with_reference" --drift-walk 3 --disturbance 100:60:20,0,0

@@ -8,6 +8,8 @@ add_library(rig_procedures
   src/parse_attitudes.cpp
   src/parse_acceptance.cpp
   src/parse_temperature.cpp
+  src/parse_drift.cpp
+  src/revisits.cpp
   src/generators.cpp
   src/direction_solver.cpp
   src/plane_scan.cpp

@@ -27,6 +27,7 @@ add_library(rig_solver
   src/allan.cpp
   src/drift.cpp
   src/reference_smoothing.cpp
+  src/revisit_drift.cpp
   src/thermal.cpp
   src/thermal_fit.cpp
 )

@@ -257,6 +257,7 @@ ProcedureDraft parse_draft(const std::string& text, const std::string& source_na
   internal::read_lab_field(top, procedure);
   internal::read_acceptance(top, procedure);
   internal::read_temperature(top, procedure);
+  internal::read_drift(top, procedure);
   top.finish();
   return {std::move(procedure), problems.list()};
 }

@@ -10,9 +10,11 @@
 #include "batch_timing.h"
 #include "design_check.h"
 #include "parse_parts.h"
+#include "revisit_plan.h"
 #include "rig/procedures/generators.h"
 #include "rig/procedures/ordering.h"
 #include "rig/procedures/plane_scan.h"
+#include "rig/procedures/revisits.h"
 #include "temperature_plan.h"
 
 namespace rig::procedures {
@@ -145,7 +147,7 @@ void check_fixtures(const std::vector<Phase>& phases, const drivers::RigProfile&
 // The phase's steps in run order from `start`, with its totals.
 PhasePlan plan_phase(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
                      const Phase& phase, const drivers::Attitude& start,
-                     const AxisLimitsSet& limits) {
+                     const AxisLimitsSet& limits, const std::optional<PlannedAttitude>& revisit) {
   PhasePlan out{phase, start, {}, {}, 0.0};
   std::vector<drivers::Attitude> angles;
   for (const PlannedAttitude& a : attitudes) angles.push_back(a.attitude);
@@ -160,6 +162,7 @@ PhasePlan plan_phase(const Procedure& procedure, const std::vector<PlannedAttitu
   }
   std::vector<PlannedAttitude> ordered;
   for (std::size_t k : order) ordered.push_back(attitudes[k]);
+  if (revisit) ordered = with_revisits(ordered, *revisit, procedure.revisits->every);
   out.steps = estimate_steps(ordered, start, procedure.sampling, limits);
   for (const PlanStep& step : out.steps) out.total += step.estimate;
   return out;
@@ -278,14 +281,16 @@ PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& pr
   check_phases_for_model(procedure, warnings);
   check_lab_field_source(procedure, profile, errors);
   plan.design = internal::check_design(procedure, plan.attitudes, profile, errors, warnings);
+  const auto revisit = internal::revisit_attitude(procedure, plan.attitudes, errors);
   if (errors.empty()) {
     const AxisLimitsSet& limits = profile.turntable.limits;
     drivers::Attitude at{};  // home
     for (const Phase& phase : procedure.phases) {
-      plan.phases.push_back(plan_phase(procedure, plan.attitudes, phase, at, limits));
+      plan.phases.push_back(plan_phase(procedure, plan.attitudes, phase, at, limits, revisit));
       if (!plan.phases.back().steps.empty()) at = plan.phases.back().steps.back().commanded;
       plan.total += plan.phases.back().total;
     }
+    if (revisit) plan.revisits = internal::summarise_revisits(*revisit, procedure, plan.phases);
     check_timeouts(plan, procedure, warnings);
     internal::plan_temperature(procedure, profile, plan, errors, warnings);
     internal::plan_batch_sampling(procedure, profile, plan, warnings);

@@ -157,9 +157,11 @@ void register_fit(Commands& commands) {
       ->excludes(field);
   cmd->add_option("--drift", args->drift,
                   "The lab field's drift: reference (take out what the reference magnetometer "
-                  "logged through the run; the default when it logged) or none (fit as if the "
-                  "field stood still)")
-      ->check(CLI::IsMember({"reference", "none"}));
+                  "logged through the run; the default when it logged), revisits (estimate it "
+                  "from the procedure's revisits of one attitude, [drift] revisit_every; the "
+                  "default when they ran and no reference logged) or none (fit as if the field "
+                  "stood still)")
+      ->check(CLI::IsMember({"reference", "revisits", "none"}));
   cmd->add_option("--thermal", args->thermal,
                   "Fit across temperature (issue 31): the offsets (linear or quadratic) and the "
                   "scale (linear) as polynomials in T - T0 over every temperature point, "

@@ -87,6 +87,11 @@ void print_plan(std::ostream& out, const procedures::Procedure& procedure,
         << fixed(plan.soak.within_c, 2) << " C for " << fixed(plan.soak.hold.count() / 60.0, 1)
         << " min (chamber and sensor; ramp and lags from the rig profile's [chamber])\n";
   }
+  if (const auto& r = plan.revisits) {
+    out << "\nrevisits of '" << r->label << "' every " << r->every << " steps, for the lab field's "
+        << "drift: " << r->visits << " steps (labelled " << r->label << "~revisitN), "
+        << times(r->time) << '\n';
+  }
   if (const auto& b = plan.batch_sampling) {
     out << "\nbatch: " << b->sensors << " magnetometers read each sample in " << b->modbus_requests
         << (b->modbus_requests == 1 ? " request" : " requests");

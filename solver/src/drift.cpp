@@ -39,6 +39,7 @@ PairedDriftCorrection correct_paired_drift(const std::vector<ReadingPair>& pairs
     throw std::invalid_argument("correct_paired_drift: one timing per pair");
   PairedDriftCorrection out;
   out.pairs = pairs;
+  out.corrected.assign(pairs.size(), false);
   out.reference_noise_nT = smoothed.noise_nT;
   double variance_sum = 0.0;
   int corrected = 0;
@@ -59,6 +60,7 @@ PairedDriftCorrection correct_paired_drift(const std::vector<ReadingPair>& pairs
     // The two means' errors are independent when the phases are minutes apart (and a rotation
     // keeps a variance that is the same on every axis).
     variance_sum += then->variance_nT2 + now->variance_nT2;
+    out.corrected[i] = true;
     ++corrected;
   }
   if (corrected > 0) out.correction_sigma_nT = std::sqrt(variance_sum / corrected);

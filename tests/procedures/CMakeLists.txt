@@ -12,6 +12,7 @@ rig_test(procedures_tests
     ordering_test.cpp
     generators_test.cpp
     plan_test.cpp
+    revisits_test.cpp
     plane_scan_test.cpp
     design_test.cpp
   LIBS rig::procedures)

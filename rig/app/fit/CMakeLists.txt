@@ -11,6 +11,7 @@ target_sources(rig_app PRIVATE
   session_fit.cpp
   drift_reference.cpp
   drift_lab_field.cpp
+  drift_revisits.cpp
   thermal_session.cpp
   sensor_frame.cpp
 )

@@ -35,6 +35,16 @@ DriftOutcome vary_lab_field_for_drift(const db::Store& store, const db::SessionR
     variance_sum += mean->variance_nT2;
     ++varied;
   }
+  if (out.revisits) {
+    // Revisits span the run: a reading without an estimate lies in a jump, and is left out.
+    const auto before = readings.size();
+    std::erase_if(readings, [&](const solver::OrientedReading& r) {
+      const auto at = times.find({phase, r.label});
+      return at == times.end() || !solver::reference_mean(*track, at->second);
+    });
+    out.left_out = static_cast<int>(before - readings.size());
+    out.without_reference = 0;
+  }
   out.applied = true;
   if (varied > 0) out.correction_sigma_nT = std::sqrt(variance_sum / varied);
   return out;

@@ -61,6 +61,10 @@ DriftOutcome logged_reference(const db::Store& store, const db::SessionRecord& s
   const auto samples = db::reference_samples(store, session.id);
   out.logged = std::any_of(samples.begin(), samples.end(),
                            [](const db::ReferenceSample& s) { return s.field_nT.has_value(); });
+  // Revisits when asked for, or by default (and for --drift none's warning) without a reference.
+  if (request.drift == DriftChoice::kRevisits ||
+      (!out.logged && request.drift != DriftChoice::kReference))
+    return logged_revisits(store, session, request, track);
   if (request.drift == DriftChoice::kReference && !out.logged) {
     throw std::invalid_argument("--drift reference: session " + std::to_string(session.id) +
                                 " has no reference magnetometer samples (its rig profile "
@@ -97,6 +101,15 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
   // A run's pairs (a reference is logged by runs only, never by an import): few enough for a
   // copy as pairs and back.
   auto corrected = solver::correct_paired_drift(pairs.pairs(), timings, *track);
+  if (out.revisits) {
+    // Revisits span the run: a pair they leave uncorrected lies in a jump, and is left out.
+    std::vector<solver::ReadingPair> kept;
+    for (std::size_t i = 0; i < corrected.pairs.size(); ++i)
+      if (corrected.corrected[i]) kept.push_back(corrected.pairs[i]);
+    out.left_out = static_cast<int>(corrected.pairs.size() - kept.size());
+    corrected.without_reference = 0;
+    corrected.pairs = std::move(kept);
+  }
   pairs = solver::ReadingColumns(corrected.pairs);
   out.applied = true;
   out.without_reference = corrected.without_reference;
@@ -107,6 +120,15 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
 
 void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result) {
   if (!drift.logged) return;
+  if (drift.applied && drift.revisits) {
+    std::string note = "drift: corrected by the revisits (" + drift.revisit_note + ")";
+    if (drift.left_out > 0)
+      note += "; " + std::to_string(drift.left_out) +
+              " readings fall between two visits across which the field jumped (a disturbance "
+              "came or went) and are left out of the fit";
+    result.warnings.push_back(note);
+    return;
+  }
   if (drift.applied) {
     std::string note = "drift: corrected by the reference magnetometer (the field moved " +
                        nt(drift.moved_nT) + " nT over the run; the reference's own noise " +

@@ -17,8 +17,11 @@
 namespace rig::app {
 
 struct DriftOutcome {
-  bool logged = false;   // the session has reference samples
-  bool applied = false;  // the pairs were corrected
+  bool logged = false;       // the session has reference samples (or revisits, below)
+  bool revisits = false;     // the track is the revisits' estimate (drift_revisits.cpp)
+  std::string revisit_note;  // which attitude, how many visits, the differences, the estimate
+  int left_out = 0;          // revisits: readings between the two visits of a jump, not fitted
+  bool applied = false;      // the pairs were corrected
   int without_reference = 0;
   int scalar_only = 0;
   double moved_nT = 0.0;            // how far the field moved over the run (solver::track_range_nT)
@@ -55,5 +58,16 @@ DriftOutcome vary_lab_field_for_drift(const db::Store& store, const db::SessionR
                                       std::vector<solver::OrientedReading>& readings);
 
 void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result);
+
+// The drift from the session's revisits (drift_revisits.cpp), as logged_reference gives the
+// reference's: the outcome says whether there were revisits; *track is their estimate. Throws
+// std::invalid_argument for --drift revisits on a session without revisits.
+DriftOutcome logged_revisits(const db::Store& store, const db::SessionRecord& session,
+                             const FitRequest& request,
+                             std::optional<solver::SmoothedTrack>* track);
+
+// Drops the revisits' pairs from `pairs` (they measure the drift, they are not attitudes of
+// their own); true when there were any.
+bool drop_revisit_pairs(solver::ReadingColumns& pairs);
 
 }  // namespace rig::app

@@ -61,7 +61,9 @@ FitRequest request_from(const FitChoices& args, const db::SessionRecord& session
   request.phase = args.phase;
   request.include_unstable = args.include_unstable;
   if (args.drift)
-    request.drift = *args.drift == "none" ? DriftChoice::kNone : DriftChoice::kReference;
+    request.drift = *args.drift == "none"       ? DriftChoice::kNone
+                    : *args.drift == "revisits" ? DriftChoice::kRevisits
+                                                : DriftChoice::kReference;
   if (args.thermal)
     options.thermal =
         named(solver::thermal_order_from_string(*args.thermal), "--thermal", *args.thermal);

@@ -12,6 +12,7 @@
 #include "rig/app/common/text_escape.h"
 #include "rig/drivers/kinematics.h"
 #include "rig/procedures/plane_scan.h"
+#include "rig/procedures/revisits.h"
 #include "rig/solver/coverage.h"
 #include "rig/solver/orthogonality.h"
 #include "rig/solver/thermal_fit.h"
@@ -32,8 +33,10 @@ constexpr const char* kPairedDecompositionNote =
 
 std::string name_of(int64_t session_id) { return "session " + std::to_string(session_id); }
 
+// A revisit's step measures the drift (drift_revisits.cpp), it is not an attitude to fit.
 bool usable(const db::StepRecord& step) {
-  return step.status == db::StepStatus::kCompleted && step.mean_nT.has_value();
+  return step.status == db::StepStatus::kCompleted && step.mean_nT.has_value() &&
+         !procedures::parse_revisit_label(step.label);
 }
 
 // The phases with usable readings, in plan order.
@@ -200,6 +203,7 @@ solver::FitResult fit_plane_scans(const std::vector<db::StepRecord>& steps, int6
 solver::ReadingColumns pairs_of(const db::Store& store, int64_t session_id, bool include_unstable,
                                 db::PairSource* source) {
   auto pairs = store.reading_columns(session_id, include_unstable, source);
+  drop_revisit_pairs(pairs);
   if (pairs.empty())
     throw std::invalid_argument(name_of(session_id) +
                                 " has no reference/carrier pairs to fit: a single-phase session "
@@ -383,7 +387,8 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
                                 sensor_frame(store, session, drift_chain(request, session)), pairs);
     // Corrected pairs are not the stored ones, nor is a thermal fit's correction M (Fm - b):
     // the fit keeps its readings of its own.
-    if (!drift.applied && !options.thermal) out.pairs = source;
+    // Nor are they when the revisits were dropped (the source counts them).
+    if (!drift.applied && !options.thermal && source.count == pairs.size()) out.pairs = source;
     out.result = options.thermal
                      ? solver::fit_thermal_model(
                            thermal_pairs(store, session_id, pairs.pairs(), true), options)

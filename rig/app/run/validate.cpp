@@ -93,6 +93,12 @@ nlohmann::json plan_json(const procedures::Procedure& procedure, const procedure
   out["phases"] = nlohmann::json::array();
   for (const auto& phase : plan.phases) out["phases"].push_back(phase_json(phase));
   out["estimate"] = to_json(plan.total);
+  if (const auto& r = plan.revisits) {
+    out["revisits"] = {{"label", r->label},
+                       {"every", r->every},
+                       {"visits", r->visits},
+                       {"estimate", to_json(r->time)}};
+  }
   if (const auto& b = plan.batch_sampling) {
     out["batch_sampling"] = {{"sensors", b->sensors},
                              {"modbus_requests", b->modbus_requests},

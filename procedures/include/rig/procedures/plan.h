@@ -72,6 +72,15 @@ struct BatchSampling {
   double sampling_s = 0.0;              // what a step's sampling takes: the window, or longer
 };
 
+// The revisits `[drift]` inserted (revisits.h): of which attitude, how often, and what they
+// add to the run (counted in `total`).
+struct RevisitSummary {
+  std::string label;
+  int every = 0;
+  int visits = 0;  // over every phase
+  TimeEstimate time;
+};
+
 struct Plan {
   std::string procedure_name;
   std::string procedure_file;
@@ -88,6 +97,7 @@ struct Plan {
   std::optional<TemperaturePlan> temperature;
   drivers::SoakRule soak;
   std::optional<BatchSampling> batch_sampling;  // a profile of several magnetometers
+  std::optional<RevisitSummary> revisits;
 };
 
 // Everything plan() finds: the plan when there is no error, and every error and warning.

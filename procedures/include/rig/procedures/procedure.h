@@ -147,6 +147,15 @@ struct TemperaturePlan {
   int line = 0;
 };
 
+// `[drift] revisit_every = N, revisit = "label"` (issue 28): each phase returns to one fixed
+// attitude (the first written, or the one labelled) every N steps, and at its start and end, so
+// that the fit can tell the lab field's drift from the repeats (revisits.h).
+struct Revisits {
+  int every = 0;
+  std::optional<std::string> label;  // none: the first attitude in written order
+  int line = 0;
+};
+
 struct Procedure {
   std::string name;
   std::filesystem::path source;
@@ -159,6 +168,7 @@ struct Procedure {
   FitSources fit_sources;
   Acceptance acceptance;
   std::optional<TemperaturePlan> temperature;
+  std::optional<Revisits> revisits;
   // `database_wait_s`: how long a step's commit waits for another program's write lock on the
   // database (a `rig import` of many readings, one suspended with Ctrl-Z), the table at rest,
   // before the run fails (issue 24).

@@ -64,6 +64,7 @@ struct PairTiming {
 
 struct PairedDriftCorrection {
   std::vector<ReadingPair> pairs;   // with their references moved; the others as they were
+  std::vector<bool> corrected;      // per pair: was it moved
   int without_reference = 0;        // pairs whose times fall in a gap (or off the track)
   int scalar_only = 0;              // pairs with a reference total only: not corrected
   double reference_noise_nT = 0.0;  // SmoothedTrack::noise_nT

@@ -30,8 +30,10 @@ struct LabFieldChoice {
 };
 
 // `rig fit --drift` (issue 28): the lab field's drift taken out by the reference magnetometer
-// logged through the run (the default when the session has its samples), or not.
-enum class DriftChoice { kDefault, kReference, kNone };
+// logged through the run (the default when the session has its samples), by the revisits of
+// one attitude (`[drift] revisit_every`: the default when they were run and no reference was
+// logged), or not.
+enum class DriftChoice { kDefault, kReference, kRevisits, kNone };
 
 struct FitRequest {
   solver::FitOptions options;                 // model, loss, ...; C when given as a file
