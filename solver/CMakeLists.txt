@@ -18,6 +18,7 @@ add_library(rig_solver
   src/orthogonality.cpp
   src/orthogonality_fit.cpp
   src/attitude.cpp
+  src/attitude_start.cpp
   src/frame_alignment.cpp
   src/lab_field.cpp
   src/composition.cpp

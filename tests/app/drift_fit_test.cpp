@@ -68,9 +68,8 @@ class DriftingRun : public ::testing::Test {
 
   // The drifting day's fit with the correction within the noise of the still day's (a few nT of
   // test RMS from 1.5 nT samples); without it, measurably off (it carries the drift).
-  // b only for the paired model: the attitude model takes the site's field as the field when
-  // the run began, and the simulator's walk between its power-on and the run's first step
-  // (seconds, timing-dependent) moves that baseline by some nT.
+  // b only for the paired model: the attitude model's b moves with its estimate of the field
+  // when the run began, which the simulator's walk before it (timing-dependent) moves.
   static void expect_recovered(const SessionFit& corrected, const SessionFit& uncorrected,
                                const SessionFit& quiet, bool compare_b = true) {
     ASSERT_TRUE(corrected.result.test_set && uncorrected.result.test_set && quiet.result.test_set);
@@ -117,30 +116,45 @@ TEST_F(DriftingRun, TheReferenceTakesTheDriftOutOfThePairedFit) {
 // each reading's time): on a drifting day it recovers what the still day gives, within the
 // noise; without the variation it is measurably off.
 TEST_F(DriftingRun, TheAttitudeModelSeesTheLabFieldThroughTheReference) {
-#if RIG_UNDER_ASAN
-  // The attitude model's baseline is the field at the run's first reference sample: the walk
-  // (20 nT/sqrt(min) at speed 50) between the simulator's start and that sample stays in the
-  // fit (docs/calibration-models.md). Under ASan that start takes seconds, minutes simulated,
-  // and the baseline moves by 10 nT and more: a limit of the method, not of this build.
-  GTEST_SKIP() << "the walk before the first reference sample grows with ASan's slowdown";
-#endif
   const drivers::LabDriftOptions drift = walk_and_lift();
   const int64_t drifting = run_procedure("attitude24", drift);
   const SessionFit corrected = fit(drifting, DriftChoice::kDefault, solver::Model::kAttitude);
   const SessionFit uncorrected = fit(drifting, DriftChoice::kNone, solver::Model::kAttitude);
   EXPECT_TRUE(says(corrected.result, "drift: corrected by the reference magnetometer"));
   EXPECT_TRUE(says(uncorrected.result, "no correction was applied"));
+  EXPECT_TRUE(says(corrected.result, "lab field at the run's start: estimated"));
   const int64_t still = run_procedure("attitude24", {});
   const SessionFit quiet = fit(still, DriftChoice::kDefault, solver::Model::kAttitude);
   expect_recovered(corrected, uncorrected, quiet, /*compare_b=*/false);
+}
+
+// The field moved before the run (since the site's survey; on the simulator, the walk between
+// its power-on and the run's first reference sample, which a slow build makes minutes): here a
+// 90 nT step from power-on, which the reference, logging variation only, cannot see. The field
+// at the run's start is estimated with the fit, so it recovers what a still day gives.
+TEST_F(DriftingRun, TheAttitudeModelEstimatesTheFieldAtTheRunsStart) {
+  drivers::LabDriftOptions drift = walk_and_lift();
+  drift.disturbances.push_back({0.0, 1e6, Eigen::Vector3d(-60.0, 60.0, 30.0)});
+  const int64_t drifting = run_procedure("attitude24", drift);
+  const SessionFit corrected = fit(drifting, DriftChoice::kDefault, solver::Model::kAttitude);
+  const int64_t still = run_procedure("attitude24", {});
+  const SessionFit quiet = fit(still, DriftChoice::kDefault, solver::Model::kAttitude);
+  ASSERT_TRUE(corrected.result.test_set && quiet.result.test_set);
+  const double with = corrected.result.test_set->after.rms;
+  const double clean = quiet.result.test_set->after.rms;
+  // With the site's field as the field then (the code before), 11.9 nT against 0.54 still
+  // (rig fit --dry-run of the same runs by the CLI, seed 3); estimated, 0.37.
+  EXPECT_LT(with, 1.5 * clean + 0.5) << with << " vs still " << clean;
 }
 
 // The scalar model (the site's total only) as the sensor's fit of a composition: each reading's
 // total is |B + d(t)|.
 TEST_F(DriftingRun, TheScalarModelSeesTheLabFieldsTotalThroughTheReference) {
 #if RIG_UNDER_ASAN
-  // The same baseline as the attitude model's, above: the walk before the first reference
-  // sample grows with ASan's slowdown (it failed one ASan run in two, 56 against 94 nT).
+  // The field's total when the run began is not known to the reference (it logs variation) nor
+  // determined by the readings (it scales M without a residual, as |B| does the attitude
+  // model's A): the walk before the first reference sample, which grows with ASan's slowdown,
+  // scales M (it failed one ASan run in two, 56 against 94 nT).
   GTEST_SKIP() << "the walk before the first reference sample grows with ASan's slowdown";
 #endif
   const drivers::LabDriftOptions drift = walk_and_lift();

@@ -3,6 +3,7 @@ rig_test(solver_tests SOURCES
   paper_table1_test.cpp
   drift_test.cpp
   revisit_drift_test.cpp
+  attitude_start_test.cpp
   thermal_test.cpp
   affine_simulated_test.cpp
   robust_test.cpp

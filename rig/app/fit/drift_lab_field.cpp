@@ -12,8 +12,9 @@ DriftOutcome vary_lab_field_for_drift(const db::Store& store, const db::SessionR
   std::optional<solver::SmoothedTrack> track;
   DriftOutcome out = logged_reference(store, session, request, &track);
   if (!out.logged || request.drift == DriftChoice::kNone) return out;
-  // The field when the run began: the smoothed track's first field (a gap at the start moves
-  // the baseline to the first sample the reference gave).
+  // The variation since the track's first field (a gap at the start moves it to the first
+  // sample the reference gave); the field then is estimated with the fit
+  // (fit_attitude_for_drift), the scalar model's total taken as the site's.
   std::optional<solver::Vec3> baseline;
   for (const auto& f : track->track.field_nT) {
     if (f) {
@@ -48,6 +49,14 @@ DriftOutcome vary_lab_field_for_drift(const db::Store& store, const db::SessionR
   out.applied = true;
   if (varied > 0) out.correction_sigma_nT = std::sqrt(variance_sum / varied);
   return out;
+}
+
+solver::FitResult fit_attitude_for_drift(const DriftOutcome& drift,
+                                         const std::vector<solver::OrientedReading>& readings,
+                                         const solver::FitOptions& options,
+                                         const std::string& chain) {
+  return drift.applied ? solver::fit_attitude_from_start(readings, options, chain)
+                       : solver::fit_attitude(readings, options, chain);
 }
 
 }  // namespace rig::app

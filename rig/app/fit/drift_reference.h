@@ -59,6 +59,14 @@ DriftOutcome vary_lab_field_for_drift(const db::Store& store, const db::SessionR
 
 void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result);
 
+// The attitude model of `readings` (drift_lab_field.cpp): with the drift applied, the lab field
+// the variation starts from is estimated with the fit (solver::fit_attitude_from_start), so that
+// what the field did before the track's first sample does not stay in it.
+solver::FitResult fit_attitude_for_drift(const DriftOutcome& drift,
+                                         const std::vector<solver::OrientedReading>& readings,
+                                         const solver::FitOptions& options,
+                                         const std::string& chain);
+
 // The drift from the session's revisits (drift_revisits.cpp), as logged_reference gives the
 // reference's: the outcome says whether there were revisits; *track is their estimate. Throws
 // std::invalid_argument for --drift revisits on a session without revisits.

@@ -229,7 +229,7 @@ void compose_sensor(const db::Store& store, const db::SessionRecord& session,
   const double total_nT = options.lab_field->field_nT.norm();
   solver::FitResult sensor;
   if (sensor_model == Model::kAttitude) {
-    sensor = solver::fit_attitude(readings, sensor_options, frame.text());
+    sensor = fit_attitude_for_drift(drift, readings, sensor_options, frame.text());
   } else {
     // Total only: each reading's total is that of the site's field plus the variation.
     std::vector<solver::ReadingPair> totals;
@@ -376,7 +376,7 @@ SessionFit fit_session(const db::Store& store, int64_t session_id, const FitRequ
       out.result.attitude = solver::AttitudeModel{
           *options.lab_field, solver::frame_alignment(out.result.A), frame.text()};
     } else {
-      out.result = solver::fit_attitude(readings, options, frame.text());
+      out.result = fit_attitude_for_drift(drift, readings, options, frame.text());
     }
     add_drift_notes(drift, out.result);
   } else {

@@ -277,6 +277,14 @@ struct OrientedReading {
 FitResult fit_attitude(const std::vector<OrientedReading>& readings, const FitOptions& options,
                        const std::string& chain);
 
+// The attitude model when the lab field's variation through the run is known (a reference
+// magnetometer's or revisits' drift, issue 28) but not the field when the run began: B, the
+// field that the variation starts from, is estimated with A and b (attitude_start.cpp). Its
+// direction only: an error of |B| scales A without a residual (above), so |B| stays
+// options.lab_field's. result.attitude->lab_field is the estimate, its source saying so.
+FitResult fit_attitude_from_start(const std::vector<OrientedReading>& readings,
+                                  const FitOptions& options, const std::string& chain);
+
 // The rotation closest to A and its angle. Throws std::invalid_argument when A is not finite.
 FrameAlignment frame_alignment(const Mat3& A);
 
