@@ -45,16 +45,19 @@ TEST(RevisitDrift, IsTheRevisitsDifferenceInTheTableFrameLinearBetweenVisits) {
   EXPECT_EQ(mean->field_nT, Vec3(12.5, 75, 0));
 }
 
-TEST(RevisitDrift, ANewPhaseStartsWhereTheLastOneEnded) {
-  // The carrier adds 400 nT to the reading: not drift. Within each phase the field moved 10 nT
-  // on z; between the phases' visits (the change-over) it is held.
-  const std::vector<RevisitVisit> visits = {
+// The carrier adds 400 nT to the reading: not drift. Within each phase the field moves 10 nT
+// on z; between the phases' visits (the change-over) it is held.
+std::vector<RevisitVisit> two_phases() {
+  return {
       {0.0, Vec3(0, 0, 100), 0.0, 0},
       {10.0, Vec3(0, 0, 110), 0.0, 0},
       {20.0, Vec3(400, 0, 110), 0.0, 1},
       {30.0, Vec3(400, 0, 120), 0.0, 1},
   };
-  const RevisitDrift d = revisit_drift(visits, Mat3::Identity(), 0.0, 30.0);
+}
+
+TEST(RevisitDrift, ANewPhaseStartsWhereTheLastOneEnded) {
+  const RevisitDrift d = revisit_drift(two_phases(), Mat3::Identity(), 0.0, 30.0);
   EXPECT_EQ(*reference_at(d.track.track, 15.0), Vec3(0, 0, 10));
   EXPECT_EQ(*reference_at(d.track.track, 20.0), Vec3(0, 0, 10));
   EXPECT_EQ(*reference_at(d.track.track, 25.0), Vec3(0, 0, 15));
@@ -67,13 +70,7 @@ TEST(RevisitDrift, TakesOutThePairedModelsDriftBetweenItsPhases) {
   // A pair whose reference phase was read at t = 0 and its carrier phase at t = 30, when the
   // field had moved by (0, 0, 20) nT: the reference is moved by that, turned into the sensor
   // frame of its own attitude (here the identity).
-  const std::vector<RevisitVisit> visits = {
-      {0.0, Vec3(0, 0, 100), 0.0, 0},
-      {10.0, Vec3(0, 0, 110), 0.0, 0},
-      {20.0, Vec3(400, 0, 110), 0.0, 1},
-      {30.0, Vec3(400, 0, 120), 0.0, 1},
-  };
-  const RevisitDrift d = revisit_drift(visits, Mat3::Identity(), 0.0, 30.0);
+  const RevisitDrift d = revisit_drift(two_phases(), Mat3::Identity(), 0.0, 30.0);
   ReadingPair pair;
   pair.reference_nT = Vec3(48000, 0, 0);
   pair.reference_total_nT = 48000;
