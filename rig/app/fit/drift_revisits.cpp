@@ -61,12 +61,23 @@ DriftOutcome logged_revisits(const db::Store& store, const db::SessionRecord& se
                              const FitRequest& request,
                              std::optional<solver::SmoothedTrack>* track) {
   DriftOutcome out;
+  const auto none = [&] {
+    if (request.drift == DriftChoice::kRevisits)
+      throw std::invalid_argument("--drift revisits: session " + std::to_string(session.id) +
+                                  " has no revisits (a procedure's [drift] revisit_every = N "
+                                  "makes them)");
+    return out;
+  };
+  // Only a run has revisits: an import (no profile) is not read step by step, which for one of
+  // 10^5 readings would cost its steps' memory (issue 25).
+  if (!session.rig_profile) return none();
   const auto steps = store.steps(session.id);
-  const StepSampleTimes times = step_times(store, session.id);
   // Which labels were revisited, in which phase: their own steps are visits too.
   std::set<std::pair<std::string, std::string>> revisited;
   for (const auto& s : steps)
     if (const auto r = procedures::parse_revisit_label(s.label)) revisited.insert({s.phase, r->of});
+  if (revisited.empty()) return none();
+  const StepSampleTimes times = step_times(store, session.id);
   std::vector<RevisitStep> visits;
   double begin = std::numeric_limits<double>::infinity();
   double end = -begin;
@@ -82,13 +93,7 @@ DriftOutcome logged_revisits(const db::Store& store, const db::SessionRecord& se
     const double mean = std::accumulate(t.begin(), t.end(), 0.0) / static_cast<double>(t.size());
     visits.push_back({&s, mean});
   }
-  if (revisited.empty() || visits.size() < 2) {
-    if (request.drift == DriftChoice::kRevisits)
-      throw std::invalid_argument("--drift revisits: session " + std::to_string(session.id) +
-                                  " has no revisits (a procedure's [drift] revisit_every = N "
-                                  "makes them)");
-    return out;
-  }
+  if (visits.size() < 2) return none();
   std::sort(visits.begin(), visits.end(),
             [](const RevisitStep& a, const RevisitStep& b) { return a.t_s < b.t_s; });
   std::vector<solver::RevisitVisit> input;
