@@ -2,19 +2,28 @@
 # run on a simulator of its own. Sourced, not run.
 
 # bench_args SCRIPT DEFAULT_SPEED "$@": --rig PATH (required), --seed N (1), --speed X, --work
-# DIR (a new temporary one); sets rig, seed, speed and work, and makes work.
+# DIR (a new temporary one); sets rig, seed, speed and work, and makes work. Options of the script's
+# own, named in bench_options (space-separated), land in bench_extra[OPTION].
 bench_args() {
   local script="$1"
   speed="$2"
   shift 2
   rig="" seed=1 work=""
+  declare -gA bench_extra=()
   while (($#)); do
     case "$1" in
       --rig) rig="$(realpath "$2")"; shift 2 ;;
       --seed) seed="$2"; shift 2 ;;
       --speed) speed="$2"; shift 2 ;;
       --work) work="$2"; shift 2 ;;
-      *) echo "$script: unknown argument '$1'" >&2; exit 2 ;;
+      *)
+        if [[ " ${bench_options:-} " == *" $1 "* ]] && (($# > 1)); then
+          bench_extra["$1"]="$2"
+          shift 2
+        else
+          echo "$script: unknown argument '$1'" >&2
+          exit 2
+        fi ;;
     esac
   done
   [[ -n "$rig" ]] || { echo "$script: --rig PATH to a built rig" >&2; exit 2; }

@@ -18,6 +18,7 @@ add_library(rig_solver
   src/orthogonality.cpp
   src/orthogonality_fit.cpp
   src/attitude.cpp
+  src/attitude_start.cpp
   src/frame_alignment.cpp
   src/lab_field.cpp
   src/composition.cpp
@@ -27,6 +28,7 @@ add_library(rig_solver
   src/allan.cpp
   src/drift.cpp
   src/reference_smoothing.cpp
+  src/revisit_drift.cpp
   src/thermal.cpp
   src/thermal_fit.cpp
   src/thermal_total.cpp
