@@ -184,6 +184,21 @@ json cross_validation_json(const solver::ThermalCrossValidation& cv) {
           {"after_nT", numbers_json(cv.after_nT)}};
 }
 
+json drift_json(const solver::DriftRecord& d) {
+  json figures = json::object();
+  for (const auto& [name, value] : d.figures) figures[name] = number(value);
+  return {{"correction", d.correction},
+          {"reference_logged", d.reference_logged},
+          {"moved_nT", number(d.moved_nT)},
+          {"reference_noise_nT", optional(d.reference_noise_nT, number)},
+          {"correction_sigma_nT", optional(d.correction_sigma_nT, number)},
+          {"without_reference", d.without_reference},
+          {"scalar_only", d.scalar_only},
+          {"figures", figures},
+          {"uncorrected_fit_set", optional(d.uncorrected_fit_set, set_json)},
+          {"uncorrected_test_set", optional(d.uncorrected_test_set, set_json)}};
+}
+
 json thermal_json(const solver::ThermalResult& t) {
   const solver::ThermalFit& f = t.fit;
   return {{"order", std::string(solver::to_string(f.order))},
@@ -459,6 +474,24 @@ solver::ThermalCrossValidation get_cross_validation(const json& j) {
   return cv;
 }
 
+solver::DriftRecord get_drift(const json& j) {
+  solver::DriftRecord d;
+  d.correction = j.at("correction").get<std::string>();
+  d.reference_logged = j.at("reference_logged").get<bool>();
+  d.moved_nT = number_at(j, "moved_nT");
+  if (present(j, "reference_noise_nT")) d.reference_noise_nT = number_at(j, "reference_noise_nT");
+  if (present(j, "correction_sigma_nT"))
+    d.correction_sigma_nT = number_at(j, "correction_sigma_nT");
+  d.without_reference = j.at("without_reference").get<int>();
+  d.scalar_only = j.at("scalar_only").get<int>();
+  for (const auto& [name, value] : j.at("figures").items()) d.figures[name] = get_number(value);
+  if (present(j, "uncorrected_fit_set"))
+    d.uncorrected_fit_set = get_set_summary(j.at("uncorrected_fit_set"));
+  if (present(j, "uncorrected_test_set"))
+    d.uncorrected_test_set = get_set_summary(j.at("uncorrected_test_set"));
+  return d;
+}
+
 solver::ThermalResult get_thermal(const json& j) {
   solver::ThermalResult t;
   solver::ThermalFit& f = t.fit;
@@ -525,6 +558,7 @@ solver::FitResult get_result(const json& j) {
     r.lab_field_estimate = get_lab_field_estimate(j.at("lab_field_estimate"));
   }
   if (present(j, "thermal")) r.thermal = get_thermal(j.at("thermal"));  // issue 31
+  if (present(j, "drift")) r.drift = get_drift(j.at("drift"));          // issue 28
   return r;
 }
 
@@ -603,6 +637,8 @@ json to_json(const solver::FitResult& result, bool with_readings) {
   // Only when there is one: a fit stored before the covariance was kept writes as it did.
   if (result.covariance) out["covariance"] = square_json(*result.covariance);
   if (result.thermal) out["thermal"] = thermal_json(*result.thermal);
+  // Only when recorded: a fit stored before issue 28's record writes as it did.
+  if (result.drift) out["drift"] = drift_json(*result.drift);
   return out;
 }
 

@@ -4,7 +4,7 @@ rig_test(app_tests
           lease_test.cpp report_html_test.cpp report_scale_test.cpp report_stream_test.cpp
           report_visit_test.cpp which_fit_test.cpp display_text_test.cpp batch_review_test.cpp
           drift_fit_test.cpp uncertainty_test.cpp fit_summary_test.cpp thermal_fit_test.cpp
-          thermal_export_test.cpp
+          thermal_export_test.cpp drift_record_test.cpp
   LIBS rig::app rig::test_support
   UNITY_ALONE lease_test.cpp)  # its kQuick6 and kSpeed are run_test.cpp's names too
 target_compile_definitions(app_tests PRIVATE

@@ -3,50 +3,26 @@
 // without it the fit is measurably off, and says that the field moved.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "app_test_util.h"
-#include "rig/app/common/profiles.h"
+#include "drift_run.h"
 #include "rig/app/fit/session_fit.h"
 #include "rig/app/run/run.h"
 #include "rig/db/reference_samples.h"
 #include "rig/drivers/simulator.h"
 #include "sanitizers.h"
-#include "sim_run.h"
 
 namespace rig::app::testing {
 namespace {
 
 using rig::testing::TempDir;
 
-constexpr double kDriftSpeed = 50.0;
-
-// The default profile with tests/data/reference-magnetometer.toml appended.
-drivers::RigProfile reference_rig() {
-  std::ifstream section(std::string(RIG_TEST_DATA_DIR) + "/reference-magnetometer.toml");
-  std::stringstream text;
-  text << drivers::load_default_profile().text << '\n' << section.rdbuf();
-  return drivers::parse_profile(text.str(), "reference-rig.toml");
-}
-
 class DriftingRun : public ::testing::Test {
  protected:
   // A paired run (the paper's procedure) on a simulator whose lab field walks and steps.
   int64_t run_paper(const drivers::LabDriftOptions& drift) { return run_procedure("paper", drift); }
 
-  // A run of procedures/examples/NAME.toml on such a simulator.
   int64_t run_procedure(const std::string& name, const drivers::LabDriftOptions& drift) {
-    drivers::SimOptions options;
-    options.profile = reference_rig();
-    options.speed = kDriftSpeed;
-    options.seed = 3;
-    options.drift = drift;
-    const SimulatedRun run =
-        run_on_simulator(store_, options, std::string(RIG_PROCEDURES_DIR) + "/" + name + ".toml");
-    EXPECT_EQ(run.result.outcome.status, db::SessionStatus::kCompleted)
-        << run.result.outcome.reason;
-    return run.session;
+    return run_with_reference(store_, name, drift);
   }
 
   SessionFit fit(int64_t id, DriftChoice drift, solver::Model model = solver::Model::kAffine,

@@ -10,6 +10,7 @@ target_sources(rig_app PRIVATE
   orthogonality_file.cpp
   session_fit.cpp
   drift_reference.cpp
+  drift_record.cpp
   drift_lab_field.cpp
   thermal_session.cpp
   sensor_frame.cpp

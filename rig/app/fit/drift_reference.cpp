@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "common/iso_time.h"
+#include "fit/drift_record.h"
 #include "rig/db/reference_samples.h"
 #include "rig/drivers/kinematics.h"
 
@@ -106,6 +107,7 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
 }
 
 void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result) {
+  result.drift = drift_record(drift);
   if (!drift.logged) return;
   if (drift.applied) {
     std::string note = "drift: corrected by the reference magnetometer (the field moved " +

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "fit/drift_record.h"
 #include "review/report_summary.h"
 #include "rig/app/fit/fit_verdict.h"
 #include "rig/app/fit/orthogonality_file.h"
@@ -123,6 +124,7 @@ FitRequest fit_request(const FitChoices& choices, const db::SessionRecord& sessi
 
 Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& request) {
   SessionFit made = fit_session(store, session_id, request);
+  add_uncorrected_comparison(store, session_id, request, made.result);
   // The fit and its summary (what the session page and the HTML report draw from its readings,
   // issue 25) in one transaction: a fit is never stored without the summary of this build.
   db::Transaction transaction(store.database());
@@ -144,6 +146,7 @@ Report fit_and_store(db::Store& store, int64_t session_id, const FitRequest& req
 
 Report fit_preview(const db::Store& store, int64_t session_id, const FitRequest& request) {
   SessionFit made = fit_session(store, session_id, request);
+  add_uncorrected_comparison(store, session_id, request, made.result);
   const db::FitVerdict verdict = judge_fit(made.result, request.acceptance);
   db::FitRecord fit;
   fit.session_id = session_id;

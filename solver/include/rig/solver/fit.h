@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "rig/solver/data_error.h"
+#include "rig/solver/drift_record.h"
 #include "rig/solver/orthogonality.h"
 #include "rig/solver/reading.h"
 #include "rig/solver/reading_columns.h"
@@ -235,6 +236,8 @@ struct FitResult {
   std::optional<Eigen::MatrixXd> covariance;
   // A fit with a thermal model (FitOptions::thermal): A and b above are its values at T0.
   std::optional<ThermalResult> thermal{};
+  // What was done about the lab field's drift (issue 28); none for fits stored before it was.
+  std::optional<DriftRecord> drift{};
 };
 
 // Fits `options.model` (affine or scalar) to the readings of set `fit`; evaluates every
