@@ -8,6 +8,7 @@ add_library(rig_plot
   src/bar_chart.cpp
   src/scatter.cpp
   src/timeline.cpp
+  src/line_chart.cpp
   src/sphere_map.cpp
   src/density.cpp
 )

@@ -184,6 +184,8 @@ svg .mark { stroke-width: 0.8; }
 svg .density-1 { fill: #deebf7; } svg .density-2 { fill: #9ecae1; } svg .density-3 { fill: #6baed6; }
 svg .density-4 { fill: #3182bd; } svg .density-5 { fill: #08519c; }
 svg .highlight { fill: #d62728; stroke: #5a0f10; }
+svg path.line { fill: none; stroke-width: 1.2; }
+svg .band-step { fill: #eef3f8; stroke: none; }
 )css";
 }
 

@@ -11,6 +11,7 @@ add_executable(rig
   report_sections.cpp
   report_uncertainty.cpp
   report_thermal.cpp
+  report_drift.cpp
   run_output.cpp
   batch_run_output.cpp
   turntable_text.cpp

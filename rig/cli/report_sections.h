@@ -21,5 +21,6 @@ void print_composition(std::ostream& out, const solver::FitResult& r);
 // Each parameter's predicted and achieved standard error, and the 2x flag (report_uncertainty.cpp).
 void print_uncertainty(std::ostream& out, const std::optional<app::UncertaintyCheck>& check);
 void print_thermal(std::ostream& out, const solver::FitResult& r);  // report_thermal.cpp
+void print_drift(std::ostream& out, const solver::FitResult& r);    // report_drift.cpp
 
 }  // namespace rig::cli

@@ -211,6 +211,7 @@ void print_report_text(std::ostream& out, const app::Report& report, const Readi
   print_uncertainty(out, report.uncertainty);
   print_readings(out, report, store, rows);
   print_summaries(out, r);
+  print_drift(out, r);
   print_composition(out, r);
   print_diagnostics(out, r);
 }

@@ -3,11 +3,16 @@
 // report, the exports and the certificate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "app_test_util.h"
 #include "drift_run.h"
 #include "rig/app/fit/fit_request.h"
+#include "rig/app/review/drift_report.h"
+#include "rig/app/review/report_html.h"
 #include "rig/db/fit_json.h"
 
 namespace rig::app::testing {
@@ -86,6 +91,82 @@ TEST_F(DriftRecord, TheRecordRoundTripsAndAnOlderFitReadsWithout) {
   EXPECT_EQ(db::to_json(again, false).dump(), j.dump());
   j.erase("drift");
   EXPECT_FALSE(db::fit_result_from_json(j).drift);
+}
+
+}  // namespace
+}  // namespace rig::app::testing
+
+namespace rig::app::testing {
+namespace {
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::string drift_section(const std::string& html) {
+  const auto at = html.find("<section id=\"drift\">");
+  if (at == std::string::npos) return "";
+  return html.substr(at, html.find("</section>", at) - at);
+}
+
+// The HTML report (and so the session page, which draws the same sections) says which
+// correction was applied, with the table with and without it and the timeline.
+TEST_F(DriftRecord, TheHtmlReportShowsTheCorrectionTheComparisonAndTheTimeline) {
+  const Report corrected = fit(DriftChoice::kDefault);
+  const std::string section = drift_section(render_report_html(
+      load_report(*store_, session_, corrected.fit.id), *store_, std::nullopt, "test"));
+  ASSERT_FALSE(section.empty());
+  EXPECT_TRUE(has(section, "drift correction: reference"));
+  EXPECT_TRUE(has(section, "with the correction (reference)"));
+  EXPECT_TRUE(has(section, "without (refit, --drift none)"));
+  EXPECT_TRUE(has(section, "line-chart")) << section;
+  EXPECT_TRUE(has(section, "band-step"));
+  EXPECT_FALSE(has(section, "Warning:"));
+}
+
+// Uncorrected, the warning that the field moved more than the noise is in the text the HTML
+// and the JSON report carry.
+TEST_F(DriftRecord, TheWarningIsInTheHtmlAndTheJsonReport) {
+  const Report none = fit(DriftChoice::kNone);
+  const Report loaded = load_report(*store_, session_, none.fit.id);
+  const std::string section =
+      drift_section(render_report_html(loaded, *store_, std::nullopt, "test"));
+  EXPECT_TRUE(has(section, "drift correction: none, although a reference magnetometer was logged"));
+  EXPECT_TRUE(has(section, "Warning: the field moved")) << section;
+  const nlohmann::json j = report_json(loaded);
+  EXPECT_EQ(j.at("result").at("drift").at("correction"), "none");
+  bool warned = false;
+  for (const auto& w : j.at("result").at("warnings"))
+    warned = warned || has(w.get<std::string>(), "no correction was applied");
+  EXPECT_TRUE(warned);
+}
+
+// 10^5 samples of a long run, a failed stretch in the middle and hundreds of steps: the
+// timeline stays bounded and the gap is a break in the line.
+TEST(DriftTimeline, IsBoundedAndShowsAGapAsAGap) {
+  std::vector<db::ReferenceSample> samples;
+  const int64_t t0 = 1'800'000'000'000'000;
+  for (int64_t i = 0; i < 100'000; ++i) {
+    db::ReferenceSample s{t0 + i * 100'000, solver::Vec3(0.001 * static_cast<double>(i), 0, 0)};
+    if (i >= 50'000 && i < 50'100) s.field_nT.reset();  // 10 s of failed reads
+    samples.push_back(s);
+  }
+  std::vector<std::pair<double, double>> steps;
+  for (int k = 0; k < 900; ++k) steps.push_back({1.8e9 + 10.0 * k + 2.0, 1.8e9 + 10.0 * k + 8.0});
+  const DriftTimeline t = drift_timeline(samples, steps, 1.0);
+  EXPECT_EQ(t.samples, 99'900);
+  EXPECT_EQ(t.failures, 100);
+  EXPECT_EQ(t.gaps, 1);
+  EXPECT_LE(t.t_s.size(), 2 * kDriftTimelinePoints + 2);
+  EXPECT_LE(t.step_bands_s.size(), kDriftTimelinePoints);
+  int breaks = 0;
+  for (const double v : t.variation_nT[0]) breaks += std::isnan(v);
+  EXPECT_EQ(breaks, 1);
+  // The variation from the first point: the ramp's 100 nT over the run, less its first slice.
+  EXPECT_NEAR(t.variation_nT[0].back(), 100.0 - 100.0 / kDriftTimelinePoints, 0.5);
+  const std::string svg = drift_timeline_svg(t);
+  EXPECT_LT(svg.size(), 200'000u);
+  EXPECT_EQ(std::count(svg.begin(), svg.end(), 'M'), 3 * 2 + 0) << "one move per stretch";
 }
 
 }  // namespace

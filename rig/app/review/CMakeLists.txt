@@ -13,6 +13,9 @@ target_sources(rig_app PRIVATE
   report_summary.cpp
   thermal_report.cpp
   thermal_html.cpp
+  drift_report.cpp
+  drift_timeline.cpp
+  drift_html.cpp
   session_admin.cpp
   sessions.cpp
   uncertainty.cpp

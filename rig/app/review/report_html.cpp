@@ -13,12 +13,13 @@
 #include <initializer_list>
 #include <map>
 
+#include "review/drift_html.h"
 #include "review/report_density.h"
 #include "review/report_page_data.h"
 #include "review/report_readings.h"
-#include "review/uncertainty_html.h"
 #include "review/report_summary.h"
 #include "review/thermal_html.h"
+#include "review/uncertainty_html.h"
 #include "rig/app/common/cancel.h"
 #include "rig/app/common/html.h"
 #include "rig/app/common/text_escape.h"
@@ -748,6 +749,7 @@ std::string render_report_sections(const Report& report, const db::Store& store,
   section_parameters(h, report);
   if (report.uncertainty) internal::section_uncertainty(h, *report.uncertainty);
   internal::section_thermal(h, r);
+  internal::section_drift(h, report, store);
   section_timeline(h, data);
   throw_if_cancelled(stop);
   section_provenance(h, report, data, software_version);
