@@ -10,6 +10,8 @@
 
 #include "app_test_util.h"
 #include "drift_run.h"
+#include "rig/app/export/certificate.h"
+#include "rig/app/export/export_formats.h"
 #include "rig/app/fit/fit_request.h"
 #include "rig/app/review/drift_report.h"
 #include "rig/app/review/report_html.h"
@@ -167,6 +169,63 @@ TEST(DriftTimeline, IsBoundedAndShowsAGapAsAGap) {
   const std::string svg = drift_timeline_svg(t);
   EXPECT_LT(svg.size(), 200'000u);
   EXPECT_EQ(std::count(svg.begin(), svg.end(), 'M'), 3 * 2 + 0) << "one move per stretch";
+}
+
+}  // namespace
+}  // namespace rig::app::testing
+
+namespace rig::app::testing {
+namespace {
+
+// Every export names the correction applied (issue 28, item 5): a corrected fit and an
+// uncorrected fit of the same session give the two statements.
+TEST_F(DriftRecord, EachExportNamesTheCorrectionApplied) {
+  for (const auto& [choice, words] :
+       {std::pair{DriftChoice::kDefault, std::string("drift correction: reference (")},
+        std::pair{DriftChoice::kNone, std::string("drift correction: none, although")}}) {
+    const Report report = load_report(*store_, session_, fit(choice).fit.id);
+    const RawReadings raw = raw_readings(*store_, report);
+    for (const ExportFormat format :
+         {ExportFormat::kJson, ExportFormat::kCsv, ExportFormat::kCHeader, ExportFormat::kArdupilot,
+          ExportFormat::kPx4}) {
+      const std::string text = render_export(report, format, raw);
+      EXPECT_NE(text.find(words), std::string::npos) << to_string(format) << ":\n" << text;
+    }
+    const nlohmann::json j = export_json(report, raw);
+    EXPECT_EQ(j.at("fit").at("drift").at("correction"),
+              choice == DriftChoice::kNone ? "none" : "reference");
+  }
+}
+
+// The certificate states the correction, and its U of b grows by the reference's own noise,
+// combined in quadrature: the same fit with the term taken out of its stored record gives the
+// U without it.
+TEST_F(DriftRecord, TheCertificatesUncertaintyIncludesTheReferencesNoise) {
+  const int64_t id = fit(DriftChoice::kDefault).fit.id;
+  const CertificateChoice choice{id, true};
+  const Certificate with = make_certificate(*store_, session_, "test", choice);
+  EXPECT_NE(with.drift.find("drift correction: reference ("), std::string::npos) << with.drift;
+  const solver::FitResult stored = store_->fit(session_, id).result;
+  ASSERT_TRUE(with.drift_U_nT);
+  EXPECT_DOUBLE_EQ(*with.drift_U_nT, 2.0 * *stored.drift->correction_sigma_nT);
+  store_->database().execute(
+      "UPDATE fits SET result = json_set(result, '$.drift.correction_sigma_nT', json('null')) "
+      "WHERE id = " +
+      std::to_string(id));
+  const Certificate without = make_certificate(*store_, session_, "test", choice);
+  EXPECT_FALSE(without.drift_U_nT);
+  ASSERT_EQ(with.correction.size(), without.correction.size());
+  for (std::size_t k = 0; k < with.correction.size(); ++k) {
+    const auto& a = with.correction[k];
+    const auto& b = without.correction[k];
+    if (a.unit == "nT")
+      EXPECT_NEAR(a.expanded_uncertainty, std::hypot(b.expanded_uncertainty, *with.drift_U_nT),
+                  1e-12)
+          << a.name;
+    else
+      EXPECT_EQ(a.expanded_uncertainty, b.expanded_uncertainty) << a.name;
+  }
+  EXPECT_NE(render_certificate_html(with).find("Its term of the budget: U = "), std::string::npos);
 }
 
 }  // namespace

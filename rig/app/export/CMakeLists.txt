@@ -6,6 +6,7 @@ target_sources(rig_app PRIVATE
   ardupilot_rotations.cpp
   autopilot_export.cpp
   certificate.cpp
+  certificate_drift.cpp
   certificate_html.cpp
   certificate_uncertainty.cpp
   export_common.cpp

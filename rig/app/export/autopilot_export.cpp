@@ -14,6 +14,7 @@
 #include "export/px4_thresholds.h"
 #include "export/thermal_export.h"
 #include "rig/app/common/text_escape.h"
+#include "rig/app/review/drift_report.h"
 
 namespace rig::app {
 
@@ -78,6 +79,7 @@ void ap_header_comments(std::ostream& out, const Report& report, const ApDeploye
   out << prefix << "Magnetometer calibration exported by rig: "
       << c_comment_text(internal::provenance(report)) << ".\n"
       << prefix << c_comment_text(internal::standing_comment(report.fit)) << ".\n"
+      << prefix << c_comment_text(drift_statement(report.fit.result)) << ".\n"
       << prefix << "Sensor: " << c_comment_text(report.session.sensor.value_or("unspecified"))
       << ".\n"
       << prefix << "rig's correction is M (Fm - b) with M = R S (polar decomposition); this file "

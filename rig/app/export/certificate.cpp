@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "common/digest.h"
+#include "export/certificate_drift.h"
 #include "export/thermal_export.h"
 #include "rig/app/fit/fits.h"
 #include "rig/drivers/profile.h"
@@ -288,6 +289,7 @@ Certificate make_certificate(const db::Store& store, int64_t session_id,
       c.results.push_back(*result);
   }
   c.uncertainty = check_uncertainty(store, session, fit);
+  internal::add_drift_term(r, c);
   return c;
 }
 

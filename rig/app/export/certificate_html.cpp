@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "export/certificate_drift.h"
 #include "export/certificate_uncertainty.h"
 #include "rig/app/common/html.h"
 #include "rig/app/export/certificate.h"
@@ -39,6 +40,7 @@ void section_item(Html& h, const Certificate& c) {
   cert_row(h, "Standing", c.standing);
   cert_row(h, "Lab field", c.lab_field);
   if (c.temperature) cert_row(h, "Temperature", *c.temperature);
+  if (!c.drift.empty()) cert_row(h, "Drift", c.drift + internal::drift_term_text(c));
   h.close("dl").close("section");
 }
 

@@ -12,6 +12,7 @@
 #include "rig/app/common/text_escape.h"
 #include "rig/app/export/autopilot_export.h"
 #include "rig/app/fit/fits.h"
+#include "rig/app/review/drift_report.h"
 
 namespace rig::app {
 
@@ -37,6 +38,16 @@ json vector_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 json stats_json(const solver::ErrorStats& e) {
   return {{"min", e.min}, {"max", e.max}, {"mean", e.mean}, {"rms", e.rms}, {"max_abs", e.max_abs}};
+}
+
+// Which drift correction the fit applied (issue 28), as a reader of the file needs it: the name,
+// the sentence the other formats carry, and what remains of the reference's noise.
+json drift_json(const solver::FitResult& r) {
+  const auto* d = r.drift ? &*r.drift : nullptr;
+  return {{"correction", d ? json(d->correction) : json(nullptr)},
+          {"statement", drift_statement(r)},
+          {"correction_sigma_nT",
+           d && d->correction_sigma_nT ? json(*d->correction_sigma_nT) : json(nullptr)}};
 }
 
 json set_json(const solver::SetSummary& s) {
@@ -195,7 +206,8 @@ json export_json(const Report& report, const RawReadings& raw) {
                 {"status", to_string(fit_standing(fit))},
                 {"accepted_by", optional_text(fit.accepted_by)},
                 {"accepted_at", optional_text(fit.accepted_at)},
-                {"gate_reasons", fit.reasons}};
+                {"gate_reasons", fit.reasons},
+                {"drift", drift_json(r)}};
   add_model_parts(fit, out);
   if (r.thermal) out["thermal"] = internal::thermal_json(*r.thermal);
   out["covariance"] = covariance_json(r);
@@ -257,6 +269,7 @@ std::string export_csv(const Report& report, const OutputUnits& units) {
   // Last, so that a reader of the numbers above finds them where it always did.
   for (const auto& [name, value] : internal::standing_rows(fit))
     out << name << ',' << internal::csv_field(value) << '\n';
+  out << "drift_correction," << internal::csv_field(drift_statement(r)) << '\n';
   return out.str();
 }
 
@@ -334,6 +347,7 @@ std::string export_c_header(const Report& report, const ExportOptions& options) 
       << (r.composition ? ", composed with the sensor's own calibration" : "") << "), "
       << fit.created << ".\n"
       << " * " << c_comment_text(standing_comment(fit)) << ".\n"
+      << " * " << c_comment_text(drift_statement(r)) << ".\n"
       << " * Sensor: " << c_comment_text(session.sensor.value_or("unspecified")) << ".\n"
       << " * Apply to a raw reading Fm in " << c_comment_text(units.label())
       << (r.thermal ? " at the sensor's temperature T: F^ = M diag(1 / (1 + s_T dT)) (Fm - b(T))"

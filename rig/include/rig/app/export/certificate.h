@@ -54,6 +54,10 @@ struct Certificate {
   // A fit across temperature (issue 31): the range over which the calibration holds (the points
   // fitted), the model's order, T0 (the correction above is at T0) and the tempcos with their U.
   std::optional<std::string> temperature;
+  // The drift correction applied (issue 28: drift_statement), and the reference's own noise as
+  // a term of the budget, U = k correction_sigma_nT, in the offsets' and results' U already.
+  std::string drift;
+  std::optional<double> drift_U_nT;
   bool composed = false;  // the sensor's own calibration is part of the correction
   std::vector<CertificateParameter> correction;
   std::vector<CertificateResult> results;
