@@ -1,8 +1,8 @@
 // A run, live: /sessions/ID/live shows what the run has committed so far (progress and ETA,
-// where the table goes next, the coverage map, the last step's samples and noise, the
-// events), and its script asks /api/sessions/ID/live?after=N&wait_ms=M for what changed. The
-// server answers when the run has stored a step beyond N (or stopped running), else after M
-// ms: a page hears of each step when it is stored, without asking many times a second. The
+// where the table goes next, the coverage map, the reference's drift, the last step's samples
+// and noise, the events), and its script asks /api/sessions/ID/live?after=N&wait_ms=M for what
+// changed. The server answers when the run has stored a step beyond N (or stopped running), else
+// after M ms: a page hears of each step when it is stored, without asking many times a second. The
 // script writes what it gets as text (textContent), never as markup; the coverage map is
 // rig::plot's SVG, parsed as an inert document.
 #include "rig/app/run/live.h"
@@ -62,6 +62,14 @@ constexpr std::string_view kLiveScript = R"js(// rig serve: the live run page (r
     }
     old.replaceWith(fresh);
   };
+  // rig::plot's SVG, parsed as an inert document.
+  const figure = (name, markup) => {
+    const svg = new DOMParser().parseFromString(markup, 'text/html').body.firstElementChild;
+    if (!svg) return;
+    const el = document.getElementById(name);
+    el.replaceChildren(document.importNode(svg, true));
+    el.dataset.drawn = String(Number(el.dataset.drawn || 0) + 1);  // redrawn by the script
+  };
   const show = (live) => {
     const s = live.session;
     text('state', s.status + (s.status_reason ? ' (' + s.status_reason + ')' : ''));
@@ -81,9 +89,8 @@ constexpr std::string_view kLiveScript = R"js(// rig serve: the live run page (r
     text('noise', last ? vec(last.stddev_nT, 2) : '-');
     rows('samples', live.last_samples, (x) => [fmt(x.t_s, 2), ...x.field_nT.map((v) => fmt(v, 1))]);
     rows('events', live.events, (e) => [e.time, e.kind, e.message]);
-    const parsed = new DOMParser().parseFromString(live.coverage_svg, 'text/html');
-    const svg = parsed.body.firstElementChild;
-    if (svg) document.getElementById('coverage').replaceChildren(document.importNode(svg, true));
+    figure('coverage', live.coverage_svg);
+    figure('drift', live.drift_svg);
     updates += 1;
     root.dataset.updates = String(updates);
     root.dataset.completed = String(live.completed_steps);
@@ -168,6 +175,9 @@ void live_page(const Context& c, const httplib::Request& req, httplib::Response&
 
   h.open("section", {{"id", "live-coverage"}}).element("h2", "Coverage so far");
   h.open("figure", {{"id", "coverage"}}).raw(live.coverage_svg).close("figure").close("section");
+  // The reference magnetometer's variation so far (issue 28), when the run logs one.
+  h.open("section", {{"id", "live-drift"}}).element("h2", "Drift of the lab field so far");
+  h.open("figure", {{"id", "drift"}}).raw(live.drift_svg).close("figure").close("section");
 
   h.open("section", {{"id", "last-samples"}}).element("h2", "The last step's samples");
   h.open("table").open("thead").open("tr");

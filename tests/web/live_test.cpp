@@ -305,5 +305,66 @@ TEST_F(ServedDatabase, TheLivePageShowsTheStepCountAdvanceWhileRigRunWrites) {
   EXPECT_EQ(run.child().wait(), 0) << run.err();
 }
 
+// The reference magnetometer's timeline on the live page (issue 28): drawn as the run logs it,
+// and redrawn from what the page fetches, so that it grows while the run writes.
+TEST_F(ServedDatabase, TheLivePageDrawsTheDriftTimelineAsTheReferenceIsLogged) {
+  const auto program = rig::testing::find_chromium();
+  if (!program) GTEST_SKIP() << "chromium is not installed (apt-get install chromium)";
+  const rig::testing::Chromium chromium(*program, dir_.path());
+  const fs::path profile = dir_ / "reference-rig.toml";
+  rig::testing::write_text(profile, drivers::load_default_profile().text + "\n" +
+                                        rig::testing::read_text(fs::path(RIG_TEST_DATA_DIR) /
+                                                                "reference-magnetometer.toml"));
+  Program sim({RIG_BINARY, "--rig", profile.string(), "sim", "--port", "0", "--speed", "10",
+               "--seed", "5", "--drift-walk", "20"},
+              dir_ / "sim");
+  std::smatch m;
+  std::string sim_out;
+  const std::regex ready(R"(listening 127\.0\.0\.1:(\d+)\n)");
+  ASSERT_TRUE(eventually([&] { return std::regex_search(sim_out = sim.out(), m, ready); },
+                         std::chrono::seconds(20)))
+      << sim.err();
+  Program run(
+      {RIG_BINARY, "--rig", profile.string(), "run",
+       std::string(RIG_PROCEDURES_DIR) + "/sphere24.toml", "--endpoint", "127.0.0.1:" + m[1].str(),
+       "--time-scale", "10", "--yes", "--db", db_path().string()},
+      dir_ / "run");
+  ASSERT_TRUE(eventually(
+      [&] {
+        if (!fs::exists(db_path())) return false;
+        try {
+          return store(app::StoreAccess::kRead).session(1).steps_completed >= 1;
+        } catch (const std::exception&) {
+          return false;
+        }
+      },
+      std::chrono::seconds(60)))
+      << run.err();
+  RunningServer server(options());
+  const auto first = server.client()->Get("/sessions/1/live");
+  ASSERT_TRUE(first);
+  const auto drift_figure = [](const std::string& page) {
+    const auto at = page.find("<figure id=\"drift\"");
+    if (at == std::string::npos) return std::string();
+    return page.substr(at, page.find("</figure>", at) - at);
+  };
+  const auto drift_path = [&](const std::string& page) {
+    const std::string figure = drift_figure(page);
+    const std::string mark = "class=\"axis-x line\" d=\"";
+    const auto d = figure.find(mark);
+    if (d == std::string::npos) return std::string();
+    return figure.substr(d + mark.size(), figure.find('"', d + mark.size()) - d - mark.size());
+  };
+  const std::size_t drawn = drift_path(first->body).size();
+  EXPECT_GT(drawn, 0u) << "no drift timeline on the page";
+  const std::string dom =
+      chromium.dump_dom(server.origin() + "/sessions/1/live", {"--virtual-time-budget=3000"});
+  EXPECT_GT(attribute(dom, "data-updates"), 1);
+  // Drawn again by the page's script from what it fetched, not only as the server first sent it.
+  EXPECT_GE(attribute(drift_figure(dom), "data-drawn"), 1) << "the script did not redraw it";
+  EXPECT_GE(drift_path(dom).size(), drawn) << "the timeline did not grow";
+  EXPECT_EQ(run.child().wait(), 0) << run.err();
+}
+
 }  // namespace
 }  // namespace rig::web

@@ -7,6 +7,7 @@
 
 #include "common/iso_time.h"
 #include "rig/app/common/display_text.h"
+#include "rig/app/review/drift_report.h"
 #include "rig/drivers/profile.h"
 #include "rig/plot/sphere_map.h"
 #include "rig/procedures/plan.h"
@@ -130,6 +131,8 @@ LiveRun live_run(const db::Store& store, int64_t session_id) {
     events.erase(events.begin(), events.end() - static_cast<std::ptrdiff_t>(kLiveEvents));
   live.events = std::move(events);
   live.coverage_svg = coverage_svg(steps);
+  if (const auto drift = session_drift_timeline(store, s, &steps))
+    live.drift_svg = drift_timeline_svg(*drift);
   return live;
 }
 
@@ -166,7 +169,8 @@ json live_run_json(const LiveRun& live) {
        live.last_step ? json(angles_text(live.last_step->commanded, live.axes)) : json(nullptr)},
       {"last_samples", samples},
       {"events", events},
-      {"coverage_svg", live.coverage_svg}};
+      {"coverage_svg", live.coverage_svg},
+      {"drift_svg", live.drift_svg}};
 }
 
 }  // namespace rig::app

@@ -40,6 +40,9 @@ struct LiveRun {
   std::vector<db::Sample> last_samples;  // of the last step, at most kLiveSamples
   std::vector<db::EventRecord> events;   // the latest, at most kLiveEvents, oldest first
   std::string coverage_svg;  // the measured field directions so far, equal-area map (rig::plot)
+  // The reference magnetometer's variation so far (issue 28: drift_timeline_svg); empty when
+  // the run logs no reference.
+  std::string drift_svg;
 };
 
 inline constexpr std::size_t kLiveSamples = 20;
@@ -50,7 +53,7 @@ LiveRun live_run(const db::Store& store, int64_t session_id);
 
 // {"session": session_json, "running", "planned_steps", "stored_steps", "completed_steps",
 //  "elapsed_s", "eta_s", "elapsed_text", "eta_text" (duration_text: "2m12s"), "next", "last_step":
-//  step_json, "last_commanded_text", "last_samples", "events", "coverage_svg"}; next's
+//  step_json, "last_commanded_text", "last_samples", "events", "coverage_svg", "drift_svg"}; next's
 //  "commanded_text" and "last_commanded_text" are the angles as the page shows them
 //  (angles_text).
 nlohmann::json live_run_json(const LiveRun& live);
