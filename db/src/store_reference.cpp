@@ -48,6 +48,9 @@ std::vector<ReferenceSample> reference_samples(const Store& store, int64_t sessi
 
 ReferenceSummary reference_summary(const Store& store, int64_t session_id) {
   store.session(session_id);  // NotFound
+  // As reference_samples: the central store has no such table yet (a pushed session is read
+  // there as one that logged no reference).
+  if (store.database().backend() == Backend::kPostgres) return {};
   auto query_use = store.database().cached(
       "SELECT count(x), count(*) - count(x), min(time_us), max(time_us) FROM reference_samples "
       "WHERE session_id = ?");
