@@ -9,12 +9,9 @@
 
 namespace rig::plot {
 
-namespace {
+using detail::series_class;
 
-std::string series_class(const BarChart& chart, std::size_t s) {
-  const std::string& given = chart.series[s].css_class;
-  return given.empty() ? default_series_class(s) : given;
-}
+namespace {
 
 std::string value_text(double v) {
   char text[32];

@@ -2,6 +2,9 @@
 // category labels, legend.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,6 +16,34 @@
 #include "rig/plot/svg.h"
 
 namespace rig::plot::detail {
+
+inline bool finite_point(const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+// The extent of a chart's finite points (scatter and line charts); empty when there is none.
+struct Extent {
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
+  double y_lo = x_lo, y_hi = -x_lo;
+  void add(const Point& p) {
+    if (!finite_point(p)) return;
+    x_lo = std::min(x_lo, p.x), x_hi = std::max(x_hi, p.x);
+    y_lo = std::min(y_lo, p.y), y_hi = std::max(y_hi, p.y);
+  }
+  bool empty() const { return x_lo > x_hi; }
+};
+template <typename Series>
+Extent extent_of(const std::vector<Series>& series) {
+  Extent e;
+  for (const auto& s : series)
+    for (const auto& p : s.points) e.add(p);
+  return e;
+}
+
+// A series' class: its own, else default_series_class(index).
+template <typename Chart>
+std::string series_class(const Chart& chart, std::size_t s) {
+  const std::string& given = chart.series[s].css_class;
+  return given.empty() ? default_series_class(s) : given;
+}
 
 Rect plot_area(double width, double height, const ChartMargins& margins);
 

@@ -8,29 +8,14 @@
 
 namespace rig::plot {
 
-namespace {
-
-bool finite_point(const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
-
-std::string line_series_class(const LineChart& chart, std::size_t s) {
-  const std::string& given = chart.series[s].css_class;
-  return given.empty() ? default_series_class(s) : given;
-}
-
-}  // namespace
+using detail::finite_point;
 
 LineLayout layout_line_chart(const LineChart& chart) {
   LineLayout layout;
   layout.area = detail::plot_area(chart.width, chart.height, chart.margins);
   const Rect& area = layout.area;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
-  for (const auto& s : chart.series)
-    for (const auto& p : s.points) {
-      if (!finite_point(p)) continue;
-      x_lo = std::min(x_lo, p.x), x_hi = std::max(x_hi, p.x);
-      y_lo = std::min(y_lo, p.y), y_hi = std::max(y_hi, p.y);
-    }
+  const detail::Extent e = detail::extent_of(chart.series);
+  double x_lo = e.x_lo, x_hi = e.x_hi, y_lo = e.y_lo, y_hi = e.y_hi;
   for (const auto& b : chart.bands) {
     if (!std::isfinite(b.from_x) || !std::isfinite(b.to_x)) continue;
     x_lo = std::min({x_lo, b.from_x, b.to_x}), x_hi = std::max({x_hi, b.from_x, b.to_x});
@@ -83,7 +68,7 @@ std::string render_line_chart(const LineChart& chart) {
   detail::draw_zero_line(svg, layout.area, layout.y);
   std::vector<detail::LegendEntry> legend;
   for (std::size_t s = 0; s < chart.series.size(); ++s)
-    legend.push_back({chart.series[s].name, line_series_class(chart, s)});
+    legend.push_back({chart.series[s].name, detail::series_class(chart, s)});
   detail::draw_legend(svg, layout.area, legend);
   bool any = false;
   svg.begin_group("lines");
@@ -92,14 +77,14 @@ std::string render_line_chart(const LineChart& chart) {
     for (const auto& stretch : layout.stretches[s]) {
       any = true;
       if (stretch.size() == 1) {
-        svg.circle(stretch.front(), 1.5, line_series_class(chart, s) + " mark");
+        svg.circle(stretch.front(), 1.5, detail::series_class(chart, s) + " mark");
         continue;
       }
       d.move_to(stretch.front());
       for (std::size_t i = 1; i < stretch.size(); ++i) d.line_to(stretch[i]);
     }
     if (!d.str().empty())
-      svg.path(d.str(), line_series_class(chart, s) + " line", chart.series[s].name);
+      svg.path(d.str(), detail::series_class(chart, s) + " line", chart.series[s].name);
   }
   svg.end_group();
   if (!any)

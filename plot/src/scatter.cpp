@@ -8,29 +8,15 @@
 
 namespace rig::plot {
 
-namespace {
-
-bool finite(const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y); }
-
-std::string series_class(const ScatterChart& chart, std::size_t s) {
-  const std::string& given = chart.series[s].css_class;
-  return given.empty() ? default_series_class(s) : given;
-}
-
-}  // namespace
+using detail::finite_point;
+using detail::series_class;
 
 ScatterLayout layout_scatter(const ScatterChart& chart) {
   ScatterLayout layout;
   layout.area = detail::plot_area(chart.width, chart.height, chart.margins);
   const Rect& area = layout.area;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
-  for (const auto& s : chart.series)
-    for (const auto& p : s.points) {
-      if (!finite(p)) continue;
-      x_lo = std::min(x_lo, p.x), x_hi = std::max(x_hi, p.x);
-      y_lo = std::min(y_lo, p.y), y_hi = std::max(y_hi, p.y);
-    }
+  const detail::Extent e = detail::extent_of(chart.series);
+  double x_lo = e.x_lo, x_hi = e.x_hi, y_lo = e.y_lo, y_hi = e.y_hi;
   if (x_lo > x_hi) x_lo = x_hi = y_lo = y_hi = 0;
   const auto y_axis = detail::value_axis(y_lo, y_hi, chart.y_includes_zero, area.bottom(), area.y,
                                          chart.target_ticks);
@@ -48,7 +34,7 @@ ScatterLayout layout_scatter(const ScatterChart& chart) {
   for (std::size_t s = 0; s < chart.series.size(); ++s) {
     const auto& points = chart.series[s].points;
     for (std::size_t i = 0; i < points.size(); ++i)
-      if (finite(points[i]))
+      if (finite_point(points[i]))
         layout.marks.push_back({s, i, {layout.x(points[i].x), layout.y(points[i].y)}});
   }
   return layout;
