@@ -19,9 +19,10 @@ void read_csv_correction(const std::string& text, Matrix3d* M, Vector3d* b) {
   while (std::getline(lines, line)) {
     const auto comma = line.find(',');
     const std::string name = line.substr(0, comma);
-    // The fit's standing rows (fit_status, accepted_by, ...) are text: docs/export-format.md.
+    // The fit's standing rows (fit_status, accepted_by, ...) and its drift statement are text:
+    // docs/export-format.md.
     if (name == "fit_status" || name == "accepted_by" || name == "accepted_at" ||
-        name == "gate_reason")
+        name == "gate_reason" || name == "drift_correction")
       continue;
     const double value = std::stod(line.substr(comma + 1));
     if (name.size() == 3 && name[0] == 'M') (*M)(name[1] - '1', name[2] - '1') = value;

@@ -107,8 +107,9 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
 }
 
 void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result) {
-  result.drift = drift_record(drift);
+  // Recorded when the session logged a reference: a fit without one writes as it did.
   if (!drift.logged) return;
+  result.drift = drift_record(drift);
   if (drift.applied) {
     std::string note = "drift: corrected by the reference magnetometer (the field moved " +
                        nt(drift.moved_nT) + " nT over the run; the reference's own noise " +

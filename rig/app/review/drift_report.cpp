@@ -31,8 +31,11 @@ std::string drift_uncorrected_readings(const solver::DriftRecord& d) {
 
 std::string drift_statement(const solver::FitResult& result) {
   constexpr const char* kHead = "drift correction: ";
+  // A fit records its correction when the session logged a reference (or a later method
+  // applied one); without a record none was applied.
   if (!result.drift)
-    return std::string(kHead) + "not recorded (the fit was made before rig recorded it)";
+    return std::string(kHead) +
+           "none (no reference magnetometer logged, or a fit made before rig recorded it)";
   const solver::DriftRecord& d = *result.drift;
   if (!solver::drift_corrected(d)) {
     if (!d.reference_logged) return std::string(kHead) + "none (no reference magnetometer logged)";

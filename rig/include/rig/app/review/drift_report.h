@@ -20,8 +20,8 @@ namespace rig::app {
 
 // "drift correction: reference (...)", "drift correction: none (...)": which correction the fit
 // applied, how far the field moved and, for the reference, its own noise. Names a correction it
-// does not know (a later method) as stored, with the figures stored with it. A fit stored
-// before rig recorded it says so.
+// does not know (a later method) as stored, with the figures stored with it. A fit without a
+// record (no reference logged, or stored before rig recorded it) applied none.
 std::string drift_statement(const solver::FitResult& result);
 
 struct DriftComparisonRow {
