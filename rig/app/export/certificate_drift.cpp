@@ -15,8 +15,11 @@
 namespace rig::app::internal {
 
 void add_drift_term(const solver::FitResult& r, Certificate& c) {
+  // Only a session with a reference (a record) has a drift row: the page stays one A4 sheet for
+  // every other (tests/browser/certificate_browser_test.cpp).
+  if (!r.drift) return;
   c.drift = drift_statement(r);
-  if (!r.drift || !r.drift->correction_sigma_nT) return;
+  if (!r.drift->correction_sigma_nT) return;
   const double U = kCoverageFactor * *r.drift->correction_sigma_nT;
   c.drift_U_nT = U;
   const auto combined = [U](double other_U) { return std::hypot(other_U, U); };
