@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "common/iso_time.h"
+#include "fit/drift_record.h"
 #include "rig/db/reference_samples.h"
 #include "rig/drivers/kinematics.h"
 
@@ -119,7 +120,10 @@ DriftOutcome correct_pairs_for_drift(const db::Store& store, const db::SessionRe
 }
 
 void add_drift_notes(const DriftOutcome& drift, solver::FitResult& result) {
+  // Recorded when the session logged a reference or revisits: a fit without either writes as it
+  // did.
   if (!drift.logged) return;
+  result.drift = drift_record(drift);
   if (drift.applied && drift.revisits) {
     std::string note = "drift: corrected by the revisits (" + drift.revisit_note + ")";
     if (drift.left_out > 0)
