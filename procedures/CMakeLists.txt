@@ -19,7 +19,10 @@ add_library(rig_procedures
   src/design_check.cpp
   src/design_search.cpp
   src/scan_design_check.cpp
+  src/phase_order.cpp
+  src/design_order.cpp
   src/plan.cpp
+  src/fixture_switch.cpp
   src/batch_timing.cpp
   src/sampling.cpp
   src/batch_sampling.cpp

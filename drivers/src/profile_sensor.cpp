@@ -108,8 +108,12 @@ MagnetometerProfile parse_magnetometer(const TomlSection& s) {
 }
 
 FixtureProfile parse_fixture(const TomlSection& s) {
-  s.allow_only({"outputs"});
+  s.allow_only({"outputs", "switch_s"});
   FixtureProfile f;
+  if (s.number("switch_s")) {
+    f.switch_s = positive_up_to(s, "switch_s", kMaxTimeoutMs / 1000.0, "s");
+    f.switch_line = s.key_line("switch_s");
+  }
   if (const auto outputs = s.section("outputs")) {
     for (const auto& name : outputs->keys()) {
       const int coil = int_in(*outputs, name, 0, 65535, true, 0);

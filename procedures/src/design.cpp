@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "design_check.h"
+#include "design_order.h"
 #include "design_search.h"
 #include "rig/solver/data_error.h"
 
@@ -70,13 +71,14 @@ struct Planned {
   double worst_matrix_ppm = 0;
 };
 
-// check_plan() of the design at `samples`: the planner's own times and prediction.
+// check_plan() of the design at `samples`: the planner's own times and prediction, in the
+// faster phase order (design_order.cpp).
 std::optional<Planned> planned(const DesignRequest& request, const drivers::RigProfile& profile,
                                const std::vector<PlannedAttitude>& attitudes, int samples) {
   Planned out{make_procedure(request, profile, attitudes, samples), {}, 0, 0};
-  PlanOutcome outcome = check_plan(out.procedure, profile);
-  if (!outcome.plan || !outcome.plan->design.prediction) return std::nullopt;
-  out.plan = std::move(*outcome.plan);
+  std::optional<Plan> plan = internal::faster_order(out.procedure, profile);
+  if (!plan) return std::nullopt;
+  out.plan = std::move(*plan);
   for (const solver::Parameter& q : out.plan.design.prediction->parameters) {
     if (q.name.front() == 'b')
       out.worst_offset_nT = std::max(out.worst_offset_nT, q.std_error);
@@ -220,6 +222,7 @@ Design design_procedure(const DesignRequest& request, const drivers::RigProfile&
   }
   out.procedure = std::move(best->procedure);
   out.plan = std::move(best->plan);
+  out.order_reason = internal::order_reason(out.procedure, profile);
   return out;
 }
 

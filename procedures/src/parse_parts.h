@@ -12,6 +12,7 @@ void read_fit(Fields& top, Procedure& procedure);
 void read_lab_field(Fields& top, Procedure& procedure);
 void read_acceptance(Fields& top, Procedure& procedure);
 void read_temperature(Fields& top, Procedure& procedure);  // parse_temperature.cpp
+void read_phase_order(Fields& top, Procedure& procedure);  // phase_order.cpp
 // [[attitude]] and [[generate]] in the order written, then [holdout].
 void read_attitudes(Fields& top, Procedure& procedure);
 // Duplicate labels among `attitudes`, each reported once, at the later one's line.

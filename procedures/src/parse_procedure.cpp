@@ -251,6 +251,7 @@ ProcedureDraft parse_draft(const std::string& text, const std::string& source_na
       procedure.database_wait = std::chrono::milliseconds(std::llround(*wait * 1000));
   }
   internal::read_phases(top, procedure);
+  internal::read_phase_order(top, procedure);
   internal::read_sampling(top, procedure);
   internal::read_attitudes(top, procedure);
   internal::read_fit(top, procedure);

@@ -10,6 +10,7 @@
 #include "batch_timing.h"
 #include "design_check.h"
 #include "parse_parts.h"
+#include "phase_order.h"
 #include "rig/procedures/generators.h"
 #include "rig/procedures/ordering.h"
 #include "rig/procedures/plane_scan.h"
@@ -142,29 +143,6 @@ void check_fixtures(const std::vector<Phase>& phases, const drivers::RigProfile&
   }
 }
 
-// The phase's steps in run order from `start`, with its totals.
-PhasePlan plan_phase(const Procedure& procedure, const std::vector<PlannedAttitude>& attitudes,
-                     const Phase& phase, const drivers::Attitude& start,
-                     const AxisLimitsSet& limits) {
-  PhasePlan out{phase, start, {}, {}, 0.0};
-  std::vector<drivers::Attitude> angles;
-  for (const PlannedAttitude& a : attitudes) angles.push_back(a.attitude);
-  std::vector<std::size_t> order(attitudes.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  out.as_written_move_s = path_move_time_s(angles, order, start, limits);
-  if (procedure.ordering == Ordering::kShortestTime) {
-    auto shortest = shortest_time_order(angles, start, limits);
-    // The promise: never slower than as written by the same model.
-    if (path_move_time_s(angles, shortest, start, limits) <= out.as_written_move_s)
-      order = shortest;
-  }
-  std::vector<PlannedAttitude> ordered;
-  for (std::size_t k : order) ordered.push_back(attitudes[k]);
-  out.steps = estimate_steps(ordered, start, procedure.sampling, limits);
-  for (const PlanStep& step : out.steps) out.total += step.estimate;
-  return out;
-}
-
 void check_timeouts(const Plan& plan, const Procedure& procedure, internal::Problems& warnings) {
   const double timeout_s = static_cast<double>(procedure.sampling.settle_timeout.count()) / 1000.0;
   for (const PhasePlan& phase : plan.phases) {
@@ -186,11 +164,34 @@ void check_timeouts(const Plan& plan, const Procedure& procedure, internal::Prob
 
 }  // namespace
 
+PhasePlan internal::plan_phase(const Procedure& procedure,
+                               const std::vector<PlannedAttitude>& attitudes, const Phase& phase,
+                               const drivers::Attitude& start, const AxisLimitsSet& limits) {
+  PhasePlan out{phase, start, {}, {}, 0.0};
+  std::vector<drivers::Attitude> angles;
+  for (const PlannedAttitude& a : attitudes) angles.push_back(a.attitude);
+  std::vector<std::size_t> order(attitudes.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  out.as_written_move_s = path_move_time_s(angles, order, start, limits);
+  if (procedure.ordering == Ordering::kShortestTime) {
+    auto shortest = shortest_time_order(angles, start, limits);
+    // The promise: never slower than as written by the same model.
+    if (path_move_time_s(angles, shortest, start, limits) <= out.as_written_move_s)
+      order = shortest;
+  }
+  std::vector<PlannedAttitude> ordered;
+  for (std::size_t k : order) ordered.push_back(attitudes[k]);
+  out.steps = estimate_steps(ordered, start, procedure.sampling, limits);
+  for (const PlanStep& step : out.steps) out.total += step.estimate;
+  return out;
+}
+
 TimeEstimate& TimeEstimate::operator+=(const TimeEstimate& other) noexcept {
   move_s += other.move_s;
   settle_s += other.settle_s;
   sample_s += other.sample_s;
   soak_s += other.soak_s;
+  switch_s += other.switch_s;
   return *this;
 }
 
@@ -271,21 +272,26 @@ PlanOutcome check_plan(const Procedure& procedure, const drivers::RigProfile& pr
   plan.procedure_file = file;
   plan.profile_name = profile.name;
   plan.ordering = procedure.ordering;
+  plan.phase_order = procedure.phase_order;
   check_ordering(procedure, errors);
   plan.attitudes = resolve(procedure, profile, errors, warnings);
   check_limits(plan.attitudes, profile, errors);
   check_fixtures(procedure.phases, profile, errors);
   check_phases_for_model(procedure, warnings);
   check_lab_field_source(procedure, profile, errors);
+  internal::check_phase_order(procedure, profile, errors);
   plan.design = internal::check_design(procedure, plan.attitudes, profile, errors, warnings);
   if (errors.empty()) {
     const AxisLimitsSet& limits = profile.turntable.limits;
     drivers::Attitude at{};  // home
     for (const Phase& phase : procedure.phases) {
-      plan.phases.push_back(plan_phase(procedure, plan.attitudes, phase, at, limits));
+      // Per attitude, the first phase's tour is every phase's (plan_phase_order).
+      if (procedure.phase_order == PhaseOrder::kPerAttitude && !plan.phases.empty()) break;
+      plan.phases.push_back(internal::plan_phase(procedure, plan.attitudes, phase, at, limits));
       if (!plan.phases.back().steps.empty()) at = plan.phases.back().steps.back().commanded;
-      plan.total += plan.phases.back().total;
     }
+    internal::plan_phase_order(procedure, profile, plan);
+    for (const PhasePlan& phase : plan.phases) plan.total += phase.total;
     check_timeouts(plan, procedure, warnings);
     internal::plan_temperature(procedure, profile, plan, errors, warnings);
     internal::plan_batch_sampling(procedure, profile, plan, warnings);

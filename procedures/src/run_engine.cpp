@@ -320,13 +320,7 @@ void RunEngine::home(int64_t session_id) {
 bool RunEngine::start_phase(int64_t session_id, const RunPhase& run_phase) {
   const Phase& phase = run_phase.phase;
   progress_.phase = phase.name;
-  for (const auto& [output, on] : phase.fixture_outputs) {
-    if (!devices_.fixture)
-      throw std::invalid_argument("phase " + phase.name + " sets fixture output " + output +
-                                  " but the rig profile has no fixture");
-    devices_.fixture->set(output, on);
-    store_.add_event(session_id, "fixture", output + (on ? " on" : " off"));
-  }
+  set_fixture(session_id, phase);
   if (phase.prompt) {
     devices_.turntable.stop();  // nothing moves while a person may be at the table
     if (!operator_.confirm(phase)) return false;
@@ -487,6 +481,7 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const Planne
   enter(RunState::kMoving);
   devices_.turntable.move_to(command);
   settle(command);
+  wait_fixture(command);
   const drivers::Attitude measured = devices_.turntable.status().measured();
   progress_.measured = measured;
   step.measured = written_turn(devices_.turntable.limits(), attitude.attitude, command, measured);

@@ -5,11 +5,19 @@ namespace rig::procedures {
 
 std::vector<RunPhase> run_phases(const Plan& plan) {
   std::vector<RunPhase> phases;
-  for (const auto& p : plan.phases) {
-    RunPhase run;
-    run.phase = p.phase;
-    for (const auto& step : p.steps) run.attitudes.push_back(step.target);
-    phases.push_back(std::move(run));
+  if (plan.phase_order == PhaseOrder::kPerAttitude && !plan.phases.empty()) {
+    // At each attitude every phase in turn, a run phase of one step each: the engine sets the
+    // fixture as each starts, and a resume skips the ones stored, whichever phase it stopped in.
+    for (std::size_t i = 0; i < plan.phases.front().steps.size(); ++i) {
+      for (const auto& p : plan.phases) phases.push_back({p.phase, {p.steps.at(i).target}, {}});
+    }
+  } else {
+    for (const auto& p : plan.phases) {
+      RunPhase run;
+      run.phase = p.phase;
+      for (const auto& step : p.steps) run.attitudes.push_back(step.target);
+      phases.push_back(std::move(run));
+    }
   }
   if (!plan.temperature) return phases;
   std::vector<RunPhase> at_points;

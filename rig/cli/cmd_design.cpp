@@ -34,7 +34,8 @@ int run_design(const GlobalOptions& global, const app::DesignChoice& choice) {
   std::cout << "wrote " << choice.output.string() << ": " << plan.design.fit_attitudes
             << " fit and " << plan.design.test_attitudes << " test attitudes, "
             << designed.validation.procedure.sampling.samples_per_attitude
-            << " samples each, on rig " << plan.profile_name << "\ntotal: " << times(plan.total)
+            << " samples each, on rig " << plan.profile_name
+            << "\nphase order: " << designed.design.order_reason << "\ntotal: " << times(plan.total)
             << '\n';
   print_prediction(std::cout, plan);
   return 0;

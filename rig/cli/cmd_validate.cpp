@@ -19,8 +19,9 @@ std::string times(const procedures::TimeEstimate& t) {
   return "moves " + procedures::format_duration(t.move_s) + ", settling " +
          procedures::format_duration(t.settle_s) + ", sampling " +
          procedures::format_duration(t.sample_s) +
-         (t.soak_s > 0 ? ", soaking " + procedures::format_duration(t.soak_s) : "") + ": " +
-         procedures::format_duration(t.total_s());
+         (t.soak_s > 0 ? ", soaking " + procedures::format_duration(t.soak_s) : "") +
+         (t.switch_s > 0 ? ", fixture switching " + procedures::format_duration(t.switch_s) : "") +
+         ": " + procedures::format_duration(t.total_s());
 }
 
 namespace {
@@ -74,6 +75,9 @@ void print_plan(std::ostream& out, const procedures::Procedure& procedure,
       << plan.profile_name << '\n';
   out << "ordering "
       << (plan.ordering == procedures::Ordering::kShortestTime ? "shortest-time" : "as-written")
+      << (plan.phase_order == procedures::PhaseOrder::kPerAttitude
+              ? ", order per-attitude (every phase at each attitude: one tour)"
+              : "")
       << "; model " << solver::to_string(procedure.fit.model) << ": " << plan.design.fit_attitudes
       << " fit attitudes (" << plan.design.distinct_fit << " distinct, at least "
       << plan.design.required_fit << " needed), " << plan.design.test_attitudes

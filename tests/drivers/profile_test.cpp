@@ -703,3 +703,26 @@ TEST(Profile, TheMagnetometersNoiseModelIsPerAxisOrOneNumber) {
 
 }  // namespace
 }  // namespace rig::drivers
+
+namespace rig::drivers {
+namespace {
+
+// `[fixture] switch_s` (issue 27): absent means a manual fixture; a bad value names its line.
+TEST(Profile, FixtureSwitchTimeIsOptionalAndChecked) {
+  EXPECT_FALSE(load_default_profile().fixture.switch_s);
+  const std::string with =
+      edited("[fixture.outputs]", "[fixture]\nswitch_s = 2.5\n\n[fixture.outputs]");
+  const RigProfile p = parse_profile(with, "lab.toml");
+  ASSERT_TRUE(p.fixture.switch_s);
+  EXPECT_DOUBLE_EQ(*p.fixture.switch_s, 2.5);
+  EXPECT_EQ(p.fixture.switch_line, line_of(with, "switch_s"));
+
+  const std::string bad =
+      edited("[fixture.outputs]", "[fixture]\nswitch_s = -1\n\n[fixture.outputs]");
+  const ProfileError e = error_of(bad);
+  EXPECT_EQ(e.line(), line_of(bad, "switch_s"));
+  EXPECT_NE(std::string(e.what()).find("fixture.switch_s"), std::string::npos) << e.what();
+}
+
+}  // namespace
+}  // namespace rig::drivers

@@ -6,7 +6,7 @@ rig_test(engine_tests
           shipped_tables_test.cpp fault_matrix_test.cpp console_test.cpp batch_run_test.cpp batch_fit_test.cpp
           batch_mounting_test.cpp
           batch_command_test.cpp reference_logging_test.cpp
-          temperature_run_test.cpp set_aside_test.cpp
+          temperature_run_test.cpp set_aside_test.cpp per_attitude_run_test.cpp
   LIBS rig::procedures rig::db rig::drivers rig::test_support nlohmann_json::nlohmann_json
   # Each has run_command_test.cpp's kRig.
   UNITY_ALONE shipped_tables_test.cpp run_signals_test.cpp fault_matrix_test.cpp console_test.cpp

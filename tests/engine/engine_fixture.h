@@ -25,7 +25,7 @@ struct SimDevice {
   std::string profile_file;  // empty: the shipped default profile
   std::chrono::milliseconds status_refresh{0};
   bool wrap_continuous = false;
-  double speed = kSpeed;           // 1: the rig's own time, for what a person waits for (issue 26)
+  double speed = kSpeed;  // 1: the rig's own time, for what a person waits for (issue 26)
   drivers::LabDriftOptions drift{};  // the lab field's drift (issue 28)
 };
 
@@ -91,6 +91,7 @@ class EngineOnSimulator : public ::testing::Test {
     procedures::RunOptions options;
     options.sampling = plan_sampling_;
     options.time_scale = speed_;  // the engine keeps the simulator's time
+    options.fixture_switch = procedures::fixture_switch_time(profile_);
     options.on_progress = std::move(on_progress);
     procedures::UnattendedOperator op;
     procedures::RunEngine engine({*turntable, *magnetometer, fixture.get()}, store_, options, op,

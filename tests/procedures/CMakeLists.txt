@@ -14,6 +14,7 @@ rig_test(procedures_tests
     plan_test.cpp
     plane_scan_test.cpp
     design_test.cpp
+    phase_order_test.cpp
   LIBS rig::procedures)
 target_compile_definitions(procedures_tests PRIVATE ${RIG_PROCEDURE_TEST_DEFINITIONS})
 

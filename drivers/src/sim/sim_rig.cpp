@@ -12,6 +12,7 @@ SimRig::SimRig(const RigProfile& profile, const MagneticTruth& truth, std::uint6
       chain_(profile.kinematics),
       truth_(truth),
       rng_(seed),
+      carrier_(profile.fixture.switch_s.value_or(0.0)),
       slots_(profile, truth, seed) {
   if (!profile.magnetometers.empty()) mounting_ = profile.magnetometers.front().mounting;
   for (std::size_t i = 0; i < 3; ++i) axes_[i] = AxisMotion(truth.start_attitude_deg[i]);
@@ -164,11 +165,11 @@ const SimRig::Sample& SimRig::sample(double now) {
     const double temperature = sensor_temperature(now);
     const Eigen::Matrix3d rotation =
         attitude_rotation(chain_, sensed_attitude(true_attitude(now))) * mounting_;
-    Eigen::Vector3d field = truth_.expected_field(rotation, carrier_, temperature);
+    Eigen::Vector3d field = truth_.expected_field(rotation, carrier_.at(now), temperature);
     if (drift_.any()) {
       MagneticTruth moved = truth_;
       moved.lab_field_nt += drift_.at(now);
-      field = moved.expected_field(rotation, carrier_, temperature);
+      field = moved.expected_field(rotation, carrier_.at(now), temperature);
     }
     for (Eigen::Index k = 0; k < 3; ++k) field(k) += truth_.noise_nt * unit_noise_(rng_);
     sample_.counter = counter;
@@ -191,7 +192,7 @@ const SimRig::Sample& SimRig::sample(std::size_t slot, double now) {
   // Every slot sees the one drift of the lab field (a batch on a drifting day, issues 28, 29).
   const Eigen::Vector3d drift = drift_.any() ? drift_.at(now) : Eigen::Vector3d::Zero();
   return slots_.sample(slot, attitude_rotation(chain_, sensed_attitude(true_attitude(now))),
-                       carrier_, now, drift);
+                       carrier_.at(now), now, drift);
 }
 
 Eigen::Vector3d SimRig::expected_field(std::size_t slot, const Attitude& attitude,

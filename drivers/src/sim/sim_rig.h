@@ -14,6 +14,7 @@
 #include <random>
 
 #include "axis_motion.h"
+#include "carrier_switch.h"
 #include "rig/drivers/lab_drift.h"
 #include "rig/drivers/magnetic_truth.h"
 #include "rig/drivers/profile.h"
@@ -55,8 +56,9 @@ class SimRig {
   // `c`: none for a code the profile does not know (the table faults, kFaultBadCommand).
   void command(std::optional<TableCommand> c, const Attitude& target,
                const std::array<double, 3>& rates, double now);
-  void set_carrier(bool present) { carrier_ = present; }
-  bool carrier() const { return carrier_; }
+  // The carrier as the sensor sees it at `now`: the last command once the switch time passed.
+  void set_carrier(bool present, double now) { carrier_.command(present, now); }
+  bool carrier(double now) const { return carrier_.at(now); }
   void raise_fault(std::uint16_t code, double now);
   void raise_estop(double now);
   // Device faults that do not raise the fault bit. Each hits the next move of `axis`:
@@ -108,7 +110,7 @@ class SimRig {
   std::array<bool, 3> stuck_{};
   Mode mode_ = Mode::kDisabled;
   std::uint16_t fault_code_ = kFaultNone;
-  bool carrier_ = false;
+  CarrierSwitch carrier_;
   Sample sample_;
   bool sampled_ = false;
   SensorSlots slots_;

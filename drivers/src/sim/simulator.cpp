@@ -504,7 +504,7 @@ class Simulator::Impl {
       rig_.chamber()->set_setpoint(get(c->setpoint), sim_time());
     }
     if (coils && carrier_coil_ && *carrier_coil_ >= address && *carrier_coil_ < address + count) {
-      rig_.set_carrier(mapping_->tab_bits[*carrier_coil_] != 0);
+      rig_.set_carrier(mapping_->tab_bits[*carrier_coil_] != 0, sim_time());
     }
   }
 
@@ -562,7 +562,7 @@ Attitude Simulator::true_attitude() const {
 
 bool Simulator::carrier_present() const {
   std::lock_guard lock(impl_->mutex_);
-  return impl_->rig_.carrier();
+  return impl_->rig_.carrier(impl_->sim_time());
 }
 
 Eigen::Vector3d Simulator::expected_field(const Attitude& attitude, bool carrier) const {

@@ -111,6 +111,7 @@ nlohmann::json design_json(const DesignedProcedure& designed, const std::filesys
   out["file"] = file.string();
   out["candidates"] = designed.design.candidates;
   out["trials"] = trials;
+  out["order_reason"] = designed.design.order_reason;
   return out;
 }
 

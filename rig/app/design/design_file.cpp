@@ -37,6 +37,7 @@ std::string seconds(std::chrono::milliseconds ms) {
 std::string design_body(const procedures::Procedure& p) {
   std::ostringstream out;
   out << "name = " << quoted(p.name) << "\nordering = \"shortest-time\"\n";
+  if (p.phase_order == procedures::PhaseOrder::kPerAttitude) out << "order = \"per-attitude\"\n";
   for (const procedures::Phase& phase : p.phases) {
     out << "\n[[phase]]\nname = " << quoted(phase.name) << '\n';
     for (const auto& [output, on] : phase.fixture_outputs)
@@ -84,6 +85,7 @@ std::string design_header(const DesignChoice& choice, const procedures::Design& 
         << format("%.3f", t.worst_offset_nT) << " nT, " << format("%.1f", t.worst_matrix_ppm)
         << " ppm\n";
   }
+  out << "# Phase order: " << design.order_reason << ".\n";
   out << "# Predicted standard errors (" << predicted.basis << "):\n";
   for (const char* unit : {"nT", "ppm", "arcsec"}) {
     std::string line;

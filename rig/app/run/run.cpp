@@ -77,6 +77,7 @@ procedures::RunOptions run_options(const RunPlan& run, const RunSettings& settin
   options.sampling = procedures::sampling_rule(run.procedure, run.profile);
   options.time_scale = settings.time_scale;
   options.soak = run.plan.soak;
+  options.fixture_switch = procedures::fixture_switch_time(run.profile);
   if (run.plan.temperature) options.soak_timeout = run.plan.temperature->timeout;
   options.on_progress = [&observer, &lease](const procedures::Progress& p) {
     lease.beat();

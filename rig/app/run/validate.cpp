@@ -25,11 +25,8 @@ nlohmann::json to_json(const drivers::Attitude& a) {
 }
 
 nlohmann::json to_json(const procedures::TimeEstimate& t) {
-  return {{"move_s", t.move_s},
-          {"settle_s", t.settle_s},
-          {"sample_s", t.sample_s},
-          {"soak_s", t.soak_s},
-          {"total_s", t.total_s()}};
+  return {{"move_s", t.move_s}, {"settle_s", t.settle_s}, {"sample_s", t.sample_s},
+          {"soak_s", t.soak_s}, {"switch_s", t.switch_s}, {"total_s", t.total_s()}};
 }
 
 nlohmann::json phase_json(const procedures::PhasePlan& p) {
@@ -82,6 +79,7 @@ nlohmann::json plan_json(const procedures::Procedure& procedure, const procedure
   const procedures::Plan& plan = *o.plan;
   out["ordering"] =
       plan.ordering == procedures::Ordering::kShortestTime ? "shortest-time" : "as-written";
+  out["order"] = procedures::to_string(plan.phase_order);
   out["model"] = std::string(solver::to_string(procedure.fit.model));
   out["design"] = {{"fit_attitudes", plan.design.fit_attitudes},
                    {"test_attitudes", plan.design.test_attitudes},

@@ -266,6 +266,12 @@ struct ReferenceMagnetometerProfile {
 
 struct FixtureProfile {
   std::map<std::string, int> outputs;  // name -> coil address
+  // `switch_s`: how long the fixture takes to change its outputs' state (the carrier slid in
+  // or out), in seconds; none for a manual fixture, which does not switch in seconds. The
+  // engine waits it out after a switch; a procedure may take both phases at each attitude
+  // (`order = "per-attitude"`) only with it (issue 27).
+  std::optional<double> switch_s;
+  int switch_line = 0;
 };
 
 // The lab's magnetic field where the rig stands, in the table frame (kinematics.h: at the zero

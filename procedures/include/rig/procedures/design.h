@@ -18,6 +18,9 @@
 //   fastest (or, within minutes, the least uncertain) wins.
 // - `test` held-out attitudes are added, each the candidate whose direction is furthest from the
 //   fit set's and the other test attitudes' (so they cover what the fit does not).
+// - A paired design on a profile whose fixture switches in seconds (`[fixture] switch_s`) is
+//   planned in both orders, two tours and per attitude (procedure.h PhaseOrder), and takes the
+//   faster; a manual fixture keeps two tours. Design::order_reason says which and why.
 #pragma once
 
 #include <optional>
@@ -71,6 +74,7 @@ struct Design {
   Plan plan;            // check_plan() of it on the profile, with its prediction
   int candidates = 0;   // attitudes the grid offered
   std::vector<DesignTrial> trials;
+  std::string order_reason;  // the phase order chosen, and why: "per-attitude: one tour ..."
 };
 
 // Throws std::invalid_argument for a request it cannot serve (orthogonality model, no target, a

@@ -24,8 +24,11 @@ struct TimeEstimate {
   double settle_s = 0.0;
   double sample_s = 0.0;
   double soak_s = 0.0;  // reaching and soaking at each temperature point (issue 31)
+  // Waiting for the fixture's switch (the profile's `[fixture] switch_s`) beyond the move and
+  // the settling it overlaps (issue 27).
+  double switch_s = 0.0;
 
-  double total_s() const noexcept { return move_s + settle_s + sample_s + soak_s; }
+  double total_s() const noexcept { return move_s + settle_s + sample_s + soak_s + switch_s; }
   TimeEstimate& operator+=(const TimeEstimate& other) noexcept;
 };
 
@@ -77,6 +80,9 @@ struct Plan {
   std::string procedure_file;
   std::string profile_name;
   Ordering ordering = Ordering::kAsWritten;
+  // Per attitude: every phase has the same steps in the same order, the first phase's with
+  // the moves, the others' at the attitude just reached; run_phases() interleaves them.
+  PhaseOrder phase_order = PhaseOrder::kByPhase;
   std::vector<PlannedAttitude> attitudes;  // resolved, holdout applied, written order
   std::vector<PhasePlan> phases;
   TimeEstimate total;

@@ -64,6 +64,14 @@ struct SamplingRule {
 
 enum class Ordering { kAsWritten, kShortestTime };
 
+// `order` (issue 27): how the phases meet the attitudes. By phase (the default): every
+// attitude in the first phase, then every attitude in the next (two tours for the paired
+// method). Per attitude: at each attitude every phase in turn, the fixture switched between
+// them (one tour, and a reading's reference taken seconds before it); only for a fixture that
+// switches in seconds (the profile's `[fixture] switch_s`) and phases without a prompt.
+enum class PhaseOrder { kByPhase, kPerAttitude };
+const char* to_string(PhaseOrder order);  // "by-phase", "per-attitude": as the file writes it
+
 // One attitude to visit, in the plan's order; every phase visits the same attitudes.
 struct PlannedAttitude {
   std::string label;
@@ -155,6 +163,7 @@ struct Procedure {
   SamplingRule sampling;
   std::vector<PlannedAttitude> attitudes;  // explicit + generated, holdout applied, unordered
   Ordering ordering = Ordering::kAsWritten;
+  PhaseOrder phase_order = PhaseOrder::kByPhase;
   solver::FitOptions fit;  // the model to fit at the end and its options
   FitSources fit_sources;
   Acceptance acceptance;

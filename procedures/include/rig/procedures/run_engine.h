@@ -118,6 +118,9 @@ struct RunPhase {
 // labels point_label()'s.
 std::vector<RunPhase> run_phases(const Plan& plan);
 
+// RunOptions::fixture_switch from the profile's `[fixture] switch_s` (fixture_switch.cpp).
+std::optional<std::chrono::milliseconds> fixture_switch_time(const drivers::RigProfile& profile);
+
 // The procedure's sampling rule; without a max_stddev_nT of its own, the profile's
 // [magnetometer] max_sample_std_nT.
 SamplingRule sampling_rule(const Procedure& procedure, const drivers::RigProfile& profile);
@@ -197,6 +200,10 @@ struct RunOptions {
   drivers::SoakRule soak;
   std::chrono::seconds soak_timeout{7200};
   std::chrono::milliseconds soak_poll{1000};
+  // The profile's `[fixture] switch_s`: after a phase switches an output, its first sample
+  // waits until this much real time (divided by time_scale) has passed since the switch. None
+  // for a manual fixture (the operator's confirmation is the wait).
+  std::optional<std::chrono::milliseconds> fixture_switch;
 };
 
 struct RunOutcome {
@@ -231,6 +238,11 @@ class RunEngine {
   void run_step(int64_t session_id, const RunPhase& phase, const PlannedAttitude& attitude,
                 int index);
   void settle(const drivers::Attitude& command);
+  // Sets the phase's fixture outputs; one that changes starts the switch time (fixture_switch.cpp).
+  void set_fixture(int64_t session_id, const Phase& phase);
+  // Until the switch started by set_fixture() is over, the table watched as before a sample
+  // (a fault or a second stop ends the wait; one away from `command` is the samples' to catch).
+  void wait_fixture(const drivers::Attitude& command);
   // Before every sample: no axis moving, the attitude inside the window of the command (else
   // what is wrong); throws on a fault, e-stop or a stop that abandons the step.
   std::optional<std::string> rest_problem(const drivers::Attitude& command);
@@ -296,6 +308,8 @@ class RunEngine {
   drivers::Clock::time_point current_start_{};
   std::unique_ptr<ReferenceLogger> reference_;  // from prepare() to the run's end
   int64_t step_start_us_ = 0;                   // the current step's start, UTC microseconds
+  std::map<std::string, bool> fixture_state_;   // as last set by this run (none: unknown)
+  std::optional<drivers::Clock::time_point> fixture_ready_;  // the switch under way ends then
   // The sessions the run writes: `session_id`, or every sensor's of a batch.
   std::vector<int64_t> run_sessions(int64_t session_id) const;
   std::optional<double> soaked_at_;  // the point the chamber was last soaked at by this run
