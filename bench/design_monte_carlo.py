@@ -68,15 +68,21 @@ def one_run(binary, procedure, seed, speed, work):
         for suffix in ("", "-wal", "-shm"):
             if os.path.exists(db + suffix):
                 os.remove(db + suffix)
-    return {p["name"]: (in_lab_units(p["name"], p["value"]),
-                        in_lab_units(p["name"], p["std_error"]))
-            for p in report["result"]["parameters"]}
+    out = {p["name"]: (in_lab_units(p["name"], p["value"]),
+                       in_lab_units(p["name"], p["std_error"]))
+           for p in report["result"]["parameters"]}
+    outliers = len(report["result"]["outliers"] or [])
+    if outliers:
+        print(f"seed {seed}: {outliers} outlier(s) flagged", file=sys.stderr)
+    return out
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rig", default=os.path.join(ROOT, "build/bin/rig"))
     parser.add_argument("--runs", type=int, default=50)
+    parser.add_argument("--first-seed", type=int, default=1,
+                        help="seeds FIRST..FIRST+RUNS-1 (another 50 draws: --first-seed 51)")
     parser.add_argument("--speed", type=float, default=100.0)
     parser.add_argument("--only", action="append", help="labels to run (default: all)")
     parser.add_argument("--out", default="design_monte_carlo.csv")
@@ -106,14 +112,14 @@ def main():
                          for e in rig(args.rig, "validate", procedure)["prediction"]
                          ["standard_errors"]}
             runs = []
-            for seed in range(1, args.runs + 1):
+            for seed in range(args.first_seed, args.first_seed + args.runs):
                 if seed in done.get(label, {}):
                     runs.append(done[label][seed])
                 else:
                     runs.append(one_run(args.rig, procedure, seed, args.speed, work))
                 for name, (value, se) in runs[-1].items():
                     per_run.writerow([label, seed, name, repr(value), repr(se)])
-                print(f"{label}: run {seed}/{args.runs}", file=sys.stderr)
+                print(f"{label}: run {seed - args.first_seed + 1}/{args.runs}", file=sys.stderr)
             ratios, fit_ratios = {}, {}
             for name, p in predicted.items():
                 if name not in runs[0]:
@@ -123,7 +129,8 @@ def main():
                 fit_ratios[name] = statistics.mean(r[name][1] for r in runs) / p
             rows.append((label, ratios, fit_ratios))
 
-    print(f"{args.runs} runs each, `rig sim --speed {args.speed:g}`, seeds 1..{args.runs}\n")
+    print(f"{args.runs} runs each, `rig sim --speed {args.speed:g}`, seeds "
+          f"{args.first_seed}..{args.first_seed + args.runs - 1}\n")
     print("| procedure | empirical / predicted: min | median | max | worst parameter | "
           "within 20 % | fit's own s.e. / predicted: median |")
     print("|---|---:|---:|---:|---|---:|---:|")
