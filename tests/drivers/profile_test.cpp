@@ -715,12 +715,12 @@ TEST(Profile, FixtureSwitchTimeIsOptionalAndChecked) {
   const RigProfile p = parse_profile(with, "lab.toml");
   ASSERT_TRUE(p.fixture.switch_s);
   EXPECT_DOUBLE_EQ(*p.fixture.switch_s, 2.5);
-  EXPECT_EQ(p.fixture.switch_line, line_of(with, "switch_s"));
+  EXPECT_EQ(p.fixture.switch_line, line_of(with, "switch_s = 2.5"));
 
   const std::string bad =
       edited("[fixture.outputs]", "[fixture]\nswitch_s = -1\n\n[fixture.outputs]");
   const ProfileError e = error_of(bad);
-  EXPECT_EQ(e.line(), line_of(bad, "switch_s"));
+  EXPECT_EQ(e.line(), line_of(bad, "switch_s = -1"));
   EXPECT_NE(std::string(e.what()).find("fixture.switch_s"), std::string::npos) << e.what();
 }
 
