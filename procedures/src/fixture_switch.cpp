@@ -5,6 +5,7 @@
 #include <cmath>
 #include <thread>
 
+#include "phase_order.h"
 #include "rig/procedures/run_engine.h"
 
 namespace rig::procedures {
@@ -33,6 +34,14 @@ void RunEngine::set_fixture(int64_t session_id, const Phase& phase) {
         std::chrono::duration_cast<drivers::Clock::duration>(
             std::chrono::duration<double>(*options_.fixture_switch) / options_.time_scale);
   }
+}
+
+void RunEngine::add_switch_waits(std::vector<PlanStep>& steps) const {
+  if (!options_.fixture_switch) return;
+  const double switch_s = std::chrono::duration<double>(*options_.fixture_switch).count();
+  for (std::size_t i = 0; i < steps.size() && i < switching_.size(); ++i)
+    if (switching_[i])
+      steps[i].estimate.switch_s = internal::switch_wait_s(switch_s, steps[i].estimate);
 }
 
 void RunEngine::wait_fixture(const drivers::Attitude& command) {

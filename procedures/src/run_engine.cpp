@@ -123,6 +123,7 @@ void RunEngine::check_abandon(bool homing) {
 void RunEngine::plan_pending(const std::vector<PlannedAttitude>& pending,
                              const drivers::Attitude& from) {
   pending_ = estimate_steps(pending, from, options_.sampling, devices_.turntable.limits());
+  add_switch_waits(pending_);
   next_ = 0;
   remaining_estimate_ = 0;
   for (const PlanStep& step : pending_)
@@ -142,12 +143,18 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
   for (const auto& phase : phases) outcome.steps_total += static_cast<int>(phase.attitudes.size());
   progress_.steps = outcome.steps_total;
   std::vector<PlannedAttitude> pending;
+  switching_.clear();
   for (const auto& phase : phases) {
+    bool first = true;
     for (const auto& a : phase.attitudes) {
-      if (done.count({phase.phase.name, a.label}))
+      if (done.count({phase.phase.name, a.label})) {
         ++outcome.steps_already_done;
-      else
-        pending.push_back(a);
+        continue;
+      }
+      pending.push_back(a);
+      // The phase's outputs are set before this step: its switch counts in the ETA as planned.
+      switching_.push_back(first && !phase.phase.fixture_outputs.empty());
+      first = false;
     }
   }
   // From home, as the plan: before the first move the ETA is `rig validate`'s estimate.

@@ -54,9 +54,15 @@ class PerAttitudeRun : public EngineOnSimulator {
 
 TEST_F(PerAttitudeRun, TakesBothPhasesAtEachAttitudeAndFitsAsTwoToursDo) {
   const auto [proc, plan, session] = prepare_one_tour();
+  ASSERT_GT(plan.total.switch_s, 0.0);
   procedures::StopRequest stop;
-  const auto outcome = run(session, plan, stop);
+  double first_eta = -1;
+  const auto outcome = run(session, plan, stop, [&](const procedures::Progress& p) {
+    if (first_eta < 0) first_eta = p.eta_seconds;
+  });
   ASSERT_EQ(outcome.status, db::SessionStatus::kCompleted) << outcome.reason;
+  // Before the first move the ETA is `rig validate`'s, the switch waits included.
+  EXPECT_NEAR(first_eta, plan.total.total_s() / kSpeed, 1e-9);
 
   const auto steps = store_.steps(session);
   ASSERT_EQ(steps.size(), 26u);

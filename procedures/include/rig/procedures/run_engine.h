@@ -243,6 +243,9 @@ class RunEngine {
   // Until the switch started by set_fixture() is over, the table watched as before a sample
   // (a fault or a second stop ends the wait; one away from `command` is the samples' to catch).
   void wait_fixture(const drivers::Attitude& command);
+  // The switch waits of the pending steps that start a switching phase (switching_), as the
+  // plan counts them (phase_order.h), for the ETA.
+  void add_switch_waits(std::vector<PlanStep>& steps) const;
   // Before every sample: no axis moving, the attitude inside the window of the command (else
   // what is wrong); throws on a fault, e-stop or a stop that abandons the step.
   std::optional<std::string> rest_problem(const drivers::Attitude& command);
@@ -310,6 +313,7 @@ class RunEngine {
   int64_t step_start_us_ = 0;                   // the current step's start, UTC microseconds
   std::map<std::string, bool> fixture_state_;   // as last set by this run (none: unknown)
   std::optional<drivers::Clock::time_point> fixture_ready_;  // the switch under way ends then
+  std::vector<bool> switching_;  // per pending step: its phase sets outputs before it
   // The sessions the run writes: `session_id`, or every sensor's of a batch.
   std::vector<int64_t> run_sessions(int64_t session_id) const;
   std::optional<double> soaked_at_;  // the point the chamber was last soaked at by this run
