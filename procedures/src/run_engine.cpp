@@ -123,6 +123,7 @@ void RunEngine::check_abandon(bool homing) {
 void RunEngine::plan_pending(const std::vector<PlannedAttitude>& pending,
                              const drivers::Attitude& from) {
   pending_ = estimate_steps(pending, from, options_.sampling, devices_.turntable.limits());
+  add_switch_waits(pending_);
   next_ = 0;
   remaining_estimate_ = 0;
   for (const PlanStep& step : pending_)
@@ -142,12 +143,18 @@ RunOutcome RunEngine::run(int64_t session_id, const std::vector<RunPhase>& phase
   for (const auto& phase : phases) outcome.steps_total += static_cast<int>(phase.attitudes.size());
   progress_.steps = outcome.steps_total;
   std::vector<PlannedAttitude> pending;
+  switching_.clear();
   for (const auto& phase : phases) {
+    bool first = true;
     for (const auto& a : phase.attitudes) {
-      if (done.count({phase.phase.name, a.label}))
+      if (done.count({phase.phase.name, a.label})) {
         ++outcome.steps_already_done;
-      else
-        pending.push_back(a);
+        continue;
+      }
+      pending.push_back(a);
+      // The phase's outputs are set before this step: its switch counts in the ETA as planned.
+      switching_.push_back(first && !phase.phase.fixture_outputs.empty());
+      first = false;
     }
   }
   // From home, as the plan: before the first move the ETA is `rig validate`'s estimate.
@@ -320,13 +327,7 @@ void RunEngine::home(int64_t session_id) {
 bool RunEngine::start_phase(int64_t session_id, const RunPhase& run_phase) {
   const Phase& phase = run_phase.phase;
   progress_.phase = phase.name;
-  for (const auto& [output, on] : phase.fixture_outputs) {
-    if (!devices_.fixture)
-      throw std::invalid_argument("phase " + phase.name + " sets fixture output " + output +
-                                  " but the rig profile has no fixture");
-    devices_.fixture->set(output, on);
-    store_.add_event(session_id, "fixture", output + (on ? " on" : " off"));
-  }
+  set_fixture(session_id, phase);
   if (phase.prompt) {
     devices_.turntable.stop();  // nothing moves while a person may be at the table
     if (!operator_.confirm(phase)) return false;
@@ -487,6 +488,7 @@ void RunEngine::run_step(int64_t session_id, const RunPhase& phase, const Planne
   enter(RunState::kMoving);
   devices_.turntable.move_to(command);
   settle(command);
+  wait_fixture(command);
   const drivers::Attitude measured = devices_.turntable.status().measured();
   progress_.measured = measured;
   step.measured = written_turn(devices_.turntable.limits(), attitude.attitude, command, measured);
