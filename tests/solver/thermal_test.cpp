@@ -55,9 +55,10 @@ std::vector<ThermalReading> readings(const Truth& truth, const std::vector<doubl
 }
 
 // o1 and s1 over 20 seeds at -20, 20, 60 C, each within 4 of its standard errors, and the
-// standard errors the spread: the mean z^2 is 1 for honest ones. `rms_tolerance` about the
-// 0.5 nT noise: an axis residual (vector form) or one |F^| - |F| a reading (total form).
-void expect_tempcos_recovered(ThermalForm form, double rms_tolerance) {
+// standard errors the spread: the mean z^2 is 1 for honest ones. The fit's RMS within
+// `rms_tolerance` of `rms_expected`: the 0.5 nT noise of an axis residual (vector form) or of one
+// |F^| - |F| a reading (total form), less what the parameters take of it.
+void expect_tempcos_recovered(ThermalForm form, double rms_expected, double rms_tolerance) {
   const Truth truth;
   double z2 = 0.0;
   int n = 0;
@@ -72,14 +73,14 @@ void expect_tempcos_recovered(ThermalForm form, double rms_tolerance) {
       z2 += zo * zo + zs * zs;
       n += 2;
     }
-    EXPECT_NEAR(fit.rms_nT, 0.5, rms_tolerance);
+    EXPECT_NEAR(fit.rms_nT, rms_expected, rms_tolerance) << "seed " << seed;
   }
   EXPECT_GT(z2 / n, 0.5);
   EXPECT_LT(z2 / n, 1.6);
 }
 
 TEST(ThermalModel, RecoversOffsetAndScaleTempcosWithinTheirStandardErrors) {
-  expect_tempcos_recovered(ThermalForm::kVector, 0.15);
+  expect_tempcos_recovered(ThermalForm::kVector, 0.5, 0.15);
 }
 
 TEST(ThermalModel, RecoversTheOffsetsCurvatureWithinItsStandardError) {
@@ -161,7 +162,9 @@ TEST(ThermalScalarModel, IsExactOnNoiseFreeReadings) {
 }
 
 TEST(ThermalScalarModel, RecoversOffsetAndScaleTempcosWithinTheirStandardErrors) {
-  expect_tempcos_recovered(ThermalForm::kTotal, 0.2);
+  // 42 totals less 15 parameters: 0.5 sqrt(27 / 42) = 0.40 nT expected (the seeds give 0.34 to
+  // 0.61 here; an AddressSanitizer build drew 0.28 for one, which a centre of 0.5 refused).
+  expect_tempcos_recovered(ThermalForm::kTotal, 0.40, 0.25);
 }
 
 TEST(ThermalScalarModel, CrossValidationLeavesOneTemperatureOutAndPrefersQuadraticWhenBent) {
